@@ -1,0 +1,68 @@
+"""Where the shipped robots live and how a robot name resolves to an MJCF file.
+
+A robot folder ``assets/<robot>/`` holds ``<robot>.xml`` (the robot only) and ``scene.xml`` (the robot
+plus world, light, floor and cameras). A variant ``<robot>_<variant>.xml`` in the same folder is loaded
+by the name ``<robot>_<variant>`` and comes with ``scene_<variant>.xml``.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from cablesim.exceptions import RobotNotFound
+
+__all__ = ["assets_dir", "available_robots", "resolve_robot"]
+
+
+def assets_dir() -> Path:
+    """The asset folder: ``$CABLESIM_ASSETS`` if set, else ``assets/`` beside the package."""
+    env = os.environ.get("CABLESIM_ASSETS")
+    if env:
+        return Path(env)
+    return Path(__file__).resolve().parent.parent / "assets"
+
+
+def available_robots() -> list[str]:
+    """Names of the shipped robots and their variants, sorted."""
+    root = assets_dir()
+    names: list[str] = []
+    if not root.is_dir():
+        return names
+    for folder in sorted(p for p in root.iterdir() if p.is_dir()):
+        for xml in sorted(folder.glob(f"{folder.name}*.xml")):
+            names.append(xml.stem)
+    return sorted(names)
+
+
+def resolve_robot(name_or_path: str | os.PathLike[str], scene: bool = True) -> Path:
+    """The MJCF file for a robot name (``"planar_elastic"``) or a path to an ``.xml`` file.
+
+    Args:
+        name_or_path: a shipped robot's name, or a path to an MJCF file.
+        scene: for a name, return the scene file (robot + world) rather than the robot-only file.
+
+    Raises:
+        RobotNotFound: with the list of known names.
+    """
+    text = os.fspath(name_or_path)
+    path = Path(text)
+    if path.suffix.lower() == ".xml" or os.sep in text or "/" in text:
+        if path.is_file():
+            return path
+        raise RobotNotFound(f"robot file not found: {text}")
+    root = assets_dir()
+    for folder in (p for p in sorted(root.iterdir()) if p.is_dir()) if root.is_dir() else ():
+        if text == folder.name:
+            candidate = folder / ("scene.xml" if scene else f"{text}.xml")
+        elif text.startswith(folder.name + "_") and (folder / f"{text}.xml").is_file():
+            variant = text[len(folder.name) + 1 :]
+            candidate = folder / (f"scene_{variant}.xml" if scene else f"{text}.xml")
+            if not candidate.is_file():
+                candidate = folder / f"{text}.xml"
+        else:
+            continue
+        if candidate.is_file():
+            return candidate
+    known = ", ".join(available_robots()) or "(none found in " + str(root) + ")"
+    raise RobotNotFound(f"unknown robot {text!r}; known robots: {known}")
