@@ -1,0 +1,74 @@
+"""Piecewise-constant references: a hold and a step (paper 001's double step)."""
+
+from __future__ import annotations
+
+from numpy.typing import ArrayLike
+
+from cablesim.trajectories.base import Trajectory, as_position
+from cablesim.trajectories.point import TrajectoryPoint
+from cablesim.trajectories.rotation import ZERO3, FixedAxisRotation, Orientation
+from cablesim.trajectories.time_law import check_time
+
+__all__ = ["Hold", "Step"]
+
+
+def _at_rest(
+    position: ArrayLike, orientation: Orientation, names: tuple[str, str]
+) -> TrajectoryPoint:
+    """A point at rest (t = 0) with read-only arrays, shared by every evaluation."""
+    p = as_position(position, names[0])
+    rot = FixedAxisRotation.constant(orientation, names[1])
+    zero = ZERO3[: p.shape[0]]
+    return TrajectoryPoint(0.0, p, zero, zero, rot.start, ZERO3, ZERO3, rot.start_yaw)
+
+
+class Hold(Trajectory):
+    """A fixed pose: ``position`` [m], shape (d,), and ``orientation`` (None, yaw [rad] or
+    quaternion [w, x, y, z]), with zero rates. ``duration`` is 0."""
+
+    def __init__(self, position: ArrayLike, orientation: Orientation = None) -> None:
+        self._point = _at_rest(position, orientation, ("position", "orientation"))
+        self.dim = self._point.position.shape[0]
+        self.t0 = 0.0
+        self.duration = 0.0
+
+    def evaluate(self, t: float) -> TrajectoryPoint:
+        p = self._point
+        return TrajectoryPoint(
+            t, p.position, p.velocity, p.acceleration, p.orientation, ZERO3, ZERO3, p.yaw
+        )
+
+
+class Step(Trajectory):
+    """A jump from ``start`` to ``end`` [m], shape (d,), at ``t_step`` [s]; rates are zero.
+
+    The reference is ``start`` for t < t_step and ``end`` from t_step on. Orientations (both or
+    neither) jump with the position. ``t0 = t_step`` and ``duration = 0``.
+    """
+
+    def __init__(
+        self,
+        start: ArrayLike,
+        end: ArrayLike,
+        t_step: float = 0.0,
+        start_orientation: Orientation = None,
+        end_orientation: Orientation = None,
+    ) -> None:
+        if (start_orientation is None) != (end_orientation is None):
+            raise ValueError("give both start_orientation and end_orientation, or neither")
+        self._before = _at_rest(start, start_orientation, ("start", "start_orientation"))
+        self._after = _at_rest(end, end_orientation, ("end", "end_orientation"))
+        self.dim = self._before.position.shape[0]
+        if self._after.position.shape[0] != self.dim:
+            raise ValueError(
+                f"start and end must have the same dimension, got {self.dim} and "
+                f"{self._after.position.shape[0]}"
+            )
+        self.t0 = check_time(t_step, "t_step")
+        self.duration = 0.0
+
+    def evaluate(self, t: float) -> TrajectoryPoint:
+        p = self._before if t < self.t0 else self._after
+        return TrajectoryPoint(
+            t, p.position, p.velocity, p.acceleration, p.orientation, ZERO3, ZERO3, p.yaw
+        )

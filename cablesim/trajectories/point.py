@@ -1,0 +1,107 @@
+"""The reference a trajectory gives at one instant: position, orientation and their derivatives."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["TASK_KINDS", "TrajectoryPoint"]
+
+#: task-space kinds of docs/robot-conventions.md (``cablesim_task``)
+TASK_KINDS = ("planar", "planar_translational", "spatial")
+
+
+@dataclass(slots=True)
+class TrajectoryPoint:
+    """Reference pose at time ``t`` and its first two time derivatives.
+
+    ``d`` is the dimension of the position: 2 for planar robots, 3 for spatial ones. Angular
+    quantities are always three-dimensional and expressed in the world frame; planar robots rotate
+    about world z. Trajectories without a rotation give the fixed orientation and zero rates.
+
+    The arrays may be shared between points (constant parts are precomputed once and marked
+    read-only): treat a point as immutable and copy an array before changing it.
+    """
+
+    t: float
+    """time [s]"""
+    position: np.ndarray
+    """reference point [m], shape (d,)"""
+    velocity: np.ndarray
+    """[m/s], shape (d,)"""
+    acceleration: np.ndarray
+    """[m/s²], shape (d,)"""
+    orientation: np.ndarray
+    """unit quaternion [w, x, y, z], shape (4,); equal rotations may differ in sign"""
+    angular_velocity: np.ndarray
+    """world frame [rad/s], shape (3,)"""
+    angular_acceleration: np.ndarray
+    """world frame [rad/s²], shape (3,)"""
+    yaw: float
+    """rotation angle about world z [rad], continuous (not wrapped) along the trajectory; NaN when
+    the orientation is not a pure rotation about z"""
+
+    @property
+    def yaw_rate(self) -> float:
+        """dφ/dt = ω_z [rad/s]."""
+        return float(self.angular_velocity[2])
+
+    @property
+    def yaw_acceleration(self) -> float:
+        """d²φ/dt² = α_z [rad/s²]."""
+        return float(self.angular_acceleration[2])
+
+    def task_position(self, kind: str) -> np.ndarray:
+        """Task coordinates as in :attr:`cablesim.state.RobotState.task_position`.
+
+        ``planar``: (x, y, φ) [m, m, rad], shape (3,); ``planar_translational``: (x, y) [m],
+        shape (2,); ``spatial``: (x, y, z) [m], shape (3,) (orientation in :attr:`orientation`).
+        """
+        if _check_kind(self, kind) == "planar":
+            return np.array((self.position[0], self.position[1], self.yaw))
+        return self.position.copy()
+
+    def task_velocity(self, kind: str) -> np.ndarray:
+        """Task velocity as in :attr:`cablesim.state.RobotState.task_velocity`.
+
+        ``planar``: (ẋ, ẏ, φ̇), shape (3,); ``planar_translational``: (ẋ, ẏ), shape (2,);
+        ``spatial``: (v [m/s], ω [rad/s]), world frame, shape (6,).
+        """
+        return _task_rate(self, kind, self.velocity, self.angular_velocity)
+
+    def task_acceleration(self, kind: str) -> np.ndarray:
+        """Time derivative of :meth:`task_velocity`: ``planar`` (ẍ, ÿ, φ̈), shape (3,);
+        ``planar_translational`` (ẍ, ÿ), shape (2,); ``spatial`` (a [m/s²], α [rad/s²]), shape (6,).
+        """
+        return _task_rate(self, kind, self.acceleration, self.angular_acceleration)
+
+
+def _check_kind(point: TrajectoryPoint, kind: str) -> str:
+    """Validate that ``point`` can be expressed in task-space ``kind``; return ``kind``."""
+    d = point.position.shape[0]
+    if kind == "spatial":
+        if d != 3:
+            raise ValueError(f"task kind 'spatial' needs a 3-D trajectory, this one has d={d}")
+    elif kind in ("planar", "planar_translational"):
+        if d != 2:
+            raise ValueError(f"task kind {kind!r} needs a 2-D trajectory, this one has d={d}")
+        if kind == "planar" and np.isnan(point.yaw):
+            raise ValueError(
+                "task kind 'planar' needs an orientation that rotates about z only; "
+                "this trajectory's orientation has no yaw angle"
+            )
+    else:
+        raise ValueError(f"unknown task kind {kind!r}; expected one of {TASK_KINDS}")
+    return kind
+
+
+def _task_rate(
+    point: TrajectoryPoint, kind: str, linear: np.ndarray, angular: np.ndarray
+) -> np.ndarray:
+    kind = _check_kind(point, kind)
+    if kind == "planar":
+        return np.array((linear[0], linear[1], angular[2]))
+    if kind == "spatial":
+        return np.concatenate((linear, angular))
+    return linear.copy()
