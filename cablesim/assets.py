@@ -1,8 +1,8 @@
 """Where the shipped robots live and how a robot name resolves to an MJCF file.
 
-A robot folder ``assets/<robot>/`` holds ``<robot>.xml`` (the robot only) and ``scene.xml`` (the robot
-plus world, light, floor and cameras). A variant ``<robot>_<variant>.xml`` in the same folder is loaded
-by the name ``<robot>_<variant>`` and comes with ``scene_<variant>.xml``.
+A robot folder ``assets/<robot>/`` holds ``<robot>.xml`` (the robot only) and ``scene.xml`` (the
+robot plus world, light, floor and cameras). A variant ``<robot>_<variant>.xml`` in the same folder
+is loaded by the name ``<robot>_<variant>`` and comes with ``scene_<variant>.xml``.
 """
 
 from __future__ import annotations

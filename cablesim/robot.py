@@ -1,0 +1,796 @@
+"""The MuJoCo cable robot: loading with overrides, named accessors, stepping.
+
+:class:`Robot` wraps an MJCF model that follows ``docs/robot-conventions.md``. It reads every
+quantity through names (``robot.cable_length("cable_3")``), computes the cable Jacobian / structure
+matrix from MuJoCo's tendon Jacobian, and steps the physics with the command held for a control
+period.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass, fields
+from pathlib import Path
+from typing import Any, Protocol
+
+import mujoco
+import numpy as np
+
+from cablesim.assets import resolve_robot
+from cablesim.exceptions import ModelError, SimulationDiverged
+from cablesim.state import RobotState
+
+__all__ = ["DRIVES", "TASK_DOF", "Overrides", "Robot", "StepHook"]
+
+DRIVES = ("elastic_winch", "rigid_pulley", "slack_pulley", "force")
+TASK_DOF = {"planar": 3, "planar_translational": 2, "spatial": 6}
+INTEGRATORS = {
+    "euler": mujoco.mjtIntegrator.mjINT_EULER,
+    "rk4": mujoco.mjtIntegrator.mjINT_RK4,
+    "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT,
+    "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
+}
+_INTEGRATOR_NAMES = {v: k for k, v in INTEGRATORS.items()}
+
+# Newton iterations of the position-level inverse kinematics used by ``set_task_state`` converge
+# quadratically; 1e-14 m is a few ulps of metre-sized coordinates, so finite differences of
+# poses set this way stay accurate.
+_IK_TOLERANCE = 1e-14
+_IK_MAX_ITER = 50
+
+
+class StepHook(Protocol):
+    """Something applied before every physics step (for example the cable-inertia model)."""
+
+    def apply(self, model: mujoco.MjModel, data: mujoco.MjData) -> None: ...
+
+
+@dataclass
+class Overrides:
+    """Parameter overrides applied to the MJCF (through MjSpec) without editing files.
+
+    ``None`` keeps the file's value.
+    """
+
+    gravity: bool | None = None
+    """gravity on (the file's vector, or −z if the file has none) or off"""
+    payload_mass: float | None = None
+    """mass of the ``platform`` body [kg] (its rotational inertia is kept)"""
+    cable_stiffness: float | None = None
+    """axial stiffness K of every elastic cable [N/m]"""
+    winch_inertia: float | None = None
+    """winch/pulley rotational inertia [kg·m²] (reflected onto the cable as I/r²)"""
+    winch_damping: float | None = None
+    """winch/pulley viscous friction [N·m·s] (reflected onto the cable as D/r²)"""
+    tension_max: float | None = None
+    """upper limit of force-controlled cable actuators [N]"""
+    cable_inertia: bool | None = None
+    """rod model of the cables' inertia (robots with ``cablesim_cable_density``)"""
+    cable_weight: bool | None = None
+    """weight of the cables (with the rod model)"""
+    timestep: float | None = None
+    """physics timestep [s]"""
+    integrator: str | None = None
+    """``"RK4"``, ``"Euler"``, ``"implicit"`` or ``"implicitfast"``"""
+
+    @classmethod
+    def from_dict(cls, values: dict[str, Any] | None) -> Overrides:
+        """Build from a plain mapping; unknown keys raise ``ValueError`` naming them."""
+        values = dict(values or {})
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(values) - known)
+        if unknown:
+            raise ValueError(f"unknown override(s) {unknown}; known: {sorted(known)}")
+        return cls(**values)
+
+
+def _custom_text(model: mujoco.MjModel, name: str) -> str | None:
+    tid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TEXT, name)
+    if tid < 0:
+        return None
+    adr, size = int(model.text_adr[tid]), int(model.text_size[tid])
+    raw = bytes(model.text_data[adr : adr + size])
+    return raw.split(b"\0", 1)[0].decode().strip()
+
+
+def _custom_numeric(model: mujoco.MjModel, name: str) -> np.ndarray | None:
+    try:
+        return np.array(model.numeric(name).data, dtype=float)
+    except KeyError:
+        return None
+
+
+def _spec_numeric(spec: mujoco.MjSpec, name: str) -> np.ndarray | None:
+    for numeric in spec.numerics:
+        if numeric.name == name:
+            return np.array(numeric.data, dtype=float)
+    return None
+
+
+def _set_spec_numeric(spec: mujoco.MjSpec, name: str, values: Sequence[float]) -> None:
+    for numeric in spec.numerics:
+        if numeric.name == name:
+            numeric.data = list(values)
+            return
+
+
+def _spec_text(spec: mujoco.MjSpec, name: str) -> str | None:
+    for text in spec.texts:
+        if text.name == name:
+            return str(text.data).strip()
+    return None
+
+
+def _cable_count(spec: mujoco.MjSpec) -> int:
+    names = {t.name for t in spec.tendons}
+    m = 0
+    while f"cable_{m + 1}" in names:
+        m += 1
+    return m
+
+
+def apply_overrides(spec: mujoco.MjSpec, overrides: Overrides) -> None:
+    """Edit ``spec`` in place according to ``overrides``.
+
+    Raises:
+        ModelError: an override does not apply to this robot (e.g. stiffness of rigid cables).
+    """
+    drive = _spec_text(spec, "cablesim_drive")
+    m = _cable_count(spec)
+    cables = [spec.tendon(f"cable_{i}") for i in range(1, m + 1)]
+    radius_arr = _spec_numeric(spec, "cablesim_winch_radius")
+    radius = float(radius_arr[0]) if radius_arr is not None and radius_arr.size else None
+
+    if overrides.gravity is not None:
+        if overrides.gravity:
+            if not np.any(np.asarray(spec.option.gravity)):
+                spec.option.gravity = [0.0, 0.0, -9.81]
+        else:
+            spec.option.gravity = [0.0, 0.0, 0.0]
+    if overrides.payload_mass is not None:
+        if not overrides.payload_mass > 0:
+            raise ModelError(f"payload_mass must be > 0 kg, got {overrides.payload_mass}")
+        body = spec.body("platform")
+        body.mass = float(overrides.payload_mass)
+        body.explicitinertial = True
+    if overrides.cable_stiffness is not None:
+        if drive != "elastic_winch":
+            raise ModelError(f"cable_stiffness applies to elastic cables, this robot's are {drive}")
+        if not overrides.cable_stiffness > 0:
+            raise ModelError(f"cable_stiffness must be > 0 N/m, got {overrides.cable_stiffness}")
+        for tendon in cables:
+            tendon.stiffness = [float(overrides.cable_stiffness), 0.0, 0.0]
+    for value, field_name, key in (
+        (overrides.winch_inertia, "winch_inertia", "cablesim_winch_inertia"),
+        (overrides.winch_damping, "winch_damping", "cablesim_winch_damping"),
+    ):
+        if value is None:
+            continue
+        if drive not in ("elastic_winch", "rigid_pulley", "slack_pulley") or radius is None:
+            raise ModelError(f"{field_name} applies to winch/pulley drives, not {drive}")
+        if value < 0:
+            raise ModelError(f"{field_name} must be >= 0, got {value}")
+        reflected = float(value) / radius**2
+        if drive == "rigid_pulley":
+            for tendon in cables:
+                if field_name == "winch_inertia":
+                    tendon.armature = reflected
+                else:
+                    tendon.damping = [reflected, 0.0, 0.0]
+        else:
+            for i in range(1, m + 1):
+                joint = spec.joint(f"winch_{i}")
+                if field_name == "winch_inertia":
+                    joint.armature = reflected
+                else:
+                    joint.damping = [reflected, 0.0, 0.0]
+        _set_spec_numeric(spec, key, [float(value)])
+    if overrides.tension_max is not None:
+        if drive != "force":
+            raise ModelError(f"tension_max applies to force-controlled cables, not {drive}")
+        if not overrides.tension_max > 0:
+            raise ModelError(f"tension_max must be > 0 N, got {overrides.tension_max}")
+        for i in range(1, m + 1):
+            act = spec.actuator(f"cable_{i}")
+            act.ctrlrange = [0.0, float(overrides.tension_max)]
+    if overrides.timestep is not None:
+        if not overrides.timestep > 0:
+            raise ModelError(f"timestep must be > 0 s, got {overrides.timestep}")
+        spec.option.timestep = float(overrides.timestep)
+    if overrides.integrator is not None:
+        key = overrides.integrator.lower()
+        if key not in INTEGRATORS:
+            raise ModelError(
+                f"unknown integrator {overrides.integrator!r}; choose one of RK4, Euler, "
+                "implicit, implicitfast"
+            )
+        spec.option.integrator = INTEGRATORS[key]
+
+
+class Robot:
+    """A cable robot simulated by MuJoCo.
+
+    Args:
+        spec: the model specification (already carrying any overrides).
+        name: the robot's name (used in logs).
+        cable_inertia: attach the rod model of the cables' inertia (robots whose MJCF declares
+            ``cablesim_cable_density``); ``None`` = on where declared.
+        cable_weight: include the cables' weight in the rod model.
+
+    Use :meth:`load` to build one from a name or a path.
+    """
+
+    def __init__(
+        self,
+        spec: mujoco.MjSpec,
+        name: str = "robot",
+        cable_inertia: bool | None = None,
+        cable_weight: bool | None = None,
+        source: Path | None = None,
+    ) -> None:
+        self.name = name
+        self.spec = spec
+        self.source = source
+        self.model: mujoco.MjModel = spec.compile()
+        self.data = mujoco.MjData(self.model)
+        model = self.model
+
+        drive = _custom_text(model, "cablesim_drive")
+        task = _custom_text(model, "cablesim_task")
+        if drive not in DRIVES:
+            raise ModelError(
+                f"{name}: <custom><text name='cablesim_drive'> must be one of {DRIVES}, "
+                f"got {drive!r}"
+            )
+        if task not in TASK_DOF:
+            raise ModelError(
+                f"{name}: <custom><text name='cablesim_task'> must be one of {tuple(TASK_DOF)}, "
+                f"got {task!r}"
+            )
+        self.drive: str = drive
+        self.task: str = task
+        self.n_dof = TASK_DOF[task]
+
+        m = 0
+        while True:
+            try:
+                model.tendon(f"cable_{m + 1}")
+            except KeyError:
+                break
+            m += 1
+        if m == 0:
+            raise ModelError(f"{name}: no tendon named cable_1 (see docs/robot-conventions.md)")
+        self.n_cables = m
+        self.cable_names: tuple[str, ...] = tuple(f"cable_{i}" for i in range(1, m + 1))
+        self._cable_index = {n: k for k, n in enumerate(self.cable_names)}
+
+        def ids(kind: mujoco.mjtObj, names: Sequence[str]) -> np.ndarray:
+            out = []
+            for n in names:
+                i = mujoco.mj_name2id(model, kind, n)
+                if i < 0:
+                    raise ModelError(f"{name}: missing {kind.name[6:].lower()} {n!r}")
+                out.append(i)
+            return np.array(out, dtype=int)
+
+        self._tendon_ids = ids(mujoco.mjtObj.mjOBJ_TENDON, self.cable_names)
+        self._anchor_ids = ids(mujoco.mjtObj.mjOBJ_SITE, [f"anchor_{i}" for i in range(1, m + 1)])
+        self._attach_ids = ids(
+            mujoco.mjtObj.mjOBJ_SITE, [f"attachment_{i}" for i in range(1, m + 1)]
+        )
+        self._platform_body = int(ids(mujoco.mjtObj.mjOBJ_BODY, ["platform"])[0])
+        self._center_site = int(ids(mujoco.mjtObj.mjOBJ_SITE, ["platform_center"])[0])
+
+        radius = _custom_numeric(model, "cablesim_winch_radius")
+        self.winch_radius = float(radius[0]) if radius is not None and radius.size else None
+        ref = _custom_numeric(model, "cablesim_reference_length")
+        self.reference_length = ref if ref is not None and ref.size == m else None
+        winch_dofs: list[int] = []
+        if drive in ("elastic_winch", "slack_pulley", "rigid_pulley", "force"):
+            actuator_prefix = "cable_" if drive == "force" else "winch_"
+            self._actuator_ids = ids(
+                mujoco.mjtObj.mjOBJ_ACTUATOR, [f"{actuator_prefix}{i}" for i in range(1, m + 1)]
+            )
+        if drive in ("elastic_winch", "slack_pulley"):
+            jids = ids(mujoco.mjtObj.mjOBJ_JOINT, [f"winch_{i}" for i in range(1, m + 1)])
+            self._winch_qpos = model.jnt_qposadr[jids].astype(int)
+            self._winch_dof = model.jnt_dofadr[jids].astype(int)
+            winch_dofs = list(self._winch_dof)
+        if drive != "force" and (self.winch_radius is None or self.reference_length is None):
+            raise ModelError(
+                f"{name}: drive {drive} needs <numeric> cablesim_winch_radius and "
+                f"cablesim_reference_length (shape ({m},))"
+            )
+        if drive == "slack_pulley":
+            self._limit_sensor_adr = []
+            for i in range(1, m + 1):
+                sid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, f"cable_{i}_tension")
+                if sid < 0:
+                    raise ModelError(f"{name}: slack_pulley needs sensor cable_{i}_tension")
+                self._limit_sensor_adr.append(int(model.sensor_adr[sid]))
+
+        # platform DOFs: every DOF that is not a winch spool
+        self._platform_dofs = np.array(
+            [d for d in range(model.nv) if d not in set(winch_dofs)], dtype=int
+        )
+        self._passive_joints = [
+            model.joint(j).name
+            for j in range(model.njnt)
+            if model.joint(j).name.startswith("scara_")
+        ]
+        self._passive_qpos = np.array(
+            [model.jnt_qposadr[model.joint(n).id] for n in self._passive_joints], dtype=int
+        )
+        self._passive_dof = np.array(
+            [model.jnt_dofadr[model.joint(n).id] for n in self._passive_joints], dtype=int
+        )
+
+        # preallocated work arrays
+        self._ten_J = np.zeros((model.ntendon, model.nv))
+        self._jacp = np.zeros((3, model.nv))
+        self._jacr = np.zeros((3, model.nv))
+        self._jacp_dot = np.zeros((3, model.nv))
+        self._jacr_dot = np.zeros((3, model.nv))
+        self._tension_now = np.zeros(m)
+
+        self.hooks: list[StepHook] = []
+        density = _custom_numeric(model, "cablesim_cable_density")
+        want_inertia = cable_inertia if cable_inertia is not None else density is not None
+        if want_inertia:
+            if density is None:
+                raise ModelError(f"{name}: cable_inertia needs <numeric> cablesim_cable_density")
+            from cablesim.cable_inertia import CableInertia
+
+            self.hooks.append(
+                CableInertia(model, density=float(density[0]), include_weight=bool(cable_weight))
+            )
+        elif cable_weight:
+            raise ModelError(f"{name}: cable_weight needs the cable inertia model (cable_inertia)")
+        self.cable_inertia = bool(want_inertia)
+
+        self._fresh = False
+        self._acc_fresh = False
+        self.applied_tensions = np.zeros(m)
+        self.reset()
+
+    # ------------------------------------------------------------------ construction
+    @classmethod
+    def load(
+        cls,
+        name_or_path: str | os.PathLike[str],
+        overrides: Overrides | dict[str, Any] | None = None,
+        scene: bool = True,
+    ) -> Robot:
+        """Load a shipped robot by name (``"kntu_cdrpm"``) or any MJCF path, applying overrides.
+
+        Raises:
+            RobotNotFound: unknown name or missing file.
+            ModelError: the model breaks the conventions or an override does not apply.
+        """
+        path = resolve_robot(name_or_path, scene=scene)
+        if not isinstance(overrides, Overrides):
+            overrides = Overrides.from_dict(overrides)
+        try:
+            spec = mujoco.MjSpec.from_file(str(path))
+        except ValueError as exc:  # MuJoCo's parse errors
+            raise ModelError(f"{path}: {exc}") from None
+        apply_overrides(spec, overrides)
+        name = path.stem if path.stem not in ("scene",) else path.parent.name
+        if path.stem.startswith("scene_"):
+            name = f"{path.parent.name}_{path.stem[len('scene_') :]}"
+        return cls(
+            spec,
+            name=name,
+            cable_inertia=overrides.cable_inertia,
+            cable_weight=overrides.cable_weight,
+            source=path,
+        )
+
+    def to_xml(self) -> str:
+        """The MJCF as run (overrides applied); ``MjModel.from_xml_string`` loads it alone."""
+        return str(self.spec.to_xml())
+
+    # ------------------------------------------------------------------ state handling
+    @property
+    def timestep(self) -> float:
+        """Physics timestep [s]."""
+        return float(self.model.opt.timestep)
+
+    @property
+    def integrator(self) -> str:
+        """Integrator name (``"rk4"``, ``"euler"``, ``"implicit"``, ``"implicitfast"``)."""
+        return _INTEGRATOR_NAMES[mujoco.mjtIntegrator(self.model.opt.integrator)]
+
+    @property
+    def time(self) -> float:
+        """Simulation time [s]."""
+        return float(self.data.time)
+
+    def reset(self, keyframe: str | None = "home") -> None:
+        """Reset to a keyframe (default ``home``; ``None`` or no ``home`` = the model's qpos0)."""
+        mujoco.mj_resetData(self.model, self.data)
+        if keyframe is not None:
+            kid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_KEY, keyframe)
+            if kid >= 0:
+                mujoco.mj_resetDataKeyframe(self.model, self.data, kid)
+            elif keyframe != "home":
+                raise ModelError(f"{self.name}: no keyframe named {keyframe!r}")
+        self.forward()
+
+    def forward(self) -> None:
+        """Recompute every derived quantity at the current state and command (``mj_forward``)."""
+        for hook in self.hooks:
+            hook.apply(self.model, self.data)
+        mujoco.mj_forward(self.model, self.data)
+        self._fresh = True
+        self._acc_fresh = True
+        self._update_tension_now()
+        self.applied_tensions = self._tension_now.copy()
+
+    def _refresh_kinematics(self) -> None:
+        # positions and velocities of the current state (everything that does not depend on ctrl)
+        if not self._fresh:
+            mujoco.mj_step1(self.model, self.data)
+            self._fresh = True
+
+    def _ensure_acceleration(self) -> None:
+        # the acceleration stage at the current state and command; the first stage of the next
+        # physics step reuses it, so reading acceleration-dependent quantities costs nothing extra
+        if self._acc_fresh:
+            return
+        self._refresh_kinematics()
+        model, data = self.model, self.data
+        for hook in self.hooks:
+            hook.apply(model, data)
+        mujoco.mj_fwdActuation(model, data)
+        mujoco.mj_fwdAcceleration(model, data)
+        mujoco.mj_fwdConstraint(model, data)
+        mujoco.mj_sensorAcc(model, data)
+        mujoco.mj_checkAcc(model, data)
+        self._acc_fresh = True
+        self._update_tension_now()
+
+    # ------------------------------------------------------------------ stepping
+    def set_command(self, command: Sequence[float] | np.ndarray) -> None:
+        """Set the actuator command: motor torques [N·m] or cable tensions [N], shape (m,)."""
+        self.data.ctrl[self._actuator_ids] = command
+        self._acc_fresh = False
+
+    def step(self, command: Sequence[float] | np.ndarray | None = None, nstep: int = 1) -> None:
+        """Advance ``nstep`` physics steps with ``command`` held (zero-order hold).
+
+        After the call, :attr:`applied_tensions` holds the cable tensions at the start of the period
+        under ``command`` (for rigid cables they depend on the acceleration the command causes).
+
+        Raises:
+            SimulationDiverged: the state became non-finite.
+        """
+        if command is not None:
+            self.set_command(command)
+        model, data = self.model, self.data
+        rk4 = model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
+        euler = model.opt.integrator == mujoco.mjtIntegrator.mjINT_EULER
+        for k in range(nstep):
+            self._ensure_acceleration()
+            if k == 0:
+                self.applied_tensions = self._tension_now.copy()
+            if rk4:
+                mujoco.mj_RungeKutta(model, data, 4)
+            elif euler:
+                mujoco.mj_Euler(model, data)
+            else:
+                mujoco.mj_implicit(model, data)
+            self._fresh = False
+            self._acc_fresh = False
+        self._refresh_kinematics()
+        if not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all()):
+            raise SimulationDiverged(f"{self.name}: non-finite state at t = {data.time:.6f} s")
+
+    def warning_counts(self) -> dict[str, int]:
+        """MuJoCo warnings raised so far, by kind (only kinds that occurred)."""
+        out = {}
+        for i in range(int(mujoco.mjtWarning.mjNWARNING)):
+            n = int(self.data.warning[i].number)
+            if n:
+                out[mujoco.mjtWarning(i).name[6:].lower()] = n
+        return out
+
+    # ------------------------------------------------------------------ named accessors
+    def _cable(self, name: str) -> int:
+        try:
+            return self._cable_index[name]
+        except KeyError:
+            raise KeyError(f"no cable {name!r}; cables are {self.cable_names}") from None
+
+    def cable_lengths(self) -> np.ndarray:
+        """Geometric (stretched) cable lengths L1 = |B_i − A_i| [m], shape (m,)."""
+        d = self.data.site_xpos[self._attach_ids] - self.data.site_xpos[self._anchor_ids]
+        return np.sqrt(np.einsum("ij,ij->i", d, d))
+
+    def cable_length(self, name: str) -> float:
+        """Geometric length L1 of one cable [m]."""
+        return float(self.cable_lengths()[self._cable(name)])
+
+    def cable_velocities(self) -> np.ndarray:
+        """dL1/dt [m/s], shape (m,)."""
+        return self.jacobian() @ self.task_velocity()
+
+    def winch_payouts(self) -> np.ndarray:
+        """Spool pay-out s [m] of spool drives (elastic_winch, slack_pulley), shape (m,)."""
+        if self.drive not in ("elastic_winch", "slack_pulley"):
+            raise ModelError(f"{self.name}: {self.drive} cables have no spool")
+        return self.data.qpos[self._winch_qpos].copy()
+
+    def cable_rest_lengths(self) -> np.ndarray:
+        """Unstretched lengths L2 [m], shape (m,): L0 + pay-out for spools, L1 for rigid cables."""
+        if self.drive in ("elastic_winch", "slack_pulley"):
+            assert self.reference_length is not None
+            return self.reference_length + self.data.qpos[self._winch_qpos]
+        return self.cable_lengths()
+
+    def cable_rest_length(self, name: str) -> float:
+        """Unstretched length L2 of one cable [m]."""
+        return float(self.cable_rest_lengths()[self._cable(name)])
+
+    def _update_tension_now(self) -> None:
+        model, data = self.model, self.data
+        if self.drive == "elastic_winch":
+            stiffness = model.tendon_stiffness[self._tendon_ids]
+            upper = model.tendon_lengthspring[self._tendon_ids, 1]
+            stretch = data.ten_length[self._tendon_ids] - upper
+            self._tension_now[:] = stiffness * np.maximum(stretch, 0.0)
+        elif self.drive == "force":
+            lo = model.actuator_ctrlrange[self._actuator_ids, 0]
+            hi = model.actuator_ctrlrange[self._actuator_ids, 1]
+            ctrl = data.ctrl[self._actuator_ids]
+            limited = model.actuator_ctrllimited[self._actuator_ids].astype(bool)
+            self._tension_now[:] = np.where(limited, np.clip(ctrl, lo, hi), ctrl)
+        elif self.drive == "slack_pulley":
+            self._tension_now[:] = np.abs(data.sensordata[self._limit_sensor_adr])
+        else:  # rigid_pulley: T = τ/r + a·L̈ + b·L̇, a = J/r², b = c/r² (tendon armature, damping)
+            assert self.winch_radius is not None
+            r = self.winch_radius
+            tau = data.ctrl[self._actuator_ids]
+            a = model.tendon_armature[self._tendon_ids]
+            b = model.tendon_damping[self._tendon_ids]
+            ldot, lddot = self._cable_rates_accel()
+            self._tension_now[:] = tau / r + a * lddot + b * ldot
+
+    def _cable_rates_accel(self) -> tuple[np.ndarray, np.ndarray]:
+        """L̇ and L̈ of straight cables from the attachment points' velocity and acceleration."""
+        model, data = self.model, self.data
+        m = self.n_cables
+        ldot = np.empty(m)
+        lddot = np.empty(m)
+        for k in range(m):
+            site = int(self._attach_ids[k])
+            body = int(model.site_bodyid[site])
+            point = data.site_xpos[site]
+            mujoco.mj_jac(model, data, self._jacp, self._jacr, point, body)
+            mujoco.mj_jacDot(model, data, self._jacp_dot, self._jacr_dot, point, body)
+            v = self._jacp @ data.qvel
+            a = self._jacp @ data.qacc + self._jacp_dot @ data.qvel
+            d = point - data.site_xpos[self._anchor_ids[k]]
+            length = float(np.sqrt(d @ d))
+            s = d / length
+            sv = float(s @ v)
+            ldot[k] = sv
+            lddot[k] = float(s @ a) + (float(v @ v) - sv * sv) / length
+        return ldot, lddot
+
+    def cable_tensions(self) -> np.ndarray:
+        """Tension each cable carries at the current state under the current command [N], (m,).
+
+        Elastic cables: K·max(0, L1 − L2). Force-controlled: the actuator force. Slack-capable
+        pulleys: the tendon-limit force. Rigid cables: T = (τ − Jβ̈ − cβ̇)/r.
+        """
+        if self.drive in ("rigid_pulley", "slack_pulley"):
+            self._ensure_acceleration()
+        else:
+            self._update_tension_now()
+        return self._tension_now.copy()
+
+    def cable_tension(self, name: str) -> float:
+        """Tension of one cable [N]."""
+        return float(self.cable_tensions()[self._cable(name)])
+
+    def winch_angles(self) -> np.ndarray:
+        """Winch/pulley angles [rad], shape (m,).
+
+        elastic_winch (paper 000): q with L2 = L0 + r·q (positive pays out).
+        rigid_pulley / slack_pulley (paper 001): β with L = L0 − r·β (positive reels in).
+        """
+        r = self._need_radius()
+        if self.drive == "elastic_winch":
+            return self.data.qpos[self._winch_qpos] / r
+        assert self.reference_length is not None
+        if self.drive == "slack_pulley":
+            return -self.data.qpos[self._winch_qpos] / r
+        return (self.reference_length - self.cable_lengths()) / r
+
+    def winch_velocities(self) -> np.ndarray:
+        """Winch/pulley angular velocities [rad/s], shape (m,) (sign as :meth:`winch_angles`)."""
+        r = self._need_radius()
+        if self.drive == "elastic_winch":
+            return self.data.qvel[self._winch_dof] / r
+        if self.drive == "slack_pulley":
+            return -self.data.qvel[self._winch_dof] / r
+        return -self.cable_velocities() / r
+
+    def _need_radius(self) -> float:
+        if self.winch_radius is None:
+            raise ModelError(f"{self.name}: force-controlled cables have no winch")
+        return self.winch_radius
+
+    def motor_commands(self) -> np.ndarray:
+        """The command applied: motor torques [N·m] or cable tensions [N], shape (m,)."""
+        return self.data.ctrl[self._actuator_ids].copy()
+
+    def passive_joint_names(self) -> list[str]:
+        """Names of the passive joints (SCARA), in order."""
+        return list(self._passive_joints)
+
+    def passive_joint_angles(self) -> np.ndarray:
+        """Passive joint angles [rad] (MuJoCo's relative angles), in :meth:`passive_joint_names`
+        order."""
+        return self.data.qpos[self._passive_qpos].copy()
+
+    def passive_joint_velocities(self) -> np.ndarray:
+        """Passive joint rates [rad/s]."""
+        return self.data.qvel[self._passive_dof].copy()
+
+    def platform_position(self) -> np.ndarray:
+        """Platform reference point (site ``platform_center``) [m], shape (3,)."""
+        return self.data.site_xpos[self._center_site].copy()
+
+    def platform_quaternion(self) -> np.ndarray:
+        """Platform orientation [w, x, y, z], shape (4,); identity for translational robots."""
+        if self.task == "planar_translational":
+            return np.array([1.0, 0.0, 0.0, 0.0])
+        return self.data.xquat[self._platform_body].copy()
+
+    def _platform_jacobian(self) -> tuple[np.ndarray, np.ndarray]:
+        mujoco.mj_jacSite(self.model, self.data, self._jacp, self._jacr, self._center_site)
+        return self._jacp, self._jacr
+
+    def platform_linear_velocity(self) -> np.ndarray:
+        """Velocity of ``platform_center`` in the world frame [m/s], shape (3,)."""
+        jacp, _ = self._platform_jacobian()
+        return jacp @ self.data.qvel
+
+    def platform_angular_velocity(self) -> np.ndarray:
+        """Platform angular velocity, world frame [rad/s], shape (3,) (zero if translational)."""
+        if self.task == "planar_translational":
+            return np.zeros(3)
+        _, jacr = self._platform_jacobian()
+        return jacr @ self.data.qvel
+
+    def _task_jacobian(self) -> np.ndarray:
+        """Task velocity per platform DOF rate, shape (n, n_platform_dofs)."""
+        jacp, jacr = self._platform_jacobian()
+        cols = self._platform_dofs
+        if self.task == "planar":
+            return np.vstack([jacp[:2, cols], jacr[2:3, cols]])
+        if self.task == "planar_translational":
+            return jacp[:2, cols]
+        return np.vstack([jacp[:, cols], jacr[:, cols]])
+
+    def task_position(self) -> np.ndarray:
+        """Task coordinates: planar (x, y, φ); translational (x, y); spatial (x, y, z)."""
+        p = self.platform_position()
+        if self.task == "planar":
+            q = self.data.xquat[self._platform_body]
+            yaw = 2.0 * np.arctan2(q[3], q[0])
+            return np.array([p[0], p[1], (yaw + np.pi) % (2 * np.pi) - np.pi])
+        if self.task == "planar_translational":
+            return p[:2].copy()
+        return p
+
+    def task_velocity(self) -> np.ndarray:
+        """Task velocity: planar (ẋ, ẏ, φ̇); translational (ẋ, ẏ); spatial (v, ω) world, (6,)."""
+        return self._task_jacobian() @ self.data.qvel[self._platform_dofs]
+
+    def jacobian(self) -> np.ndarray:
+        """Cable Jacobian J, shape (m, n): dL1/dt = J · task_velocity (from MuJoCo's ten_J)."""
+        model, data = self.model, self.data
+        mujoco.mju_sparse2dense(
+            self._ten_J, data.ten_J, model.ten_J_rownnz, model.ten_J_rowadr, model.ten_J_colind
+        )
+        jq = self._ten_J[np.ix_(self._tendon_ids, self._platform_dofs)]
+        jt = self._task_jacobian()
+        if jt.shape[0] == jt.shape[1]:
+            return np.linalg.solve(jt.T, jq.T).T
+        return jq @ np.linalg.pinv(jt)
+
+    def structure_matrix(self) -> np.ndarray:
+        """Structure matrix W = −Jᵀ, shape (n, m): platform wrench [N, N·m] per unit tension."""
+        return -self.jacobian().T
+
+    def state(self) -> RobotState:
+        """Snapshot of the current state."""
+        has_winch = self.drive != "force"
+        return RobotState(
+            t=self.time,
+            task_position=self.task_position(),
+            task_velocity=self.task_velocity(),
+            position=self.platform_position(),
+            orientation=self.platform_quaternion(),
+            linear_velocity=self.platform_linear_velocity(),
+            angular_velocity=self.platform_angular_velocity(),
+            cable_length=self.cable_lengths(),
+            cable_velocity=self.cable_velocities(),
+            cable_rest_length=self.cable_rest_lengths(),
+            tension=self.cable_tensions(),
+            motor_angle=self.winch_angles() if has_winch else np.zeros(0),
+            motor_velocity=self.winch_velocities() if has_winch else np.zeros(0),
+            passive_joint_angle=self.passive_joint_angles(),
+            passive_joint_velocity=self.passive_joint_velocities(),
+            jacobian=self.jacobian(),
+        )
+
+    # ------------------------------------------------------------------ setting state
+    def set_task_state(
+        self,
+        position: Sequence[float] | np.ndarray,
+        velocity: Sequence[float] | np.ndarray | None = None,
+        orientation: Sequence[float] | np.ndarray | None = None,
+    ) -> None:
+        """Place the platform at task ``position`` (and ``orientation`` [w,x,y,z] for spatial
+        robots) with task ``velocity``; passive joints follow by inverse kinematics. Winches are
+        unchanged."""
+        model, data = self.model, self.data
+        target = np.asarray(position, dtype=float)
+        if target.shape != (self.n_dof if self.task != "spatial" else 3,):
+            raise ValueError(f"{self.name}: task position must have shape ({self.n_dof},)")
+        if self.task == "spatial":
+            adr = model.jnt_qposadr[model.joint("platform_free").id]
+            data.qpos[adr : adr + 3] = target
+            if orientation is not None:
+                q = np.asarray(orientation, dtype=float)
+                data.qpos[adr + 3 : adr + 7] = q / np.linalg.norm(q)
+            mujoco.mj_kinematics(model, data)
+            # platform_center may sit off the body origin: correct the translation once
+            data.qpos[adr : adr + 3] += target - data.site_xpos[self._center_site]
+        else:
+            for _ in range(_IK_MAX_ITER):
+                mujoco.mj_kinematics(model, data)
+                mujoco.mj_comPos(model, data)
+                err = target - self.task_position()
+                if self.task == "planar":
+                    err[2] = (err[2] + np.pi) % (2 * np.pi) - np.pi
+                if np.max(np.abs(err)) < _IK_TOLERANCE:
+                    break
+                jt = self._task_jacobian()
+                dq = np.linalg.lstsq(jt, err, rcond=None)[0]
+                qpos_step = np.zeros(model.nv)
+                qpos_step[self._platform_dofs] = dq
+                mujoco.mj_integratePos(model, data.qpos, qpos_step, 1.0)
+            else:
+                raise ValueError(f"{self.name}: task position {target} is not reachable")
+        data.qvel[self._platform_dofs] = 0.0
+        if velocity is not None:
+            mujoco.mj_kinematics(model, data)
+            mujoco.mj_comPos(model, data)
+            jt = self._task_jacobian()
+            data.qvel[self._platform_dofs] = np.linalg.lstsq(
+                jt, np.asarray(velocity, dtype=float), rcond=None
+            )[0]
+        self.forward()
+
+    def set_rest_lengths(self, rest_lengths: Sequence[float] | np.ndarray) -> None:
+        """Set the spools so the unstretched lengths are ``rest_lengths`` [m], shape (m,)."""
+        if self.drive not in ("elastic_winch", "slack_pulley"):
+            raise ModelError(f"{self.name}: {self.drive} cables have no rest length to set")
+        assert self.reference_length is not None
+        self.data.qpos[self._winch_qpos] = np.asarray(rest_lengths, float) - self.reference_length
+        self.forward()
+
+    def set_winch_velocities(self, velocities: Sequence[float] | np.ndarray) -> None:
+        """Set spool winch angular velocities [rad/s] (sign as :meth:`winch_angles`)."""
+        if self.drive not in ("elastic_winch", "slack_pulley"):
+            raise ModelError(f"{self.name}: {self.drive} cables have no spool velocity to set")
+        r = self._need_radius()
+        sign = 1.0 if self.drive == "elastic_winch" else -1.0
+        self.data.qvel[self._winch_dof] = sign * r * np.asarray(velocities, dtype=float)
+        self.forward()
