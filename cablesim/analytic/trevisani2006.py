@@ -1,0 +1,457 @@
+"""Planar translational cable-direct-driven robot with a passive SCARA support.
+
+Reference model of A. Trevisani, P. Gallina, R. L. Williams II, "Cable-direct-driven robot (CDDR)
+with passive SCARA support: theory and simulation", J. Intell. Robot. Syst., 2006 (numpy only).
+
+A point end-effector X = (x, y) [m] in frame {0} (the centroid of the L_B × L_A base rectangle)
+is pulled by four massless inextensible cables from the rectangle's corners A_i and carried by a
+passive 2R SCARA whose base {1} is the midpoint (0, −L_A/2) of side A1A2. Cable i winds on a
+pulley of radius r, inertia J and viscous friction c driven by the torque τ_i [N·m]; its angle is
+kinematic, β_i = (L0 − L_i)/r (eq. 1). Corners, counter-clockwise: A1 = (−L_B/2, −L_A/2),
+A2 = (L_B/2, −L_A/2), A3 = (L_B/2, L_A/2), A4 = (−L_B/2, L_A/2).
+
+SCARA angles follow the paper: φ = (φ1, φ2) are the *absolute* link angles from the x0 axis; the
+relative elbow angle is φ2ʳ = φ2 − φ1 (the MuJoCo joint ``scara_elbow``). ``branch`` = +1 selects
+φ2ʳ ∈ (0, π) ("elbow right" seen from the base towards +y), −1 selects φ2ʳ ∈ (−π, 0).
+
+Dynamics (eq. 25) in the paper's scaling — every term multiplied by r, since S τ is in N·m::
+
+    S(X) τ = M_eqX(X) Ẍ + N_X(X, Ẋ)
+    M_eqX = r [m I + (J/r²) UᵀU + J_k⁻ᵀ M_φ J_k⁻¹]
+    N_X   = r [(c/r²) UᵀU Ẋ + (J/r²) Uᵀ h + J_k⁻ᵀ (c_φ − M_φ J_k⁻¹ J̇_k φ̇)]
+
+with U the (4, 2) matrix of unit cable vectors u_i = (X − A_i)/L_i (so S = −Uᵀ, eq. 15, and
+∂β/∂X = −U/r, eq. 7), h_i = (|Ẋ|² − (u_i·Ẋ)²)/L_i the centripetal part of L̈_i, and M_φ, c_φ the
+SCARA's Lagrangian mass matrix and velocity-product vector in the absolute angles. This is the
+paper's expression with the SCARA reaction force −F_S of eq. (23) written as the joint-space
+Lagrangian mapped through J_k (eq. 9) — the two are the same force.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from cablesim.analytic.base import ATOL, RTOL, AnalyticModel
+from cablesim.state import RobotState
+
+__all__ = [
+    "TrevisaniModel",
+    "TrevisaniParams",
+    "cable_angles",
+    "cable_jacobian",
+    "cable_lengths",
+    "cable_tensions",
+    "forward_kinematics",
+    "forward_velocity",
+    "kinetic_energy",
+    "m_eqx",
+    "n_x",
+    "pulley_angles",
+    "pulley_jacobian",
+    "scara_bias",
+    "scara_forward_kinematics",
+    "scara_inverse_kinematics",
+    "scara_jacobian",
+    "scara_joint_angles",
+    "scara_mass_matrix",
+    "structure_matrix",
+    "task_acceleration",
+]
+
+ArrayLike = Sequence[float] | np.ndarray
+
+
+@dataclass(frozen=True)
+class TrevisaniParams:
+    """Geometry and inertia of the robot; defaults are Table I and §6 of the paper."""
+
+    L_A: float = 0.7
+    """rectangle side along y [m] (Table I)"""
+    L_B: float = 1.1
+    """rectangle side along x [m] (Table I)"""
+    z1: float = 0.49
+    """SCARA link 1 length [m] (Table I)"""
+    z2: float = 0.49
+    """SCARA link 2 length [m] (Table I)"""
+    link_mass: float = 4.2
+    """mass M of each SCARA link [kg] (Table I); uniform slender bars"""
+    m: float = 20.0
+    """end-effector payload mass [kg] (§6)"""
+    J: float = 8e-4
+    """pulley/motor inertia J_i [kg·m²] (Table I)"""
+    c: float = 0.01
+    """pulley viscous friction c_i [N·m·s] (Table I)"""
+    r: float = 9e-3
+    """pulley radius [m] (Table I)"""
+    tau_max: float = 20.0
+    """motor torque limit [N·m] (§6); torques are saturated to ±tau_max"""
+
+    @cached_property
+    def anchors(self) -> np.ndarray:
+        """Cable exit points A_i in {0} [m], shape (4, 2), counter-clockwise from A1."""
+        a, b = self.L_A / 2.0, self.L_B / 2.0
+        anchors = np.array([[-b, -a], [b, -a], [b, a], [-b, a]])
+        anchors.setflags(write=False)
+        return anchors
+
+    @cached_property
+    def base(self) -> np.ndarray:
+        """SCARA base {1} in {0} [m], shape (2,): the midpoint of side A1A2."""
+        base = np.array([0.0, -self.L_A / 2.0])
+        base.setflags(write=False)
+        return base
+
+    @property
+    def L0(self) -> float:
+        """Cable length with the end-effector at {0}, where every β_i = 0 [m] (eq. 1)."""
+        return float(np.hypot(self.L_A / 2.0, self.L_B / 2.0))
+
+    @property
+    def link_inertia(self) -> tuple[float, float]:
+        """Moments of inertia of links 1, 2 about their centres of mass [kg·m²]: M z²/12."""
+        return (self.link_mass * self.z1**2 / 12.0, self.link_mass * self.z2**2 / 12.0)
+
+
+# ---------------------------------------------------------------------------------------------
+# Cable kinematics (eqs. 1–16)
+# ---------------------------------------------------------------------------------------------
+
+
+def cable_lengths(params: TrevisaniParams, X: ArrayLike) -> np.ndarray:
+    """Cable lengths L_i = |X − A_i| [m], shape (4,) (eq. 5). ``X``: [m], shape (2,)."""
+    return np.linalg.norm(np.asarray(X, dtype=float) - params.anchors, axis=1)
+
+
+def cable_jacobian(params: TrevisaniParams, X: ArrayLike) -> np.ndarray:
+    """Cable Jacobian, L̇ = J Ẋ, shape (4, 2): rows are the unit vectors u_i = (X − A_i)/L_i."""
+    d = np.asarray(X, dtype=float) - params.anchors
+    return d / np.linalg.norm(d, axis=1)[:, None]
+
+
+def structure_matrix(params: TrevisaniParams, X: ArrayLike) -> np.ndarray:
+    """Pseudostatics matrix S (eq. 15), shape (2, 4): the force on the end-effector is S T [N]."""
+    return -cable_jacobian(params, X).T
+
+
+def cable_angles(params: TrevisaniParams, X: ArrayLike) -> np.ndarray:
+    """Cable angles θ_i = atan2(y − A_iy, x − A_ix) [rad], shape (4,) (eq. 16)."""
+    d = np.asarray(X, dtype=float) - params.anchors
+    return np.arctan2(d[:, 1], d[:, 0])
+
+
+def pulley_angles(params: TrevisaniParams, X: ArrayLike) -> np.ndarray:
+    """Pulley angles β = (L0 − L)/r [rad], shape (4,) (eq. 6)."""
+    return (params.L0 - cable_lengths(params, X)) / params.r
+
+
+def pulley_jacobian(params: TrevisaniParams, X: ArrayLike) -> np.ndarray:
+    """∂β/∂X = −U/r [rad/m], shape (4, 2) (eq. 7): β̇ = (∂β/∂X) Ẋ."""
+    return -cable_jacobian(params, X) / params.r
+
+
+def forward_kinematics(params: TrevisaniParams, beta12: ArrayLike) -> np.ndarray:
+    """End-effector position X [m], shape (2,), from pulley angles β1, β2 [rad] (eqs. 1–3).
+
+    Intersection of the circles about A1 and A2 on the side y > −L_A/2 (inside the rectangle).
+    """
+    b1, b2 = np.asarray(beta12, dtype=float)
+    L1 = params.L0 - params.r * b1
+    L2 = params.L0 - params.r * b2
+    xb = (params.L_B**2 + L1**2 - L2**2) / (2.0 * params.L_B)  # x measured from A1
+    return np.array([xb - params.L_B / 2.0, np.sqrt(L1**2 - xb**2) - params.L_A / 2.0])
+
+
+def forward_velocity(params: TrevisaniParams, X: ArrayLike, beta_dot12: ArrayLike) -> np.ndarray:
+    """End-effector velocity Ẋ [m/s], shape (2,), from β̇1, β̇2 [rad/s] at X (eq. 8).
+
+    Singular on side A1A2 (y = −L_A/2), where cables 1 and 2 are collinear.
+    """
+    return np.linalg.solve(pulley_jacobian(params, X)[:2], np.asarray(beta_dot12, dtype=float))
+
+
+# ---------------------------------------------------------------------------------------------
+# SCARA kinematics (eqs. 4, 9, 10) and dynamics (Lagrangian in the absolute angles)
+# ---------------------------------------------------------------------------------------------
+
+
+def scara_forward_kinematics(params: TrevisaniParams, phi: ArrayLike) -> np.ndarray:
+    """End-effector X [m], shape (2,), from absolute link angles φ = (φ1, φ2) [rad] (eq. 4)."""
+    p1, p2 = np.asarray(phi, dtype=float)
+    return params.base + np.array(
+        [
+            params.z1 * np.cos(p1) + params.z2 * np.cos(p2),
+            params.z1 * np.sin(p1) + params.z2 * np.sin(p2),
+        ]
+    )
+
+
+def scara_inverse_kinematics(params: TrevisaniParams, X: ArrayLike, branch: int = 1) -> np.ndarray:
+    """Absolute link angles φ = (φ1, φ2) [rad], shape (2,), placing the tip at X [m] (eq. 10).
+
+    ``branch`` = +1: relative elbow angle φ2ʳ ∈ [0, π]; −1: φ2ʳ ∈ [−π, 0]. φ1 ∈ (−π, π].
+    """
+    if branch not in (1, -1):
+        raise ValueError(f"branch must be +1 or -1, got {branch}")
+    x1, y1 = np.asarray(X, dtype=float) - params.base
+    z1, z2 = params.z1, params.z2
+    c2 = (x1**2 + y1**2 - z1**2 - z2**2) / (2.0 * z1 * z2)
+    if abs(c2) > 1.0:
+        raise ValueError(f"X = {X} is out of the SCARA's reach")
+    p2r = np.arctan2(branch * np.sqrt(1.0 - c2**2), c2)
+    p1 = np.arctan2(y1, x1) - np.arctan2(z2 * np.sin(p2r), z2 * np.cos(p2r) + z1)
+    p1 = (p1 + np.pi) % (2.0 * np.pi) - np.pi
+    if p1 == -np.pi:
+        p1 = np.pi
+    return np.array([p1, p1 + p2r])
+
+
+def scara_joint_angles(params: TrevisaniParams, X: ArrayLike, branch: int = 1) -> np.ndarray:
+    """SCARA joint coordinates (shoulder φ1, relative elbow φ2ʳ = φ2 − φ1) [rad], shape (2,)."""
+    phi = scara_inverse_kinematics(params, X, branch)
+    return np.array([phi[0], phi[1] - phi[0]])
+
+
+def scara_jacobian(params: TrevisaniParams, phi: ArrayLike) -> np.ndarray:
+    """J_k = ∂X/∂φ [m/rad], shape (2, 2), in the absolute angles (eq. 9): Ẋ = J_k φ̇."""
+    p1, p2 = np.asarray(phi, dtype=float)
+    return np.array(
+        [
+            [-params.z1 * np.sin(p1), -params.z2 * np.sin(p2)],
+            [params.z1 * np.cos(p1), params.z2 * np.cos(p2)],
+        ]
+    )
+
+
+def scara_mass_matrix(params: TrevisaniParams, phi: ArrayLike) -> np.ndarray:
+    """SCARA mass matrix M_φ [kg·m²], shape (2, 2), in the absolute angles φ.
+
+    Kinetic energy ½ φ̇ᵀ M_φ φ̇ of two uniform links (centres of mass at mid-length).
+    """
+    p1, p2 = np.asarray(phi, dtype=float)
+    m1 = m2 = params.link_mass
+    i1, i2 = params.link_inertia
+    a1, a2 = params.z1 / 2.0, params.z2 / 2.0
+    k = m2 * params.z1 * a2 * np.cos(p1 - p2)
+    return np.array([[i1 + m1 * a1**2 + m2 * params.z1**2, k], [k, i2 + m2 * a2**2]])
+
+
+def scara_bias(params: TrevisaniParams, phi: ArrayLike, phi_dot: ArrayLike) -> np.ndarray:
+    """SCARA velocity-product (centrifugal) torques c_φ [N·m], shape (2,), absolute angles.
+
+    Equations of motion: M_φ φ̈ + c_φ = J_kᵀ f, with f the force applied at the tip [N].
+    """
+    p1, p2 = np.asarray(phi, dtype=float)
+    w1, w2 = np.asarray(phi_dot, dtype=float)
+    k = params.link_mass * params.z1 * (params.z2 / 2.0) * np.sin(p1 - p2)
+    return np.array([k * w2**2, -k * w1**2])
+
+
+# ---------------------------------------------------------------------------------------------
+# Task-space dynamics (eqs. 17–25)
+# ---------------------------------------------------------------------------------------------
+
+
+def _scara_task_terms(
+    params: TrevisaniParams, X: np.ndarray, Xdot: np.ndarray, branch: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """SCARA inertia J_k⁻ᵀ M_φ J_k⁻¹ [kg] and bias force [N] in task space (the −F_S of eq. 23)."""
+    phi = scara_inverse_kinematics(params, X, branch)
+    jk = scara_jacobian(params, phi)
+    jk_inv = np.linalg.inv(jk)
+    m_phi = scara_mass_matrix(params, phi)
+    phi_dot = jk_inv @ Xdot
+    # J̇_k φ̇ (eq. 13's velocity term): the tip's centripetal acceleration.
+    p1, p2 = phi
+    w1s, w2s = phi_dot**2
+    jk_dot_phi_dot = np.array(
+        [
+            -params.z1 * np.cos(p1) * w1s - params.z2 * np.cos(p2) * w2s,
+            -params.z1 * np.sin(p1) * w1s - params.z2 * np.sin(p2) * w2s,
+        ]
+    )
+    m_x = jk_inv.T @ m_phi @ jk_inv
+    b_x = jk_inv.T @ (scara_bias(params, phi, phi_dot) - m_phi @ (jk_inv @ jk_dot_phi_dot))
+    return m_x, b_x
+
+
+def _centripetal(u: np.ndarray, L: np.ndarray, Xdot: np.ndarray) -> np.ndarray:
+    """h_i = (|Ẋ|² − (u_i·Ẋ)²)/L_i [m/s²]: L̈_i = u_i·Ẍ + h_i."""
+    return (Xdot @ Xdot - (u @ Xdot) ** 2) / L
+
+
+def m_eqx(params: TrevisaniParams, X: ArrayLike, branch: int = 1) -> np.ndarray:
+    """M_eqX(X) of eq. (25) [kg·m], shape (2, 2): r × the task-space mass matrix."""
+    X = np.asarray(X, dtype=float)
+    u = cable_jacobian(params, X)
+    m_s, _ = _scara_task_terms(params, X, np.zeros(2), branch)
+    return params.r * (params.m * np.eye(2) + (params.J / params.r**2) * (u.T @ u) + m_s)
+
+
+def n_x(params: TrevisaniParams, X: ArrayLike, Xdot: ArrayLike, branch: int = 1) -> np.ndarray:
+    """N_X(X, Ẋ) of eq. (25) [N·m], shape (2,): pulley friction and velocity-product terms, × r."""
+    X = np.asarray(X, dtype=float)
+    Xdot = np.asarray(Xdot, dtype=float)
+    u = cable_jacobian(params, X)
+    L = cable_lengths(params, X)
+    _, b_s = _scara_task_terms(params, X, Xdot, branch)
+    r = params.r
+    pulleys = u.T @ ((params.c / r**2) * (u @ Xdot) + (params.J / r**2) * _centripetal(u, L, Xdot))
+    return r * (pulleys + b_s)
+
+
+def task_acceleration(
+    params: TrevisaniParams, X: ArrayLike, Xdot: ArrayLike, tau: ArrayLike, branch: int = 1
+) -> np.ndarray:
+    """Ẍ [m/s²], shape (2,), under pulley torques τ [N·m], shape (4,): eq. (25) solved for Ẍ."""
+    X = np.asarray(X, dtype=float)
+    Xdot = np.asarray(Xdot, dtype=float)
+    u = cable_jacobian(params, X)
+    L = cable_lengths(params, X)
+    m_s, b_s = _scara_task_terms(params, X, Xdot, branch)
+    r = params.r
+    mass = params.m * np.eye(2) + (params.J / r**2) * (u.T @ u) + m_s
+    bias = (
+        u.T @ ((params.c / r**2) * (u @ Xdot) + (params.J / r**2) * _centripetal(u, L, Xdot)) + b_s
+    )
+    # S τ / r is the cable force on the end-effector if the pulleys were massless [N].
+    force = -(u.T @ np.asarray(tau, dtype=float)) / r
+    return np.linalg.solve(mass, force - bias)
+
+
+def cable_tensions(
+    params: TrevisaniParams, X: ArrayLike, Xdot: ArrayLike, Xddot: ArrayLike, tau: ArrayLike
+) -> np.ndarray:
+    """Cable tensions T = (τ − J β̈ − c β̇)/r [N], shape (4,) (eq. 17).
+
+    ``X`` [m], ``Xdot`` [m/s], ``Xddot`` [m/s²], shape (2,); ``tau`` [N·m], shape (4,). Negative
+    entries mean the command would need a cable that pushes.
+    """
+    X = np.asarray(X, dtype=float)
+    Xdot = np.asarray(Xdot, dtype=float)
+    u = cable_jacobian(params, X)
+    L = cable_lengths(params, X)
+    beta_dot = -(u @ Xdot) / params.r
+    beta_ddot = -(u @ np.asarray(Xddot, dtype=float) + _centripetal(u, L, Xdot)) / params.r
+    return (np.asarray(tau, dtype=float) - params.J * beta_ddot - params.c * beta_dot) / params.r
+
+
+def kinetic_energy(
+    params: TrevisaniParams, X: ArrayLike, Xdot: ArrayLike, branch: int = 1
+) -> float:
+    """Total kinetic energy [J]: payload, both SCARA links and the four pulleys.
+
+    Computed body by body from the link velocities (not from M_eqX), as an independent check of
+    the assembled task-space mass matrix: T = ½ Ẋᵀ (M_eqX/r) Ẋ.
+    """
+    X = np.asarray(X, dtype=float)
+    Xdot = np.asarray(Xdot, dtype=float)
+    phi = scara_inverse_kinematics(params, X, branch)
+    w1, w2 = np.linalg.solve(scara_jacobian(params, phi), Xdot)
+    e1 = np.array([-np.sin(phi[0]), np.cos(phi[0])])  # d/dφ1 of link 1's direction
+    e2 = np.array([-np.sin(phi[1]), np.cos(phi[1])])
+    v_g1 = 0.5 * params.z1 * w1 * e1
+    v_g2 = params.z1 * w1 * e1 + 0.5 * params.z2 * w2 * e2
+    i1, i2 = params.link_inertia
+    beta_dot = pulley_jacobian(params, X) @ Xdot
+    return float(
+        0.5 * params.m * Xdot @ Xdot
+        + 0.5 * params.link_mass * (v_g1 @ v_g1 + v_g2 @ v_g2)
+        + 0.5 * (i1 * w1**2 + i2 * w2**2)
+        + 0.5 * params.J * beta_dot @ beta_dot
+    )
+
+
+# ---------------------------------------------------------------------------------------------
+# Plant
+# ---------------------------------------------------------------------------------------------
+
+
+class TrevisaniModel(AnalyticModel):
+    """Rigid-cable CDDR with passive SCARA driven by pulley torques (eq. 25).
+
+    State ``y = (x, y, ẋ, ẏ)`` [m, m, m/s, m/s], shape (4,); the SCARA angles follow from X on the
+    fixed ``branch``. Inputs are pulley torques τ [N·m], shape (4,), saturated to ±``tau_max``
+    (as the MuJoCo motors are) and held over each :meth:`advance`.
+    """
+
+    task = "planar_translational"
+    input_kind = "motor_torque"
+    n_cables = 4
+
+    def __init__(self, params: TrevisaniParams | None = None, branch: int = 1) -> None:
+        self.params = params if params is not None else TrevisaniParams()
+        if branch not in (1, -1):
+            raise ValueError(f"branch must be +1 or -1, got {branch}")
+        self.branch = branch
+        self._u = np.zeros(self.n_cables)
+        super().__init__()
+
+    @property
+    def state_size(self) -> int:
+        return 4
+
+    def saturate(self, u: ArrayLike) -> np.ndarray:
+        """Pulley torques clipped to ±tau_max [N·m], shape (4,)."""
+        return np.clip(np.asarray(u, dtype=float), -self.params.tau_max, self.params.tau_max)
+
+    def set_state(
+        self,
+        task_position: ArrayLike,
+        task_velocity: ArrayLike | None = None,
+        t: float = 0.0,
+        torque: ArrayLike | None = None,
+    ) -> None:
+        """Place the end-effector at ``task_position`` (x, y) [m] with ``task_velocity`` [m/s].
+
+        ``torque`` [N·m], shape (4,), is the input the reported tension refers to (default zero).
+        """
+        v = np.zeros(2) if task_velocity is None else np.asarray(task_velocity, dtype=float)
+        self.y = np.concatenate([np.asarray(task_position, dtype=float), v])
+        self.t = float(t)
+        self._u = self.saturate(np.zeros(4) if torque is None else torque)
+
+    def derivative(self, t: float, y: np.ndarray, u: np.ndarray) -> np.ndarray:
+        acc = task_acceleration(self.params, y[:2], y[2:], u, self.branch)
+        return np.concatenate([y[2:], acc])
+
+    def advance(
+        self,
+        u: Sequence[float] | np.ndarray,
+        duration: float,
+        rtol: float = RTOL,
+        atol: float = ATOL,
+    ) -> None:
+        """Integrate ``duration`` [s] under the saturated torques ``u`` [N·m] held constant."""
+        self._u = self.saturate(u)
+        super().advance(self._u, duration, rtol=rtol, atol=atol)
+
+    def state(self) -> RobotState:
+        p = self.params
+        X, V = self.y[:2].copy(), self.y[2:].copy()
+        acc = task_acceleration(p, X, V, self._u, self.branch)
+        jac = cable_jacobian(p, X)
+        L = cable_lengths(p, X)
+        phi = scara_inverse_kinematics(p, X, self.branch)
+        phi_dot = np.linalg.solve(scara_jacobian(p, phi), V)
+        return RobotState(
+            t=self.t,
+            task_position=X,
+            task_velocity=V,
+            position=np.array([X[0], X[1], 0.0]),
+            orientation=np.array([1.0, 0.0, 0.0, 0.0]),
+            linear_velocity=np.array([V[0], V[1], 0.0]),
+            angular_velocity=np.zeros(3),
+            cable_length=L,
+            cable_velocity=jac @ V,
+            cable_rest_length=L.copy(),
+            tension=cable_tensions(p, X, V, acc, self._u),
+            motor_angle=(p.L0 - L) / p.r,
+            motor_velocity=-(jac @ V) / p.r,
+            passive_joint_angle=np.array([phi[0], phi[1] - phi[0]]),
+            passive_joint_velocity=np.array([phi_dot[0], phi_dot[1] - phi_dot[0]]),
+            jacobian=jac,
+        )
