@@ -429,8 +429,11 @@ class Robot:
         self.applied_tensions = self._tension_now.copy()
 
     def _refresh_kinematics(self) -> None:
-        # positions and velocities of the current state (everything that does not depend on ctrl)
+        # positions and velocities of the current state (everything that does not depend on ctrl).
+        # Step hooks run first: the cable-inertia masses they set enter the inertia computed here.
         if not self._fresh:
+            for hook in self.hooks:
+                hook.apply(self.model, self.data)
             mujoco.mj_step1(self.model, self.data)
             self._fresh = True
 
@@ -441,8 +444,6 @@ class Robot:
             return
         self._refresh_kinematics()
         model, data = self.model, self.data
-        for hook in self.hooks:
-            hook.apply(model, data)
         mujoco.mj_fwdActuation(model, data)
         mujoco.mj_fwdAcceleration(model, data)
         mujoco.mj_fwdConstraint(model, data)
