@@ -162,3 +162,30 @@ def test_override_errors_are_clear() -> None:
         Robot.load("kntu_cdrpm", {"stiffnes": 10.0})
     with pytest.raises(ModelError, match="timestep"):
         Robot.load("kntu_cdrpm", {"timestep": 0.0})
+
+
+# The cable-inertia hook evaluated at a predicted mid-step state is second order in dt; measured
+# ~4e-10 m against the analytic model over 0.5 s (tests/test_kntu_cdrpm.py). Through Robot the same
+# bound must hold: 1e-7 m / rad fails if the hook ran after the position stage (~1e-6).
+ROBOT_INERTIA_TOL = 1e-7
+
+
+def test_robot_reproduces_cable_inertia_model() -> None:
+    from cablesim.analytic.kntu import KntuModel
+
+    duration = 0.5
+    v0, w0 = np.array([0.2, 0.1, -0.3]), np.array([0.3, -0.5, 0.8])
+    ref = KntuModel(cable_inertia=True)
+    ref.set_state(np.zeros(3), [1, 0, 0, 0], v0, w0)
+    ref.advance(np.zeros(8), duration)
+    robot = Robot.load("kntu_cdrpm")
+    assert robot.cable_inertia
+    robot.set_task_state(np.zeros(3), np.r_[v0, w0], orientation=[1, 0, 0, 0])
+    for _ in range(round(duration / robot.timestep)):
+        robot.step(np.zeros(8))
+    s = robot.state()
+    assert np.abs(s.position - ref.y[0:3]).max() <= ROBOT_INERTIA_TOL
+    q_err = np.empty(3)
+    mujoco.mju_subQuat(q_err, s.orientation, ref.y[3:7])
+    assert np.linalg.norm(q_err) <= ROBOT_INERTIA_TOL
+    np.testing.assert_allclose(s.linear_velocity, ref.y[7:10], atol=1e-6)
