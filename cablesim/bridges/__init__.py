@@ -1,0 +1,1 @@
+"""Bridges from a MuJoCo robot to the analytic model of the same robot: parameters and plant."""

@@ -1,0 +1,271 @@
+"""Computed-torque control of the CDDR with passive SCARA (paper 001, Trevisani et al. 2006).
+
+The Cartesian control force of eq. (26),
+
+    S(X) τ = M_eqX(X) a + N_X(X, Ẋ),    a = Ẍ_ref + K_d ė + K_p e,    e = X_ref − X,
+
+is what the four pulley torques τ [N·m] must produce; it makes the error obey ë + K_d ė + K_p e = 0
+when the model is exact. Among the ∞² torque vectors that produce it, the linear program of
+eqs. (27)–(28) takes
+
+    min Σ τ_i   s.t.   S τ = S(X) τ (the control force),   τ_i ≥ J β̈_i + c β̇_i,   |τ_i| ≤ τ_max.
+
+The lower bound is T_i ≥ 0 written with the pulley dynamics τ = r T + J β̈ + c β̇ (eq. 17), and β̈ is
+the pulley acceleration the control law *commands*, β̈ = −(U a + h)/r, not a measured one: under an
+exact model the motion follows a, so the cable tensions of the commanded torques are exactly those
+of the LP. The same substitution turns the problem into a tension distribution for the fast
+reusable solver: W T = w with W = S = −Uᵀ, w = (S(X)τ − S (J β̈ + c β̇))/r [N], cost r per newton
+and per-step bounds max(t_min, (−τ_max − J β̈ − c β̇)/r) ≤ T ≤ min(t_max, (τ_max − J β̈ − c β̇)/r).
+
+The model terms (M_eqX, N_X, S, the cable geometry) come from
+:mod:`cablesim.analytic.trevisani2006` with the controller's own parameters, and the plant is read
+only through :class:`~cablesim.state.RobotState`, so one controller drives the MuJoCo robot and the
+analytic model alike.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import replace
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from cablesim.analytic.trevisani2006 import (
+    TrevisaniParams,
+    cable_jacobian,
+    cable_lengths,
+    forward_kinematics,
+    forward_velocity,
+    m_eqx,
+    n_x,
+)
+from cablesim.control.controller import Controller, ControlOutput
+from cablesim.control.tension_distribution import pseudo_inverse_tensions, solve_tensions
+from cablesim.control.tension_options import TensionOptions
+from cablesim.control.tension_problem import build_tension_lp, build_tension_qp
+from cablesim.control.tension_solution import TensionSolution
+from cablesim.control.tension_solver import TensionSolver
+from cablesim.state import RobotState
+
+if TYPE_CHECKING:
+    from cablesim.robot import Robot
+
+__all__ = ["PAPER_GAINS", "PAPER_TENSION", "ComputedTorque"]
+
+#: K_p [1/s²] and K_d [1/s] of §6: critically damped, K_d = 2√K_p.
+PAPER_GAINS = (289.0, 34.0)
+
+#: The distribution of eqs. (27)–(28): the LP (min Σ τ) with taut cables (T ≥ 0) and no tension
+#: limit besides the motors' torque limit. A scenario's ``[controller.tension]`` table overrides
+#: these keys one by one.
+PAPER_TENSION: dict[str, Any] = {"method": "lp", "t_min": 0.0, "t_max": math.inf}
+
+FEEDBACKS = ("task", "pulleys")
+
+ArrayLike = Sequence[float] | np.ndarray
+
+
+def _gain(value: float | ArrayLike, name: str) -> np.ndarray:
+    """A diagonal gain as its diagonal, shape (2,)."""
+    g = np.broadcast_to(np.asarray(value, dtype=float), (2,)).copy()
+    if not np.all(np.isfinite(g)) or np.any(g < 0.0):
+        raise ValueError(f"{name} must be finite and ≥ 0, got {g.tolist()}")
+    return g
+
+
+class ComputedTorque(Controller):
+    """Cartesian computed-torque law (eq. 26) with the torque distribution of eqs. (27)–(28).
+
+    Args:
+        params: the controller's model of the robot (``bridges.cddr_scara.params_from_robot``);
+            the torque limit is ``params.tau_max``.
+        kp: K_p [1/s²], scalar or diagonal, shape (2,). kd: K_d [1/s], likewise.
+        tension: the distribution. ``method="lp"`` is the paper's min Σ τ, ``"qp"`` the tensions
+            closest to ``t_ref`` [N], ``"pinv"`` the minimum-norm tensions without bounds.
+            ``solver="daqp"`` uses the reusable :class:`TensionSolver`; another qpsolvers name
+            solves the LP in the torques themselves (eqs. 27–28 as written) each step. Default
+            :data:`PAPER_TENSION`.
+        branch: SCARA inverse-kinematics branch of the plant (+1: elbow angle in (0, π)).
+        feedback: ``"task"`` reads X, Ẋ from ``state.task_position``/``task_velocity`` (the SCARA
+            metrology of §5); ``"pulleys"`` computes them from pulley angles and rates 1, 2 by the
+            forward kinematics of eqs. (3) and (8), as fig. 5 does.
+
+    ``compute`` returns the torques [N·m], shape (4,), the tensions the distribution chose [N] and,
+    in ``info``: ``error`` e [m], ``commanded_acceleration`` a [m/s²], ``control_force`` S(X)τ
+    requested and ``control_force_achieved`` S τ [N·m], ``commanded_tension`` (τ − J β̈ − c β̇)/r [N]
+    (equal to the tension the plant carries when it follows a).
+    """
+
+    input_kind = "motor_torque"
+
+    def __init__(
+        self,
+        params: TrevisaniParams | None = None,
+        kp: float | ArrayLike = PAPER_GAINS[0],
+        kd: float | ArrayLike = PAPER_GAINS[1],
+        tension: TensionOptions | None = None,
+        branch: int = 1,
+        feedback: str = "task",
+    ) -> None:
+        self.params = params if params is not None else TrevisaniParams()
+        self.kp = _gain(kp, "kp")
+        self.kd = _gain(kd, "kd")
+        self.tension = tension if tension is not None else TensionOptions(**PAPER_TENSION)
+        if branch not in (1, -1):
+            raise ValueError(f"branch must be +1 or -1, got {branch}")
+        self.branch = branch
+        if feedback not in FEEDBACKS:
+            raise ValueError(f"feedback must be one of {FEEDBACKS}, got {feedback!r}")
+        self.feedback = feedback
+        p = self.params
+        if not p.tau_max > 0.0:
+            raise ValueError(f"the torque limit must be > 0 N·m, got {p.tau_max}")
+        opts = self.tension
+        self._solver: TensionSolver | None = None
+        if opts.method != "pinv" and opts.solver == "daqp":
+            self._solver = TensionSolver(
+                4,
+                2,
+                opts.t_min,
+                self._initial_t_max(),
+                method=opts.method,
+                # A fixed QP target: the per-step torque bounds must not move it.
+                t_ref=self._qp_target() if opts.method == "qp" else None,
+                cost=np.full(4, p.r),
+                fallback=opts.fallback,
+            )
+
+    def _qp_target(self) -> float:
+        """The QP's preferred tension [N]: ``t_ref``, else the middle of [t_min, t_max], else
+        (no upper limit) ``t_min``."""
+        opts = self.tension
+        if opts.t_ref is None and not math.isfinite(opts.t_max):
+            return opts.t_min
+        return opts.reference
+
+    def _initial_t_max(self) -> float:
+        return min(self.tension.t_max, self.params.tau_max / self.params.r)
+
+    # ------------------------------------------------------------------ construction
+    @classmethod
+    def from_config(cls, config: Mapping[str, Any], robot: Robot) -> ComputedTorque:
+        """Build from a scenario's ``[controller]`` table (without ``type``) for ``robot``.
+
+        Keys: ``kp``, ``kd`` (scalars or 2-lists), ``torque_limit`` [N·m] (the controller's
+        limit; the robot's own motor limit caps it), ``feedback`` ("task" | "pulleys") and a
+        ``tension`` table of :class:`TensionOptions` fields laid over :data:`PAPER_TENSION`. The
+        model parameters and the SCARA branch come from ``robot`` (its overrides included).
+        """
+        from cablesim.bridges.cddr_scara import params_from_robot, scara_branch
+
+        cfg = dict(config)
+        tension = TensionOptions.from_dict({**PAPER_TENSION, **dict(cfg.pop("tension", {}) or {})})
+        known = {"kp", "kd", "torque_limit", "feedback"}
+        unknown = sorted(set(cfg) - known)
+        if unknown:
+            raise ValueError(f"computed_torque: unknown key(s) {unknown}; known: {sorted(known)}")
+        params = params_from_robot(robot)
+        if "torque_limit" in cfg:
+            limit = float(cfg["torque_limit"])
+            if not limit > 0.0:
+                raise ValueError(f"computed_torque: torque_limit must be > 0 N·m, got {limit}")
+            params = replace(params, tau_max=min(limit, params.tau_max))
+        return cls(
+            params,
+            kp=cfg.get("kp", PAPER_GAINS[0]),
+            kd=cfg.get("kd", PAPER_GAINS[1]),
+            tension=tension,
+            branch=scara_branch(robot),
+            feedback=cfg.get("feedback", "task"),
+        )
+
+    # ------------------------------------------------------------------ control law
+    def measured(self, state: RobotState) -> tuple[np.ndarray, np.ndarray]:
+        """(X [m], Ẋ [m/s]), each shape (2,), as the controller's feedback sees them."""
+        if self.feedback == "pulleys":
+            X = forward_kinematics(self.params, state.motor_angle[:2])
+            return X, forward_velocity(self.params, X, state.motor_velocity[:2])
+        return (
+            np.asarray(state.task_position, dtype=float)[:2],
+            np.asarray(state.task_velocity, dtype=float)[:2],
+        )
+
+    def compute(self, t: float, state: RobotState, reference: Any) -> ControlOutput:
+        """Pulley torques [N·m], shape (4,), for the period starting at ``t`` [s].
+
+        ``reference`` is a trajectory point (``position``, ``velocity``, ``acceleration``,
+        shape (2,)).
+
+        Raises:
+            InfeasibleTensions: the control force is out of reach and the fallback is "raise".
+        """
+        if reference is None:
+            raise ValueError("ComputedTorque needs a reference trajectory point")
+        p = self.params
+        X, V = self.measured(state)
+        e = np.asarray(reference.position, dtype=float)[:2] - X
+        e_dot = np.asarray(reference.velocity, dtype=float)[:2] - V
+        a = np.asarray(reference.acceleration, dtype=float)[:2] + self.kd * e_dot + self.kp * e
+        force = m_eqx(p, X, self.branch) @ a + n_x(p, X, V, self.branch)  # S(X)τ [N·m], eq. 26
+
+        # Pulley rates the law commands (eqs. 7, 12 with Ẍ = a) and the torque they absorb.
+        U = cable_jacobian(p, X)
+        Ldot = U @ V
+        h = (V @ V - Ldot**2) / cable_lengths(p, X)
+        beta_dot = -Ldot / p.r
+        beta_ddot = -(U @ a + h) / p.r
+        offset = p.J * beta_ddot + p.c * beta_dot  # [N·m], shape (4,)
+        W = -U.T  # S of eq. 15
+
+        opts = self.tension
+        if opts.method == "pinv":
+            tensions = pseudo_inverse_tensions(W, (force - W @ offset) / p.r)
+            tau = p.r * tensions + offset
+            ok = bool(np.all(tensions >= opts.t_min) and np.all(np.abs(tau) <= p.tau_max))
+            solution = None
+            status = "pseudo_inverse"
+        else:
+            lo = np.maximum(opts.t_min, (-p.tau_max - offset) / p.r)
+            hi = np.minimum(opts.t_max, (p.tau_max - offset) / p.r)
+            # Where the pulleys' own inertia and friction need more than τ_max, no torque keeps
+            # that cable taut; the torque limit wins (the plant saturates anyway).
+            lo = np.minimum(lo, hi)
+            solution = self._distribute(W, force, offset, lo, hi)
+            tensions = solution.tensions
+            tau = p.r * tensions + offset
+            ok = solution.feasible
+            status = "optimal" if ok else f"fallback:{solution.fallback}"
+        # DAQP may cross an inactive bound by its primal tolerance (BOUND_TOL = 1e-6 N, × r).
+        tau = np.clip(tau, -p.tau_max, p.tau_max)
+        info: dict[str, Any] = {
+            "error": e,
+            "commanded_acceleration": a,
+            "control_force": force,
+            "control_force_achieved": W @ tau,
+            "commanded_tension": (tau - offset) / p.r,
+        }
+        if solution is not None:
+            info["solver"] = solution.solver
+            info["residual"] = solution.residual
+        return ControlOutput(tau, tensions, status, ok, info)
+
+    def _distribute(
+        self, W: np.ndarray, force: np.ndarray, offset: np.ndarray, lo: np.ndarray, hi: np.ndarray
+    ) -> TensionSolution:
+        """Tensions [N], shape (4,), of the LP/QP with the per-step bounds ``lo``, ``hi`` [N]."""
+        p, opts = self.params, self.tension
+        w = (force - W @ offset) / p.r
+        if self._solver is not None:
+            return self._solver.solve(W, w, lo, hi)
+        if opts.method == "lp":
+            # Eqs. 27–28 as written, in the torques: min Σ τ, S τ = S(X)τ, T(τ) ≥ t_min,
+            # |τ| ≤ τ_max, with T = τ/r − (J β̈ + c β̇)/r.
+            T_map = (np.eye(4) / p.r, -offset / p.r)
+            problem = build_tension_lp(
+                W, w, 1.0, lo, hi, tension_map=T_map, x_min=-p.tau_max, x_max=p.tau_max
+            )
+        else:
+            problem = build_tension_qp(W, w, lo, hi, self._qp_target())
+        return solve_tensions(problem, solver=opts.solver, fallback=opts.fallback)
