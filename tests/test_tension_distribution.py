@@ -346,3 +346,18 @@ def test_pulley_torque_map_is_eq17() -> None:
     np.testing.assert_allclose(
         tau - 2e-3 * np.array([1.0, 2.0]) - 1e-2 * np.array([3.0, -1.0]), 0.05 * tension
     )
+
+
+def test_wrench_on_the_edge_of_the_feasible_set_is_not_an_error() -> None:
+    """DAQP calls this wrench infeasible while the exact least-violation solve meets it within
+    RESIDUAL_TOL (paper 002's cube turned 10° about x, holding its weight): the loop gets the
+    verified least-violation tensions, flagged, instead of a TensionSolverError."""
+    from cablesim.analytic.kntu import KntuParams, cable_jacobian
+
+    half = np.radians(10.0) / 2
+    quat = np.array([np.cos(half), np.sin(half), 0.0, 0.0])
+    W = -cable_jacobian(KntuParams(), np.zeros(3), quat).T
+    w = np.array([0.0, 0.0, 49.05, -190.5396088957787, 0.0, 0.0])
+    sol = solve_tensions(W, w, 10.0, 1000.0, t_ref=50.0, fallback="least_violation")
+    assert sol.residual <= RESIDUAL_TOL
+    assert np.all(sol.tensions >= 10.0 - BOUND_TOL) and np.all(sol.tensions <= 1000.0 + BOUND_TOL)

@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 import warnings
 from ctypes import c_int
+from dataclasses import replace
 from typing import Any
 
 import daqp
@@ -75,6 +76,12 @@ _DAQP_STATUS = {
     -6: "overdetermined_initial_active_set",
 }
 
+
+
+# A least-violation residual this far below RESIDUAL_TOL means the wrench is plainly reachable, so a
+# backend that found nothing failed; between this and RESIDUAL_TOL the wrench sits on the edge of
+# the feasible set, where active-set and interior-point solvers may legitimately disagree.
+_CLEARLY_REACHABLE = 1e-3 * RESIDUAL_TOL
 
 def pseudo_inverse_tensions(W: np.ndarray, w: np.ndarray) -> np.ndarray:
     """Minimum-norm tensions t = W⁺ w [N], shape (m,) (paper 002), with no bounds at all.
@@ -283,6 +290,11 @@ def resolve_infeasible(
     if fallback not in FALLBACKS:
         raise ValueError(f"fallback must be one of {FALLBACKS}, got {fallback!r}")
     lv = least_violation_tensions(problem)
+    if lv.feasible and lv.residual > _CLEARLY_REACHABLE:
+        # On the edge of the feasible set: the backend calls it infeasible, the exact
+        # least-violation solve meets the wrench within RESIDUAL_TOL. Those tensions are a valid,
+        # verified answer; return them flagged rather than stopping a control loop.
+        return replace(lv, status="feasible", feasible=True, fallback="least_violation")
     if lv.feasible:
         raise TensionSolverError(
             f"{solver} returned no valid tensions ({backend_status}) although the wrench is "
