@@ -328,6 +328,7 @@ class Robot:
 
         # preallocated work arrays
         self._ten_J = np.zeros((model.ntendon, model.nv))
+        self._tendon_rows_platform = np.ix_(self._tendon_ids, self._platform_dofs)
         self._jacp = np.zeros((3, model.nv))
         self._jacr = np.zeros((3, model.nv))
         self._jacp_dot = np.zeros((3, model.nv))
@@ -694,40 +695,67 @@ class Robot:
 
     def jacobian(self) -> np.ndarray:
         """Cable Jacobian J, shape (m, n): dL1/dt = J · task_velocity (from MuJoCo's ten_J)."""
-        model, data = self.model, self.data
-        mujoco.mju_sparse2dense(
-            self._ten_J, data.ten_J, model.ten_J_rownnz, model.ten_J_rowadr, model.ten_J_colind
-        )
-        jq = self._ten_J[np.ix_(self._tendon_ids, self._platform_dofs)]
-        jt = self._task_jacobian()
-        if jt.shape[0] == jt.shape[1]:
-            return np.linalg.solve(jt.T, jq.T).T
-        return jq @ np.linalg.pinv(jt)
+        return self._jacobian_from(self._task_jacobian())
 
     def structure_matrix(self) -> np.ndarray:
         """Structure matrix W = −Jᵀ, shape (n, m): platform wrench [N, N·m] per unit tension."""
         return -self.jacobian().T
 
+    def _jacobian_from(self, jt: np.ndarray) -> np.ndarray:
+        model, data = self.model, self.data
+        mujoco.mju_sparse2dense(
+            self._ten_J, data.ten_J, model.ten_J_rownnz, model.ten_J_rowadr, model.ten_J_colind
+        )
+        jq = self._ten_J[self._tendon_rows_platform]
+        if jt.shape[0] == jt.shape[1]:
+            return np.linalg.solve(jt.T, jq.T).T
+        return jq @ np.linalg.pinv(jt)
+
     def state(self) -> RobotState:
-        """Snapshot of the current state."""
-        has_winch = self.drive != "force"
+        """Snapshot of the current state (every quantity computed once)."""
+        data = self.data
+        jacp, jacr = self._platform_jacobian()
+        qvel = data.qvel
+        cols = self._platform_dofs
+        if self.task == "planar":
+            jt = np.vstack([jacp[:2, cols], jacr[2:3, cols]])
+        elif self.task == "planar_translational":
+            jt = jacp[:2, cols]
+        else:
+            jt = np.vstack([jacp[:, cols], jacr[:, cols]])
+        task_velocity = jt @ qvel[cols]
+        jacobian = self._jacobian_from(jt)
+        cable_velocity = jacobian @ task_velocity
+        lengths = self.cable_lengths()
+        if self.drive == "rigid_pulley":
+            assert self.reference_length is not None and self.winch_radius is not None
+            motor_angle = (self.reference_length - lengths) / self.winch_radius
+            motor_velocity = -cable_velocity / self.winch_radius
+            rest = lengths
+        elif self.drive == "force":
+            motor_angle = motor_velocity = np.zeros(0)
+            rest = lengths
+        else:
+            motor_angle = self.winch_angles()
+            motor_velocity = self.winch_velocities()
+            rest = self.cable_rest_lengths()
         return RobotState(
-            t=self.time,
+            t=float(data.time),
             task_position=self.task_position(),
-            task_velocity=self.task_velocity(),
-            position=self.platform_position(),
+            task_velocity=task_velocity,
+            position=data.site_xpos[self._center_site].copy(),
             orientation=self.platform_quaternion(),
-            linear_velocity=self.platform_linear_velocity(),
-            angular_velocity=self.platform_angular_velocity(),
-            cable_length=self.cable_lengths(),
-            cable_velocity=self.cable_velocities(),
-            cable_rest_length=self.cable_rest_lengths(),
+            linear_velocity=jacp @ qvel,
+            angular_velocity=np.zeros(3) if self.task == "planar_translational" else jacr @ qvel,
+            cable_length=lengths,
+            cable_velocity=cable_velocity,
+            cable_rest_length=rest,
             tension=self.cable_tensions(),
-            motor_angle=self.winch_angles() if has_winch else np.zeros(0),
-            motor_velocity=self.winch_velocities() if has_winch else np.zeros(0),
-            passive_joint_angle=self.passive_joint_angles(),
-            passive_joint_velocity=self.passive_joint_velocities(),
-            jacobian=self.jacobian(),
+            motor_angle=motor_angle,
+            motor_velocity=motor_velocity,
+            passive_joint_angle=data.qpos[self._passive_qpos],
+            passive_joint_velocity=qvel[self._passive_dof],
+            jacobian=jacobian,
         )
 
     # ------------------------------------------------------------------ setting state
