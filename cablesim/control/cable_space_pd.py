@@ -1,0 +1,381 @@
+"""Cable-length-space PD control of an elastic-cable robot (Khosravi & Taghirad 2011, eq. 18).
+
+The plant (paper 000 eqs. 13–14, with this repository's signs; ``cablesim.analytic.khosravi2011``):
+
+    M ẍ = −Jᵀ τ + m g,    Im q̈ + D q̇ − r τ = u,    τ = K max(0, L1 − L2),    L2 = L0 + r q
+
+with motor torques u [N·m] (positive pays cable out) and the holding torque u = −r τ. The law is
+
+    u = Kp (q_d − q) − Kv q̇ + Q + r Q_G + Ks (L̇2 − L̇1)                              (18)
+
+with L̇2 = r q̇, L̇1 = J ẋ (the state's ``cable_velocity``), Jᵀ Q = 0 (eq. 19) and Jᵀ Q_G = G
+(eq. 20). Q and Q_G come from one positive-tension distribution: the tensions t ≥ t_min that hold
+the platform against gravity, W t = −m g with W = −Jᵀ (for ``gravity_compensation=False`` the
+wrench is zero and t is a pure internal force). Their holding torque −r t splits into
+
+    r Q_G = −r t_G,   t_G = W⁺(−m g)   (minimum-norm part: Jᵀ Q_G = −Jᵀ t_G = −m g = G)
+    Q     = −r (t − t_G)               (null-space part: Jᵀ Q = 0)
+
+so Q + r Q_G = −r t. The paper's stability condition Kv + D − r Ks > 0 (positive definite) is
+checked at construction (a :class:`RuntimeWarning` when it fails).
+
+Targets:
+
+- cable space (the paper's experiment): unstretched lengths L2_d [m], q_d = (L2_d − L0)/r;
+- task space: a desired pose x_d (from the reference trajectory point): the distribution at x_d
+  gives the desired tensions t_d, and the cables must be stretched by t_d/K there, so
+  L2_d = L1(x_d) − t_d/K.
+
+Where the internal force is evaluated (``internal_force``):
+
+- ``"current"`` (default, as eqs. 19–20 write J = J(x)): the distribution at the measured pose,
+  one solve per control step (the reusable DAQP solver);
+- ``"target"``: the distribution at the target pose (x_d, or for a cable-space target the static
+  equilibrium of L2_d), solved once per target; the feedforward is then constant.
+
+Steady state. At rest (q̇ = ẋ = 0) eq. 14 gives Kp(q_d − q) = −r(τ − t), i.e.
+L2 − L2_d = (r²/Kp)(τ − t): q = q_d exactly only if the cables' own tensions τ equal the commanded
+distribution t at the rest pose. For a task-space target this holds by construction (L2_d
+stretches the cables to exactly t_d at x_d), in both modes: the fixed point is exactly
+(x_d, q_d). For a cable-space target the spring tensions τ_eq of the equilibrium of L2_d are
+whatever the geometry makes them, generally not the distribution's choice; with τ = τ_eq −
+K(L2 − L2_d) the loop rests at L2 − L2_d = (τ_eq − t)/(Kp/r² + K). Both τ_eq and t hold the
+weight, so the offset lies in the null space of Jᵀ: the platform rests exactly at the
+equilibrium pose of L2_d, and only the internal force differs. With the paper's Kp = 3000
+N·m/rad and r = 0.1 m that is 3.3e-6 m per newton of mismatch (the servo is 3000 times stiffer
+than the K = 100 N/m cables), about a millimetre for a few hundred newtons. The controller does
+not hide this error; the tests predict it from the fixed-point equations and measure it.
+
+Damping. The only path from the law to the platform's vibration is Ks L̇1 acting on the heavy,
+stiffly servoed winch (Im/r² = 4000 kg reflected), whose small motion modulates the tension. With
+the paper's gains on ``planar_elastic`` the loop linearised at the target is stable but its
+platform modes (2.2, 2.5, 3.4 rad/s) decay at only 0.025, 0.034 and 0.003 1/s, so the platform
+swings for minutes while L2 settles within seconds. The paper's condition is not sufficient
+either: Ks = 14000 gives decay rates ≥ 0.12 1/s, but Ks = 15000 (Kv + D − r Ks = 15 > 0) or
+Kp, Kv = 300, 150 with Ks = 1000 make the linearised loop unstable.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from cablesim.analytic.khosravi2011 import (
+    KhosraviParams,
+    cable_jacobian,
+    cable_lengths,
+    static_equilibrium,
+)
+from cablesim.control.controller import Controller, ControlOutput
+from cablesim.control.tension_distribution import pseudo_inverse_tensions, solve_tensions
+from cablesim.control.tension_options import TensionOptions
+from cablesim.control.tension_problem import build_tension_lp, build_tension_qp
+from cablesim.control.tension_solution import BOUND_TOL, RESIDUAL_TOL, TensionSolution
+from cablesim.control.tension_solver import TensionSolver
+from cablesim.state import RobotState
+
+if TYPE_CHECKING:
+    from cablesim.robot import Robot
+
+__all__ = ["INTERNAL_FORCE_MODES", "CableSpacePD", "gain_matrix"]
+
+#: where the internal force Q and the gravity term Q_G are evaluated (see the module docstring)
+INTERNAL_FORCE_MODES = ("current", "target")
+
+_TASK_DOF = 3  # planar: (x, y, φ)
+
+
+def gain_matrix(gain: float | Sequence[float] | np.ndarray, m: int, name: str) -> np.ndarray:
+    """A gain as an (m, m) matrix: a scalar k → k·I, shape (m,) → diag, shape (m, m) as given."""
+    g = np.array(gain, dtype=float)
+    if g.ndim == 0:
+        return float(g) * np.eye(m)
+    if g.shape == (m,):
+        return np.diag(g)
+    if g.shape == (m, m):
+        return g
+    raise ValueError(f"{name} must be a scalar, shape ({m},) or ({m}, {m}), got shape {g.shape}")
+
+
+class _Distribution:
+    """The tension distribution a :class:`TensionOptions` asks for, for W of shape (3, m).
+
+    DAQP (the default) runs through the reusable :class:`TensionSolver`; another backend goes
+    through ``solve_tensions``; ``pinv`` is the unbounded minimum-norm solution.
+    """
+
+    def __init__(self, options: TensionOptions, m: int) -> None:
+        self.options = options
+        self.m = m
+        self._solver: TensionSolver | None = None
+        if options.method != "pinv" and options.solver == "daqp":
+            self._solver = TensionSolver(
+                m,
+                _TASK_DOF,
+                options.t_min,
+                options.t_max,
+                method=options.method,
+                t_ref=options.t_ref,
+                fallback=options.fallback,
+            )
+
+    def solve(self, W: np.ndarray, w: np.ndarray) -> TensionSolution:
+        o = self.options
+        if self._solver is not None:
+            return self._solver.solve(W, w)
+        if o.method == "pinv":
+            t = pseudo_inverse_tensions(W, w)
+            residual = float(np.linalg.norm(W @ t - w))
+            lo, hi = np.full(self.m, o.t_min), np.full(self.m, o.t_max)
+            within = bool(np.all(t >= lo - BOUND_TOL) and np.all(t <= hi + BOUND_TOL))
+            return TensionSolution(
+                t,
+                "feasible" if within else "infeasible",
+                "pseudo_inverse",
+                residual,
+                lo,
+                hi,
+                feasible=within and residual <= RESIDUAL_TOL,
+            )
+        if o.method == "qp":
+            problem = build_tension_qp(W, w, o.t_min, o.t_max, t_ref=o.t_ref)
+        else:
+            problem = build_tension_lp(W, w, 1.0, o.t_min, o.t_max)
+        return solve_tensions(problem, solver=o.solver, fallback=o.fallback)
+
+
+def _status(solution: TensionSolution) -> str:
+    if solution.fallback is not None:
+        return f"fallback:{solution.fallback}"
+    if solution.solver == "pseudo_inverse":
+        return "pseudo_inverse"
+    return solution.status
+
+
+class CableSpacePD(Controller):
+    """Paper 000's cable-space PD with internal force and gravity compensation (eq. 18).
+
+    Args:
+        params: the controller's model of the robot (geometry, K, r, L0, Im, D, m, g).
+        kp: Kp [N·m/rad]; kv: Kv [N·m·s/rad]; ks: Ks [N·m·s/m] (on L̇2 − L̇1 [m/s]). Each a
+            scalar, shape (m,) (diagonal) or (m, m).
+        target_rest_length: cable-space target L2_d [m], shape (m,); ``None`` takes the target
+            pose from the reference trajectory point given to :meth:`compute`.
+        gravity_compensation: include r Q_G (the distribution holds the weight); False makes the
+            feedforward a pure internal force (W t = 0).
+        internal_force: ``"current"`` or ``"target"`` (see the module docstring).
+        tension: tension distribution options (bounds t_min, t_max [N], method, solver, fallback).
+    """
+
+    input_kind = "motor_torque"
+
+    def __init__(
+        self,
+        params: KhosraviParams,
+        kp: float | Sequence[float] | np.ndarray,
+        kv: float | Sequence[float] | np.ndarray,
+        ks: float | Sequence[float] | np.ndarray,
+        *,
+        target_rest_length: Sequence[float] | np.ndarray | None = None,
+        gravity_compensation: bool = True,
+        internal_force: str = "current",
+        tension: TensionOptions | None = None,
+    ) -> None:
+        if internal_force not in INTERNAL_FORCE_MODES:
+            raise ValueError(
+                f"internal_force must be one of {INTERNAL_FORCE_MODES}, got {internal_force!r}"
+            )
+        self.params = params
+        m = params.n_cables
+        self.n_cables = m
+        self.kp = gain_matrix(kp, m, "kp")
+        self.kv = gain_matrix(kv, m, "kv")
+        self.ks = gain_matrix(ks, m, "ks")
+        self.gravity_compensation = bool(gravity_compensation)
+        self.internal_force = internal_force
+        self.tension_options = tension or TensionOptions()
+        self._distribution = _Distribution(self.tension_options, m)
+        r = params.winch_radius
+        # the wrench the distribution produces: W t = −m g (hold the weight) or 0
+        self._wrench = -params.gravity_wrench if self.gravity_compensation else np.zeros(_TASK_DOF)
+
+        # Paper 000 §3.3: V̇ ≤ 0 needs Kv + D − r Ks positive definite.
+        margin = self.kv + params.winch_damping * np.eye(m) - r * self.ks
+        self.stability_margin = float(np.min(np.linalg.eigvalsh(0.5 * (margin + margin.T))))
+        """smallest eigenvalue of Kv + D − r Ks [N·m·s/rad]; the paper's proof needs it > 0"""
+        if self.stability_margin <= 0.0:
+            warnings.warn(
+                f"Kv + D − r Ks is not positive definite (smallest eigenvalue "
+                f"{self.stability_margin:.4g} N·m·s/rad): paper 000's stability proof does not "
+                "apply",
+                RuntimeWarning,
+                stacklevel=2,
+            )
+
+        self._fixed_target = target_rest_length is not None
+        self._target_rest_length = np.zeros(m)
+        self._target_pose: np.ndarray | None = None
+        self._target_solution: TensionSolution | None = None
+        self._target_key: tuple[float, ...] | None = None
+        if target_rest_length is not None:
+            self.set_target_rest_length(target_rest_length)
+
+    # ------------------------------------------------------------------ construction
+    @classmethod
+    def from_config(cls, config: dict[str, Any], robot: Robot) -> CableSpacePD:
+        """Build from a scenario's ``[controller]`` table (without ``type``).
+
+        Keys: ``kp``, ``kv``, ``ks`` (scalars or one per cable), exactly one of
+        ``target_rest_length`` [m] and ``target = "trajectory"``, optional
+        ``gravity_compensation`` (default true), ``internal_force`` ("current" | "target") and
+        the ``tension`` sub-table (:class:`TensionOptions`). The model parameters are read from
+        ``robot`` (overrides included).
+        """
+        from cablesim.bridges.planar_elastic import params_from_robot
+
+        values = dict(config)
+        known = {
+            "kp",
+            "kv",
+            "ks",
+            "target_rest_length",
+            "target",
+            "gravity_compensation",
+            "internal_force",
+            "tension",
+        }
+        unknown = sorted(set(values) - known)
+        if unknown:
+            raise ValueError(f"cable_space_pd: unknown key(s) {unknown}; known: {sorted(known)}")
+        missing = [k for k in ("kp", "kv", "ks") if k not in values]
+        if missing:
+            raise ValueError(f"cable_space_pd: missing gain(s) {missing}")
+        rest = values.get("target_rest_length")
+        target = values.get("target")
+        if (rest is None) == (target is None):
+            raise ValueError("cable_space_pd: give exactly one of target_rest_length and target")
+        tension = values.get("tension")
+        if target is not None and target != "trajectory":
+            raise ValueError(f"cable_space_pd: target must be 'trajectory', got {target!r}")
+        return cls(
+            params_from_robot(robot),
+            values["kp"],
+            values["kv"],
+            values["ks"],
+            target_rest_length=rest,
+            gravity_compensation=bool(values.get("gravity_compensation", True)),
+            internal_force=str(values.get("internal_force", "current")),
+            tension=tension
+            if isinstance(tension, TensionOptions)
+            else TensionOptions.from_dict(tension),
+        )
+
+    # ------------------------------------------------------------------ targets
+    def set_target_rest_length(self, rest_length: Sequence[float] | np.ndarray) -> None:
+        """Set a cable-space target L2_d [m], shape (m,); the reference is then ignored."""
+        L2 = np.array(rest_length, dtype=float).reshape(-1)
+        if L2.shape != (self.n_cables,):
+            raise ValueError(f"target_rest_length must have shape ({self.n_cables},)")
+        self._fixed_target = True
+        self._target_rest_length = L2
+        self._target_pose = None
+        self._target_solution = None
+        self._target_key = None
+
+    @property
+    def target_rest_length(self) -> np.ndarray:
+        """The current target L2_d [m], shape (m,)."""
+        return self._target_rest_length.copy()
+
+    @property
+    def target_motor_angle(self) -> np.ndarray:
+        """q_d = (L2_d − L0)/r [rad], shape (m,)."""
+        p = self.params
+        return (self._target_rest_length - p.L0) / p.winch_radius
+
+    def target_pose(self) -> np.ndarray:
+        """The target pose (x, y, φ) [m, m, rad]: x_d, or the static equilibrium of L2_d."""
+        if self._target_pose is None:
+            # a cable-space target: the pose where the cables of length L2_d hold the platform
+            eq = static_equilibrium(self._target_rest_length, self.params)
+            self._target_pose = eq.pose
+        return self._target_pose.copy()
+
+    def _set_pose_target(self, pose: np.ndarray) -> None:
+        key = tuple(float(v) for v in pose)
+        if key == self._target_key:
+            return
+        p = self.params
+        solution = self.distribute(pose)
+        self._target_key = key
+        self._target_pose = pose.copy()
+        self._target_solution = solution
+        # stretch the cables by t_d / K at x_d so that they carry exactly t_d there
+        self._target_rest_length = cable_lengths(pose, p) - solution.tensions / p.stiffness
+
+    def _target_feedforward(self) -> TensionSolution:
+        if self._target_solution is None:
+            self._target_solution = self.distribute(self.target_pose())
+        return self._target_solution
+
+    # ------------------------------------------------------------------ the law
+    def distribute(self, pose: np.ndarray) -> TensionSolution:
+        """The distribution's tensions [N], shape (m,), at ``pose`` (x, y, φ) with the model's
+        structure matrix W = −J(x)ᵀ and the wrench −m g (or 0 without gravity compensation)."""
+        W = -cable_jacobian(pose, self.params).T
+        return self._distribution.solve(W, self._wrench)
+
+    def reset(self, state: RobotState) -> None:
+        """Forget a trajectory target (a cable-space target stays)."""
+        if not self._fixed_target:
+            self._target_key = None
+            self._target_pose = None
+            self._target_solution = None
+
+    def compute(self, t: float, state: RobotState, reference: Any) -> ControlOutput:
+        """Motor torques u [N·m], shape (m,), for the state at ``t`` [s].
+
+        ``reference`` is a trajectory point (its planar pose is the target x_d) unless a
+        cable-space target is set, in which case it is ignored (it may be ``None``).
+        """
+        p = self.params
+        r = p.winch_radius
+        if not self._fixed_target:
+            if reference is None:
+                raise ValueError("CableSpacePD without target_rest_length needs a reference")
+            self._set_pose_target(np.asarray(reference.task_position("planar"), dtype=float))
+
+        if self.internal_force == "current":
+            pose = np.asarray(state.task_position, dtype=float)
+            W = -cable_jacobian(pose, p).T
+            solution = self._distribution.solve(W, self._wrench)
+        else:
+            solution = self._target_feedforward()
+            W = -cable_jacobian(self.target_pose(), p).T
+        tensions = solution.tensions
+
+        q = np.asarray(state.motor_angle, dtype=float)
+        qdot = np.asarray(state.motor_velocity, dtype=float)
+        q_d = (self._target_rest_length - p.L0) / r
+        stretch_rate = r * qdot - np.asarray(state.cable_velocity, dtype=float)  # L̇2 − L̇1
+        # minimum-norm part of the distribution carries the weight; the rest is internal force
+        gravity_tension = pseudo_inverse_tensions(W, self._wrench)
+        Q_G = -gravity_tension  # [N], Jᵀ Q_G = G
+        Q = -r * (tensions - gravity_tension)  # [N·m], Jᵀ Q = 0
+        u = self.kp @ (q_d - q) - self.kv @ qdot + Q + r * Q_G + self.ks @ stretch_rate
+        return ControlOutput(
+            command=u,
+            tension_command=tensions.copy(),
+            solver_status=_status(solution),
+            feasible=bool(solution.feasible),
+            info={
+                "target_rest_length": self._target_rest_length.copy(),
+                "target_motor_angle": q_d,
+                "internal_force": Q,
+                "gravity_term": Q_G,
+                "tension_residual": solution.residual,
+            },
+        )
