@@ -495,7 +495,7 @@ class Robot:
         for i in range(int(mujoco.mjtWarning.mjNWARNING)):
             n = int(self.data.warning[i].number)
             if n:
-                out[mujoco.mjtWarning(i).name[6:].lower()] = n
+                out[mujoco.mjtWarning(i).name[7:].lower()] = n
         return out
 
     # ------------------------------------------------------------------ named accessors

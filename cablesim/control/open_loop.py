@@ -1,0 +1,111 @@
+"""Open-loop commands: constant or piecewise-constant motor torques or cable tensions.
+
+The command is what the robot's actuators take: motor torques [N·m] for winch and pulley drives,
+cable tensions [N] for force-controlled cables (paper 002's open-loop tests set every tension to
+0 N or 100 N). The state and the reference are ignored.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+from cablesim.control.controller import Controller, ControlOutput
+from cablesim.state import RobotState
+
+__all__ = ["SCHEDULE_TIME_TOLERANCE", "OpenLoop"]
+
+#: A schedule entry starting at t_k applies from the first control instant t >= t_k − tol with
+#: tol = 1e-9·max(1, |t_k|) [s]: control instants k·T carry a few ulps of rounding, so an entry
+#: written at a multiple of the period starts exactly there rather than one period late.
+SCHEDULE_TIME_TOLERANCE = 1e-9
+
+
+class OpenLoop(Controller):
+    """Holds ``command`` (shape (m,)), or follows ``schedule`` = [(t_k [s], command_k)]:
+    command_k applies on [t_k, t_{k+1}).
+
+    Args:
+        command: a constant command, shape (m,).
+        schedule: (start time [s], command) pairs with strictly increasing times, the first at 0.
+        input_kind: ``"motor_torque"`` [N·m] or ``"cable_tension"`` [N].
+
+    ``tension_command`` is the command itself for force-controlled cables; for torque-driven
+    winches no tension is asked for, so it is NaN.
+    """
+
+    def __init__(
+        self,
+        command: Sequence[float] | np.ndarray | None = None,
+        schedule: Sequence[tuple[float, Sequence[float] | np.ndarray]] | None = None,
+        input_kind: str = "motor_torque",
+    ) -> None:
+        if (command is None) == (schedule is None):
+            raise ValueError("give exactly one of command and schedule")
+        if input_kind not in ("motor_torque", "cable_tension"):
+            raise ValueError(
+                f"input_kind must be motor_torque or cable_tension, got {input_kind!r}"
+            )
+        self.input_kind = input_kind
+        entries = [(0.0, command)] if schedule is None else list(schedule)
+        if not entries:
+            raise ValueError("schedule must have at least one entry")
+        self.times = np.array([float(t) for t, _ in entries])
+        commands = [np.array(c, dtype=float) for _, c in entries]
+        if self.times[0] != 0.0:
+            raise ValueError(f"the schedule must start at t = 0, not {self.times[0]}")
+        if np.any(np.diff(self.times) <= 0):
+            raise ValueError(f"schedule times must increase strictly, got {self.times.tolist()}")
+        shapes = {c.shape for c in commands}
+        if len(shapes) != 1 or commands[0].ndim != 1:
+            raise ValueError(f"every command must have the same shape (m,), got {sorted(shapes)}")
+        if not all(np.all(np.isfinite(c)) for c in commands):
+            raise ValueError("commands must be finite")
+        if input_kind == "cable_tension" and any(np.any(c < 0) for c in commands):
+            raise ValueError("cable tensions must be >= 0 N")
+        self.commands = commands
+        for c in self.commands:
+            c.flags.writeable = False
+        self._nan = np.full(commands[0].shape, np.nan)
+
+    @property
+    def n_cables(self) -> int:
+        return int(self.commands[0].shape[0])
+
+    def command_at(self, t: float) -> np.ndarray:
+        """The command in force at time ``t`` [s], shape (m,) (read-only)."""
+        tol = SCHEDULE_TIME_TOLERANCE * max(1.0, abs(t))
+        k = int(np.searchsorted(self.times, t + tol, side="right")) - 1
+        return self.commands[max(k, 0)]
+
+    def compute(self, t: float, state: RobotState, reference: Any) -> ControlOutput:
+        command = self.command_at(t).copy()
+        tension = command.copy() if self.input_kind == "cable_tension" else self._nan.copy()
+        return ControlOutput(
+            command=command, tension_command=tension, solver_status="open_loop", feasible=True
+        )
+
+    @classmethod
+    def from_config(cls, config: Mapping[str, Any], robot: Any) -> OpenLoop:
+        """From a scenario's ``[controller]`` table (``command`` or ``schedule`` = [{t, command}]).
+
+        The input kind follows ``robot.drive``: tensions for ``"force"``, torques otherwise.
+        """
+        known = {"command", "schedule"}
+        unknown = sorted(set(config) - known)
+        if unknown:
+            raise ValueError(f"open_loop: unknown field(s) {unknown}; expected {sorted(known)}")
+        kind = "cable_tension" if robot.drive == "force" else "motor_torque"
+        schedule = config.get("schedule")
+        entries = None
+        if schedule is not None:
+            entries = [(float(e["t"]), e["command"]) for e in schedule]
+        controller = cls(command=config.get("command"), schedule=entries, input_kind=kind)
+        if controller.n_cables != robot.n_cables:
+            raise ValueError(
+                f"open_loop: commands have {controller.n_cables} entries, the robot has "
+                f"{robot.n_cables} cables"
+            )
+        return controller

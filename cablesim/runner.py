@@ -1,0 +1,643 @@
+"""Running a scenario: robot, initial state, trajectory, controller, control loop, MCAP log.
+
+:func:`run_scenario` steps the robot one control period at a time: state → reference →
+controller → ``robot.step(command, steps_per_period)`` (zero-order hold) → record. The record at
+control instant t_k = k·T pairs the state at t_k with the command applied on [t_k, t_k + T) and the
+tensions that command produced at t_k (``robot.applied_tensions``); the last record is the final
+state at the end of the run, under the last command still held.
+
+A run always leaves a finalised MCAP file: when the simulation diverges (non-finite state, a
+MuJoCo bad-state warning), the controller fails, or SIGINT/SIGTERM arrives, the loop stops, the log
+is closed with everything recorded so far, and :class:`RunResult` says why (exit code 1, or 130 /
+143 for the signals).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import signal
+import subprocess
+import tempfile
+import threading
+import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass, field, replace
+from importlib import metadata as importlib_metadata
+from pathlib import Path
+from types import FrameType
+from typing import TYPE_CHECKING, Any
+
+from cablesim.exceptions import CablesimError, SimulationDiverged
+from cablesim.scenario import (
+    COMPARE_FIELDS,
+    Scenario,
+    ScenarioError,
+    ScenarioIssue,
+    load_scenario,
+)
+
+if TYPE_CHECKING:
+    import numpy as np
+
+    from cablesim.robot import Robot
+    from cablesim.state import RobotState
+
+__all__ = [
+    "EXIT_DONE",
+    "EXIT_FAILED",
+    "OutputNotWritable",
+    "RunResult",
+    "output_path",
+    "run_scenario",
+]
+
+EXIT_DONE = 0
+EXIT_FAILED = 1
+#: records above which the MCAP writer runs in its own process (its start-up, ~0.1 s, pays off)
+_BACKGROUND_RECORDS = 20_000
+#: progress bar updates per run (each costs a little; the loop itself is ~10-50 µs per period)
+_PROGRESS_UPDATES = 200
+_VERSIONED_PACKAGES = ("cablesim", "mujoco", "numpy", "scipy", "qpsolvers", "daqp")
+#: MuJoCo warnings after which the run is no longer the scenario's: MuJoCo resets the state
+#: (bad qpos/qvel/qacc) or zeroes the command (bad ctrl: non-finite or above 1e10)
+_BAD_STATE_WARNINGS = ("mjWARN_BADQPOS", "mjWARN_BADQVEL", "mjWARN_BADQACC", "mjWARN_BADCTRL")
+
+
+class OutputNotWritable(CablesimError):
+    """The output directory cannot be created or written (checked before the run starts)."""
+
+
+@dataclass
+class RunResult:
+    """What a run did.
+
+    ``status`` is ``"completed"``, ``"diverged"``, ``"failed"`` (the controller or the
+    comparison failed), or ``"interrupted"``; ``exit_code`` is the command line's.
+    """
+
+    status: str
+    exit_code: int
+    path: Path
+    """the MCAP file"""
+    message: str = ""
+    summary: dict[str, Any] = field(default_factory=dict)
+    comparison: dict[str, float] | None = None
+    """max deviation per field between MuJoCo and the analytic plant (orientation: angle [rad])"""
+
+
+# ------------------------------------------------------------------------------------ helpers
+def output_path(scenario: Scenario, out_dir: str | os.PathLike[str]) -> Path:
+    """The MCAP file of ``scenario``: ``[recording] path`` (relative to ``out_dir``) or
+    ``out_dir/<scenario stem>.mcap``."""
+    out = Path(out_dir)
+    custom = scenario.file.recording.path
+    if custom is None:
+        return out / f"{scenario.name}.mcap"
+    p = Path(custom).expanduser()
+    return p if p.is_absolute() else out / p
+
+
+def check_writable(path: Path) -> None:
+    """Create ``path``'s folder if needed and check that a file can be written there.
+
+    Raises:
+        OutputNotWritable: naming the folder and the reason.
+    """
+    folder = path.parent
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise OutputNotWritable(
+            f"cannot create the output directory {folder}: {err.strerror or err}"
+        ) from None
+    if path.is_dir():
+        raise OutputNotWritable(f"cannot write {path}: it is a directory")
+    try:
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=".cablesim-write-check-"):
+            pass
+    except OSError as err:
+        raise OutputNotWritable(
+            f"the output directory {folder} is not writable: {err.strerror or err}"
+        ) from None
+
+
+def _versions() -> dict[str, str]:
+    out = {}
+    for name in _VERSIONED_PACKAGES:
+        try:
+            out[f"{name}_version"] = importlib_metadata.version(name)
+        except importlib_metadata.PackageNotFoundError:
+            out[f"{name}_version"] = "not installed"
+    return out
+
+
+def _git_revision() -> str | None:
+    """The package's git revision (``+dirty`` with uncommitted changes), or None outside a repo."""
+    here = Path(__file__).resolve().parent
+    try:
+        rev = subprocess.run(
+            ["git", "-C", str(here), "rev-parse", "HEAD"],
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=False,
+        )
+        if rev.returncode != 0:
+            return None
+        dirty = subprocess.run(
+            ["git", "-C", str(here), "status", "--porcelain", "--untracked-files=no"],
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=False,
+        )
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return rev.stdout.strip() + ("+dirty" if dirty.stdout.strip() else "")
+
+
+def _metadata(scenario: Scenario, robot: Robot) -> dict[str, str]:
+    meta = {
+        "robot": robot.name,
+        "robot_file": str(scenario.robot_path),
+        "drive": robot.drive,
+        "task": robot.task,
+        "n_cables": str(robot.n_cables),
+        "cable_names": ",".join(robot.cable_names),
+        "timestep": repr(robot.timestep),
+        "integrator": robot.integrator,
+        "control_period": repr(scenario.period),
+        "steps_per_period": str(scenario.steps_per_period),
+        "record_period": repr(scenario.period * scenario.record_every),
+        "duration": repr(scenario.duration),
+        "scenario": scenario.name,
+        "controller": scenario.controller.type,
+        **_versions(),
+    }
+    rev = _git_revision()
+    if rev is not None:
+        meta["git_revision"] = rev
+    return meta
+
+
+class _Stop:
+    """Signal flag: the handler only records the signal; the loop checks it once per period."""
+
+    def __init__(self) -> None:
+        self.signum: int | None = None
+
+    def __call__(self, signum: int, frame: FrameType | None) -> None:
+        self.signum = signum
+
+
+@contextmanager
+def _signals(stop: _Stop) -> Iterator[None]:
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    old = {s: signal.signal(s, stop) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for s, handler in old.items():
+            signal.signal(s, handler)
+
+
+def _quat_angle(a: np.ndarray, b: np.ndarray) -> float:
+    """Rotation angle between unit quaternions a and b [rad] (sign-insensitive)."""
+    import numpy as np
+
+    dot = abs(float(np.dot(a, b))) / max(float(np.linalg.norm(a) * np.linalg.norm(b)), 1e-300)
+    return 2.0 * math.acos(min(1.0, dot))
+
+
+def _reference(trajectory: Any, t: float, task: str, z: float) -> tuple[Any, np.ndarray]:
+    """(trajectory point, reference point [m] shape (3,)); planar references sit at height z."""
+    import numpy as np
+
+    point = trajectory.evaluate(t)
+    p = np.asarray(point.position, dtype=float)
+    if p.shape[0] == 2:
+        p = np.array([p[0], p[1], z])
+    return point, p
+
+
+def _hold_at(state: RobotState, task: str) -> Any:
+    """A trajectory that holds the initial pose (the reference when the scenario has none)."""
+    from cablesim.trajectories import Hold
+
+    if task == "spatial":
+        return Hold(state.position, [float(q) for q in state.orientation])
+    if task == "planar":
+        return Hold(state.position[:2], float(state.task_position[2]))
+    return Hold(state.position[:2])
+
+
+def _set_initial_state(robot: Robot, scenario: Scenario) -> None:
+    ini = scenario.file.initial
+    robot.reset(ini.keyframe or "home")
+    if ini.rest_length is not None:
+        robot.set_rest_lengths(ini.rest_length)
+    if ini.position is not None or ini.velocity is not None or ini.orientation is not None:
+        state = robot.state()
+        position = ini.position if ini.position is not None else state.task_position
+        orientation = ini.orientation
+        if orientation is None and robot.task == "spatial":
+            orientation = list(state.orientation)
+        robot.set_task_state(position, velocity=ini.velocity, orientation=orientation)
+
+
+def _input_kind(robot: Robot) -> str:
+    return "cable_tension" if robot.drive == "force" else "motor_torque"
+
+
+# ------------------------------------------------------------------------------------- running
+@dataclass
+class _Stats:
+    """Running extrema over every control period (not only the recorded ones)."""
+
+    position_error: float = 0.0
+    orientation_error: float = 0.0
+    tension_min: float = math.inf
+    tension_max: float = -math.inf
+    torque_max: float = 0.0
+    infeasible: int = 0
+    periods: int = 0
+
+
+def run_scenario(
+    scenario: Scenario | str | os.PathLike[str],
+    out_dir: str | os.PathLike[str] = "out",
+    quiet: bool = False,
+    duration: float | None = None,
+    compare: bool = False,
+    progress: Callable[[int, int], None] | None = None,
+) -> RunResult:
+    """Run ``scenario`` and log it to ``out_dir/<scenario stem>.mcap``.
+
+    Args:
+        scenario: a validated :class:`~cablesim.scenario.Scenario` or a scenario file.
+        out_dir: output folder (created if missing).
+        quiet: no progress bar and no summary on the terminal.
+        duration: run this long [s] instead (a positive multiple of the control period).
+        compare: also run the analytic plant under the same controller (as ``[compare] enabled``).
+        progress: called as ``progress(periods_done, periods_total)`` during the run.
+
+    Returns:
+        the outcome; divergence and signals are outcomes, not exceptions.
+
+    Raises:
+        ScenarioError: invalid scenario or duration (nothing has run).
+        OutputNotWritable: the output folder cannot be written (nothing has run).
+        RobotNotFound, ModelError: the robot cannot be built as the scenario asks.
+        ControllerUnavailable: the controller's module is missing.
+    """
+    if not isinstance(scenario, Scenario):
+        scenario = load_scenario(scenario)
+    if duration is not None:
+        scenario = scenario.with_duration(duration)
+    path = output_path(scenario, out_dir)
+    check_writable(path)
+
+    import mujoco
+    import numpy as np
+
+    from cablesim.control.registry import build_controller
+    from cablesim.recording.recorder import ANALYTIC_TOPIC, STATE_TOPIC, Recorder
+    from cablesim.recording.schema import state_record
+    from cablesim.robot import Robot
+    from cablesim.trajectories import trajectory_from_dict
+
+    robot = Robot.load(
+        scenario.robot_name if scenario.path is not None else str(scenario.robot_path),
+        scenario.overrides,
+    )
+    _set_initial_state(robot, scenario)
+    state = robot.state()
+    trajectory = (
+        trajectory_from_dict(scenario.file.trajectory)
+        if scenario.file.trajectory is not None
+        else _hold_at(state, robot.task)
+    )
+    controller = _make_controller(build_controller, scenario, robot)
+
+    compare = compare or scenario.file.compare.enabled
+    plant, plant_controller, compare_note = None, None, ""
+    if compare:
+        plant, plant_controller, compare_note = _make_plant(build_controller, scenario, robot)
+    log_analytic = plant is not None and scenario.file.recording.analytic
+
+    channels = [STATE_TOPIC] + ([ANALYTIC_TOPIC] if log_analytic else [])
+    n_records = scenario.n_periods // scenario.record_every + 2
+    recorder = Recorder(
+        path,
+        metadata=_metadata(scenario, robot),
+        attachments={
+            "scenario.toml": ("application/toml", scenario.text.encode("utf-8")),
+            "model.xml": ("application/xml", robot.to_xml().encode("utf-8")),
+        },
+        channels=channels,
+        n_cables=robot.n_cables,
+        background=n_records * (2 if log_analytic else 1) > _BACKGROUND_RECORDS,
+    )
+
+    task = robot.task
+    z0 = float(state.position[2])
+    winch = robot.drive != "force"
+    period, nsub, n = scenario.period, scenario.steps_per_period, scenario.n_periods
+    stride = scenario.record_every
+    stats = _Stats()
+    deviation = dict.fromkeys(COMPARE_FIELDS, 0.0) if plant is not None else None
+    bad_state = [getattr(mujoco.mjtWarning, w) for w in _BAD_STATE_WARNINGS]
+    warnings0 = [int(robot.data.warning[int(w)].number) for w in bad_state]
+
+    def record(
+        topic: str, t: float, s: RobotState, out: Any, ref: Any, ref_pos: np.ndarray
+    ) -> None:
+        fields = state_record(
+            s,
+            reference_position=ref_pos,
+            reference_orientation=np.asarray(ref.orientation, dtype=float),
+            tension_command=np.asarray(out.tension_command, dtype=float),
+            solver_status=str(out.solver_status),
+            motor_torque=np.asarray(out.command, dtype=float) if winch else None,
+            task_reference=np.asarray(ref.task_position(task), dtype=float),
+        )
+        if s.passive_joint_angle.size:
+            fields["passive_joint_velocity"] = s.passive_joint_velocity
+        recorder.record(topic, t, fields)
+
+    stop = _Stop()
+    status, message = "completed", ""
+    wall0 = time.perf_counter()
+    bar = None if quiet else _ProgressBar(n, scenario.name)
+    out = None
+    out_a = None
+    k = 0
+    try:
+        with _signals(stop):
+            controller.reset(state)
+            state_a = plant.state() if plant is not None else None
+            if plant_controller is not None and state_a is not None:
+                plant_controller.reset(state_a)
+            for k in range(n + 1):
+                if stop.signum is not None:
+                    status = "interrupted"
+                    name = signal.Signals(stop.signum).name
+                    message = f"{name} at t = {k * period:.6g} s (step {k} of {n})"
+                    break
+                t = k * period
+                ref, ref_pos = _reference(trajectory, t, task, z0)
+                if deviation is not None and state_a is not None:
+                    _accumulate(deviation, state, state_a)
+                if k == n:  # the final state, under the last command still held
+                    if out is not None:
+                        record(STATE_TOPIC, t, state, out, ref, ref_pos)
+                        if log_analytic and state_a is not None and out_a is not None:
+                            record(ANALYTIC_TOPIC, t, state_a, out_a, ref, ref_pos)
+                    break
+                out = controller.compute(t, state, ref)
+                command = np.asarray(out.command, dtype=float)
+                if not np.all(np.isfinite(command)):
+                    status = "diverged"
+                    message = f"the controller returned a non-finite command at step {k}"
+                    message += f" (t = {t:.6g} s): {command.tolist()}"
+                    break
+                try:
+                    robot.step(command, nsub)
+                except SimulationDiverged:
+                    if k % stride == 0:  # the state at t is still sound: keep it in the log
+                        record(STATE_TOPIC, t, state, out, ref, ref_pos)
+                    raise
+                logged = replace(state, tension=robot.applied_tensions.copy())
+                if k % stride == 0:
+                    record(STATE_TOPIC, t, logged, out, ref, ref_pos)
+                _update(stats, logged, ref, ref_pos, command if winch else None, out)
+                warnings = [int(robot.data.warning[int(w)].number) for w in bad_state]
+                if warnings != warnings0:
+                    kinds = [
+                        w.name[7:].lower()
+                        for w, a, b in zip(bad_state, warnings, warnings0, strict=True)
+                        if a != b
+                    ]
+                    status = "diverged"
+                    message = (
+                        f"MuJoCo warning {', '.join(kinds)} during step {k} "
+                        f"(t = {t:.6g} s .. {t + period:.6g} s): the simulation is unstable"
+                    )
+                    break
+                if plant is not None and plant_controller is not None and state_a is not None:
+                    out_a = plant_controller.compute(t, state_a, ref)
+                    if log_analytic and k % stride == 0:
+                        record(ANALYTIC_TOPIC, t, state_a, out_a, ref, ref_pos)
+                    plant.advance(np.asarray(out_a.command, dtype=float), period)
+                    state_a = plant.state()
+                state = robot.state()
+                if bar is not None and (k % max(1, n // _PROGRESS_UPDATES) == 0):
+                    bar.update(k + 1)
+                if progress is not None:
+                    progress(k + 1, n)
+    except CablesimError as err:
+        status = "diverged" if isinstance(err, SimulationDiverged) else "failed"
+        message = f"step {k} (t = {k * period:.6g} s): {type(err).__name__}: {err}"
+    finally:
+        recorder.close()
+        if bar is not None:
+            bar.close()
+    wall = time.perf_counter() - wall0
+
+    periods = stats.periods
+    simulated = periods * period
+    summary: dict[str, Any] = {
+        "status": status,
+        "simulated_time_s": simulated,
+        "control_steps": periods,
+        "physics_steps": periods * nsub,
+        "wall_time_s": wall,
+        "real_time_factor": simulated / wall if wall > 0 else math.inf,
+        "max_position_error_m": stats.position_error,
+        "max_orientation_error_rad": stats.orientation_error,
+        "min_tension_n": stats.tension_min if periods else math.nan,
+        "max_tension_n": stats.tension_max if periods else math.nan,
+        "max_motor_torque_nm": stats.torque_max if winch else None,
+        "infeasible_tension_steps": stats.infeasible,
+        "mujoco_warnings": robot.warning_counts(),
+        "records": recorder.message_count,
+        "path": str(path),
+    }
+    exit_code = EXIT_DONE
+    if status == "interrupted" and stop.signum is not None:
+        exit_code = 128 + stop.signum
+    elif status != "completed":
+        exit_code = EXIT_FAILED
+    if compare_note:
+        summary["comparison"] = compare_note
+    if deviation is not None:
+        summary["comparison"] = {k: v for k, v in deviation.items() if not math.isnan(v)}
+        failed = {
+            key: (deviation.get(key, math.nan), tol)
+            for key, tol in scenario.file.compare.tolerances.items()
+            if not deviation.get(key, math.nan) <= tol
+        }
+        if failed and status == "completed":
+            status, exit_code = "failed", EXIT_FAILED
+            summary["status"] = status
+            message = "the analytic plant deviates beyond tolerance: " + ", ".join(
+                f"{key} {dev:.3g} > {tol:.3g}" for key, (dev, tol) in failed.items()
+            )
+    if message:
+        summary["message"] = message
+    result = RunResult(status, exit_code, path, message, summary, deviation)
+    if not quiet:
+        _print_summary(result)
+    return result
+
+
+def _make_controller(build: Callable[..., Any], scenario: Scenario, robot: Robot) -> Any:
+    try:
+        controller = build(scenario.controller.type, scenario.controller_config, robot)
+    except (ValueError, TypeError) as err:
+        # the controller rejected a value the schema let through: report it at [controller]
+        where = ("controller",)
+        raise ScenarioError(
+            [
+                ScenarioIssue(
+                    str(scenario.path or "<scenario>"),
+                    scenario.locator.line(where),
+                    "controller",
+                    str(err),
+                )
+            ]
+        ) from None
+    if hasattr(controller, "period"):
+        # controllers that predict over the hold interval need the control period, not the
+        # physics timestep they assume by default
+        controller.period = scenario.period
+    want = _input_kind(robot)
+    if getattr(controller, "input_kind", want) != want:
+        raise CablesimError(
+            f"controller {scenario.controller.type} commands {controller.input_kind}, but "
+            f"{robot.name}'s {robot.drive} drive takes {want}"
+        )
+    return controller
+
+
+def _make_plant(
+    build: Callable[..., Any], scenario: Scenario, robot: Robot
+) -> tuple[Any, Any, str]:
+    """(analytic plant, its own controller, note); the note says why the comparison is skipped."""
+    try:
+        from cablesim.plants import analytic_plant
+    except ImportError as err:
+        return None, None, f"skipped: no analytic plants (cablesim.plants: {err})"
+    try:
+        plant = analytic_plant(robot)
+    except CablesimError as err:
+        return None, None, f"skipped: {err}"
+    # a controller of its own: controllers may keep state (filters, previous commands)
+    return plant, _make_controller(build, scenario, robot), ""
+
+
+def _accumulate(deviation: dict[str, float], a: RobotState, b: RobotState) -> None:
+    import numpy as np
+
+    for key in COMPARE_FIELDS:
+        x, y = getattr(a, key), getattr(b, key)
+        if key == "orientation":
+            d = _quat_angle(x, y)
+        elif np.shape(x) != np.shape(y) or np.size(x) == 0:
+            deviation[key] = math.nan
+            continue
+        else:
+            d = float(np.max(np.abs(np.asarray(x) - np.asarray(y))))
+        if not math.isnan(deviation[key]):
+            deviation[key] = max(deviation[key], d) if math.isfinite(d) else math.inf
+
+
+def _update(
+    stats: _Stats, s: RobotState, ref: Any, ref_pos: np.ndarray, torque: Any, out: Any
+) -> None:
+    import numpy as np
+
+    stats.periods += 1
+    stats.position_error = max(stats.position_error, float(np.linalg.norm(s.position - ref_pos)))
+    stats.orientation_error = max(
+        stats.orientation_error, _quat_angle(s.orientation, np.asarray(ref.orientation))
+    )
+    if s.tension.size:
+        stats.tension_min = min(stats.tension_min, float(np.min(s.tension)))
+        stats.tension_max = max(stats.tension_max, float(np.max(s.tension)))
+    if torque is not None and np.size(torque):
+        stats.torque_max = max(stats.torque_max, float(np.max(np.abs(torque))))
+    if not getattr(out, "feasible", True):
+        stats.infeasible += 1
+
+
+# --------------------------------------------------------------------------------- terminal
+class _ProgressBar:
+    """A rich progress bar on stderr."""
+
+    def __init__(self, total: int, name: str) -> None:
+        from rich.console import Console
+        from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+        self._progress = Progress(
+            TextColumn("[bold]{task.description}"),
+            BarColumn(),
+            TextColumn("{task.completed}/{task.total} periods"),
+            TimeRemainingColumn(),
+            console=Console(stderr=True),
+            transient=True,
+        )
+        self._progress.start()
+        self._task = self._progress.add_task(name, total=total)
+
+    def update(self, done: int) -> None:
+        self._progress.update(self._task, completed=done)
+
+    def close(self) -> None:
+        self._progress.stop()
+
+
+def _print_summary(result: RunResult) -> None:
+    from rich.console import Console
+    from rich.markup import escape
+    from rich.table import Table
+
+    s = result.summary
+    table = Table(title=f"{Path(result.path).name}: {result.status}", show_header=False)
+    table.add_column("quantity")
+    table.add_column("value", justify="right")
+
+    def row(name: str, value: Any, fmt: str = ".6g") -> None:
+        if value is None:
+            return
+        text = format(value, fmt) if isinstance(value, float) else str(value)
+        table.add_row(escape(name), escape(text))
+
+    row("simulated time [s]", s["simulated_time_s"])
+    row("control steps", s["control_steps"])
+    row("physics steps", s["physics_steps"])
+    row("wall time [s]", s["wall_time_s"], ".3f")
+    row("real-time factor", s["real_time_factor"], ".3g")
+    row("max position error [m]", s["max_position_error_m"], ".3e")
+    row("max orientation error [rad]", s["max_orientation_error_rad"], ".3e")
+    row("min tension [N]", s["min_tension_n"])
+    row("max tension [N]", s["max_tension_n"])
+    row("max |motor torque| [N·m]", s["max_motor_torque_nm"])
+    row("infeasible-tension steps", s["infeasible_tension_steps"])
+    warnings = s["mujoco_warnings"]
+    row("MuJoCo warnings", ", ".join(f"{k}: {v}" for k, v in warnings.items()) or "none")
+    comparison = s.get("comparison")
+    if isinstance(comparison, str):
+        row("comparison", comparison)
+    elif isinstance(comparison, dict):
+        for key, value in comparison.items():
+            row(f"analytic deviation: {key}", value, ".3e")
+    row("log", s["path"])
+    console = Console()
+    console.print(table)
+    if result.message:
+        Console(stderr=True).print(f"[bold]{result.status}[/bold]: {escape(result.message)}")
