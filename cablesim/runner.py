@@ -55,8 +55,10 @@ __all__ = [
 
 EXIT_DONE = 0
 EXIT_FAILED = 1
-#: records above which the MCAP writer runs in its own process (its start-up, ~0.1 s, pays off)
-_BACKGROUND_RECORDS = 20_000
+#: the MCAP writer's mode: "thread" keeps the stepping loop free of compression and I/O (measured on
+#: 2 cores: 3.5 µs per record in the loop against 9 µs in the foreground; a writer process cost
+#: more there because both cores were busy). All modes write the same bytes.
+_RECORDER_MODE = "thread"
 #: progress bar updates per run (each costs a little; the loop itself is ~10-50 µs per period)
 _PROGRESS_UPDATES = 200
 _VERSIONED_PACKAGES = ("cablesim", "mujoco", "numpy", "scipy", "qpsolvers", "daqp")
@@ -330,7 +332,6 @@ def run_scenario(
     log_analytic = plant is not None and scenario.file.recording.analytic
 
     channels = [STATE_TOPIC] + ([ANALYTIC_TOPIC] if log_analytic else [])
-    n_records = scenario.n_periods // scenario.record_every + 2
     recorder = Recorder(
         path,
         metadata=_metadata(scenario, robot),
@@ -340,7 +341,7 @@ def run_scenario(
         },
         channels=channels,
         n_cables=robot.n_cables,
-        background=n_records * (2 if log_analytic else 1) > _BACKGROUND_RECORDS,
+        background=_RECORDER_MODE,
     )
 
     task = robot.task

@@ -1,0 +1,425 @@
+"""Recording a run to an MCAP log, one message per control step.
+
+In the control loop :meth:`Recorder.record` only serialises the record (orjson) and appends it to
+a queue. A writer thread — the only thread that touches ``mcap.Writer`` or the pipe — takes the
+queue in batches and either writes the MCAP file itself while the calling thread waits
+(``background=False``), or writes it while the calling thread goes on (``"thread"``; zstd
+releases the interpreter lock, the rest of the MCAP writer does not), or forwards the records
+through a pipe to a separate writer process (``"process"``, or ``True``), which keeps the
+pure-Python MCAP writer off the stepping loop's interpreter lock altogether. All modes make
+byte-identical files.
+
+Keeping the MCAP writer off the thread that runs signal handlers is what makes :meth:`close`
+safe to call from a SIGINT handler: Python runs handlers in the main thread between bytecodes,
+and a handler that lands inside ``mcap.Writer`` and finalises the file would tear the chunk being
+built.
+"""
+
+from __future__ import annotations
+
+import atexit
+import fcntl
+import os
+import subprocess
+import sys
+import threading
+import time
+from collections import deque
+from collections.abc import Iterable, Mapping
+from importlib import metadata as importlib_metadata
+from pathlib import Path
+from types import TracebackType
+from typing import Any, Literal
+
+import orjson
+
+from cablesim.recording import sink as _sink
+from cablesim.recording.errors import RecordingError
+from cablesim.recording.schema import SCHEMA_NAME, record_schema, validate
+
+__all__ = [
+    "ANALYTIC_TOPIC",
+    "DEFAULT_BATCH",
+    "DEFAULT_CHUNK_SIZE",
+    "METADATA_NAME",
+    "STATE_TOPIC",
+    "Recorder",
+    "open_output",
+]
+
+STATE_TOPIC = "/cablesim/state"
+ANALYTIC_TOPIC = "/cablesim/analytic/state"
+METADATA_NAME = "cablesim"
+
+#: Uncompressed chunk size [bytes]. A record of a 4-cable robot is ~1 kB of JSON, so a chunk holds
+#: ~250 records: a killed process loses at most that many plus one batch, and zstd still gets
+#: most of its ratio (JSON numbers repeat their leading digits from step to step).
+DEFAULT_CHUNK_SIZE = 256 * 1024
+#: Records queued before the writer thread is woken: amortises the thread hand-off (tens of µs)
+#: over many records while keeping what a killed process loses small.
+DEFAULT_BATCH = 128
+#: In the background modes the calling thread waits once this many records are queued, so a
+#: writer that cannot keep up slows the loop instead of filling the memory.
+_MAX_QUEUED = 64 * DEFAULT_BATCH
+_BACKPRESSURE_SLEEP = 1e-4  # [s] poll period while the background writer catches up
+_PIPE_BLOCK = 1 << 17  # [bytes] frames gathered per write to the writer process
+_DUMPS_OPTIONS = orjson.OPT_SERIALIZE_NUMPY | orjson.OPT_SORT_KEYS
+_F_SETPIPE_SZ = 1031  # Linux fcntl: grow the pipe so the writer process absorbs bursts
+_PIPE_SIZE = 1 << 20
+_WRITER_PROCESS_TIMEOUT = 120.0  # [s] to finalise a file after close(); summaries are small
+
+Mode = Literal["thread", "process"]
+
+
+def _library() -> str:
+    try:
+        return f"cablesim/{importlib_metadata.version('cablesim')}"
+    except importlib_metadata.PackageNotFoundError:
+        return "cablesim"
+
+
+class Recorder:
+    """Writes one MCAP log (see :mod:`cablesim.recording` for the file's contract).
+
+    Args:
+        path: the .mcap file to create (replaced if it exists).
+        metadata: the ``cablesim`` metadata record: robot, timestep, integrator, control_period,
+            package versions, git revision, ... (strings only).
+        attachments: name -> (media type, bytes), for example ``{"scenario.toml":
+            ("application/toml", text), "model.xml": ("application/xml", xml)}``.
+        channels: topics that :meth:`record` may publish on.
+        n_cables: m; when given, the schema fixes the per-cable arrays to m entries.
+        background: ``False`` (the calling thread waits while each batch is written),
+            ``"thread"``, or ``"process"`` / ``True`` (see the module docstring).
+        chunk_size: uncompressed chunk size [bytes] (see :data:`DEFAULT_CHUNK_SIZE`).
+        make_dirs: create the output directory if it is missing.
+
+    Raises:
+        RecordingError: the file cannot be created (nothing is written then), or an argument is
+            malformed.
+
+    Use as a context manager or call :meth:`close`; ``close`` is idempotent and safe to call from
+    a signal handler. Records must come in non-decreasing time per channel.
+    """
+
+    def __init__(
+        self,
+        path: str | os.PathLike[str],
+        *,
+        metadata: Mapping[str, str],
+        attachments: Mapping[str, tuple[str, bytes]] | None = None,
+        channels: Iterable[str] = (STATE_TOPIC,),
+        n_cables: int | None = None,
+        background: bool | Mode = False,
+        chunk_size: int = DEFAULT_CHUNK_SIZE,
+        make_dirs: bool = False,
+    ) -> None:
+        self.path = Path(path)
+        topics = tuple(channels)
+        _check_arguments(metadata, attachments or {}, topics)
+        if background not in (False, True, "thread", "process"):
+            raise RecordingError(
+                f"background must be False, 'thread' or 'process', not {background!r}"
+            )
+        self.mode: Mode | None = "process" if background is True else (background or None)
+        # The calling thread and the writer thread share only atomic operations (deque append and
+        # popleft, attribute stores, C-level lock acquire/release): a signal handler that runs
+        # close() in the calling thread can never find a lock held that the writer needs.
+        self._queue: deque[tuple[int, int, bytes]] = deque()
+        self._wake = _locked()  # released to wake the writer thread
+        self._idle = _locked()  # released by the writer thread after each pass
+        self._closing = False  # no more records; the writer thread finishes the file
+        self._done = False  # the writer thread has ended
+        self._error: BaseException | None = None
+        self._reported = False
+        self._count = 0
+        self._process: subprocess.Popen[bytes] | None = None
+        self._pipe = -1
+        self._sink: _sink.McapSink | None = None
+
+        fd = open_output(self.path, make_dirs)
+        schema = record_schema(n_cables)
+        self._schema = schema
+        # mcap numbers schemas and channels from 1 in registration order
+        self._channel_ids = {topic: i for i, topic in enumerate(topics, start=1)}
+        self._last_ns = dict.fromkeys(self._channel_ids.values(), -1)
+        self._validated: set[int] = set()
+        calls: list[tuple[str, tuple[Any, ...]]] = [
+            *(("add_attachment", (n, mt, bytes(d))) for n, (mt, d) in (attachments or {}).items()),
+            ("add_metadata", (METADATA_NAME, dict(metadata))),
+            ("add_schema", (SCHEMA_NAME, orjson.dumps(schema, option=orjson.OPT_INDENT_2))),
+            *(("add_channel", (topic, 1)) for topic in topics),
+        ]
+        if self.mode == "process":
+            self._start_process(fd, chunk_size, calls)
+        else:
+            self._sink = _sink.McapSink(fd, chunk_size, _library())
+            for method, args in calls:
+                getattr(self._sink, method)(*args)
+        self._thread = threading.Thread(target=self._run, name=f"mcap writer {self.path.name}")
+        # daemon: an unclosed recorder must not hang interpreter exit; atexit closes it first
+        self._thread.daemon = True
+        self._thread.start()
+        atexit.register(self.close)
+
+    # -- control loop ---------------------------------------------------------------------------
+
+    def record(self, topic: str, t: float, fields: Mapping[str, Any]) -> None:
+        """Log one record on ``topic`` at simulation time ``t`` [s].
+
+        ``fields`` maps names to floats, strings or numpy arrays (float64 arrays keep every bit);
+        ``t`` is added as the field ``t``. log_time = publish_time = round(t·1e9) [ns].
+        """
+        if self._closing:
+            raise RecordingError(f"{self.path}: the recorder is closed")
+        channel_id = self._channel_ids.get(topic)
+        if channel_id is None:
+            raise RecordingError(
+                f"{self.path}: no channel {topic!r} (have {list(self._channel_ids)})"
+            )
+        if "t" in fields:
+            raise RecordingError("pass the time as the argument t, not as a field")
+        try:
+            log_time = round(t * 1e9)
+        except (ValueError, OverflowError):
+            raise RecordingError(f"{topic}: time must be finite, got {t}") from None
+        if log_time < self._last_ns[channel_id]:
+            raise RecordingError(
+                f"{topic}: time went back from {self._last_ns[channel_id] * 1e-9} s to {t} s"
+            )
+        payload = orjson.dumps({"t": t, **fields}, option=_DUMPS_OPTIONS)
+        if channel_id not in self._validated:
+            self._check_first(topic, payload)
+            self._validated.add(channel_id)
+        self._last_ns[channel_id] = log_time
+        # deque.append is atomic: a record is queued once or not at all, whatever interrupts
+        self._queue.append((channel_id, log_time, payload))
+        self._count += 1
+        if self._count % DEFAULT_BATCH == 0:
+            self._kick()
+
+    @property
+    def message_count(self) -> int:
+        """Records accepted so far."""
+        return self._count
+
+    @property
+    def closed(self) -> bool:
+        return self._closing
+
+    def close(self) -> None:
+        """Write everything queued, then the summary and indexes; idempotent.
+
+        Raises:
+            RecordingError: writing failed (the file keeps what had been written).
+        """
+        self._closing = True
+        _release(self._wake)
+        self._thread.join()
+        atexit.unregister(self.close)
+        self._raise_error()
+
+    def __enter__(self) -> Recorder:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close()
+
+    # -- internals ------------------------------------------------------------------------------
+
+    def _check_first(self, topic: str, payload: bytes) -> None:
+        # Validating every record would cost ~20 µs each; the first one catches a wrong layout.
+        errors = validate(orjson.loads(payload), self._schema)
+        if errors:
+            raise RecordingError(f"{topic}: record does not match the schema: {'; '.join(errors)}")
+
+    def _raise_error(self) -> None:
+        if self._error is not None and not self._reported:
+            self._reported = True
+            if isinstance(self._error, RecordingError):
+                raise self._error
+            raise RecordingError(f"{self.path}: writing failed: {self._error!r}") from self._error
+
+    def _kick(self) -> None:
+        """Wake the writer; wait for it in the foreground, or when too much is queued."""
+        if self._done:
+            self._raise_error()
+            return
+        if self.mode is None:
+            self._idle.acquire(blocking=False)  # forget a pass that ended before this batch
+            _release(self._wake)
+            self._idle.acquire()
+        else:
+            _release(self._wake)
+            while len(self._queue) > _MAX_QUEUED and not self._done:
+                time.sleep(_BACKPRESSURE_SLEEP)
+        if self._done:
+            self._raise_error()
+
+    def _run(self) -> None:
+        """The writer thread: write queued records until closed, then finish the file."""
+        try:
+            while True:
+                self._wake.acquire()
+                self._write_queued()
+                if self._closing and not self._queue:
+                    break
+                _release(self._idle)
+            self._finish()
+        except BaseException as err:
+            self._error = err
+            self._queue.clear()
+            self._abandon()
+        finally:
+            self._done = True
+            self._closing = True
+            _release(self._idle)
+
+    def _write_queued(self) -> None:
+        queue = self._queue
+        if self._sink is not None:
+            add = self._sink.add_message
+            while queue:
+                add(*queue.popleft())
+            return
+        frames = bytearray()
+        pack = _sink.MESSAGE_FRAME.pack
+        while queue:
+            channel_id, log_time, payload = queue.popleft()
+            frames += pack(_sink.KIND_MESSAGE, len(payload) + 10, channel_id, log_time)
+            frames += payload
+            if len(frames) >= _PIPE_BLOCK:
+                self._send(frames)
+                frames = bytearray()
+        self._send(frames)
+
+    def _finish(self) -> None:
+        if self._sink is not None:
+            self._sink.finish()
+            return
+        self._send(_sink.call_frame("finish"))
+        self._stop_process()
+
+    def _abandon(self) -> None:
+        """After a failure: release the file or the writer process without raising again."""
+        try:
+            if self._sink is not None:
+                self._sink.finish()
+            elif self._process is not None:
+                self._process.kill()
+                self._process.wait()
+        except Exception:
+            pass
+
+    def _start_process(
+        self, fd: int, chunk_size: int, calls: list[tuple[str, tuple[Any, ...]]]
+    ) -> None:
+        try:
+            self._process = subprocess.Popen(
+                [sys.executable, _sink.__file__, str(fd)],
+                stdin=subprocess.PIPE,
+                stderr=subprocess.PIPE,
+                pass_fds=(fd,),
+                # out of the terminal's process group: Ctrl-C goes to the recording process,
+                # whose handler closes the log; the writer process then finishes it
+                start_new_session=True,
+            )
+        finally:
+            os.close(fd)  # the writer process holds its own copy
+        assert self._process.stdin is not None
+        self._pipe = self._process.stdin.fileno()
+        try:
+            fcntl.fcntl(self._pipe, _F_SETPIPE_SZ, _PIPE_SIZE)
+        except OSError:
+            pass  # the default 64 KiB pipe works, it only blocks sooner
+        self._send(
+            _sink.call_frame("open", chunk_size, _library())
+            + b"".join(_sink.call_frame(method, *args) for method, args in calls)
+        )
+
+    def _send(self, data: bytes | bytearray) -> None:
+        view = memoryview(data)
+        try:
+            while view:
+                view = view[os.write(self._pipe, view) :]
+        except BrokenPipeError:
+            self._stop_process()  # raises with the writer process's own error message if any
+            raise RecordingError(f"{self.path}: the writer process has gone") from None
+
+    def _stop_process(self) -> None:
+        process = self._process
+        if process is None:
+            return
+        self._process = None
+        assert process.stdin is not None and process.stderr is not None
+        try:
+            process.stdin.close()
+        except BrokenPipeError:
+            pass
+        try:
+            rc = process.wait(timeout=_WRITER_PROCESS_TIMEOUT)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait()
+            raise RecordingError(f"{self.path}: the writer process did not finish") from None
+        stderr = process.stderr.read().decode(errors="replace").strip()
+        process.stderr.close()
+        if rc != 0:
+            raise RecordingError(f"{self.path}: the writer process failed (exit {rc}): {stderr}")
+
+
+def _locked() -> threading.Lock:
+    lock = threading.Lock()
+    lock.acquire()
+    return lock
+
+
+def _release(lock: threading.Lock) -> None:
+    """Release a lock used as a binary semaphore (a second release is a no-op)."""
+    try:
+        lock.release()
+    except RuntimeError:
+        pass
+
+
+def _check_arguments(
+    metadata: Mapping[str, str],
+    attachments: Mapping[str, tuple[str, bytes]],
+    topics: tuple[str, ...],
+) -> None:
+    bad = [k for k, v in metadata.items() if not (isinstance(k, str) and isinstance(v, str))]
+    if bad:
+        raise RecordingError(f"metadata must map str to str; bad entries: {bad}")
+    for name, value in attachments.items():
+        if not (
+            isinstance(value, tuple)
+            and len(value) == 2
+            and isinstance(value[0], str)
+            and isinstance(value[1], (bytes, bytearray))
+        ):
+            raise RecordingError(f"attachment {name!r} must be (media type, bytes)")
+    if not topics or len(set(topics)) != len(topics):
+        raise RecordingError(f"channels must be distinct topics, got {topics}")
+
+
+def open_output(path: Path, make_dirs: bool = False) -> int:
+    """Open ``path`` for writing; every failure is a RecordingError raised before any byte."""
+    directory = path.parent
+    if make_dirs:
+        try:
+            directory.mkdir(parents=True, exist_ok=True)
+        except OSError as err:
+            raise RecordingError(f"cannot write {path}: {err.strerror}") from err
+    if not directory.is_dir():
+        raise RecordingError(f"cannot write {path}: directory {directory} does not exist")
+    if path.is_dir():
+        raise RecordingError(f"cannot write {path}: it is a directory")
+    try:
+        return os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
+    except OSError as err:
+        raise RecordingError(f"cannot write {path}: {err.strerror}") from err
