@@ -389,7 +389,11 @@ class Robot:
         )
 
     def to_xml(self) -> str:
-        """The MJCF as run (overrides applied); ``MjModel.from_xml_string`` loads it alone."""
+        """The MJCF as run (overrides applied); ``MjModel.from_xml_string`` loads it alone.
+
+        MuJoCo's XML writer keeps 6 significant digits (a gear of −1/r = −111.1111 comes back as
+        −111.111); rebuild a physics from :attr:`model` itself where exactness matters.
+        """
         return str(self.spec.to_xml())
 
     # ------------------------------------------------------------------ state handling

@@ -1,0 +1,7 @@
+"""``python -m cablesim.workspace``: the ``cablesim workspace`` command."""
+
+import sys
+
+from cablesim.workspace.cli import main
+
+sys.exit(main())
