@@ -232,6 +232,7 @@ class Robot:
         self.name = name
         self.spec = spec
         self.source = source
+        self.overrides = Overrides()
         self.model: mujoco.MjModel = spec.compile()
         self.data = mujoco.MjData(self.model)
         model = self.model
@@ -380,20 +381,29 @@ class Robot:
         name = path.stem if path.stem not in ("scene",) else path.parent.name
         if path.stem.startswith("scene_"):
             name = f"{path.parent.name}_{path.stem[len('scene_') :]}"
-        return cls(
+        robot = cls(
             spec,
             name=name,
             cable_inertia=overrides.cable_inertia,
             cable_weight=overrides.cable_weight,
             source=path,
         )
+        robot.overrides = overrides
+        return robot
 
     def to_xml(self) -> str:
         """The MJCF as run (overrides applied); ``MjModel.from_xml_string`` loads it alone.
 
-        MuJoCo's XML writer keeps 6 significant digits (a gear of −1/r = −111.1111 comes back as
-        −111.111); rebuild a physics from :attr:`model` itself where exactness matters.
+        For a robot loaded from a file the text is the source with its includes inlined and the
+        overrides written in at full precision, so it compiles to the same numbers as :attr:`model`
+        (MuJoCo's own XML writer, used otherwise, keeps 6 significant digits).
         """
+        if self.source is not None:
+            from cablesim.mjcf_text import model_xml
+
+            return model_xml(
+                self.source, self.overrides, self.drive, self.n_cables, self.winch_radius
+            )
         return str(self.spec.to_xml())
 
     # ------------------------------------------------------------------ state handling

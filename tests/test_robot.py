@@ -189,3 +189,45 @@ def test_robot_reproduces_cable_inertia_model() -> None:
     mujoco.mju_subQuat(q_err, s.orientation, ref.y[3:7])
     assert np.linalg.norm(q_err) <= ROBOT_INERTIA_TOL
     np.testing.assert_allclose(s.linear_velocity, ref.y[7:10], atol=1e-6)
+
+
+OVERRIDE_SETS = {
+    "planar_elastic": {"cable_stiffness": 123.456789, "gravity": False, "winch_inertia": 41.0},
+    "cddr_scara": {"payload_mass": 17.3, "winch_damping": 0.0123, "timestep": 7e-4},
+    "cddr_scara_slack": {"winch_inertia": 9e-4, "integrator": "Euler"},
+    "kntu_cdrpm": {"tension_max": 777.7, "payload_mass": 5.5, "gravity": False},
+}
+
+
+@pytest.mark.parametrize("name", sorted(OVERRIDE_SETS))
+def test_model_xml_compiles_to_the_model_that_ran(name: str) -> None:
+    """The MJCF as run (the MCAP's model.xml) rebuilds the exact model: same numbers, not the
+    6 significant digits of MuJoCo's XML writer."""
+    robot = Robot.load(name, OVERRIDE_SETS[name])
+    rebuilt = mujoco.MjModel.from_xml_string(robot.to_xml())
+    for field in (
+        "actuator_gear",
+        "actuator_ctrlrange",
+        "body_inertia",
+        "dof_armature",
+        "dof_damping",
+        "tendon_stiffness",
+        "tendon_lengthspring",
+        "tendon_armature",
+        "tendon_damping",
+        "site_pos",
+        "key_qpos",
+        "key_ctrl",
+        "numeric_data",
+    ):
+        np.testing.assert_array_equal(getattr(rebuilt, field), getattr(robot.model, field), field)
+    # the cable-inertia model writes the carriers' masses at run time: compare the other bodies
+    bodies = [
+        b
+        for b in range(robot.model.nbody)
+        if not robot.model.body(b).name.startswith("cable_mass_")
+    ]
+    np.testing.assert_array_equal(rebuilt.body_mass[bodies], robot.model.body_mass[bodies])
+    np.testing.assert_array_equal(rebuilt.opt.gravity, robot.model.opt.gravity)
+    assert rebuilt.opt.timestep == robot.model.opt.timestep
+    assert rebuilt.opt.integrator == robot.model.opt.integrator
