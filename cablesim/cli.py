@@ -1,6 +1,6 @@
 """The ``cablesim`` command line.
 
-    cablesim run FILE.toml [--out DIR] [--quiet] [--duration S] [--compare]
+    cablesim run FILE.toml [--out DIR] [--quiet] [--duration S] [--compare] [--video [PATH]]
     cablesim info FILE.mcap
     cablesim recover FILE.mcap [-o OUT]
     cablesim robots
@@ -71,12 +71,20 @@ def _cmd_run(args: argparse.Namespace) -> int:
         _error(str(err))
         return EXIT_BAD_INPUT
 
+    if args.video is not None or scenario.file.render.enabled:
+        # EGL must be chosen before MuJoCo is first imported
+        from cablesim.rendering.backend import configure_gl
+
+        configure_gl()
+
     from cablesim.control.registry import ControllerUnavailable
     from cablesim.recording.errors import RecordingError
     from cablesim.runner import OutputNotWritable, run_scenario
 
     try:
-        result = run_scenario(scenario, args.out, quiet=args.quiet, compare=args.compare)
+        result = run_scenario(
+            scenario, args.out, quiet=args.quiet, compare=args.compare, video=args.video
+        )
     except ScenarioError as err:
         _error(str(err))
         return EXIT_BAD_INPUT
@@ -165,6 +173,14 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
     )
     run.add_argument(
         "--compare", action="store_true", help="also run the analytic plant and report deviations"
+    )
+    run.add_argument(
+        "--video",
+        nargs="?",
+        const=True,
+        default=None,
+        metavar="PATH",
+        help="render an H.264 video while running (default PATH: the log's name with .mp4)",
     )
     run.set_defaults(func=_cmd_run)
 

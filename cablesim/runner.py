@@ -276,6 +276,7 @@ def run_scenario(
     duration: float | None = None,
     compare: bool = False,
     progress: Callable[[int, int], None] | None = None,
+    video: str | os.PathLike[str] | bool | None = None,
 ) -> RunResult:
     """Run ``scenario`` and log it to ``out_dir/<scenario stem>.mcap``.
 
@@ -286,6 +287,8 @@ def run_scenario(
         duration: run this long [s] instead (a positive multiple of the control period).
         compare: also run the analytic plant under the same controller (as ``[compare] enabled``).
         progress: called as ``progress(periods_done, periods_total)`` during the run.
+        video: render an H.264 video while running: a path, or ``True`` for ``<log>.mp4``
+            (as ``[render] enabled``; size, fps and camera from ``[render]``).
 
     Returns:
         the outcome; divergence and signals are outcomes, not exceptions.
@@ -344,6 +347,25 @@ def run_scenario(
         background=_RECORDER_MODE,
     )
 
+    recorder_video = None
+    render = scenario.file.render
+    if video or (video is None and render.enabled):
+        from cablesim.rendering import VideoRecorder
+
+        video_path = path.with_suffix(".mp4") if video in (None, True) else Path(video)
+        tension = dict(scenario.controller_config.get("tension") or {})
+        bounds = (tension.get("t_min"), tension.get("t_max"))
+        recorder_video = VideoRecorder(
+            robot,
+            video_path,
+            camera=render.camera or "iso",
+            width=render.width,
+            height=render.height,
+            fps=render.fps,
+            duration=scenario.n_periods * scenario.period,
+            tension_range=bounds if None not in bounds else None,
+        )
+
     task = robot.task
     z0 = float(state.position[2])
     winch = robot.drive != "force"
@@ -391,6 +413,8 @@ def run_scenario(
                     break
                 t = k * period
                 ref, ref_pos = _reference(trajectory, t, task, z0)
+                if recorder_video is not None:
+                    recorder_video.capture(t, tensions=state.tension, reference_position=ref_pos)
                 if deviation is not None and state_a is not None:
                     _accumulate(deviation, state, state_a)
                 if k == n:  # the final state, under the last command still held
@@ -445,6 +469,7 @@ def run_scenario(
         message = f"step {k} (t = {k * period:.6g} s): {type(err).__name__}: {err}"
     finally:
         recorder.close()
+        video_file = recorder_video.close().path if recorder_video is not None else None
         if bar is not None:
             bar.close()
     wall = time.perf_counter() - wall0
@@ -468,6 +493,8 @@ def run_scenario(
         "records": recorder.message_count,
         "path": str(path),
     }
+    if video_file is not None:
+        summary["video"] = str(video_file)
     exit_code = EXIT_DONE
     if status == "interrupted" and stop.signum is not None:
         exit_code = 128 + stop.signum
@@ -638,6 +665,7 @@ def _print_summary(result: RunResult) -> None:
         for key, value in comparison.items():
             row(f"analytic deviation: {key}", value, ".3e")
     row("log", s["path"])
+    row("video", s.get("video"))
     console = Console()
     console.print(table)
     if result.message:

@@ -1235,8 +1235,15 @@ def _check_semantics(
 
     # ---- render, compare
     cam = top.render.camera
-    if cam is not None and cam not in facts.cameras:
-        issues.add(("render", "camera"), f"no camera {cam!r}; the model has {list(facts.cameras)}")
+    presets = ("front", "top", "iso", "track")  # the renderer synthesises those a model lacks
+    if cam is not None and cam not in facts.cameras and cam not in presets:
+        issues.add(
+            ("render", "camera"),
+            f"no camera {cam!r}; the model has {list(facts.cameras)}, presets {list(presets)}",
+        )
+    for key in ("width", "height"):
+        if getattr(top.render, key) % 2:
+            issues.add(("render", key), "must be even (H.264 with 4:2:0 chroma)")
     if top.compare.tolerances and drive == "force":
         for key in ("motor_angle", "motor_velocity"):
             if key in top.compare.tolerances:

@@ -501,3 +501,37 @@ def test_optional_commands_plug_in(tmp_path: Path, monkeypatch: pytest.MonkeyPat
     assert "bench" in help_text and "sweep" in help_text and "workspace" not in help_text
     assert cli_module.main(["bench", "--repeat", "3"]) == 7
     assert cli_module.main(["sweep"]) == 2  # present but without an entry point
+
+
+def test_run_with_video_writes_a_decodable_mp4(tmp_path: Path) -> None:
+    """`cablesim run --video`: the video is rendered live from the simulation (EGL), frame count =
+    duration x fps."""
+    import av
+
+    scenario = SCENARIOS / "trevisani2006_line.toml"
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "cablesim.cli",
+            "run",
+            str(scenario),
+            "--out",
+            str(tmp_path),
+            "--quiet",
+            "--duration",
+            "0.5",
+            "--video",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stderr
+    video = tmp_path / "trevisani2006_line.mp4"
+    with av.open(str(video)) as container:
+        stream = container.streams.video[0]
+        fps = float(stream.average_rate)
+        frames = sum(1 for _ in container.decode(stream))
+    assert frames == round(0.5 * fps)
