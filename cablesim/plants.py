@@ -1,8 +1,8 @@
 """The analytic twin of a MuJoCo robot: the paper's equations with the robot's parameters.
 
-``analytic_plant(robot)`` returns an :class:`~cablesim.analytic.AnalyticModel` whose parameters follow
-the robot's overrides and whose state is the robot's current state; ``model_params(robot)`` returns
-just the parameters (controllers use them as their model of the robot).
+``analytic_plant(robot)`` returns an :class:`~cablesim.analytic.AnalyticModel` whose parameters
+follow the robot's overrides and whose state is the robot's current state; ``model_params(robot)``
+returns just the parameters (controllers use them as their model of the robot).
 """
 
 from __future__ import annotations

@@ -27,7 +27,7 @@ from dataclasses import dataclass, field, replace
 from importlib import metadata as importlib_metadata
 from pathlib import Path
 from types import FrameType
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Literal
 
 from cablesim.exceptions import CablesimError, SimulationDiverged
 from cablesim.scenario import (
@@ -58,7 +58,7 @@ EXIT_FAILED = 1
 #: the MCAP writer's mode: "thread" keeps the stepping loop free of compression and I/O (measured on
 #: 2 cores: 3.5 µs per record in the loop against 9 µs in the foreground; a writer process cost
 #: more there because both cores were busy). All modes write the same bytes.
-_RECORDER_MODE = "thread"
+_RECORDER_MODE: Literal["thread"] = "thread"
 #: progress bar updates per run (each costs a little; the loop itself is ~10-50 µs per period)
 _PROGRESS_UPDATES = 200
 _VERSIONED_PACKAGES = ("cablesim", "mujoco", "numpy", "scipy", "qpsolvers", "daqp")
@@ -352,9 +352,12 @@ def run_scenario(
     if video or (video is None and render.enabled):
         from cablesim.rendering import VideoRecorder
 
-        video_path = path.with_suffix(".mp4") if video in (None, True) else Path(video)
+        video_path = (
+            path.with_suffix(".mp4") if video is None or isinstance(video, bool) else Path(video)
+        )
         tension = dict(scenario.controller_config.get("tension") or {})
-        bounds = (tension.get("t_min"), tension.get("t_max"))
+        lo, hi = tension.get("t_min"), tension.get("t_max")
+        bounds = (float(lo), float(hi)) if lo is not None and hi is not None else None
         recorder_video = VideoRecorder(
             robot,
             video_path,
@@ -363,7 +366,7 @@ def run_scenario(
             height=render.height,
             fps=render.fps,
             duration=scenario.n_periods * scenario.period,
-            tension_range=bounds if None not in bounds else None,
+            tension_range=bounds,
         )
 
     task = robot.task

@@ -22,7 +22,8 @@ def _empty() -> np.ndarray:
 class RobotState:
     """State of a cable robot at time ``t``.
 
-    Planar robots fill z = 0 and rotate about z; translational robots carry the identity orientation.
+    Planar robots fill z = 0 and rotate about z; translational robots carry the identity
+    orientation.
     """
 
     t: float

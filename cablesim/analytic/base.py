@@ -54,7 +54,11 @@ class AnalyticModel(ABC):
         """Called after each :meth:`advance` (for example to renormalise a quaternion)."""
 
     def advance(
-        self, u: Sequence[float] | np.ndarray, duration: float, rtol: float = RTOL, atol: float = ATOL
+        self,
+        u: Sequence[float] | np.ndarray,
+        duration: float,
+        rtol: float = RTOL,
+        atol: float = ATOL,
     ) -> None:
         """Integrate ``duration`` [s] with the input ``u`` held constant (zero-order hold)."""
         u = np.asarray(u, dtype=float)
@@ -69,13 +73,15 @@ class AnalyticModel(ABC):
         if not sol.success:
             from cablesim.exceptions import SimulationDiverged
 
-            raise SimulationDiverged(f"analytic model integration failed at t={self.t}: {sol.message}")
+            raise SimulationDiverged(
+                f"analytic model integration failed at t={self.t}: {sol.message}"
+            )
         self.t = float(sol.t[-1])
         self.y = sol.y[:, -1].copy()
         self.post_step()
 
     def simulate(self, inputs: np.ndarray, dt: float) -> list[RobotState]:
-        """Apply ``inputs[k]`` (shape (N, m)) on [k·dt, (k+1)·dt); return the N+1 states, first to last."""
+        """Apply ``inputs[k]`` (shape (N, m)) on [k·dt, (k+1)·dt); return the N+1 states."""
         states = [self.state()]
         for u in np.asarray(inputs, dtype=float):
             self.advance(u, dt)

@@ -1,6 +1,6 @@
 """Controllers and the positive-tension distribution they share."""
 
-from cablesim.control.controller import ControlOutput, Controller
+from cablesim.control.controller import Controller, ControlOutput
 from cablesim.control.tension_distribution import (
     closed_form_tensions,
     least_violation_tensions,

@@ -1,8 +1,8 @@
 """The controller interface: (time, robot state, reference) → motor commands.
 
-Every controller in :mod:`cablesim.control` derives from :class:`Controller`. It reads the plant only
-through a :class:`~cablesim.state.RobotState`, so the same controller drives the MuJoCo robot and the
-analytic models; model terms it needs come from its own (analytic) model of the robot.
+Every controller in :mod:`cablesim.control` derives from :class:`Controller`. It reads the plant
+only through a :class:`~cablesim.state.RobotState`, so the same controller drives the MuJoCo robot
+and the analytic models; model terms it needs come from its own (analytic) model of the robot.
 """
 
 from __future__ import annotations

@@ -77,11 +77,11 @@ _DAQP_STATUS = {
 }
 
 
-
 # A least-violation residual this far below RESIDUAL_TOL means the wrench is plainly reachable, so a
 # backend that found nothing failed; between this and RESIDUAL_TOL the wrench sits on the edge of
 # the feasible set, where active-set and interior-point solvers may legitimately disagree.
 _CLEARLY_REACHABLE = 1e-3 * RESIDUAL_TOL
+
 
 def pseudo_inverse_tensions(W: np.ndarray, w: np.ndarray) -> np.ndarray:
     """Minimum-norm tensions t = W⁺ w [N], shape (m,) (paper 002), with no bounds at all.
