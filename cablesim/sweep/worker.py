@@ -1,0 +1,117 @@
+"""One sweep case on a worker (a local process or a Dask worker): plain data in, plain data out.
+
+:class:`CaseTask` carries the case's scenario as TOML text, not as a parsed object, so it pickles
+small and means the same on any machine that has cablesim installed; the worker validates it again
+and runs it with :func:`cablesim.runner.run_scenario`. Nothing a case does is fatal to the sweep:
+an exception becomes a :class:`CaseOutcome` with status ``"error"``.
+
+This module imports neither MuJoCo nor numpy at import time, so a spawned worker can set its
+thread environment first (:func:`init_worker`).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import tempfile
+import time
+import traceback
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+__all__ = ["STATUS_ERROR", "CaseOutcome", "CaseTask", "init_worker", "run_case"]
+
+#: status of a case that raised instead of running to an outcome (or whose worker was lost)
+STATUS_ERROR = "error"
+#: one thread per linear-algebra library in each worker: the matrices of a cable robot are tiny
+#: (m × 6) and the sweep's parallelism is across cases, so more threads only oversubscribe cores
+_THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+@dataclass(frozen=True)
+class CaseTask:
+    """What a worker needs to run one case."""
+
+    case_id: str
+    text: str
+    """the case's scenario (TOML); its ``recording.path`` is ``<case_id>.mcap``"""
+    base_path: str
+    """the base scenario file: relative robot paths resolve against its folder"""
+    out_dir: str | None
+    """folder to write the MCAP into; ``None``: write it to a temporary folder and return it
+    in :attr:`CaseOutcome.log` (workers without a shared file system)"""
+    compare: bool = False
+
+
+@dataclass
+class CaseOutcome:
+    """What a case did."""
+
+    case_id: str
+    status: str
+    """the run's status (``completed``, ``diverged``, ``failed``, ``interrupted``) or ``error``"""
+    exit_code: int
+    message: str = ""
+    summary: dict[str, Any] = field(default_factory=dict)
+    """the run's summary (:attr:`cablesim.runner.RunResult.summary`)"""
+    case_time_s: float = 0.0
+    """[s] wall time of the whole case on the worker: validation, model build, run, log"""
+    log: bytes | None = field(default=None, repr=False)
+    """the MCAP file, when the task asked for it back"""
+
+
+def init_worker() -> None:
+    """Process-pool initialiser: one BLAS/OpenMP thread per worker unless set already, and
+    SIGINT ignored between cases (the run installs its own handler, so Ctrl-C interrupts a
+    running case cleanly but never kills an idle worker and breaks the pool)."""
+    for name in _THREAD_VARIABLES:
+        os.environ.setdefault(name, "1")
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def run_case(task: CaseTask) -> CaseOutcome:
+    """Validate and run ``task``'s scenario, quietly; never raises for a case's own failure."""
+    t0 = time.perf_counter()
+    scratch = tempfile.mkdtemp(prefix="cablesim-case-") if task.out_dir is None else None
+    out_dir = scratch if scratch is not None else str(task.out_dir)
+    try:
+        from cablesim.runner import run_scenario
+        from cablesim.scenario import parse_scenario
+
+        scenario = parse_scenario(task.text, path=task.base_path, display=f"case {task.case_id}")
+        result = run_scenario(scenario, out_dir, quiet=True, compare=task.compare)
+        log = Path(result.path).read_bytes() if scratch is not None else None
+        return CaseOutcome(
+            task.case_id,
+            result.status,
+            result.exit_code,
+            result.message,
+            _plain(result.summary),
+            time.perf_counter() - t0,
+            log,
+        )
+    except Exception as err:  # a case's failure is its outcome, not the sweep's
+        message = f"{type(err).__name__}: {err}".strip()
+        frame = traceback.extract_tb(err.__traceback__)[-1:]
+        if frame:
+            message += f" ({Path(frame[0].filename).name}:{frame[0].lineno})"
+        return CaseOutcome(task.case_id, STATUS_ERROR, 1, message, {}, time.perf_counter() - t0)
+    finally:
+        if scratch is not None:
+            shutil.rmtree(scratch, ignore_errors=True)
+
+
+def _plain(value: Any) -> Any:
+    """The summary as builtins only (numpy scalars become floats), so it pickles anywhere."""
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, (str, bool, int, float)) or value is None:
+        return value
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        return str(value)
