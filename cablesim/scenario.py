@@ -348,7 +348,11 @@ def _finite(value: float, what: str = "value") -> float:
 def _as_float(value: Any) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ValueError(f"expected a number, got {_describe(value)}")
-    return _finite(float(value))
+    try:
+        number = float(value)
+    except OverflowError:
+        raise ValueError("integer out of range (TOML integers are 64-bit)") from None
+    return _finite(number)
 
 
 def _describe(value: Any) -> str:
@@ -818,6 +822,8 @@ def _multiple(value: float, unit: float) -> int | None:
     if not (value > 0 and unit > 0):
         return None
     ratio = value / unit
+    if not math.isfinite(ratio):
+        return None
     n = round(ratio)
     if n < 1 or abs(ratio - n) > PERIOD_TOLERANCE * ratio:
         return None
@@ -894,6 +900,19 @@ def _model_in(annotation: Any) -> Any:
     return None
 
 
+_INT64 = 2**63  # TOML integers are 64-bit; tomllib reads any size, and float() of 10**400 fails
+
+
+def _oversized_int_paths(value: Any, path: Path_) -> list[Path_]:
+    if isinstance(value, int) and not isinstance(value, bool) and not -_INT64 <= value < _INT64:
+        return [path]
+    if isinstance(value, Mapping):
+        return [p for k, v in value.items() for p in _oversized_int_paths(v, (*path, k))]
+    if isinstance(value, list):
+        return [p for k, v in enumerate(value) for p in _oversized_int_paths(v, (*path, k))]
+    return []
+
+
 def _nonfinite_paths(value: Any, path: Path_) -> list[Path_]:
     if isinstance(value, float) and not math.isfinite(value):
         return [path]
@@ -955,7 +974,11 @@ def parse_scenario(
 
     for bad in _nonfinite_paths(raw, ()):
         issues.add(bad, "must be finite (nan and inf are out of range)")
-    bad_paths = {format_path(p) for p in _nonfinite_paths(raw, ())}
+    for bad in _oversized_int_paths(raw, ()):
+        issues.add(bad, "integer out of range (TOML integers are 64-bit)")
+    bad_paths = {
+        format_path(p) for p in (*_nonfinite_paths(raw, ()), *_oversized_int_paths(raw, ()))
+    }
 
     try:
         top = ScenarioFile.model_validate(raw)
