@@ -1,0 +1,638 @@
+"""Simulation speed against the physical floor: bare ``mj_step`` vs the ``cablesim run`` step.
+
+    python tools/bench.py [--quick] [--json PATH] [--markdown PATH] [--scenario NAME ...]
+                          [--profile] [--no-extras]
+
+For each seed scenario in ``scenarios/``:
+
+* **floor**: MuJoCo alone on the scenario's own model (the robot with its overrides, integrator
+  and timestep), the command held at the controller's first output, measured both as
+  ``mujoco.mj_step(m, d, nstep=N)`` (the loop in C) and as a Python loop of ``mj_step`` calls;
+* **run**: :func:`cablesim.runner.run_scenario` (state, reference, controller with its tension
+  distribution, zero-order-hold stepping, MCAP recording) for two durations; the start-up (model
+  compilation, log header, git revision) cancels in (T₂ − T₁)/(steps₂ − steps₁). Measured as the
+  file says (``as file``: with the analytic comparison where ``[compare] enabled``) and with
+  MuJoCo alone (``mujoco only``);
+* **ratio**: run µs per physics step over the floor's µs per physics step (goal ≤ 2).
+
+Also: the tension distribution per solver on the 4×2, 4×3 and 8×6 reference problems
+(``tools/bench_tension.py``), the MCAP recording overhead (``tools/bench_recording.py``), and the
+video, sweep and workspace figures of ``tools/bench_render.py``, ``tools/bench_sweep.py`` and
+``tools/bench_workspace.py`` where those tools exist (each is run with ``--json``; "n/a" if
+absent). ``--profile`` times each stage of the control loop (robot.state, the reference,
+controller.compute and the tension solve inside it, robot.step, the record, the analytic plant)
+on one scenario per robot.
+
+Every time is the best of several repeats: the machine is shared, and the minimum is the
+figure least disturbed by other load.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import cProfile
+import importlib.util
+import json
+import platform
+import pstats
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass, replace
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from cablesim.control.registry import build_controller
+from cablesim.recording.recorder import STATE_TOPIC, Recorder
+from cablesim.recording.schema import state_record
+from cablesim.robot import Robot
+from cablesim.runner import run_scenario
+from cablesim.scenario import CompareSection, Scenario, load_scenario
+from cablesim.trajectories import trajectory_from_dict
+
+REPO = Path(__file__).resolve().parents[1]
+TOOLS = REPO / "tools"
+SCENARIOS = REPO / "scenarios"
+#: the seed papers' scenarios (kntu_* is every KNTU CDRPM file)
+SEED_SCENARIOS = (
+    "khosravi2011_setpoint",
+    "trevisani2006_step",
+    "trevisani2006_line",
+    "trevisani2006_circle",
+)
+#: one scenario per robot for the stage profile
+PROFILE_SCENARIOS = ("khosravi2011_setpoint", "trevisani2006_line", "kntu_lspb_qp")
+#: the ratio the full step should stay within, against the bare physics step
+RATIO_GOAL = 2.0
+
+
+@dataclass(frozen=True)
+class Sizes:
+    """How much each measurement runs."""
+
+    floor_steps: int
+    """physics steps per floor measurement"""
+    run_short: int
+    """control periods of the short run (T₁)"""
+    run_extra: int
+    """extra control periods of the long run (T₂ − T₁)"""
+    repeats: int
+    profile_periods: int
+    tension_problems: int
+    tension_rounds: int
+    recording_steps: int
+
+
+FULL = Sizes(5000, 100, 1500, 3, 1000, 200, 3, 20000)
+QUICK = Sizes(1000, 50, 250, 2, 200, 40, 1, 3000)
+
+
+# ------------------------------------------------------------------------------ scenario setup
+def _scenario_files(names: list[str] | None) -> list[Path]:
+    if names:
+        return [SCENARIOS / (n if n.endswith(".toml") else f"{n}.toml") for n in names]
+    files = [SCENARIOS / f"{n}.toml" for n in SEED_SCENARIOS]
+    return [f for f in files if f.is_file()] + sorted(SCENARIOS.glob("kntu_*.toml"))
+
+
+def _without_compare(scenario: Scenario) -> Scenario:
+    return replace(scenario, file=scenario.file.model_copy(update={"compare": CompareSection()}))
+
+
+def _prepared(scenario: Scenario) -> tuple[Robot, Any, Any]:
+    """The scenario's robot in its initial state, its trajectory and its controller, built as
+    :func:`cablesim.runner.run_scenario` builds them."""
+    # the runner's own helpers: the measurement must follow the runner if it changes
+    from cablesim.runner import _hold_at, _make_controller, _set_initial_state
+
+    robot = Robot.load(
+        scenario.robot_name if scenario.path is not None else str(scenario.robot_path),
+        scenario.overrides,
+    )
+    _set_initial_state(robot, scenario)
+    state = robot.state()
+    trajectory = (
+        trajectory_from_dict(scenario.file.trajectory)
+        if scenario.file.trajectory is not None
+        else _hold_at(state, robot.task)
+    )
+    controller = _make_controller(build_controller, scenario, robot)
+    controller.reset(state)
+    return robot, trajectory, controller
+
+
+# ------------------------------------------------------------------------------------ floor
+def floor(scenario: Scenario, sizes: Sizes) -> dict[str, float]:
+    """µs per bare ``mj_step`` on the scenario's model, the command held at the controller's
+    first output (so that the platform moves as in the run, not in free fall)."""
+    from cablesim.runner import _reference
+
+    robot, trajectory, controller = _prepared(scenario)
+    state = robot.state()
+    ref, _ = _reference(trajectory, 0.0, robot.task, float(state.position[2]))
+    robot.set_command(np.asarray(controller.compute(0.0, state, ref).command, dtype=float))
+    model, start = robot.model, copy.copy(robot.data)
+    n = sizes.floor_steps
+    c_loop, py_loop = np.inf, np.inf
+    for _ in range(sizes.repeats):
+        data = copy.copy(start)
+        t0 = time.perf_counter()
+        mujoco.mj_step(model, data, nstep=n)
+        c_loop = min(c_loop, time.perf_counter() - t0)
+        data = copy.copy(start)
+        step = mujoco.mj_step
+        t0 = time.perf_counter()
+        for _ in range(n):
+            step(model, data)
+        py_loop = min(py_loop, time.perf_counter() - t0)
+    return {"mj_step_nstep_us": 1e6 * c_loop / n, "mj_step_python_us": 1e6 * py_loop / n}
+
+
+# -------------------------------------------------------------------------------------- run
+def run_step(scenario: Scenario, sizes: Sizes, folder: Path) -> dict[str, float | str]:
+    """µs per control period of ``run_scenario``: (T₂ − T₁)/(n₂ − n₁), best of the repeats."""
+    n1 = sizes.run_short
+    n2 = n1 + sizes.run_extra
+    best = {n1: np.inf, n2: np.inf}
+    status = "completed"
+    infeasible = 0
+    for _ in range(sizes.repeats):
+        for n in (n1, n2):
+            t0 = time.perf_counter()
+            result = run_scenario(scenario, folder, quiet=True, duration=n * scenario.period)
+            best[n] = min(best[n], time.perf_counter() - t0)
+            if result.status != "completed" and not result.status.startswith("failed"):
+                status = result.status
+            infeasible = int(result.summary["infeasible_tension_steps"])
+    per_period = (best[n2] - best[n1]) / (n2 - n1)
+    return {
+        "us_per_period": 1e6 * per_period,
+        "us_per_physics_step": 1e6 * per_period / scenario.steps_per_period,
+        "startup_ms": 1e3 * (best[n1] - n1 * per_period),
+        "status": status,
+        "infeasible_steps_long_run": infeasible,
+    }
+
+
+def bench_scenario(path: Path, sizes: Sizes, folder: Path) -> dict[str, Any]:
+    scenario = load_scenario(path)
+    row: dict[str, Any] = {
+        "scenario": scenario.name,
+        "robot": scenario.file.robot.name,
+        "integrator": scenario.integrator,
+        "timestep_s": scenario.timestep,
+        "steps_per_period": scenario.steps_per_period,
+        "compare": scenario.file.compare.enabled,
+    }
+    row.update(floor(scenario, sizes))
+    mujoco_only = _without_compare(scenario)
+    row["run_mujoco_only"] = run_step(mujoco_only, sizes, folder)
+    if scenario.file.compare.enabled:
+        row["run_as_file"] = run_step(scenario, sizes, folder)
+    else:
+        row["run_as_file"] = row["run_mujoco_only"]
+    base = row["mj_step_nstep_us"]
+    row["ratio_mujoco_only"] = row["run_mujoco_only"]["us_per_physics_step"] / base
+    row["ratio_as_file"] = row["run_as_file"]["us_per_physics_step"] / base
+    row["ratio_vs_python_loop"] = (
+        row["run_mujoco_only"]["us_per_physics_step"] / row["mj_step_python_us"]
+    )
+    return row
+
+
+# ---------------------------------------------------------------------------------- profile
+_TENSION_FUNCTIONS = {
+    ("tension_solver.py", "solve"),
+    ("tension_distribution.py", "solve_tensions"),
+    ("tension_distribution.py", "pseudo_inverse_tensions"),
+    ("tension_distribution.py", "closed_form_tensions"),
+}
+
+
+def _stage_loop(
+    scenario: Scenario,
+    periods: int,
+    folder: Path,
+    profiler: cProfile.Profile | None = None,
+    clock: Any = time.perf_counter_ns,
+) -> dict[str, float]:
+    """The runner's per-period sequence with a timer around each stage; ns per stage, summed.
+    ``profiler`` runs during the loop only (not the set-up)."""
+    from cablesim.runner import _make_controller, _reference, _Stats, _update
+
+    robot, trajectory, controller = _prepared(scenario)
+    plant = plant_controller = None
+    if scenario.file.compare.enabled:
+        from cablesim.plants import analytic_plant
+
+        plant = analytic_plant(robot)
+        plant_controller = _make_controller(build_controller, scenario, robot)
+    task, nsub = robot.task, scenario.steps_per_period
+    winch = robot.drive != "force"
+    period = scenario.period
+    state = robot.state()
+    if plant is not None and plant_controller is not None:
+        state_a = plant.state()
+        plant_controller.reset(state_a)
+    z0 = float(state.position[2])
+    stats = _Stats()
+    spent = dict.fromkeys(
+        ("robot.state", "reference", "controller.compute", "robot.step", "record", "bookkeeping"),
+        0,
+    )
+    if plant is not None:
+        spent["analytic plant"] = 0
+    recorder = Recorder(
+        folder / "profile.mcap",
+        metadata={"robot": robot.name},
+        channels=[STATE_TOPIC],
+        n_cables=robot.n_cables,
+    )
+    if profiler is not None:
+        profiler.enable()
+    try:
+        for k in range(periods):
+            t = k * period
+            c0 = clock()
+            ref, ref_pos = _reference(trajectory, t, task, z0)
+            c1 = clock()
+            out = controller.compute(t, state, ref)
+            command = np.asarray(out.command, dtype=float)
+            c2 = clock()
+            robot.step(command, nsub)
+            c3 = clock()
+            logged = replace(state, tension=robot.applied_tensions.copy())
+            _update(stats, logged, ref, ref_pos, command if winch else None, out)
+            c4 = clock()
+            fields = state_record(
+                logged,
+                reference_position=ref_pos,
+                reference_orientation=np.asarray(ref.orientation, dtype=float),
+                tension_command=np.asarray(out.tension_command, dtype=float),
+                solver_status=str(out.solver_status),
+                motor_torque=command if winch else None,
+                task_reference=np.asarray(ref.task_position(task), dtype=float),
+            )
+            recorder.record(STATE_TOPIC, t, fields)
+            c5 = clock()
+            if plant is not None and plant_controller is not None:
+                out_a = plant_controller.compute(t, state_a, ref)
+                plant.advance(np.asarray(out_a.command, dtype=float), period)
+                state_a = plant.state()
+            c6 = clock()
+            state = robot.state()
+            c7 = clock()
+            spent["reference"] += c1 - c0
+            spent["controller.compute"] += c2 - c1
+            spent["robot.step"] += c3 - c2
+            spent["bookkeeping"] += c4 - c3
+            spent["record"] += c5 - c4
+            if plant is not None:
+                spent["analytic plant"] += c6 - c5
+            spent["robot.state"] += c7 - c6
+    finally:
+        if profiler is not None:
+            profiler.disable()
+        recorder.close()
+    return {k: float(v) for k, v in spent.items()}
+
+
+def profile(path: Path, sizes: Sizes, folder: Path, top: int = 12) -> dict[str, Any]:
+    """µs per control period in each stage (best of the repeats), the tension solve's share of
+    ``controller.compute`` (from cProfile), and cProfile's most expensive functions."""
+    scenario = load_scenario(path)
+    n = sizes.profile_periods
+    _stage_loop(scenario, min(50, n), folder)  # warm-up: imports, first allocations
+    best: dict[str, float] = {}
+    for _ in range(sizes.repeats):
+        for stage, ns in _stage_loop(scenario, n, folder).items():
+            best[stage] = min(best.get(stage, np.inf), ns / n / 1e3)
+    profiler = cProfile.Profile()
+    _stage_loop(scenario, n, folder, profiler)
+    stats = pstats.Stats(profiler)
+    raw: dict[Any, Any] = stats.stats  # type: ignore[attr-defined]
+    compute = tension = 0.0
+    functions = []
+    for (filename, _, name), (_, _, tottime, cumtime, _) in raw.items():
+        base = Path(filename).name
+        if name == "compute" and "/control/" in filename and base != "controller.py":
+            compute = max(compute, cumtime)
+        if (base, name) in _TENSION_FUNCTIONS:
+            tension += cumtime
+        where = f"{base}:{name}" if base else name
+        functions.append((tottime, cumtime, where))
+    functions.sort(reverse=True)
+    share = min(1.0, tension / compute) if compute > 0 else 0.0
+    best["tension solve (in compute)"] = share * best["controller.compute"]
+    total = sum(v for k, v in best.items() if k != "tension solve (in compute)")
+    return {
+        "scenario": scenario.name,
+        "robot": scenario.file.robot.name,
+        "periods": n,
+        "us_per_period": best,
+        "total_us_per_period": total,
+        "cprofile_top_tottime": [
+            {
+                "function": w,
+                "tottime_us_per_period": 1e6 * tt / n,
+                "cumtime_us_per_period": 1e6 * ct / n,
+            }
+            for tt, ct, w in functions[:top]
+        ],
+    }
+
+
+# ------------------------------------------------------------------------------------ extras
+def _tool(name: str) -> ModuleType | None:
+    """``tools/<name>.py`` imported as a module, or None if the file is absent."""
+    file = TOOLS / f"{name}.py"
+    if not file.is_file():
+        return None
+    spec = importlib.util.spec_from_file_location(f"cablesim_tools_{name}", file)
+    if spec is None or spec.loader is None:
+        return None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def tension(sizes: Sizes) -> dict[str, Any]:
+    """Median µs per tension distribution per method on 4×2, 4×3, 8×6 (bench_tension's
+    problems and methods; the slow methods on a subset, as there)."""
+    tools = _tool("bench_tension")
+    if tools is None:
+        return {"status": "n/a (tools/bench_tension.py absent)"}
+    import warnings
+
+    warnings.simplefilter("ignore")  # qpsolvers' dense→sparse conversion notices
+    rng = np.random.default_rng(0)
+    out: dict[str, Any] = {}
+    for case, problems in tools._cases(rng, sizes.tension_problems).items():
+        n, m = problems[0][0].shape
+        rows = {}
+        for name, method in tools._methods(n, m).items():
+            subset = problems[: max(20, len(problems) // 8)] if name in tools.SLOW else problems
+            for W, w in subset[:10]:  # warm-up
+                method(W, w)
+            us = tools._time(method, subset, sizes.tension_rounds)
+            rows[name] = float(np.median(us))
+        out[case] = rows
+    return out
+
+
+def recording(sizes: Sizes, folder: Path) -> dict[str, Any]:
+    """µs per record in the calling thread, foreground and background writer, against a bare
+    ``mj_step`` of bench_recording's 4-cable planar robot."""
+    tools = _tool("bench_recording")
+    if tools is None:
+        return {"status": "n/a (tools/bench_recording.py absent)"}
+    steps = sizes.recording_steps
+    step_us, dumps_us = tools._bench_step(steps)
+    out: dict[str, Any] = {"mj_step_us": step_us, "orjson_dumps_us": dumps_us}
+    for background in (False, True):
+        mode = "background" if background else "foreground"
+        r = tools._bench_mode(folder / f"rec_{mode}.mcap", steps, background)
+        out[mode] = {
+            "calling_thread_us_per_record": r["calling_thread_us"],
+            "record_call_us": r["record_us"],
+            "open_ms": r["open_ms"],
+        }
+    return out
+
+
+#: optional tools: (file stem, arguments for --quick, arguments otherwise, summary of its JSON)
+def _render_summary(report: Any) -> dict[str, Any]:
+    return {
+        r["robot"]: {
+            "render_encode_fps": r["render_encode_fps"],
+            "render_fps": r["render_fps"],
+            "backend": r["backend"],
+        }
+        for r in report.get("results", [])
+    } | {"size": f"{report.get('width')}x{report.get('height')}", "quality": report.get("quality")}
+
+
+def _workspace_summary(report: Any) -> dict[str, Any]:
+    return {
+        f"{r['robot']} ({r['poses']} poses, {r['wrenches_per_pose']} wrench/pose)": {
+            "us_per_pose": r["us_per_pose"],
+            "lp_us_per_pose": r["lp_us_per_pose"],
+        }
+        for r in report
+    }
+
+
+def _raw(report: Any) -> Any:
+    return report
+
+
+EXTRA_TOOLS: dict[str, tuple[str, list[str], list[str], Any]] = {
+    "video": ("bench_render", ["--robot", "kntu_cdrpm", "--seconds", "1"], [], _render_summary),
+    "sweep": ("bench_sweep", [], [], _raw),
+    "workspace": ("bench_workspace", ["--rounds", "1"], [], _workspace_summary),
+}
+#: an optional tool gets this long [s] before it is reported as timed out
+EXTRA_TIMEOUT = 900.0
+
+
+def extras(quick: bool, folder: Path) -> dict[str, Any]:
+    """Each optional tool run as ``python tools/<tool>.py --json FILE``; "n/a" where absent."""
+    out: dict[str, Any] = {}
+    for key, (stem, quick_args, full_args, summary) in EXTRA_TOOLS.items():
+        file = TOOLS / f"{stem}.py"
+        if not file.is_file():
+            out[key] = "n/a"
+            continue
+        target = folder / f"{stem}.json"
+        args = [sys.executable, str(file), *(quick_args if quick else full_args)]
+        try:
+            proc = subprocess.run(
+                [*args, "--json", str(target)],
+                capture_output=True,
+                text=True,
+                timeout=EXTRA_TIMEOUT,
+                cwd=REPO,
+                check=False,
+            )
+        except subprocess.TimeoutExpired:
+            out[key] = f"timed out after {EXTRA_TIMEOUT:.0f} s"
+            continue
+        if proc.returncode != 0 or not target.is_file():
+            tail = (proc.stderr.strip().splitlines() or ["no output"])[-1]
+            out[key] = f"failed (exit {proc.returncode}): {tail}"
+            continue
+        try:
+            out[key] = summary(json.loads(target.read_text()))
+        except (KeyError, TypeError, AttributeError, ValueError) as err:
+            out[key] = {"unparsed": f"{type(err).__name__}: {err}"}
+    return out
+
+
+# ------------------------------------------------------------------------------------ report
+def _scenario_table(rows: list[dict[str, Any]]) -> list[str]:
+    lines = [
+        "| scenario | robot | integrator, dt | mj_step nstep [µs] | mj_step loop [µs] "
+        "| run, MuJoCo only [µs/step] | ratio | run as file [µs/step] | ratio |",
+        "|---|---|---|---:|---:|---:|---:|---:|---:|",
+    ]
+    for r in rows:
+        as_file = (
+            f"{r['run_as_file']['us_per_physics_step']:.0f} | {r['ratio_as_file']:.1f}×"
+            if r["compare"]
+            else "(same) | "
+        )
+        lines.append(
+            f"| {r['scenario']} | {r['robot']} | {r['integrator']}, "
+            f"{1e3 * r['timestep_s']:g} ms ×{r['steps_per_period']} "
+            f"| {r['mj_step_nstep_us']:.1f} | {r['mj_step_python_us']:.1f} "
+            f"| {r['run_mujoco_only']['us_per_physics_step']:.0f} "
+            f"| {r['ratio_mujoco_only']:.1f}× | {as_file} |"
+        )
+    return lines
+
+
+def _profile_table(rows: list[dict[str, Any]]) -> list[str]:
+    stages = [
+        "robot.state",
+        "reference",
+        "controller.compute",
+        "tension solve (in compute)",
+        "robot.step",
+        "record",
+        "bookkeeping",
+        "analytic plant",
+    ]
+    lines = [
+        "| stage [µs per control period] | " + " | ".join(r["scenario"] for r in rows) + " |",
+        "|---|" + "---:|" * len(rows),
+    ]
+    for stage in stages:
+        cells = []
+        for r in rows:
+            v = r["us_per_period"].get(stage)
+            cells.append("–" if v is None else f"{v:.1f}")
+        lines.append(f"| {stage} | " + " | ".join(cells) + " |")
+    lines.append(
+        "| **total** | " + " | ".join(f"**{r['total_us_per_period']:.0f}**" for r in rows) + " |"
+    )
+    return lines
+
+
+def _tension_table(result: dict[str, Any]) -> list[str]:
+    if "status" in result:
+        return [result["status"]]
+    cases = list(result)
+    methods = list(result[cases[0]])
+    lines = [
+        "| method [median µs] | " + " | ".join(cases) + " |",
+        "|---|" + "---:|" * len(cases),
+    ]
+    for m in methods:
+        lines.append(f"| {m} | " + " | ".join(f"{result[c][m]:.1f}" for c in cases) + " |")
+    return lines
+
+
+def markdown(report: dict[str, Any], scenarios: bool = True) -> str:
+    """The report as Markdown tables (``scenarios=False``: every section but the first)."""
+    out = []
+    if scenarios:
+        out += ["## Simulation step against the floor", "", *_scenario_table(report["scenarios"])]
+        out.append("")
+    if report.get("profile"):
+        out += ["## Where the time goes", "", *_profile_table(report["profile"]), ""]
+    if report.get("tension"):
+        out += ["## Tension distribution", "", *_tension_table(report["tension"]), ""]
+    if report.get("recording"):
+        rec = report["recording"]
+        out += ["## Recording", ""]
+        if "status" in rec:
+            out.append(rec["status"])
+        else:
+            out.append(
+                f"mj_step {rec['mj_step_us']:.1f} µs; orjson.dumps {rec['orjson_dumps_us']:.1f} "
+                f"µs; calling thread per record: foreground "
+                f"{rec['foreground']['calling_thread_us_per_record']:.1f} µs, background "
+                f"{rec['background']['calling_thread_us_per_record']:.1f} µs"
+            )
+        out.append("")
+    if report.get("extras"):
+        out += ["## Other tools", ""]
+        for key, value in report["extras"].items():
+            out.append(f"- {key}: {json.dumps(value)}")
+        out.append("")
+    return "\n".join(out)
+
+
+def _print_console(report: dict[str, Any]) -> None:
+    print(
+        f"{'scenario':24s} {'nstep':>7s} {'loop':>7s} {'run':>8s} {'ratio':>6s} "
+        f"{'as file':>8s} {'ratio':>6s}   [µs per physics step]"
+    )
+    for r in report["scenarios"]:
+        as_file = r["run_as_file"]["us_per_physics_step"]
+        print(
+            f"{r['scenario']:24s} {r['mj_step_nstep_us']:7.1f} {r['mj_step_python_us']:7.1f} "
+            f"{r['run_mujoco_only']['us_per_physics_step']:8.1f} {r['ratio_mujoco_only']:5.1f}× "
+            f"{as_file:8.1f} {r['ratio_as_file']:5.1f}×"
+        )
+    over = [r["scenario"] for r in report["scenarios"] if r["ratio_mujoco_only"] > RATIO_GOAL]
+    print(f"goal ≤ {RATIO_GOAL:g}× the bare mj_step: {len(over)} scenario(s) above it")
+    print()
+    print(markdown(report, scenarios=False))
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="fewer steps and repeats (~1 min)")
+    parser.add_argument("--json", type=Path, metavar="PATH", help="write the numbers here")
+    parser.add_argument("--markdown", type=Path, metavar="PATH", help="write Markdown tables")
+    parser.add_argument(
+        "--scenario", action="append", metavar="NAME", help="(default: the seed scenarios)"
+    )
+    parser.add_argument("--profile", action="store_true", help="time each stage of the loop")
+    parser.add_argument(
+        "--no-extras", action="store_true", help="skip the tension, recording and other tools"
+    )
+    args = parser.parse_args(argv)
+    sizes = QUICK if args.quick else FULL
+    report: dict[str, Any] = {
+        "machine": {
+            "processor": platform.processor() or platform.machine(),
+            "python": sys.version.split()[0],
+            "mujoco": mujoco.__version__,
+            "numpy": np.__version__,
+        },
+        "quick": args.quick,
+        "sizes": sizes.__dict__,
+    }
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        report["scenarios"] = [
+            bench_scenario(f, sizes, folder) for f in _scenario_files(args.scenario)
+        ]
+        if args.profile:
+            report["profile"] = [
+                profile(SCENARIOS / f"{n}.toml", sizes, folder)
+                for n in PROFILE_SCENARIOS
+                if (SCENARIOS / f"{n}.toml").is_file()
+            ]
+        if not args.no_extras:
+            report["tension"] = tension(sizes)
+            report["recording"] = recording(sizes, folder)
+            report["extras"] = extras(args.quick, folder)
+    _print_console(report)
+    if args.json is not None:
+        args.json.write_text(json.dumps(report, indent=2) + "\n")
+    if args.markdown is not None:
+        args.markdown.write_text(markdown(report) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
