@@ -113,9 +113,14 @@ class Recorder:
         background: bool | Mode = False,
         chunk_size: int = DEFAULT_CHUNK_SIZE,
         make_dirs: bool = False,
+        extra_channels: Mapping[str, tuple[str, bytes]] | None = None,
     ) -> None:
         self.path = Path(path)
         topics = tuple(channels)
+        extras = dict(extra_channels or {})
+        clash = sorted(set(extras) & set(topics))
+        if clash:
+            raise RecordingError(f"channels {clash} are given both as record and extra channels")
         _check_arguments(metadata, attachments or {}, topics)
         if background not in (False, True, "thread", "process"):
             raise RecordingError(
@@ -142,13 +147,18 @@ class Recorder:
         self._schema = schema
         # mcap numbers schemas and channels from 1 in registration order
         self._channel_ids = {topic: i for i, topic in enumerate(topics, start=1)}
-        self._last_ns = dict.fromkeys(self._channel_ids.values(), -1)
+        # extra channels (their own schema, raw JSON payloads: e.g. the Foxglove scene) follow
+        self._raw_ids = {topic: len(topics) + i for i, topic in enumerate(extras, start=1)}
+        self._raw_count = 0
+        self._last_ns = dict.fromkeys([*self._channel_ids.values(), *self._raw_ids.values()], -1)
         self._validated: set[int] = set()
         calls: list[tuple[str, tuple[Any, ...]]] = [
             *(("add_attachment", (n, mt, bytes(d))) for n, (mt, d) in (attachments or {}).items()),
             ("add_metadata", (METADATA_NAME, dict(metadata))),
             ("add_schema", (SCHEMA_NAME, orjson.dumps(schema, option=orjson.OPT_INDENT_2))),
             *(("add_channel", (topic, 1)) for topic in topics),
+            *(("add_schema", (name, bytes(data))) for name, data in extras.values()),
+            *(("add_channel", (topic, i)) for i, topic in enumerate(extras, start=2)),
         ]
         if self.mode == "process":
             self._start_process(fd, chunk_size, calls)
@@ -198,9 +208,30 @@ class Recorder:
         if self._count % DEFAULT_BATCH == 0:
             self._kick()
 
+    def record_raw(self, topic: str, log_time_ns: int, payload: bytes) -> None:
+        """Log a ready-made JSON ``payload`` on an extra channel at ``log_time_ns`` [ns].
+
+        The payload is written as it is (the caller answers for its schema); records must come in
+        non-decreasing time per channel.
+        """
+        if self._closing:
+            raise RecordingError(f"{self.path}: the recorder is closed")
+        channel_id = self._raw_ids.get(topic)
+        if channel_id is None:
+            raise RecordingError(
+                f"{self.path}: no extra channel {topic!r} (have {list(self._raw_ids)})"
+            )
+        if log_time_ns < self._last_ns[channel_id]:
+            raise RecordingError(f"{topic}: time went back to {log_time_ns * 1e-9} s")
+        self._last_ns[channel_id] = log_time_ns
+        self._queue.append((channel_id, int(log_time_ns), bytes(payload)))
+        self._raw_count += 1
+        if (self._count + self._raw_count) % DEFAULT_BATCH == 0:
+            self._kick()
+
     @property
     def message_count(self) -> int:
-        """Records accepted so far."""
+        """Records accepted so far on the record channels (extra channels not counted)."""
         return self._count
 
     @property

@@ -1,0 +1,478 @@
+"""The Foxglove 3-D channel: its JSON Schema, the scene it draws, its rate and its MCAP round trip.
+
+References are independent of the code under test: Foxglove's published SceneUpdate schema (its
+required-field lists and enumerations, written out below from ``schemas/jsonschema/
+SceneUpdate.json`` of foxglove/foxglove-sdk), MuJoCo's own site and geom positions at a rotated
+pose, the frame's edge geoms in the MJCF, and exact rational arithmetic for the message times.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import orjson
+import pytest
+from mcap.reader import make_reader
+from mcap.writer import Writer
+
+from cablesim.recording.foxglove import (
+    BLUE,
+    GREY,
+    LINE_LIST,
+    LINE_STRIP,
+    RED,
+    SCENE_SCHEMA_NAME,
+    SCENE_TOPIC,
+    SLACK_TENSION,
+    SceneGeometry,
+    SceneStyle,
+    SceneTopic,
+    foxglove_schema_errors,
+    scene_geometry_from_robot,
+    scene_update,
+    scene_update_schema,
+    tension_colors,
+    validate,
+)
+from cablesim.robot import Robot
+
+# Endpoints are R·b + p in float64 against MuJoCo's site_xpos (its own R·pos + xpos): a few
+# roundings of O(1 m) coordinates, ~1e-15 m; 1e-12 m leaves room and still fails on any
+# convention error (a transposed R or a swapped quaternion moves points by ~0.1 m).
+POSITION_TOL = 1e-12
+# Colour components are a linear blend of 0 and 1: exact to a few ulps.
+COLOR_TOL = 1e-12
+TENSION_RANGE = (10.0, 1000.0)  # [N] colour-map bounds used throughout
+
+# Required fields of Foxglove's published schema (foxglove-sdk schemas/jsonschema/SceneUpdate.json)
+FOXGLOVE_REQUIRED = {
+    "SceneUpdate": ["deletions", "entities"],
+    "SceneEntity": [
+        "timestamp",
+        "frame_id",
+        "id",
+        "lifetime",
+        "frame_locked",
+        "metadata",
+        "arrows",
+        "cubes",
+        "spheres",
+        "cylinders",
+        "lines",
+        "triangles",
+        "texts",
+        "models",
+    ],
+    "CubePrimitive": ["pose", "size", "color"],
+    "SpherePrimitive": ["pose", "size", "color"],
+    "LinePrimitive": [
+        "type",
+        "pose",
+        "thickness",
+        "scale_invariant",
+        "points",
+        "color",
+        "colors",
+        "indices",
+    ],
+    "Pose": ["position", "orientation"],
+    "Quaternion": ["x", "y", "z", "w"],
+    "Color": ["r", "g", "b", "a"],
+    "KeyValuePair": ["key", "value"],
+    "SceneEntityDeletion": ["timestamp", "type", "id"],
+}
+FOXGLOVE_LINE_TYPES = {"LINE_STRIP": 0, "LINE_LOOP": 1, "LINE_LIST": 2}
+
+# JSON Schema draft 2020-12 keywords, by the kind of value each takes
+_SCHEMA_MAP_KEYWORDS = {"properties"}
+_SCHEMA_KEYWORDS = {"items"}
+_SCHEMA_LIST_KEYWORDS = {"oneOf", "anyOf", "allOf"}
+_ANNOTATIONS = {"title", "description", "$comment", "$schema"}
+_NON_NEGATIVE_INT = {"minItems", "maxItems"}
+_NUMBERS = {"minimum", "maximum"}
+_JSON_TYPES = {"object", "array", "string", "number", "integer", "boolean", "null"}
+
+
+def schema_errors(schema: Any, path: str = "$") -> list[str]:
+    """Errors of ``schema`` as a JSON Schema (draft 2020-12) for the keywords it may use."""
+    if not isinstance(schema, dict):
+        return [f"{path}: a schema must be an object"]
+    errors: list[str] = []
+    for key, value in schema.items():
+        where = f"{path}.{key}"
+        if key in _ANNOTATIONS:
+            if not isinstance(value, str):
+                errors.append(f"{where}: must be a string")
+        elif key == "type":
+            kinds = [value] if isinstance(value, str) else value
+            if not (isinstance(kinds, list) and kinds and set(kinds) <= _JSON_TYPES):
+                errors.append(f"{where}: not a JSON type: {value!r}")
+        elif key == "required":
+            names = schema.get("properties", {})
+            if not (isinstance(value, list) and all(isinstance(v, str) for v in value)):
+                errors.append(f"{where}: must be a list of strings")
+            elif len(set(value)) != len(value) or not set(value) <= set(names):
+                errors.append(f"{where}: names must be unique and among the properties")
+        elif key in _SCHEMA_MAP_KEYWORDS:
+            for name, sub in value.items():
+                errors.extend(schema_errors(sub, f"{where}.{name}"))
+        elif key in _SCHEMA_KEYWORDS:
+            errors.extend(schema_errors(value, where))
+        elif key in _SCHEMA_LIST_KEYWORDS:
+            if not (isinstance(value, list) and value):
+                errors.append(f"{where}: must be a non-empty list")
+            else:
+                for i, sub in enumerate(value):
+                    errors.extend(schema_errors(sub, f"{where}[{i}]"))
+        elif key in _NON_NEGATIVE_INT:
+            if not (isinstance(value, int) and not isinstance(value, bool) and value >= 0):
+                errors.append(f"{where}: must be a non-negative integer")
+        elif key in _NUMBERS:
+            if not (isinstance(value, (int, float)) and not isinstance(value, bool)):
+                errors.append(f"{where}: must be a number")
+        elif key != "const":
+            errors.append(f"{where}: keyword not used by this schema family")
+    return errors
+
+
+def find_titled(schema: Any, title: str) -> list[dict[str, Any]]:
+    """Every sub-schema titled ``title``."""
+    found: list[dict[str, Any]] = []
+    if isinstance(schema, dict):
+        if schema.get("title") == title:
+            found.append(schema)
+        for value in schema.values():
+            found.extend(find_titled(value, title))
+    elif isinstance(schema, list):
+        for value in schema:
+            found.extend(find_titled(value, title))
+    return found
+
+
+def quat_axis_angle(axis: list[float], angle: float) -> np.ndarray:
+    a = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+    return np.concatenate([[math.cos(angle / 2)], math.sin(angle / 2) * a])
+
+
+def point(p: dict[str, float]) -> np.ndarray:
+    return np.array([p["x"], p["y"], p["z"]])
+
+
+def rgba(c: dict[str, float]) -> np.ndarray:
+    return np.array([c["r"], c["g"], c["b"], c["a"]])
+
+
+def entities(message: dict[str, Any]) -> dict[str, dict[str, Any]]:
+    return {e["id"]: e for e in message["entities"]}
+
+
+@pytest.fixture(scope="module")
+def kntu() -> Robot:
+    return Robot.load("kntu_cdrpm")
+
+
+@pytest.fixture(scope="module")
+def kntu_geometry(kntu: Robot) -> SceneGeometry:
+    kntu.reset()
+    return scene_geometry_from_robot(kntu)
+
+
+# ------------------------------------------------------------------------------------- schema
+
+
+def test_schema_is_valid_json_schema_and_foxglove_reads_it() -> None:
+    schema = scene_update_schema()
+    assert schema["title"] == SCENE_SCHEMA_NAME
+    assert schema_errors(schema) == []
+    assert foxglove_schema_errors(schema) == []
+    # the checks can fail: a type list Foxglove cannot read, an unknown keyword, a bad required
+    broken = copy.deepcopy(schema)
+    cube = find_titled(broken, "foxglove.CubePrimitive")[0]
+    cube["properties"]["size"]["properties"]["x"]["type"] = ["number", "null"]
+    cube["properties"]["pose"]["required"].append("scale")
+    cube["properties"]["color"]["exclusiveMinimum"] = 0
+    assert foxglove_schema_errors(broken) == [
+        "$.entities[].cubes[].size.x: unsupported type ['number', 'null']"
+    ]
+    assert len(schema_errors(broken)) == 2
+
+
+def test_schema_matches_foxglove_published_definitions() -> None:
+    schema = scene_update_schema()
+    assert schema["required"] == FOXGLOVE_REQUIRED["SceneUpdate"]
+    for name, required in FOXGLOVE_REQUIRED.items():
+        if name == "SceneUpdate":
+            continue
+        found = find_titled(schema, f"foxglove.{name}")
+        assert found, name
+        for sub in found:
+            assert sub["type"] == "object"
+            assert sub["required"] == required, name
+    line_type = find_titled(schema, "foxglove.LineType")[0]
+    assert {alt["title"]: alt["const"] for alt in line_type["oneOf"]} == FOXGLOVE_LINE_TYPES
+    entity = find_titled(schema, "foxglove.SceneEntity")[0]
+    stamp = entity["properties"]["timestamp"]["properties"]
+    assert stamp["sec"] == {"type": "integer", "minimum": 0}
+    assert stamp["nsec"] == {"type": "integer", "minimum": 0, "maximum": 999_999_999}
+    # every declared primitive array is an array of objects, the unused ones always empty
+    for kind in ("arrows", "cylinders", "triangles", "texts", "models"):
+        assert entity["properties"][kind]["maxItems"] == 0
+    for title in ("foxglove.Vector3", "foxglove.Point3", "foxglove.Quaternion", "foxglove.Color"):
+        for sub in find_titled(schema, title):
+            assert all(p["type"] == "number" for p in sub["properties"].values())
+
+
+def test_messages_validate_and_broken_ones_do_not(kntu_geometry: SceneGeometry) -> None:
+    schema = scene_update_schema()
+    tensions = np.array([0.0, 10.0, 100.0, 500.0, 1000.0, 2000.0, np.nan, 50.0])
+    q = quat_axis_angle([1.0, 2.0, 3.0], 0.4)
+    message = scene_update(kntu_geometry, 12.345, [0.1, -0.2, 0.3], q, tensions, TENSION_RANGE)
+    decoded = orjson.loads(orjson.dumps(message))
+    assert validate(decoded, schema) == []
+    for entity in decoded["entities"]:
+        assert sorted(entity) == sorted(FOXGLOVE_REQUIRED["SceneEntity"])
+        assert entity["frame_id"] == "world"
+        assert entity["timestamp"] == {"sec": 12, "nsec": 345_000_000}
+        assert entity["lifetime"] == {"sec": 0, "nsec": 0}
+
+    def broken(edit: Any) -> list[str]:
+        bad = copy.deepcopy(decoded)
+        edit(bad)
+        return validate(bad, schema)
+
+    assert broken(lambda m: m["entities"][2]["lines"][0].__setitem__("type", 3))
+    assert broken(lambda m: m["entities"][0]["timestamp"].__setitem__("nsec", 1_000_000_000))
+    assert broken(lambda m: m["entities"][0].pop("models"))
+    assert broken(lambda m: m["entities"][1]["cubes"][0]["color"].__setitem__("r", "1"))
+    assert broken(lambda m: m["entities"][1]["arrows"].append({}))
+    assert broken(lambda m: m["entities"][0]["lines"][0]["indices"].append(-1))
+    assert broken(lambda m: m["entities"][0].__setitem__("frame_locked", 0))
+
+
+# ------------------------------------------------------------------------------------ colours
+
+
+def test_tension_colours_blue_to_red_and_grey_when_slack() -> None:
+    low, high = TENSION_RANGE
+    mid = 0.5 * (low + high)
+    t = np.array([low, high, mid, 5.0, 5000.0, 0.0, SLACK_TENSION, np.nan, -3.0])
+    colors = tension_colors(t, low, high)
+    purple = 0.5 * (np.array(BLUE) + np.array(RED))
+    expected = [BLUE, RED, purple, BLUE, RED, GREY, GREY, GREY, GREY]
+    np.testing.assert_allclose(colors, np.array(expected), atol=COLOR_TOL)
+    # a tension just above the slack threshold is coloured (clamped to blue), not grey
+    np.testing.assert_allclose(tension_colors([2 * SLACK_TENSION], low, high)[0], BLUE)
+    with pytest.raises(ValueError):
+        tension_colors(t, high, low)
+
+
+def test_cables_in_the_message_carry_the_colour_map(kntu_geometry: SceneGeometry) -> None:
+    t = np.array([TENSION_RANGE[0], TENSION_RANGE[1], 0.0, 505.0, 20.0, 30.0, 40.0, 50.0])
+    message = scene_update(
+        kntu_geometry, 0.0, [0, 0, 0], [1, 0, 0, 0], t, TENSION_RANGE, style=SceneStyle()
+    )
+    cables = [entities(message)[f"cable_{i}"] for i in range(1, 9)]
+    for cable, want in zip(cables, tension_colors(t, *TENSION_RANGE), strict=True):
+        np.testing.assert_allclose(rgba(cable["lines"][0]["color"]), want, atol=COLOR_TOL)
+    np.testing.assert_allclose(rgba(cables[0]["lines"][0]["color"]), BLUE)
+    np.testing.assert_allclose(rgba(cables[1]["lines"][0]["color"]), RED)
+    np.testing.assert_allclose(rgba(cables[2]["lines"][0]["color"]), GREY)
+    np.testing.assert_allclose(rgba(cables[3]["lines"][0]["color"]), [0.5, 0, 0.5, 1])
+    style = SceneStyle()
+    assert cables[2]["lines"][0]["thickness"] == style.slack_thickness
+    assert cables[0]["lines"][0]["thickness"] == style.cable_thickness
+    meta = {kv["key"]: kv["value"] for kv in cables[2]["metadata"]}
+    assert meta == {"tension [N]": "0", "slack": "true"}
+
+
+# ----------------------------------------------------------------------------------- geometry
+
+
+@pytest.mark.parametrize(
+    ("name", "offset", "orientation"),
+    [
+        # spatial: a translation and a 0.4 rad turn about an oblique axis
+        ("kntu_cdrpm", [0.12, -0.25, 0.3], quat_axis_angle([1.0, 2.0, 3.0], 0.4)),
+        # planar: a translation and a yaw of 0.3 rad (task coordinates x, y, φ)
+        ("planar_elastic", [0.4, -0.3, 0.3], None),
+    ],
+)
+def test_cable_endpoints_are_the_anchor_and_attachment_sites(
+    name: str, offset: list[float], orientation: np.ndarray | None
+) -> None:
+    robot = Robot.load(name)
+    geometry = scene_geometry_from_robot(robot)  # read at the home pose
+    target = np.asarray(robot.task_position()) + offset
+    robot.set_task_state(target, orientation=orientation)
+    state = robot.state()
+    if orientation is not None:  # the pose really is rotated
+        assert abs(abs(float(state.orientation @ orientation)) - 1) < 1e-12
+    message = scene_update(
+        geometry, state.t, state.position, state.orientation, state.tension, TENSION_RANGE
+    )
+    assert validate(message, scene_update_schema()) == []
+    by_id = entities(message)
+    data = robot.data
+    for i in range(1, robot.n_cables + 1):
+        line = by_id[f"cable_{i}"]["lines"][0]
+        assert line["type"] == LINE_STRIP
+        a, b = (point(p) for p in line["points"])
+        np.testing.assert_allclose(a, data.site(f"anchor_{i}").xpos, rtol=0, atol=POSITION_TOL)
+        np.testing.assert_allclose(b, data.site(f"attachment_{i}").xpos, rtol=0, atol=POSITION_TOL)
+    # the geometry read at the rotated pose is the same as at home
+    again = scene_geometry_from_robot(robot)
+    np.testing.assert_allclose(again.attachments, geometry.attachments, atol=POSITION_TOL)
+    np.testing.assert_allclose(again.platform_offset, geometry.platform_offset, atol=POSITION_TOL)
+
+
+def test_platform_cube_follows_the_box_geom(kntu: Robot, kntu_geometry: SceneGeometry) -> None:
+    q = quat_axis_angle([-1.0, 0.5, 2.0], 0.7)
+    kntu.set_task_state([-0.2, 0.3, -0.1], orientation=q)
+    state = kntu.state()
+    message = scene_update(
+        kntu_geometry, state.t, state.position, state.orientation, state.tension, TENSION_RANGE
+    )
+    cube = entities(message)["platform"]["cubes"][0]
+    geom = kntu.data.geom("platform_cube")
+    np.testing.assert_allclose(point(cube["pose"]["position"]), geom.xpos, atol=POSITION_TOL)
+    o = cube["pose"]["orientation"]
+    w, x, y, z = o["w"], o["x"], o["y"], o["z"]
+    # rotation matrix of the Foxglove quaternion against MuJoCo's geom_xmat
+    rotation = np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+    np.testing.assert_allclose(rotation, geom.xmat.reshape(3, 3), atol=POSITION_TOL)
+    size = point(cube["size"])
+    np.testing.assert_allclose(size, 2 * kntu.model.geom("platform_cube").size, rtol=0, atol=0)
+    # attachments in the platform frame are the MJCF's site positions (platform_center is at
+    # the body origin in this robot)
+    assert np.all(kntu.model.site("platform_center").pos == 0)
+    for i in range(1, 9):
+        np.testing.assert_allclose(
+            kntu_geometry.attachments[i - 1], kntu.model.site(f"attachment_{i}").pos, atol=1e-15
+        )
+
+
+def test_frame_box_edges_are_the_frame_geoms(kntu: Robot, kntu_geometry: SceneGeometry) -> None:
+    message = scene_update(
+        kntu_geometry, 0.0, [0, 0, 0], [1, 0, 0, 0], np.full(8, 100.0), TENSION_RANGE
+    )
+    frame = entities(message)["frame"]
+    (lines,) = frame["lines"]
+    assert lines["type"] == LINE_LIST and len(lines["indices"]) == 24
+    points = [point(p) for p in lines["points"]]
+    drawn = {
+        frozenset(tuple(np.round(points[k], 9)) for k in lines["indices"][j : j + 2])
+        for j in range(0, 24, 2)
+    }
+    # the MJCF draws the frame as 12 capsules named frame_edge_*: ends at pos ± half-length·z
+    edges = set()
+    model, data = kntu.model, kntu.data
+    for g in range(model.ngeom):
+        if model.geom(g).name.startswith("frame_edge_"):
+            c, axis = data.geom(g).xpos, data.geom(g).xmat.reshape(3, 3)[:, 2]
+            half = model.geom(g).size[1]
+            edges.add(frozenset(tuple(np.round(c + s * half * axis, 9)) for s in (-1, 1)))
+    assert len(edges) == 12
+    assert drawn == edges
+    spheres = frame["spheres"]
+    assert len(spheres) == 8
+    for i, sphere in enumerate(spheres, start=1):
+        np.testing.assert_allclose(
+            point(sphere["pose"]["position"]), data.site(f"anchor_{i}").xpos, atol=0
+        )
+        assert point(sphere["size"]) == pytest.approx(
+            2 * model.site("anchor_1").size[0] * np.ones(3)
+        )
+
+
+def test_geometry_rejects_bad_shapes() -> None:
+    anchors = np.eye(3)
+    with pytest.raises(ValueError):
+        SceneGeometry.from_anchors(anchors, np.zeros((2, 3)))
+    geometry = SceneGeometry.from_anchors(anchors, np.zeros((3, 3)))
+    np.testing.assert_array_equal(geometry.frame_min, [0, 0, 0])
+    np.testing.assert_array_equal(geometry.frame_max, [1, 1, 1])
+    with pytest.raises(ValueError):
+        scene_update(geometry, 0.0, [0, 0, 0], [1, 0, 0, 0], [1.0, 2.0], TENSION_RANGE)
+    with pytest.raises(ValueError):
+        scene_update(geometry, -1.0, [0, 0, 0], [1, 0, 0, 0], [1.0, 2.0, 3.0], TENSION_RANGE)
+    with pytest.raises(ValueError):
+        scene_update(geometry, 0.0, [np.nan, 0, 0], [1, 0, 0, 0], [1.0, 2.0, 3.0], TENSION_RANGE)
+
+
+# --------------------------------------------------------------------------------------- rate
+
+
+def test_rate_publishes_the_first_poll_at_or_after_each_slot(
+    kntu_geometry: SceneGeometry,
+) -> None:
+    pose = ([0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0], np.full(8, 100.0))
+    topic = SceneTopic(kntu_geometry, TENSION_RANGE, rate_hz=30.0)
+    times = [j * 1e-3 for j in range(1000)]  # 1 kHz control loop over 1 s
+    published = [ns for t in times if (out := topic.poll(t, *pose)) is not None for ns in out[:1]]
+    # slot k is at k/30 s; the first 1 ms step at or after it is j = ceil(1000 k / 30) (exact)
+    expected = [-(-1000 * k // 30) * 1_000_000 for k in range(30)]
+    assert published == expected
+    # a control period longer than 1/rate: one message per poll, never a burst
+    slow = SceneTopic(kntu_geometry, TENSION_RANGE, rate_hz=30.0)
+    assert sum(slow.poll(0.1 * j, *pose) is not None for j in range(10)) == 10
+    # no rate: every poll, but never twice at the same time
+    every = SceneTopic(kntu_geometry, TENSION_RANGE, rate_hz=None)
+    assert sum(every.poll(t, *pose) is not None for t in times[:50]) == 50
+    assert every.poll(times[49], *pose) is None
+
+
+# ------------------------------------------------------------------------------- MCAP round trip
+
+
+def test_mcap_round_trip_of_a_simulated_run(tmp_path: Path, kntu: Robot) -> None:
+    kntu.reset()
+    geometry = scene_geometry_from_robot(kntu)
+    topic = SceneTopic(geometry, TENSION_RANGE, rate_hz=30.0)
+    path = tmp_path / "scene.mcap"
+    sites: dict[int, np.ndarray] = {}  # log time → attachment site positions, (m, 3)
+    command = np.full(kntu.n_cables, 100.0)  # [N] each: the platform sinks under gravity
+    with path.open("wb") as stream:
+        writer = Writer(stream)
+        writer.start()
+        channel = topic.register(writer)
+        for _ in range(200):  # 0.2 s at 1 ms
+            state = kntu.state()
+            if topic.write(writer, channel, state.t, state.position, state.orientation, command):
+                ns = round(state.t * 1e9)
+                sites[ns] = np.array([kntu.data.site(f"attachment_{i}").xpos for i in range(1, 9)])
+            kntu.step(command)
+        writer.finish()
+    assert len(sites) == 6  # slots 0, 1/30, ..., 5/30 s within 0.2 s
+
+    with path.open("rb") as stream:
+        reader = make_reader(stream)
+        decoded = list(reader.iter_messages())
+    assert [m.log_time for _, _, m in decoded] == sorted(sites)
+    schema, channel_record, _ = decoded[0]
+    assert schema is not None
+    assert schema.name == "foxglove.SceneUpdate" and schema.encoding == "jsonschema"
+    assert channel_record.topic == SCENE_TOPIC and channel_record.message_encoding == "json"
+    file_schema = orjson.loads(schema.data)
+    assert file_schema == scene_update_schema()
+    for k, (_, _, message) in enumerate(decoded):
+        assert message.sequence == k and message.publish_time == message.log_time
+        payload = orjson.loads(message.data)
+        assert validate(payload, file_schema) == []
+        by_id = entities(payload)
+        stamp = by_id["platform"]["timestamp"]
+        assert stamp["sec"] * 1_000_000_000 + stamp["nsec"] == message.log_time
+        ends = np.array([point(by_id[f"cable_{i}"]["lines"][0]["points"][1]) for i in range(1, 9)])
+        np.testing.assert_allclose(ends, sites[message.log_time], rtol=0, atol=POSITION_TOL)
+    # the platform moved during the run, so the comparison above is not of one pose
+    first, last = (sites[ns] for ns in (min(sites), max(sites)))
+    assert np.max(np.abs(last - first)) > 1e-3
