@@ -923,27 +923,32 @@ def _nonfinite_paths(value: Any, path: Path_) -> list[Path_]:
     return []
 
 
+def read_text(path: str | os.PathLike[str], error: type[ScenarioError] = ScenarioError) -> str:
+    """The UTF-8 text of the file ``path``.
+
+    Raises:
+        ScenarioError (or ``error``): the file cannot be read or is not UTF-8, with its line.
+    """
+    try:
+        data = Path(path).read_bytes()
+    except OSError as err:
+        raise error(
+            [ScenarioIssue(str(path), 1, "", f"cannot read the file: {err.strerror or err}")]
+        ) from None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as err:
+        line = data[: err.start].count(b"\n") + 1
+        raise error([ScenarioIssue(str(path), line, "", "the file is not UTF-8 text")]) from None
+
+
 def load_scenario(path: str | os.PathLike[str]) -> Scenario:
     """Read and validate the scenario file ``path``.
 
     Raises:
         ScenarioError: every problem found, each with its line.
     """
-    p = Path(path)
-    try:
-        data = p.read_bytes()
-    except OSError as err:
-        raise ScenarioError(
-            [ScenarioIssue(str(path), 1, "", f"cannot read the file: {err.strerror or err}")]
-        ) from None
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError as err:
-        line = data[: err.start].count(b"\n") + 1
-        raise ScenarioError(
-            [ScenarioIssue(str(path), line, "", "the file is not UTF-8 text")]
-        ) from None
-    return parse_scenario(text, path=p, display=str(path))
+    return parse_scenario(read_text(path), path=Path(path), display=str(path))
 
 
 def parse_scenario(

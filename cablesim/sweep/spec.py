@@ -35,6 +35,7 @@ from cablesim.scenario import (
     ScenarioIssue,
     TomlLocator,
     load_scenario,
+    read_text,
 )
 
 if sys.version_info >= (3, 11):
@@ -211,21 +212,8 @@ def load_sweep(path: str | os.PathLike[str]) -> SweepSpec:
     Raises:
         SweepError: every problem found (the base scenario's too), each with its line.
     """
-    p = Path(path)
-    try:
-        data = p.read_bytes()
-    except OSError as err:
-        raise SweepError(
-            [ScenarioIssue(str(path), 1, "", f"cannot read the file: {err.strerror or err}")]
-        ) from None
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError as err:
-        line = data[: err.start].count(b"\n") + 1
-        raise SweepError(
-            [ScenarioIssue(str(path), line, "", "the file is not UTF-8 text")]
-        ) from None
-    return parse_sweep(text, path=p, display=str(path))
+    text = read_text(path, SweepError)
+    return parse_sweep(text, path=Path(path), display=str(path))
 
 
 def parse_sweep(
