@@ -156,6 +156,13 @@ class CableInertia:
         if offset > _CARRIER_OFFSET_TOLERANCE:
             raise ModelError(f"cable_mass bodies must sit on the attachments (off by {offset} m)")
         self._carriers = np.array(carriers)
+        # consecutive carrier bodies (the usual MJCF order) are written through a slice, which
+        # writes the same rows as the index array without numpy's fancy-indexing cost
+        first = carriers[0]
+        consecutive = carriers == list(range(first, first + len(carriers)))
+        self._rows: slice | np.ndarray = (
+            slice(first, first + len(carriers)) if consecutive else self._carriers
+        )
 
         # work arrays (apply runs every control step)
         n = self.n_cables
@@ -216,7 +223,8 @@ class CableInertia:
         vB = self._attachment_velocity(vm[0:3], w)
         k = self.density / 3.0
         np.multiply(self.length, k, out=self.mass)
-        model.body_mass[self._carriers] = self.mass
+        rows = self._rows
+        model.body_mass[rows] = self.mass
         Ldot = (unit * vB).sum(axis=1)
         vB2 = (vB * vB).sum(axis=1)
         F = self.force
@@ -227,8 +235,9 @@ class CableInertia:
             g = model.opt.gravity
             mid = 0.5 * ((2.0 * self._A + self._d) @ g)  # (A_i + B_i)/2 · g⃗
             F += self.density * (mid[:, None] * unit + (0.5 * self.length)[:, None] * g)
-        data.xfrc_applied[self._carriers, :3] = F
-        data.xfrc_applied[self._carriers, 3:] = 0.0
+        xfrc = data.xfrc_applied
+        xfrc[rows, :3] = F
+        xfrc[rows, 3:] = 0.0
 
     def clear(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         """Make the cables massless again: zero carrier masses and forces."""

@@ -8,6 +8,7 @@ period.
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Sequence
 from dataclasses import dataclass, fields
@@ -330,11 +331,20 @@ class Robot:
         # preallocated work arrays
         self._ten_J = np.zeros((model.ntendon, model.nv))
         self._tendon_rows_platform = np.ix_(self._tendon_ids, self._platform_dofs)
-        self._jacp = np.zeros((3, model.nv))
-        self._jacr = np.zeros((3, model.nv))
+        # [jacp; jacr] of the platform centre; jacp, jacr are contiguous views that MuJoCo fills
+        self._jac6 = np.zeros((6, model.nv))
+        self._jacp = self._jac6[:3]
+        self._jacr = self._jac6[3:]
+        task_rows = [0, 1, 5] if task == "planar" else list(range(6))
+        self._task_rows_cols = np.ix_(np.array(task_rows, dtype=int), self._platform_dofs)
         self._jacp_dot = np.zeros((3, model.nv))
         self._jacr_dot = np.zeros((3, model.nv))
         self._tension_now = np.zeros(m)
+        # (attachment site, its body, anchor site) per cable as Python ints, for the rate loop
+        self._rate_sites = [
+            (int(b), int(model.site_bodyid[b]), int(a))
+            for b, a in zip(self._attach_ids, self._anchor_ids, strict=True)
+        ]
 
         self.hooks: list[StepHook] = []
         density = _custom_numeric(model, "cablesim_cable_density")
@@ -576,19 +586,20 @@ class Robot:
     def _cable_rates_accel(self) -> tuple[np.ndarray, np.ndarray]:
         """L̇ and L̈ of straight cables from the attachment points' velocity and acceleration."""
         model, data = self.model, self.data
-        m = self.n_cables
-        ldot = np.empty(m)
-        lddot = np.empty(m)
-        for k in range(m):
-            site = int(self._attach_ids[k])
-            body = int(model.site_bodyid[site])
-            point = data.site_xpos[site]
-            mujoco.mj_jac(model, data, self._jacp, self._jacr, point, body)
-            mujoco.mj_jacDot(model, data, self._jacp_dot, self._jacr_dot, point, body)
-            v = self._jacp @ data.qvel
-            a = self._jacp @ data.qacc + self._jacp_dot @ data.qvel
-            d = point - data.site_xpos[self._anchor_ids[k]]
-            length = float(np.sqrt(d @ d))
+        ldot = np.empty(self.n_cables)
+        lddot = np.empty(self.n_cables)
+        jacp, jacp_dot = self._jacp, self._jacp_dot
+        qvel, qacc, xpos = data.qvel, data.qacc, data.site_xpos
+        jac, jac_dot = mujoco.mj_jac, mujoco.mj_jacDot
+        # only the translational Jacobians: MuJoCo skips the rotational rows when given None
+        for k, (site, body, anchor) in enumerate(self._rate_sites):
+            point = xpos[site]
+            jac(model, data, jacp, None, point, body)
+            jac_dot(model, data, jacp_dot, None, point, body)
+            v = jacp @ qvel
+            a = jacp @ qacc + jacp_dot @ qvel
+            d = point - xpos[anchor]
+            length = math.sqrt(d @ d)
             s = d / length
             sv = float(s @ v)
             ldot[k] = sv
@@ -725,46 +736,85 @@ class Robot:
             return np.linalg.solve(jt.T, jq.T).T
         return jq @ np.linalg.pinv(jt)
 
-    def state(self) -> RobotState:
-        """Snapshot of the current state (every quantity computed once)."""
+    def state(self, tension: bool = True) -> RobotState:
+        """Snapshot of the current state (every quantity computed once).
+
+        Args:
+            tension: ``False`` skips the cable tensions where they need the acceleration stage
+                (rigid and slack-capable pulleys: the costliest part of the snapshot, which the
+                next :meth:`step` redoes under its new command anyway); ``tension`` is then NaN,
+                shape (m,). A control loop that logs :attr:`applied_tensions` passes ``False``.
+                Elastic and force-controlled cables always carry their tensions.
+        """
         data = self.data
-        jacp, jacr = self._platform_jacobian()
         qvel = data.qvel
-        cols = self._platform_dofs
-        if self.task == "planar":
-            jt = np.vstack([jacp[:2, cols], jacr[2:3, cols]])
-        elif self.task == "planar_translational":
-            jt = jacp[:2, cols]
+        mujoco.mj_jacSite(self.model, data, self._jacp, self._jacr, self._center_site)
+        if self.task == "planar_translational":
+            # (this gather is Fortran-ordered: numpy's matrix product, hence its rounding, follows
+            # the layout, and the other accessors use the same expression)
+            jt = self._jacp[:2, self._platform_dofs]
         else:
-            jt = np.vstack([jacp[:, cols], jacr[:, cols]])
-        task_velocity = jt @ qvel[cols]
+            # rows of [jacp; jacr] and columns of the platform DOFs in one precomputed gather,
+            # laid out as np.vstack lays them
+            jt = self._jac6[self._task_rows_cols]
+        task_velocity = jt @ qvel[self._platform_dofs]
         jacobian = self._jacobian_from(jt)
         cable_velocity = jacobian @ task_velocity
-        lengths = self.cable_lengths()
-        if self.drive == "rigid_pulley":
+        d = data.site_xpos[self._attach_ids] - data.site_xpos[self._anchor_ids]
+        lengths = np.sqrt(np.einsum("ij,ij->i", d, d))
+        drive = self.drive
+        if drive == "rigid_pulley":
             assert self.reference_length is not None and self.winch_radius is not None
             motor_angle = (self.reference_length - lengths) / self.winch_radius
             motor_velocity = -cable_velocity / self.winch_radius
             rest = lengths
-        elif self.drive == "force":
+        elif drive == "force":
             motor_angle = motor_velocity = np.zeros(0)
             rest = lengths
         else:
-            motor_angle = self.winch_angles()
-            motor_velocity = self.winch_velocities()
-            rest = self.cable_rest_lengths()
+            assert self.reference_length is not None and self.winch_radius is not None
+            r = self.winch_radius
+            payout = data.qpos[self._winch_qpos]
+            spool_rate = qvel[self._winch_dof]
+            if drive == "elastic_winch":
+                motor_angle = payout / r
+                motor_velocity = spool_rate / r
+            else:
+                motor_angle = -payout / r
+                motor_velocity = -spool_rate / r
+            rest = self.reference_length + payout
+        position = data.site_xpos[self._center_site].copy()
+        task = self.task
+        if task == "planar":
+            q = data.xquat[self._platform_body]
+            yaw = 2.0 * np.arctan2(q[3], q[0])
+            task_position = np.array(
+                [position[0], position[1], (yaw + np.pi) % (2 * np.pi) - np.pi]
+            )
+        elif task == "planar_translational":
+            task_position = position[:2].copy()
+        else:
+            task_position = position.copy()
+        if task == "planar_translational":
+            orientation = np.array([1.0, 0.0, 0.0, 0.0])
+            angular_velocity = np.zeros(3)
+        else:
+            orientation = data.xquat[self._platform_body].copy()
+            angular_velocity = self._jacr @ qvel
         return RobotState(
             t=float(data.time),
-            task_position=self.task_position(),
+            task_position=task_position,
             task_velocity=task_velocity,
-            position=data.site_xpos[self._center_site].copy(),
-            orientation=self.platform_quaternion(),
-            linear_velocity=jacp @ qvel,
-            angular_velocity=np.zeros(3) if self.task == "planar_translational" else jacr @ qvel,
+            position=position,
+            orientation=orientation,
+            linear_velocity=self._jacp @ qvel,
+            angular_velocity=angular_velocity,
             cable_length=lengths,
             cable_velocity=cable_velocity,
             cable_rest_length=rest,
-            tension=self.cable_tensions(),
+            tension=self.cable_tensions()
+            if tension or drive in ("elastic_winch", "force")
+            else np.full(self.n_cables, np.nan),
             motor_angle=motor_angle,
             motor_velocity=motor_velocity,
             passive_joint_angle=data.qpos[self._passive_qpos],

@@ -14,6 +14,7 @@ is closed with everything recorded so far, and :class:`RunResult` says why (exit
 
 from __future__ import annotations
 
+import copy
 import math
 import os
 import signal
@@ -23,7 +24,7 @@ import threading
 import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from importlib import metadata as importlib_metadata
 from pathlib import Path
 from types import FrameType
@@ -211,7 +212,10 @@ def _quat_angle(a: np.ndarray, b: np.ndarray) -> float:
     """Rotation angle between unit quaternions a and b [rad] (sign-insensitive)."""
     import numpy as np
 
-    dot = abs(float(np.dot(a, b))) / max(float(np.linalg.norm(a) * np.linalg.norm(b)), 1e-300)
+    # |a|·|b| as np.linalg.norm computes it (sqrt of the dot product), without its overhead
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    norms = math.sqrt(a.dot(a)) * math.sqrt(b.dot(b))
+    dot = abs(float(np.dot(a, b))) / max(norms, 1e-300)
     return 2.0 * math.acos(min(1.0, dot))
 
 
@@ -238,6 +242,8 @@ def _hold_at(state: RobotState, task: str) -> Any:
 
 
 def _set_initial_state(robot: Robot, scenario: Scenario) -> None:
+    import numpy as np
+
     ini = scenario.file.initial
     robot.reset(ini.keyframe or "home")
     if ini.rest_length is not None:
@@ -248,7 +254,22 @@ def _set_initial_state(robot: Robot, scenario: Scenario) -> None:
         orientation = ini.orientation
         if orientation is None and robot.task == "spatial":
             orientation = list(state.orientation)
-        robot.set_task_state(position, velocity=ini.velocity, orientation=orientation)
+        try:
+            robot.set_task_state(position, velocity=ini.velocity, orientation=orientation)
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError) as err:
+            # an initial pose the robot cannot take (out of the passive arm's reach, absurd
+            # numbers): bad input, reported at the field like every other scenario error
+            where = ("initial", "position") if ini.position is not None else ("initial",)
+            raise ScenarioError(
+                [
+                    ScenarioIssue(
+                        str(scenario.path or "<scenario>"),
+                        scenario.locator.line(where),
+                        ".".join(where),
+                        f"the robot cannot take this initial state: {err}",
+                    )
+                ]
+            ) from None
 
 
 def _input_kind(robot: Robot) -> str:
@@ -377,7 +398,8 @@ def run_scenario(
     stats = _Stats()
     deviation = dict.fromkeys(COMPARE_FIELDS, 0.0) if plant is not None else None
     bad_state = [getattr(mujoco.mjtWarning, w) for w in _BAD_STATE_WARNINGS]
-    warnings0 = [int(robot.data.warning[int(w)].number) for w in bad_state]
+    bad_index = [int(w) for w in bad_state]
+    warnings0 = [int(robot.data.warning[w].number) for w in bad_index]
 
     def record(
         topic: str, t: float, s: RobotState, out: Any, ref: Any, ref_pos: np.ndarray
@@ -395,6 +417,7 @@ def run_scenario(
             fields["passive_joint_velocity"] = s.passive_joint_velocity
         recorder.record(topic, t, fields)
 
+    need_tension = deviation is not None or recorder_video is not None
     stop = _Stop()
     status, message = "completed", ""
     wall0 = time.perf_counter()
@@ -437,13 +460,22 @@ def run_scenario(
                     robot.step(command, nsub)
                 except SimulationDiverged:
                     if k % stride == 0:  # the state at t is still sound: keep it in the log
+                        if np.isnan(state.tension).all():
+                            # pulley tensions left out of the snapshot (see below): those the
+                            # command produced at t, as every other record logs
+                            state = copy.copy(state)
+                            state.tension = robot.applied_tensions.copy()
                         record(STATE_TOPIC, t, state, out, ref, ref_pos)
                     raise
-                logged = replace(state, tension=robot.applied_tensions.copy())
+                # a shallow copy with the applied tensions (what dataclasses.replace gives, at a
+                # fraction of its cost); the state the controller saw stays untouched
+                logged = copy.copy(state)
+                logged.tension = robot.applied_tensions.copy()
                 if k % stride == 0:
                     record(STATE_TOPIC, t, logged, out, ref, ref_pos)
                 _update(stats, logged, ref, ref_pos, command if winch else None, out)
-                warnings = [int(robot.data.warning[int(w)].number) for w in bad_state]
+                warning_stats = robot.data.warning
+                warnings = [int(warning_stats[w].number) for w in bad_index]
                 if warnings != warnings0:
                     kinds = [
                         w.name[7:].lower()
@@ -462,7 +494,10 @@ def run_scenario(
                         record(ANALYTIC_TOPIC, t, state_a, out_a, ref, ref_pos)
                     plant.advance(np.asarray(out_a.command, dtype=float), period)
                     state_a = plant.state()
-                state = robot.state()
+                # the loop logs robot.applied_tensions; the state's own tensions (for pulleys an
+                # extra acceleration stage) are read only by the final record, the analytic
+                # comparison and the video
+                state = robot.state(tension=need_tension or k + 1 == n)
                 if bar is not None and (k % max(1, n // _PROGRESS_UPDATES) == 0):
                     bar.update(k + 1)
                 if progress is not None:
@@ -470,6 +505,13 @@ def run_scenario(
     except CablesimError as err:
         status = "diverged" if isinstance(err, SimulationDiverged) else "failed"
         message = f"step {k} (t = {k * period:.6g} s): {type(err).__name__}: {err}"
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError) as err:
+        # numbers the controller cannot work with (a reference 1e300 m away makes its wrench
+        # non-finite): a clean stop naming the step, with the log finalised up to it
+        status = "failed"
+        message = (
+            f"step {k} (t = {k * period:.6g} s): the controller failed: {type(err).__name__}: {err}"
+        )
     finally:
         recorder.close()
         video_file = recorder_video.close().path if recorder_video is not None else None
@@ -593,13 +635,15 @@ def _update(
     import numpy as np
 
     stats.periods += 1
-    stats.position_error = max(stats.position_error, float(np.linalg.norm(s.position - ref_pos)))
+    d = s.position - ref_pos
+    stats.position_error = max(stats.position_error, math.sqrt(d.dot(d)))  # = np.linalg.norm(d)
     stats.orientation_error = max(
         stats.orientation_error, _quat_angle(s.orientation, np.asarray(ref.orientation))
     )
-    if s.tension.size:
-        stats.tension_min = min(stats.tension_min, float(np.min(s.tension)))
-        stats.tension_max = max(stats.tension_max, float(np.max(s.tension)))
+    tension = s.tension
+    if tension.size:
+        stats.tension_min = min(stats.tension_min, float(tension.min()))
+        stats.tension_max = max(stats.tension_max, float(tension.max()))
     if torque is not None and np.size(torque):
         stats.torque_max = max(stats.torque_max, float(np.max(np.abs(torque))))
     if not getattr(out, "feasible", True):

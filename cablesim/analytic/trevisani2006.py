@@ -45,6 +45,7 @@ __all__ = [
     "cable_jacobian",
     "cable_lengths",
     "cable_tensions",
+    "dynamics_terms",
     "forward_kinematics",
     "forward_velocity",
     "kinetic_energy",
@@ -301,6 +302,29 @@ def n_x(params: TrevisaniParams, X: ArrayLike, Xdot: ArrayLike, branch: int = 1)
     r = params.r
     pulleys = u.T @ ((params.c / r**2) * (u @ Xdot) + (params.J / r**2) * _centripetal(u, L, Xdot))
     return r * (pulleys + b_s)
+
+
+def dynamics_terms(
+    params: TrevisaniParams, X: ArrayLike, Xdot: ArrayLike, branch: int = 1
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """M_eqX [kg·m] (2, 2), N_X [N·m] (2,), U (4, 2) and L [m] (4,) at (X, Ẋ) in one pass.
+
+    The same numbers as :func:`m_eqx`, :func:`n_x`, :func:`cable_jacobian` and
+    :func:`cable_lengths` (the same operations), with the cable geometry and the SCARA's
+    task-space terms evaluated once instead of once per function: a control law needs all four
+    every period.
+    """
+    X = np.asarray(X, dtype=float)
+    Xdot = np.asarray(Xdot, dtype=float)
+    d = X - params.anchors
+    L = np.linalg.norm(d, axis=1)
+    u = d / L[:, None]
+    # the SCARA inertia does not depend on Ẋ: m_eqx's call with Ẋ = 0 gives the same m_s
+    m_s, b_s = _scara_task_terms(params, X, Xdot, branch)
+    r = params.r
+    mass = r * (params.m * np.eye(2) + (params.J / r**2) * (u.T @ u) + m_s)
+    pulleys = u.T @ ((params.c / r**2) * (u @ Xdot) + (params.J / r**2) * _centripetal(u, L, Xdot))
+    return mass, r * (pulleys + b_s), u, L
 
 
 def task_acceleration(

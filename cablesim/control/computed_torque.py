@@ -34,12 +34,9 @@ import numpy as np
 
 from cablesim.analytic.trevisani2006 import (
     TrevisaniParams,
-    cable_jacobian,
-    cable_lengths,
+    dynamics_terms,
     forward_kinematics,
     forward_velocity,
-    m_eqx,
-    n_x,
 )
 from cablesim.control.controller import Controller, ControlOutput
 from cablesim.control.tension_distribution import pseudo_inverse_tensions, solve_tensions
@@ -208,12 +205,12 @@ class ComputedTorque(Controller):
         e = np.asarray(reference.position, dtype=float)[:2] - X
         e_dot = np.asarray(reference.velocity, dtype=float)[:2] - V
         a = np.asarray(reference.acceleration, dtype=float)[:2] + self.kd * e_dot + self.kp * e
-        force = m_eqx(p, X, self.branch) @ a + n_x(p, X, V, self.branch)  # S(X)τ [N·m], eq. 26
+        mass, bias, U, L = dynamics_terms(p, X, V, self.branch)
+        force = mass @ a + bias  # S(X)τ [N·m], eq. 26
 
         # Pulley rates the law commands (eqs. 7, 12 with Ẍ = a) and the torque they absorb.
-        U = cable_jacobian(p, X)
         Ldot = U @ V
-        h = (V @ V - Ldot**2) / cable_lengths(p, X)
+        h = (V @ V - Ldot**2) / L
         beta_dot = -Ldot / p.r
         beta_ddot = -(U @ a + h) / p.r
         offset = p.J * beta_ddot + p.c * beta_dot  # [N·m], shape (4,)

@@ -108,6 +108,7 @@ class TensionSolver:
         self._sense[m:] = 5
         self.t_min = np.zeros(m)
         self.t_max = np.ones(m)
+        self._f_set = False
         self._model = daqp.Model()
         self._model.setup(self._H, self._f, self._A, self._bu, self._bl, self._sense)
         self.set_bounds(t_min, t_max)
@@ -124,21 +125,30 @@ class TensionSolver:
     ) -> None:
         """Change the tension bounds [N] (scalars or shape (m,)) for the next solves."""
         m = self.n_cables
-        lo = self.t_min if t_min is None else np.broadcast_to(t_min, (m,)).astype(float)
-        hi = self.t_max if t_max is None else np.broadcast_to(t_max, (m,)).astype(float)
-        if np.any(lo > hi) or not np.all(np.isfinite(lo)):
+        lo = self.t_min if t_min is None else self._bound(t_min)
+        hi = self.t_max if t_max is None else self._bound(t_max)
+        if (lo > hi).any() or not np.isfinite(lo).all():
             raise ValueError(f"need finite t_min ≤ t_max, got t_min={lo}, t_max={hi}")
         # New arrays (not in-place writes): solutions already returned keep the bounds they used.
         self.t_min, self.t_max = lo, hi
         self._bl[:m] = lo
-        self._R[:m] = -lo
+        np.negative(lo, out=self._R[:m])
         self._R[m : 2 * m] = hi
         if self.method == "qp":
             np.multiply(self._rho, self.t_ref, out=self._f)
             np.negative(self._f, out=self._f)
-        else:
+            self._model.update(f=self._f)
+        elif not self._f_set:
+            # the LP's cost does not depend on the bounds: DAQP keeps it between solves
             self._f[:] = self._cost
-        self._model.update(f=self._f)
+            self._model.update(f=self._f)
+            self._f_set = True
+
+    def _bound(self, value: np.ndarray | float) -> np.ndarray:
+        """A bound as a new float array, shape (m,) (per-step bounds: a copy, no broadcast)."""
+        if type(value) is np.ndarray and value.shape == (self.n_cables,):
+            return value.astype(float)
+        return np.broadcast_to(value, (self.n_cables,)).astype(float)
 
     def problem(self, W: np.ndarray, w: np.ndarray) -> TensionProblem:
         """The :class:`TensionProblem` this solver solves for W, shape (n, m), and w, shape (n,)."""
