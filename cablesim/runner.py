@@ -290,6 +290,33 @@ class _Stats:
     periods: int = 0
 
 
+def prepare_run(scenario: Scenario) -> tuple[Robot, RobotState, Any, Any]:
+    """The scenario's robot in its initial state, that state, the reference trajectory and the
+    controller — built the way :func:`run_scenario` builds them (benchmarks use it too).
+
+    Raises:
+        ScenarioError: the initial state or a controller value does not suit the robot.
+        RobotNotFound, ModelError, ControllerUnavailable: as :func:`run_scenario`.
+    """
+    from cablesim.control.registry import build_controller
+    from cablesim.robot import Robot
+    from cablesim.trajectories import trajectory_from_dict
+
+    robot = Robot.load(
+        scenario.robot_name if scenario.path is not None else str(scenario.robot_path),
+        scenario.overrides,
+    )
+    _set_initial_state(robot, scenario)
+    state = robot.state()
+    trajectory = (
+        trajectory_from_dict(scenario.file.trajectory)
+        if scenario.file.trajectory is not None
+        else _hold_at(state, robot.task)
+    )
+    controller = _make_controller(build_controller, scenario, robot)
+    return robot, state, trajectory, controller
+
+
 def run_scenario(
     scenario: Scenario | str | os.PathLike[str],
     out_dir: str | os.PathLike[str] = "out",
@@ -333,21 +360,8 @@ def run_scenario(
     from cablesim.control.registry import build_controller
     from cablesim.recording.recorder import ANALYTIC_TOPIC, STATE_TOPIC, Recorder
     from cablesim.recording.schema import state_record
-    from cablesim.robot import Robot
-    from cablesim.trajectories import trajectory_from_dict
 
-    robot = Robot.load(
-        scenario.robot_name if scenario.path is not None else str(scenario.robot_path),
-        scenario.overrides,
-    )
-    _set_initial_state(robot, scenario)
-    state = robot.state()
-    trajectory = (
-        trajectory_from_dict(scenario.file.trajectory)
-        if scenario.file.trajectory is not None
-        else _hold_at(state, robot.task)
-    )
-    controller = _make_controller(build_controller, scenario, robot)
+    robot, state, trajectory, controller = prepare_run(scenario)
 
     compare = compare or scenario.file.compare.enabled
     plant, plant_controller, compare_note = None, None, ""

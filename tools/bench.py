@@ -52,9 +52,8 @@ from cablesim.control.registry import build_controller
 from cablesim.recording.recorder import STATE_TOPIC, Recorder
 from cablesim.recording.schema import state_record
 from cablesim.robot import Robot
-from cablesim.runner import run_scenario
+from cablesim.runner import prepare_run, run_scenario
 from cablesim.scenario import CompareSection, Scenario, load_scenario
-from cablesim.trajectories import trajectory_from_dict
 
 REPO = Path(__file__).resolve().parents[1]
 TOOLS = REPO / "tools"
@@ -106,23 +105,9 @@ def _without_compare(scenario: Scenario) -> Scenario:
 
 
 def _prepared(scenario: Scenario) -> tuple[Robot, Any, Any]:
-    """The scenario's robot in its initial state, its trajectory and its controller, built as
-    :func:`cablesim.runner.run_scenario` builds them."""
-    # the runner's own helpers: the measurement must follow the runner if it changes
-    from cablesim.runner import _hold_at, _make_controller, _set_initial_state
-
-    robot = Robot.load(
-        scenario.robot_name if scenario.path is not None else str(scenario.robot_path),
-        scenario.overrides,
-    )
-    _set_initial_state(robot, scenario)
-    state = robot.state()
-    trajectory = (
-        trajectory_from_dict(scenario.file.trajectory)
-        if scenario.file.trajectory is not None
-        else _hold_at(state, robot.task)
-    )
-    controller = _make_controller(build_controller, scenario, robot)
+    """The scenario's robot in its initial state, its trajectory and its controller, built by the
+    runner's own :func:`cablesim.runner.prepare_run`."""
+    robot, state, trajectory, controller = prepare_run(scenario)
     controller.reset(state)
     return robot, trajectory, controller
 

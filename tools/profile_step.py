@@ -37,21 +37,17 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from cablesim.control.registry import build_controller
 from cablesim.recording.recorder import STATE_TOPIC, Recorder
 from cablesim.recording.schema import state_record
 from cablesim.robot import Robot
 from cablesim.runner import (
-    _hold_at,
-    _make_controller,
     _reference,
-    _set_initial_state,
     _Stats,
     _update,
+    prepare_run,
     run_scenario,
 )
 from cablesim.scenario import Scenario, load_scenario
-from cablesim.trajectories import trajectory_from_dict
 
 REPO = Path(__file__).resolve().parents[1]
 SCENARIOS = REPO / "scenarios"
@@ -63,19 +59,9 @@ RATIO_GOAL = 2.0
 
 
 def _prepared(scenario: Scenario) -> tuple[Robot, Any, Any]:
-    """Robot in its initial state, trajectory and controller, built as the runner builds them."""
-    robot = Robot.load(
-        scenario.robot_name if scenario.path is not None else str(scenario.robot_path),
-        scenario.overrides,
-    )
-    _set_initial_state(robot, scenario)
-    state = robot.state()
-    trajectory = (
-        trajectory_from_dict(scenario.file.trajectory)
-        if scenario.file.trajectory is not None
-        else _hold_at(state, robot.task)
-    )
-    controller = _make_controller(build_controller, scenario, robot)
+    """The scenario's robot in its initial state, its trajectory and its controller, built by the
+    runner's own :func:`cablesim.runner.prepare_run`."""
+    robot, state, trajectory, controller = prepare_run(scenario)
     controller.reset(state)
     return robot, trajectory, controller
 
