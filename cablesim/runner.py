@@ -60,6 +60,8 @@ EXIT_FAILED = 1
 #: 2 cores: 3.5 µs per record in the loop against 9 µs in the foreground; a writer process cost
 #: more there because both cores were busy). All modes write the same bytes.
 _RECORDER_MODE: Literal["thread"] = "thread"
+#: rate of the Foxglove 3-D scene channel [Hz]: smooth playback, ~7 µs per control period
+_SCENE_RATE_HZ = 30.0
 #: progress bar updates per run (each costs a little; the loop itself is ~10-50 µs per period)
 _PROGRESS_UPDATES = 200
 _VERSIONED_PACKAGES = ("cablesim", "mujoco", "numpy", "scipy", "qpsolvers", "daqp")
@@ -290,6 +292,20 @@ class _Stats:
     periods: int = 0
 
 
+def _tension_bounds(scenario: Scenario, robot: Robot) -> tuple[float, float] | None:
+    """(t_min, t_max) [N] for colour maps: the scenario's tension bounds, else the force
+    actuators' control range, else ``None``."""
+    tension = dict(scenario.controller_config.get("tension") or {})
+    lo, hi = tension.get("t_min"), tension.get("t_max")
+    if lo is not None and hi is not None and math.isfinite(hi):
+        return float(lo), float(hi)
+    if robot.drive == "force":
+        ranges = robot.model.actuator_ctrlrange[robot._actuator_ids]
+        if robot.model.actuator_ctrllimited[robot._actuator_ids].all():
+            return float(ranges[:, 0].min()), float(ranges[:, 1].max())
+    return None
+
+
 def prepare_run(scenario: Scenario) -> tuple[Robot, RobotState, Any, Any]:
     """The scenario's robot in its initial state, that state, the reference trajectory and the
     controller — built the way :func:`run_scenario` builds them (benchmarks use it too).
@@ -370,6 +386,28 @@ def run_scenario(
     log_analytic = plant is not None and scenario.file.recording.analytic
 
     channels = [STATE_TOPIC] + ([ANALYTIC_TOPIC] if log_analytic else [])
+    bounds = _tension_bounds(scenario, robot)
+    scene = None
+    extra_channels = {}
+    if scenario.file.recording.scene:
+        from cablesim.recording.foxglove import (
+            SCENE_SCHEMA_NAME,
+            SCENE_TOPIC,
+            SceneTopic,
+            scene_geometry_from_robot,
+        )
+
+        top = (
+            max(1.0, 2.0 * float(np.max(state.tension)))
+            if np.isfinite(state.tension).all()
+            else 1.0
+        )
+        scene = SceneTopic(
+            scene_geometry_from_robot(robot),
+            tension_range=bounds or (0.0, top),
+            rate_hz=_SCENE_RATE_HZ,
+        )
+        extra_channels[SCENE_TOPIC] = (SCENE_SCHEMA_NAME, scene.schema_bytes)
     recorder = Recorder(
         path,
         metadata=_metadata(scenario, robot),
@@ -380,6 +418,7 @@ def run_scenario(
         channels=channels,
         n_cables=robot.n_cables,
         background=_RECORDER_MODE,
+        extra_channels=extra_channels,
     )
 
     recorder_video = None
@@ -390,9 +429,6 @@ def run_scenario(
         video_path = (
             path.with_suffix(".mp4") if video is None or isinstance(video, bool) else Path(video)
         )
-        tension = dict(scenario.controller_config.get("tension") or {})
-        lo, hi = tension.get("t_min"), tension.get("t_max")
-        bounds = (float(lo), float(hi)) if lo is not None and hi is not None else None
         recorder_video = VideoRecorder(
             robot,
             video_path,
@@ -430,6 +466,10 @@ def run_scenario(
         if s.passive_joint_angle.size:
             fields["passive_joint_velocity"] = s.passive_joint_velocity
         recorder.record(topic, t, fields)
+        if scene is not None and topic == STATE_TOPIC:
+            update = scene.poll(t, s.position, s.orientation, s.tension)
+            if update is not None:
+                recorder.record_raw(SCENE_TOPIC, *update)
 
     need_tension = deviation is not None or recorder_video is not None
     stop = _Stop()

@@ -626,6 +626,8 @@ class RecordingSection(_Section):
     """"every_step" (every control period) or a rate [Hz] that divides the control rate"""
     analytic: bool = True
     """log the analytic plant on /cablesim/analytic/state when the comparison runs"""
+    scene: bool = True
+    """log a Foxglove 3-D scene (frame, platform, cables coloured by tension) on /cablesim/scene"""
 
 
 class RenderSection(_Section):

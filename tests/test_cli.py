@@ -535,3 +535,46 @@ def test_run_with_video_writes_a_decodable_mp4(tmp_path: Path) -> None:
         fps = float(stream.average_rate)
         frames = sum(1 for _ in container.decode(stream))
     assert frames == round(0.5 * fps)
+
+
+def test_log_carries_a_foxglove_scene(tmp_path: Path) -> None:
+    """/cablesim/scene: foxglove.SceneUpdate messages at 30 Hz that validate against the schema
+    stored in the file, with one cable entity per cable."""
+    from mcap.reader import make_reader
+
+    from cablesim.recording.foxglove import SCENE_TOPIC, validate
+
+    scenario = SCENARIOS / "kntu_oscillation100.toml"
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "cablesim.cli",
+            "run",
+            str(scenario),
+            "--out",
+            str(tmp_path),
+            "--quiet",
+            "--duration",
+            "0.5",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stderr
+    with open(tmp_path / "kntu_oscillation100.mcap", "rb") as stream:
+        messages = [
+            (schema, message)
+            for schema, channel, message in make_reader(stream).iter_messages()
+            if channel.topic == SCENE_TOPIC
+        ]
+    # 0.5 s at 30 Hz: slots k/30 s for k = 0..15 (the log ends with the state at t = 0.5 s)
+    assert len(messages) == 16
+    schema = json.loads(messages[0][0].data)
+    for _, message in messages:
+        scene = json.loads(message.data)
+        assert validate(scene, schema) == []
+        cables = [e for e in scene["entities"] if e["id"].startswith("cable_")]
+        assert len(cables) == 8
