@@ -35,7 +35,7 @@ EXIT_BAD_INPUT = 2
 
 #: command → (one-line help, candidate files under cablesim/, in order of preference)
 OPTIONAL_COMMANDS: dict[str, tuple[str, tuple[str, ...]]] = {
-    "plot": ("plot a log's fields against time", ("plotting/cli.py", "plotting.py", "plot.py")),
+    "plot": ("paper-style PNG figures of a log", ("plotting/cli.py", "plotting.py", "plot.py")),
     "render": ("render a run to video", ("rendering/cli.py", "render.py")),
     "compare": ("compare two logs field by field", ("comparison/cli.py", "compare.py")),
     "sweep": ("run a scenario over a parameter grid", ("sweep/cli.py", "sweep.py")),
