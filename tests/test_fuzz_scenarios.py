@@ -221,12 +221,18 @@ def check_issues(err: ScenarioError, text: str, display: str = DISPLAY) -> None:
 
 
 def check_log(path: Path) -> int:
-    """The MCAP file is finalised (it has a summary section); returns its message count."""
+    """The MCAP file is finalised (it has a summary section); returns its count of robot records
+    (the state channels, not the 3-D scene)."""
     with path.open("rb") as f:
         summary = make_reader(f).get_summary()
     assert summary is not None, f"{path} has no summary section: not finalised"
     assert summary.statistics is not None
-    return int(summary.statistics.message_count)
+    counts = summary.statistics.channel_message_counts
+    return sum(
+        int(counts.get(cid, 0))
+        for cid, channel in summary.channels.items()
+        if channel.topic in ("/cablesim/state", "/cablesim/analytic/state")
+    )
 
 
 def check_run(result: RunResult) -> None:
