@@ -8,7 +8,6 @@ period.
 
 from __future__ import annotations
 
-import math
 import os
 from collections.abc import Sequence
 from dataclasses import dataclass, fields
@@ -340,10 +339,21 @@ class Robot:
         self._jacp_dot = np.zeros((3, model.nv))
         self._jacr_dot = np.zeros((3, model.nv))
         self._tension_now = np.zeros(m)
-        # (attachment site, its body, anchor site) per cable as Python ints, for the rate loop
-        self._rate_sites = [
-            (int(b), int(model.site_bodyid[b]), int(a))
-            for b, a in zip(self._attach_ids, self._anchor_ids, strict=True)
+        # Cables whose attachment sites coincide (same body, same local position: all four on the
+        # SCARA share one point) share one point Jacobian and its derivative in the rate
+        # computation: (attachment site, its body, cable indices, their anchor sites) per point.
+        groups: dict[tuple[int, tuple[float, ...]], list[int]] = {}
+        for k, b in enumerate(self._attach_ids):
+            key = (int(model.site_bodyid[b]), tuple(float(x) for x in model.site_pos[b]))
+            groups.setdefault(key, []).append(k)
+        self._rate_groups = [
+            (
+                int(self._attach_ids[ks[0]]),
+                body,
+                np.array(ks, dtype=int),
+                self._anchor_ids[np.array(ks, dtype=int)],
+            )
+            for (body, _), ks in groups.items()
         ]
 
         self.hooks: list[StepHook] = []
@@ -495,23 +505,38 @@ class Robot:
         if command is not None:
             self.set_command(command)
         model, data = self.model, self.data
-        rk4 = model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
-        euler = model.opt.integrator == mujoco.mjtIntegrator.mjINT_EULER
-        for k in range(nstep):
-            self._ensure_acceleration()
-            if k == 0:
-                self.applied_tensions = self._tension_now.copy()
-            if rk4:
-                mujoco.mj_RungeKutta(model, data, 4)
-            elif euler:
-                mujoco.mj_Euler(model, data)
-            else:
-                mujoco.mj_implicit(model, data)
-            self._fresh = False
-            self._acc_fresh = False
+        integrator = model.opt.integrator
+        if integrator == mujoco.mjtIntegrator.mjINT_RK4:
+            advance = self._rk4
+        elif integrator == mujoco.mjtIntegrator.mjINT_EULER:
+            advance = mujoco.mj_Euler
+        else:
+            advance = mujoco.mj_implicit
+        hooks = self.hooks
+        self._ensure_acceleration()
+        self.applied_tensions = self._tension_now.copy()
+        advance(model, data)
+        # later substeps: mj_step's two stages with the step hooks between them; the tensions
+        # are only reported for the period's start, so they are not recomputed here
+        for _ in range(nstep - 1):
+            for hook in hooks:
+                hook.apply(model, data)
+            mujoco.mj_step1(model, data)
+            mujoco.mj_fwdActuation(model, data)
+            mujoco.mj_fwdAcceleration(model, data)
+            mujoco.mj_fwdConstraint(model, data)
+            mujoco.mj_sensorAcc(model, data)
+            mujoco.mj_checkAcc(model, data)
+            advance(model, data)
+        self._fresh = False
+        self._acc_fresh = False
         self._refresh_kinematics()
         if not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all()):
             raise SimulationDiverged(f"{self.name}: non-finite state at t = {data.time:.6f} s")
+
+    @staticmethod
+    def _rk4(model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        mujoco.mj_RungeKutta(model, data, 4)
 
     def warning_counts(self) -> dict[str, int]:
         """MuJoCo warnings raised so far, by kind (only kinds that occurred)."""
@@ -584,7 +609,8 @@ class Robot:
             self._tension_now[:] = tau / r + a * lddot + b * ldot
 
     def _cable_rates_accel(self) -> tuple[np.ndarray, np.ndarray]:
-        """L̇ and L̈ of straight cables from the attachment points' velocity and acceleration."""
+        """L̇ and L̈ [m/s, m/s²], shape (m,), of straight cables from the attachment points'
+        velocity and acceleration: L̇ = ŝ·v, L̈ = ŝ·a + (|v|² − (ŝ·v)²)/L."""
         model, data = self.model, self.data
         ldot = np.empty(self.n_cables)
         lddot = np.empty(self.n_cables)
@@ -592,18 +618,18 @@ class Robot:
         qvel, qacc, xpos = data.qvel, data.qacc, data.site_xpos
         jac, jac_dot = mujoco.mj_jac, mujoco.mj_jacDot
         # only the translational Jacobians: MuJoCo skips the rotational rows when given None
-        for k, (site, body, anchor) in enumerate(self._rate_sites):
+        for site, body, cables, anchors in self._rate_groups:
             point = xpos[site]
             jac(model, data, jacp, None, point, body)
             jac_dot(model, data, jacp_dot, None, point, body)
             v = jacp @ qvel
             a = jacp @ qacc + jacp_dot @ qvel
-            d = point - xpos[anchor]
-            length = math.sqrt(d @ d)
-            s = d / length
-            sv = float(s @ v)
-            ldot[k] = sv
-            lddot[k] = float(s @ a) + (float(v @ v) - sv * sv) / length
+            d = point - xpos[anchors]  # (k, 3)
+            length = np.sqrt(np.einsum("ij,ij->i", d, d))
+            s = d / length[:, None]
+            sv = s @ v
+            ldot[cables] = sv
+            lddot[cables] = s @ a + (v @ v - sv * sv) / length
         return ldot, lddot
 
     def cable_tensions(self) -> np.ndarray:
@@ -732,9 +758,20 @@ class Robot:
             self._ten_J, data.ten_J, model.ten_J_rownnz, model.ten_J_rowadr, model.ten_J_colind
         )
         jq = self._ten_J[self._tendon_rows_platform]
-        if jt.shape[0] == jt.shape[1]:
+        rows, cols = jt.shape
+        if rows == cols:
             return np.linalg.solve(jt.T, jq.T).T
-        return jq @ np.linalg.pinv(jt)
+        # More platform DOFs than task coordinates (the SCARA: two arm joints and the end
+        # effector's free rotation, jt of shape (2, 3) and full row rank): J = jq·jt⁺ with
+        # jt⁺ = jtᵀ(jt jtᵀ)⁻¹, the same minimum-norm mapping as the SVD pseudo-inverse.
+        gram = jt @ jt.T
+        if rows == 2:
+            # closed-form inverse of the symmetric 2×2 Gram matrix
+            g00, g01, g11 = float(gram[0, 0]), float(gram[0, 1]), float(gram[1, 1])
+            det = g00 * g11 - g01 * g01
+            inv = np.array([[g11, -g01], [-g01, g00]]) / det
+            return (jq @ jt.T) @ inv
+        return np.linalg.solve(gram, jt @ jq.T).T
 
     def state(self, tension: bool = True) -> RobotState:
         """Snapshot of the current state (every quantity computed once).

@@ -82,6 +82,7 @@ __all__ = [
     "cable_geometry",
     "cable_jacobian",
     "cable_lengths",
+    "dynamics_terms",
     "kinetic_energy",
     "mass_matrix",
     "platform_end_forces",
@@ -225,7 +226,14 @@ class CableGeometry:
     @property
     def jacobian(self) -> np.ndarray:
         """J = [ŝ_iᵀ, (E_i × ŝ_i)ᵀ], L̇ = J ν for the world twist ν = (v, ω), shape (8, 6)."""
-        return np.hstack([self.unit, np.cross(self.arm, self.unit)])
+        # E × ŝ column by column: np.cross's axis handling costs more than the products here
+        u, e = self.unit, self.arm
+        jac = np.empty((u.shape[0], 6))
+        jac[:, :3] = u
+        jac[:, 3] = e[:, 1] * u[:, 2] - e[:, 2] * u[:, 1]
+        jac[:, 4] = e[:, 2] * u[:, 0] - e[:, 0] * u[:, 2]
+        jac[:, 5] = e[:, 0] * u[:, 1] - e[:, 1] * u[:, 0]
+        return jac
 
 
 def cable_geometry(
@@ -268,7 +276,11 @@ def _mass_matrix(params: KntuParams, geo: CableGeometry, cable_inertia: bool) ->
     S = _skew(mE.sum(axis=0))
     Mm[:3, 3:] = -S
     Mm[3:, :3] = S
-    Mm[3:, 3:] += float((mE * geo.arm).sum()) * np.eye(3) - mE.T @ geo.arm
+    Mm[3:, 3:] -= mE.T @ geo.arm
+    trace = float((mE * geo.arm).sum())
+    Mm[3, 3] += trace
+    Mm[4, 4] += trace
+    Mm[5, 5] += trace
     return Mm
 
 
@@ -362,6 +374,30 @@ def bias(
     v = np.asarray(linear_velocity, dtype=float)
     w = np.asarray(angular_velocity, dtype=float)
     return _bias(params, geo, v, w, cable_inertia, cable_weight)
+
+
+def dynamics_terms(
+    params: KntuParams,
+    position: np.ndarray,
+    quaternion: np.ndarray,
+    linear_velocity: np.ndarray,
+    angular_velocity: np.ndarray,
+    cable_inertia: bool = True,
+    cable_weight: bool = False,
+) -> tuple[CableGeometry, np.ndarray, np.ndarray]:
+    """(cable geometry, M(x) (6, 6), h(x, ν) (6,)) at one pose, the geometry computed once.
+
+    The same numbers as :func:`cable_geometry`, :func:`mass_matrix` and :func:`bias` (the same
+    operations): an inverse-dynamics control law needs all three every period.
+    """
+    geo = cable_geometry(params, position, quaternion)
+    v = np.asarray(linear_velocity, dtype=float)
+    w = np.asarray(angular_velocity, dtype=float)
+    return (
+        geo,
+        _mass_matrix(params, geo, cable_inertia),
+        _bias(params, geo, v, w, cable_inertia, cable_weight),
+    )
 
 
 def kinetic_energy(

@@ -29,6 +29,7 @@ Lagrangian mapped through J_k (eq. 9) — the two are the same force.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -259,23 +260,59 @@ def scara_bias(params: TrevisaniParams, phi: ArrayLike, phi_dot: ArrayLike) -> n
 def _scara_task_terms(
     params: TrevisaniParams, X: np.ndarray, Xdot: np.ndarray, branch: int
 ) -> tuple[np.ndarray, np.ndarray]:
-    """SCARA inertia J_k⁻ᵀ M_φ J_k⁻¹ [kg] and bias force [N] in task space (the −F_S of eq. 23)."""
-    phi = scara_inverse_kinematics(params, X, branch)
-    jk = scara_jacobian(params, phi)
-    jk_inv = np.linalg.inv(jk)
-    m_phi = scara_mass_matrix(params, phi)
-    phi_dot = jk_inv @ Xdot
-    # J̇_k φ̇ (eq. 13's velocity term): the tip's centripetal acceleration.
-    p1, p2 = phi
-    w1s, w2s = phi_dot**2
-    jk_dot_phi_dot = np.array(
+    """SCARA inertia J_k⁻ᵀ M_φ J_k⁻¹ [kg] and bias force [N] in task space (the −F_S of eq. 23).
+
+    The 2×2 algebra of :func:`scara_inverse_kinematics`, :func:`scara_jacobian`,
+    :func:`scara_mass_matrix` and :func:`scara_bias` written out in scalars (J_k⁻¹ in closed
+    form): a control law evaluates it every period, and NumPy's per-call cost dominates
+    arrays this small.
+    """
+    if branch not in (1, -1):
+        raise ValueError(f"branch must be +1 or -1, got {branch}")
+    base = params.base
+    x1 = float(X[0]) - float(base[0])
+    y1 = float(X[1]) - float(base[1])
+    z1, z2 = params.z1, params.z2
+    c2 = (x1**2 + y1**2 - z1**2 - z2**2) / (2.0 * z1 * z2)
+    if abs(c2) > 1.0:
+        raise ValueError(f"X = {X} is out of the SCARA's reach")
+    p2r = math.atan2(branch * math.sqrt(1.0 - c2**2), c2)
+    p1 = math.atan2(y1, x1) - math.atan2(z2 * math.sin(p2r), z2 * math.cos(p2r) + z1)
+    p2 = p1 + p2r
+    s1, c1, s2, c2a = math.sin(p1), math.cos(p1), math.sin(p2), math.cos(p2)
+    # J_k = [[−z1 s1, −z2 s2], [z1 c1, z2 c2]], det = z1 z2 sin(φ2 − φ1)
+    det = z1 * z2 * (s2 * c1 - c2a * s1)
+    i00, i01 = z2 * c2a / det, z2 * s2 / det
+    i10, i11 = -z1 * c1 / det, -z1 * s1 / det
+    vx, vy = float(Xdot[0]), float(Xdot[1])
+    w1 = i00 * vx + i01 * vy
+    w2 = i10 * vx + i11 * vy
+    # M_φ = [[A, k], [k, B]] (scara_mass_matrix)
+    m = params.link_mass
+    in1, in2 = params.link_inertia
+    a1, a2 = z1 / 2.0, z2 / 2.0
+    big_a = in1 + m * a1**2 + m * z1**2
+    big_b = in2 + m * a2**2
+    k = m * z1 * a2 * math.cos(p1 - p2)
+    # M_φ J_k⁻¹
+    n00, n01 = big_a * i00 + k * i10, big_a * i01 + k * i11
+    n10, n11 = k * i00 + big_b * i10, k * i01 + big_b * i11
+    m_x = np.array(
         [
-            -params.z1 * np.cos(p1) * w1s - params.z2 * np.cos(p2) * w2s,
-            -params.z1 * np.sin(p1) * w1s - params.z2 * np.sin(p2) * w2s,
+            [i00 * n00 + i10 * n10, i00 * n01 + i10 * n11],
+            [i01 * n00 + i11 * n10, i01 * n01 + i11 * n11],
         ]
     )
-    m_x = jk_inv.T @ m_phi @ jk_inv
-    b_x = jk_inv.T @ (scara_bias(params, phi, phi_dot) - m_phi @ (jk_inv @ jk_dot_phi_dot))
+    # J̇_k φ̇ (eq. 13's velocity term): the tip's centripetal acceleration.
+    w1s, w2s = w1 * w1, w2 * w2
+    jx = -z1 * c1 * w1s - z2 * c2a * w2s
+    jy = -z1 * s1 * w1s - z2 * s2 * w2s
+    q0 = i00 * jx + i01 * jy
+    q1 = i10 * jx + i11 * jy
+    kb = m * z1 * a2 * math.sin(p1 - p2)  # scara_bias: c_φ = (kb ω2², −kb ω1²)
+    r0 = kb * w2s - (big_a * q0 + k * q1)
+    r1 = -kb * w1s - (k * q0 + big_b * q1)
+    b_x = np.array([i00 * r0 + i10 * r1, i01 * r0 + i11 * r1])
     return m_x, b_x
 
 
@@ -317,14 +354,24 @@ def dynamics_terms(
     X = np.asarray(X, dtype=float)
     Xdot = np.asarray(Xdot, dtype=float)
     d = X - params.anchors
-    L = np.linalg.norm(d, axis=1)
+    L = np.sqrt(np.einsum("ij,ij->i", d, d))
     u = d / L[:, None]
     # the SCARA inertia does not depend on Ẋ: m_eqx's call with Ẋ = 0 gives the same m_s
     m_s, b_s = _scara_task_terms(params, X, Xdot, branch)
     r = params.r
-    mass = r * (params.m * np.eye(2) + (params.J / r**2) * (u.T @ u) + m_s)
-    pulleys = u.T @ ((params.c / r**2) * (u @ Xdot) + (params.J / r**2) * _centripetal(u, L, Xdot))
-    return mass, r * (pulleys + b_s), u, L
+    jr = params.J / r**2
+    mass = u.T @ u
+    mass *= jr
+    mass += m_s
+    mass[0, 0] += params.m
+    mass[1, 1] += params.m
+    mass *= r
+    ud = u @ Xdot
+    per_cable = (params.c / r**2) * ud + jr * ((Xdot @ Xdot - ud * ud) / L)
+    bias = u.T @ per_cable
+    bias += b_s
+    bias *= r
+    return mass, bias, u, L
 
 
 def task_acceleration(

@@ -147,6 +147,19 @@ class _Distribution:
         return solve_tensions(problem, solver=o.solver, fallback=o.fallback)
 
 
+def _minimum_norm_tensions(W: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """W⁺ w [N], shape (m,), for W of shape (n, m) with full row rank: Wᵀ (W Wᵀ)⁻¹ w.
+
+    The normal equations of the n×n Gram matrix give the minimum-norm tensions as the SVD
+    pseudo-inverse does (to round-off: W is well conditioned in the workspace) at a fraction of
+    its cost; a singular W falls back to the SVD.
+    """
+    try:
+        return W.T @ np.linalg.solve(W @ W.T, w)
+    except np.linalg.LinAlgError:
+        return pseudo_inverse_tensions(W, w)
+
+
 def _status(solution: TensionSolution) -> str:
     if solution.fallback is not None:
         return f"fallback:{solution.fallback}"
@@ -349,8 +362,11 @@ class CableSpacePD(Controller):
             self._set_pose_target(np.asarray(reference.task_position("planar"), dtype=float))
 
         if self.internal_force == "current":
-            pose = np.asarray(state.task_position, dtype=float)
-            W = -cable_jacobian(pose, p).T
+            jac = state.jacobian
+            if jac.shape != (p.n_cables, 3):
+                # a state without the cable Jacobian: from the pose, as the plant would give it
+                jac = cable_jacobian(np.asarray(state.task_position, dtype=float), p)
+            W = -jac.T
             solution = self._distribution.solve(W, self._wrench)
         else:
             solution = self._target_feedforward()
@@ -362,7 +378,7 @@ class CableSpacePD(Controller):
         q_d = (self._target_rest_length - p.L0) / r
         stretch_rate = r * qdot - np.asarray(state.cable_velocity, dtype=float)  # L̇2 − L̇1
         # minimum-norm part of the distribution carries the weight; the rest is internal force
-        gravity_tension = pseudo_inverse_tensions(W, self._wrench)
+        gravity_tension = _minimum_norm_tensions(W, self._wrench)
         Q_G = -gravity_tension  # [N], Jᵀ Q_G = G
         Q = -r * (tensions - gravity_tension)  # [N·m], Jᵀ Q = 0
         u = self.kp @ (q_d - q) - self.kv @ qdot + Q + r * Q_G + self.ks @ stretch_rate

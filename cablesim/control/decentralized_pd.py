@@ -45,7 +45,14 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from cablesim.analytic.kntu import KntuParams, bias, cable_geometry, mass_matrix, quat_multiply
+from cablesim.analytic.kntu import (
+    CableGeometry,
+    KntuParams,
+    bias,
+    cable_geometry,
+    dynamics_terms,
+    quat_multiply,
+)
 from cablesim.control.controller import Controller, ControlOutput
 from cablesim.control.tension_distribution import pseudo_inverse_tensions, solve_tensions
 from cablesim.control.tension_options import TensionOptions
@@ -99,7 +106,7 @@ def rotation_error(q_ref: np.ndarray, q: np.ndarray) -> np.ndarray:
 
 def _rotate(q: np.ndarray, theta: np.ndarray) -> np.ndarray:
     """exp(θ) ⊗ q: the quaternion q turned by the world rotation vector θ [rad], shape (4,)."""
-    angle = float(np.linalg.norm(theta))
+    angle = math.sqrt(float(theta @ theta))
     if angle == 0.0:
         return np.array(q, dtype=float)
     dq = np.concatenate(((math.cos(0.5 * angle),), (math.sin(0.5 * angle) / angle) * theta))
@@ -285,6 +292,15 @@ class DecentralizedPD(Controller):
         shape (6,); the pose (g [m], q) the wrench is meant for) for ``reference`` (a trajectory,
         a point, or None). With a period, e and the pose are those predicted for the middle of
         the period; without, those at the sample."""
+        F, error, p, q, _ = self._wrench(t, state, reference)
+        return F, error, p, q
+
+    def _wrench(
+        self, t: float, state: RobotState, reference: Any
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, CableGeometry | None]:
+        """:meth:`wrench` and the cable geometry at its pose where the feed-forward computed it
+        (``None`` otherwise): the tension distribution needs the same structure matrix."""
+        geo: CableGeometry | None = None
         h = 0.0 if self.period is None else 0.5 * self.period
         point = reference.evaluate(t + h) if hasattr(reference, "evaluate") else reference
         if point is None:
@@ -307,18 +323,19 @@ class DecentralizedPD(Controller):
         F = self.kp * error + self.kd * rate
         prm = self.params
         if self.feedforward == "full":
-            M = mass_matrix(prm, p, q, self.cable_inertia)
+            geo, M, h_x = dynamics_terms(prm, p, q, v, w, self.cable_inertia, self.cable_weight)
             F += M @ np.concatenate((a_d, alpha_d))
-            F += bias(prm, p, q, v, w, self.cable_inertia, self.cable_weight)
+            F += h_x
         elif self.feedforward == "gravity":
             # the static bias: weight of the platform (and of the rods when modelled)
             F += bias(prm, p, q, self._zero3, self._zero3, self.cable_inertia, self.cable_weight)
-        return F, error, p, q
+        return F, error, p, q, geo
 
     def compute(self, t: float, state: RobotState, reference: Any) -> ControlOutput:
         """Cable tensions [N], shape (8,), for the control period starting at ``t`` [s]."""
-        F, error, p, q = self.wrench(t, state, reference)
-        geo = cable_geometry(self.params, p, q)
+        F, error, p, q, geo = self._wrench(t, state, reference)
+        if geo is None:
+            geo = cable_geometry(self.params, p, q)
         W = -geo.jacobian.T
         opts = self.tension
         info: dict[str, Any] = {
