@@ -52,14 +52,14 @@ LAGRANGE_FD_RTOL = 1e-8
 MASSLESS_TOL = 1e-6
 # Cable inertia: the carrier masses and velocity forces are held over each step at the predicted
 # mid-step state (cablesim.cable_inertia), a second-order error ~dt²; measured ≲ 4e-10 m and
-# ≲ 8.5e-9 rad (tumbling fall), so 1e-7 keeps a 10× margin and is 100× tighter than the 1e-5 the
-# brief allows — a first-order hold (1.2e-6 m / 1.6e-5 rad) or a hook applied after the position
-# stage (~8e-6 m) fails it.
+# ≲ 8.5e-9 rad (tumbling fall), so 1e-7 keeps a 10× margin and is 100× tighter than the 1e-5
+# required — a first-order hold (1.2e-6 m / 1.6e-5 rad) or a hook applied after the position stage
+# (~8e-6 m) fails it.
 INERTIA_TOL = 1e-7
 # Platform-end forces of CableInertia vs the model: see test_platform_end_tension [N].
 END_FORCE_TOL = 1e-5
 # Static balance: residual forces are rounding (~1e-14 N) → ~1e-15 m over 2 s; 1e-9 m is the
-# brief's bound.
+# required bound.
 STATIC_TOL = 1e-9
 # Free fall without cable mass: z = −g t²/2 is a quadratic, which RK4 integrates exactly; only
 # rounding remains (~1e-15 m).
