@@ -31,7 +31,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import orjson
 
-from cablesim.recording.schema import _TYPE_CHECKS as _RECORD_TYPE_CHECKS
+# one JSON Schema validator serves the record and the scene schemas; re-exported here
+from cablesim.recording.schema import validate
 
 if TYPE_CHECKING:
     from mcap.writer import Writer
@@ -364,57 +365,6 @@ def scene_update_schema() -> dict[str, Any]:
 
 
 # ---------------------------------------------------------------------------------- validation
-
-# the JSON types, as for the log's record schema (bool is no number there either)
-_TYPE_CHECKS = _RECORD_TYPE_CHECKS
-
-
-def validate(instance: Any, schema: Mapping[str, Any], path: str = "$") -> list[str]:
-    """Errors of ``instance`` (decoded JSON) against ``schema``; empty when it conforms.
-
-    Supports the keywords :func:`scene_update_schema` uses: ``type``, ``properties``,
-    ``required``, ``items``, ``minItems``, ``maxItems``, ``oneOf``, ``const``, ``minimum``,
-    ``maximum``. Annotations (``title``, ``description``) are ignored, as JSON Schema prescribes.
-    """
-    kind = schema.get("type")
-    if kind is not None:
-        kinds = [kind] if isinstance(kind, str) else list(kind)
-        if not any(_TYPE_CHECKS[k](instance) for k in kinds):
-            return [f"{path}: expected {' or '.join(kinds)}, got {type(instance).__name__}"]
-    errors: list[str] = []
-    if "const" in schema and not (
-        type(instance) is type(schema["const"]) and instance == schema["const"]
-    ):
-        errors.append(f"{path}: expected {schema['const']!r}, got {instance!r}")
-    if "oneOf" in schema:
-        matches = sum(not validate(instance, s, path) for s in schema["oneOf"])
-        if matches != 1:
-            errors.append(f"{path}: {instance!r} matches {matches} of oneOf, expected exactly 1")
-    if _TYPE_CHECKS["number"](instance):
-        if "minimum" in schema and instance < schema["minimum"]:
-            errors.append(f"{path}: {instance} below the minimum {schema['minimum']}")
-        if "maximum" in schema and instance > schema["maximum"]:
-            errors.append(f"{path}: {instance} above the maximum {schema['maximum']}")
-    if isinstance(instance, dict):
-        properties = schema.get("properties", {})
-        errors.extend(
-            f"{path}: missing required field {name!r}"
-            for name in schema.get("required", ())
-            if name not in instance
-        )
-        for key, value in instance.items():
-            if key in properties:
-                errors.extend(validate(value, properties[key], f"{path}.{key}"))
-    if isinstance(instance, list):
-        if "minItems" in schema and len(instance) < schema["minItems"]:
-            errors.append(f"{path}: {len(instance)} items, expected at least {schema['minItems']}")
-        if "maxItems" in schema and len(instance) > schema["maxItems"]:
-            errors.append(f"{path}: {len(instance)} items, expected at most {schema['maxItems']}")
-        if "items" in schema:
-            for i, item in enumerate(instance):
-                errors.extend(validate(item, schema["items"], f"{path}[{i}]"))
-    return errors
-
 
 _FOXGLOVE_SCALARS = ("boolean", "string", "number", "integer")
 

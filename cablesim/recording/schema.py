@@ -183,8 +183,9 @@ _TYPE_CHECKS = {
 def validate(instance: Any, schema: Mapping[str, Any], path: str = "$") -> list[str]:
     """Errors of ``instance`` (decoded JSON) against ``schema``; empty when it conforms.
 
-    Supports the keywords :func:`record_schema` uses: ``type``, ``properties``, ``required``,
-    ``additionalProperties``, ``items``, ``minItems``, ``maxItems``, ``anyOf``. Annotations
+    Supports the keywords the record schema and the Foxglove scene schema use: ``type``,
+    ``properties``, ``required``, ``additionalProperties``, ``items``, ``minItems``,
+    ``maxItems``, ``anyOf``, ``oneOf``, ``const``, ``minimum``, ``maximum``. Annotations
     (``title``, ``description``, ``$schema``) are ignored, as JSON Schema prescribes.
     """
     errors: list[str] = []
@@ -195,6 +196,19 @@ def validate(instance: Any, schema: Mapping[str, Any], path: str = "$") -> list[
             return [f"{path}: expected {' or '.join(kinds)}, got {type(instance).__name__}"]
     if "anyOf" in schema and not any(not validate(instance, s, path) for s in schema["anyOf"]):
         errors.append(f"{path}: matches none of anyOf")
+    if "const" in schema and not (
+        type(instance) is type(schema["const"]) and instance == schema["const"]
+    ):
+        errors.append(f"{path}: expected {schema['const']!r}, got {instance!r}")
+    if "oneOf" in schema:
+        matches = sum(not validate(instance, s, path) for s in schema["oneOf"])
+        if matches != 1:
+            errors.append(f"{path}: {instance!r} matches {matches} of oneOf, expected exactly 1")
+    if _TYPE_CHECKS["number"](instance):
+        if "minimum" in schema and instance < schema["minimum"]:
+            errors.append(f"{path}: {instance} below the minimum {schema['minimum']}")
+        if "maximum" in schema and instance > schema["maximum"]:
+            errors.append(f"{path}: {instance} above the maximum {schema['maximum']}")
     if isinstance(instance, dict):
         properties = schema.get("properties", {})
         errors.extend(
