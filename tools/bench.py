@@ -200,7 +200,7 @@ _TENSION_FUNCTIONS = {
 }
 
 
-def _stage_loop(
+def stage_loop(
     scenario: Scenario,
     periods: int,
     folder: Path,
@@ -208,8 +208,10 @@ def _stage_loop(
     clock: Any = time.perf_counter_ns,
 ) -> dict[str, float]:
     """The runner's per-period sequence with a timer around each stage; ns per stage, summed.
-    ``profiler`` runs during the loop only (not the set-up)."""
-    from cablesim.runner import _make_controller, _reference, _Stats, _update
+    ``profiler`` runs during the loop only (not the set-up). ``tools/profile_step.py`` uses this
+    loop too: it follows :func:`cablesim.runner.run_scenario` (recording stride, writer thread,
+    tensions read only where the runner reads them)."""
+    from cablesim.runner import _RECORDER_MODE, _make_controller, _reference, _Stats, _update
 
     robot, trajectory, controller = _prepared(scenario)
     plant = plant_controller = None
@@ -220,7 +222,7 @@ def _stage_loop(
         plant_controller = _make_controller(build_controller, scenario, robot)
     task, nsub = robot.task, scenario.steps_per_period
     winch = robot.drive != "force"
-    period = scenario.period
+    period, stride = scenario.period, scenario.record_every
     state = robot.state()
     if plant is not None and plant_controller is not None:
         state_a = plant.state()
@@ -238,6 +240,7 @@ def _stage_loop(
         metadata={"robot": robot.name},
         channels=[STATE_TOPIC],
         n_cables=robot.n_cables,
+        background=_RECORDER_MODE,
     )
     if profiler is not None:
         profiler.enable()
@@ -252,26 +255,30 @@ def _stage_loop(
             c2 = clock()
             robot.step(command, nsub)
             c3 = clock()
-            logged = replace(state, tension=robot.applied_tensions.copy())
+            logged = copy.copy(state)
+            logged.tension = robot.applied_tensions.copy()
             _update(stats, logged, ref, ref_pos, command if winch else None, out)
             c4 = clock()
-            fields = state_record(
-                logged,
-                reference_position=ref_pos,
-                reference_orientation=np.asarray(ref.orientation, dtype=float),
-                tension_command=np.asarray(out.tension_command, dtype=float),
-                solver_status=str(out.solver_status),
-                motor_torque=command if winch else None,
-                task_reference=np.asarray(ref.task_position(task), dtype=float),
-            )
-            recorder.record(STATE_TOPIC, t, fields)
+            if k % stride == 0:
+                fields = state_record(
+                    logged,
+                    reference_position=ref_pos,
+                    reference_orientation=np.asarray(ref.orientation, dtype=float),
+                    tension_command=np.asarray(out.tension_command, dtype=float),
+                    solver_status=str(out.solver_status),
+                    motor_torque=command if winch else None,
+                    task_reference=np.asarray(ref.task_position(task), dtype=float),
+                )
+                if logged.passive_joint_angle.size:
+                    fields["passive_joint_velocity"] = logged.passive_joint_velocity
+                recorder.record(STATE_TOPIC, t, fields)
             c5 = clock()
             if plant is not None and plant_controller is not None:
                 out_a = plant_controller.compute(t, state_a, ref)
                 plant.advance(np.asarray(out_a.command, dtype=float), period)
                 state_a = plant.state()
             c6 = clock()
-            state = robot.state()
+            state = robot.state(tension=plant is not None or k + 1 == periods)
             c7 = clock()
             spent["reference"] += c1 - c0
             spent["controller.compute"] += c2 - c1
@@ -293,13 +300,13 @@ def profile(path: Path, sizes: Sizes, folder: Path, top: int = 12) -> dict[str, 
     ``controller.compute`` (from cProfile), and cProfile's most expensive functions."""
     scenario = load_scenario(path)
     n = sizes.profile_periods
-    _stage_loop(scenario, min(50, n), folder)  # warm-up: imports, first allocations
+    stage_loop(scenario, min(50, n), folder)  # warm-up: imports, first allocations
     best: dict[str, float] = {}
     for _ in range(sizes.repeats):
-        for stage, ns in _stage_loop(scenario, n, folder).items():
+        for stage, ns in stage_loop(scenario, n, folder).items():
             best[stage] = min(best.get(stage, np.inf), ns / n / 1e3)
     profiler = cProfile.Profile()
-    _stage_loop(scenario, n, folder, profiler)
+    stage_loop(scenario, n, folder, profiler)
     stats = pstats.Stats(profiler)
     raw: dict[Any, Any] = stats.stats  # type: ignore[attr-defined]
     compute = tension = 0.0

@@ -27,6 +27,7 @@ from __future__ import annotations
 import argparse
 import copy
 import cProfile
+import importlib.util
 import pstats
 import sys
 import tempfile
@@ -37,13 +38,9 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from cablesim.recording.recorder import STATE_TOPIC, Recorder
-from cablesim.recording.schema import state_record
 from cablesim.robot import Robot
 from cablesim.runner import (
     _reference,
-    _Stats,
-    _update,
     prepare_run,
     run_scenario,
 )
@@ -67,58 +64,29 @@ def _prepared(scenario: Scenario) -> tuple[Robot, Any, Any]:
 
 
 def stage_loop(scenario: Scenario, periods: int, folder: Path) -> dict[str, float]:
-    """µs per control period of each stage over ``periods`` periods of the runner's loop."""
-    robot, trajectory, controller = _prepared(scenario)
-    recorder = Recorder(
-        folder / "profile.mcap", metadata={}, n_cables=robot.n_cables, background="thread"
+    """µs per control period of each stage over ``periods`` periods of the runner's loop (the
+    benchmark's stage loop, ``tools/bench.py``, grouped into this tool's stages)."""
+    ns = _bench().stage_loop(scenario, periods, folder)
+    per_period = {key: value / 1e3 / periods for key, value in ns.items()}
+    return {
+        "state": per_period["robot.state"],
+        "reference": per_period["reference"],
+        "controller": per_period["controller.compute"],
+        "step": per_period["robot.step"],
+        "record": per_period["record"] + per_period["bookkeeping"],
+    }
+
+
+def _bench() -> Any:
+    """``tools/bench.py`` as a module (it sits beside this file, outside the package)."""
+    spec = importlib.util.spec_from_file_location(
+        "cablesim_tools_bench", Path(__file__).with_name("bench.py")
     )
-    task = robot.task
-    winch = robot.drive != "force"
-    nsub, period, stride = scenario.steps_per_period, scenario.period, scenario.record_every
-    stats = _Stats()
-    totals = dict.fromkeys(STAGES, 0.0)
-    clock = time.perf_counter
-    state = robot.state()
-    z0 = float(state.position[2])
-    try:
-        for k in range(periods):
-            t = k * period
-            t0 = clock()
-            ref, ref_pos = _reference(trajectory, t, task, z0)
-            t1 = clock()
-            out = controller.compute(t, state, ref)
-            command = np.asarray(out.command, dtype=float)
-            t2 = clock()
-            robot.step(command, nsub)
-            t3 = clock()
-            logged = copy.copy(state)
-            logged.tension = robot.applied_tensions.copy()
-            if k % stride == 0:
-                fields = state_record(
-                    logged,
-                    reference_position=ref_pos,
-                    reference_orientation=np.asarray(ref.orientation, dtype=float),
-                    tension_command=np.asarray(out.tension_command, dtype=float),
-                    solver_status=str(out.solver_status),
-                    motor_torque=command if winch else None,
-                    task_reference=np.asarray(ref.task_position(task), dtype=float),
-                )
-                if logged.passive_joint_angle.size:
-                    fields["passive_joint_velocity"] = logged.passive_joint_velocity
-                recorder.record(STATE_TOPIC, t, fields)
-            _update(stats, logged, ref, ref_pos, command if winch else None, out)
-            t4 = clock()
-            # as the runner: the loop logs robot.applied_tensions, not the state's own tensions
-            state = robot.state(tension=k + 1 == periods)
-            t5 = clock()
-            totals["reference"] += t1 - t0
-            totals["controller"] += t2 - t1
-            totals["step"] += t3 - t2
-            totals["record"] += t4 - t3
-            totals["state"] += t5 - t4
-    finally:
-        recorder.close()
-    return {key: 1e6 * value / periods for key, value in totals.items()}
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # its dataclasses look their module up there
+    spec.loader.exec_module(module)
+    return module
 
 
 def bare_step(scenario: Scenario, steps: int) -> float:
