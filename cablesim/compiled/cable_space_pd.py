@@ -1,0 +1,395 @@
+"""Compiled :class:`~cablesim.control.cable_space_pd.CableSpacePD` (paper 000, eq. 18) as a numba
+kernel.
+
+The kernel computes what :meth:`CableSpacePD.compute` computes, in the same order:
+
+    u = Kp (q_d − q) − Kv q̇ + Q + r Q_G + Ks (r q̇ − L̇1)    [N·m], shape (m,)
+
+with q_d = (L2_d − L0)/r, t the tension distribution (W t = w, W = −Jᵀ, w = −m g or 0), t_G =
+W⁺ w, Q_G = −t_G and Q = −r (t − t_G). The planar kinematics (J(x) and L1(x) of
+``cablesim.analytic.khosravi2011``) are evaluated in the kernel where the Python code evaluates
+them.
+
+Covered:
+
+- cable-space target (``target_rest_length``) and trajectory target (the reference point's
+  (x, y, yaw) is the pose target x_d; when it changes, the distribution at x_d is solved and
+  L2_d = L1(x_d) − t_d/K is kept in the params arrays, exactly as ``_set_pose_target`` keeps it);
+- ``internal_force = "current"`` (one distribution per call at the state's Jacobian, or at
+  J(task_position) when the state has none of shape (m, 3)) and ``"target"`` (the distribution
+  at the target pose, solved once per target and kept);
+- gravity compensation on and off;
+- tension methods ``"qp"`` and ``"lp"`` with the ``"daqp"`` solver (the reusable
+  :class:`~cablesim.control.tension_solver.TensionSolver` path, through
+  :func:`cablesim.compiled.tension.solve_distribution`), and ``"pinv"`` (any solver name: the
+  Python controller ignores it there), with every fallback policy.
+
+Not covered (the builder returns ``None``): methods ``"qp"``/``"lp"`` with another backend than
+``"daqp"``, and a cable-space target under ``internal_force = "target"`` whose static equilibrium
+cannot be found (the Python controller raises at its first call).
+
+For a cable-space target under ``internal_force = "target"`` the equilibrium pose of L2_d (a
+nonlinear solve) is found once, in Python, by the controller's own :meth:`target_pose`; the
+distribution there is solved in the kernel at its first call.
+
+Return codes: 0, :data:`ERROR_INFEASIBLE` (``InfeasibleTensions`` under ``fallback = "raise"``)
+or :data:`ERROR_SOLVER` (``TensionSolverError``); the messages are in the compiled controller's
+``errors``. As in Python, a target distribution that fails leaves the target memory as it was
+(a trajectory target is distributed again at the next call).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numba
+import numpy as np
+
+from cablesim.analytic.khosravi2011 import EquilibriumNotFound
+from cablesim.compiled.buffers import CompiledController, status_code
+from cablesim.compiled.tension import (
+    FALLBACK_CLIP,
+    FALLBACK_LEAST_VIOLATION,
+    FALLBACK_NONE,
+    FALLBACK_RAISE,
+    METHOD_LP,
+    METHOD_PINV,
+    METHOD_QP,
+    RESULT_EDGE,
+    RESULT_FALLBACK,
+    RESULT_OPTIMAL,
+    RESULT_RAISE,
+    minimum_norm,
+    solve_distribution,
+)
+from cablesim.control.cable_space_pd import CableSpacePD
+from cablesim.control.tension_problem import default_reference_tension
+from cablesim.control.tension_solution import BOUND_TOL, RESIDUAL_TOL
+
+__all__ = [
+    "ERROR_INFEASIBLE",
+    "ERROR_SOLVER",
+    "CableSpacePDParams",
+    "cable_space_pd_kernel",
+    "compile_cable_space_pd",
+    "reset_cable_space_pd",
+]
+
+#: kernel return code: no tensions in [t_min, t_max] meet the wrench, fallback "raise"
+ERROR_INFEASIBLE = 1
+#: kernel return code: the distribution failed although the wrench is reachable
+ERROR_SOLVER = 2
+
+_OPTIMAL = status_code("optimal")
+_INFEASIBLE = status_code("infeasible")
+_PSEUDO_INVERSE = status_code("pseudo_inverse")
+_LEAST_VIOLATION = status_code("fallback:least_violation")
+_CLIP = status_code("fallback:clip")
+
+_METHODS = {"qp": METHOD_QP, "lp": METHOD_LP, "pinv": METHOD_PINV}
+_FALLBACKS = {
+    "raise": FALLBACK_RAISE,
+    "least_violation": FALLBACK_LEAST_VIOLATION,
+    "clip": FALLBACK_CLIP,
+    "none": FALLBACK_NONE,
+}
+
+# cfg entries
+_FIXED, _AT_TARGET, _METHOD, _FALLBACK = 0, 1, 2, 3
+# memory entries (mem)
+_HAS_KEY, _HAS_SOLUTION, _SOL_STATUS, _SOL_FEASIBLE = 0, 1, 2, 3
+
+
+class CableSpacePDParams(NamedTuple):
+    """The kernel's parameters (m cables). Units as in :class:`CableSpacePD`."""
+
+    cfg: np.ndarray  # (4,) int64: cable-space target, internal_force "target", method, fallback
+    anchors: np.ndarray  # (m, 2) frame anchors A_i [m]
+    attachments: np.ndarray  # (m, 2) platform attachments b_i [m]
+    L0: np.ndarray  # (m,) unstretched length at q = 0 [m]
+    consts: np.ndarray  # (2,) winch radius r [m], cable stiffness K [N/m]
+    kp: np.ndarray  # (m, m) [N·m/rad]
+    kv: np.ndarray  # (m, m) [N·m·s/rad]
+    ks: np.ndarray  # (m, m) [N·m·s/m]
+    wrench: np.ndarray  # (3,) the distribution's wrench w: −m g or 0 [N, N, N·m]
+    t_min: np.ndarray  # (m,) [N]
+    t_max: np.ndarray  # (m,) [N]
+    t_ref: np.ndarray  # (m,) QP target tensions [N]
+    rho: np.ndarray  # (m,) QP weights
+    cost: np.ndarray  # (m,) LP cost
+    # memory (updated in place): has pose key, has target solution, its status code, feasible
+    mem: np.ndarray  # (4,) int64
+    target_key: np.ndarray  # (3,) last trajectory pose target (x, y, φ) [m, m, rad]
+    target_pose: np.ndarray  # (3,) target pose [m, m, rad]
+    target_rest_length: np.ndarray  # (m,) L2_d [m]
+    target_tensions: np.ndarray  # (m,) distribution at the target pose [N]
+    target_W: np.ndarray  # (3, m) W = −J(x_d)ᵀ
+    # work arrays
+    W: np.ndarray  # (3, m)
+    tensions: np.ndarray  # (m,) [N]
+    gravity_tension: np.ndarray  # (m,) t_G = W⁺ w [N]
+    info: np.ndarray  # (2,) residual, iterations of the last solve
+
+
+@numba.njit(cache=True)
+def _structure_matrix(x, y, phi, anchors, attachments, W, lengths):
+    """W = −J(x)ᵀ, shape (3, m), into ``W``, and L1(x) [m], shape (m,), into ``lengths``, for
+    the pose (x, y, φ) [m, m, rad], as ``cable_jacobian`` and ``cable_lengths`` compute them."""
+    c = np.cos(phi)
+    s = np.sin(phi)
+    for i in range(anchors.shape[0]):
+        bx = attachments[i, 0]
+        by = attachments[i, 1]
+        rbx = bx * c + by * (-s)
+        rby = bx * s + by * c
+        dx = x + rbx - anchors[i, 0]
+        dy = y + rby - anchors[i, 1]
+        norm = np.sqrt(dx * dx + dy * dy)
+        sx = dx / norm
+        sy = dy / norm
+        W[0, i] = -sx
+        W[1, i] = -sy
+        W[2, i] = -(rbx * sy - rby * sx)
+        lengths[i] = norm
+
+
+@numba.njit(cache=True)
+def _distribute(p, W, t_out):
+    """Tensions [N] into ``t_out`` for W, shape (3, m), and the params' wrench, as
+    ``_Distribution.solve`` gives them. Returns (error code, status code, feasible)."""
+    cfg = p.cfg
+    result = solve_distribution(
+        cfg[_METHOD],
+        cfg[_FALLBACK],
+        W,
+        p.wrench,
+        p.t_min,
+        p.t_max,
+        p.t_ref,
+        p.rho,
+        p.cost,
+        t_out,
+        p.info,
+    )
+    if cfg[_METHOD] == METHOD_PINV:
+        # the controller's own check of the unbounded minimum-norm tensions
+        within = True
+        for i in range(t_out.shape[0]):
+            # written so that NaN fails the test, as np.all(t >= lo - tol) does
+            if not (t_out[i] >= p.t_min[i] - BOUND_TOL and t_out[i] <= p.t_max[i] + BOUND_TOL):
+                within = False
+        feasible = 1 if (within and p.info[0] <= RESIDUAL_TOL) else 0
+        return 0, _PSEUDO_INVERSE, feasible
+    if result == RESULT_OPTIMAL:
+        return 0, _OPTIMAL, 1
+    if result == RESULT_EDGE:
+        return 0, _LEAST_VIOLATION, 1
+    if result == RESULT_FALLBACK:
+        policy = cfg[_FALLBACK]
+        if policy == FALLBACK_LEAST_VIOLATION:
+            return 0, _LEAST_VIOLATION, 0
+        if policy == FALLBACK_CLIP:
+            return 0, _CLIP, 0
+        return 0, _INFEASIBLE, 0  # "none": status "infeasible", NaN tensions
+    if result == RESULT_RAISE:
+        return ERROR_INFEASIBLE, _INFEASIBLE, 0
+    return ERROR_SOLVER, _INFEASIBLE, 0
+
+
+@numba.njit(cache=True)
+def _set_target(p, W, t_out):
+    """The distribution at the target pose, whose W = −J(x_d)ᵀ is in ``W``, kept with that W
+    as the target solution. Returns the error code (0: the memory is updated; otherwise it is
+    left as it was)."""
+    err, status, feasible = _distribute(p, W, t_out)
+    if err != 0:
+        return err
+    m = t_out.shape[0]
+    p.target_W[:, :] = W
+    for i in range(m):
+        p.target_tensions[i] = t_out[i]
+    p.mem[_HAS_SOLUTION] = 1
+    p.mem[_SOL_STATUS] = status
+    p.mem[_SOL_FEASIBLE] = feasible
+    return 0
+
+
+@numba.njit(cache=True)
+def cable_space_pd_kernel(t, state, ref, p, out):
+    """Motor torques u [N·m], shape (m,), into ``out.command`` for the state at ``t`` [s], with
+    the distribution's tensions [N] in ``out.tension_command``, its status code and
+    feasibility. ``ref`` gives the pose target (position[0], position[1], yaw) unless the params
+    hold a cable-space target. ``p`` is a :class:`CableSpacePDParams`. Returns 0 or an error
+    code (see the module docstring)."""
+    cfg = p.cfg
+    m = p.L0.shape[0]
+    r = p.consts[0]
+    K = p.consts[1]
+    W = p.W
+    lengths = np.empty(m)
+    if cfg[_FIXED] == 0:
+        x = ref.position[0]
+        y = ref.position[1]
+        phi = ref.yaw[0]
+        key = p.target_key
+        same = p.mem[_HAS_KEY] == 1 and x == key[0] and y == key[1] and phi == key[2]
+        if not same:
+            _structure_matrix(x, y, phi, p.anchors, p.attachments, W, lengths)
+            err = _set_target(p, W, p.tensions)
+            if err != 0:
+                return err
+            key[0] = x
+            key[1] = y
+            key[2] = phi
+            p.target_pose[0] = x
+            p.target_pose[1] = y
+            p.target_pose[2] = phi
+            p.mem[_HAS_KEY] = 1
+            # stretch the cables by t_d / K at x_d so that they carry exactly t_d there
+            for i in range(m):
+                p.target_rest_length[i] = lengths[i] - p.target_tensions[i] / K
+    elif cfg[_AT_TARGET] == 1 and p.mem[_HAS_SOLUTION] == 0:
+        tp = p.target_pose
+        _structure_matrix(tp[0], tp[1], tp[2], p.anchors, p.attachments, W, lengths)
+        err = _set_target(p, W, p.tensions)
+        if err != 0:
+            return err
+
+    tensions = p.tensions
+    if cfg[_AT_TARGET] == 0:
+        jac = state.jacobian
+        if jac.shape[0] == m and jac.shape[1] == 3:
+            for i in range(m):
+                W[0, i] = -jac[i, 0]
+                W[1, i] = -jac[i, 1]
+                W[2, i] = -jac[i, 2]
+        else:
+            # a state without the cable Jacobian: from the pose, as the plant would give it
+            tp = state.task_position
+            _structure_matrix(tp[0], tp[1], tp[2], p.anchors, p.attachments, W, lengths)
+        err, status, feasible = _distribute(p, W, tensions)
+        if err != 0:
+            return err
+    else:
+        W[:, :] = p.target_W
+        for i in range(m):
+            tensions[i] = p.target_tensions[i]
+        status = p.mem[_SOL_STATUS]
+        feasible = p.mem[_SOL_FEASIBLE]
+
+    g = p.gravity_tension
+    minimum_norm(W, p.wrench, g)
+    q = state.motor_angle
+    qdot = state.motor_velocity
+    L1dot = state.cable_velocity
+    L2d = p.target_rest_length
+    err_q = np.empty(m)
+    stretch_rate = np.empty(m)
+    for i in range(m):
+        err_q[i] = (L2d[i] - p.L0[i]) / r - q[i]
+        stretch_rate[i] = r * qdot[i] - L1dot[i]  # L̇2 − L̇1
+    for i in range(m):
+        a = 0.0
+        b = 0.0
+        c = 0.0
+        for j in range(m):
+            a += p.kp[i, j] * err_q[j]
+            b += p.kv[i, j] * qdot[j]
+            c += p.ks[i, j] * stretch_rate[j]
+        internal = -r * (tensions[i] - g[i])  # Q [N·m], Jᵀ Q = 0
+        gravity = r * (-g[i])  # r Q_G [N·m], Jᵀ Q_G = G
+        out.command[i] = a - b + internal + gravity + c
+        out.tension_command[i] = tensions[i]
+    out.status[0] = status
+    out.feasible[0] = feasible
+    return 0
+
+
+def _vector(value, m: int) -> np.ndarray:
+    return np.ascontiguousarray(np.broadcast_to(np.asarray(value, dtype=np.float64), (m,))).copy()
+
+
+def compile_cable_space_pd(controller: CableSpacePD) -> CompiledController | None:
+    """The compiled :class:`CableSpacePD`, or ``None`` for a configuration the kernel does not
+    cover (see the module docstring).
+
+    The params start as the controller's memory after :meth:`CableSpacePD.reset`: a cable-space
+    target (and, under ``internal_force = "target"``, its equilibrium pose) is copied; a
+    trajectory target is not remembered (the first call distributes at the reference pose).
+    """
+    options = controller.tension_options
+    if options.method not in _METHODS or options.fallback not in _FALLBACKS:
+        return None
+    if options.method != "pinv" and options.solver != "daqp":
+        return None
+    p = controller.params
+    m = controller.n_cables
+    fixed = bool(controller._fixed_target)
+    at_target = controller.internal_force == "target"
+
+    target_pose = np.zeros(3)
+    if fixed and at_target:
+        try:
+            target_pose = np.asarray(controller.target_pose(), dtype=np.float64).copy()
+        except EquilibriumNotFound:
+            return None
+
+    solver = controller._distribution._solver
+    if solver is not None:
+        t_min, t_max = _vector(solver.t_min, m), _vector(solver.t_max, m)
+        t_ref = _vector(solver.t_ref, m)
+        rho, cost = _vector(solver._rho, m), _vector(solver._cost, m)
+    else:
+        t_min, t_max = _vector(options.t_min, m), _vector(options.t_max, m)
+        t_ref = _vector(default_reference_tension(t_min, t_max), m)
+        rho, cost = np.ones(m), np.ones(m)
+
+    cfg = np.array(
+        [int(fixed), int(at_target), _METHODS[options.method], _FALLBACKS[options.fallback]],
+        dtype=np.int64,
+    )
+    params = CableSpacePDParams(
+        cfg=cfg,
+        anchors=np.ascontiguousarray(p.anchors, dtype=np.float64).copy(),
+        attachments=np.ascontiguousarray(p.attachments, dtype=np.float64).copy(),
+        L0=_vector(p.L0, m),
+        consts=np.array([float(p.winch_radius), float(p.stiffness)]),
+        kp=np.ascontiguousarray(controller.kp, dtype=np.float64).copy(),
+        kv=np.ascontiguousarray(controller.kv, dtype=np.float64).copy(),
+        ks=np.ascontiguousarray(controller.ks, dtype=np.float64).copy(),
+        wrench=np.ascontiguousarray(controller._wrench, dtype=np.float64).copy(),
+        t_min=t_min,
+        t_max=t_max,
+        t_ref=t_ref,
+        rho=rho,
+        cost=cost,
+        mem=np.zeros(4, dtype=np.int64),
+        target_key=np.zeros(3),
+        target_pose=target_pose,
+        target_rest_length=(_vector(controller.target_rest_length, m) if fixed else np.zeros(m)),
+        target_tensions=np.zeros(m),
+        target_W=np.zeros((3, m)),
+        W=np.zeros((3, m)),
+        tensions=np.zeros(m),
+        gravity_tension=np.zeros(m),
+        info=np.zeros(2),
+    )
+    errors = {
+        ERROR_INFEASIBLE: (
+            "InfeasibleTensions: no tensions in [t_min, t_max] produce the wrench of the "
+            "cable-space PD's tension distribution"
+        ),
+        ERROR_SOLVER: (
+            "TensionSolverError: the tension distribution returned no valid tensions although "
+            "the wrench is reachable"
+        ),
+    }
+    return CompiledController(cable_space_pd_kernel, params, errors)
+
+
+def reset_cable_space_pd(params: CableSpacePDParams) -> None:
+    """What :meth:`CableSpacePD.reset` does, on the params' memory: forget a trajectory target
+    (a cable-space target and its solution stay)."""
+    if params.cfg[_FIXED] == 0:
+        params.mem[_HAS_KEY] = 0
+        params.mem[_HAS_SOLUTION] = 0

@@ -1,0 +1,434 @@
+"""Computed-torque control of the CDDR with passive SCARA (paper 001) as a numba kernel.
+
+:func:`compile_computed_torque` turns a :class:`~cablesim.control.computed_torque.ComputedTorque`
+into a :class:`~cablesim.compiled.buffers.CompiledController` whose kernel does what
+``ComputedTorque.compute`` does, with the same operations in the same order where the Python code
+spells them out (:func:`~cablesim.analytic.trevisani2006.dynamics_terms` and its SCARA terms) and
+closed forms where it calls LAPACK (the 2×2 solve of the pulley feedback):
+
+    a = Ẍ_ref + K_d ė + K_p e,   S(X)τ = M_eqX a + N_X,
+    β̈ = −(U a + h)/r,   offset = J β̈ + c β̇ [N·m],   W = −Uᵀ,   w = (S(X)τ − W offset)/r [N],
+
+then the tension distribution of :mod:`cablesim.compiled.tension` (LP min Σ r T or QP towards the
+fixed target, within the per-step bounds of the torque limit; or the minimum-norm tensions) and
+τ = clip(r T + offset, ±τ_max).
+
+Covered: feedback ``"task"`` and ``"pulleys"``; tension methods ``"lp"`` and ``"qp"`` with
+``solver = "daqp"`` (the controller's reusable
+:class:`~cablesim.control.tension_solver.TensionSolver` path) and ``"pinv"`` (any solver name:
+it uses none); every fallback policy. Not covered (the builder returns ``None``): ``"lp"`` and
+``"qp"`` with another qpsolvers backend (the torque-space LP of eqs. 27–28 as written), and
+subclasses of ``ComputedTorque``.
+
+The constants are read when the kernel is built: a controller whose parameters change afterwards
+needs a new :func:`compile_computed_torque`.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numba
+import numpy as np
+
+from cablesim.compiled.buffers import CompiledController, status_code
+from cablesim.compiled.tension import (
+    METHOD_LP,
+    METHOD_PINV,
+    METHOD_QP,
+    RESULT_EDGE,
+    RESULT_FAILED,
+    RESULT_FALLBACK,
+    RESULT_OPTIMAL,
+    RESULT_RAISE,
+    minimum_norm,
+    solve_distribution,
+)
+from cablesim.control.tension_solution import FALLBACKS
+
+if TYPE_CHECKING:
+    from cablesim.control.computed_torque import ComputedTorque
+
+__all__ = [
+    "ERR_BOUNDS",
+    "ERR_FAILED",
+    "ERR_INFEASIBLE",
+    "ERR_REACH",
+    "compile_computed_torque",
+    "computed_torque_kernel",
+]
+
+#: kernel return codes (keys of ``CompiledController.errors``); 0 is success
+ERR_INFEASIBLE = 1  # InfeasibleTensions (fallback "raise")
+ERR_FAILED = 2  # TensionSolverError (the solver failed on a reachable control force)
+ERR_REACH = 3  # ValueError: the measured X is out of the SCARA's reach
+ERR_BOUNDS = 4  # ValueError: non-finite per-step tension bounds (a non-finite state)
+
+_ERRORS = {
+    ERR_INFEASIBLE: (
+        "InfeasibleTensions: no tensions in [t_min, t_max] produce the control force: the "
+        "closest reachable force misses it by more than RESIDUAL_TOL (fallback 'raise')"
+    ),
+    ERR_FAILED: (
+        "TensionSolverError: the tension solver returned no valid tensions although the control "
+        "force is reachable"
+    ),
+    ERR_REACH: "ValueError: the measured end-effector position is out of the SCARA's reach",
+    ERR_BOUNDS: (
+        "ValueError: need finite t_min ≤ t_max (the per-step tension bounds are not finite)"
+    ),
+}
+
+_FEEDBACK_TASK = 0
+_FEEDBACK_PULLEYS = 1
+
+# status codes (STATUS_NAMES) the kernel writes
+_ST_OPTIMAL = status_code("optimal")
+_ST_PINV = status_code("pseudo_inverse")
+_ST_FALLBACK = (
+    -1,  # "raise": no fallback tensions (an error code instead)
+    status_code("fallback:least_violation"),
+    status_code("fallback:clip"),
+    status_code("fallback:none"),
+)
+
+# Indices into the geometry array ``geom`` of the params tuple.
+_G_LA, _G_LB, _G_Z1, _G_Z2, _G_LINK_MASS, _G_M, _G_J, _G_C, _G_R, _G_TAU_MAX = range(10)
+_G_L0, _G_BASE_X, _G_BASE_Y, _G_IN1, _G_IN2 = range(10, 15)
+_N_GEOM = 15
+
+
+@numba.njit(cache=True)
+def _scara_task_terms(geom, x, y, vx, vy, branch, m_x, b_x):  # pragma: no cover - compiled
+    """SCARA task-space inertia [kg] into ``m_x`` (2, 2) and bias force [N] into ``b_x`` (2,) at
+    X = (x, y) [m], Ẋ = (vx, vy) [m/s]: ``trevisani2006._scara_task_terms`` operation by operation.
+    Returns False when X is out of the SCARA's reach."""
+    x1 = x - geom[_G_BASE_X]
+    y1 = y - geom[_G_BASE_Y]
+    z1 = geom[_G_Z1]
+    z2 = geom[_G_Z2]
+    c2 = (x1**2 + y1**2 - z1**2 - z2**2) / (2.0 * z1 * z2)
+    if abs(c2) > 1.0:
+        return False
+    p2r = math.atan2(branch * math.sqrt(1.0 - c2**2), c2)
+    p1 = math.atan2(y1, x1) - math.atan2(z2 * math.sin(p2r), z2 * math.cos(p2r) + z1)
+    p2 = p1 + p2r
+    s1, c1, s2, c2a = math.sin(p1), math.cos(p1), math.sin(p2), math.cos(p2)
+    det = z1 * z2 * (s2 * c1 - c2a * s1)
+    i00, i01 = z2 * c2a / det, z2 * s2 / det
+    i10, i11 = -z1 * c1 / det, -z1 * s1 / det
+    w1 = i00 * vx + i01 * vy
+    w2 = i10 * vx + i11 * vy
+    m = geom[_G_LINK_MASS]
+    in1 = geom[_G_IN1]
+    in2 = geom[_G_IN2]
+    a1, a2 = z1 / 2.0, z2 / 2.0
+    big_a = in1 + m * a1**2 + m * z1**2
+    big_b = in2 + m * a2**2
+    k = m * z1 * a2 * math.cos(p1 - p2)
+    n00, n01 = big_a * i00 + k * i10, big_a * i01 + k * i11
+    n10, n11 = k * i00 + big_b * i10, k * i01 + big_b * i11
+    m_x[0, 0] = i00 * n00 + i10 * n10
+    m_x[0, 1] = i00 * n01 + i10 * n11
+    m_x[1, 0] = i01 * n00 + i11 * n10
+    m_x[1, 1] = i01 * n01 + i11 * n11
+    w1s, w2s = w1 * w1, w2 * w2
+    jx = -z1 * c1 * w1s - z2 * c2a * w2s
+    jy = -z1 * s1 * w1s - z2 * s2 * w2s
+    q0 = i00 * jx + i01 * jy
+    q1 = i10 * jx + i11 * jy
+    kb = m * z1 * a2 * math.sin(p1 - p2)
+    r0 = kb * w2s - (big_a * q0 + k * q1)
+    r1 = -kb * w1s - (k * q0 + big_b * q1)
+    b_x[0] = i00 * r0 + i10 * r1
+    b_x[1] = i01 * r0 + i11 * r1
+    return True
+
+
+@numba.njit(cache=True)
+def _pulley_feedback(geom, anchors, beta, beta_dot, X, V):  # pragma: no cover - compiled
+    """X [m] and Ẋ [m/s] into ``X``, ``V`` (2,) from pulley angles [rad] and rates [rad/s] 1, 2
+    (``forward_kinematics``, ``forward_velocity``: eqs. 3 and 8). The 2×2 system
+    (−u_1/r; −u_2/r) Ẋ = (β̇1, β̇2) is solved by LU with partial pivoting, as LAPACK does."""
+    r = geom[_G_R]
+    L_A = geom[_G_LA]
+    L_B = geom[_G_LB]
+    L1 = geom[_G_L0] - r * beta[0]
+    L2 = geom[_G_L0] - r * beta[1]
+    xb = (L_B**2 + L1**2 - L2**2) / (2.0 * L_B)
+    X[0] = xb - L_B / 2.0
+    X[1] = np.sqrt(L1**2 - xb**2) - L_A / 2.0
+    # rows of pulley_jacobian(X)[:2] = −(X − A_i)/(|X − A_i| r)
+    d0x = X[0] - anchors[0, 0]
+    d0y = X[1] - anchors[0, 1]
+    d1x = X[0] - anchors[1, 0]
+    d1y = X[1] - anchors[1, 1]
+    n0 = np.sqrt(d0x * d0x + d0y * d0y)
+    n1 = np.sqrt(d1x * d1x + d1y * d1y)
+    a00 = -(d0x / n0) / r
+    a01 = -(d0y / n0) / r
+    a10 = -(d1x / n1) / r
+    a11 = -(d1y / n1) / r
+    b0 = beta_dot[0]
+    b1 = beta_dot[1]
+    if abs(a10) > abs(a00):
+        a00, a01, a10, a11 = a10, a11, a00, a01
+        b0, b1 = b1, b0
+    f = a10 * (1.0 / a00)
+    u11 = a11 - f * a01
+    y1 = b1 - f * b0
+    V[1] = y1 / u11
+    V[0] = (b0 - a01 * V[1]) / a00
+
+
+@numba.njit(cache=True)
+def computed_torque_kernel(t, state, ref, params, out):  # pragma: no cover - compiled
+    """``ComputedTorque.compute`` for the period starting at ``t`` [s]: writes ``out``
+    (:class:`~cablesim.compiled.buffers.KOutput`: torques [N·m] (4,), tensions [N] (4,), status,
+    feasible) from ``state`` (``KState``) and ``ref`` (``KReference``, position/velocity/
+    acceleration of shape (2,)). Returns 0 or an ``ERR_*`` code. ``params``: see
+    :func:`compile_computed_torque`."""
+    (
+        geom,
+        anchors,
+        kp,
+        kd,
+        feedback,
+        branch,
+        method,
+        fallback,
+        t_min,
+        t_max,
+        t_ref,
+        rho,
+        cost,
+        X,
+        V,
+        m_s,
+        b_s,
+        U,
+        L,
+        offset,
+        W,
+        w,
+        lo,
+        hi,
+        tens,
+        info,
+    ) = params
+    r = geom[_G_R]
+    Jp = geom[_G_J]
+    cp = geom[_G_C]
+    tau_max = geom[_G_TAU_MAX]
+    if feedback == _FEEDBACK_PULLEYS:
+        _pulley_feedback(geom, anchors, state.motor_angle, state.motor_velocity, X, V)
+    else:
+        X[0] = state.task_position[0]
+        X[1] = state.task_position[1]
+        V[0] = state.task_velocity[0]
+        V[1] = state.task_velocity[1]
+    x, y, vx, vy = X[0], X[1], V[0], V[1]
+    e0 = ref.position[0] - x
+    e1 = ref.position[1] - y
+    ed0 = ref.velocity[0] - vx
+    ed1 = ref.velocity[1] - vy
+    a0 = ref.acceleration[0] + kd[0] * ed0 + kp[0] * e0
+    a1 = ref.acceleration[1] + kd[1] * ed1 + kp[1] * e1
+
+    # dynamics_terms
+    if not _scara_task_terms(geom, x, y, vx, vy, branch, m_s, b_s):
+        return ERR_REACH
+    for i in range(4):
+        dx = x - anchors[i, 0]
+        dy = y - anchors[i, 1]
+        L[i] = np.sqrt(dx * dx + dy * dy)
+        U[i, 0] = dx / L[i]
+        U[i, 1] = dy / L[i]
+    jr = Jp / r**2
+    uu00 = 0.0
+    uu01 = 0.0
+    uu11 = 0.0
+    for i in range(4):
+        uu00 += U[i, 0] * U[i, 0]
+        uu01 += U[i, 0] * U[i, 1]
+        uu11 += U[i, 1] * U[i, 1]
+    pm = geom[_G_M]
+    M00 = (uu00 * jr + m_s[0, 0] + pm) * r
+    M01 = (uu01 * jr + m_s[0, 1]) * r
+    M10 = (uu01 * jr + m_s[1, 0]) * r
+    M11 = (uu11 * jr + m_s[1, 1] + pm) * r
+    vv = vx * vx + vy * vy
+    cr = cp / r**2
+    bias0 = 0.0
+    bias1 = 0.0
+    for i in range(4):
+        ud = U[i, 0] * vx + U[i, 1] * vy
+        per_cable = cr * ud + jr * ((vv - ud * ud) / L[i])
+        bias0 += U[i, 0] * per_cable
+        bias1 += U[i, 1] * per_cable
+    bias0 = (bias0 + b_s[0]) * r
+    bias1 = (bias1 + b_s[1]) * r
+    f0 = (M00 * a0 + M01 * a1) + bias0  # S(X)τ [N·m], eq. 26
+    f1 = (M10 * a0 + M11 * a1) + bias1
+
+    # commanded pulley rates and the torque they absorb; W = −Uᵀ
+    for i in range(4):
+        ldot = U[i, 0] * vx + U[i, 1] * vy
+        h = (vv - ldot**2) / L[i]
+        beta_dot = -ldot / r
+        beta_ddot = -((U[i, 0] * a0 + U[i, 1] * a1) + h) / r
+        offset[i] = Jp * beta_ddot + cp * beta_dot
+        W[0, i] = -U[i, 0]
+        W[1, i] = -U[i, 1]
+    wo0 = 0.0
+    wo1 = 0.0
+    for i in range(4):
+        wo0 += W[0, i] * offset[i]
+        wo1 += W[1, i] * offset[i]
+    w[0] = (f0 - wo0) / r
+    w[1] = (f1 - wo1) / r
+
+    cmd = out.command
+    if method == METHOD_PINV:
+        minimum_norm(W, w, tens)
+        ok = True
+        for i in range(4):
+            tau = r * tens[i] + offset[i]
+            # written so that NaN fails, as np.all(...) does
+            if not (tens[i] >= t_min and abs(tau) <= tau_max):
+                ok = False
+            cmd[i] = tau
+        out.status[0] = _ST_PINV
+    else:
+        finite = True
+        for i in range(4):
+            low = max(t_min, (-tau_max - offset[i]) / r)
+            high = min(t_max, (tau_max - offset[i]) / r)
+            # np.maximum/np.minimum propagate NaN, Python's max/min need not
+            if math.isnan(offset[i]):
+                low = np.nan
+                high = np.nan
+            lo[i] = min(low, high)
+            hi[i] = high
+            if not np.isfinite(lo[i]):
+                finite = False
+        if not finite:
+            return ERR_BOUNDS
+        result = solve_distribution(method, fallback, W, w, lo, hi, t_ref, rho, cost, tens, info)
+        if result == RESULT_RAISE:
+            return ERR_INFEASIBLE
+        if result == RESULT_FAILED:
+            return ERR_FAILED
+        ok = result == RESULT_OPTIMAL or result == RESULT_EDGE
+        if ok:
+            out.status[0] = _ST_OPTIMAL
+        elif result == RESULT_FALLBACK:
+            out.status[0] = _ST_FALLBACK[fallback]
+        for i in range(4):
+            cmd[i] = r * tens[i] + offset[i]
+    for i in range(4):
+        out.tension_command[i] = tens[i]
+        # DAQP may cross an inactive bound by its primal tolerance: the Python law clips too
+        if cmd[i] > tau_max:
+            cmd[i] = tau_max
+        elif cmd[i] < -tau_max:
+            cmd[i] = -tau_max
+    out.feasible[0] = 1 if ok else 0
+    return 0
+
+
+def compile_computed_torque(controller: ComputedTorque) -> CompiledController | None:
+    """The compiled form of ``controller`` (a :class:`ComputedTorque`), or ``None`` where the
+    kernel does not cover its configuration (method "lp"/"qp" with a solver other than "daqp";
+    a subclass, whose ``compute`` may differ).
+
+    ``params`` (a tuple, in this order): ``geom`` (15,) [L_A, L_B, z1, z2 [m], link mass, payload
+    m [kg], J [kg·m²], c [N·m·s], r [m], τ_max [N·m], L0 [m], SCARA base (x, y) [m], link
+    inertias (2) [kg·m²]], ``anchors`` (4, 2) [m], K_p (2,) [1/s²], K_d (2,) [1/s], feedback
+    (0 task, 1 pulleys), branch (±1), tension method and fallback codes
+    (:mod:`cablesim.compiled.tension`), t_min, t_max [N], t_ref (4,) [N] (the QP's fixed target,
+    ``_qp_target()``; unused by the LP), the QP weights (4,), the LP cost (4,) [= r, m], then
+    scratch arrays the kernel overwrites: X, Ẋ (2,), the SCARA terms (2, 2), (2,), U (4, 2),
+    L (4,) [m], offset (4,) [N·m], W (2, 4), w (2,) [N], the per-step bounds lo, hi (4,) [N],
+    the tensions (4,) [N] and ``info`` (2,) = [wrench residual [N], iterations] of the last
+    solve.
+    """
+    from cablesim.control.computed_torque import ComputedTorque
+
+    if type(controller) is not ComputedTorque:
+        return None
+    opts = controller.tension
+    p = controller.params
+    if opts.method == "pinv":
+        method = METHOD_PINV
+    else:
+        solver = controller._solver
+        if opts.solver != "daqp" or solver is None:
+            return None
+        if solver.residual_tol != _default_tol("RESIDUAL_TOL") or solver.bound_tol != _default_tol(
+            "BOUND_TOL"
+        ):
+            return None
+        method = METHOD_LP if opts.method == "lp" else METHOD_QP
+    fallback = FALLBACKS.index(opts.fallback)
+    in1, in2 = p.link_inertia
+    geom = np.array(
+        [
+            p.L_A,
+            p.L_B,
+            p.z1,
+            p.z2,
+            p.link_mass,
+            p.m,
+            p.J,
+            p.c,
+            p.r,
+            p.tau_max,
+            p.L0,
+            float(p.base[0]),
+            float(p.base[1]),
+            in1,
+            in2,
+        ],
+        dtype=np.float64,
+    )
+    assert geom.shape == (_N_GEOM,)
+    # the QP's fixed target (unused by the LP, whose clip fallback starts from the midpoint of
+    # each step's bounds inside solve_distribution, as Python's does)
+    t_ref = np.full(4, float(controller._qp_target()) if method == METHOD_QP else 0.0)
+    params = (
+        geom,
+        np.ascontiguousarray(p.anchors, dtype=np.float64).copy(),
+        controller.kp.astype(np.float64).copy(),
+        controller.kd.astype(np.float64).copy(),
+        _FEEDBACK_PULLEYS if controller.feedback == "pulleys" else _FEEDBACK_TASK,
+        int(controller.branch),
+        int(method),
+        int(fallback),
+        float(opts.t_min),
+        float(opts.t_max),
+        t_ref,
+        np.ones(4),
+        np.full(4, float(p.r)),
+        np.zeros(2),
+        np.zeros(2),
+        np.zeros((2, 2)),
+        np.zeros(2),
+        np.zeros((4, 2)),
+        np.zeros(4),
+        np.zeros(4),
+        np.zeros((2, 4)),
+        np.zeros(2),
+        np.zeros(4),
+        np.zeros(4),
+        np.zeros(4),
+        np.zeros(2),
+    )
+    return CompiledController(computed_torque_kernel, params, dict(_ERRORS))
+
+
+def _default_tol(name: str) -> float:
+    from cablesim.control import tension_solution
+
+    return float(getattr(tension_solution, name))

@@ -1,0 +1,680 @@
+"""Tension distribution as numba kernels: the QP, the LP and the pseudo-inverse of
+:class:`~cablesim.control.tension_solver.TensionSolver`, with its infeasibility handling.
+
+:func:`solve_distribution` gives the numbers of ``TensionSolver.solve`` (DAQP backend) for a
+structure matrix W, shape (n, m), and a wrench w, shape (n,), m ≤ 16 cables:
+
+- QP: min ½ Σ ρ_i (t_i − t_ref,i)² s.t. W t = w, t_min ≤ t ≤ t_max.
+- LP: min cᵀ t s.t. the same constraints.
+- PINV: t = Wᵀ (W Wᵀ)⁻¹ w, no bounds.
+
+Method (exact active sets, no iteration tolerance):
+
+1. Where no bound is active the QP optimum is the closed form t_ref + D⁻¹Wᵀ(W D⁻¹Wᵀ)⁻¹(w − W t_ref)
+   (D = diag ρ); it is returned when it lies within the bounds.
+2. Otherwise the least-violation problem min ½‖W t − w‖² over the box is solved by a primal
+   active set (Lawson–Hanson style: from the vertex t = t_min, the free cables' columns stay
+   linearly independent, each step a Householder least-squares solve). Its minimiser t* gives the
+   reachable wrench w* = W t*, unique. This is also the feasible starting point of step 3.
+3. The original objective is minimised over W t = w*, t_min ≤ t ≤ t_max by a primal active set in
+   the null space of the free cables' columns (kept of full row rank n): for the QP the
+   reduced Newton step, for the LP the projected cost direction (from a vertex: the simplex
+   method). The LP lands on the optimal vertex where it is unique; on a degenerate LP it returns a
+   point of the optimal face.
+
+The outcome follows ``TensionSolver.solve`` and ``resolve_infeasible``: a least-violation residual
+‖W t* − w‖ ≤ ``_CLEARLY_REACHABLE`` means the wrench is reachable (RESULT_OPTIMAL after the checks
+RESIDUAL_TOL/BOUND_TOL); up to RESIDUAL_TOL it is on the edge (RESULT_EDGE, the tensions of
+step 3 with w*); beyond it the fallback policy applies (least violation, clip, none, raise).
+Near the edge (least-violation residuals within about BOUND_TOL of zero) DAQP's own tolerances may
+classify a wrench differently from these exact solves; the tensions then differ by about BOUND_TOL.
+
+Not covered: a structure matrix without full row rank (RESULT_FAILED where the wrench is
+reachable), tension maps other than the identity (``build_tension_lp``'s torque variables: pass the
+LP in tensions, as TensionSolver does). Cost per call (8 cables, 6 DOF, one core): QP 0.6 µs with
+no active bound, ~1.6 µs with some, ~5.5 µs out of reach; LP ~5 µs.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from cablesim.control.tension_distribution import _CLEARLY_REACHABLE
+from cablesim.control.tension_solution import BOUND_TOL, RESIDUAL_TOL
+
+__all__ = [
+    "FALLBACK_CLIP",
+    "FALLBACK_LEAST_VIOLATION",
+    "FALLBACK_NONE",
+    "FALLBACK_RAISE",
+    "METHOD_LP",
+    "METHOD_PINV",
+    "METHOD_QP",
+    "RESULT_EDGE",
+    "RESULT_FAILED",
+    "RESULT_FALLBACK",
+    "RESULT_OPTIMAL",
+    "RESULT_RAISE",
+    "fallback_code",
+    "method_code",
+    "minimum_norm",
+    "solve_distribution",
+]
+
+METHOD_QP = 0
+METHOD_LP = 1
+METHOD_PINV = 2
+
+# in the order of cablesim.control.tension_solution.FALLBACKS
+FALLBACK_RAISE = 0
+FALLBACK_LEAST_VIOLATION = 1
+FALLBACK_CLIP = 2
+FALLBACK_NONE = 3
+
+#: verified: residual ≤ RESIDUAL_TOL, bounds within BOUND_TOL (TensionSolver: status "optimal")
+RESULT_OPTIMAL = 0
+#: on the edge: only the least-violation solve meets the wrench (status "feasible",
+#: fallback "least_violation", feasible)
+RESULT_EDGE = 1
+#: out of reach; the fallback's tensions are in t_out (feasible False, fallback = the policy)
+RESULT_FALLBACK = 2
+#: out of reach under "raise": t_out holds the least-violation tensions (InfeasibleTensions)
+RESULT_RAISE = 3
+#: reachable but no valid answer found (TensionSolverError)
+RESULT_FAILED = 4
+
+_METHOD_NAMES = ("qp", "lp", "pinv")
+_FALLBACK_NAMES = ("raise", "least_violation", "clip", "none")
+
+# Bounds the iteration count of each active-set phase: every iteration adds or removes one bound,
+# an LP visits a few vertices; a problem of m ≤ 16 cables needs far fewer than this.
+_MAX_ITER_PER_CABLE = 20
+
+# Relative size [-] below which a step component, a multiplier or a Gram–Schmidt remainder counts
+# as zero: ~1e4 times the double precision unit round-off, the error of the few Householder and
+# triangular solves that produce them.
+_ZERO_REL = 1e-12
+
+
+def method_code(name: str) -> int:
+    """METHOD_* code of a method name ("qp", "lp", "pinv")."""
+    return _METHOD_NAMES.index(name)
+
+
+def fallback_code(name: str) -> int:
+    """FALLBACK_* code of a fallback policy name (see FALLBACKS)."""
+    return _FALLBACK_NAMES.index(name)
+
+
+# --- small dense linear algebra -------------------------------------------------------------
+
+
+@njit(cache=True)
+def _cholesky_solve(K, k, b):
+    """Solve K[:k, :k] x = b[:k] in place in b (K symmetric positive definite; K overwritten by
+    its Cholesky factor). Returns False if a pivot is not positive."""
+    for j in range(k):
+        s = K[j, j]
+        for p in range(j):
+            s -= K[j, p] * K[j, p]
+        if not s > 0.0:
+            return False
+        d = math.sqrt(s)
+        K[j, j] = d
+        for i in range(j + 1, k):
+            s = K[i, j]
+            for p in range(j):
+                s -= K[i, p] * K[j, p]
+            K[i, j] = s / d
+    for i in range(k):
+        s = b[i]
+        for p in range(i):
+            s -= K[i, p] * b[p]
+        b[i] = s / K[i, i]
+    for i in range(k - 1, -1, -1):
+        s = b[i]
+        for p in range(i + 1, k):
+            s -= K[p, i] * b[p]
+        b[i] = s / K[i, i]
+    return True
+
+
+@njit(cache=True)
+def _householder(A, r, c, V, beta):
+    """Householder QR of A[:r, :c] (r ≥ c) in place: R in the upper triangle of A, reflector j
+    (I − beta[j] v vᵀ) in V[j:r, j]."""
+    for j in range(c):
+        s = 0.0
+        for i in range(j, r):
+            s += A[i, j] * A[i, j]
+        normx = math.sqrt(s)
+        if normx == 0.0:
+            beta[j] = 0.0
+            for i in range(j, r):
+                V[i, j] = 0.0
+            continue
+        a = A[j, j]
+        alpha = -normx if a >= 0.0 else normx
+        v0 = a - alpha
+        V[j, j] = v0
+        vv = v0 * v0
+        for i in range(j + 1, r):
+            V[i, j] = A[i, j]
+            vv += A[i, j] * A[i, j]
+        bj = 2.0 / vv
+        beta[j] = bj
+        A[j, j] = alpha
+        for i in range(j + 1, r):
+            A[i, j] = 0.0
+        for q in range(j + 1, c):
+            s = 0.0
+            for i in range(j, r):
+                s += V[i, j] * A[i, q]
+            s *= bj
+            for i in range(j, r):
+                A[i, q] -= s * V[i, j]
+
+
+@njit(cache=True)
+def _apply_qt(V, beta, r, c, x):
+    """x[:r] ← Qᵀ x[:r] for the Q of :func:`_householder`."""
+    for j in range(c):
+        s = 0.0
+        for i in range(j, r):
+            s += V[i, j] * x[i]
+        s *= beta[j]
+        for i in range(j, r):
+            x[i] -= s * V[i, j]
+
+
+@njit(cache=True)
+def _apply_q(V, beta, r, c, x):
+    """x[:r] ← Q x[:r] for the Q of :func:`_householder`."""
+    for j in range(c - 1, -1, -1):
+        s = 0.0
+        for i in range(j, r):
+            s += V[i, j] * x[i]
+        s *= beta[j]
+        for i in range(j, r):
+            x[i] -= s * V[i, j]
+
+
+@njit(cache=True)
+def minimum_norm(W, w, t_out):
+    """Minimum-norm tensions t = Wᵀ (W Wᵀ)⁻¹ w [N] into ``t_out``, shape (m,), for the structure
+    matrix W, shape (n, m), of full row rank and the wrench w [N, N·m], shape (n,) (an n×n
+    Cholesky solve; NaN where W Wᵀ is singular)."""
+    n, m = W.shape
+    G = np.empty((n, n))
+    y = np.empty(n)
+    for i in range(n):
+        y[i] = w[i]
+        for j in range(i + 1):
+            s = 0.0
+            for k in range(m):
+                s += W[i, k] * W[j, k]
+            G[i, j] = s
+            G[j, i] = s
+    if not _cholesky_solve(G, n, y):
+        for k in range(m):
+            t_out[k] = np.nan
+        return
+    for k in range(m):
+        s = 0.0
+        for i in range(n):
+            s += W[i, k] * y[i]
+        t_out[k] = s
+
+
+@njit(cache=True)
+def _residual(W, w, t, res):
+    """res ← W t − w, shape (n,); returns ‖W t − w‖."""
+    n, m = W.shape
+    s2 = 0.0
+    for i in range(n):
+        s = -w[i]
+        for k in range(m):
+            s += W[i, k] * t[k]
+        res[i] = s
+        s2 += s * s
+    return math.sqrt(s2)
+
+
+# --- the active-set phases ------------------------------------------------------------------
+
+# state of a cable in an active set: free, or held at its lower / upper bound
+_FREE = 0
+_AT_LOWER = 1
+_AT_UPPER = 2
+
+
+@njit(cache=True)
+def _ratio_test(t, p, F, nf, lo, hi, alpha_max):
+    """Largest step α ≤ alpha_max keeping t_F + α p_F within the bounds, and the blocking free
+    position (−1 when none blocks)."""
+    pmax = 0.0
+    for a in range(nf):
+        ap = abs(p[a])
+        if ap > pmax:
+            pmax = ap
+    small = _ZERO_REL * pmax
+    alpha = alpha_max
+    block = -1
+    for a in range(nf):
+        i = F[a]
+        pa = p[a]
+        if pa < -small:
+            r = (lo[i] - t[i]) / pa
+        elif pa > small and hi[i] < np.inf:
+            r = (hi[i] - t[i]) / pa
+        else:
+            continue
+        if r < 0.0:
+            r = 0.0
+        if r < alpha:
+            alpha = r
+            block = a
+    return alpha, block
+
+
+@njit(cache=True)
+def _least_violation(W, w, lo, hi, t, state, res, work):
+    """min ½‖W t − w‖² s.t. lo ≤ t ≤ hi from the vertex t = lo (all cables held at t_min).
+
+    Writes t (m,), state (m,) (the final active set: the free cables' columns are linearly
+    independent) and res = W t − w; returns (‖W t − w‖, iterations, ok)."""
+    n, m = W.shape
+    A, V, beta, p, F = work
+    for i in range(m):
+        t[i] = lo[i]
+        state[i] = _AT_LOWER
+    wscale = 0.0
+    for i in range(n):
+        wscale = max(wscale, abs(w[i]))
+    at_min = True
+    iterations = 0
+    for _ in range(_MAX_ITER_PER_CABLE * m):
+        iterations += 1
+        r = _residual(W, w, t, res)
+        nf = 0
+        for i in range(m):
+            if state[i] == _FREE:
+                F[nf] = i
+                nf += 1
+        if not at_min and nf > 0:
+            # least-squares step of the free cables: min ‖W_F p + res‖ (W_F = Q R, full rank)
+            for a in range(nf):
+                i = F[a]
+                for k in range(n):
+                    A[k, a] = W[k, i]
+            _householder(A, n, nf, V, beta)
+            for k in range(n):
+                p[nf + k] = -res[k]
+            x = p[nf:]
+            _apply_qt(V, beta, n, nf, x)
+            for a in range(nf - 1, -1, -1):
+                s = x[a]
+                for b in range(a + 1, nf):
+                    s -= A[a, b] * p[b]
+                p[a] = s / A[a, a]
+            alpha, block = _ratio_test(t, p, F, nf, lo, hi, 1.0)
+            for a in range(nf):
+                t[F[a]] += alpha * p[a]
+            if block >= 0:
+                i = F[block]
+                if p[block] < 0.0:
+                    t[i] = lo[i]
+                    state[i] = _AT_LOWER
+                else:
+                    t[i] = hi[i]
+                    state[i] = _AT_UPPER
+            else:
+                at_min = True
+            continue
+        if nf >= n or r == 0.0:
+            return r, iterations, True
+        # at the minimiser over the free cables: release the held cable whose gradient
+        # g_i = W_iᵀ (W t − w) points most into the box
+        best = 0.0
+        pick = -1
+        for i in range(m):
+            if state[i] == _FREE or lo[i] == hi[i]:
+                continue
+            g = 0.0
+            cn = 0.0
+            for k in range(n):
+                g += W[k, i] * res[k]
+                cn += abs(W[k, i])
+            tol = _ZERO_REL * cn * (r + wscale)
+            score = -g if state[i] == _AT_LOWER else g
+            if score > tol and score > best:
+                best = score
+                pick = i
+        if pick < 0:
+            return r, iterations, True
+        state[pick] = _FREE
+        at_min = False
+    return _residual(W, w, t, res), iterations, False
+
+
+@njit(cache=True)
+def _objective_phase(method, W, wt, lo, hi, t_ref, rho, cost, t, state, work, U):
+    """min of the QP or LP objective s.t. W t = W t₀, lo ≤ t ≤ hi, from the feasible t = t₀ with
+    the active set ``state`` (free cables' columns linearly independent). Writes t and state;
+    ``wt`` (n,) is the wrench the final correction step meets. Returns (iterations, ok)."""
+    n, m = W.shape
+    A, V, beta, p, F = work
+    # Free cables: those free after the least-violation phase, plus held ones until their
+    # columns span the wrench space (Gram–Schmidt on the columns; U holds the orthonormal basis).
+    rank = 0
+    for sweep in range(2):
+        for i in range(m):
+            if rank == n:
+                break
+            if (sweep == 0) != (state[i] == _FREE):
+                continue
+            cn = 0.0
+            for k in range(n):
+                U[k, rank] = W[k, i]
+                cn += W[k, i] * W[k, i]
+            for _ in range(2):
+                for j in range(rank):
+                    s = 0.0
+                    for k in range(n):
+                        s += U[k, j] * U[k, rank]
+                    for k in range(n):
+                        U[k, rank] -= s * U[k, j]
+            s = 0.0
+            for k in range(n):
+                s += U[k, rank] * U[k, rank]
+            if s > _ZERO_REL * cn:
+                s = 1.0 / math.sqrt(s)
+                for k in range(n):
+                    U[k, rank] *= s
+                rank += 1
+                state[i] = _FREE
+            elif sweep == 0:
+                return 0, False  # the least-violation free columns must be independent
+    if rank < n:
+        return 0, False  # W has not full row rank
+    g = np.empty(m)
+    h = np.empty(m)
+    K = np.empty((m, m))
+    Z = np.empty((m, m))
+    lam = np.empty(n)
+    gscale = 0.0
+    for i in range(m):
+        gscale = max(gscale, abs(cost[i]) if method == 1 else rho[i] * max(abs(t_ref[i]), 1.0))
+    at_min = False
+    iterations = 0
+    for _ in range(_MAX_ITER_PER_CABLE * m):
+        iterations += 1
+        nf = 0
+        for i in range(m):
+            if state[i] == _FREE:
+                F[nf] = i
+                nf += 1
+        k = nf - n
+        # W_Fᵀ = Q [R; 0]: the last k columns of Q span the null space of W_F
+        for a in range(nf):
+            i = F[a]
+            for q in range(n):
+                A[a, q] = W[q, i]
+        _householder(A, nf, n, V, beta)
+        for i in range(m):
+            g[i] = cost[i] if method == 1 else rho[i] * (t[i] - t_ref[i])
+        if not at_min:
+            if k == 0:
+                at_min = True
+            else:
+                for j in range(k):
+                    x = Z[j]
+                    for a in range(nf):
+                        x[a] = 0.0
+                    x[n + j] = 1.0
+                    _apply_q(V, beta, nf, n, x)
+                hn = 0.0
+                gn = 0.0
+                for j in range(k):
+                    s = 0.0
+                    for a in range(nf):
+                        s += Z[j, a] * g[F[a]]
+                    h[j] = s
+                    hn = max(hn, abs(s))
+                for a in range(nf):
+                    gn = max(gn, abs(g[F[a]]))
+                alpha_max = 1.0
+                if method == 1:
+                    # LP: the projected cost direction −Z Zᵀ c, to the next bound
+                    if hn <= _ZERO_REL * gn:
+                        at_min = True
+                    else:
+                        for j in range(k):
+                            h[j] = -h[j]
+                        alpha_max = np.inf
+                else:
+                    # QP: the reduced Newton step z = −(Zᵀ D Z)⁻¹ Zᵀ g
+                    for j in range(k):
+                        for jj in range(j + 1):
+                            s = 0.0
+                            for a in range(nf):
+                                s += Z[j, a] * rho[F[a]] * Z[jj, a]
+                            K[j, jj] = s
+                            K[jj, j] = s
+                        h[j] = -h[j]
+                    if not _cholesky_solve(K, k, h):
+                        return iterations, False
+                if not at_min:
+                    for a in range(nf):
+                        s = 0.0
+                        for j in range(k):
+                            s += Z[j, a] * h[j]
+                        p[a] = s
+                    alpha, block = _ratio_test(t, p, F, nf, lo, hi, alpha_max)
+                    if block < 0 and alpha_max == np.inf:
+                        return iterations, False  # unbounded LP
+                    for a in range(nf):
+                        t[F[a]] += alpha * p[a]
+                    if block >= 0:
+                        i = F[block]
+                        if p[block] < 0.0:
+                            t[i] = lo[i]
+                            state[i] = _AT_LOWER
+                        else:
+                            t[i] = hi[i]
+                            state[i] = _AT_UPPER
+                    else:
+                        at_min = True
+                    continue
+        # at the minimiser over the free cables: multipliers λ of W_Fᵀ λ = g_F (R λ = Q₁ᵀ g_F)
+        for a in range(nf):
+            p[a] = g[F[a]]
+        _apply_qt(V, beta, nf, n, p)
+        for q in range(n - 1, -1, -1):
+            s = p[q]
+            for qq in range(q + 1, n):
+                s -= A[q, qq] * lam[qq]
+            lam[q] = s / A[q, q]
+        best = 0.0
+        pick = -1
+        for i in range(m):
+            if state[i] == _FREE or lo[i] == hi[i]:
+                continue
+            mu = g[i]
+            for q in range(n):
+                mu -= W[q, i] * lam[q]
+            score = -mu if state[i] == _AT_LOWER else mu
+            if score > _ZERO_REL * gscale and score > best:
+                best = score
+                pick = i
+        if pick < 0:
+            # final correction of the free cables to W t = wt: t_F += Q₁ R⁻ᵀ (wt − W t)
+            for q in range(n):
+                s = wt[q]
+                for i in range(m):
+                    s -= W[q, i] * t[i]
+                for qq in range(q):
+                    s -= A[qq, q] * p[qq]
+                p[q] = s / A[q, q]
+            for a in range(n, nf):
+                p[a] = 0.0
+            _apply_q(V, beta, nf, n, p)
+            for a in range(nf):
+                t[F[a]] += p[a]
+            return iterations, True
+        state[pick] = _FREE
+        at_min = False
+    return iterations, False
+
+
+@njit(cache=True)
+def _checks(W, w, t, lo, hi, res):
+    """(‖W t − w‖, worst bound violation) of t, as TensionSolver.solve checks them."""
+    r = _residual(W, w, t, res)
+    worst = -np.inf
+    for i in range(t.shape[0]):
+        worst = max(worst, lo[i] - t[i], t[i] - hi[i])
+    if not (r == r):
+        r = np.inf
+    return r, worst
+
+
+@njit(cache=True)
+def solve_distribution(method, fallback, W, w, t_min, t_max, t_ref, rho, cost, t_out, info):
+    """Tension distribution of ``TensionSolver.solve`` (DAQP) with its fallback handling.
+
+    Args:
+        method: METHOD_QP, METHOD_LP or METHOD_PINV.
+        fallback: FALLBACK_RAISE, FALLBACK_LEAST_VIOLATION, FALLBACK_CLIP or FALLBACK_NONE.
+        W: structure matrix, shape (n, m), m ≤ 16.
+        w: wrench [N, N·m], shape (n,).
+        t_min, t_max: tension bounds [N], shape (m,), t_min ≤ t_max, t_min finite (t_max may be
+            inf).
+        t_ref, rho: QP target [N] and weights ρ > 0, shape (m,)
+            (min ½ Σ ρ_i (t_i − t_ref,i)²).
+        cost: LP cost, shape (m,) (min costᵀ t); its clip fallback uses the midpoint of the bounds
+            (t_min where t_max is inf) as the reference, as Python does.
+        t_out: tensions [N], shape (m,), written (NaN under FALLBACK_NONE out of reach).
+        info: shape (2,), written: [‖W t − w‖ [N, N·m], active-set iterations].
+
+    Returns:
+        RESULT_OPTIMAL, RESULT_EDGE, RESULT_FALLBACK, RESULT_RAISE or RESULT_FAILED. PINV always
+        gives RESULT_OPTIMAL (the caller checks the bounds).
+    """
+    n, m = W.shape
+    res = np.empty(n)
+    if method == 2:
+        minimum_norm(W, w, t_out)
+        info[0] = _residual(W, w, t_out, res)
+        info[1] = 0.0
+        return RESULT_OPTIMAL
+    for i in range(n):
+        if not np.isfinite(w[i]):
+            for k in range(m):
+                t_out[k] = np.nan
+            info[0] = np.nan
+            info[1] = 0.0
+            return RESULT_FAILED
+    if method == 0:
+        # no active bound: t = t_ref + D⁻¹Wᵀ y with (W D⁻¹ Wᵀ) y = w − W t_ref
+        G = np.empty((n, n))
+        for i in range(n):
+            s = w[i]
+            for k in range(m):
+                s -= W[i, k] * t_ref[k]
+            res[i] = s
+            for j in range(i + 1):
+                s = 0.0
+                for k in range(m):
+                    s += W[i, k] * W[j, k] / rho[k]
+                G[i, j] = s
+                G[j, i] = s
+        if _cholesky_solve(G, n, res):
+            inside = True
+            for k in range(m):
+                s = 0.0
+                for i in range(n):
+                    s += W[i, k] * res[i]
+                tk = t_ref[k] + s / rho[k]
+                t_out[k] = tk
+                if not (t_min[k] <= tk <= t_max[k]):
+                    inside = False
+            if inside:
+                r, _ = _checks(W, w, t_out, t_min, t_max, res)
+                info[0] = r
+                info[1] = 0.0
+                if r <= RESIDUAL_TOL:
+                    return RESULT_OPTIMAL
+    # least violation, then the objective over the reachable wrench
+    t = np.empty(m)
+    state = np.empty(m, np.int64)
+    mm = max(m, n)
+    work = (
+        np.empty((mm, mm)),
+        np.empty((mm, mm)),
+        np.empty(mm),
+        np.empty(2 * mm),
+        np.empty(m, np.int64),
+    )
+    U = np.empty((n, n))
+    wt = np.empty(n)
+    r_lv, it1, ok1 = _least_violation(W, w, t_min, t_max, t, state, res, work)
+    reachable = r_lv <= _CLEARLY_REACHABLE
+    if reachable:
+        for i in range(n):
+            wt[i] = w[i]
+    else:
+        for i in range(n):
+            wt[i] = res[i] + w[i]  # W t*
+    it2, ok2 = _objective_phase(method, W, wt, t_min, t_max, t_ref, rho, cost, t, state, work, U)
+    info[1] = it1 + it2
+    if not ok1:
+        for k in range(m):
+            t_out[k] = t[k]
+        info[0] = _residual(W, w, t_out, res)
+        return RESULT_FAILED
+    r, worst = _checks(W, wt, t, t_min, t_max, res)
+    if not (ok2 and r <= RESIDUAL_TOL and worst <= BOUND_TOL):
+        # the objective phase failed: the least-violation tensions stand (as in Python, whose
+        # second DAQP solve must pass the same checks)
+        _least_violation(W, w, t_min, t_max, t, state, res, work)
+    for k in range(m):
+        t_out[k] = t[k]
+    r = _residual(W, w, t_out, res)
+    info[0] = r
+    if reachable:
+        verified = ok2 and r <= RESIDUAL_TOL and worst <= BOUND_TOL
+        return RESULT_OPTIMAL if verified else RESULT_FAILED
+    if r_lv <= RESIDUAL_TOL:
+        return RESULT_EDGE
+    if fallback == FALLBACK_RAISE:
+        return RESULT_RAISE
+    if fallback == FALLBACK_LEAST_VIOLATION:
+        return RESULT_FALLBACK
+    if fallback == FALLBACK_CLIP:
+        # clip(ref + W⁺ (w − W ref)) with ref the QP target (LP: the midpoint of the bounds)
+        ref = np.empty(m)
+        for k in range(m):
+            if method == 0:
+                ref[k] = t_ref[k]
+            elif t_max[k] < np.inf:
+                ref[k] = 0.5 * (t_min[k] + t_max[k])
+            else:
+                ref[k] = t_min[k]
+        for i in range(n):
+            s = w[i]
+            for k in range(m):
+                s -= W[i, k] * ref[k]
+            wt[i] = s
+        minimum_norm(W, wt, t_out)
+        for k in range(m):
+            t_out[k] = min(max(ref[k] + t_out[k], t_min[k]), t_max[k])
+        info[0] = _residual(W, w, t_out, res)
+        return RESULT_FALLBACK
+    for k in range(m):
+        t_out[k] = np.nan
+    info[0] = r_lv
+    return RESULT_FALLBACK
