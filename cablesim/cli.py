@@ -79,11 +79,16 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     from cablesim.control.registry import ControllerUnavailable
     from cablesim.recording.errors import RecordingError
-    from cablesim.runner import OutputNotWritable, run_scenario
+    from cablesim.runner import EngineUnavailable, OutputNotWritable, run_scenario
 
     try:
         result = run_scenario(
-            scenario, args.out, quiet=args.quiet, compare=args.compare, video=args.video
+            scenario,
+            args.out,
+            quiet=args.quiet,
+            compare=args.compare,
+            video=args.video,
+            engine=args.engine,
         )
     except ScenarioError as err:
         _error(str(err))
@@ -91,7 +96,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     except (OutputNotWritable, RecordingError) as err:
         _error(f"{args.file}: {err}")
         return EXIT_BAD_INPUT
-    except (RobotNotFound, ModelError, ControllerUnavailable) as err:
+    except (RobotNotFound, ModelError, ControllerUnavailable, EngineUnavailable) as err:
         _error(f"{args.file}: {err}")
         return EXIT_BAD_INPUT
     except CablesimError as err:
@@ -181,6 +186,13 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
         default=None,
         metavar="PATH",
         help="render an H.264 video while running (default PATH: the log's name with .mp4)",
+    )
+    run.add_argument(
+        "--engine",
+        choices=("auto", "compiled", "python"),
+        default="auto",
+        help="control loop: compiled (numba kernels calling MuJoCo's C library), python, or auto "
+        "(compiled where every part of the run has a kernel; the default)",
     )
     run.set_defaults(func=_cmd_run)
 

@@ -46,8 +46,10 @@ if TYPE_CHECKING:
     from cablesim.state import RobotState
 
 __all__ = [
+    "ENGINES",
     "EXIT_DONE",
     "EXIT_FAILED",
+    "EngineUnavailable",
     "OutputNotWritable",
     "RunResult",
     "output_path",
@@ -68,6 +70,14 @@ _VERSIONED_PACKAGES = ("cablesim", "mujoco", "numpy", "scipy", "qpsolvers", "daq
 #: MuJoCo warnings after which the run is no longer the scenario's: MuJoCo resets the state
 #: (bad qpos/qvel/qacc) or zeroes the command (bad ctrl: non-finite or above 1e10)
 _BAD_STATE_WARNINGS = ("mjWARN_BADQPOS", "mjWARN_BADQVEL", "mjWARN_BADQACC", "mjWARN_BADCTRL")
+
+
+#: loops :func:`run_scenario` can run (its ``engine`` argument)
+ENGINES = ("auto", "compiled", "python")
+
+
+class EngineUnavailable(CablesimError):
+    """``engine="compiled"`` was asked for a run with a part that has no compiled kernel."""
 
 
 class OutputNotWritable(CablesimError):
@@ -341,6 +351,7 @@ def run_scenario(
     compare: bool = False,
     progress: Callable[[int, int], None] | None = None,
     video: str | os.PathLike[str] | bool | None = None,
+    engine: str = "auto",
 ) -> RunResult:
     """Run ``scenario`` and log it to ``out_dir/<scenario stem>.mcap``.
 
@@ -353,6 +364,10 @@ def run_scenario(
         progress: called as ``progress(periods_done, periods_total)`` during the run.
         video: render an H.264 video while running: a path, or ``True`` for ``<log>.mp4``
             (as ``[render] enabled``; size, fps and camera from ``[render]``).
+        engine: ``"auto"`` runs the compiled loop (:mod:`cablesim.compiled`) where every part of
+            the run has a kernel and no analytic comparison or live video runs beside it, else
+            the Python loop; ``"python"`` always the Python loop; ``"compiled"`` the compiled
+            loop or :class:`EngineUnavailable` with the reason.
 
     Returns:
         the outcome; divergence and signals are outcomes, not exceptions.
@@ -362,7 +377,10 @@ def run_scenario(
         OutputNotWritable: the output folder cannot be written (nothing has run).
         RobotNotFound, ModelError: the robot cannot be built as the scenario asks.
         ControllerUnavailable: the controller's module is missing.
+        EngineUnavailable: ``engine="compiled"`` and the run has a part without a kernel.
     """
+    if engine not in ENGINES:
+        raise ValueError(f"engine must be one of {ENGINES}, got {engine!r}")
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
     if duration is not None:
@@ -408,6 +426,40 @@ def run_scenario(
             rate_hz=_SCENE_RATE_HZ,
         )
         extra_channels[SCENE_TOPIC] = (SCENE_SCHEMA_NAME, scene.schema_bytes)
+    render = scenario.file.render
+    live_video = bool(video or (video is None and render.enabled))
+    bad_state = [getattr(mujoco.mjtWarning, w) for w in _BAD_STATE_WARNINGS]
+    bad_index = [int(w) for w in bad_state]
+    # The compiled loop is built (or its machine code loaded) before the log is created: once
+    # the file exists, the simulation is running.
+    program, why_python = None, "asked for" if engine == "python" else ""
+    if engine != "python":
+        if plant is not None or live_video:
+            why_python = "the analytic comparison or live video runs beside the loop"
+        else:
+            from cablesim.compiled.program import compile_run
+
+            controller.reset(state)
+            try:
+                program, why_python = compile_run(
+                    robot,
+                    state,
+                    trajectory,
+                    controller,
+                    n_periods=scenario.n_periods,
+                    steps_per_period=scenario.steps_per_period,
+                    record_every=scenario.record_every,
+                    period=scenario.period,
+                    z0=float(state.position[2]),
+                    bad_warnings=bad_index,
+                )
+            except Exception as err:
+                # whatever the compiler stumbles on, the Python loop runs the scenario
+                why_python = f"compiling the loop failed: {type(err).__name__}: {err}"
+        if program is None and engine == "compiled":
+            raise EngineUnavailable(f"no compiled loop for this run: {why_python}")
+    engine_used = "compiled" if program is not None else f"python ({why_python})"
+
     recorder = Recorder(
         path,
         metadata=_metadata(scenario, robot),
@@ -422,8 +474,7 @@ def run_scenario(
     )
 
     recorder_video = None
-    render = scenario.file.render
-    if video or (video is None and render.enabled):
+    if live_video:
         from cablesim.rendering import VideoRecorder
 
         video_path = (
@@ -447,8 +498,6 @@ def run_scenario(
     stride = scenario.record_every
     stats = _Stats()
     deviation = dict.fromkeys(COMPARE_FIELDS, 0.0) if plant is not None else None
-    bad_state = [getattr(mujoco.mjtWarning, w) for w in _BAD_STATE_WARNINGS]
-    bad_index = [int(w) for w in bad_state]
     warnings0 = [int(robot.data.warning[w].number) for w in bad_index]
 
     def record(
@@ -485,7 +534,7 @@ def run_scenario(
             state_a = plant.state() if plant is not None else None
             if plant_controller is not None and state_a is not None:
                 plant_controller.reset(state_a)
-            for k in range(n + 1):
+            for k in range(n + 1) if program is None else ():
                 if stop.signum is not None:
                     status = "interrupted"
                     name = signal.Signals(stop.signum).name
@@ -556,6 +605,10 @@ def run_scenario(
                     bar.update(k + 1)
                 if progress is not None:
                     progress(k + 1, n)
+            if program is not None:
+                status, message, k = _run_compiled(
+                    program, stop, recorder, scene, stats, bar, progress
+                )
     except CablesimError as err:
         status = "diverged" if isinstance(err, SimulationDiverged) else "failed"
         message = f"step {k} (t = {k * period:.6g} s): {type(err).__name__}: {err}"
@@ -591,6 +644,7 @@ def run_scenario(
         "mujoco_warnings": robot.warning_counts(),
         "records": recorder.message_count,
         "path": str(path),
+        "engine": engine_used,
     }
     if video_file is not None:
         summary["video"] = str(video_file)
@@ -620,6 +674,143 @@ def run_scenario(
     if not quiet:
         _print_summary(result)
     return result
+
+
+class _BlockWriter:
+    """Turns the compiled loop's record blocks into log messages on a thread of its own, while
+    the loop (which runs without the interpreter lock) steps the next block.
+
+    Blocks are written in the order given; a full queue makes :meth:`put` wait, so a writer
+    that cannot keep up slows the loop instead of filling the memory. An error while writing
+    stops the thread and is raised by the next :meth:`put` or by :meth:`close`.
+    """
+
+    _QUEUED_BLOCKS = 16
+
+    def __init__(self, program: Any, recorder: Any, scene: Any) -> None:
+        import queue
+
+        from cablesim.recording.recorder import STATE_TOPIC
+
+        self._program, self._recorder, self._scene = program, recorder, scene
+        self._topic = STATE_TOPIC
+        self._queue: queue.Queue[Any] = queue.Queue(self._QUEUED_BLOCKS)
+        self._error: BaseException | None = None
+        self._thread = threading.Thread(target=self._run, name="cablesim-blocks", daemon=True)
+        self._thread.start()
+
+    def put(self, block: Any) -> None:
+        self._raise()
+        if block.shape[0]:
+            self._queue.put(block)
+
+    def close(self) -> None:
+        """Write every block queued, then stop the thread."""
+        self._queue.put(None)
+        self._thread.join()
+        self._raise()
+
+    def _raise(self) -> None:
+        if self._error is not None:
+            error, self._error = self._error, None
+            raise error
+
+    def _run(self) -> None:
+        program, recorder, scene, topic = self._program, self._recorder, self._scene, self._topic
+        while True:
+            block = self._queue.get()
+            if block is None:
+                return
+            if self._error is not None:
+                continue  # drain after a failure: the loop must not wait on a full queue
+            try:
+                for row, (t, payload) in zip(block, program.payloads(block), strict=True):
+                    recorder.record_json(topic, t, payload)
+                    if scene is not None and scene.due(t):
+                        a = program.row_arrays(row)
+                        update = scene.poll(t, a["position"], a["orientation"], a["tension"])
+                        if update is not None:
+                            recorder.record_raw(scene.topic, *update)
+            except BaseException as err:  # re-raised in the loop's thread
+                self._error = err
+
+
+def _run_compiled(
+    program: Any,
+    stop: _Stop,
+    recorder: Any,
+    scene: Any,
+    stats: _Stats,
+    bar: _ProgressBar | None,
+    progress: Callable[[int, int], None] | None,
+) -> tuple[str, str, int]:
+    """The control loop in compiled blocks (:mod:`cablesim.compiled`): the records (on a writer
+    thread), signals and progress between blocks; (status, message, the period it ended at)."""
+    import mujoco
+
+    from cablesim.compiled.loop import (
+        LOOP_COMPLETED,
+        LOOP_CONTROLLER_ERROR,
+        LOOP_DIVERGED,
+        LOOP_NONFINITE_COMMAND,
+        LOOP_RUNNING,
+        LOOP_WARNING,
+    )
+
+    n, period = program.n_periods, program.period
+    robot = program.robot
+    status, message, k = "completed", "", 0
+    writer = _BlockWriter(program, recorder, scene)
+    try:
+        while True:
+            if stop.signum is not None:
+                signame = signal.Signals(stop.signum).name
+                status = "interrupted"
+                message = f"{signame} at t = {k * period:.6g} s (step {k} of {n})"
+                break
+            code, k_end, rows, detail = program.run_block(k)
+            writer.put(program.take(rows))
+            done = min(k_end, n)
+            if bar is not None:
+                bar.update(done)
+            if progress is not None and done > k:
+                progress(done, n)
+            t = k_end * period
+            k = k_end
+            if code == LOOP_RUNNING:
+                continue
+            if code == LOOP_COMPLETED:
+                break
+            status = "diverged"
+            if code == LOOP_CONTROLLER_ERROR:
+                status = "failed"
+                reason = program.controller.errors.get(detail, f"controller error code {detail}")
+                message = f"step {k} (t = {t:.6g} s): {reason}"
+            elif code == LOOP_NONFINITE_COMMAND:
+                message = f"the controller returned a non-finite command at step {k}"
+                message += f" (t = {t:.6g} s): {program.output.command.tolist()}"
+            elif code == LOOP_DIVERGED:
+                message = (
+                    f"step {k} (t = {t:.6g} s): SimulationDiverged: {robot.name}: non-finite "
+                    f"state at t = {robot.data.time:.6f} s"
+                )
+            elif code == LOOP_WARNING:
+                kind = mujoco.mjtWarning(int(program.bad_warnings[detail])).name[7:].lower()
+                message = (
+                    f"MuJoCo warning {kind} during step {k} "
+                    f"(t = {t:.6g} s .. {t + period:.6g} s): the simulation is unstable"
+                )
+            break
+    finally:
+        writer.close()
+    s = program.stats
+    stats.position_error, stats.orientation_error = float(s[0]), float(s[1])
+    stats.tension_min, stats.tension_max, stats.torque_max = float(s[2]), float(s[3]), float(s[4])
+    stats.infeasible, stats.periods = int(s[5]), int(s[6])
+    # the Python robot's view of what the loop did
+    robot.applied_tensions = program.applied.copy()
+    robot._fresh, robot._acc_fresh = True, False
+    return status, message, k
 
 
 def _make_controller(build: Callable[..., Any], scenario: Scenario, robot: Robot) -> Any:
@@ -751,6 +942,7 @@ def _print_summary(result: RunResult) -> None:
     row("physics steps", s["physics_steps"])
     row("wall time [s]", s["wall_time_s"], ".3f")
     row("real-time factor", s["real_time_factor"], ".3g")
+    row("control loop", s.get("engine"))
     row("max position error [m]", s["max_position_error_m"], ".3e")
     row("max orientation error [rad]", s["max_orientation_error_rad"], ".3e")
     row("min tension [N]", s["min_tension_n"])

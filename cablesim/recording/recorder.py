@@ -198,6 +198,32 @@ class Recorder:
                 f"{topic}: time went back from {self._last_ns[channel_id] * 1e-9} s to {t} s"
             )
         payload = orjson.dumps({"t": t, **fields}, option=_DUMPS_OPTIONS)
+        self._append(topic, channel_id, log_time, payload)
+
+    def record_json(self, topic: str, t: float, payload: bytes) -> None:
+        """Log one record on ``topic`` at ``t`` [s] that is already serialised: the JSON object
+        :meth:`record` would write (its fields with ``t``, keys sorted, as orjson writes them).
+
+        The first record of each channel is checked against the schema, as in :meth:`record`.
+        """
+        if self._closing:
+            raise RecordingError(f"{self.path}: the recorder is closed")
+        channel_id = self._channel_ids.get(topic)
+        if channel_id is None:
+            raise RecordingError(
+                f"{self.path}: no channel {topic!r} (have {list(self._channel_ids)})"
+            )
+        try:
+            log_time = round(t * 1e9)
+        except (ValueError, OverflowError):
+            raise RecordingError(f"{topic}: time must be finite, got {t}") from None
+        if log_time < self._last_ns[channel_id]:
+            raise RecordingError(
+                f"{topic}: time went back from {self._last_ns[channel_id] * 1e-9} s to {t} s"
+            )
+        self._append(topic, channel_id, log_time, payload)
+
+    def _append(self, topic: str, channel_id: int, log_time: int, payload: bytes) -> None:
         if channel_id not in self._validated:
             self._check_first(topic, payload)
             self._validated.add(channel_id)

@@ -1,0 +1,302 @@
+"""A scenario's control loop, compiled: :func:`compile_run` gathers the kernels of the robot, its
+step hook, the controller and the trajectory; :meth:`CompiledRun.run_block` runs control
+periods; :meth:`CompiledRun.records` turns the rows they wrote into log records.
+
+Whatever the kernels do not cover (a controller, trajectory or hook without a kernel, a tension
+backend other than DAQP, ...) makes :func:`compile_run` return ``None`` with the reason; the
+runner then runs the Python loop, which gives the same results.
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Iterator
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import orjson
+
+from cablesim.compiled.buffers import (
+    STATUS_NAMES,
+    CompiledController,
+    CompiledHook,
+    CompiledTrajectory,
+    kernel_output,
+    kernel_reference,
+    kernel_state,
+)
+from cablesim.state import RobotState
+
+if TYPE_CHECKING:
+    from cablesim.robot import Robot
+
+__all__ = ["BLOCK_PERIODS", "CompiledRun", "compile_run"]
+
+_NUMPY = orjson.OPT_SERIALIZE_NUMPY
+
+#: control periods per block: between blocks the runner writes the records, answers signals and
+#: moves the progress bar (a block of 256 periods is a few milliseconds of wall time)
+BLOCK_PERIODS = 256
+
+# controller class → (module, builder)
+_CONTROLLERS = {
+    "OpenLoop": ("cablesim.compiled.open_loop", "compile_open_loop"),
+    "CableSpacePD": ("cablesim.compiled.cable_space_pd", "compile_cable_space_pd"),
+    "ComputedTorque": ("cablesim.compiled.computed_torque", "compile_computed_torque"),
+    "DecentralizedPD": ("cablesim.compiled.decentralized_pd", "compile_decentralized_pd"),
+}
+_HOOKS = {"CableInertia": ("cablesim.compiled.cable_inertia", "compile_cable_inertia")}
+
+
+def _builder(table: dict[str, tuple[str, str]], obj: Any) -> Any:
+    entry = table.get(type(obj).__name__)
+    if entry is None:
+        return None
+    return getattr(importlib.import_module(entry[0]), entry[1])
+
+
+class CompiledRun:
+    """The compiled loop of one run (built by :func:`compile_run`)."""
+
+    def __init__(
+        self,
+        robot: Robot,
+        state: RobotState,
+        reference: Any,
+        controller: CompiledController,
+        trajectory: CompiledTrajectory,
+        hook: CompiledHook | None,
+        *,
+        n_periods: int,
+        steps_per_period: int,
+        record_every: int,
+        period: float,
+        z0: float,
+        bad_warnings: list[int],
+    ) -> None:
+        from cablesim.compiled.dispatch import CONTROLLER_KINDS, HOOK_KINDS, no_hook
+        from cablesim.compiled.loop import RecordLayout
+        from cablesim.compiled.robot_kernels import robot_params
+
+        self.robot = robot
+        self.controller = controller
+        self.trajectory = trajectory
+        self.hook = hook if hook is not None else CompiledHook(no_hook, (np.zeros(1),))
+        self.rp = robot_params(robot)
+        self.state = kernel_state(state)
+        self.reference = kernel_reference(reference)
+        self.output = kernel_output(robot.n_cables)
+        self.applied = np.zeros(robot.n_cables)
+        winch = robot.drive != "force"
+        n_reference = 3 if robot.task in ("planar", "spatial") else 2
+        self.layout = RecordLayout.for_robot(
+            robot.n_cables,
+            self.state.task_position.shape[0],
+            n_reference,
+            self.state.motor_angle.size > 0,
+            winch,
+            self.state.passive_joint_angle.shape[0],
+        )
+        self.records = np.zeros((BLOCK_PERIODS + 1, self.layout.size))
+        self.stats = np.array([0.0, 0.0, np.inf, -np.inf, 0.0, 0.0, 0.0])
+        self.bad_warnings = np.array(bad_warnings, dtype=np.int64)
+        self.warnings0 = np.array(
+            [int(robot.data.warning[w].number) for w in bad_warnings], dtype=np.int64
+        )
+        self.clock = np.array([float(robot.data.time)])
+        self.n_periods = int(n_periods)
+        self.nsub = int(steps_per_period)
+        self.stride = int(record_every)
+        self.period = float(period)
+        self.timestep = float(robot.model.opt.timestep)
+        self.z0 = float(z0)
+        self.winch = winch
+        self._fields = [
+            (name, int(s), int(s + w))
+            for name, s, w in zip(_field_names(), self.layout.start, self.layout.width, strict=True)
+            if w > 0 and name not in ("t", "solver_status")
+        ]
+        self._status_column = int(self.layout.start[_field_names().index("solver_status")])
+        # the JSON object's keys in orjson's sorted order, each with what precedes its value
+        self._columns = {name: (a, b) for name, a, b in self._fields}
+        self._sorted_names = sorted([*self._columns, "t", "solver_status"])
+        self._prefixes = []
+        for i, name in enumerate(self._sorted_names):
+            lead = b"{" if i == 0 else b","
+            bracket = b"[" if name in self._columns else b""
+            close = b"]" if i > 0 and self._sorted_names[i - 1] in self._columns else b""
+            self._prefixes.append(close + lead + orjson.dumps(name) + b":" + bracket)
+        self._suffix = (b"]" if self._sorted_names[-1] in self._columns else b"") + b"}"
+        self._status_json = [orjson.dumps(name) for name in STATUS_NAMES]
+        self._kinds = (CONTROLLER_KINDS[controller.kernel], HOOK_KINDS[self.hook.kernel])
+        self._entry = self._entry_point()
+
+    def _args(self, k0: int, k1: int) -> tuple[Any, ...]:
+        return (
+            self.rp,
+            self.hook.params,
+            self.controller.params,
+            self.trajectory.params,
+            self.state,
+            self.reference,
+            self.output,
+            self.applied,
+            self.records,
+            self.layout.start,
+            self.layout.width,
+            self.stats,
+            self.warnings0,
+            self.bad_warnings,
+            self.clock,
+            int(k0),
+            int(k1),
+            self.n_periods,
+            self.nsub,
+            self.stride,
+            self.period,
+            self.timestep,
+            self.z0,
+            self.winch,
+        )
+
+    def _entry_point(self) -> Any:
+        # the loop's machine code for these kinds and argument types, compiled (or loaded from
+        # numba's cache) once; calling it directly skips numba's dispatch, which would redo the
+        # literal-argument analysis on every call
+        from numba import typeof, types
+
+        from cablesim.compiled.loop import run_block
+
+        signature: tuple[Any, ...] = (
+            types.literal(self._kinds[0]),
+            types.literal(self._kinds[1]),
+            typeof(self._args(0, 0)),
+        )
+        run_block.compile(signature)
+        return getattr(run_block.overloads[signature], "entry_point")  # noqa: B009
+
+    def run_block(self, k0: int) -> tuple[int, int, int, int]:
+        """Run periods k0 … min(k0 + BLOCK_PERIODS, n + 1) − 1 (see
+        :func:`cablesim.compiled.loop.run_block` for what it returns)."""
+        k1 = min(k0 + BLOCK_PERIODS, self.n_periods + 1)
+        result = self._entry(self._kinds[0], self._kinds[1], self._args(k0, k1))
+        return int(result[0]), int(result[1]), int(result[2]), int(result[3])
+
+    def records_of(self, rows: int) -> Iterator[tuple[float, dict[str, Any]]]:
+        """(t [s], fields) of the first ``rows`` rows, as ``state_record`` builds them."""
+        fields = self._fields
+        status_column = self._status_column
+        for values in self.records[:rows].tolist():
+            record: dict[str, Any] = {name: values[a:b] for name, a, b in fields}
+            record["solver_status"] = STATUS_NAMES[int(values[status_column])]
+            yield values[0], record
+
+    def take(self, rows: int) -> np.ndarray:
+        """A copy of the first ``rows`` record rows (the buffer is reused by the next block)."""
+        return self.records[:rows].copy()
+
+    def payloads(self, block: np.ndarray) -> list[tuple[float, bytes]]:
+        """(t [s], JSON payload) of each record row in ``block``: the bytes
+        :meth:`Recorder.record` writes for :meth:`records_of`'s fields (keys sorted), built a
+        column at a time — one orjson call per field for the whole block instead of one per
+        record."""
+        if block.shape[0] == 0:
+            return []
+        times = block[:, 0].tolist()
+        columns: list[list[bytes]] = []
+        for name in self._sorted_names:
+            if name == "t":
+                text = orjson.dumps(np.ascontiguousarray(block[:, 0]), option=_NUMPY)
+                columns.append(text[1:-1].split(b","))
+            elif name == "solver_status":
+                names = self._status_json
+                columns.append([names[int(c)] for c in block[:, self._status_column].tolist()])
+            else:
+                a, b = self._columns[name]
+                text = orjson.dumps(np.ascontiguousarray(block[:, a:b]), option=_NUMPY)
+                columns.append(text[2:-2].split(b"],["))
+        prefixes, suffix = self._prefixes, self._suffix
+        join = b"".join
+        out = []
+        for t, pieces in zip(times, zip(*columns, strict=True), strict=True):
+            parts = [p for pair in zip(prefixes, pieces, strict=True) for p in pair]
+            parts.append(suffix)
+            out.append((t, join(parts)))
+        return out
+
+    def row_arrays(self, row: np.ndarray) -> dict[str, np.ndarray]:
+        """The arrays of one record row (views), by field name."""
+        return {name: row[a:b] for name, a, b in self._fields}
+
+
+def _field_names() -> tuple[str, ...]:
+    from cablesim.compiled.loop import FIELDS
+
+    return FIELDS
+
+
+def compile_run(
+    robot: Robot,
+    state: RobotState,
+    trajectory: Any,
+    controller: Any,
+    *,
+    n_periods: int,
+    steps_per_period: int,
+    record_every: int,
+    period: float,
+    z0: float,
+    bad_warnings: list[int],
+) -> tuple[CompiledRun | None, str]:
+    """The compiled loop for this run, or ``(None, reason)`` when a part has no kernel.
+
+    Call after ``controller.reset(state)``: the kernels start from the controller's memory then.
+    """
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        return None, "numba is not installed"
+    build = _builder(_CONTROLLERS, controller)
+    if build is None:
+        return None, f"no compiled kernel for the controller {type(controller).__name__}"
+    compiled_controller = build(controller)
+    if compiled_controller is None:
+        return None, f"the {type(controller).__name__} configuration has no compiled kernel"
+    from cablesim.compiled.trajectories import compile_trajectory
+
+    compiled_trajectory = compile_trajectory(trajectory)
+    if compiled_trajectory is None:
+        return None, f"no compiled kernel for the trajectory {type(trajectory).__name__}"
+    hook = None
+    if len(robot.hooks) > 1:
+        return None, "more than one step hook"
+    if robot.hooks:
+        build_hook = _builder(_HOOKS, robot.hooks[0])
+        if build_hook is None:
+            return None, f"no compiled kernel for the step hook {type(robot.hooks[0]).__name__}"
+        hook = build_hook(robot.hooks[0], robot.model, robot.data)
+    from cablesim.compiled.dispatch import CONTROLLER_KINDS, HOOK_KINDS
+    from cablesim.compiled.trajectories import trajectory_kernel
+
+    if (
+        compiled_controller.kernel not in CONTROLLER_KINDS
+        or compiled_trajectory.kernel is not trajectory_kernel
+        or (hook is not None and hook.kernel not in HOOK_KINDS)
+    ):
+        return None, "no compiled loop for this controller, trajectory and step hook"
+    reference = trajectory.evaluate(0.0)
+    run = CompiledRun(
+        robot,
+        state,
+        reference,
+        compiled_controller,
+        compiled_trajectory,
+        hook,
+        n_periods=n_periods,
+        steps_per_period=steps_per_period,
+        record_every=record_every,
+        period=period,
+        z0=z0,
+        bad_warnings=bad_warnings,
+    )
+    return run, ""

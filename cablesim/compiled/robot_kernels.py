@@ -1,0 +1,416 @@
+"""The robot's side of the compiled loop: its state (what :meth:`cablesim.Robot.state` returns)
+and one control period of stepping (what :meth:`cablesim.Robot.step` does), as numba kernels on
+views of the robot's ``MjModel``/``MjData`` arrays.
+
+:func:`robot_params` gathers, once, the ids, addresses and array views the kernels read;
+:func:`read_state` fills a :class:`~cablesim.compiled.buffers.KState`; :func:`step_period` sets
+the command, runs the acceleration stage, notes the tensions the command produces and advances
+the physics steps of one period with the step hook before every ``mj_step1``. The sequence of
+MuJoCo calls is the Python robot's, call for call.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Any
+
+import mujoco
+import numpy as np
+from numba import njit
+
+from cablesim.compiled import mjapi
+from cablesim.compiled.dispatch import call_hook
+
+if TYPE_CHECKING:
+    from cablesim.robot import Robot
+
+__all__ = [
+    "DRIVE_CODES",
+    "TASK_CODES",
+    "acceleration_stage",
+    "read_state",
+    "robot_params",
+    "step_period",
+    "update_tensions",
+]
+
+DRIVE_CODES = {"elastic_winch": 0, "slack_pulley": 1, "rigid_pulley": 2, "force": 3}
+TASK_CODES = {"planar": 0, "planar_translational": 1, "spatial": 2}
+_INTEGRATOR_CODES = {
+    int(mujoco.mjtIntegrator.mjINT_RK4): 0,
+    int(mujoco.mjtIntegrator.mjINT_EULER): 1,
+}  # anything else: mj_implicit, as Robot.step
+
+
+def robot_params(robot: Robot) -> tuple[Any, ...]:
+    """The constants and array views the kernels read, as a tuple (see the kernels for the
+    order). The views alias MuJoCo's memory: the kernels see every change the physics makes."""
+    model, data = robot.model, robot.data
+    m = robot.n_cables
+    drive = DRIVE_CODES[robot.drive]
+    task = TASK_CODES[robot.task]
+    dof_col = np.full(model.nv, -1, dtype=np.int64)
+    for j, dof in enumerate(robot._platform_dofs):
+        dof_col[int(dof)] = j
+    rows = [0, 1, 5] if robot.task == "planar" else ([0, 1] if task == 1 else list(range(6)))
+    empty_i = np.zeros(0, dtype=np.int64)
+    winch_qpos = (
+        np.asarray(robot._winch_qpos, dtype=np.int64) if drive in (0, 1) else empty_i.copy()
+    )
+    winch_dof = np.asarray(robot._winch_dof, dtype=np.int64) if drive in (0, 1) else empty_i.copy()
+    sensor_adr = (
+        np.asarray(robot._limit_sensor_adr, dtype=np.int64) if drive == 1 else empty_i.copy()
+    )
+    actuators = (
+        np.asarray(robot._actuator_ids, dtype=np.int64)
+        if hasattr(robot, "_actuator_ids")
+        else empty_i.copy()
+    )
+    group_of = np.zeros(m, dtype=np.int64)
+    group_site = np.zeros(len(robot._rate_groups), dtype=np.int64)
+    group_body = np.zeros(len(robot._rate_groups), dtype=np.int64)
+    for g, (site, body, cables, _anchors) in enumerate(robot._rate_groups):
+        group_site[g] = site
+        group_body[g] = body
+        group_of[np.asarray(cables, dtype=np.int64)] = g
+    ids = np.asarray(robot._tendon_ids, dtype=np.int64)
+    integrator = _INTEGRATOR_CODES.get(int(model.opt.integrator), 2)
+    return (
+        np.uint64(model._address),  # 0
+        np.uint64(data._address),  # 1
+        np.int64(drive),  # 2
+        np.int64(task),  # 3
+        ids,  # 4 tendon ids
+        np.asarray(robot._anchor_ids, dtype=np.int64),  # 5
+        np.asarray(robot._attach_ids, dtype=np.int64),  # 6
+        np.int64(robot._center_site),  # 7
+        np.int64(robot._platform_body),  # 8
+        np.asarray(robot._platform_dofs, dtype=np.int64),  # 9
+        dof_col,  # 10 dof -> platform column or -1
+        np.asarray(rows, dtype=np.int64),  # 11 task rows of [jacp; jacr]
+        winch_qpos,  # 12
+        winch_dof,  # 13
+        np.asarray(robot._passive_qpos, dtype=np.int64),  # 14
+        np.asarray(robot._passive_dof, dtype=np.int64),  # 15
+        np.asarray(
+            robot.reference_length if robot.reference_length is not None else np.zeros(m),
+            dtype=np.float64,
+        ),  # 16
+        float(robot.winch_radius or 0.0),  # 17
+        actuators,  # 18
+        sensor_adr,  # 19
+        group_of,  # 20
+        group_site,  # 21
+        group_body,  # 22
+        np.int64(integrator),  # 23
+        # live views of MuJoCo's arrays
+        data.qpos,  # 24
+        data.qvel,  # 25
+        data.qacc,  # 26
+        data.site_xpos,  # 27
+        data.xquat,  # 28
+        data.ten_length,  # 29
+        data.ten_J,  # 30
+        model.ten_J_rownnz,  # 31
+        model.ten_J_rowadr,  # 32
+        model.ten_J_colind,  # 33
+        data.ctrl,  # 34
+        data.sensordata,  # 35
+        model.tendon_stiffness,  # 36
+        model.tendon_lengthspring,  # 37
+        model.actuator_ctrlrange,  # 38
+        model.actuator_ctrllimited,  # 39
+        model.tendon_armature,  # 40
+        model.tendon_damping,  # 41
+        # work arrays
+        np.zeros((6, model.nv)),  # 42 [jacp; jacr] of the platform centre (C order: rows)
+        np.zeros((3, model.nv)),  # 43 jacp of a rate group
+        np.zeros((3, model.nv)),  # 44 jacp_dot of a rate group
+        np.zeros(m),  # 45 tensions under the current command
+        np.zeros((m, len(robot._platform_dofs))),  # 46 jq
+        np.zeros((6, len(robot._platform_dofs))),  # 47 jt
+        data.warning.number,  # 48 warning counters (int32, strided view)
+        np.zeros(3),  # 49 point buffer
+    )
+
+
+@njit(cache=True)
+def _jacobian(rp: Any, nt: int, jac_out: np.ndarray) -> None:
+    """J (m, nt) from ten_J and the task Jacobian jt held in rp[47][:nt]: J jt = jq."""
+    ids, dof_col = rp[4], rp[10]
+    ten_J, rownnz, rowadr, colind = rp[30], rp[31], rp[32], rp[33]
+    jq, jt = rp[46], rp[47]
+    m = ids.shape[0]
+    npd = jq.shape[1]
+    jq[:, :] = 0.0
+    for i in range(m):
+        row = ids[i]
+        adr = rowadr[row]
+        for k in range(rownnz[row]):
+            col = dof_col[colind[adr + k]]
+            if col >= 0:
+                jq[i, col] = ten_J[adr + k]
+    if nt == npd:
+        # J = jq jt⁻¹
+        inv = np.linalg.inv(jt[:nt, :])
+        for i in range(m):
+            for a in range(nt):
+                s = 0.0
+                for b in range(npd):
+                    s += jq[i, b] * inv[b, a]
+                jac_out[i, a] = s
+        return
+    # more platform DOFs than task coordinates: J = jq jtᵀ (jt jtᵀ)⁻¹
+    gram = np.zeros((nt, nt))
+    for a in range(nt):
+        for b in range(nt):
+            s = 0.0
+            for c in range(npd):
+                s += jt[a, c] * jt[b, c]
+            gram[a, b] = s
+    inv = np.linalg.inv(gram)
+    for i in range(m):
+        for a in range(nt):
+            s = 0.0
+            for b in range(nt):
+                jqjt = 0.0
+                for c in range(npd):
+                    jqjt += jq[i, c] * jt[b, c]
+                s += jqjt * inv[b, a]
+            jac_out[i, a] = s
+
+
+@njit(cache=True)
+def _rates_accel(rp: Any, ldot: np.ndarray, lddot: np.ndarray) -> None:
+    """L̇, L̈ [m/s, m/s²] of straight cables (Robot._cable_rates_accel)."""
+    mp, dp = rp[0], rp[1]
+    anchors, group_of, group_site, group_body = rp[5], rp[20], rp[21], rp[22]
+    qvel, qacc, xpos = rp[25], rp[26], rp[27]
+    jacp, jacp_dot, point = rp[43], rp[44], rp[49]
+    nv = qvel.shape[0]
+    for g in range(group_site.shape[0]):
+        site = group_site[g]
+        for a in range(3):
+            point[a] = xpos[site, a]
+        mjapi.mj_jac(mp, dp, jacp.ctypes.data, 0, point.ctypes.data, group_body[g])
+        mjapi.mj_jacDot(mp, dp, jacp_dot.ctypes.data, 0, point.ctypes.data, group_body[g])
+        v = np.zeros(3)
+        acc = np.zeros(3)
+        for a in range(3):
+            sv = 0.0
+            sa = 0.0
+            for j in range(nv):
+                sv += jacp[a, j] * qvel[j]
+                sa += jacp[a, j] * qacc[j] + jacp_dot[a, j] * qvel[j]
+            v[a] = sv
+            acc[a] = sa
+        vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
+        for i in range(group_of.shape[0]):
+            if group_of[i] != g:
+                continue
+            anchor = anchors[i]
+            d0 = point[0] - xpos[anchor, 0]
+            d1 = point[1] - xpos[anchor, 1]
+            d2 = point[2] - xpos[anchor, 2]
+            length = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            s0, s1, s2 = d0 / length, d1 / length, d2 / length
+            sv = s0 * v[0] + s1 * v[1] + s2 * v[2]
+            ldot[i] = sv
+            lddot[i] = s0 * acc[0] + s1 * acc[1] + s2 * acc[2] + (vv - sv * sv) / length
+
+
+@njit(cache=True)
+def update_tensions(rp: Any) -> None:
+    """rp[45] ← the tensions [N] at the current state and command (Robot._update_tension_now;
+    pulley drives need the acceleration stage first)."""
+    drive, ids, actuators = rp[2], rp[4], rp[18]
+    out = rp[45]
+    m = ids.shape[0]
+    if drive == 0:
+        stiffness, spring, length = rp[36], rp[37], rp[29]
+        for i in range(m):
+            stretch = length[ids[i]] - spring[ids[i], 1]
+            out[i] = stiffness[ids[i]] * max(stretch, 0.0)
+    elif drive == 3:
+        ctrl, ranges, limited = rp[34], rp[38], rp[39]
+        for i in range(m):
+            a = actuators[i]
+            c = ctrl[a]
+            if limited[a]:
+                c = min(max(c, ranges[a, 0]), ranges[a, 1])
+            out[i] = c
+    elif drive == 1:
+        sensordata, adr = rp[35], rp[19]
+        for i in range(m):
+            out[i] = abs(sensordata[adr[i]])
+    else:
+        r = rp[17]
+        ctrl, armature, damping = rp[34], rp[40], rp[41]
+        ldot = np.empty(m)
+        lddot = np.empty(m)
+        _rates_accel(rp, ldot, lddot)
+        for i in range(m):
+            a = armature[ids[i]]
+            b = damping[ids[i]]
+            out[i] = ctrl[actuators[i]] / r + a * lddot[i] + b * ldot[i]
+
+
+@njit(cache=True)
+def acceleration_stage(rp: Any) -> None:
+    """The acceleration stage at the current state and command (Robot._ensure_acceleration)."""
+    mp, dp = rp[0], rp[1]
+    mjapi.mj_fwdActuation(mp, dp)
+    mjapi.mj_fwdAcceleration(mp, dp)
+    mjapi.mj_fwdConstraint(mp, dp)
+    mjapi.mj_sensorAcc(mp, dp)
+    mjapi.mj_checkAcc(mp, dp)
+
+
+@njit(cache=True)
+def read_state(rp: Any, st: Any, with_tension: bool, time: float) -> None:
+    """Fill ``st`` (a KState) as ``Robot.state(tension=with_tension)`` does at simulation time
+    ``time`` [s] (MuJoCo's ``data.time``, which the caller tracks); the kinematics of the
+    current state must be fresh (after ``mj_step1``)."""
+    mp, dp = rp[0], rp[1]
+    drive, task = rp[2], rp[3]
+    anchors, attach, center, body = rp[5], rp[6], rp[7], rp[8]
+    pdofs, rows = rp[9], rp[11]
+    qpos, qvel, xpos, xquat = rp[24], rp[25], rp[27], rp[28]
+    jac6, jt = rp[42], rp[47]
+    m = anchors.shape[0]
+    nv = qvel.shape[0]
+    npd = pdofs.shape[0]
+    mjapi.mj_jacSite(mp, dp, jac6[:3].ctypes.data, jac6[3:].ctypes.data, center)
+    nt = rows.shape[0]
+    for a in range(nt):
+        for c in range(npd):
+            jt[a, c] = jac6[rows[a], pdofs[c]]
+    for a in range(nt):
+        s = 0.0
+        for c in range(npd):
+            s += jt[a, c] * qvel[pdofs[c]]
+        st.task_velocity[a] = s
+    _jacobian(rp, nt, st.jacobian)
+    for i in range(m):
+        s = 0.0
+        for a in range(nt):
+            s += st.jacobian[i, a] * st.task_velocity[a]
+        st.cable_velocity[i] = s
+        d0 = xpos[attach[i], 0] - xpos[anchors[i], 0]
+        d1 = xpos[attach[i], 1] - xpos[anchors[i], 1]
+        d2 = xpos[attach[i], 2] - xpos[anchors[i], 2]
+        st.cable_length[i] = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+    r = rp[17]
+    ref_length = rp[16]
+    if drive == 2:
+        for i in range(m):
+            st.motor_angle[i] = (ref_length[i] - st.cable_length[i]) / r
+            st.motor_velocity[i] = -st.cable_velocity[i] / r
+            st.cable_rest_length[i] = st.cable_length[i]
+    elif drive == 3:
+        for i in range(m):
+            st.cable_rest_length[i] = st.cable_length[i]
+    else:
+        wq, wd = rp[12], rp[13]
+        sign = 1.0 if drive == 0 else -1.0
+        for i in range(m):
+            payout = qpos[wq[i]]
+            st.motor_angle[i] = sign * payout / r
+            st.motor_velocity[i] = sign * qvel[wd[i]] / r
+            st.cable_rest_length[i] = ref_length[i] + payout
+    for a in range(3):
+        st.position[a] = xpos[center, a]
+    if task == 0:
+        yaw = 2.0 * math.atan2(xquat[body, 3], xquat[body, 0])
+        st.task_position[0] = st.position[0]
+        st.task_position[1] = st.position[1]
+        # (yaw + π) mod 2π − π, with Python's sign convention for the modulo
+        st.task_position[2] = (yaw + math.pi) % (2 * math.pi) - math.pi
+    elif task == 1:
+        st.task_position[0] = st.position[0]
+        st.task_position[1] = st.position[1]
+    else:
+        for a in range(3):
+            st.task_position[a] = st.position[a]
+    for a in range(3):
+        lin = 0.0
+        ang = 0.0
+        for j in range(nv):
+            lin += jac6[a, j] * qvel[j]
+            ang += jac6[3 + a, j] * qvel[j]
+        st.linear_velocity[a] = lin
+        st.angular_velocity[a] = ang if task != 1 else 0.0
+    if task == 1:
+        st.orientation[0] = 1.0
+        st.orientation[1] = 0.0
+        st.orientation[2] = 0.0
+        st.orientation[3] = 0.0
+    else:
+        for a in range(4):
+            st.orientation[a] = xquat[body, a]
+    pq, pd = rp[14], rp[15]
+    for j in range(pq.shape[0]):
+        st.passive_joint_angle[j] = qpos[pq[j]]
+        st.passive_joint_velocity[j] = qvel[pd[j]]
+    if drive == 0 or drive == 3:
+        update_tensions(rp)
+        st.tension[:] = rp[45]
+    elif with_tension:
+        acceleration_stage(rp)
+        update_tensions(rp)
+        st.tension[:] = rp[45]
+    else:
+        st.tension[:] = np.nan
+    st.t[0] = time
+
+
+@njit(cache=True)
+def _advance(rp: Any) -> None:
+    mp, dp = rp[0], rp[1]
+    integrator = rp[23]
+    if integrator == 0:
+        mjapi.mj_RungeKutta(mp, dp, 4)
+    elif integrator == 1:
+        mjapi.mj_Euler(mp, dp)
+    else:
+        mjapi.mj_implicit(mp, dp)
+
+
+@njit
+def step_period(
+    rp: Any,
+    hook: int,
+    hook_params: Any,
+    command: np.ndarray,
+    nstep: int,
+    applied: np.ndarray,
+) -> bool:
+    """Robot.step(command, nstep) from fresh kinematics: the tensions the command produces at
+    the period's start go to ``applied`` [N], shape (m,). Returns False when the state became
+    non-finite (Robot.step raises SimulationDiverged there). ``hook``: the step hook's kind code
+    (:mod:`cablesim.compiled.dispatch`), a compile-time constant."""
+
+    mp, dp = rp[0], rp[1]
+    actuators = rp[18]
+    ctrl = rp[34]
+    for i in range(actuators.shape[0]):
+        ctrl[actuators[i]] = command[i]
+    acceleration_stage(rp)
+    update_tensions(rp)
+    applied[:] = rp[45]
+    _advance(rp)
+    for _ in range(nstep - 1):
+        call_hook(hook, hook_params)
+        mjapi.mj_step1(mp, dp)
+        acceleration_stage(rp)
+        _advance(rp)
+    call_hook(hook, hook_params)
+    mjapi.mj_step1(mp, dp)
+    qpos, qvel = rp[24], rp[25]
+    for j in range(qpos.shape[0]):
+        if not math.isfinite(qpos[j]):
+            return False
+    for j in range(qvel.shape[0]):
+        if not math.isfinite(qvel[j]):
+            return False
+    return True

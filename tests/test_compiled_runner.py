@@ -1,0 +1,141 @@
+"""The compiled control loop against the Python loop: every seed scenario, run by both, gives the
+same log to round-off; the compiled loop is what ``cablesim run`` picks, and it falls back (or
+refuses, when asked for explicitly) where a part has no kernel.
+
+The Python loop is the reference: it is the one the analytic-model regressions check. The
+kernels compute the same quantities in another order (scalar loops instead of numpy's BLAS
+calls) and solve the tension distribution exactly where DAQP stops at its tolerances, so the
+two logs differ by round-off that the closed loops carry along, and where the distribution is
+solved differently, by DAQP's tolerance.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cablesim.recording import read_mcap
+from cablesim.runner import EngineUnavailable, run_scenario
+from cablesim.scenario import CompareSection, Scenario, load_scenario
+
+SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+SEEDS = sorted(p.stem for p in SCENARIOS.glob("*.toml"))
+#: simulated time per run [s]: the whole scenario, or this much of the long ones (the
+#: deviation grows with time only through the closed loop, which is stable in every seed)
+MAX_DURATION = 4.0
+
+#: position, length and velocity fields [m, m/s, rad]: the kernels' round-off (~1e-15 relative
+#: per operation) through ≤ 4000 periods of a stable closed loop; the largest seen is 1.1e-10 m
+#: (trevisani2006_line, where the LP's vertex is exact in the kernel and DAQP leaves cables at
+#: bounds by ~1e-11 N). 1e-8 leaves two orders of margin and still catches a wrong term (an
+#: error of one physics step shows as ~1e-4).
+KINEMATIC_TOL = 1e-8
+#: tensions and torques [N, N·m]: the distribution's own difference, DAQP's primal tolerance
+#: BOUND_TOL = 1e-6 N, amplified by the pulleys' dynamics on the slack-capable SCARA (seen
+#: 4.9e-6 N on trevisani2006_circle_slack, whose cables go through zero tension)
+FORCE_TOL = 1e-4
+_FORCE_FIELDS = ("tension", "tension_command", "motor_torque")
+#: winch angles and rates [rad, rad/s]: the spools of the slack-capable SCARA integrate the
+#: tension difference above through their own inertia (seen 5.0e-8 rad/s there)
+MOTOR_TOL = 1e-6
+_MOTOR_FIELDS = ("motor_angle", "motor_velocity")
+
+
+def _mujoco_only(scenario: Scenario) -> Scenario:
+    # the analytic comparison runs the Python loop; the kernels are compared on MuJoCo alone
+    return replace(scenario, file=scenario.file.model_copy(update={"compare": CompareSection()}))
+
+
+def _scenario(name: str) -> Scenario:
+    scenario = _mujoco_only(load_scenario(SCENARIOS / f"{name}.toml"))
+    duration = scenario.n_periods * scenario.period
+    if duration > MAX_DURATION:
+        scenario = scenario.with_duration(MAX_DURATION)
+    return scenario
+
+
+@pytest.mark.parametrize("name", SEEDS)
+def test_compiled_loop_logs_what_the_python_loop_logs(name: str, tmp_path: Path) -> None:
+    scenario = _scenario(name)
+    fast = run_scenario(scenario, tmp_path / "compiled", quiet=True, engine="compiled")
+    slow = run_scenario(scenario, tmp_path / "python", quiet=True, engine="python")
+    assert fast.summary["engine"] == "compiled"
+    assert slow.summary["engine"].startswith("python")
+    assert fast.status == slow.status == "completed"
+    a, b = read_mcap(fast.path), read_mcap(slow.path)
+    assert len(a) == len(b) == slow.summary["records"]
+    assert sorted(a.fields) == sorted(b.fields)
+    np.testing.assert_array_equal(a.t, b.t)
+    for field in sorted(a.fields):
+        x, y = np.asarray(a[field]), np.asarray(b[field])
+        if x.dtype.kind not in "fi":
+            assert (x == y).all(), field
+            continue
+        tol = (
+            FORCE_TOL
+            if field in _FORCE_FIELDS
+            else MOTOR_TOL
+            if field in _MOTOR_FIELDS
+            else KINEMATIC_TOL
+        )
+        np.testing.assert_allclose(x, y, rtol=0.0, atol=tol, equal_nan=True, err_msg=field)
+    for key in ("control_steps", "physics_steps", "infeasible_tension_steps", "records"):
+        assert fast.summary[key] == slow.summary[key], key
+    for key in ("max_position_error_m", "max_orientation_error_rad"):
+        assert math.isclose(fast.summary[key], slow.summary[key], abs_tol=KINEMATIC_TOL), key
+    for key in ("min_tension_n", "max_tension_n"):
+        assert math.isclose(fast.summary[key], slow.summary[key], abs_tol=FORCE_TOL), key
+
+
+def test_the_default_loop_is_compiled_and_deterministic(tmp_path: Path) -> None:
+    scenario = _scenario("trevisani2006_circle").with_duration(0.5)
+    payloads = []
+    for run in ("a", "b"):
+        result = run_scenario(scenario, tmp_path / run, quiet=True)
+        assert result.summary["engine"] == "compiled"
+        payloads.append(read_mcap(result.path)["position"].tobytes())
+    assert payloads[0] == payloads[1]
+
+
+def test_a_part_without_kernel_runs_in_python_or_is_refused(tmp_path: Path) -> None:
+    scenario = _scenario("trevisani2006_step").with_duration(0.05)
+    text = scenario.text.replace('method = "lp"', 'method = "lp"\nsolver = "clarabel"')
+    path = tmp_path / "clarabel.toml"
+    path.write_text(text)
+    other = load_scenario(path).with_duration(0.05)
+    result = run_scenario(other, tmp_path / "auto", quiet=True)
+    assert result.status == "completed"
+    assert result.summary["engine"].startswith("python (")
+    assert "configuration has no compiled kernel" in result.summary["engine"]
+    with pytest.raises(EngineUnavailable, match="no compiled loop"):
+        run_scenario(other, tmp_path / "compiled", quiet=True, engine="compiled")
+    assert not (tmp_path / "compiled" / "clarabel.mcap").exists()
+
+
+def test_the_comparison_runs_the_python_loop(tmp_path: Path) -> None:
+    scenario = load_scenario(SCENARIOS / "kntu_lspb_qp.toml").with_duration(0.05)
+    result = run_scenario(scenario, tmp_path, quiet=True)
+    assert result.status == "completed"
+    assert result.summary["engine"].startswith("python (the analytic comparison")
+
+
+def test_a_compiler_failure_falls_back_to_python(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import cablesim.compiled.program as program
+
+    def broken(*args: object, **kwargs: object) -> None:
+        raise RuntimeError("no machine code today")
+
+    monkeypatch.setattr(program, "compile_run", broken)
+    scenario = _scenario("kntu_freefall").with_duration(0.01)
+    result = run_scenario(scenario, tmp_path, quiet=True)
+    assert result.status == "completed"
+    assert (
+        "compiling the loop failed: RuntimeError: no machine code today"
+        in (result.summary["engine"])
+    )
