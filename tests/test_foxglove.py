@@ -4,6 +4,9 @@ References are independent of the code under test: Foxglove's published SceneUpd
 required-field lists and enumerations, written out below from ``schemas/jsonschema/
 SceneUpdate.json`` of foxglove/foxglove-sdk), MuJoCo's own site and geom positions at a rotated
 pose, the frame's edge geoms in the MJCF, and exact rational arithmetic for the message times.
+The payloads :meth:`SceneTopic.poll` writes (built from a cached template) are checked byte for
+byte against ``orjson.dumps`` of :func:`scene_update`'s dict, the message's reference
+implementation.
 """
 
 from __future__ import annotations
@@ -476,3 +479,179 @@ def test_mcap_round_trip_of_a_simulated_run(tmp_path: Path, kntu: Robot) -> None
     # the platform moved during the run, so the comparison above is not of one pose
     first, last = (sites[ns] for ns in (min(sites), max(sites)))
     assert np.max(np.abs(last - first)) > 1e-3
+
+
+# ------------------------------------------------------------------------ payload byte identity
+
+ROBOTS = ("planar_elastic", "cddr_scara", "kntu_cdrpm")
+# random poses/tensions per robot; each costs one scene_update (~0.2 ms)
+N_RANDOM_MESSAGES = 600
+
+
+def reference_payload(topic: SceneTopic, t: float, p: Any, q: Any, tensions: Any) -> bytes:
+    """The log payload as the dict path writes it: orjson with sorted keys of scene_update."""
+    message = scene_update(
+        topic.geometry, t, p, q, tensions, topic.tension_range, topic.slack_tension, topic.style
+    )
+    return orjson.dumps(message, option=orjson.OPT_SORT_KEYS)
+
+
+def edge_tensions(m: int, low: float, high: float, rng: np.random.Generator) -> np.ndarray:
+    """Tensions [N], shape (m,), drawn among the colour map's and the slack rule's edge cases."""
+    special = np.array(
+        [
+            np.nan,
+            0.0,
+            -0.0,
+            -5.0,
+            SLACK_TENSION,
+            np.nextafter(SLACK_TENSION, np.inf),
+            low,
+            high,
+            np.nextafter(low, -np.inf),
+            np.nextafter(high, np.inf),
+            0.5 * (low + high),
+            10.0 * high,
+            np.inf,
+            -np.inf,
+            1.0 / 3.0,
+        ]
+    )
+    t = rng.uniform(low - 0.5 * (high - low), high + 0.5 * (high - low), m)
+    pick = rng.random(m) < 0.4
+    t[pick] = rng.choice(special, int(pick.sum()))
+    return t
+
+
+def random_pose(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """A position [m], shape (3,), and an unnormalised quaternion [w, x, y, z], shape (4,), with
+    zero (and negative-zero) components now and then."""
+    p = rng.normal(size=3) * 10.0 ** rng.uniform(-3.0, 1.0)
+    q = rng.normal(size=4) * 10.0 ** rng.uniform(-3.0, 3.0)
+    for v in (p, q):
+        zero = rng.random(v.size) < 0.15
+        v[zero] = rng.choice([0.0, -0.0], int(zero.sum()))
+    if not q.any():
+        q[0] = 1.0
+    return p, q
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_poll_payloads_are_the_scene_update_bytes(name: str) -> None:
+    robot = Robot.load(name)
+    rng = np.random.default_rng(sum(map(ord, name)))
+    # the runner's topic: geometry at the initial state, 30 Hz; colour ranges as it picks them
+    # (the controller's bounds, or (0, max(1, 2·max tension)) without bounds)
+    for low, high in (TENSION_RANGE, (0.0, 1.0)):
+        topic = SceneTopic(scene_geometry_from_robot(robot), tension_range=(low, high), rate_hz=30)
+        m = robot.n_cables
+        # t = 0, then steps of 0.05 s (each past the next 1/30 s slot), then t ≈ 1e9 s
+        times = [0.05 * k for k in range(N_RANDOM_MESSAGES // 2)]
+        times += [1e9 + 0.05 * k for k in range(N_RANDOM_MESSAGES - len(times))]
+        # signed zeros where a zero product meets a zero addend, then random poses
+        fixed = [
+            ([0.0, -0.0, 0.0], [-0.0, -1.0, -1.0, -1.0]),
+            ([-0.0, -0.0, -0.0], [0.0, 1.0, -1.0, 0.0]),
+            ([-0.0, 0.25, 0.0], [-0.0, -0.0, -0.0, -2.0]),
+            ([0.0, 0.0, 0.0], [-1.0, -0.0, 0.0, -0.0]),
+        ]
+        for j, t in enumerate(times):
+            p, q = fixed[j] if j < len(fixed) else random_pose(rng)
+            tensions = edge_tensions(m, low, high, rng)
+            out = topic.poll(t, p, q, tensions)
+            assert out is not None
+            assert out[0] == round(t * 1e9)
+            assert out[1] == reference_payload(topic, t, p, q, tensions), (t, p, q, tensions)
+
+
+def test_poll_payloads_with_an_offset_rotated_cube_and_list_inputs() -> None:
+    rng = np.random.default_rng(7)
+    anchors = rng.uniform(-2.0, 2.0, (5, 3))
+    geometry = SceneGeometry.from_anchors(
+        anchors,
+        rng.uniform(-0.2, 0.2, (5, 3)),
+        [0.1, 0.05, 0.02],
+        platform_offset=[0.01, -0.02, 0.03],
+        platform_box_quaternion=[0.3, -0.5, 0.2, 0.7],  # unnormalised: normalised there
+        anchor_radius=0.0125,
+    )
+    style = SceneStyle(cable_thickness=2.25, slack_thickness=0.7, platform_color=(1, 0, 0, 0.3))
+    topic = SceneTopic(geometry, (2.0, 30.0), rate_hz=None, slack_tension=1.5, style=style)
+    for k in range(200):
+        t = 1e-3 * k + 1e-10 * (k % 3)  # times off the nanosecond grid round as log times do
+        p, q = random_pose(rng)
+        tensions = edge_tensions(5, 2.0, 30.0, rng)
+        # plain lists (ints, floats) as a caller may pass them
+        args = (p.tolist(), [int(c) for c in np.round(q * 10)] if k % 5 == 0 else q.tolist())
+        if not any(args[1]):
+            continue
+        out = topic.poll(t, *args, tensions.tolist())
+        assert out is not None
+        assert out[1] == reference_payload(topic, t, *args, tensions), k
+    # a colour range so wide that its span overflows: an infinite tension's colour is NaN
+    wide = SceneTopic(geometry, (-1e308, 1e308), rate_hz=None, style=style)
+    for k, t in enumerate([0.0, 1.0]):
+        tensions = np.array([np.inf, -np.inf, 1e308, np.nan, 5.0])[np.roll(np.arange(5), k)]
+        out = wide.poll(t, [0.1, 0.2, 0.3], [1.0, 0.0, 0.0, 0.0], tensions)
+        assert out is not None
+        with np.errstate(over="ignore", invalid="ignore"):  # the reference's ∞ − ∞ and ∞/∞
+            want = reference_payload(wide, t, [0.1, 0.2, 0.3], [1, 0, 0, 0], tensions)
+        assert out[1] == want
+    # a pose whose coordinates' sum overflows is still a valid pose
+    t = 1.0
+    p, q = [1e308, 1e308, 0.0], [1.0, 0.0, 0.0, 0.0]
+    tensions = np.full(5, 10.0)
+    out = topic.poll(t, p, q, tensions)
+    assert out is not None and out[1] == reference_payload(topic, t, p, q, tensions)
+
+
+def test_poll_follows_changes_of_the_topic_settings(kntu_geometry: SceneGeometry) -> None:
+    topic = SceneTopic(kntu_geometry, TENSION_RANGE, rate_hz=None)
+    p, q = [0.1, -0.2, 0.3], quat_axis_angle([1.0, 2.0, 3.0], 0.4)
+    tensions = np.array([0.0, 10.0, 100.0, 500.0, 1000.0, 2000.0, np.nan, 50.0])
+    settings = [
+        ("style", SceneStyle(cable_thickness=7.0, frame_color=(0.1, 0.2, 0.3, 0.4))),
+        ("tension_range", (100.0, 600.0)),
+        ("slack_tension", 20.0),
+    ]
+    for k, (attribute, value) in enumerate(settings):
+        t = 0.1 * k
+        assert topic.poll(t, p, q, tensions) is not None  # the template for the old settings
+        stale = reference_payload(topic, t + 0.05, p, q, tensions)
+        setattr(topic, attribute, value)
+        out = topic.poll(t + 0.05, p, q, tensions)
+        assert out is not None
+        assert out[1] == reference_payload(topic, t + 0.05, p, q, tensions)
+        assert out[1] != stale  # the setting changes the message
+
+
+@pytest.mark.parametrize(
+    ("t", "position", "orientation", "tensions", "error"),
+    [
+        (0.0, [np.nan, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0], np.ones(8), ValueError),
+        (0.0, [np.inf, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0], np.ones(8), ValueError),
+        (0.0, [0.0, 0.0], [1.0, 0.0, 0.0, 0.0], np.ones(8), ValueError),
+        (0.0, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0], np.ones(8), ValueError),
+        (0.0, [0.0, 0.0, 0.0], [1e-200, 0.0, 0.0, 0.0], np.ones(8), ValueError),  # |q|² = 0
+        (0.0, [0.0, 0.0, 0.0], [1.0, 0.0, np.nan, 0.0], np.ones(8), ValueError),
+        (0.0, [0.0, 0.0, 0.0], [1.0, 0.0, 0.0], np.ones(8), ValueError),
+        (0.0, [0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0], np.ones(7), ValueError),
+        (-1.0, [0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0], np.ones(8), ValueError),
+        (np.inf, [0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0], np.ones(8), ValueError),
+        # a timestamp past orjson's 64-bit integers
+        (2e19, [0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0], np.ones(8), orjson.JSONEncodeError),
+    ],
+)
+def test_poll_rejects_what_scene_update_rejects(
+    kntu_geometry: SceneGeometry,
+    t: float,
+    position: list[float],
+    orientation: list[float],
+    tensions: np.ndarray,
+    error: type[Exception],
+) -> None:
+    topic = SceneTopic(kntu_geometry, TENSION_RANGE, rate_hz=None)
+    with pytest.raises(error):
+        reference_payload(topic, t, position, orientation, tensions)
+    with pytest.raises(error):
+        topic.poll(t, position, orientation, tensions)
