@@ -41,8 +41,8 @@ def _ours(py_file: str) -> bool:
         return False
 
 
-class _InTree(caching.InTreeCacheLocator):
-    """``__pycache__`` beside the sources, stamped by :func:`source_stamp`."""
+class _Stamped:
+    """Applies to this package's sources only, stamped by :func:`source_stamp`."""
 
     def get_source_stamp(self) -> Any:
         return source_stamp()
@@ -51,20 +51,15 @@ class _InTree(caching.InTreeCacheLocator):
     def from_function(cls, py_func: Any, py_file: str) -> Any:
         if not _ours(py_file):
             return None
-        return super().from_function(py_func, py_file)
+        return super().from_function(py_func, py_file)  # type: ignore[misc]
 
 
-class _UserWide(caching.UserWideCacheLocator):
-    """numba's per-user cache folder (installed packages), stamped by :func:`source_stamp`."""
+class _InTree(_Stamped, caching.InTreeCacheLocator):
+    """``__pycache__`` beside the sources."""
 
-    def get_source_stamp(self) -> Any:
-        return source_stamp()
 
-    @classmethod
-    def from_function(cls, py_func: Any, py_file: str) -> Any:
-        if not _ours(py_file):
-            return None
-        return super().from_function(py_func, py_file)
+class _UserWide(_Stamped, caching.UserWideCacheLocator):
+    """numba's per-user cache folder (an installed package's folder is not writable)."""
 
 
 def register_cache_locators() -> None:

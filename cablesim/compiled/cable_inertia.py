@@ -180,46 +180,8 @@ def cable_inertia_kernel(
 
 @numba.njit(cache=True)
 def _kernel(params: tuple[Any, ...]) -> None:
-    (
-        qpos,
-        qvel,
-        qacc,
-        body_mass,
-        xfrc,
-        timestep,
-        gravity,
-        anchors,
-        local,
-        rows,
-        qadr,
-        dadr,
-        density,
-        include_weight,
-        length,
-        mass,
-        force,
-        work,
-    ) = params
-    cable_inertia_kernel(
-        qpos,
-        qvel,
-        qacc,
-        body_mass,
-        xfrc,
-        timestep,
-        gravity,
-        anchors,
-        local,
-        rows,
-        qadr,
-        dadr,
-        density,
-        include_weight,
-        length,
-        mass,
-        force,
-        work,
-    )
+    # the CompiledHook form: the arguments of cable_inertia_kernel as one tuple
+    cable_inertia_kernel(*params)
 
 
 def compile_cable_inertia(

@@ -281,6 +281,28 @@ def _ratio_test(t, p, F, nf, lo, hi, alpha_max):
 
 
 @njit(cache=True)
+def _step_to_bound(t, p, F, nf, lo, hi, alpha_max, state):
+    """Move the free cables F along p by the largest step ≤ alpha_max that keeps them within
+    their bounds, and hold the cable that blocks the step at its bound. Returns the blocking
+    free position, −1 when the whole step was taken, −2 (t unchanged) when nothing bounds an
+    unbounded step."""
+    alpha, block = _ratio_test(t, p, F, nf, lo, hi, alpha_max)
+    if block < 0 and alpha == np.inf:
+        return -2
+    for a in range(nf):
+        t[F[a]] += alpha * p[a]
+    if block >= 0:
+        i = F[block]
+        if p[block] < 0.0:
+            t[i] = lo[i]
+            state[i] = _AT_LOWER
+        else:
+            t[i] = hi[i]
+            state[i] = _AT_UPPER
+    return block
+
+
+@njit(cache=True)
 def _least_violation(W, w, lo, hi, t, state, res, work):
     """min ½‖W t − w‖² s.t. lo ≤ t ≤ hi from the vertex t = lo (all cables held at t_min).
 
@@ -320,18 +342,7 @@ def _least_violation(W, w, lo, hi, t, state, res, work):
                 for b in range(a + 1, nf):
                     s -= A[a, b] * p[b]
                 p[a] = s / A[a, a]
-            alpha, block = _ratio_test(t, p, F, nf, lo, hi, 1.0)
-            for a in range(nf):
-                t[F[a]] += alpha * p[a]
-            if block >= 0:
-                i = F[block]
-                if p[block] < 0.0:
-                    t[i] = lo[i]
-                    state[i] = _AT_LOWER
-                else:
-                    t[i] = hi[i]
-                    state[i] = _AT_UPPER
-            else:
+            if _step_to_bound(t, p, F, nf, lo, hi, 1.0, state) < 0:
                 at_min = True
             continue
         if nf >= n or r == 0.0:
@@ -473,20 +484,10 @@ def _objective_phase(method, W, wt, lo, hi, t_ref, rho, cost, t, state, work, U)
                         for j in range(k):
                             s += Z[j, a] * h[j]
                         p[a] = s
-                    alpha, block = _ratio_test(t, p, F, nf, lo, hi, alpha_max)
-                    if block < 0 and alpha_max == np.inf:
+                    block = _step_to_bound(t, p, F, nf, lo, hi, alpha_max, state)
+                    if block == -2:
                         return iterations, False  # unbounded LP
-                    for a in range(nf):
-                        t[F[a]] += alpha * p[a]
-                    if block >= 0:
-                        i = F[block]
-                        if p[block] < 0.0:
-                            t[i] = lo[i]
-                            state[i] = _AT_LOWER
-                        else:
-                            t[i] = hi[i]
-                            state[i] = _AT_UPPER
-                    else:
+                    if block < 0:
                         at_min = True
                     continue
         # at the minimiser over the free cables: multipliers λ of W_Fᵀ λ = g_F (R λ = Q₁ᵀ g_F)

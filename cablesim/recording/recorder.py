@@ -180,23 +180,9 @@ class Recorder:
         ``fields`` maps names to floats, strings or numpy arrays (float64 arrays keep every bit);
         ``t`` is added as the field ``t``. log_time = publish_time = round(t·1e9) [ns].
         """
-        if self._closing:
-            raise RecordingError(f"{self.path}: the recorder is closed")
-        channel_id = self._channel_ids.get(topic)
-        if channel_id is None:
-            raise RecordingError(
-                f"{self.path}: no channel {topic!r} (have {list(self._channel_ids)})"
-            )
         if "t" in fields:
             raise RecordingError("pass the time as the argument t, not as a field")
-        try:
-            log_time = round(t * 1e9)
-        except (ValueError, OverflowError):
-            raise RecordingError(f"{topic}: time must be finite, got {t}") from None
-        if log_time < self._last_ns[channel_id]:
-            raise RecordingError(
-                f"{topic}: time went back from {self._last_ns[channel_id] * 1e-9} s to {t} s"
-            )
+        channel_id, log_time = self._slot(topic, t)
         payload = orjson.dumps({"t": t, **fields}, option=_DUMPS_OPTIONS)
         self._append(topic, channel_id, log_time, payload)
 
@@ -206,6 +192,11 @@ class Recorder:
 
         The first record of each channel is checked against the schema, as in :meth:`record`.
         """
+        channel_id, log_time = self._slot(topic, t)
+        self._append(topic, channel_id, log_time, payload)
+
+    def _slot(self, topic: str, t: float) -> tuple[int, int]:
+        """(channel id, log time [ns]) of a record on ``topic`` at ``t`` [s], checked."""
         if self._closing:
             raise RecordingError(f"{self.path}: the recorder is closed")
         channel_id = self._channel_ids.get(topic)
@@ -221,7 +212,7 @@ class Recorder:
             raise RecordingError(
                 f"{topic}: time went back from {self._last_ns[channel_id] * 1e-9} s to {t} s"
             )
-        self._append(topic, channel_id, log_time, payload)
+        return channel_id, log_time
 
     def _append(self, topic: str, channel_id: int, log_time: int, payload: bytes) -> None:
         if channel_id not in self._validated:
