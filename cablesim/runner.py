@@ -441,18 +441,23 @@ def run_scenario(
 
             controller.reset(state)
             try:
-                program, why_python = compile_run(
-                    robot,
-                    state,
-                    trajectory,
-                    controller,
-                    n_periods=scenario.n_periods,
-                    steps_per_period=scenario.steps_per_period,
-                    record_every=scenario.record_every,
-                    period=scenario.period,
-                    z0=float(state.position[2]),
-                    bad_warnings=bad_index,
-                )
+                with _Status(
+                    "preparing the compiled control loop (compiled once per controller and "
+                    "robot, then loaded from the cache)",
+                    quiet,
+                ):
+                    program, why_python = compile_run(
+                        robot,
+                        state,
+                        trajectory,
+                        controller,
+                        n_periods=scenario.n_periods,
+                        steps_per_period=scenario.steps_per_period,
+                        record_every=scenario.record_every,
+                        period=scenario.period,
+                        z0=float(state.position[2]),
+                        bad_warnings=bad_index,
+                    )
             except Exception as err:
                 # whatever the compiler stumbles on, the Python loop runs the scenario
                 why_python = f"compiling the loop failed: {type(err).__name__}: {err}"
@@ -896,6 +901,26 @@ def _update(
 
 
 # --------------------------------------------------------------------------------- terminal
+class _Status:
+    """A rich spinner with a message on stderr while a block runs (nothing when ``quiet``)."""
+
+    def __init__(self, message: str, quiet: bool) -> None:
+        self._message, self._quiet = message, quiet
+        self._status: Any = None
+
+    def __enter__(self) -> _Status:
+        if not self._quiet:
+            from rich.console import Console
+
+            self._status = Console(stderr=True).status(self._message)
+            self._status.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self._status is not None:
+            self._status.stop()
+
+
 class _ProgressBar:
     """A rich progress bar on stderr."""
 
