@@ -167,7 +167,6 @@ def test_kernel_matches_apply_along_a_run(path: str, tumble: bool, periods: int)
     _run(robot, state, trajectory, controller, periods)
     assert checked.calls >= MIN_STATES
     worst = checked.worst
-    print(f"{path} tumble={tumble}: {checked.calls} calls, worst relative deviation {worst}")
     assert worst["mass"] <= MASS_RTOL and worst["length"] <= MASS_RTOL, worst
     assert worst["xfrc"] <= CALL_RTOL and worst["force"] <= CALL_RTOL, worst
     # the run moved: the velocity forces were not all zero
@@ -225,10 +224,6 @@ def test_whole_run_with_the_kernel(path: str, tumble: bool) -> None:
     assert python.shape == kernel.shape == (RUN_STEPS, python.shape[1])
     deviation = float(np.abs(kernel - python).max())
     t_deviation = _rel(t_kernel, t_python)
-    print(
-        f"{path} tumble={tumble}: {RUN_STEPS} steps, max state deviation {deviation:.3e}, "
-        f"tensions {t_deviation:.3e} relative"
-    )
     assert deviation <= RUN_STATE_TOL, f"{deviation:.3e}"
     assert t_deviation <= RUN_TENSION_RTOL, f"{t_deviation:.3e}"
     # the platform moved (the comparison is not between two resting states)

@@ -9,7 +9,6 @@ period.
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 from typing import Any
 
@@ -169,10 +168,6 @@ def _run(path: Path, config: dict[str, Any] | None = None, trajectory: Any = Non
         rtol=0,
         atol=TENSION_TOL / controller.params.stiffness + 1e-14,
     )
-    print(
-        f"{path.stem} {config or ''}: max |Δu| {worst['command']:.3g} N·m, "
-        f"max |Δt| {worst['tension']:.3g} N, statuses {sorted(worst['statuses'])}"
-    )
     return worst
 
 
@@ -287,20 +282,12 @@ def _calls(kernel, calls, ks, kr, params, out):
 
 
 @pytest.mark.parametrize("path", [SETPOINT, POSE_TARGET])
-def test_kernel_time_per_call(path: Path) -> None:
-    """Reports the kernel's cost per call [µs] (printed with ``pytest -s``) next to the Python
-    controller's."""
+def test_kernel_in_a_compiled_loop(path: Path) -> None:
+    """The kernel called from compiled code, as the step loop calls it, returns 0 at every call
+    (its cost per call is in ``tools/bench_kernels.py``)."""
     _, state, traj, controller, _ = _loop(path)
     compiled = compile_cable_space_pd(controller)
     ref = traj.evaluate(0.0)
     ks, kr, out = kernel_state(state), kernel_reference(ref), kernel_output(controller.n_cables)
     assert _calls(compiled.kernel, 10, ks, kr, compiled.params, out) == 0
-    calls = 5000
-    start = time.perf_counter()
-    assert _calls(compiled.kernel, calls, ks, kr, compiled.params, out) == 0
-    kernel_us = (time.perf_counter() - start) / calls * 1e6
-    start = time.perf_counter()
-    for _ in range(500):
-        controller.compute(0.0, state, ref)
-    python_us = (time.perf_counter() - start) / 500 * 1e6
-    print(f"{path.stem}: kernel {kernel_us:.2f} µs per call, Python compute {python_us:.1f} µs")
+    assert _calls(compiled.kernel, 5000, ks, kr, compiled.params, out) == 0

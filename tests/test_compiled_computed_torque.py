@@ -121,8 +121,7 @@ def _compare(
 def test_scenarios(name: str) -> None:
     """The paper's runs (LP min Σ τ, least-violation fallback; the slack run with pulley
     feedback): the same torques, tensions, status and feasibility at every period."""
-    dev = _compare(name)
-    print(f"{name}: max |Δτ| {dev['tau']:.3g} N·m, max |ΔT| {dev['tension']:.3g} N")
+    _compare(name)
 
 
 @pytest.mark.parametrize(
@@ -139,8 +138,7 @@ def test_scenarios(name: str) -> None:
 def test_qp_and_pinv(name: str, tension: dict) -> None:
     """QP towards a fixed target within the per-step torque bounds, and the minimum-norm
     tensions (feasibility flagged by t ≥ t_min and |τ| ≤ τ_max)."""
-    dev = _compare(name, tension)
-    print(f"{name} {tension}: max |Δτ| {dev['tau']:.3g} N·m, max |ΔT| {dev['tension']:.3g} N")
+    _compare(name, tension)
 
 
 @pytest.mark.parametrize("method", ["lp", "qp"])
@@ -157,7 +155,6 @@ def test_torque_limit_fallbacks(method: str, fallback: str) -> None:
     )
     assert dev["infeasible"] > 0
     assert f"fallback:{fallback}" in dev["statuses"]
-    print(f"{method}/{fallback}: max |Δτ| {dev['tau']:.3g} N·m, max |ΔT| {dev['tension']:.3g} N")
 
 
 def test_raise_and_reach_errors() -> None:

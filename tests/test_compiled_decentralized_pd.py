@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import copy
 import math
-import time
 from collections.abc import Callable
 from typing import Any
 
@@ -353,7 +352,7 @@ def test_other_backend_is_not_covered() -> None:
     assert compile_decentralized_pd(DecentralizedPD.from_config(config, robot)) is None
 
 
-# ---------------------------------------------------------------------------------- timing
+# ------------------------------------------------------------------------- compiled callers
 @numba.njit(cache=True)
 def _call_loop(n, state, ref, params, out):
     code = 0
@@ -363,20 +362,14 @@ def _call_loop(n, state, ref, params, out):
 
 
 @pytest.mark.parametrize("scenario_path", [QP_SCENARIO, PINV_SCENARIO])
-def test_kernel_time(scenario_path: str, capsys: pytest.CaptureFixture[str]) -> None:
-    """Kernel µs per call in a numba loop of 10⁴ calls (printed; no bound asserted): the
-    platform at rest on its reference (t = 0), and at rest 1.5 s behind it (a large wrench, the
-    QP's active set at work)."""
+def test_kernel_in_a_compiled_loop(scenario_path: str) -> None:
+    """The kernel called from compiled code returns 0: the platform at rest on its reference
+    (t = 0), and at rest 1.5 s behind it (a large wrench, the QP's active set at work). Its cost
+    per call is in ``tools/bench_kernels.py``."""
     _, state, trajectory, ctrl = prepare_run(load_scenario(scenario_path))
     compiled = compile_decentralized_pd(ctrl)
     assert compiled is not None
     out = kernel_output(8)
-    n = 10_000
     for t_ref in (0.0, 1.5):
         ks, kr = kernel_state(state), kernel_reference(trajectory.evaluate(t_ref))
         assert _call_loop(10, ks, kr, compiled.params, out) == 0
-        t0 = time.perf_counter()
-        _call_loop(n, ks, kr, compiled.params, out)
-        us = (time.perf_counter() - t0) / n * 1e6
-        with capsys.disabled():
-            print(f"\n{scenario_path}, reference at {t_ref} s: {us:.2f} µs per kernel call")

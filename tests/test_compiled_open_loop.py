@@ -6,7 +6,6 @@ Reference: the Python controller itself, at every control instant of the closed 
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import numba
@@ -86,24 +85,16 @@ def test_three_entry_schedule(input_kind: str) -> None:
     assert out.command.tolist() == [4.0, 5.0, 6.0]
 
 
-def test_kernel_time_per_call() -> None:
-    """Reports the kernel's cost per call [µs] (printed with ``pytest -s``)."""
+def test_kernel_in_a_compiled_loop() -> None:
+    """The kernel called from compiled code, as the step loop calls it (its cost per call is
+    in ``tools/bench_kernels.py``): the last call, at t = 1.9999 s, gives the third entry."""
     controller = OpenLoop(schedule=[(0.0, [1.0] * 8), (0.5, [2.0] * 8), (1.0, [3.0] * 8)])
     compiled = compile_open_loop(controller)
     scenario = load_scenario(SCENARIOS / "kntu_static100.toml")
     _, state, trajectory, _ = prepare_run(scenario)
     ks, kr, out = kernel_state(state), kernel_reference(trajectory.evaluate(0.0)), kernel_output(8)
     compiled.kernel(0.0, ks, kr, compiled.params, out)
-    calls = 20000
-    start = time.perf_counter()
-    for k in range(calls):
-        compiled.kernel(k * 1e-4, ks, kr, compiled.params, out)
-    from_python = (time.perf_counter() - start) / calls * 1e6
-    _loop(compiled.kernel, 10, ks, kr, compiled.params, out)  # compile
-    start = time.perf_counter()
-    _loop(compiled.kernel, calls, ks, kr, compiled.params, out)
-    in_loop = (time.perf_counter() - start) / calls * 1e6
-    print(f"open-loop kernel: {in_loop:.3f} µs per call compiled, {from_python:.2f} µs from Python")
+    _loop(compiled.kernel, 20000, ks, kr, compiled.params, out)
     assert out.command[0] == 3.0
 
 

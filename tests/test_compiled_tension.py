@@ -528,7 +528,6 @@ def test_scenario_problems(
             break
         robot.step(np.asarray(out.command, dtype=float), scenario.steps_per_period)
         state = robot.state()
-    worst: dict[int, float] = {}
     for i, (solver, W, w, lo, hi, fallback, sol) in enumerate(calls):
         policy = solver.fallback if fallback is None else fallback
         code, t, _ = _kernel(
@@ -544,6 +543,4 @@ def test_scenario_problems(
             assert code == (RESULT_EDGE if sol.feasible else RESULT_FALLBACK), i
             tol = CLIP_TOL if sol.fallback == "clip" else DAQP_LV_TENSION_TOL
         np.testing.assert_allclose(t, sol.tensions, rtol=0, atol=tol, err_msg=f"{name} call {i}")
-        worst[code] = max(worst.get(code, 0.0), float(np.max(np.abs(t - sol.tensions))))
-    print(name, tension, extra, len(calls), "max |Δt| [N] by result code:", worst)
     assert len(calls) >= (1 if policy == "raise" else periods)

@@ -88,8 +88,10 @@ class Sizes:
     recording_steps: int
 
 
-FULL = Sizes(5000, 100, 1500, 3, 1000, 200, 3, 20000)
-QUICK = Sizes(1000, 50, 250, 2, 200, 40, 1, 3000)
+FULL = Sizes(5000, 500, 5000, 3, 1000, 200, 3, 20000)
+QUICK = Sizes(1000, 200, 2000, 2, 200, 40, 1, 3000)
+#: run lengths for the Python loop (tens of times slower per period than the compiled one)
+PYTHON_RUN = {FULL: (100, 1500), QUICK: (50, 250)}
 
 
 # ------------------------------------------------------------------------------ scenario setup
@@ -140,28 +142,39 @@ def floor(scenario: Scenario, sizes: Sizes) -> dict[str, float]:
 
 
 # -------------------------------------------------------------------------------------- run
-def run_step(scenario: Scenario, sizes: Sizes, folder: Path) -> dict[str, float | str]:
-    """µs per control period of ``run_scenario``: (T₂ − T₁)/(n₂ − n₁), best of the repeats."""
-    n1 = sizes.run_short
-    n2 = n1 + sizes.run_extra
+def run_step(
+    scenario: Scenario, sizes: Sizes, folder: Path, engine: str = "auto"
+) -> dict[str, float | str]:
+    """µs per control period of ``run_scenario``: (T₂ − T₁)/(n₂ − n₁), best of the repeats,
+    with T the run's own wall time (the control loop and the log's completion, without the
+    model compilation and the log header, which the difference would cancel anyway)."""
+    n1, extra = (sizes.run_short, sizes.run_extra) if engine != "python" else PYTHON_RUN[sizes]
+    n2 = n1 + extra
     best = {n1: np.inf, n2: np.inf}
+    total = {n1: np.inf, n2: np.inf}
     status = "completed"
     infeasible = 0
+    used = ""
     for _ in range(sizes.repeats):
         for n in (n1, n2):
             t0 = time.perf_counter()
-            result = run_scenario(scenario, folder, quiet=True, duration=n * scenario.period)
-            best[n] = min(best[n], time.perf_counter() - t0)
+            result = run_scenario(
+                scenario, folder, quiet=True, duration=n * scenario.period, engine=engine
+            )
+            total[n] = min(total[n], time.perf_counter() - t0)
+            best[n] = min(best[n], float(result.summary["wall_time_s"]))
             if result.status != "completed" and not result.status.startswith("failed"):
                 status = result.status
             infeasible = int(result.summary["infeasible_tension_steps"])
+            used = str(result.summary["engine"])
     per_period = (best[n2] - best[n1]) / (n2 - n1)
     return {
         "us_per_period": 1e6 * per_period,
         "us_per_physics_step": 1e6 * per_period / scenario.steps_per_period,
-        "startup_ms": 1e3 * (best[n1] - n1 * per_period),
+        "startup_ms": 1e3 * (total[n1] - n1 * per_period),
         "status": status,
         "infeasible_steps_long_run": infeasible,
+        "engine": used,
     }
 
 
@@ -178,13 +191,16 @@ def bench_scenario(path: Path, sizes: Sizes, folder: Path) -> dict[str, Any]:
     row.update(floor(scenario, sizes))
     mujoco_only = _without_compare(scenario)
     row["run_mujoco_only"] = run_step(mujoco_only, sizes, folder)
+    row["run_python_loop"] = run_step(mujoco_only, sizes, folder, engine="python")
     if scenario.file.compare.enabled:
-        row["run_as_file"] = run_step(scenario, sizes, folder)
+        # the analytic comparison runs in the Python loop
+        row["run_as_file"] = run_step(scenario, sizes, folder, engine="python")
     else:
         row["run_as_file"] = row["run_mujoco_only"]
     base = row["mj_step_nstep_us"]
     row["ratio_mujoco_only"] = row["run_mujoco_only"]["us_per_physics_step"] / base
     row["ratio_as_file"] = row["run_as_file"]["us_per_physics_step"] / base
+    row["ratio_python_loop"] = row["run_python_loop"]["us_per_physics_step"] / base
     row["ratio_vs_python_loop"] = (
         row["run_mujoco_only"]["us_per_physics_step"] / row["mj_step_python_us"]
     )
@@ -374,6 +390,10 @@ def tension(sizes: Sizes) -> dict[str, Any]:
                 method(W, w)
             us = tools._time(method, subset, sizes.tension_rounds)
             rows[name] = float(np.median(us))
+        if hasattr(tools, "_time_compiled"):
+            # the compiled control loop's distribution, timed inside a numba loop
+            us = tools._time_compiled(problems, sizes.tension_rounds)
+            rows[tools.COMPILED] = float(np.median(us))
         out[case] = rows
     return out
 
@@ -470,8 +490,9 @@ def extras(quick: bool, folder: Path) -> dict[str, Any]:
 def _scenario_table(rows: list[dict[str, Any]]) -> list[str]:
     lines = [
         "| scenario | robot | integrator, dt | mj_step nstep [µs] | mj_step loop [µs] "
-        "| run, MuJoCo only [µs/step] | ratio | run as file [µs/step] | ratio |",
-        "|---|---|---|---:|---:|---:|---:|---:|---:|",
+        "| run, MuJoCo only [µs/step] | ratio | Python loop [µs/step] | ratio "
+        "| run as file [µs/step] | ratio |",
+        "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in rows:
         as_file = (
@@ -484,7 +505,9 @@ def _scenario_table(rows: list[dict[str, Any]]) -> list[str]:
             f"{1e3 * r['timestep_s']:g} ms ×{r['steps_per_period']} "
             f"| {r['mj_step_nstep_us']:.1f} | {r['mj_step_python_us']:.1f} "
             f"| {r['run_mujoco_only']['us_per_physics_step']:.0f} "
-            f"| {r['ratio_mujoco_only']:.1f}× | {as_file} |"
+            f"| {r['ratio_mujoco_only']:.1f}× "
+            f"| {r['run_python_loop']['us_per_physics_step']:.0f} "
+            f"| {r['ratio_python_loop']:.1f}× | {as_file} |"
         )
     return lines
 
@@ -564,13 +587,14 @@ def markdown(report: dict[str, Any], scenarios: bool = True) -> str:
 def _print_console(report: dict[str, Any]) -> None:
     print(
         f"{'scenario':24s} {'nstep':>7s} {'loop':>7s} {'run':>8s} {'ratio':>6s} "
-        f"{'as file':>8s} {'ratio':>6s}   [µs per physics step]"
+        f"{'python':>8s} {'ratio':>6s} {'as file':>8s} {'ratio':>6s}   [µs per physics step]"
     )
     for r in report["scenarios"]:
         as_file = r["run_as_file"]["us_per_physics_step"]
         print(
             f"{r['scenario']:24s} {r['mj_step_nstep_us']:7.1f} {r['mj_step_python_us']:7.1f} "
             f"{r['run_mujoco_only']['us_per_physics_step']:8.1f} {r['ratio_mujoco_only']:5.1f}× "
+            f"{r['run_python_loop']['us_per_physics_step']:8.1f} {r['ratio_python_loop']:5.1f}× "
             f"{as_file:8.1f} {r['ratio_as_file']:5.1f}×"
         )
     over = [r["scenario"] for r in report["scenarios"] if r["ratio_mujoco_only"] > RATIO_GOAL]

@@ -6,7 +6,12 @@ wrenches (w = W t, t uniform in [40, 70] N, bounds [10, 100] N). Every method so
 problems in the same run; ratios are against DAQP's own API measured here (``daqp.solve`` and
 the reusable ``daqp.Model``).
 
-    python tools/bench_tension.py [--problems 400] [--rounds 3] [--json PATH]
+The row ``compiled`` is the distribution the compiled control loop uses:
+:func:`cablesim.compiled.tension.solve_distribution` (the default's QP, exact active sets) timed
+inside a numba loop, COMPILED_CALLS calls per problem, so that no Python call is in its time; the
+other rows are Python calls.
+
+    python tools/bench_tension.py [--problems 400] [--rounds 3] [--quick] [--json PATH]
 """
 
 from __future__ import annotations
@@ -21,12 +26,14 @@ from typing import Any
 
 import clarabel
 import daqp
+import numba
 import numpy as np
 import orjson
 import qpsolvers
 import scipy.sparse as sp
 from scipy.spatial.transform import Rotation
 
+from cablesim.compiled.tension import fallback_code, method_code, solve_distribution
 from cablesim.control.reference_problems import (
     PLANAR_ATTACHMENTS,
     SPATIAL_ANCHORS,
@@ -51,6 +58,13 @@ T_MIN, T_MAX = 10.0, 100.0
 AGREE_TOL = 1e-6
 #: methods slower than ~50 µs get fewer problems to keep the run short
 SLOW = {"qpsolvers_quadprog", "qpsolvers_clarabel", "solve_tensions", "closed_form"}
+#: the compiled kernel's row (see the module docstring)
+COMPILED = "compiled"
+#: kernel calls per problem inside the numba loop: the loop's own call from Python (a few µs)
+#: then adds ≲ 0.01 µs per kernel call
+COMPILED_CALLS = 500
+#: --quick: the sizes of tools/bench.py --quick
+QUICK_PROBLEMS, QUICK_ROUNDS = 40, 1
 
 
 def _cases(rng: np.random.Generator, count: int) -> dict[str, list[tuple[np.ndarray, np.ndarray]]]:
@@ -173,13 +187,83 @@ def _time(
     return np.array(samples) * 1e-3  # µs
 
 
+@numba.njit
+def _compiled_loop(calls, method, fallback, W, w, t_min, t_max, t_ref, rho, cost, t_out, info):
+    """``calls`` solves of one problem by the compiled kernel, as the compiled loop calls it."""
+    codes = 0
+    for _ in range(calls):
+        codes += solve_distribution(
+            method, fallback, W, w, t_min, t_max, t_ref, rho, cost, t_out, info
+        )
+    return codes
+
+
+def _compiled(n: int, m: int) -> tuple[Callable[[np.ndarray, np.ndarray, int], int], np.ndarray]:
+    """(solve(W, w, calls) → result code, the tensions it writes): the compiled kernel on the
+    default's problem (the QP of ``TensionSolver(m, n, T_MIN, T_MAX)``: its bounds, target,
+    weights and fallback policy)."""
+    solver = TensionSolver(m, n, T_MIN, T_MAX)
+    method, fallback = method_code(solver.method), fallback_code(solver.fallback)
+
+    def vector(value: Any) -> np.ndarray:
+        return np.ascontiguousarray(np.broadcast_to(np.asarray(value, dtype=float), (m,)))
+
+    t_min, t_max, t_ref = vector(solver.t_min), vector(solver.t_max), vector(solver.t_ref)
+    rho, cost = vector(solver._rho), vector(solver._cost)
+    t_out, info = np.zeros(m), np.zeros(2)
+
+    def solve(W: np.ndarray, w: np.ndarray, calls: int) -> int:
+        return _compiled_loop(
+            calls, method, fallback, W, w, t_min, t_max, t_ref, rho, cost, t_out, info
+        )
+
+    return solve, t_out
+
+
+def _time_compiled(problems: list[tuple[np.ndarray, np.ndarray]], rounds: int) -> np.ndarray:
+    """µs per compiled solve, one sample per problem and pass (COMPILED_CALLS calls in a numba
+    loop each), as :func:`_time` gives them for the Python methods."""
+    n, m = problems[0][0].shape
+    solve, _ = _compiled(n, m)
+    solve(*problems[0], 1)  # compile
+    samples = []
+    clock = time.perf_counter_ns
+    for _ in range(rounds):
+        for W, w in problems:
+            start = clock()
+            solve(W, w, COMPILED_CALLS)
+            samples.append((clock() - start) / COMPILED_CALLS)
+    return np.array(samples) * 1e-3  # µs
+
+
+def _check_compiled(
+    case: str, problems: list[tuple[np.ndarray, np.ndarray]], reference: list[np.ndarray]
+) -> None:
+    """The compiled kernel's tensions against the default's, as every method's."""
+    n, m = problems[0][0].shape
+    solve, t_out = _compiled(n, m)
+    error = 0.0
+    for (W, w), t in zip(problems, reference, strict=True):
+        solve(W, w, 1)
+        error = max(error, float(np.max(np.abs(t_out - t))))
+    if error > AGREE_TOL:
+        raise SystemExit(f"{case} {COMPILED}: disagrees with the default by {error:.3g} N")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--problems", type=int, default=400, help="problems per case")
     parser.add_argument("--rounds", type=int, default=3, help="passes over the problems")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--json", type=Path, default=None, help="write the numbers here")
+    parser.add_argument(
+        "--quick",
+        action="store_true",
+        help=f"{QUICK_PROBLEMS} problems per case, {QUICK_ROUNDS} pass (as tools/bench.py --quick)",
+    )
     args = parser.parse_args()
+    if args.quick:
+        args.problems, args.rounds = QUICK_PROBLEMS, QUICK_ROUNDS
     warnings.simplefilter("ignore")  # qpsolvers' dense→sparse conversion notices
     rng = np.random.default_rng(args.seed)
     results: dict[str, dict[str, dict[str, float]]] = {}
@@ -205,6 +289,15 @@ def main() -> None:
                 "p90_us": float(np.percentile(us, 90)),
                 "samples": int(us.size),
             }
+        _check_compiled(case, problems, reference)
+        us = _time_compiled(problems, args.rounds)
+        results[case][COMPILED] = {
+            "median_us": float(np.median(us)),
+            "p90_us": float(np.percentile(us, 90)),
+            "samples": int(us.size),
+            "timed_in": "numba loop",
+            "calls_per_sample": COMPILED_CALLS,
+        }
     header = f"{'case':5s} {'method':20s} {'median µs':>10s} {'p90 µs':>8s}"
     print(f"{header} {'× daqp.solve':>13s} {'× daqp.Model':>13s}")
     for case, rows in results.items():
@@ -213,10 +306,15 @@ def main() -> None:
         for name, row in rows.items():
             row["ratio_to_daqp_solve"] = row["median_us"] / base
             row["ratio_to_daqp_model"] = row["median_us"] / model
+            label = f"{name} †" if name == COMPILED else name
             print(
-                f"{case:5s} {name:20s} {row['median_us']:10.2f} {row['p90_us']:8.2f} "
+                f"{case:5s} {label:20s} {row['median_us']:10.2f} {row['p90_us']:8.2f} "
                 f"{row['ratio_to_daqp_solve']:13.2f} {row['ratio_to_daqp_model']:13.2f}"
             )
+    print(
+        "† cablesim.compiled.tension.solve_distribution inside a numba loop "
+        f"({COMPILED_CALLS} calls per problem): the compiled control loop's tension distribution"
+    )
     if args.json is not None:
         args.json.write_bytes(orjson.dumps(results, option=orjson.OPT_INDENT_2))
 
