@@ -61,9 +61,11 @@ SCENARIOS = REPO / "scenarios"
 #: the seed papers' scenarios (kntu_* is every KNTU CDRPM file)
 SEED_SCENARIOS = (
     "khosravi2011_setpoint",
+    "khosravi2011_pose_target",
     "trevisani2006_step",
     "trevisani2006_line",
     "trevisani2006_circle",
+    "trevisani2006_circle_slack",
 )
 #: one scenario per robot for the stage profile
 PROFILE_SCENARIOS = ("khosravi2011_setpoint", "trevisani2006_line", "kntu_lspb_qp")

@@ -61,7 +61,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases", type=int, default=8, help="cases per sweep (default 8)")
     parser.add_argument(
-        "--duration", type=float, default=0.5, help="simulated time per case [s] (default 0.5)"
+        "--duration", type=float, default=5.0, help="simulated time per case [s] (default 5)"
     )
     parser.add_argument(
         "--workers", type=int, nargs="+", default=[1, 2], help="pool sizes (default: 1 2)"
