@@ -139,3 +139,80 @@ def test_a_compiler_failure_falls_back_to_python(
         "compiling the loop failed: RuntimeError: no machine code today"
         in (result.summary["engine"])
     )
+
+
+def _edited(tmp_path: Path, name: str, old: str, new: str, duration: float) -> Scenario:
+    text = (SCENARIOS / f"{name}.toml").read_text()
+    assert old in text
+    path = tmp_path / f"{name}_edited.toml"
+    path.write_text(text.replace(old, new, 1))
+    return load_scenario(path).with_duration(duration)
+
+
+def _both(scenario: Scenario, tmp_path: Path) -> tuple[object, object]:
+    fast = run_scenario(scenario, tmp_path / "compiled", quiet=True, engine="compiled")
+    slow = run_scenario(scenario, tmp_path / "python", quiet=True, engine="python")
+    return fast, slow
+
+
+def test_an_unreachable_wrench_under_raise_fails_both_loops_at_the_same_step(
+    tmp_path: Path,
+) -> None:
+    # 60 N cannot hold the 4 kg platform's weight spread over the cables' angles: the first
+    # distribution is out of reach and the policy is to raise
+    scenario = _edited(
+        tmp_path,
+        "khosravi2011_setpoint",
+        "t_max = 1000.0",
+        't_max = 60.0\nfallback = "raise"',
+        0.05,
+    )
+    fast, slow = _both(scenario, tmp_path)
+    for result in (fast, slow):
+        assert result.status == "failed"  # type: ignore[attr-defined]
+        assert result.exit_code == 1  # type: ignore[attr-defined]
+        assert result.message.startswith("step 0 (t = 0 s): ")  # type: ignore[attr-defined]
+        assert "InfeasibleTensions" in result.message  # type: ignore[attr-defined]
+    # the log holds what ran before the failure in both: here nothing
+    assert fast.summary["records"] == slow.summary["records"] == 0  # type: ignore[attr-defined]
+
+
+def test_a_mujoco_warning_stops_both_loops_at_the_same_step(tmp_path: Path) -> None:
+    # from t = 10 ms a tension command above MuJoCo's 1e10 limit on ctrl (the actuators' range
+    # opened to allow it): MuJoCo zeroes it and warns
+    scenario = _edited(
+        tmp_path,
+        "kntu_freefall",
+        "command = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]",
+        "schedule = [{t = 0.0, command = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]},\n"
+        "  {t = 0.01, command = [1e300, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]}]",
+        0.05,
+    )
+    text = scenario.text.replace(
+        "cable_weight = false", "cable_weight = false\ntension_max = 1e300"
+    )
+    path = tmp_path / "kntu_freefall_edited.toml"
+    path.write_text(text)
+    scenario = load_scenario(path).with_duration(0.05)
+    fast, slow = _both(scenario, tmp_path)
+    for result in (fast, slow):
+        assert result.status == "diverged"  # type: ignore[attr-defined]
+    assert fast.message == slow.message  # type: ignore[attr-defined]
+    assert "badctrl" in fast.message and "step 10" in fast.message  # type: ignore[attr-defined]
+    assert fast.summary["records"] == slow.summary["records"]  # type: ignore[attr-defined]
+
+
+def test_a_reference_out_of_all_reach_fails_both_loops_at_the_same_step(tmp_path: Path) -> None:
+    # a target 1e300 m away: the decentralized PD's wrench overflows to a non-finite one
+    scenario = _edited(
+        tmp_path, "kntu_lspb_qp", "end = [0.3, 0.3, 0.3]", "end = [1e300, 0.3, 0.3]", 0.05
+    )
+    scenario = _mujoco_only(scenario)
+    with np.errstate(all="ignore"):
+        fast, slow = _both(scenario, tmp_path)
+    for result in (fast, slow):
+        assert result.status == "failed"  # type: ignore[attr-defined]
+        assert result.exit_code == 1  # type: ignore[attr-defined]
+        assert result.message.startswith("step 1 (t = 0.001 s): ")  # type: ignore[attr-defined]
+    assert "not finite" in fast.message  # type: ignore[attr-defined]
+    assert fast.summary["records"] == slow.summary["records"]  # type: ignore[attr-defined]

@@ -380,8 +380,8 @@ def compile_cable_space_pd(controller: CableSpacePD) -> CompiledController | Non
             "cable-space PD's tension distribution"
         ),
         ERROR_SOLVER: (
-            "TensionSolverError: the tension distribution returned no valid tensions although "
-            "the wrench is reachable"
+            "TensionSolverError: the tension distribution found no valid tensions: the "
+            "requested wrench is not finite, or a reachable one found no verified answer"
         ),
     }
     return CompiledController(cable_space_pd_kernel, params, errors)

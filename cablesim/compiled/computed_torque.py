@@ -71,8 +71,8 @@ _ERRORS = {
         "closest reachable force misses it by more than RESIDUAL_TOL (fallback 'raise')"
     ),
     ERR_FAILED: (
-        "TensionSolverError: the tension solver returned no valid tensions although the control "
-        "force is reachable"
+        "TensionSolverError: the tension distribution found no valid tensions: the control "
+        "force is not finite, or a reachable one found no verified answer"
     ),
     ERR_REACH: "ValueError: the measured end-effector position is out of the SCARA's reach",
     ERR_BOUNDS: (

@@ -598,8 +598,9 @@ def compile_decentralized_pd(controller: DecentralizedPD) -> CompiledController 
             "decentralized PD requests (tension fallback 'raise')"
         ),
         ERROR_SOLVER: (
-            "TensionSolverError: daqp returned no valid tensions although the wrench the "
-            "decentralized PD requests is reachable"
+            "TensionSolverError: the tension distribution found no valid tensions: the wrench "
+            "the decentralized PD requests is not finite, or a reachable one found no verified "
+            "answer"
         ),
     }
     return CompiledController(decentralized_pd_kernel, params, errors)
