@@ -126,7 +126,9 @@ class CompiledRun:
             bracket = b"[" if name in self._columns else b""
             close = b"]" if i > 0 and self._sorted_names[i - 1] in self._columns else b""
             self._prefixes.append(close + lead + orjson.dumps(name) + b":" + bracket)
-        self._suffix = (b"]" if self._sorted_names[-1] in self._columns else b"") + b"}"
+        suffix = (b"]" if self._sorted_names[-1] in self._columns else b"") + b"}"
+        # the whole object as one bytes template: each value's text goes in a %s
+        self._template = b"".join(p.replace(b"%", b"%%") + b"%s" for p in self._prefixes) + suffix
         self._status_json = [orjson.dumps(name) for name in STATUS_NAMES]
         self._kinds = (CONTROLLER_KINDS[controller.kernel], HOOK_KINDS[self.hook.kernel])
         self._entry = self._entry_point()
@@ -215,14 +217,9 @@ class CompiledRun:
                 a, b = self._columns[name]
                 text = orjson.dumps(np.ascontiguousarray(block[:, a:b]), option=_NUMPY)
                 columns.append(text[2:-2].split(b"],["))
-        prefixes, suffix = self._prefixes, self._suffix
-        join = b"".join
-        out = []
-        for t, pieces in zip(times, zip(*columns, strict=True), strict=True):
-            parts = [p for pair in zip(prefixes, pieces, strict=True) for p in pair]
-            parts.append(suffix)
-            out.append((t, join(parts)))
-        return out
+        template = self._template
+        rows = zip(*columns, strict=True)
+        return [(t, template % pieces) for t, pieces in zip(times, rows, strict=True)]
 
     def row_arrays(self, row: np.ndarray) -> dict[str, np.ndarray]:
         """The arrays of one record row (views), by field name."""
