@@ -216,3 +216,16 @@ def test_a_reference_out_of_all_reach_fails_both_loops_at_the_same_step(tmp_path
         assert result.message.startswith("step 1 (t = 0.001 s): ")  # type: ignore[attr-defined]
     assert "not finite" in fast.message  # type: ignore[attr-defined]
     assert fast.summary["records"] == slow.summary["records"]  # type: ignore[attr-defined]
+
+
+def test_a_step_hook_without_kernel_keeps_the_python_loop(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # the cable-inertia hook cannot be compiled on some model: the run must not lose it
+    import cablesim.compiled.cable_inertia as cable_inertia
+
+    monkeypatch.setattr(cable_inertia, "compile_cable_inertia", lambda *args: None)
+    scenario = _scenario("kntu_freefall").with_duration(0.01)
+    result = run_scenario(scenario, tmp_path, quiet=True)
+    assert result.status == "completed"
+    assert "the step hook CableInertia has no compiled kernel" in result.summary["engine"]

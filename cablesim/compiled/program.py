@@ -272,6 +272,11 @@ def compile_run(
         if build_hook is None:
             return None, f"no compiled kernel for the step hook {type(robot.hooks[0]).__name__}"
         hook = build_hook(robot.hooks[0], robot.model, robot.data)
+        if hook is None:
+            return (
+                None,
+                f"the step hook {type(robot.hooks[0]).__name__} has no compiled kernel here",
+            )
     from cablesim.compiled.dispatch import CONTROLLER_KINDS, HOOK_KINDS
     from cablesim.compiled.trajectories import trajectory_kernel
 
