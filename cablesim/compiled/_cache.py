@@ -20,15 +20,20 @@ __all__ = ["register_cache_locators", "source_stamp"]
 _PACKAGE = Path(__file__).resolve().parent
 # sources whose code or constants the kernels compile in
 _SOURCES = (_PACKAGE, _PACKAGE.parent / "control")
+# modules of this package that hold no kernel code and no constant a kernel reads (the Python
+# side of the loop): changing them must not throw the compiled kernels away
+_NOT_KERNELS = {"__init__.py", "_cache.py", "program.py"}
 
 
 @functools.lru_cache(maxsize=1)
 def source_stamp() -> str:
-    """SHA-256 over the kernel sources (every ``.py`` file of this package and of
-    :mod:`cablesim.control`), computed once per process."""
+    """SHA-256 over the kernel sources (the ``.py`` files of this package but the ones in
+    ``_NOT_KERNELS``, and every one of :mod:`cablesim.control`), computed once per process."""
     digest = hashlib.sha256()
     for folder in _SOURCES:
         for path in sorted(folder.glob("*.py")):
+            if folder == _PACKAGE and path.name in _NOT_KERNELS:
+                continue
             digest.update(path.name.encode())
             digest.update(path.read_bytes())
     return digest.hexdigest()
