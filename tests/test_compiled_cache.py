@@ -1,0 +1,48 @@
+"""numba caches the compiled kernels under one stamp of all kernel sources."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import cablesim.compiled  # noqa: F401 - registers the locators
+from cablesim.compiled import _cache
+from cablesim.compiled.loop import run_block
+from cablesim.compiled.tension import solve_distribution
+
+
+def test_kernels_are_stamped_by_every_kernel_source() -> None:
+    for kernel in (run_block, solve_distribution):
+        locator = kernel._cache._impl._locator
+        assert isinstance(locator, _cache._InTree | _cache._UserWide)
+        assert locator.get_source_stamp() == _cache.source_stamp()
+
+
+def test_the_stamp_follows_kernel_sources_and_ignores_the_python_side(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    package, control = tmp_path / "compiled", tmp_path / "control"
+    package.mkdir()
+    control.mkdir()
+    (package / "loop.py").write_text("x = 1\n")
+    (package / "program.py").write_text("y = 1\n")
+    (control / "tension_solution.py").write_text("BOUND_TOL = 1e-6\n")
+    monkeypatch.setattr(_cache, "_PACKAGE", package)
+    monkeypatch.setattr(_cache, "_SOURCES", (package, control))
+
+    def stamp() -> str:
+        _cache.source_stamp.cache_clear()
+        return _cache.source_stamp()
+
+    try:
+        first = stamp()
+        (package / "program.py").write_text("y = 2\n")  # the Python side: no new stamp
+        assert stamp() == first
+        (control / "tension_solution.py").write_text("BOUND_TOL = 1e-7\n")
+        second = stamp()
+        assert second != first
+        (package / "loop.py").write_text("x = 2\n")
+        assert stamp() not in (first, second)
+    finally:
+        _cache.source_stamp.cache_clear()
