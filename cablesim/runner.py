@@ -66,7 +66,7 @@ _RECORDER_MODE: Literal["thread"] = "thread"
 _SCENE_RATE_HZ = 30.0
 #: progress bar updates per run (each costs a little; the loop itself is ~10-50 µs per period)
 _PROGRESS_UPDATES = 200
-_VERSIONED_PACKAGES = ("cablesim", "mujoco", "numpy", "scipy", "qpsolvers", "daqp")
+_VERSIONED_PACKAGES = ("cablesim", "mujoco", "numpy", "scipy", "qpsolvers", "daqp", "numba")
 #: MuJoCo warnings after which the run is no longer the scenario's: MuJoCo resets the state
 #: (bad qpos/qvel/qacc) or zeroes the command (bad ctrl: non-finite or above 1e10)
 _BAD_STATE_WARNINGS = ("mjWARN_BADQPOS", "mjWARN_BADQVEL", "mjWARN_BADQACC", "mjWARN_BADCTRL")
@@ -173,7 +173,7 @@ def _git_revision() -> str | None:
     return rev.stdout.strip() + ("+dirty" if dirty.stdout.strip() else "")
 
 
-def _metadata(scenario: Scenario, robot: Robot) -> dict[str, str]:
+def _metadata(scenario: Scenario, robot: Robot, engine: str) -> dict[str, str]:
     meta = {
         "robot": robot.name,
         "robot_file": str(scenario.robot_path),
@@ -189,6 +189,7 @@ def _metadata(scenario: Scenario, robot: Robot) -> dict[str, str]:
         "duration": repr(scenario.duration),
         "scenario": scenario.name,
         "controller": scenario.controller.type,
+        "control_loop": engine,
         **_versions(),
     }
     rev = _git_revision()
@@ -467,7 +468,7 @@ def run_scenario(
 
     recorder = Recorder(
         path,
-        metadata=_metadata(scenario, robot),
+        metadata=_metadata(scenario, robot, engine_used),
         attachments={
             "scenario.toml": ("application/toml", scenario.text.encode("utf-8")),
             "model.xml": ("application/xml", robot.to_xml().encode("utf-8")),

@@ -65,6 +65,7 @@ METADATA_KEYS = {
     "timestep",
     "integrator",
     "control_period",
+    "control_loop",
     "cablesim_version",
     "mujoco_version",
     "numpy_version",
