@@ -1,10 +1,11 @@
-"""Where one control period of ``cablesim run`` spends its time, per scenario.
+"""Where one control period of the Python control loop spends its time, per scenario.
 
     python tools/profile_step.py [SCENARIO ...] [--periods N] [--repeats R] [--run] [--cprofile]
 
-For each scenario (default: one per seed robot) the control loop of
-:func:`cablesim.runner.run_scenario` is replayed stage by stage on the scenario's own robot,
-trajectory and controller, and each stage is timed:
+For each scenario (default: one per seed robot) the Python control loop of
+:func:`cablesim.runner.run_scenario` (``--engine python``; the default compiled loop runs the same
+stages in one kernel, see ``tools/bench_kernels.py`` for its parts) is replayed stage by stage on
+the scenario's own robot, trajectory and controller, and each stage is timed:
 
 * ``state``: ``robot.state()``;
 * ``reference``: the trajectory point and the reference position;
@@ -17,9 +18,9 @@ trajectory and controller, and each stage is timed:
 The floor is bare ``mujoco.mj_step(m, d)`` called from Python on the same model (integrator and
 timestep of the scenario, the command held at the controller's first output), measured in the
 same process between the loop's repeats. The ratio is the loop's µs per physics step over the
-floor's. ``--run`` also times ``run_scenario`` itself for two durations and takes the
-difference, so that start-up (compilation, log header) cancels. Every figure is the best of the
-repeats: the machine may be shared, and the minimum is least disturbed by other load.
+floor's. ``--run`` also times ``run_scenario`` itself (the compiled loop) for two durations and
+takes the difference, so that start-up (compilation, log header) cancels. Every figure is the
+best of the repeats: the machine may be shared, and the minimum is least disturbed by other load.
 """
 
 from __future__ import annotations
@@ -149,11 +150,12 @@ def _print(row: dict[str, Any]) -> None:
     print(f"  {stages}")
     line = (
         f"  total {row['total_us_per_step']:.1f} µs/step   bare mj_step {row['mj_step_us']:.1f} "
-        f"µs   ratio {row['ratio']:.2f} (goal ≤ {RATIO_GOAL:g})"
+        f"µs   Python loop ratio {row['ratio']:.2f}"
     )
     if "run_us_per_step" in row:
         line += (
-            f"   run_scenario {row['run_us_per_step']:.1f} µs/step, ratio {row['run_ratio']:.2f}"
+            f"   run_scenario {row['run_us_per_step']:.1f} µs/step, ratio {row['run_ratio']:.2f} "
+            f"(goal ≤ {RATIO_GOAL:g})"
         )
     print(line, flush=True)
 
