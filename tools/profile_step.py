@@ -43,7 +43,6 @@ from cablesim.robot import Robot
 from cablesim.runner import (
     _reference,
     prepare_run,
-    run_scenario,
 )
 from cablesim.scenario import Scenario, load_scenario
 
@@ -104,16 +103,12 @@ def bare_step(scenario: Scenario, steps: int) -> float:
     return 1e6 * (time.perf_counter() - t0) / steps
 
 
-def run_per_period(scenario: Scenario, periods: int, folder: Path, repeats: int) -> float:
-    """µs per control period of ``run_scenario`` (two durations, differenced, best of repeats)."""
-    n1, n2 = max(10, periods // 10), max(10, periods // 10) + periods
-    best = {n1: np.inf, n2: np.inf}
-    for _ in range(repeats):
-        for n in (n1, n2):
-            t0 = time.perf_counter()
-            run_scenario(scenario, folder, quiet=True, duration=n * scenario.period)
-            best[n] = min(best[n], time.perf_counter() - t0)
-    return 1e6 * (best[n2] - best[n1]) / (n2 - n1)
+def run_per_period(scenario: Scenario, folder: Path, quick: bool) -> float:
+    """µs per control period of ``run_scenario`` (the compiled loop), measured as
+    ``tools/bench.py`` measures it."""
+    bench = _bench()
+    result = bench.run_step(scenario, bench.QUICK if quick else bench.FULL, folder)
+    return float(result["us_per_period"])
 
 
 def profile_scenario(
@@ -138,7 +133,7 @@ def profile_scenario(
         "ratio": total / nsub / floor,
     }
     if run:
-        per_period = run_per_period(scenario, periods, folder, repeats)
+        per_period = run_per_period(scenario, folder, quick=repeats < 3)
         row["run_us_per_step"] = per_period / nsub
         row["run_ratio"] = per_period / nsub / floor
     return row
