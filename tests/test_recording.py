@@ -228,8 +228,27 @@ def test_schema_is_json_schema_and_every_record_validates(tmp_path: Path) -> Non
     assert validate({**good, "solver_status": 3}, schema)
     assert validate({**good, "extra": "text"}, schema)  # extras must be numeric
     assert validate({**good, "t": True}, schema)
-    assert validate({**good, "extra": [1.0, None]}, schema) == []  # NaN is logged as null
+    # NaN is logged as null: the recorder's check admits it, the file's schema (what Foxglove
+    # reads, one type per field) says number
+    nullable = record_schema(n_cables=CABLES, nullable=True)
+    assert validate({**good, "extra": [1.0, None]}, nullable) == []
+    assert validate({**good, "tension": [1.0, None, 2.0, 3.0]}, nullable) == []
+    assert validate({**good, "tension": [1.0, None, 2.0, 3.0]}, schema)
     assert validate(good, record_schema(n_cables=None)) == []
+
+
+def test_foxglove_reads_the_record_schema() -> None:
+    # Foxglove refuses a channel whose JSON Schema it cannot turn into message definitions
+    from cablesim.recording.foxglove import foxglove_schema_errors
+
+    for m in (None, 4, 8):
+        schema = record_schema(n_cables=m)
+        assert foxglove_schema_errors(schema) == []
+        # every field a record carries is declared, so that Foxglove offers it in its panels
+        assert {"task_position", "task_reference", "passive_joint_velocity"} <= set(
+            schema["properties"]
+        )
+    assert foxglove_schema_errors(record_schema(nullable=True))  # the check can fail
 
 
 def test_first_record_is_checked_against_the_schema(tmp_path: Path) -> None:

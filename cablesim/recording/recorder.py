@@ -144,7 +144,8 @@ class Recorder:
 
         fd = open_output(self.path, make_dirs)
         schema = record_schema(n_cables)
-        self._schema = schema
+        # records are checked against the schema that admits null (a non-finite value)
+        self._schema = record_schema(n_cables, nullable=True)
         # mcap numbers schemas and channels from 1 in registration order
         self._channel_ids = {topic: i for i, topic in enumerate(topics, start=1)}
         # extra channels (their own schema, raw JSON payloads: e.g. the Foxglove scene) follow

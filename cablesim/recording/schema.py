@@ -27,12 +27,15 @@ __all__ = [
 SCHEMA_NAME = "cablesim.RobotRecord"
 JSON_SCHEMA_DIALECT = "https://json-schema.org/draft/2020-12/schema"
 
-# JSON has no NaN or infinity: orjson writes them as null, the reader turns null back into NaN
-_NUMBER = {"type": ["number", "null"]}
-_VEC3 = {"type": "array", "items": _NUMBER, "minItems": 3, "maxItems": 3}
-_QUAT = {"type": "array", "items": _NUMBER, "minItems": 4, "maxItems": 4}
+# JSON has no NaN or infinity: orjson writes them as null, the reader turns null back into NaN.
+# The schema in the file says "number" all the same: Foxglove reads one type per field and
+# refuses a channel whose schema has a type list such as ["number", "null"]
+# (cablesim.recording.foxglove.foxglove_schema_errors); the recorder checks records against the
+# nullable variant.
+_NUMBER: dict[str, Any] = {"type": "number"}
+_NULLABLE: dict[str, Any] = {"type": ["number", "null"]}
 
-# name -> (description with unit, fixed length or None for one entry per cable)
+# name -> (description with unit, fixed length, None for one entry per cable, 0 for free length)
 _ARRAYS: dict[str, tuple[str, int | None]] = {
     "position": ("platform reference point, world frame [m], shape (3,)", 3),
     "orientation": ("platform orientation quaternion [w, x, y, z], shape (4,)", 4),
@@ -48,6 +51,12 @@ _ARRAYS: dict[str, tuple[str, int | None]] = {
     "motor_velocity": ("winch/pulley angular velocity [rad/s], shape (m,)", None),
     "motor_torque": ("winch/pulley motor torque [N·m], shape (m,)", None),
     "passive_joint_angle": ("passive joint angles [rad] (SCARA shoulder, elbow, ...)", None),
+    "passive_joint_velocity": ("passive joint rates [rad/s], as passive_joint_angle", None),
+    "task_position": (
+        "task coordinates: planar (x, y, φ), translational (x, y), spatial (x, y, z) [m, rad]",
+        0,
+    ),
+    "task_reference": ("commanded task coordinates, as task_position", 0),
 }
 
 #: fields every record carries
@@ -79,15 +88,18 @@ CABLE_FIELDS: tuple[str, ...] = (
 MOTOR_FIELDS: tuple[str, ...] = ("motor_angle", "motor_velocity", "motor_torque")
 
 
-def record_schema(n_cables: int | None = None) -> dict[str, Any]:
+def record_schema(n_cables: int | None = None, *, nullable: bool = False) -> dict[str, Any]:
     """The JSON Schema (draft 2020-12) of one record.
 
     Args:
         n_cables: m; when given, per-cable arrays must have exactly m entries.
+        nullable: array items may be ``null`` (a non-finite value, as orjson writes it). The
+            schema written to a log says plain ``number``, the one Foxglove can read; records
+            are checked against the nullable one.
 
-    Extra fields are allowed when they are a number or an array of numbers (for example
-    ``task_position``, ``task_reference``).
+    Extra fields are allowed when they are a number or an array of numbers.
     """
+    number = _NULLABLE if nullable else _NUMBER
     properties: dict[str, Any] = {
         "t": {"type": "number", "description": "simulation time [s]"},
         "solver_status": {
@@ -96,15 +108,12 @@ def record_schema(n_cables: int | None = None) -> dict[str, Any]:
         },
     }
     for name, (description, length) in _ARRAYS.items():
-        if length == 3:
-            spec = dict(_VEC3)
-        elif length == 4:
-            spec = dict(_QUAT)
-        else:
-            spec = {"type": "array", "items": _NUMBER}
-            if n_cables is not None and name != "passive_joint_angle":
-                spec["minItems"] = n_cables
-                spec["maxItems"] = n_cables
+        spec: dict[str, Any] = {"type": "array", "items": number}
+        if length in (3, 4):
+            spec["minItems"] = spec["maxItems"] = length
+        elif length is None and n_cables is not None and not name.startswith("passive_joint"):
+            spec["minItems"] = n_cables
+            spec["maxItems"] = n_cables
         spec["description"] = description
         properties[name] = spec
     return {
@@ -114,7 +123,7 @@ def record_schema(n_cables: int | None = None) -> dict[str, Any]:
         "type": "object",
         "properties": properties,
         "required": list(REQUIRED_FIELDS),
-        "additionalProperties": {"anyOf": [_NUMBER, {"type": "array", "items": _NUMBER}]},
+        "additionalProperties": {"anyOf": [number, {"type": "array", "items": number}]},
     }
 
 
