@@ -50,15 +50,13 @@ from cablesim.compiled.buffers import CompiledController, status_code
 from cablesim.compiled.tension import (
     FALLBACK_CLIP,
     FALLBACK_LEAST_VIOLATION,
-    FALLBACK_NONE,
-    FALLBACK_RAISE,
-    METHOD_LP,
     METHOD_PINV,
-    METHOD_QP,
     RESULT_EDGE,
     RESULT_FALLBACK,
     RESULT_OPTIMAL,
     RESULT_RAISE,
+    fallback_code,
+    method_code,
     minimum_norm,
     solve_distribution,
 )
@@ -86,13 +84,6 @@ _PSEUDO_INVERSE = status_code("pseudo_inverse")
 _LEAST_VIOLATION = status_code("fallback:least_violation")
 _CLIP = status_code("fallback:clip")
 
-_METHODS = {"qp": METHOD_QP, "lp": METHOD_LP, "pinv": METHOD_PINV}
-_FALLBACKS = {
-    "raise": FALLBACK_RAISE,
-    "least_violation": FALLBACK_LEAST_VIOLATION,
-    "clip": FALLBACK_CLIP,
-    "none": FALLBACK_NONE,
-}
 
 # cfg entries
 _FIXED, _AT_TARGET, _METHOD, _FALLBACK = 0, 1, 2, 3
@@ -318,7 +309,9 @@ def compile_cable_space_pd(controller: CableSpacePD) -> CompiledController | Non
     trajectory target is not remembered (the first call distributes at the reference pose).
     """
     options = controller.tension_options
-    if options.method not in _METHODS or options.fallback not in _FALLBACKS:
+    try:
+        method_code(options.method), fallback_code(options.fallback)
+    except ValueError:  # a method or policy the kernel does not know
         return None
     if options.method != "pinv" and options.solver != "daqp":
         return None
@@ -345,7 +338,7 @@ def compile_cable_space_pd(controller: CableSpacePD) -> CompiledController | Non
         rho, cost = np.ones(m), np.ones(m)
 
     cfg = np.array(
-        [int(fixed), int(at_target), _METHODS[options.method], _FALLBACKS[options.fallback]],
+        [int(fixed), int(at_target), method_code(options.method), fallback_code(options.fallback)],
         dtype=np.int64,
     )
     params = CableSpacePDParams(
