@@ -135,6 +135,38 @@ def robot_params(robot: Robot) -> tuple[Any, ...]:
 
 
 @njit(cache=True)
+def _inverse(a: np.ndarray) -> np.ndarray:
+    """a⁻¹ of a square matrix: the adjugate over the determinant for 2×2 and 3×3 (the planar
+    robots' task Jacobians and Gram matrices: no LAPACK call per period), LAPACK otherwise."""
+    n = a.shape[0]
+    if n == 2:
+        det = a[0, 0] * a[1, 1] - a[0, 1] * a[1, 0]
+        out = np.empty((2, 2))
+        out[0, 0] = a[1, 1] / det
+        out[0, 1] = -a[0, 1] / det
+        out[1, 0] = -a[1, 0] / det
+        out[1, 1] = a[0, 0] / det
+        return out
+    if n == 3:
+        c00 = a[1, 1] * a[2, 2] - a[1, 2] * a[2, 1]
+        c01 = a[1, 2] * a[2, 0] - a[1, 0] * a[2, 2]
+        c02 = a[1, 0] * a[2, 1] - a[1, 1] * a[2, 0]
+        det = a[0, 0] * c00 + a[0, 1] * c01 + a[0, 2] * c02
+        out = np.empty((3, 3))
+        out[0, 0] = c00 / det
+        out[1, 0] = c01 / det
+        out[2, 0] = c02 / det
+        out[0, 1] = (a[0, 2] * a[2, 1] - a[0, 1] * a[2, 2]) / det
+        out[1, 1] = (a[0, 0] * a[2, 2] - a[0, 2] * a[2, 0]) / det
+        out[2, 1] = (a[0, 1] * a[2, 0] - a[0, 0] * a[2, 1]) / det
+        out[0, 2] = (a[0, 1] * a[1, 2] - a[0, 2] * a[1, 1]) / det
+        out[1, 2] = (a[0, 2] * a[1, 0] - a[0, 0] * a[1, 2]) / det
+        out[2, 2] = (a[0, 0] * a[1, 1] - a[0, 1] * a[1, 0]) / det
+        return out
+    return np.linalg.inv(a)
+
+
+@njit(cache=True)
 def _jacobian(rp: Any, nt: int, jac_out: np.ndarray) -> None:
     """J (m, nt) from ten_J and the task Jacobian jt held in rp[47][:nt]: J jt = jq."""
     ids, dof_col = rp[4], rp[10]
@@ -152,7 +184,7 @@ def _jacobian(rp: Any, nt: int, jac_out: np.ndarray) -> None:
                 jq[i, col] = ten_J[adr + k]
     if nt == npd:
         # J = jq jt⁻¹
-        inv = np.linalg.inv(jt[:nt, :])
+        inv = _inverse(np.ascontiguousarray(jt[:nt, :]))
         for i in range(m):
             for a in range(nt):
                 s = 0.0
@@ -168,7 +200,7 @@ def _jacobian(rp: Any, nt: int, jac_out: np.ndarray) -> None:
             for c in range(npd):
                 s += jt[a, c] * jt[b, c]
             gram[a, b] = s
-    inv = np.linalg.inv(gram)
+    inv = _inverse(gram)
     for i in range(m):
         for a in range(nt):
             s = 0.0
