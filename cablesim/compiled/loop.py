@@ -239,7 +239,7 @@ def run_block(controller: int, hook: int, args: tuple[Any, ...]) -> Any:
     task_ref = np.zeros(width[13])
     ref_pos = np.zeros(3)
     planar = ref.position.shape[0] == 2
-    warnings = rp[48]
+    warnings = rp.warnings
     for k in range(k0, k1):
         t = k * period
         trajectory_kernel(t, trajectory_params, ref)

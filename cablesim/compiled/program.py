@@ -1,6 +1,6 @@
 """A scenario's control loop, compiled: :func:`compile_run` gathers the kernels of the robot, its
 step hook, the controller and the trajectory; :meth:`CompiledRun.run_block` runs control
-periods; :meth:`CompiledRun.records` turns the rows they wrote into log records.
+periods; :meth:`CompiledRun.payloads` turns the rows they wrote into log messages.
 
 Whatever the kernels do not cover (a controller, trajectory or hook without a kernel, a tension
 backend other than DAQP, ...) makes :func:`compile_run` return ``None`` with the reason; the
@@ -75,7 +75,7 @@ class CompiledRun:
         bad_warnings: list[int],
     ) -> None:
         from cablesim.compiled.dispatch import CONTROLLER_KINDS, HOOK_KINDS, no_hook
-        from cablesim.compiled.loop import RecordLayout
+        from cablesim.compiled.loop import FIELDS, RecordLayout
         from cablesim.compiled.robot_kernels import robot_params
 
         self.robot = robot
@@ -113,10 +113,10 @@ class CompiledRun:
         self.winch = winch
         self._fields = [
             (name, int(s), int(s + w))
-            for name, s, w in zip(_field_names(), self.layout.start, self.layout.width, strict=True)
+            for name, s, w in zip(FIELDS, self.layout.start, self.layout.width, strict=True)
             if w > 0 and name not in ("t", "solver_status")
         ]
-        self._status_column = int(self.layout.start[_field_names().index("solver_status")])
+        self._status_column = int(self.layout.start[FIELDS.index("solver_status")])
         # the JSON object's keys in orjson's sorted order, each with what precedes its value
         self._columns = {name: (a, b) for name, a, b in self._fields}
         self._sorted_names = sorted([*self._columns, "t", "solver_status"])
@@ -224,12 +224,6 @@ class CompiledRun:
     def row_arrays(self, row: np.ndarray) -> dict[str, np.ndarray]:
         """The arrays of one record row (views), by field name."""
         return {name: row[a:b] for name, a, b in self._fields}
-
-
-def _field_names() -> tuple[str, ...]:
-    from cablesim.compiled.loop import FIELDS
-
-    return FIELDS
 
 
 def compile_run(

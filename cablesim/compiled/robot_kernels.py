@@ -12,7 +12,7 @@ MuJoCo calls is the Python robot's, call for call.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import mujoco
 import numpy as np
@@ -27,6 +27,7 @@ if TYPE_CHECKING:
 __all__ = [
     "DRIVE_CODES",
     "TASK_CODES",
+    "RobotParams",
     "acceleration_stage",
     "read_state",
     "robot_params",
@@ -42,9 +43,65 @@ _INTEGRATOR_CODES = {
 }  # anything else: mj_implicit, as Robot.step
 
 
-def robot_params(robot: Robot) -> tuple[Any, ...]:
-    """The constants and array views the kernels read, as a tuple (see the kernels for the
-    order). The views alias MuJoCo's memory: the kernels see every change the physics makes."""
+class RobotParams(NamedTuple):
+    """The ids, constants and array views the kernels read (built by :func:`robot_params`); the
+    MuJoCo arrays alias the model's and data's memory."""
+
+    model: Any
+    data: Any
+    drive: Any
+    task: Any
+    tendons: Any
+    anchors: Any
+    attachments: Any
+    center_site: Any
+    platform_body: Any
+    platform_dofs: Any
+    dof_column: Any
+    task_rows: Any
+    winch_qpos: Any
+    winch_dof: Any
+    passive_qpos: Any
+    passive_dof: Any
+    reference_length: Any
+    winch_radius: Any
+    actuators: Any
+    sensor_adr: Any
+    group_of: Any
+    group_site: Any
+    group_body: Any
+    integrator: Any
+    qpos: Any
+    qvel: Any
+    qacc: Any
+    site_xpos: Any
+    xquat: Any
+    ten_length: Any
+    ten_J: Any
+    ten_J_rownnz: Any
+    ten_J_rowadr: Any
+    ten_J_colind: Any
+    ctrl: Any
+    sensordata: Any
+    tendon_stiffness: Any
+    tendon_lengthspring: Any
+    ctrlrange: Any
+    ctrllimited: Any
+    tendon_armature: Any
+    tendon_damping: Any
+    jac6: Any
+    jacp: Any
+    jacp_dot: Any
+    tension_now: Any
+    jq: Any
+    jt: Any
+    warnings: Any
+    point: Any
+
+
+def robot_params(robot: Robot) -> RobotParams:
+    """The constants and array views the kernels read. The views alias MuJoCo's memory: the
+    kernels see every change the physics makes."""
     model, data = robot.model, robot.data
     m = robot.n_cables
     drive = DRIVE_CODES[robot.drive]
@@ -75,62 +132,62 @@ def robot_params(robot: Robot) -> tuple[Any, ...]:
         group_of[np.asarray(cables, dtype=np.int64)] = g
     ids = np.asarray(robot._tendon_ids, dtype=np.int64)
     integrator = _INTEGRATOR_CODES.get(int(model.opt.integrator), 2)
-    return (
-        np.uint64(model._address),  # 0
-        np.uint64(data._address),  # 1
-        np.int64(drive),  # 2
-        np.int64(task),  # 3
-        ids,  # 4 tendon ids
-        np.asarray(robot._anchor_ids, dtype=np.int64),  # 5
-        np.asarray(robot._attach_ids, dtype=np.int64),  # 6
-        np.int64(robot._center_site),  # 7
-        np.int64(robot._platform_body),  # 8
-        np.asarray(robot._platform_dofs, dtype=np.int64),  # 9
-        dof_col,  # 10 dof -> platform column or -1
-        np.asarray(rows, dtype=np.int64),  # 11 task rows of [jacp; jacr]
-        winch_qpos,  # 12
-        winch_dof,  # 13
-        np.asarray(robot._passive_qpos, dtype=np.int64),  # 14
-        np.asarray(robot._passive_dof, dtype=np.int64),  # 15
-        np.asarray(
+    return RobotParams(
+        model=np.uint64(model._address),
+        data=np.uint64(data._address),
+        drive=np.int64(drive),
+        task=np.int64(task),
+        tendons=ids,
+        anchors=np.asarray(robot._anchor_ids, dtype=np.int64),
+        attachments=np.asarray(robot._attach_ids, dtype=np.int64),
+        center_site=np.int64(robot._center_site),
+        platform_body=np.int64(robot._platform_body),
+        platform_dofs=np.asarray(robot._platform_dofs, dtype=np.int64),
+        dof_column=dof_col,  # dof -> platform column or -1
+        task_rows=np.asarray(rows, dtype=np.int64),  # task rows of [jacp; jacr]
+        winch_qpos=winch_qpos,
+        winch_dof=winch_dof,
+        passive_qpos=np.asarray(robot._passive_qpos, dtype=np.int64),
+        passive_dof=np.asarray(robot._passive_dof, dtype=np.int64),
+        reference_length=np.asarray(
             robot.reference_length if robot.reference_length is not None else np.zeros(m),
             dtype=np.float64,
-        ),  # 16
-        float(robot.winch_radius or 0.0),  # 17
-        actuators,  # 18
-        sensor_adr,  # 19
-        group_of,  # 20
-        group_site,  # 21
-        group_body,  # 22
-        np.int64(integrator),  # 23
+        ),
+        winch_radius=float(robot.winch_radius or 0.0),
+        actuators=actuators,
+        sensor_adr=sensor_adr,
+        group_of=group_of,
+        group_site=group_site,
+        group_body=group_body,
+        integrator=np.int64(integrator),
         # live views of MuJoCo's arrays
-        data.qpos,  # 24
-        data.qvel,  # 25
-        data.qacc,  # 26
-        data.site_xpos,  # 27
-        data.xquat,  # 28
-        data.ten_length,  # 29
-        data.ten_J,  # 30
-        model.ten_J_rownnz,  # 31
-        model.ten_J_rowadr,  # 32
-        model.ten_J_colind,  # 33
-        data.ctrl,  # 34
-        data.sensordata,  # 35
-        model.tendon_stiffness,  # 36
-        model.tendon_lengthspring,  # 37
-        model.actuator_ctrlrange,  # 38
-        model.actuator_ctrllimited,  # 39
-        model.tendon_armature,  # 40
-        model.tendon_damping,  # 41
+        qpos=data.qpos,
+        qvel=data.qvel,
+        qacc=data.qacc,
+        site_xpos=data.site_xpos,
+        xquat=data.xquat,
+        ten_length=data.ten_length,
+        ten_J=data.ten_J,
+        ten_J_rownnz=model.ten_J_rownnz,
+        ten_J_rowadr=model.ten_J_rowadr,
+        ten_J_colind=model.ten_J_colind,
+        ctrl=data.ctrl,
+        sensordata=data.sensordata,
+        tendon_stiffness=model.tendon_stiffness,
+        tendon_lengthspring=model.tendon_lengthspring,
+        ctrlrange=model.actuator_ctrlrange,
+        ctrllimited=model.actuator_ctrllimited,
+        tendon_armature=model.tendon_armature,
+        tendon_damping=model.tendon_damping,
         # work arrays
-        np.zeros((6, model.nv)),  # 42 [jacp; jacr] of the platform centre (C order: rows)
-        np.zeros((3, model.nv)),  # 43 jacp of a rate group
-        np.zeros((3, model.nv)),  # 44 jacp_dot of a rate group
-        np.zeros(m),  # 45 tensions under the current command
-        np.zeros((m, len(robot._platform_dofs))),  # 46 jq
-        np.zeros((6, len(robot._platform_dofs))),  # 47 jt
-        data.warning.number,  # 48 warning counters (int32, strided view)
-        np.zeros(3),  # 49 point buffer
+        jac6=np.zeros((6, model.nv)),  # [jacp; jacr] of the platform centre (C order: rows)
+        jacp=np.zeros((3, model.nv)),  # jacp of a rate group
+        jacp_dot=np.zeros((3, model.nv)),  # jacp_dot of a rate group
+        tension_now=np.zeros(m),  # tensions under the current command
+        jq=np.zeros((m, len(robot._platform_dofs))),  # the cables' rows of ten_J, platform columns
+        jt=np.zeros((6, len(robot._platform_dofs))),  # the task Jacobian
+        warnings=data.warning.number,  # warning counters (int32, strided view)
+        point=np.zeros(3),  # an attachment point
     )
 
 
@@ -168,10 +225,10 @@ def _inverse(a: np.ndarray) -> np.ndarray:
 
 @njit(cache=True)
 def _jacobian(rp: Any, nt: int, jac_out: np.ndarray) -> None:
-    """J (m, nt) from ten_J and the task Jacobian jt held in rp[47][:nt]: J jt = jq."""
-    ids, dof_col = rp[4], rp[10]
-    ten_J, rownnz, rowadr, colind = rp[30], rp[31], rp[32], rp[33]
-    jq, jt = rp[46], rp[47]
+    """J (m, nt) from ten_J and the task Jacobian held in rp.jt[:nt]: J jt = jq."""
+    ids, dof_col = rp.tendons, rp.dof_column
+    ten_J, rownnz, rowadr, colind = rp.ten_J, rp.ten_J_rownnz, rp.ten_J_rowadr, rp.ten_J_colind
+    jq, jt = rp.jq, rp.jt
     m = ids.shape[0]
     npd = jq.shape[1]
     jq[:, :] = 0.0
@@ -215,10 +272,11 @@ def _jacobian(rp: Any, nt: int, jac_out: np.ndarray) -> None:
 @njit(cache=True)
 def _rates_accel(rp: Any, ldot: np.ndarray, lddot: np.ndarray) -> None:
     """L̇, L̈ [m/s, m/s²] of straight cables (Robot._cable_rates_accel)."""
-    mp, dp = rp[0], rp[1]
-    anchors, group_of, group_site, group_body = rp[5], rp[20], rp[21], rp[22]
-    qvel, qacc, xpos = rp[25], rp[26], rp[27]
-    jacp, jacp_dot, point = rp[43], rp[44], rp[49]
+    mp, dp = rp.model, rp.data
+    anchors, group_of = rp.anchors, rp.group_of
+    group_site, group_body = rp.group_site, rp.group_body
+    qvel, qacc, xpos = rp.qvel, rp.qacc, rp.site_xpos
+    jacp, jacp_dot, point = rp.jacp, rp.jacp_dot, rp.point
     nv = qvel.shape[0]
     for g in range(group_site.shape[0]):
         site = group_site[g]
@@ -253,18 +311,18 @@ def _rates_accel(rp: Any, ldot: np.ndarray, lddot: np.ndarray) -> None:
 
 @njit(cache=True)
 def update_tensions(rp: Any) -> None:
-    """rp[45] ← the tensions [N] at the current state and command (Robot._update_tension_now;
-    pulley drives need the acceleration stage first)."""
-    drive, ids, actuators = rp[2], rp[4], rp[18]
-    out = rp[45]
+    """rp.tension_now ← the tensions [N] at the current state and command
+    (Robot._update_tension_now; pulley drives need the acceleration stage first)."""
+    drive, ids, actuators = rp.drive, rp.tendons, rp.actuators
+    out = rp.tension_now
     m = ids.shape[0]
     if drive == 0:
-        stiffness, spring, length = rp[36], rp[37], rp[29]
+        stiffness, spring, length = rp.tendon_stiffness, rp.tendon_lengthspring, rp.ten_length
         for i in range(m):
             stretch = length[ids[i]] - spring[ids[i], 1]
             out[i] = stiffness[ids[i]] * max(stretch, 0.0)
     elif drive == 3:
-        ctrl, ranges, limited = rp[34], rp[38], rp[39]
+        ctrl, ranges, limited = rp.ctrl, rp.ctrlrange, rp.ctrllimited
         for i in range(m):
             a = actuators[i]
             c = ctrl[a]
@@ -272,12 +330,12 @@ def update_tensions(rp: Any) -> None:
                 c = min(max(c, ranges[a, 0]), ranges[a, 1])
             out[i] = c
     elif drive == 1:
-        sensordata, adr = rp[35], rp[19]
+        sensordata, adr = rp.sensordata, rp.sensor_adr
         for i in range(m):
             out[i] = abs(sensordata[adr[i]])
     else:
-        r = rp[17]
-        ctrl, armature, damping = rp[34], rp[40], rp[41]
+        r = rp.winch_radius
+        ctrl, armature, damping = rp.ctrl, rp.tendon_armature, rp.tendon_damping
         ldot = np.empty(m)
         lddot = np.empty(m)
         _rates_accel(rp, ldot, lddot)
@@ -290,7 +348,7 @@ def update_tensions(rp: Any) -> None:
 @njit(cache=True)
 def acceleration_stage(rp: Any) -> None:
     """The acceleration stage at the current state and command (Robot._ensure_acceleration)."""
-    mp, dp = rp[0], rp[1]
+    mp, dp = rp.model, rp.data
     mjapi.mj_fwdActuation(mp, dp)
     mjapi.mj_fwdAcceleration(mp, dp)
     mjapi.mj_fwdConstraint(mp, dp)
@@ -303,12 +361,12 @@ def read_state(rp: Any, st: Any, with_tension: bool, time: float) -> None:
     """Fill ``st`` (a KState) as ``Robot.state(tension=with_tension)`` does at simulation time
     ``time`` [s] (MuJoCo's ``data.time``, which the caller tracks); the kinematics of the
     current state must be fresh (after ``mj_step1``)."""
-    mp, dp = rp[0], rp[1]
-    drive, task = rp[2], rp[3]
-    anchors, attach, center, body = rp[5], rp[6], rp[7], rp[8]
-    pdofs, rows = rp[9], rp[11]
-    qpos, qvel, xpos, xquat = rp[24], rp[25], rp[27], rp[28]
-    jac6, jt = rp[42], rp[47]
+    mp, dp = rp.model, rp.data
+    drive, task = rp.drive, rp.task
+    anchors, attach, center, body = rp.anchors, rp.attachments, rp.center_site, rp.platform_body
+    pdofs, rows = rp.platform_dofs, rp.task_rows
+    qpos, qvel, xpos, xquat = rp.qpos, rp.qvel, rp.site_xpos, rp.xquat
+    jac6, jt = rp.jac6, rp.jt
     m = anchors.shape[0]
     nv = qvel.shape[0]
     npd = pdofs.shape[0]
@@ -332,8 +390,8 @@ def read_state(rp: Any, st: Any, with_tension: bool, time: float) -> None:
         d1 = xpos[attach[i], 1] - xpos[anchors[i], 1]
         d2 = xpos[attach[i], 2] - xpos[anchors[i], 2]
         st.cable_length[i] = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
-    r = rp[17]
-    ref_length = rp[16]
+    r = rp.winch_radius
+    ref_length = rp.reference_length
     if drive == 2:
         for i in range(m):
             st.motor_angle[i] = (ref_length[i] - st.cable_length[i]) / r
@@ -343,7 +401,7 @@ def read_state(rp: Any, st: Any, with_tension: bool, time: float) -> None:
         for i in range(m):
             st.cable_rest_length[i] = st.cable_length[i]
     else:
-        wq, wd = rp[12], rp[13]
+        wq, wd = rp.winch_qpos, rp.winch_dof
         sign = 1.0 if drive == 0 else -1.0
         for i in range(m):
             payout = qpos[wq[i]]
@@ -380,17 +438,17 @@ def read_state(rp: Any, st: Any, with_tension: bool, time: float) -> None:
     else:
         for a in range(4):
             st.orientation[a] = xquat[body, a]
-    pq, pd = rp[14], rp[15]
+    pq, pd = rp.passive_qpos, rp.passive_dof
     for j in range(pq.shape[0]):
         st.passive_joint_angle[j] = qpos[pq[j]]
         st.passive_joint_velocity[j] = qvel[pd[j]]
     if drive == 0 or drive == 3:
         update_tensions(rp)
-        st.tension[:] = rp[45]
+        st.tension[:] = rp.tension_now
     elif with_tension:
         acceleration_stage(rp)
         update_tensions(rp)
-        st.tension[:] = rp[45]
+        st.tension[:] = rp.tension_now
     else:
         st.tension[:] = np.nan
     st.t[0] = time
@@ -398,8 +456,8 @@ def read_state(rp: Any, st: Any, with_tension: bool, time: float) -> None:
 
 @njit(cache=True)
 def _advance(rp: Any) -> None:
-    mp, dp = rp[0], rp[1]
-    integrator = rp[23]
+    mp, dp = rp.model, rp.data
+    integrator = rp.integrator
     if integrator == 0:
         mjapi.mj_RungeKutta(mp, dp, 4)
     elif integrator == 1:
@@ -422,14 +480,14 @@ def step_period(
     non-finite (Robot.step raises SimulationDiverged there). ``hook``: the step hook's kind code
     (:mod:`cablesim.compiled.dispatch`), a compile-time constant."""
 
-    mp, dp = rp[0], rp[1]
-    actuators = rp[18]
-    ctrl = rp[34]
+    mp, dp = rp.model, rp.data
+    actuators = rp.actuators
+    ctrl = rp.ctrl
     for i in range(actuators.shape[0]):
         ctrl[actuators[i]] = command[i]
     acceleration_stage(rp)
     update_tensions(rp)
-    applied[:] = rp[45]
+    applied[:] = rp.tension_now
     _advance(rp)
     for _ in range(nstep - 1):
         call_hook(hook, hook_params)
@@ -438,7 +496,7 @@ def step_period(
         _advance(rp)
     call_hook(hook, hook_params)
     mjapi.mj_step1(mp, dp)
-    qpos, qvel = rp[24], rp[25]
+    qpos, qvel = rp.qpos, rp.qvel
     for j in range(qpos.shape[0]):
         if not math.isfinite(qpos[j]):
             return False
