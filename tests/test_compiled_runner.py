@@ -229,3 +229,37 @@ def test_a_step_hook_without_kernel_keeps_the_python_loop(
     result = run_scenario(scenario, tmp_path, quiet=True)
     assert result.status == "completed"
     assert "the step hook CableInertia has no compiled kernel" in result.summary["engine"]
+
+
+@pytest.mark.parametrize(
+    "name", ["khosravi2011_setpoint", "trevisani2006_circle_slack", "kntu_lspb_qp"]
+)
+def test_block_payloads_are_the_bytes_of_one_record_at_a_time(name: str) -> None:
+    # the column-wise payloads against orjson on each record's fields, as Recorder.record
+    # writes them (sorted keys, numpy arrays): byte for byte
+    import orjson
+
+    from cablesim.compiled.program import compile_run
+    from cablesim.runner import prepare_run
+
+    scenario = _scenario(name)
+    robot, state, trajectory, controller = prepare_run(scenario)
+    controller.reset(state)
+    run, why = compile_run(
+        robot,
+        state,
+        trajectory,
+        controller,
+        n_periods=scenario.n_periods,
+        steps_per_period=scenario.steps_per_period,
+        record_every=1,
+        period=scenario.period,
+        z0=float(state.position[2]),
+        bad_warnings=[],
+    )
+    assert run is not None, why
+    _, _, rows, _ = run.run_block(0)
+    assert rows > 100
+    options = orjson.OPT_SERIALIZE_NUMPY | orjson.OPT_SORT_KEYS
+    expected = [(t, orjson.dumps({"t": t, **f}, option=options)) for t, f in run.records_of(rows)]
+    assert run.payloads(run.take(rows)) == expected
