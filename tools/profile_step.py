@@ -26,24 +26,17 @@ best of the repeats: the machine may be shared, and the minimum is least disturb
 from __future__ import annotations
 
 import argparse
-import copy
 import cProfile
 import importlib.util
 import pstats
 import sys
 import tempfile
-import time
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-import mujoco
 import numpy as np
 
-from cablesim.robot import Robot
-from cablesim.runner import (
-    _reference,
-    prepare_run,
-)
 from cablesim.scenario import Scenario, load_scenario
 
 REPO = Path(__file__).resolve().parents[1]
@@ -53,14 +46,6 @@ DEFAULT_SCENARIOS = ("trevisani2006_circle", "khosravi2011_setpoint", "kntu_osci
 STAGES = ("state", "reference", "controller", "step", "record")
 #: the goal for the full step against the bare physics step
 RATIO_GOAL = 2.0
-
-
-def _prepared(scenario: Scenario) -> tuple[Robot, Any, Any]:
-    """The scenario's robot in its initial state, its trajectory and its controller, built by the
-    runner's own :func:`cablesim.runner.prepare_run`."""
-    robot, state, trajectory, controller = prepare_run(scenario)
-    controller.reset(state)
-    return robot, trajectory, controller
 
 
 def stage_loop(scenario: Scenario, periods: int, folder: Path) -> dict[str, float]:
@@ -90,17 +75,11 @@ def _bench() -> Any:
 
 
 def bare_step(scenario: Scenario, steps: int) -> float:
-    """µs per ``mj_step(m, d)`` from Python, the command held at the controller's first output."""
-    robot, trajectory, controller = _prepared(scenario)
-    state = robot.state()
-    ref, _ = _reference(trajectory, 0.0, robot.task, float(state.position[2]))
-    robot.set_command(np.asarray(controller.compute(0.0, state, ref).command, dtype=float))
-    model, data = robot.model, copy.copy(robot.data)
-    step = mujoco.mj_step
-    t0 = time.perf_counter()
-    for _ in range(steps):
-        step(model, data)
-    return 1e6 * (time.perf_counter() - t0) / steps
+    """µs per ``mj_step(m, d)`` from Python, the command held at the controller's first output:
+    the benchmark's floor (``tools/bench.py``), one repeat of ``steps`` steps."""
+    bench = _bench()
+    sizes = replace(bench.QUICK, floor_steps=steps, repeats=1)
+    return float(bench.floor(scenario, sizes)["mj_step_python_us"])
 
 
 def run_per_period(scenario: Scenario, folder: Path, quick: bool) -> float:
