@@ -1,6 +1,8 @@
 """The ``cablesim`` command line.
 
     cablesim run FILE.toml [--out DIR] [--quiet] [--duration S] [--compare] [--video [PATH]]
+                           [--live [--host H] [--port P] [--rate R] [--state-rate HZ]]
+    cablesim serve FILE.mcap [--host H] [--port P] [--rate R] [--loop] [--state-rate HZ]
     cablesim info FILE.mcap
     cablesim recover FILE.mcap [-o OUT]
     cablesim robots
@@ -81,6 +83,17 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from cablesim.recording.errors import RecordingError
     from cablesim.runner import EngineUnavailable, OutputNotWritable, run_scenario
 
+    live = None
+    if args.live:
+        from cablesim.live import LivePublisher, LiveServer, LiveServerError
+
+        try:  # before the run: a busy port is bad input, not a failed run
+            server = LiveServer(args.host, args.port)
+        except LiveServerError as err:
+            _error(f"{args.file}: --live: {err}")
+            return EXIT_BAD_INPUT
+        live = LivePublisher(server, rate=args.rate, state_rate_hz=args.state_rate)
+        _error(f"live: open {server.address} in Foxglove (Open connection → Foxglove WebSocket)")
     try:
         result = run_scenario(
             scenario,
@@ -89,6 +102,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
             compare=args.compare,
             video=args.video,
             engine=args.engine,
+            live=live,
         )
     except ScenarioError as err:
         _error(str(err))
@@ -102,6 +116,10 @@ def _cmd_run(args: argparse.Namespace) -> int:
     except CablesimError as err:
         _error(f"{args.file}: {type(err).__name__}: {err}")
         return 1
+    finally:
+        if live is not None:
+            live.close()
+            live.server.stop()
     if result.exit_code != 0 and args.quiet and result.message:
         _error(f"{args.file}: {result.status}: {result.message}")
     return result.exit_code
@@ -130,6 +148,79 @@ def _cmd_recover(args: argparse.Namespace) -> int:
         return EXIT_BAD_INPUT
     print(f"{out}: {n} messages recovered")
     return 0
+
+
+def _cmd_serve(args: argparse.Namespace) -> int:
+    from cablesim.live import LiveServerError, serve_log
+    from cablesim.recording import RecordingError
+
+    def announce(replay: object, server: object) -> None:
+        address = getattr(server, "address", "")
+        _error(f"serving {args.file} on {address}: open it in Foxglove (Foxglove WebSocket)")
+
+    try:
+        return serve_log(
+            args.file,
+            host=args.host,
+            port=args.port,
+            rate=args.rate,
+            loop=args.loop,
+            state_rate_hz=args.state_rate,
+            announce=announce,
+        )
+    except (RecordingError, OSError, LiveServerError) as err:
+        _error(f"{args.file}: {err}")
+        return EXIT_BAD_INPUT
+
+
+def _rate(text: str) -> float:
+    """An argparse type: a finite number >= 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not (value >= 0.0 and value != float("inf")):
+        raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text}")
+    return value
+
+
+def _port(text: str) -> int:
+    """An argparse type: a TCP port, 0..65535 (0: any free port)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a port number: {text!r}") from None
+    if not 0 <= value <= 65535:
+        raise argparse.ArgumentTypeError(f"a port is 0..65535, got {value}")
+    return value
+
+
+def _live_arguments(p: argparse.ArgumentParser, what: str) -> None:
+    """--host, --port, --rate, --state-rate of ``run --live`` and ``serve``."""
+    p.add_argument(
+        "--host",
+        default="127.0.0.1",
+        help="interface the Foxglove WebSocket server binds (default 127.0.0.1; 0.0.0.0: all)",
+    )
+    p.add_argument(
+        "--port", type=_port, default=8765, help="its TCP port (default 8765, Foxglove's)"
+    )
+    p.add_argument(
+        "--rate",
+        type=_rate,
+        default=1.0,
+        metavar="R",
+        help=f"{what} at R simulated seconds per wall second (default 1: real time; "
+        "0: as fast as it goes; 0.25: slow motion)",
+    )
+    p.add_argument(
+        "--state-rate",
+        type=_rate,
+        default=60.0,
+        metavar="HZ",
+        help="state messages per wall second on the live channels (default 60; 0: every "
+        "record; the log keeps every record)",
+    )
 
 
 def _cmd_robots(args: argparse.Namespace) -> int:
@@ -194,7 +285,24 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
         help="control loop: compiled (numba kernels calling MuJoCo's C library), python, or auto "
         "(compiled where every part of the run has a kernel; the default)",
     )
+    run.add_argument(
+        "--live",
+        action="store_true",
+        help="publish the run to a Foxglove WebSocket server while it goes on (see --host, "
+        "--port, --rate)",
+    )
+    _live_arguments(run, "with --live, pace the run")
     run.set_defaults(func=_cmd_run)
+
+    serve = sub.add_parser(
+        "serve",
+        help="replay a log to a Foxglove WebSocket server",
+        description="Replay an MCAP log to a Foxglove WebSocket server at real time (or --rate).",
+    )
+    serve.add_argument("file", metavar="FILE.mcap")
+    serve.add_argument("--loop", action="store_true", help="start again after the last message")
+    _live_arguments(serve, "replay")
+    serve.set_defaults(func=_cmd_serve)
 
     info = sub.add_parser("info", help="summarise an MCAP log")
     info.add_argument("file", metavar="FILE.mcap")

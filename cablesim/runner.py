@@ -353,6 +353,7 @@ def run_scenario(
     progress: Callable[[int, int], None] | None = None,
     video: str | os.PathLike[str] | bool | None = None,
     engine: str = "auto",
+    live: Any = None,
 ) -> RunResult:
     """Run ``scenario`` and log it to ``out_dir/<scenario stem>.mcap``.
 
@@ -369,6 +370,8 @@ def run_scenario(
             the run has a kernel and no analytic comparison or live video runs beside it, else
             the Python loop; ``"python"`` always the Python loop; ``"compiled"`` the compiled
             loop or :class:`EngineUnavailable` with the reason.
+        live: a :class:`cablesim.live.LivePublisher`: publishes the records as they are logged
+            and paces the loop to its rate (its ``attach`` and ``paced``); ``None`` costs nothing.
 
     Returns:
         the outcome; divergence and signals are outcomes, not exceptions.
@@ -528,6 +531,11 @@ def run_scenario(
 
     need_tension = deviation is not None or recorder_video is not None
     stop = _Stop()
+    if live is not None:  # the same records on a Foxglove server, the loop paced to its rate
+        recorder = live.attach(
+            recorder, channels=channels, extra_channels=extra_channels, n_cables=robot.n_cables
+        )
+        progress = live.paced(progress, period, stop)
     status, message = "completed", ""
     wall0 = time.perf_counter()
     bar = None if quiet else _ProgressBar(n, scenario.name)
@@ -654,6 +662,8 @@ def run_scenario(
     }
     if video_file is not None:
         summary["video"] = str(video_file)
+    if live is not None:
+        summary["live"] = live.address
     exit_code = EXIT_DONE
     if status == "interrupted" and stop.signum is not None:
         exit_code = 128 + stop.signum
@@ -985,6 +995,7 @@ def _print_summary(result: RunResult) -> None:
             row(f"analytic deviation: {key}", value, ".3e")
     row("log", s["path"])
     row("video", s.get("video"))
+    row("live (Foxglove WebSocket)", s.get("live"))
     console = Console()
     console.print(table)
     if result.message:
