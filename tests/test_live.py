@@ -7,6 +7,7 @@ from __future__ import annotations
 import asyncio
 import json
 import os
+import re
 import signal
 import socket
 import struct
@@ -437,6 +438,7 @@ def test_decimator_lets_one_record_per_interval_through() -> None:
 
 def test_pacer_holds_simulated_time_to_the_clock() -> None:
     now = [0.0]
+
     def clock() -> float:
         return now[0]
 
@@ -448,3 +450,80 @@ def test_pacer_holds_simulated_time_to_the_clock() -> None:
     assert Pacer(0.0, clock=clock).delay(1e9) == 0.0
     with pytest.raises(ValueError, match="rate"):
         Pacer(-1.0)
+
+
+# ----------------------------------------------------------------------------------- the layout
+LAYOUT = REPO / "docs" / "foxglove" / "cablesim.json"
+#: task coordinates have at most 3 entries: (x, y, φ) planar, (x, y, z) spatial
+TASK_DIMENSION = 3
+_PATH = re.compile(r"^(?P<topic>/[\w/]+)\.(?P<field>\w+)(?:\[(?P<index>\d+)\])?$")
+
+
+def _panels(node: Any) -> list[str]:
+    """Panel ids of a layout tree (a mosaic of ``first``/``second`` nodes or a panel id)."""
+    if isinstance(node, str):
+        return [node]
+    return _panels(node["first"]) + _panels(node["second"])
+
+
+def test_layout_plots_fields_of_the_state_schema() -> None:
+    from cablesim.assets import available_robots
+    from cablesim.recording.schema import record_schema
+    from cablesim.robot import Robot
+
+    layout = json.loads(LAYOUT.read_text())
+    config = layout["configById"]
+    # every panel placed, every placed panel configured (tabs hold layouts of their own)
+    placed = _panels(layout["layout"])
+    for panel in list(placed):
+        if panel.startswith("Tab!"):
+            for tab in config[panel]["tabs"]:
+                placed += _panels(tab["layout"])
+    assert sorted(placed) == sorted(config)
+    kinds = {panel.split("!")[0] for panel in config}
+    assert {"3D", "Plot", "StateTransitions"} <= kinds
+    assert config["3D!scene"]["topics"] == {SCENE_TOPIC: {"visible": True}}
+
+    properties = record_schema()["properties"]
+    most_cables = max(Robot.load(name).n_cables for name in available_robots())
+    scripts = {node["sourceCode"] for node in layout["userNodes"].values()}
+    script_outputs = {
+        m.group(1): source
+        for source in scripts
+        for m in [re.search(r'export const output = "([^"]+)"', source)]
+        if m
+    }
+    plotted: list[str] = [p["value"] for panel in config.values() for p in panel.get("paths", ())]
+    assert len(plotted) > 20
+    seen_fields = set()
+    for value in plotted:
+        m = _PATH.match(value)
+        assert m, f"not a message path: {value}"
+        topic, name, index = m["topic"], m["field"], m["index"]
+        if topic in script_outputs:  # a user script's output: a field its output type declares
+            assert re.search(rf"\b{name}: number", script_outputs[topic]), value
+            continue
+        assert topic in (STATE_TOPIC, ANALYTIC_TOPIC), value
+        assert name in properties, f"{value}: no field {name!r} in the state schema"
+        seen_fields.add(name)
+        spec = properties[name]
+        if index is None:
+            assert spec["type"] in ("number", "string"), value
+            continue
+        assert spec["type"] == "array", value
+        length = spec.get("maxItems")
+        if name.startswith("task_"):
+            length = TASK_DIMENSION
+        elif length is None:  # per cable
+            length = most_cables
+        assert int(index) < length, value
+    # what the layout promises: tension vs command per cable, motor torques, solver status
+    assert {"tension", "tension_command", "motor_torque", "solver_status"} <= seen_fields
+    for i in range(most_cables):
+        assert f"{STATE_TOPIC}.tension[{i}]" in plotted
+        assert f"{STATE_TOPIC}.tension_command[{i}]" in plotted
+    # the tracking-error script reads state fields the schema has, from the state topic
+    for source in scripts:
+        assert 'inputs = ["/cablesim/state"]' in source
+        for name in re.findall(r"record\.(\w+)", source):
+            assert name in properties, name

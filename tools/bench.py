@@ -1,7 +1,7 @@
 """Simulation speed against the physical floor: bare ``mj_step`` vs the ``cablesim run`` step.
 
     python tools/bench.py [--quick] [--json PATH] [--markdown PATH] [--scenario NAME ...]
-                          [--profile] [--no-extras]
+                          [--profile] [--no-extras] [--live]
 
 For each seed scenario in ``scenarios/``:
 
@@ -21,7 +21,9 @@ video, sweep and workspace figures of ``tools/bench_render.py``, ``tools/bench_s
 ``tools/bench_workspace.py`` where those tools exist (each is run with ``--json``; "n/a" if
 absent). ``--profile`` times each stage of the control loop (robot.state, the reference,
 controller.compute and the tension solve inside it, robot.step, the record, the analytic plant)
-on one scenario per robot.
+on one scenario per robot. ``--live`` measures only what ``cablesim run --live`` costs with no
+viewer connected and ``--rate 0``: the wall time of a seed scenario's run with the live publisher
+over the same run without it, per control loop (goal < 1.1).
 
 Every time is the best of several repeats: the machine is shared, and the minimum is the
 figure least disturbed by other load.
@@ -141,6 +143,61 @@ def floor(scenario: Scenario, sizes: Sizes) -> dict[str, float]:
             step(model, data)
         py_loop = min(py_loop, time.perf_counter() - t0)
     return {"mj_step_nstep_us": 1e6 * c_loop / n, "mj_step_python_us": 1e6 * py_loop / n}
+
+
+# ------------------------------------------------------------------------------------- live
+#: (scenario, control loop, duration [s]) of the live-overhead measurement
+LIVE_RUNS = (
+    ("trevisani2006_circle_slack", "compiled", 2.5),
+    ("trevisani2006_circle", "python", 1.0),
+)
+#: what --live may cost with no viewer at --rate 0
+LIVE_GOAL = 1.1
+
+
+def live_overhead(sizes: Sizes, folder: Path) -> list[dict[str, Any]]:
+    """Wall time of ``run_scenario`` with a :class:`cablesim.live.LivePublisher` (rate 0, no
+    client) over the same run without, best of the repeats, the two interleaved."""
+    from cablesim.live import LivePublisher, LiveServer
+
+    rows = []
+    with LiveServer(port=0) as server:
+        for name, engine, duration in LIVE_RUNS:
+            scenario = load_scenario(SCENARIOS / f"{name}.toml").with_duration(duration)
+            best = {"plain": np.inf, "live": np.inf}
+            run_scenario(scenario, folder, quiet=True, engine=engine)  # warm: kernels, caches
+            for _ in range(max(5, 2 * sizes.repeats)):  # a shared machine: the best of many
+                for kind in best:
+                    live = LivePublisher(server, rate=0.0) if kind == "live" else None
+                    result = run_scenario(scenario, folder, quiet=True, engine=engine, live=live)
+                    wall = float(result.summary["wall_time_s"])
+                    if live is not None:
+                        t1 = time.perf_counter()
+                        live.close()
+                        wall += time.perf_counter() - t1
+                    best[kind] = min(best[kind], wall)
+            rows.append(
+                {
+                    "scenario": name,
+                    "engine": str(result.summary["engine"]),
+                    "periods": scenario.n_periods,
+                    "plain_s": best["plain"],
+                    "live_s": best["live"],
+                    "ratio": best["live"] / best["plain"],
+                }
+            )
+    return rows
+
+
+def _print_live(rows: list[dict[str, Any]]) -> None:
+    print("cablesim run --live, no viewer, --rate 0 (wall time of the run, best of the repeats)")
+    for r in rows:
+        print(
+            f"  {r['scenario']:28s} {r['engine']:10.10s} {r['periods']:6d} periods  "
+            f"plain {r['plain_s']:.3f} s  live {r['live_s']:.3f} s  ratio {r['ratio']:.3f}"
+        )
+    over = [r["scenario"] for r in rows if r["ratio"] >= LIVE_GOAL]
+    print(f"goal < {LIVE_GOAL:g}×: {len(over)} run(s) at or above it")
 
 
 # -------------------------------------------------------------------------------------- run
@@ -617,8 +674,18 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--no-extras", action="store_true", help="skip the tension, recording and other tools"
     )
+    parser.add_argument(
+        "--live", action="store_true", help="only the cost of --live with no viewer (~1 min)"
+    )
     args = parser.parse_args(argv)
     sizes = QUICK if args.quick else FULL
+    if args.live:
+        with tempfile.TemporaryDirectory() as tmp:
+            rows = live_overhead(sizes, Path(tmp))
+        _print_live(rows)
+        if args.json is not None:
+            args.json.write_text(json.dumps({"live": rows}, indent=2) + "\n")
+        return 0
     report: dict[str, Any] = {
         "machine": {
             "processor": platform.processor() or platform.machine(),

@@ -65,20 +65,23 @@ class Tee:
     def __init__(self, recorder: Any, publish: Callable[[str, int, bytes], None]) -> None:
         self._recorder = recorder
         self._publish = publish
+        # bound once: the compiled loop's writer thread calls record_json ~10⁵ times a second
+        self._record_json = recorder.record_json
+        self._record_raw = recorder.record_raw
 
     def record(self, topic: str, t: float, fields: Mapping[str, Any]) -> None:
         if "t" in fields:
             self._recorder.record(topic, t, fields)  # the recorder's own error
         payload = orjson.dumps({"t": t, **fields}, option=_DUMPS_OPTIONS)
-        self._recorder.record_json(topic, t, payload)
+        self._record_json(topic, t, payload)
         self._publish(topic, round(t * 1e9), payload)
 
     def record_json(self, topic: str, t: float, payload: bytes) -> None:
-        self._recorder.record_json(topic, t, payload)
+        self._record_json(topic, t, payload)
         self._publish(topic, round(t * 1e9), payload)
 
     def record_raw(self, topic: str, log_time_ns: int, payload: bytes) -> None:
-        self._recorder.record_raw(topic, log_time_ns, payload)
+        self._record_raw(topic, log_time_ns, payload)
         self._publish(topic, int(log_time_ns), payload)
 
     def close(self) -> None:
