@@ -424,6 +424,103 @@ def test_serve_without_loop_ends_and_bad_logs_are_bad_input(recorded: Path, tmp_
     assert "bad.mcap" in stderr and "Traceback" not in stderr
 
 
+OP_PLAYBACK_CONTROL = 0x03  # client → server (binary): the SDK's playback-control request
+
+
+def playback_request(play: bool, speed: float, seek_ns: int | None, request_id: str) -> bytes:
+    """The SDK's playback-control request: opcode, command (0 play, 1 pause), speed (f32),
+    had_seek, seek time [ns], request id (u32 length + UTF-8)."""
+    rid = request_id.encode()
+    return (
+        struct.pack(
+            "<BBfBQI",
+            OP_PLAYBACK_CONTROL,
+            0 if play else 1,
+            speed,
+            seek_ns is not None,
+            seek_ns or 0,
+            len(rid),
+        )
+        + rid
+    )
+
+
+async def _control_session(port: int, deadline: float) -> dict[str, Any]:
+    """Play a little, seek forward, pause, then play again from the start; the state stamps
+    received in each phase."""
+    ws = None
+    while ws is None:
+        try:
+            ws = await websockets.connect(f"ws://127.0.0.1:{port}", subprotocols=[SUBPROTOCOL])
+        except OSError:
+            if time.monotonic() > deadline:
+                raise
+            await asyncio.sleep(0.1)
+    state_id = None
+    phases: dict[str, list[int]] = {"start": [], "seek": [], "pause": [], "replay": []}
+    phase = "start"
+
+    async def pump(seconds: float) -> None:
+        nonlocal state_id
+        end = min(deadline, time.monotonic() + seconds)
+        while time.monotonic() < end:
+            try:
+                frame = await asyncio.wait_for(ws.recv(), end - time.monotonic())
+            except asyncio.TimeoutError:
+                return
+            if isinstance(frame, str):
+                op = json.loads(frame)
+                if op["op"] == "advertise":
+                    await asyncio.sleep(SUBSCRIBE_DELAY)
+                    subs = [{"id": c["id"], "channelId": c["id"]} for c in op["channels"]]
+                    await ws.send(json.dumps({"op": "subscribe", "subscriptions": subs}))
+                    for c in op["channels"]:
+                        if c["topic"] == STATE_TOPIC:
+                            state_id = c["id"]
+            elif frame[0] == OP_MESSAGE_DATA:
+                sub, stamp = struct.unpack_from("<IQ", frame, 1)
+                if sub == state_id:
+                    phases[phase].append(stamp)
+
+    try:
+        while not phases["start"] or phases["start"][-1] < 100_000_000:  # 0.1 s played
+            await pump(0.05)
+            assert time.monotonic() < deadline
+        phase = "seek"
+        await ws.send(playback_request(True, 0.5, 400_000_000, "seek"))
+        await pump(0.3)
+        await ws.send(playback_request(False, 0.5, None, "pause"))
+        await pump(0.2)  # what was on its way
+        phase = "pause"
+        await pump(0.5)
+        phase = "replay"
+        await ws.send(playback_request(True, 0.5, 0, "replay"))
+        await pump(0.3)
+    finally:
+        await ws.close()
+    return phases
+
+
+def test_serve_answers_seek_pause_and_play(recorded: Path) -> None:
+    port = free_port()
+    process = start("serve", str(recorded), "--port", str(port), "--loop", "--rate", "0.5")
+    try:
+        phases = asyncio.run(_control_session(port, time.monotonic() + START_WAIT))
+        process.send_signal(signal.SIGINT)
+        _, stderr = finish(process)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.wait()
+    assert process.returncode == 130, stderr
+    # the seek jumps from ~0.1 s to 0.4 s: a gap no run at 0.5x (0.5/60 s per record) makes
+    seek = [t for t in phases["seek"] if t >= 400_000_000]
+    assert seek, phases["seek"]
+    assert seek[0] - 400_000_000 < 50_000_000
+    assert phases["pause"] == []  # paused: nothing on the wire
+    assert phases["replay"] and phases["replay"][0] < 100_000_000  # from the start again
+
+
 # ------------------------------------------------------------------------------------ the parts
 def test_decimator_lets_one_record_per_interval_through() -> None:
     # 1 kHz records, 60 Hz: slots at round(k / 60 s); the first record at or after each slot
