@@ -326,6 +326,19 @@ def test_live_on_a_busy_port_is_bad_input(tmp_path: Path) -> None:
     assert not (tmp_path / "kntu_freefall.mcap").exists()  # refused before the run
 
 
+@pytest.mark.parametrize(
+    ("flag", "value"), [("--rate", "-1"), ("--rate", "nan"), ("--port", "70000")]
+)
+def test_bad_live_options_are_bad_input(tmp_path: Path, flag: str, value: str) -> None:
+    process = start(
+        "run", str(SCENARIOS / "kntu_freefall.toml"), "--out", str(tmp_path), "--live", flag, value
+    )
+    _, stderr = finish(process)
+    assert process.returncode == 2
+    assert flag in stderr and "Traceback" not in stderr
+    assert not (tmp_path / "kntu_freefall.mcap").exists()
+
+
 def test_ctrl_c_stops_a_live_run_and_finalises_the_log(tmp_path: Path) -> None:
     port = free_port()
     out = tmp_path / "kntu_oscillation100.mcap"
