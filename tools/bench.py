@@ -193,7 +193,7 @@ def _print_live(rows: list[dict[str, Any]]) -> None:
     print("cablesim run --live, no viewer, --rate 0 (wall time of the run, best of the repeats)")
     for r in rows:
         print(
-            f"  {r['scenario']:28s} {r['engine']:10.10s} {r['periods']:6d} periods  "
+            f"  {r['scenario']:28s} {r['engine'].split()[0]:8s} {r['periods']:6d} periods  "
             f"plain {r['plain_s']:.3f} s  live {r['live_s']:.3f} s  ratio {r['ratio']:.3f}"
         )
     over = [r["scenario"] for r in rows if r["ratio"] >= LIVE_GOAL]
