@@ -187,7 +187,10 @@ class LivePublisher:
             return
         tick = topic == self._time_topic
         if self._thread is None:
-            self._log(ns, channel, payload, tick)
+            try:
+                self._log(ns, channel, payload, tick)
+            except Exception:  # a viewer must never stop the run (see _send)
+                pass
         else:
             self._queue.append((ns, channel, payload, tick))
             self._wake.set()
