@@ -4,6 +4,7 @@
     cablesim info FILE.mcap
     cablesim recover FILE.mcap [-o OUT]
     cablesim robots
+    cablesim robot build FILE.toml [-o DIR]
 
 Exit codes: 0 done; 1 the run failed (diverged, controller failure, comparison beyond
 tolerance); 2 bad input (invalid scenario, unknown robot, unwritable output directory, unreadable
@@ -41,6 +42,7 @@ OPTIONAL_COMMANDS: dict[str, tuple[str, tuple[str, ...]]] = {
     "sweep": ("run a scenario over a parameter grid", ("sweep/cli.py", "sweep.py")),
     "workspace": ("compute a robot's wrench-feasible workspace", ("workspace/cli.py",)),
     "bench": ("measure simulation speed", ("bench/cli.py", "bench.py")),
+    "robot": ("build a robot from its description file (robot build)", ("robots/cli.py",)),
 }
 _PACKAGE_DIR = Path(__file__).resolve().parent
 

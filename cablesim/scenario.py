@@ -833,7 +833,7 @@ def _multiple(value: float, unit: float) -> int | None:
 
 
 def _looks_like_path(name: str) -> bool:
-    return name.lower().endswith(".xml") or "/" in name or os.sep in name
+    return name.lower().endswith((".xml", ".toml")) or "/" in name or os.sep in name
 
 
 # --------------------------------------------------------------------------------- validation
@@ -1095,6 +1095,17 @@ def _resolve_robot(
         if not candidate.is_absolute():
             candidate = base / candidate
         target = str(candidate)
+    if target.lower().endswith(".toml"):
+        # a robot description file: build it (cached by content) and use the built scene
+        from cablesim.robots.build import cache_build
+        from cablesim.robots.spec import RobotFileError
+
+        try:
+            target = str(cache_build(target))
+        except RobotFileError as err:
+            issues.issues.extend(err.issues)
+            issues.add(where, f"the robot description {name} has {len(err.issues)} problem(s)")
+            return None, None
     try:
         resolved = resolve_robot(target)
     except RobotNotFound as err:

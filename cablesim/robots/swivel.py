@@ -1,0 +1,116 @@
+"""Swivel pulleys: the closed-form cable path (as WireX, CASPR and cdpyr model it).
+
+A swivel pulley guides cable i from the winch into the workspace. Its frame P has the origin at the
+entry point A_i and the z axis along the swivel axis, the direction in which the cable runs into
+the pulley at A_i. The wheel (radius r_p) turns about that axis; at swivel angle γ (from P's x
+axis) its plane holds the z axis and the direction (cos γ, sin γ, 0), and its centre is
+M = r_p (cos γ, sin γ, 0). The cable meets the wheel tangentially at A_i, wraps it by β and leaves it
+at the exit point C along a free straight segment of length l_f to the attachment B_i.
+
+With b = B_i in P (b = R_Pᵀ (B_i − A_i)):
+
+- γ = atan2(b_y, b_x): the wheel turns into the plane of the axis and B_i;
+- in the wheel plane, u = √(b_x² + b_y²) − r_p and w = b_z are B_i's coordinates about M,
+  D² = u² + w², l_f = √(D² − r_p²);
+- sin β = (w r_p + u l_f)/D², cos β = (w l_f − u r_p)/D² (the tangency of C, the wrap angle
+  taken in [0, 2π));
+- l = r_p β + l_f, and C = M + r_p (−cos β ê + sin β ẑ) with ê = (cos γ, sin γ, 0).
+
+(Derivation: C = M + r_p(−cos β ê + sin β ẑ) is the point reached after wrapping β from A_i, where
+the cable runs along ẑ; the free segment B_i − C must be tangent there, i.e. perpendicular to the
+radius and along (sin β ê + cos β ẑ), which gives two linear equations in (sin β, cos β).)
+
+In MuJoCo (:mod:`cablesim.robots.build`) the pulley is a body on a passive hinge about the swivel
+axis carrying a wrap cylinder of radius r_p centred at M; the tendon runs from a point on the
+swivel axis upstream of A_i, over the cylinder (a side site above the wheel picks the wrap side),
+to B_i. Because the upstream point lies on the wheel's tangent line through A_i, MuJoCo's tangent
+point is A_i itself, so the tendon is the closed form's path exactly plus the constant upstream
+segment. The cable tension turns the hinge to the γ at which the length is least, which is the
+closed form's γ (there ∂l/∂γ = 0).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["SwivelPath", "pulley_frame", "swivel_path"]
+
+
+@dataclass(frozen=True)
+class SwivelPath:
+    """The closed-form path of a cable over a swivel pulley."""
+
+    gamma: float
+    """swivel angle γ [rad] about the pulley frame's z axis, from its x axis"""
+    beta: float
+    """wrap angle β [rad], in [0, 2π)"""
+    free_length: float
+    """l_f [m]: the straight segment C → B"""
+    length: float
+    """l = r_p β + l_f [m]: the cable from A to B"""
+    exit_point: np.ndarray
+    """C in the world frame [m], shape (3,)"""
+    wheel_centre: np.ndarray
+    """M in the world frame [m], shape (3,)"""
+
+
+def pulley_frame(axis: np.ndarray, reference: np.ndarray | None = None) -> np.ndarray:
+    """Rotation R_P (columns: the pulley frame's x, y, z axes in the world), shape (3, 3).
+
+    Args:
+        axis: the swivel axis (z of the frame), shape (3,), any length.
+        reference: the frame's x axis, perpendicular to ``axis``; default the world axis least
+            aligned with ``axis``, made perpendicular to it.
+    """
+    z = np.asarray(axis, dtype=float)
+    z = z / np.linalg.norm(z)
+    if reference is None:
+        e = np.zeros(3)
+        e[int(np.argmin(np.abs(z)))] = 1.0
+    else:
+        e = np.asarray(reference, dtype=float)
+    x = e - (e @ z) * z
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    return np.column_stack([x, y, z])
+
+
+def swivel_path(
+    anchor: np.ndarray, frame: np.ndarray, radius: float, attachment: np.ndarray
+) -> SwivelPath:
+    """The closed-form path from the pulley entry ``anchor`` A [m], shape (3,), over a wheel of
+    ``radius`` r_p [m] in the pulley frame ``frame`` (R_P, shape (3, 3)), to ``attachment`` B [m],
+    shape (3,) (world).
+
+    Raises:
+        ValueError: B lies inside the wheel's circle (no tangent exists).
+    """
+    a = np.asarray(anchor, dtype=float)
+    b = frame.T @ (np.asarray(attachment, dtype=float) - a)
+    gamma = float(np.arctan2(b[1], b[0]))
+    u = float(np.hypot(b[0], b[1])) - radius
+    w = float(b[2])
+    d2 = u * u + w * w
+    if d2 <= radius * radius:
+        raise ValueError(
+            f"the attachment lies within the pulley wheel (distance {np.sqrt(d2):.4g} m from "
+            f"its centre, radius {radius} m)"
+        )
+    free = float(np.sqrt(d2 - radius * radius))
+    s = (w * radius + u * free) / d2
+    c = (w * free - u * radius) / d2
+    beta = float(np.arctan2(s, c) % (2.0 * np.pi))
+    e = np.array([np.cos(gamma), np.sin(gamma), 0.0])
+    z = np.array([0.0, 0.0, 1.0])
+    centre = radius * e
+    exit_local = centre + radius * (-np.cos(beta) * e + np.sin(beta) * z)
+    return SwivelPath(
+        gamma=gamma,
+        beta=beta,
+        free_length=free,
+        length=radius * beta + free,
+        exit_point=a + frame @ exit_local,
+        wheel_centre=a + frame @ centre,
+    )
