@@ -369,6 +369,12 @@ class Robot:
             )
         elif cable_weight:
             raise ModelError(f"{name}: cable_weight needs the cable inertia model (cable_inertia)")
+        # swivel pulleys (mocap bodies swivel_<i> of a built robot) turn with the platform
+        from cablesim.robots.swivel import SwivelHook
+
+        swivels = SwivelHook.from_model(model)
+        if swivels is not None:
+            self.hooks.insert(0, swivels)
         self.cable_inertia = bool(want_inertia)
 
         self._fresh = False

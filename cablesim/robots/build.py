@@ -14,9 +14,10 @@ to A_i):
 - elastic_winch / slack_pulley, no pulley: the spool body ``winch_i`` sits d0 beyond A_i along ê_i
   and slides towards it (the slide collinear with spool→anchor, as the conventions require);
   tendon ``spool_i → anchor_i → attachment_i``.
-- swivel pulley: body ``swivel_i`` at A_i, oriented as the pulley frame, on the passive hinge
-  ``swivel_i`` about the swivel axis, carrying the wrap cylinder ``pulley_i`` (radius r_p, centre
-  r_p along the frame's x axis) and its side site ``pulley_side_i``; the tendon starts on the
+- swivel pulley: the mocap body ``swivel_i`` at A_i, oriented as the pulley frame and turned about
+  the swivel axis to the closed-form γ by :class:`~cablesim.robots.swivel.SwivelHook` before each
+  step, carrying the wrap cylinder ``pulley_i`` (radius r_p, centre r_p along the frame's x axis)
+  and its side site ``pulley_side_i``; the tendon starts on the
   swivel axis upstream of A_i (the spool, or the fixed site ``pulley_entry_i`` h = 0.1 m upstream)
   and wraps the cylinder to B_i (see :mod:`cablesim.robots.swivel`). The tendon's length is then
   the closed form's l plus the upstream segment.
@@ -54,12 +55,6 @@ ENTRY_OFFSET = 0.1
 #: inertia is its armature
 _TINY_MASS = 1e-9
 _TINY_INERTIA = 1e-12
-#: swivel wheel mass [kg] when the description gives none (a small aluminium pulley); with it the
-#: hinge's inertia about the swivel axis is 1.5 m r_p² (a disc of radius r_p whose centre is r_p
-#: off the axis, about a diameter: m r_p²/4 + m r_p²; plus its own axial part)
-SWIVEL_MASS = 0.1
-#: swivel hinge viscous friction [N·m·s]
-SWIVEL_DAMPING = 0.01
 
 
 class BuildError(ValueError):
@@ -242,21 +237,9 @@ def build_spec(desc: RobotDescription) -> tuple[mujoco.MjSpec, BuildInfo]:
             info.swivels.append(i - 1)
             frame = pulley_frame(np.array(c.pulley.axis), _opt(c.pulley.reference))
             r_p = c.pulley.radius
+            # kinematic swivel (mocap body): SwivelHook turns it to the closed-form γ
             body = world.add_body(name=f"swivel_{i}", pos=list(a), quat=list(_quat_of_rot(frame)))
-            body.gravcomp = 1.0
-            body.add_joint(
-                name=f"swivel_{i}",
-                type=mujoco.mjtJoint.mjJNT_HINGE,
-                axis=[0, 0, 1],
-                damping=[SWIVEL_DAMPING, 0.0, 0.0],
-            )
-            mass = SWIVEL_MASS
-            # a disc of radius r_p in the x-z plane at (r_p, 0, 0): axial inertia (about y)
-            # m r²/2, about its diameters m r²/4
-            body.explicitinertial = True
-            body.mass = mass
-            body.ipos = [r_p, 0.0, 0.0]
-            body.inertia = [mass * r_p**2 / 4, mass * r_p**2 / 2, mass * r_p**2 / 4]
+            body.mocap = True
             body.add_geom(
                 d_visual,
                 name=f"pulley_{i}",
@@ -433,7 +416,7 @@ _PRECISE = {
     },
     "general": {"gear": "gear", "ctrlrange": "ctrlrange"},
     "numeric": {"data": "data"},
-    "key": {"qpos": "qpos", "ctrl": "ctrl"},
+    "key": {"qpos": "qpos", "ctrl": "ctrl", "mpos": "mpos", "mquat": "mquat"},
 }
 _INERTIAL = {"pos": "ipos", "quat": "iquat", "mass": "mass", "diaginertia": "inertia"}
 
@@ -698,8 +681,9 @@ def _readme(desc: RobotDescription, info: BuildInfo, home: object, source: str |
     ]
     if info.swivels:
         lines.append(
-            "- Swivel pulleys: body `swivel_<i>` on a passive hinge about the swivel axis "
-            f"(wheel mass {SWIVEL_MASS} kg, hinge friction {SWIVEL_DAMPING} N·m·s) with the wrap "
+            "- Swivel pulleys: the mocap body `swivel_<i>` (kinematic, its inertia neglected; "
+            "`cablesim.robots.swivel.SwivelHook` turns it to the closed-form swivel angle before "
+            "each step: a free hinge would turn away, see that module) with the wrap "
             "cylinder `pulley_<i>`; the tendon's length is the closed-form r_p β + l_f plus a "
             f"constant upstream segment (d0 for spools, {ENTRY_OFFSET} m otherwise). "
             "`Robot.cable_lengths()` reports |B_i − A_i| (the straight distance) for these "
@@ -730,7 +714,10 @@ def build_robot(
 
     spec, info = build_spec(desc)
     home = solve_home(desc, spec, info)
-    spec.add_key(name="home", qpos=list(home.qpos), ctrl=list(home.ctrl))
+    key = spec.add_key(name="home", qpos=list(home.qpos), ctrl=list(home.ctrl))
+    if len(home.mocap_quat):
+        key.mpos = list(home.mocap_pos.ravel())
+        key.mquat = list(home.mocap_quat.ravel())
     built = BuiltRobot(spec=spec, info=info, home=home)
     if out_dir is not None:
         out = Path(out_dir)

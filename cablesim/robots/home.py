@@ -13,7 +13,7 @@ makes them the cables' tensions at rest:
   ctrl = −r t;
 - ``slack_pulley``: ctrl = r t, and the pay-outs found by Newton's method so that the (soft)
   tendon-limit force equals t;
-- swivel pulleys at the closed-form angle γ, where ∂L/∂γ = 0.
+- swivel pulleys turned to the closed-form angle γ (their keyframe mocap orientation).
 
 The result is checked by MuJoCo itself: ``mj_forward`` at the keyframe and the largest entry of
 the net generalised force ``qfrc_smooth + qfrc_constraint`` over every DOF.
@@ -30,7 +30,7 @@ import numpy as np
 from cablesim.control import TensionSolver
 from cablesim.exceptions import CablesimError, InfeasibleTensions
 from cablesim.robots.spec import RobotDescription
-from cablesim.robots.swivel import pulley_frame, swivel_path
+from cablesim.robots.swivel import SwivelHook
 
 __all__ = ["HOME_RESIDUAL_TOL", "HomeInfeasible", "HomeSolution", "solve_home"]
 
@@ -77,6 +77,10 @@ class HomeSolution:
     """cable lengths at home [m], shape (m,) (swivel pulleys: the wrapped length)"""
     structure_matrix: np.ndarray
     """A = −(∂L/∂q)ᵀ over the platform joints, shape (n, m)"""
+    mocap_pos: np.ndarray
+    """keyframe mocap positions (the swivels), shape (nmocap, 3)"""
+    mocap_quat: np.ndarray
+    """keyframe mocap orientations (the swivels at their closed-form γ), shape (nmocap, 4)"""
 
 
 def _platform_dofs(model: mujoco.MjModel) -> np.ndarray:
@@ -99,8 +103,8 @@ def _qpos_adr(model: mujoco.MjModel, name: str) -> int:
 def set_pose(
     desc: RobotDescription, model: mujoco.MjModel, data: mujoco.MjData, position: Any, quat: Any
 ) -> None:
-    """Write the platform pose (origin [m], quaternion [w, x, y, z]) and each swivel's closed-form
-    γ into ``data.qpos`` (then ``mj_kinematics``)."""
+    """Write the platform pose (origin [m], quaternion [w, x, y, z]) into ``data.qpos`` and turn
+    each swivel to its closed-form γ (then ``mj_kinematics``)."""
     p = np.asarray(position, dtype=float)
     q = np.asarray(quat, dtype=float)
     if desc.motion == "3R3T":
@@ -114,17 +118,9 @@ def set_pose(
             data.qpos[_qpos_adr(model, "platform_z")] = p[2]
         if desc.motion == "1R2T":
             data.qpos[_qpos_adr(model, "platform_yaw")] = 2.0 * np.arctan2(q[3], q[0])
-    mujoco.mj_kinematics(model, data)
-    for i, c in enumerate(desc.cable, start=1):
-        if c.pulley is None:
-            continue
-        frame = pulley_frame(
-            np.array(c.pulley.axis),
-            None if c.pulley.reference is None else np.array(c.pulley.reference),
-        )
-        b = data.site_xpos[model.site(f"attachment_{i}").id]
-        path = swivel_path(np.array(c.anchor, dtype=float), frame, c.pulley.radius, b)
-        data.qpos[_qpos_adr(model, f"swivel_{i}")] = path.gamma
+    hook = SwivelHook.from_model(model)
+    if hook is not None:
+        hook.apply(model, data)
     mujoco.mj_kinematics(model, data)
 
 
@@ -228,6 +224,8 @@ def solve_home(desc: RobotDescription, spec: mujoco.MjSpec, info: Any) -> HomeSo
         wrench_residual=float(sol.residual),
         cable_length=np.asarray(info.home_cable_length, dtype=float),
         structure_matrix=W,
+        mocap_pos=data.mocap_pos.copy(),
+        mocap_quat=data.mocap_quat.copy(),
     )
 
 

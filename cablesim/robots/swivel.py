@@ -20,13 +20,19 @@ With b = B_i in P (b = R_Pᵀ (B_i − A_i)):
 the cable runs along ẑ; the free segment B_i − C must be tangent there, i.e. perpendicular to the
 radius and along (sin β ê + cos β ẑ), which gives two linear equations in (sin β, cos β).)
 
-In MuJoCo (:mod:`cablesim.robots.build`) the pulley is a body on a passive hinge about the swivel
-axis carrying a wrap cylinder of radius r_p centred at M; the tendon runs from a point on the
-swivel axis upstream of A_i, over the cylinder (a side site above the wheel picks the wrap side),
-to B_i. Because the upstream point lies on the wheel's tangent line through A_i, MuJoCo's tangent
-point is A_i itself, so the tendon is the closed form's path exactly plus the constant upstream
-segment. The cable tension turns the hinge to the γ at which the length is least, which is the
-closed form's γ (there ∂l/∂γ = 0).
+In MuJoCo (:mod:`cablesim.robots.build`) the pulley is a body at A_i oriented as the pulley
+frame, carrying a wrap cylinder of radius r_p centred at M; the tendon runs from a point on the
+swivel axis upstream of A_i, over the cylinder (a side site beyond the wheel, on the downstream
+side, picks the wrap side), to B_i. Because the upstream point lies on the wheel's tangent line
+through A_i, MuJoCo's tangent point is A_i itself, so the tendon is the closed form's path exactly
+plus the constant upstream segment.
+
+Why the swivel is kinematic (a mocap body turned by :class:`SwivelHook`) and not a free hinge:
+MuJoCo wraps a tendon on a cylinder along a geodesic, which may slide along the wheel's axis, so
+turning the wheel out of the plane of B_i *shortens* the path — γ is a maximum of the wrapped
+length over the swivel angle, and a passive hinge under tension turns away from it. A real
+pulley's groove holds the cable in the wheel plane; the kinematic swivel imposes exactly that, and
+neglects the swivel's own inertia, as the closed-form kinematics do.
 """
 
 from __future__ import annotations
@@ -35,7 +41,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["SwivelPath", "pulley_frame", "swivel_path"]
+__all__ = ["SwivelHook", "SwivelPath", "pulley_frame", "swivel_path"]
 
 
 @dataclass(frozen=True)
@@ -114,3 +120,73 @@ def swivel_path(
         exit_point=a + frame @ exit_local,
         wheel_centre=a + frame @ centre,
     )
+
+
+class SwivelHook:
+    """Turns every swivel pulley of a built robot to its closed-form angle γ before each step.
+
+    The swivels are mocap bodies ``swivel_<i>`` (kinematic: their inertia is neglected, as in the
+    closed-form kinematics): the hook computes B_i from the current ``qpos``
+    (``mj_kinematics``), γ_i = atan2(b_y, b_x) in the pulley frame, and writes the body's
+    orientation R_P R_z(γ_i). Within one physics step γ is then held; because ∂l/∂γ = 0 at γ the
+    lengths and the tendon Jacobian are exact there and the hold costs O(Δγ²) per step.
+
+    Use :meth:`from_model`, which finds the swivels by name (None when the model has none).
+    """
+
+    def __init__(
+        self,
+        mocap_ids: np.ndarray,
+        attachment_sites: np.ndarray,
+        anchors: np.ndarray,
+        frames: np.ndarray,
+    ) -> None:
+        self.mocap_ids = mocap_ids
+        self.attachment_sites = attachment_sites
+        self.anchors = anchors
+        self.frames = frames
+        self._quat = np.zeros(4)
+        self._rot = np.zeros(9)
+
+    @classmethod
+    def from_model(cls, model: object) -> SwivelHook | None:
+        """The hook for ``model`` (a ``mujoco.MjModel``), or None without swivel pulleys."""
+        import mujoco
+
+        mocap, sites, anchors, frames = [], [], [], []
+        i = 1
+        while True:
+            tid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TENDON, f"cable_{i}")
+            if tid < 0:
+                break
+            body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, f"swivel_{i}")
+            if body >= 0 and model.body_mocapid[body] >= 0:
+                mocap.append(int(model.body_mocapid[body]))
+                sites.append(
+                    mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"attachment_{i}")
+                )
+                anchors.append(np.array(model.body_pos[body]))
+                rot = np.zeros(9)
+                mujoco.mju_quat2Mat(rot, model.body_quat[body])
+                frames.append(rot.reshape(3, 3))
+            i += 1
+        if not mocap:
+            return None
+        return cls(np.array(mocap), np.array(sites), np.array(anchors), np.array(frames))
+
+    def angles(self, data: object) -> np.ndarray:
+        """γ_i [rad] of the current kinematics (``data.site_xpos``), shape (k,)."""
+        b = data.site_xpos[self.attachment_sites] - self.anchors  # type: ignore[attr-defined]
+        local = np.einsum("kji,kj->ki", self.frames, b)
+        return np.arctan2(local[:, 1], local[:, 0])
+
+    def apply(self, model: object, data: object) -> None:
+        """Set each swivel's orientation from the current ``qpos``."""
+        import mujoco
+
+        mujoco.mj_kinematics(model, data)
+        for k, gamma in enumerate(self.angles(data)):
+            c, s = np.cos(gamma), np.sin(gamma)
+            rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+            mujoco.mju_mat2Quat(self._quat, (self.frames[k] @ rz).reshape(9))
+            data.mocap_quat[self.mocap_ids[k]] = self._quat  # type: ignore[attr-defined]
