@@ -410,6 +410,19 @@ def check_description(desc: RobotDescription, add: Any) -> None:
                     "pulley; use model = 'slack' (the drum on a spool slide) or drive.type = "
                     "'force'",
                 )
+    if desc.cables.density > 0:
+        why = None
+        if desc.motion != "3R3T":
+            why = f"a {desc.motion} platform (the model needs a free-floating 3R3T platform)"
+        elif model in ("elastic", "slack"):
+            why = f"{model} cables (the model needs straight anchor → attachment cables)"
+        elif any(c.pulley is not None for c in desc.cable):
+            why = "swivel pulleys (the model needs straight anchor → attachment cables)"
+        if why is not None:
+            add(
+                ("cables", "density"),
+                f"the rod model of cable inertia (cablesim.cable_inertia) does not apply to {why}",
+            )
     if desc.motion == "3T":
         add(
             ("motion",),
