@@ -4,13 +4,13 @@ element, and their structure matrix is the finite-difference −Jᵀ of their ca
 from __future__ import annotations
 
 import copy
-import tomllib
 from pathlib import Path
 from typing import Any
 
 import mujoco
 import numpy as np
 import pytest
+import tomllib
 
 from cablesim.control import BOUND_TOL
 from cablesim.robot import Robot
@@ -122,7 +122,7 @@ def test_steps_one_second_under_noisy_commands(built: Any) -> None:
     robot.reset("home")
     rng = np.random.default_rng(20261220)
     home = result.home.ctrl[robot._actuator_ids]
-    steps = int(round(1.0 / robot.timestep))
+    steps = round(1.0 / robot.timestep)
     for _ in range(steps):
         robot.step(home * (1.0 + COMMAND_NOISE * rng.standard_normal(home.shape)))
     assert robot.warning_counts() == {}
@@ -201,7 +201,9 @@ def test_structure_matrix_is_minus_jacobian_transpose(built: Any) -> None:
         np.testing.assert_allclose(W, -fd.T, rtol=0, atol=FD_TOL)
 
 
-def test_a_scenario_runs_a_description_file(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_a_scenario_runs_a_description_file(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     from cablesim.runner import run_scenario
 
     monkeypatch.setenv("CABLESIM_CACHE", str(tmp_path / "cache"))
@@ -211,7 +213,7 @@ def test_a_scenario_runs_a_description_file(tmp_path: Path, monkeypatch: pytest.
     scenario.write_text(
         f"""duration = 0.2
 [robot]
-name = "{REPO / 'robots' / 'planar_point4.toml'}"
+name = "{REPO / "robots" / "planar_point4.toml"}"
 [physics]
 timestep = 0.001
 [control]

@@ -21,8 +21,16 @@ def build(tmp_path: Path, text: str) -> subprocess.CompletedProcess[str]:
     path = tmp_path / "robot.toml"
     path.write_text(text)
     return subprocess.run(
-        [sys.executable, "-m", "cablesim.cli", "robot", "build", str(path), "-o",
-         str(tmp_path / "out")],
+        [
+            sys.executable,
+            "-m",
+            "cablesim.cli",
+            "robot",
+            "build",
+            str(path),
+            "-o",
+            str(tmp_path / "out"),
+        ],
         capture_output=True,
         text=True,
         timeout=120,
@@ -74,7 +82,7 @@ def test_typo_and_negative_mass_are_reported_together(tmp_path: Path) -> None:
 
 def test_wrong_shapes(tmp_path: Path) -> None:
     text = GOOD.replace("anchor = [1.0, 0.75]", "anchor = [1.0, 0.75, 0.0]").replace(
-        'position = [0.1, 0.2]', 'position = [0.1]'
+        "position = [0.1, 0.2]", "position = [0.1]"
     )
     found = assert_bad(build(tmp_path, text))
     by_field = {f: (line, why) for line, f, why in found}
@@ -106,11 +114,13 @@ def test_anchor_inside_the_platform(tmp_path: Path) -> None:
 
 def test_fewer_cables_than_dof(tmp_path: Path) -> None:
     head, _, _ = GOOD.partition("[[cable]]")
-    text = head + "[[cable]]\nanchor = [-1.0, -0.75]\nattachment = [0.0, 0.0]\n" + (
-        "\n[home]\nposition = [0.1, 0.2]\n"
+    text = (
+        head
+        + "[[cable]]\nanchor = [-1.0, -0.75]\nattachment = [0.0, 0.0]\n"
+        + ("\n[home]\nposition = [0.1, 0.2]\n")
     )
     found = assert_bad(build(tmp_path, text))
-    (line, f, why), = found
+    ((line, f, why),) = found
     assert f == "cable" and line == line_of(text, "[[cable]]")
     assert "at least 2 cables" in why
 
@@ -119,7 +129,7 @@ def test_home_outside_the_workspace(tmp_path: Path) -> None:
     # above the frame's top edge (y = 0.75 m) no cable can pull the point up against gravity
     text = GOOD.replace("position = [0.1, 0.2]", "position = [0.1, 0.9]")
     found = assert_bad(build(tmp_path, text))
-    (line, f, why), = found
+    ((line, f, why),) = found
     assert (line, f) == (line_of(text, "position = [0.1, 0.9]"), "home.position")
     assert "not wrench-feasible" in why and "misses the weight" in why
     assert "lower bound" in why
@@ -139,8 +149,6 @@ def test_not_toml(tmp_path: Path) -> None:
         ('model = "rigid"', 'model = "elastic"', "cables.model"),
     ],
 )
-def test_drive_and_cable_model_must_fit(
-    tmp_path: Path, old: str, new: str, field: str
-) -> None:
+def test_drive_and_cable_model_must_fit(tmp_path: Path, old: str, new: str, field: str) -> None:
     found = assert_bad(build(tmp_path, GOOD.replace(old, new)))
     assert field in {f for _, f, _ in found}

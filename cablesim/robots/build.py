@@ -299,9 +299,7 @@ def build_spec(desc: RobotDescription) -> tuple[mujoco.MjSpec, BuildInfo]:
         platform.add_joint(name="platform_x", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[1, 0, 0])
         platform.add_joint(name="platform_y", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 1, 0])
         if desc.motion == "3T":
-            platform.add_joint(
-                name="platform_z", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 0, 1]
-            )
+            platform.add_joint(name="platform_z", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 0, 1])
         if desc.motion == "1R2T":
             platform.add_joint(
                 name="platform_yaw", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1]
@@ -758,9 +756,7 @@ def build_file(
         reason = err.reason
     except HomeInfeasible as err:
         where, reason = ("home", "position"), str(err)
-    raise RobotFileError(
-        [ScenarioIssue(display, locator.line(where), format_path(where), reason)]
-    )
+    raise RobotFileError([ScenarioIssue(display, locator.line(where), format_path(where), reason)])
 
 
 def cache_build(path: str | os.PathLike[str]) -> Path:

@@ -28,15 +28,13 @@ from __future__ import annotations
 import math
 import os
 import sys
-from collections.abc import Mapping, Sequence
-from pathlib import Path
+from collections.abc import Sequence
 from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from cablesim.scenario import (
     ScenarioError,
-    ScenarioIssue,
     TomlLocator,
     _Collector,
     _nonfinite_paths,
@@ -388,8 +386,10 @@ def check_description(desc: RobotDescription, add: Any) -> None:
     if model == "elastic":
         for i, k in enumerate(desc.stiffness()):
             if k is None:
-                add(("cable", i, "stiffness"), "elastic cables need a stiffness K [N/m] "
-                    "(here or in [cables])")
+                add(
+                    ("cable", i, "stiffness"),
+                    "elastic cables need a stiffness K [N/m] (here or in [cables])",
+                )
     else:
         if desc.cables.stiffness is not None:
             add(("cables", "stiffness"), f"applies to elastic cables, these are {model}")
@@ -577,8 +577,12 @@ def _dedupe_union_errors(errors: list[Any]) -> list[Any]:
     seen: set[tuple[Any, ...]] = set()
     for e in errors:
         loc = tuple(
-            part for part in e["loc"] if not (isinstance(part, str) and ("[" in part or part in (
-                "float", "int", "list", "PulleySpec")))
+            part
+            for part in e["loc"]
+            if not (
+                isinstance(part, str)
+                and ("[" in part or part in ("float", "int", "list", "PulleySpec"))
+            )
         )
         key = loc[:2] if loc and loc[0] == "platform" else loc
         if key in seen:
@@ -586,19 +590,3 @@ def _dedupe_union_errors(errors: list[Any]) -> list[Any]:
         seen.add(key)
         out.append({**e, "loc": loc})
     return out
-
-
-def issues_of(err: RobotFileError) -> list[ScenarioIssue]:
-    """The issues of a robot-file error (for callers that merge them into their own report)."""
-    return list(err.issues)
-
-
-def as_mapping(desc: RobotDescription) -> Mapping[str, Any]:
-    """The description as plain data (what a TOML file of it would hold)."""
-    return desc.model_dump(exclude_none=True)
-
-
-def description_path(value: str | os.PathLike[str]) -> Path | None:
-    """``value`` as a robot description path if it names a ``.toml`` file, else None."""
-    text = os.fspath(value)
-    return Path(text) if text.lower().endswith(".toml") else None

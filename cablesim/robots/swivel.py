@@ -4,8 +4,8 @@ A swivel pulley guides cable i from the winch into the workspace. Its frame P ha
 entry point A_i and the z axis along the swivel axis, the direction in which the cable runs into
 the pulley at A_i. The wheel (radius r_p) turns about that axis; at swivel angle γ (from P's x
 axis) its plane holds the z axis and the direction (cos γ, sin γ, 0), and its centre is
-M = r_p (cos γ, sin γ, 0). The cable meets the wheel tangentially at A_i, wraps it by β and leaves it
-at the exit point C along a free straight segment of length l_f to the attachment B_i.
+M = r_p (cos γ, sin γ, 0). The cable meets the wheel tangentially at A_i, wraps it by β and
+leaves it at the exit point C along a free straight segment of length l_f to the attachment B_i.
 
 With b = B_i in P (b = R_Pᵀ (B_i − A_i)):
 
@@ -162,9 +162,7 @@ class SwivelHook:
             body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, f"swivel_{i}")
             if body >= 0 and model.body_mocapid[body] >= 0:
                 mocap.append(int(model.body_mocapid[body]))
-                sites.append(
-                    mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"attachment_{i}")
-                )
+                sites.append(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"attachment_{i}"))
                 anchors.append(np.array(model.body_pos[body]))
                 rot = np.zeros(9)
                 mujoco.mju_quat2Mat(rot, model.body_quat[body])
