@@ -55,6 +55,6 @@ def cli_main(args: argparse.Namespace) -> int:
     print(f"{built.readme_file}")
     print(f"drive {info.drive}, task {info.task}, {len(home.tensions)} cables")
     print("home tensions [N]: " + " ".join(f"{t:.4f}" for t in home.tensions))
-    print("home commands: " + " ".join(f"{u:.6g}" for u in home.ctrl))
+    print("home commands: " + " ".join(f"{u:.10g}" for u in home.ctrl))
     print(f"home net generalised force (mj_forward): {home.residual:.3g}")
     return 0
