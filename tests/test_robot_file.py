@@ -67,6 +67,13 @@ def _variants() -> dict[str, dict[str, Any]]:
     force["cables"] = {"model": "rigid", "t_min": 10.0, "t_max": 500.0}
     force["drive"] = {"type": "force"}
     out["spatial_force8"] = force
+    # 3R3T elastic winches over swivel pulleys, per-cable stiffness
+    elastic = copy.deepcopy(_example("spatial_winch8"))
+    elastic.update(name="spatial_elastic8")
+    elastic["cables"] = {"model": "elastic", "stiffness": 5000.0, "t_min": 10.0, "t_max": 500.0}
+    elastic["cable"][0]["stiffness"] = 8000.0
+    elastic["home"]["position"] = [0.2, 0.1, 1.0]
+    out["spatial_elastic8"] = elastic
     return out
 
 
