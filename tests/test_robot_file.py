@@ -20,10 +20,11 @@ from cablesim.scenario import load_scenario
 REPO = Path(__file__).resolve().parent.parent
 EXAMPLES = sorted((REPO / "robots").glob("*.toml"))
 
-# Central differences of the cable lengths with step h: truncation h²/6·|L'''| with |L'''| ≲ 1/L²
+# Central differences of the tendon lengths with step h: truncation h²/6·|L'''| with |L'''| ≲ 1/L²
 # ≲ 1 m⁻² here (cables ≥ 1 m, attachments ≤ 0.3 m from the platform origin), i.e. ~2e-13; rounding
-# eps·L/h ≈ 2.2e-16·5 m/1e-6 ≈ 1e-9; the planar poses are set by Newton iterations converged to
-# 1e-14 m (cablesim.robot._IK_TOLERANCE), which adds 1e-14/h = 1e-8. 1e-7 bounds the sum.
+# eps·L/h with the tendon length L ≤ 15 m (a spool segment d0 included): 2.2e-16·15/1e-6 ≈ 3e-9;
+# the planar poses are set by Newton iterations converged to 1e-14 m
+# (cablesim.robot._IK_TOLERANCE), which adds 1e-14/h = 1e-8. 1e-7 bounds the sum.
 FD_STEP = 1e-6
 FD_TOL = 1e-7
 #: relative noise of the commands in the 1 s run
