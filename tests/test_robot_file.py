@@ -239,3 +239,24 @@ command = {[float(u) for u in home.ctrl]}
     assert result.exit_code == 0
     # a second load reuses the cached build
     assert load_scenario(scenario).robot_path == loaded.robot_path
+
+
+def test_a_scenario_reports_the_description_problems(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from cablesim.scenario import ScenarioError
+
+    monkeypatch.setenv("CABLESIM_CACHE", str(tmp_path / "cache"))
+    text = (REPO / "robots" / "planar_point4.toml").read_text()
+    (tmp_path / "bad_robot.toml").write_text(text.replace("mass = 2.0", "mass = 0.0"))
+    scenario = tmp_path / "hold.toml"
+    scenario.write_text(
+        'duration = 0.2\n[robot]\nname = "bad_robot.toml"\n[controller]\ntype = "open_loop"\n'
+        "command = [1.0, 1.0, 1.0, 1.0]\n"
+    )
+    with pytest.raises(ScenarioError) as err:
+        load_scenario(scenario)
+    lines = str(err.value).splitlines()
+    mass_line = next(k for k, t in enumerate(text.splitlines(), 1) if "mass = 2.0" in t)
+    assert f"bad_robot.toml:{mass_line}: platform.mass: " in "\n".join(lines)
+    assert any(line.startswith(f"{scenario}:3: robot.name: ") for line in lines)

@@ -35,8 +35,10 @@ from cablesim.robots.swivel import SwivelHook
 __all__ = ["HOME_RESIDUAL_TOL", "HomeInfeasible", "HomeSolution", "solve_home"]
 
 #: largest net generalised force [N, N·m] the home keyframe may leave. The QP meets its equality
-#: to ~1e-12 N (DAQP factorises it) and the keyframe reproduces it to rounding; 1e-6 N is the
-#: accuracy the task asks of a robot that starts at rest.
+#: to ~1e-12 N (DAQP factorises it) and the keyframe reproduces it to rounding for force, rigid and
+#: elastic drives; slack pulleys carry their tension as a constraint force, which MuJoCo's solver
+#: finds to its tolerance (opt.tolerance = 1e-8, relative: ~1e-8 N at hundreds of N). 1e-6 N is
+#: the accuracy asked of a robot that starts at rest.
 HOME_RESIDUAL_TOL = 1e-6
 #: Newton's method on the slack-pulley pay-outs stops at this tension error [N]
 _SLACK_TOL = 1e-10
