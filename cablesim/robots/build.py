@@ -183,7 +183,12 @@ def build_spec(desc: RobotDescription) -> tuple[mujoco.MjSpec, BuildInfo]:
         spec.add_numeric(name="cablesim_winch_damping", data=[info.damping])
         info.reference_length = home_lengths.copy()
         if spool:
-            d0 = desc.drive.spool_offset or 2.0 * scale + float(home_lengths.max())
+            # the pay-out s = L − L0 stays below the longest cable any pose can need (the largest
+            # anchor-to-anchor distance plus the platform's size), so the spool → anchor
+            # segment d0 − s stays positive
+            diagonal = float(np.max(np.linalg.norm(anchors[:, None] - anchors[None], axis=2)))
+            reach = float(np.linalg.norm(attach, axis=1).max())
+            d0 = desc.drive.spool_offset or diagonal + 2.0 * reach + 0.1 * scale
             info.spool_offset = d0
             spec.add_numeric(name="cablesim_spool_offset", data=[d0])
         spec.add_numeric(name="cablesim_reference_length", data=list(home_lengths))

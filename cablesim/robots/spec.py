@@ -65,6 +65,7 @@ __all__ = [
     "check_description",
     "load_description",
     "parse_description",
+    "parse_description_located",
 ]
 
 #: motion pattern → the ``cablesim_task`` of the built robot
@@ -164,7 +165,7 @@ class DriveSpec(_Section):
     """motor torque limit [N·m] (``ctrlrange = ±torque_max``); none = unbounded"""
     spool_offset: PositiveFloat | None = None
     """d0 [m]: spool→anchor distance at zero pay-out (elastic / slack cables); default: the
-    largest anchor distance plus the frame's size, more than any pay-out"""
+    largest anchor-to-anchor distance plus the platform's size (more than any pay-out)"""
 
 
 class PlatformSpec(_Section):
