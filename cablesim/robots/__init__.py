@@ -10,15 +10,41 @@ An importer of another tool's robot format builds a :class:`RobotDescription` an
 :func:`build_robot`.
 """
 
-from cablesim.robots.build import BuildInfo, BuiltRobot, build_robot, build_spec, cache_build
-from cablesim.robots.home import HOME_RESIDUAL_TOL, HomeInfeasible, HomeSolution, solve_home
-from cablesim.robots.spec import (
-    RobotDescription,
-    RobotFileError,
-    load_description,
-    parse_description,
-)
-from cablesim.robots.swivel import SwivelPath, pulley_frame, swivel_path
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+# Names resolve on first use, so that importing one submodule (``Robot`` imports the light
+# ``cablesim.robots.swivel``) does not import the builder, pydantic and the tension solvers.
+_HOMES = {
+    "BuildInfo": "build",
+    "BuiltRobot": "build",
+    "build_file": "build",
+    "build_robot": "build",
+    "build_spec": "build",
+    "cache_build": "build",
+    "HOME_RESIDUAL_TOL": "home",
+    "HomeInfeasible": "home",
+    "HomeSolution": "home",
+    "solve_home": "home",
+    "RobotDescription": "spec",
+    "RobotFileError": "spec",
+    "load_description": "spec",
+    "parse_description": "spec",
+    "SwivelHook": "swivel",
+    "SwivelPath": "swivel",
+    "pulley_frame": "swivel",
+    "swivel_path": "swivel",
+}
+
+
+def __getattr__(name: str) -> Any:
+    module = _HOMES.get(name)
+    if module is None:
+        raise AttributeError(f"module 'cablesim.robots' has no attribute {name!r}")
+    return getattr(importlib.import_module(f"cablesim.robots.{module}"), name)
+
 
 __all__ = [
     "HOME_RESIDUAL_TOL",
@@ -28,7 +54,9 @@ __all__ = [
     "HomeSolution",
     "RobotDescription",
     "RobotFileError",
+    "SwivelHook",
     "SwivelPath",
+    "build_file",
     "build_robot",
     "build_spec",
     "cache_build",
