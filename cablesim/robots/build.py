@@ -760,7 +760,7 @@ def build_file(
         where: tuple[str | int, ...] = err.path
         reason = err.reason
     except HomeInfeasible as err:
-        where, reason = ("home", "position"), str(err)
+        where, reason = err.path, str(err)
     raise RobotFileError([ScenarioIssue(display, locator.line(where), format_path(where), reason)])
 
 

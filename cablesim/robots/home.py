@@ -56,9 +56,16 @@ class HomeInfeasible(CablesimError):
             bind), as :class:`~cablesim.exceptions.InfeasibleTensions` gives it.
     """
 
-    def __init__(self, message: str, evidence: dict[str, Any] | None = None) -> None:
+    def __init__(
+        self,
+        message: str,
+        evidence: dict[str, Any] | None = None,
+        path: tuple[str | int, ...] = ("home", "position"),
+    ) -> None:
         super().__init__(message)
         self.evidence = evidence or {}
+        self.path = path
+        """the description field to fix"""
 
 
 @dataclass
@@ -166,7 +173,8 @@ def solve_home(desc: RobotDescription, spec: mujoco.MjSpec, info: Any) -> HomeSo
             raise HomeInfeasible(
                 f"drive.torque_max {desc.drive.torque_max} N·m holds at most "
                 f"{desc.drive.torque_max / r:.6g} N per cable (effective radius {r:.6g} m), below "
-                f"t_min {t_lo.max():.6g} N; raise torque_max or lower t_min"
+                f"t_min {t_lo.max():.6g} N; raise torque_max or lower t_min",
+                path=("drive", "torque_max"),
             )
     solver = TensionSolver(m, W.shape[0], t_lo, t_hi, method="qp", fallback="raise")
     where = f"home pose {list(desc.home.position)}"
