@@ -677,11 +677,14 @@ def _readme(desc: RobotDescription, info: BuildInfo, home: object, source: str |
         "",
         "- Display geometry only (`visual` class: no contacts, no mass); masses come from "
         "`<inertial>`.",
-        "- The winch pay-out reference L0 (`cablesim_reference_length`) is each cable's length at "
-        "the home pose.",
         "- `cablesim_tension_min` / `cablesim_tension_max` record the description's tension "
         "limits.",
     ]
+    if info.reference_length is not None:
+        lines.append(
+            "- The winch reference L0 (`cablesim_reference_length`, the length at which the "
+            "winch angle is zero) is each cable's length at the home pose."
+        )
     if info.swivels:
         lines.append(
             "- Swivel pulleys: the mocap body `swivel_<i>` (kinematic, its inertia neglected; "
