@@ -1106,6 +1106,9 @@ def _resolve_robot(
             issues.issues.extend(err.issues)
             issues.add(where, f"the robot description {name} has {len(err.issues)} problem(s)")
             return None, None
+        except OSError as err:
+            issues.add(where, f"cannot write the built robot (set CABLESIM_CACHE): {err}")
+            return None, None
     try:
         resolved = resolve_robot(target)
     except RobotNotFound as err:

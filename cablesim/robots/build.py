@@ -691,7 +691,8 @@ def _readme(desc: RobotDescription, info: BuildInfo, home: object, source: str |
             "`cablesim.robots.swivel.SwivelHook` turns it to the closed-form swivel angle before "
             "each step: a free hinge would turn away, see that module) with the wrap "
             "cylinder `pulley_<i>`; the tendon's length is the closed-form r_p β + l_f plus a "
-            f"constant upstream segment (d0 for spools, {ENTRY_OFFSET} m otherwise). "
+            f"upstream segment along the swivel axis (d0 − pay-out for spools, {ENTRY_OFFSET} m "
+            "otherwise). "
             "`Robot.cable_lengths()` reports |B_i − A_i| (the straight distance) for these "
             "cables; the tendon and its Jacobian carry the wrapped path."
         )
