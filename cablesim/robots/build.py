@@ -690,7 +690,7 @@ def _readme(desc: RobotDescription, info: BuildInfo, home: object, source: str |
             "- Swivel pulleys: the mocap body `swivel_<i>` (kinematic, its inertia neglected; "
             "`cablesim.robots.swivel.SwivelHook` turns it to the closed-form swivel angle before "
             "each step: a free hinge would turn away, see that module) with the wrap "
-            "cylinder `pulley_<i>`; the tendon's length is the closed-form r_p β + l_f plus a "
+            "cylinder `pulley_<i>`; the tendon's length is the closed-form r_p β + l_f plus an "
             f"upstream segment along the swivel axis (d0 − pay-out for spools, {ENTRY_OFFSET} m "
             "otherwise). "
             "`Robot.cable_lengths()` reports |B_i − A_i| (the straight distance) for these "
