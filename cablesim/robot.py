@@ -373,8 +373,10 @@ class Robot:
         from cablesim.robots.swivel import SwivelHook
 
         swivels = SwivelHook.from_model(model)
+        self._swivel_lengths = None
         if swivels is not None:
             self.hooks.insert(0, swivels)
+            self._swivel_lengths = swivels.length_reader(model, self._tendon_ids)
         self.cable_inertia = bool(want_inertia)
 
         self._fresh = False
@@ -563,7 +565,10 @@ class Robot:
     def cable_lengths(self) -> np.ndarray:
         """Geometric (stretched) cable lengths L1 = |B_i − A_i| [m], shape (m,)."""
         d = self.data.site_xpos[self._attach_ids] - self.data.site_xpos[self._anchor_ids]
-        return np.sqrt(np.einsum("ij,ij->i", d, d))
+        lengths = np.sqrt(np.einsum("ij,ij->i", d, d))
+        if self._swivel_lengths is not None:  # cables wrapped over swivel pulleys
+            self._swivel_lengths(self.data, lengths)
+        return lengths
 
     def cable_length(self, name: str) -> float:
         """Geometric length L1 of one cable [m]."""
@@ -805,6 +810,8 @@ class Robot:
         cable_velocity = jacobian @ task_velocity
         d = data.site_xpos[self._attach_ids] - data.site_xpos[self._anchor_ids]
         lengths = np.sqrt(np.einsum("ij,ij->i", d, d))
+        if self._swivel_lengths is not None:  # cables wrapped over swivel pulleys
+            self._swivel_lengths(self.data, lengths)
         drive = self.drive
         if drive == "rigid_pulley":
             assert self.reference_length is not None and self.winch_radius is not None

@@ -115,6 +115,8 @@ def test_mujoco_construction_matches_the_closed_form(
         # small rotations keep the attachments away from the frame
         quat = np.array([1.0, *(0.15 * quat[1:])])
         rob.set_task_state(x, orientation=quat / np.linalg.norm(quat))
+        reported = rob.cable_lengths()
+        recorded = rob.state().cable_length
         for i, c in enumerate(desc.cable, start=1):
             assert c.pulley is not None
             frame = pulley_frame(np.array(c.pulley.axis))
@@ -122,6 +124,9 @@ def test_mujoco_construction_matches_the_closed_form(
             path = swivel_path(np.array(c.anchor), frame, c.pulley.radius, b)
             length = data.ten_length[model.tendon(f"cable_{i}").id] - ENTRY_OFFSET
             assert abs(length - path.length) < LENGTH_TOL
+            # what Robot reports and records is the wrapped length too
+            assert abs(reported[i - 1] - path.length) < LENGTH_TOL
+            assert abs(recorded[i - 1] - path.length) < LENGTH_TOL
             points = _wrap_points(rob, i)
             # entry site, tangent point A, exit point C, attachment B
             assert len(points) == 4

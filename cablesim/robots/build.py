@@ -692,9 +692,7 @@ def _readme(desc: RobotDescription, info: BuildInfo, home: object, source: str |
             "each step: a free hinge would turn away, see that module) with the wrap "
             "cylinder `pulley_<i>`; the tendon's length is the closed-form r_p β + l_f plus an "
             f"upstream segment along the swivel axis (d0 − pay-out for spools, {ENTRY_OFFSET} m "
-            "otherwise). "
-            "`Robot.cable_lengths()` reports |B_i − A_i| (the straight distance) for these "
-            "cables; the tendon and its Jacobian carry the wrapped path."
+            "otherwise); `Robot.cable_lengths()` subtracts that segment."
         )
     if info.drive == "elastic_winch" and any(d > 0 for d in desc.damping()):
         lines.append(

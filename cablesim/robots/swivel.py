@@ -41,7 +41,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["SwivelHook", "SwivelPath", "pulley_frame", "swivel_path"]
+__all__ = ["SwivelHook", "SwivelLengths", "SwivelPath", "pulley_frame", "swivel_path"]
 
 
 @dataclass(frozen=True)
@@ -122,6 +122,30 @@ def swivel_path(
     )
 
 
+@dataclass(frozen=True)
+class SwivelLengths:
+    """Writes the wrapped length l = r_p β + l_f of each swivel cable into a length vector.
+
+    The tendon of such a cable starts on the swivel axis upstream of A_i (a spool or a fixed entry
+    site) and runs straight along the axis to A_i, so l = tendon length − |first site − A_i|.
+    """
+
+    rows: np.ndarray
+    """0-based cable indices with a swivel pulley"""
+    tendons: np.ndarray
+    """their tendon ids"""
+    first_sites: np.ndarray
+    """the first site of each tendon's path"""
+    anchors: np.ndarray
+    """the ``anchor_<i>`` sites"""
+
+    def __call__(self, data: object, lengths: np.ndarray) -> None:
+        """Overwrite ``lengths`` [m], shape (m,), at :attr:`rows` from ``data``'s tendons."""
+        xpos = data.site_xpos  # type: ignore[attr-defined]
+        upstream = np.linalg.norm(xpos[self.first_sites] - xpos[self.anchors], axis=1)
+        lengths[self.rows] = data.ten_length[self.tendons] - upstream  # type: ignore[attr-defined]
+
+
 class SwivelHook:
     """Turns every swivel pulley of a built robot to its closed-form angle γ before each step.
 
@@ -171,6 +195,27 @@ class SwivelHook:
         if not mocap:
             return None
         return cls(np.array(mocap), np.array(sites), np.array(anchors), np.array(frames))
+
+    def length_reader(self, model: object, tendon_ids: np.ndarray) -> SwivelLengths:
+        """The reader of the wrapped lengths of the cables (tendon ids ``tendon_ids``, 0-based
+        cable order) that run over a swivel pulley."""
+        import mujoco
+
+        rows, first, anchor = [], [], []
+        for k, tid in enumerate(np.asarray(tendon_ids, dtype=int)):
+            body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, f"swivel_{k + 1}")
+            if body < 0:
+                continue
+            adr = int(model.tendon_adr[tid])  # type: ignore[attr-defined]
+            rows.append(k)
+            first.append(int(model.wrap_objid[adr]))  # type: ignore[attr-defined]
+            anchor.append(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"anchor_{k + 1}"))
+        return SwivelLengths(
+            np.array(rows),
+            np.asarray(tendon_ids, dtype=int)[rows],
+            np.array(first),
+            np.array(anchor),
+        )
 
     def angles(self, data: object) -> np.ndarray:
         """γ_i [rad] of the current kinematics (``data.site_xpos``), shape (k,)."""
