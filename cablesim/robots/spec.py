@@ -17,7 +17,7 @@ Motion patterns and the coordinates they use:
 | ``1R2T`` | planar (x, y, φ) | ``platform_x``, ``platform_y``, ``platform_yaw`` | [x, y] |
 | ``2T`` | planar_translational (x, y) | ``platform_x``, ``platform_y`` | [x, y] |
 | ``3R3T`` | spatial (x, y, z + rotation) | ``platform_free`` | [x, y, z] |
-| ``3T`` | spatial point (x, y, z) | ``platform_x``, ``platform_y``, ``platform_z`` | [x, y, z] |
+| ``3T`` | spatial point (x, y, z): not built yet (no task kind) | — | [x, y, z] |
 
 Planar robots move in the world x-y plane (z = 0); gravity is then usually in the plane (−y for a
 vertical robot) or zero (a horizontal one).
