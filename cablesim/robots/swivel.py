@@ -1,0 +1,235 @@
+"""Swivel pulleys: the closed-form cable path (as WireX, CASPR and cdpyr model it).
+
+A swivel pulley guides cable i from the winch into the workspace. Its frame P has the origin at the
+entry point A_i and the z axis along the swivel axis, the direction in which the cable runs into
+the pulley at A_i. The wheel (radius r_p) turns about that axis; at swivel angle γ (from P's x
+axis) its plane holds the z axis and the direction (cos γ, sin γ, 0), and its centre is
+M = r_p (cos γ, sin γ, 0). The cable meets the wheel tangentially at A_i, wraps it by β and
+leaves it at the exit point C along a free straight segment of length l_f to the attachment B_i.
+
+With b = B_i in P (b = R_Pᵀ (B_i − A_i)):
+
+- γ = atan2(b_y, b_x): the wheel turns into the plane of the axis and B_i;
+- in the wheel plane, u = √(b_x² + b_y²) − r_p and w = b_z are B_i's coordinates about M,
+  D² = u² + w², l_f = √(D² − r_p²);
+- sin β = (w r_p + u l_f)/D², cos β = (w l_f − u r_p)/D² (the tangency of C, the wrap angle
+  taken in [0, 2π));
+- l = r_p β + l_f, and C = M + r_p (−cos β ê + sin β ẑ) with ê = (cos γ, sin γ, 0).
+
+(Derivation: C = M + r_p(−cos β ê + sin β ẑ) is the point reached after wrapping β from A_i, where
+the cable runs along ẑ; the free segment B_i − C must be tangent there, i.e. perpendicular to the
+radius and along (sin β ê + cos β ẑ), which gives two linear equations in (sin β, cos β).)
+
+In MuJoCo (:mod:`cablesim.robots.build`) the pulley is a body at A_i oriented as the pulley
+frame, carrying a wrap cylinder of radius r_p centred at M; the tendon runs from a point on the
+swivel axis upstream of A_i, over the cylinder (a side site beyond the wheel, on the downstream
+side, picks the wrap side), to B_i. Because the upstream point lies on the wheel's tangent line
+through A_i, MuJoCo's tangent point is A_i itself, so the tendon is the closed form's path exactly
+plus the constant upstream segment.
+
+Why the swivel is kinematic (a mocap body turned by :class:`SwivelHook`) and not a free hinge:
+MuJoCo wraps a tendon on a cylinder along a geodesic, which may slide along the wheel's axis, so
+turning the wheel out of the plane of B_i *shortens* the path — γ is a maximum of the wrapped
+length over the swivel angle, and a passive hinge under tension turns away from it. A real
+pulley's groove holds the cable in the wheel plane; the kinematic swivel imposes exactly that, and
+neglects the swivel's own inertia, as the closed-form kinematics do.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["SwivelHook", "SwivelLengths", "SwivelPath", "pulley_frame", "swivel_path"]
+
+
+@dataclass(frozen=True)
+class SwivelPath:
+    """The closed-form path of a cable over a swivel pulley."""
+
+    gamma: float
+    """swivel angle γ [rad] about the pulley frame's z axis, from its x axis"""
+    beta: float
+    """wrap angle β [rad], in [0, 2π)"""
+    free_length: float
+    """l_f [m]: the straight segment C → B"""
+    length: float
+    """l = r_p β + l_f [m]: the cable from A to B"""
+    exit_point: np.ndarray
+    """C in the world frame [m], shape (3,)"""
+    wheel_centre: np.ndarray
+    """M in the world frame [m], shape (3,)"""
+
+
+def pulley_frame(axis: np.ndarray, reference: np.ndarray | None = None) -> np.ndarray:
+    """Rotation R_P (columns: the pulley frame's x, y, z axes in the world), shape (3, 3).
+
+    Args:
+        axis: the swivel axis (z of the frame), shape (3,), any length.
+        reference: the frame's x axis, perpendicular to ``axis``; default the world axis least
+            aligned with ``axis``, made perpendicular to it.
+    """
+    z = np.asarray(axis, dtype=float)
+    z = z / np.linalg.norm(z)
+    if reference is None:
+        e = np.zeros(3)
+        e[int(np.argmin(np.abs(z)))] = 1.0
+    else:
+        e = np.asarray(reference, dtype=float)
+    x = e - (e @ z) * z
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    return np.column_stack([x, y, z])
+
+
+def swivel_path(
+    anchor: np.ndarray, frame: np.ndarray, radius: float, attachment: np.ndarray
+) -> SwivelPath:
+    """The closed-form path from the pulley entry ``anchor`` A [m], shape (3,), over a wheel of
+    ``radius`` r_p [m] in the pulley frame ``frame`` (R_P, shape (3, 3)), to ``attachment`` B [m],
+    shape (3,) (world).
+
+    Raises:
+        ValueError: B lies inside the wheel's circle (no tangent exists).
+    """
+    a = np.asarray(anchor, dtype=float)
+    b = frame.T @ (np.asarray(attachment, dtype=float) - a)
+    gamma = float(np.arctan2(b[1], b[0]))
+    u = float(np.hypot(b[0], b[1])) - radius
+    w = float(b[2])
+    d2 = u * u + w * w
+    if d2 <= radius * radius:
+        raise ValueError(
+            f"the attachment lies within the pulley wheel (distance {np.sqrt(d2):.4g} m from "
+            f"its centre, radius {radius} m)"
+        )
+    free = float(np.sqrt(d2 - radius * radius))
+    s = (w * radius + u * free) / d2
+    c = (w * free - u * radius) / d2
+    beta = float(np.arctan2(s, c) % (2.0 * np.pi))
+    e = np.array([np.cos(gamma), np.sin(gamma), 0.0])
+    z = np.array([0.0, 0.0, 1.0])
+    centre = radius * e
+    exit_local = centre + radius * (-np.cos(beta) * e + np.sin(beta) * z)
+    return SwivelPath(
+        gamma=gamma,
+        beta=beta,
+        free_length=free,
+        length=radius * beta + free,
+        exit_point=a + frame @ exit_local,
+        wheel_centre=a + frame @ centre,
+    )
+
+
+@dataclass(frozen=True)
+class SwivelLengths:
+    """Writes the wrapped length l = r_p β + l_f of each swivel cable into a length vector.
+
+    The tendon of such a cable starts on the swivel axis upstream of A_i (a spool or a fixed entry
+    site) and runs straight along the axis to A_i, so l = tendon length − |first site − A_i|.
+    """
+
+    rows: np.ndarray
+    """0-based cable indices with a swivel pulley"""
+    tendons: np.ndarray
+    """their tendon ids"""
+    first_sites: np.ndarray
+    """the first site of each tendon's path"""
+    anchors: np.ndarray
+    """the ``anchor_<i>`` sites"""
+
+    def __call__(self, data: object, lengths: np.ndarray) -> None:
+        """Overwrite ``lengths`` [m], shape (m,), at :attr:`rows` from ``data``'s tendons."""
+        xpos = data.site_xpos  # type: ignore[attr-defined]
+        upstream = np.linalg.norm(xpos[self.first_sites] - xpos[self.anchors], axis=1)
+        lengths[self.rows] = data.ten_length[self.tendons] - upstream  # type: ignore[attr-defined]
+
+
+class SwivelHook:
+    """Turns every swivel pulley of a built robot to its closed-form angle γ before each step.
+
+    The swivels are mocap bodies ``swivel_<i>`` (kinematic: their inertia is neglected, as in the
+    closed-form kinematics): the hook computes B_i from the current ``qpos``
+    (``mj_kinematics``), γ_i = atan2(b_y, b_x) in the pulley frame, and writes the body's
+    orientation R_P R_z(γ_i). Within one physics step γ is then held; because ∂l/∂γ = 0 at γ the
+    lengths and the tendon Jacobian are exact there and the hold costs O(Δγ²) per step.
+
+    Use :meth:`from_model`, which finds the swivels by name (None when the model has none).
+    """
+
+    def __init__(
+        self,
+        mocap_ids: np.ndarray,
+        attachment_sites: np.ndarray,
+        anchors: np.ndarray,
+        frames: np.ndarray,
+    ) -> None:
+        self.mocap_ids = mocap_ids
+        self.attachment_sites = attachment_sites
+        self.anchors = anchors
+        self.frames = frames
+        self._quat = np.zeros(4)
+        self._rot = np.zeros(9)
+
+    @classmethod
+    def from_model(cls, model: object) -> SwivelHook | None:
+        """The hook for ``model`` (a ``mujoco.MjModel``), or None without swivel pulleys."""
+        import mujoco
+
+        mocap, sites, anchors, frames = [], [], [], []
+        i = 1
+        while True:
+            tid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TENDON, f"cable_{i}")
+            if tid < 0:
+                break
+            body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, f"swivel_{i}")
+            if body >= 0 and model.body_mocapid[body] >= 0:
+                mocap.append(int(model.body_mocapid[body]))
+                sites.append(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"attachment_{i}"))
+                anchors.append(np.array(model.body_pos[body]))
+                rot = np.zeros(9)
+                mujoco.mju_quat2Mat(rot, model.body_quat[body])
+                frames.append(rot.reshape(3, 3))
+            i += 1
+        if not mocap:
+            return None
+        return cls(np.array(mocap), np.array(sites), np.array(anchors), np.array(frames))
+
+    def length_reader(self, model: object, tendon_ids: np.ndarray) -> SwivelLengths:
+        """The reader of the wrapped lengths of the cables (tendon ids ``tendon_ids``, 0-based
+        cable order) that run over a swivel pulley."""
+        import mujoco
+
+        rows, first, anchor = [], [], []
+        for k, tid in enumerate(np.asarray(tendon_ids, dtype=int)):
+            body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, f"swivel_{k + 1}")
+            if body < 0:
+                continue
+            adr = int(model.tendon_adr[tid])  # type: ignore[attr-defined]
+            rows.append(k)
+            first.append(int(model.wrap_objid[adr]))  # type: ignore[attr-defined]
+            anchor.append(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"anchor_{k + 1}"))
+        return SwivelLengths(
+            np.array(rows),
+            np.asarray(tendon_ids, dtype=int)[rows],
+            np.array(first),
+            np.array(anchor),
+        )
+
+    def angles(self, data: object) -> np.ndarray:
+        """γ_i [rad] of the current kinematics (``data.site_xpos``), shape (k,)."""
+        b = data.site_xpos[self.attachment_sites] - self.anchors  # type: ignore[attr-defined]
+        local = np.einsum("kji,kj->ki", self.frames, b)
+        return np.arctan2(local[:, 1], local[:, 0])
+
+    def apply(self, model: object, data: object) -> None:
+        """Set each swivel's orientation from the current ``qpos``."""
+        import mujoco
+
+        mujoco.mj_kinematics(model, data)
+        for k, gamma in enumerate(self.angles(data)):
+            c, s = np.cos(gamma), np.sin(gamma)
+            rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+            mujoco.mju_mat2Quat(self._quat, (self.frames[k] @ rz).reshape(9))
+            data.mocap_quat[self.mocap_ids[k]] = self._quat  # type: ignore[attr-defined]
