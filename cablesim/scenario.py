@@ -1287,8 +1287,22 @@ def _check_semantics(
 def _build_trajectory(spec: dict[str, Any], issues: _Collector) -> Any:
     """The trajectory of ``[trajectory]``, or None after reporting why it cannot be built."""
     from cablesim.trajectories import trajectory_from_dict
+    from cablesim.trajectories.figure_eight import FigureEightConfig
+    from cablesim.trajectories.spline import SplineConfig
 
     tp = ("trajectory",)
+    kind = spec.get("type")
+    smooth = {"spline": SplineConfig, "figure_eight": FigureEightConfig}
+    config = smooth.get(kind) if isinstance(kind, str) else None
+    if config is not None:  # validated by the type's own config model
+        try:
+            return config.model_validate(spec).build()
+        except ValidationError as err:
+            issues.add_pydantic(err, config, tp)
+        except ValueError as err:  # found by the construction: "FIELD[...] must ..."
+            field = str(err).split("[")[0].split(" ")[0]
+            issues.add((*tp, field) if field in spec else tp, str(err))
+        return None
     try:
         return trajectory_from_dict(spec)
     except ValueError as err:

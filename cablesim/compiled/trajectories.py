@@ -17,6 +17,8 @@ Covered (exact type, not subclasses):
   :class:`~cablesim.trajectories.FixedAxisRotation` (any orientation path, 2-D or 3-D).
 - :class:`~cablesim.trajectories.QuinticCircle` (any basis, turns and fixed orientation).
 - :class:`~cablesim.trajectories.MultiWaypoint` whose segments are covered straight lines.
+- :class:`~cablesim.trajectories.Spline` and :class:`~cablesim.trajectories.FigureEight`: kind
+  codes and table layout in :mod:`cablesim.compiled.trajectories_smooth`.
 
 Anything else (another class, a subclass, a user-written time law or rotation) gives ``None``:
 the caller then evaluates the trajectory in Python. The tables are copies taken when compiling:
@@ -32,6 +34,7 @@ import numba
 import numpy as np
 
 from cablesim.compiled.buffers import CompiledTrajectory
+from cablesim.compiled.trajectories_smooth import KIND_SMOOTH, compile_smooth, smooth_kernel
 from cablesim.trajectories.circle import QuinticCircle
 from cablesim.trajectories.constant import Hold, Step
 from cablesim.trajectories.line import LSPB, QuinticLine, StraightLine
@@ -152,6 +155,9 @@ def trajectory_kernel(t, params, ref):
     d = a.shape[1]
     if ref.position.shape[0] != d:
         raise ValueError("KReference dimension differs from the trajectory's")
+    if kind >= KIND_SMOOTH:
+        smooth_kernel(kind, t, joins, scalars, a, b, c, q0, axis, ref)
+        return
     i = _piece(joins, t)
     ref.t[0] = t
     s, sd, sdd = 0.0, 0.0, 0.0
@@ -337,4 +343,5 @@ def compile_trajectory(trajectory: Any) -> CompiledTrajectory | None:
         return CompiledTrajectory(
             trajectory_kernel, table.params(KIND_LINE, trajectory.times[1:-1])
         )
-    return None
+    smooth = compile_smooth(trajectory)
+    return None if smooth is None else CompiledTrajectory(trajectory_kernel, smooth)

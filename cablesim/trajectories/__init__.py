@@ -12,9 +12,11 @@ from cablesim.trajectories.base import Trajectory
 from cablesim.trajectories.circle import QuinticCircle
 from cablesim.trajectories.constant import Hold, Step
 from cablesim.trajectories.factory import TRAJECTORY_TYPES, trajectory_from_dict
+from cablesim.trajectories.figure_eight import FigureEight
 from cablesim.trajectories.line import LSPB, QuinticLine, StraightLine
 from cablesim.trajectories.point import TASK_KINDS, TrajectoryPoint
 from cablesim.trajectories.rotation import FixedAxisRotation, quat_conjugate, quat_multiply
+from cablesim.trajectories.spline import Spline
 from cablesim.trajectories.time_law import LSPBTimeLaw, QuinticTimeLaw, TimeLaw
 from cablesim.trajectories.waypoints import MultiWaypoint
 
@@ -22,6 +24,7 @@ __all__ = [
     "LSPB",
     "TASK_KINDS",
     "TRAJECTORY_TYPES",
+    "FigureEight",
     "FixedAxisRotation",
     "Hold",
     "LSPBTimeLaw",
@@ -29,6 +32,7 @@ __all__ = [
     "QuinticCircle",
     "QuinticLine",
     "QuinticTimeLaw",
+    "Spline",
     "Step",
     "StraightLine",
     "TimeLaw",

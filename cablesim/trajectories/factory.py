@@ -17,7 +17,9 @@ from typing import Any
 from cablesim.trajectories.base import Trajectory
 from cablesim.trajectories.circle import QuinticCircle
 from cablesim.trajectories.constant import Hold, Step
+from cablesim.trajectories.figure_eight import FigureEight
 from cablesim.trajectories.line import LSPB, QuinticLine
+from cablesim.trajectories.spline import Spline
 from cablesim.trajectories.waypoints import MultiWaypoint
 
 __all__ = ["TRAJECTORY_TYPES", "trajectory_from_dict"]
@@ -30,6 +32,8 @@ TRAJECTORY_TYPES: dict[str, type[Trajectory]] = {
     "quintic_circle": QuinticCircle,
     "lspb": LSPB,
     "multi_waypoint": MultiWaypoint,
+    "spline": Spline,
+    "figure_eight": FigureEight,
 }
 
 
