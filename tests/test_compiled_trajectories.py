@@ -23,6 +23,7 @@ from cablesim.runner import prepare_run
 from cablesim.scenario import load_scenario
 from cablesim.trajectories import (
     LSPB,
+    FigureEight,
     FixedAxisRotation,
     Hold,
     LSPBTimeLaw,
@@ -30,6 +31,7 @@ from cablesim.trajectories import (
     QuinticCircle,
     QuinticLine,
     QuinticTimeLaw,
+    Spline,
     Step,
     StraightLine,
     Trajectory,
@@ -156,6 +158,34 @@ CASES: dict[str, Callable[[], Trajectory]] = {
         blend_fraction=0.5,
         orientations=[[1.0, 0.0, 0.0, 0.0], Y_10DEG],
     ),
+    "spline_3d_quat": lambda: Spline(
+        [[0.0, 0.0, 0.0], [0.2, 0.0, 0.1], [0.2, 0.3, 0.1], [0.0, 0.0, 0.0]],
+        times=[-0.5, 0.5, 1.2, 2.0],
+        orientations=[Q_A, Q_B, Q_C, Q_A],
+        end_velocity=[0.1, 0.0, -0.2],
+        start_acceleration=[0.0, 1.0, 0.0],
+    ),
+    "spline_3d_small_turn": lambda: Spline(
+        [[0.0, 0.0, 0.0], [0.1, 0.1, 0.1], [0.2, 0.0, 0.0]],
+        times=[0.0, 1.0, 2.0],
+        orientations=[[1.0, 0.0, 0.0, 0.0], [1.0, 1e-3, 0.0, 0.0], Y_10DEG],
+    ),
+    "spline_2d_yaw_max_speed": lambda: Spline(
+        [[0.0, 0.0], [0.3, 0.1], [0.5, 0.4]], max_speed=1.2, t0=0.3, orientations=[0.0, 2.0, 7.0]
+    ),
+    "spline_2d_plain_two_points": lambda: Spline([[0.0, 0.0], [0.1, -0.2]], times=[0.0, 0.4]),
+    "figure_eight_2d_yaw": lambda: FigureEight(
+        [-0.2, 0.1], 0.36, 0.2, 1.0, laps=1.5, ramp_time=0.6, t0=-0.1, orientation=0.3
+    ),
+    "figure_eight_3d_tilted": lambda: FigureEight(
+        [0.0, 0.1, 0.2],
+        0.4,
+        0.3,
+        2.0,
+        ramp_time=2.0,
+        orientation=Q_B,
+        basis=([1.0, 0.0, 0.0], [0.0, math.sqrt(0.5), math.sqrt(0.5)]),
+    ),
 }
 
 
@@ -180,6 +210,10 @@ def boundaries(traj: Trajectory) -> list[float]:
         lines: list[Any] = list(traj.segments)
     elif isinstance(traj, StraightLine | QuinticCircle):
         lines = [traj]
+    elif isinstance(traj, Spline):
+        return list(traj.times)
+    elif isinstance(traj, FigureEight):
+        return [traj.t0, traj.t0 + traj.ramp_time, traj.t_end - traj.ramp_time, traj.t_end]
     else:
         return [traj.t0, traj.t_end]
     times = []
@@ -241,7 +275,16 @@ def test_kernel_matches_evaluate(name: str) -> None:
 
 def test_cases_cover_every_type_in_2d_and_3d() -> None:
     seen = {(type(build(name)).__name__, build(name).dim) for name in [*SCENARIOS, *CASES]}
-    for cls in ("Hold", "Step", "QuinticLine", "QuinticCircle", "LSPB", "MultiWaypoint"):
+    for cls in (
+        "Hold",
+        "Step",
+        "QuinticLine",
+        "QuinticCircle",
+        "LSPB",
+        "MultiWaypoint",
+        "Spline",
+        "FigureEight",
+    ):
         assert {(cls, 2), (cls, 3)} <= seen, cls
 
 
