@@ -27,7 +27,7 @@ FD_TOL = THIRD_DERIVATIVE_BOUND * FD_STEP**2 / 6 + 2.2e-16 * VALUE_BOUND / FD_ST
 # Across a change of the phase law the quantities agree to round-off of sums of order 10.
 KNOT_TOL = 1e-12
 # Margin around the law changes where the differences straddle a jump of the jerk (the phase's
-# third derivative jumps there): beyond the stencil's reach.
+# fourth derivative, the snap's phase part, jumps there): beyond the stencil's reach.
 KINK_MARGIN = 3 * FD_STEP
 # sampled peak speed: 20001 samples a lap put one within Δθ = 3e-4 rad of the centre crossing,
 # where the speed falls short by ≲ 2Δθ² ≈ 2e-7 relative

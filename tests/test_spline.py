@@ -287,6 +287,8 @@ def test_exp_map_series_meets_the_closed_form() -> None:
             {"waypoints": [[0, 0], [1, 0]], "max_speed": 1.0, "start_velocity": [2.0, 0.0]},
             "slower than max_speed",
         ),
+        ({"waypoints": [[0, 0], [1e300, 0], [0, 1]], "times": [0, 1e-300, 1]}, "overflows"),
+        ({"waypoints": [[0, 0], [1e308, 0]], "max_speed": 1e-300}, "overflows"),
     ],
 )
 def test_bad_arguments_name_the_field(kwargs: dict, match: str) -> None:

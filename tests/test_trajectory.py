@@ -586,7 +586,7 @@ def test_factory_builds_the_same_trajectory(spec: dict, direct: Trajectory) -> N
     ("spec", "field"),
     [
         ({"start": [0, 0]}, "'type'"),
-        ({"type": "spline"}, "'type'"),
+        ({"type": "bezier"}, "'type'"),
         ({"type": "quintic_line", "start": [0, 0], "end": [1, 1]}, "'duration'"),
         (
             {"type": "quintic_line", "start": [0, 0], "end": [1, 1], "duration": 1, "speed": 2},

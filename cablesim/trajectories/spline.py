@@ -363,12 +363,16 @@ class Spline(Trajectory):
         else:
             start = 0.0 if t0 is None else check_time(t0, "t0")
             self.max_speed = _positive_speed(max_speed)
-            knots = _times_for_speed(self.waypoints, self.max_speed, start, ends_v, ends_a)
+            with np.errstate(all="ignore"):
+                knots = _times_for_speed(self.waypoints, self.max_speed, start, ends_v, ends_a)
+            _check_finite(knots, "waypoints and max_speed")
         self.times = knots
         self.times.flags.writeable = False
         self.t0 = float(knots[0])
         self.duration = float(knots[-1] - knots[0])
-        self.coefficients = quintic_spline(knots, self.waypoints, ends_v, ends_a)
+        with np.errstate(all="ignore"):
+            self.coefficients = quintic_spline(knots, self.waypoints, ends_v, ends_a)
+        _check_finite(self.coefficients, "waypoints, times and end values")
         self.coefficients.flags.writeable = False
         self.start_velocity, self.end_velocity = ends_v
         self.start_acceleration, self.end_acceleration = ends_a
@@ -418,7 +422,11 @@ class Spline(Trajectory):
             self.end_orientation, self.end_yaw = q_ref, yaw_ref
             return
         zero = np.zeros(3)
-        self.rotation_coefficients = quintic_spline(self.times, logs, (zero, zero), (zero, zero))
+        with np.errstate(all="ignore"):
+            self.rotation_coefficients = quintic_spline(
+                self.times, logs, (zero, zero), (zero, zero)
+            )
+        _check_finite(self.rotation_coefficients, "orientations and times")
         self.rotation_coefficients.flags.writeable = False
         end = rotation_from_log(q_ref, logs[-1], zero, zero)[0]
         end.flags.writeable = False
@@ -473,6 +481,14 @@ def _bisect_right(joins: list[float], t: float) -> int:
     return lo
 
 
+def _check_finite(values: np.ndarray, what: str) -> None:
+    if not np.all(np.isfinite(values)):
+        raise ValueError(
+            f"the spline through these {what} overflows floating point; use positions of "
+            "metres and times of seconds on the scale of the robot"
+        )
+
+
 def _positive_speed(value: Any) -> float:
     try:
         x = float(value)
@@ -512,7 +528,9 @@ def _times_for_speed(
 
     def peak(total: float) -> float:
         knots = fractions * total
-        return _peak_speed(knots, quintic_spline(knots, points, ends_v, ends_a))
+        coef = quintic_spline(knots, points, ends_v, ends_a)
+        _check_finite(coef, "waypoints and max_speed")
+        return _peak_speed(knots, coef)
 
     lo = float(np.sum(chords)) / max_speed
     hi = lo
