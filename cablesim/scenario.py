@@ -1300,7 +1300,7 @@ def _build_trajectory(spec: dict[str, Any], issues: _Collector) -> Any:
         except ValidationError as err:
             issues.add_pydantic(err, config, tp)
         except ValueError as err:  # found by the construction: "FIELD[...] must ..."
-            field = str(err).split("[")[0].split(" ")[0]
+            field = re.match(r"\w*", str(err)).group()  # type: ignore[union-attr]
             issues.add((*tp, field) if field in spec else tp, str(err))
         return None
     try:

@@ -215,3 +215,17 @@ def test_shipped_scenario_tracks_within_1mm_and_20nm(tmp_path: Path) -> None:
     assert summary["max_position_error_m"] <= MAX_TRACKING_ERROR
     assert summary["max_motor_torque_nm"] <= MAX_TORQUE
     assert summary["infeasible_tension_steps"] == 0
+
+
+def test_error_found_by_the_construction_names_its_field(tmp_path: Path) -> None:
+    """A value only the class rejects (a 2-entry orientation) is reported at its own line."""
+    text = SCENARIO.read_text(encoding="utf-8").replace(
+        "ramp_time = 1.0 ", "orientation = [1.0, 0.0]\nramp_time = 1.0 ", 1
+    )
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text, encoding="utf-8")
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(bad)
+    (issue,) = info.value.issues
+    assert issue.path == "trajectory.orientation" and "shape (4,)" in issue.reason
+    assert issue.line == 1 + text.splitlines().index("orientation = [1.0, 0.0]")

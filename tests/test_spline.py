@@ -337,8 +337,15 @@ def test_scenario_schema_accepts_a_spline(tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     ("extra", "line", "where", "reason"),
     [
+        ("times = [0.0, 0.5]", 14, "trajectory.times", "one entry per waypoint"),
         # a rule across fields: the [trajectory] header's line
-        ("times = [0.0, 0.5]", 11, "trajectory", "one entry per waypoint"),
+        ("times = [0.0, 0.5, 1.0]\nmax_speed = 1.0", 11, "trajectory", "exactly one of"),
+        (
+            "times = [0.0, 0.5, 1.0]\nend_velocity = [1.0, 0.0]",
+            15,
+            "trajectory.end_velocity",
+            "3 components",
+        ),
         ("max_speed = 0.0", 14, "trajectory.max_speed", "greater than 0"),
         ("times = [0.0, 0.5, 1.5]\nspeed = 2.0", 15, "trajectory.speed", "unknown field"),
         ("times = [0.0, 'a', 1.5]", 14, "trajectory.times[1]", "number"),

@@ -31,7 +31,7 @@ from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator, model_validator
 
 from cablesim.trajectories.base import Trajectory, as_position
 from cablesim.trajectories.point import TrajectoryPoint
@@ -577,28 +577,39 @@ class SplineConfig(BaseModel):
     orientations: list[Number | list[Number]] | None = None
     """one per waypoint: yaw angles [rad] or quaternions [w, x, y, z]"""
 
-    @model_validator(mode="after")
-    def _consistent(self) -> SplineConfig:
-        d = len(self.waypoints[0])
+    @field_validator("waypoints")
+    @classmethod
+    def _same_dimension(cls, value: list[list[float]]) -> list[list[float]]:
+        d = len(value[0])
         if d not in (2, 3):
-            raise ValueError(f"waypoints must have 2 or 3 components each, got {d}")
-        for i, w in enumerate(self.waypoints):
+            raise ValueError(f"each waypoint must have 2 or 3 components, waypoints[0] has {d}")
+        for i, w in enumerate(value):
             if len(w) != d:
                 raise ValueError(f"waypoints[{i}] has {len(w)} components, waypoints[0] has {d}")
-        for name in ("start_velocity", "end_velocity", "start_acceleration", "end_acceleration"):
-            value = getattr(self, name)
-            if value is not None and len(value) != d:
-                raise ValueError(f"{name} must have {d} components like the waypoints")
-        k = len(self.waypoints)
+        return value
+
+    @field_validator("times", "orientations")
+    @classmethod
+    def _one_per_waypoint(cls, value: list[Any] | None, info: ValidationInfo) -> list[Any] | None:
+        k = len(info.data.get("waypoints") or ())
+        if value is not None and k and len(value) != k:
+            raise ValueError(f"must have one entry per waypoint ({k}), got {len(value)}")
+        return value
+
+    @field_validator("start_velocity", "end_velocity", "start_acceleration", "end_acceleration")
+    @classmethod
+    def _like_waypoints(cls, value: list[float] | None, info: ValidationInfo) -> list[float] | None:
+        waypoints = info.data.get("waypoints")
+        if value is not None and waypoints and len(value) != len(waypoints[0]):
+            raise ValueError(f"must have {len(waypoints[0])} components like the waypoints")
+        return value
+
+    @model_validator(mode="after")
+    def _times_or_speed(self) -> SplineConfig:
         if (self.times is None) == (self.max_speed is None):
             raise ValueError("give exactly one of times and max_speed")
-        if self.times is not None:
-            if len(self.times) != k:
-                raise ValueError(f"times must have one entry per waypoint ({k})")
-            if self.t0 is not None:
-                raise ValueError("t0 is times[0] when times are given; leave t0 out")
-        if self.orientations is not None and len(self.orientations) != k:
-            raise ValueError(f"orientations must have one entry per waypoint ({k})")
+        if self.times is not None and self.t0 is not None:
+            raise ValueError("t0 is times[0] when times are given; leave t0 out")
         return self
 
     def build(self) -> Spline:
