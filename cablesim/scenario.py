@@ -1292,6 +1292,7 @@ def _build_trajectory(spec: dict[str, Any], issues: _Collector) -> Any:
 
     tp = ("trajectory",)
     kind = spec.get("type")
+    smooth: dict[str, type[SplineConfig | FigureEightConfig]]
     smooth = {"spline": SplineConfig, "figure_eight": FigureEightConfig}
     config = smooth.get(kind) if isinstance(kind, str) else None
     if config is not None:  # validated by the type's own config model

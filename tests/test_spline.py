@@ -385,3 +385,16 @@ def test_shipped_scenario_tracks_the_spline_in_the_compiled_loop(tmp_path: Path)
     assert summary["max_tension_n"] <= SHIPPED_T_MAX + 1e-6
     _, _, trajectory, _ = prepare_run(load_scenario(SHIPPED))
     assert isinstance(trajectory, Spline) and trajectory.rotation_coefficients is not None
+
+
+def test_kernel_series_are_the_python_ones() -> None:
+    """The compiled module keeps its own copy of the series (its cache is stamped with its own
+    sources): the same numbers and threshold."""
+    from cablesim.compiled import trajectories_smooth as k
+    from cablesim.trajectories import spline as py
+
+    assert k.SERIES_BELOW == py.SERIES_BELOW
+    for mine, theirs in ((k._SA, py.SERIES_A), (k._SB, py.SERIES_B)):
+        assert mine.tolist() == list(theirs)
+    for mine, theirs in ((k._SDA, py.SERIES_DA), (k._SDB, py.SERIES_DB)):
+        assert mine.tolist() == list(theirs)

@@ -297,8 +297,8 @@ def compile_smooth(trajectory: Any) -> tuple[Any, ...] | None:
     from cablesim.trajectories.spline import Spline
 
     cls = type(trajectory)
-    d = getattr(trajectory, "dim", None)
     if cls is Spline:
+        d = trajectory.dim
         coef = trajectory.coefficients
         pieces = coef.shape[0]
         laws, scalars, a, b, c, q0, axis = _table(1 + 6 * pieces, d)
@@ -325,6 +325,7 @@ def compile_smooth(trajectory: Any) -> tuple[Any, ...] | None:
         joins = np.ascontiguousarray(times[1:-1], dtype=np.float64).copy()
         return (KIND_SPLINE, joins, laws, scalars, a, b, c, q0, axis)
     if cls is FigureEight:
+        d = trajectory.dim
         laws, scalars, a, b, c, q0, axis = _table(1, d)
         head = scalars[0]
         head[_T0] = trajectory.t0

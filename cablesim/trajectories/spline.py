@@ -240,12 +240,16 @@ def _evaluate_piece(c: np.ndarray, tau: float, h: float) -> tuple[list[float], .
     return p, v, a
 
 
-def _cross(a: Sequence[float], b: Sequence[float]) -> list[float]:
+#: a 3-vector as a list or an array
+_Vector3 = Sequence[float] | np.ndarray
+
+
+def _cross(a: _Vector3, b: _Vector3) -> list[float]:
     return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 
 
 def rotation_from_log(
-    q_ref: np.ndarray, r: Sequence[float], rd: Sequence[float], rdd: Sequence[float]
+    q_ref: np.ndarray, r: _Vector3, rd: _Vector3, rdd: _Vector3
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(q [w, x, y, z], ω [rad/s], α [rad/s²]) of q = q_ref ⊗ exp(r/2) for a rotation vector
     ``r`` [rad] and its rates, each shape (3,); ω and α in the world frame.
@@ -275,7 +279,7 @@ def rotation_from_log(
     return q, _rotate(q_ref, w_local), _rotate(q_ref, al_local)
 
 
-def _rotate(q: np.ndarray, v: Sequence[float]) -> np.ndarray:
+def _rotate(q: np.ndarray, v: _Vector3) -> np.ndarray:
     """R(q)·v for a unit quaternion q [w, x, y, z] and v shape (3,)."""
     w, x, y, z = (float(c) for c in q)
     # v + 2w (u × v) + 2 u × (u × v), u = (x, y, z)
