@@ -235,6 +235,21 @@ def test_max_speed_chooses_the_times() -> None:
     assert s.peak_speed() == pytest.approx(1.5, rel=1e-9)
 
 
+def test_max_speed_with_end_velocities_reaches_the_limit() -> None:
+    s = Spline(
+        [[0.0, 0.0, 0.0], [0.2, 0.1, 0.0], [0.4, 0.0, 0.1]],
+        max_speed=0.8,
+        start_velocity=[0.3, 0.0, 0.0],
+        end_acceleration=[0.0, 0.0, -1.0],
+    )
+    speeds = [
+        float(np.linalg.norm(s.evaluate(float(t)).velocity))
+        for t in np.linspace(s.t0, np.nextafter(s.t_end, 0.0), 8001)
+    ]
+    assert max(speeds) <= 0.8 * (1 + 1e-9)
+    assert max(speeds) >= 0.8 * (1 - PEAK_SAMPLE_RTOL)
+
+
 def test_orientation_passes_through_the_waypoints() -> None:
     s = CASES["3d_quaternions"]()
     for t, q in zip(s.times, Q, strict=True):

@@ -304,8 +304,10 @@ class Spline(Trajectory):
             exactly one of ``times`` and ``max_speed``.
         max_speed: speed limit [m/s] > 0: the times are then chosen with the pieces' durations
             in proportion to the distances between consecutive waypoints (which must differ),
-            scaled to the shortest total for which the peak speed max |ṗ| is at most
-            ``max_speed`` (exactly equal when the end velocities and accelerations are zero).
+            scaled so that the peak speed max |ṗ| is ``max_speed``. With zero end velocities
+            and accelerations the peak speed is inversely proportional to the total, so this is
+            the shortest total within the limit; otherwise it is the first total at the limit
+            above the lower bound (see :func:`_times_for_speed`).
         t0: start time [s] with ``max_speed`` (default 0); with ``times`` it is ``times[0]``.
         start_velocity, end_velocity: [m/s], shape (d,), default zero.
         start_acceleration, end_acceleration: [m/s²], shape (d,), default zero.
@@ -510,12 +512,15 @@ def _times_for_speed(
     ends_v: tuple[np.ndarray, np.ndarray],
     ends_a: tuple[np.ndarray, np.ndarray],
 ) -> np.ndarray:
-    """Knot times [s] with durations ∝ the distances between the points, scaled to the shortest
-    total T with peak speed ≤ ``max_speed``.
+    """Knot times [s] with durations ∝ the distances between the points, scaled to a total T
+    whose peak speed is ``max_speed``.
 
     T = L/max_speed (L the sum of the distances) is a lower bound: the path is at least L long,
     so its mean speed, and hence its peak, is at least max_speed there. T doubles until the
-    peak is within the limit, then bisection narrows [T_lo, T_hi] to :data:`_SPEED_SEARCH_RTOL`.
+    peak is within the limit, then bisection narrows [T_lo, T_hi] to :data:`_SPEED_SEARCH_RTOL`
+    and returns T_hi (within the limit). With zero end rates the peak is ∝ 1/T, so T_hi is the
+    shortest admissible total; nonzero end rates add terms that do not scale so, and a shorter
+    admissible total below the first doubling interval is then not excluded.
     """
     chords = np.linalg.norm(np.diff(points, axis=0), axis=1)
     if np.any(chords == 0.0):
