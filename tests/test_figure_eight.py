@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from cablesim.recording import read_mcap
 from cablesim.runner import prepare_run, run_scenario
 from cablesim.scenario import ScenarioError, load_scenario
 from cablesim.trajectories import FigureEight, trajectory_from_dict
@@ -215,6 +216,15 @@ def test_shipped_scenario_tracks_within_1mm_and_20nm(tmp_path: Path) -> None:
     assert summary["max_position_error_m"] <= MAX_TRACKING_ERROR
     assert summary["max_motor_torque_nm"] <= MAX_TORQUE
     assert summary["infeasible_tension_steps"] == 0
+    # the same from the log: the platform itself moved faster than MIN_PEAK_SPEED
+    log = read_mcap(result.path)
+    speed = np.linalg.norm(np.asarray(log["linear_velocity"]), axis=1)
+    assert speed.max() > MIN_PEAK_SPEED
+    error = np.linalg.norm(
+        np.asarray(log["position"]) - np.asarray(log["reference_position"]), axis=1
+    )
+    assert error.max() <= MAX_TRACKING_ERROR
+    assert np.abs(np.asarray(log["motor_torque"])).max() <= MAX_TORQUE
 
 
 def test_error_found_by_the_construction_names_its_field(tmp_path: Path) -> None:
