@@ -40,6 +40,65 @@ _IK_TOLERANCE = 1e-14
 _IK_MAX_ITER = 50
 
 
+#: joints docs/robot-conventions.md names for each task's platform: name → MuJoCo joint type
+_PLATFORM_JOINTS = {
+    "planar": {
+        "platform_x": mujoco.mjtJoint.mjJNT_SLIDE,
+        "platform_y": mujoco.mjtJoint.mjJNT_SLIDE,
+        "platform_yaw": mujoco.mjtJoint.mjJNT_HINGE,
+    },
+    "spatial": {"platform_free": mujoco.mjtJoint.mjJNT_FREE},
+}
+#: sign of each drive's motor gear (docs/robot-conventions.md) and what a positive command then
+#: does: elastic winches pay cable out with a positive torque (paper 000 eq. 14), every other
+#: drive pulls (reels in, or a tension)
+_GEAR_SIGN = {
+    "elastic_winch": (1.0, "positive (1/r)", "pays cable out (paper 000 eq. 14)", "reels it in"),
+    "rigid_pulley": (-1.0, "negative (-1/r)", "pulls the cable", "pushes it"),
+    "slack_pulley": (-1.0, "negative (-1/r)", "pulls the cable", "pushes it"),
+    "force": (-1.0, "negative (-1)", "pulls the cable", "pushes it"),
+}
+
+
+def _check_platform_joints(model: mujoco.MjModel, name: str, task: str) -> None:
+    """The platform joints the task needs (``planar``: x, y slides and the yaw hinge;
+    ``spatial``: a free joint), by name and type.
+
+    Raises:
+        ModelError: naming the missing or mistyped joint and the fix.
+    """
+    for joint, kind in _PLATFORM_JOINTS.get(task, {}).items():
+        jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, joint)
+        if jid < 0:
+            raise ModelError(
+                f"{name}: a {task} task needs a joint named {joint!r} on body 'platform' "
+                f"({', '.join(_PLATFORM_JOINTS[task])}; see docs/robot-conventions.md)"
+            )
+        if model.jnt_type[jid] != kind:
+            raise ModelError(
+                f"{name}: joint {joint!r} must be a {kind.name[6:].lower()} joint, got "
+                f"{mujoco.mjtJoint(model.jnt_type[jid]).name[6:].lower()}"
+            )
+
+
+def _check_gear_signs(model: mujoco.MjModel, name: str, drive: str, ids: np.ndarray) -> None:
+    """Each cable's motor gear must have its drive's sign (:data:`_GEAR_SIGN`).
+
+    Raises:
+        ModelError: naming the actuator whose gear has the wrong sign.
+    """
+    sign, want, meaning, opposite = _GEAR_SIGN[drive]
+    for i in ids:
+        gear = float(model.actuator_gear[i, 0])
+        if not gear * sign > 0:
+            actuator = model.actuator(int(i)).name
+            raise ModelError(
+                f"{name}: actuator {actuator!r} has gear {gear:g}, so a positive command "
+                f"{opposite}; a {drive} motor's gear must be {want}, so that a positive command "
+                f"{meaning} (docs/robot-conventions.md)"
+            )
+
+
 class StepHook(Protocol):
     """Something applied before every physics step (for example the cable-inertia model)."""
 
@@ -83,6 +142,13 @@ class Overrides:
         if unknown:
             raise ValueError(f"unknown override(s) {unknown}; known: {sorted(known)}")
         return cls(**values)
+
+
+def mujoco_message(err: Exception) -> str:
+    """MuJoCo's error text on one line, whole: its lines (the element and the line number of an
+    XML error come on the second) joined with "; "."""
+    lines = [line.strip() for line in str(err).strip().splitlines() if line.strip()]
+    return "; ".join(lines) or "bad MJCF"
 
 
 def _custom_text(model: mujoco.MjModel, name: str) -> str | None:
@@ -298,6 +364,8 @@ class Robot:
             self._winch_qpos = model.jnt_qposadr[jids].astype(int)
             self._winch_dof = model.jnt_dofadr[jids].astype(int)
             winch_dofs = list(self._winch_dof)
+        _check_gear_signs(model, name, drive, self._actuator_ids)
+        _check_platform_joints(model, name, task)
         if drive != "force" and (self.winch_radius is None or self.reference_length is None):
             raise ModelError(
                 f"{name}: drive {drive} needs <numeric> cablesim_winch_radius and "
@@ -375,6 +443,28 @@ class Robot:
         self._acc_fresh = False
         self.applied_tensions = np.zeros(m)
         self.reset()
+        self._check_task_rank()
+
+    def _check_task_rank(self) -> None:
+        """The platform's joints must move every task coordinate (full row rank of the task
+        Jacobian at the initial pose); otherwise the cable Jacobian is singular.
+
+        Raises:
+            ModelError: naming the task and its joints.
+        """
+        jt = self._task_jacobian()
+        rank = int(np.linalg.matrix_rank(jt)) if jt.size else 0
+        if rank < jt.shape[0]:
+            joints = [
+                self.model.joint(j).name or f"#{j}"
+                for j in range(self.model.njnt)
+                if int(self.model.jnt_dofadr[j]) in set(self._platform_dofs.tolist())
+            ]
+            raise ModelError(
+                f"{self.name}: the platform's joints {joints} move only {rank} of the "
+                f"{jt.shape[0]} coordinates of a {self.task} task at the initial pose "
+                "(see docs/robot-conventions.md for the joints each task needs)"
+            )
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -396,7 +486,7 @@ class Robot:
         try:
             spec = mujoco.MjSpec.from_file(str(path))
         except ValueError as exc:  # MuJoCo's parse errors
-            raise ModelError(f"{path}: {exc}") from None
+            raise ModelError(f"{path}: {mujoco_message(exc)}") from None
         apply_overrides(spec, overrides)
         name = path.stem if path.stem not in ("scene",) else path.parent.name
         if path.stem.startswith("scene_"):

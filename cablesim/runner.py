@@ -30,7 +30,7 @@ from pathlib import Path
 from types import FrameType
 from typing import TYPE_CHECKING, Any, Literal
 
-from cablesim.exceptions import CablesimError, SimulationDiverged
+from cablesim.exceptions import CablesimError, ModelError, SimulationDiverged
 from cablesim.scenario import (
     COMPARE_FIELDS,
     Scenario,
@@ -49,9 +49,12 @@ __all__ = [
     "ENGINES",
     "EXIT_DONE",
     "EXIT_FAILED",
+    "MCAP_MAGIC",
     "EngineUnavailable",
     "OutputNotWritable",
     "RunResult",
+    "check_writable",
+    "is_cablesim_log",
     "output_path",
     "run_scenario",
 ]
@@ -71,6 +74,9 @@ _VERSIONED_PACKAGES = ("cablesim", "mujoco", "numpy", "scipy", "qpsolvers", "daq
 #: (bad qpos/qvel/qacc) or zeroes the command (bad ctrl: non-finite or above 1e10)
 _BAD_STATE_WARNINGS = ("mjWARN_BADQPOS", "mjWARN_BADQVEL", "mjWARN_BADQACC", "mjWARN_BADCTRL")
 
+
+#: console width [columns] of the summary table when stdout is not a terminal
+_PIPE_WIDTH = 400
 
 #: loops :func:`run_scenario` can run (its ``engine`` argument)
 ENGINES = ("auto", "compiled", "python")
@@ -103,22 +109,76 @@ class RunResult:
 
 
 # ------------------------------------------------------------------------------------ helpers
+#: the first bytes of every MCAP file (the format's magic)
+MCAP_MAGIC = b"\x89MCAP0\r\n"
+#: the MCAP header's library string of a log cablesim wrote starts with this
+_LOG_LIBRARY_PREFIX = "cablesim"
+#: bytes read to recognise a log (magic, header opcode and length, profile and library strings)
+_LOG_PROBE_BYTES = 512
+
+
 def output_path(scenario: Scenario, out_dir: str | os.PathLike[str]) -> Path:
     """The MCAP file of ``scenario``: ``[recording] path`` (relative to ``out_dir``) or
-    ``out_dir/<scenario stem>.mcap``."""
+    ``out_dir/<scenario stem>.mcap``.
+
+    Raises:
+        OutputNotWritable: ``[recording] path`` leaves ``out_dir`` (absolute, ``~`` or ``..``;
+            validation reports it at its line first, this guards scenarios built another way).
+    """
     out = Path(out_dir)
     custom = scenario.file.recording.path
     if custom is None:
         return out / f"{scenario.name}.mcap"
-    p = Path(custom).expanduser()
-    return p if p.is_absolute() else out / p
+    p = out / custom
+    inside = os.path.normpath(p)
+    base = os.path.normpath(out)
+    if (
+        Path(custom).is_absolute()
+        or custom.startswith("~")
+        or ".." in Path(custom).parts
+        or os.path.commonpath([base, inside]) != base
+    ):
+        raise OutputNotWritable(
+            f"recording.path {custom!r} is outside the output folder {out}; give a path inside it"
+        )
+    return p
 
 
-def check_writable(path: Path) -> None:
+def is_cablesim_log(path: str | os.PathLike[str]) -> bool:
+    """Whether ``path`` is an MCAP file written by cablesim (also one cut short by a killed run):
+    the MCAP magic followed by a header whose library string names cablesim."""
+    import struct
+
+    try:
+        with open(path, "rb") as f:
+            head = f.read(_LOG_PROBE_BYTES)
+    except OSError:
+        return False
+    n = len(MCAP_MAGIC)
+    if not head.startswith(MCAP_MAGIC) or head[n : n + 1] != b"\x01":
+        return False
+    try:
+        at = n + 1 + 8  # opcode, record length
+        (profile_len,) = struct.unpack_from("<I", head, at)
+        at += 4 + profile_len
+        (library_len,) = struct.unpack_from("<I", head, at)
+        library = head[at + 4 : at + 4 + library_len].decode("utf-8")
+    except (struct.error, UnicodeDecodeError):
+        return False
+    return library.startswith(_LOG_LIBRARY_PREFIX)
+
+
+def check_writable(path: Path) -> bool:
     """Create ``path``'s folder if needed and check that a file can be written there.
 
+    An existing file at ``path`` is replaced only if it is a cablesim log
+    (:func:`is_cablesim_log`): any other file is left alone.
+
+    Returns:
+        whether ``path`` holds the log of an earlier run, which the run will replace.
+
     Raises:
-        OutputNotWritable: naming the folder and the reason.
+        OutputNotWritable: naming the folder or file and the reason.
     """
     folder = path.parent
     try:
@@ -129,6 +189,12 @@ def check_writable(path: Path) -> None:
         ) from None
     if path.is_dir():
         raise OutputNotWritable(f"cannot write {path}: it is a directory")
+    replaces = path.exists() or path.is_symlink()
+    if replaces and (path.is_symlink() or not is_cablesim_log(path)):
+        raise OutputNotWritable(
+            f"refusing to overwrite {path}: it exists and is not a cablesim log; move it away "
+            "or choose another recording.path or --out folder"
+        )
     try:
         with tempfile.NamedTemporaryFile(dir=folder, prefix=".cablesim-write-check-"):
             pass
@@ -136,6 +202,7 @@ def check_writable(path: Path) -> None:
         raise OutputNotWritable(
             f"the output directory {folder} is not writable: {err.strerror or err}"
         ) from None
+    return replaces
 
 
 def _versions() -> dict[str, str]:
@@ -329,10 +396,26 @@ def prepare_run(scenario: Scenario) -> tuple[Robot, RobotState, Any, Any]:
     from cablesim.robot import Robot
     from cablesim.trajectories import trajectory_from_dict
 
-    robot = Robot.load(
-        scenario.robot_name if scenario.path is not None else str(scenario.robot_path),
-        scenario.overrides,
-    )
+    try:
+        robot = Robot.load(
+            scenario.robot_name if scenario.path is not None else str(scenario.robot_path),
+            scenario.overrides,
+        )
+    except ModelError as err:
+        where = ("robot", "name")
+        text = str(err)
+        if str(scenario.robot_path) not in text:
+            text = f"{scenario.robot_path}: {text}"
+        raise ScenarioError(
+            [
+                ScenarioIssue(
+                    str(scenario.path or "<scenario>"),
+                    scenario.locator.line(where),
+                    "robot.name",
+                    text,
+                )
+            ]
+        ) from None
     _set_initial_state(robot, scenario)
     state = robot.state()
     trajectory = (
@@ -340,8 +423,29 @@ def prepare_run(scenario: Scenario) -> tuple[Robot, RobotState, Any, Any]:
         if scenario.file.trajectory is not None
         else _hold_at(state, robot.task)
     )
-    controller = _make_controller(build_controller, scenario, robot)
+    try:
+        controller = _make_controller(build_controller, scenario, robot)
+    except (ModelError, KeyError, IndexError, ArithmeticError) as err:
+        raise _does_not_fit(scenario, robot, err) from None
     return robot, state, trajectory, controller
+
+
+def _does_not_fit(scenario: Scenario, robot: Robot, err: Exception) -> ScenarioError:
+    """A controller that cannot work with this robot (a name its model needs is missing, the
+    robot breaks the controller's assumptions), reported at ``controller.type``."""
+    text = str(err.args[0]) if isinstance(err, KeyError) and err.args else str(err)
+    where = ("controller", "type")
+    return ScenarioError(
+        [
+            ScenarioIssue(
+                str(scenario.path or "<scenario>"),
+                scenario.locator.line(where),
+                "controller.type",
+                f"{scenario.controller.type} does not fit the robot {robot.name} "
+                f"({scenario.robot_path}): {text}",
+            )
+        ]
+    )
 
 
 def run_scenario(
@@ -387,7 +491,7 @@ def run_scenario(
     if duration is not None:
         scenario = scenario.with_duration(duration)
     path = output_path(scenario, out_dir)
-    check_writable(path)
+    replaces_log = check_writable(path)
 
     import mujoco
     import numpy as np
@@ -636,6 +740,8 @@ def run_scenario(
     simulated = periods * period
     summary: dict[str, Any] = {
         "status": status,
+        "scenario_file": str(scenario.path) if scenario.path is not None else None,
+        "task": robot.task,
         "simulated_time_s": simulated,
         "control_steps": periods,
         "physics_steps": periods * nsub,
@@ -650,6 +756,7 @@ def run_scenario(
         "mujoco_warnings": robot.warning_counts(),
         "records": recorder.message_count,
         "path": str(path),
+        "replaced_log": replaces_log,
         "engine": engine_used,
     }
     if video_file is not None:
@@ -858,7 +965,7 @@ def _make_plant(
         return None, None, f"skipped: no analytic plants (cablesim.plants: {err})"
     try:
         plant = analytic_plant(robot)
-    except CablesimError as err:
+    except (CablesimError, KeyError) as err:
         return None, None, f"skipped: {err}"
     # a controller of its own: controllers may keep state (filters, previous commands)
     return plant, _make_controller(build, scenario, robot), ""
@@ -947,15 +1054,32 @@ class _ProgressBar:
         self._progress.stop()
 
 
+#: tensions within this of zero [N] are shown as 0 in the summary table: the tension solvers'
+#: accepted bound violation (``cablesim.control.tension_solution.BOUND_TOL``); rigid pulleys at
+#: t_min = 0 report -1.8e-13 N from the rounding of T = tau/r + a L'' + b L'
+TENSION_ZERO_TOL = 1e-6
+#: tasks whose platform rotates: only their summary shows the orientation error
+_ROTATING_TASKS = ("planar", "spatial")
+
+
+def _tension_text(value: Any) -> Any:
+    if isinstance(value, float) and math.isfinite(value) and abs(value) <= TENSION_ZERO_TOL:
+        return 0.0
+    return value
+
+
 def _print_summary(result: RunResult) -> None:
+    import sys
+
     from rich.console import Console
     from rich.markup import escape
     from rich.table import Table
 
     s = result.summary
     table = Table(title=f"{Path(result.path).name}: {result.status}", show_header=False)
-    table.add_column("quantity")
-    table.add_column("value", justify="right")
+    table.add_column("quantity", no_wrap=True)
+    # long values (the log's path) wrap onto more lines instead of being cut with an ellipsis
+    table.add_column("value", justify="right", overflow="fold")
 
     def row(name: str, value: Any, fmt: str = ".6g") -> None:
         if value is None:
@@ -970,9 +1094,10 @@ def _print_summary(result: RunResult) -> None:
     row("real-time factor", s["real_time_factor"], ".3g")
     row("control loop", s.get("engine"))
     row("max position error [m]", s["max_position_error_m"], ".3e")
-    row("max orientation error [rad]", s["max_orientation_error_rad"], ".3e")
-    row("min tension [N]", s["min_tension_n"])
-    row("max tension [N]", s["max_tension_n"])
+    if s.get("task", "spatial") in _ROTATING_TASKS:
+        row("max orientation error [rad]", s["max_orientation_error_rad"], ".3e")
+    row("min tension [N]", _tension_text(s["min_tension_n"]))
+    row("max tension [N]", _tension_text(s["max_tension_n"]))
     row("max |motor torque| [N·m]", s["max_motor_torque_nm"])
     row("infeasible-tension steps", s["infeasible_tension_steps"])
     warnings = s["mujoco_warnings"]
@@ -984,8 +1109,16 @@ def _print_summary(result: RunResult) -> None:
         for key, value in comparison.items():
             row(f"analytic deviation: {key}", value, ".3e")
     row("log", s["path"])
+    if s.get("replaced_log"):
+        row("replaced", "the log of an earlier run at the same path")
     row("video", s.get("video"))
     console = Console()
+    if not console.is_terminal:
+        # a pipe or a file has no width to fit: keep every row on one line, paths whole
+        console = Console(width=_PIPE_WIDTH)
     console.print(table)
     if result.message:
-        Console(stderr=True).print(f"[bold]{result.status}[/bold]: {escape(result.message)}")
+        # plain text: no markup, no wrapping inside the file name or the message
+        where = s.get("scenario_file")
+        prefix = f"{where}: " if where else ""
+        print(f"{prefix}{result.status}: {result.message}", file=sys.stderr)

@@ -707,9 +707,9 @@ def robot_facts(path: str | os.PathLike[str]) -> RobotFacts:
     try:
         spec = mujoco.MjSpec.from_file(os.fspath(path))
     except ValueError as err:
-        raise ModelError(
-            str(err).strip().splitlines()[0] if str(err).strip() else "bad MJCF"
-        ) from None
+        # every line: an XML error's second line names the element and its line number
+        lines = [line.strip() for line in str(err).strip().splitlines() if line.strip()]
+        raise ModelError("; ".join(lines) or "bad MJCF") from None
     texts = {t.name: str(t.data).strip() for t in spec.texts}
     numerics = {n.name for n in spec.numerics}
     tendons = {t.name for t in spec.tendons}
@@ -1263,6 +1263,10 @@ def _check_semantics(
             if controller.target == "trajectory" and top.trajectory is None:
                 issues.add((*cp, "target"), "target = 'trajectory' needs a [trajectory] table")
 
+    # ---- fields that do not apply to this robot, paths that leave the output folder
+    _check_rotation_fields(top, task, issues)
+    _check_recording_path(top.recording.path, issues)
+
     # ---- render, compare
     cam = top.render.camera
     presets = ("front", "top", "iso", "track")  # the renderer synthesises those a model lacks
@@ -1282,6 +1286,63 @@ def _check_semantics(
     if nsub is None or n_periods is None:
         return None
     return timestep, integrator, period, nsub, n_periods, record_every
+
+
+#: ``[trajectory]`` fields that set an orientation (every trajectory type's spelling)
+_TRAJECTORY_ORIENTATION_FIELDS = (
+    "orientation",
+    "start_orientation",
+    "end_orientation",
+    "orientations",
+)
+#: record fields (``[compare.tolerances]`` keys) that are zero by construction on a robot that
+#: cannot rotate
+_ROTATION_FIELDS = ("orientation", "angular_velocity")
+
+
+def _written_keys(section: Any) -> list[str]:
+    """The keys a table of the file sets: a plain TOML table or a validated model."""
+    if isinstance(section, Mapping):
+        return [str(k) for k in section]
+    return sorted(getattr(section, "model_fields_set", ()))
+
+
+def _check_rotation_fields(top: ScenarioFile, task: str, issues: _Collector) -> None:
+    """Orientations given to a robot that cannot rotate (``planar_translational``): the run
+    would track a rotation the platform never makes and report it as an error."""
+    if task != "planar_translational":
+        return
+    why = "a planar_translational robot cannot rotate (its platform only translates); remove it"
+    if top.trajectory is not None:
+        for key in _written_keys(top.trajectory):
+            if key in _TRAJECTORY_ORIENTATION_FIELDS:
+                issues.add(("trajectory", key), why)
+    for key in _ROTATION_FIELDS:
+        if key in top.compare.tolerances:
+            issues.add(("compare", "tolerances", key), why)
+
+
+def _check_recording_path(path: str | None, issues: _Collector) -> None:
+    """``recording.path`` must name a file inside the output folder: relative, without ``..``
+    segments or a home-folder ``~`` (a scenario from someone else must not write elsewhere)."""
+    if path is None:
+        return
+    where = ("recording", "path")
+    parts = re.split(r"[/\\]", path)
+    if not path.strip() or not parts[-1] or parts[-1] in (".", ".."):
+        issues.add(where, f"expected a file name inside the output folder, got {path!r}")
+    elif path.startswith(("/", "\\", "~")) or re.match(r"^[A-Za-z]:", path):
+        issues.add(
+            where,
+            f"{path!r} is outside the output folder: give a path relative to it "
+            "(the folder is chosen with --out)",
+        )
+    elif ".." in parts:
+        issues.add(
+            where,
+            f"{path!r} leaves the output folder ('..'): give a path inside it "
+            "(the folder is chosen with --out)",
+        )
 
 
 def _build_trajectory(spec: dict[str, Any], issues: _Collector) -> Any:
