@@ -28,7 +28,10 @@ def add_cli_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("source", metavar="SOURCE", help="LOG.mcap, a robot name or an MJCF file")
     parser.add_argument(
-        "-o", "--output", metavar="OUT", help="output file (default: SOURCE stem + .mp4 / .png)"
+        "-o",
+        "--output",
+        metavar="OUT",
+        help="output file (default: SOURCE stem + .mp4 / .png); missing folders are created",
     )
     parser.add_argument(
         "--camera", default="iso", help="front, top, iso, track or a model camera (default: iso)"
@@ -80,6 +83,14 @@ def cli_main(args: argparse.Namespace) -> int:
         else Path(source.stem).with_suffix(".mp4" if is_log else ".png")
     )
     try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        print(
+            f"{out}: cannot create the output folder {out.parent}: {err.strerror or err}",
+            file=sys.stderr,
+        )
+        return EXIT_BAD_INPUT
+    try:
         if is_log:
             result = render_log(
                 source,
@@ -111,7 +122,12 @@ def cli_main(args: argparse.Namespace) -> int:
                 quality=args.quality,
             )
             print(f"{path}: {args.width}×{args.height}, camera {args.camera}")
-    except (RecordingError, RobotNotFound, ValueError, OSError) as err:
+    except OSError as err:
+        # name the file the error is about: the output when writing it failed
+        culprit = out if err.filename is not None and Path(err.filename) == out else args.source
+        print(f"{culprit}: {err.strerror or err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except (RecordingError, RobotNotFound, ValueError) as err:
         print(f"{args.source}: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except RenderError as err:

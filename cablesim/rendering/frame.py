@@ -32,7 +32,14 @@ from cablesim.rendering.colors import (
     tension_rgba,
 )
 
-__all__ = ["PATH_RGBA", "FrameRenderer", "Quality", "cable_names", "force_tension_range"]
+__all__ = [
+    "PATH_RGBA",
+    "FrameRenderer",
+    "Quality",
+    "cable_names",
+    "colour_bar_label",
+    "force_tension_range",
+]
 
 Quality = Literal["fast", "high"]
 
@@ -67,6 +74,14 @@ def cable_names(model: mujoco.MjModel) -> list[str]:
     while mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TENDON, f"cable_{len(names) + 1}") >= 0:
         names.append(f"cable_{len(names) + 1}")
     return names
+
+
+def colour_bar_label(low: float, high: float, bounds: tuple[float, float] | None = None) -> str:
+    """The text under the colour bar: its range [N], and the run's tension bounds when given."""
+    text = f"{low:.4g} - {high:.4g} N"
+    if bounds is not None:
+        text += f" (bounds {bounds[0]:.4g} - {bounds[1]:.4g} N)"
+    return text
 
 
 def force_tension_range(model: mujoco.MjModel) -> tuple[float, float] | None:
@@ -196,6 +211,7 @@ class FrameRenderer:
         reference_path: np.ndarray | None = None,
         reference_point: np.ndarray | Sequence[float] | None = None,
         slack_tension: float = SLACK_TENSION,
+        tension_bounds: tuple[float, float] | None = None,
     ) -> np.ndarray:
         """One RGB frame of ``data`` (its kinematics must be current, e.g. after ``mj_forward``).
 
@@ -207,6 +223,8 @@ class FrameRenderer:
             reference_path: points of the reference path [m], shape (K, 3), drawn as a polyline.
             reference_point: the current reference point [m], shape (3,), drawn as a sphere.
             slack_tension: tensions at or below this [N] draw the cable slack.
+            tension_bounds: the run's tension bounds (t_min, t_max) [N], written beside the
+                colour bar when the colours span another range; ``None`` writes none.
 
         Returns:
             the frame, uint8, shape (height, width, 3), top row first.
@@ -242,7 +260,7 @@ class FrameRenderer:
         mujoco.mjr_render(self._viewport, self.scene, self._context)
         if self.overlay:
             shown = float(data.time) if time is None else float(time)
-            self._draw_overlay(shown, t_array, low, high, slack_tension)
+            self._draw_overlay(shown, t_array, low, high, slack_tension, tension_bounds)
         mujoco.mjr_readPixels(self._rgb, None, self._viewport, self._context)
         return np.ascontiguousarray(self._rgb[::-1])
 
@@ -355,7 +373,13 @@ class FrameRenderer:
         geom.category = int(mujoco.mjtCatBit.mjCAT_DECOR)
 
     def _draw_overlay(
-        self, t: float, tensions: np.ndarray | None, low: float, high: float, slack: float
+        self,
+        t: float,
+        tensions: np.ndarray | None,
+        low: float,
+        high: float,
+        slack: float,
+        bounds: tuple[float, float] | None = None,
     ) -> None:
         context = self._context
         assert context is not None
@@ -386,7 +410,7 @@ class FrameRenderer:
             font,
             int(mujoco.mjtGridPos.mjGRID_BOTTOMLEFT),
             self._viewport,
-            f"{low:.4g} - {high:.4g} N",
+            colour_bar_label(low, high, bounds),
             "",
             context,
         )

@@ -16,7 +16,7 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 from types import TracebackType
-from typing import Any
+from typing import Any, Literal
 
 import mujoco
 import numpy as np
@@ -44,8 +44,13 @@ class VideoRecorder:
         fps: frames per simulated second.
         duration: simulated time to cover [s]; frames at or after t_0 + duration are skipped.
             ``None`` = no end (the last capture renders every frame due up to its time).
-        tension_range: (low, high) [N] of the cable colormap; ``None`` = the force actuators'
-            range for force-controlled cables, else 0 … the frame's largest tension.
+        tension_range: the run's tension bounds (low, high) [N]; ``None`` = the force
+            actuators' range for force-controlled cables. With ``colours="carried"`` they are
+            written beside the colour bar; with ``"bounds"`` the colours span them (else 0 …
+            the frame's largest tension).
+        colours: ``"carried"`` (default): the colours span the smallest to the largest tension
+            of the taut cables seen so far in the run, so that cables far inside wide bounds
+            still differ in colour; ``"bounds"``: they span ``tension_range``.
         reference_path: the whole reference path [m], shape (K, 3), drawn in every frame;
             ``None`` = the reference points passed to :meth:`capture` so far (a trail).
         slack_tension: tensions at or below this [N] draw the cable grey and thin.
@@ -72,9 +77,14 @@ class VideoRecorder:
         slack_tension: float = SLACK_TENSION,
         crf: int = DEFAULT_CRF,
         preset: str = DEFAULT_PRESET,
+        colours: Literal["carried", "bounds"] = "carried",
     ) -> None:
         if not fps > 0:
             raise ValueError(f"fps must be > 0, got {fps}")
+        if colours not in ("carried", "bounds"):
+            raise ValueError(f"colours must be 'carried' or 'bounds', got {colours!r}")
+        self.colours = colours
+        self._carried: tuple[float, float] | None = None
         self.robot = robot
         self.model: mujoco.MjModel = robot.model
         self.data: mujoco.MjData = robot.data
@@ -166,11 +176,18 @@ class VideoRecorder:
             if self._path is not None
             else (np.array(self._trail) if len(self._trail) > 1 else None)
         )
+        t_array = None if tensions is None else np.asarray(tensions, dtype=float)
+        colour_range, marked = self.tension_range, None
+        if self.colours == "carried" and t_array is not None:
+            self._carried = _widen(self._carried, t_array, self.slack_tension)
+            if self._carried is not None:
+                colour_range, marked = self._carried, self.tension_range
         rgb = self._renderer.render(
             self.data,
             time=now,
-            tensions=None if tensions is None else np.asarray(tensions, dtype=float),
-            tension_range=self.tension_range,
+            tensions=t_array,
+            tension_range=colour_range,
+            tension_bounds=marked,
             reference_path=path,
             reference_point=reference_position,
             slack_tension=self.slack_tension,
@@ -212,3 +229,16 @@ class VideoRecorder:
         tb: TracebackType | None,
     ) -> None:
         self.close()
+
+
+def _widen(
+    seen: tuple[float, float] | None, tensions: np.ndarray, slack: float
+) -> tuple[float, float] | None:
+    """``seen`` (low, high) [N] widened to the taut (above ``slack``) entries of ``tensions``."""
+    taut = tensions[np.isfinite(tensions) & (tensions > slack)]
+    if not taut.size:
+        return seen
+    low, high = float(taut.min()), float(taut.max())
+    if seen is not None:
+        low, high = min(low, seen[0]), max(high, seen[1])
+    return low, high

@@ -25,6 +25,7 @@ import mujoco
 import numpy as np
 
 from cablesim.rendering.backend import RenderError
+from cablesim.rendering.colors import SLACK_TENSION
 from cablesim.rendering.frame import cable_names, force_tension_range
 
 if sys.version_info >= (3, 11):
@@ -219,6 +220,17 @@ class LogReplay:
             if finite.size and finite.max() > 0:
                 return 0.0, float(finite.max())
         return 0.0, 1.0
+
+    def carried_tension_range(self, slack: float = SLACK_TENSION) -> tuple[float, float] | None:
+        """(smallest, largest) tension [N] the recorded cables carried while taut (above
+        ``slack``), or None when no taut cable was recorded: the range the video's colours
+        span, so that cables carrying 10-71 N of a 10-1000 N bound still differ in colour."""
+        if self._tension is None:
+            return None
+        taut = self._tension[np.isfinite(self._tension) & (self._tension > slack)]
+        if not taut.size:
+            return None
+        return float(taut.min()), float(taut.max())
 
     def state_at(self, t: float) -> ReplayState:
         """The records interpolated linearly at time ``t`` [s] (clamped to the recorded span)."""

@@ -19,7 +19,7 @@ from cablesim.rendering.encoder import DEFAULT_CRF, DEFAULT_PRESET, Mp4Writer
 from cablesim.rendering.frame import FrameRenderer, Quality
 from cablesim.rendering.replay import LogReplay, frame_times
 
-__all__ = ["RenderResult", "render_log"]
+__all__ = ["RenderResult", "render_log", "video_tension_range"]
 
 
 @dataclass
@@ -54,6 +54,26 @@ class RenderResult:
         return self.frames / self.wall_time if self.wall_time > 0 else float("inf")
 
 
+def video_tension_range(
+    replay: LogReplay,
+    tension_range: tuple[float, float] | None = None,
+    slack_tension: float = SLACK_TENSION,
+) -> tuple[tuple[float, float], tuple[float, float] | None]:
+    """(colour range, bounds to mark) [N] of a replayed run's video.
+
+    The colours span ``tension_range`` when given, else what the run's cables carried while taut
+    (:meth:`LogReplay.carried_tension_range`), else the bounds; the bounds (the scenario's
+    ``[controller.tension]`` t_min, t_max, else the force actuators' range) are written beside the
+    colour bar whenever the colours span something else.
+    """
+    bounds = replay.tension_bounds()
+    if tension_range is not None:
+        colours = (float(tension_range[0]), float(tension_range[1]))
+    else:
+        colours = replay.carried_tension_range(slack_tension) or bounds
+    return colours, (bounds if bounds != colours else None)
+
+
 def render_log(
     mcap_path: str | os.PathLike[str],
     out_mp4: str | os.PathLike[str] | None = None,
@@ -84,9 +104,10 @@ def render_log(
         quality: ``"fast"`` (no shadows, reflections, MSAA) or ``"high"``.
         overlay: draw time, min/max tension and the colour bar.
         reference: draw the recorded reference path and the current reference point.
-        tension_range: (low, high) [N] of the cable colormap; ``None`` = the scenario's
-            ``[controller.tension]`` bounds, else the force actuators' range, else 0 … the
-            largest recorded tension.
+        tension_range: (low, high) [N] of the cable colormap; ``None`` = the smallest and
+            largest tension the recorded cables carried, with the scenario's
+            ``[controller.tension]`` bounds (else the force actuators' range) written beside
+            the colour bar (:func:`video_tension_range`).
         slack_tension: tensions at or below this [N] draw the cable grey and thin.
         t_start, t_end: part of the run to render [s]; ``None`` = the recorded span.
         crf, preset: x264 quality and speed.
@@ -105,7 +126,7 @@ def render_log(
     first = float(replay.t[0]) if t_start is None else float(t_start)
     last = float(replay.t[-1]) if t_end is None else float(t_end)
     times = frame_times(first, last, fps)
-    bounds = tension_range if tension_range is not None else replay.tension_bounds()
+    bounds, marked = video_tension_range(replay, tension_range, slack_tension)
     path = replay.reference_path() if reference else None
     wall0 = time.perf_counter()
     with (
@@ -127,6 +148,7 @@ def render_log(
                 time=float(t),
                 tensions=state.tension,
                 tension_range=bounds,
+                tension_bounds=marked,
                 reference_path=path,
                 reference_point=state.reference_position if reference else None,
                 slack_tension=slack_tension,
