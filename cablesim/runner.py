@@ -430,6 +430,17 @@ def prepare_run(scenario: Scenario) -> tuple[Robot, RobotState, Any, Any]:
     return robot, state, trajectory, controller
 
 
+def _final_record_flagged(status: str, program: Any, out: Any) -> bool:
+    """Whether the log's final record (the final state under the last command, written when the
+    run completes) carries an infeasible tension status: the log then flags one record more
+    than the control periods the summary counts."""
+    if status != "completed":
+        return False
+    if program is not None:
+        return not bool(program.output.feasible[0])
+    return out is not None and not getattr(out, "feasible", True)
+
+
 def _does_not_fit(scenario: Scenario, robot: Robot, err: Exception) -> ScenarioError:
     """A controller that cannot work with this robot (a name its model needs is missing, the
     robot breaks the controller's assumptions), reported at ``controller.type``."""
@@ -753,6 +764,7 @@ def run_scenario(
         "max_tension_n": stats.tension_max if periods else math.nan,
         "max_motor_torque_nm": stats.torque_max if winch else None,
         "infeasible_tension_steps": stats.infeasible,
+        "infeasible_final_record": _final_record_flagged(status, program, out),
         "mujoco_warnings": robot.warning_counts(),
         "records": recorder.message_count,
         "path": str(path),
@@ -1099,7 +1111,11 @@ def _print_summary(result: RunResult) -> None:
     row("min tension [N]", _tension_text(s["min_tension_n"]))
     row("max tension [N]", _tension_text(s["max_tension_n"]))
     row("max |motor torque| [N·m]", s["max_motor_torque_nm"])
-    row("infeasible-tension steps", s["infeasible_tension_steps"])
+    infeasible = s["infeasible_tension_steps"]
+    if s.get("infeasible_final_record"):
+        # the log's last record is the final state under the last command: flagged with it
+        infeasible = f"{infeasible} (the log flags {infeasible + 1}: also the final record)"
+    row("infeasible-tension steps", infeasible)
     warnings = s["mujoco_warnings"]
     row("MuJoCo warnings", ", ".join(f"{k}: {v}" for k, v in warnings.items()) or "none")
     comparison = s.get("comparison")

@@ -3,8 +3,11 @@
 Reward per control step: ``rewards.tolerance`` of the distance between the platform's reference
 point and the trajectory's, 1 within ``TRACKING_BOUND`` and falling off as a Gaussian over
 ``TRACKING_MARGIN`` (both scaled to the robot's size), so it lies in [0, 1]. The observation
-carries the tension state: every cable's tension, the least of them, and a slack flag (1.0 when
-some cable is below ``SLACK_TENSION``).
+carries the pose and the tension state: the task position and velocity, the reference point,
+for spatial robots the platform's and the reference's orientation (unit quaternions [w, x, y, z]
+with w ≥ 0), for planar robots the reference's yaw [rad] (the platform's is the position's third
+entry), every cable's tension, the least of them, and a slack flag (1.0 when some cable is below
+``SLACK_TENSION``).
 """
 
 from __future__ import annotations
@@ -109,7 +112,22 @@ class CableTrackingTask(base.Task):
         obs["min_tension"] = np.array([tensions.min()])
         obs["slack"] = np.array([float(tensions.min() < SLACK_TENSION)])
         obs["reference"] = self.reference(physics)
+        task = physics.task_kind
+        if task == "spatial":
+            # the pose is position and orientation: both the platform's and the reference's
+            obs["orientation"] = _canonical(physics.platform_quaternion())
+            obs["reference_orientation"] = _canonical(self.reference_orientation(physics))
+        elif task == "planar":
+            # the platform's yaw is the third entry of "position"; the reference's comes apart
+            obs["reference_yaw"] = np.array(
+                [float(self.trajectory.evaluate(physics.data.time).yaw)]
+            )
         return obs
+
+    def reference_orientation(self, physics: CablePhysics) -> np.ndarray:
+        """The trajectory's orientation at the current time, quaternion [w, x, y, z], (4,)."""
+        point = self.trajectory.evaluate(physics.data.time)
+        return np.asarray(point.orientation, dtype=float)
 
     def get_reward(self, physics: CablePhysics) -> float:
         distance = float(np.linalg.norm(physics.reference_point() - self.reference(physics)))
@@ -118,6 +136,12 @@ class CableTrackingTask(base.Task):
                 distance, bounds=(0.0, self.bound), margin=self.margin, sigmoid="gaussian"
             )
         )
+
+
+def _canonical(q: np.ndarray) -> np.ndarray:
+    """Unit quaternion ``q`` [w, x, y, z] with w ≥ 0 (q and −q are the same rotation)."""
+    q = np.asarray(q, dtype=float)
+    return -q if q[0] < 0 else q.copy()
 
 
 def make_environment(

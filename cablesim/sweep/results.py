@@ -3,7 +3,8 @@ pyarrow is installed.
 
 Columns: ``case_id``, ``index``, one column per swept field (named by its path, values as TOML
 writes them: ``400.0``, ``true``, ``"lp"`` without the quotes, ``[1.0, 2.0]``), then the run's
-metrics (:data:`METRIC_COLUMNS`), ``status``, ``exit_code``, ``message`` and ``mcap`` (the case's
+metrics (:data:`METRIC_COLUMNS`: the run's summary, and the errors after the reference settles of
+:func:`settling_metrics`), ``status``, ``exit_code``, ``message`` and ``mcap`` (the case's
 log, relative to the table's folder). Missing numbers are empty cells.
 
 The file grows one row per finished case (appended and flushed at once), so a sweep that is
@@ -25,17 +26,22 @@ from cablesim.sweep.toml_text import dumps_value
 
 __all__ = [
     "METRIC_COLUMNS",
+    "SETTLING_FRACTION",
     "STATUS_COLUMNS",
     "ResultsTable",
+    "check_results_file",
     "format_cell",
     "read_results",
     "result_columns",
+    "settling_metrics",
 ]
 
 #: columns taken from the run summary (:attr:`cablesim.runner.RunResult.summary`), named by its
 #: keys, units in the suffix; wall_time_s is the simulation loop's, case_time_s the whole case's
 METRIC_COLUMNS = (
     "max_position_error_m",
+    "final_position_error_m",
+    "settling_time_s",
     "max_orientation_error_rad",
     "min_tension_n",
     "max_tension_n",
@@ -45,6 +51,51 @@ METRIC_COLUMNS = (
     "wall_time_s",
 )
 STATUS_COLUMNS = ("case_time_s", "status", "exit_code", "message", "mcap")
+#: the settling band as a fraction of the reference's travel (the classic 2 % criterion): a step
+#: of 0.1414 m has settled once the error stays within 2.8 mm
+SETTLING_FRACTION = 0.02
+
+
+def settling_metrics(
+    t: Sequence[float] | Any, position: Any, reference: Any
+) -> dict[str, float | None]:
+    """Errors after the reference settles, from a run's records: ``final_position_error_m``
+    (|position − reference| at the last record [m]) and ``settling_time_s`` [s], the time from
+    the reference's last change until the error enters the band of :data:`SETTLING_FRACTION` of
+    the reference's travel and stays there (0 when it is inside as the reference settles, inf
+    when it is still outside at the end, None when the reference never moves).
+
+    Args:
+        t: record times [s], shape (N,).
+        position, reference: the reference point and the reference [m], shape (N, 3).
+
+    The resolution is the recording period (``recording.rate``).
+    """
+    import numpy as np
+
+    times = np.asarray(t, dtype=float)
+    p, r = np.asarray(position, dtype=float), np.asarray(reference, dtype=float)
+    if times.size == 0 or p.shape != r.shape or p.ndim != 2:
+        return {"final_position_error_m": None, "settling_time_s": None}
+    error = np.linalg.norm(p - r, axis=1)
+    out: dict[str, float | None] = {
+        "final_position_error_m": float(error[-1]),
+        "settling_time_s": None,
+    }
+    travel = float(np.max(np.linalg.norm(r - r[0], axis=1)))
+    if not travel > 0:
+        return out
+    changed = np.flatnonzero(np.any(r != r[-1], axis=1))
+    k_ref = int(changed[-1]) + 1 if changed.size else 0
+    band = SETTLING_FRACTION * travel
+    outside = np.flatnonzero(~(error[k_ref:] <= band))  # NaN counts as outside
+    if not outside.size:
+        out["settling_time_s"] = 0.0
+    elif k_ref + int(outside[-1]) == len(error) - 1:
+        out["settling_time_s"] = math.inf
+    else:
+        out["settling_time_s"] = float(times[k_ref + int(outside[-1]) + 1] - times[k_ref])
+    return out
 
 
 def result_columns(fields: Sequence[str]) -> list[str]:
@@ -82,6 +133,34 @@ def read_results(path: str | os.PathLike[str]) -> dict[str, dict[str, str]]:
     return rows
 
 
+#: how each results file of a sweep begins: the table's header, Parquet's magic
+_RESULTS_STARTS = {".csv": b"case_id,index,", ".parquet": b"PAR1"}
+
+
+def check_results_file(path: Path) -> None:
+    """Refuse to replace ``path`` unless it is a sweep's results table (``results.csv``,
+    ``results.parquet``): the output folder a sweep file names may hold other files.
+
+    Raises:
+        OutputNotWritable: the file exists and is something else.
+    """
+    if not (path.exists() or path.is_symlink()):
+        return
+    start = _RESULTS_STARTS.get(path.suffix, b"")
+    try:
+        with path.open("rb") as f:
+            head = f.read(len(start))
+    except OSError:
+        head = b""
+    if path.is_symlink() or not path.is_file() or not start or head != start:
+        from cablesim.runner import OutputNotWritable
+
+        raise OutputNotWritable(
+            f"refusing to overwrite {path}: it exists and is not a sweep's results table; "
+            "move it away or choose another [run] out or --out folder"
+        )
+
+
 class ResultsTable:
     """``results.csv`` in ``folder``: started with the rows kept from an earlier run, grown one
     finished case at a time, rewritten in order by :meth:`finish`."""
@@ -90,6 +169,8 @@ class ResultsTable:
         self, folder: Path, columns: Sequence[str], kept: Iterable[Mapping[str, str]] = ()
     ) -> None:
         self.path = folder / "results.csv"
+        check_results_file(self.path)
+        check_results_file(self.path.with_suffix(".parquet"))
         self.columns = list(columns)
         self.rows: list[dict[str, str]] = [self._fit(r) for r in kept]
         self._write_all(self.rows)

@@ -83,12 +83,14 @@ def run_case(task: CaseTask) -> CaseOutcome:
         scenario = parse_scenario(task.text, path=task.base_path, display=f"case {task.case_id}")
         result = run_scenario(scenario, out_dir, quiet=True, compare=task.compare)
         log = Path(result.path).read_bytes() if scratch is not None else None
+        summary = dict(result.summary)
+        summary.update(_settling(Path(result.path)))
         return CaseOutcome(
             task.case_id,
             result.status,
             result.exit_code,
             result.message,
-            _plain(result.summary),
+            _plain(summary),
             time.perf_counter() - t0,
             log,
         )
@@ -101,6 +103,19 @@ def run_case(task: CaseTask) -> CaseOutcome:
     finally:
         if scratch is not None:
             shutil.rmtree(scratch, ignore_errors=True)
+
+
+def _settling(log: Path) -> dict[str, Any]:
+    """The errors after the reference settles (:func:`cablesim.sweep.results.settling_metrics`)
+    from the case's log; empty when the log cannot be read."""
+    from cablesim.recording import RecordingError, read_mcap
+    from cablesim.sweep.results import settling_metrics
+
+    try:
+        records = read_mcap(log)
+        return settling_metrics(records.t, records["position"], records["reference_position"])
+    except (RecordingError, KeyError, OSError):
+        return {}
 
 
 def _plain(value: Any) -> Any:
