@@ -62,8 +62,9 @@ def settling_metrics(
     """Errors after the reference settles, from a run's records: ``final_position_error_m``
     (|position − reference| at the last record [m]) and ``settling_time_s`` [s], the time from
     the reference's last change until the error enters the band of :data:`SETTLING_FRACTION` of
-    the reference's travel and stays there (0 when it is inside as the reference settles, inf
-    when it is still outside at the end, None when the reference never moves).
+    the reference's travel (its largest distance from the platform's initial position) and
+    stays there: 0 when the error is inside as the reference settles, inf when it is still
+    outside at the end, None when the reference never leaves the initial position.
 
     Args:
         t: record times [s], shape (N,).
@@ -82,7 +83,9 @@ def settling_metrics(
         "final_position_error_m": float(error[-1]),
         "settling_time_s": None,
     }
-    travel = float(np.max(np.linalg.norm(r - r[0], axis=1)))
+    # how far the reference leads from where the platform starts (a step at t = 0 is recorded
+    # already at its end point)
+    travel = float(np.max(np.linalg.norm(r - p[0], axis=1)))
     if not travel > 0:
         return out
     changed = np.flatnonzero(np.any(r != r[-1], axis=1))
