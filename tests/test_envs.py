@@ -32,6 +32,15 @@ def test_random_policy_rollout_conforms(robot: str, task: str) -> None:
         "min_tension",
         "slack",
         "reference",
+        # the pose's rotation: spatial robots observe both orientations, planar ones the
+        # reference's yaw (the platform's is the position's third entry)
+        *(
+            ("orientation", "reference_orientation")
+            if robot == "kntu_cdrpm"
+            else ("reference_yaw",)
+            if robot == "planar_elastic"
+            else ()
+        ),
     }
     m = act_spec.shape[0]
     assert obs_spec["tensions"].shape == obs_spec["cable_lengths"].shape == (m,)
