@@ -35,6 +35,7 @@ from cablesim.rendering import (
 from cablesim.rendering.backend import egl_problem
 from cablesim.rendering.colors import SLACK_RGBA, TENSION_STOPS, tension_rgba
 from cablesim.rendering.encoder import write_png
+from cablesim.rendering.video import video_tension_range
 
 ROOT = Path(__file__).resolve().parent.parent
 W, H = 160, 120
@@ -281,7 +282,9 @@ def test_render_log_video_decodes_with_right_frames(logs: dict[str, Path], tmp_p
             replay.data,
             time=float(times[-1]),
             tensions=replay.state_at(times[-1]).tension,
-            tension_range=replay.tension_bounds(),
+            # the video's colours: the tensions the run carried, the bounds written beside them
+            tension_range=video_tension_range(replay)[0],
+            tension_bounds=video_tension_range(replay)[1],
             reference_path=replay.reference_path(),
             reference_point=replay.state_at(times[-1]).reference_position,
         )
