@@ -102,6 +102,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
     except CablesimError as err:
         _error(f"{args.file}: {type(err).__name__}: {err}")
         return 1
+    except (ValueError, ArithmeticError, LookupError) as err:
+        # the run itself reports its failures: what escapes comes from building the robot, its
+        # initial state or the controller, before anything ran (numpy's LinAlgError included)
+        _error(f"{args.file}: the robot cannot run this scenario: {type(err).__name__}: {err}")
+        return EXIT_BAD_INPUT
     if result.exit_code != 0 and args.quiet and result.message:
         _error(f"{args.file}: {result.status}: {result.message}")
     return result.exit_code

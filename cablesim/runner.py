@@ -392,7 +392,7 @@ def prepare_run(scenario: Scenario) -> tuple[Robot, RobotState, Any, Any]:
         ScenarioError: the initial state or a controller value does not suit the robot.
         RobotNotFound, ModelError, ControllerUnavailable: as :func:`run_scenario`.
     """
-    from cablesim.control.registry import build_controller
+    from cablesim.control.registry import ControllerUnavailable, build_controller
     from cablesim.robot import Robot
     from cablesim.trajectories import trajectory_from_dict
 
@@ -425,7 +425,10 @@ def prepare_run(scenario: Scenario) -> tuple[Robot, RobotState, Any, Any]:
     )
     try:
         controller = _make_controller(build_controller, scenario, robot)
-    except (ModelError, KeyError, IndexError, ArithmeticError) as err:
+    except (ScenarioError, ControllerUnavailable):
+        raise
+    except (CablesimError, KeyError, IndexError, ArithmeticError) as err:
+        # the robot breaks what the controller assumes: a name, a drive, a shape
         raise _does_not_fit(scenario, robot, err) from None
     return robot, state, trajectory, controller
 

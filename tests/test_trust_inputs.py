@@ -12,6 +12,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 REPO = Path(__file__).resolve().parents[1]
 SCENARIOS = REPO / "scenarios"
 ASSETS = REPO / "assets"
@@ -178,3 +180,27 @@ def test_mujoco_xml_error_keeps_its_whole_message(tmp_path: Path) -> None:
     assert_bad_input(proc, f"{scenario}:{line_of(text, r'^name = ')}: robot.name: ")
     assert f"Line number={xml_line}" in proc.stderr, proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1  # one problem, one line
+
+
+@pytest.mark.parametrize(
+    "robot", ["planar_elastic", "cddr_scara", "cddr_scara_slack", "kntu_cdrpm"]
+)
+def test_every_drive_refuses_a_motor_gear_of_the_wrong_sign(robot: str) -> None:
+    """Each shipped robot loads; with its first motor's gear negated it is refused, naming the
+    actuator (elastic winches pay out with a positive gear, every other drive pulls with a
+    negative one)."""
+    import mujoco
+
+    from cablesim.assets import resolve_robot
+    from cablesim.exceptions import ModelError
+    from cablesim.robot import Robot
+
+    path = resolve_robot(robot)
+    Robot(mujoco.MjSpec.from_file(str(path)), name=robot)
+    spec = mujoco.MjSpec.from_file(str(path))
+    first = "cable_1" if robot == "kntu_cdrpm" else "winch_1"
+    actuator = spec.actuator(first)
+    gear = list(actuator.gear)
+    actuator.gear = [-gear[0], *gear[1:]]
+    with pytest.raises(ModelError, match=rf"actuator '{first}' has gear -?\d"):
+        Robot(spec, name=robot)
