@@ -205,6 +205,20 @@ def check_writable(path: Path) -> bool:
     return replaces
 
 
+def _check_video(target: Path) -> None:
+    """The live video's file may replace only an earlier video (before anything runs).
+
+    Raises:
+        OutputNotWritable: another file is there.
+    """
+    from cablesim.rendering.encoder import check_video_target
+
+    try:
+        check_video_target(target)
+    except FileExistsError as err:
+        raise OutputNotWritable(f"{target}: {err.strerror}") from None
+
+
 def _versions() -> dict[str, str]:
     out = {}
     for name in _VERSIONED_PACKAGES:
@@ -506,6 +520,8 @@ def run_scenario(
         scenario = scenario.with_duration(duration)
     path = output_path(scenario, out_dir)
     replaces_log = check_writable(path)
+    if video or (video is None and scenario.file.render.enabled):
+        _check_video(path.with_suffix(".mp4") if video is None or video is True else Path(video))
 
     import mujoco
     import numpy as np

@@ -117,3 +117,54 @@ def test_sweep_does_not_overwrite_a_results_file_it_did_not_write(tmp_path: Path
     assert proc.returncode == EXIT_BAD_INPUT, (proc.stdout, proc.stderr)
     assert "refusing to overwrite" in proc.stderr and "Traceback" not in proc.stderr
     assert table.read_bytes() == b"name,amount\nrent,1200\n"
+
+
+def test_a_video_never_replaces_a_file_that_is_not_a_video(tmp_path: Path) -> None:
+    """The live video takes the log's name with .mp4 and ``render -o`` any name: neither may
+    destroy a file that is not an MP4."""
+    (tmp_path / "out").mkdir()
+    notes = tmp_path / "out" / "plain.mp4"
+    notes.write_bytes(PRECIOUS)
+    plain = tmp_path / "plain.toml"
+    plain.write_text((SCENARIOS / "kntu_static100.toml").read_text())
+    proc = cli("run", str(plain), "--out", "out", "--duration", DURATION, "--video", cwd=tmp_path)
+    assert proc.returncode == EXIT_BAD_INPUT, (proc.stdout, proc.stderr)
+    assert (
+        "out/plain.mp4: refusing to overwrite it" in proc.stderr and "Traceback" not in proc.stderr
+    )
+    assert notes.read_bytes() == PRECIOUS
+    assert not (tmp_path / "out" / "plain.mcap").exists()  # refused before anything ran
+    # a log to render, then -o naming the notes
+    ok = cli("run", str(plain), "--out", "logs", "--duration", DURATION, "--quiet", cwd=tmp_path)
+    assert ok.returncode == 0, ok.stderr
+    target = tmp_path / "notes.txt"
+    target.write_bytes(PRECIOUS)
+    proc = cli(
+        "render",
+        "logs/plain.mcap",
+        "-o",
+        str(target),
+        "--width",
+        "64",
+        "--height",
+        "48",
+        cwd=tmp_path,
+    )
+    assert proc.returncode == EXIT_BAD_INPUT, (proc.stdout, proc.stderr)
+    assert proc.stderr.startswith(f"{target}: refusing to overwrite it")
+    assert target.read_bytes() == PRECIOUS
+    # an earlier video is replaced
+    video = tmp_path / "v.mp4"
+    for _ in range(2):
+        proc = cli(
+            "render",
+            "logs/plain.mcap",
+            "-o",
+            str(video),
+            "--width",
+            "64",
+            "--height",
+            "48",
+            cwd=tmp_path,
+        )
+        assert proc.returncode == 0, proc.stderr

@@ -18,7 +18,15 @@ import numpy as np
 
 from cablesim.rendering.backend import RenderError
 
-__all__ = ["DEFAULT_CRF", "DEFAULT_PRESET", "Mp4Writer", "frame_rate", "write_png"]
+__all__ = [
+    "DEFAULT_CRF",
+    "DEFAULT_PRESET",
+    "Mp4Writer",
+    "check_video_target",
+    "frame_rate",
+    "is_mp4",
+    "write_png",
+]
 
 #: x264 constant rate factor: 23 is x264's default, visually clean for these flat-shaded scenes
 DEFAULT_CRF = 23
@@ -35,11 +43,41 @@ def frame_rate(fps: float) -> Fraction:
     return Fraction(fps).limit_denominator(_MAX_RATE_DENOMINATOR)
 
 
+#: where the ISO base media file format (MP4) writes its first box type: bytes 4-8 are "ftyp"
+_MP4_BRAND = (4, b"ftyp")
+
+
+def is_mp4(path: str | os.PathLike[str]) -> bool:
+    """Whether ``path`` is an MP4 file (its first box is ``ftyp``)."""
+    offset, brand = _MP4_BRAND
+    try:
+        with open(path, "rb") as f:
+            head = f.read(offset + len(brand))
+    except OSError:
+        return False
+    return head[offset:] == brand
+
+
+def check_video_target(path: str | os.PathLike[str]) -> None:
+    """Refuse to replace ``path`` unless it is an MP4 video (or absent): a video's name derived
+    from a log's or typed after ``-o`` must not destroy another file.
+
+    Raises:
+        FileExistsError: the file exists and is not an MP4 (``filename`` is ``path``).
+    """
+    p = Path(path)
+    if (p.exists() or p.is_symlink()) and (p.is_symlink() or p.is_dir() or not is_mp4(p)):
+        raise FileExistsError(
+            17, "refusing to overwrite it: it exists and is not an MP4 video", str(path)
+        )
+
+
 class Mp4Writer:
     """An H.264 MP4 file, one RGB frame at a time.
 
     Args:
-        path: the .mp4 file to create (replaced if it exists; the folder must exist).
+        path: the .mp4 file to create (an MP4 there is replaced, any other file refused; the
+            folder must exist).
         width, height: frame size [px]; both even (yuv420p halves the chroma planes).
         fps: frames per second of the video.
         crf: x264 constant rate factor (0 lossless … 51 worst).
@@ -48,6 +86,7 @@ class Mp4Writer:
     Raises:
         ValueError: odd size or bad fps.
         RenderError: PyAV is missing or the file cannot be opened.
+        FileExistsError: a file that is not an MP4 is at ``path``.
     """
 
     def __init__(
@@ -66,6 +105,7 @@ class Mp4Writer:
             import av
         except ImportError as err:
             raise RenderError(f"video needs PyAV: pip install av ({err})") from err
+        check_video_target(path)
         self.path = Path(path)
         self.width, self.height = int(width), int(height)
         self.rate = frame_rate(fps)
