@@ -266,4 +266,5 @@ def test_sweep_of_a_step_reports_errors_after_the_reference_settles(tmp_path: Pa
     assert float(row["max_position_error_m"]) == pytest.approx(0.1 * math.sqrt(2.0), rel=1e-12)
     assert float(row["final_position_error_m"]) < FINAL_ERROR_TOL
     assert float(row["settling_time_s"]) == pytest.approx(STEP_SETTLING, abs=SETTLING_TOL)
+    assert row["max_orientation_error_rad"] == ""  # cddr_scara cannot rotate
     assert re.fullmatch(r"cases/.+\.mcap", row["mcap"])

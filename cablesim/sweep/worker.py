@@ -85,6 +85,8 @@ def run_case(task: CaseTask) -> CaseOutcome:
         log = Path(result.path).read_bytes() if scratch is not None else None
         summary = dict(result.summary)
         summary.update(_settling(Path(result.path)))
+        if summary.get("task") == "planar_translational":
+            summary["max_orientation_error_rad"] = None  # the platform cannot rotate
         return CaseOutcome(
             task.case_id,
             result.status,
