@@ -50,6 +50,7 @@ __all__ = [
     "EXIT_DONE",
     "EXIT_FAILED",
     "MCAP_MAGIC",
+    "RUN_METADATA_NAME",
     "EngineUnavailable",
     "OutputNotWritable",
     "RunResult",
@@ -75,6 +76,8 @@ _VERSIONED_PACKAGES = ("cablesim", "mujoco", "numpy", "scipy", "qpsolvers", "daq
 _BAD_STATE_WARNINGS = ("mjWARN_BADQPOS", "mjWARN_BADQVEL", "mjWARN_BADQACC", "mjWARN_BADCTRL")
 
 
+#: name of the metadata record written at the end of the log with the run's counts
+RUN_METADATA_NAME = "cablesim_run"
 #: console width [columns] of the summary table when stdout is not a terminal
 _PIPE_WIDTH = 400
 
@@ -447,6 +450,17 @@ def prepare_run(scenario: Scenario) -> tuple[Robot, RobotState, Any, Any]:
     return robot, state, trajectory, controller
 
 
+def _run_counts(status: str, stats: _Stats, program: Any, out: Any) -> dict[str, str]:
+    """The ``cablesim_run`` metadata written at the end of the log: the counts of the summary,
+    so that the log says what the summary said."""
+    return {
+        "status": status,
+        "control_steps": str(stats.periods),
+        "infeasible_tension_steps": str(stats.infeasible),
+        "infeasible_final_record": str(_final_record_flagged(status, program, out)).lower(),
+    }
+
+
 def _final_record_flagged(status: str, program: Any, out: Any) -> bool:
     """Whether the log's final record (the final state under the last command, written when the
     run completes) carries an infeasible tension status: the log then flags one record more
@@ -760,6 +774,7 @@ def run_scenario(
             f"step {k} (t = {k * period:.6g} s): the controller failed: {type(err).__name__}: {err}"
         )
     finally:
+        recorder.add_final_metadata(RUN_METADATA_NAME, _run_counts(status, stats, program, out))
         recorder.close()
         video_file = recorder_video.close().path if recorder_video is not None else None
         if bar is not None:

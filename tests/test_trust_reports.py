@@ -100,6 +100,14 @@ def test_log_and_summary_count_the_same_flagged_records(tmp_path: Path) -> None:
         assert len(statuses) == s["control_steps"] + 1 == 21
         assert s["infeasible_tension_steps"] == 20 and s["infeasible_final_record"] is True
         assert flagged == s["infeasible_tension_steps"] + s["infeasible_final_record"], engine
+        # the log's own account, written at its end
+        counts = read_mcap(result.path).metadata_records["cablesim_run"]
+        assert counts == {
+            "status": "completed",
+            "control_steps": "20",
+            "infeasible_tension_steps": "20",
+            "infeasible_final_record": "true",
+        }
     proc = cli("run", str(scenario), "--out", str(tmp_path / "cli"), "--duration", "0.02")
     assert proc.returncode == 0, proc.stderr
     assert table_value(proc.stdout, "infeasible-tension steps") == (

@@ -141,6 +141,7 @@ class Recorder:
         self._process: subprocess.Popen[bytes] | None = None
         self._pipe = -1
         self._sink: _sink.McapSink | None = None
+        self._final_metadata: list[tuple[str, dict[str, str]]] = []
 
         fd = open_output(self.path, make_dirs)
         schema = record_schema(n_cables)
@@ -256,6 +257,14 @@ class Recorder:
     def closed(self) -> bool:
         return self._closing
 
+    def add_final_metadata(self, name: str, data: Mapping[str, str]) -> None:
+        """A metadata record written after the last message, when the file is closed (what
+        is known only at the end of a run: its counts). Call it before :meth:`close`."""
+        if self._closing:
+            raise RecordingError(f"{self.path}: metadata {name!r} after close")
+        values = {str(k): str(v) for k, v in data.items()}
+        self._final_metadata.append((str(name), values))
+
     def close(self) -> None:
         """Write everything queued, then the summary and indexes; idempotent.
 
@@ -349,8 +358,12 @@ class Recorder:
 
     def _finish(self) -> None:
         if self._sink is not None:
+            for name, data in self._final_metadata:
+                self._sink.add_metadata(name, data)
             self._sink.finish()
             return
+        for name, data in self._final_metadata:
+            self._send(_sink.call_frame("add_metadata", name, data))
         self._send(_sink.call_frame("finish"))
         self._stop_process()
 
