@@ -45,7 +45,8 @@ Users and tools rely on the following; it changes only with a new schema title.
 * **Attachments**: ``scenario.toml`` (the scenario verbatim, ``application/toml``) and
   ``model.xml`` (the MJCF as run, ``application/xml``); log and create time 0.
 * **Metadata**: one record named ``cablesim``, a string map: robot, timestep, integrator,
-  control_period, package versions, git revision, ...
+  control_period, package versions, git revision, ...; a run's log ends with a second one,
+  ``cablesim_run`` (:meth:`Recorder.add_final_metadata`): its status and counts.
 * **Layout**: header, attachments, metadata, then chunks (the first one holds the schema and
   the channels), then the summary. Attachments and metadata therefore survive a killed writer.
 
