@@ -60,24 +60,26 @@ _GEAR_SIGN = {
 }
 
 
-def _check_platform_joints(model: mujoco.MjModel, name: str, task: str) -> None:
+def _check_platform_joints(spec: mujoco.MjSpec, name: str) -> None:
     """The platform joints the task needs (``planar``: x, y slides and the yaw hinge;
-    ``spatial``: a free joint), by name and type.
+    ``spatial``: a free joint), by name and type; checked before compiling, so that a keyframe
+    sized for the missing joint does not hide the cause.
 
     Raises:
         ModelError: naming the missing or mistyped joint and the fix.
     """
+    task = _spec_text(spec, "cablesim_task") or ""
+    joints = {j.name: mujoco.mjtJoint(j.type) for j in spec.joints}
     for joint, kind in _PLATFORM_JOINTS.get(task, {}).items():
-        jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, joint)
-        if jid < 0:
+        if joint not in joints:
             raise ModelError(
                 f"{name}: a {task} task needs a joint named {joint!r} on body 'platform' "
                 f"({', '.join(_PLATFORM_JOINTS[task])}; see docs/robot-conventions.md)"
             )
-        if model.jnt_type[jid] != kind:
+        if joints[joint] != kind:
             raise ModelError(
                 f"{name}: joint {joint!r} must be a {kind.name[6:].lower()} joint, got "
-                f"{mujoco.mjtJoint(model.jnt_type[jid]).name[6:].lower()}"
+                f"{joints[joint].name[6:].lower()}"
             )
 
 
@@ -299,6 +301,7 @@ class Robot:
         self.spec = spec
         self.source = source
         self.overrides = Overrides()
+        _check_platform_joints(spec, name)
         self.model: mujoco.MjModel = spec.compile()
         self.data = mujoco.MjData(self.model)
         model = self.model
@@ -365,7 +368,6 @@ class Robot:
             self._winch_dof = model.jnt_dofadr[jids].astype(int)
             winch_dofs = list(self._winch_dof)
         _check_gear_signs(model, name, drive, self._actuator_ids)
-        _check_platform_joints(model, name, task)
         if drive != "force" and (self.winch_radius is None or self.reference_length is None):
             raise ModelError(
                 f"{name}: drive {drive} needs <numeric> cablesim_winch_radius and "
@@ -487,17 +489,22 @@ class Robot:
             spec = mujoco.MjSpec.from_file(str(path))
         except ValueError as exc:  # MuJoCo's parse errors
             raise ModelError(f"{path}: {mujoco_message(exc)}") from None
-        apply_overrides(spec, overrides)
         name = path.stem if path.stem not in ("scene",) else path.parent.name
         if path.stem.startswith("scene_"):
             name = f"{path.parent.name}_{path.stem[len('scene_') :]}"
-        robot = cls(
-            spec,
-            name=name,
-            cable_inertia=overrides.cable_inertia,
-            cable_weight=overrides.cable_weight,
-            source=path,
-        )
+        try:
+            apply_overrides(spec, overrides)
+            robot = cls(
+                spec,
+                name=name,
+                cable_inertia=overrides.cable_inertia,
+                cable_weight=overrides.cable_weight,
+                source=path,
+            )
+        except ModelError as err:
+            raise ModelError(f"{path}: {err}") from None  # name the file the robot came from
+        except ValueError as err:  # MuJoCo's compiler (a keyframe of the wrong size, ...)
+            raise ModelError(f"{path}: {mujoco_message(err)}") from None
         robot.overrides = overrides
         return robot
 

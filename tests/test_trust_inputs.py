@@ -109,14 +109,17 @@ def _robot_scenario(
     return scenario, text
 
 
-def test_planar_robot_without_a_yaw_joint_is_an_error(tmp_path: Path) -> None:
-    """Used to end in ``numpy.linalg.LinAlgError: Singular matrix`` (exit 1)."""
+@pytest.mark.parametrize("keyframe_fixed", [True, False])
+def test_planar_robot_without_a_yaw_joint_is_an_error(tmp_path: Path, keyframe_fixed: bool) -> None:
+    """Used to end in ``numpy.linalg.LinAlgError: Singular matrix`` (exit 1); with the keyframe
+    left as it was, the missing joint is still the error named (not the keyframe's size)."""
+    fix = [("-2.3354189201803037 0.01976009751227765", "-2.3354189201803037")]
     xml = edited(
         ASSETS / "planar_elastic" / "planar_elastic.xml",
         [
             ('      <joint name="platform_yaw" type="hinge" axis="0 0 1"/>\n', ""),
             # the keyframe loses the yaw entry with the joint
-            ("-2.3354189201803037 0.01976009751227765", "-2.3354189201803037"),
+            *(fix if keyframe_fixed else []),
         ],
     )
     scenario, text = _robot_scenario(
