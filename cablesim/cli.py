@@ -1,6 +1,7 @@
 """The ``cablesim`` command line.
 
     cablesim run FILE.toml [--out DIR] [--quiet] [--duration S] [--compare] [--video [PATH]]
+                           [--strict]
     cablesim info FILE.mcap
     cablesim recover FILE.mcap [-o OUT]
     cablesim robots
@@ -77,6 +78,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
         configure_gl()
 
+    from cablesim.checks.preflight import PreflightFailed
     from cablesim.control.registry import ControllerUnavailable
     from cablesim.recording.errors import RecordingError
     from cablesim.runner import EngineUnavailable, OutputNotWritable, run_scenario
@@ -89,11 +91,15 @@ def _cmd_run(args: argparse.Namespace) -> int:
             compare=args.compare,
             video=args.video,
             engine=args.engine,
+            strict=args.strict,
         )
     except ScenarioError as err:
         _error(str(err))
         return EXIT_BAD_INPUT
     except (OutputNotWritable, RecordingError) as err:
+        _error(f"{args.file}: {err}")
+        return EXIT_BAD_INPUT
+    except PreflightFailed as err:
         _error(f"{args.file}: {err}")
         return EXIT_BAD_INPUT
     except (RobotNotFound, ModelError, ControllerUnavailable, EngineUnavailable) as err:
@@ -193,6 +199,13 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
         default="auto",
         help="control loop: compiled (numba kernels calling MuJoCo's C library), python, or auto "
         "(compiled where every part of the run has a kernel; the default)",
+    )
+    run.add_argument(
+        "--strict",
+        action="store_true",
+        help="treat the pre-flight check's warnings (the reference leaves the frame, the "
+        "wrench-feasible or interference-free set, or does not start at the initial pose) as "
+        "errors: exit 2 before anything is written",
     )
     run.set_defaults(func=_cmd_run)
 

@@ -254,7 +254,7 @@ def _hold_at(state: RobotState, task: str) -> Any:
     return Hold(state.position[:2])
 
 
-def _set_initial_state(robot: Robot, scenario: Scenario) -> None:
+def _set_initial_state(robot: Robot, scenario: Scenario, resolve: bool = True) -> None:
     import numpy as np
 
     ini = scenario.file.initial
@@ -283,6 +283,55 @@ def _set_initial_state(robot: Robot, scenario: Scenario) -> None:
                     )
                 ]
             ) from None
+    if resolve:
+        _resolve_equilibrium(robot, scenario)
+
+
+def _resolve_equilibrium(robot: Robot, scenario: Scenario) -> None:
+    """Re-solve the initial state where overrides broke its equilibrium
+    (:mod:`cablesim.checks.equilibrium`), or refuse at ``[robot.overrides]`` with the numbers."""
+    from cablesim.checks.equilibrium import EquilibriumUnavailable, restore_equilibrium
+    from cablesim.checks.preflight import tension_limits
+
+    try:
+        t_min, t_max = tension_limits(scenario, robot)
+        t_ref = (scenario.controller_config.get("tension") or {}).get("t_ref")
+        restore_equilibrium(
+            robot,
+            scenario,
+            lambda base: _set_initial_state(base, scenario, resolve=False),
+            t_min,
+            t_max,
+            t_ref,
+        )
+    except EquilibriumUnavailable as err:
+        where = ("robot", "overrides")
+        raise ScenarioError(
+            [
+                ScenarioIssue(
+                    str(scenario.path or "<scenario>"),
+                    scenario.locator.line(where),
+                    ".".join(where),
+                    f"{err}; set [initial] rest_length, or change the overrides",
+                )
+            ]
+        ) from None
+
+
+def _preflight(scenario: Scenario, robot: Robot, state: RobotState, trajectory: Any) -> Any:
+    """The pre-flight check of the run's reference (:mod:`cablesim.checks.preflight`)."""
+    from cablesim.checks.preflight import preflight_check, tension_limits
+
+    t_min, t_max = tension_limits(scenario, robot)
+    return preflight_check(
+        robot,
+        trajectory,
+        state,
+        period=scenario.period,
+        n_periods=scenario.n_periods,
+        t_min=t_min,
+        t_max=t_max,
+    )
 
 
 def _input_kind(robot: Robot) -> str:
@@ -353,6 +402,7 @@ def run_scenario(
     progress: Callable[[int, int], None] | None = None,
     video: str | os.PathLike[str] | bool | None = None,
     engine: str = "auto",
+    strict: bool = False,
 ) -> RunResult:
     """Run ``scenario`` and log it to ``out_dir/<scenario stem>.mcap``.
 
@@ -369,6 +419,8 @@ def run_scenario(
             the run has a kernel and no analytic comparison or live video runs beside it, else
             the Python loop; ``"python"`` always the Python loop; ``"compiled"`` the compiled
             loop or :class:`EngineUnavailable` with the reason.
+        strict: the pre-flight check's warnings (:mod:`cablesim.checks.preflight`) are errors:
+            :class:`~cablesim.checks.PreflightFailed` before anything is written.
 
     Returns:
         the outcome; divergence and signals are outcomes, not exceptions.
@@ -379,6 +431,7 @@ def run_scenario(
         RobotNotFound, ModelError: the robot cannot be built as the scenario asks.
         ControllerUnavailable: the controller's module is missing.
         EngineUnavailable: ``engine="compiled"`` and the run has a part without a kernel.
+        PreflightFailed: ``strict`` and the pre-flight check found problems.
     """
     if engine not in ENGINES:
         raise ValueError(f"engine must be one of {ENGINES}, got {engine!r}")
@@ -397,6 +450,18 @@ def run_scenario(
     from cablesim.recording.schema import state_record
 
     robot, state, trajectory, controller = prepare_run(scenario)
+    preflight = _preflight(scenario, robot, state, trajectory)
+    if strict and preflight.issues:
+        from cablesim.checks.preflight import PreflightFailed
+
+        raise PreflightFailed(
+            "pre-flight check failed (--strict):\n" + "\n".join(preflight.warnings)
+        )
+    from cablesim.checks.equilibrium import outcome_of
+    from cablesim.diagnostics import RunDiagnostics
+
+    initial_outcome = outcome_of(robot)
+    diagnostics = RunDiagnostics(robot, scenario.period * scenario.record_every)
 
     compare = compare or scenario.file.compare.enabled
     plant, plant_controller, compare_note = None, None, ""
@@ -468,7 +533,11 @@ def run_scenario(
 
     recorder = Recorder(
         path,
-        metadata=_metadata(scenario, robot, engine_used),
+        metadata={
+            **_metadata(scenario, robot, engine_used),
+            **preflight.metadata(),
+            "initial_state": initial_outcome.message if initial_outcome else "as given",
+        },
         attachments={
             "scenario.toml": ("application/toml", scenario.text.encode("utf-8")),
             "model.xml": ("application/xml", robot.to_xml().encode("utf-8")),
@@ -521,6 +590,9 @@ def run_scenario(
         if s.passive_joint_angle.size:
             fields["passive_joint_velocity"] = s.passive_joint_velocity
         recorder.record(topic, t, fields)
+        if topic == STATE_TOPIC:
+            applied = out.command if winch else out.tension_command
+            diagnostics.add_record(t, s.position, s.orientation, s.tension, applied)
         if scene is not None and topic == STATE_TOPIC:
             update = scene.poll(t, s.position, s.orientation, s.tension)
             if update is not None:
@@ -613,7 +685,7 @@ def run_scenario(
                     progress(k + 1, n)
             if program is not None:
                 status, message, k = _run_compiled(
-                    program, stop, recorder, scene, stats, bar, progress
+                    program, stop, recorder, scene, stats, bar, progress, diagnostics
                 )
     except CablesimError as err:
         status = "diverged" if isinstance(err, SimulationDiverged) else "failed"
@@ -626,7 +698,10 @@ def run_scenario(
             f"step {k} (t = {k * period:.6g} s): the controller failed: {type(err).__name__}: {err}"
         )
     finally:
-        recorder.close()
+        try:
+            recorder.add_metadata("cablesim.diagnostics", diagnostics.metadata())
+        finally:
+            recorder.close()
         video_file = recorder_video.close().path if recorder_video is not None else None
         if bar is not None:
             bar.close()
@@ -651,6 +726,10 @@ def run_scenario(
         "records": recorder.message_count,
         "path": str(path),
         "engine": engine_used,
+        "preflight": preflight.summary(),
+        "diagnostics": diagnostics.summary(),
+        "diagnostic_warnings": diagnostics.warnings(),
+        "initial_state": initial_outcome.message if initial_outcome else "as given",
     }
     if video_file is not None:
         summary["video"] = str(video_file)
@@ -693,12 +772,13 @@ class _BlockWriter:
 
     _QUEUED_BLOCKS = 16
 
-    def __init__(self, program: Any, recorder: Any, scene: Any) -> None:
+    def __init__(self, program: Any, recorder: Any, scene: Any, diagnostics: Any = None) -> None:
         import queue
 
         from cablesim.recording.recorder import STATE_TOPIC
 
         self._program, self._recorder, self._scene = program, recorder, scene
+        self._diagnostics = diagnostics
         self._topic = STATE_TOPIC
         self._queue: queue.Queue[Any] = queue.Queue(self._QUEUED_BLOCKS)
         self._error: BaseException | None = None
@@ -737,6 +817,8 @@ class _BlockWriter:
                         update = scene.poll(t, a["position"], a["orientation"], a["tension"])
                         if update is not None:
                             recorder.record_raw(scene.topic, *update)
+                if self._diagnostics is not None:
+                    self._diagnostics.add_compiled_rows(program, block)
             except BaseException as err:  # re-raised in the loop's thread
                 self._error = err
 
@@ -749,6 +831,7 @@ def _run_compiled(
     stats: _Stats,
     bar: _ProgressBar | None,
     progress: Callable[[int, int], None] | None,
+    diagnostics: Any = None,
 ) -> tuple[str, str, int]:
     """The control loop in compiled blocks (:mod:`cablesim.compiled`): the records (on a writer
     thread), signals and progress between blocks; (status, message, the period it ended at)."""
@@ -766,7 +849,7 @@ def _run_compiled(
     n, period = program.n_periods, program.period
     robot = program.robot
     status, message, k = "completed", "", 0
-    writer = _BlockWriter(program, recorder, scene)
+    writer = _BlockWriter(program, recorder, scene, diagnostics)
     try:
         while True:
             if stop.signum is not None:
@@ -975,6 +1058,7 @@ def _print_summary(result: RunResult) -> None:
     row("max tension [N]", s["max_tension_n"])
     row("max |motor torque| [N·m]", s["max_motor_torque_nm"])
     row("infeasible-tension steps", s["infeasible_tension_steps"])
+    _diagnostic_rows(row, s)
     warnings = s["mujoco_warnings"]
     row("MuJoCo warnings", ", ".join(f"{k}: {v}" for k, v in warnings.items()) or "none")
     comparison = s.get("comparison")
@@ -987,5 +1071,42 @@ def _print_summary(result: RunResult) -> None:
     row("video", s.get("video"))
     console = Console()
     console.print(table)
+    _print_warnings(s)
     if result.message:
         Console(stderr=True).print(f"[bold]{result.status}[/bold]: {escape(result.message)}")
+
+
+def _diagnostic_rows(row: Callable[..., None], s: dict[str, Any]) -> None:
+    """Summary rows of the initial state, the pre-flight check and the run's diagnostics."""
+    from cablesim.diagnostics import CONDITIONS
+
+    if "initial_state" in s and s["initial_state"] != "as given":
+        row("initial state", "re-solved (see the warning below)")
+    pre = s.get("preflight")
+    if pre is not None:
+        row("pre-flight warnings", len(pre["warnings"]))
+    diag = s.get("diagnostics")
+    if diag is None:
+        return
+    for key, (label, _) in CONDITIONS.items():
+        c = diag[key]
+        if c["records"]:
+            row(
+                f"{label} [records]",
+                f"{c['records']} of {diag['records']}, first at t = {c['first_t_s']:.6g} s",
+            )
+        else:
+            row(f"{label} [records]", 0)
+
+
+def _print_warnings(s: dict[str, Any]) -> None:
+    from rich.console import Console
+    from rich.markup import escape
+
+    err = Console(stderr=True)
+    if s.get("initial_state", "as given") != "as given":
+        err.print(f"[bold]initial state[/bold]: {escape(s['initial_state'])}")
+    for line in (s.get("preflight") or {}).get("warnings", []):
+        err.print(f"[bold yellow]pre-flight warning[/bold yellow]: {escape(line)}")
+    for line in s.get("diagnostic_warnings", []):
+        err.print(f"[bold yellow]physics warning[/bold yellow]: {escape(line)}")

@@ -141,6 +141,7 @@ class Recorder:
         self._process: subprocess.Popen[bytes] | None = None
         self._pipe = -1
         self._sink: _sink.McapSink | None = None
+        self._late_metadata: list[tuple[str, dict[str, str]]] = []
 
         fd = open_output(self.path, make_dirs)
         schema = record_schema(n_cables)
@@ -247,6 +248,16 @@ class Recorder:
         if (self._count + self._raw_count) % DEFAULT_BATCH == 0:
             self._kick()
 
+    def add_metadata(self, name: str, data: Mapping[str, str]) -> None:
+        """A further metadata record ``name``, written when the log is finished (before its
+        summary): what is known only at the end of a run (its diagnostics)."""
+        if self._closing:
+            raise RecordingError(f"{self.path}: the recorder is closed")
+        bad = [k for k, v in data.items() if not (isinstance(k, str) and isinstance(v, str))]
+        if bad:
+            raise RecordingError(f"metadata must map str to str; bad entries: {bad}")
+        self._late_metadata.append((name, dict(data)))
+
     @property
     def message_count(self) -> int:
         """Records accepted so far on the record channels (extra channels not counted)."""
@@ -349,8 +360,12 @@ class Recorder:
 
     def _finish(self) -> None:
         if self._sink is not None:
+            for name, data in self._late_metadata:
+                self._sink.add_metadata(name, data)
             self._sink.finish()
             return
+        for name, data in self._late_metadata:
+            self._send(_sink.call_frame("add_metadata", name, data))
         self._send(_sink.call_frame("finish"))
         self._stop_process()
 

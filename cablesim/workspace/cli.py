@@ -4,8 +4,10 @@
     python -m cablesim.workspace cddr_scara --accel 2,0 --accel -2,0 -o out/
 
 Writes ``DIR/<robot>_workspace.npz`` and ``DIR/<robot>_workspace.png`` and prints one summary
-line per orientation slice. Exit codes: 0 done, 2 bad input (unknown robot, malformed vector,
-unwritable folder).
+line per orientation slice. ``--interference`` also maps the interference-free set (no two
+cables closer than their diameter, no cable through the platform) on the same grid:
+``DIR/<robot>_interference.npz`` and one more line per slice. Exit codes: 0 done, 2 bad input
+(unknown robot, malformed vector, unwritable folder).
 """
 
 from __future__ import annotations
@@ -98,6 +100,12 @@ def add_cli_arguments(parser: argparse.ArgumentParser) -> None:
         help="feasibility method (default: vectorised where m − n ≤ 2, else LP)",
     )
     parser.add_argument(
+        "--interference",
+        action="store_true",
+        help="also map the interference-free set: no two cables closer than their diameter, no "
+        "cable through the platform (writes <robot>_interference.npz)",
+    )
+    parser.add_argument(
         "-o", "--out", default=".", metavar="DIR", help="output folder (default: current)"
     )
 
@@ -136,6 +144,23 @@ def cli_main(args: argparse.Namespace) -> int:
         return EXIT_BAD_INPUT
     print(result.summary())
     print(f"wrote {data} and {image}")
+    if getattr(args, "interference", False):
+        from cablesim.workspace.interference import interference_free_map, save_interference_map
+
+        try:
+            free = interference_free_map(args.robot, result)
+            path = save_interference_map(out / f"{result.robot}_interference.npz", result, free)
+        except OSError as err:
+            print(f"cannot write to {out}: {err}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        for s, rpy in enumerate(result.orientations):
+            both = free[s] & result.feasible[s]
+            print(
+                f"{result.robot} orientation {tuple(float(v) for v in rpy)} deg: "
+                f"{int(free[s].sum())}/{free.shape[1]} poses interference-free "
+                f"({100.0 * free[s].mean():.1f} %), {int(both.sum())} also wrench-feasible"
+            )
+        print(f"wrote {path}")
     return 0
 
 

@@ -1,0 +1,464 @@
+"""The pre-flight check of a run: where the reference leaves the frame, the wrench-feasible set or
+the interference-free set, and whether it starts at the initial pose — found before stepping.
+
+The reference is sampled at :data:`PREFLIGHT_SAMPLES` control instants spread over the run
+(:data:`PASSIVE_SAMPLES` for a platform on a passive mechanism; every instant for shorter runs);
+where a condition changes between two samples, every control instant between them is evaluated,
+so a reported time is the first control instant at which the condition holds (the run's own
+clock). An excursion shorter than the sample spacing can be missed.
+
+At each sampled instant the platform is placed at the reference pose at rest and must sustain the
+wrench M a − g of the reference's acceleration a (M the task-space inertia, g the weight; the
+velocity-product terms are left out, as in ``cablesim workspace --accel``) with tensions in the
+run's bounds: the controller's ``[controller.tension]`` t_min and t_max, capped at the cables'
+rating (:func:`~cablesim.workspace.default_tension_max`). The test is
+:class:`~cablesim.workspace.FeasibilityChecker`'s exact tension margin, the one ``cablesim
+workspace`` maps.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from cablesim.control.tension_solution import BOUND_TOL
+from cablesim.exceptions import CablesimError
+from cablesim.workspace.compute import default_tension_max
+from cablesim.workspace.feasibility import FeasibilityChecker
+from cablesim.workspace.geometry import (
+    GRID_DIM,
+    TASK_ROWS,
+    WorkspaceGeometry,
+    task_dynamics_mujoco,
+)
+from cablesim.workspace.interference import InterferenceModel, rotations_from_quaternions
+
+if TYPE_CHECKING:
+    from cablesim.robot import Robot
+    from cablesim.scenario import Scenario
+    from cablesim.state import RobotState
+
+__all__ = [
+    "KINDS",
+    "PASSIVE_SAMPLES",
+    "PREFLIGHT_SAMPLES",
+    "START_ANGLE_TOL",
+    "START_TOL",
+    "PreflightFailed",
+    "PreflightIssue",
+    "PreflightReport",
+    "preflight_check",
+    "tension_limits",
+]
+
+#: control instants sampled along the reference (fewer for short runs: every instant); 500
+#: keeps the check within ~1 % of a seed run's wall time (tools/bench_preflight.py)
+PREFLIGHT_SAMPLES = 500
+#: the same for a platform carried by a passive mechanism (``cddr_scara``), where every sample
+#: needs the mechanism's inverse kinematics and mass matrix from MuJoCo (~0.2 ms each)
+PASSIVE_SAMPLES = 100
+#: the reference starts at the initial pose when its position is within this [m]: the inverse
+#: kinematics tolerance that placed the platform there
+START_TOL = 1e-6
+#: and its orientation within this angle [rad]
+START_ANGLE_TOL = 1e-6
+#: condition kind → what the reference leaves
+KINDS = {
+    "frame": "the frame",
+    "wrench": "the wrench-feasible set",
+    "interference": "the interference-free set",
+}
+
+
+class PreflightFailed(CablesimError):
+    """``strict``: the pre-flight check found problems (nothing has been written)."""
+
+
+@dataclass
+class PreflightIssue:
+    """One problem of the reference."""
+
+    kind: str
+    """"frame", "wrench", "interference" or "start\""""
+    t_start: float
+    """first control instant at which it holds [s]"""
+    t_end: float | None
+    """first control instant at which it no longer holds [s]; None: until the end"""
+    position: list[float]
+    """the reference's task position at ``t_start``"""
+    message: str
+
+
+@dataclass
+class PreflightReport:
+    """What the pre-flight check found."""
+
+    issues: list[PreflightIssue] = field(default_factory=list)
+    samples: int = 0
+    """control instants sampled (before the bisections)"""
+    sample_step: float = 0.0
+    """largest time between two samples [s]"""
+    evaluations: int = 0
+    """poses evaluated in all (samples and bisections)"""
+    t_min: float = 0.0
+    t_max: float = math.inf
+    """tension bounds of the wrench test [N]"""
+    wall_s: float = 0.0
+
+    @property
+    def warnings(self) -> list[str]:
+        return [issue.message for issue in self.issues]
+
+    def summary(self) -> dict[str, Any]:
+        return {
+            "warnings": self.warnings,
+            "samples": self.samples,
+            "sample_step_s": self.sample_step,
+            "wall_time_s": self.wall_s,
+            "issues": [
+                {
+                    "kind": i.kind,
+                    "t_start_s": i.t_start,
+                    "t_end_s": i.t_end,
+                    "position": i.position,
+                }
+                for i in self.issues
+            ],
+        }
+
+    def metadata(self) -> dict[str, str]:
+        """Entries for the log's ``cablesim`` metadata record."""
+        out = {
+            "preflight.warnings": "\n".join(self.warnings),
+            "preflight.samples": str(self.samples),
+            "preflight.tension_bounds": f"{self.t_min!r},{self.t_max!r}",
+        }
+        for kind in (*KINDS, "start"):
+            hits = [i for i in self.issues if i.kind == kind]
+            out[f"preflight.{kind}"] = ";".join(
+                f"{i.t_start!r}..{'end' if i.t_end is None else repr(i.t_end)}" for i in hits
+            )
+        return out
+
+
+def tension_limits(scenario: Scenario, robot: Robot) -> tuple[float, np.ndarray]:
+    """(t_min [N], t_max [N] shape (m,)) of the run: the controller's ``[controller.tension]``
+    bounds capped at the cables' rating (t_min: the controller's default where the file sets
+    none; t_max: the rating); a controller without a tension distribution: [0, rating]."""
+    from cablesim.control.tension_options import TensionOptions
+
+    rating = default_tension_max(robot)
+    config = scenario.controller_config
+    if "tension" not in config:
+        return 0.0, rating
+    given = dict(config.get("tension") or {})
+    options = TensionOptions.from_dict(given)
+    if "t_max" not in given:  # the controller's own default is no limit of the cables
+        return float(options.t_min), rating
+    return float(options.t_min), np.minimum(rating, float(options.t_max))
+
+
+# --------------------------------------------------------------------------------- evaluation
+def _skew_batch(c: np.ndarray) -> np.ndarray:
+    z = np.zeros(c.shape[0])
+    return np.stack(
+        [
+            np.stack([z, -c[:, 2], c[:, 1]], -1),
+            np.stack([c[:, 2], z, -c[:, 0]], -1),
+            np.stack([-c[:, 1], c[:, 0], z], -1),
+        ],
+        axis=1,
+    )
+
+
+class _Poses:
+    """Evaluates the conditions at control instants k (batched numpy)."""
+
+    def __init__(
+        self,
+        robot: Robot,
+        trajectory: Any,
+        period: float,
+        z0: float,
+        t_min: float,
+        t_max: np.ndarray,
+    ) -> None:
+        self.robot, self.trajectory, self.period, self.z0 = robot, trajectory, period, z0
+        self.task = robot.task
+        self.geometry = WorkspaceGeometry.from_robot(robot)  # (resets the robot)
+        self.interference = InterferenceModel.from_robot(robot)
+        self.checker = FeasibilityChecker(robot.n_cables, self.geometry.n_dof, t_min, t_max)
+        anchors = self.geometry.anchors
+        d = GRID_DIM[self.task]
+        self.frame_low, self.frame_high = anchors.min(axis=0)[:d], anchors.max(axis=0)[:d]
+        self.evaluations = 0
+
+    def points(self, ks: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(positions (N, 3), quaternions (N, 4), task accelerations (N, n), task positions
+        (N, n_task)) of the reference at the control instants ks."""
+        n_acc = self.geometry.n_dof
+        pos = np.empty((len(ks), 3))
+        quat = np.empty((len(ks), 4))
+        acc = np.empty((len(ks), n_acc))
+        task = []
+        for row, k in enumerate(ks):
+            point = self.trajectory.evaluate(float(k) * self.period)
+            p = np.asarray(point.position, dtype=float)
+            pos[row] = (p[0], p[1], self.z0) if p.shape[0] == 2 else p
+            quat[row] = point.orientation
+            a = np.asarray(point.acceleration, dtype=float)
+            alpha = np.asarray(point.angular_acceleration, dtype=float)
+            if self.task == "planar":
+                acc[row] = (a[0], a[1], alpha[2])
+            elif self.task == "planar_translational":
+                acc[row] = a[:2]
+            else:
+                acc[row] = np.concatenate([a, alpha])
+            task.append(np.asarray(point.task_position(self.task), dtype=float))
+        return pos, quat, acc, np.array(task)
+
+    def _rotations(self, quat: np.ndarray) -> np.ndarray:
+        if self.task == "planar_translational":
+            return np.broadcast_to(self.geometry.home_rotation, (len(quat), 3, 3))
+        return rotations_from_quaternions(quat)
+
+    def _structure(self, pos: np.ndarray, rot: np.ndarray) -> np.ndarray:
+        g = self.geometry
+        rb = np.einsum("nij,mj->nmi", rot, g.attachments)
+        d = g.anchors[None] - pos[:, None, :] - rb
+        length = np.sqrt(np.einsum("pij,pij->pi", d, d))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            u = d / length[..., None]
+        rows = TASK_ROWS[self.task]
+        W = np.empty((len(pos), len(rows), g.n_cables))
+        for k, r in enumerate(rows):
+            if r < 3:
+                W[:, k, :] = u[:, :, r]
+            else:
+                i, j = ((1, 2), (2, 0), (0, 1))[r - 3]
+                W[:, k, :] = rb[:, :, i] * u[:, :, j] - rb[:, :, j] * u[:, :, i]
+        return W
+
+    def _wrenches(
+        self, pos: np.ndarray, rot: np.ndarray, quat: np.ndarray, acc: np.ndarray, task: np.ndarray
+    ) -> np.ndarray:
+        """M a − g per pose, shape (N, n); NaN where the passive mechanism cannot reach."""
+        g = self.geometry
+        rows = list(TASK_ROWS[self.task])
+        if not g.passive:
+            c = np.einsum("nij,j->ni", rot, g.com)
+            sc = _skew_batch(c)
+            ic = rot @ g.inertia @ rot.transpose(0, 2, 1)
+            m = g.mass
+            n = len(pos)
+            full = np.zeros((n, 6, 6))
+            full[:, :3, :3] = m * np.eye(3)
+            full[:, :3, 3:] = -m * sc
+            full[:, 3:, :3] = m * sc
+            full[:, 3:, 3:] = ic - m * sc @ sc
+            weight = m * g.gravity
+            g_full = np.concatenate([np.broadcast_to(weight, (n, 3)), np.cross(c, weight)], 1)
+            mass = full[:, rows][:, :, rows]
+            return np.einsum("nij,nj->ni", mass, acc) - g_full[:, rows]
+        out = np.full((len(pos), len(rows)), np.nan)
+        data = self.robot.data
+        for row in range(len(pos)):
+            # the inverse kinematics starts from the last pose it reached (the previous sample,
+            # close by along the reference), never from a failed attempt
+            good = data.qpos.copy()
+            try:
+                mass, grav = task_dynamics_mujoco(
+                    self.robot, task[row], quat[row] if self.task == "spatial" else None
+                )
+            except (ValueError, np.linalg.LinAlgError):
+                data.qpos[:] = good  # out of the passive mechanism's reach: infeasible
+                continue
+            out[row] = mass @ acc[row] - grav
+        return out
+
+    def flags(self, ks: np.ndarray) -> tuple[dict[str, np.ndarray], np.ndarray]:
+        """({kind: bool (N,) the condition holds}, task positions (N, n_task)) at instants ks."""
+        ks = np.asarray(ks, dtype=int)
+        self.evaluations += len(ks)
+        pos, quat, acc, task = self.points(ks)
+        rot = self._rotations(quat)
+        d = GRID_DIM[self.task]
+        outside = np.any((pos[:, :d] < self.frame_low) | (pos[:, :d] > self.frame_high), axis=1)
+        W = self._structure(pos, rot)
+        w = self._wrenches(pos, rot, quat, acc, task)
+        margin = self.checker.margins(W, w[:, None, :])
+        infeasible = ~(margin >= -BOUND_TOL)
+        irot = rot if self.task != "planar_translational" else np.broadcast_to(np.eye(3), rot.shape)
+        interference = self.interference.check(pos, irot).any
+        return {"frame": outside, "wrench": infeasible, "interference": interference}, task
+
+
+# ----------------------------------------------------------------------------------- the check
+def _fmt(values: np.ndarray | list[float]) -> str:
+    return "(" + ", ".join(f"{float(v):.4g}" for v in values) + ")"
+
+
+def _coordinates(task: str) -> str:
+    return {
+        "planar": "(x, y, φ) [m, m, rad]",
+        "planar_translational": "(x, y) [m]",
+        "spatial": "(x, y, z) [m]",
+    }[task]
+
+
+def preflight_check(
+    robot: Robot,
+    trajectory: Any,
+    state: RobotState,
+    *,
+    period: float,
+    n_periods: int,
+    t_min: float,
+    t_max: np.ndarray | float,
+    samples: int | None = None,
+) -> PreflightReport:
+    """Check the reference of a run before it steps.
+
+    Args:
+        robot: the robot in its initial state (left in it).
+        trajectory: the reference (``evaluate(t)`` → TrajectoryPoint).
+        state: the initial state.
+        period: control period [s]. n_periods: control periods of the run.
+        t_min, t_max: tension bounds of the wrench test [N] (see :func:`tension_limits`).
+        samples: control instants sampled before the boundaries are located (default
+            :data:`PREFLIGHT_SAMPLES`, :data:`PASSIVE_SAMPLES` for a passive mechanism).
+
+    Returns:
+        the issues found, each with the first control instant at which it holds and the first
+        at which it no longer does.
+    """
+    start = time.perf_counter()
+    data = robot.data
+    snapshot = [a.copy() for a in (data.qpos, data.qvel, data.act, data.ctrl)]
+    clock = float(data.time)
+    poses = _Poses(robot, trajectory, period, float(state.position[2]), t_min, np.asarray(t_max))
+    report = PreflightReport(
+        t_min=float(t_min), t_max=float(np.min(np.broadcast_to(t_max, (robot.n_cables,))))
+    )
+    try:
+        if samples is None:
+            samples = PASSIVE_SAMPLES if poses.geometry.passive else PREFLIGHT_SAMPLES
+        count = max(2, min(int(n_periods) + 1, int(samples)))
+        ks = np.unique(np.round(np.linspace(0, n_periods, count)).astype(int))
+        report.samples = len(ks)
+        report.sample_step = float(np.max(np.diff(ks)) * period) if len(ks) > 1 else 0.0
+        flags, task = poses.flags(ks)
+        for kind, label in KINDS.items():
+            report.issues += _intervals(
+                poses, kind, label, ks, flags[kind], task, period, n_periods, report, robot.task
+            )
+        report.issues += _start_issue(trajectory, state, robot.task, period)
+    finally:
+        arrays = (data.qpos, data.qvel, data.act, data.ctrl)
+        for target, saved in zip(arrays, snapshot, strict=True):
+            target[:] = saved
+        data.time = clock
+        robot.forward()
+    report.evaluations = poses.evaluations
+    report.wall_s = time.perf_counter() - start
+    return report
+
+
+def _first_change(poses: _Poses, kind: str, lo: int, hi: int, value_lo: bool) -> int:
+    """The first control instant in (lo, hi] whose flag differs from ``value_lo`` (hi's does):
+    every instant between the two samples in one batch."""
+    if hi - lo <= 1:
+        return hi
+    ks = np.arange(lo + 1, hi)
+    changed = poses.flags(ks)[0][kind] != value_lo
+    return int(ks[np.argmax(changed)]) if changed.any() else hi
+
+
+def _intervals(
+    poses: _Poses,
+    kind: str,
+    label: str,
+    ks: np.ndarray,
+    flag: np.ndarray,
+    task: np.ndarray,
+    period: float,
+    n_periods: int,
+    report: PreflightReport,
+    task_kind: str,
+) -> list[PreflightIssue]:
+    issues = []
+    i = 0
+    while i < len(ks):
+        if not flag[i]:
+            i += 1
+            continue
+        k_in = (
+            int(ks[0]) if i == 0 else _first_change(poses, kind, int(ks[i - 1]), int(ks[i]), False)
+        )
+        j = i
+        while j < len(ks) and flag[j]:
+            j += 1
+        k_out = (
+            None if j == len(ks) else _first_change(poses, kind, int(ks[j - 1]), int(ks[j]), True)
+        )
+        _, at = poses.flags(np.array([k_in]))
+        if task_kind == "spatial":
+            q = poses.trajectory.evaluate(k_in * period).orientation
+            angle = 2.0 * math.degrees(math.acos(min(1.0, abs(float(q[0])))))
+            turned = f" turned {angle:.4g}° (quaternion {_fmt(q)})"
+        else:
+            turned = ""
+        t_in = k_in * period
+        t_out = None if k_out is None else k_out * period
+        verb = "starts outside" if k_in == 0 else "leaves"
+        where = f"{_coordinates(task_kind)} = {_fmt(at[0])}{turned}"
+        extra = ""
+        if kind == "wrench":
+            extra = (
+                f" (tensions in [{report.t_min:g}, {report.t_max:g}] N at the reference's "
+                "accelerations)"
+            )
+        until = (
+            f"until the end (t = {n_periods * period:.6g} s)"
+            if t_out is None
+            else f"until t = {t_out:.6g} s"
+        )
+        message = (
+            f"reference {verb} {label}{extra} at t = {t_in:.6g} s, {where}, {until}"
+            if k_in
+            else f"reference {verb} {label}{extra} at {where}, {until}"
+        )
+        issues.append(PreflightIssue(kind, t_in, t_out, [float(v) for v in at[0]], message))
+        i = j
+    return issues
+
+
+def _start_issue(
+    trajectory: Any, state: RobotState, task: str, period: float
+) -> list[PreflightIssue]:
+    point = trajectory.evaluate(0.0)
+    p = np.asarray(point.position, dtype=float)
+    here = np.asarray(state.position, dtype=float)[: p.shape[0]]
+    offset = float(np.linalg.norm(p - here))
+    angle = 0.0
+    if task != "planar_translational":
+        q0 = np.asarray(state.orientation, dtype=float)
+        q1 = np.asarray(point.orientation, dtype=float)
+        dot = abs(float(q0 @ q1)) / max(float(np.linalg.norm(q0) * np.linalg.norm(q1)), 1e-300)
+        angle = 2.0 * math.acos(min(1.0, dot))
+    if offset <= START_TOL and angle <= START_ANGLE_TOL:
+        return []
+    parts = []
+    if offset > START_TOL:
+        parts.append(f"{offset:.4g} m from the initial position {_fmt(here)} m")
+    if angle > START_ANGLE_TOL:
+        parts.append(f"{math.degrees(angle):.4g}° from the initial orientation")
+    jump = f"a jump of {offset:.4g} m ({offset / period:.4g} m/s over the first control period)"
+    if angle > START_ANGLE_TOL:
+        jump += f" and {math.degrees(angle):.4g}° ({angle / period:.4g} rad/s)"
+    message = f"reference starts {' and '.join(parts)}: {jump}"
+    return [PreflightIssue("start", 0.0, None, [float(v) for v in p], message)]

@@ -1,0 +1,268 @@
+"""What went wrong physically during a run: slack cables, tensions above the rating, the platform
+outside the frame, commands at their limits, and cable interference.
+
+:class:`RunDiagnostics` is fed the recorded rows of a run — the compiled loop hands it each block
+of record rows, the Python loop each record (buffered into blocks of the same size) — and
+evaluates every condition vectorised over a block. Both loops record the same rows, so both give
+the same counts. The counts are over the **recorded** control instants: with ``[recording] rate``
+below the control rate, a condition that lasts less than a record period between two records is
+not seen (the summary says the record period the counts refer to).
+
+Conditions, per record (a record is the state at a control instant with the command applied
+from it):
+
+- **slack**: some cable carries at most :data:`SLACK_TENSION` (no tension: a rigid cable that a
+  minimum-tension distribution sets to t_min = 0 counts);
+- **pushing**: some tension below −:data:`SLACK_TENSION`: a rigid cable that would have to push,
+  which no cable can (the rigid model is no longer the robot);
+- **over rating**: some tension above the cable's rating (the actuators' range, see
+  :func:`cablesim.workspace.default_tension_max`);
+- **outside frame**: ``platform_center`` outside the anchors' bounding box (the task's
+  coordinates: x, y for planar robots, x, y, z for spatial ones);
+- **command at limit**: some command (motor torque, or tension for force drives) at or beyond
+  its actuator's ``ctrlrange`` (MuJoCo clips it there);
+- **cable–cable**: two cables closer than their diameter; **cable–platform**: a cable through a
+  box of the platform (:mod:`cablesim.workspace.interference`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from cablesim.control.tension_solution import BOUND_TOL
+from cablesim.workspace.interference import InterferenceModel, rotations_from_quaternions
+
+if TYPE_CHECKING:
+    from cablesim.robot import Robot
+
+__all__ = [
+    "BUFFER_ROWS",
+    "CONDITIONS",
+    "FRAME_TOL",
+    "LIMIT_TOL",
+    "SLACK_TENSION",
+    "ConditionCount",
+    "RunDiagnostics",
+]
+
+#: a cable at or below this tension [N] is slack: the tension solvers' bound tolerance (a cable
+#: commanded to t_min = 0 comes out within it)
+SLACK_TENSION = BOUND_TOL
+#: relative tolerance of "at the limit": a command within 1e-9·max(1, |limit|) of its ctrlrange
+#: bound is at it (the controllers clamp to the bound exactly; rounding is ~1e-16 relative)
+LIMIT_TOL = 1e-9
+#: the platform is outside the frame when more than this [m] beyond the anchors' bounding box
+FRAME_TOL = 1e-9
+#: rows the Python loop buffers before evaluating them (the compiled loop's block size)
+BUFFER_ROWS = 256
+
+#: condition key → (summary label, what the warning says)
+CONDITIONS: dict[str, tuple[str, str]] = {
+    "slack": ("slack cable", "a cable was slack"),
+    "pushing": ("pushing cable", "a cable would have had to push (negative tension)"),
+    "over_rating": ("tension above rating", "a tension exceeded the cable rating"),
+    "outside_frame": ("platform outside frame", "the platform was outside the frame"),
+    "command_limit": ("command at limit", "a command was at its actuator limit"),
+    "cable_cable": ("cable-cable interference", "two cables were closer than their diameter"),
+    "cable_platform": ("cable through platform", "a cable passed through the platform"),
+}
+
+
+@dataclass
+class ConditionCount:
+    """How often one condition held."""
+
+    records: int = 0
+    """records in which it held"""
+    first_t: float = math.nan
+    """time of the first such record [s] (NaN: never)"""
+    which: set[str] = field(default_factory=set)
+    """the cables (or cable pairs, or platform boxes) involved"""
+
+
+class RunDiagnostics:
+    """Counts of the physical conditions of a run, over its records.
+
+    Args:
+        robot: the robot (its ratings, frame, actuator ranges and interference model are read
+            once; its state is not changed).
+        record_period: time between records [s].
+    """
+
+    def __init__(self, robot: Robot, record_period: float) -> None:
+        from cablesim.workspace.compute import default_tension_max
+        from cablesim.workspace.geometry import GRID_DIM
+
+        model = robot.model
+        self.cable_names = tuple(robot.cable_names)
+        self.record_period = float(record_period)
+        self.rating = default_tension_max(robot)
+        self._dims = GRID_DIM[robot.task]
+        anchors = np.array(
+            [robot.data.site(f"anchor_{i}").xpos for i in range(1, robot.n_cables + 1)]
+        )
+        self.frame_low = anchors.min(axis=0)[: self._dims]
+        self.frame_high = anchors.max(axis=0)[: self._dims]
+        ids = robot._actuator_ids
+        limited = model.actuator_ctrllimited[ids].astype(bool)
+        lo = np.where(limited, model.actuator_ctrlrange[ids, 0], -np.inf)
+        hi = np.where(limited, model.actuator_ctrlrange[ids, 1], np.inf)
+        self.command_low = lo
+        self.command_high = hi
+        self.interference = InterferenceModel.from_robot(robot)
+        self._pair_names = self.interference.pair_names()
+        self.records = 0
+        self.counts = {key: ConditionCount() for key in CONDITIONS}
+        self._rows: list[tuple[float, Any, Any, Any, Any]] = []
+
+    # ------------------------------------------------------------------------------ feeding
+    def add_record(
+        self,
+        t: float,
+        position: np.ndarray,
+        orientation: np.ndarray,
+        tension: np.ndarray,
+        command: np.ndarray,
+    ) -> None:
+        """One record (buffered; evaluated every :data:`BUFFER_ROWS` records and by
+        :meth:`flush`). Arguments as :meth:`add_rows`, for one row."""
+        self._rows.append(
+            (
+                float(t),
+                np.array(position, dtype=float),
+                np.array(orientation, dtype=float),
+                np.array(tension, dtype=float),
+                np.array(command, dtype=float),
+            )
+        )
+        if len(self._rows) >= BUFFER_ROWS:
+            self.flush()
+
+    def flush(self) -> None:
+        """Evaluate the buffered records."""
+        if not self._rows:
+            return
+        rows, self._rows = self._rows, []
+        t, p, q, ten, cmd = (np.array(c) for c in zip(*rows, strict=True))
+        self.add_rows(t, p, q, ten, cmd)
+
+    def add_rows(
+        self,
+        t: np.ndarray,
+        position: np.ndarray,
+        orientation: np.ndarray,
+        tension: np.ndarray,
+        command: np.ndarray,
+    ) -> None:
+        """Evaluate N records.
+
+        Args:
+            t: record times [s], shape (N,).
+            position: ``platform_center`` [m], shape (N, 3).
+            orientation: platform quaternions [w, x, y, z], shape (N, 4).
+            tension: cable tensions [N], shape (N, m).
+            command: the commands applied (motor torques [N·m], or tensions [N] for force
+                drives), shape (N, m).
+        """
+        t = np.asarray(t, dtype=float)
+        if t.size == 0:
+            return
+        self.records += t.size
+        tension = np.asarray(tension, dtype=float)
+        command = np.asarray(command, dtype=float)
+        position = np.asarray(position, dtype=float)
+        # NaN compares false: a NaN tension is not counted (it is not a slack cable)
+        self._count("slack", t, tension <= SLACK_TENSION, self.cable_names)
+        self._count("pushing", t, tension < -SLACK_TENSION, self.cable_names)
+        self._count("over_rating", t, tension > self.rating * (1.0 + LIMIT_TOL), self.cable_names)
+        p = position[:, : self._dims]
+        outside = (p < self.frame_low - FRAME_TOL) | (p > self.frame_high + FRAME_TOL)
+        self._count("outside_frame", t, outside.any(axis=1)[:, None], ("platform_center",))
+        tol_hi = LIMIT_TOL * np.maximum(1.0, np.abs(self.command_high))
+        tol_lo = LIMIT_TOL * np.maximum(1.0, np.abs(self.command_low))
+        at_limit = (command >= self.command_high - tol_hi) | (command <= self.command_low + tol_lo)
+        self._count("command_limit", t, at_limit, self.cable_names)
+        finite = np.all(np.isfinite(position), axis=1) & np.all(np.isfinite(orientation), axis=1)
+        if finite.any():
+            q = np.where(finite[:, None], orientation, [1.0, 0.0, 0.0, 0.0])
+            pos = np.where(finite[:, None], position, 0.0)
+            result = self.interference.check(pos, rotations_from_quaternions(q))
+            self._count("cable_cable", t, result.pair_hit & finite[:, None], self._pair_names)
+            self._count("cable_platform", t, result.through & finite[:, None], self.cable_names)
+
+    def add_compiled_rows(self, program: Any, block: np.ndarray) -> None:
+        """Evaluate a block of the compiled loop's record rows (``CompiledRun.take``)."""
+        from cablesim.compiled.loop import FIELDS
+
+        layout = program.layout
+
+        def column(name: str) -> np.ndarray:
+            i = FIELDS.index(name)
+            a = int(layout.start[i])
+            return block[:, a : a + int(layout.width[i])]
+
+        command = column("motor_torque" if program.winch else "tension_command")
+        self.add_rows(
+            column("t")[:, 0],
+            column("position"),
+            column("orientation"),
+            column("tension"),
+            command,
+        )
+
+    def _count(self, key: str, t: np.ndarray, mask: np.ndarray, names: Any) -> None:
+        rows = mask.any(axis=1) if mask.ndim == 2 else mask
+        n = int(rows.sum())
+        if not n:
+            return
+        c = self.counts[key]
+        c.records += n
+        if math.isnan(c.first_t):
+            c.first_t = float(t[np.argmax(rows)])
+        if mask.ndim == 2:
+            c.which.update(names[k] for k in np.flatnonzero(mask.any(axis=0)))
+
+    # ------------------------------------------------------------------------------ reporting
+    def summary(self) -> dict[str, Any]:
+        """Counts per condition: {key: {"records", "time_s", "first_t_s", "which"}}, with
+        "records" (all records evaluated) and "record_period_s"."""
+        self.flush()
+        out: dict[str, Any] = {"records": self.records, "record_period_s": self.record_period}
+        for key, c in self.counts.items():
+            out[key] = {
+                "records": c.records,
+                "time_s": c.records * self.record_period,
+                "first_t_s": None if math.isnan(c.first_t) else c.first_t,
+                "which": sorted(c.which),
+            }
+        return out
+
+    def warnings(self) -> list[str]:
+        """One line per condition that held at least once."""
+        self.flush()
+        lines = []
+        for key, c in self.counts.items():
+            if not c.records:
+                continue
+            what = CONDITIONS[key][1]
+            which = f" ({', '.join(sorted(c.which))})" if c.which else ""
+            lines.append(
+                f"{what} in {c.records} of {self.records} records "
+                f"({c.records * self.record_period:.6g} s), first at t = {c.first_t:.6g} s{which}"
+            )
+        return lines
+
+    def metadata(self) -> dict[str, str]:
+        """The counts as a flat str → str mapping for the log's metadata."""
+        self.flush()
+        out = {"records": str(self.records), "record_period": repr(self.record_period)}
+        for key, c in self.counts.items():
+            out[f"{key}.records"] = str(c.records)
+            out[f"{key}.first_t"] = "" if math.isnan(c.first_t) else repr(c.first_t)
+            out[f"{key}.which"] = ",".join(sorted(c.which))
+        out["warnings"] = "\n".join(self.warnings())
+        return out

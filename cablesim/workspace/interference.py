@@ -1,0 +1,371 @@
+"""Cable interference of straight cables: two cables closer than their diameter, or a cable that
+passes through the platform.
+
+Cables are straight segments from the anchor A_i to the attachment B_i. Two cables interfere
+where the distance between their segments is below the cable diameter (the sum of the two
+radii); a cable passes through the platform where its segment runs through one of the
+platform's box geoms. All distances are closed forms, vectorised over poses (numpy), cheap
+enough to evaluate at every recorded step:
+
+- :func:`segment_distances`: the distance between two segments (the clamped closest-point
+  parameters of the two lines, with parallel and zero-length segments handled);
+- :func:`segment_box_distances`: the distance from a segment to a solid box (0 when they meet):
+  the segment meets the box iff slab clipping leaves an interval, otherwise the closest pair is an
+  endpoint against the box or the segment against one of the box's 12 edges;
+- :func:`segment_box_chords`: the length of a segment inside a box (slab clipping), which is how
+  :class:`InterferenceModel` tells a cable that leaves its attachment corner outwards (chord 0)
+  from one that cuts through the platform (chord > 0).
+
+Pairs of cables that share an end point (the four cables of ``cddr_scara`` meet at the end
+effector) can only touch there and are not checked against each other.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from itertools import combinations
+from typing import Any
+
+import mujoco
+import numpy as np
+
+__all__ = [
+    "SHARED_POINT_TOL",
+    "THROUGH_TOL",
+    "InterferenceModel",
+    "InterferenceResult",
+    "interference_free_map",
+    "rotations_from_quaternions",
+    "save_interference_map",
+    "segment_box_chords",
+    "segment_box_distances",
+    "segment_distances",
+]
+
+#: end points closer than this [m] are one point (cables meeting at one attachment): far below any
+#: cable diameter, far above the rounding of site positions (~1e-16 m)
+SHARED_POINT_TOL = 1e-9
+#: a cable passes through the platform when more than this length [m] of it lies inside a box of
+#: the platform shrunk by the same amount: the attachment sits on the box's surface (rounding
+#: ~1e-16 m), so a cable leaving its corner outwards has no chord at all
+THROUGH_TOL = 1e-9
+# squared lengths below this [m²] are zero-length segments / parallel lines
+_EPS = 1e-18
+
+
+def rotations_from_quaternions(q: np.ndarray) -> np.ndarray:
+    """Rotation matrices, shape (N, 3, 3), of unit quaternions [w, x, y, z], shape (N, 4)
+    (normalised here)."""
+    q = np.asarray(q, dtype=float)
+    q = q / np.linalg.norm(q, axis=1, keepdims=True)
+    w, x, y, z = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
+    return np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
+        ],
+        axis=1,
+    )
+
+
+def segment_distances(p0: np.ndarray, p1: np.ndarray, q0: np.ndarray, q1: np.ndarray) -> np.ndarray:
+    """Distance [m] between the segments [p0, p1] and [q0, q1], broadcast over leading axes.
+
+    Args:
+        p0, p1, q0, q1: end points [m], shape (..., 3).
+
+    Returns:
+        shape (...,): min over s, u ∈ [0, 1] of |p0 + s (p1 − p0) − q0 − u (q1 − q0)|.
+    """
+    d1 = p1 - p0
+    d2 = q1 - q0
+    r = p0 - q0
+    a = np.einsum("...i,...i->...", d1, d1)
+    e = np.einsum("...i,...i->...", d2, d2)
+    f = np.einsum("...i,...i->...", d2, r)
+    c = np.einsum("...i,...i->...", d1, r)
+    b = np.einsum("...i,...i->...", d1, d2)
+    denom = a * e - b * b
+    with np.errstate(divide="ignore", invalid="ignore"):
+        # closest point of the infinite lines, clamped to the first segment (s = 0 where the lines
+        # are parallel or the first segment is a point)
+        s = np.where(denom > _EPS * np.maximum(a * e, 1.0), (b * f - c * e) / denom, 0.0)
+        s = np.clip(np.where(a > _EPS, s, 0.0), 0.0, 1.0)
+        # the second segment's parameter for that s, clamped; then s again for the clamped u
+        u = np.where(e > _EPS, (b * s + f) / e, 0.0)
+        u = np.clip(u, 0.0, 1.0)
+        s = np.where(a > _EPS, np.clip((b * u - c) / a, 0.0, 1.0), 0.0)
+    diff = r + s[..., None] * d1 - u[..., None] * d2
+    return np.sqrt(np.einsum("...i,...i->...", diff, diff))
+
+
+def _clip_interval(
+    a_local: np.ndarray, b_local: np.ndarray, half: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Liang–Barsky clipping of a + s (b − a), s ∈ [0, 1], against |x_k| ≤ half_k (box frame):
+    the interval (s0, s1) inside the box; empty where s0 > s1."""
+    d = b_local - a_local
+    s0 = np.zeros(a_local.shape[:-1])
+    s1 = np.ones(a_local.shape[:-1])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for k in range(3):
+            dk, ak, hk = d[..., k], a_local[..., k], half[..., k]
+            parallel = np.abs(dk) <= 1e-300
+            outside = parallel & (np.abs(ak) > hk)
+            t_lo = (-hk - ak) / dk
+            t_hi = (hk - ak) / dk
+            enter = np.where(parallel, -np.inf, np.minimum(t_lo, t_hi))
+            leave = np.where(parallel, np.inf, np.maximum(t_lo, t_hi))
+            s0 = np.maximum(s0, enter)
+            s1 = np.minimum(s1, leave)
+            s1 = np.where(outside, -np.inf, s1)
+    return s0, s1
+
+
+def _to_box(points: np.ndarray, center: np.ndarray, rotation: np.ndarray) -> np.ndarray:
+    """Points [m], shape (..., 3), in the frame of a box (centre (..., 3), rotation (..., 3, 3)
+    whose columns are the box axes in the world)."""
+    return np.einsum("...ji,...j->...i", rotation, points - center)
+
+
+def segment_box_chords(
+    a: np.ndarray, b: np.ndarray, center: np.ndarray, rotation: np.ndarray, half: np.ndarray
+) -> np.ndarray:
+    """Length [m] of the segment [a, b] inside the solid box (0 where they do not meet).
+
+    Args:
+        a, b: end points [m], shape (..., 3).
+        center: box centre [m], shape (..., 3). rotation: box axes in the world, shape (..., 3, 3)
+            (columns). half: half sizes [m], shape (..., 3).
+    """
+    la, lb = _to_box(a, center, rotation), _to_box(b, center, rotation)
+    s0, s1 = _clip_interval(la, lb, np.broadcast_to(half, la.shape))
+    length = np.sqrt(np.einsum("...i,...i->...", b - a, b - a))
+    return np.maximum(s1 - s0, 0.0) * length
+
+
+def _point_box_distances(p: np.ndarray, half: np.ndarray) -> np.ndarray:
+    """Distance [m] from points in the box frame, shape (..., 3), to the solid box |x| ≤ half."""
+    out = np.maximum(np.abs(p) - half, 0.0)
+    return np.sqrt(np.einsum("...i,...i->...", out, out))
+
+
+def _box_edges(half: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The 12 edges of the box |x| ≤ half (box frame): start and end points, shape (..., 12, 3)."""
+    corners = np.array(
+        [[sx, sy, sz] for sx in (-1.0, 1.0) for sy in (-1.0, 1.0) for sz in (-1.0, 1.0)]
+    )
+    pairs = [(i, j) for i, j in combinations(range(8), 2) if np.sum(corners[i] != corners[j]) == 1]
+    start = np.array([corners[i] for i, _ in pairs])
+    end = np.array([corners[j] for _, j in pairs])
+    h = np.asarray(half)[..., None, :]
+    return start * h, end * h
+
+
+def segment_box_distances(
+    a: np.ndarray, b: np.ndarray, center: np.ndarray, rotation: np.ndarray, half: np.ndarray
+) -> np.ndarray:
+    """Distance [m] from the segment [a, b] to the solid box (0 where they meet).
+
+    Arguments as :func:`segment_box_chords`. Where the segment misses the box, the closest pair of
+    points is an end point of the segment and the box, or a point of the segment and one of the
+    box's edges (a segment closest to a face's interior is parallel to that face, and then as
+    close at an end point or where it crosses the face's edge).
+    """
+    la, lb = _to_box(a, center, rotation), _to_box(b, center, rotation)
+    h = np.broadcast_to(half, la.shape)
+    s0, s1 = _clip_interval(la, lb, h)
+    ends = np.minimum(_point_box_distances(la, h), _point_box_distances(lb, h))
+    e0, e1 = _box_edges(h)
+    edges = segment_distances(la[..., None, :], lb[..., None, :], e0, e1).min(axis=-1)
+    return np.where(s0 <= s1, 0.0, np.minimum(ends, edges))
+
+
+@dataclass
+class InterferenceResult:
+    """Interference of N poses."""
+
+    pair_distance: np.ndarray
+    """distance between the cables of each checked pair [m], shape (N, P)"""
+    pair_hit: np.ndarray
+    """bool, shape (N, P): the pair is closer than its cables' diameter"""
+    through: np.ndarray
+    """bool, shape (N, m): the cable passes through a box of the platform"""
+
+    @property
+    def any(self) -> np.ndarray:
+        """bool, shape (N,): some pair touches or some cable passes through the platform."""
+        return self.pair_hit.any(axis=1) | self.through.any(axis=1)
+
+
+@dataclass(frozen=True)
+class InterferenceModel:
+    """What the interference check needs of a robot: anchors, attachments, platform boxes and
+    cable diameters, read once from its model.
+
+    Attachments and boxes are in the platform frame relative to ``platform_center``, so that a
+    pose (position of ``platform_center``, rotation of the platform) places them.
+    """
+
+    cable_names: tuple[str, ...]
+    anchors: np.ndarray
+    """A_i, world [m], shape (m, 3)"""
+    attachments: np.ndarray
+    """b_i, platform frame relative to ``platform_center`` [m], shape (m, 3)"""
+    diameter: np.ndarray
+    """cable diameters [m], shape (m,): twice the tendon's ``width`` (MuJoCo's radius)"""
+    pairs: np.ndarray
+    """cable pairs checked against each other, shape (P, 2) (pairs sharing an end point left
+    out)"""
+    box_centers: np.ndarray
+    """platform box centres, platform frame relative to ``platform_center`` [m], shape (B, 3)"""
+    box_rotations: np.ndarray
+    """box axes in the platform frame, shape (B, 3, 3)"""
+    box_half: np.ndarray
+    """box half sizes [m], shape (B, 3)"""
+    box_names: tuple[str, ...] = ()
+
+    @classmethod
+    def from_robot(cls, robot: object) -> InterferenceModel:
+        """Read the model of a :class:`~cablesim.robot.Robot` at its current state (the
+        attachments and boxes are fixed in the platform frame, so any state gives the same
+        numbers; the state is not changed)."""
+        from cablesim.robot import Robot
+
+        assert isinstance(robot, Robot)
+        model, data = robot.model, robot.data
+        m = robot.n_cables
+        mujoco.mj_kinematics(model, data)
+        center = data.site("platform_center").xpos.copy()
+        # translational platforms report the identity orientation (the body may still turn on
+        # its passive joint): their points are read in the world's orientation
+        rot = (
+            np.eye(3)
+            if robot.task == "planar_translational"
+            else data.body("platform").xmat.reshape(3, 3).copy()
+        )
+        anchors = np.array([data.site(f"anchor_{i}").xpos for i in range(1, m + 1)])
+        attach = np.array([data.site(f"attachment_{i}").xpos for i in range(1, m + 1)])
+        attachments = (attach - center) @ rot
+        diameter = np.array(
+            [2.0 * float(model.tendon_width[model.tendon(n).id]) for n in robot.cable_names]
+        )
+        pairs = [
+            (i, j)
+            for i, j in combinations(range(m), 2)
+            if min(
+                np.linalg.norm(anchors[i] - anchors[j]),
+                np.linalg.norm(attach[i] - attach[j]),
+                np.linalg.norm(anchors[i] - attach[j]),
+                np.linalg.norm(attach[i] - anchors[j]),
+            )
+            > SHARED_POINT_TOL
+        ]
+        platform = model.body("platform").id
+        centers, rotations, halves, names = [], [], [], []
+        for g in range(model.ngeom):
+            if int(model.geom_bodyid[g]) != platform:
+                continue
+            if int(model.geom_type[g]) != int(mujoco.mjtGeom.mjGEOM_BOX):
+                continue
+            gr = data.geom_xmat[g].reshape(3, 3)
+            centers.append(rot.T @ (data.geom_xpos[g] - center))
+            rotations.append(rot.T @ gr)
+            halves.append(model.geom_size[g].copy())
+            names.append(model.geom(g).name)
+        return cls(
+            cable_names=tuple(robot.cable_names),
+            anchors=anchors,
+            attachments=attachments,
+            diameter=diameter,
+            pairs=np.array(pairs, dtype=int).reshape(-1, 2),
+            box_centers=np.array(centers).reshape(-1, 3),
+            box_rotations=np.array(rotations).reshape(-1, 3, 3),
+            box_half=np.array(halves).reshape(-1, 3),
+            box_names=tuple(names),
+        )
+
+    def pair_names(self) -> list[str]:
+        """ "cable_i/cable_j" of each checked pair."""
+        return [f"{self.cable_names[i]}/{self.cable_names[j]}" for i, j in self.pairs]
+
+    def attachment_points(self, positions: np.ndarray, rotations: np.ndarray) -> np.ndarray:
+        """B_i in the world [m], shape (N, m, 3), for ``platform_center`` positions (N, 3) and
+        platform rotations (N, 3, 3)."""
+        return positions[:, None, :] + np.einsum("nij,mj->nmi", rotations, self.attachments)
+
+    def check(self, positions: np.ndarray, rotations: np.ndarray) -> InterferenceResult:
+        """Interference at N poses: ``platform_center`` positions [m], shape (N, 3); platform
+        rotations, shape (N, 3, 3)."""
+        positions = np.asarray(positions, dtype=float)
+        rotations = np.asarray(rotations, dtype=float)
+        n = positions.shape[0]
+        b = self.attachment_points(positions, rotations)  # (N, m, 3)
+        a = np.broadcast_to(self.anchors, b.shape)
+        i, j = self.pairs[:, 0], self.pairs[:, 1]
+        if len(self.pairs):
+            dist = segment_distances(a[:, i], b[:, i], a[:, j], b[:, j])
+            limit = 0.5 * (self.diameter[i] + self.diameter[j])
+            hit = dist < limit
+        else:
+            dist = np.zeros((n, 0))
+            hit = np.zeros((n, 0), dtype=bool)
+        through = np.zeros((n, len(self.anchors)), dtype=bool)
+        for c, r, h in zip(self.box_centers, self.box_rotations, self.box_half, strict=True):
+            center = positions + rotations @ c  # (N, 3)
+            rot = rotations @ r  # (N, 3, 3)
+            shrunk = np.maximum(h - THROUGH_TOL, 0.0)
+            chord = segment_box_chords(a, b, center[:, None, :], rot[:, None], shrunk)
+            through |= chord > THROUGH_TOL
+        return InterferenceResult(dist, hit, through)
+
+
+def interference_free_map(robot: Any, result: Any) -> np.ndarray:
+    """Interference-free poses of a workspace grid, bool shape (S, P) like ``result.feasible``.
+
+    Args:
+        robot: the robot (name, path or :class:`~cablesim.robot.Robot`) the workspace was
+            computed for.
+        result: a :class:`~cablesim.workspace.WorkspaceResult` (its points and orientation
+            slices).
+    """
+    from cablesim.robot import Robot
+    from cablesim.workspace.geometry import WorkspaceGeometry
+
+    if not isinstance(robot, Robot):
+        robot = Robot.load(robot, {"cable_inertia": False})
+    geometry = WorkspaceGeometry.from_robot(robot)
+    model = InterferenceModel.from_robot(robot)
+    points = np.asarray(result.points, dtype=float)
+    positions = np.zeros((len(points), 3))
+    positions[:, : points.shape[1]] = points
+    if points.shape[1] == 2:
+        positions[:, 2] = robot.data.site("platform_center").xpos[2]
+    free = np.empty((len(result.orientations), len(points)), dtype=bool)
+    for s, rpy in enumerate(result.orientations):
+        rotation = (
+            np.eye(3)
+            if robot.task == "planar_translational"
+            else geometry.platform_rotation(np.asarray(rpy, dtype=float))
+        )
+        rotations = np.broadcast_to(rotation, (len(points), 3, 3))
+        free[s] = ~model.check(positions, rotations).any
+    return free
+
+
+def save_interference_map(path: Any, result: Any, free: np.ndarray) -> Any:
+    """Write the map to an ``.npz`` file: ``points``, ``orientations``, ``interference_free``
+    (S, P) and ``feasible`` (S, P, the wrench-feasible set of the same grid)."""
+    from pathlib import Path
+
+    path = Path(path)
+    np.savez_compressed(
+        path,
+        robot=np.array(result.robot),
+        points=result.points,
+        orientations=result.orientations,
+        interference_free=free,
+        feasible=result.feasible,
+    )
+    return path
