@@ -108,6 +108,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
     except CablesimError as err:
         _error(f"{args.file}: {type(err).__name__}: {err}")
         return 1
+    if args.quiet:  # no summary, but what went wrong is still said
+        warnings = [*result.summary.get("preflight", {}).get("warnings", [])]
+        warnings += result.summary.get("diagnostic_warnings", [])
+        for line in warnings:
+            _error(f"{args.file}: warning: {line}")
     if result.exit_code != 0 and args.quiet and result.message:
         _error(f"{args.file}: {result.status}: {result.message}")
     return result.exit_code

@@ -1,0 +1,182 @@
+"""Cable interference geometry against independent references: closed-form distances of
+hand-built configurations, and brute-force sampling of the segments (the distance from a point to
+an axis-aligned box by clamping, the minimum over thousands of sample points)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from cablesim.robot import Robot
+from cablesim.workspace.interference import (
+    InterferenceModel,
+    rotations_from_quaternions,
+    segment_box_chords,
+    segment_box_distances,
+    segment_distances,
+)
+
+# Closed forms of the same numbers: only rounding separates them (~1e-16 m on unit lengths).
+EXACT_TOL = 1e-12  # [m]
+# Brute force: N samples per segment leave a sampled minimum at most one sample step (L/N) above
+# the true distance; the closed form must never be above the sampled one (beyond rounding).
+SAMPLES = 2001
+ROUNDING = 1e-12  # [m]
+
+
+def _rz(angle: float) -> np.ndarray:
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+# ------------------------------------------------------------------------ closed forms by hand
+@pytest.mark.parametrize(
+    ("p0", "p1", "q0", "q1", "expected"),
+    [
+        # perpendicular skew segments crossing 0.3 apart in z
+        ((-1, 0, 0), (1, 0, 0), (0, -1, 0.3), (0, 1, 0.3), 0.3),
+        # parallel, overlapping, 0.25 apart
+        ((0, 0, 0), (2, 0, 0), (1, 0.25, 0), (3, 0.25, 0), 0.25),
+        # collinear, a gap of 0.5 between the ends
+        ((0, 0, 0), (1, 0, 0), (1.5, 0, 0), (3, 0, 0), 0.5),
+        # an end point facing the other segment's interior: the perpendicular, 2.0
+        ((0, 2, 0), (0, 5, 0), (-1, 0, 0), (1, 0, 0), 2.0),
+        # end point to end point across a corner: sqrt(1² + 1²)
+        ((0, 0, 0), (-1, 0, 0), (1, 1, 0), (1, 2, 0), math.sqrt(2.0)),
+        # two crossing cables in a plane (a planar robot's cables): they touch
+        ((-1, -1, 0), (1, 1, 0), (-1, 1, 0), (1, -1, 0), 0.0),
+        # zero-length segments: point to point, 3-4-5
+        ((0, 0, 0), (0, 0, 0), (3, 4, 0), (3, 4, 0), 5.0),
+        # a point and a segment: the perpendicular foot, 1.5
+        ((0.5, 1.5, 0), (0.5, 1.5, 0), (0, 0, 0), (1, 0, 0), 1.5),
+    ],
+)
+def test_segment_distance_closed_forms(p0, p1, q0, q1, expected) -> None:
+    arrays = [np.array(v, dtype=float) for v in (p0, p1, q0, q1)]
+    assert segment_distances(*arrays) == pytest.approx(expected, abs=EXACT_TOL)
+    # symmetric in the two segments and in each segment's direction
+    a, b, c, d = arrays
+    assert segment_distances(c, d, a, b) == pytest.approx(expected, abs=EXACT_TOL)
+    assert segment_distances(b, a, d, c) == pytest.approx(expected, abs=EXACT_TOL)
+
+
+@pytest.mark.parametrize(
+    ("a", "b", "rotation", "expected_distance", "expected_chord"),
+    [
+        # along x at y = 2 past the unit box (half sizes 1): 1 from its face
+        ((-3, 2, 0), (3, 2, 0), np.eye(3), 1.0, 0.0),
+        # from (2, 2, 0) outwards: the corner edge (1, 1, z) is sqrt(2) away
+        ((2, 2, 0), (3, 3, 0), np.eye(3), math.sqrt(2.0), 0.0),
+        # through the box along x: chord 2 (the box's width)
+        ((-3, 0.5, 0.5), (3, 0.5, 0.5), np.eye(3), 0.0, 2.0),
+        # the box turned 45° about z: its vertical edge sits at y = sqrt(2); a line at y = 1.5
+        ((-3, 1.5, 0), (3, 1.5, 0), _rz(math.pi / 4), 1.5 - math.sqrt(2.0), 0.0),
+        # through the turned box along its diagonal: chord = the diagonal 2·sqrt(2)
+        ((-3, 0, 0), (3, 0, 0), _rz(math.pi / 4), 0.0, 2.0 * math.sqrt(2.0)),
+        # starting at a corner and leaving outwards: touching (0), no chord
+        ((1, 1, 1), (2, 3, 4), np.eye(3), 0.0, 0.0),
+        # starting at a corner and cutting inwards to the opposite corner: the space diagonal
+        ((1, 1, 1), (-1, -1, -1), np.eye(3), 0.0, 2.0 * math.sqrt(3.0)),
+    ],
+)
+def test_segment_box_closed_forms(a, b, rotation, expected_distance, expected_chord) -> None:
+    a, b = np.array(a, dtype=float), np.array(b, dtype=float)
+    center, half = np.zeros(3), np.ones(3)
+    assert segment_box_distances(a, b, center, rotation, half) == pytest.approx(
+        expected_distance, abs=EXACT_TOL
+    )
+    assert segment_box_chords(a, b, center, rotation, half) == pytest.approx(
+        expected_chord, abs=EXACT_TOL
+    )
+
+
+# ---------------------------------------------------------------------------------- brute force
+def _sample(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    s = np.linspace(0.0, 1.0, SAMPLES)[:, None]
+    return a + s * (b - a)
+
+
+def test_segment_distance_against_sampling() -> None:
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        p0, p1, q0, q1 = rng.uniform(-1.0, 1.0, (4, 3))
+        if rng.random() < 0.2:  # near-parallel pairs, the closed form's delicate case
+            q1 = q0 + (p1 - p0) * rng.uniform(0.5, 2.0) + rng.normal(0.0, 1e-9, 3)
+        got = float(segment_distances(p0, p1, q0, q1))
+        ps, qs = _sample(p0, p1), _sample(q0, q1)
+        # min over all sample pairs via |p|² + |q|² − 2 p·q
+        d2 = (ps * ps).sum(1)[:, None] + (qs * qs).sum(1)[None, :] - 2.0 * ps @ qs.T
+        sampled = math.sqrt(max(float(d2.min()), 0.0))
+        step = (np.linalg.norm(p1 - p0) + np.linalg.norm(q1 - q0)) / (SAMPLES - 1)
+        assert got <= sampled + 1e-7  # sqrt of the rounding of d2 (~1e-15 m²)
+        assert sampled <= got + step
+
+
+def _point_box_distance(points: np.ndarray, half: np.ndarray) -> np.ndarray:
+    """Distance of points (box frame) to the box: |p − clamp(p, −h, h)|."""
+    return np.linalg.norm(points - np.clip(points, -half, half), axis=1)
+
+
+def test_segment_box_against_sampling() -> None:
+    rng = np.random.default_rng(11)
+    for _ in range(300):
+        half = rng.uniform(0.05, 0.5, 3)
+        center = rng.uniform(-0.5, 0.5, 3)
+        q = rng.normal(size=4)
+        rot = rotations_from_quaternions(q[None])[0]
+        a, b = rng.uniform(-1.5, 1.5, (2, 3))
+        dist = float(segment_box_distances(a, b, center, rot, half))
+        chord = float(segment_box_chords(a, b, center, rot, half))
+        local = (_sample(a, b) - center) @ rot  # box frame
+        sampled = _point_box_distance(local, half)
+        length = float(np.linalg.norm(b - a))
+        step = length / (SAMPLES - 1)
+        assert dist <= sampled.min() + ROUNDING
+        assert sampled.min() <= dist + step
+        inside = float(np.mean(sampled == 0.0))
+        # the fraction of samples inside, times the length, within two sample steps
+        assert abs(chord - inside * length) <= 2.0 * step
+        assert (chord > 0.0) == (dist == 0.0) or chord <= 2.0 * step
+
+
+# ----------------------------------------------------------------------------- on the robots
+def test_planar_elastic_home_is_free_and_turned_platform_interferes() -> None:
+    robot = Robot.load("planar_elastic")
+    model = InterferenceModel.from_robot(robot)
+    # the four corner anchors, attachments on the bar's corners, 2 × width = 4 cm cables
+    assert np.allclose(np.abs(model.anchors[:, :2]), 5.0)
+    assert np.allclose(model.diameter, 0.04)
+    assert len(model.pairs) == 6 and model.box_names == ("platform_bar",)
+    centre = np.array([[0.0, 0.0, 0.0]])
+    free = model.check(centre, np.eye(3)[None])
+    assert not free.any[0]
+    # at the centre every cable leaves its corner away from the others: the closest pair is
+    # two neighbouring attachments, 2 × 0.1026 m = 0.205 m apart (the bar's short side)
+    assert free.pair_distance.min() == pytest.approx(2 * 0.1026060429977006, abs=EXACT_TOL)
+    # turned by π the bar's corners swap: cable 1 (anchor (−5, −5)) attaches at the top-right
+    # corner and runs down-left through the bar, and so does every other cable
+    turned = model.check(centre, _rz(math.pi)[None])
+    assert turned.through.all()
+    # cables 1 and 2 then cross each other in the plane (distance 0 < 4 cm)
+    pair = [tuple(p) for p in model.pairs.tolist()].index((0, 1))
+    assert turned.pair_distance[0, pair] == pytest.approx(0.0, abs=EXACT_TOL)
+    assert turned.pair_hit[0, pair]
+
+
+def test_shared_attachment_pairs_are_not_checked() -> None:
+    robot = Robot.load("cddr_scara")
+    model = InterferenceModel.from_robot(robot)
+    # the four cables meet at the end effector: no pair can be checked, no box on the platform
+    assert model.pairs.shape == (0, 2)
+    assert model.box_half.shape == (0, 3)
+    assert not model.check(np.zeros((1, 3)), np.eye(3)[None]).any[0]
+
+
+def test_kntu_home_is_interference_free() -> None:
+    robot = Robot.load("kntu_cdrpm", {"cable_inertia": False})
+    model = InterferenceModel.from_robot(robot)
+    assert len(model.pairs) == 28 and model.box_names == ("platform_cube",)
+    result = model.check(np.zeros((1, 3)), np.eye(3)[None])
+    assert not result.any[0]
