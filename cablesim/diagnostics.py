@@ -113,6 +113,14 @@ class RunDiagnostics:
         hi = np.where(limited, model.actuator_ctrlrange[ids, 1], np.inf)
         self.command_low = lo
         self.command_high = hi
+        # where "at the limit" starts (unlimited actuators: never)
+        lo_r, hi_r = model.actuator_ctrlrange[ids, 0], model.actuator_ctrlrange[ids, 1]
+        self._command_high_at = np.where(
+            limited, hi_r - LIMIT_TOL * np.maximum(1.0, np.abs(hi_r)), np.inf
+        )
+        self._command_low_at = np.where(
+            limited, lo_r + LIMIT_TOL * np.maximum(1.0, np.abs(lo_r)), -np.inf
+        )
         self.interference = InterferenceModel.from_robot(robot)
         self._pair_names = self.interference.pair_names()
         self.records = 0
@@ -182,9 +190,7 @@ class RunDiagnostics:
         p = position[:, : self._dims]
         outside = (p < self.frame_low - FRAME_TOL) | (p > self.frame_high + FRAME_TOL)
         self._count("outside_frame", t, outside.any(axis=1)[:, None], ("platform_center",))
-        tol_hi = LIMIT_TOL * np.maximum(1.0, np.abs(self.command_high))
-        tol_lo = LIMIT_TOL * np.maximum(1.0, np.abs(self.command_low))
-        at_limit = (command >= self.command_high - tol_hi) | (command <= self.command_low + tol_lo)
+        at_limit = (command >= self._command_high_at) | (command <= self._command_low_at)
         self._count("command_limit", t, at_limit, self.cable_names)
         finite = np.all(np.isfinite(position), axis=1) & np.all(np.isfinite(orientation), axis=1)
         if finite.any():
