@@ -1,0 +1,87 @@
+"""What the pre-flight check adds to a run: its time against the run's wall time.
+
+    python tools/bench_preflight.py [--repeats N] [--scenario NAME ...] [--json PATH]
+
+For each seed scenario in ``scenarios/`` (or those named): the whole ``run_scenario`` call (robot,
+pre-flight check, compiled loop from its cache, stepping, log), best of N; the pre-flight check
+alone on the prepared run (``cablesim.runner._preflight``), best of N; and the check's share of
+the run, check / (run − check). Also the share of the stepping loop alone (the summary's
+``wall_time_s``), a stricter figure for runs whose start-up dominates. Goal: share < 2 %.
+
+Every time is the best of the repeats: the machine is shared, and the minimum is the figure least
+disturbed by other load.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+
+from cablesim.runner import _preflight, prepare_run, run_scenario  # noqa: E402
+from cablesim.scenario import load_scenario  # noqa: E402
+
+SCENARIOS = REPO / "scenarios"
+
+
+def measure(path: Path, repeats: int) -> dict[str, Any]:
+    scenario = load_scenario(path)
+    robot, state, trajectory, _ = prepare_run(scenario)
+    check = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        report = _preflight(scenario, robot, state, trajectory)
+        check.append(time.perf_counter() - t0)
+    runs, loops = [], []
+    with tempfile.TemporaryDirectory() as out:
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            result = run_scenario(scenario, out, quiet=True)
+            runs.append(time.perf_counter() - t0)
+            loops.append(float(result.summary["wall_time_s"]))
+    c, r, loop = min(check), min(runs), min(loops)
+    return {
+        "scenario": path.stem,
+        "samples": report.samples,
+        "evaluations": report.evaluations,
+        "preflight_s": c,
+        "run_s": r,
+        "loop_s": loop,
+        "share_of_run": c / max(r - c, 1e-12),
+        "share_of_loop": c / max(loop, 1e-12),
+        "engine": result.summary["engine"],
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--scenario", action="append", metavar="NAME")
+    parser.add_argument("--json", metavar="PATH")
+    args = parser.parse_args(argv)
+    names = args.scenario or sorted(p.stem for p in SCENARIOS.glob("*.toml"))
+    rows = [measure(SCENARIOS / f"{n}.toml", args.repeats) for n in names]
+    print(
+        f"{'scenario':34s} {'samples':>7s} {'check [ms]':>10s} {'run [s]':>8s} "
+        f"{'loop [s]':>8s} {'of run':>7s} {'of loop':>7s}"
+    )
+    for row in rows:
+        print(
+            f"{row['scenario']:34s} {row['evaluations']:7d} {1e3 * row['preflight_s']:10.1f} "
+            f"{row['run_s']:8.3f} {row['loop_s']:8.3f} {100 * row['share_of_run']:6.2f}% "
+            f"{100 * row['share_of_loop']:6.2f}%"
+        )
+    if args.json:
+        Path(args.json).write_text(json.dumps(rows, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
