@@ -28,6 +28,7 @@ from it):
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -124,6 +125,8 @@ class RunDiagnostics:
         self.interference = InterferenceModel.from_robot(robot)
         self._pair_names = self.interference.pair_names()
         self.records = 0
+        self.cpu_s = 0.0
+        """CPU time spent evaluating the records [s] (of the thread that evaluates them)"""
         self.counts = {key: ConditionCount() for key in CONDITIONS}
         self._rows: list[tuple[float, Any, Any, Any, Any]] = []
 
@@ -179,6 +182,20 @@ class RunDiagnostics:
         t = np.asarray(t, dtype=float)
         if t.size == 0:
             return
+        start = time.thread_time()
+        try:
+            self._evaluate(t, position, orientation, tension, command)
+        finally:
+            self.cpu_s += time.thread_time() - start
+
+    def _evaluate(
+        self,
+        t: np.ndarray,
+        position: np.ndarray,
+        orientation: np.ndarray,
+        tension: np.ndarray,
+        command: np.ndarray,
+    ) -> None:
         self.records += t.size
         tension = np.asarray(tension, dtype=float)
         command = np.asarray(command, dtype=float)
@@ -237,7 +254,11 @@ class RunDiagnostics:
         """Counts per condition: {key: {"records", "time_s", "first_t_s", "which"}}, with
         "records" (all records evaluated) and "record_period_s"."""
         self.flush()
-        out: dict[str, Any] = {"records": self.records, "record_period_s": self.record_period}
+        out: dict[str, Any] = {
+            "records": self.records,
+            "record_period_s": self.record_period,
+            "cpu_time_s": self.cpu_s,
+        }
         for key, c in self.counts.items():
             out[key] = {
                 "records": c.records,

@@ -180,3 +180,17 @@ def test_kntu_home_is_interference_free() -> None:
     assert len(model.pairs) == 28 and model.box_names == ("platform_cube",)
     result = model.check(np.zeros((1, 3)), np.eye(3)[None])
     assert not result.any[0]
+
+
+def test_numba_kernel_matches_the_numpy_reference() -> None:
+    rng = np.random.default_rng(5)
+    for name in ("kntu_cdrpm", "planar_elastic"):
+        robot = Robot.load(name, {"cable_inertia": False} if name == "kntu_cdrpm" else None)
+        model = InterferenceModel.from_robot(robot)
+        positions = rng.normal(0.0, 0.3, (300, 3))
+        rotations = rotations_from_quaternions(rng.normal(size=(300, 4)))
+        fast = model.check(positions, rotations, method="numba")
+        reference = model.check(positions, rotations, method="numpy")
+        assert np.abs(fast.pair_distance - reference.pair_distance).max() <= EXACT_TOL
+        assert (fast.through == reference.through).all()
+        assert fast.through.any() and not fast.through.all()  # both outcomes occur

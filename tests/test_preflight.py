@@ -175,3 +175,24 @@ def test_interference_along_the_reference(tmp_path: Path) -> None:
     (issue,) = [i for i in report.issues if i.kind == "interference"]
     assert issue.t_start == 0.0 and issue.t_end is None
     assert "starts outside the interference-free set" in issue.message
+
+
+def test_passive_dynamics_match_the_workspace_computation() -> None:
+    # the check's lean inverse kinematics and mass matrix of the SCARA against
+    # cablesim.workspace.task_dynamics_mujoco (the workspace's own, from home every time)
+    from cablesim.checks.preflight import _Poses
+    from cablesim.workspace.geometry import task_dynamics_mujoco
+
+    scenario = load_scenario(SCENARIOS / "trevisani2006_circle.toml")
+    robot, _, trajectory, _ = prepare_run(scenario)
+    poses = _Poses(robot, trajectory, scenario.period, 0.0, 0.0, np.full(4, 1e3))
+    reference = Robot.load("cddr_scara", scenario.overrides)
+    for target in ([-0.02, 0.1], [0.1, 0.2], [-0.3, -0.2], [0.4, 0.3]):
+        mass, gravity = poses.passive_dynamics(np.array(target))
+        reference.reset()
+        mass_ref, gravity_ref = task_dynamics_mujoco(reference, np.array(target))
+        assert mass == pytest.approx(mass_ref, abs=1e-9)  # [kg]: rounding of the two IKs
+        assert gravity == pytest.approx(gravity_ref, abs=1e-9)
+        assert robot.platform_position()[:2] == pytest.approx(target, abs=1e-12)
+    with pytest.raises(ValueError, match="not reachable"):
+        poses.passive_dynamics(np.array([5.0, 5.0]))

@@ -6,10 +6,13 @@ For each seed scenario in ``scenarios/`` (or those named): the whole ``run_scena
 pre-flight check, compiled loop from its cache, stepping, log), best of N; the pre-flight check
 alone on the prepared run (``cablesim.runner._preflight``), best of N; and the check's share of
 the run, check / (run − check). Also the share of the stepping loop alone (the summary's
-``wall_time_s``), a stricter figure for runs whose start-up dominates. Goal: share < 2 %.
+``wall_time_s``), a stricter figure for runs whose start-up dominates. Goal: share < 2 %. And the
+CPU time the run's diagnostics spent on the records (on the compiled loop's writer thread, beside
+the loop), against the loop.
 
-Every time is the best of the repeats: the machine is shared, and the minimum is the figure least
-disturbed by other load.
+Times are wall clock and CPU (``process_time``: every thread of the process), each the best of
+the repeats: the machine is shared, and the minimum is the figure least disturbed by other load;
+the CPU time is what the check itself costs when other work competes for the cores.
 """
 
 from __future__ import annotations
@@ -34,18 +37,21 @@ SCENARIOS = REPO / "scenarios"
 def measure(path: Path, repeats: int) -> dict[str, Any]:
     scenario = load_scenario(path)
     robot, state, trajectory, _ = prepare_run(scenario)
-    check = []
+    check, check_cpu = [], []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         report = _preflight(scenario, robot, state, trajectory)
         check.append(time.perf_counter() - t0)
-    runs, loops = [], []
+        check_cpu.append(time.process_time() - c0)
+    runs, runs_cpu, loops, diags = [], [], [], []
     with tempfile.TemporaryDirectory() as out:
         for _ in range(repeats):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             result = run_scenario(scenario, out, quiet=True)
             runs.append(time.perf_counter() - t0)
+            runs_cpu.append(time.process_time() - c0)
             loops.append(float(result.summary["wall_time_s"]))
+            diags.append(float(result.summary["diagnostics"]["cpu_time_s"]))
     c, r, loop = min(check), min(runs), min(loops)
     return {
         "scenario": path.stem,
@@ -56,6 +62,11 @@ def measure(path: Path, repeats: int) -> dict[str, Any]:
         "loop_s": loop,
         "share_of_run": c / max(r - c, 1e-12),
         "share_of_loop": c / max(loop, 1e-12),
+        "preflight_cpu_s": min(check_cpu),
+        "run_cpu_s": min(runs_cpu),
+        "cpu_share_of_run": min(check_cpu) / max(min(runs_cpu) - min(check_cpu), 1e-12),
+        "diagnostics_s": min(diags),
+        "diagnostics_share_of_loop": min(diags) / max(loop, 1e-12),
         "engine": result.summary["engine"],
     }
 
@@ -70,13 +81,16 @@ def main(argv: list[str] | None = None) -> int:
     rows = [measure(SCENARIOS / f"{n}.toml", args.repeats) for n in names]
     print(
         f"{'scenario':34s} {'samples':>7s} {'check [ms]':>10s} {'run [s]':>8s} "
-        f"{'loop [s]':>8s} {'of run':>7s} {'of loop':>7s}"
+        f"{'loop [s]':>8s} {'of run':>7s} {'of loop':>7s} {'cpu [ms]':>8s} {'of run':>7s} "
+        f"{'diag [ms]':>9s} {'of loop':>7s}"
     )
     for row in rows:
         print(
             f"{row['scenario']:34s} {row['evaluations']:7d} {1e3 * row['preflight_s']:10.1f} "
             f"{row['run_s']:8.3f} {row['loop_s']:8.3f} {100 * row['share_of_run']:6.2f}% "
-            f"{100 * row['share_of_loop']:6.2f}%"
+            f"{100 * row['share_of_loop']:6.2f}% {1e3 * row['preflight_cpu_s']:8.1f} "
+            f"{100 * row['cpu_share_of_run']:6.2f}% {1e3 * row['diagnostics_s']:9.1f} "
+            f"{100 * row['diagnostics_share_of_loop']:6.2f}%"
         )
     if args.json:
         Path(args.json).write_text(json.dumps(rows, indent=2))

@@ -23,6 +23,7 @@ import time
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
+import mujoco
 import numpy as np
 
 from cablesim.control.tension_solution import BOUND_TOL
@@ -55,12 +56,13 @@ __all__ = [
     "tension_limits",
 ]
 
-#: control instants sampled along the reference (fewer for short runs: every instant); 500
-#: keeps the check within ~1 % of a seed run's wall time (tools/bench_preflight.py)
-PREFLIGHT_SAMPLES = 500
+#: control instants sampled along the reference (fewer for short runs: every instant): ~13 µs
+#: each plus ~3 ms of set-up, which keeps the check under 2 % of the shortest seed runs' wall
+#: time (~0.3–0.7 s; tools/bench_preflight.py)
+PREFLIGHT_SAMPLES = 250
 #: the same for a platform carried by a passive mechanism (``cddr_scara``), where every sample
-#: needs the mechanism's inverse kinematics and mass matrix from MuJoCo (~0.2 ms each)
-PASSIVE_SAMPLES = 100
+#: needs the mechanism's inverse kinematics and mass matrix from MuJoCo (~0.1 ms each)
+PASSIVE_SAMPLES = 50
 #: the reference starts at the initial pose when its position is within this [m]: the inverse
 #: kinematics tolerance that placed the platform there
 START_TOL = 1e-6
@@ -72,6 +74,13 @@ KINDS = {
     "wrench": "the wrench-feasible set",
     "interference": "the interference-free set",
 }
+
+
+#: Newton steps and tolerance [m, rad] of the passive mechanism's inverse kinematics (warm
+#: started from the previous sample, it converges quadratically in 2–3 steps; the robot's own
+#: inverse kinematics allows 50 steps too)
+_IK_ITERATIONS = 50
+_IK_TOL = 1e-12
 
 
 class PreflightFailed(CablesimError):
@@ -271,14 +280,71 @@ class _Poses:
             # close by along the reference), never from a failed attempt
             good = data.qpos.copy()
             try:
-                mass, grav = task_dynamics_mujoco(
-                    self.robot, task[row], quat[row] if self.task == "spatial" else None
-                )
+                if self.task == "spatial":
+                    mass, grav = task_dynamics_mujoco(self.robot, task[row], quat[row])
+                else:
+                    mass, grav = self.passive_dynamics(task[row])
             except (ValueError, np.linalg.LinAlgError):
                 data.qpos[:] = good  # out of the passive mechanism's reach: infeasible
                 continue
             out[row] = mass @ acc[row] - grav
         return out
+
+    def passive_dynamics(self, target: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(M, g) of a planar platform on a passive mechanism at task position ``target``, as
+        :func:`~cablesim.workspace.task_dynamics_mujoco` computes them, without its set-up per
+        call: Newton steps of the inverse kinematics from the current configuration (the previous
+        sample's, close by), then MuJoCo's mass matrix and gravity forces there, without the
+        tendon armature (it acts on the motors). The robot is left at the pose.
+
+        Raises:
+            ValueError: the mechanism cannot reach ``target``.
+        """
+        robot = self.robot
+        model, data = robot.model, robot.data
+        if not hasattr(self, "_jac"):
+            self._jac = np.zeros((6, model.nv))
+            self._step = np.zeros(model.nv)
+            self._full = np.zeros((model.nv, model.nv))
+            self._bias = np.zeros(model.nv)
+            self._site = model.site("platform_center").id
+            self._body = model.body("platform").id
+            self._dofs = robot._platform_dofs
+            rows = np.array(TASK_ROWS[self.task], dtype=int)
+            self._jt_ix = np.ix_(rows, self._dofs)
+            self._mq_ix = np.ix_(self._dofs, self._dofs)
+        jac, dofs = self._jac, self._dofs
+        for _ in range(_IK_ITERATIONS):
+            mujoco.mj_kinematics(model, data)
+            mujoco.mj_comPos(model, data)
+            x, y = data.site_xpos[self._site][:2]
+            err = [float(target[0]) - x, float(target[1]) - y]
+            if self.task == "planar":
+                q = data.xquat[self._body]
+                yaw = 2.0 * math.atan2(q[3], q[0])
+                err.append((float(target[2]) - yaw + math.pi) % (2 * math.pi) - math.pi)
+            mujoco.mj_jacSite(model, data, jac[:3], jac[3:], self._site)
+            jt = jac[self._jt_ix]
+            if max(abs(e) for e in err) < _IK_TOL:
+                break
+            self._step[:] = 0.0
+            self._step[dofs] = jt.T @ _solve_small(jt @ jt.T, err)
+            mujoco.mj_integratePos(model, data.qpos, self._step, 1.0)
+        else:
+            raise ValueError(f"{robot.name}: task position {target} is not reachable")
+        data.qvel[:] = 0.0
+        armature = model.tendon_armature.copy()
+        model.tendon_armature[:] = 0.0
+        try:
+            mujoco.mj_makeM(model, data)
+            mujoco.mj_fullM(model, data, self._full)
+            mujoco.mj_rne(model, data, 0, self._bias)
+        finally:
+            model.tendon_armature[:] = armature
+        mq = self._full[self._mq_ix]
+        minv_jt = np.linalg.solve(mq, jt.T)
+        lam = np.linalg.inv(jt @ minv_jt)
+        return lam, -lam @ (minv_jt.T @ self._bias[dofs])
 
     def flags(self, ks: np.ndarray) -> tuple[dict[str, np.ndarray], np.ndarray]:
         """({kind: bool (N,) the condition holds}, task positions (N, n_task)) at instants ks."""
@@ -295,6 +361,15 @@ class _Poses:
         irot = rot if self.task != "planar_translational" else np.broadcast_to(np.eye(3), rot.shape)
         interference = self.interference.check(pos, irot).any
         return {"frame": outside, "wrench": infeasible, "interference": interference}, task
+
+
+def _solve_small(a: np.ndarray, b: list[float]) -> np.ndarray:
+    """a⁻¹ b for a symmetric 2×2 (closed form) or any small square a."""
+    if len(b) == 2:
+        a00, a01, a11 = float(a[0, 0]), float(a[0, 1]), float(a[1, 1])
+        det = a00 * a11 - a01 * a01
+        return np.array([a11 * b[0] - a01 * b[1], a00 * b[1] - a01 * b[0]]) / det
+    return np.linalg.solve(a, np.array(b))
 
 
 # ----------------------------------------------------------------------------------- the check

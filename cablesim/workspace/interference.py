@@ -69,6 +69,28 @@ def rotations_from_quaternions(q: np.ndarray) -> np.ndarray:
     )
 
 
+def _distances(p0: np.ndarray, d1: np.ndarray, q0: np.ndarray, d2: np.ndarray) -> np.ndarray:
+    """Segment distances with the coordinates first: p0, q0 the start points and d1, d2 the
+    segment vectors, shape (3, ...) (broadcast); returns shape (...)."""
+    r = p0 - q0
+    a = (d1 * d1).sum(0)
+    e = (d2 * d2).sum(0)
+    f = (d2 * r).sum(0)
+    c = (d1 * r).sum(0)
+    b = (d1 * d2).sum(0)
+    denom = a * e - b * b
+    with np.errstate(divide="ignore", invalid="ignore"):
+        # closest point of the infinite lines, clamped to the first segment (s = 0 where the lines
+        # are parallel or the first segment is a point)
+        s = np.where(denom > _EPS * np.maximum(a * e, 1.0), (b * f - c * e) / denom, 0.0)
+        s = np.clip(np.where(a > _EPS, s, 0.0), 0.0, 1.0)
+        # the second segment's parameter for that s, clamped; then s again for the clamped u
+        u = np.clip(np.where(e > _EPS, (b * s + f) / e, 0.0), 0.0, 1.0)
+        s = np.where(a > _EPS, np.clip((b * u - c) / a, 0.0, 1.0), 0.0)
+    diff = r + s * d1 - u * d2
+    return np.sqrt((diff * diff).sum(0))
+
+
 def segment_distances(p0: np.ndarray, p1: np.ndarray, q0: np.ndarray, q1: np.ndarray) -> np.ndarray:
     """Distance [m] between the segments [p0, p1] and [q0, q1], broadcast over leading axes.
 
@@ -78,49 +100,38 @@ def segment_distances(p0: np.ndarray, p1: np.ndarray, q0: np.ndarray, q1: np.nda
     Returns:
         shape (...,): min over s, u ∈ [0, 1] of |p0 + s (p1 − p0) − q0 − u (q1 − q0)|.
     """
-    d1 = p1 - p0
-    d2 = q1 - q0
-    r = p0 - q0
-    a = np.einsum("...i,...i->...", d1, d1)
-    e = np.einsum("...i,...i->...", d2, d2)
-    f = np.einsum("...i,...i->...", d2, r)
-    c = np.einsum("...i,...i->...", d1, r)
-    b = np.einsum("...i,...i->...", d1, d2)
-    denom = a * e - b * b
+    p0, p1, q0, q1 = (np.moveaxis(np.asarray(v, dtype=float), -1, 0) for v in (p0, p1, q0, q1))
+    return _distances(p0, p1 - p0, q0, q1 - q0)
+
+
+def _clip_components(
+    a: np.ndarray, b: np.ndarray, half: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Liang–Barsky clipping of a + s (b − a), s ∈ [0, 1], against |x_k| ≤ half_k, coordinates
+    first (a, b: shape (3, ...), box frame; half: shape (3, ...)): the interval (s0, s1) inside
+    the box; empty where s0 > s1."""
+    s0 = np.zeros(np.broadcast_shapes(a.shape[1:], b.shape[1:], half.shape[1:]))
+    s1 = np.ones_like(s0)
     with np.errstate(divide="ignore", invalid="ignore"):
-        # closest point of the infinite lines, clamped to the first segment (s = 0 where the lines
-        # are parallel or the first segment is a point)
-        s = np.where(denom > _EPS * np.maximum(a * e, 1.0), (b * f - c * e) / denom, 0.0)
-        s = np.clip(np.where(a > _EPS, s, 0.0), 0.0, 1.0)
-        # the second segment's parameter for that s, clamped; then s again for the clamped u
-        u = np.where(e > _EPS, (b * s + f) / e, 0.0)
-        u = np.clip(u, 0.0, 1.0)
-        s = np.where(a > _EPS, np.clip((b * u - c) / a, 0.0, 1.0), 0.0)
-    diff = r + s[..., None] * d1 - u[..., None] * d2
-    return np.sqrt(np.einsum("...i,...i->...", diff, diff))
+        for k in range(3):
+            ak, hk = a[k], half[k]
+            dk = b[k] - ak
+            parallel = np.abs(dk) <= 1e-300
+            t_lo = (-hk - ak) / dk
+            t_hi = (hk - ak) / dk
+            s0 = np.maximum(s0, np.where(parallel, -np.inf, np.minimum(t_lo, t_hi)))
+            s1 = np.minimum(s1, np.where(parallel, np.inf, np.maximum(t_lo, t_hi)))
+            s1 = np.where(parallel & (np.abs(ak) > hk), -np.inf, s1)
+    return s0, s1
 
 
 def _clip_interval(
     a_local: np.ndarray, b_local: np.ndarray, half: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Liang–Barsky clipping of a + s (b − a), s ∈ [0, 1], against |x_k| ≤ half_k (box frame):
-    the interval (s0, s1) inside the box; empty where s0 > s1."""
-    d = b_local - a_local
-    s0 = np.zeros(a_local.shape[:-1])
-    s1 = np.ones(a_local.shape[:-1])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        for k in range(3):
-            dk, ak, hk = d[..., k], a_local[..., k], half[..., k]
-            parallel = np.abs(dk) <= 1e-300
-            outside = parallel & (np.abs(ak) > hk)
-            t_lo = (-hk - ak) / dk
-            t_hi = (hk - ak) / dk
-            enter = np.where(parallel, -np.inf, np.minimum(t_lo, t_hi))
-            leave = np.where(parallel, np.inf, np.maximum(t_lo, t_hi))
-            s0 = np.maximum(s0, enter)
-            s1 = np.minimum(s1, leave)
-            s1 = np.where(outside, -np.inf, s1)
-    return s0, s1
+    """:func:`_clip_components` with the coordinates last (shape (..., 3))."""
+    return _clip_components(
+        np.moveaxis(a_local, -1, 0), np.moveaxis(b_local, -1, 0), np.moveaxis(half, -1, 0)
+    )
 
 
 def _to_box(points: np.ndarray, center: np.ndarray, rotation: np.ndarray) -> np.ndarray:
@@ -180,6 +191,16 @@ def segment_box_distances(
     e0, e1 = _box_edges(h)
     edges = segment_distances(la[..., None, :], lb[..., None, :], e0, e1).min(axis=-1)
     return np.where(s0 <= s1, 0.0, np.minimum(ends, edges))
+
+
+def _kernel() -> Any:
+    """The numba kernel (compiled or loaded from numba's cache on first use), None without
+    numba."""
+    try:
+        from cablesim.workspace.interference_kernel import check_block
+    except ImportError:
+        return None
+    return check_block
 
 
 @dataclass
@@ -251,16 +272,12 @@ class InterferenceModel:
         diameter = np.array(
             [2.0 * float(model.tendon_width[model.tendon(n).id]) for n in robot.cable_names]
         )
+        ends = np.concatenate([anchors, attach])  # (2m, 3): both ends of every cable
+        gap = np.linalg.norm(ends[:, None, :] - ends[None, :, :], axis=2)
         pairs = [
             (i, j)
             for i, j in combinations(range(m), 2)
-            if min(
-                np.linalg.norm(anchors[i] - anchors[j]),
-                np.linalg.norm(attach[i] - attach[j]),
-                np.linalg.norm(anchors[i] - attach[j]),
-                np.linalg.norm(attach[i] - anchors[j]),
-            )
-            > SHARED_POINT_TOL
+            if gap[np.ix_([i, i + m], [j, j + m])].min() > SHARED_POINT_TOL
         ]
         platform = model.body("platform").id
         centers, rotations, halves, names = [], [], [], []
@@ -286,6 +303,9 @@ class InterferenceModel:
             box_names=tuple(names),
         )
 
+    def _c(self, name: str) -> np.ndarray:
+        return np.ascontiguousarray(getattr(self, name), dtype=float)
+
     def pair_names(self) -> list[str]:
         """ "cable_i/cable_j" of each checked pair."""
         return [f"{self.cable_names[i]}/{self.cable_names[j]}" for i, j in self.pairs]
@@ -295,29 +315,77 @@ class InterferenceModel:
         platform rotations (N, 3, 3)."""
         return positions[:, None, :] + np.einsum("nij,mj->nmi", rotations, self.attachments)
 
-    def check(self, positions: np.ndarray, rotations: np.ndarray) -> InterferenceResult:
+    def check(
+        self, positions: np.ndarray, rotations: np.ndarray, method: str = "auto"
+    ) -> InterferenceResult:
         """Interference at N poses: ``platform_center`` positions [m], shape (N, 3); platform
-        rotations, shape (N, 3, 3)."""
-        positions = np.asarray(positions, dtype=float)
-        rotations = np.asarray(rotations, dtype=float)
-        n = positions.shape[0]
-        b = self.attachment_points(positions, rotations)  # (N, m, 3)
-        a = np.broadcast_to(self.anchors, b.shape)
+        rotations, shape (N, 3, 3).
+
+        ``method``: "numba" (:mod:`cablesim.workspace.interference_kernel`, ~0.3 µs a pose),
+        "numpy" (the reference, vectorised over the poses), or "auto" (numba where it imports).
+        """
+        if method not in ("auto", "numba", "numpy"):
+            raise ValueError(f"method must be 'auto', 'numba' or 'numpy', got {method!r}")
+        positions = np.ascontiguousarray(positions, dtype=float)
+        rotations = np.ascontiguousarray(np.broadcast_to(rotations, (len(positions), 3, 3)))
+        if method != "numpy":
+            kernel = _kernel()
+            if kernel is not None:
+                dist = np.empty((len(positions), len(self.pairs)))
+                through = np.empty((len(positions), len(self.anchors)), dtype=np.bool_)
+                kernel(
+                    self._c("anchors"),
+                    self._c("attachments"),
+                    np.ascontiguousarray(self.pairs, dtype=np.int64),
+                    self._c("box_centers"),
+                    self._c("box_rotations"),
+                    self._c("box_half"),
+                    THROUGH_TOL,
+                    positions,
+                    rotations,
+                    dist,
+                    through,
+                )
+                i, j = self.pairs[:, 0], self.pairs[:, 1]
+                hit = dist < 0.5 * (self.diameter[i] + self.diameter[j])
+                return InterferenceResult(dist, hit, through)
+            if method == "numba":
+                raise RuntimeError("numba is not available for the interference kernel")
+        n, m = positions.shape[0], len(self.anchors)
+        # coordinates first, (3, N, m): the anchors, the attachments and the cable vectors
+        anchors = self.anchors.T[:, None, :]
+        att = self.attachments.T
+        b = np.empty((3, n, m))
+        for k in range(3):
+            b[k] = positions[:, k, None] + (
+                rotations[:, k, 0, None] * att[0]
+                + rotations[:, k, 1, None] * att[1]
+                + rotations[:, k, 2, None] * att[2]
+            )
+        cable = b - anchors
         i, j = self.pairs[:, 0], self.pairs[:, 1]
         if len(self.pairs):
-            dist = segment_distances(a[:, i], b[:, i], a[:, j], b[:, j])
-            limit = 0.5 * (self.diameter[i] + self.diameter[j])
-            hit = dist < limit
+            dist = _distances(anchors[:, :, i], cable[:, :, i], anchors[:, :, j], cable[:, :, j])
+            hit = dist < 0.5 * (self.diameter[i] + self.diameter[j])
         else:
             dist = np.zeros((n, 0))
             hit = np.zeros((n, 0), dtype=bool)
-        through = np.zeros((n, len(self.anchors)), dtype=bool)
+        through = np.zeros((n, m), dtype=bool)
+        length = np.sqrt((cable * cable).sum(0))
         for c, r, h in zip(self.box_centers, self.box_rotations, self.box_half, strict=True):
+            rot = rotations @ r  # box axes in the world, (N, 3, 3)
             center = positions + rotations @ c  # (N, 3)
-            rot = rotations @ r  # (N, 3, 3)
-            shrunk = np.maximum(h - THROUGH_TOL, 0.0)
-            chord = segment_box_chords(a, b, center[:, None, :], rot[:, None], shrunk)
-            through |= chord > THROUGH_TOL
+            # anchors and attachments in the box frame: x_k = Σ_j rot[j, k] (p_j − c_j)
+            la = np.zeros((3, n, m))
+            lb = np.zeros((3, n, m))
+            for k in range(3):
+                for jj in range(3):
+                    w = rot[:, jj, k, None]
+                    la[k] += w * (anchors[jj] - center[:, jj, None])
+                    lb[k] += w * (b[jj] - center[:, jj, None])
+            shrunk = np.maximum(h - THROUGH_TOL, 0.0)[:, None, None]
+            s0, s1 = _clip_components(la, lb, shrunk)
+            through |= np.maximum(s1 - s0, 0.0) * length > THROUGH_TOL
         return InterferenceResult(dist, hit, through)
 
 

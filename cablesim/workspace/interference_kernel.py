@@ -1,0 +1,124 @@
+"""The interference check of :class:`~cablesim.workspace.interference.InterferenceModel` as one
+numba kernel over the poses of a block: the same closed forms (the clamped closest-point
+parameters of two segments; slab clipping of a segment against each platform box) written per
+pose and per cable, without numpy's temporaries. The numpy implementation in
+:mod:`cablesim.workspace.interference` stays the reference (tests/test_interference.py compares
+them).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+__all__ = ["check_block"]
+
+_EPS = 1e-18  # [m²]: as interference._EPS
+
+
+@njit(cache=True, inline="always")
+def _segment_distance(
+    start: np.ndarray, vector: np.ndarray, i: int, j: int
+) -> float:  # pragma: no cover - compiled
+    """Distance between segment i (start[i], start[i] + vector[i]) and segment j."""
+    r0 = start[i, 0] - start[j, 0]
+    r1 = start[i, 1] - start[j, 1]
+    r2 = start[i, 2] - start[j, 2]
+    u0, u1, u2 = vector[i, 0], vector[i, 1], vector[i, 2]
+    v0, v1, v2 = vector[j, 0], vector[j, 1], vector[j, 2]
+    a = u0 * u0 + u1 * u1 + u2 * u2
+    e = v0 * v0 + v1 * v1 + v2 * v2
+    f = v0 * r0 + v1 * r1 + v2 * r2
+    c = u0 * r0 + u1 * r1 + u2 * r2
+    b = u0 * v0 + u1 * v1 + u2 * v2
+    denom = a * e - b * b
+    s = 0.0
+    if a > _EPS and denom > _EPS * max(a * e, 1.0):
+        s = min(max((b * f - c * e) / denom, 0.0), 1.0)
+    u = 0.0
+    if e > _EPS:
+        u = min(max((b * s + f) / e, 0.0), 1.0)
+    s = min(max((b * u - c) / a, 0.0), 1.0) if a > _EPS else 0.0
+    x = r0 + s * u0 - u * v0
+    y = r1 + s * u1 - u * v1
+    z = r2 + s * u2 - u * v2
+    return math.sqrt(x * x + y * y + z * z)
+
+
+@njit(cache=True)
+def check_block(
+    anchors: np.ndarray,
+    attachments: np.ndarray,
+    pairs: np.ndarray,
+    box_centers: np.ndarray,
+    box_rotations: np.ndarray,
+    box_half: np.ndarray,
+    through_tol: float,
+    positions: np.ndarray,
+    rotations: np.ndarray,
+    pair_distance: np.ndarray,
+    through: np.ndarray,
+) -> None:  # pragma: no cover - compiled
+    """Fill ``pair_distance`` (N, P) [m] and ``through`` (N, m) bool for N poses (arguments as
+    :meth:`InterferenceModel.check` and the model's fields)."""
+    n, m = positions.shape[0], anchors.shape[0]
+    b = np.empty((m, 3))
+    cable = np.empty((m, 3))
+    la = np.empty(3)
+    lb = np.empty(3)
+    center = np.empty(3)
+    axes = np.empty((3, 3))
+    for p in range(n):
+        rot = rotations[p]
+        for i in range(m):
+            for k in range(3):
+                b[i, k] = positions[p, k] + (
+                    rot[k, 0] * attachments[i, 0]
+                    + rot[k, 1] * attachments[i, 1]
+                    + rot[k, 2] * attachments[i, 2]
+                )
+                cable[i, k] = b[i, k] - anchors[i, k]
+        for q in range(pairs.shape[0]):
+            i, j = pairs[q, 0], pairs[q, 1]
+            pair_distance[p, q] = _segment_distance(anchors, cable, i, j)
+        for i in range(m):
+            through[p, i] = False
+        for g in range(box_centers.shape[0]):
+            # the box in the world: axes R·R_g, centre x + R·c_g
+            for k in range(3):
+                center[k] = positions[p, k] + (
+                    rot[k, 0] * box_centers[g, 0]
+                    + rot[k, 1] * box_centers[g, 1]
+                    + rot[k, 2] * box_centers[g, 2]
+                )
+                for c in range(3):
+                    axes[k, c] = (
+                        rot[k, 0] * box_rotations[g, 0, c]
+                        + rot[k, 1] * box_rotations[g, 1, c]
+                        + rot[k, 2] * box_rotations[g, 2, c]
+                    )
+            for i in range(m):
+                for k in range(3):
+                    la[k] = 0.0
+                    lb[k] = 0.0
+                    for jj in range(3):
+                        la[k] += axes[jj, k] * (anchors[i, jj] - center[jj])
+                        lb[k] += axes[jj, k] * (b[i, jj] - center[jj])
+                s0, s1 = 0.0, 1.0
+                for k in range(3):
+                    h = max(box_half[g, k] - through_tol, 0.0)
+                    dk = lb[k] - la[k]
+                    if abs(dk) <= 1e-300:
+                        if abs(la[k]) > h:
+                            s1 = -math.inf
+                        continue
+                    t_lo = (-h - la[k]) / dk
+                    t_hi = (h - la[k]) / dk
+                    s0 = max(s0, min(t_lo, t_hi))
+                    s1 = min(s1, max(t_lo, t_hi))
+                ci = cable[i]
+                length = math.sqrt(ci[0] * ci[0] + ci[1] * ci[1] + ci[2] * ci[2])
+                if max(s1 - s0, 0.0) * length > through_tol:
+                    through[p, i] = True
