@@ -209,3 +209,18 @@ def test_stiff_cables_refused_when_no_tensions_hold(tmp_path: Path) -> None:
     assert "robot.overrides" in err
     assert "no tensions in [50, 60] N hold the platform" in err
     assert not (tmp_path / "out").exists() or not list((tmp_path / "out").glob("*.mcap"))
+
+
+@pytest.mark.parametrize("mode", ["thread", "process", False])
+def test_late_metadata_record(tmp_path: Path, mode: Any) -> None:
+    from mcap.reader import make_reader
+
+    from cablesim.recording.recorder import Recorder
+
+    path = tmp_path / "late.mcap"
+    recorder = Recorder(path, metadata={"robot": "x"}, background=mode)
+    recorder.add_metadata("cablesim.diagnostics", {"slack.records": "3"})
+    recorder.close()
+    with path.open("rb") as f:  # mcap's own reader, through the summary's metadata index
+        records = {m.name: dict(m.metadata) for m in make_reader(f).iter_metadata()}
+    assert records == {"cablesim": {"robot": "x"}, "cablesim.diagnostics": {"slack.records": "3"}}
