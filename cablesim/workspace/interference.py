@@ -217,7 +217,7 @@ class InterferenceResult:
     @property
     def any(self) -> np.ndarray:
         """bool, shape (N,): some pair touches or some cable passes through the platform."""
-        return self.pair_hit.any(axis=1) | self.through.any(axis=1)
+        return np.asarray(self.pair_hit.any(axis=1) | self.through.any(axis=1))
 
 
 @dataclass(frozen=True)
