@@ -194,3 +194,15 @@ def test_numba_kernel_matches_the_numpy_reference() -> None:
         assert np.abs(fast.pair_distance - reference.pair_distance).max() <= EXACT_TOL
         assert (fast.through == reference.through).all()
         assert fast.through.any() and not fast.through.all()  # both outcomes occur
+
+
+def test_rotations_from_quaternions_match_mujoco() -> None:
+    import mujoco
+
+    rng = np.random.default_rng(3)
+    q = rng.normal(size=(20, 4))
+    got = rotations_from_quaternions(q)
+    for qi, r in zip(q, got, strict=True):
+        expected = np.zeros(9)
+        mujoco.mju_quat2Mat(expected, qi / np.linalg.norm(qi))
+        assert r == pytest.approx(expected.reshape(3, 3), abs=EXACT_TOL)
