@@ -320,18 +320,31 @@ def _resolve_equilibrium(robot: Robot, scenario: Scenario) -> None:
 
 def _preflight(scenario: Scenario, robot: Robot, state: RobotState, trajectory: Any) -> Any:
     """The pre-flight check of the run's reference (:mod:`cablesim.checks.preflight`)."""
-    from cablesim.checks.preflight import preflight_check, tension_limits
+    import numpy as np
+
+    from cablesim.checks.preflight import (
+        PreflightIssue,
+        PreflightReport,
+        preflight_check,
+        tension_limits,
+    )
 
     t_min, t_max = tension_limits(scenario, robot)
-    return preflight_check(
-        robot,
-        trajectory,
-        state,
-        period=scenario.period,
-        n_periods=scenario.n_periods,
-        t_min=t_min,
-        t_max=t_max,
-    )
+    try:
+        with np.errstate(over="ignore", invalid="ignore"):  # absurd references: flagged anyway
+            return preflight_check(
+                robot,
+                trajectory,
+                state,
+                period=scenario.period,
+                n_periods=scenario.n_periods,
+                t_min=t_min,
+                t_max=t_max,
+            )
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError) as err:
+        # numbers the check cannot work with (a reference 1e300 m away): said, not fatal
+        message = f"the pre-flight check could not run: {type(err).__name__}: {err}"
+        return PreflightReport(issues=[PreflightIssue("unchecked", 0.0, None, [], message)])
 
 
 def _input_kind(robot: Robot) -> str:

@@ -92,7 +92,7 @@ class PreflightIssue:
     """One problem of the reference."""
 
     kind: str
-    """"frame", "wrench", "interference" or "start\""""
+    """"frame", "wrench", "interference", "start", or "unchecked" (the check could not run)"""
     t_start: float
     """first control instant at which it holds [s]"""
     t_end: float | None
