@@ -224,3 +224,25 @@ def test_late_metadata_record(tmp_path: Path, mode: Any) -> None:
     with path.open("rb") as f:  # mcap's own reader, through the summary's metadata index
         records = {m.name: dict(m.metadata) for m in make_reader(f).iter_metadata()}
     assert records == {"cablesim": {"robot": "x"}, "cablesim.diagnostics": {"slack.records": "3"}}
+
+
+def test_both_loops_count_interference_the_same(tmp_path: Path) -> None:
+    # planar_elastic held turned by pi: every cable runs through the bar, cables cross
+    text = (SCENARIOS / "khosravi2011_pose_target.toml").read_text()
+    path = tmp_path / "turned.toml"
+    text = text.replace("orientation = 0.0 ", f"orientation = {math.pi!r} ")
+    text = text.replace(
+        'keyframe = "home"', f'keyframe = "home"\nposition = [0.43, -2.33, {math.pi!r}]'
+    )
+    path.write_text(text)
+    summaries = {}
+    for engine in ("compiled", "python"):
+        result = run_scenario(path, tmp_path / engine, quiet=True, engine=engine, duration=0.3)
+        assert result.summary["engine"].startswith(engine)
+        summaries[engine] = result.summary["diagnostics"]
+    compiled, python = summaries["compiled"], summaries["python"]
+    assert compiled["records"] == python["records"] == 31  # 100 Hz records over 0.3 s
+    for key in ("cable_cable", "cable_platform", "slack", "outside_frame"):
+        assert compiled[key] == python[key], key
+    assert compiled["cable_platform"]["records"] == 31  # from the start, the bar turned
+    assert compiled["cable_cable"]["records"] > 0
