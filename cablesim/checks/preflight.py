@@ -209,26 +209,25 @@ class _Poses:
     def points(self, ks: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(positions (N, 3), quaternions (N, 4), task accelerations (N, n), task positions
         (N, n_task)) of the reference at the control instants ks."""
-        n_acc = self.geometry.n_dof
+        evaluate, period = self.trajectory.evaluate, self.period
+        points = [evaluate(float(k) * period) for k in ks]
+        p = np.array([pt.position for pt in points], dtype=float).reshape(len(ks), -1)
+        quat = np.array([pt.orientation for pt in points], dtype=float).reshape(len(ks), 4)
+        a = np.array([pt.acceleration for pt in points], dtype=float).reshape(len(ks), -1)
+        alpha = np.array([pt.angular_acceleration for pt in points], dtype=float)
+        alpha = alpha.reshape(len(ks), 3)
         pos = np.empty((len(ks), 3))
-        quat = np.empty((len(ks), 4))
-        acc = np.empty((len(ks), n_acc))
-        task = []
-        for row, k in enumerate(ks):
-            point = self.trajectory.evaluate(float(k) * self.period)
-            p = np.asarray(point.position, dtype=float)
-            pos[row] = (p[0], p[1], self.z0) if p.shape[0] == 2 else p
-            quat[row] = point.orientation
-            a = np.asarray(point.acceleration, dtype=float)
-            alpha = np.asarray(point.angular_acceleration, dtype=float)
-            if self.task == "planar":
-                acc[row] = (a[0], a[1], alpha[2])
-            elif self.task == "planar_translational":
-                acc[row] = a[:2]
-            else:
-                acc[row] = np.concatenate([a, alpha])
-            task.append(np.asarray(point.task_position(self.task), dtype=float))
-        return pos, quat, acc, np.array(task)
+        pos[:, : p.shape[1]] = p
+        if p.shape[1] == 2:
+            pos[:, 2] = self.z0
+        if self.task == "planar":
+            acc = np.column_stack([a[:, 0], a[:, 1], alpha[:, 2]])
+            task = np.column_stack([p[:, 0], p[:, 1], [pt.yaw for pt in points]])
+        elif self.task == "planar_translational":
+            acc, task = a[:, :2], p[:, :2]
+        else:
+            acc, task = np.concatenate([a, alpha], axis=1), p
+        return pos, quat, acc, task
 
     def _rotations(self, quat: np.ndarray) -> np.ndarray:
         if self.task == "planar_translational":
