@@ -5,6 +5,7 @@ an axis-aligned box by clamping, the minimum over thousands of sample points).""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -206,3 +207,16 @@ def test_rotations_from_quaternions_match_mujoco() -> None:
         expected = np.zeros(9)
         mujoco.mju_quat2Mat(expected, qi / np.linalg.norm(qi))
         assert r == pytest.approx(expected.reshape(3, 3), abs=EXACT_TOL)
+
+
+def test_workspace_command_maps_the_interference_free_set(tmp_path: Path) -> None:
+    from cablesim.workspace.cli import main
+
+    args = ["planar_elastic", "--grid", "5", "--interference", "-o", str(tmp_path)]
+    assert main([*args, "--orientation", "0,0,0", "--orientation", "0,0,180"]) == 0
+    data = np.load(tmp_path / "planar_elastic_interference.npz")
+    free = data["interference_free"]
+    assert free.shape == (2, 25) and data["feasible"].shape == (2, 25)
+    # level bar: every cable leaves its corner outwards anywhere in the frame; turned by pi:
+    # every cable's anchor lies behind the bar (see the turned-platform test above)
+    assert free[0].all() and not free[1].any()
