@@ -1,7 +1,7 @@
 """The ``cablesim`` command line.
 
     cablesim run FILE.toml [--out DIR] [--quiet] [--duration S] [--compare] [--video [PATH]]
-                           [--live [--host H] [--port P] [--rate R] [--state-rate HZ]]
+                           [--strict] [--live [--host H] [--port P] [--rate R] [--state-rate HZ]]
     cablesim serve FILE.mcap [--host H] [--port P] [--rate R] [--loop] [--state-rate HZ]
     cablesim info FILE.mcap
     cablesim recover FILE.mcap [-o OUT]
@@ -81,6 +81,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
         configure_gl()
 
+    from cablesim.checks.preflight import PreflightFailed
     from cablesim.control.registry import ControllerUnavailable
     from cablesim.recording.errors import RecordingError
     from cablesim.runner import EngineUnavailable, OutputNotWritable, run_scenario
@@ -105,11 +106,15 @@ def _cmd_run(args: argparse.Namespace) -> int:
             video=args.video,
             engine=args.engine,
             live=live,
+            strict=args.strict,
         )
     except ScenarioError as err:
         _error(str(err))
         return EXIT_BAD_INPUT
     except (OutputNotWritable, RecordingError) as err:
+        _error(f"{args.file}: {err}")
+        return EXIT_BAD_INPUT
+    except PreflightFailed as err:
         _error(f"{args.file}: {err}")
         return EXIT_BAD_INPUT
     except (RobotNotFound, ModelError, ControllerUnavailable, EngineUnavailable) as err:
@@ -127,6 +132,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
         if live is not None:
             live.close()
             live.server.stop()
+    if args.quiet:  # no summary, but what went wrong is still said
+        warnings = [*result.summary.get("preflight", {}).get("warnings", [])]
+        warnings += result.summary.get("diagnostic_warnings", [])
+        for line in warnings:
+            _error(f"{args.file}: warning: {line}")
     if result.exit_code != 0 and args.quiet and result.message:
         _error(f"{args.file}: {result.status}: {result.message}")
     return result.exit_code
@@ -299,6 +309,13 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
         "--port, --rate)",
     )
     _live_arguments(run, "with --live, pace the run")
+    run.add_argument(
+        "--strict",
+        action="store_true",
+        help="treat the pre-flight check's warnings (the reference leaves the frame, the "
+        "wrench-feasible or interference-free set, or does not start at the initial pose) as "
+        "errors: exit 2 before anything is written",
+    )
     run.set_defaults(func=_cmd_run)
 
     serve = sub.add_parser(

@@ -46,7 +46,7 @@ Users and tools rely on the following; it changes only with a new schema title.
   ``model.xml`` (the MJCF as run, ``application/xml``); log and create time 0.
 * **Metadata**: one record named ``cablesim``, a string map: robot, timestep, integrator,
   control_period, package versions, git revision, ...; a run's log ends with a second one,
-  ``cablesim_run`` (:meth:`Recorder.add_final_metadata`): its status and counts.
+  ``cablesim_run`` (:meth:`Recorder.add_metadata`): its status and counts.
 * **Layout**: header, attachments, metadata, then chunks (the first one holds the schema and
   the channels), then the summary. Attachments and metadata therefore survive a killed writer.
 
