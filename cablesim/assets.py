@@ -3,6 +3,9 @@
 A robot folder ``assets/<robot>/`` holds ``<robot>.xml`` (the robot only) and ``scene.xml`` (the
 robot plus world, light, floor and cameras). A variant ``<robot>_<variant>.xml`` in the same folder
 is loaded by the name ``<robot>_<variant>`` and comes with ``scene_<variant>.xml``.
+
+Robots imported from other tools' published files (``cablesim.robots.catalogue``) live one level
+down, in ``assets/imported/<robot>/``, and are found the same way.
 """
 
 from __future__ import annotations
@@ -14,6 +17,9 @@ from cablesim.exceptions import RobotNotFound
 
 __all__ = ["assets_dir", "available_robots", "resolve_robot"]
 
+#: the sub-folder of the asset folder that holds the imported robots' folders
+IMPORTED = "imported"
+
 
 def assets_dir() -> Path:
     """The asset folder: ``$CABLESIM_ASSETS`` if set, else ``assets/`` beside the package."""
@@ -23,13 +29,22 @@ def assets_dir() -> Path:
     return Path(__file__).resolve().parent.parent / "assets"
 
 
+def _robot_folders(root: Path) -> list[Path]:
+    """The robot folders: ``root/<robot>/`` and ``root/imported/<robot>/``."""
+    if not root.is_dir():
+        return []
+    folders = sorted(p for p in root.iterdir() if p.is_dir() and p.name != IMPORTED)
+    imported = root / IMPORTED
+    if imported.is_dir():
+        folders += sorted(p for p in imported.iterdir() if p.is_dir())
+    return folders
+
+
 def available_robots() -> list[str]:
     """Names of the shipped robots and their variants, sorted."""
     root = assets_dir()
     names: list[str] = []
-    if not root.is_dir():
-        return names
-    for folder in sorted(p for p in root.iterdir() if p.is_dir()):
+    for folder in _robot_folders(root):
         for xml in sorted(folder.glob(f"{folder.name}*.xml")):
             names.append(xml.stem)
     return sorted(names)
@@ -52,7 +67,7 @@ def resolve_robot(name_or_path: str | os.PathLike[str], scene: bool = True) -> P
             return path
         raise RobotNotFound(f"robot file not found: {text}")
     root = assets_dir()
-    for folder in (p for p in sorted(root.iterdir()) if p.is_dir()) if root.is_dir() else ():
+    for folder in _robot_folders(root):
         if text == folder.name:
             candidate = folder / ("scene.xml" if scene else f"{text}.xml")
         elif text.startswith(folder.name + "_") and (folder / f"{text}.xml").is_file():

@@ -1,0 +1,97 @@
+<!-- caspr_caroca: built by `cablesim robot build` from robots/imported/caspr_caroca.toml; see README.md. -->
+<mujoco model="caspr_caroca">
+  <compiler angle="radian" />
+  <option timestep="0.001" integrator="RK4" />
+  <size nkey="1" />
+  <default>
+    <default class="cable">
+      <tendon width="0.025272" rgba="0.9 0.6 0.1 1" />
+    </default>
+    <default class="anchor">
+      <site size="0.075816 0 0" rgba="0.8 0.1 0.1 1" />
+    </default>
+    <default class="attachment">
+      <site size="0.037908 0 0" rgba="0.1 0.6 0.1 1" />
+    </default>
+    <default class="visual">
+      <geom contype="0" conaffinity="0" group="1" rgba="0.6 0.6 0.65 1" density="0" />
+    </default>
+  </default>
+  <worldbody>
+    <site name="anchor_1" class="anchor" pos="1.659 -2.85 3.221" />
+    <site name="anchor_2" class="anchor" pos="1.35 -3.159 3.221" />
+    <site name="anchor_3" class="anchor" pos="-1.35 -3.159 3.221" />
+    <site name="anchor_4" class="anchor" pos="-1.659 -2.85 3.221" />
+    <site name="anchor_5" class="anchor" pos="-1.659 2.85 3.221" />
+    <site name="anchor_6" class="anchor" pos="-1.35 3.159 3.221" />
+    <site name="anchor_7" class="anchor" pos="1.359 3.159 3.221" />
+    <site name="anchor_8" class="anchor" pos="1.659 2.85 3.221" />
+    <body name="platform">
+      <inertial pos="0 0 0" mass="150" diaginertia="6.5 20 22.5" />
+      <joint name="platform_free" type="free" />
+      <geom name="platform_body" class="visual" size="0.16 0.21 0.105" type="box" rgba="0.2 0.4 0.8 1" />
+      <site name="platform_center" size="0.025272" rgba="1 1 1 1" />
+      <site name="attachment_1" class="attachment" pos="0.16 0.14 0.105" />
+      <site name="attachment_2" class="attachment" pos="-0.13 -0.21 -0.105" />
+      <site name="attachment_3" class="attachment" pos="0.13 -0.21 0.105" />
+      <site name="attachment_4" class="attachment" pos="-0.16 0.14 -0.105" />
+      <site name="attachment_5" class="attachment" pos="-0.16 -0.14 0.105" />
+      <site name="attachment_6" class="attachment" pos="0.13 0.21 -0.105" />
+      <site name="attachment_7" class="attachment" pos="-0.13 0.21 0.105" />
+      <site name="attachment_8" class="attachment" pos="0.16 -0.14 -0.105" />
+    </body>
+  </worldbody>
+  <tendon>
+    <spatial name="cable_1" class="cable" springlength="-1">
+      <site site="anchor_1" />
+      <site site="attachment_1" />
+    </spatial>
+    <spatial name="cable_2" class="cable" springlength="-1">
+      <site site="anchor_2" />
+      <site site="attachment_2" />
+    </spatial>
+    <spatial name="cable_3" class="cable" springlength="-1">
+      <site site="anchor_3" />
+      <site site="attachment_3" />
+    </spatial>
+    <spatial name="cable_4" class="cable" springlength="-1">
+      <site site="anchor_4" />
+      <site site="attachment_4" />
+    </spatial>
+    <spatial name="cable_5" class="cable" springlength="-1">
+      <site site="anchor_5" />
+      <site site="attachment_5" />
+    </spatial>
+    <spatial name="cable_6" class="cable" springlength="-1">
+      <site site="anchor_6" />
+      <site site="attachment_6" />
+    </spatial>
+    <spatial name="cable_7" class="cable" springlength="-1">
+      <site site="anchor_7" />
+      <site site="attachment_7" />
+    </spatial>
+    <spatial name="cable_8" class="cable" springlength="-1">
+      <site site="anchor_8" />
+      <site site="attachment_8" />
+    </spatial>
+  </tendon>
+  <actuator>
+    <general name="cable_1" tendon="cable_1" ctrlrange="0 1000" ctrllimited="true" gear="-1" />
+    <general name="cable_2" tendon="cable_2" ctrlrange="0 1000" ctrllimited="true" gear="-1" />
+    <general name="cable_3" tendon="cable_3" ctrlrange="0 1000" ctrllimited="true" gear="-1" />
+    <general name="cable_4" tendon="cable_4" ctrlrange="0 1000" ctrllimited="true" gear="-1" />
+    <general name="cable_5" tendon="cable_5" ctrlrange="0 1000" ctrllimited="true" gear="-1" />
+    <general name="cable_6" tendon="cable_6" ctrlrange="0 1000" ctrllimited="true" gear="-1" />
+    <general name="cable_7" tendon="cable_7" ctrlrange="0 1000" ctrllimited="true" gear="-1" />
+    <general name="cable_8" tendon="cable_8" ctrlrange="0 1000" ctrllimited="true" gear="-1" />
+  </actuator>
+  <custom>
+    <numeric name="cablesim_tension_min" size="8" data="0 0 0 0 0 0 0 0" />
+    <numeric name="cablesim_tension_max" size="8" data="1000 1000 1000 1000 1000 1000 1000 1000" />
+    <text name="cablesim_drive" data="force" />
+    <text name="cablesim_task" data="spatial" />
+  </custom>
+  <keyframe>
+    <key name="home" qpos="0 0 1 1 0 0 0" ctrl="326.76917617636906 335.00461765651437 325.59280069470253 336.73231173402144 327.2469637456908 335.52766832653674 324.99994562262356 336.6169569524194" />
+  </keyframe>
+</mujoco>

@@ -1,0 +1,29 @@
+<!-- wirex_endlessz in a lit world: the robot (wirex_endlessz.xml) plus light, floor and
+     cameras. Built by `cablesim robot build` from the robot's description file. -->
+<mujoco model="wirex_endlessz_scene">
+  <include file="wirex_endlessz.xml"/>
+
+  <statistic center="0.5 0 1.5" extent="3.4641"/>
+
+  <visual>
+    <headlight ambient="0.3 0.3 0.3" diffuse="0.5 0.5 0.5" specular="0 0 0"/>
+    <global offwidth="1280" offheight="720"/>
+  </visual>
+
+  <asset>
+    <texture name="floor_grid" type="2d" builtin="checker" width="512" height="512"
+             rgb1="0.25 0.28 0.32" rgb2="0.32 0.35 0.4"/>
+    <material name="floor_material" texture="floor_grid" texrepeat="8 8" reflectance="0.1"/>
+  </asset>
+
+  <worldbody>
+    <light name="sun" pos="0.5 0 13.3923"
+           dir="0 0 -1" directional="true" diffuse="0.6 0.6 0.6"/>
+    <!-- The floor takes part in no dynamics: every robot geom has contype = 0. -->
+    <geom name="floor" type="plane" pos="0.5 0 0"
+          size="6.9282 6.9282 0.05" material="floor_material"/>
+    <camera name="front" pos="0.5 -8.31384 1.5" xyaxes="1 0 0  0 0 1" fovy="45"/>
+    <camera name="top" pos="0.5 0 11.3138" xyaxes="1 0 0  0 1 0" fovy="45"/>
+    <camera name="track" pos="3.9641 -5.19615 3.23205" mode="targetbody" target="platform" fovy="45"/>
+  </worldbody>
+</mujoco>

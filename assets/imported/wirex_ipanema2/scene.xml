@@ -1,0 +1,29 @@
+<!-- wirex_ipanema2 in a lit world: the robot (wirex_ipanema2.xml) plus light, floor and
+     cameras. Built by `cablesim robot build` from the robot's description file. -->
+<mujoco model="wirex_ipanema2_scene">
+  <include file="wirex_ipanema2.xml"/>
+
+  <statistic center="-0.040375 -0.0524905 2.61412" extent="8.75445"/>
+
+  <visual>
+    <headlight ambient="0.3 0.3 0.3" diffuse="0.5 0.5 0.5" specular="0 0 0"/>
+    <global offwidth="1280" offheight="720"/>
+  </visual>
+
+  <asset>
+    <texture name="floor_grid" type="2d" builtin="checker" width="512" height="512"
+             rgb1="0.25 0.28 0.32" rgb2="0.32 0.35 0.4"/>
+    <material name="floor_material" texture="floor_grid" texrepeat="8 8" reflectance="0.1"/>
+  </asset>
+
+  <worldbody>
+    <light name="sun" pos="-0.040375 -0.0524905 30.9822"
+           dir="0 0 -1" directional="true" diffuse="0.6 0.6 0.6"/>
+    <!-- The floor takes part in no dynamics: every robot geom has contype = 0. -->
+    <geom name="floor" type="plane" pos="-0.040375 -0.0524905 0.509426"
+          size="17.5089 17.5089 0.05" material="floor_material"/>
+    <camera name="front" pos="-0.040375 -21.0632 2.61412" xyaxes="1 0 0  0 0 1" fovy="45"/>
+    <camera name="top" pos="-0.040375 -0.0524905 25.7295" xyaxes="1 0 0  0 1 0" fovy="45"/>
+    <camera name="track" pos="8.71407 -13.1842 6.99135" mode="targetbody" target="platform" fovy="45"/>
+  </worldbody>
+</mujoco>

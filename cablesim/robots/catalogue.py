@@ -1,0 +1,176 @@
+"""The shipped robots imported from CASPR and WireX: which source file, which options, and the
+rebuild of every one of them.
+
+Each entry names a source under ``robots/sources/`` (the published model files, kept with their
+licences) and the options the import needs (a cable set, a home pose where the source has none
+or its own is not wrench-feasible). :func:`build_catalogue` writes ``robots/imported/<name>.toml``
+(the description) and builds ``assets/imported/<name>/`` (``<name>.xml``, ``scene.xml``,
+``README.md``), where ``cablesim robots`` and ``Robot.load(name)`` find them
+(:mod:`cablesim.assets`). ``python -m cablesim.robots.catalogue`` rebuilds them all.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+__all__ = ["CATALOGUE", "NOT_SHIPPED", "CatalogueEntry", "build_catalogue", "import_entry"]
+
+REPO = Path(__file__).resolve().parent.parent.parent
+
+
+@dataclass(frozen=True)
+class CatalogueEntry:
+    """One shipped imported robot."""
+
+    name: str
+    tool: str
+    """``caspr`` or ``wirex``"""
+    source: str
+    """the model folder (CASPR) or ``.wcrfx`` file (WireX), relative to ``robots/sources``"""
+    cable_set: str | None = None
+    home: tuple[float, ...] | None = None
+    """home position [m] where the source has none (WireX) or its own is not wrench-feasible"""
+    why_home: str = ""
+
+
+CATALOGUE: tuple[CatalogueEntry, ...] = (
+    CatalogueEntry("caspr_acrobot", "caspr", "caspr/ACROBOT"),
+    CatalogueEntry("caspr_cable_robot_simulator", "caspr", "caspr/The_Cable_Robot_Simulator"),
+    CatalogueEntry("caspr_caroca", "caspr", "caspr/CAROCA"),
+    CatalogueEntry(
+        "caspr_caroca_pulleys", "caspr", "caspr/CAROCA", cable_set="with_rotating_pulleys"
+    ),
+    CatalogueEntry("caspr_cogiro", "caspr", "caspr/CoGiRo"),
+    CatalogueEntry(
+        "caspr_fast",
+        "caspr",
+        "caspr/FAST",
+        home=(0.0, 0.0, 180.0),
+        why_home="the source's q_initial z = 100 m is not wrench-feasible within its force "
+        "limits (120 … 1200 kN: even the least tensions lift more than the cabin's weight)",
+    ),
+    CatalogueEntry("caspr_ipanema_1", "caspr", "caspr/IPAnema_1"),
+    CatalogueEntry("caspr_ipanema_2", "caspr", "caspr/IPAnema_2"),
+    CatalogueEntry("caspr_kntu_planar", "caspr", "caspr/KNTU_planar"),
+    CatalogueEntry("caspr_macarm", "caspr", "caspr/MACARM"),
+    CatalogueEntry("caspr_nist_robocrane", "caspr", "caspr/NIST_ROBOCRANE"),
+    CatalogueEntry("caspr_segesta", "caspr", "caspr/SEGESTA"),
+    CatalogueEntry("caspr_vsd_2dof_linear", "caspr", "caspr/2_DoF_VSD", cable_set="basic_linear"),
+    CatalogueEntry("wirex_copacabana_handling", "wirex", "wirex/COPacabana_Handling.wcrfx"),
+    CatalogueEntry("wirex_copacabana_inspection", "wirex", "wirex/COPacabana_Inspection.wcrfx"),
+    CatalogueEntry(
+        "wirex_cogiro",
+        "wirex",
+        "wirex/CoGiRo.wcrfx",
+        home=(0.0, 0.0, 2.0),
+        why_home="the anchors' box centre is at the anchors' height (a suspended robot); "
+        "CASPR's CoGiRo home height",
+    ),
+    CatalogueEntry("wirex_endlessz", "wirex", "wirex/EndlessZ-PaperIAK2013.wcrfx"),
+    CatalogueEntry(
+        "wirex_hrpcables",
+        "wirex",
+        "wirex/HRPCables.wcrfx",
+        home=(0.0, 0.0, 1.2),
+        why_home="the anchors' box centre is at the anchors' height (a suspended robot)",
+    ),
+    CatalogueEntry("wirex_ipanema", "wirex", "wirex/IPAnema.wcrfx"),
+    CatalogueEntry("wirex_ipanema2", "wirex", "wirex/IPAnema2.wcrfx"),
+    CatalogueEntry("wirex_macarm", "wirex", "wirex/MACARM.wcrfx"),
+    CatalogueEntry("wirex_wdpss", "wirex", "wirex/WDPSS.wcrfx"),
+)
+
+#: source → why it is not shipped
+NOT_SHIPPED: dict[str, str] = {
+    "caspr/2_DoF_VSD (default cable set 'basic')": "variable-stiffness cables "
+    "(<cable_vsd_torsion_spring>); its 'basic_linear' set is shipped",
+    "caspr/Passive_springs_planar": "joint PLANAR_YZ and passive spring cables",
+    "caspr/myorob_shoulder": "a spherical joint (S_EULER_XYZ)",
+    "wirex/2DIPAnema2.wcrfx": "4 cables for a 3R3T platform (the file's motion pattern)",
+    "wirex/CableMasterRobot.wcrfx": "7 cables: no wrench-feasible home found on the vertical "
+    "line through the frame's centre within the file's limits (40 … 1000 N, 25 kg)",
+    "wirex/EXPO2015_Lucia.wcrfx, EXPO2015_Roberto.wcrfx, ExpoLeft.wcrfx, ExpoRight.wcrfx": "no "
+    "wrench-feasible home found on the vertical line through the frame's centre within 0 … "
+    "720 N",
+    "wirex/Segesta.wcrfx": "no wrench-feasible home found on the vertical line through the "
+    "frame's centre (40 … 1000 N with WireLib's default 25 kg platform); CASPR's SEGESTA is "
+    "shipped",
+}
+
+
+def sources_dir() -> Path:
+    """``robots/sources`` of the repository."""
+    return REPO / "robots" / "sources"
+
+
+def import_entry(entry: CatalogueEntry) -> object:
+    """The :class:`~cablesim.robots.importer.ImportedRobot` of a catalogue entry."""
+    from cablesim.robots.caspr import import_caspr
+    from cablesim.robots.wirex import import_wirex
+
+    path = sources_dir() / entry.source
+    if entry.tool == "caspr":
+        imported = import_caspr(path, cable_set=entry.cable_set, name=entry.name)
+        if entry.home is not None:
+            imported.mapping["home"]["position"] = list(entry.home)
+            imported.choices.append(f"home position {list(entry.home)} m: {entry.why_home}")
+    else:
+        imported = import_wirex(
+            path, name=entry.name, home=list(entry.home) if entry.home else None
+        )
+        if entry.why_home:
+            imported.choices.append(f"why this home: {entry.why_home}")
+    return imported
+
+
+def build_catalogue(
+    names: list[str] | None = None,
+    robots_dir: str | os.PathLike[str] | None = None,
+    assets: str | os.PathLike[str] | None = None,
+) -> list[Path]:
+    """Import and build the catalogue (or the entries ``names``); returns the robot files.
+
+    Args:
+        names: which entries (default all).
+        robots_dir: where the descriptions go (default ``robots/imported``).
+        assets: where the built robots go (default ``assets/imported``).
+    """
+    rdir = Path(robots_dir) if robots_dir else Path("robots") / "imported"
+    adir = Path(assets) if assets else Path("assets") / "imported"
+    out = []
+    here = os.getcwd()
+    os.chdir(REPO)  # the written files name their sources relative to the repository
+    try:
+        _build(names, rdir, adir, out)
+    finally:
+        os.chdir(here)
+    return out
+
+
+def _build(names: list[str] | None, rdir: Path, adir: Path, out: list[Path]) -> None:
+    from cablesim.robots.importer import ImportedRobot, write_imported
+
+    for entry in CATALOGUE:
+        if names is not None and entry.name not in names:
+            continue
+        imported = import_entry(entry)
+        assert isinstance(imported, ImportedRobot)
+        display = ", ".join(
+            f"`robots/sources/{p.relative_to(sources_dir()).as_posix()}`" for p in imported.sources
+        )
+        built = write_imported(
+            imported,
+            adir / entry.name,
+            description_file=rdir / f"{entry.name}.toml",
+            source_display=display,
+        )
+        out.append(REPO / built.robot_file)
+
+
+if __name__ == "__main__":  # pragma: no cover - maintenance entry point
+    import sys
+
+    for path in build_catalogue(sys.argv[1:] or None):
+        print(path)
