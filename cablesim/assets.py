@@ -15,10 +15,12 @@ from pathlib import Path
 
 from cablesim.exceptions import RobotNotFound
 
-__all__ = ["assets_dir", "available_robots", "resolve_robot"]
+__all__ = ["assets_dir", "available_robots", "resolve_robot", "robot_summary"]
 
 #: the sub-folder of the asset folder that holds the imported robots' folders
 IMPORTED = "imported"
+#: ``cablesim_task`` → the motion pattern it moves in
+_TASK_MOTION = {"planar": "1R2T", "planar_translational": "2T", "spatial": "3R3T"}
 
 
 def assets_dir() -> Path:
@@ -81,3 +83,16 @@ def resolve_robot(name_or_path: str | os.PathLike[str], scene: bool = True) -> P
             return candidate
     known = ", ".join(available_robots()) or "(none found in " + str(root) + ")"
     raise RobotNotFound(f"unknown robot {text!r}; known robots: {known}")
+
+
+def robot_summary(name: str) -> tuple[int, str]:
+    """(cable count, motion pattern) of a shipped robot, read from its MJCF text (no compile):
+    the ``cable_<i>`` tendons and the ``cablesim_task`` metadata."""
+    import xml.etree.ElementTree as ET
+
+    root = ET.parse(resolve_robot(name, scene=False)).getroot()
+    cables = sum(1 for el in root.iter("spatial") if (el.get("name") or "").startswith("cable_"))
+    task = next(
+        (el.get("data", "") for el in root.iter("text") if el.get("name") == "cablesim_task"), ""
+    )
+    return cables, _TASK_MOTION.get(task, task or "?")

@@ -232,8 +232,13 @@ def _cmd_robots(args: argparse.Namespace) -> int:
     if not names:
         _error(f"no robots found in {assets_dir()}")
         return 1
+    from cablesim.assets import robot_summary
+    from cablesim.robots.catalogue import source_of
+
+    print(f"{'robot':<30} {'cables':>6}  {'motion':<6}  source")
     for name in names:
-        print(name)
+        cables, motion = robot_summary(name)
+        print(f"{name:<30} {cables:>6}  {motion:<6}  {source_of(name)}")
     return 0
 
 

@@ -15,7 +15,14 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-__all__ = ["CATALOGUE", "NOT_SHIPPED", "CatalogueEntry", "build_catalogue", "import_entry"]
+__all__ = [
+    "CATALOGUE",
+    "NOT_SHIPPED",
+    "CatalogueEntry",
+    "build_catalogue",
+    "import_entry",
+    "source_of",
+]
 
 REPO = Path(__file__).resolve().parent.parent.parent
 
@@ -98,6 +105,17 @@ NOT_SHIPPED: dict[str, str] = {
     "frame's centre (40 … 1000 N with WireLib's default 25 kg platform); CASPR's SEGESTA is "
     "shipped",
 }
+
+
+def source_of(name: str) -> str:
+    """Where a shipped robot comes from: ``CASPR: <source>`` / ``WireX: <source>`` for the
+    catalogue's robots, ``cablesim`` (hand-written) otherwise."""
+    for entry in CATALOGUE:
+        if entry.name == name:
+            tool = {"caspr": "CASPR", "wirex": "WireX"}[entry.tool]
+            extra = f" (cable set {entry.cable_set})" if entry.cable_set else ""
+            return f"{tool}: robots/sources/{entry.source}{extra}"
+    return "cablesim"
 
 
 def sources_dir() -> Path:
