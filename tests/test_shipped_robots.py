@@ -121,3 +121,9 @@ def test_the_shipped_files_are_what_the_sources_give(tmp_path: Path) -> None:
     for name in picks:
         fresh = (tmp_path / "robots" / f"{name}.toml").read_text()
         assert fresh == (REPO / "robots" / "imported" / f"{name}.toml").read_text()
+
+
+def test_the_index_and_its_comparison_table_are_current() -> None:
+    from cablesim.robots.catalogue import index_text
+
+    assert (REPO / "robots" / "imported" / "README.md").read_text() == index_text()

@@ -20,7 +20,10 @@ __all__ = [
     "NOT_SHIPPED",
     "CatalogueEntry",
     "build_catalogue",
+    "compare_sources",
+    "comparison_table",
     "import_entry",
+    "index_text",
     "source_of",
 ]
 
@@ -162,6 +165,8 @@ def build_catalogue(
     os.chdir(REPO)  # the written files name their sources relative to the repository
     try:
         _build(names, rdir, adir, out)
+        if names is None and robots_dir is None:
+            (REPO / "robots" / "imported" / "README.md").write_text(index_text())
     finally:
         os.chdir(here)
     return out
@@ -185,6 +190,161 @@ def _build(names: list[str] | None, rdir: Path, adir: Path, out: list[Path]) -> 
             source_display=display,
         )
         out.append(REPO / built.robot_file)
+
+
+#: robots both tools describe: (CASPR entry, WireX source)
+BOTH_TOOLS: tuple[tuple[str, str, str], ...] = (
+    ("IPAnema 1", "caspr_ipanema_1", "wirex/IPAnema.wcrfx"),
+    ("IPAnema 2", "caspr_ipanema_2", "wirex/IPAnema2.wcrfx"),
+    ("CoGiRo", "caspr_cogiro", "wirex/CoGiRo.wcrfx"),
+    ("SEGESTA", "caspr_segesta", "wirex/Segesta.wcrfx"),
+    ("MACARM", "caspr_macarm", "wirex/MACARM.wcrfx"),
+)
+#: anchors and attachments closer than this [m] (after matching the cables) agree: both files
+#: write millimetres or finer
+AGREE_TOL = 1e-3
+
+
+def compare_sources() -> list[dict[str, object]]:
+    """For each robot that both CASPR and WireX describe: the two sources' data side by side.
+
+    Cables are matched by the assignment that minimises Σ |ΔA_i| + |ΔB_i| (the tools number them
+    differently); ``anchor_gap`` / ``attachment_gap`` are the largest differences [m] after it.
+    """
+    import numpy as np
+    from scipy.optimize import linear_sum_assignment
+
+    from cablesim.robots.importer import ImportedRobot
+    from cablesim.robots.wirex import import_wirex
+
+    by_name = {e.name: e for e in CATALOGUE}
+    rows = []
+    for label, caspr_name, wirex_source in BOTH_TOOLS:
+        c = import_entry(by_name[caspr_name])
+        w = import_wirex(sources_dir() / wirex_source)
+        assert isinstance(c, ImportedRobot)
+        row: dict[str, object] = {"robot": label, "caspr": caspr_name, "wirex": wirex_source}
+        cm, wm = c.mapping, w.mapping
+        ca = np.array([x["anchor"] for x in cm["cable"]], dtype=float)
+        cb = np.array([x["attachment"] for x in cm["cable"]], dtype=float)
+        wa = np.array([x["anchor"] for x in wm["cable"]], dtype=float)
+        wb = np.array([x["attachment"] for x in wm["cable"]], dtype=float)
+        row["cables"] = (len(ca), len(wa))
+        if len(ca) == len(wa):
+            shift = wa.mean(axis=0) - ca.mean(axis=0)
+            for key, offset in (("", np.zeros(3)), ("_shifted", shift)):
+                cost = np.linalg.norm(ca[:, None] + offset - wa[None], axis=2) + np.linalg.norm(
+                    cb[:, None] - wb[None], axis=2
+                )
+                i, j = linear_sum_assignment(cost)
+                row["anchor_gap" + key] = float(
+                    np.linalg.norm(ca[i] + offset - wa[j], axis=1).max()
+                )
+                row["attachment_gap" + key] = float(np.linalg.norm(cb[i] - wb[j], axis=1).max())
+            row["shift"] = [round(float(v), 6) for v in shift]
+        row["mass"] = (cm["platform"]["mass"], wm["platform"]["mass"])
+        row["inertia"] = (
+            [cm["platform"]["inertia"][k][k] for k in range(3)],
+            [wm["platform"]["inertia"][k][k] for k in range(3)],
+        )
+        row["t_max"] = (max(x["t_max"] for x in cm["cable"]), wm["cables"]["t_max"])
+        radii = {x["pulley"]["radius"] for x in wm["cable"] if "pulley" in x}
+        row["pulleys"] = ("none", f"r_p = {', '.join(str(r) for r in sorted(radii))} m")
+        rows.append(row)
+    return rows
+
+
+def comparison_table() -> str:
+    """:func:`compare_sources` as a Markdown table."""
+
+    def pair(v: object) -> str:
+        a, b = v  # type: ignore[misc]
+        return f"{a} / {b}"
+
+    lines = [
+        "| robot | cables (CASPR / WireX) | largest anchor gap [m] | after shifting the frame "
+        "[m] | largest attachment gap [m] | mass [kg] | inertia diagonal [kg·m²] | t_max [N] | "
+        "pulleys | verdict |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in compare_sources():
+        if "anchor_gap" not in r:
+            gap = shifted = attach = "—"
+            verdict = "differ: another cable count"
+        else:
+            a, a_s, b = (
+                float(r[k]) for k in ("anchor_gap", "anchor_gap_shifted", "attachment_gap")
+            )  # type: ignore[arg-type]
+            b_s = float(r["attachment_gap_shifted"])  # type: ignore[arg-type]
+            gap, attach = f"{a:.4g}", f"{b:.4g}"
+            shifted = f"{a_s:.4g} (by {r['shift']})"
+            if a <= AGREE_TOL:
+                verdict = "anchors agree"
+            elif a_s <= AGREE_TOL:
+                verdict = f"anchors agree in frames shifted by {r['shift']} m"
+            else:
+                verdict = "anchors differ"
+            verdict += (
+                ", attachments agree" if max(b, b_s) <= AGREE_TOL else (", attachments differ")
+            )
+            mass = r["mass"]
+            same = mass[0] == mass[1]  # type: ignore[index]
+            verdict += ", platform agrees" if same else ", platform data differ"
+        lines.append(
+            f"| {r['robot']} | {pair(r['cables'])} | {gap} | {shifted} | {attach} | "
+            f"{pair(r['mass'])} | {pair(r['inertia'])} | {pair(r['t_max'])} | "
+            f"{pair(r['pulleys'])} | {verdict} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def index_text() -> str:
+    """``robots/imported/README.md``: the shipped imported robots, what was not shipped and why,
+    the comparison of the robots both tools describe, and the sources' attribution."""
+    from cablesim.robots.caspr import CASPR_LICENCE
+    from cablesim.robots.spec import load_description
+    from cablesim.robots.wirex import WIREX_LICENCE
+
+    lines = [
+        "# Robots imported from CASPR and WireX",
+        "",
+        "Robot description files written by `cablesim robot import` from the two tools' "
+        "published model files (kept, with their licences, under `robots/sources/`), built into "
+        "`assets/imported/<name>/` where `cablesim robots` lists them and `Robot.load(name)` "
+        "loads them. Rebuild them all with `python -m cablesim.robots.catalogue` "
+        "(`cablesim/robots/catalogue.py` names each source and option). Each built README "
+        "names its source, the source's licence, what the importer chose and what it did not "
+        "import.",
+        "",
+        f"- CASPR: {CASPR_LICENCE}.",
+        f"- WireX: {WIREX_LICENCE}.",
+        "",
+        "| robot | cables | motion | drive | home position [m] | source |",
+        "|---|---|---|---|---|---|",
+    ]
+    for entry in CATALOGUE:
+        desc = load_description(REPO / "robots" / "imported" / f"{entry.name}.toml")
+        lines.append(
+            f"| `{entry.name}` | {desc.n_cables} | {desc.motion} | {desc.drive_kind} | "
+            f"{list(desc.home.position)} | {source_of(entry.name)} |"
+        )
+    lines += ["", "## Not shipped", "", "| source | why |", "|---|---|"]
+    lines += [f"| {k} | {v} |" for k, v in NOT_SHIPPED.items()]
+    lines += [
+        "",
+        "## Robots both tools describe",
+        "",
+        "Cables are matched between the two files by the assignment that minimises "
+        'Σ |ΔA_i| + |ΔB_i| (the tools number them differently); "after shifting the frame" '
+        "moves CASPR's anchors by the difference of the two anchor centroids first. Geometry "
+        f"agrees within {AGREE_TOL} m. WireX's platform data are, in all five files, WireLib's "
+        "writer defaults (25 kg, Ixx = 14 kg·m², WireLib's reader ignores them); CASPR's "
+        "IPAnema 1 repeats the same numbers.",
+        "",
+        comparison_table().rstrip(),
+        "",
+    ]
+    return "\n".join(lines)
 
 
 if __name__ == "__main__":  # pragma: no cover - maintenance entry point

@@ -267,7 +267,11 @@ def import_wirex(
     if home is None:
         anchors = [c["anchor"] for c in cables]
         dim = len(anchors[0])
-        home = [0.5 * (min(a[k] for a in anchors) + max(a[k] for a in anchors)) for k in range(dim)]
+        # rounded to the file's own precision (6 decimals)
+        home = [
+            round(0.5 * (min(a[k] for a in anchors) + max(a[k] for a in anchors)), 6)
+            for k in range(dim)
+        ]
         choices.append(f"home pose {home} m, identity orientation: the anchors' box centre")
     else:
         choices.append(f"home pose {home} m (given; the file has none)")

@@ -132,42 +132,42 @@
     </body>
   </worldbody>
   <tendon>
-    <spatial name="cable_1" class="cable" limited="true" range="0 10.332025940531643" solreflimit="0.002" springlength="-1">
+    <spatial name="cable_1" class="cable" limited="true" range="0 10.332026365444673" solreflimit="0.002" springlength="-1">
       <site site="spool_1" />
       <geom geom="pulley_1" sidesite="pulley_side_1" />
       <site site="attachment_1" />
     </spatial>
-    <spatial name="cable_2" class="cable" limited="true" range="0 10.3172670554042" solreflimit="0.002" springlength="-1">
+    <spatial name="cable_2" class="cable" limited="true" range="0 10.317267883522865" solreflimit="0.002" springlength="-1">
       <site site="spool_2" />
       <geom geom="pulley_2" sidesite="pulley_side_2" />
       <site site="attachment_2" />
     </spatial>
-    <spatial name="cable_3" class="cable" limited="true" range="0 10.50198271989813" solreflimit="0.002" springlength="-1">
+    <spatial name="cable_3" class="cable" limited="true" range="0 10.501982956200138" solreflimit="0.002" springlength="-1">
       <site site="spool_3" />
       <geom geom="pulley_3" sidesite="pulley_side_3" />
       <site site="attachment_3" />
     </spatial>
-    <spatial name="cable_4" class="cable" limited="true" range="0 10.490925138533132" solreflimit="0.002" springlength="-1">
+    <spatial name="cable_4" class="cable" limited="true" range="0 10.490925089303925" solreflimit="0.002" springlength="-1">
       <site site="spool_4" />
       <geom geom="pulley_4" sidesite="pulley_side_4" />
       <site site="attachment_4" />
     </spatial>
-    <spatial name="cable_5" class="cable" limited="true" range="0 10.178574567352795" solreflimit="0.002" springlength="-1">
+    <spatial name="cable_5" class="cable" limited="true" range="0 10.178574323742218" solreflimit="0.002" springlength="-1">
       <site site="spool_5" />
       <geom geom="pulley_5" sidesite="pulley_side_5" />
       <site site="attachment_5" />
     </spatial>
-    <spatial name="cable_6" class="cable" limited="true" range="0 10.369808983017334" solreflimit="0.002" springlength="-1">
+    <spatial name="cable_6" class="cable" limited="true" range="0 10.36980906173073" solreflimit="0.002" springlength="-1">
       <site site="spool_6" />
       <geom geom="pulley_6" sidesite="pulley_side_6" />
       <site site="attachment_6" />
     </spatial>
-    <spatial name="cable_7" class="cable" limited="true" range="0 10.27024360096458" solreflimit="0.002" springlength="-1">
+    <spatial name="cable_7" class="cable" limited="true" range="0 10.270243041961262" solreflimit="0.002" springlength="-1">
       <site site="spool_7" />
       <geom geom="pulley_7" sidesite="pulley_side_7" />
       <site site="attachment_7" />
     </spatial>
-    <spatial name="cable_8" class="cable" limited="true" range="0 10.257016416796972" solreflimit="0.002" springlength="-1">
+    <spatial name="cable_8" class="cable" limited="true" range="0 10.257015608483911" solreflimit="0.002" springlength="-1">
       <site site="spool_8" />
       <geom geom="pulley_8" sidesite="pulley_side_8" />
       <site site="attachment_8" />
@@ -198,13 +198,13 @@
     <numeric name="cablesim_winch_inertia" size="1" data="0.001527" />
     <numeric name="cablesim_winch_damping" size="1" data="0" />
     <numeric name="cablesim_spool_offset" size="1" data="7.320471288751876" />
-    <numeric name="cablesim_reference_length" size="8" data="3.0115546517797678 2.996795766652323 3.1815114311462533 3.1704538497812558 2.858103278600919 3.049337694265458 2.9497723122127044 2.936545128045096" />
+    <numeric name="cablesim_reference_length" size="8" data="3.011555076692797 2.996796594770989 3.1815116674482615 3.1704538005520497 2.858103034990341 3.0493377729788538 2.9497717532093866 2.9365443197320356" />
     <numeric name="cablesim_tension_min" size="8" data="0 0 0 0 0 0 0 0" />
     <numeric name="cablesim_tension_max" size="8" data="720 720 720 720 720 720 720 720" />
     <text name="cablesim_drive" data="slack_pulley" />
     <text name="cablesim_task" data="spatial" />
   </custom>
   <keyframe>
-    <key name="home" qpos="-0.00013506322940927211 -0.00011269432986762387 -0.00010652298886145063 -0.00012119550216807457 -0.00010744653864757632 -0.00010340143040213953 -0.00011617588662294835 -9.631957731984941e-05 -0.04714150000000006 0.39875649999999996 1.1761884999999999 1 0 0 0" mquat="0.9155719481116786 0 0 -0.4021542090181149 -0.4939908956622391 0 0 0.8694670752839458 0.48121336605296616 0 0 0.8766035000682886 0.8649805936652917 0 0 0.5018053134258739 0.856527287286611 0 0 -0.5161017400992167 0.6006789495094265 0 0 -0.7994903374126868 0.5622263475809414 0 0 0.8269833940810387 0.830157283881972 0 0 0.5575292674090815" ctrl="13.540309595504233 14.427570478023425 12.651107496874491 12.008957581188735 10.852199583814627 10.922013503983404 11.756858205596542 9.471395084275033" />
+    <key name="home" qpos="-0.0001350632674099878 -0.00011269425955516988 -0.00010652295639563406 -0.00012119557571576375 -0.00010744659309398023 -0.00010340137946400817 -0.00011617586689044177 -9.631967895145678e-05 -0.047142 0.398756 1.176188 1 0 0 0" mquat="0.9155718682941754 0 0 -0.40215439073608683 -0.4939908578278344 0 0 0.8694670967797 0.481213234098783 0 0 0.8766035725048067 0.8649805708142101 0 0 0.5018053528151362 0.8565271925062085 0 0 -0.5161018973976288 0.6006788850398238 0 0 -0.799490385850458 0.5622262107627387 0 0 0.8269834870971563 0.8301572447234763 0 0 0.5575293257158105" ctrl="13.540313576811373 14.427561192186774 12.651103533842415 12.008965134167763 10.85220524035246 10.922007982157774 11.756856143471023 9.471405305113812" />
   </keyframe>
 </mujoco>

@@ -132,42 +132,42 @@
     </body>
   </worldbody>
   <tendon>
-    <spatial name="cable_1" class="cable" limited="true" range="0 19.0060345560017" solreflimit="0.002" springlength="-1">
+    <spatial name="cable_1" class="cable" limited="true" range="0 19.006034051117748" solreflimit="0.002" springlength="-1">
       <site site="spool_1" />
       <geom geom="pulley_1" sidesite="pulley_side_1" />
       <site site="attachment_1" />
     </spatial>
-    <spatial name="cable_2" class="cable" limited="true" range="0 19.14968495728833" solreflimit="0.002" springlength="-1">
+    <spatial name="cable_2" class="cable" limited="true" range="0 19.14968446736319" solreflimit="0.002" springlength="-1">
       <site site="spool_2" />
       <geom geom="pulley_2" sidesite="pulley_side_2" />
       <site site="attachment_2" />
     </spatial>
-    <spatial name="cable_3" class="cable" limited="true" range="0 18.903417843803613" solreflimit="0.002" springlength="-1">
+    <spatial name="cable_3" class="cable" limited="true" range="0 18.903417860116562" solreflimit="0.002" springlength="-1">
       <site site="spool_3" />
       <geom geom="pulley_3" sidesite="pulley_side_3" />
       <site site="attachment_3" />
     </spatial>
-    <spatial name="cable_4" class="cable" limited="true" range="0 18.774857475446286" solreflimit="0.002" springlength="-1">
+    <spatial name="cable_4" class="cable" limited="true" range="0 18.774857488990214" solreflimit="0.002" springlength="-1">
       <site site="spool_4" />
       <geom geom="pulley_4" sidesite="pulley_side_4" />
       <site site="attachment_4" />
     </spatial>
-    <spatial name="cable_5" class="cable" limited="true" range="0 18.921075798298396" solreflimit="0.002" springlength="-1">
+    <spatial name="cable_5" class="cable" limited="true" range="0 18.921075762017605" solreflimit="0.002" springlength="-1">
       <site site="spool_5" />
       <geom geom="pulley_5" sidesite="pulley_side_5" />
       <site site="attachment_5" />
     </spatial>
-    <spatial name="cable_6" class="cable" limited="true" range="0 19.066170755873085" solreflimit="0.002" springlength="-1">
+    <spatial name="cable_6" class="cable" limited="true" range="0 19.066170721050906" solreflimit="0.002" springlength="-1">
       <site site="spool_6" />
       <geom geom="pulley_6" sidesite="pulley_side_6" />
       <site site="attachment_6" />
     </spatial>
-    <spatial name="cable_7" class="cable" limited="true" range="0 18.779472892106156" solreflimit="0.002" springlength="-1">
+    <spatial name="cable_7" class="cable" limited="true" range="0 18.779473416616767" solreflimit="0.002" springlength="-1">
       <site site="spool_7" />
       <geom geom="pulley_7" sidesite="pulley_side_7" />
       <site site="attachment_7" />
     </spatial>
-    <spatial name="cable_8" class="cable" limited="true" range="0 18.64278197183316" solreflimit="0.002" springlength="-1">
+    <spatial name="cable_8" class="cable" limited="true" range="0 18.64278250726605" solreflimit="0.002" springlength="-1">
       <site site="spool_8" />
       <geom geom="pulley_8" sidesite="pulley_side_8" />
       <site site="attachment_8" />
@@ -198,13 +198,13 @@
     <numeric name="cablesim_winch_inertia" size="1" data="0.001" />
     <numeric name="cablesim_winch_damping" size="1" data="0" />
     <numeric name="cablesim_spool_offset" size="1" data="13.73800353525406" />
-    <numeric name="cablesim_reference_length" size="8" data="5.268031020747642 5.411681422034267 5.165414308549552 5.036853940192225 5.1830722630443375 5.328167220619025 5.041469356852094 4.904778436579097" />
+    <numeric name="cablesim_reference_length" size="8" data="5.268030515863688 5.411680932109131 5.165414324862503 5.036853953736154 5.183072226763543 5.328167185796844 5.041469881362706 4.904778972011986" />
     <numeric name="cablesim_tension_min" size="8" data="40 40 40 40 40 40 40 40" />
     <numeric name="cablesim_tension_max" size="8" data="1000 1000 1000 1000 1000 1000 1000 1000" />
     <text name="cablesim_drive" data="slack_pulley" />
     <text name="cablesim_task" data="spatial" />
   </custom>
   <keyframe>
-    <key name="home" qpos="-0.00048436929860741875 -0.0004223529285102705 -0.00041406370278409643 -0.00046853535054332306 -0.0004287887443364848 -0.0003928643861449894 -0.0003824033610904804 -0.00041325985130940835 -0.04037500000000005 -0.052490499999999995 2.6141245000000004 1 0 0 0" mquat="0.9479452770461885 0 0 -0.3184332767250071 -0.3056698868906783 0 0 0.9521375532181471 0.33185062065544735 0 0 0.9433319487702059 0.9382148582986667 0 0 0.3460532902135347 0.94590572929592 0 0 -0.3244415991902914 -0.3154406440030711 0 0 0.948945309336069 0.3423451258783613 0 0 0.9395742731616958 0.9348204770126879 0 0 0.35512064957950645" ctrl="29.57934669530283 29.420196838094423 28.011068825243065 27.98565940087122 24.6341526408399 23.12552396258076 22.033344706226377 23.388393251506862" />
+    <key name="home" qpos="-0.0004843693698757001 -0.0004223529988327898 -0.00041406370401490426 -0.000468535352275677 -0.0004287887230323266 -0.00039286436420455864 -0.00038240326359220646 -0.00041325975653104985 -0.040375 -0.05249 2.614125 1 0 0 0" mquat="0.9479452910354806 0 0 -0.31843323508022514 -0.3056698457468408 0 0 0.9521375664267756 0.33185066267862984 0 0 0.9433319339870533 0.9382148426900446 0 0 0.34605333253141035 0.945905743620253 0 0 -0.324441557427861 -0.31544060286804143 0 0 0.9489453230098385 0.34234516771052687 0 0 0.9395742579196448 0.9348204610679764 0 0 0.3551206915524015" ctrl="29.579354188153104 29.420204229892107 28.011068953391117 27.985659592725717 24.634150763261104 23.1255221194005 22.03333680248723 23.38838524608002" />
   </keyframe>
 </mujoco>
