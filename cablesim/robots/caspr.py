@@ -359,4 +359,4 @@ def _citation(folder: Path) -> str:
         return ""
     lines = [ln.strip() for ln in readme.read_text(errors="replace").splitlines() if ln.strip()]
     body = [ln for ln in lines if not ln.lower().startswith("please cite")]
-    return " ".join(body)
+    return ("please cite " + " ".join(body)) if body else ""

@@ -263,7 +263,7 @@ def _import_section(imported: ImportedRobot, sources: str) -> str:
         f"- Licence of the source data: {imported.licence}",
     ]
     if imported.citation:
-        lines.append(f"- The source asks to be cited as: {imported.citation}")
+        lines.append(f"- Attribution: {imported.citation}")
     lines += ["", "### Chosen by the importer (not in the source)", ""]
     lines += [f"- {c}" for c in imported.choices] or ["- nothing"]
     lines += ["", "### Not imported", ""]

@@ -303,7 +303,7 @@ def import_wirex(
         tool="WireX",
         sources=[Path(path)],
         licence=WIREX_LICENCE,
-        citation=f"model by {author}" if author else "",
+        citation=f"model by {author} (the file's author)" if author else "",
         choices=choices,
         not_imported=not_imported,
     )
