@@ -220,3 +220,39 @@ def test_import_writes_description_build_and_readme(tmp_path: Path) -> None:
     assert rebuilt.returncode == 0, rebuilt.stderr
     model = mujoco.MjModel.from_xml_path(str(tmp_path / "again" / "ipanema_1.xml"))
     assert model.ntendon == 8
+
+
+def test_com_referenced_attachments_and_joint_referenced_inertia(tmp_path: Path) -> None:
+    from cablesim.robots.caspr import import_caspr
+    from cablesim.robots.importer import write_imported
+
+    folder = _copy_model(tmp_path, "IPAnema_1")
+    bodies = folder / "IPAnema_1_bodies.xml"
+    com = np.array([0.01, -0.02, 0.03])
+    text = bodies.read_text().replace(
+        "<com_location>0.0 0.0 0.0</com_location>",
+        f"<com_location>{' '.join(map(str, com))}</com_location>",
+    )
+    bodies.write_text(text.replace('<inertia ref="com">', '<inertia ref="joint">'))
+    cables = folder / "IPAnema_1_cables.xml"
+    cables.write_text(cables.read_text().replace('"joint"', '"com"'))
+    built = write_imported(import_caspr(folder), tmp_path / "out")
+    robot = Robot.load(built.robot_file)
+    # the platform points are the locations plus the centre of mass
+    parsed = _caspr_cables(folder, None)
+    assert np.allclose(parsed[0]["attachment"], np.array([-0.06, 0.06, 0.0]) + com)  # type: ignore[arg-type]
+    x, quat = np.array([0.1, 0.05, 1.05]), np.array([0.99, 0.05, -0.03, 0.02])
+    quat /= np.linalg.norm(quat)
+    robot.set_task_state(x, orientation=quat)
+    expected = source_structure_matrix(parsed, x, _rotation(quat), "3R3T")
+    np.testing.assert_allclose(robot.structure_matrix(), expected, rtol=0, atol=W_TOL)
+    # the inertia about the joint frame, moved to the centre of mass (parallel axes)
+    body = robot.model.body("platform")
+    mass = float(body.mass[0])
+    frame = np.zeros(9)
+    mujoco.mju_quat2Mat(frame, body.iquat)
+    rot = frame.reshape(3, 3)
+    about_com = rot @ np.diag(body.inertia) @ rot.T
+    about_joint = about_com + mass * (com @ com * np.eye(3) - np.outer(com, com))
+    np.testing.assert_allclose(about_joint, 14.0 * np.eye(3), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(body.ipos, com, rtol=0, atol=1e-15)

@@ -7,7 +7,8 @@ the frame, and link 1, the platform; or a ``<base_rotating_pulley>`` on the fram
 
 Mapping (CASPR → description):
 
-- joint ``SPATIAL_EULER_XYZ`` or ``SPATIAL_QUATERNION`` → ``3R3T``; ``PLANAR_XY`` → ``1R2T``
+- joint ``SPATIAL_EULER_XYZ`` or ``SPATIAL_QUATERNION`` (q = [x, y, z, e0, e1, e2, e3], e0 the
+  scalar part) → ``3R3T``; ``PLANAR_XY`` → ``1R2T``
   (x, y, θ); ``P_XY`` / ``PRISMATIC_XY`` → ``2T``;
 - ``q_initial`` → the home pose (Euler XYZ: R = Rx(a) Ry(b) Rz(c), CASPR's ``SpatialEulerXYZ``);
 - ``<mass>``, ``<com_location>``, ``<inertia ref="com">`` → ``[platform]`` (an inertia given with
@@ -85,9 +86,9 @@ def _rot_xyz(a: float, b: float, c: float) -> list[list[float]]:
         math.cos(c),
         (math.sin(c)),
     )
-    rx = [[1, 0, 0], [0, ca, -sa], [0, sa, ca]]
-    ry = [[cb, 0, sb], [0, 1, 0], [-sb, 0, cb]]
-    rz = [[cc, -sc, 0], [sc, cc, 0], [0, 0, 1]]
+    rx: list[list[float]] = [[1.0, 0.0, 0.0], [0.0, ca, -sa], [0.0, sa, ca]]
+    ry: list[list[float]] = [[cb, 0.0, sb], [0.0, 1.0, 0.0], [-sb, 0.0, cb]]
+    rz: list[list[float]] = [[cc, -sc, 0.0], [sc, cc, 0.0], [0.0, 0.0, 1.0]]
 
     def mul(p: list[list[float]], q: list[list[float]]) -> list[list[float]]:
         return [[sum(p[i][k] * q[k][j] for k in range(3)) for j in range(3)] for i in range(3)]

@@ -160,7 +160,7 @@ def build_catalogue(
     """
     rdir = Path(robots_dir) if robots_dir else Path("robots") / "imported"
     adir = Path(assets) if assets else Path("assets") / "imported"
-    out = []
+    out: list[Path] = []
     here = os.getcwd()
     os.chdir(REPO)  # the written files name their sources relative to the repository
     try:
@@ -258,8 +258,8 @@ def comparison_table() -> str:
     """:func:`compare_sources` as a Markdown table."""
 
     def pair(v: object) -> str:
-        a, b = v  # type: ignore[misc]
-        return f"{a} / {b}"
+        assert isinstance(v, tuple)
+        return f"{v[0]} / {v[1]}"
 
     lines = [
         "| robot | cables (CASPR / WireX) | largest anchor gap [m] | after shifting the frame "
@@ -272,9 +272,11 @@ def comparison_table() -> str:
             gap = shifted = attach = "—"
             verdict = "differ: another cable count"
         else:
-            a, a_s, b = (
-                float(r[k]) for k in ("anchor_gap", "anchor_gap_shifted", "attachment_gap")
-            )  # type: ignore[arg-type]
+            gaps: dict[str, float] = {
+                k: float(r[k])  # type: ignore[arg-type]
+                for k in ("anchor_gap", "anchor_gap_shifted", "attachment_gap")
+            }
+            a, a_s, b = gaps["anchor_gap"], gaps["anchor_gap_shifted"], gaps["attachment_gap"]
             b_s = float(r["attachment_gap_shifted"])  # type: ignore[arg-type]
             gap, attach = f"{a:.4g}", f"{b:.4g}"
             shifted = f"{a_s:.4g} (by {r['shift']})"

@@ -232,8 +232,8 @@ def import_wirex(
     drive: dict[str, Any] = {"type": "force"}
     model = "rigid"
     drum = winch.find("drum") if winch is not None else None
-    if drum is not None and drum.get("r_drum") is not None and not planar:
-        motor = winch.find("motor") if winch is not None else None
+    if winch is not None and drum is not None and drum.get("r_drum") is not None and not planar:
+        motor = winch.find("motor")
         gear = 1.0
         j_motor = 0.0
         if motor is not None:
