@@ -176,3 +176,48 @@ def test_import_writes_description_build_and_readme(tmp_path: Path) -> None:
     assert "MIT" in readme and "IPAnema.wcrfx" in readme
     # WireLib's placeholder centre of gravity is named as not imported
     assert "[0.0, 1.0, 0.2]" in readme.split("### Not imported")[1]
+
+
+PLANAR_WCRFX = """<models version="0.31">
+  <robot name="planar bar" motionpattern="1R2T">
+    <geometry>
+{chains}
+    </geometry>
+    <platform name="bar" mass="2.0">
+      <inertiatensor Ixx="0.01" Iyy="0.01" Izz="0.02" />
+      <centerofgravity x="0.0" y="0.0" z="0.0" />
+    </platform>
+  </robot>
+  <cable name="c" minimum_load="5.0" />
+  <winch name="w"><cable f_max="200.0" /></winch>
+</models>
+"""
+
+
+def test_a_planar_file_matches_the_source(tmp_path: Path) -> None:
+    anchors = [(-1.0, -0.75), (1.0, -0.75), (1.0, 0.75), (-1.0, 0.75)]
+    points = [(-0.1, -0.05), (0.1, -0.05), (0.1, 0.05), (-0.1, 0.05)]
+    chains = "\n".join(
+        f'      <chain id="{i + 1}"><base x="{a[0]}" y="{a[1]}" z="0" radius="0.02" />'
+        f'<platform x="{b[0]}" y="{b[1]}" z="0" /></chain>'
+        for i, (a, b) in enumerate(zip(anchors, points, strict=True))
+    )
+    path = tmp_path / "bar.wcrfx"
+    path.write_text(PLANAR_WCRFX.format(chains=chains))
+    imported = import_wirex(path, home=[0.1, 0.05])
+    built = write_imported(imported, tmp_path / "bar")
+    assert "pulley radii" in " ".join(imported.not_imported)
+    robot = Robot.load(built.robot_file)
+    assert robot.task == "planar"
+    rng = np.random.default_rng(5)
+    for _ in range(POSES):
+        x = np.array([0.1, 0.05, 0.0]) + rng.uniform(-0.1, 0.1, 3)
+        robot.set_task_state(x)
+        c, s = np.cos(x[2]), np.sin(x[2])
+        cols = []
+        for a, b in zip(anchors, points, strict=True):
+            arm = np.array([c * b[0] - s * b[1], s * b[0] + c * b[1]])
+            d = np.array(a) - (x[:2] + arm)
+            u = d / np.linalg.norm(d)
+            cols.append([u[0], u[1], arm[0] * u[1] - arm[1] * u[0]])
+        np.testing.assert_allclose(robot.structure_matrix(), np.array(cols).T, rtol=0, atol=W_TOL)
