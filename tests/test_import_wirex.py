@@ -38,10 +38,21 @@ def _wirex_chains(path: Path) -> list[dict[str, np.ndarray | float]]:
         assert base is not None and plat is not None
         a = np.array([float(base.get(k, "nan")) for k in ("x", "y", "z")])
         flat = [float(base.get(k, "nan")) for k in _AXES]  # a_jk: row j, column k
-        frame = np.array(flat).reshape(3, 3).T
+        frame = _orthonormal(np.array(flat).reshape(3, 3).T)
         b = np.array([float(plat.get(k, "nan")) for k in ("x", "y", "z")])
         out.append({"a": a, "frame": frame, "radius": float(base.get("radius", "0")), "b": b})
     return out
+
+
+def _orthonormal(frame: np.ndarray) -> np.ndarray:
+    """The importer's documented reading of a 6-digit base frame: z = the third column
+    normalised, x = the first column minus its z part, normalised, y = z × x. (The EXPO files'
+    frames are orthonormal to ~1e-6 only; WireLib uses them as written, which moves W by ~1e-8,
+    above the tolerance: this reading is part of what is tested.)"""
+    z = frame[:, 2] / np.linalg.norm(frame[:, 2])
+    x = frame[:, 0] - (frame[:, 0] @ z) * z
+    x /= np.linalg.norm(x)
+    return np.column_stack([x, np.cross(z, x), z])
 
 
 def _rot_y(angle: float) -> np.ndarray:

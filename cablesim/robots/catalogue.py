@@ -43,6 +43,8 @@ class CatalogueEntry:
     home: tuple[float, ...] | None = None
     """home position [m] where the source has none (WireX) or its own is not wrench-feasible"""
     why_home: str = ""
+    home_z: float | None = None
+    """home height [m] above the anchors' box centre in x, y (WireX files, which have no home)"""
 
 
 CATALOGUE: tuple[CatalogueEntry, ...] = (
@@ -80,6 +82,38 @@ CATALOGUE: tuple[CatalogueEntry, ...] = (
     ),
     CatalogueEntry("wirex_endlessz", "wirex", "wirex/EndlessZ-PaperIAK2013.wcrfx"),
     CatalogueEntry(
+        "wirex_expo2015_lucia",
+        "wirex",
+        "wirex/EXPO2015_Lucia.wcrfx",
+        home_z=2.5,
+        why_home="the anchors' box centre puts the platform among the anchors (a suspended "
+        "robot): the box centre in x, y, lowered",
+    ),
+    CatalogueEntry(
+        "wirex_expo2015_roberto",
+        "wirex",
+        "wirex/EXPO2015_Roberto.wcrfx",
+        home_z=3.0,
+        why_home="the anchors' box centre puts the platform among the anchors (a suspended "
+        "robot): the box centre in x, y, lowered",
+    ),
+    CatalogueEntry(
+        "wirex_expoleft",
+        "wirex",
+        "wirex/ExpoLeft.wcrfx",
+        home_z=4.5,
+        why_home="the anchors' box centre puts the platform among the anchors (a suspended "
+        "robot): the box centre in x, y, lowered",
+    ),
+    CatalogueEntry(
+        "wirex_exporight",
+        "wirex",
+        "wirex/ExpoRight.wcrfx",
+        home_z=4.5,
+        why_home="the anchors' box centre puts the platform among the anchors (a suspended "
+        "robot): the box centre in x, y, lowered",
+    ),
+    CatalogueEntry(
         "wirex_hrpcables",
         "wirex",
         "wirex/HRPCables.wcrfx",
@@ -101,9 +135,6 @@ NOT_SHIPPED: dict[str, str] = {
     "wirex/2DIPAnema2.wcrfx": "4 cables for a 3R3T platform (the file's motion pattern)",
     "wirex/CableMasterRobot.wcrfx": "7 cables: no wrench-feasible home found on the vertical "
     "line through the frame's centre within the file's limits (40 … 1000 N, 25 kg)",
-    "wirex/EXPO2015_Lucia.wcrfx, EXPO2015_Roberto.wcrfx, ExpoLeft.wcrfx, ExpoRight.wcrfx": "no "
-    "wrench-feasible home found on the vertical line through the frame's centre within 0 … "
-    "720 N",
     "wirex/Segesta.wcrfx": "no wrench-feasible home found on the vertical line through the "
     "frame's centre (40 … 1000 N with WireLib's default 25 kg platform); CASPR's SEGESTA is "
     "shipped",
@@ -138,9 +169,14 @@ def import_entry(entry: CatalogueEntry) -> object:
             imported.mapping["home"]["position"] = list(entry.home)
             imported.choices.append(f"home position {list(entry.home)} m: {entry.why_home}")
     else:
-        imported = import_wirex(
-            path, name=entry.name, home=list(entry.home) if entry.home else None
-        )
+        home = list(entry.home) if entry.home else None
+        if entry.home_z is not None:
+            anchors = [c["anchor"] for c in import_wirex(path).mapping["cable"]]
+            home = [
+                round(0.5 * (min(a[k] for a in anchors) + max(a[k] for a in anchors)), 6)
+                for k in range(2)
+            ] + [entry.home_z]
+        imported = import_wirex(path, name=entry.name, home=home)
         if entry.why_home:
             imported.choices.append(f"why this home: {entry.why_home}")
     return imported
