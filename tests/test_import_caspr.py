@@ -256,3 +256,17 @@ def test_com_referenced_attachments_and_joint_referenced_inertia(tmp_path: Path)
     about_joint = about_com + mass * (com @ com * np.eye(3) - np.outer(com, com))
     np.testing.assert_allclose(about_joint, 14.0 * np.eye(3), rtol=0, atol=1e-12)
     np.testing.assert_allclose(body.ipos, com, rtol=0, atol=1e-15)
+
+
+def test_bad_arguments_exit_2_without_a_traceback(tmp_path: Path) -> None:
+    folder = str(SOURCES / "caspr" / "CAROCA")
+    unknown_set = _cli(
+        "robot", "import", "caspr", folder, "--cable-set", "nope", "-o", str(tmp_path)
+    )
+    assert unknown_set.returncode == 2
+    assert "CAROCA_cables.xml:4: cable_set: no cable set 'nope'" in unknown_set.stderr
+    assert "'with_rotating_pulleys'" in unknown_set.stderr  # the choices are listed
+    missing = _cli("robot", "import", "caspr", str(tmp_path / "none"), "-o", str(tmp_path))
+    assert missing.returncode == 2 and "no such file or folder" in missing.stderr
+    for done in (unknown_set, missing):
+        assert "Traceback" not in done.stderr
