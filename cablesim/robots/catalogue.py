@@ -126,15 +126,20 @@ CATALOGUE: tuple[CatalogueEntry, ...] = (
     CatalogueEntry("wirex_wdpss", "wirex", "wirex/WDPSS.wcrfx"),
 )
 
-#: source → why it is not shipped
+#: source → why it is not shipped (only the files of shipped or compared robots are kept under
+#: robots/sources; the others are named by their path in the tool's repository)
 NOT_SHIPPED: dict[str, str] = {
     "caspr/2_DoF_VSD (default cable set 'basic')": "variable-stiffness cables "
     "(<cable_vsd_torsion_spring>); its 'basic_linear' set is shipped",
-    "caspr/Passive_springs_planar": "joint PLANAR_YZ and passive spring cables",
-    "caspr/myorob_shoulder": "a spherical joint (S_EULER_XYZ)",
-    "wirex/2DIPAnema2.wcrfx": "4 cables for a 3R3T platform (the file's motion pattern)",
-    "wirex/CableMasterRobot.wcrfx": "7 cables: no wrench-feasible home found on the vertical "
-    "line through the frame's centre within the file's limits (40 … 1000 N, 25 kg)",
+    "CASPR data/model_config/models/SCDM/planar_manipulators/Passive_springs_planar": "joint "
+    "PLANAR_YZ and passive spring cables",
+    "CASPR data/model_config/models/SCDM/spherical_manipulators/myorob_shoulder": "a spherical "
+    "joint (S_EULER_XYZ)",
+    "WireX config/robots/2DIPAnema2.wcrfx": "4 cables for a 3R3T platform (the file's motion "
+    "pattern)",
+    "WireX config/robots/CableMasterRobot.wcrfx": "7 cables: no wrench-feasible home found on "
+    "the vertical line through the frame's centre within the file's limits (40 … 1000 N, "
+    "25 kg)",
     "wirex/Segesta.wcrfx": "no wrench-feasible home found on the vertical line through the "
     "frame's centre (40 … 1000 N with WireLib's default 25 kg platform); CASPR's SEGESTA is "
     "shipped",
