@@ -1,5 +1,6 @@
 """The record logged once per control step: its JSON Schema, a builder from a
-:class:`~cablesim.state.RobotState`, and a small validator for the subset of JSON Schema it uses.
+:class:`~cablesim.state.RobotState`, and a validator (the :mod:`jsonschema` library's) whose
+errors read ``PATH: why``.
 
 Shapes use ``m`` for the number of cables. Every array is a JSON array of numbers.
 """
@@ -9,6 +10,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
+import jsonschema
 import numpy as np
 
 from cablesim.state import RobotState
@@ -177,68 +179,50 @@ def state_record(
     return record
 
 
-_TYPE_CHECKS = {
-    "object": lambda v: isinstance(v, dict),
-    "array": lambda v: isinstance(v, list),
-    "string": lambda v: isinstance(v, str),
-    # JSON has one number type; bool is not a number even though Python says it is an int
-    "number": lambda v: isinstance(v, (int, float)) and not isinstance(v, bool),
-    "integer": lambda v: isinstance(v, int) and not isinstance(v, bool),
-    "boolean": lambda v: isinstance(v, bool),
-    "null": lambda v: v is None,
-}
+def _message(error: jsonschema.ValidationError) -> str:
+    """One error as ``PATH: why``, in the wording the recorder's errors use."""
+    keyword, value, instance = error.validator, error.validator_value, error.instance
+    path = error.json_path
+    if keyword == "type":
+        kinds = [value] if isinstance(value, str) else list(value)
+        return f"{path}: expected {' or '.join(kinds)}, got {type(instance).__name__}"
+    if keyword == "required":
+        # one error per missing name; the message quotes it as 'name' is a required property
+        name = error.message.rsplit(" is a required property", 1)[0]
+        return f"{path}: missing required field {name}"
+    if keyword == "minItems":
+        return f"{path}: {len(instance)} items, expected at least {value}"
+    if keyword == "maxItems":
+        return f"{path}: {len(instance)} items, expected at most {value}"
+    if keyword == "minimum":
+        return f"{path}: {instance} below the minimum {value}"
+    if keyword == "maximum":
+        return f"{path}: {instance} above the maximum {value}"
+    if keyword == "const":
+        return f"{path}: expected {value!r}, got {instance!r}"
+    if keyword == "anyOf":
+        return f"{path}: matches none of anyOf"
+    if keyword == "oneOf":
+        return f"{path}: {instance!r} matches none or several of oneOf, expected exactly 1"
+    return f"{path}: {error.message}"
 
 
 def validate(instance: Any, schema: Mapping[str, Any], path: str = "$") -> list[str]:
-    """Errors of ``instance`` (decoded JSON) against ``schema``; empty when it conforms.
+    """Errors of ``instance`` (decoded JSON) against ``schema`` (draft 2020-12); empty when it
+    conforms.
 
-    Supports the keywords the record schema and the Foxglove scene schema use: ``type``,
-    ``properties``, ``required``, ``additionalProperties``, ``items``, ``minItems``,
-    ``maxItems``, ``anyOf``, ``oneOf``, ``const``, ``minimum``, ``maximum``. Annotations
-    (``title``, ``description``, ``$schema``) are ignored, as JSON Schema prescribes.
+    The check is :class:`jsonschema.Draft202012Validator`'s; each error reads ``PATH: why`` with
+    ``PATH`` a JSON path below ``path`` (``$.entities[0].lines``). ``bool`` is not a number, as
+    JSON Schema prescribes. The schema itself is not checked here (a test does that once with
+    ``Draft202012Validator.check_schema``), so calling this stays cheap; the recorder calls it
+    on a channel's first record only.
     """
-    errors: list[str] = []
-    kind = schema.get("type")
-    if kind is not None:
-        kinds = [kind] if isinstance(kind, str) else kind
-        if not any(_TYPE_CHECKS[k](instance) for k in kinds):
-            return [f"{path}: expected {' or '.join(kinds)}, got {type(instance).__name__}"]
-    if "anyOf" in schema and not any(not validate(instance, s, path) for s in schema["anyOf"]):
-        errors.append(f"{path}: matches none of anyOf")
-    if "const" in schema and not (
-        type(instance) is type(schema["const"]) and instance == schema["const"]
-    ):
-        errors.append(f"{path}: expected {schema['const']!r}, got {instance!r}")
-    if "oneOf" in schema:
-        matches = sum(not validate(instance, s, path) for s in schema["oneOf"])
-        if matches != 1:
-            errors.append(f"{path}: {instance!r} matches {matches} of oneOf, expected exactly 1")
-    if _TYPE_CHECKS["number"](instance):
-        if "minimum" in schema and instance < schema["minimum"]:
-            errors.append(f"{path}: {instance} below the minimum {schema['minimum']}")
-        if "maximum" in schema and instance > schema["maximum"]:
-            errors.append(f"{path}: {instance} above the maximum {schema['maximum']}")
-    if isinstance(instance, dict):
-        properties = schema.get("properties", {})
-        errors.extend(
-            f"{path}: missing required field {name!r}"
-            for name in schema.get("required", ())
-            if name not in instance
-        )
-        extra = schema.get("additionalProperties", True)
-        for key, value in instance.items():
-            if key in properties:
-                errors.extend(validate(value, properties[key], f"{path}.{key}"))
-            elif extra is False:
-                errors.append(f"{path}: unexpected field {key!r}")
-            elif isinstance(extra, Mapping):
-                errors.extend(validate(value, extra, f"{path}.{key}"))
-    if isinstance(instance, list):
-        if "minItems" in schema and len(instance) < schema["minItems"]:
-            errors.append(f"{path}: {len(instance)} items, expected at least {schema['minItems']}")
-        if "maxItems" in schema and len(instance) > schema["maxItems"]:
-            errors.append(f"{path}: {len(instance)} items, expected at most {schema['maxItems']}")
-        if "items" in schema:
-            for i, item in enumerate(instance):
-                errors.extend(validate(item, schema["items"], f"{path}[{i}]"))
+    validator = jsonschema.Draft202012Validator(schema)
+    errors = []
+    for error in validator.iter_errors(instance):
+        message = _message(error)
+        if path != "$":
+            message = path + message[1:]
+        if message not in errors:
+            errors.append(message)
     return errors
