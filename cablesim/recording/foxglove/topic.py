@@ -1,0 +1,202 @@
+"""The scene channel: messages at a chosen rate of simulated time, registered on an MCAP writer."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import orjson
+
+from cablesim.recording.foxglove.constants import (
+    _DUMPS_OPTIONS,
+    _NS_PER_S,
+    DEFAULT_RATE_HZ,
+    MESSAGE_ENCODING,
+    SCENE_SCHEMA_NAME,
+    SCENE_TOPIC,
+    SCHEMA_ENCODING,
+    SLACK_TENSION,
+)
+from cablesim.recording.foxglove.geometry import SceneGeometry
+from cablesim.recording.foxglove.messages import SceneStyle, _nanoseconds, scene_update
+from cablesim.recording.foxglove.schema import scene_update_schema
+from cablesim.recording.foxglove.template import _SceneTemplate
+
+if TYPE_CHECKING:
+    from mcap.writer import Writer
+
+    from cablesim.state import RobotState
+
+__all__ = [
+    "SceneTopic",
+]
+
+
+class SceneTopic:
+    """Publishes :func:`scene_update` messages at a chosen rate of simulated time.
+
+    Args:
+        geometry: the robot's fixed geometry (:func:`scene_geometry_from_robot`).
+        tension_range: (low, high) [N] of the colour map, typically the controller's tension
+            bounds.
+        rate_hz: messages per simulated second; ``None`` publishes at every :meth:`poll`.
+            Message k is due at t = k / rate_hz; a poll at or after that time publishes it, so
+            over a run the count matches the rate whatever the control period.
+        slack_tension: cables at or below this tension [N] are drawn slack.
+        style: line widths and colours.
+        topic: the channel's topic.
+
+    Use :meth:`register` then :meth:`write` with an ``mcap.writer.Writer``, or :meth:`poll` to
+    get (log time, payload) pairs for another writer.
+    """
+
+    def __init__(
+        self,
+        geometry: SceneGeometry,
+        tension_range: tuple[float, float],
+        rate_hz: float | None = DEFAULT_RATE_HZ,
+        slack_tension: float = SLACK_TENSION,
+        style: SceneStyle | None = None,
+        topic: str = SCENE_TOPIC,
+    ) -> None:
+        if rate_hz is not None and not (math.isfinite(rate_hz) and rate_hz > 0):
+            raise ValueError(f"rate_hz must be positive or None, got {rate_hz}")
+        low, high = (float(v) for v in tension_range)
+        if not high > low:
+            raise ValueError(f"the tension bounds must satisfy low < high, got ({low}, {high})")
+        self.geometry = geometry
+        self.tension_range = (low, high)
+        self.rate_hz = rate_hz
+        self.slack_tension = slack_tension
+        self.style = style or SceneStyle()
+        self.topic = topic
+        self.schema = scene_update_schema()
+        self._period_ns = None if rate_hz is None else _NS_PER_S / rate_hz
+        self._next_k = 0  # index of the next message due
+        self._last_ns = -1
+        self._sequence = 0
+        self._template: _SceneTemplate | None = None
+
+    @property
+    def schema_bytes(self) -> bytes:
+        """The schema as written to the MCAP schema record."""
+        return orjson.dumps(self.schema, option=orjson.OPT_INDENT_2)
+
+    def due(self, t: float) -> bool:
+        """Whether a poll at simulation time ``t`` [s] publishes (does not change the state)."""
+        return self._due_ns(_nanoseconds(t))
+
+    def _due_ns(self, ns: int) -> bool:
+        if ns <= self._last_ns:
+            return False
+        if self._period_ns is None:
+            return True
+        # integer nanoseconds on both sides: k/rate rounded as the poll times are
+        return ns >= round(self._next_k * self._period_ns)
+
+    def message(
+        self,
+        t: float,
+        position: np.ndarray | Sequence[float],
+        orientation: np.ndarray | Sequence[float],
+        tensions: np.ndarray | Sequence[float],
+    ) -> dict[str, Any]:
+        """The scene at time ``t`` (see :func:`scene_update` for the arguments)."""
+        return scene_update(
+            self.geometry,
+            t,
+            position,
+            orientation,
+            tensions,
+            self.tension_range,
+            self.slack_tension,
+            self.style,
+        )
+
+    def poll(
+        self,
+        t: float,
+        position: np.ndarray | Sequence[float],
+        orientation: np.ndarray | Sequence[float],
+        tensions: np.ndarray | Sequence[float],
+    ) -> tuple[int, bytes] | None:
+        """(log time [ns], JSON payload) when a message is due at ``t``, else ``None``.
+
+        Log time is round(t·1e9), the convention of :class:`cablesim.recording.Recorder`. The
+        payload is ``orjson.dumps(self.message(t, ...), option=orjson.OPT_SORT_KEYS)`` byte for
+        byte, filled into a template of the scene's fixed parts (~20 µs instead of ~200 µs).
+        """
+        ns = _nanoseconds(t)
+        if not self._due_ns(ns):
+            return None
+        payload = self._payload(ns, t, position, orientation, tensions)
+        self._last_ns = ns
+        if self._period_ns is not None:
+            # skip every slot this poll covers: a long control period publishes once, not a burst
+            self._next_k = math.floor(ns / self._period_ns) + 1
+            while round(self._next_k * self._period_ns) <= ns:
+                self._next_k += 1
+        return ns, payload
+
+    def _payload(
+        self,
+        ns: int,
+        t: float,
+        position: np.ndarray | Sequence[float],
+        orientation: np.ndarray | Sequence[float],
+        tensions: np.ndarray | Sequence[float],
+    ) -> bytes:
+        """``orjson.dumps(self.message(t, ...), option=OPT_SORT_KEYS)``, through the template."""
+        key = (self.geometry, self.style, self.tension_range, self.slack_tension)
+        template = self._template
+        if template is None or not template.matches(*key):
+            template = self._template = _SceneTemplate(*key)
+        payload = template.payload(ns, position, orientation, tensions)
+        if payload is None:  # input scene_update rejects: let it raise its error
+            payload = orjson.dumps(
+                self.message(t, position, orientation, tensions), option=_DUMPS_OPTIONS
+            )
+        return payload
+
+    def poll_state(self, state: RobotState) -> tuple[int, bytes] | None:
+        """:meth:`poll` with the time, pose and tensions of a
+        :class:`~cablesim.state.RobotState`."""
+        return self.poll(state.t, state.position, state.orientation, state.tension)
+
+    def register(self, writer: Writer) -> int:
+        """Register the schema and the channel on a started ``mcap.writer.Writer``.
+
+        Returns:
+            the channel id to pass to :meth:`write`.
+        """
+        schema_id = writer.register_schema(SCENE_SCHEMA_NAME, SCHEMA_ENCODING, self.schema_bytes)
+        return writer.register_channel(self.topic, MESSAGE_ENCODING, schema_id)
+
+    def write(
+        self,
+        writer: Writer,
+        channel_id: int,
+        t: float,
+        position: np.ndarray | Sequence[float],
+        orientation: np.ndarray | Sequence[float],
+        tensions: np.ndarray | Sequence[float],
+    ) -> bool:
+        """Write the scene at ``t`` to ``writer`` when due; whether a message was written.
+
+        log_time = publish_time = round(t·1e9) [ns]; ``sequence`` counts this topic's messages.
+        """
+        out = self.poll(t, position, orientation, tensions)
+        if out is None:
+            return False
+        ns, payload = out
+        writer.add_message(
+            channel_id=channel_id,
+            log_time=ns,
+            data=payload,
+            publish_time=ns,
+            sequence=self._sequence,
+        )
+        self._sequence += 1
+        return True
