@@ -27,13 +27,20 @@ import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any, ClassVar, TypeVar, get_type_hints
+
+from pydantic import BaseModel, ConfigDict, Field, PlainValidator, ValidationError, model_validator
 
 from cablesim.scenario import (
     Scenario,
     ScenarioError,
     ScenarioIssue,
     TomlLocator,
+    _Collector,
+    _model_in,
+    _reason,
+    _Section,
+    _toml_issue,
     load_scenario,
     read_text,
 )
@@ -67,6 +74,7 @@ _RUN_KEYS = ("workers", "duration", "out", "compare")
 _SEGMENT = r"[A-Za-z0-9_-]+(?:\[\d+\])*"
 _FIELD_PATH = re.compile(rf"{_SEGMENT}(?:\.{_SEGMENT})*")
 _BARE = re.compile(r"[A-Za-z0-9_-]+")
+_M = TypeVar("_M", bound=BaseModel)
 
 
 class SweepError(ScenarioError):
@@ -193,17 +201,203 @@ class SweepSpec:
         return where, self.locator.line(where)
 
 
+# ---------------------------------------------------------------------------------- models
+# The sweep file's tables as pydantic models, on the scenario's strict base (TOML's own types,
+# unknown keys refused, no nan or inf). Each section is validated on its own, so that one bad
+# table does not hide the problems of the others; the checks between sections follow in
+# parse_sweep. A check of one value is a validator here; a check across fields, a line there.
+def _values(value: Any) -> list[Any]:
+    if not isinstance(value, list):
+        raise ValueError(f"expected a list of values, got {_describe(value)}")
+    if not value:
+        raise ValueError("expected at least one value, got []")
+    return value
+
+
+def _bounds(value: Any) -> tuple[float, float]:
+    if (
+        not isinstance(value, list)
+        or len(value) != 2
+        or not all(_is_number(x) and math.isfinite(x) for x in value)
+    ):
+        raise ValueError(f"expected [lo, hi], two finite numbers, got {_describe(value)}")
+    lo, hi = float(value[0]), float(value[1])
+    if not lo < hi:
+        raise ValueError(f"expected lo < hi, got [{lo}, {hi}]")
+    return lo, hi
+
+
+def _log_bounds(value: Any) -> tuple[float, float]:
+    lo, hi = _bounds(value)
+    if not lo > 0:
+        raise ValueError(f"loguniform needs 0 < lo, got lo = {lo}")
+    return lo, hi
+
+
+def _choices(value: Any) -> tuple[Any, ...]:
+    if not isinstance(value, list) or not value:
+        raise ValueError(f"expected a non-empty list of values, got {_describe(value)}")
+    return tuple(value)
+
+
+def _positive_int(value: Any) -> int:
+    if not _is_int(value) or value < 1:
+        raise ValueError(f"expected an integer >= 1, got {_describe(value)}")
+    return int(value)
+
+
+def _seed(value: Any) -> int:
+    if not _is_int(value) or value < 0:
+        raise ValueError(f"expected an integer >= 0, got {_describe(value)}")
+    return int(value)
+
+
+def _seconds(value: Any) -> float:
+    if not (_is_number(value) and math.isfinite(value) and value > 0):
+        raise ValueError(f"expected a number of seconds > 0, got {_describe(value)}")
+    return float(value)
+
+
+def _folder(value: Any) -> str:
+    if not isinstance(value, str) or not value:
+        raise ValueError(f"expected a folder path, got {_describe(value)}")
+    return value
+
+
+def _path_text(value: Any) -> str:
+    if not isinstance(value, str):
+        raise ValueError(f"expected the path of a scenario file, got {_describe(value)}")
+    return value
+
+
+def _table(value: Any) -> dict[str, Any]:
+    if not isinstance(value, Mapping):
+        raise ValueError(f"expected a table, got {_describe(value)}")
+    return dict(value)
+
+
+def _flag(value: Any) -> bool:
+    if not isinstance(value, bool):
+        raise ValueError(f"expected true or false, got {_describe(value)}")
+    return value
+
+
+Values = Annotated[Any, PlainValidator(_values)]
+Table = Annotated[Any, PlainValidator(_table)]
+
+
+class SweepFile(_Section):
+    """The top level: ``base`` and the three tables (their contents are checked on their own)."""
+
+    base: Annotated[Any, PlainValidator(_path_text)] = Field(description="the base scenario file")
+    grid: Table | None = None
+    random: Table | None = None
+    run: Table | None = None
+
+
+class GridTable(_Section):
+    """``[grid]``: every key a field path, every value a non-empty list."""
+
+    model_config = ConfigDict(extra="allow")
+    __pydantic_extra__: dict[str, Values]
+
+
+class DistributionTable(_Section):
+    """One ``[random]`` field: exactly one of the distributions."""
+
+    #: the reason for a key that is none of the fields
+    unknown_reason: ClassVar[str] = "unknown distribution"
+
+    uniform: Annotated[Any, PlainValidator(_bounds)] | None = None
+    loguniform: Annotated[Any, PlainValidator(_log_bounds)] | None = None
+    choice: Annotated[Any, PlainValidator(_choices)] | None = None
+
+    @model_validator(mode="before")
+    @classmethod
+    def _one(cls, value: Any) -> Any:
+        if not isinstance(value, Mapping) or len(value) != 1:
+            kinds = " or ".join(f"{{ {k} = ... }}" for k in DISTRIBUTIONS)
+            raise ValueError(f"expected one distribution, {kinds}, got {_describe(value)}")
+        return value
+
+    def distribution(self) -> Distribution:
+        ((kind, args),) = ((k, getattr(self, k)) for k in DISTRIBUTIONS if getattr(self, k))
+        return Distribution(kind, tuple(args))
+
+
+class RandomTable(_Section):
+    """``[random]``: ``samples``, ``seed`` and field path → distribution."""
+
+    model_config = ConfigDict(extra="allow")
+    __pydantic_extra__: dict[str, DistributionTable]
+
+    samples: Annotated[Any, PlainValidator(_positive_int)] = Field(
+        description="number of random cases"
+    )
+    seed: Annotated[Any, PlainValidator(_seed)] = 0
+
+
+class RunTable(_Section):
+    """``[run]``: defaults the command line can override."""
+
+    workers: Annotated[Any, PlainValidator(_positive_int)] | None = None
+    duration: Annotated[Any, PlainValidator(_seconds)] | None = None
+    out: Annotated[Any, PlainValidator(_folder)] | None = None
+    compare: Annotated[Any, PlainValidator(_flag)] = False
+
+
 # ---------------------------------------------------------------------------------- loading
-class _Issues:
-    def __init__(self, file: str, locator: TomlLocator) -> None:
-        self.file = file
-        self.locator = locator
-        self.issues: list[ScenarioIssue] = []
+class _Issues(_Collector):
+    """The scenario's collector, with paths as the sweep file writes them
+    (``grid."controller.kp"[2]``) and a missing field named at the table it belongs in."""
 
     def add(self, path: Sequence[str | int], reason: str) -> None:
         self.issues.append(
             ScenarioIssue(self.file, self.locator.line(path), sweep_path(path), reason)
         )
+
+    def add_pydantic(
+        self, err: ValidationError, model: type[BaseModel], prefix: FieldPath = ()
+    ) -> None:
+        for e in err.errors():
+            loc: FieldPath = tuple(e["loc"])
+            parent = _model_at(model, loc[:-1])
+            if e["type"] == "missing":
+                info = parent.model_fields[str(loc[-1])] if parent else None
+                why = f" ({info.description})" if info and info.description else ""
+                self.add((*prefix, *loc[:-1]), f"missing required field {loc[-1]!r}{why}")
+                continue
+            reason = _reason(e, model, loc)
+            if e["type"] == "extra_forbidden" and parent is not None:
+                unknown = getattr(parent, "unknown_reason", "unknown field")
+                allowed = ", ".join(parent.model_fields)
+                reason = f"{unknown}; expected one of: {allowed}"
+            self.add((*prefix, *loc), reason)
+
+    def check(self, model: type[_M], value: Any, prefix: FieldPath = ()) -> _M | None:
+        """``value`` as ``model``, or ``None`` with its problems added."""
+        try:
+            return model.model_validate(value)
+        except ValidationError as err:
+            self.add_pydantic(err, model, prefix)
+            return None
+
+
+def _model_at(model: type[BaseModel], loc: FieldPath) -> type[BaseModel] | None:
+    """The model that holds the value at ``loc`` inside ``model`` (extra fields included)."""
+    current: Any = model
+    for part in loc:
+        if isinstance(part, int):
+            continue
+        if not (isinstance(current, type) and issubclass(current, BaseModel)):
+            return None
+        info = current.model_fields.get(str(part))
+        if info is not None:
+            current = _model_in(info.annotation)
+        else:
+            extra = get_type_hints(current).get("__pydantic_extra__")
+            current = _model_in(extra) if extra else None
+    return current if isinstance(current, type) and issubclass(current, BaseModel) else None
 
 
 def load_sweep(path: str | os.PathLike[str]) -> SweepSpec:
@@ -234,10 +428,7 @@ def parse_sweep(
     issues = _Issues(name, TomlLocator(text))
     folder = file_path.parent if file_path is not None else Path.cwd()
 
-    for key in raw:
-        if key not in _TOP_KEYS:
-            issues.add((key,), f"unknown field; expected one of: {', '.join(_TOP_KEYS)}")
-
+    issues.check(SweepFile, raw)
     base_path, base = _base(raw.get("base"), folder, issues)
     grid = _grid(raw.get("grid"), issues)
     random = _random(raw.get("random"), issues)
@@ -267,26 +458,9 @@ def parse_sweep(
     )
 
 
-def _toml_issue(name: str, text: str, err: Exception) -> ScenarioIssue:
-    """The parser's complaint at its line (Python 3.11's tomllib gives it in the message only)."""
-    message = getattr(err, "msg", None) or str(err)
-    line = getattr(err, "lineno", None)
-    m = re.search(r"\s*\((?:at line (\d+), column \d+|at end of document)\)", str(err))
-    if m:
-        if line is None:
-            line = int(m.group(1)) if m.group(1) else text.count("\n") + 1
-        if message == str(err):
-            message = message[: m.start()]
-    return ScenarioIssue(name, int(line or 1), "", f"invalid TOML: {message}")
-
-
 def _base(value: Any, folder: Path, issues: _Issues) -> tuple[Path | None, Scenario | None]:
-    if value is None:
-        issues.add((), "missing required field 'base' (the base scenario file)")
-        return None, None
     if not isinstance(value, str):
-        issues.add(("base",), f"expected the path of a scenario file, got {_describe(value)}")
-        return None, None
+        return None, None  # reported by SweepFile
     candidate = Path(value).expanduser()
     resolved = candidate if candidate.is_absolute() else folder / candidate
     if not resolved.is_file():
@@ -312,121 +486,37 @@ def _field(section: str, key: str, issues: _Issues) -> bool:
 
 
 def _grid(value: Any, issues: _Issues) -> dict[str, list[Any]]:
-    if value is None:
-        return {}
     if not isinstance(value, Mapping):
-        issues.add(("grid",), f"expected a table of field = [values], got {_describe(value)}")
-        return {}
-    out: dict[str, list[Any]] = {}
-    for key, values in value.items():
-        if not _field("grid", key, issues):
-            continue
-        if not isinstance(values, list):
-            issues.add(("grid", key), f"expected a list of values, got {_describe(values)}")
-        elif not values:
-            issues.add(("grid", key), "expected at least one value, got []")
-        else:
-            out[key] = values
-    return out
+        return {}  # absent, or reported by SweepFile
+    keys = [key for key in value if _field("grid", key, issues)]
+    table = issues.check(GridTable, {k: value[k] for k in keys}, ("grid",))
+    return dict(table.model_extra or {}) if table is not None else {}
 
 
 def _random(value: Any, issues: _Issues) -> RandomSpec | None:
-    if value is None:
-        return None
-    where = ("random",)
     if not isinstance(value, Mapping):
-        issues.add(where, f"expected a table, got {_describe(value)}")
+        return None  # absent, or reported by SweepFile
+    own = set(RandomTable.model_fields)
+    keys = [key for key in value if key in own or _field("random", key, issues)]
+    table = issues.check(RandomTable, {k: value[k] for k in keys}, ("random",))
+    if table is None:
         return None
-    samples = value.get("samples")
-    if samples is None:
-        issues.add(where, "missing required field 'samples' (number of random cases)")
-    elif not _is_int(samples) or samples < 1:
-        issues.add((*where, "samples"), f"expected an integer >= 1, got {_describe(samples)}")
-    seed = value.get("seed", 0)
-    if not _is_int(seed) or seed < 0:
-        issues.add((*where, "seed"), f"expected an integer >= 0, got {_describe(seed)}")
-    fields: dict[str, Distribution] = {}
-    for key, spec in value.items():
-        if key in ("samples", "seed") or not _field("random", key, issues):
-            continue
-        dist = _distribution(spec, ("random", key), issues)
-        if dist is not None:
-            fields[key] = dist
-    if not (isinstance(samples, int) and isinstance(seed, int)) or samples < 1 or seed < 0:
-        return None
-    return RandomSpec(samples, seed, fields)
-
-
-def _distribution(spec: Any, where: FieldPath, issues: _Issues) -> Distribution | None:
-    kinds = " or ".join(f"{{ {k} = ... }}" for k in DISTRIBUTIONS)
-    if not isinstance(spec, Mapping) or len(spec) != 1:
-        issues.add(where, f"expected one distribution, {kinds}, got {_describe(spec)}")
-        return None
-    ((kind, args),) = spec.items()
-    at = (*where, kind)
-    if kind not in DISTRIBUTIONS:
-        issues.add(at, f"unknown distribution; expected one of: {', '.join(DISTRIBUTIONS)}")
-        return None
-    if kind == "choice":
-        if not isinstance(args, list) or not args:
-            issues.add(at, f"expected a non-empty list of values, got {_describe(args)}")
-            return None
-        return Distribution(kind, tuple(args))
-    if (
-        not isinstance(args, list)
-        or len(args) != 2
-        or not all(_is_number(x) and math.isfinite(x) for x in args)
-    ):
-        issues.add(at, f"expected [lo, hi], two finite numbers, got {_describe(args)}")
-        return None
-    lo, hi = float(args[0]), float(args[1])
-    if not lo < hi:
-        issues.add(at, f"expected lo < hi, got [{lo}, {hi}]")
-        return None
-    if kind == "loguniform" and not lo > 0:
-        issues.add(at, f"loguniform needs 0 < lo, got lo = {lo}")
-        return None
-    return Distribution(kind, (lo, hi))
+    fields = {key: spec.distribution() for key, spec in (table.model_extra or {}).items()}
+    return RandomSpec(table.samples, table.seed, fields)
 
 
 def _run(value: Any, folder: Path, issues: _Issues) -> RunOptions:
-    if value is None:
-        return RunOptions()
     if not isinstance(value, Mapping):
-        issues.add(("run",), f"expected a table, got {_describe(value)}")
+        return RunOptions()  # absent, or reported by SweepFile
+    table = issues.check(RunTable, value, ("run",))
+    if table is None:
         return RunOptions()
-    for key in value:
-        if key not in _RUN_KEYS:
-            issues.add(("run", key), f"unknown field; expected one of: {', '.join(_RUN_KEYS)}")
-    workers = value.get("workers")
-    if workers is not None and (not _is_int(workers) or workers < 1):
-        issues.add(("run", "workers"), f"expected an integer >= 1, got {_describe(workers)}")
-        workers = None
-    duration = value.get("duration")
-    if duration is not None and not (
-        _is_number(duration) and math.isfinite(duration) and duration > 0
-    ):
-        issues.add(
-            ("run", "duration"), f"expected a number of seconds > 0, got {_describe(duration)}"
-        )
-        duration = None
-    out = value.get("out")
     out_path = None
-    if out is not None:
-        if not isinstance(out, str) or not out:
-            issues.add(("run", "out"), f"expected a folder path, got {_describe(out)}")
-        else:
-            candidate = Path(out).expanduser()
-            out_path = candidate if candidate.is_absolute() else folder / candidate
-    compare = value.get("compare", False)
-    if not isinstance(compare, bool):
-        issues.add(("run", "compare"), f"expected true or false, got {_describe(compare)}")
-        compare = False
+    if table.out is not None:
+        candidate = Path(table.out).expanduser()
+        out_path = candidate if candidate.is_absolute() else folder / candidate
     return RunOptions(
-        workers=workers,
-        duration=float(duration) if duration is not None else None,
-        out=out_path,
-        compare=compare,
+        workers=table.workers, duration=table.duration, out=out_path, compare=table.compare
     )
 
 
