@@ -13,6 +13,7 @@ from typing import Any
 import mujoco
 import numpy as np
 import pytest
+from conftest import scenario_path
 
 from cablesim.cable_inertia import CableInertia
 from cablesim.compiled.buffers import CompiledHook
@@ -21,8 +22,8 @@ from cablesim.robot import Robot
 from cablesim.runner import prepare_run
 from cablesim.scenario import load_scenario
 
-LSPB = "scenarios/kntu_lspb_qp.toml"
-FREEFALL = "scenarios/kntu_freefall.toml"
+LSPB = scenario_path("kntu_lspb_qp")
+FREEFALL = scenario_path("kntu_freefall")
 
 # Per-call agreement, relative to the largest entry of the array compared. The kernel does the
 # operations of apply in the same order except the 3×3 products (numpy hands them to BLAS, whose

@@ -16,6 +16,7 @@ from typing import Any
 import numba
 import numpy as np
 import pytest
+from conftest import scenario_path
 from scipy.optimize import linprog
 
 from cablesim.analytic.kntu import KntuParams
@@ -40,8 +41,8 @@ from cablesim.runner import prepare_run
 from cablesim.scenario import load_scenario
 from cablesim.trajectories import TrajectoryPoint
 
-QP_SCENARIO = "scenarios/kntu_lspb_qp.toml"
-PINV_SCENARIO = "scenarios/kntu_lspb_pinv.toml"
+QP_SCENARIO = scenario_path("kntu_lspb_qp")
+PINV_SCENARIO = scenario_path("kntu_lspb_pinv")
 
 # Compare at every STRIDE-th period of the 3500: 700 states spread over the whole move and rest.
 STRIDE = 5

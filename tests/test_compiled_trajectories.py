@@ -8,7 +8,6 @@ side of those, ±∞ and NaN; each field of the kernel's :class:`KReference` mus
 
 from __future__ import annotations
 
-import glob
 import math
 from collections.abc import Callable
 from typing import Any
@@ -16,6 +15,7 @@ from typing import Any
 import numba
 import numpy as np
 import pytest
+from conftest import SCENARIO_FILES
 
 from cablesim.compiled.buffers import KReference, kernel_reference
 from cablesim.compiled.trajectories import compile_trajectory, trajectory_kernel
@@ -46,7 +46,7 @@ ROUND_OFF_TOL = 1e-12
 # samples spread over [t0 − span, t_end + span] besides the boundaries
 N_SAMPLES = 2001
 
-SCENARIOS = sorted(glob.glob("scenarios/*.toml"))
+SCENARIOS = [str(path) for path in SCENARIO_FILES]
 
 
 def unit(q: list[float]) -> list[float]:

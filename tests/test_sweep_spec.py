@@ -8,18 +8,16 @@ marker string), not what the checker reported before.
 from __future__ import annotations
 
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from conftest import CABLESIM, SCENARIOS
 
 from cablesim.scenario import ScenarioError, ScenarioIssue, TomlLocator
 from cablesim.sweep import SweepError, load_sweep, parse_sweep
 from cablesim.sweep.spec import Distribution
 
-REPO = Path(__file__).resolve().parents[1]
-STEP = REPO / "scenarios" / "trevisani2006_step.toml"
-CABLESIM = [sys.executable, "-m", "cablesim.cli"]
+STEP = SCENARIOS / "trevisani2006_step.toml"
 
 # (marker on the offending line, path as the sweep writes it, start of the reason)
 PROBLEMS = [
