@@ -69,8 +69,6 @@ FieldPath = tuple[str | int, ...]
 DISTRIBUTIONS = ("uniform", "loguniform", "choice")
 #: fields the sweep sets itself: each case's log goes to ``cases/<case id>.mcap``
 RESERVED_FIELDS = ("recording.path",)
-_TOP_KEYS = ("base", "grid", "random", "run")
-_RUN_KEYS = ("workers", "duration", "out", "compare")
 _SEGMENT = r"[A-Za-z0-9_-]+(?:\[\d+\])*"
 _FIELD_PATH = re.compile(rf"{_SEGMENT}(?:\.{_SEGMENT})*")
 _BARE = re.compile(r"[A-Za-z0-9_-]+")
@@ -296,7 +294,8 @@ class SweepFile(_Section):
 
 
 class GridTable(_Section):
-    """``[grid]``: every key a field path, every value a non-empty list."""
+    """``[grid]``: field path → a non-empty list of values (the keys are checked as field
+    paths before, by :func:`parse_field_path`)."""
 
     model_config = ConfigDict(extra="allow")
     __pydantic_extra__: dict[str, Values]
