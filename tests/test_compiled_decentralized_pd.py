@@ -161,6 +161,7 @@ def point(
 
 
 # ---------------------------------------------------------------------------------- scenarios
+@pytest.mark.slow
 def test_lspb_qp_matches_python() -> None:
     dev, _ = run_loop(QP_SCENARIO)
     assert dev.count >= 500
@@ -362,7 +363,7 @@ def _call_loop(n, state, ref, params, out):
     return code
 
 
-@pytest.mark.parametrize("scenario_path", [QP_SCENARIO, PINV_SCENARIO])
+@pytest.mark.parametrize("scenario_path", [QP_SCENARIO, PINV_SCENARIO], ids=["qp", "pinv"])
 def test_kernel_in_a_compiled_loop(scenario_path: str) -> None:
     """The kernel called from compiled code returns 0: the platform at rest on its reference
     (t = 0), and at rest 1.5 s behind it (a large wrench, the QP's active set at work). Its cost
