@@ -28,6 +28,7 @@ from dataclasses import dataclass
 from functools import cache
 
 import numpy as np
+import pytest
 import scipy.linalg
 
 from cablesim.analytic.khosravi2011 import (
@@ -344,6 +345,7 @@ def test_1ms_and_10ms_control_loops_agree() -> None:
 
 
 # --- the long run -----------------------------------------------------------------------------
+@pytest.mark.slow
 def test_paper_step_converges_on_mujoco() -> None:
     """The full paper step to rest: taut, converged, on target, decaying as predicted.
 

@@ -155,11 +155,7 @@ class _Checked:
 
 @pytest.mark.parametrize(
     ("path", "tumble", "periods"),
-    [
-        pytest.param(LSPB, False, 3500, marks=pytest.mark.slow),
-        (FREEFALL, False, 500),
-        (FREEFALL, True, 500),
-    ],
+    [(LSPB, False, 3500), (FREEFALL, False, 500), (FREEFALL, True, 500)],
     ids=["lspb_qp", "freefall", "freefall_tumbling"],
 )
 def test_kernel_matches_apply_along_a_run(path: str, tumble: bool, periods: int) -> None:

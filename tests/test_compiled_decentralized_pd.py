@@ -161,7 +161,6 @@ def point(
 
 
 # ---------------------------------------------------------------------------------- scenarios
-@pytest.mark.slow
 def test_lspb_qp_matches_python() -> None:
     dev, _ = run_loop(QP_SCENARIO)
     assert dev.count >= 500

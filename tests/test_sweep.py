@@ -262,7 +262,6 @@ def test_rerun_skips_finished_cases(grid_run: tuple[Path, Path, Any], tmp_path: 
 
 
 # -------------------------------------------------------------------------------- failures
-@pytest.mark.slow
 def test_a_diverging_case_is_recorded(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     # paper 000's PD on the planar elastic robot: Kp = 1e9 N·m/rad with tensions allowed up to
     # 1e5 N drives the winch torques past MuJoCo's 1e10 control limit within the first period
