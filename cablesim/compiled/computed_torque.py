@@ -1,4 +1,4 @@
-"""Computed-torque control of the CDDR with passive SCARA (paper 001) as a numba kernel.
+"""Computed-torque control of planar point-mass pulley robots (paper 001) as a numba kernel.
 
 :func:`compile_computed_torque` turns a :class:`~cablesim.control.computed_torque.ComputedTorque`
 into a :class:`~cablesim.compiled.buffers.CompiledController` whose kernel does what
@@ -9,7 +9,9 @@ closed forms where it calls LAPACK (the 2×2 solve of the pulley feedback):
     a = Ẍ_ref + K_d ė + K_p e,   S(X)τ = M_eqX a + N_X,
     β̈ = −(U a + h)/r,   offset = J β̈ + c β̇ [N·m],   W = −Uᵀ,   w = (S(X)τ − W offset)/r [N],
 
-then the tension distribution of :mod:`cablesim.compiled.tension` (LP min Σ r T or QP towards the
+with the SCARA's task-space terms for the CDDR of paper 001 and the point-mass model of
+:class:`~cablesim.bridges.pulley_point.PulleyPointParams` for any other robot (n cables), then
+the tension distribution of :mod:`cablesim.compiled.tension` (LP min Σ r T or QP towards the
 fixed target, within the per-step bounds of the torque limit; or the minimum-norm tensions) and
 τ = clip(r T + offset, ±τ_max).
 
@@ -185,7 +187,7 @@ def _pulley_feedback(geom, anchors, beta, beta_dot, X, V):  # pragma: no cover -
 @numba.njit(cache=True)
 def computed_torque_kernel(t, state, ref, params, out):  # pragma: no cover - compiled
     """``ComputedTorque.compute`` for the period starting at ``t`` [s]: writes ``out``
-    (:class:`~cablesim.compiled.buffers.KOutput`: torques [N·m] (4,), tensions [N] (4,), status,
+    (:class:`~cablesim.compiled.buffers.KOutput`: torques [N·m] (n,), tensions [N] (n,), status,
     feasible) from ``state`` (``KState``) and ``ref`` (``KReference``, position/velocity/
     acceleration of shape (2,)). Returns 0 or an ``ERR_*`` code. ``params``: see
     :func:`compile_computed_torque`."""
@@ -216,7 +218,14 @@ def computed_torque_kernel(t, state, ref, params, out):  # pragma: no cover - co
         hi,
         tens,
         info,
+        scara,
+        Jv,
+        cv,
+        pmass,
+        pdamp,
+        pgrav,
     ) = params
+    n = anchors.shape[0]
     r = geom[_G_R]
     Jp = geom[_G_J]
     cp = geom[_G_C]
@@ -237,53 +246,84 @@ def computed_torque_kernel(t, state, ref, params, out):  # pragma: no cover - co
     a1 = ref.acceleration[1] + kd[1] * ed1 + kp[1] * e1
 
     # dynamics_terms
-    if not _scara_task_terms(geom, x, y, vx, vy, branch, m_s, b_s):
-        return ERR_REACH
-    for i in range(4):
-        dx = x - anchors[i, 0]
-        dy = y - anchors[i, 1]
-        L[i] = np.sqrt(dx * dx + dy * dy)
-        U[i, 0] = dx / L[i]
-        U[i, 1] = dy / L[i]
-    jr = Jp / r**2
-    uu00 = 0.0
-    uu01 = 0.0
-    uu11 = 0.0
-    for i in range(4):
-        uu00 += U[i, 0] * U[i, 0]
-        uu01 += U[i, 0] * U[i, 1]
-        uu11 += U[i, 1] * U[i, 1]
-    pm = geom[_G_M]
-    M00 = (uu00 * jr + m_s[0, 0] + pm) * r
-    M01 = (uu01 * jr + m_s[0, 1]) * r
-    M10 = (uu01 * jr + m_s[1, 0]) * r
-    M11 = (uu11 * jr + m_s[1, 1] + pm) * r
-    vv = vx * vx + vy * vy
-    cr = cp / r**2
-    bias0 = 0.0
-    bias1 = 0.0
-    for i in range(4):
-        ud = U[i, 0] * vx + U[i, 1] * vy
-        per_cable = cr * ud + jr * ((vv - ud * ud) / L[i])
-        bias0 += U[i, 0] * per_cable
-        bias1 += U[i, 1] * per_cable
-    bias0 = (bias0 + b_s[0]) * r
-    bias1 = (bias1 + b_s[1]) * r
+    if scara:
+        if not _scara_task_terms(geom, x, y, vx, vy, branch, m_s, b_s):
+            return ERR_REACH
+        for i in range(4):
+            dx = x - anchors[i, 0]
+            dy = y - anchors[i, 1]
+            L[i] = np.sqrt(dx * dx + dy * dy)
+            U[i, 0] = dx / L[i]
+            U[i, 1] = dy / L[i]
+        jr = Jp / r**2
+        uu00 = 0.0
+        uu01 = 0.0
+        uu11 = 0.0
+        for i in range(4):
+            uu00 += U[i, 0] * U[i, 0]
+            uu01 += U[i, 0] * U[i, 1]
+            uu11 += U[i, 1] * U[i, 1]
+        pm = geom[_G_M]
+        M00 = (uu00 * jr + m_s[0, 0] + pm) * r
+        M01 = (uu01 * jr + m_s[0, 1]) * r
+        M10 = (uu01 * jr + m_s[1, 0]) * r
+        M11 = (uu11 * jr + m_s[1, 1] + pm) * r
+        vv = vx * vx + vy * vy
+        cr = cp / r**2
+        bias0 = 0.0
+        bias1 = 0.0
+        for i in range(4):
+            ud = U[i, 0] * vx + U[i, 1] * vy
+            per_cable = cr * ud + jr * ((vv - ud * ud) / L[i])
+            bias0 += U[i, 0] * per_cable
+            bias1 += U[i, 1] * per_cable
+        bias0 = (bias0 + b_s[0]) * r
+        bias1 = (bias1 + b_s[1]) * r
+    else:
+        # PulleyPointParams.dynamics_terms, operation by operation
+        vv = vx * vx + vy * vy
+        M00 = 0.0
+        M01 = 0.0
+        M11 = 0.0
+        bias0 = 0.0
+        bias1 = 0.0
+        for i in range(n):
+            dx = x - anchors[i, 0]
+            dy = y - anchors[i, 1]
+            L[i] = np.sqrt(dx * dx + dy * dy)
+            U[i, 0] = dx / L[i]
+            U[i, 1] = dy / L[i]
+            jri = Jv[i] / r**2
+            cri = cv[i] / r**2
+            M00 += U[i, 0] * U[i, 0] * jri
+            M01 += U[i, 0] * U[i, 1] * jri
+            M11 += U[i, 1] * U[i, 1] * jri
+            ud = U[i, 0] * vx + U[i, 1] * vy
+            per_cable = cri * ud + jri * ((vv - ud * ud) / L[i])
+            bias0 += U[i, 0] * per_cable
+            bias1 += U[i, 1] * per_cable
+        M10 = M01
+        M00 = (M00 + pmass[0]) * r
+        M01 = M01 * r
+        M10 = M10 * r
+        M11 = (M11 + pmass[1]) * r
+        bias0 = (bias0 + pdamp[0] * vx - pgrav[0]) * r
+        bias1 = (bias1 + pdamp[1] * vy - pgrav[1]) * r
     f0 = (M00 * a0 + M01 * a1) + bias0  # S(X)τ [N·m], eq. 26
     f1 = (M10 * a0 + M11 * a1) + bias1
 
     # commanded pulley rates and the torque they absorb; W = −Uᵀ
-    for i in range(4):
+    for i in range(n):
         ldot = U[i, 0] * vx + U[i, 1] * vy
         h = (vv - ldot**2) / L[i]
         beta_dot = -ldot / r
         beta_ddot = -((U[i, 0] * a0 + U[i, 1] * a1) + h) / r
-        offset[i] = Jp * beta_ddot + cp * beta_dot
+        offset[i] = Jv[i] * beta_ddot + cv[i] * beta_dot
         W[0, i] = -U[i, 0]
         W[1, i] = -U[i, 1]
     wo0 = 0.0
     wo1 = 0.0
-    for i in range(4):
+    for i in range(n):
         wo0 += W[0, i] * offset[i]
         wo1 += W[1, i] * offset[i]
     w[0] = (f0 - wo0) / r
@@ -293,7 +333,7 @@ def computed_torque_kernel(t, state, ref, params, out):  # pragma: no cover - co
     if method == METHOD_PINV:
         minimum_norm(W, w, tens)
         ok = True
-        for i in range(4):
+        for i in range(n):
             tau = r * tens[i] + offset[i]
             # written so that NaN fails, as np.all(...) does
             if not (tens[i] >= t_min and abs(tau) <= tau_max):
@@ -302,7 +342,7 @@ def computed_torque_kernel(t, state, ref, params, out):  # pragma: no cover - co
         out.status[0] = _ST_PINV
     else:
         finite = True
-        for i in range(4):
+        for i in range(n):
             low = max(t_min, (-tau_max - offset[i]) / r)
             high = min(t_max, (tau_max - offset[i]) / r)
             # np.maximum/np.minimum propagate NaN, Python's max/min need not
@@ -325,9 +365,9 @@ def computed_torque_kernel(t, state, ref, params, out):  # pragma: no cover - co
             out.status[0] = _ST_OPTIMAL
         elif result == RESULT_FALLBACK:
             out.status[0] = _ST_FALLBACK[fallback]
-        for i in range(4):
+        for i in range(n):
             cmd[i] = r * tens[i] + offset[i]
-    for i in range(4):
+    for i in range(n):
         out.tension_command[i] = tens[i]
         # DAQP may cross an inactive bound by its primal tolerance: the Python law clips too
         if cmd[i] > tau_max:
@@ -343,27 +383,31 @@ def compile_computed_torque(controller: ComputedTorque) -> CompiledController | 
     kernel does not cover its configuration (method "lp"/"qp" with a solver other than "daqp";
     a subclass, whose ``compute`` may differ).
 
-    ``params`` (a tuple, in this order): ``geom`` (15,) [L_A, L_B, z1, z2 [m], link mass, payload
-    m [kg], J [kg·m²], c [N·m·s], r [m], τ_max [N·m], L0 [m], SCARA base (x, y) [m], link
-    inertias (2) [kg·m²]], ``anchors`` (4, 2) [m], K_p (2,) [1/s²], K_d (2,) [1/s], feedback
-    (0 task, 1 pulleys), branch (±1), tension method and fallback codes
-    (:mod:`cablesim.compiled.tension`), t_min, t_max [N], t_ref (4,) [N] (the QP's fixed target,
-    ``_qp_target()``; unused by the LP), the QP weights (4,), the LP cost (4,) [= r, m], then
-    scratch arrays the kernel overwrites: X, Ẋ (2,), the SCARA terms (2, 2), (2,), U (4, 2),
-    L (4,) [m], offset (4,) [N·m], W (2, 4), w (2,) [N], the per-step bounds lo, hi (4,) [N],
-    the tensions (4,) [N] and ``info`` (2,) = [wrench residual [N], iterations] of the last
-    solve.
+    Everything is read through :meth:`ComputedTorque.kernel_params`. ``params`` (a tuple, in
+    this order): ``geom`` (15,) [L_A, L_B, z1, z2 [m], link mass, payload m [kg], J [kg·m²],
+    c [N·m·s], r [m], τ_max [N·m], L0 [m], SCARA base (x, y) [m], link inertias (2) [kg·m²]]
+    (the point-mass model fills r and τ_max only), ``anchors`` (n, 2) [m], K_p (2,) [1/s²], K_d
+    (2,) [1/s], feedback (0 task, 1 pulleys), branch (±1), tension method and fallback codes
+    (:mod:`cablesim.compiled.tension`), t_min, t_max [N], t_ref (n,) [N] (the QP's fixed target;
+    unused by the LP), the QP weights (n,), the LP cost (n,) [= r, m], then scratch arrays the
+    kernel overwrites: X, Ẋ (2,), the SCARA terms (2, 2), (2,), U (n, 2), L (n,) [m], offset (n,)
+    [N·m], W (2, n), w (2,) [N], the per-step bounds lo, hi (n,) [N], the tensions (n,) [N] and
+    ``info`` (2,) = [wrench residual [N], iterations] of the last solve; then the model: SCARA
+    flag, pulley J (n,) [kg·m²] and c (n,) [N·m·s], and for the point-mass model the moving mass
+    (2,) [kg], slide damping (2,) [N·s/m] and in-plane weight (2,) [N].
     """
     from cablesim.control.computed_torque import ComputedTorque
 
     if type(controller) is not ComputedTorque:
         return None
-    opts = controller.tension
-    p = controller.params
+    kp_ = controller.kernel_params()
+    opts = kp_.tension
+    p = kp_.params
+    n = int(kp_.anchors.shape[0])
     if opts.method == "pinv":
         method = METHOD_PINV
     else:
-        solver = controller._solver
+        solver = kp_.solver
         if opts.solver != "daqp" or solver is None:
             return None
         if solver.residual_tol != _default_tol("RESIDUAL_TOL") or solver.bound_tol != _default_tol(
@@ -372,9 +416,12 @@ def compile_computed_torque(controller: ComputedTorque) -> CompiledController | 
             return None
         method = METHOD_LP if opts.method == "lp" else METHOD_QP
     fallback = FALLBACKS.index(opts.fallback)
-    in1, in2 = p.link_inertia
-    geom = np.array(
-        [
+    geom = np.zeros(_N_GEOM, dtype=np.float64)
+    geom[_G_R] = p.r
+    geom[_G_TAU_MAX] = p.tau_max
+    if kp_.scara:
+        in1, in2 = p.link_inertia
+        geom[:] = [
             p.L_A,
             p.L_B,
             p.z1,
@@ -390,40 +437,50 @@ def compile_computed_torque(controller: ComputedTorque) -> CompiledController | 
             float(p.base[1]),
             in1,
             in2,
-        ],
-        dtype=np.float64,
-    )
-    assert geom.shape == (_N_GEOM,)
+        ]
+        pmass = np.full(2, float(p.m))
+        pdamp = np.zeros(2)
+        pgrav = np.zeros(2)
+    else:
+        pmass = np.ascontiguousarray(p.mass, dtype=np.float64).copy()
+        pdamp = np.ascontiguousarray(p.damping, dtype=np.float64).copy()
+        pgrav = np.ascontiguousarray(p.gravity_force, dtype=np.float64).copy()
     # the QP's fixed target (unused by the LP, whose clip fallback starts from the midpoint of
     # each step's bounds inside solve_distribution, as Python's does)
-    t_ref = np.full(4, float(controller._qp_target()) if method == METHOD_QP else 0.0)
+    t_ref = np.full(n, kp_.qp_target if method == METHOD_QP else 0.0)
     params = (
         geom,
-        np.ascontiguousarray(p.anchors, dtype=np.float64).copy(),
-        controller.kp.astype(np.float64).copy(),
-        controller.kd.astype(np.float64).copy(),
-        _FEEDBACK_PULLEYS if controller.feedback == "pulleys" else _FEEDBACK_TASK,
-        int(controller.branch),
+        kp_.anchors,
+        kp_.kp,
+        kp_.kd,
+        _FEEDBACK_PULLEYS if kp_.feedback == "pulleys" else _FEEDBACK_TASK,
+        int(kp_.branch),
         int(method),
         int(fallback),
         float(opts.t_min),
         float(opts.t_max),
         t_ref,
-        np.ones(4),
-        np.full(4, float(p.r)),
+        np.ones(n),
+        np.full(n, float(p.r)),
         np.zeros(2),
         np.zeros(2),
         np.zeros((2, 2)),
         np.zeros(2),
-        np.zeros((4, 2)),
-        np.zeros(4),
-        np.zeros(4),
-        np.zeros((2, 4)),
+        np.zeros((n, 2)),
+        np.zeros(n),
+        np.zeros(n),
+        np.zeros((2, n)),
         np.zeros(2),
-        np.zeros(4),
-        np.zeros(4),
-        np.zeros(4),
+        np.zeros(n),
+        np.zeros(n),
+        np.zeros(n),
         np.zeros(2),
+        bool(kp_.scara),
+        kp_.J,
+        kp_.c,
+        pmass,
+        pdamp,
+        pgrav,
     )
     return CompiledController(computed_torque_kernel, params, dict(_ERRORS))
 

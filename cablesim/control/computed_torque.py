@@ -17,17 +17,20 @@ of the LP. The same substitution turns the problem into a tension distribution f
 reusable solver: W T = w with W = S = −Uᵀ, w = (S(X)τ − S (J β̈ + c β̇))/r [N], cost r per newton
 and per-step bounds max(t_min, (−τ_max − J β̈ − c β̇)/r) ≤ T ≤ min(t_max, (τ_max − J β̈ − c β̇)/r).
 
-The model terms (M_eqX, N_X, S, the cable geometry) come from
-:mod:`cablesim.analytic.trevisani2006` with the controller's own parameters, and the plant is read
-only through :class:`~cablesim.state.RobotState`, so one controller drives the MuJoCo robot and the
-analytic model alike.
+The model terms (M_eqX, N_X, S, the cable geometry) come from the robot: for the CDDR with its
+passive SCARA (paper 001) from :mod:`cablesim.analytic.trevisani2006` with the controller's own
+parameters, for any other planar point-mass robot on n ≥ 3 pulley-driven cables from
+:class:`~cablesim.bridges.pulley_point.PulleyPointParams` (the platform's mass, the slides'
+armature and damping, the pulleys' J_i, c_i, the in-plane weight). The plant is read only through
+:class:`~cablesim.state.RobotState`, so one controller drives the MuJoCo robot and the analytic
+model alike.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -43,13 +46,15 @@ from cablesim.control.tension_distribution import pseudo_inverse_tensions, solve
 from cablesim.control.tension_options import TensionOptions
 from cablesim.control.tension_problem import build_tension_lp, build_tension_qp
 from cablesim.control.tension_solution import TensionSolution
-from cablesim.control.tension_solver import TensionSolver
+from cablesim.control.tension_solver import TensionSolver, TensionSolverParams
 from cablesim.state import RobotState
 
 if TYPE_CHECKING:
+    from cablesim.bridges.pulley_point import PulleyPointParams
     from cablesim.robot import Robot
+    from cablesim.scenario import RobotFacts
 
-__all__ = ["PAPER_GAINS", "PAPER_TENSION", "ComputedTorque"]
+__all__ = ["PAPER_GAINS", "PAPER_TENSION", "ComputedTorque", "ComputedTorqueKernelParams"]
 
 #: K_p [1/s²] and K_d [1/s] of §6: critically damped, K_d = 2√K_p.
 PAPER_GAINS = (289.0, 34.0)
@@ -62,6 +67,43 @@ PAPER_TENSION: dict[str, Any] = {"method": "lp", "t_min": 0.0, "t_max": math.inf
 FEEDBACKS = ("task", "pulleys")
 
 ArrayLike = Sequence[float] | np.ndarray
+
+#: the drives and tasks the law is written for (see :meth:`ComputedTorque.fits`)
+DRIVES = ("rigid_pulley", "slack_pulley")
+TASKS = ("planar_translational",)
+#: two task DOF: the fewest cables that can all stay taut
+MIN_CABLES = 3
+
+
+@dataclass(frozen=True, eq=False)
+class ComputedTorqueKernelParams:
+    """What the compiled kernel needs of a :class:`ComputedTorque` (see
+    :meth:`ComputedTorque.kernel_params`)."""
+
+    scara: bool
+    """the model is paper 001's SCARA model (:class:`TrevisaniParams`)"""
+    params: TrevisaniParams | PulleyPointParams
+    """the controller's model of the robot"""
+    anchors: np.ndarray
+    """(effective) anchors [m], shape (n, 2)"""
+    J: np.ndarray
+    """pulley inertias [kg·m²], shape (n,)"""
+    c: np.ndarray
+    """pulley friction [N·m·s], shape (n,)"""
+    kp: np.ndarray
+    """K_p [1/s²], shape (2,)"""
+    kd: np.ndarray
+    """K_d [1/s], shape (2,)"""
+    feedback: str
+    """the feedback: "task" or "pulleys"."""
+    branch: int
+    """SCARA branch (±1)"""
+    tension: TensionOptions
+    """the distribution's options"""
+    solver: TensionSolverParams | None
+    """the reusable DAQP solver's configuration, None where the law uses none"""
+    qp_target: float
+    """the QP's fixed target tension [N]"""
 
 
 def _gain(value: float | ArrayLike, name: str) -> np.ndarray:
@@ -76,8 +118,10 @@ class ComputedTorque(Controller):
     """Cartesian computed-torque law (eq. 26) with the torque distribution of eqs. (27)–(28).
 
     Args:
-        params: the controller's model of the robot (``bridges.cddr_scara.params_from_robot``);
-            the torque limit is ``params.tau_max``.
+        params: the controller's model of the robot: :class:`TrevisaniParams`
+            (``bridges.cddr_scara.params_from_robot``) for the SCARA robot of paper 001, or
+            :class:`~cablesim.bridges.pulley_point.PulleyPointParams` for any planar point-mass
+            pulley robot; the torque limit is ``params.tau_max``.
         kp: K_p [1/s²], scalar or diagonal, shape (2,). kd: K_d [1/s], likewise.
         tension: the distribution. ``method="lp"`` is the paper's min Σ τ, ``"qp"`` the tensions
             closest to ``t_ref`` [N], ``"pinv"`` the minimum-norm tensions without bounds.
@@ -87,9 +131,10 @@ class ComputedTorque(Controller):
         branch: SCARA inverse-kinematics branch of the plant (+1: elbow angle in (0, π)).
         feedback: ``"task"`` reads X, Ẋ from ``state.task_position``/``task_velocity`` (the SCARA
             metrology of §5); ``"pulleys"`` computes them from pulley angles and rates 1, 2 by the
-            forward kinematics of eqs. (3) and (8), as fig. 5 does.
+            forward kinematics of eqs. (3) and (8), as fig. 5 does (SCARA model only: it needs
+            the rectangle of anchors).
 
-    ``compute`` returns the torques [N·m], shape (4,), the tensions the distribution chose [N] and,
+    ``compute`` returns the torques [N·m], shape (n,), the tensions the distribution chose [N] and,
     in ``info``: ``error`` e [m], ``commanded_acceleration`` a [m/s²], ``control_force`` S(X)τ
     requested and ``control_force_achieved`` S τ [N·m], ``commanded_tension`` (τ − J β̈ − c β̇)/r [N]
     (equal to the tension the plant carries when it follows a).
@@ -107,6 +152,11 @@ class ComputedTorque(Controller):
         feedback: str = "task",
     ) -> None:
         self.params = params if params is not None else TrevisaniParams()
+        self.scara = isinstance(self.params, TrevisaniParams)
+        """the model is paper 001's SCARA model; else the point-mass model"""
+        self.n_cables = int(self.params.anchors.shape[0])
+        if self.n_cables < MIN_CABLES:
+            raise ValueError(f"computed_torque needs at least {MIN_CABLES} cables for 2 DOF")
         self.kp = _gain(kp, "kp")
         self.kd = _gain(kd, "kd")
         self.tension = tension if tension is not None else TensionOptions(**PAPER_TENSION)
@@ -115,6 +165,11 @@ class ComputedTorque(Controller):
         self.branch = branch
         if feedback not in FEEDBACKS:
             raise ValueError(f"feedback must be one of {FEEDBACKS}, got {feedback!r}")
+        if feedback == "pulleys" and not self.scara:
+            raise ValueError(
+                "feedback = 'pulleys' reads the pose from pulleys 1, 2 by the forward kinematics "
+                "of paper 001's rectangle of anchors; this robot has another layout: use 'task'"
+            )
         self.feedback = feedback
         p = self.params
         if not p.tau_max > 0.0:
@@ -123,16 +178,52 @@ class ComputedTorque(Controller):
         self._solver: TensionSolver | None = None
         if opts.method != "pinv" and opts.solver == "daqp":
             self._solver = TensionSolver(
-                4,
+                self.n_cables,
                 2,
                 opts.t_min,
                 self._initial_t_max(),
                 method=opts.method,
                 # A fixed QP target: the per-step torque bounds must not move it.
                 t_ref=self._qp_target() if opts.method == "qp" else None,
-                cost=np.full(4, p.r),
+                cost=np.full(self.n_cables, p.r),
                 fallback=opts.fallback,
             )
+
+    @classmethod
+    def fits(cls, facts: RobotFacts) -> str | None:
+        """Why the law cannot drive the robot of ``facts`` (a
+        :class:`~cablesim.scenario.RobotFacts`), or ``None`` where it can: pulley torques
+        (drive rigid_pulley or slack_pulley), a planar translational task, n ≥ 3 cables."""
+        if facts.drive not in DRIVES or facts.task not in TASKS:
+            return (
+                f"computed_torque drives {' or '.join(DRIVES)} robots ({' or '.join(TASKS)}); "
+                f"this one is {facts.drive} ({facts.task})"
+            )
+        if facts.n_cables < MIN_CABLES:
+            return (
+                f"computed_torque needs at least {MIN_CABLES} cables to keep them taut on 2 DOF; "
+                f"this robot has {facts.n_cables}"
+            )
+        return None
+
+    def kernel_params(self) -> ComputedTorqueKernelParams:
+        """The configuration a compiled kernel needs (copies of the gains; the model itself)."""
+        p = self.params
+        n = self.n_cables
+        return ComputedTorqueKernelParams(
+            scara=self.scara,
+            params=p,
+            anchors=np.ascontiguousarray(p.anchors, dtype=np.float64).copy(),
+            J=np.broadcast_to(np.asarray(p.J, dtype=np.float64), (n,)).copy(),
+            c=np.broadcast_to(np.asarray(p.c, dtype=np.float64), (n,)).copy(),
+            kp=self.kp.astype(np.float64).copy(),
+            kd=self.kd.astype(np.float64).copy(),
+            feedback=self.feedback,
+            branch=self.branch,
+            tension=self.tension,
+            solver=None if self._solver is None else self._solver.kernel_params(),
+            qp_target=float(self._qp_target()),
+        )
 
     def _qp_target(self) -> float:
         """The QP's preferred tension [N]: ``t_ref``, else the middle of [t_min, t_max], else
@@ -153,9 +244,14 @@ class ComputedTorque(Controller):
         Keys: ``kp``, ``kd`` (scalars or 2-lists), ``torque_limit`` [N·m] (the controller's
         limit; the robot's own motor limit caps it), ``feedback`` ("task" | "pulleys") and a
         ``tension`` table of :class:`TensionOptions` fields laid over :data:`PAPER_TENSION`. The
-        model parameters and the SCARA branch come from ``robot`` (its overrides included).
+        model parameters and the SCARA branch come from ``robot`` (its overrides included): the
+        SCARA model where the robot has the passive SCARA, else the point-mass model.
+
+        Raises:
+            ValueError: an unknown key or a bad value, or a robot the law cannot drive.
+            ModelError: the robot's MJCF is not the structure its model assumes.
         """
-        from cablesim.bridges.cddr_scara import params_from_robot, scara_branch
+        from cablesim.bridges import cddr_scara, pulley_point
 
         cfg = dict(config)
         tension = TensionOptions.from_dict({**PAPER_TENSION, **dict(cfg.pop("tension", {}) or {})})
@@ -163,7 +259,13 @@ class ComputedTorque(Controller):
         unknown = sorted(set(cfg) - known)
         if unknown:
             raise ValueError(f"computed_torque: unknown key(s) {unknown}; known: {sorted(known)}")
-        params = params_from_robot(robot)
+        reason = cls.fits(robot)
+        if reason is not None:
+            raise ValueError(reason)
+        scara = pulley_point.has_scara(robot)
+        params: TrevisaniParams | PulleyPointParams = (
+            cddr_scara.params_from_robot(robot) if scara else pulley_point.params_from_robot(robot)
+        )
         if "torque_limit" in cfg:
             limit = float(cfg["torque_limit"])
             if not limit > 0.0:
@@ -174,7 +276,7 @@ class ComputedTorque(Controller):
             kp=cfg.get("kp", PAPER_GAINS[0]),
             kd=cfg.get("kd", PAPER_GAINS[1]),
             tension=tension,
-            branch=scara_branch(robot),
+            branch=cddr_scara.scara_branch(robot) if scara else 1,
             feedback=cfg.get("feedback", "task"),
         )
 
@@ -190,7 +292,7 @@ class ComputedTorque(Controller):
         )
 
     def compute(self, t: float, state: RobotState, reference: Any) -> ControlOutput:
-        """Pulley torques [N·m], shape (4,), for the period starting at ``t`` [s].
+        """Pulley torques [N·m], shape (n,), for the period starting at ``t`` [s].
 
         ``reference`` is a trajectory point (``position``, ``velocity``, ``acceleration``,
         shape (2,)).
@@ -205,7 +307,10 @@ class ComputedTorque(Controller):
         e = np.asarray(reference.position, dtype=float)[:2] - X
         e_dot = np.asarray(reference.velocity, dtype=float)[:2] - V
         a = np.asarray(reference.acceleration, dtype=float)[:2] + self.kd * e_dot + self.kp * e
-        mass, bias, U, L = dynamics_terms(p, X, V, self.branch)
+        if self.scara:
+            mass, bias, U, L = dynamics_terms(p, X, V, self.branch)
+        else:
+            mass, bias, U, L = p.dynamics_terms(X, V)
         force = mass @ a + bias  # S(X)τ [N·m], eq. 26
 
         # Pulley rates the law commands (eqs. 7, 12 with Ẍ = a) and the torque they absorb.
@@ -213,7 +318,7 @@ class ComputedTorque(Controller):
         h = (V @ V - Ldot**2) / L
         beta_dot = -Ldot / p.r
         beta_ddot = -(U @ a + h) / p.r
-        offset = p.J * beta_ddot + p.c * beta_dot  # [N·m], shape (4,)
+        offset = p.J * beta_ddot + p.c * beta_dot  # [N·m], shape (n,)
         W = -U.T  # S of eq. 15
 
         opts = self.tension
@@ -251,7 +356,7 @@ class ComputedTorque(Controller):
     def _distribute(
         self, W: np.ndarray, force: np.ndarray, offset: np.ndarray, lo: np.ndarray, hi: np.ndarray
     ) -> TensionSolution:
-        """Tensions [N], shape (4,), of the LP/QP with the per-step bounds ``lo``, ``hi`` [N]."""
+        """Tensions [N], shape (n,), of the LP/QP with the per-step bounds ``lo``, ``hi`` [N]."""
         p, opts = self.params, self.tension
         w = (force - W @ offset) / p.r
         if self._solver is not None:
@@ -259,7 +364,7 @@ class ComputedTorque(Controller):
         if opts.method == "lp":
             # Eqs. 27–28 as written, in the torques: min Σ τ, S τ = S(X)τ, T(τ) ≥ t_min,
             # |τ| ≤ τ_max, with T = τ/r − (J β̈ + c β̇)/r.
-            T_map = (np.eye(4) / p.r, -offset / p.r)
+            T_map = (np.eye(self.n_cables) / p.r, -offset / p.r)
             problem = build_tension_lp(
                 W, w, 1.0, lo, hi, tension_map=T_map, x_min=-p.tau_max, x_max=p.tau_max
             )

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from ctypes import c_int
+from typing import NamedTuple
 
 import daqp
 import numpy as np
@@ -30,9 +31,32 @@ from cablesim.control.tension_solution import (
     TensionSolution,
 )
 
-__all__ = ["TensionSolver"]
+__all__ = ["TensionSolver", "TensionSolverParams"]
 
 _METHODS = ("qp", "lp")
+
+
+class TensionSolverParams(NamedTuple):
+    """What a compiled kernel needs of a :class:`TensionSolver` (copies, safe to keep)."""
+
+    method: str
+    """the objective: "qp" or "lp"."""
+    fallback: str
+    """the default policy when the wrench is out of reach"""
+    t_min: np.ndarray
+    """lower tension bounds [N], shape (m,)"""
+    t_max: np.ndarray
+    """upper tension bounds [N], shape (m,)"""
+    t_ref: np.ndarray
+    """the QP's target tensions [N], shape (m,)"""
+    weights: np.ndarray
+    """the QP's weights ρ, shape (m,)"""
+    cost: np.ndarray
+    """the LP's cost c, shape (m,)"""
+    residual_tol: float
+    """accepted ‖W t − w‖ [N, N·m]"""
+    bound_tol: float
+    """accepted bound violation [N]"""
 
 
 class TensionSolver:
@@ -119,6 +143,25 @@ class TensionSolver:
         if self._user_ref is not None:
             return self._user_ref
         return default_reference_tension(self.t_min, self.t_max)
+
+    def kernel_params(self) -> TensionSolverParams:
+        """The solver's configuration for a compiled kernel: copies of its bounds, target,
+        weights and cost as float64 arrays of shape (m,), and its tolerances."""
+
+        def vec(value: np.ndarray) -> np.ndarray:
+            return np.ascontiguousarray(value, dtype=np.float64).copy()
+
+        return TensionSolverParams(
+            method=self.method,
+            fallback=self.fallback,
+            t_min=vec(self.t_min),
+            t_max=vec(self.t_max),
+            t_ref=vec(self.t_ref),
+            weights=vec(self._rho),
+            cost=vec(self._cost),
+            residual_tol=self.residual_tol,
+            bound_tol=self.bound_tol,
+        )
 
     def set_bounds(
         self, t_min: np.ndarray | float | None = None, t_max: np.ndarray | float | None = None

@@ -1,0 +1,206 @@
+"""Any planar point-mass robot on pulley-driven cables, seen by the computed-torque law's model.
+
+A ``planar_translational`` robot whose platform translates on the slides ``platform_x``,
+``platform_y`` and whose cables are massless and inextensible, each wound on a pulley of radius r,
+inertia J_i and viscous friction c_i (drive ``rigid_pulley`` or, while taut, ``slack_pulley``).
+With the platform at X (its reference point ``platform_center``) and cable i running from the
+anchor A_i to the attachment B_i = X + b_i, the unit vector u_i = (X + b_i − A_i)/L_i and the
+pulley angle β_i = (L0_i − L_i)/r give, for pulley torques τ [N·m],
+
+    T_i = τ_i/r + (J_i/r²) L̈_i + (c_i/r²) L̇_i,     L̈_i = u_i·Ẍ + (|Ẋ|² − L̇_i²)/L_i,
+    M_p Ẍ + D_p Ẋ = −Σ u_i T_i + m g_plane,
+
+so that the control force S τ = −Uᵀ τ the law asks for is
+
+    S τ = r [(M_p + Uᵀ diag(J/r²) U) Ẍ + Uᵀ((c/r²) L̇ + (J/r²) h) + D_p Ẋ − m g_plane].
+
+M_p = diag(m + a_x, m + a_y): the mass that moves with the slides (the platform body and its
+subtree) plus the slides' armature a; D_p the slides' damping. Only the platform's reference point
+matters: the platform does not turn, so an offset attachment b_i is an anchor moved to A_i − b_i.
+
+:func:`params_from_robot` reads all of this from the compiled model by name; the SCARA robot of
+paper 001 has its own exact model (:mod:`cablesim.bridges.cddr_scara`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import mujoco
+import numpy as np
+
+from cablesim.exceptions import ModelError
+
+if TYPE_CHECKING:
+    from cablesim.robot import Robot
+
+__all__ = ["PulleyPointParams", "has_scara", "params_from_robot"]
+
+PULLEY_DRIVES = ("rigid_pulley", "slack_pulley")
+
+
+@dataclass(frozen=True, eq=False)
+class PulleyPointParams:
+    """The computed-torque model of a planar point-mass pulley robot (module docstring).
+
+    Shapes use n for the number of cables.
+    """
+
+    anchors: np.ndarray
+    """effective anchors A_i − b_i [m], shape (n, 2)"""
+    mass: np.ndarray
+    """M_p's diagonal [kg], shape (2,): moving mass plus slide armature along x, y"""
+    damping: np.ndarray
+    """D_p's diagonal [N·s/m], shape (2,): the slides' viscous damping"""
+    gravity_force: np.ndarray
+    """m g_plane [N], shape (2,): the in-plane weight of the moving mass"""
+    J: np.ndarray
+    """pulley inertias [kg·m²], shape (n,)"""
+    c: np.ndarray
+    """pulley viscous friction [N·m·s], shape (n,)"""
+    r: float
+    """pulley radius [m]"""
+    tau_max: float
+    """torque limit [N·m] (the smallest of the motors' symmetric ranges)"""
+
+    @property
+    def n_cables(self) -> int:
+        return int(self.anchors.shape[0])
+
+    def dynamics_terms(
+        self, X: np.ndarray, V: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(M_X [kg·m] (2, 2), N_X [N·m] (2,), U (n, 2), L [m] (n,)) at X [m], Ẋ [m/s]: the
+        control force is S τ = M_X Ẍ + N_X. Written loop by loop as the compiled kernel does."""
+        n = self.n_cables
+        r = self.r
+        U = np.empty((n, 2))
+        L = np.empty(n)
+        M = np.zeros((2, 2))
+        b = np.zeros(2)
+        vx, vy = float(V[0]), float(V[1])
+        vv = vx * vx + vy * vy
+        for i in range(n):
+            dx = float(X[0]) - self.anchors[i, 0]
+            dy = float(X[1]) - self.anchors[i, 1]
+            L[i] = np.sqrt(dx * dx + dy * dy)
+            U[i, 0] = dx / L[i]
+            U[i, 1] = dy / L[i]
+            jr = self.J[i] / r**2
+            cr = self.c[i] / r**2
+            M[0, 0] += U[i, 0] * U[i, 0] * jr
+            M[0, 1] += U[i, 0] * U[i, 1] * jr
+            M[1, 1] += U[i, 1] * U[i, 1] * jr
+            ud = U[i, 0] * vx + U[i, 1] * vy
+            per_cable = cr * ud + jr * ((vv - ud * ud) / L[i])
+            b[0] += U[i, 0] * per_cable
+            b[1] += U[i, 1] * per_cable
+        M[1, 0] = M[0, 1]
+        M[0, 0] = (M[0, 0] + self.mass[0]) * r
+        M[0, 1] = M[0, 1] * r
+        M[1, 0] = M[1, 0] * r
+        M[1, 1] = (M[1, 1] + self.mass[1]) * r
+        b[0] = (b[0] + self.damping[0] * vx - self.gravity_force[0]) * r
+        b[1] = (b[1] + self.damping[1] * vy - self.gravity_force[1]) * r
+        return M, b, U, L
+
+
+def has_scara(robot: Robot) -> bool:
+    """Whether ``robot`` carries the passive SCARA of paper 001 (joint ``scara_shoulder``)."""
+    return mujoco.mj_name2id(robot.model, mujoco.mjtObj.mjOBJ_JOINT, "scara_shoulder") >= 0
+
+
+def _numeric(model: mujoco.MjModel, name: str) -> np.ndarray:
+    try:
+        return np.array(model.numeric(name).data, dtype=float)
+    except KeyError:
+        raise ModelError(
+            f"{name!r} missing: pulley drives need <numeric name={name!r}> "
+            f"(docs/robot-conventions.md)"
+        ) from None
+
+
+def params_from_robot(robot: Robot) -> PulleyPointParams:
+    """The point-mass model of ``robot`` read from ``robot.model`` by name (overrides included).
+
+    Raises:
+        ModelError: the robot is not a planar point-mass pulley robot (another drive or task, a
+            platform on other joints, anchors off the world, attachments off the platform, motor
+            gears other than −1/r or torque ranges that are not symmetric).
+    """
+    model = robot.model
+    name = robot.name
+    if robot.drive not in PULLEY_DRIVES or robot.task != "planar_translational":
+        raise ModelError(
+            f"{name}: the point-mass pulley model needs drive rigid_pulley or slack_pulley and "
+            f"task planar_translational, got {robot.drive} ({robot.task})"
+        )
+    n = robot.n_cables
+    platform = model.body("platform")
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    center = np.array(data.site("platform_center").xpos)
+    anchors = np.empty((n, 2))
+    for i in range(1, n + 1):
+        anchor = model.site(f"anchor_{i}")
+        attach = model.site(f"attachment_{i}")
+        if int(anchor.bodyid[0]) != 0:
+            raise ModelError(f"{name}: anchor_{i} must sit on the world body")
+        if int(attach.bodyid[0]) != int(platform.id):
+            raise ModelError(f"{name}: attachment_{i} must sit on body 'platform'")
+        b = np.array(data.site(f"attachment_{i}").xpos) - center
+        anchors[i - 1] = np.array(data.site(f"anchor_{i}").xpos)[:2] - b[:2]
+
+    # The slides: their armature and damping act on the platform's x, y directly.
+    mass = np.zeros(2)
+    damping = np.zeros(2)
+    moving = float(model.body_subtreemass[platform.id])
+    for k, (joint_name, axis) in enumerate((("platform_x", (1, 0, 0)), ("platform_y", (0, 1, 0)))):
+        joint = model.joint(joint_name)
+        if int(joint.type[0]) != int(mujoco.mjtJoint.mjJNT_SLIDE) or not np.allclose(
+            data.xaxis[joint.id], axis, rtol=0.0, atol=1e-12
+        ):
+            raise ModelError(f"{name}: {joint_name} must be a slide along world {axis}")
+        dof = int(joint.dofadr[0])
+        mass[k] = moving + float(model.dof_armature[dof])
+        damping[k] = float(model.dof_damping[dof])
+    for j in range(model.njnt):
+        jname = model.joint(j).name
+        if jname not in ("platform_x", "platform_y") and not jname.startswith("winch_"):
+            raise ModelError(
+                f"{name}: joint {jname!r} is not part of a point-mass pulley robot (its model "
+                f"has the slides platform_x, platform_y and the winch_<i> spools only)"
+            )
+    gravity_force = moving * np.array(model.opt.gravity, dtype=float)[:2]
+
+    r = float(_numeric(model, "cablesim_winch_radius")[0])
+    if robot.drive == "rigid_pulley":
+        ids = [model.tendon(f"cable_{i}").id for i in range(1, n + 1)]
+        armature = np.asarray(model.tendon_armature, dtype=float)[ids]
+        tdamping = np.asarray(model.tendon_damping, dtype=float)[ids]
+    else:
+        joints = [model.joint(f"winch_{i}") for i in range(1, n + 1)]
+        armature = np.array([float(j.armature[0]) for j in joints])
+        tdamping = np.array([float(j.damping[0]) for j in joints])
+    limits = []
+    for i in range(1, n + 1):
+        act = model.actuator(f"winch_{i}")
+        if not np.isclose(float(act.gear[0]), -1.0 / r, rtol=1e-6, atol=0.0):
+            raise ModelError(f"{name}: winch_{i}'s gear must be −1/r = {-1.0 / r}")
+        lo, hi = (float(v) for v in act.ctrlrange)
+        if not bool(act.ctrllimited[0]):
+            lo, hi = -np.inf, np.inf
+        if not np.isclose(lo, -hi, rtol=1e-6, atol=0.0):
+            raise ModelError(f"{name}: winch_{i}'s torque range must be symmetric")
+        limits.append(hi)
+    return PulleyPointParams(
+        anchors=anchors,
+        mass=mass,
+        damping=damping,
+        gravity_force=gravity_force,
+        J=armature * r**2,
+        c=tdamping * r**2,
+        r=r,
+        tau_max=float(min(limits)),
+    )
