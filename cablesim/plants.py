@@ -3,14 +3,15 @@
 ``analytic_plant(robot)`` returns an :class:`~cablesim.analytic.AnalyticModel` whose parameters
 follow the robot's overrides and whose state is the robot's current state; ``model_params(robot)``
 returns just the parameters (controllers use them as their model of the robot).
+
+The papers' robots get their papers' models; any other robot gets the generic Newton–Euler plant
+of :mod:`cablesim.analytic.generic` (a rigid platform on massless cables of the robot's drive).
 """
 
 from __future__ import annotations
 
 import importlib
 from typing import TYPE_CHECKING, Any
-
-from cablesim.exceptions import ModelError
 
 if TYPE_CHECKING:
     from cablesim.analytic.base import AnalyticModel
@@ -26,14 +27,15 @@ _BRIDGES = {
 }
 
 
+# every other robot
+_GENERIC = "cablesim.analytic.generic"
+
+
 def _bridge(robot: Robot) -> Any:
     for prefix, module in _BRIDGES.items():
         if robot.name == prefix or robot.name.startswith(prefix + "_"):
             return importlib.import_module(module)
-    raise ModelError(
-        f"no analytic model for robot {robot.name!r}; analytic models exist for "
-        f"{', '.join(sorted(_BRIDGES))}"
-    )
+    return importlib.import_module(_GENERIC)
 
 
 def model_params(robot: Robot) -> Any:
