@@ -56,6 +56,8 @@ bodies ``cable_mass_1..m`` welded to the platform at the attachments, with ``gra
 
 from __future__ import annotations
 
+from typing import Any
+
 import mujoco
 import numpy as np
 
@@ -202,6 +204,21 @@ class CableInertia:
         np.matmul(self._E, W, out=self._vB)  # ω × E_i
         self._vB += v
         return self._vB
+
+    def kernel_params(self) -> dict[str, Any]:
+        """What a compiled kernel of :meth:`apply` needs (copies): ``anchors`` A_i [m] (m, 3)
+        in the world, ``attachments`` b_i [m] (m, 3) in the platform body's frame, ``carriers``
+        (the ``cable_mass_i`` body ids, int64, (m,)), the free joint's ``qpos_adr`` and
+        ``dof_adr``, ``density`` ρ [kg/m] and ``include_weight``."""
+        return {
+            "anchors": np.ascontiguousarray(self._A, dtype=np.float64).copy(),
+            "attachments": np.ascontiguousarray(self._b, dtype=np.float64).copy(),
+            "carriers": np.ascontiguousarray(self._carriers, dtype=np.int64).copy(),
+            "qpos_adr": int(self._qadr),
+            "dof_adr": int(self._dadr),
+            "density": float(self.density),
+            "include_weight": bool(self.include_weight),
+        }
 
     def apply(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         """Write the carrier masses and forces for the coming step (call before ``mj_step``, or

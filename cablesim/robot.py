@@ -773,6 +773,35 @@ class Robot:
             return (jq @ jt.T) @ inv
         return np.linalg.solve(gram, jt @ jq.T).T
 
+    def kernel_ids(self) -> dict[str, Any]:
+        """The MuJoCo ids and addresses a compiled kernel reads, by name (copies; int64 arrays):
+        ``tendons``, ``anchors``, ``attachments`` (site ids), ``center_site``,
+        ``platform_body``, ``platform_dofs``, ``winch_qpos``, ``winch_dof`` (spool drives; empty
+        otherwise), ``limit_sensor_adr`` (slack_pulley; empty otherwise), ``actuators``,
+        ``passive_qpos``, ``passive_dof`` and ``rate_groups`` ((attachment site, its body, the
+        cables sharing it) per attachment point)."""
+
+        def ints(values: Any) -> np.ndarray:
+            return np.array(values, dtype=np.int64).reshape(-1)
+
+        return {
+            "tendons": ints(self._tendon_ids),
+            "anchors": ints(self._anchor_ids),
+            "attachments": ints(self._attach_ids),
+            "center_site": int(self._center_site),
+            "platform_body": int(self._platform_body),
+            "platform_dofs": ints(self._platform_dofs),
+            "winch_qpos": ints(getattr(self, "_winch_qpos", [])),
+            "winch_dof": ints(getattr(self, "_winch_dof", [])),
+            "limit_sensor_adr": ints(getattr(self, "_limit_sensor_adr", [])),
+            "actuators": ints(getattr(self, "_actuator_ids", [])),
+            "passive_qpos": ints(self._passive_qpos),
+            "passive_dof": ints(self._passive_dof),
+            "rate_groups": [
+                (int(site), int(body), ints(cables)) for site, body, cables, _ in self._rate_groups
+            ],
+        }
+
     def state(self, tension: bool = True) -> RobotState:
         """Snapshot of the current state (every quantity computed once).
 

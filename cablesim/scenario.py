@@ -832,6 +832,19 @@ def _multiple(value: float, unit: float) -> int | None:
     return n
 
 
+def _controller_fits(kind: str, facts: RobotFacts) -> str | None:
+    """Why the controller class registered as ``kind`` cannot drive the robot of ``facts``
+    (its ``fits`` class method), or ``None`` where it can or says nothing."""
+    from cablesim.control.registry import CONTROLLERS, ControllerUnavailable
+
+    try:
+        cls = CONTROLLERS[kind]
+    except (KeyError, ControllerUnavailable):
+        return None
+    fits = getattr(cls, "fits", None)
+    return None if fits is None else fits(facts)
+
+
 def _looks_like_path(name: str) -> bool:
     return name.lower().endswith(".xml") or "/" in name or os.sep in name
 
@@ -1241,6 +1254,10 @@ def _check_semantics(
                 f"{controller.type} drives {' or '.join(wants[0])} robots "
                 f"({' or '.join(wants[1])}); this one is {drive} ({task})",
             )
+        else:
+            reason = _controller_fits(controller.type, facts)
+            if reason is not None:
+                issues.add((*cp, "type"), reason)
         if isinstance(controller, DecentralizedPDConfig) and controller.tension.method not in (
             "qp",
             "pinv",

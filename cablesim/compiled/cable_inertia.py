@@ -200,6 +200,7 @@ def compile_cable_inertia(
     timestep = _timestep_view(model)
     if timestep is None:
         return None
+    kp = hook.kernel_params()
     params = (
         data.qpos,
         data.qvel,
@@ -208,13 +209,13 @@ def compile_cable_inertia(
         data.xfrc_applied,
         timestep,
         model.opt.gravity,
-        np.ascontiguousarray(hook._A, dtype=np.float64),
-        np.ascontiguousarray(hook._b, dtype=np.float64),
-        np.ascontiguousarray(hook._carriers, dtype=np.int64),
-        int(hook._qadr),
-        int(hook._dadr),
-        float(hook.density),
-        bool(hook.include_weight),
+        kp["anchors"],
+        kp["attachments"],
+        kp["carriers"],
+        kp["qpos_adr"],
+        kp["dof_adr"],
+        kp["density"],
+        kp["include_weight"],
         hook.length,
         hook.mass,
         hook.force,

@@ -317,7 +317,8 @@ def compile_cable_space_pd(controller: CableSpacePD) -> CompiledController | Non
         return None
     p = controller.params
     m = controller.n_cables
-    fixed = bool(controller._fixed_target)
+    memory = controller.kernel_params()
+    fixed = memory["fixed_target"]
     at_target = controller.internal_force == "target"
 
     target_pose = np.zeros(3)
@@ -327,11 +328,11 @@ def compile_cable_space_pd(controller: CableSpacePD) -> CompiledController | Non
         except EquilibriumNotFound:
             return None
 
-    solver = controller._distribution._solver
+    solver = memory["solver"]
     if solver is not None:
         t_min, t_max = _vector(solver.t_min, m), _vector(solver.t_max, m)
         t_ref = _vector(solver.t_ref, m)
-        rho, cost = _vector(solver._rho, m), _vector(solver._cost, m)
+        rho, cost = _vector(solver.weights, m), _vector(solver.cost, m)
     else:
         t_min, t_max = _vector(options.t_min, m), _vector(options.t_max, m)
         t_ref = _vector(default_reference_tension(t_min, t_max), m)
@@ -350,7 +351,7 @@ def compile_cable_space_pd(controller: CableSpacePD) -> CompiledController | Non
         kp=np.ascontiguousarray(controller.kp, dtype=np.float64).copy(),
         kv=np.ascontiguousarray(controller.kv, dtype=np.float64).copy(),
         ks=np.ascontiguousarray(controller.ks, dtype=np.float64).copy(),
-        wrench=np.ascontiguousarray(controller._wrench, dtype=np.float64).copy(),
+        wrench=np.ascontiguousarray(memory["wrench"], dtype=np.float64).copy(),
         t_min=t_min,
         t_max=t_max,
         t_ref=t_ref,

@@ -532,7 +532,8 @@ def compile_decentralized_pd(controller: DecentralizedPD) -> CompiledController 
     opts = controller.tension
     if opts.method not in _METHOD or opts.fallback not in _FALLBACK:
         return None
-    if opts.method != "pinv" and (opts.solver != "daqp" or controller._solver is None):
+    solver = controller.kernel_params()["solver"]
+    if opts.method != "pinv" and (opts.solver != "daqp" or solver is None):
         return None
     prm = controller.params
     m = int(prm.anchors.shape[0])
@@ -543,17 +544,12 @@ def compile_decentralized_pd(controller: DecentralizedPD) -> CompiledController 
         weights = np.ones(m)
         cost = np.ones(m)
     else:
-        solver = controller._solver
         assert solver is not None  # qp and lp on DAQP always build it
-        t_min = np.ascontiguousarray(solver.t_min, dtype=np.float64).copy()
-        t_max = np.ascontiguousarray(solver.t_max, dtype=np.float64).copy()
-        t_ref = (
-            np.ascontiguousarray(solver.t_ref, dtype=np.float64).copy()
-            if opts.method == "qp"
-            else np.zeros(m)
-        )
-        weights = np.ascontiguousarray(solver._rho, dtype=np.float64).copy()
-        cost = np.ascontiguousarray(solver._cost, dtype=np.float64).copy()
+        t_min = solver.t_min
+        t_max = solver.t_max
+        t_ref = solver.t_ref if opts.method == "qp" else np.zeros(m)
+        weights = solver.weights
+        cost = solver.cost
     half_period = 0.0 if controller.period is None else 0.5 * float(controller.period)
     params = (
         np.ascontiguousarray(controller.kp, dtype=np.float64).copy(),

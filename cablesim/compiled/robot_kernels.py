@@ -106,31 +106,25 @@ def robot_params(robot: Robot) -> RobotParams:
     m = robot.n_cables
     drive = DRIVE_CODES[robot.drive]
     task = TASK_CODES[robot.task]
+    k = robot.kernel_ids()
     dof_col = np.full(model.nv, -1, dtype=np.int64)
-    for j, dof in enumerate(robot._platform_dofs):
+    for j, dof in enumerate(k["platform_dofs"]):
         dof_col[int(dof)] = j
     rows = [0, 1, 5] if robot.task == "planar" else ([0, 1] if task == 1 else list(range(6)))
     empty_i = np.zeros(0, dtype=np.int64)
-    winch_qpos = (
-        np.asarray(robot._winch_qpos, dtype=np.int64) if drive in (0, 1) else empty_i.copy()
-    )
-    winch_dof = np.asarray(robot._winch_dof, dtype=np.int64) if drive in (0, 1) else empty_i.copy()
-    sensor_adr = (
-        np.asarray(robot._limit_sensor_adr, dtype=np.int64) if drive == 1 else empty_i.copy()
-    )
-    actuators = (
-        np.asarray(robot._actuator_ids, dtype=np.int64)
-        if hasattr(robot, "_actuator_ids")
-        else empty_i.copy()
-    )
+    winch_qpos = k["winch_qpos"] if drive in (0, 1) else empty_i.copy()
+    winch_dof = k["winch_dof"] if drive in (0, 1) else empty_i.copy()
+    sensor_adr = k["limit_sensor_adr"] if drive == 1 else empty_i.copy()
+    actuators = k["actuators"]
+    groups = k["rate_groups"]
     group_of = np.zeros(m, dtype=np.int64)
-    group_site = np.zeros(len(robot._rate_groups), dtype=np.int64)
-    group_body = np.zeros(len(robot._rate_groups), dtype=np.int64)
-    for g, (site, body, cables, _anchors) in enumerate(robot._rate_groups):
+    group_site = np.zeros(len(groups), dtype=np.int64)
+    group_body = np.zeros(len(groups), dtype=np.int64)
+    for g, (site, body, cables) in enumerate(groups):
         group_site[g] = site
         group_body[g] = body
-        group_of[np.asarray(cables, dtype=np.int64)] = g
-    ids = np.asarray(robot._tendon_ids, dtype=np.int64)
+        group_of[cables] = g
+    ids = k["tendons"]
     integrator = _INTEGRATOR_CODES.get(int(model.opt.integrator), 2)
     return RobotParams(
         model=np.uint64(model._address),
@@ -138,17 +132,17 @@ def robot_params(robot: Robot) -> RobotParams:
         drive=np.int64(drive),
         task=np.int64(task),
         tendons=ids,
-        anchors=np.asarray(robot._anchor_ids, dtype=np.int64),
-        attachments=np.asarray(robot._attach_ids, dtype=np.int64),
-        center_site=np.int64(robot._center_site),
-        platform_body=np.int64(robot._platform_body),
-        platform_dofs=np.asarray(robot._platform_dofs, dtype=np.int64),
+        anchors=k["anchors"],
+        attachments=k["attachments"],
+        center_site=np.int64(k["center_site"]),
+        platform_body=np.int64(k["platform_body"]),
+        platform_dofs=k["platform_dofs"],
         dof_column=dof_col,  # dof -> platform column or -1
         task_rows=np.asarray(rows, dtype=np.int64),  # task rows of [jacp; jacr]
         winch_qpos=winch_qpos,
         winch_dof=winch_dof,
-        passive_qpos=np.asarray(robot._passive_qpos, dtype=np.int64),
-        passive_dof=np.asarray(robot._passive_dof, dtype=np.int64),
+        passive_qpos=k["passive_qpos"],
+        passive_dof=k["passive_dof"],
         reference_length=np.asarray(
             robot.reference_length if robot.reference_length is not None else np.zeros(m),
             dtype=np.float64,
@@ -184,8 +178,8 @@ def robot_params(robot: Robot) -> RobotParams:
         jacp=np.zeros((3, model.nv)),  # jacp of a rate group
         jacp_dot=np.zeros((3, model.nv)),  # jacp_dot of a rate group
         tension_now=np.zeros(m),  # tensions under the current command
-        jq=np.zeros((m, len(robot._platform_dofs))),  # the cables' rows of ten_J, platform columns
-        jt=np.zeros((6, len(robot._platform_dofs))),  # the task Jacobian
+        jq=np.zeros((m, len(k["platform_dofs"]))),  # the cables' rows of ten_J, platform columns
+        jt=np.zeros((6, len(k["platform_dofs"]))),  # the task Jacobian
         warnings=data.warning.number,  # warning counters (int32, strided view)
         point=np.zeros(3),  # an attachment point
     )

@@ -238,6 +238,41 @@ class CableSpacePD(Controller):
 
     # ------------------------------------------------------------------ construction
     @classmethod
+    def fits(cls, facts: Any) -> str | None:
+        """Why the law cannot drive the robot of ``facts`` (a
+        :class:`~cablesim.scenario.RobotFacts` or a :class:`~cablesim.robot.Robot`: ``drive``,
+        ``task``, ``n_cables``), or ``None`` where it can: elastic cables on winches (any
+        number of them, at least the task's three DOF), a planar platform (x, y, φ): the
+        stiffness and gravity model it takes from paper 000 is planar."""
+        if facts.drive != "elastic_winch":
+            return (
+                f"cable_space_pd drives elastic_winch robots; this one is {facts.drive} "
+                f"({facts.task})"
+            )
+        if facts.task != "planar":
+            return (
+                f"cable_space_pd's model of the robot (paper 000) is planar (x, y, φ); this "
+                f"robot's task is {facts.task}"
+            )
+        if facts.n_cables < _TASK_DOF:
+            return (
+                f"cable_space_pd needs at least {_TASK_DOF} cables; this robot has {facts.n_cables}"
+            )
+        return None
+
+    def kernel_params(self) -> dict[str, Any]:
+        """What a compiled kernel needs of the controller's memory: ``fixed_target`` (a
+        cable-space target is set), ``wrench`` (the wrench the internal force balances [N, N·m],
+        shape (3,), a copy) and ``solver`` (:meth:`TensionSolver.kernel_params` of the reusable
+        DAQP solver, None where the distribution uses none)."""
+        solver = self._distribution._solver
+        return {
+            "fixed_target": bool(self._fixed_target),
+            "wrench": np.array(self._wrench, dtype=np.float64),
+            "solver": None if solver is None else solver.kernel_params(),
+        }
+
+    @classmethod
     def from_config(cls, config: dict[str, Any], robot: Robot) -> CableSpacePD:
         """Build from a scenario's ``[controller]`` table (without ``type``).
 
@@ -248,6 +283,10 @@ class CableSpacePD(Controller):
         ``robot`` (overrides included).
         """
         from cablesim.bridges.planar_elastic import params_from_robot
+
+        reason = cls.fits(robot)
+        if reason is not None:
+            raise ValueError(reason)
 
         values = dict(config)
         known = {

@@ -80,6 +80,9 @@ FEEDFORWARD_MODES = ("full", "gravity", "none")
 
 _N_DOF = 6
 
+#: cables of the platform model the feed-forward uses (:class:`KntuParams`)
+N_MODEL_CABLES = 8
+
 
 def rotation_error(q_ref: np.ndarray, q: np.ndarray) -> np.ndarray:
     """Rotation vector θ of R_ref Rᵀ (world axes) [rad], shape (3,), |θ| ≤ π.
@@ -221,6 +224,26 @@ class DecentralizedPD(Controller):
         self._hold: tuple[np.ndarray, np.ndarray] | None = None
         self._zero3 = np.zeros(3)
 
+    @classmethod
+    def fits(cls, facts: Any) -> str | None:
+        """Why the law cannot drive the robot of ``facts`` (a
+        :class:`~cablesim.scenario.RobotFacts` or a :class:`~cablesim.robot.Robot`: ``drive``,
+        ``task``, ``n_cables``), or ``None`` where it can: force-controlled cables on a spatial
+        platform, eight of them (its platform model, paper 002's, has eight). The model's other
+        assumptions (one moment of inertia, the centre of mass on the platform's origin) are
+        checked on the compiled model by :meth:`from_config`."""
+        if facts.drive != "force" or facts.task != "spatial":
+            return (
+                f"decentralized_pd drives force robots (spatial); this one is {facts.drive} "
+                f"({facts.task})"
+            )
+        if facts.n_cables != N_MODEL_CABLES:
+            return (
+                f"decentralized_pd's platform model (paper 002) has {N_MODEL_CABLES} cables; "
+                f"this robot has {facts.n_cables}"
+            )
+        return None
+
     # ------------------------------------------------------------------ construction
     @classmethod
     def from_config(cls, config: Mapping[str, Any], robot: Robot) -> DecentralizedPD:
@@ -237,7 +260,17 @@ class DecentralizedPD(Controller):
             ValueError: an unknown key or a bad value.
         """
         from cablesim.bridges.kntu_cdrpm import cable_model_flags, params_from_robot
+        from cablesim.exceptions import ModelError
 
+        reason = cls.fits(robot)
+        if reason is not None:
+            raise ValueError(reason)
+        try:
+            model = params_from_robot(robot)
+        except ModelError as err:
+            raise ValueError(
+                f"decentralized_pd: the robot is not one its platform model describes: {err}"
+            ) from None
         values = dict(config)
         known = {"kp", "kd", "feedforward", "tension"}
         unknown = sorted(set(values) - known)
@@ -252,7 +285,7 @@ class DecentralizedPD(Controller):
             [robot.model.actuator(f"cable_{i}").ctrlrange for i in range(1, robot.n_cables + 1)]
         )
         return cls(
-            params_from_robot(robot),
+            model,
             kp=values.get("kp", TABLE_I_KP),
             kd=values.get("kd", TABLE_I_KD),
             tension=options,
@@ -262,6 +295,25 @@ class DecentralizedPD(Controller):
             command_max=min(options.t_max, float(ranges[:, 1].min())),
             period=robot.timestep,
         )
+
+    def kernel_params(self) -> dict[str, Any]:
+        """What a compiled kernel needs of the controller: ``params`` (the model), ``kp``,
+        ``kd`` (copies, shape (6,)), ``feedforward``, ``cable_inertia``, ``cable_weight``,
+        ``command_max`` [N], ``period`` [s] or None, ``tension`` (the options) and ``solver``
+        (:meth:`TensionSolver.kernel_params` of the reusable DAQP solver, None where the law
+        uses none)."""
+        return {
+            "params": self.params,
+            "kp": np.array(self.kp, dtype=np.float64),
+            "kd": np.array(self.kd, dtype=np.float64),
+            "feedforward": self.feedforward,
+            "cable_inertia": self.cable_inertia,
+            "cable_weight": self.cable_weight,
+            "command_max": self.command_max,
+            "period": self.period,
+            "tension": self.tension,
+            "solver": None if self._solver is None else self._solver.kernel_params(),
+        }
 
     # ------------------------------------------------------------------ control
     def reset(self, state: RobotState) -> None:
