@@ -1,0 +1,217 @@
+"""The built-in controllers and the generic analytic plant on robots that are none of the papers'.
+
+``tests/assets/tri_point`` (three pulley-driven cables on a planar point mass) runs
+``computed_torque``; ``tests/assets/box_spatial`` (eight force-controlled cables on a spatial
+platform of another frame and size) runs ``decentralized_pd``. Each runs a line and a circle
+closed loop through :func:`~cablesim.runner.run_scenario`, the compiled loop against the Python
+loop, and ``--compare`` against the generic Newton–Euler plant of
+:mod:`cablesim.analytic.generic`. Every tracking bound below is derived from the trajectory and
+the gains (not from an earlier run); the comments say how.
+"""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cablesim.control.tension_solution import BOUND_TOL
+from cablesim.recording import read_mcap
+from cablesim.robot import Robot
+from cablesim.runner import RunResult, prepare_run, run_scenario
+from cablesim.scenario import load_scenario
+from cablesim.trajectories.factory import trajectory_from_dict
+
+ASSETS = Path(__file__).resolve().parent / "assets"
+TRI = ASSETS / "tri_point"
+BOX = ASSETS / "box_spatial"
+REPO = Path(__file__).resolve().parents[1]
+
+# The foundation bound of MuJoCo against an analytic model for rigid and massless
+# force-controlled cables (tests/test_compare_scenarios.py: 1e-6 m over the seed scenarios).
+COMPARE_POSITION_TOL = 1e-6  # [m]
+COMPARE_ORIENTATION_TOL = 1e-6  # [rad], the same bound for the rotation
+# The tensions of the rigid-pulley robot are derived from the accelerations:
+# T = τ/r + (J/r²) L̈ + (c/r²) L̇; 1e-6 m of position through the 1 ms step is ~1 m/s² of L̈
+# at worst, 0.5 kg × 1 m/s² = 0.5 N; what the runs reach is far below (5e-11 N), so 5e-4 N, the
+# bound the cddr_scara scenarios give their tensions, is kept.
+COMPARE_TENSION_TOL = 5e-4  # [N]
+# Horizon of the comparisons [s] (as tests/test_compare_scenarios.py: the analytic plant takes
+# ~10 ms per period here): the controllers act from the first period on.
+COMPARE_HORIZON = 0.3
+# The Python and the compiled loop run the same operations in another order in places
+# (closed-form solves, loops instead of BLAS): the logs agree to rounding, well within 1e-8 m.
+LOOP_POSITION_TOL = 1e-8  # [m]
+
+
+def _jerk_max(trajectory: object, duration: float, dt: float = 1e-4) -> float:
+    """max |d³p/dt³| [m/s³] of ``trajectory`` by central differences of its acceleration."""
+    t = np.arange(dt, duration - dt, dt)
+    acc = np.array([np.asarray(trajectory.evaluate(float(s)).acceleration) for s in t])  # type: ignore[attr-defined]
+    return float(np.max(np.linalg.norm(np.diff(acc, axis=0), axis=1)) / dt)
+
+
+def _run(path: Path, out: Path, **kw: object) -> RunResult:
+    result = run_scenario(load_scenario(path), out, quiet=True, **kw)  # type: ignore[arg-type]
+    assert result.status == "completed", result.message
+    return result
+
+
+# ------------------------------------------------------------------ computed torque, tri_point
+@pytest.mark.parametrize("name", ["line", "circle"])
+def test_computed_torque_tracks_on_the_three_cable_robot(name: str, tmp_path: Path) -> None:
+    """Computed torque on three cables: the compiled loop runs it, tracking and tensions within
+    their derived bounds, the Python loop logs the same."""
+    path = TRI / f"{name}.toml"
+    scenario = load_scenario(path)
+    cfg = scenario.controller_config
+    kp, kd = float(cfg["kp"]), float(cfg["kd"])
+    assert kd == pytest.approx(2.0 * math.sqrt(kp))  # critically damped: the bound below
+    fast = _run(path, tmp_path / "compiled", engine="compiled")
+    assert fast.summary["engine"] == "compiled"
+    s = fast.summary
+
+    # Tracking. The model is exact (the point-mass model reads the platform and pulleys of this
+    # MJCF), so the error obeys ë + K_d ė + K_p e = d, where d is the acceleration the law misses
+    # by holding its torques over the period T while the reference acceleration moves on:
+    # |d| ≤ T·max|jerk|. Critically damped, the impulse response is non-negative and integrates
+    # to 1/K_p, so |e| ≤ T·max|jerk|/K_p. The torques held over the period also drift with the
+    # velocity-dependent pulley terms (c/r²) L̇ and (J/r²) h, which are of the same order in T:
+    # a factor 2 covers them.
+    traj = trajectory_from_dict(scenario.file.trajectory)
+    jerk = _jerk_max(traj, float(scenario.file.trajectory["duration"]))
+    bound = 2.0 * scenario.period * jerk / kp
+    assert 0.0 < s["max_position_error_m"] <= bound, (s["max_position_error_m"], bound)
+
+    # Tensions. The LP keeps every commanded tension in [t_min, τ_max/r] (10 N·m over
+    # r = 0.02 m: 500 N). The logged tension is the one MuJoCo's accelerations give,
+    # T = τ/r + (J/r²) L̈ + (c/r²) L̇: it misses the commanded one by (J/r²)|d| ≤ 0.5 kg × the
+    # acceleration bound above (DAQP's primal tolerance BOUND_TOL on top).
+    robot = Robot.load(TRI / "tri_point.xml")
+    r = float(robot.winch_radius)
+    ja = float(robot.model.tendon_armature[0])
+    slack = ja * 2.0 * scenario.period * jerk + BOUND_TOL
+    t_min = float(cfg["tension"]["t_min"])
+    t_max = float(robot.model.actuator_ctrlrange[0, 1]) / r
+    assert s["min_tension_n"] >= t_min - slack
+    assert s["max_tension_n"] <= t_max
+    assert s["infeasible_tension_steps"] == 0
+
+    slow = _run(path, tmp_path / "python", engine="python")
+    a, b = read_mcap(fast.path), read_mcap(slow.path)
+    assert len(a) == len(b) > 0
+    np.testing.assert_allclose(a["position"], b["position"], rtol=0.0, atol=LOOP_POSITION_TOL)
+
+
+# ------------------------------------------------------------- decentralised PD, box_spatial
+def _lspb_bound(traj_cfg: dict, period: float, kp: float, kd: float, mass: float) -> float:
+    """Tracking bound of the decentralised PD on an LSPB (see the test)."""
+    move = np.asarray(traj_cfg["end"], dtype=float) - np.asarray(traj_cfg["start"], dtype=float)
+    T, tb = float(traj_cfg["duration"]), float(traj_cfg["blend_time"])
+    a_blend = float(np.linalg.norm(move)) / ((T - tb) * tb)
+    wn = math.sqrt(kp / mass)
+    zeta = kd / (2.0 * math.sqrt(kp * mass))
+    wd = wn * math.sqrt(1.0 - zeta**2)
+    return 4.0 * a_blend * period / wd
+
+
+def _smooth_bound(jerk: float, period: float, kp: float, kd: float, mass: float) -> float:
+    """Tracking bound of the decentralised PD on a smooth trajectory (see the test)."""
+    zeta = kd / (2.0 * math.sqrt(kp * mass))
+    # ∫|g| dt of m ë + k_d ė + k_p e = f: coth(πζ / (2√(1 − ζ²)))/k_p for 0 < ζ < 1
+    gain = 1.0 / math.tanh(math.pi * zeta / (2.0 * math.sqrt(1.0 - zeta**2))) / kp
+    return mass * 0.5 * period * jerk * gain
+
+
+@pytest.mark.parametrize("name", ["line", "circle"])
+def test_decentralized_pd_tracks_on_another_spatial_robot(name: str, tmp_path: Path) -> None:
+    """Decentralised PD on the 8-cable box robot: compiled loop, tracking and tensions within
+    their derived bounds, the Python loop logs the same."""
+    path = BOX / f"{name}.toml"
+    scenario = load_scenario(path)
+    cfg = scenario.controller_config
+    kp, kd = float(cfg["kp"]), float(cfg["kd"])
+    mass = float(Robot.load(BOX / "box_spatial.xml").model.body("platform").mass[0])
+    fast = _run(path, tmp_path / "compiled", engine="compiled")
+    assert fast.summary["engine"] == "compiled"
+    s = fast.summary
+
+    # Tracking. The model is exact and the law is evaluated half a period ahead, but the runner
+    # hands it one trajectory point per period: the feed-forward acceleration is that of the
+    # sample, off by the reference's change over the period. The error obeys
+    # m ë + k_d ė + k_p e = f with that force error f.
+    # - LSPB: the acceleration is piecewise constant; at each of its 4 jumps (start and end of
+    #   both blends) the feed-forward misses Δa = a_blend for at most one period, an impulse
+    #   m a_blend T; an impulse P makes a peak of at most P/(m ω_d). Superposed: 4 a_blend T/ω_d.
+    # - circle: the acceleration is smooth; the feed-forward misses m·(T/2)·max|jerk| on average
+    #   over the period, and a bounded force f makes |e| ≤ ∫|g| dt · max|f| with the impulse
+    #   response g of the (under-damped) error dynamics.
+    if scenario.file.trajectory["type"] == "lspb":
+        bound = _lspb_bound(scenario.file.trajectory, scenario.period, kp, kd, mass)
+    else:
+        traj = trajectory_from_dict(scenario.file.trajectory)
+        jerk = _jerk_max(traj, float(scenario.file.trajectory["duration"]))
+        bound = _smooth_bound(jerk, scenario.period, kp, kd, mass)
+    assert 0.0 < s["max_position_error_m"] <= bound, (s["max_position_error_m"], bound)
+    # Tensions: the QP keeps each in [t_min, t_max] up to DAQP's primal tolerance, and the
+    # force-controlled cables carry exactly the (clipped) command.
+    t_min, t_max = float(cfg["tension"]["t_min"]), float(cfg["tension"]["t_max"])
+    assert s["min_tension_n"] >= t_min - BOUND_TOL
+    assert s["max_tension_n"] <= t_max
+    assert s["infeasible_tension_steps"] == 0
+
+    slow = _run(path, tmp_path / "python", engine="python")
+    a, b = read_mcap(fast.path), read_mcap(slow.path)
+    assert len(a) == len(b) > 0
+    np.testing.assert_allclose(a["position"], b["position"], rtol=0.0, atol=LOOP_POSITION_TOL)
+
+
+# ----------------------------------------------------------------- comparison, generic plant
+@pytest.mark.parametrize("path", [TRI / "circle.toml", BOX / "circle.toml"], ids=["tri", "box"])
+def test_compare_against_the_generic_plant(path: Path, tmp_path: Path) -> None:
+    """``--compare``: MuJoCo and the generic Newton–Euler plant under the same controller agree
+    within the foundation bounds."""
+    from cablesim.analytic.generic import GenericPlatformModel
+    from cablesim.plants import analytic_plant
+
+    scenario = load_scenario(path)
+    robot, *_ = prepare_run(scenario)
+    assert isinstance(analytic_plant(robot), GenericPlatformModel)
+    result = run_scenario(scenario, tmp_path, quiet=True, duration=COMPARE_HORIZON, compare=True)
+    assert result.status == "completed", result.message
+    dev = result.comparison
+    assert dev is not None, result.summary.get("comparison")
+    assert dev["position"] <= COMPARE_POSITION_TOL
+    assert dev["orientation"] <= COMPARE_ORIENTATION_TOL
+    assert dev["tension"] <= COMPARE_TENSION_TOL
+    # 0 would mean the comparison compared a state with itself
+    assert dev["position"] > 0.0
+
+
+def test_cli_runs_the_three_cable_robot(tmp_path: Path) -> None:
+    """``cablesim run`` on the three-cable robot (the failure this work removes: computed
+    torque died with a KeyError on anchor_4)."""
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "cablesim.cli",
+            "run",
+            str(TRI / "line.toml"),
+            "--out",
+            str(tmp_path),
+            "--quiet",
+            "--duration",
+            "0.2",
+        ],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert "Traceback" not in proc.stderr
