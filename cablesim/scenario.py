@@ -1245,7 +1245,10 @@ def _check_semantics(
                 )
         wants = {
             CableSpacePDConfig: (("elastic_winch",), ("planar", "planar_translational", "spatial")),
-            ComputedTorqueConfig: (("rigid_pulley", "slack_pulley"), ("planar_translational",)),
+            ComputedTorqueConfig: (
+                ("rigid_pulley", "slack_pulley"),
+                ("planar_translational", "planar"),
+            ),
             DecentralizedPDConfig: (("force",), ("spatial",)),
         }[type(controller)]
         if drive not in wants[0] or task not in wants[1]:

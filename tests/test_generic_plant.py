@@ -209,5 +209,8 @@ def test_fits_names_the_reason() -> None:
     assert "elastic_winch" in DecentralizedPD.fits(
         Facts(drive="elastic_winch", task="planar", n_cables=4)
     )
+    assert "at least 4" in ComputedTorque.fits(
+        Facts(drive="rigid_pulley", task="planar", n_cables=3)
+    )
     assert CableSpacePD.fits(Facts(drive="elastic_winch", task="planar", n_cables=4)) is None
     assert "planar" in CableSpacePD.fits(Facts(drive="elastic_winch", task="spatial", n_cables=8))

@@ -1,8 +1,9 @@
 """The built-in controllers and the generic analytic plant on robots that are none of the papers'.
 
-``tests/assets/tri_point`` (three pulley-driven cables on a planar point mass) runs
-``computed_torque``; ``tests/assets/box_spatial`` (eight force-controlled cables on a spatial
-platform of another frame and size) runs ``decentralized_pd``. Each runs a line and a circle
+``tests/assets/tri_point`` (three pulley-driven cables on a planar point mass) and
+``tests/assets/quad_planar`` (four on a turning planar platform) run ``computed_torque``;
+``tests/assets/box_spatial`` (eight force-controlled cables on a spatial platform of another
+frame and size) runs ``decentralized_pd``. Each runs a line and a circle
 closed loop through :func:`~cablesim.runner.run_scenario`, the compiled loop against the Python
 loop, and ``--compare`` against the generic Newton–Euler plant of
 :mod:`cablesim.analytic.generic`. Every tracking bound below is derived from the trajectory and
@@ -29,6 +30,7 @@ from cablesim.trajectories.factory import trajectory_from_dict
 ASSETS = Path(__file__).resolve().parent / "assets"
 TRI = ASSETS / "tri_point"
 BOX = ASSETS / "box_spatial"
+QUAD = ASSETS / "quad_planar"
 REPO = Path(__file__).resolve().parents[1]
 
 # The foundation bound of MuJoCo against an analytic model for rigid and massless
@@ -62,11 +64,13 @@ def _run(path: Path, out: Path, **kw: object) -> RunResult:
 
 
 # ------------------------------------------------------------------ computed torque, tri_point
+@pytest.mark.parametrize("asset", [TRI, QUAD], ids=["tri_point", "quad_planar"])
 @pytest.mark.parametrize("name", ["line", "circle"])
-def test_computed_torque_tracks_on_the_three_cable_robot(name: str, tmp_path: Path) -> None:
-    """Computed torque on three cables: the compiled loop runs it, tracking and tensions within
-    their derived bounds, the Python loop logs the same."""
-    path = TRI / f"{name}.toml"
+def test_computed_torque_tracks_on_pulley_robots(asset: Path, name: str, tmp_path: Path) -> None:
+    """Computed torque on three cables (a point) and four (a turning platform): the compiled
+    loop runs it, tracking and tensions within their derived bounds, the Python loop logs the
+    same."""
+    path = asset / f"{name}.toml"
     scenario = load_scenario(path)
     cfg = scenario.controller_config
     kp, kd = float(cfg["kp"]), float(cfg["kd"])
@@ -75,23 +79,25 @@ def test_computed_torque_tracks_on_the_three_cable_robot(name: str, tmp_path: Pa
     assert fast.summary["engine"] == "compiled"
     s = fast.summary
 
-    # Tracking. The model is exact (the point-mass model reads the platform and pulleys of this
-    # MJCF), so the error obeys ë + K_d ė + K_p e = d, where d is the acceleration the law misses
-    # by holding its torques over the period T while the reference acceleration moves on:
-    # |d| ≤ T·max|jerk|. Critically damped, the impulse response is non-negative and integrates
-    # to 1/K_p, so |e| ≤ T·max|jerk|/K_p. The torques held over the period also drift with the
-    # velocity-dependent pulley terms (c/r²) L̇ and (J/r²) h, which are of the same order in T:
-    # a factor 2 covers them.
+    # Tracking. The model is exact (the point-mass or planar model reads the platform and
+    # pulleys of this MJCF), so the error obeys ë + K_d ė + K_p e = d, where d is the
+    # acceleration the law misses by holding its torques over the period T while the
+    # reference acceleration moves on: |d| ≤ T·max|jerk|. Critically damped, the impulse
+    # response is non-negative and integrates to 1/K_p, so |e| ≤ T·max|jerk|/K_p. The torques
+    # held over the period also drift with the velocity-dependent pulley terms (c/r²) L̇ and
+    # (J/r²) h, of the same order in T: a factor 2 covers them. (The planar robot's turn
+    # follows the same law; its error is compared with the generic plant's below rather than
+    # bounded here, since the translation and the turn couple through the cables.)
     traj = trajectory_from_dict(scenario.file.trajectory)
     jerk = _jerk_max(traj, float(scenario.file.trajectory["duration"]))
     bound = 2.0 * scenario.period * jerk / kp
     assert 0.0 < s["max_position_error_m"] <= bound, (s["max_position_error_m"], bound)
 
     # Tensions. The LP keeps every commanded tension in [t_min, τ_max/r] (10 N·m over
-    # r = 0.02 m: 500 N). The logged tension is the one MuJoCo's accelerations give,
+    # r = 0.02 m: 500 N, on both robots). The logged tension is the one MuJoCo's accelerations give,
     # T = τ/r + (J/r²) L̈ + (c/r²) L̇: it misses the commanded one by (J/r²)|d| ≤ 0.5 kg × the
     # acceleration bound above (DAQP's primal tolerance BOUND_TOL on top).
-    robot = Robot.load(TRI / "tri_point.xml")
+    robot = Robot.load(asset / f"{asset.name}.xml")
     r = float(robot.winch_radius)
     ja = float(robot.model.tendon_armature[0])
     slack = ja * 2.0 * scenario.period * jerk + BOUND_TOL
@@ -171,7 +177,11 @@ def test_decentralized_pd_tracks_on_another_spatial_robot(name: str, tmp_path: P
 
 
 # ----------------------------------------------------------------- comparison, generic plant
-@pytest.mark.parametrize("path", [TRI / "circle.toml", BOX / "circle.toml"], ids=["tri", "box"])
+@pytest.mark.parametrize(
+    "path",
+    [TRI / "circle.toml", QUAD / "line.toml", BOX / "circle.toml"],
+    ids=["tri", "quad", "box"],
+)
 def test_compare_against_the_generic_plant(path: Path, tmp_path: Path) -> None:
     """``--compare``: MuJoCo and the generic Newton–Euler plant under the same controller agree
     within the foundation bounds."""

@@ -35,7 +35,13 @@ from cablesim.exceptions import ModelError
 if TYPE_CHECKING:
     from cablesim.robot import Robot
 
-__all__ = ["PulleyPointParams", "has_scara", "params_from_robot"]
+__all__ = [
+    "PulleyPlanarParams",
+    "PulleyPointParams",
+    "has_scara",
+    "params_from_robot",
+    "planar_params_from_robot",
+]
 
 PULLEY_DRIVES = ("rigid_pulley", "slack_pulley")
 
@@ -106,6 +112,86 @@ class PulleyPointParams:
         return M, b, U, L
 
 
+@dataclass(frozen=True, eq=False)
+class PulleyPlanarParams:
+    """The computed-torque model of a planar (x, y, φ) pulley robot: a rigid platform turning
+    about z on the slides ``platform_x``, ``platform_y`` and the hinge ``platform_yaw``, all at
+    the platform's origin (its reference point and centre of mass). With ρ_i = R(φ) b_i,
+    s_i = p + ρ_i − A_i, u_i = s_i/L_i, the cable Jacobian row is j_i = (u_x, u_y, ρ_i × u_i),
+    L̈_i = j_i·Ẍ + h_i with h_i = −φ̇² u_i·ρ_i + (|ṡ_i|² − L̇_i²)/L_i, and the control force is
+
+        S τ = −Jᵀ τ = r [(M_p + Jᵀ diag(J/r²) J) Ẍ + Jᵀ((c/r²) L̇ + (J/r²) h) + D_p Ẋ − G],
+
+    M_p = diag(m + a_x, m + a_y, I_z + a_φ), D_p the joints' damping, G the in-plane weight.
+    """
+
+    anchors: np.ndarray
+    """A_i [m], shape (n, 2)"""
+    attachments: np.ndarray
+    """b_i in the platform frame, from its origin [m], shape (n, 2)"""
+    mass: np.ndarray
+    """M_p's diagonal [kg, kg, kg·m²], shape (3,)"""
+    damping: np.ndarray
+    """D_p's diagonal [N·s/m, N·s/m, N·m·s], shape (3,)"""
+    gravity_force: np.ndarray
+    """G [N, N, N·m], shape (3,) (the centre of mass on the origin: no moment)"""
+    J: np.ndarray
+    """pulley inertias [kg·m²], shape (n,)"""
+    c: np.ndarray
+    """pulley viscous friction [N·m·s], shape (n,)"""
+    r: float
+    """pulley radius [m]"""
+    tau_max: float
+    """torque limit [N·m]"""
+
+    @property
+    def n_cables(self) -> int:
+        return int(self.anchors.shape[0])
+
+    def dynamics_terms(
+        self, X: np.ndarray, V: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(M_X [kg·m, ...] (3, 3), N_X [N·m, ...] (3,), the cable Jacobian (n, 3), L̇ [m/s]
+        (n,), h [m/s²] (n,)) at X = (x, y, φ), Ẋ: S τ = M_X Ẍ + N_X. Loop by loop, as the
+        compiled kernel does."""
+        n = self.n_cables
+        r = self.r
+        Jc = np.empty((n, 3))
+        Ldot = np.empty(n)
+        h = np.empty(n)
+        M = np.zeros((3, 3))
+        b = np.zeros(3)
+        x, y, phi = float(X[0]), float(X[1]), float(X[2])
+        vx, vy, w = float(V[0]), float(V[1]), float(V[2])
+        cphi, sphi = np.cos(phi), np.sin(phi)
+        for i in range(n):
+            rx = cphi * self.attachments[i, 0] - sphi * self.attachments[i, 1]
+            ry = sphi * self.attachments[i, 0] + cphi * self.attachments[i, 1]
+            dx = x + rx - self.anchors[i, 0]
+            dy = y + ry - self.anchors[i, 1]
+            L = np.sqrt(dx * dx + dy * dy)
+            ux, uy = dx / L, dy / L
+            row = (ux, uy, rx * uy - ry * ux)
+            Jc[i, 0], Jc[i, 1], Jc[i, 2] = row
+            sx, sy = vx - w * ry, vy + w * rx
+            Ldot[i] = ux * sx + uy * sy
+            h[i] = -w * w * (ux * rx + uy * ry) + (sx * sx + sy * sy - Ldot[i] * Ldot[i]) / L
+            jr = self.J[i] / r**2
+            cr = self.c[i] / r**2
+            per_cable = cr * Ldot[i] + jr * h[i]
+            for a in range(3):
+                b[a] += row[a] * per_cable
+                for k in range(3):
+                    M[a, k] += row[a] * row[k] * jr
+        for a in range(3):
+            M[a, a] += self.mass[a]
+        M *= r
+        b[0] = (b[0] + self.damping[0] * vx - self.gravity_force[0]) * r
+        b[1] = (b[1] + self.damping[1] * vy - self.gravity_force[1]) * r
+        b[2] = (b[2] + self.damping[2] * w - self.gravity_force[2]) * r
+        return M, b, Jc, Ldot, h
+
+
 def has_scara(robot: Robot) -> bool:
     """Whether ``robot`` carries the passive SCARA of paper 001 (joint ``scara_shoulder``)."""
     return mujoco.mj_name2id(robot.model, mujoco.mjtObj.mjOBJ_JOINT, "scara_shoulder") >= 0
@@ -174,6 +260,22 @@ def params_from_robot(robot: Robot) -> PulleyPointParams:
             )
     gravity_force = moving * np.array(model.opt.gravity, dtype=float)[:2]
 
+    r, J, c, tau_max = _pulleys(robot)
+    return PulleyPointParams(
+        anchors=anchors,
+        mass=mass,
+        damping=damping,
+        gravity_force=gravity_force,
+        J=J,
+        c=c,
+        r=r,
+        tau_max=tau_max,
+    )
+
+
+def _pulleys(robot: Robot) -> tuple[float, np.ndarray, np.ndarray, float]:
+    """(r [m], J (n,) [kg·m²], c (n,) [N·m·s], τ_max [N·m]) of the robot's pulleys."""
+    model, name, n = robot.model, robot.name, robot.n_cables
     r = float(_numeric(model, "cablesim_winch_radius")[0])
     if robot.drive == "rigid_pulley":
         ids = [model.tendon(f"cable_{i}").id for i in range(1, n + 1)]
@@ -194,13 +296,94 @@ def params_from_robot(robot: Robot) -> PulleyPointParams:
         if not np.isclose(lo, -hi, rtol=1e-6, atol=0.0):
             raise ModelError(f"{name}: winch_{i}'s torque range must be symmetric")
         limits.append(hi)
-    return PulleyPointParams(
+    return r, armature * r**2, tdamping * r**2, float(min(limits))
+
+
+def planar_params_from_robot(robot: Robot) -> PulleyPlanarParams:
+    """The planar model of ``robot`` read from ``robot.model`` by name (overrides included).
+
+    Raises:
+        ModelError: not a planar pulley robot this model describes (another drive or task, the
+            platform's joints or centre of mass or ``platform_center`` off its origin, anchors
+            off the world, attachments off the platform, other joints, motor gears other than
+            −1/r or torque ranges that are not symmetric).
+    """
+    model = robot.model
+    name = robot.name
+    if robot.drive not in PULLEY_DRIVES or robot.task != "planar":
+        raise ModelError(
+            f"{name}: the planar pulley model needs drive rigid_pulley or slack_pulley and "
+            f"task planar, got {robot.drive} ({robot.task})"
+        )
+    n = robot.n_cables
+    platform = model.body("platform")
+    pid = int(platform.id)
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    R = data.xmat[pid].reshape(3, 3)
+    origin = np.array(data.xpos[pid])
+    if np.max(np.abs(data.site("platform_center").xpos - origin)) > 1e-9:
+        raise ModelError(f"{name}: platform_center must sit on the platform body's origin")
+    if np.max(np.abs(model.body_ipos[pid])) > 1e-9 or float(model.body_subtreemass[pid]) != float(
+        model.body_mass[pid]
+    ):
+        raise ModelError(
+            f"{name}: the planar pulley model needs the platform's centre of mass on its "
+            f"origin and no bodies carried by it"
+        )
+    anchors = np.empty((n, 2))
+    attachments = np.empty((n, 2))
+    for i in range(1, n + 1):
+        if int(model.site(f"anchor_{i}").bodyid[0]) != 0:
+            raise ModelError(f"{name}: anchor_{i} must sit on the world body")
+        if int(model.site(f"attachment_{i}").bodyid[0]) != pid:
+            raise ModelError(f"{name}: attachment_{i} must sit on body 'platform'")
+        anchors[i - 1] = np.array(data.site(f"anchor_{i}").xpos)[:2]
+        attachments[i - 1] = ((np.array(data.site(f"attachment_{i}").xpos) - origin) @ R)[:2]
+    rot = np.zeros(9)
+    mujoco.mju_quat2Mat(rot, model.body_iquat[pid])
+    Rb = R @ rot.reshape(3, 3)
+    izz = float((Rb @ np.diag(model.body_inertia[pid]) @ Rb.T)[2, 2])
+    mass = np.zeros(3)
+    damping = np.zeros(3)
+    m = float(model.body_mass[pid])
+    base = (m, m, izz)
+    axes = (
+        ("platform_x", mujoco.mjtJoint.mjJNT_SLIDE, (1, 0, 0)),
+        ("platform_y", mujoco.mjtJoint.mjJNT_SLIDE, (0, 1, 0)),
+        ("platform_yaw", mujoco.mjtJoint.mjJNT_HINGE, (0, 0, 1)),
+    )
+    for k, (joint_name, kind, axis) in enumerate(axes):
+        joint = model.joint(joint_name)
+        if (
+            int(joint.type[0]) != int(kind)
+            or int(joint.bodyid[0]) != pid
+            or np.max(np.abs(joint.pos)) > 1e-9
+            or not np.allclose(data.xaxis[joint.id], axis, rtol=0.0, atol=1e-12)
+        ):
+            raise ModelError(
+                f"{name}: {joint_name} must act along/about world {axis} at the origin"
+            )
+        dof = int(joint.dofadr[0])
+        mass[k] = base[k] + float(model.dof_armature[dof])
+        damping[k] = float(model.dof_damping[dof])
+    for j in range(model.njnt):
+        jname = model.joint(j).name
+        if jname not in ("platform_x", "platform_y", "platform_yaw") and not jname.startswith(
+            "winch_"
+        ):
+            raise ModelError(f"{name}: joint {jname!r} is not part of a planar pulley robot")
+    gravity_force = np.zeros(3)
+    gravity_force[:2] = m * np.array(model.opt.gravity, dtype=float)[:2]
+    r, J, c, tau_max = _pulleys(robot)
+    return PulleyPlanarParams(
         anchors=anchors,
+        attachments=attachments,
         mass=mass,
         damping=damping,
         gravity_force=gravity_force,
-        J=armature * r**2,
-        c=tdamping * r**2,
+        J=J,
+        c=c,
         r=r,
-        tau_max=float(min(limits)),
+        tau_max=tau_max,
     )

@@ -185,6 +185,214 @@ def _pulley_feedback(geom, anchors, beta, beta_dot, X, V):  # pragma: no cover -
 
 
 @numba.njit(cache=True)
+def _command(
+    W,
+    w,
+    offset,
+    r,
+    tau_max,
+    method,
+    fallback,
+    t_min,
+    t_max,
+    t_ref,
+    rho,
+    cost,
+    lo,
+    hi,
+    tens,
+    info,
+    out,
+):  # pragma: no cover - compiled
+    """The distribution and the torques: tensions for W (d, n), w (d,) [N] within the torque
+    limit's per-step bounds, τ = clip(r T + offset, ±τ_max) into ``out``. Returns 0 or an
+    ``ERR_*`` code."""
+    n = offset.shape[0]
+    cmd = out.command
+    if method == METHOD_PINV:
+        minimum_norm(W, w, tens)
+        ok = True
+        for i in range(n):
+            tau = r * tens[i] + offset[i]
+            # written so that NaN fails, as np.all(...) does
+            if not (tens[i] >= t_min and abs(tau) <= tau_max):
+                ok = False
+            cmd[i] = tau
+        out.status[0] = _ST_PINV
+    else:
+        finite = True
+        for i in range(n):
+            low = max(t_min, (-tau_max - offset[i]) / r)
+            high = min(t_max, (tau_max - offset[i]) / r)
+            # np.maximum/np.minimum propagate NaN, Python's max/min need not
+            if math.isnan(offset[i]):
+                low = np.nan
+                high = np.nan
+            lo[i] = min(low, high)
+            hi[i] = high
+            if not np.isfinite(lo[i]):
+                finite = False
+        if not finite:
+            return ERR_BOUNDS
+        result = solve_distribution(method, fallback, W, w, lo, hi, t_ref, rho, cost, tens, info)
+        if result == RESULT_RAISE:
+            return ERR_INFEASIBLE
+        if result == RESULT_FAILED:
+            return ERR_FAILED
+        ok = result == RESULT_OPTIMAL or result == RESULT_EDGE
+        if ok:
+            out.status[0] = _ST_OPTIMAL
+        elif result == RESULT_FALLBACK:
+            out.status[0] = _ST_FALLBACK[fallback]
+        for i in range(n):
+            cmd[i] = r * tens[i] + offset[i]
+    for i in range(n):
+        out.tension_command[i] = tens[i]
+        # DAQP may cross an inactive bound by its primal tolerance: the Python law clips too
+        if cmd[i] > tau_max:
+            cmd[i] = tau_max
+        elif cmd[i] < -tau_max:
+            cmd[i] = -tau_max
+    out.feasible[0] = 1 if ok else 0
+    return 0
+
+
+@numba.njit(cache=True)
+def _planar_law(state, ref, params, out):  # pragma: no cover - compiled
+    """The law for a planar (x, y, φ) robot: ``PulleyPlanarParams.dynamics_terms`` and
+    ``ComputedTorque.compute``'s planar branch, operation by operation."""
+    (
+        geom,
+        anchors,
+        kp,
+        kd,
+        _feedback,
+        _branch,
+        method,
+        fallback,
+        t_min,
+        t_max,
+        t_ref,
+        rho,
+        cost,
+        X,
+        V,
+        M,
+        bias,
+        Jc,
+        L,
+        offset,
+        W,
+        w,
+        lo,
+        hi,
+        tens,
+        info,
+        _scara,
+        Jv,
+        cv,
+        pmass,
+        pdamp,
+        pgrav,
+        _planar,
+        attach,
+    ) = params
+    n = anchors.shape[0]
+    r = geom[_G_R]
+    tau_max = geom[_G_TAU_MAX]
+    for k in range(3):
+        X[k] = state.task_position[k]
+        V[k] = state.task_velocity[k]
+    e = np.empty(3)
+    e[0] = ref.position[0] - X[0]
+    e[1] = ref.position[1] - X[1]
+    # math.remainder(φ_ref − φ, 2π): the shorter turn, in [−π, π]
+    d = ref.yaw[0] - X[2]
+    e[2] = d - 2.0 * math.pi * np.round(d / (2.0 * math.pi))
+    vref = (ref.velocity[0], ref.velocity[1], ref.angular_velocity[2])
+    aref = (ref.acceleration[0], ref.acceleration[1], ref.angular_acceleration[2])
+    a = np.empty(3)
+    for k in range(3):
+        a[k] = aref[k] + kd[k] * (vref[k] - V[k]) + kp[k] * e[k]
+
+    x, y, phi = X[0], X[1], X[2]
+    vx, vy, om = V[0], V[1], V[2]
+    cphi, sphi = np.cos(phi), np.sin(phi)
+    for k in range(3):
+        bias[k] = 0.0
+        for j in range(3):
+            M[k, j] = 0.0
+    hh = np.empty(n)
+    ld = np.empty(n)
+    for i in range(n):
+        rx = cphi * attach[i, 0] - sphi * attach[i, 1]
+        ry = sphi * attach[i, 0] + cphi * attach[i, 1]
+        dx = x + rx - anchors[i, 0]
+        dy = y + ry - anchors[i, 1]
+        Li = np.sqrt(dx * dx + dy * dy)
+        L[i] = Li
+        ux, uy = dx / Li, dy / Li
+        Jc[i, 0] = ux
+        Jc[i, 1] = uy
+        Jc[i, 2] = rx * uy - ry * ux
+        sx, sy = vx - om * ry, vy + om * rx
+        ld[i] = ux * sx + uy * sy
+        hh[i] = -om * om * (ux * rx + uy * ry) + (sx * sx + sy * sy - ld[i] * ld[i]) / Li
+        jr = Jv[i] / r**2
+        cr = cv[i] / r**2
+        per_cable = cr * ld[i] + jr * hh[i]
+        for k in range(3):
+            bias[k] += Jc[i, k] * per_cable
+            for j in range(3):
+                M[k, j] += Jc[i, k] * Jc[i, j] * jr
+    for k in range(3):
+        M[k, k] += pmass[k]
+    for k in range(3):
+        for j in range(3):
+            M[k, j] *= r
+    bias[0] = (bias[0] + pdamp[0] * vx - pgrav[0]) * r
+    bias[1] = (bias[1] + pdamp[1] * vy - pgrav[1]) * r
+    bias[2] = (bias[2] + pdamp[2] * om - pgrav[2]) * r
+    f = np.empty(3)
+    for k in range(3):
+        acc = 0.0
+        for j in range(3):
+            acc += M[k, j] * a[j]
+        f[k] = acc + bias[k]
+    for i in range(n):
+        ja = Jc[i, 0] * a[0] + Jc[i, 1] * a[1] + Jc[i, 2] * a[2]
+        beta_dot = -ld[i] / r
+        beta_ddot = -(ja + hh[i]) / r
+        offset[i] = Jv[i] * beta_ddot + cv[i] * beta_dot
+        for k in range(3):
+            W[k, i] = -Jc[i, k]
+    for k in range(3):
+        wo = 0.0
+        for i in range(n):
+            wo += W[k, i] * offset[i]
+        w[k] = (f[k] - wo) / r
+    return _command(
+        W,
+        w,
+        offset,
+        r,
+        tau_max,
+        method,
+        fallback,
+        t_min,
+        t_max,
+        t_ref,
+        rho,
+        cost,
+        lo,
+        hi,
+        tens,
+        info,
+        out,
+    )
+
+
+@numba.njit(cache=True)
 def computed_torque_kernel(t, state, ref, params, out):  # pragma: no cover - compiled
     """``ComputedTorque.compute`` for the period starting at ``t`` [s]: writes ``out``
     (:class:`~cablesim.compiled.buffers.KOutput`: torques [N·m] (n,), tensions [N] (n,), status,
@@ -224,7 +432,11 @@ def computed_torque_kernel(t, state, ref, params, out):  # pragma: no cover - co
         pmass,
         pdamp,
         pgrav,
+        planar,
+        _attach,
     ) = params
+    if planar:
+        return _planar_law(state, ref, params, out)
     n = anchors.shape[0]
     r = geom[_G_R]
     Jp = geom[_G_J]
@@ -329,53 +541,25 @@ def computed_torque_kernel(t, state, ref, params, out):  # pragma: no cover - co
     w[0] = (f0 - wo0) / r
     w[1] = (f1 - wo1) / r
 
-    cmd = out.command
-    if method == METHOD_PINV:
-        minimum_norm(W, w, tens)
-        ok = True
-        for i in range(n):
-            tau = r * tens[i] + offset[i]
-            # written so that NaN fails, as np.all(...) does
-            if not (tens[i] >= t_min and abs(tau) <= tau_max):
-                ok = False
-            cmd[i] = tau
-        out.status[0] = _ST_PINV
-    else:
-        finite = True
-        for i in range(n):
-            low = max(t_min, (-tau_max - offset[i]) / r)
-            high = min(t_max, (tau_max - offset[i]) / r)
-            # np.maximum/np.minimum propagate NaN, Python's max/min need not
-            if math.isnan(offset[i]):
-                low = np.nan
-                high = np.nan
-            lo[i] = min(low, high)
-            hi[i] = high
-            if not np.isfinite(lo[i]):
-                finite = False
-        if not finite:
-            return ERR_BOUNDS
-        result = solve_distribution(method, fallback, W, w, lo, hi, t_ref, rho, cost, tens, info)
-        if result == RESULT_RAISE:
-            return ERR_INFEASIBLE
-        if result == RESULT_FAILED:
-            return ERR_FAILED
-        ok = result == RESULT_OPTIMAL or result == RESULT_EDGE
-        if ok:
-            out.status[0] = _ST_OPTIMAL
-        elif result == RESULT_FALLBACK:
-            out.status[0] = _ST_FALLBACK[fallback]
-        for i in range(n):
-            cmd[i] = r * tens[i] + offset[i]
-    for i in range(n):
-        out.tension_command[i] = tens[i]
-        # DAQP may cross an inactive bound by its primal tolerance: the Python law clips too
-        if cmd[i] > tau_max:
-            cmd[i] = tau_max
-        elif cmd[i] < -tau_max:
-            cmd[i] = -tau_max
-    out.feasible[0] = 1 if ok else 0
-    return 0
+    return _command(
+        W,
+        w,
+        offset,
+        r,
+        tau_max,
+        method,
+        fallback,
+        t_min,
+        t_max,
+        t_ref,
+        rho,
+        cost,
+        lo,
+        hi,
+        tens,
+        info,
+        out,
+    )
 
 
 def compile_computed_torque(controller: ComputedTorque) -> CompiledController | None:
@@ -393,8 +577,10 @@ def compile_computed_torque(controller: ComputedTorque) -> CompiledController | 
     kernel overwrites: X, Ẋ (2,), the SCARA terms (2, 2), (2,), U (n, 2), L (n,) [m], offset (n,)
     [N·m], W (2, n), w (2,) [N], the per-step bounds lo, hi (n,) [N], the tensions (n,) [N] and
     ``info`` (2,) = [wrench residual [N], iterations] of the last solve; then the model: SCARA
-    flag, pulley J (n,) [kg·m²] and c (n,) [N·m·s], and for the point-mass model the moving mass
-    (2,) [kg], slide damping (2,) [N·s/m] and in-plane weight (2,) [N].
+    flag, pulley J (n,) [kg·m²] and c (n,) [N·m·s], and for the point-mass and planar models
+    the moving mass (d,) [kg, (kg·m²)], joint damping (d,) and in-plane weight (d,) [N], the
+    planar flag and the attachments b_i (n, 2) [m] in the platform frame (planar; zeros
+    otherwise). d = 3 for the planar model (its scratch arrays too), 2 otherwise.
     """
     from cablesim.control.computed_torque import ComputedTorque
 
@@ -442,12 +628,19 @@ def compile_computed_torque(controller: ComputedTorque) -> CompiledController | 
         pdamp = np.zeros(2)
         pgrav = np.zeros(2)
     else:
+        # the point-mass model (2,) or the planar one (3,)
         pmass = np.ascontiguousarray(p.mass, dtype=np.float64).copy()
         pdamp = np.ascontiguousarray(p.damping, dtype=np.float64).copy()
         pgrav = np.ascontiguousarray(p.gravity_force, dtype=np.float64).copy()
     # the QP's fixed target (unused by the LP, whose clip fallback starts from the midpoint of
     # each step's bounds inside solve_distribution, as Python's does)
     t_ref = np.full(n, kp_.qp_target if method == METHOD_QP else 0.0)
+    d = 3 if kp_.planar else 2
+    attach = (
+        np.ascontiguousarray(p.attachments, dtype=np.float64).copy()
+        if kp_.planar
+        else np.zeros((n, 2))
+    )
     params = (
         geom,
         kp_.anchors,
@@ -462,15 +655,15 @@ def compile_computed_torque(controller: ComputedTorque) -> CompiledController | 
         t_ref,
         np.ones(n),
         np.full(n, float(p.r)),
-        np.zeros(2),
-        np.zeros(2),
-        np.zeros((2, 2)),
-        np.zeros(2),
-        np.zeros((n, 2)),
+        np.zeros(d),
+        np.zeros(d),
+        np.zeros((d, d)),
+        np.zeros(d),
+        np.zeros((n, d)),
         np.zeros(n),
         np.zeros(n),
-        np.zeros((2, n)),
-        np.zeros(2),
+        np.zeros((d, n)),
+        np.zeros(d),
         np.zeros(n),
         np.zeros(n),
         np.zeros(n),
@@ -481,6 +674,8 @@ def compile_computed_torque(controller: ComputedTorque) -> CompiledController | 
         pmass,
         pdamp,
         pgrav,
+        bool(kp_.planar),
+        attach,
     )
     return CompiledController(computed_torque_kernel, params, dict(_ERRORS))
 

@@ -50,7 +50,7 @@ from cablesim.control.tension_solver import TensionSolver, TensionSolverParams
 from cablesim.state import RobotState
 
 if TYPE_CHECKING:
-    from cablesim.bridges.pulley_point import PulleyPointParams
+    from cablesim.bridges.pulley_point import PulleyPlanarParams, PulleyPointParams
     from cablesim.robot import Robot
     from cablesim.scenario import RobotFacts
 
@@ -70,9 +70,9 @@ ArrayLike = Sequence[float] | np.ndarray
 
 #: the drives and tasks the law is written for (see :meth:`ComputedTorque.fits`)
 DRIVES = ("rigid_pulley", "slack_pulley")
-TASKS = ("planar_translational",)
-#: two task DOF: the fewest cables that can all stay taut
-MIN_CABLES = 3
+TASKS = ("planar_translational", "planar")
+#: per task: its DOF + 1, the fewest cables that can all stay taut
+MIN_CABLES = {"planar_translational": 3, "planar": 4}
 
 
 @dataclass(frozen=True, eq=False)
@@ -82,8 +82,10 @@ class ComputedTorqueKernelParams:
 
     scara: bool
     """the model is paper 001's SCARA model (:class:`TrevisaniParams`)"""
-    params: TrevisaniParams | PulleyPointParams
+    params: TrevisaniParams | PulleyPointParams | PulleyPlanarParams
     """the controller's model of the robot"""
+    planar: bool
+    """the model is the planar (x, y, φ) one: three task DOF"""
     anchors: np.ndarray
     """(effective) anchors [m], shape (n, 2)"""
     J: np.ndarray
@@ -91,9 +93,9 @@ class ComputedTorqueKernelParams:
     c: np.ndarray
     """pulley friction [N·m·s], shape (n,)"""
     kp: np.ndarray
-    """K_p [1/s²], shape (2,)"""
+    """K_p [1/s²], shape (d,)"""
     kd: np.ndarray
-    """K_d [1/s], shape (2,)"""
+    """K_d [1/s], shape (d,)"""
     feedback: str
     """the feedback: "task" or "pulleys"."""
     branch: int
@@ -106,9 +108,9 @@ class ComputedTorqueKernelParams:
     """the QP's fixed target tension [N]"""
 
 
-def _gain(value: float | ArrayLike, name: str) -> np.ndarray:
-    """A diagonal gain as its diagonal, shape (2,)."""
-    g = np.broadcast_to(np.asarray(value, dtype=float), (2,)).copy()
+def _gain(value: float | ArrayLike, name: str, n_dof: int = 2) -> np.ndarray:
+    """A diagonal gain as its diagonal, shape (n_dof,)."""
+    g = np.broadcast_to(np.asarray(value, dtype=float), (n_dof,)).copy()
     if not np.all(np.isfinite(g)) or np.any(g < 0.0):
         raise ValueError(f"{name} must be finite and ≥ 0, got {g.tolist()}")
     return g
@@ -151,14 +153,21 @@ class ComputedTorque(Controller):
         branch: int = 1,
         feedback: str = "task",
     ) -> None:
+        from cablesim.bridges.pulley_point import PulleyPlanarParams
+
         self.params = params if params is not None else TrevisaniParams()
         self.scara = isinstance(self.params, TrevisaniParams)
-        """the model is paper 001's SCARA model; else the point-mass model"""
+        """the model is paper 001's SCARA model; else the point-mass or the planar model"""
+        self.planar = isinstance(self.params, PulleyPlanarParams)
+        """the model is the planar (x, y, φ) one"""
+        self.n_dof = 3 if self.planar else 2
         self.n_cables = int(self.params.anchors.shape[0])
-        if self.n_cables < MIN_CABLES:
-            raise ValueError(f"computed_torque needs at least {MIN_CABLES} cables for 2 DOF")
-        self.kp = _gain(kp, "kp")
-        self.kd = _gain(kd, "kd")
+        if self.n_cables < self.n_dof + 1:
+            raise ValueError(
+                f"computed_torque needs at least {self.n_dof + 1} cables for {self.n_dof} DOF"
+            )
+        self.kp = _gain(kp, "kp", self.n_dof)
+        self.kd = _gain(kd, "kd", self.n_dof)
         self.tension = tension if tension is not None else TensionOptions(**PAPER_TENSION)
         if branch not in (1, -1):
             raise ValueError(f"branch must be +1 or -1, got {branch}")
@@ -179,7 +188,7 @@ class ComputedTorque(Controller):
         if opts.method != "pinv" and opts.solver == "daqp":
             self._solver = TensionSolver(
                 self.n_cables,
-                2,
+                self.n_dof,
                 opts.t_min,
                 self._initial_t_max(),
                 method=opts.method,
@@ -193,16 +202,18 @@ class ComputedTorque(Controller):
     def fits(cls, facts: RobotFacts) -> str | None:
         """Why the law cannot drive the robot of ``facts`` (a
         :class:`~cablesim.scenario.RobotFacts`), or ``None`` where it can: pulley torques
-        (drive rigid_pulley or slack_pulley), a planar translational task, n ≥ 3 cables."""
+        (drive rigid_pulley or slack_pulley), a planar translational task with n ≥ 3 cables or a
+        planar (x, y, φ) one with n ≥ 4."""
         if facts.drive not in DRIVES or facts.task not in TASKS:
             return (
                 f"computed_torque drives {' or '.join(DRIVES)} robots ({' or '.join(TASKS)}); "
                 f"this one is {facts.drive} ({facts.task})"
             )
-        if facts.n_cables < MIN_CABLES:
+        least = MIN_CABLES[facts.task]
+        if facts.n_cables < least:
             return (
-                f"computed_torque needs at least {MIN_CABLES} cables to keep them taut on 2 DOF; "
-                f"this robot has {facts.n_cables}"
+                f"computed_torque needs at least {least} cables to keep them taut on "
+                f"{least - 1} DOF; this robot has {facts.n_cables}"
             )
         return None
 
@@ -213,6 +224,7 @@ class ComputedTorque(Controller):
         return ComputedTorqueKernelParams(
             scara=self.scara,
             params=p,
+            planar=self.planar,
             anchors=np.ascontiguousarray(p.anchors, dtype=np.float64).copy(),
             J=np.broadcast_to(np.asarray(p.J, dtype=np.float64), (n,)).copy(),
             c=np.broadcast_to(np.asarray(p.c, dtype=np.float64), (n,)).copy(),
@@ -263,9 +275,13 @@ class ComputedTorque(Controller):
         if reason is not None:
             raise ValueError(reason)
         scara = pulley_point.has_scara(robot)
-        params: TrevisaniParams | PulleyPointParams = (
-            cddr_scara.params_from_robot(robot) if scara else pulley_point.params_from_robot(robot)
-        )
+        params: TrevisaniParams | PulleyPointParams | PulleyPlanarParams
+        if scara:
+            params = cddr_scara.params_from_robot(robot)
+        elif robot.task == "planar":
+            params = pulley_point.planar_params_from_robot(robot)
+        else:
+            params = pulley_point.params_from_robot(robot)
         if "torque_limit" in cfg:
             limit = float(cfg["torque_limit"])
             if not limit > 0.0:
@@ -282,20 +298,22 @@ class ComputedTorque(Controller):
 
     # ------------------------------------------------------------------ control law
     def measured(self, state: RobotState) -> tuple[np.ndarray, np.ndarray]:
-        """(X [m], Ẋ [m/s]), each shape (2,), as the controller's feedback sees them."""
+        """(X [m], Ẋ [m/s]), each shape (d,) (planar: (x, y, φ) [m, m, rad] and its rates), as
+        the controller's feedback sees them."""
         if self.feedback == "pulleys":
             X = forward_kinematics(self.params, state.motor_angle[:2])
             return X, forward_velocity(self.params, X, state.motor_velocity[:2])
         return (
-            np.asarray(state.task_position, dtype=float)[:2],
-            np.asarray(state.task_velocity, dtype=float)[:2],
+            np.asarray(state.task_position, dtype=float)[: self.n_dof],
+            np.asarray(state.task_velocity, dtype=float)[: self.n_dof],
         )
 
     def compute(self, t: float, state: RobotState, reference: Any) -> ControlOutput:
         """Pulley torques [N·m], shape (n,), for the period starting at ``t`` [s].
 
         ``reference`` is a trajectory point (``position``, ``velocity``, ``acceleration``,
-        shape (2,)).
+        shape (2,); for a planar robot also ``yaw`` [rad], ``angular_velocity`` and
+        ``angular_acceleration`` (their z components)).
 
         Raises:
             InfeasibleTensions: the control force is out of reach and the fallback is "raise".
@@ -304,18 +322,38 @@ class ComputedTorque(Controller):
             raise ValueError("ComputedTorque needs a reference trajectory point")
         p = self.params
         X, V = self.measured(state)
-        e = np.asarray(reference.position, dtype=float)[:2] - X
-        e_dot = np.asarray(reference.velocity, dtype=float)[:2] - V
-        a = np.asarray(reference.acceleration, dtype=float)[:2] + self.kd * e_dot + self.kp * e
-        if self.scara:
-            mass, bias, U, L = dynamics_terms(p, X, V, self.branch)
+        if self.planar:
+            e = np.empty(3)
+            e[:2] = np.asarray(reference.position, dtype=float)[:2] - X[:2]
+            # the shorter turn to the reference yaw, in (−π, π]
+            e[2] = math.remainder(float(reference.yaw) - X[2], 2.0 * math.pi)
+            v_ref = np.concatenate(
+                (np.asarray(reference.velocity, dtype=float)[:2], [reference.angular_velocity[2]])
+            )
+            a_ref = np.concatenate(
+                (
+                    np.asarray(reference.acceleration, dtype=float)[:2],
+                    [reference.angular_acceleration[2]],
+                )
+            )
         else:
-            mass, bias, U, L = p.dynamics_terms(X, V)
+            e = np.asarray(reference.position, dtype=float)[:2] - X
+            v_ref = np.asarray(reference.velocity, dtype=float)[:2]
+            a_ref = np.asarray(reference.acceleration, dtype=float)[:2]
+        e_dot = v_ref - V
+        a = a_ref + self.kd * e_dot + self.kp * e
+        if self.planar:
+            mass, bias, U, Ldot, h = p.dynamics_terms(X, V)
+        else:
+            if self.scara:
+                mass, bias, U, L = dynamics_terms(p, X, V, self.branch)
+            else:
+                mass, bias, U, L = p.dynamics_terms(X, V)
+            Ldot = U @ V
+            h = (V @ V - Ldot**2) / L
         force = mass @ a + bias  # S(X)τ [N·m], eq. 26
 
         # Pulley rates the law commands (eqs. 7, 12 with Ẍ = a) and the torque they absorb.
-        Ldot = U @ V
-        h = (V @ V - Ldot**2) / L
         beta_dot = -Ldot / p.r
         beta_ddot = -(U @ a + h) / p.r
         offset = p.J * beta_ddot + p.c * beta_dot  # [N·m], shape (n,)
