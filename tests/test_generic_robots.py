@@ -225,3 +225,86 @@ def test_cli_runs_the_three_cable_robot(tmp_path: Path) -> None:
     )
     assert proc.returncode == 0, proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+# ------------------------------------------------------- slack-capable pulleys, tri_point
+def _slack_variant(tmp_path: Path) -> Path:
+    """tri_point with slack-capable pulleys (drive ``slack_pulley``, docs/robot-conventions.md):
+    each pulley a spool slide d0 = 1 m outside its anchor along the cable's home direction, with
+    the pulley's armature J/r² and damping c/r², and the tendon spool → anchor → attachment
+    limited to d0 + L0 (it can slacken, not stretch). Written next to a copy of line.toml."""
+    xml = (TRI / "tri_point.xml").read_text(encoding="utf-8")
+    robot = Robot.load(TRI / "tri_point.xml")
+    model = robot.model
+    d0, L0 = 1.0, 0.8
+    armature, damping = float(model.tendon_armature[0]), float(model.tendon_damping[0])
+    spools, tendons, actuators, sensors = [], [], [], []
+    for i in (1, 2, 3):
+        a = np.array(model.site(f"anchor_{i}").pos)
+        e = a / np.linalg.norm(a)  # from the home point (the origin) out through A_i
+        p, axis = [float(v) for v in a + d0 * e], [float(v) for v in -e]
+        spools.append(
+            f'    <body name="spool_body_{i}" pos="{p[0]!r} {p[1]!r} 0">\n'
+            f'      <joint name="winch_{i}" type="slide" axis="{axis[0]!r} {axis[1]!r} 0" '
+            f'armature="{armature!r}" damping="{damping!r}"/>\n'
+            f'      <inertial pos="0 0 0" mass="1e-9" diaginertia="1e-12 1e-12 1e-12"/>\n'
+            f'      <site name="spool_{i}"/>\n'
+            f"    </body>"
+        )
+        tendons.append(
+            f'    <spatial name="cable_{i}" limited="true" range="0 {d0 + L0!r}" '
+            f'solreflimit="0.002 1"><site site="spool_{i}"/><site site="anchor_{i}"/>'
+            f'<site site="attachment_{i}"/></spatial>'
+        )
+        actuators.append(f'    <motor name="winch_{i}" joint="winch_{i}"/>')
+        sensors.append(f'    <tendonlimitfrc name="cable_{i}_tension" tendon="cable_{i}"/>')
+    head = xml.split("<tendon>", 1)[0]
+    head = head.replace('data="rigid_pulley"', 'data="slack_pulley"')
+    head = head.replace(
+        '<numeric name="cablesim_winch_damping"',
+        f'<numeric name="cablesim_spool_offset" data="{d0!r}"/>\n'
+        '    <numeric name="cablesim_winch_damping"',
+    )
+    head = head.replace("  </worldbody>", "\n".join(spools) + "\n  </worldbody>")
+    text = (
+        head
+        + "<tendon>\n"
+        + "\n".join(tendons)
+        + "\n  </tendon>\n\n  <actuator>\n"
+        + "\n".join(actuators)
+        + "\n  </actuator>\n\n  <sensor>\n"
+        + "\n".join(sensors)
+        + '\n  </sensor>\n\n  <keyframe>\n    <key name="home" qpos="0 0 0 0 0"/>\n'
+        "  </keyframe>\n</mujoco>\n"
+    )
+    (tmp_path / "tri_point.xml").write_text(text, encoding="utf-8")
+    path = tmp_path / "line.toml"
+    path.write_text((TRI / "line.toml").read_text(encoding="utf-8"), encoding="utf-8")
+    return path
+
+
+# The slack-capable pulleys' tendon limit is soft (solreflimit 0.002 s): while taut, the cables
+# stretch by up to ~1e-5 m under these tensions (tests/test_compare_scenarios.py bounds the
+# cddr_scara_slack comparison with the rigid analytic model by 3e-5 m); the same bound here.
+SLACK_COMPARE_POSITION_TOL = 3e-5  # [m]
+
+
+def test_computed_torque_drives_slack_capable_pulleys(tmp_path: Path) -> None:
+    """tri_point with slack-capable pulleys: the point-mass model (pulley inertia on the spool
+    slides) drives it in the compiled loop, and it agrees with the generic (rigid, taut) plant
+    within the tendon limit's softness."""
+    path = _slack_variant(tmp_path)
+    scenario = load_scenario(path)
+    assert scenario.facts.drive == "slack_pulley"
+    fast = run_scenario(scenario, tmp_path / "compiled", quiet=True, engine="compiled")
+    assert fast.status == "completed", fast.message
+    assert fast.summary["engine"] == "compiled"
+    assert fast.summary["infeasible_tension_steps"] == 0
+    # the rigid robot's derived bound (test above, 9e-5 m on this line) plus the stretch
+    assert fast.summary["max_position_error_m"] <= 1e-4 + SLACK_COMPARE_POSITION_TOL
+    result = run_scenario(
+        scenario, tmp_path / "compare", quiet=True, duration=COMPARE_HORIZON, compare=True
+    )
+    assert result.status == "completed", result.message
+    assert result.comparison is not None, result.summary.get("comparison")
+    assert result.comparison["position"] <= SLACK_COMPARE_POSITION_TOL
