@@ -1,4 +1,4 @@
-"""Computed-torque control of planar point-mass pulley robots (paper 001) as a numba kernel.
+"""Computed-torque control of planar pulley robots (paper 001's law) as a numba kernel.
 
 :func:`compile_computed_torque` turns a :class:`~cablesim.control.computed_torque.ComputedTorque`
 into a :class:`~cablesim.compiled.buffers.CompiledController` whose kernel does what
@@ -9,8 +9,11 @@ closed forms where it calls LAPACK (the 2×2 solve of the pulley feedback):
     a = Ẍ_ref + K_d ė + K_p e,   S(X)τ = M_eqX a + N_X,
     β̈ = −(U a + h)/r,   offset = J β̈ + c β̇ [N·m],   W = −Uᵀ,   w = (S(X)τ − W offset)/r [N],
 
-with the SCARA's task-space terms for the CDDR of paper 001 and the point-mass model of
-:class:`~cablesim.bridges.pulley_point.PulleyPointParams` for any other robot (n cables), then
+with the SCARA's task-space terms for the CDDR of paper 001, the point-mass model of
+:class:`~cablesim.bridges.pulley_point.PulleyPointParams` for any other planar translational
+robot (n cables), and the planar (x, y, φ) model of
+:class:`~cablesim.bridges.pulley_point.PulleyPlanarParams` (U is then the cable Jacobian of
+shape (n, 3), h its rate term); then
 the tension distribution of :mod:`cablesim.compiled.tension` (LP min Σ r T or QP towards the
 fixed target, within the per-step bounds of the torque limit; or the minimum-norm tensions) and
 τ = clip(r T + offset, ±τ_max).

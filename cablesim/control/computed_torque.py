@@ -1,11 +1,13 @@
-"""Computed-torque control of the CDDR with passive SCARA (paper 001, Trevisani et al. 2006).
+"""Computed-torque control of planar pulley robots (paper 001, Trevisani et al. 2006: the CDDR
+with passive SCARA, and any other planar robot on pulley-driven cables).
 
 The Cartesian control force of eq. (26),
 
     S(X) τ = M_eqX(X) a + N_X(X, Ẋ),    a = Ẍ_ref + K_d ė + K_p e,    e = X_ref − X,
 
-is what the four pulley torques τ [N·m] must produce; it makes the error obey ë + K_d ė + K_p e = 0
-when the model is exact. Among the ∞² torque vectors that produce it, the linear program of
+is what the pulley torques τ [N·m] (four on paper 001's robot) must produce; it makes the error
+obey ë + K_d ė + K_p e = 0 when the model is exact. Among the torque vectors that produce it
+(∞² on paper 001's robot), the linear program of
 eqs. (27)–(28) takes
 
     min Σ τ_i   s.t.   S τ = S(X) τ (the control force),   τ_i ≥ J β̈_i + c β̇_i,   |τ_i| ≤ τ_max.
@@ -21,9 +23,11 @@ The model terms (M_eqX, N_X, S, the cable geometry) come from the robot: for the
 passive SCARA (paper 001) from :mod:`cablesim.analytic.trevisani2006` with the controller's own
 parameters, for any other planar point-mass robot on n ≥ 3 pulley-driven cables from
 :class:`~cablesim.bridges.pulley_point.PulleyPointParams` (the platform's mass, the slides'
-armature and damping, the pulleys' J_i, c_i, the in-plane weight). The plant is read only through
-:class:`~cablesim.state.RobotState`, so one controller drives the MuJoCo robot and the analytic
-model alike.
+armature and damping, the pulleys' J_i, c_i, the in-plane weight), and for a planar (x, y, φ)
+robot on n ≥ 4 from :class:`~cablesim.bridges.pulley_point.PulleyPlanarParams` (X, Ẋ and a then
+hold the yaw too, U is the cable Jacobian, shape (n, 3), and h its rate term). The plant is
+read only through :class:`~cablesim.state.RobotState`, so one controller drives the MuJoCo robot
+and the analytic model alike.
 """
 
 from __future__ import annotations
