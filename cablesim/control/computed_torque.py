@@ -128,7 +128,8 @@ class ComputedTorque(Controller):
             (``bridges.cddr_scara.params_from_robot``) for the SCARA robot of paper 001, or
             :class:`~cablesim.bridges.pulley_point.PulleyPointParams` for any planar point-mass
             pulley robot; the torque limit is ``params.tau_max``.
-        kp: K_p [1/s²], scalar or diagonal, shape (2,). kd: K_d [1/s], likewise.
+        kp: K_p [1/s², 1/s² on the yaw], scalar or diagonal, shape (d,) (d = 2, or 3 for a planar
+            robot). kd: K_d [1/s], likewise.
         tension: the distribution. ``method="lp"`` is the paper's min Σ τ, ``"qp"`` the tensions
             closest to ``t_ref`` [N], ``"pinv"`` the minimum-norm tensions without bounds.
             ``solver="daqp"`` uses the reusable :class:`TensionSolver`; another qpsolvers name
@@ -257,7 +258,7 @@ class ComputedTorque(Controller):
     def from_config(cls, config: Mapping[str, Any], robot: Robot) -> ComputedTorque:
         """Build from a scenario's ``[controller]`` table (without ``type``) for ``robot``.
 
-        Keys: ``kp``, ``kd`` (scalars or 2-lists), ``torque_limit`` [N·m] (the controller's
+        Keys: ``kp``, ``kd`` (scalars or one per task DOF), ``torque_limit`` [N·m] (the controller's
         limit; the robot's own motor limit caps it), ``feedback`` ("task" | "pulleys") and a
         ``tension`` table of :class:`TensionOptions` fields laid over :data:`PAPER_TENSION`. The
         model parameters and the SCARA branch come from ``robot`` (its overrides included): the
