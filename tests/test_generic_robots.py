@@ -13,6 +13,7 @@ the gains (not from an earlier run); the comments say how.
 from __future__ import annotations
 
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -308,3 +309,112 @@ def test_computed_torque_drives_slack_capable_pulleys(tmp_path: Path) -> None:
     assert result.status == "completed", result.message
     assert result.comparison is not None, result.summary.get("comparison")
     assert result.comparison["position"] <= SLACK_COMPARE_POSITION_TOL
+
+
+# ------------------------------------------------------- elastic winches, quad_planar
+def _elastic_variant(tmp_path: Path) -> Path:
+    """quad_planar on elastic cables and winches (drive ``elastic_winch``,
+    docs/robot-conventions.md): K = 2000 N/m, winch r = 0.05 m, Im = 0.01 kg·m², D = 0.05 N·m·s,
+    each spool slide d0 = 1 m behind its anchor along the cable, unstretched at home."""
+    K, r, Im, D, d0 = 2000.0, 0.05, 0.01, 0.05, 1.0
+    xml = (QUAD / "quad_planar.xml").read_text(encoding="utf-8")
+    model = Robot.load(QUAD / "quad_planar.xml").model
+    L0 = [float(v) for v in model.numeric("cablesim_reference_length").data]
+    spools, tendons, actuators = [], [], []
+    for i in (1, 2, 3, 4):
+        a = np.array(model.site(f"anchor_{i}").pos)
+        b = np.array(model.site(f"attachment_{i}").pos)
+        e = (a - b) / np.linalg.norm(a - b)
+        p, axis = [float(v) for v in a + d0 * e], [float(v) for v in -e]
+        spools.append(
+            f'    <body name="spool_body_{i}" pos="{p[0]!r} {p[1]!r} 0">\n'
+            f'      <joint name="winch_{i}" type="slide" axis="{axis[0]!r} {axis[1]!r} 0" '
+            f'armature="{Im / r**2!r}" damping="{D / r**2!r}"/>\n'
+            f'      <inertial pos="0 0 0" mass="1e-9" diaginertia="1e-12 1e-12 1e-12"/>\n'
+            f'      <site name="spool_{i}"/>\n'
+            f"    </body>"
+        )
+        tendons.append(
+            f'    <spatial name="cable_{i}" stiffness="{K!r}" springlength="0 {d0 + L0[i - 1]!r}">'
+            f'<site site="spool_{i}"/><site site="anchor_{i}"/><site site="attachment_{i}"/>'
+            f"</spatial>"
+        )
+        actuators.append(
+            f'    <motor name="winch_{i}" joint="winch_{i}" gear="{1 / r!r}" ctrllimited="false"/>'
+        )
+    head = xml.split("<tendon>", 1)[0].replace('data="rigid_pulley"', 'data="elastic_winch"')
+    for key, value in (("radius", r), ("inertia", Im), ("damping", D)):
+        head = re.sub(
+            rf'<numeric name="cablesim_winch_{key}" data="[^"]*"/>',
+            f'<numeric name="cablesim_winch_{key}" data="{value!r}"/>',
+            head,
+        )
+    head = head.replace(
+        "  </custom>", f'    <numeric name="cablesim_spool_offset" data="{d0!r}"/>\n  </custom>'
+    )
+    head = head.replace("  </worldbody>", "\n".join(spools) + "\n  </worldbody>")
+    text = (
+        head
+        + "<tendon>\n"
+        + "\n".join(tendons)
+        + "\n  </tendon>\n\n  <actuator>\n"
+        + "\n".join(actuators)
+        + '\n  </actuator>\n\n  <keyframe>\n    <key name="home" qpos="0 0 0 0 0 0 0"/>\n'
+        "  </keyframe>\n</mujoco>\n"
+    )
+    (tmp_path / "quad_elastic.xml").write_text(text, encoding="utf-8")
+    path = tmp_path / "setpoint.toml"
+    path.write_text(ELASTIC_SCENARIO, encoding="utf-8")
+    return path
+
+
+ELASTIC_SCENARIO = """\
+duration = 3.0
+[robot]
+name = "quad_elastic.xml"
+[physics]
+timestep = 0.001
+integrator = "RK4"
+[control]
+period = 0.001
+[initial]
+keyframe = "home"
+[trajectory]
+type = "quintic_line"
+start = [0.0, 0.0]
+end = [0.05, 0.02]
+duration = 1.0
+[controller]
+type = "cable_space_pd"
+kp = 50.0   # [N m/rad]: Im q'' + (D + Kv) q' + Kp q, about 70 rad/s
+kv = 2.0    # [N m s/rad]
+ks = 10.0   # [N m s/m]: Kv + D - r Ks = 1.55 > 0, the paper's stability condition
+target = "trajectory"
+gravity_compensation = true
+[controller.tension]
+method = "qp"
+t_min = 10.0
+t_max = 500.0
+"""
+
+
+def test_cable_space_pd_drives_another_elastic_robot(tmp_path: Path) -> None:
+    """Paper 000's cable-space PD on four crossed elastic cables (not paper 000's robot): the
+    compiled loop runs it, it comes to rest at the target (the law's fixed point is x_d exactly,
+    control/cable_space_pd.py), and MuJoCo agrees with the generic plant."""
+    path = _elastic_variant(tmp_path)
+    scenario = load_scenario(path)
+    assert scenario.facts.drive == "elastic_winch"
+    result = run_scenario(scenario, tmp_path / "run", quiet=True, engine="compiled")
+    assert result.status == "completed", result.message
+    assert result.summary["engine"] == "compiled"
+    log = read_mcap(result.path)
+    end = np.array([0.05, 0.02])
+    # 2 s at rest after the 1 s move: within 1 % of the move's 0.054 m
+    assert float(np.linalg.norm(np.asarray(log["position"])[-1][:2] - end)) <= 0.01 * 0.054
+    compare = run_scenario(
+        scenario, tmp_path / "compare", quiet=True, duration=COMPARE_HORIZON, compare=True
+    )
+    assert compare.status == "completed", compare.message
+    assert compare.comparison is not None, compare.summary.get("comparison")
+    assert compare.comparison["position"] <= COMPARE_POSITION_TOL
