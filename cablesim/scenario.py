@@ -78,6 +78,7 @@ __all__ = [
 PERIOD_TOLERANCE = 1e-9
 
 INTEGRATOR_NAMES = ("rk4", "euler", "implicit", "implicitfast")
+#: the built-in controllers (every registered one: ``cablesim.plugins.controllers``)
 CONTROLLER_TYPES = ("open_loop", "cable_space_pd", "computed_torque", "decentralized_pd")
 #: record fields the comparison with the analytic plant reports (and ``[compare.tolerances]`` keys)
 COMPARE_FIELDS = (
@@ -347,7 +348,7 @@ def _finite(value: float, what: str = "value") -> float:
 
 def _as_float(value: Any) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f"expected a number, got {_describe(value)}")
+        raise ValueError(f"Input should be a valid number, got {value!r}")
     try:
         number = float(value)
     except OverflowError:
@@ -363,7 +364,7 @@ def _gain(value: Any) -> float | list[float]:
     """A non-negative gain: one number, or a list of numbers (one per cable or task DOF)."""
     if isinstance(value, list):
         if not value:
-            raise ValueError("expected a number or a non-empty list of numbers, got []")
+            raise ValueError("Input should be a number or a non-empty list of numbers, got []")
         out = []
         for k, item in enumerate(value):
             try:
@@ -371,12 +372,12 @@ def _gain(value: Any) -> float | list[float]:
             except ValueError as err:
                 raise ValueError(f"entry {k}: {err}") from None
             if x < 0:
-                raise ValueError(f"entry {k}: a gain must be >= 0, got {x}")
+                raise ValueError(f"entry {k}: Input should be greater than or equal to 0, got {x}")
             out.append(x)
         return out
     x = _as_float(value)
     if x < 0:
-        raise ValueError(f"a gain must be >= 0, got {x}")
+        raise ValueError(f"Input should be greater than or equal to 0, got {x}")
     return x
 
 
@@ -384,17 +385,17 @@ def _rate(value: Any) -> str | float:
     if value == "every_step":
         return "every_step"
     if isinstance(value, str):
-        raise ValueError(f"expected 'every_step' or a number of Hz, got {value!r}")
+        raise ValueError(f"Input should be 'every_step' or a number of Hz, got {value!r}")
     x = _as_float(value)
     if not x > 0:
-        raise ValueError(f"a rate must be > 0 Hz, got {x}")
+        raise ValueError(f"Input should be greater than 0 Hz, got {x}")
     return x
 
 
 def _integrator(value: Any) -> str:
     if not isinstance(value, str) or value.lower() not in INTEGRATOR_NAMES:
         raise ValueError(
-            f"expected one of 'RK4', 'Euler', 'implicit', 'implicitfast', got {value!r}"
+            f"Input should be 'RK4', 'Euler', 'implicit' or 'implicitfast', got {value!r}"
         )
     return value
 
@@ -402,7 +403,7 @@ def _integrator(value: Any) -> str:
 def _feedforward(value: Any) -> str | bool:
     if isinstance(value, bool) or value in ("full", "gravity", "none"):
         return value
-    raise ValueError(f"expected true, false, 'full', 'gravity' or 'none', got {value!r}")
+    raise ValueError(f"Input should be true, false, 'full', 'gravity' or 'none', got {value!r}")
 
 
 Gain = Annotated[Any, PlainValidator(_gain)]
@@ -606,15 +607,9 @@ class DecentralizedPDConfig(_Section):
     tension: TensionSection = TensionSection()
 
 
-ControllerConfig = (
-    OpenLoopConfig | CableSpacePDConfig | ComputedTorqueConfig | DecentralizedPDConfig
-)
-CONTROLLER_MODELS: dict[str, type[_Section]] = {
-    "open_loop": OpenLoopConfig,
-    "cable_space_pd": CableSpacePDConfig,
-    "computed_torque": ComputedTorqueConfig,
-    "decentralized_pd": DecentralizedPDConfig,
-}
+#: a validated ``[controller]`` table: the config model of a registered controller (the
+#: built-ins' above, a plug-in's own); see :mod:`cablesim.plugins`
+ControllerConfig = BaseModel
 
 
 class RecordingSection(_Section):
@@ -1058,19 +1053,21 @@ def _toml_issue(name: str, text: str, err: Exception) -> ScenarioIssue:
 def _validate_controller(
     raw: Any, issues: _Collector, bad_paths: set[str]
 ) -> ControllerConfig | None:
+    from cablesim.plugins import PluginError, controllers
+
     if not isinstance(raw, Mapping):
         return None  # ScenarioFile reports a missing or non-table [controller]
     kind = raw.get("type")
     if kind is None:
-        issues.add(
-            ("controller", "type"), f"missing required field; one of {list(CONTROLLER_TYPES)}"
-        )
+        issues.add(("controller", "type"), f"missing required field; {controllers.known()}")
         return None
-    model = CONTROLLER_MODELS.get(kind) if isinstance(kind, str) else None
-    if model is None:
-        issues.add(
-            ("controller", "type"), f"expected one of {list(CONTROLLER_TYPES)}, got {kind!r}"
-        )
+    if not isinstance(kind, str) or kind not in controllers:
+        issues.add(("controller", "type"), f"unknown controller {kind!r}; {controllers.known()}")
+        return None
+    try:
+        model = controllers.get(kind).config_model
+    except PluginError as err:
+        issues.add(("controller", "type"), str(err))
         return None
     try:
         return model.model_validate(dict(raw))  # type: ignore[return-value]
@@ -1210,6 +1207,7 @@ def _check_semantics(
 
     # ---- controller
     cp = ("controller",)
+    _check_controller_plugin(controller, facts, issues)
     if isinstance(controller, OpenLoopConfig):
         commands: list[tuple[Path_, list[float]]] = []
         if controller.command is not None:
@@ -1221,7 +1219,7 @@ def _check_semantics(
                 issues.add(where, f"expected {m} entries (one per cable), got {len(command)}")
             elif drive == "force" and any(x < 0 for x in command):
                 issues.add(where, "cable tensions must be >= 0 N (a cable cannot push)")
-    else:
+    elif isinstance(controller, (CableSpacePDConfig, ComputedTorqueConfig, DecentralizedPDConfig)):
         size = m if isinstance(controller, CableSpacePDConfig) else facts.n_dof
         what = "cable" if isinstance(controller, CableSpacePDConfig) else "task DOF"
         for key in ("kp", "kv", "ks", "kd"):
@@ -1230,17 +1228,6 @@ def _check_semantics(
                 issues.add(
                     (*cp, key), f"expected one number or {size} (one per {what}), got {len(gain)}"
                 )
-        wants = {
-            CableSpacePDConfig: (("elastic_winch",), ("planar", "planar_translational", "spatial")),
-            ComputedTorqueConfig: (("rigid_pulley", "slack_pulley"), ("planar_translational",)),
-            DecentralizedPDConfig: (("force",), ("spatial",)),
-        }[type(controller)]
-        if drive not in wants[0] or task not in wants[1]:
-            issues.add(
-                (*cp, "type"),
-                f"{controller.type} drives {' or '.join(wants[0])} robots "
-                f"({' or '.join(wants[1])}); this one is {drive} ({task})",
-            )
         if isinstance(controller, DecentralizedPDConfig) and controller.tension.method not in (
             "qp",
             "pinv",
@@ -1284,13 +1271,38 @@ def _check_semantics(
     return timestep, integrator, period, nsub, n_periods, record_every
 
 
+def _check_controller_plugin(
+    controller: ControllerConfig, facts: RobotFacts, issues: _Collector
+) -> None:
+    """The registry entry's checks: the drives and tasks it suits, its input kind, and its own
+    ``check(config, facts)``."""
+    from cablesim.plugins import controllers
+
+    cp = ("controller",)
+    entry = controllers.get(str(getattr(controller, "type", "")))
+    why = entry.fits(facts.drive or "", facts.task or "")
+    if why is not None:
+        issues.add((*cp, "type"), why)
+        return
+    check = entry.check_function
+    if check is not None:
+        for path, reason in check(controller, facts) or ():
+            issues.add((*cp, *path), reason)
+
+
 def _build_trajectory(spec: dict[str, Any], issues: _Collector) -> Any:
     """The trajectory of ``[trajectory]``, or None after reporting why it cannot be built."""
-    from cablesim.trajectories import trajectory_from_dict
+    from cablesim.plugins import PluginError
+    from cablesim.trajectories.factory import TrajectorySpecError, trajectory_from_dict
 
     tp = ("trajectory",)
     try:
         return trajectory_from_dict(spec)
+    except TrajectorySpecError as err:
+        for path, reason in err.issues:
+            issues.add((*tp, *path), reason)
+    except PluginError as err:
+        issues.add((*tp, "type"), str(err))
     except ValueError as err:
         message = str(err)
         m = re.search(r"field '([A-Za-z0-9_]+)'", message)

@@ -1,74 +1,86 @@
 """Controllers by name, as a scenario's ``[controller] type`` names them.
 
-Each controller class offers ``from_config(config, robot)``, where ``config`` is the validated
-``[controller]`` table without ``type``. Modules are imported on first use, so a controller whose
-module is missing only fails when a scenario asks for it.
+The built-in controllers' entries are here, one :func:`~cablesim.plugins.register_controller`
+call each; plug-ins add theirs the same way (:mod:`cablesim.plugins`). Every reference is a
+``"module:attribute"`` string, so a controller's module (and its kernel's) is imported only when
+a scenario asks for it.
 """
 
 from __future__ import annotations
 
-import importlib
 from collections.abc import Iterator, Mapping
 from typing import TYPE_CHECKING, Any
 
-from cablesim.exceptions import CablesimError
+from cablesim.plugins import ControllerUnavailable, controllers, register_controller
 
 if TYPE_CHECKING:
     from cablesim.control.controller import Controller
 
 __all__ = ["CONTROLLERS", "ControllerUnavailable", "build_controller"]
 
-#: name → (module, class)
-_LOCATIONS: dict[str, tuple[str, str]] = {
-    "open_loop": ("cablesim.control.open_loop", "OpenLoop"),
-    "cable_space_pd": ("cablesim.control.cable_space_pd", "CableSpacePD"),
-    "computed_torque": ("cablesim.control.computed_torque", "ComputedTorque"),
-    "decentralized_pd": ("cablesim.control.decentralized_pd", "DecentralizedPD"),
-}
+register_controller(
+    "open_loop",
+    config="cablesim.scenario:OpenLoopConfig",
+    factory="cablesim.control.open_loop:OpenLoop",
+    kernel="cablesim.compiled.open_loop:compile_open_loop",
+    summary="constant or piecewise-constant motor torques or cable tensions",
+)
+register_controller(
+    "cable_space_pd",
+    config="cablesim.scenario:CableSpacePDConfig",
+    factory="cablesim.control.cable_space_pd:CableSpacePD",
+    kernel="cablesim.compiled.cable_space_pd:compile_cable_space_pd",
+    drives=("elastic_winch",),
+    tasks=("planar", "planar_translational", "spatial"),
+    input_kind="motor_torque",
+    summary="paper 000's cable-length-space PD with gravity compensation",
+)
+register_controller(
+    "computed_torque",
+    config="cablesim.scenario:ComputedTorqueConfig",
+    factory="cablesim.control.computed_torque:ComputedTorque",
+    kernel="cablesim.compiled.computed_torque:compile_computed_torque",
+    drives=("rigid_pulley", "slack_pulley"),
+    tasks=("planar_translational",),
+    input_kind="motor_torque",
+    summary="paper 001's computed-torque law with the tension LP",
+)
+register_controller(
+    "decentralized_pd",
+    config="cablesim.scenario:DecentralizedPDConfig",
+    factory="cablesim.control.decentralized_pd:DecentralizedPD",
+    kernel="cablesim.compiled.decentralized_pd:compile_decentralized_pd",
+    drives=("force",),
+    tasks=("spatial",),
+    input_kind="cable_tension",
+    summary="paper 002's task-space PD with redundancy resolution",
+)
 
 
-class ControllerUnavailable(CablesimError):
-    """A controller name is unknown, or its module cannot be imported."""
-
-
-class _Registry(Mapping[str, "type[Controller]"]):
-    """Read-only mapping name → controller class that imports each class on first access."""
+class _Classes(Mapping[str, "type[Controller]"]):
+    """Read-only mapping name → controller class (or factory), imported on first access."""
 
     def __getitem__(self, name: str) -> type[Controller]:
-        location = _LOCATIONS.get(name)
-        if location is None:
+        if name not in controllers:
             raise KeyError(name)
-        module_name, class_name = location
-        try:
-            module = importlib.import_module(module_name)
-        except ModuleNotFoundError as err:
-            if err.name is not None and module_name.startswith(err.name):
-                raise ControllerUnavailable(
-                    f"controller {name} is not available (module {module_name} is missing)"
-                ) from None
-            raise
-        cls = getattr(module, class_name, None)
-        if cls is None:
-            raise ControllerUnavailable(
-                f"controller {name} is not available ({module_name} has no {class_name})"
-            )
-        return cls
+        return controllers.get(name).build  # type: ignore[return-value]
 
     def __iter__(self) -> Iterator[str]:
-        return iter(_LOCATIONS)
+        return iter(controllers)
 
     def __len__(self) -> int:
-        return len(_LOCATIONS)
+        return len(controllers)
 
     def __contains__(self, name: object) -> bool:
-        return name in _LOCATIONS
+        return name in controllers
 
 
-CONTROLLERS: Mapping[str, type[Controller]] = _Registry()
+#: name → controller class of every registered controller
+CONTROLLERS: Mapping[str, type[Controller]] = _Classes()
 
 
 def build_controller(kind: str, config: Mapping[str, Any], robot: Any) -> Controller:
-    """``CONTROLLERS[kind].from_config(config, robot)``.
+    """The registered controller ``kind`` built from ``config`` for ``robot``.
 
     Args:
         kind: the controller's name (``"open_loop"``, ``"cable_space_pd"``, ...).
@@ -78,8 +90,4 @@ def build_controller(kind: str, config: Mapping[str, Any], robot: Any) -> Contro
     Raises:
         ControllerUnavailable: unknown name, or the controller's module is missing.
     """
-    if kind not in CONTROLLERS:
-        raise ControllerUnavailable(
-            f"unknown controller {kind!r}; known controllers: {', '.join(CONTROLLERS)}"
-        )
-    return CONTROLLERS[kind].from_config(dict(config), robot)  # type: ignore[attr-defined]
+    return controllers.get(kind).make(dict(config), robot)  # type: ignore[no-any-return]

@@ -3,16 +3,26 @@
 from __future__ import annotations
 
 import math
+from typing import Annotated, Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
+from pydantic import Field, ValidationInfo, field_validator
 
 from cablesim.trajectories.base import Trajectory, as_position
+from cablesim.trajectories.fields import (
+    Duration,
+    OrientationField,
+    Position,
+    StartTime,
+    TrajectoryConfig,
+    check_same_dimension,
+)
 from cablesim.trajectories.point import TrajectoryPoint
 from cablesim.trajectories.rotation import ZERO3, FixedAxisRotation, Orientation
 from cablesim.trajectories.time_law import QuinticTimeLaw
 
-__all__ = ["QuinticCircle"]
+__all__ = ["QuinticCircle", "QuinticCircleConfig"]
 
 # Tolerance on the orthonormality of a user-given plane basis (u, v): rounding of unit vectors
 # written with ~12 digits.
@@ -113,3 +123,39 @@ def _positive(value: float, name: str) -> float:
     if x <= 0.0:
         raise ValueError(f"{name} must be > 0, got {x}")
     return x
+
+
+class QuinticCircleConfig(TrajectoryConfig):
+    """``type = "quintic_circle"``: a circle traced with the quintic law on the polar angle."""
+
+    type: Literal["quintic_circle"] = "quintic_circle"
+    center: Position
+    """[m]"""
+    radius: Duration
+    """[m] > 0"""
+    start_angle: float
+    """[rad]"""
+    duration: Duration
+    """[s]"""
+    turns: float = 1.0
+    """revolutions, nonzero (negative: clockwise)"""
+    t0: StartTime = 0.0
+    """[s]"""
+    orientation: OrientationField | None = None
+    basis: Annotated[list[Position], Field(min_length=2, max_length=2)] | None = None
+    """orthonormal in-plane axes (u, v), each as many entries as ``center``"""
+
+    @field_validator("turns")
+    @classmethod
+    def _nonzero(cls, turns: float) -> float:
+        if turns == 0.0:
+            raise ValueError("Input should be a nonzero number of revolutions, got 0")
+        return turns
+
+    @field_validator("basis")
+    @classmethod
+    def _same_dimension(cls, basis: Any, info: ValidationInfo) -> Any:
+        if basis is not None and "center" in info.data:
+            for k, axis in enumerate(basis):
+                check_same_dimension(("center", info.data["center"]), (f"basis[{k}]", axis))
+        return basis

@@ -2,14 +2,25 @@
 
 from __future__ import annotations
 
+from typing import Any, Literal
+
 from numpy.typing import ArrayLike
+from pydantic import ValidationInfo, field_validator, model_validator
 
 from cablesim.trajectories.base import Trajectory, as_position
+from cablesim.trajectories.fields import (
+    OrientationField,
+    Position,
+    StartTime,
+    TrajectoryConfig,
+    check_orientation_pair,
+    check_same_dimension,
+)
 from cablesim.trajectories.point import TrajectoryPoint
 from cablesim.trajectories.rotation import ZERO3, FixedAxisRotation, Orientation
 from cablesim.trajectories.time_law import check_time
 
-__all__ = ["Hold", "Step"]
+__all__ = ["Hold", "HoldConfig", "Step", "StepConfig"]
 
 
 def _at_rest(
@@ -72,3 +83,46 @@ class Step(Trajectory):
         return TrajectoryPoint(
             t, p.position, p.velocity, p.acceleration, p.orientation, ZERO3, ZERO3, p.yaw
         )
+
+
+class HoldConfig(TrajectoryConfig):
+    """``type = "hold"``: one pose, at rest."""
+
+    type: Literal["hold"] = "hold"
+    position: Position
+    """[m], 2 or 3 entries"""
+    orientation: OrientationField | None = None
+    """yaw [rad] or quaternion [w, x, y, z]"""
+
+
+class StepConfig(TrajectoryConfig):
+    """``type = "step"``: ``start`` before ``t_step``, ``end`` from then on."""
+
+    type: Literal["step"] = "step"
+    start: Position
+    """[m]"""
+    end: Position
+    """[m], as many entries as ``start``"""
+    t_step: StartTime = 0.0
+    """[s]"""
+    start_orientation: OrientationField | None = None
+    end_orientation: OrientationField | None = None
+
+    @field_validator("end")
+    @classmethod
+    def _same_dimension(cls, end: list[float], info: ValidationInfo) -> list[float]:
+        if "start" in info.data:
+            check_same_dimension(("start", info.data["start"]), ("end", end))
+        return end
+
+    @field_validator("end_orientation")
+    @classmethod
+    def _pair(cls, end: Any, info: ValidationInfo) -> Any:
+        if "start_orientation" in info.data or end is not None:
+            check_orientation_pair(info.data.get("start_orientation"), end)
+        return end
+
+    @model_validator(mode="after")
+    def _both(self) -> StepConfig:
+        check_orientation_pair(self.start_orientation, self.end_orientation)
+        return self

@@ -8,16 +8,27 @@ segment with parabolic blends (paper 002).
 from __future__ import annotations
 
 import math
+from typing import Annotated, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
+from pydantic import Field, ValidationInfo, field_validator, model_validator
 
 from cablesim.trajectories.base import Trajectory, as_position
+from cablesim.trajectories.fields import (
+    Duration,
+    OrientationField,
+    Position,
+    StartTime,
+    TrajectoryConfig,
+    check_orientation_pair,
+    check_same_dimension,
+)
 from cablesim.trajectories.point import TrajectoryPoint
 from cablesim.trajectories.rotation import FixedAxisRotation, Orientation
 from cablesim.trajectories.time_law import LSPBTimeLaw, QuinticTimeLaw, TimeLaw
 
-__all__ = ["LSPB", "QuinticLine", "StraightLine"]
+__all__ = ["LSPB", "LSPBConfig", "QuinticLine", "QuinticLineConfig", "StraightLine"]
 
 
 class StraightLine(Trajectory):
@@ -125,3 +136,53 @@ class LSPB(StraightLine):
         """Duration of each parabolic blend t_b [s]."""
         assert isinstance(self.time_law, LSPBTimeLaw)
         return self.time_law.blend_time
+
+
+class QuinticLineConfig(TrajectoryConfig):
+    """``type = "quintic_line"``: ``start`` → ``end`` in ``duration`` with the quintic law."""
+
+    type: Literal["quintic_line"] = "quintic_line"
+    start: Position
+    """[m]"""
+    end: Position
+    """[m], as many entries as ``start``"""
+    duration: Duration
+    """[s]"""
+    t0: StartTime = 0.0
+    """[s]"""
+    start_orientation: OrientationField | None = None
+    end_orientation: OrientationField | None = None
+
+    @field_validator("end")
+    @classmethod
+    def _same_dimension(cls, end: list[float], info: ValidationInfo) -> list[float]:
+        if "start" in info.data:
+            check_same_dimension(("start", info.data["start"]), ("end", end))
+        return end
+
+    @model_validator(mode="after")
+    def _both(self) -> QuinticLineConfig:
+        check_orientation_pair(self.start_orientation, self.end_orientation)
+        return self
+
+
+class LSPBConfig(QuinticLineConfig):
+    """``type = "lspb"``: a straight line with parabolic blends; exactly one of ``blend_time``
+    [s] (≤ duration/2) and ``acceleration`` [m/s²]."""
+
+    type: Literal["lspb"] = "lspb"  # type: ignore[assignment]
+    blend_time: Annotated[float, Field(gt=0)] | None = None
+    """[s]"""
+    acceleration: Annotated[float, Field(gt=0)] | None = None
+    """[m/s²]"""
+
+    @model_validator(mode="after")
+    def _one_blend(self) -> LSPBConfig:
+        if (self.blend_time is None) == (self.acceleration is None):
+            raise ValueError("give exactly one of 'blend_time' and 'acceleration'")
+        if self.blend_time is not None and self.blend_time > self.duration / 2:
+            raise ValueError(
+                f"blend_time ({self.blend_time} s) must be at most duration/2 "
+                f"({self.duration / 2} s)"
+            )
+        return self

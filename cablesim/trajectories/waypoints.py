@@ -3,19 +3,28 @@
 from __future__ import annotations
 
 import bisect
+import itertools
 import math
 from collections.abc import Sequence
+from typing import Annotated, Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
+from pydantic import Field, ValidationInfo, field_validator
 
 from cablesim.trajectories.base import Trajectory, as_position
+from cablesim.trajectories.fields import (
+    OrientationField,
+    Position,
+    TrajectoryConfig,
+    check_same_dimension,
+)
 from cablesim.trajectories.line import StraightLine
 from cablesim.trajectories.point import TrajectoryPoint
 from cablesim.trajectories.rotation import FixedAxisRotation, Orientation, as_quaternion, is_yaw
 from cablesim.trajectories.time_law import LSPBTimeLaw, QuinticTimeLaw, TimeLaw, check_time
 
-__all__ = ["SEGMENT_KINDS", "MultiWaypoint"]
+__all__ = ["SEGMENT_KINDS", "MultiWaypoint", "MultiWaypointConfig"]
 
 #: time laws a segment can use
 SEGMENT_KINDS = ("quintic", "lspb")
@@ -133,3 +142,51 @@ def _rotations(orientations: Sequence[Orientation] | None, k: int) -> list[Fixed
             yaw = prev.end_yaw
         rotations.append(FixedAxisRotation(r.start, r.axis, r.angle, yaw))
     return rotations
+
+
+class MultiWaypointConfig(TrajectoryConfig):
+    """``type = "multi_waypoint"``: rest-to-rest segments through ``waypoints`` at ``times``."""
+
+    type: Literal["multi_waypoint"] = "multi_waypoint"
+    waypoints: Annotated[list[Position], Field(min_length=2)]
+    """[m], k ≥ 2 positions of one dimension"""
+    times: Annotated[list[Annotated[float, Field(ge=0)]], Field(min_length=2)]
+    """[s], k strictly increasing arrival times"""
+    segment: Literal["quintic", "lspb"] = "quintic"
+    blend_fraction: Annotated[float, Field(gt=0, le=0.5)] = 0.25
+    """t_b / segment duration ("lspb")"""
+    orientations: list[OrientationField] | None = None
+    """one per waypoint: yaw [rad] or quaternion [w, x, y, z]"""
+
+    @field_validator("waypoints")
+    @classmethod
+    def _one_dimension(cls, waypoints: list[list[float]]) -> list[list[float]]:
+        check_same_dimension(
+            ("waypoints[0]", waypoints[0]),
+            *((f"waypoints[{k}]", w) for k, w in enumerate(waypoints[1:], 1)),
+        )
+        return waypoints
+
+    @field_validator("times")
+    @classmethod
+    def _increasing(cls, times: list[float], info: ValidationInfo) -> list[float]:
+        if any(b <= a for a, b in itertools.pairwise(times)):
+            raise ValueError(f"times must increase strictly, got {times}")
+        waypoints = info.data.get("waypoints")
+        if waypoints is not None and len(times) != len(waypoints):
+            raise ValueError(
+                f"expected {len(waypoints)} times (one per waypoint), got {len(times)}"
+            )
+        return times
+
+    @field_validator("orientations")
+    @classmethod
+    def _one_each(cls, orientations: Any, info: ValidationInfo) -> Any:
+        waypoints = info.data.get("waypoints")
+        if orientations is not None and waypoints is not None:
+            if len(orientations) != len(waypoints):
+                raise ValueError(
+                    f"expected {len(waypoints)} orientations (one per waypoint), "
+                    f"got {len(orientations)}"
+                )
+        return orientations

@@ -1,0 +1,429 @@
+"""Plug-ins: controllers and trajectories by name, each registered by one entry.
+
+A scenario names a controller in ``[controller] type`` and a trajectory in ``[trajectory] type``;
+the name is looked up here. Each entry says everything cablesim needs to know of the plug-in:
+
+- ``config``: a pydantic model of its scenario table (``type`` included). Scenario validation
+  uses it, so a plug-in's fields are checked and reported (``FILE:LINE: controller.kp: ...``)
+  like the built-ins'.
+- ``factory``: builds the object from the validated table (without ``type``) — for a controller
+  ``factory(config: dict, robot) -> Controller`` (a class with ``from_config`` is also accepted),
+  for a trajectory ``factory(**fields) -> Trajectory`` (a class is a factory).
+- ``kernel`` (optional): ``kernel(obj) -> CompiledController | CompiledTrajectory | None``, the
+  object as a numba kernel for the compiled loop (``docs/extending.md``, "Kernel protocol").
+  Without one, a run with this plug-in takes the Python loop and its summary says why.
+- controllers only: ``drives`` and ``tasks`` it suits (``None``: any), its ``input_kind``
+  (``"motor_torque"``, ``"cable_tension"`` or ``None`` for either) and an optional
+  ``check(config, facts) -> [(field path, reason), ...]`` for the checks that need the robot
+  (a list's length against the number of cables, ...).
+
+``config``, ``factory``, ``kernel`` and ``check`` may be given as ``"module:attribute"`` strings:
+the module is imported on first use, so a scenario that does not name a plug-in never imports
+it. Plug-ins from outside cablesim arrive in three ways: :func:`register_controller` /
+:func:`register_trajectory` calls in user code, a ``--plugin FILE.py`` (or module name) on the
+command line (:func:`load_plugin`), and the entry-point groups ``cablesim.controllers`` and
+``cablesim.trajectories`` of installed packages (each entry point names a module to import, or a
+callable to call, that registers its plug-ins).
+
+This module imports neither MuJoCo nor numpy.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import sys
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Generic, TypeVar
+
+from cablesim.exceptions import CablesimError
+
+__all__ = [
+    "CONTROLLER_GROUP",
+    "INPUT_KINDS",
+    "TRAJECTORY_GROUP",
+    "ControllerEntry",
+    "ControllerUnavailable",
+    "PluginError",
+    "Registry",
+    "TrajectoryEntry",
+    "TrajectoryUnavailable",
+    "controllers",
+    "load_plugin",
+    "load_plugins",
+    "loaded_plugins",
+    "register_controller",
+    "register_trajectory",
+    "trajectories",
+]
+
+#: entry-point groups of installed packages that add plug-ins
+CONTROLLER_GROUP = "cablesim.controllers"
+TRAJECTORY_GROUP = "cablesim.trajectories"
+#: what a controller's command is: motor torques [N·m] or cable tensions [N]
+INPUT_KINDS = ("motor_torque", "cable_tension")
+
+
+class PluginError(CablesimError):
+    """A plug-in cannot be loaded or registered, or a name is not registered."""
+
+
+class ControllerUnavailable(PluginError):
+    """A controller name is unknown, or its module cannot be imported."""
+
+
+class TrajectoryUnavailable(PluginError):
+    """A trajectory name is unknown, or its module cannot be imported."""
+
+
+def _resolve(ref: Any, what: str, error: type[PluginError] = PluginError) -> Any:
+    """``ref`` itself, or the attribute a ``"module:attribute"`` string names."""
+    if not isinstance(ref, str):
+        return ref
+    module_name, _, attr = ref.partition(":")
+    try:
+        module = importlib.import_module(module_name)
+    except ModuleNotFoundError as err:
+        if err.name is not None and module_name.startswith(err.name):
+            raise error(f"{what} is not available (module {module_name} is missing)") from None
+        raise
+    value = module
+    for part in attr.split(".") if attr else ():
+        value = getattr(value, part, None)
+        if value is None:
+            raise error(f"{what} is not available ({module_name} has no {attr})")
+    return value
+
+
+@dataclass
+class _Entry:
+    name: str
+    config: Any
+    factory: Any
+    kernel: Any = None
+    summary: str = ""
+    source: str = "cablesim"
+    """where the entry came from: "cablesim", a plug-in file or module, an entry point"""
+    _cache: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+
+    def _get(self, key: str) -> Any:
+        if key not in self._cache:
+            self._cache[key] = _resolve(getattr(self, key), f"{self.kind} {self.name}", self.error)
+        return self._cache[key]
+
+    kind = "plug-in"
+    error: type[PluginError] = PluginError
+
+    @property
+    def config_model(self) -> Any:
+        """The pydantic model of the scenario table (``type`` included)."""
+        return self._get("config")
+
+    @property
+    def build(self) -> Callable[..., Any]:
+        """The factory (see the module docstring)."""
+        return self._get("factory")  # type: ignore[no-any-return]
+
+    @property
+    def kernel_builder(self) -> Callable[[Any], Any] | None:
+        """``kernel(obj) -> Compiled… | None``, or ``None`` when the plug-in has no kernel."""
+        return self._get("kernel") if self.kernel is not None else None
+
+
+@dataclass
+class ControllerEntry(_Entry):
+    """One registered controller (see the module docstring for the fields)."""
+
+    drives: tuple[str, ...] | None = None
+    tasks: tuple[str, ...] | None = None
+    input_kind: str | None = None
+    check: Any = None
+    kind = "controller"
+    error = ControllerUnavailable
+
+    @property
+    def check_function(self) -> Callable[[Any, Any], Iterable[tuple[Sequence[Any], str]]] | None:
+        """``check(config, facts)``, or ``None``."""
+        return self._get("check") if self.check is not None else None
+
+    def fits(self, drive: str, task: str) -> str | None:
+        """Why this controller does not suit a ``drive`` robot of kind ``task`` (None: it does)."""
+        want_kind = None
+        if self.input_kind is not None:
+            want_kind = "cable_tension" if drive == "force" else "motor_torque"
+        drives_ok = self.drives is None or drive in self.drives
+        tasks_ok = self.tasks is None or task in self.tasks
+        if drives_ok and tasks_ok and (want_kind is None or want_kind == self.input_kind):
+            return None
+        if not (drives_ok and tasks_ok):
+            drives = " or ".join(self.drives) if self.drives else "any"
+            tasks = " or ".join(self.tasks) if self.tasks else "any task"
+            return f"{self.name} drives {drives} robots ({tasks}); this one is {drive} ({task})"
+        return f"{self.name} commands {self.input_kind}, but a {drive} drive takes {want_kind}"
+
+    def make(self, config: dict[str, Any], robot: Any) -> Any:
+        """The controller for ``robot`` from the validated table ``config`` (without ``type``)."""
+        build = self.build
+        from_config = getattr(build, "from_config", None)
+        if from_config is not None:
+            return from_config(config, robot)
+        return build(config, robot)
+
+
+@dataclass
+class TrajectoryEntry(_Entry):
+    """One registered trajectory (see the module docstring for the fields)."""
+
+    kind = "trajectory"
+    error = TrajectoryUnavailable
+
+    def make(self, fields: dict[str, Any]) -> Any:
+        """The trajectory from the validated fields (without ``type``)."""
+        return self.build(**fields)
+
+
+E = TypeVar("E", bound=_Entry)
+
+
+class Registry(Generic[E]):
+    """Entries by name, with the entry points of ``group`` loaded on first lookup."""
+
+    def __init__(
+        self, what: str, group: str, builtins: str, error: type[PluginError] = PluginError
+    ) -> None:
+        self.what = what
+        self.error = error
+        self.group = group
+        self._builtins = builtins
+        self._entries: dict[str, E] = {}
+        self._loaded = False
+
+    def _load(self) -> None:
+        if self._loaded:
+            return
+        self._loaded = True
+        importlib.import_module(self._builtins)  # registers the built-ins
+        from importlib.metadata import entry_points
+
+        for point in entry_points(group=self.group):
+            try:
+                value = point.load()
+                if callable(value) and not isinstance(value, type(sys)):
+                    value()
+            except Exception as err:
+                raise PluginError(
+                    f"entry point {point.name} = {point.value} ({self.group}) failed to load: "
+                    f"{type(err).__name__}: {err}"
+                ) from None
+
+    def add(self, entry: E, replace: bool = False) -> E:
+        """Register ``entry``; a name that is taken needs ``replace=True``."""
+        self._load()
+        if not isinstance(entry.name, str) or not entry.name.isidentifier():
+            raise PluginError(f"a {self.what} name must be an identifier, got {entry.name!r}")
+        old = self._entries.get(entry.name)
+        if old is not None and not replace and old != entry:
+            raise PluginError(
+                f"{self.what} {entry.name!r} is registered already (by {old.source}); pass "
+                "replace=True to replace it"
+            )
+        self._entries[entry.name] = entry
+        return entry
+
+    def get(self, name: str) -> E:
+        """The entry of ``name``.
+
+        Raises:
+            PluginError: no such name (the message lists the registered ones).
+        """
+        self._load()
+        entry = self._entries.get(name)
+        if entry is None:
+            raise self.error(f"unknown {self.what} {name!r}; {self.known()}")
+        return entry
+
+    def known(self) -> str:
+        """``"registered: a, b, c (add your own with --plugin FILE.py)"``."""
+        return f"registered: {', '.join(self)} (add your own with --plugin FILE.py)"
+
+    def __contains__(self, name: object) -> bool:
+        self._load()
+        return name in self._entries
+
+    def __iter__(self) -> Iterator[str]:
+        self._load()
+        return iter(list(self._entries))
+
+    def __len__(self) -> int:
+        self._load()
+        return len(self._entries)
+
+    def remove(self, name: str) -> None:
+        """Forget ``name`` (tests and interactive sessions)."""
+        self._entries.pop(name, None)
+
+
+controllers: Registry[ControllerEntry] = Registry(
+    "controller", CONTROLLER_GROUP, "cablesim.control.registry", ControllerUnavailable
+)
+trajectories: Registry[TrajectoryEntry] = Registry(
+    "trajectory", TRAJECTORY_GROUP, "cablesim.trajectories.factory", TrajectoryUnavailable
+)
+
+
+def _source() -> str:
+    return _LOADING[-1] if _LOADING else "cablesim"
+
+
+def register_controller(
+    name: str,
+    *,
+    config: Any,
+    factory: Any,
+    kernel: Any = None,
+    drives: Sequence[str] | None = None,
+    tasks: Sequence[str] | None = None,
+    input_kind: str | None = None,
+    check: Any = None,
+    summary: str = "",
+    replace: bool = False,
+) -> ControllerEntry:
+    """Register a controller under ``name`` (what ``[controller] type`` says).
+
+    Args:
+        name: an identifier.
+        config: pydantic model of the ``[controller]`` table, with a ``type`` field.
+        factory: ``factory(config: dict, robot) -> Controller``, or a class with
+            ``from_config(config, robot)``.
+        kernel: optional ``kernel(controller) -> CompiledController | None``.
+        drives: the robot drives it suits (``"elastic_winch"``, ``"rigid_pulley"``,
+            ``"slack_pulley"``, ``"force"``); ``None``: any.
+        tasks: the task kinds it suits (``"planar"``, ``"planar_translational"``, ``"spatial"``);
+            ``None``: any.
+        input_kind: ``"motor_torque"``, ``"cable_tension"`` or ``None`` (it follows the drive).
+        check: optional ``check(config, facts) -> [(path, reason), ...]``, checks of the
+            validated table against the robot (:class:`cablesim.scenario.RobotFacts`); paths are
+            relative to ``[controller]``.
+        summary: one line for listings.
+        replace: replace an entry of the same name.
+
+    Returns:
+        the entry.
+
+    Raises:
+        PluginError: a bad name or input kind, or the name is taken.
+    """
+    if input_kind is not None and input_kind not in INPUT_KINDS:
+        raise PluginError(f"input_kind must be one of {INPUT_KINDS} or None, got {input_kind!r}")
+    entry = ControllerEntry(
+        name,
+        config,
+        factory,
+        kernel,
+        summary,
+        _source(),
+        drives=tuple(drives) if drives is not None else None,
+        tasks=tuple(tasks) if tasks is not None else None,
+        input_kind=input_kind,
+        check=check,
+    )
+    return controllers.add(entry, replace)
+
+
+def register_trajectory(
+    name: str,
+    *,
+    config: Any,
+    factory: Any,
+    kernel: Any = None,
+    summary: str = "",
+    replace: bool = False,
+) -> TrajectoryEntry:
+    """Register a trajectory under ``name`` (what ``[trajectory] type`` says).
+
+    Args:
+        name: an identifier.
+        config: pydantic model of the ``[trajectory]`` table, with a ``type`` field; its other
+            fields are the factory's keyword arguments.
+        factory: ``factory(**fields) -> Trajectory`` (a class is a factory).
+        kernel: optional ``kernel(trajectory) -> CompiledTrajectory | None``.
+        summary: one line for listings.
+        replace: replace an entry of the same name.
+
+    Raises:
+        PluginError: a bad name, or the name is taken.
+    """
+    entry = TrajectoryEntry(name, config, factory, kernel, summary, _source())
+    return trajectories.add(entry, replace)
+
+
+# ------------------------------------------------------------------------------ loading code
+_LOADING: list[str] = []
+_LOADED: dict[str, Any] = {}
+
+
+def load_plugin(spec: str | Path) -> Any:
+    """Import the plug-in ``spec``: a Python file (``my_controller.py``) or a module name
+    (``my_package.controllers``); importing it registers what it defines. Loading the same
+    plug-in again does nothing.
+
+    Returns:
+        the imported module.
+
+    Raises:
+        PluginError: the file or module is missing, or importing it fails (the message holds the
+            exception, without a traceback).
+    """
+    text = str(spec)
+    path = Path(text).expanduser()
+    is_file = text.endswith(".py") or path.is_file()
+    key = str(path.resolve()) if is_file else text
+    if key in _LOADED:
+        return _LOADED[key]
+    _LOADING.append(text)
+    try:
+        if is_file:
+            if not path.is_file():
+                raise PluginError(f"--plugin {text}: no such file")
+            name = f"cablesim_plugin_{path.stem}"
+            module_spec = importlib.util.spec_from_file_location(name, path)
+            if module_spec is None or module_spec.loader is None:
+                raise PluginError(f"--plugin {text}: not a Python file")
+            module = importlib.util.module_from_spec(module_spec)
+            sys.modules[name] = module
+            try:
+                module_spec.loader.exec_module(module)
+            except BaseException:
+                sys.modules.pop(name, None)
+                raise
+        else:
+            module = importlib.import_module(text)
+    except PluginError:
+        raise
+    except ModuleNotFoundError as err:
+        if err.name == text or text.startswith(f"{err.name}."):
+            raise PluginError(
+                f"--plugin {text}: no such file or module (give a .py file or an importable "
+                "module name)"
+            ) from None
+        raise PluginError(f"--plugin {text}: {type(err).__name__}: {err}") from None
+    except Exception as err:
+        raise PluginError(f"--plugin {text}: {type(err).__name__}: {err}") from None
+    finally:
+        _LOADING.pop()
+    _LOADED[key] = module
+    return module
+
+
+def load_plugins(specs: Iterable[str | Path] | None) -> None:
+    """:func:`load_plugin` each of ``specs`` in order (``None``: nothing)."""
+    for spec in specs or ():
+        load_plugin(spec)
+
+
+def loaded_plugins() -> list[str]:
+    """The plug-ins :func:`load_plugin` has loaded, as given (files as absolute paths), in
+    order: what a worker process loads to see the same registries."""
+    return list(_LOADED)
