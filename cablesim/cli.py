@@ -1,6 +1,7 @@
 """The ``cablesim`` command line.
 
     cablesim run FILE.toml [--out DIR] [--quiet] [--duration S] [--compare] [--video [PATH]]
+                           [--plugin FILE.py|MODULE ...]
     cablesim info FILE.mcap
     cablesim recover FILE.mcap [-o OUT]
     cablesim robots
@@ -29,7 +30,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-__all__ = ["EXIT_BAD_INPUT", "OPTIONAL_COMMANDS", "build_parser", "main"]
+__all__ = ["EXIT_BAD_INPUT", "OPTIONAL_COMMANDS", "add_plugin_argument", "build_parser", "main"]
 
 EXIT_BAD_INPUT = 2
 
@@ -58,11 +59,38 @@ def _error(message: str) -> None:
         print(line, file=sys.stderr)
 
 
+def add_plugin_argument(parser: argparse.ArgumentParser) -> None:
+    """``--plugin FILE.py|MODULE`` (repeatable): user code that registers controllers and
+    trajectories (``docs/extending.md``), loaded before the scenario is read."""
+    parser.add_argument(
+        "--plugin",
+        action="append",
+        default=[],
+        metavar="FILE.py|MODULE",
+        help="load a plug-in (a Python file or a module name) that registers controllers or "
+        "trajectories; repeatable",
+    )
+
+
+def load_cli_plugins(args: argparse.Namespace) -> bool:
+    """Load ``args.plugin``; on failure print why and return False."""
+    from cablesim.plugins import PluginError, load_plugins
+
+    try:
+        load_plugins(getattr(args, "plugin", None))
+    except PluginError as err:
+        _error(str(err))
+        return False
+    return True
+
+
 # ----------------------------------------------------------------------------------- commands
 def _cmd_run(args: argparse.Namespace) -> int:
     from cablesim.exceptions import CablesimError, ModelError, RobotNotFound
     from cablesim.scenario import ScenarioError, load_scenario
 
+    if not load_cli_plugins(args):
+        return EXIT_BAD_INPUT
     try:
         scenario = load_scenario(args.file)
         if args.duration is not None:
@@ -77,7 +105,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
         configure_gl()
 
-    from cablesim.control.registry import ControllerUnavailable
+    from cablesim.plugins import PluginError
     from cablesim.recording.errors import RecordingError
     from cablesim.runner import EngineUnavailable, OutputNotWritable, run_scenario
 
@@ -96,7 +124,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     except (OutputNotWritable, RecordingError) as err:
         _error(f"{args.file}: {err}")
         return EXIT_BAD_INPUT
-    except (RobotNotFound, ModelError, ControllerUnavailable, EngineUnavailable) as err:
+    except (RobotNotFound, ModelError, PluginError, EngineUnavailable) as err:
         _error(f"{args.file}: {err}")
         return EXIT_BAD_INPUT
     except CablesimError as err:
@@ -194,6 +222,7 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
         help="control loop: compiled (numba kernels calling MuJoCo's C library), python, or auto "
         "(compiled where every part of the run has a kernel; the default)",
     )
+    add_plugin_argument(run)
     run.set_defaults(func=_cmd_run)
 
     info = sub.add_parser("info", help="summarise an MCAP log")

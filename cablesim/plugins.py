@@ -260,6 +260,17 @@ class Registry(Generic[E]):
         self._load()
         return len(self._entries)
 
+    def entry_for(self, obj: Any) -> E | None:
+        """The entry whose factory is ``obj``'s class (exactly: a subclass may compute something
+        else), without importing any other entry's module; ``None`` if none."""
+        self._load()
+        cls = type(obj)
+        ref = f"{cls.__module__}:{cls.__qualname__}"
+        for entry in self._entries.values():
+            if entry.factory is cls or entry.factory == ref:
+                return entry
+        return None
+
     def remove(self, name: str) -> None:
         """Forget ``name`` (tests and interactive sessions)."""
         self._entries.pop(name, None)

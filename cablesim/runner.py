@@ -22,7 +22,7 @@ import subprocess
 import tempfile
 import threading
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from importlib import metadata as importlib_metadata
@@ -173,7 +173,9 @@ def _git_revision() -> str | None:
     return rev.stdout.strip() + ("+dirty" if dirty.stdout.strip() else "")
 
 
-def _metadata(scenario: Scenario, robot: Robot, engine: str) -> dict[str, str]:
+def _metadata(
+    scenario: Scenario, robot: Robot, engine: str, controller: str | None = None
+) -> dict[str, str]:
     meta = {
         "robot": robot.name,
         "robot_file": str(scenario.robot_path),
@@ -188,7 +190,7 @@ def _metadata(scenario: Scenario, robot: Robot, engine: str) -> dict[str, str]:
         "record_period": repr(scenario.period * scenario.record_every),
         "duration": repr(scenario.duration),
         "scenario": scenario.name,
-        "controller": scenario.controller.type,
+        "controller": controller or scenario.controller.type,
         "control_loop": engine,
         **_versions(),
     }
@@ -317,9 +319,13 @@ def _tension_bounds(scenario: Scenario, robot: Robot) -> tuple[float, float] | N
     return None
 
 
-def prepare_run(scenario: Scenario) -> tuple[Robot, RobotState, Any, Any]:
+def prepare_run(
+    scenario: Scenario, controller: Any = None, trajectory: Any = None
+) -> tuple[Robot, RobotState, Any, Any]:
     """The scenario's robot in its initial state, that state, the reference trajectory and the
     controller — built the way :func:`run_scenario` builds them (benchmarks use it too).
+
+    ``controller`` and ``trajectory`` replace the scenario's, as in :func:`run_scenario`.
 
     Raises:
         ScenarioError: the initial state or a controller value does not suit the robot.
@@ -329,19 +335,51 @@ def prepare_run(scenario: Scenario) -> tuple[Robot, RobotState, Any, Any]:
     from cablesim.robot import Robot
     from cablesim.trajectories import trajectory_from_dict
 
+    if controller is not None or trajectory is not None:
+        scenario = _with_plugins(scenario, controller, trajectory)
     robot = Robot.load(
         scenario.robot_name if scenario.path is not None else str(scenario.robot_path),
         scenario.overrides,
     )
     _set_initial_state(robot, scenario)
     state = robot.state()
-    trajectory = (
-        trajectory_from_dict(scenario.file.trajectory)
-        if scenario.file.trajectory is not None
-        else _hold_at(state, robot.task)
-    )
-    controller = _make_controller(build_controller, scenario, robot)
+    if trajectory is None or isinstance(trajectory, (str, Mapping)):
+        trajectory = (
+            trajectory_from_dict(scenario.file.trajectory)
+            if scenario.file.trajectory is not None
+            else _hold_at(state, robot.task)
+        )
+    if controller is None or isinstance(controller, str):
+        controller = _make_controller(build_controller, scenario, robot)
+    else:
+        controller = _check_controller(controller, scenario, robot)
     return robot, state, trajectory, controller
+
+
+def _with_plugins(scenario: Scenario, controller: Any, trajectory: Any) -> Scenario:
+    """``scenario`` with the ``[controller]`` / ``[trajectory]`` a registered name (or a
+    trajectory table) names instead of the file's; objects leave it as it is.
+
+    Raises:
+        ScenarioError: the name's config model rejects its defaults (it needs fields).
+        ControllerUnavailable: no controller of that name is registered.
+    """
+    from dataclasses import replace
+
+    from cablesim.plugins import controllers
+    from cablesim.scenario import _Collector, _validate_controller
+
+    if isinstance(controller, str) and controller != scenario.controller.type:
+        controllers.get(controller)  # ControllerUnavailable for an unknown name
+        issues = _Collector(str(scenario.path or "<scenario>"), scenario.locator)
+        config = _validate_controller({"type": controller}, issues, set())
+        if config is None:
+            raise ScenarioError(issues.issues)
+        scenario = replace(scenario, controller=config)
+    if isinstance(trajectory, (str, Mapping)):
+        spec = {"type": trajectory} if isinstance(trajectory, str) else dict(trajectory)
+        scenario = replace(scenario, file=scenario.file.model_copy(update={"trajectory": spec}))
+    return scenario
 
 
 def run_scenario(
@@ -353,6 +391,8 @@ def run_scenario(
     progress: Callable[[int, int], None] | None = None,
     video: str | os.PathLike[str] | bool | None = None,
     engine: str = "auto",
+    controller: Any = None,
+    trajectory: Any = None,
 ) -> RunResult:
     """Run ``scenario`` and log it to ``out_dir/<scenario stem>.mcap``.
 
@@ -369,6 +409,12 @@ def run_scenario(
             the run has a kernel and no analytic comparison or live video runs beside it, else
             the Python loop; ``"python"`` always the Python loop; ``"compiled"`` the compiled
             loop or :class:`EngineUnavailable` with the reason.
+        controller: instead of the scenario's ``[controller]``: a controller object (a
+            :class:`~cablesim.control.Controller`; its command kind is checked against the
+            robot's drive) or the name of a registered controller (built from the file's table
+            when the file names it too, else from its config model's defaults).
+        trajectory: instead of the scenario's ``[trajectory]``: a trajectory object (anything
+            with ``evaluate(t)``), a ``[trajectory]`` table as a dict, or a registered name.
 
     Returns:
         the outcome; divergence and signals are outcomes, not exceptions.
@@ -396,12 +442,18 @@ def run_scenario(
     from cablesim.recording.recorder import ANALYTIC_TOPIC, STATE_TOPIC, Recorder
     from cablesim.recording.schema import state_record
 
-    robot, state, trajectory, controller = prepare_run(scenario)
+    given_controller = None if controller is None or isinstance(controller, str) else controller
+    if controller is not None or trajectory is not None:
+        scenario = _with_plugins(scenario, controller, trajectory)
+    robot, state, trajectory, controller = prepare_run(scenario, given_controller, trajectory)
 
     compare = compare or scenario.file.compare.enabled
     plant, plant_controller, compare_note = None, None, ""
     if compare:
         plant, plant_controller, compare_note = _make_plant(build_controller, scenario, robot)
+        if given_controller is not None and plant is not None:
+            # the plant's controller of its own: controllers may keep state between periods
+            plant_controller = _check_controller(copy.deepcopy(given_controller), scenario, robot)
     log_analytic = plant is not None and scenario.file.recording.analytic
 
     channels = [STATE_TOPIC] + ([ANALYTIC_TOPIC] if log_analytic else [])
@@ -439,6 +491,15 @@ def run_scenario(
             why_python = "the analytic comparison or live video runs beside the loop"
         else:
             from cablesim.compiled.program import compile_run
+            from cablesim.plugins import controllers
+
+            # a controller the registry built: its entry's kernel; an object: the entry of its
+            # class (looked up by compile_run)
+            controller_kernel = (
+                controllers.get(scenario.controller.type).kernel_builder
+                if given_controller is None
+                else None
+            )
 
             controller.reset(state)
             try:
@@ -458,6 +519,7 @@ def run_scenario(
                         period=scenario.period,
                         z0=float(state.position[2]),
                         bad_warnings=bad_index,
+                        controller_kernel=controller_kernel,
                     )
             except Exception as err:
                 # whatever the compiler stumbles on, the Python loop runs the scenario
@@ -468,7 +530,7 @@ def run_scenario(
 
     recorder = Recorder(
         path,
-        metadata=_metadata(scenario, robot, engine_used),
+        metadata=_metadata(scenario, robot, engine_used, _controller_name(given_controller)),
         attachments={
             "scenario.toml": ("application/toml", scenario.text.encode("utf-8")),
             "model.xml": ("application/xml", robot.to_xml().encode("utf-8")),
@@ -835,14 +897,38 @@ def _make_controller(build: Callable[..., Any], scenario: Scenario, robot: Robot
                 )
             ]
         ) from None
+    return _check_controller(controller, scenario, robot)
+
+
+def _controller_name(controller: Any) -> str | None:
+    """The registered name of a controller object's class, else its class name (None: none)."""
+    if controller is None:
+        return None
+    from cablesim.plugins import controllers
+
+    entry = controllers.entry_for(controller)
+    return entry.name if entry is not None else type(controller).__name__
+
+
+def _check_controller(controller: Any, scenario: Scenario, robot: Robot) -> Any:
+    """``controller``, told the control period, once its command kind suits the robot's drive.
+
+    Raises:
+        CablesimError: it commands torques to force-controlled cables, or tensions to winches.
+    """
+    if not callable(getattr(controller, "compute", None)):
+        raise CablesimError(
+            f"a controller needs compute(t, state, reference); got {type(controller).__name__}"
+        )
     if hasattr(controller, "period"):
         # controllers that predict over the hold interval need the control period, not the
         # physics timestep they assume by default
         controller.period = scenario.period
     want = _input_kind(robot)
     if getattr(controller, "input_kind", want) != want:
+        name = getattr(scenario.controller, "type", type(controller).__name__)
         raise CablesimError(
-            f"controller {scenario.controller.type} commands {controller.input_kind}, but "
+            f"controller {name} commands {controller.input_kind}, but "
             f"{robot.name}'s {robot.drive} drive takes {want}"
         )
     return controller

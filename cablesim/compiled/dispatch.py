@@ -4,10 +4,16 @@ The loop takes the controller and the step hook as integer codes (``CONTROLLER_K
 ``HOOK_KINDS``) that numba treats as compile-time constants: each code gets its own cached
 machine code, with the chosen kernel called directly. (Passing the kernels themselves as
 arguments would also work, but numba cannot cache a function whose signature holds kernels.)
+
+The built-in kernels have fixed codes, so the loop's machine code for them is cached on disk. A
+plug-in's kernel (:func:`controller_kind` gives it a code of :data:`PLUGIN_KINDS` or above, for
+this process only) runs in a loop compiled in memory (:func:`loop_for`): a code that meant
+another kernel in another process must never reach the disk cache.
 """
 
 from __future__ import annotations
 
+import types as pytypes
 from typing import Any
 
 from numba import njit, types
@@ -19,7 +25,20 @@ from cablesim.compiled.computed_torque import computed_torque_kernel
 from cablesim.compiled.decentralized_pd import decentralized_pd_kernel
 from cablesim.compiled.open_loop import open_loop_kernel
 
-__all__ = ["CONTROLLER_KINDS", "HOOK_KINDS", "call_controller", "call_hook", "no_hook"]
+__all__ = [
+    "CONTROLLER_KINDS",
+    "HOOK_KINDS",
+    "PLUGIN_KINDS",
+    "call_controller",
+    "call_hook",
+    "controller_kind",
+    "is_kernel",
+    "loop_for",
+    "no_hook",
+]
+
+#: first kind code of a plug-in's controller kernel (codes below are the built-ins')
+PLUGIN_KINDS = 1000
 
 
 @njit(cache=True)
@@ -39,6 +58,62 @@ CONTROLLER_KINDS = {
 HOOK_KINDS = {no_hook: 0, cable_inertia_kernel: 1}
 _CONTROLLERS = {code: kernel for kernel, code in CONTROLLER_KINDS.items()}
 _HOOKS = {code: kernel for kernel, code in HOOK_KINDS.items()}
+#: trajectory kernel → the loop compiled in memory around it (plug-in kernels only)
+_LOOPS: dict[Any, Any] = {}
+
+
+def is_kernel(kernel: Any) -> bool:
+    """Whether ``kernel`` is a numba-compiled function (``@numba.njit``) the loop can call."""
+    from numba.core.registry import CPUDispatcher
+
+    return isinstance(kernel, CPUDispatcher)
+
+
+def controller_kind(kernel: Any) -> int:
+    """The kind code of a controller kernel: a built-in's fixed code, or a plug-in's (given on
+    first use, ``PLUGIN_KINDS`` and up, valid in this process only).
+
+    Raises:
+        TypeError: ``kernel`` is not an ``@numba.njit`` function.
+    """
+    code = CONTROLLER_KINDS.get(kernel)
+    if code is not None:
+        return code
+    if not is_kernel(kernel):
+        raise TypeError(
+            f"a controller kernel must be an @numba.njit function, got {type(kernel).__name__}"
+        )
+    code = PLUGIN_KINDS + sum(1 for c in _CONTROLLERS if c >= PLUGIN_KINDS)
+    CONTROLLER_KINDS[kernel] = code
+    _CONTROLLERS[code] = kernel
+    return code
+
+
+def loop_for(controller: int, trajectory_kernel: Any) -> Any:
+    """The ``run_block`` dispatcher for a controller kind and a trajectory kernel: the cached
+    one of :mod:`cablesim.compiled.loop` for built-in kernels, else the same loop compiled in
+    memory (not cached) with ``trajectory_kernel`` in place of the built-in one."""
+    from cablesim.compiled import loop
+    from cablesim.compiled.trajectories import trajectory_kernel as builtin_trajectory
+
+    if controller < PLUGIN_KINDS and trajectory_kernel is builtin_trajectory:
+        return loop.run_block
+    if not is_kernel(trajectory_kernel):
+        raise TypeError(
+            "a trajectory kernel must be an @numba.njit function, got "
+            f"{type(trajectory_kernel).__name__}"
+        )
+    found = _LOOPS.get(trajectory_kernel)
+    if found is None:
+        source = loop.run_block.py_func
+        scope = dict(source.__globals__)
+        scope["trajectory_kernel"] = trajectory_kernel
+        function = pytypes.FunctionType(
+            source.__code__, scope, source.__name__, source.__defaults__, source.__closure__
+        )
+        found = njit(nogil=True)(function)
+        _LOOPS[trajectory_kernel] = found
+    return found
 
 
 def call_controller(kind: int, t: float, st: Any, ref: Any, params: Any, out: Any) -> int:

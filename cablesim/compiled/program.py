@@ -10,7 +10,7 @@ runner then runs the Python loop, which gives the same results.
 from __future__ import annotations
 
 import importlib
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -38,14 +38,13 @@ _NUMPY = orjson.OPT_SERIALIZE_NUMPY
 #: moves the progress bar (a block of 256 periods is a few milliseconds of wall time)
 BLOCK_PERIODS = 256
 
-# controller class → (module, builder)
-_CONTROLLERS = {
-    "OpenLoop": ("cablesim.compiled.open_loop", "compile_open_loop"),
-    "CableSpacePD": ("cablesim.compiled.cable_space_pd", "compile_cable_space_pd"),
-    "ComputedTorque": ("cablesim.compiled.computed_torque", "compile_computed_torque"),
-    "DecentralizedPD": ("cablesim.compiled.decentralized_pd", "compile_decentralized_pd"),
-}
 _HOOKS = {"CableInertia": ("cablesim.compiled.cable_inertia", "compile_cable_inertia")}
+
+
+def _kernel_builder(registry: Any, obj: Any) -> Callable[[Any], Any] | None:
+    """The kernel builder of the registry entry whose factory is ``obj``'s class, or None."""
+    entry = registry.entry_for(obj)
+    return entry.kernel_builder if entry is not None else None
 
 
 def _builder(table: dict[str, tuple[str, str]], obj: Any) -> Any:
@@ -74,7 +73,7 @@ class CompiledRun:
         z0: float,
         bad_warnings: list[int],
     ) -> None:
-        from cablesim.compiled.dispatch import CONTROLLER_KINDS, HOOK_KINDS, no_hook
+        from cablesim.compiled.dispatch import HOOK_KINDS, controller_kind, no_hook
         from cablesim.compiled.loop import FIELDS, RecordLayout
         from cablesim.compiled.robot_kernels import robot_params
 
@@ -130,7 +129,7 @@ class CompiledRun:
         # the whole object as one bytes template: each value's text goes in a %s
         self._template = b"".join(p.replace(b"%", b"%%") + b"%s" for p in self._prefixes) + suffix
         self._status_json = [orjson.dumps(name) for name in STATUS_NAMES]
-        self._kinds = (CONTROLLER_KINDS[controller.kernel], HOOK_KINDS[self.hook.kernel])
+        self._kinds = (controller_kind(controller.kernel), HOOK_KINDS[self.hook.kernel])
         self._entry = self._entry_point()
 
     def _args(self, k0: int, k1: int) -> tuple[Any, ...]:
@@ -167,7 +166,9 @@ class CompiledRun:
         # literal-argument analysis on every call
         from numba import typeof, types
 
-        from cablesim.compiled.loop import run_block
+        from cablesim.compiled.dispatch import loop_for
+
+        run_block = loop_for(self._kinds[0], self.trajectory.kernel)
 
         signature: tuple[Any, ...] = (
             types.literal(self._kinds[0]),
@@ -238,8 +239,14 @@ def compile_run(
     period: float,
     z0: float,
     bad_warnings: list[int],
+    controller_kernel: Callable[[Any], Any] | None = None,
+    trajectory_kernel: Callable[[Any], Any] | None = None,
 ) -> tuple[CompiledRun | None, str]:
     """The compiled loop for this run, or ``(None, reason)`` when a part has no kernel.
+
+    The kernels come from the registry entries (:mod:`cablesim.plugins`) whose factory is the
+    controller's and the trajectory's class, unless ``controller_kernel`` /
+    ``trajectory_kernel`` (an entry's kernel builder) are given.
 
     Call after ``controller.reset(state)``: the kernels start from the controller's memory then.
     """
@@ -247,15 +254,17 @@ def compile_run(
         import numba  # noqa: F401
     except ImportError:
         return None, "numba is not installed"
-    build = _builder(_CONTROLLERS, controller)
+    from cablesim.plugins import controllers, trajectories
+
+    name = type(controller).__name__
+    build = controller_kernel or _kernel_builder(controllers, controller)
     if build is None:
-        return None, f"no compiled kernel for the controller {type(controller).__name__}"
+        return None, f"no compiled kernel for the controller {name} (its entry names none)"
     compiled_controller = build(controller)
     if compiled_controller is None:
-        return None, f"the {type(controller).__name__} configuration has no compiled kernel"
-    from cablesim.compiled.trajectories import compile_trajectory
-
-    compiled_trajectory = compile_trajectory(trajectory)
+        return None, f"the {name} configuration has no compiled kernel"
+    build_trajectory = trajectory_kernel or _kernel_builder(trajectories, trajectory)
+    compiled_trajectory = build_trajectory(trajectory) if build_trajectory is not None else None
     if compiled_trajectory is None:
         return None, f"no compiled kernel for the trajectory {type(trajectory).__name__}"
     hook = None
@@ -271,15 +280,14 @@ def compile_run(
                 None,
                 f"the step hook {type(robot.hooks[0]).__name__} has no compiled kernel here",
             )
-    from cablesim.compiled.dispatch import CONTROLLER_KINDS, HOOK_KINDS
-    from cablesim.compiled.trajectories import trajectory_kernel
+    from cablesim.compiled.dispatch import HOOK_KINDS, is_kernel
 
-    if (
-        compiled_controller.kernel not in CONTROLLER_KINDS
-        or compiled_trajectory.kernel is not trajectory_kernel
-        or (hook is not None and hook.kernel not in HOOK_KINDS)
-    ):
-        return None, "no compiled loop for this controller, trajectory and step hook"
+    if not is_kernel(compiled_controller.kernel):
+        return None, f"the kernel of {name} is not an @numba.njit function"
+    if not is_kernel(compiled_trajectory.kernel):
+        return None, f"the kernel of {type(trajectory).__name__} is not an @numba.njit function"
+    if hook is not None and hook.kernel not in HOOK_KINDS:
+        return None, "no compiled loop for this step hook"
     reference = trajectory.evaluate(0.0)
     run = CompiledRun(
         robot,

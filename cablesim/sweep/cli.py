@@ -1,4 +1,5 @@
-"""``cablesim sweep SWEEP.toml [--out DIR] [--workers N] [--scheduler ADDR] [--duration S]``.
+"""``cablesim sweep SWEEP.toml [--out DIR] [--workers N] [--scheduler ADDR] [--duration S]
+[--plugin FILE.py|MODULE ...]`` (every worker loads the plug-ins too).
 
 Exit codes: 0 every case completed; 1 a case did not (diverged, failed, error); 2 bad input
 (invalid sweep file or case, one ``FILE:LINE: path: reason`` line per problem; unwritable output
@@ -46,6 +47,9 @@ def add_cli_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--force", action="store_true", help="rerun the finished cases too")
     parser.add_argument("--quiet", action="store_true", help="no progress bar and no summary")
+    from cablesim.cli import add_plugin_argument
+
+    add_plugin_argument(parser)
 
 
 def cli_main(args: argparse.Namespace) -> int:
@@ -58,6 +62,10 @@ def cli_main(args: argparse.Namespace) -> int:
         _error(f"--workers: expected an integer >= 1, got {args.workers}")
         return _EXIT_BAD_INPUT
     scheduler = None if args.scheduler in (None, "", "local") else args.scheduler
+    from cablesim.cli import load_cli_plugins
+
+    if not load_cli_plugins(args):
+        return _EXIT_BAD_INPUT
     try:
         result = run_sweep(
             args.file,

@@ -103,6 +103,7 @@ def run_sweep(
     duration: float | None = None,
     quiet: bool = False,
     force: bool = False,
+    plugins: Sequence[str] | None = None,
 ) -> SweepResult:
     """Run every case of ``sweep`` not finished already.
 
@@ -115,6 +116,9 @@ def run_sweep(
         duration: simulated time [s] of every case, replacing ``[run] duration``.
         quiet: no progress bar.
         force: run every case again, ignoring earlier results.
+        plugins: plug-ins (files or module names) every worker loads before its case; default
+            the ones :func:`cablesim.plugins.load_plugin` has loaded in this process (load them
+            before the sweep: its cases are validated here first).
 
     Raises:
         SweepError: invalid sweep file or case (nothing has run).
@@ -153,6 +157,10 @@ def run_sweep(
             if bar is not None:
                 bar.advance(case, outcome)
 
+        from cablesim.plugins import loaded_plugins
+        from cablesim.sweep.worker import task_plugins
+
+        shipped = task_plugins(list(plugins) if plugins is not None else loaded_plugins())
         tasks = [
             CaseTask(
                 c.case_id,
@@ -160,6 +168,7 @@ def run_sweep(
                 str(spec.base_path),
                 None if client is not None else str(cases_dir),
                 spec.run.compare,
+                shipped,
             )
             for c in todo
         ]

@@ -21,7 +21,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-__all__ = ["STATUS_ERROR", "CaseOutcome", "CaseTask", "init_worker", "run_case"]
+__all__ = [
+    "STATUS_ERROR",
+    "CaseOutcome",
+    "CaseTask",
+    "init_worker",
+    "load_task_plugins",
+    "run_case",
+    "task_plugins",
+]
 
 #: status of a case that raised instead of running to an outcome (or whose worker was lost)
 STATUS_ERROR = "error"
@@ -43,6 +51,9 @@ class CaseTask:
     """folder to write the MCAP into; ``None``: write it to a temporary folder and return it
     in :attr:`CaseOutcome.log` (workers without a shared file system)"""
     compare: bool = False
+    plugins: tuple[tuple[str, str | None], ...] = ()
+    """plug-ins to load first (``--plugin``): (file or module name, the file's source text or
+    ``None``); a worker that lacks the file loads the text it carries"""
 
 
 @dataclass
@@ -80,6 +91,7 @@ def run_case(task: CaseTask) -> CaseOutcome:
         from cablesim.runner import run_scenario
         from cablesim.scenario import parse_scenario
 
+        load_task_plugins(task.plugins)
         scenario = parse_scenario(task.text, path=task.base_path, display=f"case {task.case_id}")
         result = run_scenario(scenario, out_dir, quiet=True, compare=task.compare)
         log = Path(result.path).read_bytes() if scratch is not None else None
@@ -101,6 +113,36 @@ def run_case(task: CaseTask) -> CaseOutcome:
     finally:
         if scratch is not None:
             shutil.rmtree(scratch, ignore_errors=True)
+
+
+def task_plugins(specs: list[str]) -> tuple[tuple[str, str | None], ...]:
+    """(spec, source text of a file, else None) of each plug-in, for :attr:`CaseTask.plugins`."""
+    out = []
+    for spec in specs:
+        path = Path(spec)
+        out.append((spec, path.read_text("utf-8") if path.is_file() else None))
+    return tuple(out)
+
+
+def load_task_plugins(plugins: tuple[tuple[str, str | None], ...]) -> None:
+    """Load the plug-ins of a task in this worker: the file where it exists, else the source
+    text it carries (written to a file of this machine, named by its hash, so numba can cache
+    its kernels), else the module name."""
+    import hashlib
+
+    from cablesim.plugins import load_plugin
+
+    for spec, source in plugins:
+        if source is not None and not Path(spec).is_file():
+            digest = hashlib.sha256(source.encode("utf-8")).hexdigest()[:16]
+            folder = Path(tempfile.gettempdir()) / "cablesim-plugins" / digest
+            folder.mkdir(parents=True, exist_ok=True)
+            target = folder / Path(spec).name
+            if not target.is_file():
+                target.write_text(source, "utf-8")
+            load_plugin(target)
+        else:
+            load_plugin(spec)
 
 
 def _plain(value: Any) -> Any:
