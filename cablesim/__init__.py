@@ -18,6 +18,7 @@ if TYPE_CHECKING:
         RobotNotFound,
         SimulationDiverged,
     )
+    from cablesim.plugins import load_plugin, register_controller, register_trajectory
     from cablesim.robot import Overrides, Robot
     from cablesim.state import RobotState
 
@@ -32,6 +33,9 @@ _LAZY = {
     "SimulationDiverged": "cablesim.exceptions",
     "available_robots": "cablesim.assets",
     "read_mcap": "cablesim.recording",
+    "register_controller": "cablesim.plugins",
+    "register_trajectory": "cablesim.plugins",
+    "load_plugin": "cablesim.plugins",
 }
 
 __all__ = [
@@ -45,7 +49,10 @@ __all__ = [
     "SimulationDiverged",
     "__version__",
     "available_robots",
+    "load_plugin",
     "read_mcap",
+    "register_controller",
+    "register_trajectory",
 ]
 
 
