@@ -308,9 +308,13 @@ class _Stats:
 def _tension_bounds(scenario: Scenario, robot: Robot) -> tuple[float, float] | None:
     """(t_min, t_max) [N] for colour maps: the scenario's tension bounds, else the force
     actuators' control range, else ``None``."""
-    tension = dict(scenario.controller_config.get("tension") or {})
+    config = scenario.controller_config
+    # the built-ins' [controller.tension] table, else bounds a plug-in keeps at the top
+    tension = config.get("tension")
+    tension = dict(tension) if isinstance(tension, Mapping) else config
     lo, hi = tension.get("t_min"), tension.get("t_max")
-    if lo is not None and hi is not None and math.isfinite(hi):
+    numbers = all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in (lo, hi))
+    if numbers and math.isfinite(hi):
         return float(lo), float(hi)
     if robot.drive == "force":
         ranges = robot.model.actuator_ctrlrange[robot._actuator_ids]

@@ -783,11 +783,15 @@ class Scenario:
         """The ``[controller]`` table without ``type``, with defaults filled in: what
         ``Controller.from_config`` receives. ``tension`` holds only the keys the file sets, so
         ``TensionOptions.from_dict`` applies its own defaults to the rest."""
-        values = self.controller.model_dump(exclude_none=True, exclude={"type", "tension"})
+        tension = getattr(self.controller, "tension", None)
+        options = isinstance(tension, TensionSection)
+        values = self.controller.model_dump(
+            exclude_none=True, exclude={"type", "tension"} if options else {"type"}
+        )
         if "schedule" in values:
             values["schedule"] = [dict(e) for e in values["schedule"]]
-        if hasattr(self.controller, "tension"):
-            values["tension"] = self.controller.tension.model_dump(exclude_unset=True)
+        if options:
+            values["tension"] = tension.model_dump(exclude_unset=True)
         return values
 
     def with_duration(self, duration: float) -> Scenario:
