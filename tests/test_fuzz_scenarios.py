@@ -615,3 +615,138 @@ def test_command_line_exit_codes_and_no_traceback(case: str, expect: int, tmp_pa
             assert len(lines) >= 3, lines
     else:
         assert re.search(r"infeasible-tension steps\s*│?\s*10\b", proc.stdout), proc.stdout
+
+
+# --------------------------------------------------------- trajectory and controller tables
+#: the tables whose fields the plug-ins' config models check (every controller type and every
+#: trajectory type of the shipped scenarios)
+PLUGIN_TABLES = ("trajectory", "controller")
+#: values of the wrong type where a number goes: numbers written as strings, booleans, tables,
+#: lists of strings or booleans
+wrong_types = st.one_of(
+    st.sampled_from(["0.1", "0", "1.4", "-0.2", "1e3", "nan"]),
+    # strings the TOML writer can spell (json.dumps escapes characters beyond the BMP as
+    # surrogate pairs, which TOML refuses: that would test the TOML reader, not the field)
+    st.text(alphabet=st.characters(max_codepoint=0xFFFF, exclude_categories=("Cs",)), max_size=6),
+    st.booleans(),
+    st.builds(dict),
+    st.dictionaries(st.sampled_from(["value", "x"]), st.floats(0, 1), min_size=1, max_size=2),
+    st.lists(st.booleans(), min_size=1, max_size=4),
+    st.lists(st.sampled_from(["0.1", "1", "x"]), min_size=1, max_size=4),
+)
+
+
+def _number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _table_paths(data: dict[str, Any], want: Any) -> list[tuple[Any, ...]]:
+    """Paths below the plug-in tables whose value satisfies ``want``."""
+    return [
+        p
+        for p in _paths(data)
+        if p[0] in PLUGIN_TABLES and len(p) >= 2 and want(_parent(data, p)[p[-1]])
+    ]
+
+
+def _field(path: tuple[Any, ...]) -> str:
+    """``("controller", "schedule", 0, "t")`` → ``"controller.schedule"``: the field whose
+    check must report the problem."""
+    from cablesim.scenario import format_path
+
+    return format_path(path[:2])
+
+
+@st.composite
+def wrongly_typed(draw: st.DrawFn) -> tuple[Path, dict[str, Any], tuple[Any, ...]]:
+    """(shipped file, its data with one number of a plug-in table replaced, that number's
+    path)."""
+    source = draw(st.sampled_from(SCENARIO_FILES))
+    data = tomllib.loads(SCENARIO_TEXTS[source])
+    paths = _table_paths(data, _number)
+    path = draw(st.sampled_from(paths))
+    _parent(data, path)[path[-1]] = draw(wrong_types)
+    return source, data, path
+
+
+@st.composite
+def wrongly_shaped(draw: st.DrawFn) -> tuple[Path, dict[str, Any], tuple[Any, ...]]:
+    """(shipped file, its data with one list of numbers of a plug-in table one entry short,
+    one entry long, or nested one level deeper, that list's path)."""
+    source = draw(st.sampled_from(SCENARIO_FILES))
+    data = tomllib.loads(SCENARIO_TEXTS[source])
+    lists = _table_paths(data, lambda v: isinstance(v, list) and v and all(map(_number, v)))
+    path = draw(st.sampled_from(lists))
+    parent = _parent(data, path)
+    value = list(parent[path[-1]])
+    change = draw(st.sampled_from(["shorter", "longer", "nested"]))
+    parent[path[-1]] = (
+        value[:-1]
+        if change == "shorter"
+        else [*value, value[-1]]
+        if change == "longer"
+        else [value]
+    )
+    return source, data, path
+
+
+@FUZZ
+@given(case=wrongly_typed())
+def test_wrong_type_in_a_plugin_table_is_refused_at_its_field(
+    case: tuple[Path, dict[str, Any], tuple[Any, ...]],
+) -> None:
+    """A string, boolean, table or list where a number of [trajectory] or [controller] goes is
+    never accepted (nothing is coerced): refused, at that field, with its line."""
+    source, data, path = case
+    text = to_toml(data)
+    with pytest.raises(ScenarioError) as info:
+        parse_scenario(text, path=source, display=DISPLAY)
+    check_issues(info.value, text)
+    field = _field(path)
+    assert any(i.path.startswith(field) for i in info.value.issues), (field, str(info.value))
+
+
+@FUZZ
+@given(case=wrongly_shaped())
+def test_wrong_shape_in_a_plugin_table_is_refused(
+    case: tuple[Path, dict[str, Any], tuple[Any, ...]],
+) -> None:
+    """A list of numbers of [trajectory] or [controller] (a position, a quaternion, a command,
+    a gain per DOF, a waypoint) one entry short, one long, or nested: refused within its table."""
+    source, data, path = case
+    text = to_toml(data)
+    with pytest.raises(ScenarioError) as info:
+        parse_scenario(text, path=source, display=DISPLAY)
+    check_issues(info.value, text)
+    assert any(i.path.startswith(path[0]) for i in info.value.issues), str(info.value)
+
+
+#: the [trajectory] values that once ran with exit 0 (in trevisani2006_circle.toml): (the line
+#: as written, the field the refusal names)
+UNCHECKED_TRAJECTORY_VALUES = [
+    ('center = [-0.2, "0.1"]', "trajectory.center[1]"),
+    ('start_angle = "0"', "trajectory.start_angle"),
+    ('duration = "1.4"', "trajectory.duration"),
+    ("turns = true", "trajectory.turns"),
+    ("t0 = true", "trajectory.t0"),
+]
+
+
+@pytest.mark.parametrize(("line", "where"), UNCHECKED_TRAJECTORY_VALUES)
+def test_trajectory_value_of_the_wrong_type_exits_2(line: str, where: str, tmp_path: Path) -> None:
+    text = SCENARIO_TEXTS[SCENARIOS / "trevisani2006_circle.toml"]
+    key = line.split(" =")[0]
+    lines = text.splitlines()
+    start = lines.index("[trajectory]")
+    end = next(i for i in range(start + 1, len(lines)) if lines[i].startswith("["))
+    written = next((i for i in range(start + 1, end) if lines[i].startswith(f"{key} =")), None)
+    if written is None:  # t0 is not in the file: add it to the table
+        written = start + 1
+        lines.insert(written, line)
+    else:
+        lines[written] = line
+    path = _write(tmp_path, "\n".join(lines) + "\n")
+    proc = cli("run", str(path), "--out", str(tmp_path / "out"), "--duration", "0.01", cwd=tmp_path)
+    assert "Traceback" not in proc.stderr, proc.stderr
+    assert proc.returncode == 2, (proc.returncode, proc.stdout, proc.stderr)
+    assert proc.stderr.startswith(f"{path}:{written + 1}: {where}: Input should be"), proc.stderr
