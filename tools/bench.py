@@ -3,7 +3,8 @@
     python tools/bench.py [--quick] [--json PATH] [--markdown PATH] [--scenario NAME ...]
                           [--profile] [--no-extras]
 
-For each seed scenario in ``scenarios/``:
+For each seed scenario in ``scenarios/``, and the plug-in example ``examples/sliding_mode.toml``
+(a controller from outside cablesim, with its own kernel, loaded as ``--plugin`` loads it):
 
 * **floor**: MuJoCo alone on the scenario's own model (the robot with its overrides, integrator
   and timestep), the command held at the controller's first output, measured both as
@@ -67,6 +68,10 @@ SEED_SCENARIOS = (
     "trevisani2006_circle",
     "trevisani2006_circle_slack",
 )
+#: plug-in examples: (scenario, the plug-in file that registers its controller)
+PLUGIN_EXAMPLES = (
+    (REPO / "examples" / "sliding_mode.toml", REPO / "examples" / "sliding_mode.py"),
+)
 #: one scenario per robot for the stage profile
 PROFILE_SCENARIOS = ("khosravi2011_setpoint", "trevisani2006_line", "kntu_lspb_qp")
 #: the ratio the full step should stay within, against the bare physics step
@@ -99,9 +104,15 @@ PYTHON_RUN = {FULL: (100, 1500), QUICK: (50, 250)}
 # ------------------------------------------------------------------------------ scenario setup
 def _scenario_files(names: list[str] | None) -> list[Path]:
     if names:
-        return [SCENARIOS / (n if n.endswith(".toml") else f"{n}.toml") for n in names]
+        return [
+            Path(n)
+            if Path(n).is_file()
+            else SCENARIOS / (n if n.endswith(".toml") else f"{n}.toml")
+            for n in names
+        ]
     files = [SCENARIOS / f"{n}.toml" for n in SEED_SCENARIOS]
-    return [f for f in files if f.is_file()] + sorted(SCENARIOS.glob("kntu_*.toml"))
+    examples = [scenario for scenario, _ in PLUGIN_EXAMPLES if scenario.is_file()]
+    return [f for f in files if f.is_file()] + sorted(SCENARIOS.glob("kntu_*.toml")) + examples
 
 
 def _without_compare(scenario: Scenario) -> Scenario:
@@ -619,6 +630,11 @@ def main(argv: list[str] | None = None) -> int:
     )
     args = parser.parse_args(argv)
     sizes = QUICK if args.quick else FULL
+    from cablesim.plugins import load_plugin
+
+    for _, plugin in PLUGIN_EXAMPLES:
+        if plugin.is_file():
+            load_plugin(plugin)
     report: dict[str, Any] = {
         "machine": {
             "processor": platform.processor() or platform.machine(),
