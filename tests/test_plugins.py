@@ -414,3 +414,32 @@ def test_entry_point_of_an_installed_package(tmp_path: Path) -> None:
     assert log.metadata["controller"] == "hold_tension"
     assert log.metadata["control_loop"].startswith("python (no compiled kernel")
     np.testing.assert_array_equal(log.fields["tension_command"][0], np.full(8, 90.0))
+
+
+def test_sweep_workers_load_the_plugin(tmp_path: Path) -> None:
+    """``cablesim sweep --plugin``: the cases name the plug-in's controller, and the worker
+    processes (spawned, so they start with empty registries) load it before their case."""
+    sweep = tmp_path / "gains.toml"
+    sweep.write_text(
+        f'base = "{EXAMPLE_SCENARIO}"\n'
+        "[grid]\n"
+        '"controller.slope" = [10.0, 20.0]\n'
+        "[run]\n"
+        "duration = 0.05\n"
+    )
+    out = tmp_path / "out"
+    args = ["sweep", str(sweep), "--out", str(out), "--workers", "1", "--quiet"]
+    proc = _cli(*args, "--plugin", str(EXAMPLE), cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    import csv
+
+    with (out / "results.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    assert sorted(r["controller.slope"] for r in rows) == ["10.0", "20.0"]
+    assert {r["status"] for r in rows} == {"completed"}
+    for case in (out / "cases").glob("*.mcap"):
+        assert read_mcap(case).metadata["controller"] == "sliding_mode"
+    # without it the cases are refused before anything runs
+    proc = _cli(*args, "--force", cwd=tmp_path)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert "unknown controller 'sliding_mode'" in proc.stderr
