@@ -36,7 +36,7 @@ import sys
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Generic, TypeVar
+from typing import Any, Generic, TypeVar, get_args
 
 from cablesim.exceptions import CablesimError
 
@@ -187,6 +187,25 @@ class TrajectoryEntry(_Entry):
 E = TypeVar("E", bound=_Entry)
 
 
+def _check_config(entry: _Entry) -> None:
+    """A config model given as an object must have a ``type`` field that takes the name."""
+    config = entry.config
+    if isinstance(config, str):
+        return  # checked when first imported
+    fields = getattr(config, "model_fields", None)
+    if not isinstance(fields, dict) or "type" not in fields:
+        raise PluginError(
+            f"{entry.kind} {entry.name!r}: the config model needs a pydantic field "
+            f'type: Literal["{entry.name}"] = "{entry.name}"'
+        )
+    allowed = get_args(fields["type"].annotation)
+    if allowed and entry.name not in allowed:
+        raise PluginError(
+            f"{entry.kind} {entry.name!r}: the config model's type field takes "
+            f"{list(allowed)}, not {entry.name!r}"
+        )
+
+
 class Registry(Generic[E]):
     """Entries by name, with the entry points of ``group`` loaded on first lookup."""
 
@@ -223,6 +242,7 @@ class Registry(Generic[E]):
         self._load()
         if not isinstance(entry.name, str) or not entry.name.isidentifier():
             raise PluginError(f"a {self.what} name must be an identifier, got {entry.name!r}")
+        _check_config(entry)
         old = self._entries.get(entry.name)
         if old is not None and not replace and old != entry:
             raise PluginError(

@@ -9,6 +9,7 @@ loop and says why. The worked example is ``examples/sliding_mode.py`` (``docs/ex
 
 from __future__ import annotations
 
+import math
 import os
 import subprocess
 import sys
@@ -17,6 +18,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, Literal
 
+import numba
 import numpy as np
 import pytest
 from pydantic import BaseModel, ConfigDict, Field
@@ -151,6 +153,11 @@ def test_unknown_controller_lists_the_registered_ones() -> None:
     assert "--plugin" in found[0]
 
 
+def test_a_config_model_must_name_its_type(constant_tension: None) -> None:
+    with pytest.raises(PluginError, match="type field takes \\['constant_tension'\\]"):
+        register_controller("other_name", config=ConstantTensionConfig, factory=ConstantTension)
+
+
 def test_a_taken_name_needs_replace(constant_tension: None) -> None:
     with pytest.raises(PluginError, match="registered already"):
         register_controller(
@@ -213,6 +220,8 @@ class _Sine:
 
 
 class SineConfig(BaseModel):
+    """``[trajectory]`` of the sine plug-ins."""
+
     model_config = ConfigDict(strict=True, extra="forbid", allow_inf_nan=False, frozen=True)
 
     type: Literal["sine_x"] = "sine_x"
@@ -443,3 +452,52 @@ def test_sweep_workers_load_the_plugin(tmp_path: Path) -> None:
     proc = _cli(*args, "--force", cwd=tmp_path)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
     assert "unknown controller 'sliding_mode'" in proc.stderr
+
+
+@numba.njit(cache=True)
+def _sine_kernel(t, params, ref):
+    amplitude, w = params[0][0], params[0][1]
+    ref.t[0] = t
+    s, c = math.sin(w * t), math.cos(w * t)
+    for i in range(3):
+        ref.position[i] = 0.0
+        ref.velocity[i] = 0.0
+        ref.acceleration[i] = 0.0
+        ref.angular_velocity[i] = 0.0
+        ref.angular_acceleration[i] = 0.0
+    ref.position[0] = amplitude * s
+    ref.velocity[0] = amplitude * w * c
+    ref.acceleration[0] = -amplitude * w * w * s
+    ref.orientation[0] = 1.0
+    ref.orientation[1] = 0.0
+    ref.orientation[2] = 0.0
+    ref.orientation[3] = 0.0
+    ref.yaw[0] = 0.0
+
+
+class SineKConfig(SineConfig):
+    type: Literal["sine_k"] = "sine_k"  # type: ignore[assignment]
+
+
+def _compile_sine(trajectory: _Sine) -> Any:
+    from cablesim.compiled.buffers import CompiledTrajectory
+
+    return CompiledTrajectory(_sine_kernel, (np.array([trajectory.amplitude, 2 * np.pi]),))
+
+
+def test_trajectory_kernel_of_a_plugin_runs_in_the_compiled_loop(tmp_path: Path) -> None:
+    """A trajectory plug-in with its own kernel: the compiled loop calls it in place of the
+    built-in trajectory kernel, and logs what the Python loop logs from ``evaluate``."""
+    register_trajectory("sine_k", config=SineKConfig, factory=_Sine, kernel=_compile_sine)
+    try:
+        text = _scenario_text('type = "open_loop"', _EIGHT).replace("0.01", "0.2", 1)
+        scenario = parse_scenario(text + '[trajectory]\ntype = "sine_k"\namplitude = 0.01\n')
+        compiled = run_scenario(scenario, tmp_path / "c", quiet=True, engine="compiled")
+        python = run_scenario(scenario, tmp_path / "p", quiet=True, engine="python")
+    finally:
+        trajectories.remove("sine_k")
+    assert compiled.summary["engine"] == "compiled"
+    a, b = read_mcap(compiled.path).fields, read_mcap(python.path).fields
+    # the kernel's sin against Python's: ≤ 1 ulp of the 0.01 m amplitude
+    np.testing.assert_allclose(a["reference_position"], b["reference_position"], rtol=0, atol=1e-17)
+    np.testing.assert_allclose(a["position"], b["position"], rtol=0, atol=KINEMATIC_TOL)
