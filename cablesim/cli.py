@@ -73,10 +73,13 @@ def add_plugin_argument(parser: argparse.ArgumentParser) -> None:
 
 
 def load_cli_plugins(args: argparse.Namespace) -> bool:
-    """Load ``args.plugin``; on failure print why and return False."""
-    from cablesim.plugins import PluginError, load_plugins
+    """Load the entry points of installed packages and ``args.plugin``; on failure print why
+    and return False."""
+    from cablesim.plugins import PluginError, controllers, load_plugins, trajectories
 
     try:
+        controllers.load()  # the installed packages' entry points first
+        trajectories.load()
         load_plugins(getattr(args, "plugin", None))
     except PluginError as err:
         _error(str(err))

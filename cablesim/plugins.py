@@ -219,6 +219,15 @@ class Registry(Generic[E]):
         self._entries: dict[str, E] = {}
         self._loaded = False
 
+    def load(self) -> None:
+        """Register the built-ins and the installed packages' entry points (done on first
+        lookup; call it to see an entry point's failure early).
+
+        Raises:
+            PluginError: an entry point fails to load.
+        """
+        self._load()
+
     def _load(self) -> None:
         if self._loaded:
             return

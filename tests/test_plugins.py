@@ -501,3 +501,17 @@ def test_trajectory_kernel_of_a_plugin_runs_in_the_compiled_loop(tmp_path: Path)
     # the kernel's sin against Python's: ≤ 1 ulp of the 0.01 m amplitude
     np.testing.assert_allclose(a["reference_position"], b["reference_position"], rtol=0, atol=1e-17)
     np.testing.assert_allclose(a["position"], b["position"], rtol=0, atol=KINEMATIC_TOL)
+
+
+def test_broken_entry_point_is_a_plain_error(tmp_path: Path) -> None:
+    site = tmp_path / "site"
+    info = site / "broken_extras-0.1.dist-info"
+    info.mkdir(parents=True)
+    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: broken-extras\nVersion: 0.1\n")
+    (info / "entry_points.txt").write_text("[cablesim.controllers]\nbroken = broken_extras\n")
+    (site / "broken_extras.py").write_text("raise ImportError('needs a missing library')\n")
+    env = {"PYTHONPATH": os.pathsep.join([str(REPO), str(site)])}
+    proc = _cli("run", str(EXAMPLE_SCENARIO), cwd=tmp_path, env=env)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
+    assert "entry point broken = broken_extras (cablesim.controllers) failed to load" in proc.stderr
+    assert "needs a missing library" in proc.stderr
