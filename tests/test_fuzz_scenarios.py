@@ -30,6 +30,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from mcap.reader import make_reader
 
+from cablesim.plugins import load_plugin
 from cablesim.runner import OutputNotWritable, RunResult, run_scenario
 from cablesim.scenario import Scenario, ScenarioError, parse_scenario
 
@@ -619,8 +620,12 @@ def test_command_line_exit_codes_and_no_traceback(case: str, expect: int, tmp_pa
 
 # --------------------------------------------------------- trajectory and controller tables
 #: the tables whose fields the plug-ins' config models check (every controller type and every
-#: trajectory type of the shipped scenarios)
+#: trajectory type of the shipped scenarios, and the plug-in example's controller)
 PLUGIN_TABLES = ("trajectory", "controller")
+PLUGIN_EXAMPLE = REPO / "examples" / "sliding_mode.toml"
+PLUGIN_SOURCES = [*SCENARIO_FILES, PLUGIN_EXAMPLE]
+SCENARIO_TEXTS[PLUGIN_EXAMPLE] = PLUGIN_EXAMPLE.read_text()
+load_plugin(REPO / "examples" / "sliding_mode.py")
 #: values of the wrong type where a number goes: numbers written as strings, booleans, tables,
 #: lists of strings or booleans
 wrong_types = st.one_of(
@@ -661,7 +666,7 @@ def _field(path: tuple[Any, ...]) -> str:
 def wrongly_typed(draw: st.DrawFn) -> tuple[Path, dict[str, Any], tuple[Any, ...]]:
     """(shipped file, its data with one number of a plug-in table replaced, that number's
     path)."""
-    source = draw(st.sampled_from(SCENARIO_FILES))
+    source = draw(st.sampled_from(PLUGIN_SOURCES))
     data = tomllib.loads(SCENARIO_TEXTS[source])
     paths = _table_paths(data, _number)
     path = draw(st.sampled_from(paths))
@@ -673,7 +678,7 @@ def wrongly_typed(draw: st.DrawFn) -> tuple[Path, dict[str, Any], tuple[Any, ...
 def wrongly_shaped(draw: st.DrawFn) -> tuple[Path, dict[str, Any], tuple[Any, ...]]:
     """(shipped file, its data with one list of numbers of a plug-in table one entry short,
     one entry long, or nested one level deeper, that list's path)."""
-    source = draw(st.sampled_from(SCENARIO_FILES))
+    source = draw(st.sampled_from(PLUGIN_SOURCES))
     data = tomllib.loads(SCENARIO_TEXTS[source])
     lists = _table_paths(data, lambda v: isinstance(v, list) and v and all(map(_number, v)))
     path = draw(st.sampled_from(lists))

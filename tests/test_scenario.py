@@ -548,7 +548,8 @@ def test_locator_lines() -> None:
 
 # ------------------------------------------------------------------------------- controllers
 def test_registry_names_every_scenario_controller() -> None:
-    assert set(CONTROLLERS) == {
+    # plug-ins a test registered may be there too
+    assert set(CONTROLLERS) >= {
         "open_loop",
         "cable_space_pd",
         "computed_torque",

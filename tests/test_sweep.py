@@ -325,7 +325,7 @@ BAD_FILES = {
         BASE + '[grid]\n"controller.kp" = [\n  289.0,\n  -1.0,\n]\n',
         "-1.0",
         'grid."controller.kp"[1]',
-        "controller.kp: a gain must be >= 0, got -1.0 (case 0001-",
+        "controller.kp: Input should be greater than or equal to 0, got -1.0 (case 0001-",
     ),
     "override for another drive": (
         BASE + '[grid]\n"robot.overrides.cable_stiffness" = [1000.0]\n',
@@ -416,7 +416,9 @@ def test_bad_base_scenario_is_reported_in_its_own_file(tmp_path: Path) -> None:
     with pytest.raises(ScenarioError) as info:
         load_sweep(sweep)
     line = line_of(base.read_text(), "kd = -34.0")
-    assert str(info.value).startswith(f"{base}:{line}: controller.kd: a gain must be >= 0")
+    assert str(info.value).startswith(
+        f"{base}:{line}: controller.kd: Input should be greater than or equal to 0"
+    )
 
 
 def test_bad_sweep_exits_2_on_the_command_line(tmp_path: Path) -> None:
