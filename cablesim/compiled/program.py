@@ -259,7 +259,8 @@ def compile_run(
     name = type(controller).__name__
     build = controller_kernel or _kernel_builder(controllers, controller)
     if build is None:
-        return None, f"no compiled kernel for the controller {name} (its entry names none)"
+        why = "its entry names none" if controllers.entry_for(controller) else "no registry entry"
+        return None, f"no compiled kernel for the controller {name} ({why})"
     compiled_controller = build(controller)
     if compiled_controller is None:
         return None, f"the {name} configuration has no compiled kernel"
