@@ -119,7 +119,11 @@ class _Entry:
     @property
     def config_model(self) -> Any:
         """The pydantic model of the scenario table (``type`` included)."""
-        return self._get("config")
+        model = self._get("config")
+        if isinstance(self.config, str) and "checked" not in self._cache:
+            _check_model(self, model)
+            self._cache["checked"] = True
+        return model
 
     @property
     def build(self) -> Callable[..., Any]:
@@ -188,10 +192,13 @@ E = TypeVar("E", bound=_Entry)
 
 
 def _check_config(entry: _Entry) -> None:
-    """A config model given as an object must have a ``type`` field that takes the name."""
-    config = entry.config
-    if isinstance(config, str):
-        return  # checked when first imported
+    """A config model given as an object must have a ``type`` field that takes the name (one
+    given as a string is checked when first imported)."""
+    if not isinstance(entry.config, str):
+        _check_model(entry, entry.config)
+
+
+def _check_model(entry: _Entry, config: Any) -> None:
     fields = getattr(config, "model_fields", None)
     if not isinstance(fields, dict) or "type" not in fields:
         raise PluginError(
