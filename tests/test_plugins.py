@@ -515,3 +515,58 @@ def test_broken_entry_point_is_a_plain_error(tmp_path: Path) -> None:
     assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
     assert "entry point broken = broken_extras (cablesim.controllers) failed to load" in proc.stderr
     assert "needs a missing library" in proc.stderr
+
+
+def test_a_worker_without_the_file_loads_the_carried_source(tmp_path: Path) -> None:
+    """A Dask worker on another machine has no copy of the plug-in file: the task carries the
+    source text, which the worker writes to a file of its own and loads."""
+    from cablesim.sweep.worker import load_task_plugins, task_plugins
+
+    plugin = tmp_path / "carried_plugin.py"
+    plugin.write_text(
+        textwrap.dedent(
+            """\
+            from typing import Literal
+            from pydantic import BaseModel
+            from cablesim import register_controller
+
+            class Config(BaseModel):
+                type: Literal["carried_ctrl"] = "carried_ctrl"
+
+            register_controller("carried_ctrl", config=Config, factory=lambda config, robot: None)
+            """
+        )
+    )
+    (carried,) = task_plugins([str(plugin)])
+    assert carried == (str(plugin), plugin.read_text())
+    plugin.unlink()  # as on a machine without the file
+    try:
+        load_task_plugins((carried,))
+        assert "carried_ctrl" in controllers
+        assert controllers.get("carried_ctrl").source.endswith("carried_plugin.py")
+    finally:
+        controllers.remove("carried_ctrl")
+
+
+def test_dask_workers_load_the_plugin(tmp_path: Path) -> None:
+    """Dask worker processes (fresh interpreters) load the plug-in before their case."""
+    distributed = pytest.importorskip("distributed")
+    from cablesim.sweep.execute import run_sweep
+
+    load_plugin(EXAMPLE)
+    sweep = tmp_path / "gains.toml"
+    sweep.write_text(f'base = "{EXAMPLE_SCENARIO}"\n[grid]\n"controller.slope" = [10.0]\n')
+    with distributed.LocalCluster(
+        n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster:
+        result = run_sweep(
+            sweep,
+            out_dir=tmp_path / "out",
+            scheduler=cluster.scheduler_address,
+            duration=0.05,
+            quiet=True,
+            plugins=[str(EXAMPLE)],
+        )
+    assert result.exit_code == 0, result.failed
+    (row,) = result.rows
+    assert row["status"] == "completed"
