@@ -3,6 +3,7 @@
     cablesim run FILE.toml [--out DIR] [--quiet] [--duration S] [--compare] [--video [PATH]]
                            [--strict] [--live [--host H] [--port P] [--rate R] [--state-rate HZ]]
     cablesim serve FILE.mcap [--host H] [--port P] [--rate R] [--loop] [--state-rate HZ]
+                           [--plugin FILE.py|MODULE ...]
     cablesim info FILE.mcap
     cablesim recover FILE.mcap [-o OUT]
     cablesim robots
@@ -32,7 +33,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-__all__ = ["EXIT_BAD_INPUT", "OPTIONAL_COMMANDS", "build_parser", "main"]
+__all__ = ["EXIT_BAD_INPUT", "OPTIONAL_COMMANDS", "add_plugin_argument", "build_parser", "main"]
 
 EXIT_BAD_INPUT = 2
 
@@ -62,11 +63,41 @@ def _error(message: str) -> None:
         print(line, file=sys.stderr)
 
 
+def add_plugin_argument(parser: argparse.ArgumentParser) -> None:
+    """``--plugin FILE.py|MODULE`` (repeatable): user code that registers controllers and
+    trajectories (``docs/extending.md``), loaded before the scenario is read."""
+    parser.add_argument(
+        "--plugin",
+        action="append",
+        default=[],
+        metavar="FILE.py|MODULE",
+        help="load a plug-in (a Python file or a module name) that registers controllers or "
+        "trajectories; repeatable",
+    )
+
+
+def load_cli_plugins(args: argparse.Namespace) -> bool:
+    """Load the entry points of installed packages and ``args.plugin``; on failure print why
+    and return False."""
+    from cablesim.plugins import PluginError, controllers, load_plugins, trajectories
+
+    try:
+        controllers.load()  # the installed packages' entry points first
+        trajectories.load()
+        load_plugins(getattr(args, "plugin", None))
+    except PluginError as err:
+        _error(str(err))
+        return False
+    return True
+
+
 # ----------------------------------------------------------------------------------- commands
 def _cmd_run(args: argparse.Namespace) -> int:
     from cablesim.exceptions import CablesimError, ModelError, RobotNotFound
     from cablesim.scenario import ScenarioError, load_scenario
 
+    if not load_cli_plugins(args):
+        return EXIT_BAD_INPUT
     try:
         scenario = load_scenario(args.file)
         if args.duration is not None:
@@ -83,6 +114,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     from cablesim.checks.preflight import PreflightFailed
     from cablesim.control.registry import ControllerUnavailable
+    from cablesim.plugins import PluginError
     from cablesim.recording.errors import RecordingError
     from cablesim.runner import EngineUnavailable, OutputNotWritable, run_scenario
 
@@ -117,7 +149,13 @@ def _cmd_run(args: argparse.Namespace) -> int:
     except PreflightFailed as err:
         _error(f"{args.file}: {err}")
         return EXIT_BAD_INPUT
-    except (RobotNotFound, ModelError, ControllerUnavailable, EngineUnavailable) as err:
+    except (
+        RobotNotFound,
+        ModelError,
+        ControllerUnavailable,
+        PluginError,
+        EngineUnavailable,
+    ) as err:
         _error(f"{args.file}: {err}")
         return EXIT_BAD_INPUT
     except CablesimError as err:
@@ -321,6 +359,7 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
         "wrench-feasible or interference-free set, or does not start at the initial pose) as "
         "errors: exit 2 before anything is written",
     )
+    add_plugin_argument(run)
     run.set_defaults(func=_cmd_run)
 
     serve = sub.add_parser(
