@@ -11,8 +11,11 @@ not seen (the summary says the record period the counts refer to).
 Conditions, per record (a record is the state at a control instant with the command applied
 from it):
 
-- **slack**: some cable carries at most :data:`SLACK_TENSION` (no tension: a rigid cable that a
-  minimum-tension distribution sets to t_min = 0 counts);
+- **slack**: some cable carries at most :data:`SLACK_TENSION` (no tension), on robots whose
+  cables can go slack (:data:`SLACK_DRIVES`). A rigid cable (``rigid_pulley``) is an
+  inextensible tendon that stays taut in the model: a tension of 0 N there is the tension
+  distribution's lower bound t_min = 0 (paper 001's minimum-torque LP sets two of four cables to
+  it on purpose), not slack, so it is not counted; a rigid cable that would have to push is;
 - **pushing**: some tension below −:data:`SLACK_TENSION`: a rigid cable that would have to push,
   which no cable can (the rigid model is no longer the robot);
 - **over rating**: some tension above the cable's rating (the actuators' range, see
@@ -45,6 +48,7 @@ __all__ = [
     "CONDITIONS",
     "FRAME_TOL",
     "LIMIT_TOL",
+    "SLACK_DRIVES",
     "SLACK_TENSION",
     "ConditionCount",
     "RunDiagnostics",
@@ -53,6 +57,8 @@ __all__ = [
 #: a cable at or below this tension [N] is slack: the tension solvers' bound tolerance (a cable
 #: commanded to t_min = 0 comes out within it)
 SLACK_TENSION = BOUND_TOL
+#: drives whose cables can go slack in the model (tension-only springs, force-controlled cables)
+SLACK_DRIVES = ("slack_pulley", "elastic_winch", "force")
 #: relative tolerance of "at the limit": a command within 1e-9·max(1, |limit|) of its ctrlrange
 #: bound is at it (the controllers clamp to the bound exactly; rounding is ~1e-16 relative)
 LIMIT_TOL = 1e-9
@@ -100,6 +106,7 @@ class RunDiagnostics:
 
         model = robot.model
         self.cable_names = tuple(robot.cable_names)
+        self.slack_applies = robot.drive in SLACK_DRIVES
         self.record_period = float(record_period)
         self.rating = default_tension_max(robot)
         self._dims = GRID_DIM[robot.task]
@@ -201,7 +208,8 @@ class RunDiagnostics:
         command = np.asarray(command, dtype=float)
         position = np.asarray(position, dtype=float)
         # NaN compares false: a NaN tension is not counted (it is not a slack cable)
-        self._count("slack", t, tension <= SLACK_TENSION, self.cable_names)
+        if self.slack_applies:
+            self._count("slack", t, tension <= SLACK_TENSION, self.cable_names)
         self._count("pushing", t, tension < -SLACK_TENSION, self.cable_names)
         self._count("over_rating", t, tension > self.rating * (1.0 + LIMIT_TOL), self.cable_names)
         p = position[:, : self._dims]
@@ -258,6 +266,7 @@ class RunDiagnostics:
             "records": self.records,
             "record_period_s": self.record_period,
             "cpu_time_s": self.cpu_s,
+            "slack_applies": self.slack_applies,
         }
         for key, c in self.counts.items():
             out[key] = {

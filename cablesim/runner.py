@@ -1388,6 +1388,9 @@ def _diagnostic_rows(row: Callable[..., None], s: dict[str, Any]) -> None:
         return
     for key, (label, _) in CONDITIONS.items():
         c = diag[key]
+        if key == "slack" and not diag.get("slack_applies", True):
+            row(f"{label} [records]", "– (rigid cables stay taut; 0 N is the lower bound)")
+            continue
         if c["records"]:
             row(
                 f"{label} [records]",

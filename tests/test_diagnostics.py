@@ -82,7 +82,6 @@ def test_five_metre_circle_counts(circle5: tuple[Any, Any]) -> None:
         | (pos[:, 0] > xhi)
         | (pos[:, 1] < ylo)
         | (pos[:, 1] > yhi),
-        "slack": (ten <= SLACK).any(axis=1),
         "pushing": (ten < -SLACK).any(axis=1),
         "over_rating": (ten > SCARA_RATING * (1 + LIMIT_REL)).any(axis=1),
         "command_limit": (np.abs(tau) >= SCARA_TORQUE * (1 - LIMIT_REL)).any(axis=1),
@@ -93,6 +92,9 @@ def test_five_metre_circle_counts(circle5: tuple[Any, Any]) -> None:
         assert d[key]["first_t_s"] == pytest.approx(float(t[np.argmax(mask)])), key
         assert d[key]["time_s"] == pytest.approx(mask.sum() * 0.001), key
     assert d["cable_cable"]["records"] == 0 and d["cable_platform"]["records"] == 0
+    # rigid cables cannot go slack: their 0 N (the LP's lower bound) is not counted as slack
+    assert not d["slack_applies"] and d["slack"]["records"] == 0
+    assert (ten <= SLACK).any()  # although some cable is at 0 N
     # which cables: those whose tension was ever negative
     pushing = {f"cable_{i + 1}" for i in np.flatnonzero((ten < -SLACK).any(axis=0))}
     assert set(d["pushing"]["which"]) == pushing

@@ -78,14 +78,14 @@ register_trajectory(
 register_trajectory(
     "spline",
     config="cablesim.trajectories.spline:SplineConfig",
-    factory="cablesim.trajectories.spline:spline_from_fields",
+    factory="cablesim.trajectories.spline:Spline",
     kernel=_KERNEL,
     summary="a minimum-jerk spline through waypoints (C⁴), times given or from a speed limit",
 )
 register_trajectory(
     "figure_eight",
     config="cablesim.trajectories.figure_eight:FigureEightConfig",
-    factory="cablesim.trajectories.figure_eight:figure_eight_from_fields",
+    factory="cablesim.trajectories.figure_eight:FigureEight",
     kernel=_KERNEL,
     summary="a figure-eight (lemniscate of Gerono) from rest to rest",
 )

@@ -16,7 +16,7 @@ peak speed Ω·√((w/2)² + h²) during the cruise (:attr:`FigureEight.peak_spe
 from __future__ import annotations
 
 import math
-from typing import Any, Literal
+from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -27,7 +27,7 @@ from cablesim.trajectories.point import TrajectoryPoint
 from cablesim.trajectories.rotation import ZERO3, FixedAxisRotation, Orientation
 from cablesim.trajectories.time_law import check_time
 
-__all__ = ["BASIS_TOL", "FigureEight", "FigureEightConfig", "figure_eight_from_fields"]
+__all__ = ["BASIS_TOL", "FigureEight", "FigureEightConfig"]
 
 # Tolerance on the orthonormality of a user-given plane basis (u, v): rounding of unit vectors
 # written with ~12 digits (as for QuinticCircle).
@@ -187,9 +187,3 @@ class FigureEightConfig(BaseModel):
     def build(self) -> FigureEight:
         """The trajectory (raises ValueError for what only the construction finds)."""
         return FigureEight(**self.model_dump(exclude={"type"}))
-
-
-def figure_eight_from_fields(**fields: Any) -> FigureEight:
-    """The FigureEight of a ``[trajectory]`` table's fields (without ``type``), validated by
-    :class:`FigureEightConfig` (the registry's factory)."""
-    return FigureEightConfig.model_validate({"type": "figure_eight", **fields}).build()

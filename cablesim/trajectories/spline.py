@@ -52,7 +52,6 @@ __all__ = [
     "SplineConfig",
     "exp_map_coefficients",
     "quintic_spline",
-    "spline_from_fields",
 ]
 
 # Below this rotation angle θ [rad] the coefficients of the exponential map's Jacobian and their
@@ -625,9 +624,3 @@ class SplineConfig(BaseModel):
     def build(self) -> Spline:
         """The trajectory (raises ValueError for what only the construction finds)."""
         return Spline(**self.model_dump(exclude={"type"}))
-
-
-def spline_from_fields(**fields: Any) -> Spline:
-    """The Spline of a ``[trajectory]`` table's fields (without ``type``), validated by
-    :class:`SplineConfig` (the registry's factory)."""
-    return SplineConfig.model_validate({"type": "spline", **fields}).build()
