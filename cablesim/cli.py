@@ -41,6 +41,7 @@ OPTIONAL_COMMANDS: dict[str, tuple[str, tuple[str, ...]]] = {
     "sweep": ("run a scenario over a parameter grid", ("sweep/cli.py", "sweep.py")),
     "workspace": ("compute a robot's wrench-feasible workspace", ("workspace/cli.py",)),
     "bench": ("measure simulation speed", ("bench/cli.py", "bench.py")),
+    "warmup": ("compile the compiled loop of scenario files ahead of their run", ("warmup.py",)),
 }
 _PACKAGE_DIR = Path(__file__).resolve().parent
 
@@ -89,6 +90,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
             compare=args.compare,
             video=args.video,
             engine=args.engine,
+            quick_start=True,
         )
     except ScenarioError as err:
         _error(str(err))

@@ -344,6 +344,38 @@ def prepare_run(scenario: Scenario) -> tuple[Robot, RobotState, Any, Any]:
     return robot, state, trajectory, controller
 
 
+def compile_program(
+    scenario: Scenario,
+    robot: Robot,
+    state: RobotState,
+    trajectory: Any,
+    controller: Any,
+    *,
+    cached_only: bool = False,
+) -> tuple[Any, str]:
+    """The compiled loop of this run as :func:`run_scenario` builds it (after
+    ``controller.reset(state)``), or ``(None, reason)`` where a part has no kernel.
+    ``cached_only``: :class:`~cablesim.compiled._cache.KernelsNotCached` instead of compiling
+    (:mod:`cablesim.warmup` uses this too)."""
+    import mujoco
+
+    from cablesim.compiled.program import compile_run
+
+    return compile_run(
+        robot,
+        state,
+        trajectory,
+        controller,
+        n_periods=scenario.n_periods,
+        steps_per_period=scenario.steps_per_period,
+        record_every=scenario.record_every,
+        period=scenario.period,
+        z0=float(state.position[2]),
+        bad_warnings=[int(getattr(mujoco.mjtWarning, w)) for w in _BAD_STATE_WARNINGS],
+        cached_only=cached_only,
+    )
+
+
 def run_scenario(
     scenario: Scenario | str | os.PathLike[str],
     out_dir: str | os.PathLike[str] = "out",
@@ -353,6 +385,7 @@ def run_scenario(
     progress: Callable[[int, int], None] | None = None,
     video: str | os.PathLike[str] | bool | None = None,
     engine: str = "auto",
+    quick_start: bool = False,
 ) -> RunResult:
     """Run ``scenario`` and log it to ``out_dir/<scenario stem>.mcap``.
 
@@ -369,6 +402,11 @@ def run_scenario(
             the run has a kernel and no analytic comparison or live video runs beside it, else
             the Python loop; ``"python"`` always the Python loop; ``"compiled"`` the compiled
             loop or :class:`EngineUnavailable` with the reason.
+        quick_start: with ``engine="auto"``, where the compiled loop's machine code is not in
+            numba's cache yet and the Python loop is quicker than compiling it
+            (:func:`cablesim.warmup.python_loop_is_quicker`), run the Python loop and start a
+            detached process that compiles the kernels for the next run
+            (:func:`cablesim.warmup.start_background_compile`). The command line does this.
 
     Returns:
         the outcome; divergence and signals are outcomes, not exceptions.
@@ -434,31 +472,45 @@ def run_scenario(
     # The compiled loop is built (or its machine code loaded) before the log is created: once
     # the file exists, the simulation is running.
     program, why_python = None, "asked for" if engine == "python" else ""
+    background_pid = None  # the process compiling the kernels for the next run
     if engine != "python":
         if plant is not None or live_video:
             why_python = "the analytic comparison or live video runs beside the loop"
         else:
-            from cablesim.compiled.program import compile_run
+            from cablesim.compiled._cache import KernelsNotCached
+            from cablesim.warmup import python_loop_is_quicker, start_background_compile
 
             controller.reset(state)
             try:
-                with _Status(
-                    "preparing the compiled control loop (compiled once per controller and "
-                    "robot, then loaded from the cache)",
-                    quiet,
-                ):
-                    program, why_python = compile_run(
-                        robot,
-                        state,
-                        trajectory,
-                        controller,
-                        n_periods=scenario.n_periods,
-                        steps_per_period=scenario.steps_per_period,
-                        record_every=scenario.record_every,
-                        period=scenario.period,
-                        z0=float(state.position[2]),
-                        bad_warnings=bad_index,
+                try:
+                    # what the cache holds first: a warm run never compiles
+                    program, why_python = compile_program(
+                        scenario, robot, state, trajectory, controller, cached_only=True
                     )
+                except KernelsNotCached:
+                    if (
+                        engine == "auto"
+                        and quick_start
+                        and python_loop_is_quicker(scenario.n_periods)
+                    ):
+                        why_python = (
+                            "the compiled loop is not compiled yet, and this run is quicker "
+                            "in the Python loop than compiling it"
+                        )
+                        compiler = start_background_compile(scenario)
+                        if compiler is not None:
+                            background_pid = compiler.pid
+                            why_python += "; compiling it in the background for the next run"
+                    else:
+                        with _Status(
+                            "compiling the compiled control loop (once per controller and "
+                            "robot, then loaded from the cache; `cablesim warmup` does it "
+                            "ahead)",
+                            quiet,
+                        ):
+                            program, why_python = compile_program(
+                                scenario, robot, state, trajectory, controller
+                            )
             except Exception as err:
                 # whatever the compiler stumbles on, the Python loop runs the scenario
                 why_python = f"compiling the loop failed: {type(err).__name__}: {err}"
@@ -654,6 +706,8 @@ def run_scenario(
     }
     if video_file is not None:
         summary["video"] = str(video_file)
+    if background_pid is not None:
+        summary["background_compile_pid"] = background_pid
     exit_code = EXIT_DONE
     if status == "interrupted" and stop.signum is not None:
         exit_code = 128 + stop.signum

@@ -8,14 +8,25 @@ cached kernel: the stamp here hashes all of those sources together.
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import hashlib
+import os
+import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 from numba.core import caching
 
-__all__ = ["register_cache_locators", "source_stamp"]
+__all__ = [
+    "KernelsNotCached",
+    "cache_lock",
+    "cache_lock_path",
+    "load_cached",
+    "register_cache_locators",
+    "source_stamp",
+]
 
 _PACKAGE = Path(__file__).resolve().parent
 # sources whose code or constants the kernels compile in
@@ -39,6 +50,10 @@ def source_stamp() -> str:
     return digest.hexdigest()
 
 
+class KernelsNotCached(LookupError):
+    """The loop's machine code for this run is not in numba's cache yet (it must be compiled)."""
+
+
 def _ours(py_file: str) -> bool:
     try:
         return Path(py_file).resolve().parent == _PACKAGE
@@ -59,6 +74,10 @@ class _Stamped:
         return super().from_function(py_func, py_file)  # type: ignore[misc]
 
 
+class _UserProvided(_Stamped, caching.UserProvidedCacheLocator):
+    """The folder ``NUMBA_CACHE_DIR`` names."""
+
+
 class _InTree(_Stamped, caching.InTreeCacheLocator):
     """``__pycache__`` beside the sources."""
 
@@ -68,9 +87,71 @@ class _UserWide(_Stamped, caching.UserWideCacheLocator):
 
 
 def register_cache_locators() -> None:
-    """Put the locators first in numba's list (idempotent). A user-set ``NUMBA_CACHE_DIR``
-    still wins, with numba's own per-file stamps."""
+    """Put the locators first in numba's list (idempotent): a user-set ``NUMBA_CACHE_DIR``
+    first, then ``__pycache__`` beside the sources, then numba's per-user folder, all stamped by
+    :func:`source_stamp`."""
     classes = caching.CacheImpl._locator_classes
-    for locator in (_UserWide, _InTree):
+    for locator in (_UserWide, _InTree, _UserProvided):
         if locator not in classes:
-            classes.insert(1, locator)
+            classes.insert(0, locator)
+
+
+def load_cached(dispatcher: Any, signature: tuple[Any, ...]) -> bool | None:
+    """Load the machine code of ``dispatcher`` for ``signature`` from numba's disk cache
+    without compiling: ``True`` when it is there (and now loaded, as ``dispatcher.compile``
+    would load it), ``False`` when it must be compiled, ``None`` when this numba's internals
+    cannot tell (the caller then compiles as before)."""
+    try:
+        from numba.core import sigutils
+        from numba.core.compiler_lock import global_compiler_lock
+
+        with global_compiler_lock:
+            args, _ = sigutils.normalize_signature(signature)
+            if dispatcher.overloads.get(tuple(args)) is not None:
+                return True
+            cres = dispatcher._cache.load_overload(signature, dispatcher.targetctx)
+            if cres is None:
+                return False
+            dispatcher._cache_hits[signature] += 1
+            if not cres.objectmode:
+                dispatcher.targetctx.insert_user_function(
+                    cres.entry_point, cres.fndesc, [cres.library]
+                )
+            dispatcher.add_overload(cres)
+            return True
+    except (AttributeError, TypeError, KeyError):
+        return None
+
+
+def cache_lock_path() -> Path:
+    """The lock file of the kernel cache in use (one per cache folder: ``NUMBA_CACHE_DIR`` or
+    the package's), in the temporary folder."""
+    where = os.environ.get("NUMBA_CACHE_DIR", "") + "|" + str(_PACKAGE)
+    key = hashlib.sha256(where.encode()).hexdigest()[:16]
+    return Path(tempfile.gettempdir()) / f"cablesim-kernels-{key}.lock"
+
+
+@contextlib.contextmanager
+def cache_lock(wait: bool = True) -> Iterator[bool]:
+    """Hold the kernel cache's lock while compiling into it, so that two processes never
+    compile (and write numba's per-function index) at the same time: the second waits and then
+    loads what the first wrote. Yields ``False`` without waiting when ``wait`` is false and
+    another process holds the lock. The lock goes with the process (``flock``): a killed
+    compiler leaves none behind."""
+    try:
+        import fcntl
+    except ImportError:  # no flock (Windows): numba's own atomic file replacement only
+        yield True
+        return
+    path = cache_lock_path()
+    with open(path, "a+b") as handle:
+        flags = fcntl.LOCK_EX if wait else fcntl.LOCK_EX | fcntl.LOCK_NB
+        try:
+            fcntl.flock(handle.fileno(), flags)
+        except BlockingIOError:
+            yield False
+            return
+        try:
+            yield True
+        finally:
+            fcntl.flock(handle.fileno(), fcntl.LOCK_UN)

@@ -73,6 +73,7 @@ class CompiledRun:
         period: float,
         z0: float,
         bad_warnings: list[int],
+        cached_only: bool = False,
     ) -> None:
         from cablesim.compiled.dispatch import CONTROLLER_KINDS, HOOK_KINDS, no_hook
         from cablesim.compiled.loop import FIELDS, RecordLayout
@@ -131,7 +132,7 @@ class CompiledRun:
         self._template = b"".join(p.replace(b"%", b"%%") + b"%s" for p in self._prefixes) + suffix
         self._status_json = [orjson.dumps(name) for name in STATUS_NAMES]
         self._kinds = (CONTROLLER_KINDS[controller.kernel], HOOK_KINDS[self.hook.kernel])
-        self._entry = self._entry_point()
+        self._entry = self._entry_point(cached_only)
 
     def _args(self, k0: int, k1: int) -> tuple[Any, ...]:
         return (
@@ -161,12 +162,15 @@ class CompiledRun:
             self.winch,
         )
 
-    def _entry_point(self) -> Any:
+    def _entry_point(self, cached_only: bool = False) -> Any:
         # the loop's machine code for these kinds and argument types, compiled (or loaded from
         # numba's cache) once; calling it directly skips numba's dispatch, which would redo the
-        # literal-argument analysis on every call
+        # literal-argument analysis on every call. ``cached_only``: KernelsNotCached instead of
+        # compiling. A compile holds the cache's lock (another process compiling the same
+        # kernels is waited for, and its machine code loaded).
         from numba import typeof, types
 
+        from cablesim.compiled._cache import KernelsNotCached, cache_lock, load_cached
         from cablesim.compiled.loop import run_block
 
         signature: tuple[Any, ...] = (
@@ -174,7 +178,17 @@ class CompiledRun:
             types.literal(self._kinds[1]),
             typeof(self._args(0, 0)),
         )
-        run_block.compile(signature)
+        found = load_cached(run_block, signature)
+        if found is False and cached_only:
+            raise KernelsNotCached("the compiled loop of this run is not in the kernel cache")
+        #: whether this process compiled the loop's machine code (not loaded it from the cache)
+        self.compiled_here = False
+        if not found:
+            with cache_lock():
+                # another process may have compiled it while this one waited for the lock
+                if not load_cached(run_block, signature):
+                    run_block.compile(signature)
+                    self.compiled_here = True
         return getattr(run_block.overloads[signature], "entry_point")  # noqa: B009
 
     def run_block(self, k0: int) -> tuple[int, int, int, int]:
@@ -238,10 +252,13 @@ def compile_run(
     period: float,
     z0: float,
     bad_warnings: list[int],
+    cached_only: bool = False,
 ) -> tuple[CompiledRun | None, str]:
     """The compiled loop for this run, or ``(None, reason)`` when a part has no kernel.
 
     Call after ``controller.reset(state)``: the kernels start from the controller's memory then.
+    ``cached_only``: raise :class:`~cablesim.compiled._cache.KernelsNotCached` instead of
+    compiling machine code that numba's cache does not hold yet.
     """
     try:
         import numba  # noqa: F401
@@ -294,5 +311,6 @@ def compile_run(
         period=period,
         z0=z0,
         bad_warnings=bad_warnings,
+        cached_only=cached_only,
     )
     return run, ""

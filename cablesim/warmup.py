@@ -1,0 +1,229 @@
+"""Getting the compiled loop's machine code into numba's cache before it is needed.
+
+The compiled loop (:mod:`cablesim.compiled`) is compiled once per controller, robot and step hook
+(tens of seconds) and then loaded from numba's disk cache in well under a second. Two ways to pay
+that once, ahead of the run that wants it:
+
+- :func:`warmup` (``cablesim warmup [FILE ...]``) compiles the kernels of the given scenario
+  files, or of every shipped one, in the foreground.
+- :func:`start_background_compile`: when a run finds its kernels missing and the Python loop is
+  quicker for it than compiling them (:func:`python_loop_is_quicker`), the runner runs the Python
+  loop and starts a detached, low-priority process (``python -m cablesim.warmup --background
+  FILE``) that compiles them for the next run.
+
+Every compile holds the cache's lock (:func:`cablesim.compiled._cache.cache_lock`): two compilers
+never write numba's index at the same time, and the second loads what the first wrote instead of
+compiling it again. Background compiles are off under pytest and where
+``CABLESIM_BACKGROUND_COMPILE=0``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from cablesim.scenario import Scenario
+
+__all__ = [
+    "BACKGROUND_ENV",
+    "COMPILE_SECONDS",
+    "PYTHON_PERIOD_SECONDS",
+    "WarmupResult",
+    "background_compile_allowed",
+    "python_loop_is_quicker",
+    "shipped_scenarios",
+    "start_background_compile",
+    "warmup",
+    "warmup_scenario",
+]
+
+#: ``0``: never start a background compile; ``1``: start them even under pytest
+BACKGROUND_ENV = "CABLESIM_BACKGROUND_COMPILE"
+
+#: what compiling one run's loop costs [s] on a 2-core machine (measured: 20–50 s for the seed
+#: scenarios' controllers, alone on the machine; the low end is taken so that a run the Python
+#: loop would make much longer compiles instead)
+COMPILE_SECONDS = 20.0
+#: what the Python loop costs per control period [s], same machine (measured: 100–370 µs for the
+#: seed scenarios; the analytic comparison's plant adds ~1.3 ms)
+PYTHON_PERIOD_SECONDS = 3.0e-4
+#: background compiler's niceness: the run in the foreground keeps the cores it needs
+_NICENESS = 10
+
+
+def python_loop_is_quicker(n_periods: int, compare: bool = False) -> bool:
+    """Whether ``n_periods`` control periods in the Python loop take less time than compiling
+    the compiled loop first (both estimated: :data:`PYTHON_PERIOD_SECONDS`,
+    :data:`COMPILE_SECONDS`). ``compare``: the analytic plant runs beside it."""
+    per_period = PYTHON_PERIOD_SECONDS + (1.3e-3 if compare else 0.0)
+    return n_periods * per_period < COMPILE_SECONDS
+
+
+def background_compile_allowed() -> bool:
+    """Background compiles run unless ``CABLESIM_BACKGROUND_COMPILE=0``; under pytest only with
+    ``CABLESIM_BACKGROUND_COMPILE=1`` (a test must not leave a compiler running)."""
+    value = os.environ.get(BACKGROUND_ENV, "").strip()
+    if value == "0":
+        return False
+    if "PYTEST_CURRENT_TEST" in os.environ:
+        return value == "1"
+    return True
+
+
+def start_background_compile(scenario: Scenario) -> subprocess.Popen[bytes] | None:
+    """Start a detached process that compiles ``scenario``'s kernels into the cache (see the
+    module docstring); ``None`` when not allowed (:func:`background_compile_allowed`) or the
+    scenario has no file. The process outlives its parent, ignores the terminal's signals and
+    writes nothing; it exits when the kernels are in the cache."""
+    if scenario.path is None or not background_compile_allowed():
+        return None
+    command = [sys.executable, "-m", "cablesim.warmup", "--background", str(scenario.path)]
+    try:
+        return subprocess.Popen(
+            command,
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            start_new_session=True,
+            close_fds=True,
+        )
+    except OSError:
+        return None
+
+
+@dataclass(frozen=True)
+class WarmupResult:
+    """What :func:`warmup_scenario` did for one scenario file."""
+
+    name: str
+    """the scenario's stem"""
+    status: str
+    """``"compiled"``, ``"cached"`` (nothing to do) or ``"python"`` (the run has parts without
+    a kernel: it runs in the Python loop, nothing to compile)"""
+    seconds: float
+    """wall time [s]"""
+    note: str = ""
+    """why ``"python"``"""
+
+
+def warmup_scenario(path: str | os.PathLike[str]) -> WarmupResult:
+    """Compile (or find in the cache) the compiled loop of the scenario file ``path``, as
+    ``cablesim run FILE`` would build it; nothing is simulated or written but the cache."""
+    from cablesim.compiled._cache import KernelsNotCached
+    from cablesim.runner import compile_program, prepare_run
+    from cablesim.scenario import load_scenario
+
+    start = time.perf_counter()
+    scenario = load_scenario(path)
+    robot, state, trajectory, controller = prepare_run(scenario)
+    controller.reset(state)
+    try:
+        program, why = compile_program(
+            scenario, robot, state, trajectory, controller, cached_only=True
+        )
+        status = "cached"
+    except KernelsNotCached:
+        program, why = compile_program(scenario, robot, state, trajectory, controller)
+        # waiting for another compiler of the same kernels ends in loading its machine code
+        status = "compiled" if program is not None and program.compiled_here else "cached"
+    if program is None:
+        status = "python"
+    return WarmupResult(scenario.name, status, time.perf_counter() - start, why)
+
+
+def shipped_scenarios() -> list[Path]:
+    """The scenario files that come with cablesim (``scenarios/*.toml``), sorted."""
+    folder = Path(__file__).resolve().parent.parent / "scenarios"
+    return sorted(folder.glob("*.toml"))
+
+
+def warmup(
+    paths: Sequence[str | os.PathLike[str]] | None = None,
+    report: Callable[[WarmupResult], None] | None = None,
+) -> list[WarmupResult]:
+    """Compile the kernels of the scenario files ``paths`` (default: :func:`shipped_scenarios`)
+    one after the other; ``report`` is called with each result as it comes."""
+    results = []
+    for path in paths if paths is not None else shipped_scenarios():
+        result = warmup_scenario(path)
+        if report is not None:
+            report(result)
+        results.append(result)
+    return results
+
+
+def _background(path: str) -> int:
+    try:
+        os.nice(_NICENESS)
+    except (AttributeError, OSError):
+        pass
+    try:
+        warmup_scenario(path)
+    except Exception:  # a detached helper: the next run compiles in the foreground
+        return 1
+    return 0
+
+
+def add_cli_arguments(parser: argparse.ArgumentParser) -> None:
+    """``cablesim warmup [FILE ...]``."""
+    parser.description = (
+        "Compile the compiled control loop of scenario files (default: every shipped scenario) "
+        "into numba's cache, so that their first run starts at once. Takes a few minutes."
+    )
+    parser.add_argument(
+        "files", nargs="*", metavar="FILE", help="scenario (.toml); default: scenarios/*.toml"
+    )
+    parser.add_argument("--background", action="store_true", help=argparse.SUPPRESS)
+
+
+def _line(result: WarmupResult) -> None:
+    what = {
+        "compiled": "compiled",
+        "cached": "already in the cache",
+        "python": f"runs in the Python loop ({result.note})",
+    }[result.status]
+    print(f"{result.name}: {what} ({result.seconds:.1f} s)", flush=True)
+
+
+def cli_main(args: argparse.Namespace) -> int:
+    """Run ``cablesim warmup``; exit code 2 for a bad scenario file."""
+    from cablesim.exceptions import CablesimError
+    from cablesim.scenario import ScenarioError
+
+    if args.background:
+        return max([_background(f) for f in args.files], default=0)
+    files = list(args.files) or shipped_scenarios()
+    if not files:
+        print("cablesim warmup: no shipped scenarios here; name the files", file=sys.stderr)
+        return 2
+    start = time.perf_counter()
+    for path in files:
+        try:
+            _line(warmup_scenario(path))
+        except ScenarioError as err:
+            print(str(err), file=sys.stderr)
+            return 2
+        except (CablesimError, OSError) as err:
+            print(f"{path}: {err}", file=sys.stderr)
+            return 2
+    print(f"kernels of {len(files)} scenario(s) ready in {time.perf_counter() - start:.1f} s")
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m cablesim.warmup [FILE ...]`` (as ``cablesim warmup``)."""
+    parser = argparse.ArgumentParser(prog="python -m cablesim.warmup")
+    add_cli_arguments(parser)
+    return cli_main(parser.parse_args(argv))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

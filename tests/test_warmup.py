@@ -1,0 +1,184 @@
+"""A first run without compiled kernels: the Python loop now, the kernels compiled in the
+background for the next run; ``cablesim warmup``; two compilers sharing one cache.
+
+Each test that compiles points numba at an empty cache folder of its own (``NUMBA_CACHE_DIR``,
+read when numba is imported, so the runs are subprocesses) and compiles the cheapest seed loop
+(``kntu_freefall``: open loop, the cable-inertia hook).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from cablesim import warmup
+from cablesim.recording.reader import read_mcap
+
+ROOT = Path(__file__).resolve().parent.parent
+SCENARIO = ROOT / "scenarios" / "kntu_freefall.toml"
+#: how long a compile may take on a loaded 2-core machine before the test gives up [s] (one
+#: loop compiles in 20–60 s alone; this is a hang guard, not a timing check)
+COMPILE_GUARD_S = 900
+
+
+def _env(cache: Path, background: str = "1") -> dict[str, str]:
+    env = dict(os.environ)
+    env["NUMBA_CACHE_DIR"] = str(cache)
+    env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")
+    env[warmup.BACKGROUND_ENV] = background
+    return env
+
+
+_RUN = """
+import json, sys
+from cablesim.runner import run_scenario
+r = run_scenario(sys.argv[1], sys.argv[2], quiet=True, quick_start=True)
+print(json.dumps({"engine": r.summary["engine"], "status": r.status,
+                  "pid": r.summary.get("background_compile_pid")}))
+"""
+
+
+def _run(cache: Path, out: Path, background: str = "1") -> dict[str, object]:
+    done = subprocess.run(
+        [sys.executable, "-c", _RUN, str(SCENARIO), str(out)],
+        env=_env(cache, background),
+        capture_output=True,
+        text=True,
+        timeout=COMPILE_GUARD_S,
+        check=True,
+    )
+    result: dict[str, object] = json.loads(done.stdout.strip().splitlines()[-1])
+    return result
+
+
+def _alive(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except (OSError, IndexError):
+        return False
+    return state != "Z"  # a zombie has exited, its parent has not reaped it yet
+
+
+def _wait_gone(pid: int) -> None:
+    deadline = time.monotonic() + COMPILE_GUARD_S
+    try:
+        while _alive(pid):
+            if time.monotonic() > deadline:
+                pytest.fail(f"the background compiler {pid} still runs after {COMPILE_GUARD_S} s")
+            time.sleep(0.5)
+    finally:
+        if _alive(pid):  # never leave it running
+            os.kill(pid, signal.SIGKILL)
+
+
+def test_a_cold_first_run_runs_python_and_the_next_one_compiled(tmp_path: Path) -> None:
+    cache = tmp_path / "cache"
+    cache.mkdir()
+    first = _run(cache, tmp_path / "first")
+    assert first["status"] == "completed"
+    assert str(first["engine"]).startswith("python (the compiled loop is not compiled yet")
+    assert "compiling it in the background" in str(first["engine"])
+    assert isinstance(first["pid"], int)
+    # the log says which loop ran and why, as the summary does
+    log = read_mcap(tmp_path / "first" / "kntu_freefall.mcap")
+    assert log.metadata["control_loop"] == first["engine"]
+    _wait_gone(first["pid"])
+    second = _run(cache, tmp_path / "second")
+    assert second["engine"] == "compiled"
+    assert second["pid"] is None
+    a = read_mcap(tmp_path / "first" / "kntu_freefall.mcap")
+    b = read_mcap(tmp_path / "second" / "kntu_freefall.mcap")
+    assert len(a) == len(b)
+
+
+def test_two_compilers_at_once_compile_once_and_share_the_cache(tmp_path: Path) -> None:
+    cache = tmp_path / "cache"
+    cache.mkdir()
+    command = [sys.executable, "-m", "cablesim.warmup", str(SCENARIO)]
+    procs = [
+        subprocess.Popen(
+            command, env=_env(cache, "0"), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+        )
+        for _ in range(2)
+    ]
+    outputs = []
+    try:
+        for proc in procs:
+            out, err = proc.communicate(timeout=COMPILE_GUARD_S)
+            assert proc.returncode == 0, err
+            outputs.append(out)
+    finally:
+        for proc in procs:
+            if proc.poll() is None:
+                proc.kill()
+    lines = sorted(o.splitlines()[0] for o in outputs)
+    # one compiled; the other waited for the cache's lock and loaded what the first wrote
+    assert lines[0].startswith("kntu_freefall: already in the cache"), lines
+    assert lines[1].startswith("kntu_freefall: compiled"), lines
+    # the cache serves a run afterwards
+    again = _run(cache, tmp_path / "run", background="0")
+    assert again["engine"] == "compiled"
+
+
+def test_background_compiles_are_off_under_pytest_unless_asked(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    assert "PYTEST_CURRENT_TEST" in os.environ
+    monkeypatch.delenv(warmup.BACKGROUND_ENV, raising=False)
+    assert not warmup.background_compile_allowed()
+    monkeypatch.setenv(warmup.BACKGROUND_ENV, "1")
+    assert warmup.background_compile_allowed()
+    monkeypatch.setenv(warmup.BACKGROUND_ENV, "0")
+    assert not warmup.background_compile_allowed()
+    monkeypatch.delenv("PYTEST_CURRENT_TEST")
+    assert not warmup.background_compile_allowed()
+    monkeypatch.delenv(warmup.BACKGROUND_ENV)
+    assert warmup.background_compile_allowed()
+
+
+def test_without_a_background_compile_the_run_still_says_why_python(tmp_path: Path) -> None:
+    cache = tmp_path / "cache"
+    cache.mkdir()
+    result = _run(cache, tmp_path / "out", background="0")
+    assert result["status"] == "completed"
+    assert result["pid"] is None
+    assert str(result["engine"]).startswith("python (the compiled loop is not compiled yet")
+    assert "background" not in str(result["engine"])
+    assert not any(cache.rglob("*run_block*")), "nothing was to be compiled"
+
+
+def test_the_python_loop_is_chosen_only_where_it_is_quicker() -> None:
+    # the seed scenarios' lengths: 0.5 s … 20 s at 1 kHz run in the Python loop; a run
+    # whose Python loop takes longer than a compile compiles
+    assert warmup.python_loop_is_quicker(500)
+    assert warmup.python_loop_is_quicker(20_000)
+    too_long = int(warmup.COMPILE_SECONDS / warmup.PYTHON_PERIOD_SECONDS) + 1
+    assert not warmup.python_loop_is_quicker(too_long)
+    assert not warmup.python_loop_is_quicker(20_000, compare=True)
+
+
+def test_the_shipped_scenarios_are_what_warmup_compiles() -> None:
+    names = {p.stem for p in warmup.shipped_scenarios()}
+    assert {"kntu_freefall", "trevisani2006_circle", "khosravi2011_setpoint"} <= names
+
+
+def test_warmup_of_a_bad_file_exits_2(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.toml"
+    bad.write_text("duration = -1\n")
+    done = subprocess.run(
+        [sys.executable, "-m", "cablesim.cli", "warmup", str(bad)],
+        env=_env(tmp_path, "0"),
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 2
+    assert "bad.toml" in done.stderr
+    assert "Traceback" not in done.stderr
