@@ -352,11 +352,13 @@ def compile_program(
     controller: Any,
     *,
     cached_only: bool = False,
+    every_period: bool = False,
 ) -> tuple[Any, str]:
     """The compiled loop of this run as :func:`run_scenario` builds it (after
     ``controller.reset(state)``), or ``(None, reason)`` where a part has no kernel.
     ``cached_only``: :class:`~cablesim.compiled._cache.KernelsNotCached` instead of compiling
-    (:mod:`cablesim.warmup` uses this too)."""
+    (:mod:`cablesim.warmup` uses this too); ``every_period``: a record row every control period
+    (the analytic comparison compares each; the runner logs the file's rate)."""
     import mujoco
 
     from cablesim.compiled.program import compile_run
@@ -368,12 +370,53 @@ def compile_program(
         controller,
         n_periods=scenario.n_periods,
         steps_per_period=scenario.steps_per_period,
-        record_every=scenario.record_every,
+        record_every=1 if every_period else scenario.record_every,
         period=scenario.period,
         z0=float(state.position[2]),
         bad_warnings=[int(getattr(mujoco.mjtWarning, w)) for w in _BAD_STATE_WARNINGS],
         cached_only=cached_only,
     )
+
+
+def compile_loop(
+    scenario: Scenario,
+    robot: Robot,
+    state: RobotState,
+    trajectory: Any,
+    controller: Any,
+    plant: Any = None,
+    plant_controller: Any = None,
+    *,
+    cached_only: bool = False,
+) -> tuple[Any, Any, str]:
+    """(compiled loop, compiled analytic comparison or ``None``, reason): :func:`compile_program`
+    and, with an analytic ``plant`` and its controller, the comparison beside it
+    (:mod:`cablesim.compiled.compare`); ``(None, None, reason)`` where a part has no kernel."""
+    if plant is not None:
+        from cablesim.compiled.compare import comparison_unsupported
+
+        why = comparison_unsupported(robot, plant)
+        if why:  # before anything is compiled for nothing
+            return None, None, f"the analytic comparison runs beside the loop: {why}"
+    controller.reset(state)
+    program, why = compile_program(
+        scenario,
+        robot,
+        state,
+        trajectory,
+        controller,
+        cached_only=cached_only,
+        every_period=plant is not None,
+    )
+    if program is None or plant is None:
+        return program, None, why
+    from cablesim.compiled.compare import compile_comparison
+
+    plant_controller.reset(plant.state())
+    comparison, why = compile_comparison(program, plant, plant_controller, cached_only=cached_only)
+    if comparison is None:
+        return None, None, f"the analytic comparison runs beside the loop: {why}"
+    return program, comparison, ""
 
 
 def run_scenario(
@@ -473,25 +516,24 @@ def run_scenario(
     # the file exists, the simulation is running.
     program, why_python = None, "asked for" if engine == "python" else ""
     background_pid = None  # the process compiling the kernels for the next run
+    comparison = None  # the analytic comparison in compiled code
     if engine != "python":
-        if plant is not None or live_video:
+        if live_video:
             why_python = "the analytic comparison or live video runs beside the loop"
         else:
             from cablesim.compiled._cache import KernelsNotCached
             from cablesim.warmup import python_loop_is_quicker, start_background_compile
 
-            controller.reset(state)
+            loop = (scenario, robot, state, trajectory, controller, plant, plant_controller)
             try:
                 try:
                     # what the cache holds first: a warm run never compiles
-                    program, why_python = compile_program(
-                        scenario, robot, state, trajectory, controller, cached_only=True
-                    )
+                    program, comparison, why_python = compile_loop(*loop, cached_only=True)
                 except KernelsNotCached:
                     if (
                         engine == "auto"
                         and quick_start
-                        and python_loop_is_quicker(scenario.n_periods)
+                        and python_loop_is_quicker(scenario.n_periods, plant is not None)
                     ):
                         why_python = (
                             "the compiled loop is not compiled yet, and this run is quicker "
@@ -508,9 +550,7 @@ def run_scenario(
                             "ahead)",
                             quiet,
                         ):
-                            program, why_python = compile_program(
-                                scenario, robot, state, trajectory, controller
-                            )
+                            program, comparison, why_python = compile_loop(*loop)
             except Exception as err:
                 # whatever the compiler stumbles on, the Python loop runs the scenario
                 why_python = f"compiling the loop failed: {type(err).__name__}: {err}"
@@ -665,7 +705,17 @@ def run_scenario(
                     progress(k + 1, n)
             if program is not None:
                 status, message, k = _run_compiled(
-                    program, stop, recorder, scene, stats, bar, progress
+                    program,
+                    stop,
+                    recorder,
+                    scene,
+                    stats,
+                    bar,
+                    progress,
+                    comparison,
+                    deviation,
+                    log_analytic,
+                    stride,
                 )
     except CablesimError as err:
         status = "diverged" if isinstance(err, SimulationDiverged) else "failed"
@@ -750,19 +800,22 @@ class _BlockWriter:
     def __init__(self, program: Any, recorder: Any, scene: Any) -> None:
         import queue
 
-        from cablesim.recording.recorder import STATE_TOPIC
+        from cablesim.recording.recorder import ANALYTIC_TOPIC, STATE_TOPIC
 
         self._program, self._recorder, self._scene = program, recorder, scene
         self._topic = STATE_TOPIC
+        self._analytic_topic = ANALYTIC_TOPIC
         self._queue: queue.Queue[Any] = queue.Queue(self._QUEUED_BLOCKS)
         self._error: BaseException | None = None
         self._thread = threading.Thread(target=self._run, name="cablesim-blocks", daemon=True)
         self._thread.start()
 
-    def put(self, block: Any) -> None:
+    def put(self, block: Any, analytic: Any = None) -> None:
+        """Queue the record rows ``block``; ``analytic``: the analytic plant's rows of the same
+        periods (logged after each MuJoCo record, as the Python loop logs them)."""
         self._raise()
         if block.shape[0]:
-            self._queue.put(block)
+            self._queue.put(block if analytic is None else (block, analytic))
 
     def close(self) -> None:
         """Write every block queued, then stop the thread."""
@@ -784,13 +837,21 @@ class _BlockWriter:
             if self._error is not None:
                 continue  # drain after a failure: the loop must not wait on a full queue
             try:
-                for row, (t, payload) in zip(block, program.payloads(block), strict=True):
+                analytic: list[tuple[float, bytes]] = []
+                if isinstance(block, tuple):
+                    block, rows = block
+                    analytic = program.payloads(rows)
+                for i, (row, (t, payload)) in enumerate(
+                    zip(block, program.payloads(block), strict=True)
+                ):
                     recorder.record_json(topic, t, payload)
                     if scene is not None and scene.due(t):
                         a = program.row_arrays(row)
                         update = scene.poll(t, a["position"], a["orientation"], a["tension"])
                         if update is not None:
                             recorder.record_raw(scene.topic, *update)
+                    if i < len(analytic):
+                        recorder.record_json(self._analytic_topic, *analytic[i])
             except BaseException as err:  # re-raised in the loop's thread
                 self._error = err
 
@@ -803,9 +864,18 @@ def _run_compiled(
     stats: _Stats,
     bar: _ProgressBar | None,
     progress: Callable[[int, int], None] | None,
+    comparison: Any = None,
+    deviation: dict[str, float] | None = None,
+    log_analytic: bool = False,
+    stride: int = 1,
 ) -> tuple[str, str, int]:
     """The control loop in compiled blocks (:mod:`cablesim.compiled`): the records (on a writer
-    thread), signals and progress between blocks; (status, message, the period it ended at)."""
+    thread), signals and progress between blocks; (status, message, the period it ended at).
+
+    ``comparison``: the analytic plant in compiled code (:mod:`cablesim.compiled.compare`), run
+    over each block's periods after it; the loop then writes a row every period, and the
+    records of every ``stride``-th one (and the final state's) are logged. Its deviations go to
+    ``deviation``; where the run stops early, the periods before the stop are compared."""
     import mujoco
 
     from cablesim.compiled.loop import (
@@ -821,6 +891,11 @@ def _run_compiled(
     robot = program.robot
     status, message, k = "completed", "", 0
     writer = _BlockWriter(program, recorder, scene)
+    tracker = None
+    if comparison is not None:
+        from cablesim.compiled.compare import Deviation
+
+        tracker = Deviation(program, tuple(deviation or ()), comparison.program.state.tension)
     try:
         while True:
             if stop.signum is not None:
@@ -829,7 +904,38 @@ def _run_compiled(
                 message = f"{signame} at t = {k * period:.6g} s (step {k} of {n})"
                 break
             code, k_end, rows, detail = program.run_block(k)
-            writer.put(program.take(rows))
+            if comparison is None:
+                writer.put(program.take(rows))
+            else:
+                block = program.take(rows)
+                plant_end = n + 1 if code == LOOP_COMPLETED else k_end
+                p_code, p_k, p_rows, p_detail = comparison.run_block(k, plant_end)
+                analytic = comparison.take(p_rows)
+                if tracker is not None:
+                    tracker.update(block, analytic, final=p_code == 1)
+                if p_code not in (0, 1):  # the plant stopped: MuJoCo's records up to there
+                    block = block[: p_k - k + 1]
+                kept = [i for i in range(block.shape[0]) if (k + i) % stride == 0 or k + i == n]
+                writer.put(
+                    block[kept], analytic[[i for i in kept if i < p_rows]] if log_analytic else None
+                )
+                if p_code not in (0, 1):
+                    k = p_k
+                    if p_code == 2:
+                        status = "failed"
+                        errors = comparison.controller.errors
+                        message = (
+                            f"step {k} (t = {k * period:.6g} s): analytic plant's controller: "
+                        )
+                        message += errors.get(p_detail, f"controller error code {p_detail}")
+                    else:
+                        status = "diverged"
+                        message = (
+                            f"step {k} (t = {k * period:.6g} s): SimulationDiverged: analytic "
+                            "model integration failed: the step size fell below the spacing "
+                            "of floating-point numbers"
+                        )
+                    break
             done = min(k_end, n)
             if bar is not None:
                 bar.update(done)
@@ -863,6 +969,9 @@ def _run_compiled(
             break
     finally:
         writer.close()
+    if comparison is not None and tracker is not None and deviation is not None:
+        deviation.update(tracker.values)
+        comparison.sync()
     s = program.stats
     stats.position_error, stats.orientation_error = float(s[0]), float(s[1])
     stats.tension_min, stats.tension_max, stats.torque_max = float(s[2]), float(s[3]), float(s[4])

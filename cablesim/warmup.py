@@ -118,22 +118,26 @@ def warmup_scenario(path: str | os.PathLike[str]) -> WarmupResult:
     """Compile (or find in the cache) the compiled loop of the scenario file ``path``, as
     ``cablesim run FILE`` would build it; nothing is simulated or written but the cache."""
     from cablesim.compiled._cache import KernelsNotCached
-    from cablesim.runner import compile_program, prepare_run
+    from cablesim.control.registry import build_controller
+    from cablesim.runner import _make_plant, compile_loop, prepare_run
     from cablesim.scenario import load_scenario
 
     start = time.perf_counter()
     scenario = load_scenario(path)
     robot, state, trajectory, controller = prepare_run(scenario)
-    controller.reset(state)
+    plant = plant_controller = None
+    if scenario.file.compare.enabled:  # the file runs the analytic plant beside MuJoCo
+        plant, plant_controller, _ = _make_plant(build_controller, scenario, robot)
+    loop = (scenario, robot, state, trajectory, controller, plant, plant_controller)
     try:
-        program, why = compile_program(
-            scenario, robot, state, trajectory, controller, cached_only=True
-        )
+        program, comparison, why = compile_loop(*loop, cached_only=True)
         status = "cached"
     except KernelsNotCached:
-        program, why = compile_program(scenario, robot, state, trajectory, controller)
+        program, comparison, why = compile_loop(*loop)
         # waiting for another compiler of the same kernels ends in loading its machine code
-        status = "compiled" if program is not None and program.compiled_here else "cached"
+        compiled = program is not None and program.compiled_here
+        compiled = compiled or (comparison is not None and comparison.compiled_here)
+        status = "compiled" if compiled else "cached"
     if program is None:
         status = "python"
     return WarmupResult(scenario.name, status, time.perf_counter() - start, why)
@@ -168,6 +172,13 @@ def _background(path: str) -> int:
     try:
         warmup_scenario(path)
     except Exception:  # a detached helper: the next run compiles in the foreground
+        import traceback
+
+        from cablesim.compiled._cache import cache_lock_path
+
+        # nobody reads its output: the reason goes beside the cache's lock file
+        with open(cache_lock_path().with_suffix(".log"), "a", encoding="utf-8") as log:
+            log.write(f"{time.ctime()}: {path}\n{traceback.format_exc()}\n")
         return 1
     return 0
 

@@ -116,9 +116,10 @@ def test_a_part_without_kernel_runs_in_python_or_is_refused(tmp_path: Path) -> N
     assert not (tmp_path / "compiled" / "clarabel.mcap").exists()
 
 
-def test_the_comparison_runs_the_python_loop(tmp_path: Path) -> None:
-    scenario = load_scenario(SCENARIOS / "kntu_lspb_qp.toml").with_duration(0.05)
-    result = run_scenario(scenario, tmp_path, quiet=True)
+def test_a_comparison_without_plant_kernels_runs_the_python_loop(tmp_path: Path) -> None:
+    # the KNTU plant has kernels (tests/test_compiled_plants.py); the SCARA's has none
+    scenario = load_scenario(SCENARIOS / "trevisani2006_line.toml").with_duration(0.05)
+    result = run_scenario(scenario, tmp_path, quiet=True, compare=True)
     assert result.status == "completed"
     assert result.summary["engine"].startswith("python (the analytic comparison")
 

@@ -195,8 +195,8 @@ def bench_scenario(path: Path, sizes: Sizes, folder: Path) -> dict[str, Any]:
     row["run_mujoco_only"] = run_step(mujoco_only, sizes, folder)
     row["run_python_loop"] = run_step(mujoco_only, sizes, folder, engine="python")
     if scenario.file.compare.enabled:
-        # the analytic comparison runs in the Python loop
-        row["run_as_file"] = run_step(scenario, sizes, folder, engine="python")
+        # the analytic comparison beside the loop (compiled where the plant has kernels)
+        row["run_as_file"] = run_step(scenario, sizes, folder)
     else:
         row["run_as_file"] = row["run_mujoco_only"]
     base = row["mj_step_nstep_us"]
@@ -563,6 +563,8 @@ def markdown(report: dict[str, Any], scenarios: bool = True) -> str:
         out.append("")
     if report.get("profile"):
         out += ["## Where the time goes", "", *_profile_table(report["profile"]), ""]
+    if report.get("first_run"):
+        out += ["## First run", "", *_first_run_table(report["first_run"]), ""]
     if report.get("tension"):
         out += ["## Tension distribution", "", *_tension_table(report["tension"]), ""]
     if report.get("recording"):
@@ -605,6 +607,91 @@ def _print_console(report: dict[str, Any]) -> None:
     print(markdown(report, scenarios=False))
 
 
+# ------------------------------------------------------------------------------- first run
+_FIRST_RUN = """
+import json, sys
+from cablesim.runner import run_scenario
+r = run_scenario(sys.argv[1], sys.argv[2], quiet=True, quick_start=True)
+print(json.dumps({"engine": r.summary["engine"], "loop_s": r.summary["wall_time_s"],
+                  "pid": r.summary.get("background_compile_pid")}))
+"""
+
+
+def _cold_env(cache: Path) -> dict[str, str]:
+    import os
+
+    env = dict(os.environ)
+    env["NUMBA_CACHE_DIR"] = str(cache)  # an empty numba cache: nothing compiled yet
+    env["PYTHONPATH"] = str(REPO) + os.pathsep + env.get("PYTHONPATH", "")
+    env["CABLESIM_BACKGROUND_COMPILE"] = "1"
+    return env
+
+
+def _timed(command: list[str], env: dict[str, str]) -> tuple[float, str]:
+    start = time.perf_counter()
+    done = subprocess.run(command, env=env, capture_output=True, text=True, check=True)
+    return time.perf_counter() - start, done.stdout
+
+
+def _stop(pid: int | None) -> None:
+    # the background compiler of a cold run: waited for (it fills the cache the next run of
+    # the benchmark measures), never left behind
+    import os
+    import signal
+
+    if pid is None:
+        return
+    deadline = time.monotonic() + 900
+    while time.monotonic() < deadline:
+        try:
+            state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+        except (OSError, IndexError):
+            return
+        if state == "Z":
+            return
+        time.sleep(0.5)
+    os.kill(pid, signal.SIGKILL)
+
+
+def first_run(path: Path, folder: Path) -> dict[str, Any]:
+    """Wall time of the first ``cablesim run FILE`` on an empty kernel cache (a fresh install)
+    as a whole process, as the command line runs it (quick start: the Python loop where it is
+    quicker than compiling, the kernels compiled in the background); then ``cablesim warmup
+    FILE`` on another empty cache and the first run after it."""
+    cli = [sys.executable, "-m", "cablesim.cli"]
+    row: dict[str, Any] = {"scenario": path.stem}
+    cold = Path(tempfile.mkdtemp(dir=folder))
+    wall, out = _timed([sys.executable, "-c", _FIRST_RUN, str(path), str(folder)], _cold_env(cold))
+    result = json.loads(out.strip().splitlines()[-1])
+    row["cold_wall_s"] = wall
+    row["cold_engine"] = result["engine"]
+    _stop(result["pid"])
+    row["second_wall_s"], _ = _timed(
+        [*cli, "run", str(path), "--quiet", "--out", str(folder)], _cold_env(cold)
+    )
+    warm = Path(tempfile.mkdtemp(dir=folder))
+    row["warmup_s"], _ = _timed([*cli, "warmup", str(path)], _cold_env(warm))
+    row["after_warmup_wall_s"], _ = _timed(
+        [*cli, "run", str(path), "--quiet", "--out", str(folder)], _cold_env(warm)
+    )
+    return row
+
+
+def _first_run_table(rows: list[dict[str, Any]]) -> list[str]:
+    lines = [
+        "| scenario | first run, cold cache [s] | loop it ran | second run [s] "
+        "| `cablesim warmup` [s] | first run after warmup [s] |",
+        "|---|---:|---|---:|---:|---:|",
+    ]
+    for r in rows:
+        loop = "compiled" if r["cold_engine"] == "compiled" else "Python"
+        lines.append(
+            f"| {r['scenario']} | {r['cold_wall_s']:.1f} | {loop} | {r['second_wall_s']:.1f} "
+            f"| {r['warmup_s']:.0f} | {r['after_warmup_wall_s']:.1f} |"
+        )
+    return lines
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer steps and repeats (~1 min)")
@@ -616,6 +703,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--profile", action="store_true", help="time each stage of the loop")
     parser.add_argument(
         "--no-extras", action="store_true", help="skip the tension, recording and other tools"
+    )
+    parser.add_argument(
+        "--first-run",
+        action="store_true",
+        help="also time the first run on an empty kernel cache, and after `cablesim warmup` "
+        "(minutes per scenario: the kernels are compiled)",
     )
     args = parser.parse_args(argv)
     sizes = QUICK if args.quick else FULL
@@ -640,6 +733,8 @@ def main(argv: list[str] | None = None) -> int:
                 for n in PROFILE_SCENARIOS
                 if (SCENARIOS / f"{n}.toml").is_file()
             ]
+        if args.first_run:
+            report["first_run"] = [first_run(f, folder) for f in _scenario_files(args.scenario)]
         if not args.no_extras:
             report["tension"] = tension(sizes)
             report["recording"] = recording(sizes, folder)

@@ -23,6 +23,7 @@ __all__ = [
     "KernelsNotCached",
     "cache_lock",
     "cache_lock_path",
+    "entry_point",
     "load_cached",
     "register_cache_locators",
     "source_stamp",
@@ -155,3 +156,20 @@ def cache_lock(wait: bool = True) -> Iterator[bool]:
             yield True
         finally:
             fcntl.flock(handle.fileno(), fcntl.LOCK_UN)
+
+
+def entry_point(dispatcher: Any, signature: tuple[Any, ...], cached_only: bool) -> tuple[Any, bool]:
+    """(the machine code's entry point of ``dispatcher`` for ``signature``, whether this process
+    compiled it). Loaded from the cache where it is there; else :class:`KernelsNotCached` when
+    ``cached_only``, or compiled holding :func:`cache_lock` (after waiting for another compiler,
+    what it wrote is loaded instead)."""
+    found = load_cached(dispatcher, signature)
+    if found is False and cached_only:
+        raise KernelsNotCached(f"{dispatcher.__name__} of this run is not in the kernel cache")
+    compiled_here = False
+    if not found:
+        with cache_lock():
+            if not load_cached(dispatcher, signature):
+                dispatcher.compile(signature)
+                compiled_here = True
+    return getattr(dispatcher.overloads[signature], "entry_point"), compiled_here  # noqa: B009

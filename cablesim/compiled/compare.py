@@ -1,0 +1,308 @@
+"""The analytic comparison beside the compiled loop: the analytic plant
+(:mod:`cablesim.compiled.plants`) under a controller of its own, stepped period by period in
+compiled code after each block of the MuJoCo loop, as the Python loop of
+:func:`cablesim.runner.run_scenario` steps it beside MuJoCo.
+
+:func:`compile_comparison` builds it; :meth:`CompiledComparison.run_block` runs the periods the
+MuJoCo block ran and writes one record row per period (the layout of the MuJoCo loop's rows:
+the analytic log topic's records, the same fields the Python loop logs there);
+:class:`Deviation` takes the largest deviation of MuJoCo from the plant over the rows of both,
+as the runner's ``_accumulate`` does state by state.
+
+Where this runs: plants with kernels (:data:`cablesim.compiled.plants.PLANT_KINDS`), robots
+whose logged tension at a period is the one the previous command applied (force-controlled
+cables), and a MuJoCo loop that writes a row every period (the runner asks for that and keeps
+the rows it logs).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numba import literally, njit
+
+from cablesim.compiled.buffers import kernel_output, kernel_reference, kernel_state
+from cablesim.compiled.dispatch import call_controller
+from cablesim.compiled.loop import FIELDS, _write_row
+from cablesim.compiled.plants import call_plant_advance, call_plant_state, plant_kernel_params
+from cablesim.compiled.trajectories import trajectory_kernel
+
+if TYPE_CHECKING:
+    from cablesim.compiled.program import CompiledRun
+
+__all__ = [
+    "CompiledComparison",
+    "Deviation",
+    "comparison_unsupported",
+    "compile_comparison",
+    "plant_block",
+]
+
+PLANT_RUNNING = 0
+PLANT_COMPLETED = 1
+PLANT_CONTROLLER_ERROR = 2
+PLANT_FAILED = 4  # the integration failed (the step size vanished)
+
+
+@njit(cache=True, nogil=True)
+def plant_block(controller: int, plant: int, args: tuple[Any, ...]) -> Any:
+    """Periods k0 ≤ k < k1 of n of the analytic plant of kind ``plant`` under the controller
+    kernel of kind ``controller`` (both compile-time constants), in the order of the runner's
+    Python loop: reference → controller → record row → advance over one period → state.
+    ``k = n``: the final state's row with the last command.
+
+    ``args`` = (plant_params, controller_params, trajectory_params, st, ref, out, u, y, clock,
+    records, start, width, k0, k1, n, period, z0, rtol, atol): ``st`` the plant's state at
+    t = k0·period as a kernel state, ``u`` its last input, ``y`` its model state, ``clock[0]`` its
+    time [s]. Returns (status, the period it stopped at, rows written, the controller's error
+    code or 0)."""
+    (
+        plant_params,
+        controller_params,
+        trajectory_params,
+        st,
+        ref,
+        out,
+        u,
+        y,
+        clock,
+        records,
+        start,
+        width,
+        k0,
+        k1,
+        n,
+        period,
+        z0,
+        rtol,
+        atol,
+    ) = args
+    literally(controller)
+    literally(plant)
+    row = 0
+    task_ref = np.zeros(width[13])
+    ref_pos = np.zeros(3)
+    planar = ref.position.shape[0] == 2
+    for k in range(k0, k1):
+        t = k * period
+        trajectory_kernel(t, trajectory_params, ref)
+        ref_pos[0] = ref.position[0]
+        ref_pos[1] = ref.position[1]
+        ref_pos[2] = z0 if planar else ref.position[2]
+        if width[13] == 3 and planar:
+            task_ref[0] = ref.position[0]
+            task_ref[1] = ref.position[1]
+            task_ref[2] = ref.yaw[0]
+        else:
+            for j in range(width[13]):
+                task_ref[j] = ref.position[j]
+        if k == n:
+            if n > 0:
+                _write_row(
+                    records[row], start, width, t, st, st.tension, ref_pos, ref, task_ref, out
+                )
+                row += 1
+            return PLANT_COMPLETED, k, row, 0
+        code = call_controller(controller, t, st, ref, controller_params, out)
+        if code != 0:
+            return PLANT_CONTROLLER_ERROR, k, row, code
+        _write_row(records[row], start, width, t, st, st.tension, ref_pos, ref, task_ref, out)
+        row += 1
+        for i in range(u.shape[0]):
+            u[i] = out.command[i]
+        status = call_plant_advance(plant, plant_params, y, u, clock[0], period, rtol, atol)
+        if status != 0:
+            return PLANT_FAILED, k, row, 0
+        clock[0] = clock[0] + period
+        call_plant_state(plant, plant_params, y, u, clock[0], st)
+    return PLANT_RUNNING, k1, row, 0
+
+
+class CompiledComparison:
+    """The analytic plant and its controller in compiled code, beside a :class:`CompiledRun`
+    (built by :func:`compile_comparison`)."""
+
+    def __init__(
+        self,
+        program: CompiledRun,
+        plant: Any,
+        kind: int,
+        plant_params: tuple[Any, ...],
+        controller: Any,
+        controller_kind: int,
+        *,
+        rtol: float,
+        atol: float,
+        cached_only: bool,
+    ) -> None:
+        self.program = program
+        self.plant = plant
+        self.controller = controller
+        self._kinds = (controller_kind, kind)
+        self.plant_params = plant_params
+        self.state = kernel_state(plant.state())
+        self.reference = kernel_reference(None, program.reference.position.shape[0])
+        self.output = kernel_output(program.robot.n_cables)
+        self.u = np.array(plant.u, dtype=np.float64)
+        self.y = np.array(plant.y, dtype=np.float64)
+        self.clock = np.array([float(plant.t)])
+        self.records = np.zeros_like(program.records)
+        self.rtol, self.atol = float(rtol), float(atol)
+        self._entry, self.compiled_here = self._entry_point(cached_only)
+
+    def _args(self, k0: int, k1: int) -> tuple[Any, ...]:
+        p = self.program
+        return (
+            self.plant_params,
+            self.controller.params,
+            p.trajectory.params,
+            self.state,
+            self.reference,
+            self.output,
+            self.u,
+            self.y,
+            self.clock,
+            self.records,
+            p.layout.start,
+            p.layout.width,
+            int(k0),
+            int(k1),
+            p.n_periods,
+            p.period,
+            p.z0,
+            self.rtol,
+            self.atol,
+        )
+
+    def _entry_point(self, cached_only: bool) -> tuple[Any, bool]:
+        from numba import typeof, types
+
+        from cablesim.compiled._cache import entry_point
+
+        signature = (
+            types.literal(self._kinds[0]),
+            types.literal(self._kinds[1]),
+            typeof(self._args(0, 0)),
+        )
+        return entry_point(plant_block, signature, cached_only)
+
+    def run_block(self, k0: int, k1: int) -> tuple[int, int, int, int]:
+        """Run periods k0 … k1 − 1 (k1 ≤ n + 1; see :func:`plant_block`)."""
+        result = self._entry(self._kinds[0], self._kinds[1], self._args(k0, k1))
+        return int(result[0]), int(result[1]), int(result[2]), int(result[3])
+
+    def take(self, rows: int) -> np.ndarray:
+        """A copy of the first ``rows`` record rows."""
+        return self.records[:rows].copy()
+
+    def sync(self) -> None:
+        """Give the Python plant the compiled one's time, state and last input."""
+        self.plant.t = float(self.clock[0])
+        self.plant.y = self.y.copy()
+        self.plant.u = self.u.copy()
+
+
+class Deviation:
+    """The largest deviation of MuJoCo from the analytic plant per compared field, over record
+    rows of both taken at the same periods (the runner's ``_accumulate``, row by row).
+
+    A MuJoCo row at period k logs the tension the command of period k applied; the state at k
+    (what the Python loop compares) carries the tension applied over period k − 1: the row
+    before's (for k = 0 the initial state's; the final row is the state's own)."""
+
+    def __init__(self, program: CompiledRun, fields: tuple[str, ...], tension0: np.ndarray):
+        layout = program.layout
+        self.values = dict.fromkeys(fields, 0.0)
+        self._ranges = {}
+        for name in fields:
+            i = FIELDS.index(name) if name in FIELDS else -1
+            width = int(layout.width[i]) if i >= 0 else 0
+            if width == 0:
+                self.values[name] = math.nan  # absent on both sides (as np.size(x) == 0)
+            else:
+                s = int(layout.start[i])
+                self._ranges[name] = (s, s + width)
+        self._prev_tension = np.array(tension0, dtype=np.float64)
+
+    def update(self, mujoco_rows: np.ndarray, plant_rows: np.ndarray, final: bool) -> None:
+        """Rows of the same periods, in order; ``final``: the last row is the final state's."""
+        rows = min(mujoco_rows.shape[0], plant_rows.shape[0])
+        if rows == 0:
+            return
+        a, b = mujoco_rows[:rows], plant_rows[:rows]
+        for name, (s, e) in self._ranges.items():
+            x = a[:, s:e]
+            if name == "tension":
+                x = np.vstack([self._prev_tension[None, :], a[:-1, s:e]])
+                if final:
+                    x[-1] = a[-1, s:e]
+            y = b[:, s:e]
+            if name == "orientation":
+                na = np.sqrt((x * x).sum(axis=1))
+                nb = np.sqrt((y * y).sum(axis=1))
+                dot = np.abs((x * y).sum(axis=1)) / np.maximum(na * nb, 1e-300)
+                d = 2.0 * np.arccos(np.minimum(1.0, dot))
+            else:
+                d = np.abs(x - y).max(axis=1)
+            self._merge(name, d)
+        t0, t1 = self._ranges["tension"] if "tension" in self._ranges else (0, 0)
+        if t1 > t0:
+            self._prev_tension = a[-1, t0:t1].copy()
+
+    def _merge(self, name: str, d: np.ndarray) -> None:
+        old = self.values[name]
+        if math.isnan(old):
+            return
+        if not np.isfinite(d).all():
+            self.values[name] = math.inf
+            return
+        self.values[name] = max(old, float(d.max()))
+
+
+def comparison_unsupported(robot: Any, plant: Any) -> str:
+    """Why the comparison of ``robot`` with ``plant`` cannot run compiled (``""``: it can)."""
+    if robot.drive != "force":
+        return "the compiled comparison takes force-controlled cables"
+    if plant_kernel_params(plant) is None:
+        return f"no compiled kernel for the analytic plant {type(plant).__name__}"
+    return ""
+
+
+def compile_comparison(
+    program: CompiledRun,
+    plant: Any,
+    plant_controller: Any,
+    *,
+    cached_only: bool = False,
+) -> tuple[CompiledComparison | None, str]:
+    """The comparison beside ``program`` in compiled code, or ``(None, reason)``. Call after
+    ``plant_controller.reset(plant.state())``. ``cached_only``: raise
+    :class:`~cablesim.compiled._cache.KernelsNotCached` instead of compiling."""
+    from cablesim.analytic.base import ATOL, RTOL
+    from cablesim.compiled.dispatch import CONTROLLER_KINDS
+    from cablesim.compiled.program import _CONTROLLERS, _builder
+
+    why = comparison_unsupported(program.robot, plant)
+    if why:
+        return None, why
+    entry = plant_kernel_params(plant)
+    assert entry is not None
+    build = _builder(_CONTROLLERS, plant_controller)
+    compiled = build(plant_controller) if build is not None else None
+    if compiled is None or compiled.kernel not in CONTROLLER_KINDS:
+        return None, "no compiled kernel for the analytic plant's controller"
+    kind, params = entry
+    comparison = CompiledComparison(
+        program,
+        plant,
+        kind,
+        params,
+        compiled,
+        CONTROLLER_KINDS[compiled.kernel],
+        rtol=RTOL,
+        atol=ATOL,
+        cached_only=cached_only,
+    )
+    return comparison, ""
