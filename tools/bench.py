@@ -563,6 +563,8 @@ def markdown(report: dict[str, Any], scenarios: bool = True) -> str:
         out.append("")
     if report.get("profile"):
         out += ["## Where the time goes", "", *_profile_table(report["profile"]), ""]
+    if report.get("rates"):
+        out += ["## Recording rate", "", *_rates_table(report["rates"]), ""]
     if report.get("first_run"):
         out += ["## First run", "", *_first_run_table(report["first_run"]), ""]
     if report.get("tension"):
@@ -692,6 +694,60 @@ def _first_run_table(rows: list[dict[str, Any]]) -> list[str]:
     return lines
 
 
+# -------------------------------------------------------------------------- recording rate
+#: log every k-th control period (1 kHz control: 1000, 100 and 10 records per simulated second)
+RECORD_STRIDES = (1, 10, 100)
+
+
+def recording_rates(path: Path, sizes: Sizes, folder: Path) -> dict[str, Any]:
+    """The compiled loop's wall and CPU time per physics step (all threads of the process: the
+    loop, the payload and MCAP writer threads) against the record stride, MuJoCo alone: runs of
+    two lengths, (T₂ − T₁)/(n₂ − n₁) as :func:`run_step` (best of the repeats), with the floor
+    of the same run."""
+    scenario = _without_compare(load_scenario(path))
+    n1, n2 = sizes.run_short, sizes.run_short + sizes.run_extra
+    base = floor(scenario, sizes)["mj_step_nstep_us"]
+    rows = []
+    for stride in RECORD_STRIDES:
+        case = replace(scenario, record_every=stride)
+        wall = {n1: np.inf, n2: np.inf}
+        cpu = {n1: np.inf, n2: np.inf}
+        for _ in range(sizes.repeats):
+            for n in (n1, n2):
+                c0 = time.process_time()
+                result = run_scenario(case, folder, quiet=True, duration=n * case.period)
+                cpu[n] = min(cpu[n], time.process_time() - c0)
+                wall[n] = min(wall[n], float(result.summary["wall_time_s"]))
+        steps = (n2 - n1) * case.steps_per_period
+        wall_s, cpu_s = wall[n2] - wall[n1], cpu[n2] - cpu[n1]
+        rows.append(
+            {
+                "records_per_s": 1.0 / (stride * case.period),
+                "wall_us_per_step": 1e6 * wall_s / steps,
+                "cpu_us_per_step": 1e6 * cpu_s / steps,
+                "wall_ratio": 1e6 * wall_s / steps / base,
+                "cpu_ratio": 1e6 * cpu_s / steps / base,
+            }
+        )
+    return {"scenario": scenario.name, "floor_us": base, "rows": rows}
+
+
+def _rates_table(result: dict[str, Any]) -> list[str]:
+    lines = [
+        f"{result['scenario']}, floor {result['floor_us']:.1f} µs per step; CPU: every thread "
+        "of the process (loop, payloads, MCAP writer)",
+        "",
+        "| records per simulated second | wall [µs/step] | ratio | CPU [µs/step] | ratio |",
+        "|---:|---:|---:|---:|---:|",
+    ]
+    for r in result["rows"]:
+        lines.append(
+            f"| {r['records_per_s']:.0f} | {r['wall_us_per_step']:.1f} | {r['wall_ratio']:.1f}× "
+            f"| {r['cpu_us_per_step']:.1f} | {r['cpu_ratio']:.1f}× |"
+        )
+    return lines
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer steps and repeats (~1 min)")
@@ -709,6 +765,11 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="also time the first run on an empty kernel cache, and after `cablesim warmup` "
         "(minutes per scenario: the kernels are compiled)",
+    )
+    parser.add_argument(
+        "--rates",
+        metavar="NAME",
+        help="also time one scenario's compiled loop (wall and CPU) at 1000, 100, 10 records/s",
     )
     args = parser.parse_args(argv)
     sizes = QUICK if args.quick else FULL
@@ -733,6 +794,8 @@ def main(argv: list[str] | None = None) -> int:
                 for n in PROFILE_SCENARIOS
                 if (SCENARIOS / f"{n}.toml").is_file()
             ]
+        if args.rates:
+            report["rates"] = recording_rates(SCENARIOS / f"{args.rates}.toml", sizes, folder)
         if args.first_run:
             report["first_run"] = [first_run(f, folder) for f in _scenario_files(args.scenario)]
         if not args.no_extras:

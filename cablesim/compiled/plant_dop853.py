@@ -132,15 +132,19 @@ def advance(
     else:
         h1 = (0.01 / max(d1, d2)) ** (1.0 / 8.0)
     h_abs = min(100.0 * h0, h1, duration)
+    if not math.isfinite(h_abs):  # a non-finite state or derivative: no step to take
+        return ADVANCE_FAILED
 
     t = t0
     while t != t_bound:
         min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
         if h_abs < min_step:
             h_abs = min_step
+        if not math.isfinite(h_abs):
+            return ADVANCE_FAILED
         rejected = False
         while True:
-            if h_abs < min_step:
+            if not h_abs >= min_step:  # too small, or NaN from a non-finite derivative
                 return ADVANCE_FAILED
             t_new = t + h_abs
             if t_new - t_bound > 0.0:
