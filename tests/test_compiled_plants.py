@@ -118,6 +118,9 @@ def test_the_compiled_comparison_gives_the_python_loops(
     assert fast.comparison is not None and slow.comparison is not None
     assert sorted(fast.comparison) == sorted(slow.comparison)
     for key, value in slow.comparison.items():
+        if math.isnan(value):  # a field neither side has (no motors on the KNTU robot)
+            assert math.isnan(fast.comparison[key]), key
+            continue
         tol = FORCE_TOL if key == "tension" else KINEMATIC_TOL
         assert math.isclose(fast.comparison[key], value, abs_tol=tol), key
     assert fast.summary["records"] == slow.summary["records"]
