@@ -2,24 +2,25 @@
 right-hand side as a numba kernel, integrated by the compiled DOP853
 (:mod:`cablesim.compiled.plant_dop853`) with the Python model's tolerances.
 
-No MuJoCo here either: the geometry and the mass matrix and bias of eq. (1) are the kernels of the
-KNTU feed-forward (:func:`cablesim.compiled.decentralized_pd.kntu_geometry`,
-:func:`~cablesim.compiled.decentralized_pd.kntu_dynamics`, each tested against the Python model);
-the twist rate solves M ν̇ = W τ − h by Gaussian elimination with partial pivoting (as LAPACK's
-``gesv`` that ``np.linalg.solve`` calls).
+No MuJoCo here either: the cable geometry, the mass matrix M(x) and the right-hand side W τ − h of
+eq. (1) are summed cable by cable in one pass (the equations of :mod:`cablesim.analytic.kntu`,
+written out without temporaries: 14 evaluations per control period make this the plant's cost),
+and the twist rate solves M ν̇ = W τ − h by Gaussian elimination with partial pivoting (as
+LAPACK's ``gesv`` that ``np.linalg.solve`` calls). It is tested against the scipy plant, not
+against the feed-forward's model kernels (:mod:`cablesim.compiled.decentralized_pd`).
 
 :class:`cablesim.compiled.plants.CompiledKntuModel` integrates it.
 """
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
 from numba import njit
 
 from cablesim.analytic.kntu import KntuModel
-from cablesim.compiled.decentralized_pd import kntu_dynamics, kntu_geometry
 
 __all__ = ["kntu_derivative", "kntu_plant_params"]
 
@@ -57,57 +58,140 @@ def _solve(a: np.ndarray, b: np.ndarray, x: np.ndarray) -> None:
 @njit(cache=True)
 def kntu_derivative(t: float, y: np.ndarray, u: np.ndarray, params: Any, dy: np.ndarray) -> None:
     """dy/dt (13,) of the KNTU state y = [g, q, v, ω] (13,) under the tensions u [N] (m,), as
-    :meth:`cablesim.analytic.kntu.KntuModel.derivative`. ``params`` from
-    :func:`kntu_plant_params`."""
+    :meth:`cablesim.analytic.kntu.KntuModel.derivative`: M(x) ν̇ = W τ − h(x, ν) of eq. (1) with
+    the cable rods' point masses m_i = ρ L_i / 3 at B_i, their velocity terms and (optionally)
+    weight, solved for ν̇. ``params`` from :func:`kntu_plant_params` (its work buffers are
+    overwritten)."""
     (mass, inertia, rho, gravity, anchors, attachments, cable_inertia, cable_weight, work) = params
-    R, arm, attach, length, unit, jac, Mm, h, force, rhs, acc = work
+    R, Mm, rhs, acc = work
     m = anchors.shape[0]
-    kntu_geometry(anchors, attachments, y[0:3], y[3:7], R, arm, attach, length, unit, jac)
-    kntu_dynamics(
-        mass,
-        inertia,
-        rho,
-        gravity,
-        anchors,
-        R,
-        arm,
-        attach,
-        length,
-        unit,
-        y[7:10],
-        y[10:13],
-        cable_inertia,
-        cable_weight,
-        True,
-        Mm,
-        h,
-        force,
-    )
-    # right-hand side W τ − h: the tension −τ_i ŝ_i at B_i and its moment E_i × (−τ_i ŝ_i)
-    for j in range(6):
-        rhs[j] = -h[j]
-    for c in range(m):
-        f0 = -u[c] * unit[c, 0]
-        f1 = -u[c] * unit[c, 1]
-        f2 = -u[c] * unit[c, 2]
-        e0, e1, e2 = arm[c, 0], arm[c, 1], arm[c, 2]
-        rhs[0] += f0
-        rhs[1] += f1
-        rhs[2] += f2
-        rhs[3] += e1 * f2 - e2 * f1
-        rhs[4] += e2 * f0 - e0 * f2
-        rhs[5] += e0 * f1 - e1 * f0
-    _solve(Mm, rhs, acc)
     qw, qx, qy, qz = y[3], y[4], y[5], y[6]
-    wx, wy, wz = y[10], y[11], y[12]
-    dy[0] = y[7]
-    dy[1] = y[8]
-    dy[2] = y[9]
+    v0, v1, v2 = y[7], y[8], y[9]
+    w0, w1, w2 = y[10], y[11], y[12]
+    R[0, 0] = 1 - 2 * (qy * qy + qz * qz)
+    R[0, 1] = 2 * (qx * qy - qw * qz)
+    R[0, 2] = 2 * (qx * qz + qw * qy)
+    R[1, 0] = 2 * (qx * qy + qw * qz)
+    R[1, 1] = 1 - 2 * (qx * qx + qz * qz)
+    R[1, 2] = 2 * (qy * qz - qw * qx)
+    R[2, 0] = 2 * (qx * qz - qw * qy)
+    R[2, 1] = 2 * (qy * qz + qw * qx)
+    R[2, 2] = 1 - 2 * (qx * qx + qy * qy)
+    k = rho / 3.0
+    ww = w0 * w0 + w1 * w1 + w2 * w2
+    g0, g1, g2 = gravity[0], gravity[1], gravity[2]
+    # sums over the cables: Σ m, Σ m E, Σ m E Eᵀ (symmetric), Σ f, Σ E × f
+    msum = 0.0
+    s0 = s1 = s2 = 0.0
+    p00 = p01 = p02 = p11 = p12 = p22 = 0.0
+    f0 = f1 = f2 = 0.0
+    n0 = n1 = n2 = 0.0
+    for c in range(m):
+        b0, b1, b2 = attachments[c, 0], attachments[c, 1], attachments[c, 2]
+        e0 = R[0, 0] * b0 + R[0, 1] * b1 + R[0, 2] * b2
+        e1 = R[1, 0] * b0 + R[1, 1] * b1 + R[1, 2] * b2
+        e2 = R[2, 0] * b0 + R[2, 1] * b1 + R[2, 2] * b2
+        a0 = y[0] + e0
+        a1 = y[1] + e1
+        a2 = y[2] + e2
+        d0 = a0 - anchors[c, 0]
+        d1 = a1 - anchors[c, 1]
+        d2 = a2 - anchors[c, 2]
+        L = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+        u0, u1, u2 = d0 / L, d1 / L, d2 / L
+        # the tension: −τ ŝ at B_i
+        fc0 = -u[c] * u0
+        fc1 = -u[c] * u1
+        fc2 = -u[c] * u2
+        if cable_inertia:
+            mc = k * L
+            msum += mc
+            s0 += mc * e0
+            s1 += mc * e1
+            s2 += mc * e2
+            p00 += mc * e0 * e0
+            p01 += mc * e0 * e1
+            p02 += mc * e0 * e2
+            p11 += mc * e1 * e1
+            p12 += mc * e1 * e2
+            p22 += mc * e2 * e2
+            # v_B = v + ω × E; F_v = −(ρ/3)(L̇ v_B − ½ |v_B|² ŝ); −m ω × (ω × E)
+            vb0 = v0 + (w1 * e2 - w2 * e1)
+            vb1 = v1 + (w2 * e0 - w0 * e2)
+            vb2 = v2 + (w0 * e1 - w1 * e0)
+            ldot = u0 * vb0 + u1 * vb1 + u2 * vb2
+            half_vb = 0.5 * (vb0 * vb0 + vb1 * vb1 + vb2 * vb2)
+            fc0 -= k * (ldot * vb0 - half_vb * u0)
+            fc1 -= k * (ldot * vb1 - half_vb * u1)
+            fc2 -= k * (ldot * vb2 - half_vb * u2)
+            we = e0 * w0 + e1 * w1 + e2 * w2
+            fc0 -= mc * (we * w0 - ww * e0)
+            fc1 -= mc * (we * w1 - ww * e1)
+            fc2 -= mc * (we * w2 - ww * e2)
+        if cable_weight:
+            # F_w = ρ [(g⃗ · (A + B)/2) ŝ + (L/2) g⃗]
+            mid = 0.5 * ((anchors[c, 0] + a0) * g0 + (anchors[c, 1] + a1) * g1)
+            mid += 0.5 * (anchors[c, 2] + a2) * g2
+            fc0 += rho * (mid * u0 + 0.5 * L * g0)
+            fc1 += rho * (mid * u1 + 0.5 * L * g1)
+            fc2 += rho * (mid * u2 + 0.5 * L * g2)
+        f0 += fc0
+        f1 += fc1
+        f2 += fc2
+        n0 += e1 * fc2 - e2 * fc1
+        n1 += e2 * fc0 - e0 * fc2
+        n2 += e0 * fc1 - e1 * fc0
+    # I_w = R I_G Rᵀ and the gyroscopic term −ω × I_w ω
+    for i in range(3):
+        for j in range(3):
+            acc_ij = 0.0
+            for a in range(3):
+                ri = R[i, a]
+                for b in range(3):
+                    acc_ij += ri * inertia[a, b] * R[j, b]
+            Mm[3 + i, 3 + j] = acc_ij
+    iw0 = Mm[3, 3] * w0 + Mm[3, 4] * w1 + Mm[3, 5] * w2
+    iw1 = Mm[4, 3] * w0 + Mm[4, 4] * w1 + Mm[4, 5] * w2
+    iw2 = Mm[5, 3] * w0 + Mm[5, 4] * w1 + Mm[5, 5] * w2
+    rhs[0] = mass * g0 + f0
+    rhs[1] = mass * g1 + f1
+    rhs[2] = mass * g2 + f2
+    rhs[3] = (w2 * iw1 - w1 * iw2) + n0
+    rhs[4] = (w0 * iw2 - w2 * iw0) + n1
+    rhs[5] = (w1 * iw0 - w0 * iw1) + n2
+    # M(x) = [[(M + Σm) I, −[s]×], [[s]×, I_w + Σ m (|E|² I − E Eᵀ)]], s = Σ m E
+    for i in range(3):
+        for j in range(3):
+            Mm[i, j] = 0.0
+    dm = mass + msum
+    Mm[0, 0] = dm
+    Mm[1, 1] = dm
+    Mm[2, 2] = dm
+    Mm[3, 0], Mm[3, 1], Mm[3, 2] = 0.0, -s2, s1
+    Mm[4, 0], Mm[4, 1], Mm[4, 2] = s2, 0.0, -s0
+    Mm[5, 0], Mm[5, 1], Mm[5, 2] = -s1, s0, 0.0
+    for i in range(3):
+        for j in range(3):
+            Mm[j, 3 + i] = Mm[3 + i, j]  # −[s]× = [s]×ᵀ
+    trace = p00 + p11 + p22
+    Mm[3, 3] += trace - p00
+    Mm[4, 4] += trace - p11
+    Mm[5, 5] += trace - p22
+    Mm[3, 4] -= p01
+    Mm[4, 3] -= p01
+    Mm[3, 5] -= p02
+    Mm[5, 3] -= p02
+    Mm[4, 5] -= p12
+    Mm[5, 4] -= p12
+    _solve(Mm, rhs, acc)
+    dy[0] = v0
+    dy[1] = v1
+    dy[2] = v2
     # q̇ = ½ (0, ω) ⊗ q for the world-frame angular velocity
-    dy[3] = -0.5 * (wx * qx + wy * qy + wz * qz)
-    dy[4] = 0.5 * (qw * wx + wy * qz - wz * qy)
-    dy[5] = 0.5 * (qw * wy + wz * qx - wx * qz)
-    dy[6] = 0.5 * (qw * wz + wx * qy - wy * qx)
+    dy[3] = -0.5 * (w0 * qx + w1 * qy + w2 * qz)
+    dy[4] = 0.5 * (qw * w0 + w1 * qz - w2 * qy)
+    dy[5] = 0.5 * (qw * w1 + w2 * qx - w0 * qz)
+    dy[6] = 0.5 * (qw * w2 + w0 * qy - w1 * qx)
     for j in range(6):
         dy[7 + j] = acc[j]
 
@@ -117,17 +201,9 @@ def kntu_plant_params(model: KntuModel) -> tuple[Any, ...]:
     g⃗ (3,) [m/s²], A_i (m, 3) [m], b_i (m, 3) [m], cable inertia, cable weight, work buffers
     of :func:`kntu_derivative`)."""
     p = model.params
-    m = int(np.asarray(p.anchors).shape[0])
     work = (
         np.empty((3, 3)),  # R
-        np.empty((m, 3)),  # E_i
-        np.empty((m, 3)),  # B_i
-        np.empty(m),  # L_i
-        np.empty((m, 3)),  # ŝ_i
-        np.empty((m, 6)),  # J
         np.empty((6, 6)),  # M(x), then its LU factors
-        np.empty(6),  # h
-        np.empty((m, 3)),  # rod forces
         np.empty(6),  # W τ − h
         np.empty(6),  # ν̇
     )
