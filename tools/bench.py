@@ -563,6 +563,8 @@ def markdown(report: dict[str, Any], scenarios: bool = True) -> str:
         out.append("")
     if report.get("profile"):
         out += ["## Where the time goes", "", *_profile_table(report["profile"]), ""]
+    if report.get("cpu"):
+        out += ["## CPU time against the floor", "", *_cpu_table(report["cpu"]), ""]
     if report.get("rates"):
         out += ["## Recording rate", "", *_rates_table(report["rates"]), ""]
     if report.get("first_run"):
@@ -694,6 +696,69 @@ def _first_run_table(rows: list[dict[str, Any]]) -> list[str]:
     return lines
 
 
+# -------------------------------------------------------------------------------- CPU time
+def _floor_cpu_us(scenario: Scenario, sizes: Sizes) -> float:
+    # the floor as process CPU time: what the machine's other load does not inflate
+    robot, _, _ = _prepared(scenario)
+    model, start = robot.model, copy.copy(robot.data)
+    best = np.inf
+    for _ in range(sizes.repeats):
+        data = copy.copy(start)
+        c0 = time.process_time()
+        mujoco.mj_step(model, data, nstep=sizes.floor_steps)
+        best = min(best, time.process_time() - c0)
+    return 1e6 * best / sizes.floor_steps
+
+
+def _run_cpu_us(scenario: Scenario, sizes: Sizes, folder: Path) -> tuple[float, str]:
+    n1, n2 = sizes.run_short, sizes.run_short + sizes.run_extra
+    cpu = {n1: np.inf, n2: np.inf}
+    engine = ""
+    for _ in range(sizes.repeats):
+        for n in (n1, n2):
+            c0 = time.process_time()
+            result = run_scenario(scenario, folder, quiet=True, duration=n * scenario.period)
+            cpu[n] = min(cpu[n], time.process_time() - c0)
+            engine = str(result.summary["engine"])
+    per_step = (cpu[n2] - cpu[n1]) / ((n2 - n1) * scenario.steps_per_period)
+    return 1e6 * per_step, engine
+
+
+def cpu_ratios(path: Path, sizes: Sizes, folder: Path) -> dict[str, Any]:
+    """CPU time per physics step (every thread of the process: loop, plant, log writers) of the
+    run MuJoCo alone and as the file says (with its analytic comparison), against the floor's
+    CPU time: on a machine busy with other work, wall time also counts the time the process
+    waits for a core, CPU time does not."""
+    scenario = load_scenario(path)
+    base = _floor_cpu_us(scenario, sizes)
+    alone, engine_alone = _run_cpu_us(_without_compare(scenario), sizes, folder)
+    as_file, engine_file = _run_cpu_us(scenario, sizes, folder)
+    return {
+        "scenario": scenario.name,
+        "floor_cpu_us": base,
+        "mujoco_only_cpu_us": alone,
+        "as_file_cpu_us": as_file,
+        "ratio_mujoco_only": alone / base,
+        "ratio_as_file": as_file / base,
+        "engine_as_file": engine_file,
+        "engine_mujoco_only": engine_alone,
+    }
+
+
+def _cpu_table(rows: list[dict[str, Any]]) -> list[str]:
+    lines = [
+        "| scenario | floor CPU [µs/step] | MuJoCo only | ratio | as file | ratio |",
+        "|---|---:|---:|---:|---:|---:|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['scenario']} | {r['floor_cpu_us']:.1f} | {r['mujoco_only_cpu_us']:.1f} "
+            f"| {r['ratio_mujoco_only']:.1f}× | {r['as_file_cpu_us']:.1f} "
+            f"| {r['ratio_as_file']:.1f}× |"
+        )
+    return lines
+
+
 # -------------------------------------------------------------------------- recording rate
 #: log every k-th control period (1 kHz control: 1000, 100 and 10 records per simulated second)
 RECORD_STRIDES = (1, 10, 100)
@@ -771,6 +836,11 @@ def main(argv: list[str] | None = None) -> int:
         metavar="NAME",
         help="also time one scenario's compiled loop (wall and CPU) at 1000, 100, 10 records/s",
     )
+    parser.add_argument(
+        "--cpu",
+        action="store_true",
+        help="also the CPU time per step (MuJoCo only and as file) against the floor's CPU time",
+    )
     args = parser.parse_args(argv)
     sizes = QUICK if args.quick else FULL
     report: dict[str, Any] = {
@@ -794,6 +864,8 @@ def main(argv: list[str] | None = None) -> int:
                 for n in PROFILE_SCENARIOS
                 if (SCENARIOS / f"{n}.toml").is_file()
             ]
+        if args.cpu:
+            report["cpu"] = [cpu_ratios(f, sizes, folder) for f in _scenario_files(args.scenario)]
         if args.rates:
             report["rates"] = recording_rates(SCENARIOS / f"{args.rates}.toml", sizes, folder)
         if args.first_run:
