@@ -772,6 +772,7 @@ def recording_rates(path: Path, sizes: Sizes, folder: Path) -> dict[str, Any]:
     scenario = _without_compare(load_scenario(path))
     n1, n2 = sizes.run_short, sizes.run_short + sizes.run_extra
     base = floor(scenario, sizes)["mj_step_nstep_us"]
+    base_cpu = _floor_cpu_us(scenario, sizes)
     rows = []
     for stride in RECORD_STRIDES:
         case = replace(scenario, record_every=stride)
@@ -791,16 +792,17 @@ def recording_rates(path: Path, sizes: Sizes, folder: Path) -> dict[str, Any]:
                 "wall_us_per_step": 1e6 * wall_s / steps,
                 "cpu_us_per_step": 1e6 * cpu_s / steps,
                 "wall_ratio": 1e6 * wall_s / steps / base,
-                "cpu_ratio": 1e6 * cpu_s / steps / base,
+                "cpu_ratio": 1e6 * cpu_s / steps / base_cpu,
             }
         )
-    return {"scenario": scenario.name, "floor_us": base, "rows": rows}
+    return {"scenario": scenario.name, "floor_us": base, "floor_cpu_us": base_cpu, "rows": rows}
 
 
 def _rates_table(result: dict[str, Any]) -> list[str]:
     lines = [
-        f"{result['scenario']}, floor {result['floor_us']:.1f} µs per step; CPU: every thread "
-        "of the process (loop, payloads, MCAP writer)",
+        f"{result['scenario']}, floor {result['floor_us']:.1f} µs per step wall, "
+        f"{result['floor_cpu_us']:.1f} CPU; CPU: every thread of the process (loop, payloads, "
+        "MCAP writer), its ratio against the floor's CPU time",
         "",
         "| records per simulated second | wall [µs/step] | ratio | CPU [µs/step] | ratio |",
         "|---:|---:|---:|---:|---:|",
