@@ -539,7 +539,7 @@ def run_scenario(
                             "the compiled loop is not compiled yet, and this run is quicker "
                             "in the Python loop than compiling it"
                         )
-                        compiler = start_background_compile(scenario)
+                        compiler = start_background_compile(scenario, plant is not None)
                         if compiler is not None:
                             background_pid = compiler.pid
                             why_python += "; compiling it in the background for the next run"

@@ -78,14 +78,19 @@ def background_compile_allowed() -> bool:
     return True
 
 
-def start_background_compile(scenario: Scenario) -> subprocess.Popen[bytes] | None:
+def start_background_compile(
+    scenario: Scenario, compare: bool = False
+) -> subprocess.Popen[bytes] | None:
     """Start a detached process that compiles ``scenario``'s kernels into the cache (see the
-    module docstring); ``None`` when not allowed (:func:`background_compile_allowed`) or the
-    scenario has no file. The process outlives its parent, ignores the terminal's signals and
-    writes nothing; it exits when the kernels are in the cache."""
+    module docstring; ``compare``: the analytic comparison's too, as ``--compare`` runs it);
+    ``None`` when not allowed (:func:`background_compile_allowed`) or the scenario has no file.
+    The process outlives its parent, ignores the terminal's signals and writes nothing; it exits
+    when the kernels are in the cache."""
     if scenario.path is None or not background_compile_allowed():
         return None
     command = [sys.executable, "-m", "cablesim.warmup", "--background", str(scenario.path)]
+    if compare:
+        command.append("--compare")
     try:
         return subprocess.Popen(
             command,
@@ -114,9 +119,10 @@ class WarmupResult:
     """why ``"python"``"""
 
 
-def warmup_scenario(path: str | os.PathLike[str]) -> WarmupResult:
+def warmup_scenario(path: str | os.PathLike[str], compare: bool = False) -> WarmupResult:
     """Compile (or find in the cache) the compiled loop of the scenario file ``path``, as
-    ``cablesim run FILE`` would build it; nothing is simulated or written but the cache."""
+    ``cablesim run FILE`` would build it (``compare``: as ``cablesim run FILE --compare``);
+    nothing is simulated or written but the cache."""
     from cablesim.compiled._cache import KernelsNotCached
     from cablesim.control.registry import build_controller
     from cablesim.runner import _make_plant, compile_loop, prepare_run
@@ -126,7 +132,7 @@ def warmup_scenario(path: str | os.PathLike[str]) -> WarmupResult:
     scenario = load_scenario(path)
     robot, state, trajectory, controller = prepare_run(scenario)
     plant = plant_controller = None
-    if scenario.file.compare.enabled:  # the file runs the analytic plant beside MuJoCo
+    if compare or scenario.file.compare.enabled:  # the analytic plant beside MuJoCo
         plant, plant_controller, _ = _make_plant(build_controller, scenario, robot)
     loop = (scenario, robot, state, trajectory, controller, plant, plant_controller)
     try:
@@ -164,13 +170,13 @@ def warmup(
     return results
 
 
-def _background(path: str) -> int:
+def _background(path: str, compare: bool = False) -> int:
     try:
         os.nice(_NICENESS)
     except (AttributeError, OSError):
         pass
     try:
-        warmup_scenario(path)
+        warmup_scenario(path, compare)
     except Exception:  # a detached helper: the next run compiles in the foreground
         import traceback
 
@@ -192,6 +198,9 @@ def add_cli_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "files", nargs="*", metavar="FILE", help="scenario (.toml); default: scenarios/*.toml"
     )
+    parser.add_argument(
+        "--compare", action="store_true", help="also the analytic comparison's kernels"
+    )
     parser.add_argument("--background", action="store_true", help=argparse.SUPPRESS)
 
 
@@ -210,7 +219,7 @@ def cli_main(args: argparse.Namespace) -> int:
     from cablesim.scenario import ScenarioError
 
     if args.background:
-        return max([_background(f) for f in args.files], default=0)
+        return max([_background(f, args.compare) for f in args.files], default=0)
     files = list(args.files) or shipped_scenarios()
     if not files:
         print("cablesim warmup: no shipped scenarios here; name the files", file=sys.stderr)
@@ -218,7 +227,7 @@ def cli_main(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     for path in files:
         try:
-            _line(warmup_scenario(path))
+            _line(warmup_scenario(path, args.compare))
         except ScenarioError as err:
             print(str(err), file=sys.stderr)
             return 2
