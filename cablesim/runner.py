@@ -522,7 +522,11 @@ def run_scenario(
             why_python = "the analytic comparison or live video runs beside the loop"
         else:
             from cablesim.compiled._cache import KernelsNotCached
-            from cablesim.warmup import python_loop_is_quicker, start_background_compile
+            from cablesim.warmup import (
+                python_loop_is_quicker,
+                python_loop_seconds,
+                start_background_compile,
+            )
 
             loop = (scenario, robot, state, trajectory, controller, plant, plant_controller)
             try:
@@ -539,7 +543,11 @@ def run_scenario(
                             "the compiled loop is not compiled yet, and this run is quicker "
                             "in the Python loop than compiling it"
                         )
-                        compiler = start_background_compile(scenario, plant is not None)
+                        compiler = start_background_compile(
+                            scenario,
+                            plant is not None,
+                            defer=python_loop_seconds(scenario.n_periods, plant is not None) + 2.0,
+                        )
                         if compiler is not None:
                             background_pid = compiler.pid
                             why_python += "; compiling it in the background for the next run"

@@ -9,7 +9,8 @@ that once, ahead of the run that wants it:
 - :func:`start_background_compile`: when a run finds its kernels missing and the Python loop is
   quicker for it than compiling them (:func:`python_loop_is_quicker`), the runner runs the Python
   loop and starts a detached, low-priority process (``python -m cablesim.warmup --background
-  FILE``) that compiles them for the next run.
+  FILE``) that compiles them for the next run, once the run is over (or after the time the run
+  should take, if its process lives on).
 
 Every compile holds the cache's lock (:func:`cablesim.compiled._cache.cache_lock`): two compilers
 never write numba's index at the same time, and the second loads what the first wrote instead of
@@ -39,6 +40,7 @@ __all__ = [
     "WarmupResult",
     "background_compile_allowed",
     "python_loop_is_quicker",
+    "python_loop_seconds",
     "shipped_scenarios",
     "start_background_compile",
     "warmup",
@@ -59,12 +61,17 @@ PYTHON_PERIOD_SECONDS = 3.0e-4
 _NICENESS = 10
 
 
+def python_loop_seconds(n_periods: int, compare: bool = False) -> float:
+    """Estimated wall time [s] of ``n_periods`` control periods in the Python loop
+    (:data:`PYTHON_PERIOD_SECONDS`; ``compare``: with the analytic plant beside it)."""
+    return n_periods * (PYTHON_PERIOD_SECONDS + (1.3e-3 if compare else 0.0))
+
+
 def python_loop_is_quicker(n_periods: int, compare: bool = False) -> bool:
     """Whether ``n_periods`` control periods in the Python loop take less time than compiling
-    the compiled loop first (both estimated: :data:`PYTHON_PERIOD_SECONDS`,
+    the compiled loop first (both estimated: :func:`python_loop_seconds`,
     :data:`COMPILE_SECONDS`). ``compare``: the analytic plant runs beside it."""
-    per_period = PYTHON_PERIOD_SECONDS + (1.3e-3 if compare else 0.0)
-    return n_periods * per_period < COMPILE_SECONDS
+    return python_loop_seconds(n_periods, compare) < COMPILE_SECONDS
 
 
 def background_compile_allowed() -> bool:
@@ -79,16 +86,19 @@ def background_compile_allowed() -> bool:
 
 
 def start_background_compile(
-    scenario: Scenario, compare: bool = False
+    scenario: Scenario, compare: bool = False, defer: float = 0.0
 ) -> subprocess.Popen[bytes] | None:
     """Start a detached process that compiles ``scenario``'s kernels into the cache (see the
     module docstring; ``compare``: the analytic comparison's too, as ``--compare`` runs it);
     ``None`` when not allowed (:func:`background_compile_allowed`) or the scenario has no file.
-    The process outlives its parent, ignores the terminal's signals and writes nothing; it exits
-    when the kernels are in the cache."""
+    The process outlives its parent, ignores the terminal's signals and writes nothing; it starts
+    compiling when this process has exited or after ``defer`` [s], whichever comes first (on two
+    cores the run in the foreground keeps both meanwhile), and exits when the kernels are in the
+    cache."""
     if scenario.path is None or not background_compile_allowed():
         return None
     command = [sys.executable, "-m", "cablesim.warmup", "--background", str(scenario.path)]
+    command += ["--after", str(os.getpid()), "--defer", f"{max(0.0, defer):.3f}"]
     if compare:
         command.append("--compare")
     try:
@@ -170,7 +180,24 @@ def warmup(
     return results
 
 
-def _background(path: str, compare: bool = False) -> int:
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # exists, not ours to signal
+        return True
+    try:  # a zombie has exited, its parent has not reaped it yet
+        stat = Path(f"/proc/{pid}/stat").read_text()
+        return stat.rsplit(")", 1)[1].split()[0] != "Z"
+    except (OSError, IndexError):
+        return True
+
+
+def _background(path: str, compare: bool = False, after: int = 0, defer: float = 0.0) -> int:
+    deadline = time.monotonic() + defer
+    while after > 0 and time.monotonic() < deadline and _alive(after):
+        time.sleep(0.2)
     try:
         os.nice(_NICENESS)
     except (AttributeError, OSError):
@@ -202,6 +229,8 @@ def add_cli_arguments(parser: argparse.ArgumentParser) -> None:
         "--compare", action="store_true", help="also the analytic comparison's kernels"
     )
     parser.add_argument("--background", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--after", type=int, default=0, help=argparse.SUPPRESS)
+    parser.add_argument("--defer", type=float, default=0.0, help=argparse.SUPPRESS)
 
 
 def _line(result: WarmupResult) -> None:
@@ -219,7 +248,9 @@ def cli_main(args: argparse.Namespace) -> int:
     from cablesim.scenario import ScenarioError
 
     if args.background:
-        return max([_background(f, args.compare) for f in args.files], default=0)
+        return max(
+            [_background(f, args.compare, args.after, args.defer) for f in args.files], default=0
+        )
     files = list(args.files) or shipped_scenarios()
     if not files:
         print("cablesim warmup: no shipped scenarios here; name the files", file=sys.stderr)

@@ -182,3 +182,11 @@ def test_warmup_of_a_bad_file_exits_2(tmp_path: Path) -> None:
     assert done.returncode == 2
     assert "bad.toml" in done.stderr
     assert "Traceback" not in done.stderr
+
+
+def test_the_background_compiler_waits_for_a_live_run_only() -> None:
+    # it starts compiling when the run's process is gone (or after the run's expected time)
+    assert warmup._alive(os.getpid())
+    child = subprocess.Popen([sys.executable, "-c", "pass"])
+    child.wait()
+    assert not warmup._alive(child.pid)
