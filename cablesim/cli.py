@@ -46,6 +46,7 @@ OPTIONAL_COMMANDS: dict[str, tuple[str, tuple[str, ...]]] = {
     "workspace": ("compute a robot's wrench-feasible workspace", ("workspace/cli.py",)),
     "bench": ("measure simulation speed", ("bench/cli.py", "bench.py")),
     "robot": ("build a robot from its description file (robot build)", ("robots/cli.py",)),
+    "warmup": ("compile the compiled loop of scenario files ahead of their run", ("warmup.py",)),
 }
 _PACKAGE_DIR = Path(__file__).resolve().parent
 
@@ -139,6 +140,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
             engine=args.engine,
             live=live,
             strict=args.strict,
+            quick_start=True,
         )
     except ScenarioError as err:
         _error(str(err))

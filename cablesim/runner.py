@@ -595,6 +595,86 @@ def _with_plugins(scenario: Scenario, controller: Any, trajectory: Any) -> Scena
     return scenario
 
 
+def compile_program(
+    scenario: Scenario,
+    robot: Robot,
+    state: RobotState,
+    trajectory: Any,
+    controller: Any,
+    *,
+    cached_only: bool = False,
+    every_period: bool = False,
+    controller_kernel: Any = None,
+) -> tuple[Any, str]:
+    """The compiled loop of this run as :func:`run_scenario` builds it (after
+    ``controller.reset(state)``), or ``(None, reason)`` where a part has no kernel.
+    ``cached_only``: :class:`~cablesim.compiled._cache.KernelsNotCached` instead of compiling
+    (:mod:`cablesim.warmup` uses this too); ``every_period``: a record row every control period
+    (the analytic comparison compares each; the runner logs the file's rate);
+    ``controller_kernel``: the registry entry's kernel builder of a controller it built."""
+    import mujoco
+
+    from cablesim.compiled.program import compile_run
+
+    return compile_run(
+        robot,
+        state,
+        trajectory,
+        controller,
+        n_periods=scenario.n_periods,
+        steps_per_period=scenario.steps_per_period,
+        record_every=1 if every_period else scenario.record_every,
+        period=scenario.period,
+        z0=float(state.position[2]),
+        bad_warnings=[int(getattr(mujoco.mjtWarning, w)) for w in _BAD_STATE_WARNINGS],
+        cached_only=cached_only,
+        controller_kernel=controller_kernel,
+    )
+
+
+def compile_loop(
+    scenario: Scenario,
+    robot: Robot,
+    state: RobotState,
+    trajectory: Any,
+    controller: Any,
+    plant: Any = None,
+    plant_controller: Any = None,
+    *,
+    cached_only: bool = False,
+    controller_kernel: Any = None,
+) -> tuple[Any, Any, str]:
+    """(compiled loop, compiled analytic comparison or ``None``, reason): :func:`compile_program`
+    and, with an analytic ``plant`` and its controller, the comparison beside it
+    (:mod:`cablesim.compiled.compare`); ``(None, None, reason)`` where a part has no kernel."""
+    if plant is not None:
+        from cablesim.compiled.compare import comparison_unsupported
+
+        why = comparison_unsupported(robot, plant)
+        if why:  # before anything is compiled for nothing
+            return None, None, f"the analytic comparison runs beside the loop: {why}"
+    controller.reset(state)
+    program, why = compile_program(
+        scenario,
+        robot,
+        state,
+        trajectory,
+        controller,
+        cached_only=cached_only,
+        every_period=plant is not None,
+        controller_kernel=controller_kernel,
+    )
+    if program is None or plant is None:
+        return program, None, why
+    from cablesim.compiled.compare import compile_comparison
+
+    plant_controller.reset(plant.state())
+    comparison, why = compile_comparison(program, plant, plant_controller, cached_only=cached_only)
+    if comparison is None:
+        return None, None, f"the analytic comparison runs beside the loop: {why}"
+    return program, comparison, ""
+
+
 def run_scenario(
     scenario: Scenario | str | os.PathLike[str],
     out_dir: str | os.PathLike[str] = "out",
@@ -608,6 +688,7 @@ def run_scenario(
     strict: bool = False,
     controller: Any = None,
     trajectory: Any = None,
+    quick_start: bool = False,
 ) -> RunResult:
     """Run ``scenario`` and log it to ``out_dir/<scenario stem>.mcap``.
 
@@ -634,6 +715,11 @@ def run_scenario(
             when the file names it too, else from its config model's defaults).
         trajectory: instead of the scenario's ``[trajectory]``: a trajectory object (anything
             with ``evaluate(t)``), a ``[trajectory]`` table as a dict, or a registered name.
+        quick_start: with ``engine="auto"``, where the compiled loop's machine code is not in
+            numba's cache yet and the Python loop is quicker than compiling it
+            (:func:`cablesim.warmup.python_loop_is_quicker`), run the Python loop and start a
+            detached process that compiles the kernels for the next run
+            (:func:`cablesim.warmup.start_background_compile`). The command line does this.
 
     Returns:
         the outcome; divergence and signals are outcomes, not exceptions.
@@ -720,12 +806,19 @@ def run_scenario(
     # The compiled loop is built (or its machine code loaded) before the log is created: once
     # the file exists, the simulation is running.
     program, why_python = None, "asked for" if engine == "python" else ""
+    background_pid = None  # the process compiling the kernels for the next run
+    comparison = None  # the analytic comparison in compiled code
     if engine != "python":
-        if plant is not None or live_video:
+        if live_video:
             why_python = "the analytic comparison or live video runs beside the loop"
         else:
-            from cablesim.compiled.program import compile_run
+            from cablesim.compiled._cache import KernelsNotCached
             from cablesim.plugins import controllers
+            from cablesim.warmup import (
+                python_loop_is_quicker,
+                python_loop_seconds,
+                start_background_compile,
+            )
 
             # a controller the registry built: its entry's kernel; an object: the entry of its
             # class (looked up by compile_run)
@@ -735,26 +828,41 @@ def run_scenario(
                 else None
             )
 
-            controller.reset(state)
+            loop = (scenario, robot, state, trajectory, controller, plant, plant_controller)
             try:
-                with _Status(
-                    "preparing the compiled control loop (compiled once per controller and "
-                    "robot, then loaded from the cache)",
-                    quiet,
-                ):
-                    program, why_python = compile_run(
-                        robot,
-                        state,
-                        trajectory,
-                        controller,
-                        n_periods=scenario.n_periods,
-                        steps_per_period=scenario.steps_per_period,
-                        record_every=scenario.record_every,
-                        period=scenario.period,
-                        z0=float(state.position[2]),
-                        bad_warnings=bad_index,
-                        controller_kernel=controller_kernel,
+                try:
+                    # what the cache holds first: a warm run never compiles
+                    program, comparison, why_python = compile_loop(
+                        *loop, cached_only=True, controller_kernel=controller_kernel
                     )
+                except KernelsNotCached:
+                    if (
+                        engine == "auto"
+                        and quick_start
+                        and python_loop_is_quicker(scenario.n_periods, plant is not None)
+                    ):
+                        why_python = (
+                            "the compiled loop is not compiled yet, and this run is quicker "
+                            "in the Python loop than compiling it"
+                        )
+                        compiler = start_background_compile(
+                            scenario,
+                            plant is not None,
+                            defer=python_loop_seconds(scenario.n_periods, plant is not None) + 2.0,
+                        )
+                        if compiler is not None:
+                            background_pid = compiler.pid
+                            why_python += "; compiling it in the background for the next run"
+                    else:
+                        with _Status(
+                            "compiling the compiled control loop (once per controller and "
+                            "robot, then loaded from the cache; `cablesim warmup` does it "
+                            "ahead)",
+                            quiet,
+                        ):
+                            program, comparison, why_python = compile_loop(
+                                *loop, controller_kernel=controller_kernel
+                            )
             except Exception as err:
                 # whatever the compiler stumbles on, the Python loop runs the scenario
                 why_python = f"compiling the loop failed: {type(err).__name__}: {err}"
@@ -921,7 +1029,18 @@ def run_scenario(
                     progress(k + 1, n)
             if program is not None:
                 status, message, k = _run_compiled(
-                    program, stop, recorder, scene, stats, bar, progress, diagnostics
+                    program,
+                    stop,
+                    recorder,
+                    scene,
+                    stats,
+                    bar,
+                    progress,
+                    comparison,
+                    deviation,
+                    log_analytic,
+                    stride,
+                    diagnostics,
                 )
     except CablesimError as err:
         status = "diverged" if isinstance(err, SimulationDiverged) else "failed"
@@ -976,6 +1095,8 @@ def run_scenario(
         summary["video"] = str(video_file)
     if live is not None:
         summary["live"] = live.address
+    if background_pid is not None:
+        summary["background_compile_pid"] = background_pid
     exit_code = EXIT_DONE
     if status == "interrupted" and stop.signum is not None:
         exit_code = 128 + stop.signum
@@ -1018,20 +1139,23 @@ class _BlockWriter:
     def __init__(self, program: Any, recorder: Any, scene: Any, diagnostics: Any = None) -> None:
         import queue
 
-        from cablesim.recording.recorder import STATE_TOPIC
+        from cablesim.recording.recorder import ANALYTIC_TOPIC, STATE_TOPIC
 
         self._program, self._recorder, self._scene = program, recorder, scene
         self._diagnostics = diagnostics
         self._topic = STATE_TOPIC
+        self._analytic_topic = ANALYTIC_TOPIC
         self._queue: queue.Queue[Any] = queue.Queue(self._QUEUED_BLOCKS)
         self._error: BaseException | None = None
         self._thread = threading.Thread(target=self._run, name="cablesim-blocks", daemon=True)
         self._thread.start()
 
-    def put(self, block: Any) -> None:
+    def put(self, block: Any, analytic: Any = None) -> None:
+        """Queue the record rows ``block``; ``analytic``: the analytic plant's rows of the same
+        periods (logged after each MuJoCo record, as the Python loop logs them)."""
         self._raise()
         if block.shape[0]:
-            self._queue.put(block)
+            self._queue.put(block if analytic is None else (block, analytic))
 
     def close(self) -> None:
         """Write every block queued, then stop the thread."""
@@ -1053,13 +1177,21 @@ class _BlockWriter:
             if self._error is not None:
                 continue  # drain after a failure: the loop must not wait on a full queue
             try:
-                for row, (t, payload) in zip(block, program.payloads(block), strict=True):
+                analytic: list[tuple[float, bytes]] = []
+                if isinstance(block, tuple):
+                    block, rows = block
+                    analytic = program.payloads(rows)
+                for i, (row, (t, payload)) in enumerate(
+                    zip(block, program.payloads(block), strict=True)
+                ):
                     recorder.record_json(topic, t, payload)
                     if scene is not None and scene.due(t):
                         a = program.row_arrays(row)
                         update = scene.poll(t, a["position"], a["orientation"], a["tension"])
                         if update is not None:
                             recorder.record_raw(scene.topic, *update)
+                    if i < len(analytic):
+                        recorder.record_json(self._analytic_topic, *analytic[i])
                 if self._diagnostics is not None:
                     self._diagnostics.add_compiled_rows(program, block)
             except BaseException as err:  # re-raised in the loop's thread
@@ -1074,10 +1206,19 @@ def _run_compiled(
     stats: _Stats,
     bar: _ProgressBar | None,
     progress: Callable[[int, int], None] | None,
+    comparison: Any = None,
+    deviation: dict[str, float] | None = None,
+    log_analytic: bool = False,
+    stride: int = 1,
     diagnostics: Any = None,
 ) -> tuple[str, str, int]:
     """The control loop in compiled blocks (:mod:`cablesim.compiled`): the records (on a writer
-    thread), signals and progress between blocks; (status, message, the period it ended at)."""
+    thread), signals and progress between blocks; (status, message, the period it ended at).
+
+    ``comparison``: the analytic plant in compiled code (:mod:`cablesim.compiled.compare`), run
+    over each block's periods after it; the loop then writes a row every period, and the
+    records of every ``stride``-th one (and the final state's) are logged. Its deviations go to
+    ``deviation``; where the run stops early, the periods before the stop are compared."""
     import mujoco
 
     from cablesim.compiled.loop import (
@@ -1093,6 +1234,11 @@ def _run_compiled(
     robot = program.robot
     status, message, k = "completed", "", 0
     writer = _BlockWriter(program, recorder, scene, diagnostics)
+    tracker = None
+    if comparison is not None:
+        from cablesim.compiled.compare import Deviation
+
+        tracker = Deviation(program, tuple(deviation or ()), comparison.program.state.tension)
     try:
         while True:
             if stop.signum is not None:
@@ -1101,7 +1247,38 @@ def _run_compiled(
                 message = f"{signame} at t = {k * period:.6g} s (step {k} of {n})"
                 break
             code, k_end, rows, detail = program.run_block(k)
-            writer.put(program.take(rows))
+            if comparison is None:
+                writer.put(program.take(rows))
+            else:
+                block = program.take(rows)
+                plant_end = n + 1 if code == LOOP_COMPLETED else k_end
+                p_code, p_k, p_rows, p_detail = comparison.run_block(k, plant_end)
+                analytic = comparison.take(p_rows)
+                if tracker is not None:
+                    tracker.update(block, analytic, final=p_code == 1)
+                if p_code not in (0, 1):  # the plant stopped: MuJoCo's records up to there
+                    block = block[: p_k - k + 1]
+                kept = [i for i in range(block.shape[0]) if (k + i) % stride == 0 or k + i == n]
+                writer.put(
+                    block[kept], analytic[[i for i in kept if i < p_rows]] if log_analytic else None
+                )
+                if p_code not in (0, 1):
+                    k = p_k
+                    if p_code == 2:
+                        status = "failed"
+                        errors = comparison.controller.errors
+                        message = (
+                            f"step {k} (t = {k * period:.6g} s): analytic plant's controller: "
+                        )
+                        message += errors.get(p_detail, f"controller error code {p_detail}")
+                    else:
+                        status = "diverged"
+                        message = (
+                            f"step {k} (t = {k * period:.6g} s): SimulationDiverged: analytic "
+                            "model integration failed: the step size fell below the spacing "
+                            "of floating-point numbers"
+                        )
+                    break
             done = min(k_end, n)
             if bar is not None:
                 bar.update(done)
@@ -1135,6 +1312,9 @@ def _run_compiled(
             break
     finally:
         writer.close()
+    if comparison is not None and tracker is not None and deviation is not None:
+        deviation.update(tracker.values)
+        comparison.sync()
     s = program.stats
     stats.position_error, stats.orientation_error = float(s[0]), float(s[1])
     stats.tension_min, stats.tension_max, stats.torque_max = float(s[2]), float(s[3]), float(s[4])

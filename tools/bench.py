@@ -263,8 +263,8 @@ def bench_scenario(path: Path, sizes: Sizes, folder: Path) -> dict[str, Any]:
     row["run_mujoco_only"] = run_step(mujoco_only, sizes, folder)
     row["run_python_loop"] = run_step(mujoco_only, sizes, folder, engine="python")
     if scenario.file.compare.enabled:
-        # the analytic comparison runs in the Python loop
-        row["run_as_file"] = run_step(scenario, sizes, folder, engine="python")
+        # the analytic comparison beside the loop (compiled where the plant has kernels)
+        row["run_as_file"] = run_step(scenario, sizes, folder)
     else:
         row["run_as_file"] = row["run_mujoco_only"]
     base = row["mj_step_nstep_us"]
@@ -631,6 +631,12 @@ def markdown(report: dict[str, Any], scenarios: bool = True) -> str:
         out.append("")
     if report.get("profile"):
         out += ["## Where the time goes", "", *_profile_table(report["profile"]), ""]
+    if report.get("cpu"):
+        out += ["## CPU time against the floor", "", *_cpu_table(report["cpu"]), ""]
+    if report.get("rates"):
+        out += ["## Recording rate", "", *_rates_table(report["rates"]), ""]
+    if report.get("first_run"):
+        out += ["## First run", "", *_first_run_table(report["first_run"]), ""]
     if report.get("tension"):
         out += ["## Tension distribution", "", *_tension_table(report["tension"]), ""]
     if report.get("recording"):
@@ -673,6 +679,210 @@ def _print_console(report: dict[str, Any]) -> None:
     print(markdown(report, scenarios=False))
 
 
+# ------------------------------------------------------------------------------- first run
+_FIRST_RUN = """
+import json, sys
+from cablesim.runner import run_scenario
+r = run_scenario(sys.argv[1], sys.argv[2], quiet=True, quick_start=True)
+print(json.dumps({"engine": r.summary["engine"], "loop_s": r.summary["wall_time_s"],
+                  "pid": r.summary.get("background_compile_pid")}))
+"""
+
+
+def _cold_env(cache: Path) -> dict[str, str]:
+    import os
+
+    env = dict(os.environ)
+    env["NUMBA_CACHE_DIR"] = str(cache)  # an empty numba cache: nothing compiled yet
+    env["PYTHONPATH"] = str(REPO) + os.pathsep + env.get("PYTHONPATH", "")
+    env["CABLESIM_BACKGROUND_COMPILE"] = "1"
+    return env
+
+
+def _timed(command: list[str], env: dict[str, str]) -> tuple[float, str]:
+    start = time.perf_counter()
+    done = subprocess.run(command, env=env, capture_output=True, text=True, check=True)
+    return time.perf_counter() - start, done.stdout
+
+
+def _stop(pid: int | None) -> None:
+    # the background compiler of a cold run: waited for (it fills the cache the next run of
+    # the benchmark measures), never left behind
+    import os
+    import signal
+
+    if pid is None:
+        return
+    deadline = time.monotonic() + 900
+    while time.monotonic() < deadline:
+        try:
+            state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+        except (OSError, IndexError):
+            return
+        if state == "Z":
+            return
+        time.sleep(0.5)
+    os.kill(pid, signal.SIGKILL)
+
+
+def first_run(path: Path, folder: Path) -> dict[str, Any]:
+    """Wall time of the first ``cablesim run FILE`` on an empty kernel cache (a fresh install)
+    as a whole process, as the command line runs it (quick start: the Python loop where it is
+    quicker than compiling, the kernels compiled in the background); then ``cablesim warmup
+    FILE`` on another empty cache and the first run after it."""
+    cli = [sys.executable, "-m", "cablesim.cli"]
+    row: dict[str, Any] = {"scenario": path.stem}
+    cold = Path(tempfile.mkdtemp(dir=folder))
+    wall, out = _timed([sys.executable, "-c", _FIRST_RUN, str(path), str(folder)], _cold_env(cold))
+    result = json.loads(out.strip().splitlines()[-1])
+    row["cold_wall_s"] = wall
+    row["cold_engine"] = result["engine"]
+    _stop(result["pid"])
+    row["second_wall_s"], _ = _timed(
+        [*cli, "run", str(path), "--quiet", "--out", str(folder)], _cold_env(cold)
+    )
+    warm = Path(tempfile.mkdtemp(dir=folder))
+    row["warmup_s"], _ = _timed([*cli, "warmup", str(path)], _cold_env(warm))
+    row["after_warmup_wall_s"], _ = _timed(
+        [*cli, "run", str(path), "--quiet", "--out", str(folder)], _cold_env(warm)
+    )
+    return row
+
+
+def _first_run_table(rows: list[dict[str, Any]]) -> list[str]:
+    lines = [
+        "| scenario | first run, cold cache [s] | loop it ran | second run [s] "
+        "| `cablesim warmup` [s] | first run after warmup [s] |",
+        "|---|---:|---|---:|---:|---:|",
+    ]
+    for r in rows:
+        loop = "compiled" if r["cold_engine"] == "compiled" else "Python"
+        lines.append(
+            f"| {r['scenario']} | {r['cold_wall_s']:.1f} | {loop} | {r['second_wall_s']:.1f} "
+            f"| {r['warmup_s']:.0f} | {r['after_warmup_wall_s']:.1f} |"
+        )
+    return lines
+
+
+# -------------------------------------------------------------------------------- CPU time
+def _floor_cpu_us(scenario: Scenario, sizes: Sizes) -> float:
+    # the floor as process CPU time: what the machine's other load does not inflate
+    robot, _, _ = _prepared(scenario)
+    model, start = robot.model, copy.copy(robot.data)
+    best = np.inf
+    for _ in range(sizes.repeats):
+        data = copy.copy(start)
+        c0 = time.process_time()
+        mujoco.mj_step(model, data, nstep=sizes.floor_steps)
+        best = min(best, time.process_time() - c0)
+    return 1e6 * best / sizes.floor_steps
+
+
+def _run_cpu_us(scenario: Scenario, sizes: Sizes, folder: Path) -> tuple[float, str]:
+    n1, n2 = sizes.run_short, sizes.run_short + sizes.run_extra
+    cpu = {n1: np.inf, n2: np.inf}
+    engine = ""
+    for _ in range(sizes.repeats):
+        for n in (n1, n2):
+            c0 = time.process_time()
+            result = run_scenario(scenario, folder, quiet=True, duration=n * scenario.period)
+            cpu[n] = min(cpu[n], time.process_time() - c0)
+            engine = str(result.summary["engine"])
+    per_step = (cpu[n2] - cpu[n1]) / ((n2 - n1) * scenario.steps_per_period)
+    return 1e6 * per_step, engine
+
+
+def cpu_ratios(path: Path, sizes: Sizes, folder: Path) -> dict[str, Any]:
+    """CPU time per physics step (every thread of the process: loop, plant, log writers) of the
+    run MuJoCo alone and as the file says (with its analytic comparison), against the floor's
+    CPU time: on a machine busy with other work, wall time also counts the time the process
+    waits for a core, CPU time does not."""
+    scenario = load_scenario(path)
+    base = _floor_cpu_us(scenario, sizes)
+    alone, engine_alone = _run_cpu_us(_without_compare(scenario), sizes, folder)
+    as_file, engine_file = _run_cpu_us(scenario, sizes, folder)
+    return {
+        "scenario": scenario.name,
+        "floor_cpu_us": base,
+        "mujoco_only_cpu_us": alone,
+        "as_file_cpu_us": as_file,
+        "ratio_mujoco_only": alone / base,
+        "ratio_as_file": as_file / base,
+        "engine_as_file": engine_file,
+        "engine_mujoco_only": engine_alone,
+    }
+
+
+def _cpu_table(rows: list[dict[str, Any]]) -> list[str]:
+    lines = [
+        "| scenario | floor CPU [µs/step] | MuJoCo only | ratio | as file | ratio |",
+        "|---|---:|---:|---:|---:|---:|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['scenario']} | {r['floor_cpu_us']:.1f} | {r['mujoco_only_cpu_us']:.1f} "
+            f"| {r['ratio_mujoco_only']:.1f}× | {r['as_file_cpu_us']:.1f} "
+            f"| {r['ratio_as_file']:.1f}× |"
+        )
+    return lines
+
+
+# -------------------------------------------------------------------------- recording rate
+#: log every k-th control period (1 kHz control: 1000, 100 and 10 records per simulated second)
+RECORD_STRIDES = (1, 10, 100)
+
+
+def recording_rates(path: Path, sizes: Sizes, folder: Path) -> dict[str, Any]:
+    """The compiled loop's wall and CPU time per physics step (all threads of the process: the
+    loop, the payload and MCAP writer threads) against the record stride, MuJoCo alone: runs of
+    two lengths, (T₂ − T₁)/(n₂ − n₁) as :func:`run_step` (best of the repeats), with the floor
+    of the same run."""
+    scenario = _without_compare(load_scenario(path))
+    n1, n2 = sizes.run_short, sizes.run_short + sizes.run_extra
+    base = floor(scenario, sizes)["mj_step_nstep_us"]
+    base_cpu = _floor_cpu_us(scenario, sizes)
+    rows = []
+    for stride in RECORD_STRIDES:
+        case = replace(scenario, record_every=stride)
+        wall = {n1: np.inf, n2: np.inf}
+        cpu = {n1: np.inf, n2: np.inf}
+        for _ in range(sizes.repeats):
+            for n in (n1, n2):
+                c0 = time.process_time()
+                result = run_scenario(case, folder, quiet=True, duration=n * case.period)
+                cpu[n] = min(cpu[n], time.process_time() - c0)
+                wall[n] = min(wall[n], float(result.summary["wall_time_s"]))
+        steps = (n2 - n1) * case.steps_per_period
+        wall_s, cpu_s = wall[n2] - wall[n1], cpu[n2] - cpu[n1]
+        rows.append(
+            {
+                "records_per_s": 1.0 / (stride * case.period),
+                "wall_us_per_step": 1e6 * wall_s / steps,
+                "cpu_us_per_step": 1e6 * cpu_s / steps,
+                "wall_ratio": 1e6 * wall_s / steps / base,
+                "cpu_ratio": 1e6 * cpu_s / steps / base_cpu,
+            }
+        )
+    return {"scenario": scenario.name, "floor_us": base, "floor_cpu_us": base_cpu, "rows": rows}
+
+
+def _rates_table(result: dict[str, Any]) -> list[str]:
+    lines = [
+        f"{result['scenario']}, floor {result['floor_us']:.1f} µs per step wall, "
+        f"{result['floor_cpu_us']:.1f} CPU; CPU: every thread of the process (loop, payloads, "
+        "MCAP writer), its ratio against the floor's CPU time",
+        "",
+        "| records per simulated second | wall [µs/step] | ratio | CPU [µs/step] | ratio |",
+        "|---:|---:|---:|---:|---:|",
+    ]
+    for r in result["rows"]:
+        lines.append(
+            f"| {r['records_per_s']:.0f} | {r['wall_us_per_step']:.1f} | {r['wall_ratio']:.1f}× "
+            f"| {r['cpu_us_per_step']:.1f} | {r['cpu_ratio']:.1f}× |"
+        )
+    return lines
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer steps and repeats (~1 min)")
@@ -687,6 +897,22 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument(
         "--live", action="store_true", help="only the cost of --live with no viewer (~1 min)"
+    )
+    parser.add_argument(
+        "--first-run",
+        action="store_true",
+        help="also time the first run on an empty kernel cache, and after `cablesim warmup` "
+        "(minutes per scenario: the kernels are compiled)",
+    )
+    parser.add_argument(
+        "--rates",
+        metavar="NAME",
+        help="also time one scenario's compiled loop (wall and CPU) at 1000, 100, 10 records/s",
+    )
+    parser.add_argument(
+        "--cpu",
+        action="store_true",
+        help="also the CPU time per step (MuJoCo only and as file) against the floor's CPU time",
     )
     args = parser.parse_args(argv)
     sizes = QUICK if args.quick else FULL
@@ -723,6 +949,12 @@ def main(argv: list[str] | None = None) -> int:
                 for n in PROFILE_SCENARIOS
                 if (SCENARIOS / f"{n}.toml").is_file()
             ]
+        if args.cpu:
+            report["cpu"] = [cpu_ratios(f, sizes, folder) for f in _scenario_files(args.scenario)]
+        if args.rates:
+            report["rates"] = recording_rates(SCENARIOS / f"{args.rates}.toml", sizes, folder)
+        if args.first_run:
+            report["first_run"] = [first_run(f, folder) for f in _scenario_files(args.scenario)]
         if not args.no_extras:
             report["tension"] = tension(sizes)
             report["recording"] = recording(sizes, folder)
