@@ -381,7 +381,8 @@ def _resolve_equilibrium(robot: Robot, scenario: Scenario) -> None:
 
     try:
         t_min, t_max = tension_limits(scenario, robot)
-        t_ref = (scenario.controller_config.get("tension") or {}).get("t_ref")
+        table = scenario.controller_config.get("tension")
+        t_ref = table.get("t_ref") if isinstance(table, Mapping) else None
         restore_equilibrium(
             robot,
             scenario,

@@ -236,6 +236,7 @@ def test_error_found_by_the_construction_names_its_field(tmp_path: Path) -> None
     bad.write_text(text, encoding="utf-8")
     with pytest.raises(ScenarioError) as info:
         load_scenario(bad)
-    (issue,) = info.value.issues
-    assert issue.path == "trajectory.orientation" and "shape (4,)" in issue.reason
+    # (this robot cannot rotate, so the field is also refused as not applying: a second issue)
+    (issue,) = [i for i in info.value.issues if "shape (4,)" in i.reason]
+    assert issue.path == "trajectory.orientation"
     assert issue.line == 1 + text.splitlines().index("orientation = [1.0, 0.0]")

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -164,7 +165,10 @@ def tension_limits(scenario: Scenario, robot: Robot) -> tuple[float, np.ndarray]
     config = scenario.controller_config
     if "tension" not in config:
         return 0.0, rating
-    given = dict(config.get("tension") or {})
+    table = config.get("tension")
+    if not isinstance(table, Mapping):  # a plug-in's own field of that name: not a distribution
+        return 0.0, rating
+    given = dict(table)
     options = TensionOptions.from_dict(given)
     if "t_max" not in given:  # the controller's own default is no limit of the cables
         return float(options.t_min), rating

@@ -307,7 +307,7 @@ def compile_smooth(trajectory: Any) -> tuple[Any, ...] | None:
         head[_TEND] = trajectory.t_end
         rot = trajectory.rotation_coefficients
         head[_ROT] = 0.0 if rot is None else 1.0
-        head[_TRACK] = 1.0 if trajectory._yaw_tracks else 0.0
+        head[_TRACK] = 1.0 if trajectory.yaw_tracks else 0.0
         head[_YAW0] = trajectory.reference_yaw
         head[_YAWEND] = trajectory.end_yaw
         a[0] = trajectory.waypoints[0]
@@ -336,7 +336,7 @@ def compile_smooth(trajectory: Any) -> tuple[Any, ...] | None:
         point = trajectory.evaluate(trajectory.t0)
         head[_YAW0] = point.yaw
         q0[0] = point.orientation
-        for k, (x0, bu, cv) in enumerate(trajectory._components):
+        for k, (x0, bu, cv) in enumerate(trajectory.components):
             a[0, k], b[0, k], c[0, k] = x0, bu, cv
         return (KIND_FIGURE_EIGHT, np.zeros(0), laws, scalars, a, b, c, q0, axis)
     return None

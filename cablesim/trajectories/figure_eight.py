@@ -103,7 +103,7 @@ class FigureEight(Trajectory):
                 raise ValueError(f"basis (u, v) must be orthonormal, got u={u}, v={v}")
         self.basis = (u, v)
         # (c_k, (w/2)·u_k, (h/2)·v_k) per coordinate k
-        self._components = [
+        self.components = [
             (float(x0), 0.5 * self.width * float(uk), 0.5 * self.height * float(vk))
             for x0, uk, vk in zip(self.center, u, v, strict=True)
         ]
@@ -137,7 +137,7 @@ class FigureEight(Trajectory):
         s2, c2 = math.sin(2.0 * th), math.cos(2.0 * th)
         thd2 = thd * thd
         p, v, a = [], [], []
-        for x0, bu, cv in self._components:
+        for x0, bu, cv in self.components:
             # dp/dθ and d²p/dθ²
             d1 = bu * c1 + 2.0 * cv * c2
             d2 = -bu * s1 - 4.0 * cv * s2

@@ -393,7 +393,7 @@ class Spline(Trajectory):
             q, yaw = as_quaternion(None)
             self.reference_orientation, self.reference_yaw = q, yaw
             self.end_orientation, self.end_yaw = q, yaw
-            self._yaw_tracks = False
+            self.yaw_tracks = False
             return
         try:
             n = len(orientations)
@@ -418,10 +418,10 @@ class Spline(Trajectory):
             logs = np.array([_log_quaternion(quat_multiply(conj, q)) for q in quats])
         self.reference_orientation, self.reference_yaw = q_ref, yaw_ref
         # The yaw is defined when every orientation turns about z from a yaw reference.
-        self._yaw_tracks = not math.isnan(yaw_ref) and bool(
+        self.yaw_tracks = not math.isnan(yaw_ref) and bool(
             np.all(np.abs(logs[:, :2]) <= PURE_YAW_TOL)
         )
-        if self._yaw_tracks:
+        if self.yaw_tracks:
             logs[:, :2] = 0.0
         if not np.any(logs):
             # one orientation held throughout
@@ -437,8 +437,8 @@ class Spline(Trajectory):
         end = rotation_from_log(q_ref, logs[-1], zero, zero)[0]
         end.flags.writeable = False
         self.end_orientation = end
-        self.end_yaw = yaw_ref + float(logs[-1, 2]) if self._yaw_tracks else math.nan
-        self.reference_yaw = yaw_ref if self._yaw_tracks else math.nan
+        self.end_yaw = yaw_ref + float(logs[-1, 2]) if self.yaw_tracks else math.nan
+        self.reference_yaw = yaw_ref if self.yaw_tracks else math.nan
 
     def peak_speed(self) -> float:
         """max |ṗ(t)| over [t0, t_end] [m/s] (exact up to polynomial root-finding)."""
@@ -471,7 +471,7 @@ class Spline(Trajectory):
         else:
             r, rd, rdd = _evaluate_piece(rc[i], tau, h)
             q, w, al = rotation_from_log(self.reference_orientation, r, rd, rdd)
-            yaw = self.reference_yaw + r[2] if self._yaw_tracks else math.nan
+            yaw = self.reference_yaw + r[2] if self.yaw_tracks else math.nan
         return TrajectoryPoint(t, np.array(p), np.array(v), np.array(a), q, w, al, yaw)
 
 
