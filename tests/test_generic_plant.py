@@ -163,21 +163,30 @@ def test_computed_torque_refuses_two_cables_at_controller_type(tmp_path: Path) -
     assert str(issue).startswith(f"{path}:{issue.line}: controller.type: ")
 
 
-def test_decentralized_pd_refuses_six_cables_at_controller_type(tmp_path: Path) -> None:
+def test_decentralized_pd_refuses_five_cables_at_controller_type(tmp_path: Path) -> None:
+    """Six platform degrees of freedom need a structure matrix of rank 6: five cables cannot."""
     xml = (ASSETS / "box_spatial" / "box_spatial.xml").read_text(encoding="utf-8")
-    path = _scenario_for(tmp_path, "box_spatial", "line", _strip_cables(xml, [7, 8]))
+    path = _scenario_for(tmp_path, "box_spatial", "line", _strip_cables(xml, [6, 7, 8]))
     with pytest.raises(ScenarioError) as info:
         load_scenario(path)
     (issue,) = info.value.issues
     assert issue.path == "controller.type"
-    assert "8 cables" in issue.reason and "has 6" in issue.reason
+    assert "at least 6 cables" in issue.reason and "has 5" in issue.reason
 
 
 def test_a_platform_the_model_does_not_describe_exits_2(tmp_path: Path) -> None:
-    """decentralized_pd's platform model has one moment of inertia: an anisotropic platform is
-    refused before the run, exit 2, ``FILE:LINE: controller: ...``, no traceback."""
+    """decentralized_pd's platform model is one rigid body: a massive body swinging on the
+    platform is refused before the run, exit 2, ``FILE:LINE: controller: ...``, no traceback."""
     xml = (ASSETS / "box_spatial" / "box_spatial.xml").read_text(encoding="utf-8")
-    xml = xml.replace('diaginertia="0.06 0.06 0.06"', 'diaginertia="0.03 0.05 0.07"')
+    anchor = '      <site name="platform_center"'
+    assert xml.count(anchor) == 1
+    xml = xml.replace(
+        anchor,
+        '      <body name="pendulum" pos="0 0 -0.05">\n'
+        '        <joint name="swing" type="hinge" axis="1 0 0"/>\n'
+        '        <inertial pos="0 0 -0.05" mass="0.5" diaginertia="1e-3 1e-3 1e-3"/>\n'
+        "      </body>\n" + anchor,
+    )
     path = _scenario_for(tmp_path, "box_spatial", "line", xml)
     proc = subprocess.run(
         [sys.executable, "-m", "cablesim.cli", "run", str(path), "--out", str(tmp_path / "o")],
@@ -189,7 +198,7 @@ def test_a_platform_the_model_does_not_describe_exits_2(tmp_path: Path) -> None:
     assert proc.returncode == 2, (proc.stdout, proc.stderr)
     assert "Traceback" not in proc.stderr
     assert f"{path}:" in proc.stderr and ": controller: decentralized_pd:" in proc.stderr
-    assert "moment of inertia" in proc.stderr
+    assert "moves against the platform" in proc.stderr
 
 
 def test_fits_names_the_reason() -> None:
@@ -206,6 +215,8 @@ def test_fits_names_the_reason() -> None:
         Facts(drive="force", task="spatial", n_cables=8)
     )
     assert DecentralizedPD.fits(Facts(drive="force", task="spatial", n_cables=8)) is None
+    assert DecentralizedPD.fits(Facts(drive="force", task="spatial", n_cables=6)) is None
+    assert "at least 6" in DecentralizedPD.fits(Facts(drive="force", task="spatial", n_cables=5))
     assert "elastic_winch" in DecentralizedPD.fits(
         Facts(drive="elastic_winch", task="planar", n_cables=4)
     )

@@ -4,9 +4,11 @@ numba kernel.
 The kernel does what ``DecentralizedPD.compute(t, state, point)`` does for a trajectory point:
 the reference carried half a control period ahead at constant acceleration, the measured pose
 carried forward by the measured twist (the twist by the reference acceleration), the PD wrench
-𝓕 = K_p e + K_d ė plus the feed-forward of the analytic KNTU model
-(:mod:`cablesim.analytic.kntu`: M(x) ν̇_d + h(x, ν), or the static bias, or nothing), then the
-tension distribution at the structure matrix W = −Jᵀ of the predicted pose.
+𝓕 = K_p e + K_d ė plus the feed-forward of the controller's platform model
+(:mod:`cablesim.bridges.spatial_platform`, paper 002's :mod:`cablesim.analytic.kntu` for any m
+cables, with the centre of mass anywhere on the platform and a full inertia tensor:
+M(x) ν̇_d + h(x, ν), or the static bias, or nothing), then the tension distribution at the
+structure matrix W = −Jᵀ of the predicted pose.
 
 Covered:
 
@@ -186,6 +188,7 @@ def kntu_geometry(anchors, attachments, p, q, R, arm, attach, length, unit, jac)
 def kntu_dynamics(
     mass,
     inertia,
+    com,
     rho,
     gravity,
     anchors,
@@ -207,10 +210,14 @@ def kntu_dynamics(
     h(x, ν) (6,) [N, N·m] (into ``h``) of the KNTU platform at a geometry from
     :func:`kntu_geometry`, for the world twist v [m/s], ω [rad/s] (3,) each.
 
-    ``mass`` M [kg], ``inertia`` I_G (3, 3) [kg·m²] in the platform frame, ``rho`` ρ [kg/m],
+    ``mass`` M [kg], ``inertia`` I_G (3, 3) [kg·m²] in the platform frame, ``com`` c (3,) [m]
+    the centre of mass from the reference point P in the platform frame (the twist is P's),
+    ``rho`` ρ [kg/m],
     ``gravity`` g⃗ (3,) [m/s²], ``anchors`` (m, 3) [m]; ``force`` (m, 3) is a work buffer (the rod
     forces [N] on B_i on return). Same operations as :func:`cablesim.analytic.kntu.mass_matrix`
-    and :func:`cablesim.analytic.kntu.bias`."""
+    and :func:`cablesim.analytic.kntu.bias`, extended as
+    :mod:`cablesim.bridges.spatial_platform` (centre of mass off P: the inertia about P and the
+    terms of ρ = R c)."""
     m = arm.shape[0]
     # I_w = R I_G Rᵀ (row-wise R I_G first, as the matmul chain associates)
     RI = np.empty((3, 3))
@@ -221,6 +228,17 @@ def kntu_dynamics(
     for i in range(3):
         for j in range(3):
             Iw[i, j] = RI[i, 0] * R[j, 0] + RI[i, 1] * R[j, 1] + RI[i, 2] * R[j, 2]
+    # ρ = R c and the inertia about P: I_P = R I_G Rᵀ + M (|ρ|² 1 − ρ ρᵀ)
+    r0 = R[0, 0] * com[0] + R[0, 1] * com[1] + R[0, 2] * com[2]
+    r1 = R[1, 0] * com[0] + R[1, 1] * com[1] + R[1, 2] * com[2]
+    r2 = R[2, 0] * com[0] + R[2, 1] * com[1] + R[2, 2] * com[2]
+    offset = com[0] != 0.0 or com[1] != 0.0 or com[2] != 0.0
+    if offset:
+        rr = r0 * r0 + r1 * r1 + r2 * r2
+        rv = (r0, r1, r2)
+        for i in range(3):
+            for j in range(3):
+                Iw[i, j] += mass * ((rr if i == j else 0.0) - rv[i] * rv[j])
     k = rho / 3.0
     if with_mass:
         for i in range(6):
@@ -229,6 +247,10 @@ def kntu_dynamics(
         for i in range(3):
             for j in range(3):
                 Mm[3 + i, 3 + j] = Iw[i, j]
+        # ±[M ρ]× off the diagonal (zero with G on P)
+        s0 = mass * r0
+        s1 = mass * r1
+        s2 = mass * r2
         if not cable_inertia:
             Mm[0, 0] = mass
             Mm[1, 1] = mass
@@ -237,9 +259,6 @@ def kntu_dynamics(
             # point masses m_i = ρ L_i / 3 at B_i: ±[Σ m E]× off the diagonal,
             # Σ m (|E|² I − E Eᵀ) in the rotation block
             msum = 0.0
-            s0 = 0.0
-            s1 = 0.0
-            s2 = 0.0
             trace = 0.0
             P = np.zeros((3, 3))
             for c in range(m):
@@ -260,25 +279,25 @@ def kntu_dynamics(
             Mm[0, 0] = dm
             Mm[1, 1] = dm
             Mm[2, 2] = dm
-            # S = [s]×; Mm[:3, 3:] = −S, Mm[3:, :3] = S
-            Mm[3, 1] = -s2
-            Mm[3, 2] = s1
-            Mm[4, 0] = s2
-            Mm[4, 2] = -s0
-            Mm[5, 0] = -s1
-            Mm[5, 1] = s0
-            Mm[0, 4] = s2
-            Mm[0, 5] = -s1
-            Mm[1, 3] = -s2
-            Mm[1, 5] = s0
-            Mm[2, 3] = s1
-            Mm[2, 4] = -s0
             for i in range(3):
                 for j in range(3):
                     Mm[3 + i, 3 + j] -= P[i, j]
             Mm[3, 3] += trace
             Mm[4, 4] += trace
             Mm[5, 5] += trace
+        # S = [s]×, s = M ρ + Σ m_i E_i; Mm[:3, 3:] = −S, Mm[3:, :3] = S
+        Mm[3, 1] = -s2
+        Mm[3, 2] = s1
+        Mm[4, 0] = s2
+        Mm[4, 2] = -s0
+        Mm[5, 0] = -s1
+        Mm[5, 1] = s0
+        Mm[0, 4] = s2
+        Mm[0, 5] = -s1
+        Mm[1, 3] = -s2
+        Mm[1, 5] = s0
+        Mm[2, 3] = s1
+        Mm[2, 4] = -s0
     # rod forces on B_i beyond −τ ŝ − m (v̇ + ω̇ × E)
     w0, w1, w2 = w[0], w[1], w[2]
     ww = w0 * w0 + w1 * w1 + w2 * w2
@@ -347,6 +366,18 @@ def kntu_dynamics(
     h[3] = -((w2 * iw1 - w1 * iw2) + (P12 - P21))
     h[4] = -((w0 * iw2 - w2 * iw0) + (P20 - P02))
     h[5] = -((w1 * iw0 - w0 * iw1) + (P01 - P10))
+    if offset:
+        # + M ω × (ω × ρ) on the force rows, − ρ × M g⃗ on the moment rows
+        c0 = w1 * r2 - w2 * r1
+        c1 = w2 * r0 - w0 * r2
+        c2 = w0 * r1 - w1 * r0
+        h[0] += mass * (w1 * c2 - w2 * c1)
+        h[1] += mass * (w2 * c0 - w0 * c2)
+        h[2] += mass * (w0 * c1 - w1 * c0)
+        g0, g1, g2 = mass * gravity[0], mass * gravity[1], mass * gravity[2]
+        h[3] -= r1 * g2 - r2 * g1
+        h[4] -= r2 * g0 - r0 * g2
+        h[5] -= r0 * g1 - r1 * g0
 
 
 # ---------------------------------------------------------------------------------- the law
@@ -391,6 +422,7 @@ def decentralized_pd_kernel(t, state, ref, params, out):
         W,
         F,
         info,
+        com,
     ) = params
     hp = half_period
     # the reference carried half a period ahead at constant acceleration
@@ -447,7 +479,7 @@ def decentralized_pd_kernel(t, state, ref, params, out):
     kntu_geometry(anchors, attachments, p, q, R, arm, attach, length, unit, jac)
     if feedforward == FEEDFORWARD_FULL:
         kntu_dynamics(
-            mass, inertia, rho, gravity, anchors, R, arm, attach, length, unit, v, w,
+            mass, inertia, com, rho, gravity, anchors, R, arm, attach, length, unit, v, w,
             cable_inertia, cable_weight, True, Mm, hx, force,
         )  # fmt: skip
         for i in range(6):
@@ -463,7 +495,7 @@ def decentralized_pd_kernel(t, state, ref, params, out):
         # the static bias: weight of the platform (and of the rods when modelled)
         z3 = pose[32:35]
         kntu_dynamics(
-            mass, inertia, rho, gravity, anchors, R, arm, attach, length, unit, z3, z3,
+            mass, inertia, com, rho, gravity, anchors, R, arm, attach, length, unit, z3, z3,
             cable_inertia, cable_weight, False, Mm, hx, force,
         )  # fmt: skip
         for i in range(6):
@@ -558,7 +590,7 @@ def compile_decentralized_pd(controller: DecentralizedPD) -> CompiledController 
         np.ascontiguousarray(prm.attachments, dtype=np.float64).copy(),
         np.ascontiguousarray(prm.gravity, dtype=np.float64).copy(),
         np.ascontiguousarray(prm.inertia, dtype=np.float64).copy(),
-        float(prm.M),
+        float(prm.mass),
         float(prm.rho),
         half_period,
         int(_FEEDFORWARD[controller.feedforward]),
@@ -585,6 +617,7 @@ def compile_decentralized_pd(controller: DecentralizedPD) -> CompiledController 
         np.zeros((6, m)),  # structure matrix W = −Jᵀ
         np.zeros(6),  # requested wrench 𝓕
         np.zeros(2),  # distribution info: [residual, iterations]
+        np.ascontiguousarray(prm.com, dtype=np.float64).copy(),  # centre of mass c from P
     )
     assert np.shape(params[WRENCH_PARAM]) == (6,)
     assert np.shape(params[STRUCTURE_PARAM]) == (6, m)

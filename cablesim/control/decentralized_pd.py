@@ -7,7 +7,10 @@ twist ν_d and its rate ν̇_d, the controller asks for the platform wrench [N, 
 
 with one gain per task axis (diagonal K_p, K_d: "decentralised") and θ(·) the rotation vector
 (axis × angle, world axes) of the rotation that carries the platform onto the reference. The
-feed-forward comes from the controller's own model of the robot (:mod:`cablesim.analytic.kntu`):
+feed-forward comes from the controller's own model of the robot
+(:mod:`cablesim.bridges.spatial_platform`: any rigid platform on m cables, its mass, centre of mass
+and full inertia tensor read from the robot; paper 002's model of :mod:`cablesim.analytic.kntu`
+where the centre of mass is on the reference point and the inertia isotropic):
 
 - ``"full"``: 𝓕_ff = M(x) ν̇_d + h(x, ν) — the mass matrix at the measured pose times the
   reference acceleration, plus the bias (gravity, gyroscopic and, when on, the cable-rod terms) at
@@ -15,10 +18,11 @@ feed-forward comes from the controller's own model of the robot (:mod:`cablesim.
 - ``"gravity"``: 𝓕_ff = −M g⃗ (the platform's weight, and the rods' if the model has it).
 - ``"none"``: the bare PD.
 
-Redundancy (8 cables, 6 DOF) is resolved by the tension distribution of :class:`TensionOptions`:
-``method="pinv"`` is the paper's minimum-norm τ = J^{T†} 𝓕 (here W⁺ 𝓕 with W = −Jᵀ), which has
-no bounds and asks cables to push wherever 𝓕 needs it; the command is then clamped to the
-actuators' range [0, t_max] (what a real cable does) and the step is reported as infeasible.
+Redundancy (m cables, 6 DOF; paper 002's robot has 8) is resolved by the tension distribution
+of :class:`TensionOptions`: ``method="pinv"`` is the paper's minimum-norm τ = J^{T†} 𝓕 (here
+W⁺ 𝓕 with W = −Jᵀ), which has no bounds and asks cables to push wherever 𝓕 needs it; the
+command is then clamped to the actuators' range [0, t_max] (what a real cable does) and the step
+is reported as infeasible.
 ``method="qp"`` (the default) keeps every tension in [t_min, t_max] (min ½‖τ − t_ref‖²); ``"lp"``
 minimises Σ τ. The default backend is DAQP through the reusable
 :class:`~cablesim.control.tension_solver.TensionSolver`.
@@ -45,13 +49,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from cablesim.analytic.kntu import (
-    CableGeometry,
-    KntuParams,
+from cablesim.analytic.kntu import CableGeometry, KntuParams, quat_multiply
+from cablesim.bridges.spatial_platform import (
+    MIN_CABLES,
+    SpatialPlatformParams,
     bias,
     cable_geometry,
     dynamics_terms,
-    quat_multiply,
 )
 from cablesim.control.controller import Controller, ControlOutput
 from cablesim.control.tension_distribution import pseudo_inverse_tensions, solve_tensions
@@ -79,9 +83,6 @@ TABLE_I_KD = 10.0
 FEEDFORWARD_MODES = ("full", "gravity", "none")
 
 _N_DOF = 6
-
-#: cables of the platform model the feed-forward uses (:class:`KntuParams`)
-N_MODEL_CABLES = 8
 
 
 def rotation_error(q_ref: np.ndarray, q: np.ndarray) -> np.ndarray:
@@ -147,10 +148,12 @@ def _gain(value: float | Sequence[float] | np.ndarray, name: str) -> np.ndarray:
 
 
 class DecentralizedPD(Controller):
-    """Paper 002's decentralised PD for a spatial 8-cable robot with force-controlled cables.
+    """Paper 002's decentralised PD for a spatial robot on m ≥ 6 force-controlled cables.
 
     Args:
-        params: the controller's model of the robot (geometry, mass, inertia, ρ, gravity).
+        params: the controller's model of the robot (geometry, mass, centre of mass, inertia
+            tensor, ρ, gravity): a :class:`SpatialPlatformParams`, or paper 002's
+            :class:`KntuParams` (converted by :meth:`SpatialPlatformParams.from_kntu`).
         kp: proportional gains, one or six values (x, y, z [N/m]; rotation about x, y, z
             [N·m/rad]).
         kd: derivative gains, one or six values [N·s/m, N·m·s/rad].
@@ -168,7 +171,7 @@ class DecentralizedPD(Controller):
     :meth:`reset` (or the first state seen).
 
     ``ControlOutput.info`` holds ``wrench`` (𝓕 requested, shape (6,)), ``structure_matrix`` (the
-    W, shape (6, 8), at the pose the wrench is meant for), ``position_error`` [m] and
+    W, shape (6, m), at the pose the wrench is meant for), ``position_error`` [m] and
     ``orientation_error`` [rad] (shape (3,) each, predicted for the middle of the period),
     ``wrench_residual`` ‖W τ − 𝓕‖ of the distribution, and ``clamped`` (pinv: cables clamped to
     the actuators' range) or ``active_lower``/``active_upper`` (QP/LP: cables at a bound),
@@ -179,7 +182,7 @@ class DecentralizedPD(Controller):
 
     def __init__(
         self,
-        params: KntuParams,
+        params: SpatialPlatformParams | KntuParams,
         kp: float | Sequence[float] | np.ndarray = TABLE_I_KP,
         kd: float | Sequence[float] | np.ndarray = TABLE_I_KD,
         tension: TensionOptions | None = None,
@@ -189,7 +192,9 @@ class DecentralizedPD(Controller):
         command_max: float | None = None,
         period: float | None = None,
     ) -> None:
-        self.params = params
+        if isinstance(params, KntuParams):
+            params = SpatialPlatformParams.from_kntu(params)
+        self.params: SpatialPlatformParams = params
         self.kp = _gain(kp, "kp")
         self.kd = _gain(kd, "kd")
         self.tension = tension if tension is not None else TensionOptions()
@@ -229,18 +234,19 @@ class DecentralizedPD(Controller):
         """Why the law cannot drive the robot of ``facts`` (a
         :class:`~cablesim.scenario.RobotFacts` or a :class:`~cablesim.robot.Robot`: ``drive``,
         ``task``, ``n_cables``), or ``None`` where it can: force-controlled cables on a spatial
-        platform, eight of them (its platform model, paper 002's, has eight). The model's other
-        assumptions (one moment of inertia, the centre of mass on the platform's origin) are
-        checked on the compiled model by :meth:`from_config`."""
+        platform, at least six of them (the structure matrix must reach every wrench
+        direction; whether the tensions that hold a pose stay in their bounds is the tension
+        distribution's answer, step by step). The platform's rigidity is checked on the
+        compiled model by :meth:`from_config`."""
         if facts.drive != "force" or facts.task != "spatial":
             return (
                 f"decentralized_pd drives force robots (spatial); this one is {facts.drive} "
                 f"({facts.task})"
             )
-        if facts.n_cables != N_MODEL_CABLES:
+        if facts.n_cables < MIN_CABLES:
             return (
-                f"decentralized_pd's platform model (paper 002) has {N_MODEL_CABLES} cables; "
-                f"this robot has {facts.n_cables}"
+                f"decentralized_pd controls six degrees of freedom and needs at least "
+                f"{MIN_CABLES} cables; this robot has {facts.n_cables}"
             )
         return None
 
@@ -251,15 +257,16 @@ class DecentralizedPD(Controller):
 
         Keys: ``kp``, ``kd`` (one number or six), ``feedforward`` (bool or "full" | "gravity" |
         "none"; default "full"), ``tension`` (a :class:`TensionOptions` table). The model follows
-        the robot: parameters from :func:`cablesim.bridges.kntu_cdrpm.params_from_robot`, the
-        cable rods as the robot simulates them, the command range from the actuators. The
+        the robot: parameters from :func:`cablesim.bridges.spatial_platform.params_from_robot`,
+        the cable rods as the robot simulates them, the command range from the actuators. The
         prediction's period is the robot's timestep; set :attr:`period` when the control period
         is a multiple of it.
 
         Raises:
             ValueError: an unknown key or a bad value.
         """
-        from cablesim.bridges.kntu_cdrpm import cable_model_flags, params_from_robot
+        from cablesim.bridges.kntu_cdrpm import cable_model_flags
+        from cablesim.bridges.spatial_platform import params_from_robot
         from cablesim.exceptions import ModelError
 
         reason = cls.fits(robot)
@@ -384,7 +391,7 @@ class DecentralizedPD(Controller):
         return F, error, p, q, geo
 
     def compute(self, t: float, state: RobotState, reference: Any) -> ControlOutput:
-        """Cable tensions [N], shape (8,), for the control period starting at ``t`` [s]."""
+        """Cable tensions [N], shape (m,), for the control period starting at ``t`` [s]."""
         F, error, p, q, geo = self._wrench(t, state, reference)
         if geo is None:
             geo = cable_geometry(self.params, p, q)
