@@ -17,7 +17,8 @@ from it):
   which no cable can (the rigid model is no longer the robot);
 - **over rating**: some tension above the cable's rating (the actuators' range, see
   :func:`cablesim.workspace.default_tension_max`);
-- **outside frame**: ``platform_center`` outside the anchors' bounding box (the task's
+- **outside frame**: ``platform_center`` outside the anchors' bounding box (a flat axis of a
+  suspended robot down to the floor, :func:`cablesim.workspace.compute.frame_bounds`; the task's
   coordinates: x, y for planar robots, x, y, z for spatial ones);
 - **command at limit**: some command (motor torque, or tension for force drives) at or beyond
   its actuator's ``ctrlrange`` (MuJoCo clips it there);
@@ -106,8 +107,9 @@ class RunDiagnostics:
         anchors = np.array(
             [robot.data.site(f"anchor_{i}").xpos for i in range(1, robot.n_cables + 1)]
         )
-        self.frame_low = anchors.min(axis=0)[: self._dims]
-        self.frame_high = anchors.max(axis=0)[: self._dims]
+        from cablesim.workspace.compute import frame_bounds
+
+        self.frame_low, self.frame_high = frame_bounds(anchors, self._dims)
         ids = robot._actuator_ids
         limited = model.actuator_ctrllimited[ids].astype(bool)
         lo = np.where(limited, model.actuator_ctrlrange[ids, 0], -np.inf)

@@ -28,7 +28,7 @@ import numpy as np
 
 from cablesim.control.tension_solution import BOUND_TOL
 from cablesim.exceptions import CablesimError
-from cablesim.workspace.compute import default_tension_max
+from cablesim.workspace.compute import default_tension_max, frame_bounds
 from cablesim.workspace.feasibility import FeasibilityChecker
 from cablesim.workspace.geometry import (
     GRID_DIM,
@@ -203,7 +203,7 @@ class _Poses:
         self.checker = FeasibilityChecker(robot.n_cables, self.geometry.n_dof, t_min, t_max)
         anchors = self.geometry.anchors
         d = GRID_DIM[self.task]
-        self.frame_low, self.frame_high = anchors.min(axis=0)[:d], anchors.max(axis=0)[:d]
+        self.frame_low, self.frame_high = frame_bounds(anchors, d)
         self.evaluations = 0
 
     def points(self, ks: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

@@ -2,12 +2,15 @@
 
 Every reference starts at the robot's ``home`` position, so an episode begins on the trajectory.
 Sizes follow each robot's frame: cddr_scara's line and circle have paper 001's dimensions
-(0.3 m diagonal in 1 s; radius 0.18 m in 2 s), the others are scaled to their frames.
+(0.3 m diagonal in 1 s; radius 0.18 m in 2 s), the others are scaled to their frames. Every other
+shipped robot (the imported ones) has the same three tasks, sized by :data:`GENERIC_FRACTION` of
+its anchors' smallest horizontal span.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -45,24 +48,45 @@ _TASKS: dict[str, dict[str, tuple[str, float, float]]] = {
     },
 }
 
+#: robots without an entry above: the line moves this fraction of the anchors' smallest
+#: horizontal span per axis (in 2 s), the circle has half of it as radius (in 3 s)
+GENERIC_FRACTION = 0.05
+
 #: (robot, task) pairs that ``load`` accepts
 ALL_TASKS: tuple[tuple[str, str], ...] = tuple(
     (robot, task) for robot, tasks in _TASKS.items() for task in tasks
 )
 
 
+@lru_cache(maxsize=64)
+def _tasks_of(robot: str) -> dict[str, tuple[str, float, float]]:
+    """The task table of ``robot``: its own entry, or the generic one sized by its frame."""
+    if robot in _TASKS:
+        return _TASKS[robot]
+    from cablesim.assets import available_robots
+
+    if robot not in available_robots():
+        raise KeyError(f"no environments for {robot!r}; robots: {available_robots()}")
+    model = Robot.load(robot)
+    anchors = np.array([model.data.site(f"anchor_{i}").xpos for i in range(1, model.n_cables + 1)])
+    size = GENERIC_FRACTION * float(np.min(np.ptp(anchors[:, :2], axis=0)))
+    return {
+        "hold": ("hold", 0.0, 0.0),
+        "line": ("line", size, 2.0),
+        "circle": ("circle", 0.5 * size, 3.0),
+    }
+
+
 def task_names(robot: str) -> list[str]:
-    """Tasks available for ``robot``."""
-    if robot not in _TASKS:
-        raise KeyError(f"no environments for {robot!r}; robots: {sorted(_TASKS)}")
-    return list(_TASKS[robot])
+    """Tasks available for ``robot`` (any shipped robot)."""
+    return list(_tasks_of(robot))
 
 
 def default_time_limit(robot: str, task: str) -> float:
     """Episode length [s]: the motion plus SETTLE_TIME, or HOLD_TIME for "hold"."""
     if task not in task_names(robot):
         raise KeyError(f"{robot} has no task {task!r}; tasks: {task_names(robot)}")
-    kind, _, duration = _TASKS[robot][task]
+    kind, _, duration = _tasks_of(robot)[task]
     return HOLD_TIME if kind == "hold" else duration + SETTLE_TIME
 
 
@@ -98,7 +122,7 @@ def load(
     tasks = task_names(robot)
     if task not in tasks:
         raise KeyError(f"{robot} has no task {task!r}; tasks: {tasks}")
-    kind, size, duration = _TASKS[robot][task]
+    kind, size, duration = _tasks_of(robot)[task]
     # cablesim's rod model of the cables' inertia is a hook that cablesim.Robot runs before each
     # of its own steps; dm_control steps MuJoCo directly, so these cables are massless
     model = Robot.load(robot, {**(overrides or {}), "cable_inertia": False})

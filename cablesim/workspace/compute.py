@@ -33,6 +33,7 @@ __all__ = [
     "DEFAULT_GRID",
     "DEFAULT_T_MIN",
     "default_tension_max",
+    "frame_bounds",
     "grid_points",
     "wrench_feasible_workspace",
 ]
@@ -69,6 +70,17 @@ def default_tension_max(robot: Robot) -> np.ndarray:
     return out
 
 
+def frame_bounds(anchors: np.ndarray, d: int) -> tuple[np.ndarray, np.ndarray]:
+    """(low, high) corners [m], shape (d,) each, of the frame the anchors (m, 3) [m] span: their
+    bounding box over the first ``d`` axes. A suspended robot has every anchor at (about) one
+    height, which would make the box flat: an axis under 1 % of the largest extent runs to the
+    world's origin plane (the floor) instead."""
+    lo = np.asarray(anchors, dtype=float).min(axis=0)[:d]
+    hi = np.asarray(anchors, dtype=float).max(axis=0)[:d]
+    flat = (hi - lo) < 0.01 * float(np.max(hi - lo))
+    return np.where(flat, np.minimum(lo, 0.0), lo), np.where(flat, np.maximum(hi, 0.0), hi)
+
+
 def grid_points(
     geometry: WorkspaceGeometry,
     grid: int | Sequence[ArrayLike] | ArrayLike | None,
@@ -77,7 +89,8 @@ def grid_points(
     """Grid points (P, d) [m] and their axes (or None for an explicit list of points).
 
     ``grid``: N points per axis at the cell centres of ``bounds`` (default: the anchors'
-    bounding box, so no point sits on an anchor); a sequence (list/tuple) of d axes; or a numpy
+    bounding box, so no point sits on an anchor; a flat axis, every anchor at one height, runs
+    to the origin plane); a sequence (list/tuple) of d axes; or a numpy
     array of points, shape (P, d). d = 2 (x, y) for planar robots, 3 for spatial ones.
     """
     d = GRID_DIM[geometry.task]
@@ -94,7 +107,7 @@ def grid_points(
         if count < 1:
             raise ValueError(f"grid must be ≥ 1 point per axis, got {count}")
         if bounds is None:
-            lo, hi = geometry.anchors.min(axis=0)[:d], geometry.anchors.max(axis=0)[:d]
+            lo, hi = frame_bounds(geometry.anchors, d)
             bounds = list(zip(lo, hi, strict=True))
         if len(bounds) != d:
             raise ValueError(f"{geometry.name}: give {d} (low, high) bounds, got {len(bounds)}")
