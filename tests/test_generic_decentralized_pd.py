@@ -102,15 +102,34 @@ def _mujoco_terms(robot: Robot, rng: np.random.Generator) -> tuple[np.ndarray, .
     return data.qpos[adr : adr + 3].copy(), q, v, w, M, h
 
 
-@pytest.mark.parametrize("which", ["offset_box", "caspr_cogiro", "caspr_ipanema_1"])
+def _payload_box(tmp_path: Path) -> Path:
+    """The offset box carrying a 2 kg payload body welded below it (its own rotated inertia)."""
+    folder = _offset_box(tmp_path)
+    path = folder / "box_spatial.xml"
+    xml = path.read_text(encoding="utf-8")
+    payload = (
+        '<body name="payload" pos="0.05 0.02 -0.12" quat="0.8 0.0 0.6 0.0">'
+        '<inertial pos="0.01 0 0.02" mass="2" diaginertia="0.004 0.006 0.01"/></body>'
+    )
+    assert xml.count(OFFSET_INERTIAL) == 1
+    path.write_text(xml.replace(OFFSET_INERTIAL, OFFSET_INERTIAL + payload), encoding="utf-8")
+    return path
+
+
+@pytest.mark.parametrize("which", ["offset_box", "payload_box", "caspr_cogiro", "caspr_ipanema_1"])
 def test_the_model_is_mujocos_rigid_body(which: str, tmp_path: Path) -> None:
     """M(x) and h(x, ν) of the spatial platform model (centre of mass off P, full inertia
-    tensor) against MuJoCo's mj_fullM and qfrc_bias at random poses and twists."""
-    name = str(_offset_box(tmp_path) / "box_spatial.xml") if which == "offset_box" else which
+    tensor, bodies welded to the platform) against MuJoCo's mj_fullM and qfrc_bias at random
+    poses and twists."""
+    names = {
+        "offset_box": lambda: str(_offset_box(tmp_path) / "box_spatial.xml"),
+        "payload_box": lambda: str(_payload_box(tmp_path)),
+    }
+    name = names[which]() if which in names else which
     robot = Robot.load(name)
     prm = spatial_platform.params_from_robot(robot)
     if which != "caspr_ipanema_1":
-        assert np.linalg.norm(prm.com) > 0.05  # the terms the paper's model lacks are there
+        assert np.linalg.norm(prm.com) > 0.03  # the terms the paper's model lacks are there
     rng = np.random.default_rng(7)
     for _ in range(5):
         p, q, v, w, M_ref, h_ref = _mujoco_terms(robot, rng)

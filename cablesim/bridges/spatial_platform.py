@@ -360,7 +360,7 @@ def params_from_robot(robot: Robot) -> SpatialPlatformParams:
         mass, com, inertia_g = bodies[0]
     else:
         mass = sum(mb for mb, _, _ in bodies)
-        com = sum(mb * cb for mb, cb, _ in bodies) / mass
+        com = np.sum([mb * cb for mb, cb, _ in bodies], axis=0) / mass
         inertia_g = np.zeros((3, 3))
         for mb, cb, Ib in bodies:
             d = cb - com
