@@ -12,6 +12,7 @@ imported spatial force robots and refuses the others with the reason.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -342,3 +343,63 @@ def test_fits_the_imported_spatial_force_robots_and_refuses_the_others() -> None
             assert robot.drive in reason or "at least 6 cables" in reason, (name, reason)
             refused += 1
     assert accepted >= 2 and refused >= 1
+
+
+# ------------------------------------------------------------------- the kernel, per call
+# The requested wrench: the same closed forms in another order, a few ulps of the largest term
+# (CoGiRo's weight, 893 N): 1e-12 relative.
+WRENCH_TOL = 1e-12
+# The tensions: the same DAQP problem on both sides, its primal tolerance.
+COMMAND_TOL = BOUND_TOL  # [N]
+
+
+@pytest.mark.parametrize("which", ["payload_box", "caspr_cogiro"])
+def test_the_kernel_computes_what_the_law_computes(which: str, tmp_path: Path) -> None:
+    """The compiled decentralised PD against ``DecentralizedPD.compute`` at random states and
+    reference points on robots with the centre of mass off P (the wrench and the commands)."""
+    from test_compiled_decentralized_pd import kernel_call
+
+    from cablesim.compiled.decentralized_pd import WRENCH_PARAM, compile_decentralized_pd
+    from cablesim.trajectories import TrajectoryPoint
+
+    name = str(_payload_box(tmp_path)) if which == "payload_box" else which
+    robot = Robot.load(name)
+    # the scenarios' gains and bounds: the random references stay within reach
+    box = which == "payload_box"
+    t_min, t_max = (10.0, 800.0) if box else (100.0, 5000.0)
+    config = {
+        "kp": 100.0 if box else 2000.0,
+        "kd": 20.0 if box else 600.0,
+        "tension": {"method": "qp", "t_min": t_min, "t_max": t_max, "t_ref": 2 * t_min},
+    }
+    ctrl = DecentralizedPD.from_config(config, robot)
+    compiled = compile_decentralized_pd(ctrl)
+    assert compiled is not None
+    rng = np.random.default_rng(11)
+    home = robot.state()
+    for k in range(20):
+        state = dataclasses.replace(
+            home,
+            linear_velocity=rng.normal(scale=0.05, size=3),
+            angular_velocity=rng.normal(scale=0.05, size=3),
+        )
+        q = np.concatenate(((1.0,), rng.normal(scale=0.01, size=3)))
+        point = TrajectoryPoint(
+            t=0.0,
+            position=home.position + rng.normal(scale=0.01, size=3),
+            velocity=rng.normal(scale=0.1, size=3),
+            acceleration=rng.normal(scale=0.3, size=3),
+            orientation=q / np.linalg.norm(q),
+            angular_velocity=rng.normal(scale=0.1, size=3),
+            angular_acceleration=rng.normal(scale=0.1, size=3),
+            yaw=0.0,
+        )
+        t = 1e-3 * k
+        py = ctrl.compute(t, state, point)
+        code, out = kernel_call(compiled, t, state, point)
+        assert code == 0
+        wrench = py.info["wrench"]
+        scale = float(np.max(np.abs(wrench)))
+        assert np.max(np.abs(compiled.params[WRENCH_PARAM] - wrench)) <= WRENCH_TOL * scale
+        assert py.feasible and bool(out.feasible[0]), py.solver_status
+        assert np.max(np.abs(out.command - py.command)) <= COMMAND_TOL
