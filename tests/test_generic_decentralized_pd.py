@@ -33,6 +33,7 @@ from cablesim.trajectories.factory import trajectory_from_dict
 
 ASSETS = Path(__file__).resolve().parent / "assets"
 BOX = ASSETS / "box_spatial"
+REPO = Path(__file__).resolve().parents[1]
 
 # MuJoCo's composite-rigid-body mass matrix and RNE bias against the closed forms: the same
 # quantities by other operations, a few ulps of the largest entry (~80 N of weight): 1e-11.
@@ -403,3 +404,26 @@ def test_the_kernel_computes_what_the_law_computes(which: str, tmp_path: Path) -
         assert np.max(np.abs(compiled.params[WRENCH_PARAM] - wrench)) <= WRENCH_TOL * scale
         assert py.feasible and bool(out.feasible[0]), py.solver_status
         assert np.max(np.abs(out.command - py.command)) <= COMMAND_TOL
+
+
+def test_a_planar_imported_robot_is_refused_with_exit_2(tmp_path: Path) -> None:
+    """``cablesim run`` of the decentralised PD on CASPR's planar KNTU robot (force drive, 1R2T):
+    exit 2, ``FILE:LINE: controller.type: ...`` naming the task, no traceback."""
+    import subprocess
+    import sys
+
+    text = (REPO / "scenarios" / "ipanema1_pick_and_place.toml").read_text(encoding="utf-8")
+    text = text.replace('name = "caspr_ipanema_1"', 'name = "caspr_kntu_planar"')
+    path = tmp_path / "planar.toml"
+    path.write_text(text, encoding="utf-8")
+    proc = subprocess.run(
+        [sys.executable, "-m", "cablesim.cli", "run", str(path), "--out", str(tmp_path / "o")],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert proc.returncode == 2, (proc.stdout, proc.stderr)
+    assert "Traceback" not in proc.stderr
+    assert f"{path}:" in proc.stderr and ": controller.type: " in proc.stderr
+    assert "planar" in proc.stderr
