@@ -38,10 +38,10 @@ COMPARE_ORIENTATION_TOL = 1e-6  # [rad]
 # Horizon of the comparison [s] (the analytic plant takes ~10 ms per period).
 COMPARE_HORIZON = 0.3
 
-#: scenario → (robot, acceleration jumps of its LSPB pieces: 4 per segment)
+#: scenario → robot (both move on LSPB pieces: piecewise-constant accelerations)
 FLAGSHIPS = {
-    "ipanema1_pick_and_place": ("caspr_ipanema_1", 12),
-    "cogiro_suspended_move": ("caspr_cogiro", 4),
+    "ipanema1_pick_and_place": "caspr_ipanema_1",
+    "cogiro_suspended_move": "caspr_cogiro",
 }
 
 
@@ -62,7 +62,7 @@ def _cli(*args: str, timeout: float = 900) -> subprocess.CompletedProcess[str]:
 def test_the_flagship_runs_within_its_bounds(name: str, tmp_path: Path) -> None:
     """``cablesim run`` (compiled loop) on a real robot: tracking, tensions and the end pose."""
     path = SCENARIOS / f"{name}.toml"
-    robot_name, jumps = FLAGSHIPS[name]
+    robot_name = FLAGSHIPS[name]
     _cli("run", str(path), "--out", str(tmp_path), "--quiet", "--engine", "compiled")
     log = read_mcap(tmp_path / f"{name}.mcap")
     assert log.metadata["control_loop"] == "compiled"
@@ -71,7 +71,7 @@ def test_the_flagship_runs_within_its_bounds(name: str, tmp_path: Path) -> None:
     assert len(log) == scenario.n_periods + 1
 
     # Tracking (derivation in tracking_bound): position and rotation error together.
-    bound = tracking_bound(scenario, Robot.load(robot_name), jumps)
+    bound = tracking_bound(scenario, Robot.load(robot_name), piecewise=True)
     position = np.linalg.norm(log["position"] - log["reference_position"], axis=1)
     turn = np.array(
         [

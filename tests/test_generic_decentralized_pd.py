@@ -167,22 +167,9 @@ def test_the_kntu_robot_gets_paper_002s_model(cable_weight: bool) -> None:
 
 
 # ------------------------------------------------------------------ closed loops, offset box
-def _impulse_peak(lam: float, kp: float, kd: float) -> float:
-    """max_t λ|g(t)| for the impulse response g of λ ÿ + k_d ẏ + k_p y = δ (closed forms)."""
-    disc = kd * kd - 4.0 * lam * kp
-    if disc < 0.0:  # under-damped: g = e^{−σt} sin(ω_d t)/(λ ω_d), |g| < 1/(λ ω_d)
-        return 1.0 / (math.sqrt(-disc) / (2.0 * lam))
-    if disc == 0.0:  # critically damped: g = t e^{−σt}/λ, peak at 1/σ
-        return 2.0 * lam / kd / math.e
-    s1 = (-kd + math.sqrt(disc)) / (2.0 * lam)  # over-damped: g = (e^{s1 t} − e^{s2 t})/(λ Δs)
-    s2 = (-kd - math.sqrt(disc)) / (2.0 * lam)
-    t = math.log(s2 / s1) / (s1 - s2)
-    return (math.exp(s1 * t) - math.exp(s2 * t)) / (s1 - s2)
-
-
 def _impulse_area(lam: float, kp: float, kd: float) -> float:
-    """λ ∫|g| dt for the same impulse response: λ coth(πζ/(2√(1 − ζ²)))/k_p under-damped, λ/k_p
-    otherwise (g ≥ 0)."""
+    """λ ∫|g| dt for the impulse response g of λ ÿ + k_d ẏ + k_p y = δ:
+    λ coth(πζ/(2√(1 − ζ²)))/k_p under-damped, λ/k_p otherwise (g ≥ 0)."""
     zeta = kd / (2.0 * math.sqrt(kp * lam))
     if zeta >= 1.0:
         return lam / kp
@@ -197,18 +184,39 @@ def _modes(robot: Robot) -> np.ndarray:
     return np.linalg.eigvalsh(M)
 
 
-def tracking_bound(scenario: object, robot: Robot, jumps: int | None = None) -> float:
+def _envelope(lam: float, kp: float, kd: float, s: np.ndarray) -> np.ndarray:
+    """sup_{s' ≥ s} λ|g(s')| for the impulse response g of λ ÿ + k_d ẏ + k_p y = δ, s ≥ 0 [s]:
+    e^{−σ s}/ω_d under-damped (λ|g| = e^{−σs}|sin ω_d s|/ω_d); λ g(max(s, t*)) otherwise (g ≥ 0
+    rises to its peak at t*, then falls)."""
+    disc = kd * kd - 4.0 * lam * kp
+    sigma = kd / (2.0 * lam)
+    if disc < 0.0:
+        return np.exp(-sigma * s) / (math.sqrt(-disc) / (2.0 * lam))
+    if disc == 0.0:
+        u = np.maximum(s, 1.0 / sigma)
+        return u * np.exp(-sigma * u)
+    s1 = (-kd + math.sqrt(disc)) / (2.0 * lam)
+    s2 = (-kd - math.sqrt(disc)) / (2.0 * lam)
+    u = np.maximum(s, math.log(s2 / s1) / (s1 - s2))
+    return (np.exp(s1 * u) - np.exp(s2 * u)) / (s1 - s2)
+
+
+def tracking_bound(scenario: object, robot: Robot, piecewise: bool = False) -> float:
     """Bound on |e| (position [m] and rotation [rad] together) of the decentralised PD with an
     exact model, equal gains on the six axes, one trajectory point per period T.
 
     In the eigenbasis of M (M = Q Λ Qᵀ, Q orthogonal; K_p, K_d multiples of 1), η = Qᵀ e obeys
-    λ_k η̈_k + k_d η̇_k + k_p η_k = (Qᵀ f)_k for the force the feed-forward misses, f = M δa with
-    δa the reference acceleration's change within the period, so |e| = |η|.
-    - LSPB pieces (piecewise-constant acceleration): at each jump Δa the held feed-forward
-      misses an impulse of at most T λ_k |Δa_k| per mode, whose peak is T |Δa_k| max λ_k|g_k|;
-      |η|² ≤ Σ_k (jumps · T |Δa_k| max λ|g|)² ≤ (jumps · T |Δa| max_k λ_k max|g_k|)².
-    - Smooth trajectories: |δa| ≤ (T/2) max|jerk| on average over the period, so |η_k| ≤ (T/2)
-      |jerk_k| λ_k ∫|g_k|, |e| ≤ (T/2) max|jerk| max_k λ_k ∫|g_k|.
+    λ_k η̈_k + k_d η̇_k + k_p η_k = (Qᵀ f)_k for the force the law misses, so |e| = |η|.
+    - ``piecewise`` (LSPB pieces, piecewise-constant acceleration): a jump Δa_j at t_j inside a
+      period makes the held feed-forward miss M Δa_j for at most that period, and the reference
+      carried half a period ahead at the old acceleration misses by (h Δa_j, ½ h² Δa_j),
+      h = T/2, through K_d and K_p: per mode an impulse of at most T λ_k |Δa_jk| c_k,
+      c_k = 1 + (k_d h + ½ k_p h²)/λ_k, felt from t_j + T on. With E_k(s) the envelope of
+      λ_k|g_k| (:func:`_envelope`), |η_k(t)| ≤ T c_k Σ_j |Δa_jk| E_k(t − t_j − T), and by
+      Minkowski |e(t)| ≤ T Σ_j |Δa_j| max_k c_k E_k(t − t_j − T) (E at 0 for t < t_j + T).
+    - smooth trajectories: the feed-forward misses M δa with |δa| ≤ (T/2) max|jerk| on average
+      over the period, so |η_k| ≤ (T/2) |jerk_k| λ_k ∫|g_k|, |e| ≤ (T/2) max|jerk| max_k
+      λ_k ∫|g_k|.
     """
     cfg = scenario.controller_config  # type: ignore[attr-defined]
     kp, kd = float(cfg["kp"]), float(cfg["kd"])
@@ -225,11 +233,27 @@ def tracking_bound(scenario: object, robot: Robot, jumps: int | None = None) -> 
             for p in (traj.evaluate(float(s)) for s in t)
         ]
     )
-    if jumps is not None:
-        jump = float(np.max(np.linalg.norm(np.diff(acc, axis=0), axis=1)))
-        return jumps * T * jump * max(_impulse_peak(lam, kp, kd) for lam in modes)
-    jerk = float(np.max(np.linalg.norm(np.diff(acc, axis=0), axis=1)) / dt)
-    return 0.5 * T * jerk * max(_impulse_area(lam, kp, kd) for lam in modes)
+    steps = np.linalg.norm(np.diff(acc, axis=0), axis=1)
+    if not piecewise:
+        jerk = float(np.max(steps) / dt)
+        return 0.5 * T * jerk * max(_impulse_area(lam, kp, kd) for lam in modes)
+    # the start and end of the trajectory are jumps from and to rest too
+    first = np.linalg.norm(acc[0])
+    last = np.linalg.norm(acc[-1])
+    size = np.concatenate(((first,), steps, (last,)))
+    when = np.concatenate(((0.0,), t[:-1] + 0.5 * dt, (duration,)))
+    keep = size > 1e-9 * float(np.max(size))
+    size, when = size[keep], when[keep]
+    h = 0.5 * T
+    grid = np.arange(0.0, duration + 2.0, 1e-3)
+    worst = 0.0
+    for lam in modes:
+        c = 1.0 + (kd * h + 0.5 * kp * h * h) / lam
+        lag = np.maximum(grid[:, None] - when[None, :] - T, 0.0)
+        felt = grid[:, None] >= when[None, :] - T
+        total = (np.where(felt, _envelope(lam, kp, kd, lag), 0.0) * size).sum(axis=1)
+        worst = max(worst, float(np.max(c * total)))
+    return T * worst
 
 
 def _run(path: Path, out: Path, **kw: object) -> RunResult:
@@ -251,8 +275,7 @@ def test_tracks_a_platform_with_its_centre_of_mass_off_the_reference_point(
     fast = _run(path, tmp_path / "compiled", engine="compiled")
     assert fast.summary["engine"] == "compiled"
     s = fast.summary
-    jumps = 4 if scenario.file.trajectory["type"] == "lspb" else None
-    bound = tracking_bound(scenario, robot, jumps)
+    bound = tracking_bound(scenario, robot, scenario.file.trajectory["type"] == "lspb")
     assert 0.0 < s["max_position_error_m"] <= bound, (s["max_position_error_m"], bound)
     assert s["max_orientation_error_rad"] <= bound, (s["max_orientation_error_rad"], bound)
     # the coupling is there: translating the offset centre of mass takes a moment, so without
