@@ -31,7 +31,7 @@ INPUTS = (
     "robots/planar_winch4.toml",
     "robots/planar_point4.toml",
     "robots/spatial_winch8.toml",
-    "scenarios/planar_winch4_circle.toml",
+    "examples/planar_winch4_circle.toml",
 )
 
 #: the broken files of the page's "errors" part: robots/planar_point4.toml with the edits the page
