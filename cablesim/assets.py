@@ -13,7 +13,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from cablesim.exceptions import RobotNotFound
+from cablesim.exceptions import CablesimError, RobotNotFound
 
 __all__ = ["assets_dir", "available_robots", "resolve_robot", "robot_summary"]
 
@@ -56,7 +56,8 @@ def resolve_robot(name_or_path: str | os.PathLike[str], scene: bool = True) -> P
     """The MJCF file for a robot name (``"planar_elastic"``) or a path to an ``.xml`` file.
 
     Args:
-        name_or_path: a shipped robot's name, or a path to an MJCF file.
+        name_or_path: a shipped robot's name, a path to an MJCF file, or a robot description
+            file (`.toml`, built into a cache on first use).
         scene: for a name, return the scene file (robot + world) rather than the robot-only file.
 
     Raises:
@@ -64,6 +65,8 @@ def resolve_robot(name_or_path: str | os.PathLike[str], scene: bool = True) -> P
     """
     text = os.fspath(name_or_path)
     path = Path(text)
+    if path.suffix.lower() == ".toml":
+        return _built_description(path, scene)
     if path.suffix.lower() == ".xml" or os.sep in text or "/" in text:
         if path.is_file():
             return path
@@ -83,6 +86,24 @@ def resolve_robot(name_or_path: str | os.PathLike[str], scene: bool = True) -> P
             return candidate
     known = ", ".join(available_robots()) or "(none found in " + str(root) + ")"
     raise RobotNotFound(f"unknown robot {text!r}; known robots: {known}")
+
+
+def _built_description(path: Path, scene: bool) -> Path:
+    """The MJCF built from a robot description file (:func:`cablesim.robots.build.cache_build`,
+    cached by the file's content): its scene, or its robot file."""
+    from cablesim.exceptions import ModelError
+    from cablesim.robots.build import cache_build
+
+    if not path.is_file():
+        raise RobotNotFound(f"robot description file not found: {path}")
+    try:
+        built = cache_build(path)
+    except OSError as err:
+        why = f"cannot write the built robot (set CABLESIM_CACHE): {err}"
+        raise ModelError(f"{path}: {why}") from None
+    except (CablesimError, ValueError) as err:
+        raise ModelError(str(err) if str(path) in str(err) else f"{path}: {err}") from None
+    return built if scene else built.parent / f"{built.parent.name}.xml"
 
 
 def robot_summary(name: str) -> tuple[int, str]:
