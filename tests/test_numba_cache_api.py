@@ -69,8 +69,9 @@ def test_locator_classes_exist_with_the_used_protocol(name: str) -> None:
 def test_locator_list_starts_with_the_user_provided_one() -> None:
     classes = caching.CacheImpl._locator_classes
     assert isinstance(classes, list), "register_cache_locators inserts into this list"
-    # inserted at index 1: a user-set NUMBA_CACHE_DIR (the first locator) still wins
-    assert classes[0] is caching.UserProvidedCacheLocator
+    # cablesim's stamped locators go first, a user-set NUMBA_CACHE_DIR's (a subclass of numba's
+    # UserProvidedCacheLocator) the very first: the user's folder still wins
+    assert issubclass(classes[0], caching.UserProvidedCacheLocator)
     assert caching.InTreeCacheLocator in classes and caching.UserWideCacheLocator in classes
 
 

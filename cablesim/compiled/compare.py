@@ -282,14 +282,16 @@ def compile_comparison(
     :class:`~cablesim.compiled._cache.KernelsNotCached` instead of compiling."""
     from cablesim.analytic.base import ATOL, RTOL
     from cablesim.compiled.dispatch import CONTROLLER_KINDS
-    from cablesim.compiled.program import _CONTROLLERS, _builder
+    from cablesim.compiled.program import _kernel_builder
+    from cablesim.plugins import controllers
 
     why = comparison_unsupported(program.robot, plant)
     if why:
         return None, why
     entry = plant_kernel_params(plant)
     assert entry is not None
-    build = _builder(_CONTROLLERS, plant_controller)
+    # the plant's controller is a built-in one (its registry entry's kernel, a built-in kind)
+    build = _kernel_builder(controllers, plant_controller)
     compiled = build(plant_controller) if build is not None else None
     if compiled is None or compiled.kernel not in CONTROLLER_KINDS:
         return None, "no compiled kernel for the analytic plant's controller"
