@@ -3,22 +3,24 @@
     python tools/bench_preflight.py [--repeats N] [--scenario NAME ...] [--json PATH]
 
 For each seed scenario in ``scenarios/`` (or those named): the whole ``run_scenario`` call (robot,
-pre-flight check, compiled loop from its cache, stepping, log), best of N; the pre-flight check
-alone on the prepared run (``cablesim.runner._preflight``), best of N; and the check's share of
+pre-flight check, compiled loop from its cache, stepping, log), median of N; the pre-flight check
+alone on the prepared run (``cablesim.runner._preflight``), median of N; and the check's share of
 the run, check / (run − check). Also the share of the stepping loop alone (the summary's
 ``wall_time_s``), a stricter figure for runs whose start-up dominates. Goal: share < 2 %. And the
 CPU time the run's diagnostics spent on the records (on the compiled loop's writer thread, beside
 the loop), against the loop.
 
-Times are wall clock and CPU (``process_time``: every thread of the process), each the best of
-the repeats: the machine is shared, and the minimum is the figure least disturbed by other load;
-the CPU time is what the check itself costs when other work competes for the cores.
+Times are wall clock and CPU (``process_time``: every thread of the process), each the median of
+the repeats (the check and the run measured in the same process, one after the other): the
+machine is shared, and the median is the figure a single run sees; the CPU time is what the check
+itself costs when other work competes for the cores.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import statistics
 import sys
 import tempfile
 import time
@@ -52,7 +54,8 @@ def measure(path: Path, repeats: int) -> dict[str, Any]:
             runs_cpu.append(time.process_time() - c0)
             loops.append(float(result.summary["wall_time_s"]))
             diags.append(float(result.summary["diagnostics"]["cpu_time_s"]))
-    c, r, loop = min(check), min(runs), min(loops)
+    med = statistics.median
+    c, r, loop = med(check), med(runs), med(loops)
     return {
         "scenario": path.stem,
         "samples": report.samples,
@@ -62,18 +65,18 @@ def measure(path: Path, repeats: int) -> dict[str, Any]:
         "loop_s": loop,
         "share_of_run": c / max(r - c, 1e-12),
         "share_of_loop": c / max(loop, 1e-12),
-        "preflight_cpu_s": min(check_cpu),
-        "run_cpu_s": min(runs_cpu),
-        "cpu_share_of_run": min(check_cpu) / max(min(runs_cpu) - min(check_cpu), 1e-12),
-        "diagnostics_s": min(diags),
-        "diagnostics_share_of_loop": min(diags) / max(loop, 1e-12),
+        "preflight_cpu_s": med(check_cpu),
+        "run_cpu_s": med(runs_cpu),
+        "cpu_share_of_run": med(check_cpu) / max(med(runs_cpu) - med(check_cpu), 1e-12),
+        "diagnostics_s": med(diags),
+        "diagnostics_share_of_loop": med(diags) / max(loop, 1e-12),
         "engine": result.summary["engine"],
     }
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--scenario", action="append", metavar="NAME")
     parser.add_argument("--json", metavar="PATH")
     args = parser.parse_args(argv)

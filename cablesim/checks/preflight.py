@@ -307,47 +307,104 @@ class _Poses:
         model, data = robot.model, robot.data
         if not hasattr(self, "_jac"):
             self._jac = np.zeros((6, model.nv))
+            self._jacp, self._jacr = self._jac[:3], self._jac[3:]
             self._step = np.zeros(model.nv)
             self._full = np.zeros((model.nv, model.nv))
             self._bias = np.zeros(model.nv)
             self._site = model.site("platform_center").id
             self._body = model.body("platform").id
+            # views into the robot's MuJoCo data (its buffers stay put while the check runs)
+            self._xpos = data.site_xpos[self._site]
+            self._xquat = data.xquat[self._body]
             self._dofs = robot._platform_dofs
+            self._all_dofs = np.array_equal(self._dofs, np.arange(model.nv))
             rows = np.array(TASK_ROWS[self.task], dtype=int)
+            self._rows = rows
             self._jt_ix = np.ix_(rows, self._dofs)
+            self._minv_jt = np.zeros((len(rows), model.nv))
             self._mq_ix = np.ix_(self._dofs, self._dofs)
-        jac, dofs = self._jac, self._dofs
-        for _ in range(_IK_ITERATIONS):
-            mujoco.mj_kinematics(model, data)
-            mujoco.mj_comPos(model, data)
-            x, y = data.site_xpos[self._site][:2]
-            err = [float(target[0]) - x, float(target[1]) - y]
-            if self.task == "planar":
-                q = data.xquat[self._body]
-                yaw = 2.0 * math.atan2(q[3], q[0])
-                err.append((float(target[2]) - yaw + math.pi) % (2 * math.pi) - math.pi)
-            mujoco.mj_jacSite(model, data, jac[:3], jac[3:], self._site)
-            jt = jac[self._jt_ix]
-            if max(abs(e) for e in err) < _IK_TOL:
-                break
-            self._step[:] = 0.0
-            self._step[dofs] = jt.T @ _solve_small(jt @ jt.T, err)
-            mujoco.mj_integratePos(model, data.qpos, self._step, 1.0)
+            self._zero_armature = np.zeros_like(model.tendon_armature)
+        dofs = self._dofs
+        planar = self.task == "planar"
+        tx, ty = float(target[0]), float(target[1])
+        tyaw = float(target[2]) if planar else 0.0
+        if self._all_dofs and self.task == "planar_translational":
+            jt = self._newton_xy(tx, ty)
+            if jt is None:
+                raise ValueError(f"{robot.name}: task position {target} is not reachable")
         else:
-            raise ValueError(f"{robot.name}: task position {target} is not reachable")
+            jt = self._newton(target, tx, ty, tyaw, planar)
         data.qvel[:] = 0.0
         armature = model.tendon_armature.copy()
-        model.tendon_armature[:] = 0.0
+        model.tendon_armature[:] = self._zero_armature
         try:
             mujoco.mj_makeM(model, data)
-            mujoco.mj_fullM(model, data, self._full)
+            if self._all_dofs:
+                # the platform's dofs are all of them: M⁻¹ Jᵀ from MuJoCo's own factorisation
+                mujoco.mj_factorM(model, data)
+            else:
+                mujoco.mj_fullM(model, data, self._full)
             mujoco.mj_rne(model, data, 0, self._bias)
         finally:
             model.tendon_armature[:] = armature
-        mq = self._full[self._mq_ix]
-        minv_jt = np.linalg.solve(mq, jt.T)
-        lam = np.linalg.inv(jt @ minv_jt)
-        return lam, -lam @ (minv_jt.T @ self._bias[dofs])
+        if self._all_dofs:
+            mujoco.mj_solveM(model, data, self._minv_jt, np.ascontiguousarray(jt))
+            minv_jt = self._minv_jt.T
+            bias = self._bias
+        else:
+            minv_jt = np.linalg.solve(self._full[self._mq_ix], jt.T)
+            bias = self._bias[dofs]
+        lam = _inverse_small(jt @ minv_jt)
+        return lam, -lam @ (minv_jt.T @ bias)
+
+    def _newton(
+        self, target: np.ndarray, tx: float, ty: float, tyaw: float, planar: bool
+    ) -> np.ndarray:
+        """Newton steps to the task position; the task Jacobian there (rows × platform dofs)."""
+        model, data = self.robot.model, self.robot.data
+        jac, dofs, step, xpos = self._jac, self._dofs, self._step, self._xpos
+        for _ in range(_IK_ITERATIONS):
+            mujoco.mj_kinematics(model, data)
+            mujoco.mj_comPos(model, data)
+            x, y, _ = xpos.tolist()
+            err = [tx - x, ty - y]
+            if planar:
+                q = self._xquat
+                yaw = 2.0 * math.atan2(q[3], q[0])
+                err.append((tyaw - yaw + math.pi) % (2 * math.pi) - math.pi)
+            mujoco.mj_jacSite(model, data, self._jacp, self._jacr, self._site)
+            jt = jac[self._rows] if self._all_dofs else jac[self._jt_ix]
+            if max(abs(e) for e in err) < _IK_TOL:
+                break
+            if self._all_dofs and len(err) == 2:
+                step[:] = _newton_step_2(jt.tolist(), err)
+            else:
+                step[:] = 0.0
+                step[dofs] = jt.T @ _solve_small(jt @ jt.T, err)
+            mujoco.mj_integratePos(model, data.qpos, step, 1.0)
+        else:
+            raise ValueError(f"{self.robot.name}: task position {target} is not reachable")
+        return jt
+
+    def _newton_xy(self, tx: float, ty: float) -> np.ndarray | None:
+        """:meth:`_newton` for a translational planar task on all the dofs (the SCARA), in floats
+        with the calls looked up once: the same steps. None: not reached."""
+        model, data = self.robot.model, self.robot.data
+        kinematics, com_pos, jac_site = mujoco.mj_kinematics, mujoco.mj_comPos, mujoco.mj_jacSite
+        integrate, qpos, step, xpos = mujoco.mj_integratePos, data.qpos, self._step, self._xpos
+        jacp, jacr, site = self._jacp, self._jacr, self._site
+        jt = self._jac[:2]  # rows x, y: a view, filled by each mj_jacSite
+        for _ in range(_IK_ITERATIONS):
+            kinematics(model, data)
+            com_pos(model, data)
+            x, y, _ = xpos.tolist()
+            e0, e1 = tx - x, ty - y
+            jac_site(model, data, jacp, jacr, site)
+            if abs(e0) < _IK_TOL and abs(e1) < _IK_TOL:
+                return jt
+            step[:] = _newton_step_2(jt.tolist(), [e0, e1])
+            integrate(model, qpos, step, 1.0)
+        return None
 
     def flags(self, ks: np.ndarray) -> tuple[dict[str, np.ndarray], np.ndarray]:
         """({kind: bool (N,) the condition holds}, task positions (N, n_task)) at instants ks."""
@@ -373,6 +430,29 @@ def _solve_small(a: np.ndarray, b: list[float]) -> np.ndarray:
         det = a00 * a11 - a01 * a01
         return np.array([a11 * b[0] - a01 * b[1], a00 * b[1] - a01 * b[0]]) / det
     return np.linalg.solve(a, np.array(b))
+
+
+def _newton_step_2(jt: list[list[float]], err: list[float]) -> list[float]:
+    """jtᵀ (jt jtᵀ)⁻¹ err for a 2×n jt (closed form, in floats): the least-norm Newton step."""
+    r0, r1 = jt
+    a00 = sum(v * v for v in r0)
+    a01 = sum(v * w for v, w in zip(r0, r1, strict=True))
+    a11 = sum(v * v for v in r1)
+    det = a00 * a11 - a01 * a01
+    c0 = (a11 * err[0] - a01 * err[1]) / det
+    c1 = (a00 * err[1] - a01 * err[0]) / det
+    return [c0 * v + c1 * w for v, w in zip(r0, r1, strict=True)]
+
+
+def _inverse_small(a: np.ndarray) -> np.ndarray:
+    """a⁻¹ for a 2×2 (closed form) or any small square a."""
+    if a.shape == (2, 2):
+        a00, a01, a10, a11 = float(a[0, 0]), float(a[0, 1]), float(a[1, 0]), float(a[1, 1])
+        det = a00 * a11 - a01 * a10
+        if det == 0.0:
+            raise np.linalg.LinAlgError("singular matrix")
+        return np.array([[a11, -a01], [-a10, a00]]) / det
+    return np.linalg.inv(a)
 
 
 # ----------------------------------------------------------------------------------- the check
@@ -483,7 +563,7 @@ def _intervals(
         k_out = (
             None if j == len(ks) else _first_change(poses, kind, int(ks[j - 1]), int(ks[j]), True)
         )
-        _, at = poses.flags(np.array([k_in]))
+        at = poses.points(np.array([k_in]))[3]  # the task position there
         if task_kind == "spatial":
             q = poses.trajectory.evaluate(k_in * period).orientation
             angle = 2.0 * math.degrees(math.acos(min(1.0, abs(float(q[0])))))
