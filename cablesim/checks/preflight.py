@@ -1,7 +1,8 @@
 """The pre-flight check of a run: where the reference leaves the frame, the wrench-feasible set or
 the interference-free set, and whether it starts at the initial pose — found before stepping.
 
-The reference is sampled at :data:`PREFLIGHT_SAMPLES` control instants spread over the run
+The reference is sampled at control instants spread evenly over the run, one per
+:data:`SAMPLE_SPACING` of its duration and at most :data:`PREFLIGHT_SAMPLES`
 (:data:`PASSIVE_SAMPLES` for a platform on a passive mechanism; every instant for shorter runs);
 where a condition changes between two samples, every control instant between them is evaluated,
 so a reported time is the first control instant at which the condition holds (the run's own
@@ -48,6 +49,7 @@ __all__ = [
     "KINDS",
     "PASSIVE_SAMPLES",
     "PREFLIGHT_SAMPLES",
+    "SAMPLE_SPACING",
     "START_ANGLE_TOL",
     "START_TOL",
     "PreflightFailed",
@@ -57,13 +59,16 @@ __all__ = [
     "tension_limits",
 ]
 
-#: control instants sampled along the reference (fewer for short runs: every instant): ~13 µs
-#: each plus ~3 ms of set-up, which keeps the check under 2 % of the shortest seed runs' wall
-#: time (~0.3–0.7 s; tools/bench_preflight.py)
+#: most control instants sampled along the reference: ~12 µs each (half of it the reference's
+#: own ``evaluate``) plus ~1.5 ms of set-up; a run longer than 250 × SAMPLE_SPACING gets these
 PREFLIGHT_SAMPLES = 250
 #: the same for a platform carried by a passive mechanism (``cddr_scara``), where every sample
-#: needs the mechanism's inverse kinematics and mass matrix from MuJoCo (~0.1 ms each)
+#: needs the mechanism's inverse kinematics and mass matrix from MuJoCo (~20 µs each)
 PASSIVE_SAMPLES = 50
+#: time between two samples of a shorter run [s]: 40 samples a second, 1/40 of the shortest seed
+#: motion (1 s), which keeps the check under 2 % of the shortest seed runs' wall time (~0.2–0.3 s;
+#: tools/bench_preflight.py); an excursion shorter than this can be missed
+SAMPLE_SPACING = 0.025
 #: the reference starts at the initial pose when its position is within this [m]: the inverse
 #: kinematics tolerance that placed the platform there
 START_TOL = 1e-6
@@ -487,8 +492,9 @@ def preflight_check(
         state: the initial state.
         period: control period [s]. n_periods: control periods of the run.
         t_min, t_max: tension bounds of the wrench test [N] (see :func:`tension_limits`).
-        samples: control instants sampled before the boundaries are located (default
-            :data:`PREFLIGHT_SAMPLES`, :data:`PASSIVE_SAMPLES` for a passive mechanism).
+        samples: control instants sampled before the boundaries are located (default: one per
+            :data:`SAMPLE_SPACING` of the run, at most :data:`PREFLIGHT_SAMPLES`,
+            :data:`PASSIVE_SAMPLES` for a passive mechanism).
 
     Returns:
         the issues found, each with the first control instant at which it holds and the first
@@ -504,7 +510,8 @@ def preflight_check(
     )
     try:
         if samples is None:
-            samples = PASSIVE_SAMPLES if poses.geometry.passive else PREFLIGHT_SAMPLES
+            most = PASSIVE_SAMPLES if poses.geometry.passive else PREFLIGHT_SAMPLES
+            samples = min(most, math.ceil(n_periods * period / SAMPLE_SPACING - 1e-9) + 1)
         count = max(2, min(int(n_periods) + 1, int(samples)))
         ks = np.unique(np.round(np.linspace(0, n_periods, count)).astype(int))
         report.samples = len(ks)
