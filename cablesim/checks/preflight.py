@@ -416,6 +416,17 @@ class _Poses:
         ks = np.asarray(ks, dtype=int)
         self.evaluations += len(ks)
         pos, quat, acc, task = self.points(ks)
+        every = task
+        expand = None
+        if not self.geometry.passive and len(ks) > 1:
+            # the conditions are a function of (position, orientation, acceleration) alone: each
+            # pose evaluated once (a reference at rest repeats its pose bit for bit)
+            key = np.ascontiguousarray(np.concatenate([pos, quat, acc], axis=1))
+            rows = key.view(np.dtype((np.void, key.itemsize * key.shape[1]))).ravel()
+            _, first, inverse = np.unique(rows, return_index=True, return_inverse=True)
+            if len(first) < len(ks):
+                pos, quat, acc, task = pos[first], quat[first], acc[first], task[first]
+                expand = inverse.reshape(-1)
         rot = self._rotations(quat)
         d = GRID_DIM[self.task]
         outside = np.any((pos[:, :d] < self.frame_low) | (pos[:, :d] > self.frame_high), axis=1)
@@ -425,7 +436,10 @@ class _Poses:
         infeasible = ~(margin >= -BOUND_TOL)
         irot = rot if self.task != "planar_translational" else np.broadcast_to(np.eye(3), rot.shape)
         interference = self.interference.check(pos, irot).any
-        return {"frame": outside, "wrench": infeasible, "interference": interference}, task
+        flags = {"frame": outside, "wrench": infeasible, "interference": interference}
+        if expand is not None:
+            flags = {kind: value[expand] for kind, value in flags.items()}
+        return flags, every
 
 
 def _solve_small(a: np.ndarray, b: list[float]) -> np.ndarray:
