@@ -2,18 +2,20 @@
 
     python tools/bench_preflight.py [--repeats N] [--scenario NAME ...] [--json PATH]
 
-For each seed scenario in ``scenarios/`` (or those named): the whole ``run_scenario`` call (robot,
-pre-flight check, compiled loop from its cache, stepping, log), median of N; the pre-flight check
-alone on the prepared run (``cablesim.runner._preflight``), median of N; and the check's share of
-the run, check / (run − check). Also the share of the stepping loop alone (the summary's
-``wall_time_s``), a stricter figure for runs whose start-up dominates. Goal: share < 2 %. And the
-CPU time the run's diagnostics spent on the records (on the compiled loop's writer thread, beside
-the loop), against the loop.
+For each seed scenario in ``scenarios/`` (or those named), N times: the pre-flight check alone
+on the prepared run (``cablesim.runner._preflight``), then the whole ``run_scenario`` call (robot,
+pre-flight check, compiled loop from its cache, stepping, log). Headline ("in run", "of run"): the
+check as the run times it (the summary's ``preflight.wall_time_s``) and its share of that same
+run, check / (run − check), median over the runs. Goal: share < 2 %. Then the check alone (its
+share of the run, and of the stepping loop alone, the summary's ``wall_time_s``, a stricter
+figure for runs whose start-up dominates), its CPU time and share, and the CPU time the run's
+diagnostics spent on the records (on the compiled loop's writer thread, beside the loop), against
+the loop.
 
 Times are wall clock and CPU (``process_time``: every thread of the process), each the median of
-the repeats (the check and the run measured in the same process, one after the other): the
-machine is shared, and the median is the figure a single run sees; the CPU time is what the check
-itself costs when other work competes for the cores.
+the repeats (after one warm-up run, the check and the run one after the other in each repeat,
+in the same process): the machine is shared, and the median is the figure a single run sees; the
+CPU time is what the check itself costs when other work competes for the cores.
 """
 
 from __future__ import annotations
@@ -40,22 +42,26 @@ def measure(path: Path, repeats: int) -> dict[str, Any]:
     scenario = load_scenario(path)
     robot, state, trajectory, _ = prepare_run(scenario)
     check, check_cpu = [], []
-    for _ in range(repeats):
-        t0, c0 = time.perf_counter(), time.process_time()
-        report = _preflight(scenario, robot, state, trajectory)
-        check.append(time.perf_counter() - t0)
-        check_cpu.append(time.process_time() - c0)
-    runs, runs_cpu, loops, diags = [], [], [], []
+    runs, runs_cpu, loops, diags, inside = [], [], [], [], []
     with tempfile.TemporaryDirectory() as out:
+        run_scenario(scenario, out, quiet=True)  # warm: kernels loaded, lazy imports done
         for _ in range(repeats):
+            # the check and the run one after the other in each repeat: both see the same load
+            t0, c0 = time.perf_counter(), time.process_time()
+            report = _preflight(scenario, robot, state, trajectory)
+            check.append(time.perf_counter() - t0)
+            check_cpu.append(time.process_time() - c0)
             t0, c0 = time.perf_counter(), time.process_time()
             result = run_scenario(scenario, out, quiet=True)
             runs.append(time.perf_counter() - t0)
             runs_cpu.append(time.process_time() - c0)
             loops.append(float(result.summary["wall_time_s"]))
+            inside.append(float(result.summary["preflight"]["wall_time_s"]))
             diags.append(float(result.summary["diagnostics"]["cpu_time_s"]))
     med = statistics.median
     c, r, loop = med(check), med(runs), med(loops)
+    # the check as the run itself timed it, against the rest of that same run
+    shares = [a / max(b - a, 1e-12) for a, b in zip(inside, runs, strict=True)]
     return {
         "scenario": path.stem,
         "samples": report.samples,
@@ -63,6 +69,8 @@ def measure(path: Path, repeats: int) -> dict[str, Any]:
         "preflight_s": c,
         "run_s": r,
         "loop_s": loop,
+        "in_run_s": med(inside),
+        "in_run_share": med(shares),
         "share_of_run": c / max(r - c, 1e-12),
         "share_of_loop": c / max(loop, 1e-12),
         "preflight_cpu_s": med(check_cpu),
@@ -83,13 +91,15 @@ def main(argv: list[str] | None = None) -> int:
     names = args.scenario or sorted(p.stem for p in SCENARIOS.glob("*.toml"))
     rows = [measure(SCENARIOS / f"{n}.toml", args.repeats) for n in names]
     print(
-        f"{'scenario':34s} {'samples':>7s} {'check [ms]':>10s} {'run [s]':>8s} "
+        f"{'scenario':34s} {'samples':>7s} {'in run':>7s} {'of run':>7s} "
+        f"{'check [ms]':>10s} {'run [s]':>8s} "
         f"{'loop [s]':>8s} {'of run':>7s} {'of loop':>7s} {'cpu [ms]':>8s} {'of run':>7s} "
         f"{'diag [ms]':>9s} {'of loop':>7s}"
     )
     for row in rows:
         print(
-            f"{row['scenario']:34s} {row['evaluations']:7d} {1e3 * row['preflight_s']:10.1f} "
+            f"{row['scenario']:34s} {row['evaluations']:7d} {1e3 * row['in_run_s']:5.1f}ms "
+            f"{100 * row['in_run_share']:6.2f}% {1e3 * row['preflight_s']:10.1f} "
             f"{row['run_s']:8.3f} {row['loop_s']:8.3f} {100 * row['share_of_run']:6.2f}% "
             f"{100 * row['share_of_loop']:6.2f}% {1e3 * row['preflight_cpu_s']:8.1f} "
             f"{100 * row['cpu_share_of_run']:6.2f}% {1e3 * row['diagnostics_s']:9.1f} "
