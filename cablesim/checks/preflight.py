@@ -66,8 +66,8 @@ PREFLIGHT_SAMPLES = 250
 #: needs the mechanism's inverse kinematics and mass matrix from MuJoCo (~20 µs each)
 PASSIVE_SAMPLES = 50
 #: time between two samples of a shorter run [s]: 40 samples a second, 1/40 of the shortest seed
-#: motion (1 s), which keeps the check under 2 % of the shortest seed runs' wall time (~0.2–0.3 s;
-#: tools/bench_preflight.py); an excursion shorter than this can be missed
+#: motion (1 s), half the spacing of the SCARA's 50 samples on its 2.5 s runs (the check's cost
+#: on the short seed runs: docs/performance.md); an excursion shorter than this can be missed
 SAMPLE_SPACING = 0.025
 #: the reference starts at the initial pose when its position is within this [m]: the inverse
 #: kinematics tolerance that placed the platform there
@@ -381,11 +381,8 @@ class _Poses:
             jt = jac[self._rows] if self._all_dofs else jac[self._jt_ix]
             if max(abs(e) for e in err) < _IK_TOL:
                 break
-            if self._all_dofs and len(err) == 2:
-                step[:] = _newton_step_2(jt.tolist(), err)
-            else:
-                step[:] = 0.0
-                step[dofs] = jt.T @ _solve_small(jt @ jt.T, err)
+            step[:] = 0.0
+            step[dofs] = jt.T @ _solve_small(jt @ jt.T, err)
             mujoco.mj_integratePos(model, data.qpos, step, 1.0)
         else:
             raise ValueError(f"{self.robot.name}: task position {target} is not reachable")
