@@ -451,9 +451,11 @@ def _solve_small(a: np.ndarray, b: list[float]) -> np.ndarray:
 def _newton_step_2(jt: list[list[float]], err: list[float]) -> list[float]:
     """jtᵀ (jt jtᵀ)⁻¹ err for a 2×n jt (closed form, in floats): the least-norm Newton step."""
     r0, r1 = jt
-    a00 = sum(v * v for v in r0)
-    a01 = sum(v * w for v, w in zip(r0, r1, strict=True))
-    a11 = sum(v * v for v in r1)
+    a00 = a01 = a11 = 0.0
+    for v, w in zip(r0, r1, strict=True):
+        a00 += v * v
+        a01 += v * w
+        a11 += w * w
     det = a00 * a11 - a01 * a01
     c0 = (a11 * err[0] - a01 * err[1]) / det
     c1 = (a00 * err[1] - a01 * err[0]) / det
