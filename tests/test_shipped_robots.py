@@ -127,3 +127,51 @@ def test_the_index_and_its_comparison_table_are_current() -> None:
     from cablesim.robots.catalogue import index_text
 
     assert (REPO / "robots" / "imported" / "README.md").read_text() == index_text()
+
+
+# Central differences with step FD_STEP of the tendon lengths: truncation h²/6·|L'''| ≲ 1e-12 for
+# cables ≥ 1 m; rounding 2·eps·L/h for tendon lengths up to L (FAST hangs from 200 m cables:
+# 2·2.2e-16·250/1e-6 ≈ 1.1e-7); poses of planar robots are set by Newton iterations converged to
+# 1e-14 m (1e-14/h = 1e-8). The bound is taken per robot from its longest tendon.
+_IK_TERM = 1e-8
+_EPS = np.finfo(float).eps
+
+
+def test_structure_matrix_is_minus_jacobian_transpose(shipped: tuple[str, Robot]) -> None:
+    """W = −Jᵀ (MuJoCo's tendon Jacobian) equals the finite differences of the cable lengths at
+    random poses near home (within 2 cm and 0.05 rad of the home equilibrium, which every shipped
+    robot holds with its tensions inside their limits)."""
+    from test_robot_file import FD_STEP, _lengths, _rotate, _set_pose
+
+    _, robot = shipped
+    rng = np.random.default_rng(11)
+    robot.reset("home")
+    home_x = robot.task_position().copy()
+    home_q = robot.state().orientation.copy()
+    for _ in range(3):
+        robot.reset("home")
+        x = home_x + rng.uniform(-0.02, 0.02, home_x.size)
+        if robot.task == "planar":
+            x[2] = home_x[2] + rng.uniform(-0.05, 0.05)
+        quat = (
+            _rotate(home_q, int(rng.integers(3)), float(rng.uniform(-0.05, 0.05)))
+            if robot.task == "spatial"
+            else None
+        )
+        _set_pose(robot, x, quat)
+        W = robot.structure_matrix()
+        tol = _IK_TERM + 2 * _EPS * float(np.max(_lengths(robot))) / FD_STEP + 1e-12
+        fd = np.empty_like(W.T)  # dL/dx, shape (m, n)
+        for k in range(robot.n_dof):
+            lengths = []
+            for sign in (1.0, -1.0):
+                if robot.task == "spatial" and k >= 3:
+                    assert quat is not None
+                    _set_pose(robot, x, _rotate(quat, k - 3, sign * FD_STEP))
+                else:
+                    dx = np.zeros(len(x))
+                    dx[k] = sign * FD_STEP
+                    _set_pose(robot, x + dx, quat)
+                lengths.append(_lengths(robot))
+            fd[:, k] = (lengths[0] - lengths[1]) / (2 * FD_STEP)
+        np.testing.assert_allclose(W, -fd.T, rtol=0, atol=tol)
