@@ -22,12 +22,10 @@ import subprocess
 import tempfile
 import threading
 import time
-from collections.abc import Callable, Iterator, Mapping
-from contextlib import contextmanager
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from importlib import metadata as importlib_metadata
 from pathlib import Path
-from types import FrameType
 from typing import TYPE_CHECKING, Any, Literal
 
 from cablesim.exceptions import CablesimError, ModelError, SimulationDiverged
@@ -38,6 +36,7 @@ from cablesim.scenario import (
     ScenarioIssue,
     load_scenario,
 )
+from cablesim.signals import StopFlag, catch_signals
 
 if TYPE_CHECKING:
     import numpy as np
@@ -284,27 +283,9 @@ def _metadata(
     return meta
 
 
-class _Stop:
-    """Signal flag: the handler only records the signal; the loop checks it once per period."""
-
-    def __init__(self) -> None:
-        self.signum: int | None = None
-
-    def __call__(self, signum: int, frame: FrameType | None) -> None:
-        self.signum = signum
-
-
-@contextmanager
-def _signals(stop: _Stop) -> Iterator[None]:
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    old = {s: signal.signal(s, stop) for s in (signal.SIGINT, signal.SIGTERM)}
-    try:
-        yield
-    finally:
-        for s, handler in old.items():
-            signal.signal(s, handler)
+# the signal flag the loops check (one home: cablesim.signals)
+_Stop = StopFlag
+_signals = catch_signals
 
 
 def _quat_angle(a: np.ndarray, b: np.ndarray) -> float:

@@ -193,20 +193,26 @@ def test_structure_matrix_is_minus_jacobian_transpose(built: Any) -> None:
             quat = None
         _set_pose(robot, x, quat)
         W = robot.structure_matrix()
-        fd = np.empty_like(W.T)  # dL/dx, shape (m, n)
-        for k in range(robot.n_dof):
-            lengths = []
-            for sign in (1.0, -1.0):
-                if robot.task == "spatial" and k >= 3:
-                    assert quat is not None
-                    _set_pose(robot, x, _rotate(quat, k - 3, sign * FD_STEP))
-                else:
-                    dx = np.zeros(len(x))
-                    dx[k] = sign * FD_STEP
-                    _set_pose(robot, x + dx, quat)
-                lengths.append(_lengths(robot))
-            fd[:, k] = (lengths[0] - lengths[1]) / (2 * FD_STEP)
-        np.testing.assert_allclose(W, -fd.T, rtol=0, atol=FD_TOL)
+        np.testing.assert_allclose(W, fd_structure_matrix(robot, x, quat), rtol=0, atol=FD_TOL)
+
+
+def fd_structure_matrix(robot: Robot, x: np.ndarray, quat: np.ndarray | None) -> np.ndarray:
+    """−(dL/dx)ᵀ by central differences of the tendon lengths with step FD_STEP about the pose
+    (x, quat), rotations about the world axes for spatial robots; shape (n, m)."""
+    fd = np.empty((robot.n_cables, robot.n_dof))  # dL/dx, shape (m, n)
+    for k in range(robot.n_dof):
+        lengths = []
+        for sign in (1.0, -1.0):
+            if robot.task == "spatial" and k >= 3:
+                assert quat is not None
+                _set_pose(robot, x, _rotate(quat, k - 3, sign * FD_STEP))
+            else:
+                dx = np.zeros(len(x))
+                dx[k] = sign * FD_STEP
+                _set_pose(robot, x + dx, quat)
+            lengths.append(_lengths(robot))
+        fd[:, k] = (lengths[0] - lengths[1]) / (2 * FD_STEP)
+    return -fd.T
 
 
 def test_a_scenario_runs_a_description_file(

@@ -141,7 +141,7 @@ def test_structure_matrix_is_minus_jacobian_transpose(shipped: tuple[str, Robot]
     """W = −Jᵀ (MuJoCo's tendon Jacobian) equals the finite differences of the cable lengths at
     random poses near home (within 2 cm and 0.05 rad of the home equilibrium, which every shipped
     robot holds with its tensions inside their limits)."""
-    from test_robot_file import FD_STEP, _lengths, _rotate, _set_pose
+    from test_robot_file import FD_STEP, _lengths, _rotate, _set_pose, fd_structure_matrix
 
     _, robot = shipped
     rng = np.random.default_rng(11)
@@ -161,17 +161,4 @@ def test_structure_matrix_is_minus_jacobian_transpose(shipped: tuple[str, Robot]
         _set_pose(robot, x, quat)
         W = robot.structure_matrix()
         tol = _IK_TERM + 2 * _EPS * float(np.max(_lengths(robot))) / FD_STEP + 1e-12
-        fd = np.empty_like(W.T)  # dL/dx, shape (m, n)
-        for k in range(robot.n_dof):
-            lengths = []
-            for sign in (1.0, -1.0):
-                if robot.task == "spatial" and k >= 3:
-                    assert quat is not None
-                    _set_pose(robot, x, _rotate(quat, k - 3, sign * FD_STEP))
-                else:
-                    dx = np.zeros(len(x))
-                    dx[k] = sign * FD_STEP
-                    _set_pose(robot, x + dx, quat)
-                lengths.append(_lengths(robot))
-            fd[:, k] = (lengths[0] - lengths[1]) / (2 * FD_STEP)
-        np.testing.assert_allclose(W, -fd.T, rtol=0, atol=tol)
+        np.testing.assert_allclose(W, fd_structure_matrix(robot, x, quat), rtol=0, atol=tol)

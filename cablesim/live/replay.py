@@ -11,43 +11,22 @@ from __future__ import annotations
 
 import bisect
 import os
-import signal
 import threading
 import time
-from collections.abc import Iterator
-from contextlib import contextmanager
 from pathlib import Path
-from types import FrameType
 from typing import Any
 
 from cablesim.live.pacing import MAX_SLEEP, Decimator, Pacer, check_rate
 from cablesim.live.publisher import STATE_RATE_HZ, state_interval
 from cablesim.live.server import DEFAULT_HOST, DEFAULT_PORT, LiveServer
+from cablesim.signals import StopFlag, catch_signals
 
 __all__ = ["Replay", "ReplayStop", "serve_log"]
 
 
-class ReplayStop:
-    """Signal flag: the handler records the signal, the replay loop checks it."""
-
-    def __init__(self) -> None:
-        self.signum: int | None = None
-
-    def __call__(self, signum: int, frame: FrameType | None) -> None:
-        self.signum = signum
-
-
-@contextmanager
-def _signals(stop: ReplayStop) -> Iterator[None]:
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    old = {s: signal.signal(s, stop) for s in (signal.SIGINT, signal.SIGTERM)}
-    try:
-        yield
-    finally:
-        for s, handler in old.items():
-            signal.signal(s, handler)
+#: the replay's signal flag (:class:`cablesim.signals.StopFlag`)
+ReplayStop = StopFlag
+_signals = catch_signals
 
 
 class Replay:
