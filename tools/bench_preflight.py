@@ -12,6 +12,10 @@ figure for runs whose start-up dominates), its CPU time and share, and the CPU t
 diagnostics spent on the records (on the compiled loop's writer thread, beside the loop), against
 the loop.
 
+Last, what a user waits for: the whole ``cablesim run FILE --quiet`` process (interpreter start,
+imports, robot, check, loop, log; the kernels loaded from the cache), median wall time over the
+repeats, and the check's share of it ("of process").
+
 Times are wall clock and CPU (``process_time``: every thread of the process), each the median of
 the repeats (after one warm-up run, the check and the run one after the other in each repeat,
 in the same process): the machine is shared, and the median is the figure a single run sees; the
@@ -22,7 +26,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
@@ -82,6 +88,23 @@ def measure(path: Path, repeats: int) -> dict[str, Any]:
     }
 
 
+def process_wall(path: Path, repeats: int) -> float:
+    """Median wall time [s] of the whole ``cablesim run FILE --quiet`` process."""
+    env = {**os.environ, "PYTHONPATH": str(REPO), "CABLESIM_BACKGROUND_COMPILE": "0"}
+    walls = []
+    with tempfile.TemporaryDirectory() as out:
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            subprocess.run(
+                [sys.executable, "-m", "cablesim.cli", "run", str(path), "--out", out, "--quiet"],
+                env=env,
+                check=True,
+                capture_output=True,
+            )
+            walls.append(time.perf_counter() - t0)
+    return statistics.median(walls)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
@@ -90,11 +113,14 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     names = args.scenario or sorted(p.stem for p in SCENARIOS.glob("*.toml"))
     rows = [measure(SCENARIOS / f"{n}.toml", args.repeats) for n in names]
+    for row in rows:
+        row["process_s"] = process_wall(SCENARIOS / f"{row['scenario']}.toml", args.repeats)
+        row["share_of_process"] = row["in_run_s"] / max(row["process_s"], 1e-12)
     print(
         f"{'scenario':34s} {'samples':>7s} {'in run':>7s} {'of run':>7s} "
         f"{'check [ms]':>10s} {'run [s]':>8s} "
         f"{'loop [s]':>8s} {'of run':>7s} {'of loop':>7s} {'cpu [ms]':>8s} {'of run':>7s} "
-        f"{'diag [ms]':>9s} {'of loop':>7s}"
+        f"{'diag [ms]':>9s} {'of loop':>7s} {'process [s]':>11s} {'of process':>10s}"
     )
     for row in rows:
         print(
@@ -103,7 +129,8 @@ def main(argv: list[str] | None = None) -> int:
             f"{row['run_s']:8.3f} {row['loop_s']:8.3f} {100 * row['share_of_run']:6.2f}% "
             f"{100 * row['share_of_loop']:6.2f}% {1e3 * row['preflight_cpu_s']:8.1f} "
             f"{100 * row['cpu_share_of_run']:6.2f}% {1e3 * row['diagnostics_s']:9.1f} "
-            f"{100 * row['diagnostics_share_of_loop']:6.2f}%"
+            f"{100 * row['diagnostics_share_of_loop']:6.2f}% {row['process_s']:11.3f} "
+            f"{100 * row['share_of_process']:9.2f}%"
         )
     if args.json:
         Path(args.json).write_text(json.dumps(rows, indent=2))
