@@ -25,7 +25,7 @@ from numba import literally, njit
 
 from cablesim.compiled.buffers import kernel_output, kernel_reference, kernel_state
 from cablesim.compiled.dispatch import call_controller
-from cablesim.compiled.loop import FIELDS, _write_row
+from cablesim.compiled.loop import FIELDS, _reference_fields, _write_row
 from cablesim.compiled.plants import call_plant_advance, call_plant_state, plant_kernel_params
 from cablesim.compiled.trajectories import trajectory_kernel
 
@@ -88,16 +88,7 @@ def plant_block(controller: int, plant: int, args: tuple[Any, ...]) -> Any:
     for k in range(k0, k1):
         t = k * period
         trajectory_kernel(t, trajectory_params, ref)
-        ref_pos[0] = ref.position[0]
-        ref_pos[1] = ref.position[1]
-        ref_pos[2] = z0 if planar else ref.position[2]
-        if width[13] == 3 and planar:
-            task_ref[0] = ref.position[0]
-            task_ref[1] = ref.position[1]
-            task_ref[2] = ref.yaw[0]
-        else:
-            for j in range(width[13]):
-                task_ref[j] = ref.position[j]
+        _reference_fields(ref, z0, planar, ref_pos, task_ref)
         if k == n:
             if n > 0:
                 _write_row(

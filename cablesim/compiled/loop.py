@@ -153,6 +153,25 @@ def _write_row(
 
 
 @njit(cache=True)
+def _reference_fields(
+    ref: Any, z0: float, planar: bool, ref_pos: np.ndarray, task_ref: np.ndarray
+) -> None:
+    """The reference as a record row holds it: ``ref_pos`` [m], shape (3,) (a planar robot's at
+    the platform height ``z0``), and ``task_ref`` in task coordinates (x, y, φ for a planar
+    robot that turns, else the position), shape (task size,)."""
+    ref_pos[0] = ref.position[0]
+    ref_pos[1] = ref.position[1]
+    ref_pos[2] = z0 if planar else ref.position[2]
+    if task_ref.shape[0] == 3 and planar:
+        task_ref[0] = ref.position[0]
+        task_ref[1] = ref.position[1]
+        task_ref[2] = ref.yaw[0]
+    else:
+        for j in range(task_ref.shape[0]):
+            task_ref[j] = ref.position[j]
+
+
+@njit(cache=True)
 def _quat_angle(a: np.ndarray, b: np.ndarray) -> float:
     # as cablesim.runner._quat_angle: sign-insensitive rotation angle between unit quaternions
     na = math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2] + a[3] * a[3])
@@ -243,16 +262,7 @@ def run_block(controller: int, hook: int, args: tuple[Any, ...]) -> Any:
     for k in range(k0, k1):
         t = k * period
         trajectory_kernel(t, trajectory_params, ref)
-        ref_pos[0] = ref.position[0]
-        ref_pos[1] = ref.position[1]
-        ref_pos[2] = z0 if planar else ref.position[2]
-        if width[13] == 3 and planar:
-            task_ref[0] = ref.position[0]
-            task_ref[1] = ref.position[1]
-            task_ref[2] = ref.yaw[0]
-        else:
-            for j in range(width[13]):
-                task_ref[j] = ref.position[j]
+        _reference_fields(ref, z0, planar, ref_pos, task_ref)
         if k == n:
             if n > 0:
                 tension = st.tension
