@@ -22,11 +22,25 @@ from cablesim.trajectories.point import TrajectoryPoint
 from cablesim.trajectories.rotation import ZERO3, FixedAxisRotation, Orientation
 from cablesim.trajectories.time_law import QuinticTimeLaw
 
-__all__ = ["QuinticCircle", "QuinticCircleConfig"]
+__all__ = ["BASIS_TOL", "QuinticCircle", "QuinticCircleConfig", "plane_basis"]
 
 # Tolerance on the orthonormality of a user-given plane basis (u, v): rounding of unit vectors
 # written with ~12 digits.
 BASIS_TOL = 1e-9
+
+
+def plane_basis(basis: Any, dim: int) -> tuple[np.ndarray, np.ndarray]:
+    """The in-plane axes (u, v) of a planar curve, each shape (dim,): x and y when ``basis`` is
+    None, else the given pair, which must be orthonormal to :data:`BASIS_TOL` (ValueError)."""
+    if basis is None:
+        u, v = np.eye(dim)[:2]
+        return u, v
+    u = as_position(basis[0], "basis[0]", dim)
+    v = as_position(basis[1], "basis[1]", dim)
+    gram = np.array(((u @ u, u @ v), (u @ v, v @ v)))
+    if not np.allclose(gram, np.eye(2), rtol=0.0, atol=BASIS_TOL):
+        raise ValueError(f"basis (u, v) must be orthonormal, got u={u}, v={v}")
+    return u, v
 
 
 class QuinticCircle(Trajectory):
@@ -69,14 +83,7 @@ class QuinticCircle(Trajectory):
         self.duration = self.time_law.duration
         self.sweep = 2.0 * math.pi * self.turns
         self._rotation = FixedAxisRotation.constant(orientation)
-        if basis is None:
-            u, v = np.eye(self.dim)[:2]
-        else:
-            u = as_position(basis[0], "basis[0]", self.dim)
-            v = as_position(basis[1], "basis[1]", self.dim)
-            gram = np.array(((u @ u, u @ v), (u @ v, v @ v)))
-            if not np.allclose(gram, np.eye(2), rtol=0.0, atol=BASIS_TOL):
-                raise ValueError(f"basis (u, v) must be orthonormal, got u={u}, v={v}")
+        u, v = plane_basis(basis, self.dim)
         self.basis = (u, v)
         # (c_k, R·u_k, R·v_k) per coordinate k, as floats for evaluate()
         self._components = [

@@ -23,15 +23,12 @@ from numpy.typing import ArrayLike
 from pydantic import BaseModel, ConfigDict, Field
 
 from cablesim.trajectories.base import Trajectory, as_position
+from cablesim.trajectories.circle import BASIS_TOL, plane_basis
 from cablesim.trajectories.point import TrajectoryPoint
 from cablesim.trajectories.rotation import ZERO3, FixedAxisRotation, Orientation
 from cablesim.trajectories.time_law import check_time
 
 __all__ = ["BASIS_TOL", "FigureEight", "FigureEightConfig"]
-
-# Tolerance on the orthonormality of a user-given plane basis (u, v): rounding of unit vectors
-# written with ~12 digits (as for QuinticCircle).
-BASIS_TOL = 1e-9
 
 
 def _positive(value: float, name: str) -> float:
@@ -93,14 +90,7 @@ class FigureEight(Trajectory):
         self.duration = lap_time + self.ramp_time
         self.sweep = 2.0 * math.pi * self.laps
         self._rotation = FixedAxisRotation.constant(orientation)
-        if basis is None:
-            u, v = np.eye(self.dim)[:2]
-        else:
-            u = as_position(basis[0], "basis[0]", self.dim)
-            v = as_position(basis[1], "basis[1]", self.dim)
-            gram = np.array(((u @ u, u @ v), (u @ v, v @ v)))
-            if not np.allclose(gram, np.eye(2), rtol=0.0, atol=BASIS_TOL):
-                raise ValueError(f"basis (u, v) must be orthonormal, got u={u}, v={v}")
+        u, v = plane_basis(basis, self.dim)
         self.basis = (u, v)
         # (c_k, (w/2)·u_k, (h/2)·v_k) per coordinate k
         self.components = [
