@@ -18,12 +18,13 @@ import mujoco
 import numpy as np
 
 from cablesim.assets import resolve_robot
+from cablesim.drives import Drive, drive_names, find_drive, model_ids
+from cablesim.drives.base import custom_numeric as _custom_numeric
 from cablesim.exceptions import ModelError, SimulationDiverged
 from cablesim.state import RobotState
 
-__all__ = ["DRIVES", "TASK_DOF", "Overrides", "Robot", "StepHook"]
+__all__ = ["TASK_DOF", "Overrides", "Robot", "StepHook"]
 
-DRIVES = ("elastic_winch", "rigid_pulley", "slack_pulley", "force")
 TASK_DOF = {"planar": 3, "planar_translational": 2, "spatial": 6}
 INTEGRATORS = {
     "euler": mujoco.mjtIntegrator.mjINT_EULER,
@@ -49,15 +50,6 @@ _PLATFORM_JOINTS = {
     },
     "spatial": {"platform_free": mujoco.mjtJoint.mjJNT_FREE},
 }
-#: sign of each drive's motor gear (docs/robot-conventions.md) and what a positive command then
-#: does: elastic winches pay cable out with a positive torque (paper 000 eq. 14), every other
-#: drive pulls (reels in, or a tension)
-_GEAR_SIGN = {
-    "elastic_winch": (1.0, "positive (1/r)", "pays cable out (paper 000 eq. 14)", "reels it in"),
-    "rigid_pulley": (-1.0, "negative (-1/r)", "pulls the cable", "pushes it"),
-    "slack_pulley": (-1.0, "negative (-1/r)", "pulls the cable", "pushes it"),
-    "force": (-1.0, "negative (-1)", "pulls the cable", "pushes it"),
-}
 
 
 def _check_platform_joints(spec: mujoco.MjSpec, name: str) -> None:
@@ -80,24 +72,6 @@ def _check_platform_joints(spec: mujoco.MjSpec, name: str) -> None:
             raise ModelError(
                 f"{name}: joint {joint!r} must be a {kind.name[6:].lower()} joint, got "
                 f"{joints[joint].name[6:].lower()}"
-            )
-
-
-def _check_gear_signs(model: mujoco.MjModel, name: str, drive: str, ids: np.ndarray) -> None:
-    """Each cable's motor gear must have its drive's sign (:data:`_GEAR_SIGN`).
-
-    Raises:
-        ModelError: naming the actuator whose gear has the wrong sign.
-    """
-    sign, want, meaning, opposite = _GEAR_SIGN[drive]
-    for i in ids:
-        gear = float(model.actuator_gear[i, 0])
-        if not gear * sign > 0:
-            actuator = model.actuator(int(i)).name
-            raise ModelError(
-                f"{name}: actuator {actuator!r} has gear {gear:g}, so a positive command "
-                f"{opposite}; a {drive} motor's gear must be {want}, so that a positive command "
-                f"{meaning} (docs/robot-conventions.md)"
             )
 
 
@@ -162,13 +136,6 @@ def _custom_text(model: mujoco.MjModel, name: str) -> str | None:
     return raw.split(b"\0", 1)[0].decode().strip()
 
 
-def _custom_numeric(model: mujoco.MjModel, name: str) -> np.ndarray | None:
-    try:
-        return np.array(model.numeric(name).data, dtype=float)
-    except KeyError:
-        return None
-
-
 def _spec_numeric(spec: mujoco.MjSpec, name: str) -> np.ndarray | None:
     for numeric in spec.numerics:
         if numeric.name == name:
@@ -204,7 +171,8 @@ def apply_overrides(spec: mujoco.MjSpec, overrides: Overrides) -> None:
     Raises:
         ModelError: an override does not apply to this robot (e.g. stiffness of rigid cables).
     """
-    drive = _spec_text(spec, "cablesim_drive")
+    name = _spec_text(spec, "cablesim_drive")
+    drive = find_drive(name)  # None: Robot() reports the unknown drive
     m = _cable_count(spec)
     cables = [spec.tendon(f"cable_{i}") for i in range(1, m + 1)]
     radius_arr = _spec_numeric(spec, "cablesim_winch_radius")
@@ -223,8 +191,8 @@ def apply_overrides(spec: mujoco.MjSpec, overrides: Overrides) -> None:
         body.mass = float(overrides.payload_mass)
         body.explicitinertial = True
     if overrides.cable_stiffness is not None:
-        if drive != "elastic_winch":
-            raise ModelError(f"cable_stiffness applies to elastic cables, this robot's are {drive}")
+        if drive is None or not drive.elastic:
+            raise ModelError(f"cable_stiffness applies to elastic cables, this robot's are {name}")
         if not overrides.cable_stiffness > 0:
             raise ModelError(f"cable_stiffness must be > 0 N/m, got {overrides.cable_stiffness}")
         for tendon in cables:
@@ -235,12 +203,12 @@ def apply_overrides(spec: mujoco.MjSpec, overrides: Overrides) -> None:
     ):
         if value is None:
             continue
-        if drive not in ("elastic_winch", "rigid_pulley", "slack_pulley") or radius is None:
-            raise ModelError(f"{field_name} applies to winch/pulley drives, not {drive}")
+        if drive is None or drive.winch_reflected_on is None or radius is None:
+            raise ModelError(f"{field_name} applies to winch/pulley drives, not {name}")
         if value < 0:
             raise ModelError(f"{field_name} must be >= 0, got {value}")
         reflected = float(value) / radius**2
-        if drive == "rigid_pulley":
+        if drive.winch_reflected_on == "tendon":
             for tendon in cables:
                 if field_name == "winch_inertia":
                     tendon.armature = reflected
@@ -255,8 +223,8 @@ def apply_overrides(spec: mujoco.MjSpec, overrides: Overrides) -> None:
                     joint.damping = [reflected, 0.0, 0.0]
         _set_spec_numeric(spec, key, [float(value)])
     if overrides.tension_max is not None:
-        if drive != "force":
-            raise ModelError(f"tension_max applies to force-controlled cables, not {drive}")
+        if drive is None or drive.input_kind != "cable_tension":
+            raise ModelError(f"tension_max applies to force-controlled cables, not {name}")
         if not overrides.tension_max > 0:
             raise ModelError(f"tension_max must be > 0 N, got {overrides.tension_max}")
         for i in range(1, m + 1):
@@ -306,19 +274,21 @@ class Robot:
         self.data = mujoco.MjData(self.model)
         model = self.model
 
-        drive = _custom_text(model, "cablesim_drive")
+        drive_name = _custom_text(model, "cablesim_drive")
         task = _custom_text(model, "cablesim_task")
-        if drive not in DRIVES:
+        drive = find_drive(drive_name)
+        if drive is None:
             raise ModelError(
-                f"{name}: <custom><text name='cablesim_drive'> must be one of {DRIVES}, "
-                f"got {drive!r}"
+                f"{name}: <custom><text name='cablesim_drive'> must be one of "
+                f"{drive_names()} (registered drives), got {drive_name!r}"
             )
         if task not in TASK_DOF:
             raise ModelError(
                 f"{name}: <custom><text name='cablesim_task'> must be one of {tuple(TASK_DOF)}, "
                 f"got {task!r}"
             )
-        self.drive: str = drive
+        self.drive: Drive = drive
+        """the cable drive (:mod:`cablesim.drives`), a string equal to its name"""
         self.task: str = task
         self.n_dof = TASK_DOF[task]
 
@@ -336,13 +306,7 @@ class Robot:
         self._cable_index = {n: k for k, n in enumerate(self.cable_names)}
 
         def ids(kind: mujoco.mjtObj, names: Sequence[str]) -> np.ndarray:
-            out = []
-            for n in names:
-                i = mujoco.mj_name2id(model, kind, n)
-                if i < 0:
-                    raise ModelError(f"{name}: missing {kind.name[6:].lower()} {n!r}")
-                out.append(i)
-            return np.array(out, dtype=int)
+            return model_ids(model, name, kind, list(names))
 
         self._tendon_ids = ids(mujoco.mjtObj.mjOBJ_TENDON, self.cable_names)
         self._anchor_ids = ids(mujoco.mjtObj.mjOBJ_SITE, [f"anchor_{i}" for i in range(1, m + 1)])
@@ -352,34 +316,16 @@ class Robot:
         self._platform_body = int(ids(mujoco.mjtObj.mjOBJ_BODY, ["platform"])[0])
         self._center_site = int(ids(mujoco.mjtObj.mjOBJ_SITE, ["platform_center"])[0])
 
-        radius = _custom_numeric(model, "cablesim_winch_radius")
-        self.winch_radius = float(radius[0]) if radius is not None and radius.size else None
-        ref = _custom_numeric(model, "cablesim_reference_length")
-        self.reference_length = ref if ref is not None and ref.size == m else None
-        winch_dofs: list[int] = []
-        if drive in ("elastic_winch", "slack_pulley", "rigid_pulley", "force"):
-            actuator_prefix = "cable_" if drive == "force" else "winch_"
-            self._actuator_ids = ids(
-                mujoco.mjtObj.mjOBJ_ACTUATOR, [f"{actuator_prefix}{i}" for i in range(1, m + 1)]
-            )
-        if drive in ("elastic_winch", "slack_pulley"):
-            jids = ids(mujoco.mjtObj.mjOBJ_JOINT, [f"winch_{i}" for i in range(1, m + 1)])
-            self._winch_qpos = model.jnt_qposadr[jids].astype(int)
-            self._winch_dof = model.jnt_dofadr[jids].astype(int)
-            winch_dofs = list(self._winch_dof)
-        _check_gear_signs(model, name, drive, self._actuator_ids)
-        if drive != "force" and (self.winch_radius is None or self.reference_length is None):
-            raise ModelError(
-                f"{name}: drive {drive} needs <numeric> cablesim_winch_radius and "
-                f"cablesim_reference_length (shape ({m},))"
-            )
-        if drive == "slack_pulley":
-            self._limit_sensor_adr = []
-            for i in range(1, m + 1):
-                sid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, f"cable_{i}_tension")
-                if sid < 0:
-                    raise ModelError(f"{name}: slack_pulley needs sensor cable_{i}_tension")
-                self._limit_sensor_adr.append(int(model.sensor_adr[sid]))
+        # what the drive needs of the MJCF (actuators, spools, sensors, winch metadata)
+        binding = drive.bind(model, name, self._tendon_ids)
+        self._binding = binding
+        self.winch_radius = binding.radius
+        self.reference_length = binding.reference_length
+        self._actuator_ids = binding.actuators
+        self._winch_qpos = binding.winch_qpos
+        self._winch_dof = binding.winch_dof
+        self._limit_sensor_adr = binding.limit_sensor_adr
+        winch_dofs = [int(d) for d in binding.winch_dof]
 
         # platform DOFs: every DOF that is not a winch spool
         self._platform_dofs = np.array(
@@ -677,44 +623,22 @@ class Robot:
 
     def winch_payouts(self) -> np.ndarray:
         """Spool pay-out s [m] of spool drives (elastic_winch, slack_pulley), shape (m,)."""
-        if self.drive not in ("elastic_winch", "slack_pulley"):
+        if not self.drive.has_spool:
             raise ModelError(f"{self.name}: {self.drive} cables have no spool")
         return self.data.qpos[self._winch_qpos].copy()
 
     def cable_rest_lengths(self) -> np.ndarray:
         """Unstretched lengths L2 [m], shape (m,): L0 + pay-out for spools, L1 for rigid cables."""
-        if self.drive in ("elastic_winch", "slack_pulley"):
-            assert self.reference_length is not None
-            return self.reference_length + self.data.qpos[self._winch_qpos]
-        return self.cable_lengths()
+        return self.drive.rest_length(self._binding, self.data.qpos, self.cable_lengths())
 
     def cable_rest_length(self, name: str) -> float:
         """Unstretched length L2 of one cable [m]."""
         return float(self.cable_rest_lengths()[self._cable(name)])
 
     def _update_tension_now(self) -> None:
-        model, data = self.model, self.data
-        if self.drive == "elastic_winch":
-            stiffness = model.tendon_stiffness[self._tendon_ids]
-            upper = model.tendon_lengthspring[self._tendon_ids, 1]
-            stretch = data.ten_length[self._tendon_ids] - upper
-            self._tension_now[:] = stiffness * np.maximum(stretch, 0.0)
-        elif self.drive == "force":
-            lo = model.actuator_ctrlrange[self._actuator_ids, 0]
-            hi = model.actuator_ctrlrange[self._actuator_ids, 1]
-            ctrl = data.ctrl[self._actuator_ids]
-            limited = model.actuator_ctrllimited[self._actuator_ids].astype(bool)
-            self._tension_now[:] = np.where(limited, np.clip(ctrl, lo, hi), ctrl)
-        elif self.drive == "slack_pulley":
-            self._tension_now[:] = np.abs(data.sensordata[self._limit_sensor_adr])
-        else:  # rigid_pulley: T = τ/r + a·L̈ + b·L̇, a = J/r², b = c/r² (tendon armature, damping)
-            assert self.winch_radius is not None
-            r = self.winch_radius
-            tau = data.ctrl[self._actuator_ids]
-            a = model.tendon_armature[self._tendon_ids]
-            b = model.tendon_damping[self._tendon_ids]
-            ldot, lddot = self._cable_rates_accel()
-            self._tension_now[:] = tau / r + a * lddot + b * ldot
+        self._tension_now[:] = self.drive.tension(
+            self.model, self.data, self._binding, self._cable_rates_accel
+        )
 
     def _cable_rates_accel(self) -> tuple[np.ndarray, np.ndarray]:
         """L̇ and L̈ [m/s, m/s²], shape (m,), of straight cables from the attachment points'
@@ -746,7 +670,7 @@ class Robot:
         Elastic cables: K·max(0, L1 − L2). Force-controlled: the actuator force. Slack-capable
         pulleys: the tendon-limit force. Rigid cables: T = (τ − Jβ̈ − cβ̇)/r.
         """
-        if self.drive in ("rigid_pulley", "slack_pulley"):
+        if self.drive.tension_needs_acceleration:
             self._ensure_acceleration()
         else:
             self._update_tension_now()
@@ -762,22 +686,13 @@ class Robot:
         elastic_winch (paper 000): q with L2 = L0 + r·q (positive pays out).
         rigid_pulley / slack_pulley (paper 001): β with L = L0 − r·β (positive reels in).
         """
-        r = self._need_radius()
-        if self.drive == "elastic_winch":
-            return self.data.qpos[self._winch_qpos] / r
-        assert self.reference_length is not None
-        if self.drive == "slack_pulley":
-            return -self.data.qpos[self._winch_qpos] / r
-        return (self.reference_length - self.cable_lengths()) / r
+        self._need_radius()
+        return self.drive.motor_angle(self._binding, self.data.qpos, self.cable_lengths())
 
     def winch_velocities(self) -> np.ndarray:
         """Winch/pulley angular velocities [rad/s], shape (m,) (sign as :meth:`winch_angles`)."""
-        r = self._need_radius()
-        if self.drive == "elastic_winch":
-            return self.data.qvel[self._winch_dof] / r
-        if self.drive == "slack_pulley":
-            return -self.data.qvel[self._winch_dof] / r
-        return -self.cable_velocities() / r
+        self._need_radius()
+        return self.drive.motor_rate(self._binding, self.data.qvel, self.cable_velocities())
 
     def _need_radius(self) -> float:
         if self.winch_radius is None:
@@ -899,10 +814,10 @@ class Robot:
             "center_site": int(self._center_site),
             "platform_body": int(self._platform_body),
             "platform_dofs": ints(self._platform_dofs),
-            "winch_qpos": ints(getattr(self, "_winch_qpos", [])),
-            "winch_dof": ints(getattr(self, "_winch_dof", [])),
-            "limit_sensor_adr": ints(getattr(self, "_limit_sensor_adr", [])),
-            "actuators": ints(getattr(self, "_actuator_ids", [])),
+            "winch_qpos": ints(self._winch_qpos),
+            "winch_dof": ints(self._winch_dof),
+            "limit_sensor_adr": ints(self._limit_sensor_adr),
+            "actuators": ints(self._actuator_ids),
             "passive_qpos": ints(self._passive_qpos),
             "passive_dof": ints(self._passive_dof),
             "rate_groups": [
@@ -938,27 +853,10 @@ class Robot:
         lengths = np.sqrt(np.einsum("ij,ij->i", d, d))
         if self._swivel_lengths is not None:  # cables wrapped over swivel pulleys
             self._swivel_lengths(self.data, lengths)
-        drive = self.drive
-        if drive == "rigid_pulley":
-            assert self.reference_length is not None and self.winch_radius is not None
-            motor_angle = (self.reference_length - lengths) / self.winch_radius
-            motor_velocity = -cable_velocity / self.winch_radius
-            rest = lengths
-        elif drive == "force":
-            motor_angle = motor_velocity = np.zeros(0)
-            rest = lengths
-        else:
-            assert self.reference_length is not None and self.winch_radius is not None
-            r = self.winch_radius
-            payout = data.qpos[self._winch_qpos]
-            spool_rate = qvel[self._winch_dof]
-            if drive == "elastic_winch":
-                motor_angle = payout / r
-                motor_velocity = spool_rate / r
-            else:
-                motor_angle = -payout / r
-                motor_velocity = -spool_rate / r
-            rest = self.reference_length + payout
+        drive, binding = self.drive, self._binding
+        motor_angle = drive.motor_angle(binding, data.qpos, lengths)
+        motor_velocity = drive.motor_rate(binding, qvel, cable_velocity)
+        rest = drive.rest_length(binding, data.qpos, lengths)
         position = data.site_xpos[self._center_site].copy()
         task = self.task
         if task == "planar":
@@ -989,7 +887,7 @@ class Robot:
             cable_velocity=cable_velocity,
             cable_rest_length=rest,
             tension=self.cable_tensions()
-            if tension or drive in ("elastic_winch", "force")
+            if tension or not drive.tension_needs_acceleration
             else np.full(self.n_cables, np.nan),
             motor_angle=motor_angle,
             motor_velocity=motor_velocity,
@@ -1049,7 +947,7 @@ class Robot:
 
     def set_rest_lengths(self, rest_lengths: Sequence[float] | np.ndarray) -> None:
         """Set the spools so the unstretched lengths are ``rest_lengths`` [m], shape (m,)."""
-        if self.drive not in ("elastic_winch", "slack_pulley"):
+        if not self.drive.has_spool:
             raise ModelError(f"{self.name}: {self.drive} cables have no rest length to set")
         assert self.reference_length is not None
         self.data.qpos[self._winch_qpos] = np.asarray(rest_lengths, float) - self.reference_length
@@ -1057,9 +955,9 @@ class Robot:
 
     def set_winch_velocities(self, velocities: Sequence[float] | np.ndarray) -> None:
         """Set spool winch angular velocities [rad/s] (sign as :meth:`winch_angles`)."""
-        if self.drive not in ("elastic_winch", "slack_pulley"):
+        if not self.drive.has_spool:
             raise ModelError(f"{self.name}: {self.drive} cables have no spool velocity to set")
         r = self._need_radius()
-        sign = 1.0 if self.drive == "elastic_winch" else -1.0
+        sign = self.drive.gear_sign
         self.data.qvel[self._winch_dof] = sign * r * np.asarray(velocities, dtype=float)
         self.forward()
