@@ -2,9 +2,9 @@
 
 numba stamps a cached function with the hash of the file that defines it. The loop kernel
 inlines the controllers, the trajectory, the step hooks and the tension solver from other files
-(and constants from :mod:`cablesim.control`), so a change in any of them must invalidate every
-cached kernel: the stamp here hashes all of those sources together.
-"""
+(constants from :mod:`cablesim.control`, the drives' laws from :mod:`cablesim.drives`), so a
+change in any of them must invalidate every cached kernel: the stamp here hashes all of those
+sources together."""
 
 from __future__ import annotations
 
@@ -31,7 +31,7 @@ __all__ = [
 
 _PACKAGE = Path(__file__).resolve().parent
 # sources whose code or constants the kernels compile in
-_SOURCES = (_PACKAGE, _PACKAGE.parent / "control")
+_SOURCES = (_PACKAGE, _PACKAGE.parent / "control", _PACKAGE.parent / "drives")
 # modules of this package that hold no kernel code and no constant a kernel reads (the Python
 # side of the loop): changing them must not throw the compiled kernels away
 _NOT_KERNELS = {"__init__.py", "_cache.py", "program.py"}
@@ -40,7 +40,8 @@ _NOT_KERNELS = {"__init__.py", "_cache.py", "program.py"}
 @functools.lru_cache(maxsize=1)
 def source_stamp() -> str:
     """SHA-256 over the kernel sources (the ``.py`` files of this package but the ones in
-    ``_NOT_KERNELS``, and every one of :mod:`cablesim.control`), computed once per process."""
+    ``_NOT_KERNELS``, and every one of :mod:`cablesim.control` and :mod:`cablesim.drives`, whose
+    laws the robot kernels compile in), computed once per process."""
     digest = hashlib.sha256()
     for folder in _SOURCES:
         for path in sorted(folder.glob("*.py")):

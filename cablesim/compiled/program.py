@@ -87,7 +87,7 @@ class CompiledRun:
         self.reference = kernel_reference(reference)
         self.output = kernel_output(robot.n_cables)
         self.applied = np.zeros(robot.n_cables)
-        winch = robot.drive != "force"
+        winch = robot.drive.input_kind == "motor_torque"  # commands are motor torques
         n_reference = 3 if robot.task in ("planar", "spatial") else 2
         self.layout = RecordLayout.for_robot(
             robot.n_cables,
@@ -277,6 +277,8 @@ def compile_run(
         import numba  # noqa: F401
     except ImportError:
         return None, "numba is not installed"
+    if robot.drive.kernel_code is None:
+        return None, f"no compiled kernel for the {robot.drive} drive (a plug-in drive)"
     from cablesim.plugins import controllers, trajectories
 
     name = type(controller).__name__

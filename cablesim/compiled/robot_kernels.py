@@ -20,12 +20,12 @@ from numba import njit
 
 from cablesim.compiled import mjapi
 from cablesim.compiled.dispatch import call_hook
+from cablesim.drives import elastic_winch, force, rigid_pulley, slack_pulley, spool
 
 if TYPE_CHECKING:
     from cablesim.robot import Robot
 
 __all__ = [
-    "DRIVE_CODES",
     "TASK_CODES",
     "RobotParams",
     "acceleration_stage",
@@ -35,7 +35,20 @@ __all__ = [
     "update_tensions",
 ]
 
-DRIVE_CODES = {"elastic_winch": 0, "slack_pulley": 1, "rigid_pulley": 2, "force": 3}
+# the drives' laws (cablesim.drives, one home each), compiled; the kernels switch on the drive's
+# kernel_code (Drive.kernel_code)
+_ELASTIC = elastic_winch.ElasticWinch.kernel_code
+_SLACK = slack_pulley.SlackPulley.kernel_code
+_RIGID = rigid_pulley.RigidPulley.kernel_code
+_FORCE = force.Force.kernel_code
+_elastic_tension = njit(elastic_winch.tension_law)
+_slack_tension = njit(slack_pulley.tension_law)
+_rigid_tension = njit(rigid_pulley.tension_law)
+_force_tension = njit(force.tension_law)
+_pulley_angle = njit(rigid_pulley.pulley_angle)
+_pulley_rate = njit(rigid_pulley.pulley_rate)
+_spool_angle = njit(spool.spool_angle)
+_spool_rest_length = njit(spool.spool_rest_length)
 TASK_CODES = {"planar": 0, "planar_translational": 1, "spatial": 2}
 _INTEGRATOR_CODES = {
     int(mujoco.mjtIntegrator.mjINT_RK4): 0,
@@ -50,6 +63,8 @@ class RobotParams(NamedTuple):
     model: Any
     data: Any
     drive: Any
+    gear_sign: Any
+    tension_needs_acceleration: Any
     task: Any
     tendons: Any
     anchors: Any
@@ -104,17 +119,16 @@ def robot_params(robot: Robot) -> RobotParams:
     kernels see every change the physics makes."""
     model, data = robot.model, robot.data
     m = robot.n_cables
-    drive = DRIVE_CODES[robot.drive]
+    drive = robot.drive.kernel_code
+    if drive is None:
+        raise ValueError(f"the {robot.drive} drive has no compiled kernel")
     task = TASK_CODES[robot.task]
     k = robot.kernel_ids()
     dof_col = np.full(model.nv, -1, dtype=np.int64)
     for j, dof in enumerate(k["platform_dofs"]):
         dof_col[int(dof)] = j
     rows = [0, 1, 5] if robot.task == "planar" else ([0, 1] if task == 1 else list(range(6)))
-    empty_i = np.zeros(0, dtype=np.int64)
-    winch_qpos = k["winch_qpos"] if drive in (0, 1) else empty_i.copy()
-    winch_dof = k["winch_dof"] if drive in (0, 1) else empty_i.copy()
-    sensor_adr = k["limit_sensor_adr"] if drive == 1 else empty_i.copy()
+    winch_qpos, winch_dof, sensor_adr = k["winch_qpos"], k["winch_dof"], k["limit_sensor_adr"]
     actuators = k["actuators"]
     groups = k["rate_groups"]
     group_of = np.zeros(m, dtype=np.int64)
@@ -130,6 +144,8 @@ def robot_params(robot: Robot) -> RobotParams:
         model=np.uint64(model._address),
         data=np.uint64(data._address),
         drive=np.int64(drive),
+        gear_sign=float(robot.drive.gear_sign),
+        tension_needs_acceleration=bool(robot.drive.tension_needs_acceleration),
         task=np.int64(task),
         tendons=ids,
         anchors=k["anchors"],
@@ -309,34 +325,33 @@ def update_tensions(rp: Any) -> None:
     (Robot._update_tension_now; pulley drives need the acceleration stage first)."""
     drive, ids, actuators = rp.drive, rp.tendons, rp.actuators
     out = rp.tension_now
-    m = ids.shape[0]
-    if drive == 0:
-        stiffness, spring, length = rp.tendon_stiffness, rp.tendon_lengthspring, rp.ten_length
-        for i in range(m):
-            stretch = length[ids[i]] - spring[ids[i], 1]
-            out[i] = stiffness[ids[i]] * max(stretch, 0.0)
-    elif drive == 3:
-        ctrl, ranges, limited = rp.ctrl, rp.ctrlrange, rp.ctrllimited
-        for i in range(m):
-            a = actuators[i]
-            c = ctrl[a]
-            if limited[a]:
-                c = min(max(c, ranges[a, 0]), ranges[a, 1])
-            out[i] = c
-    elif drive == 1:
-        sensordata, adr = rp.sensordata, rp.sensor_adr
-        for i in range(m):
-            out[i] = abs(sensordata[adr[i]])
+    if drive == _ELASTIC:
+        out[:] = _elastic_tension(
+            rp.tendon_stiffness[ids], rp.ten_length[ids], rp.tendon_lengthspring[ids, 1]
+        )
+    elif drive == _FORCE:
+        ranges = rp.ctrlrange
+        out[:] = _force_tension(
+            rp.ctrl[actuators],
+            ranges[actuators, 0],
+            ranges[actuators, 1],
+            rp.ctrllimited[actuators] != 0,
+        )
+    elif drive == _SLACK:
+        out[:] = _slack_tension(rp.sensordata[rp.sensor_adr])
     else:
-        r = rp.winch_radius
-        ctrl, armature, damping = rp.ctrl, rp.tendon_armature, rp.tendon_damping
+        m = ids.shape[0]
         ldot = np.empty(m)
         lddot = np.empty(m)
         _rates_accel(rp, ldot, lddot)
-        for i in range(m):
-            a = armature[ids[i]]
-            b = damping[ids[i]]
-            out[i] = ctrl[actuators[i]] / r + a * lddot[i] + b * ldot[i]
+        out[:] = _rigid_tension(
+            rp.ctrl[actuators],
+            rp.winch_radius,
+            rp.tendon_armature[ids],
+            rp.tendon_damping[ids],
+            ldot,
+            lddot,
+        )
 
 
 @njit(cache=True)
@@ -386,22 +401,17 @@ def read_state(rp: Any, st: Any, with_tension: bool, time: float) -> None:
         st.cable_length[i] = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
     r = rp.winch_radius
     ref_length = rp.reference_length
-    if drive == 2:
-        for i in range(m):
-            st.motor_angle[i] = (ref_length[i] - st.cable_length[i]) / r
-            st.motor_velocity[i] = -st.cable_velocity[i] / r
-            st.cable_rest_length[i] = st.cable_length[i]
-    elif drive == 3:
-        for i in range(m):
-            st.cable_rest_length[i] = st.cable_length[i]
+    if drive == _RIGID:
+        st.motor_angle[:] = _pulley_angle(r, ref_length, st.cable_length)
+        st.motor_velocity[:] = _pulley_rate(r, st.cable_velocity)
+        st.cable_rest_length[:] = st.cable_length
+    elif drive == _FORCE:
+        st.cable_rest_length[:] = st.cable_length
     else:
-        wq, wd = rp.winch_qpos, rp.winch_dof
-        sign = 1.0 if drive == 0 else -1.0
-        for i in range(m):
-            payout = qpos[wq[i]]
-            st.motor_angle[i] = sign * payout / r
-            st.motor_velocity[i] = sign * qvel[wd[i]] / r
-            st.cable_rest_length[i] = ref_length[i] + payout
+        payout = qpos[rp.winch_qpos]
+        st.motor_angle[:] = _spool_angle(rp.gear_sign, r, payout)
+        st.motor_velocity[:] = _spool_angle(rp.gear_sign, r, qvel[rp.winch_dof])
+        st.cable_rest_length[:] = _spool_rest_length(ref_length, payout)
     for a in range(3):
         st.position[a] = xpos[center, a]
     if task == 0:
@@ -436,7 +446,7 @@ def read_state(rp: Any, st: Any, with_tension: bool, time: float) -> None:
     for j in range(pq.shape[0]):
         st.passive_joint_angle[j] = qpos[pq[j]]
         st.passive_joint_velocity[j] = qvel[pd[j]]
-    if drive == 0 or drive == 3:
+    if not rp.tension_needs_acceleration:
         update_tensions(rp)
         st.tension[:] = rp.tension_now
     elif with_tension:

@@ -7,14 +7,10 @@ becomes −111.111 — so that physics differs from the robot by ~1e-6 relative.
 quantity is read through names of docs/robot-conventions.md (``cable_<i>``, ``anchor_<i>``,
 ``attachment_<i>``, ``platform_center``, ``winch_<i>``).
 
-Cable tension by drive (the same definitions as ``cablesim.Robot.cable_tensions``):
-
-- ``force``: the commanded tension, clipped to the actuator's ``ctrlrange``;
-- ``elastic_winch``: K·max(0, tendon length − spring length) (the deadband spring);
-- ``slack_pulley``: the tendon-limit force, read from the ``cable_<i>_tension`` sensor;
-- ``rigid_pulley``: derived from the model, T = τ/r + (J/r²) L̈ + (c/r²) L̇ (the pulley's inertia
-  and friction reflected onto the cable as tendon armature and damping), with L̈ from the
-  acceleration MuJoCo computes for the current state and command (``mj_forward``).
+Cable tension by drive: the robot's drive (:mod:`cablesim.drives`) computes it from this
+physics' model and data, the same law as ``cablesim.Robot.cable_tensions``; a drive whose tension
+needs the acceleration stage (rigid and slack-capable pulleys) gets it from ``mj_forward`` under
+the current command first.
 """
 
 from __future__ import annotations
@@ -26,6 +22,7 @@ import numpy as np
 from dm_control import mujoco as dm_mujoco
 from dm_control.mujoco import wrapper
 
+from cablesim.drives import Drive, DriveBinding, find_drive
 from cablesim.exceptions import ModelError
 from cablesim.robot import Robot
 
@@ -64,18 +61,18 @@ class CablePhysics(dm_mujoco.Physics):
         m = 0
         while mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TENDON, f"cable_{m + 1}") >= 0:
             m += 1
-        drive = _text(model, "cablesim_drive")
-        prefix = "cable_" if drive == "force" else "winch_"
-        radius = None
-        if drive != "force":
-            radius = float(model.numeric("cablesim_winch_radius").data[0])
+        name = _text(model, "cablesim_drive")
+        drive = find_drive(name)
+        if drive is None:
+            raise ModelError(f"model names an unregistered drive {name!r} (cablesim.drives)")
+        tendons = np.array([model.tendon(f"cable_{i}").id for i in range(1, m + 1)], dtype=int)
         meta = {
             "m": m,
             "drive": drive,
+            "binding": drive.bind(model, "physics", tendons),
             "task": _text(model, "cablesim_task"),
             "cables": [f"cable_{i}" for i in range(1, m + 1)],
-            "actuators": [f"{prefix}{i}" for i in range(1, m + 1)],
-            "radius": radius,
+            "actuators": [f"{drive.actuator_prefix}{i}" for i in range(1, m + 1)],
         }
         self._cable_meta = meta
         return meta
@@ -85,9 +82,10 @@ class CablePhysics(dm_mujoco.Physics):
         return int(self._meta()["m"])
 
     @property
-    def drive(self) -> str:
-        """``elastic_winch``, ``rigid_pulley``, ``slack_pulley`` or ``force``."""
-        return str(self._meta()["drive"])
+    def drive(self) -> Drive:
+        """The cable drive (:mod:`cablesim.drives`; a string equal to its name)."""
+        drive: Drive = self._meta()["drive"]
+        return drive
 
     @property
     def task_kind(self) -> str:
@@ -159,33 +157,20 @@ class CablePhysics(dm_mujoco.Physics):
         sv = float(s @ v)
         return sv, float(s @ a) + (float(v @ v) - sv * sv) / length
 
+    def _cable_rates(self) -> tuple[np.ndarray, np.ndarray]:
+        """(L̇, L̈) of every cable [m/s, m/s²], shape (m,) each."""
+        rates = np.array([self._attachment_rates(i) for i in range(self.n_cables)])
+        return rates[:, 0].copy(), rates[:, 1].copy()
+
     def cable_tensions(self) -> np.ndarray:
-        """Tension each cable carries [N], shape (m,) (see the module docstring per drive)."""
+        """Tension each cable carries [N], shape (m,) (the drive's law, see the module
+        docstring)."""
         model, data = self.model.ptr, self.data.ptr
-        meta = self._meta()
-        out = np.empty(self.n_cables)
-        if self.drive == "rigid_pulley":
+        drive = self.drive
+        binding: DriveBinding = self._meta()["binding"]
+        if drive.tension_needs_acceleration:
             mujoco.mj_forward(model, data)  # the acceleration under the current command
-        for i, (cable, act) in enumerate(zip(meta["cables"], meta["actuators"], strict=True)):
-            tid = model.tendon(cable).id
-            if self.drive == "force":
-                ctrl = float(data.actuator(act).ctrl[0])
-                a = model.actuator(act)
-                out[i] = np.clip(ctrl, *a.ctrlrange) if a.ctrllimited else ctrl
-            elif self.drive == "elastic_winch":
-                stretch = float(data.ten_length[tid]) - float(model.tendon_lengthspring[tid, 1])
-                out[i] = float(model.tendon_stiffness[tid]) * max(stretch, 0.0)
-            elif self.drive == "slack_pulley":
-                out[i] = abs(float(data.sensor(f"{cable}_tension").data[0]))
-            else:
-                ldot, lddot = self._attachment_rates(i)
-                tau = float(data.actuator(act).ctrl[0])
-                out[i] = (
-                    tau / meta["radius"]
-                    + float(model.tendon_armature[tid]) * lddot
-                    + float(model.tendon_damping[tid]) * ldot
-                )
-        return out
+        return np.asarray(drive.tension(model, data, binding, self._cable_rates), dtype=float)
 
     def motor_commands(self) -> np.ndarray:
         """Current actuator commands (torques [N·m] or tensions [N]), shape (m,)."""

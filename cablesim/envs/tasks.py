@@ -68,7 +68,7 @@ class CableTrackingTask(base.Task):
         model = robot.model
         lo, hi = [], []
         for i in range(1, robot.n_cables + 1):
-            act = model.actuator(f"{'cable_' if robot.drive == 'force' else 'winch_'}{i}")
+            act = model.actuator(f"{robot.drive.actuator_prefix}{i}")
             if model.actuator_ctrllimited[act.id]:
                 lo.append(float(act.ctrlrange[0]))
                 hi.append(float(act.ctrlrange[1]))
