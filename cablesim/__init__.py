@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING, Any
 __version__ = "0.1.0"
 
 if TYPE_CHECKING:
+    from cablesim.drives import Drive, get_drive, register_drive
     from cablesim.exceptions import (
         CablesimError,
         InfeasibleTensions,
@@ -33,6 +34,9 @@ _LAZY = {
     "SimulationDiverged": "cablesim.exceptions",
     "available_robots": "cablesim.assets",
     "read_mcap": "cablesim.recording",
+    "Drive": "cablesim.drives",
+    "get_drive": "cablesim.drives",
+    "register_drive": "cablesim.drives",
     "register_controller": "cablesim.plugins",
     "register_trajectory": "cablesim.plugins",
     "load_plugin": "cablesim.plugins",
@@ -40,6 +44,7 @@ _LAZY = {
 
 __all__ = [
     "CablesimError",
+    "Drive",
     "InfeasibleTensions",
     "ModelError",
     "Overrides",
@@ -49,9 +54,11 @@ __all__ = [
     "SimulationDiverged",
     "__version__",
     "available_robots",
+    "get_drive",
     "load_plugin",
     "read_mcap",
     "register_controller",
+    "register_drive",
     "register_trajectory",
 ]
 

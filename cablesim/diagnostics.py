@@ -12,8 +12,9 @@ Conditions, per record (a record is the state at a control instant with the comm
 from it):
 
 - **slack**: some cable carries at most :data:`SLACK_TENSION` (no tension), on robots whose
-  cables can go slack (:data:`SLACK_DRIVES`). A rigid cable (``rigid_pulley``) is an
-  inextensible tendon that stays taut in the model: a tension of 0 N there is the tension
+  cables can go slack (``robot.drive.can_go_slack``, :mod:`cablesim.drives`). A rigid cable
+  (``rigid_pulley``) is an inextensible tendon that stays taut in the model: a tension of 0 N
+  there is the tension
   distribution's lower bound t_min = 0 (paper 001's minimum-torque LP sets two of four cables to
   it on purpose), not slack, so it is not counted; a rigid cable that would have to push is;
 - **pushing**: some tension below −:data:`SLACK_TENSION`: a rigid cable that would have to push,
@@ -49,7 +50,6 @@ __all__ = [
     "CONDITIONS",
     "FRAME_TOL",
     "LIMIT_TOL",
-    "SLACK_DRIVES",
     "SLACK_TENSION",
     "ConditionCount",
     "RunDiagnostics",
@@ -58,8 +58,6 @@ __all__ = [
 #: a cable at or below this tension [N] is slack: the tension solvers' bound tolerance (a cable
 #: commanded to t_min = 0 comes out within it)
 SLACK_TENSION = BOUND_TOL
-#: drives whose cables can go slack in the model (tension-only springs, force-controlled cables)
-SLACK_DRIVES = ("slack_pulley", "elastic_winch", "force")
 #: relative tolerance of "at the limit": a command within 1e-9·max(1, |limit|) of its ctrlrange
 #: bound is at it (the controllers clamp to the bound exactly; rounding is ~1e-16 relative)
 LIMIT_TOL = 1e-9
@@ -107,7 +105,7 @@ class RunDiagnostics:
 
         model = robot.model
         self.cable_names = tuple(robot.cable_names)
-        self.slack_applies = robot.drive in SLACK_DRIVES
+        self.slack_applies = robot.drive.can_go_slack
         self.record_period = float(record_period)
         self.rating = default_tension_max(robot)
         self._dims = GRID_DIM[robot.task]

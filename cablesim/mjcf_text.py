@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING
 from cablesim.exceptions import ModelError
 
 if TYPE_CHECKING:
+    from cablesim.drives import Drive
     from cablesim.robot import Overrides
 
 __all__ = ["flatten_includes", "model_xml"]
@@ -84,9 +85,10 @@ def _set_numeric(root: ET.Element, name: str, value: float) -> None:
 
 
 def model_xml(
-    path: Path, overrides: Overrides, drive: str, n_cables: int, winch_radius: float | None
+    path: Path, overrides: Overrides, drive: Drive, n_cables: int, winch_radius: float | None
 ) -> str:
-    """The MJCF of ``path`` with ``overrides`` written in (:class:`cablesim.robot.Overrides`)."""
+    """The MJCF of ``path`` with ``overrides`` written in (:class:`cablesim.robot.Overrides`);
+    ``drive`` says where the winch inertia and friction sit (``drive.winch_reflected_on``)."""
     root = flatten_includes(path)
     option = _option(root)
     if overrides.gravity is not None:
@@ -116,7 +118,7 @@ def model_xml(
         assert winch_radius is not None
         reflected = _num(float(value) / winch_radius**2)
         for i, name in enumerate(cables, start=1):
-            if drive == "rigid_pulley":
+            if drive.winch_reflected_on == "tendon":
                 _find(root, "spatial", name).set(attr, reflected)
             else:
                 _find(root, "joint", f"winch_{i}").set(attr, reflected)

@@ -156,7 +156,10 @@ class ControllerEntry(_Entry):
         """Why this controller does not suit a ``drive`` robot of kind ``task`` (None: it does)."""
         want_kind = None
         if self.input_kind is not None:
-            want_kind = "cable_tension" if drive == "force" else "motor_torque"
+            from cablesim.drives import find_drive
+
+            known = find_drive(drive)
+            want_kind = known.input_kind if known is not None else None
         drives_ok = self.drives is None or drive in self.drives
         tasks_ok = self.tasks is None or task in self.tasks
         if drives_ok and tasks_ok and (want_kind is None or want_kind == self.input_kind):
@@ -345,8 +348,8 @@ def register_controller(
         factory: ``factory(config: dict, robot) -> Controller``, or a class with
             ``from_config(config, robot)``.
         kernel: optional ``kernel(controller) -> CompiledController | None``.
-        drives: the robot drives it suits (``"elastic_winch"``, ``"rigid_pulley"``,
-            ``"slack_pulley"``, ``"force"``); ``None``: any.
+        drives: the names of the robot drives it suits (registered drives,
+            :func:`cablesim.drives.drive_names`); ``None``: any.
         tasks: the task kinds it suits (``"planar"``, ``"planar_translational"``, ``"spatial"``);
             ``None``: any.
         input_kind: ``"motor_torque"``, ``"cable_tension"`` or ``None`` (it follows the drive).

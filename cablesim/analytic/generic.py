@@ -17,16 +17,18 @@ axis z pass through O, which the reader checks).
 
 Cables. B_i = p + R b_i, s_i = B_i − A_i, L_i = |s_i|, u_i = s_i/L_i, L̇_i = J_i ν with the row
 J_i = (u_iᵀ, (R b_i × u_i)ᵀ), L̈_i = J_i ν̇ + h_i with h_i = u_i·(ω×(ω×R b_i)) + (|ṡ_i|² − L̇_i²)/L_i.
-The tensions T ≥ 0 pull: 𝓕_cables = −Jᵀ T. Drives:
+The tensions T ≥ 0 pull: 𝓕_cables = −Jᵀ T. Drives, by their ``plant_family``
+(:mod:`cablesim.drives`; a drive without one has no generic plant):
 
-- ``force``: T = the command clipped to the actuators' range.
-- ``rigid_pulley`` (and ``slack_pulley`` while every cable is taut): a pulley of radius r,
-  inertia J_p and friction c_p per cable, β = (L0 − L)/r, so T = τ/r + (J_p/r²) L̈ + (c_p/r²) L̇
-  for the motor torque τ clipped to its range; the L̈ term moves to the left-hand side, adding
-  Jᵀ diag(J_p/r²) J to the mass matrix.
-- ``elastic_winch``: spool pay-out s_i [m] on a slide of mass m_s and damping d_s, unstretched
-  length L2 = L0 + s, T = K max(0, L − L2) + c_t (L̇ − ṡ) (the tendon's damping acts in slack
-  too), and m_s s̈ + d_s ṡ = g u + T for the command u through the motor gear g (= 1/r).
+- ``tension`` (``force``): T = the command clipped to the actuators' range.
+- ``inextensible`` (``rigid_pulley``, and ``slack_pulley`` while every cable is taut): a
+  pulley of radius r, inertia J_p and friction c_p per cable, β = (L0 − L)/r, so
+  T = τ/r + (J_p/r²) L̈ + (c_p/r²) L̇ for the motor torque τ clipped to its range; the L̈ term
+  moves to the left-hand side, adding Jᵀ diag(J_p/r²) J to the mass matrix.
+- ``elastic_spool`` (``elastic_winch``): spool pay-out s_i [m] on a slide of mass m_s and
+  damping d_s, unstretched length L2 = L0 + s, T = K max(0, L − L2) + c_t (L̇ − ṡ) (the
+  tendon's damping acts in slack too), and m_s s̈ + d_s ṡ = g u + T for the command u through
+  the motor gear g (= 1/r).
 
 The state is y = (p (3), quaternion of R (4), the task's velocities (k), and for elastic winches
 s (n), ṡ (n)). The reported task state follows :meth:`cablesim.robot.Robot.state`.
@@ -43,6 +45,7 @@ import numpy as np
 
 from cablesim.analytic.base import ATOL, RTOL, AnalyticModel
 from cablesim.cable_inertia import CableInertia
+from cablesim.drives import Drive
 from cablesim.exceptions import ModelError
 from cablesim.state import RobotState
 
@@ -56,7 +59,9 @@ __all__ = ["GEOMETRY_TOL", "GenericParams", "GenericPlatformModel", "analytic_pl
 #: mismatches
 GEOMETRY_TOL = 1e-9
 
-DRIVES = ("force", "rigid_pulley", "slack_pulley", "elastic_winch")
+#: the drive families the plant's equations describe (``Drive.plant_family``): the command is
+#: the tension; taut inextensible cables on pulleys; elastic cables from spools
+PLANT_FAMILIES = ("tension", "inextensible", "elastic_spool")
 
 # rows of the world twist (v, ω) each task keeps
 _TASK_ROWS = {"spatial": (0, 1, 2, 3, 4, 5), "planar": (0, 1, 5), "planar_translational": (0, 1)}
@@ -82,7 +87,8 @@ def _quat_to_mat(q: np.ndarray) -> np.ndarray:
 class GenericParams:
     """The robot as the generic plant sees it (n cables)."""
 
-    drive: str
+    drive: Drive
+    """the robot's drive; its ``plant_family`` picks the equations"""
     task: str
     anchors: np.ndarray
     """A_i in the world [m], shape (n, 3)"""
@@ -139,8 +145,11 @@ def params_from_robot(robot: Robot) -> GenericParams:
     model = robot.model
     name = robot.name
     drive, task = robot.drive, robot.task
-    if drive not in DRIVES or task not in _TASK_ROWS:
-        raise ModelError(f"{name}: the generic plant has no drive {drive!r} or task {task!r}")
+    family = drive.plant_family
+    if family not in PLANT_FAMILIES or task not in _TASK_ROWS:
+        raise ModelError(
+            f"{name}: the generic plant has no model of drive {str(drive)!r} or task {task!r}"
+        )
     if any(isinstance(h, CableInertia) for h in robot.hooks):
         raise ModelError(
             f"{name}: the generic plant has massless cables; this run simulates the cables' "
@@ -173,7 +182,7 @@ def params_from_robot(robot: Robot) -> GenericParams:
                 raise ModelError(
                     f"{name}: the generic plant has no armature/damping on {joint.name}"
                 )
-        elif not (joint.name.startswith("winch_") and drive in ("elastic_winch", "slack_pulley")):
+        elif not (joint.name.startswith("winch_") and drive.has_spool):
             raise ModelError(
                 f"{name}: joint {joint.name!r} is not a platform or spool joint: the generic "
                 f"plant describes a free platform on cables only"
@@ -216,30 +225,24 @@ def params_from_robot(robot: Robot) -> GenericParams:
     inertia_g = inertia_o - mass * (np.dot(com, com) * np.eye(3) - np.outer(com, com))
 
     kw: dict[str, object] = {}
-    act_names = [f"cable_{i}" if drive == "force" else f"winch_{i}" for i in range(1, n + 1)]
+    act_names = [f"{drive.actuator_prefix}{i}" for i in range(1, n + 1)]
     ranges = np.empty((n, 2))
     for k, an in enumerate(act_names):
         act = model.actuator(an)
         ranges[k] = act.ctrlrange if bool(act.ctrllimited[0]) else (-np.inf, np.inf)
         gear = float(act.gear[0])
-        if drive == "force" and gear != -1.0:
+        if family == "tension" and gear != -1.0:
             raise ModelError(f"{name}: actuator {an} must have gear -1 (ctrl = tension)")
     tendons = [model.tendon(f"cable_{i}").id for i in range(1, n + 1)]
-    if drive != "force":
+    if family != "tension":
         r = float(_numeric(model, "cablesim_winch_radius")[0])
         kw["winch_radius"] = r
         kw["reference_length"] = _numeric(model, "cablesim_reference_length")[:n]
         gears = np.array([float(model.actuator(a).gear[0]) for a in act_names])
-        if drive in ("rigid_pulley", "slack_pulley"):
+        if family == "inextensible":
             if not np.allclose(gears, -1.0 / r, rtol=1e-9, atol=0.0):
                 raise ModelError(f"{name}: pulley motors must have gear -1/r = {-1.0 / r}")
-            if drive == "rigid_pulley":
-                kw["cable_armature"] = np.asarray(model.tendon_armature, dtype=float)[tendons]
-                kw["cable_damping"] = np.asarray(model.tendon_damping, dtype=float)[tendons]
-            else:
-                joints = [model.joint(f"winch_{i}") for i in range(1, n + 1)]
-                kw["cable_armature"] = np.array([float(j.armature[0]) for j in joints])
-                kw["cable_damping"] = np.array([float(j.damping[0]) for j in joints])
+            kw["cable_armature"], kw["cable_damping"] = drive.winch_reflection(model, n)
         else:
             if np.any(np.asarray(model.tendon_armature)[tendons] != 0.0):
                 raise ModelError(f"{name}: the generic plant has no armature on elastic cables")
@@ -274,11 +277,12 @@ class GenericPlatformModel(AnalyticModel):
     def __init__(self, params: GenericParams) -> None:
         self.params = params
         self.task = params.task
-        self.input_kind = "cable_tension" if params.drive == "force" else "motor_torque"
+        self.input_kind = params.drive.input_kind
         self.n_cables = params.n_cables
         self._rows = np.array(_TASK_ROWS[params.task])
         self._k = len(self._rows)
-        self._elastic = params.drive == "elastic_winch"
+        self._family = params.drive.plant_family
+        self._elastic = self._family == "elastic_spool"
         super().__init__()
         self.y[3] = 1.0
         self.u = np.zeros(self.n_cables)
@@ -396,11 +400,11 @@ class GenericPlatformModel(AnalyticModel):
         cmd = np.clip(np.asarray(u, dtype=float), prm.command_range[:, 0], prm.command_range[:, 1])
         rows = self._rows
         sdd = None
-        if prm.drive == "force":
+        if self._family == "tension":
             T = cmd
             A = M
             rhs = f - J.T @ T
-        elif prm.drive in ("rigid_pulley", "slack_pulley"):
+        elif self._family == "inextensible":
             assert prm.cable_armature is not None and prm.cable_damping is not None
             ja, ca = prm.cable_armature, prm.cable_damping
             r = prm.winch_radius
@@ -419,7 +423,7 @@ class GenericPlatformModel(AnalyticModel):
             sdd = (prm.motor_gear * cmd + T - prm.spool_damping * sd) / prm.spool_mass
         acc = np.zeros(6)
         acc[rows] = np.linalg.solve(A[np.ix_(rows, rows)], rhs[rows])
-        if prm.drive in ("rigid_pulley", "slack_pulley"):
+        if self._family == "inextensible":
             T = known + prm.cable_armature * (J @ acc)
         return tm, acc, T, sdd
 
@@ -462,11 +466,11 @@ class GenericPlatformModel(AnalyticModel):
             q = np.array([1.0, 0.0, 0.0, 0.0])
         motor_angle = motor_velocity = np.zeros(0)
         rest = L.copy()
-        if prm.drive in ("rigid_pulley", "slack_pulley"):
+        if self._family == "inextensible":
             assert prm.reference_length is not None
             motor_angle = (prm.reference_length - L) / prm.winch_radius
             motor_velocity = -Ldot / prm.winch_radius
-        elif prm.drive == "elastic_winch":
+        elif self._elastic:
             assert prm.reference_length is not None
             s, sd = tm["s"], tm["sd"]
             motor_angle = s / prm.winch_radius
@@ -498,14 +502,11 @@ def analytic_plant(robot: Robot) -> GenericPlatformModel:
     state = robot.state()
     data = robot.data
     payout = payout_rate = None
-    if params.drive == "elastic_winch":
+    if params.drive.plant_family == "elastic_spool":
         joints = [data.joint(f"winch_{i}") for i in range(1, params.n_cables + 1)]
         payout = np.array([float(j.qpos[0]) for j in joints])
         payout_rate = np.array([float(j.qvel[0]) for j in joints])
-    names = [
-        f"cable_{i}" if params.drive == "force" else f"winch_{i}"
-        for i in range(1, params.n_cables + 1)
-    ]
+    names = [f"{params.drive.actuator_prefix}{i}" for i in range(1, params.n_cables + 1)]
     command = np.array([float(data.actuator(a).ctrl[0]) for a in names])
     plant.set_state(
         state.position,

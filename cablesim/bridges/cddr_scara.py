@@ -38,14 +38,6 @@ GEOMETRY_TOL = 1e-9  # [m]
 PARAMETER_RTOL = 1e-6
 
 
-def _custom_text(model: mujoco.MjModel, name: str) -> str | None:
-    tid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TEXT, name)
-    if tid < 0:
-        return None
-    adr, size = int(model.text_adr[tid]), int(model.text_size[tid])
-    return bytes(model.text_data[adr : adr + size]).split(b"\0", 1)[0].decode().strip()
-
-
 def _custom_numeric(model: mujoco.MjModel, name: str) -> np.ndarray:
     try:
         return np.array(model.numeric(name).data, dtype=float)
@@ -87,9 +79,11 @@ def params_from_robot(robot: Robot) -> TrevisaniParams:
             describes.
     """
     model = robot.model
-    drive = _custom_text(model, "cablesim_drive")
-    if drive not in ("rigid_pulley", "slack_pulley"):
-        raise ModelError(f"cddr_scara: drive must be rigid_pulley or slack_pulley, got {drive!r}")
+    drive = robot.drive
+    if drive.plant_family != "inextensible":  # taut inextensible cables on pulleys
+        raise ModelError(
+            f"cddr_scara: drive must be rigid_pulley or slack_pulley, got {str(drive)!r}"
+        )
     gravity = np.asarray(model.opt.gravity)
     if not _close(gravity[:2], 0.0):
         # The analytic model has no in-plane gravity (paper §4: gravity is normal to the plane).
@@ -142,14 +136,7 @@ def params_from_robot(robot: Robot) -> TrevisaniParams:
 
     # Pulleys: radius, inertia and friction where MuJoCo applies them.
     r = float(_custom_numeric(model, "cablesim_winch_radius")[0])
-    if drive == "rigid_pulley":
-        ids = [model.tendon(f"cable_{i}").id for i in range(1, N_CABLES + 1)]
-        armature = np.asarray(model.tendon_armature)[ids]
-        damping = np.asarray(model.tendon_damping)[ids]
-    else:
-        joints = [model.joint(f"winch_{i}") for i in range(1, N_CABLES + 1)]
-        armature = np.array([float(j.armature[0]) for j in joints])
-        damping = np.array([float(j.damping[0]) for j in joints])
+    armature, damping = drive.winch_reflection(model, N_CABLES)
     J = _same(armature, "pulley armature") * r**2
     c = _same(damping, "pulley damping") * r**2
     actuators = [model.actuator(f"winch_{i}") for i in range(1, N_CABLES + 1)]

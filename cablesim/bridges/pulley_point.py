@@ -43,7 +43,8 @@ __all__ = [
     "planar_params_from_robot",
 ]
 
-PULLEY_DRIVES = ("rigid_pulley", "slack_pulley")
+#: the drives this model describes: taut inextensible cables on pulleys (``Drive.plant_family``)
+PULLEY_FAMILY = "inextensible"
 
 
 @dataclass(frozen=True, eq=False)
@@ -217,7 +218,7 @@ def params_from_robot(robot: Robot) -> PulleyPointParams:
     """
     model = robot.model
     name = robot.name
-    if robot.drive not in PULLEY_DRIVES or robot.task != "planar_translational":
+    if robot.drive.plant_family != PULLEY_FAMILY or robot.task != "planar_translational":
         raise ModelError(
             f"{name}: the point-mass pulley model needs drive rigid_pulley or slack_pulley and "
             f"task planar_translational, got {robot.drive} ({robot.task})"
@@ -277,14 +278,7 @@ def _pulleys(robot: Robot) -> tuple[float, np.ndarray, np.ndarray, float]:
     """(r [m], J (n,) [kg·m²], c (n,) [N·m·s], τ_max [N·m]) of the robot's pulleys."""
     model, name, n = robot.model, robot.name, robot.n_cables
     r = float(_numeric(model, "cablesim_winch_radius")[0])
-    if robot.drive == "rigid_pulley":
-        ids = [model.tendon(f"cable_{i}").id for i in range(1, n + 1)]
-        armature = np.asarray(model.tendon_armature, dtype=float)[ids]
-        tdamping = np.asarray(model.tendon_damping, dtype=float)[ids]
-    else:
-        joints = [model.joint(f"winch_{i}") for i in range(1, n + 1)]
-        armature = np.array([float(j.armature[0]) for j in joints])
-        tdamping = np.array([float(j.damping[0]) for j in joints])
+    armature, tdamping = robot.drive.winch_reflection(model, n)
     limits = []
     for i in range(1, n + 1):
         act = model.actuator(f"winch_{i}")
@@ -310,7 +304,7 @@ def planar_params_from_robot(robot: Robot) -> PulleyPlanarParams:
     """
     model = robot.model
     name = robot.name
-    if robot.drive not in PULLEY_DRIVES or robot.task != "planar":
+    if robot.drive.plant_family != PULLEY_FAMILY or robot.task != "planar":
         raise ModelError(
             f"{name}: the planar pulley model needs drive rigid_pulley or slack_pulley and "
             f"task planar, got {robot.drive} ({robot.task})"

@@ -120,7 +120,7 @@ def restore_equilibrium(
         EquilibriumUnavailable: no tensions within the bounds hold the platform at the initial
             pose, or the rest lengths they need are not positive.
     """
-    if robot.drive != "elastic_winch" or not _at_rest(robot):
+    if not robot.drive.elastic or not _at_rest(robot):
         return None
     overrides = dict(scenario.overrides or {})
     changed = [k for k in EQUILIBRIUM_OVERRIDES if overrides.get(k) is not None]

@@ -254,7 +254,7 @@ class Deviation:
 
 def comparison_unsupported(robot: Any, plant: Any) -> str:
     """Why the comparison of ``robot`` with ``plant`` cannot run compiled (``""``: it can)."""
-    if robot.drive != "force":
+    if robot.drive.input_kind != "cable_tension":
         return "the compiled comparison takes force-controlled cables"
     if plant_kernel_params(plant) is None:
         return f"no compiled kernel for the analytic plant {type(plant).__name__}"

@@ -91,13 +91,14 @@ class OpenLoop(Controller):
     def from_config(cls, config: Mapping[str, Any], robot: Any) -> OpenLoop:
         """From a scenario's ``[controller]`` table (``command`` or ``schedule`` = [{t, command}]).
 
-        The input kind follows ``robot.drive``: tensions for ``"force"``, torques otherwise.
+        The input kind follows ``robot.drive`` (its ``input_kind``: tensions for force-controlled
+        cables, torques for winches and pulleys).
         """
         known = {"command", "schedule"}
         unknown = sorted(set(config) - known)
         if unknown:
             raise ValueError(f"open_loop: unknown field(s) {unknown}; expected {sorted(known)}")
-        kind = "cable_tension" if robot.drive == "force" else "motor_torque"
+        kind = robot.drive.input_kind
         schedule = config.get("schedule")
         entries = None
         if schedule is not None:

@@ -16,6 +16,7 @@ from cablesim.drives.elastic_winch import ElasticWinch
 from cablesim.drives.force import Force
 from cablesim.drives.registry import (
     UnknownDrive,
+    drive_built_from,
     drive_names,
     find_drive,
     get_drive,
@@ -35,6 +36,7 @@ __all__ = [
     "SlackPulley",
     "SpoolDrive",
     "UnknownDrive",
+    "drive_built_from",
     "drive_names",
     "find_drive",
     "get_drive",

@@ -118,6 +118,14 @@ class Drive(str):
     """the gear as docs/robot-conventions.md writes it (for error messages)"""
     positive_command: ClassVar[str] = "pulls the cable"
     """what a positive command does (for error messages)"""
+    plant_family: ClassVar[str | None] = None
+    """which equations of the generic analytic plant (:mod:`cablesim.analytic.generic`)
+    describe the drive: ``"tension"`` (the command is the tension), ``"inextensible"`` (taut
+    inextensible cables on pulleys), ``"elastic_spool"`` (elastic cables from spool slides) or
+    ``None`` (no analytic plant)"""
+    built_from: ClassVar[tuple[str, str] | None] = None
+    """(``drive.type``, cable ``model``) of a robot description (:mod:`cablesim.robots.spec`)
+    that :mod:`cablesim.robots.build` builds with this drive; ``None``: the builder makes none"""
     kernel_code: ClassVar[int | None] = None
     """the drive's code in the compiled robot kernels (:mod:`cablesim.compiled.robot_kernels`);
     ``None``: runs take the Python loop"""
@@ -230,6 +238,64 @@ class Drive(str):
         """Unstretched cable lengths L2 [m], shape (m,). Here (inextensible cables): the
         lengths themselves."""
         return length
+
+    def winch_reflection(self, model: mujoco.MjModel, m: int) -> tuple[np.ndarray, np.ndarray]:
+        """(armature I/r² [kg], damping D/r² [N·s/m]), shape (m,) each: the winches' inertia
+        and friction as MuJoCo applies them, on the tendons ``cable_<i>`` or the spool slides
+        ``winch_<i>`` (:attr:`winch_reflected_on`).
+
+        Raises:
+            ModelError: the drive has no winch.
+        """
+        if self.winch_reflected_on == "tendon":
+            ids = [model.tendon(f"cable_{i}").id for i in range(1, m + 1)]
+            return (
+                np.asarray(model.tendon_armature, dtype=float)[ids],
+                np.asarray(model.tendon_damping, dtype=float)[ids],
+            )
+        if self.winch_reflected_on == "joint":
+            joints = [model.joint(f"winch_{i}") for i in range(1, m + 1)]
+            return (
+                np.array([float(j.armature[0]) for j in joints]),
+                np.array([float(j.damping[0]) for j in joints]),
+            )
+        raise ModelError(f"{self.name} cables have no winch")
+
+    # ------------------------------------------------------------------ building the MJCF
+    def configure_tendon(
+        self,
+        tendon: mujoco.MjsTendon,
+        *,
+        rest: float,
+        stiffness: float | None,
+        damping: float,
+        timestep: float,
+        radius: float | None,
+        inertia: float | None,
+        friction: float | None,
+    ) -> None:
+        """Give the tendon ``cable_<i>`` what this drive needs (:mod:`cablesim.robots.build`):
+        ``rest`` [m] is the tendon's length at zero pay-out (spools) or the cable's length at
+        home; ``stiffness`` [N/m] and ``damping`` [N·s/m] the cable's; ``timestep`` [s] the
+        physics step; ``radius`` [m], ``inertia`` [kg·m²], ``friction`` [N·m·s] the winch's
+        (``None`` without a winch). Here: nothing (an ideal cable)."""
+
+    def add_motor(self, spec: mujoco.MjSpec, i: int, radius: float | None) -> mujoco.MjsActuator:
+        """Add cable ``i``'s actuator ``<actuator_prefix><i>``: on the spool slide
+        ``winch_<i>`` (:attr:`has_spool`) or on the tendon ``cable_<i>``, gear
+        :attr:`gear_sign` (force actuators) or :attr:`gear_sign`/r (motors); the builder sets
+        its control range."""
+        on_spool = self.has_spool
+        scale = 1.0 if self.input_kind == "cable_tension" else 1.0 / float(radius or 0.0)
+        return spec.add_actuator(
+            name=f"{self.actuator_prefix}{i}",
+            trntype=mujoco.mjtTrn.mjTRN_JOINT if on_spool else mujoco.mjtTrn.mjTRN_TENDON,
+            target=f"winch_{i}" if on_spool else f"cable_{i}",
+            gear=[self.gear_sign * scale, 0, 0, 0, 0, 0],
+        )
+
+    def add_sensors(self, spec: mujoco.MjSpec, m: int) -> None:
+        """Add the sensors :meth:`tension` reads (here: none)."""
 
     def command_at_rest(self, tension: np.ndarray, radius: float | None) -> np.ndarray:
         """The command that holds ``tension`` [N], (m,), with the motors at rest: motor torques

@@ -36,7 +36,25 @@ class ElasticWinch(SpoolDrive):
     gear_sign: ClassVar[float] = 1.0
     gear_form: ClassVar[str] = "positive (1/r)"
     positive_command: ClassVar[str] = "pays cable out (paper 000 eq. 14)"
+    plant_family: ClassVar[str | None] = "elastic_spool"
+    built_from: ClassVar[tuple[str, str] | None] = ("winch", "elastic")
     kernel_code: ClassVar[int | None] = 0
+
+    def configure_tendon(
+        self,
+        tendon: mujoco.MjsTendon,
+        *,
+        rest: float,
+        stiffness: float | None,
+        damping: float,
+        timestep: float,
+        radius: float | None,
+        inertia: float | None,
+        friction: float | None,
+    ) -> None:
+        tendon.stiffness = [float(stiffness or 0.0), 0.0, 0.0]
+        tendon.springlength = [0.0, float(rest)]  # tension only: no force below the rest length
+        tendon.damping = [float(damping), 0.0, 0.0]
 
     def tension(
         self, model: mujoco.MjModel, data: mujoco.MjData, binding: DriveBinding, rates: CableRates

@@ -34,6 +34,8 @@ class Force(Drive):
     actuator_prefix: ClassVar[str] = "cable_"
     has_winch: ClassVar[bool] = False
     gear_form: ClassVar[str] = "negative (-1)"
+    plant_family: ClassVar[str | None] = "tension"
+    built_from: ClassVar[tuple[str, str] | None] = ("force", "rigid")
     kernel_code: ClassVar[int | None] = 3
 
     def tension(

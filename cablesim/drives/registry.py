@@ -15,7 +15,14 @@ from cablesim.drives.slack_pulley import SlackPulley
 from cablesim.exceptions import CablesimError
 from cablesim.plugins import PluginError
 
-__all__ = ["UnknownDrive", "drive_names", "find_drive", "get_drive", "register_drive"]
+__all__ = [
+    "UnknownDrive",
+    "drive_built_from",
+    "drive_names",
+    "find_drive",
+    "get_drive",
+    "register_drive",
+]
 
 _DRIVES: dict[str, Drive] = {}
 
@@ -86,6 +93,21 @@ def get_drive(name: str) -> Drive:
             "(add your own with register_drive or --plugin FILE.py)"
         )
     return drive
+
+
+def drive_built_from(kind: str, cable_model: str) -> Drive:
+    """The drive the robot builder makes for a description's ``drive.type`` ``kind`` and cable
+    ``model`` (``Drive.built_from``).
+
+    Raises:
+        UnknownDrive: no registered drive is built from them.
+    """
+    for drive in _DRIVES.values():
+        if drive.built_from == (kind, cable_model):
+            return drive
+    raise UnknownDrive(
+        f"no registered drive is built from drive.type {kind!r} and {cable_model!r} cables"
+    )
 
 
 for _builtin in (ElasticWinch, RigidPulley, SlackPulley, Force):

@@ -54,7 +54,26 @@ class RigidPulley(Drive):
     can_go_slack: ClassVar[bool] = False
     winch_reflected_on: ClassVar[str | None] = "tendon"
     tension_needs_acceleration: ClassVar[bool] = True
+    plant_family: ClassVar[str | None] = "inextensible"
+    built_from: ClassVar[tuple[str, str] | None] = ("winch", "rigid")
     kernel_code: ClassVar[int | None] = 2
+
+    def configure_tendon(
+        self,
+        tendon: mujoco.MjsTendon,
+        *,
+        rest: float,
+        stiffness: float | None,
+        damping: float,
+        timestep: float,
+        radius: float | None,
+        inertia: float | None,
+        friction: float | None,
+    ) -> None:
+        assert radius is not None and inertia is not None
+        # the pulley's inertia and friction reflected onto the cable
+        tendon.armature = inertia / radius**2
+        tendon.damping = [(friction or 0.0) / radius**2, 0.0, 0.0]
 
     def tension(
         self, model: mujoco.MjModel, data: mujoco.MjData, binding: DriveBinding, rates: CableRates

@@ -34,7 +34,34 @@ class SlackPulley(SpoolDrive):
     input_kind: ClassVar[str] = "motor_torque"
     can_go_slack: ClassVar[bool] = True
     tension_needs_acceleration: ClassVar[bool] = True
+    plant_family: ClassVar[str | None] = "inextensible"
+    built_from: ClassVar[tuple[str, str] | None] = ("winch", "slack")
     kernel_code: ClassVar[int | None] = 1
+
+    def configure_tendon(
+        self,
+        tendon: mujoco.MjsTendon,
+        *,
+        rest: float,
+        stiffness: float | None,
+        damping: float,
+        timestep: float,
+        radius: float | None,
+        inertia: float | None,
+        friction: float | None,
+    ) -> None:
+        tendon.limited = mujoco.mjtLimited.mjLIMITED_TRUE
+        tendon.range = [0.0, float(rest)]  # slack below, no stretch above
+        tendon.solref_limit = [2.0 * timestep, 1.0]  # the stiffest limit the step resolves
+
+    def add_sensors(self, spec: mujoco.MjSpec, m: int) -> None:
+        for i in range(1, m + 1):
+            spec.add_sensor(
+                name=f"cable_{i}_tension",
+                type=mujoco.mjtSensor.mjSENS_TENDONLIMITFRC,
+                objtype=mujoco.mjtObj.mjOBJ_TENDON,
+                objname=f"cable_{i}",
+            )
 
     def limit_sensors(self, model: mujoco.MjModel, robot: str, m: int) -> np.ndarray:
         adr = []

@@ -24,6 +24,8 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from cablesim.drives import find_drive
+from cablesim.drives.base import custom_numeric as _custom_numeric
 from cablesim.rendering.backend import RenderError
 from cablesim.rendering.colors import SLACK_TENSION
 from cablesim.rendering.frame import cable_names, force_tension_range
@@ -87,13 +89,6 @@ def _custom_text(model: mujoco.MjModel, name: str) -> str | None:
     return bytes(model.text_data[adr : adr + size]).split(b"\0", 1)[0].decode().strip()
 
 
-def _custom_numeric(model: mujoco.MjModel, name: str) -> np.ndarray | None:
-    try:
-        return np.array(model.numeric(name).data, dtype=float)
-    except KeyError:
-        return None
-
-
 def _field(log: Any, name: str) -> np.ndarray | None:
     fields = log.fields
     if name not in fields:
@@ -141,7 +136,9 @@ class LogReplay:
         home = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, "home")
         if home >= 0:
             mujoco.mj_resetDataKeyframe(m, self.data, home)
-        self.drive = _custom_text(m, "cablesim_drive") or ""
+        drive_name = _custom_text(m, "cablesim_drive") or ""
+        drive = find_drive(drive_name)  # None: a plug-in drive this process has not loaded
+        self.drive = drive if drive is not None else drive_name
         self.task = _custom_text(m, "cablesim_task") or ""
         self.cables = cable_names(m)
 
@@ -169,7 +166,7 @@ class LogReplay:
 
         self._winch_joints: list[str] = []
         reference_length = _custom_numeric(m, "cablesim_reference_length")
-        if self.drive in ("elastic_winch", "slack_pulley") and reference_length is not None:
+        if drive is not None and drive.has_spool and reference_length is not None:
             self._winch_joints = [f"winch_{i}" for i in range(1, len(self.cables) + 1)]
         self._reference_length = reference_length
         self._passive_joints = [

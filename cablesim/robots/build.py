@@ -34,6 +34,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from cablesim.drives import get_drive
 from cablesim.robots.spec import RobotDescription
 from cablesim.robots.swivel import pulley_frame, swivel_path
 
@@ -141,8 +142,8 @@ def build_spec(desc: RobotDescription) -> tuple[mujoco.MjSpec, BuildInfo]:
             inertia), with the fix.
     """
     m = desc.n_cables
-    drive = desc.drive_kind
-    spool = drive in ("elastic_winch", "slack_pulley")
+    drive = get_drive(desc.drive_kind)
+    spool = drive.has_spool
     if spool and desc.drive.inertia <= 0.0:
         raise BuildError(
             ("drive", "inertia"),
@@ -168,7 +169,7 @@ def build_spec(desc: RobotDescription) -> tuple[mujoco.MjSpec, BuildInfo]:
     info = BuildInfo(drive=drive, task=desc.task, home_cable_length=home_lengths)
 
     # -------------------------------------------------------------- metadata
-    spec.add_text(name="cablesim_drive", data=drive)
+    spec.add_text(name="cablesim_drive", data=drive.name)
     spec.add_text(name="cablesim_task", data=desc.task)
     radius = None
     if desc.drive.type == "winch":
@@ -342,65 +343,33 @@ def build_spec(desc: RobotDescription) -> tuple[mujoco.MjSpec, BuildInfo]:
         k = i - 1
         tendon = spec.add_tendon(d_cable, name=f"cable_{i}")
         tendon.wrap_site(first_sites[k])
-        if drive in ("elastic_winch", "slack_pulley") and wraps[k] is None:
+        if spool and wraps[k] is None:
             tendon.wrap_site(f"anchor_{i}")
         if wraps[k] is not None:
             geom, side = wraps[k]  # type: ignore[misc]
             tendon.wrap_geom(geom, side)
         tendon.wrap_site(f"attachment_{i}")
-        rest = offsets[k] + home_lengths[k]
-        if drive == "elastic_winch":
-            tendon.stiffness = [float(stiffness[k] or 0.0), 0.0, 0.0]
-            tendon.springlength = [0.0, float(rest)]
-            tendon.damping = [float(damping[k]), 0.0, 0.0]
-        elif drive == "slack_pulley":
-            tendon.limited = mujoco.mjtLimited.mjLIMITED_TRUE
-            tendon.range = [0.0, float(rest)]
-            tendon.solref_limit = [2.0 * desc.timestep, 1.0]
-        elif drive == "rigid_pulley":
-            assert radius is not None and info.inertia is not None
-            tendon.armature = info.inertia / radius**2
-            tendon.damping = [(info.damping or 0.0) / radius**2, 0.0, 0.0]
+        drive.configure_tendon(
+            tendon,
+            rest=float(offsets[k] + home_lengths[k]),
+            stiffness=stiffness[k],
+            damping=float(damping[k]),
+            timestep=desc.timestep,
+            radius=radius,
+            inertia=info.inertia,
+            friction=info.damping,
+        )
 
     tmax = desc.drive.torque_max
     for i in range(1, m + 1):
-        if drive == "force":
-            act = spec.add_actuator(
-                name=f"cable_{i}",
-                trntype=mujoco.mjtTrn.mjTRN_TENDON,
-                target=f"cable_{i}",
-                gear=[-1.0, 0, 0, 0, 0, 0],
-            )
+        act = drive.add_motor(spec, i, radius)
+        if drive.input_kind == "cable_tension":  # the command is the tension: [0, t_max]
             act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
             act.ctrlrange = [0.0, float(t_hi[i - 1])]
-        else:
-            assert radius is not None
-            if drive == "rigid_pulley":
-                act = spec.add_actuator(
-                    name=f"winch_{i}",
-                    trntype=mujoco.mjtTrn.mjTRN_TENDON,
-                    target=f"cable_{i}",
-                    gear=[-1.0 / radius, 0, 0, 0, 0, 0],
-                )
-            else:
-                sign = 1.0 if drive == "elastic_winch" else -1.0
-                act = spec.add_actuator(
-                    name=f"winch_{i}",
-                    trntype=mujoco.mjtTrn.mjTRN_JOINT,
-                    target=f"winch_{i}",
-                    gear=[sign / radius, 0, 0, 0, 0, 0],
-                )
-            if tmax is not None:
-                act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
-                act.ctrlrange = [-float(tmax), float(tmax)]
-    if drive == "slack_pulley":
-        for i in range(1, m + 1):
-            spec.add_sensor(
-                name=f"cable_{i}_tension",
-                type=mujoco.mjtSensor.mjSENS_TENDONLIMITFRC,
-                objtype=mujoco.mjtObj.mjOBJ_TENDON,
-                objname=f"cable_{i}",
-            )
+        elif tmax is not None:
+            act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
+            act.ctrlrange = [-float(tmax), float(tmax)]
+    drive.add_sensors(spec, m)
     return spec, info
 
 
@@ -694,7 +663,7 @@ def _readme(desc: RobotDescription, info: BuildInfo, home: object, source: str |
             f"upstream segment along the swivel axis (d0 − pay-out for spools, {ENTRY_OFFSET} m "
             "otherwise); `Robot.cable_lengths()` subtracts that segment."
         )
-    if info.drive == "elastic_winch" and any(d > 0 for d in desc.damping()):
+    if get_drive(info.drive).elastic and any(d > 0 for d in desc.damping()):
         lines.append(
             "- Cable damping is MuJoCo tendon damping: it also acts while a cable is slack."
         )

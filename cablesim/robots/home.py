@@ -28,6 +28,7 @@ import mujoco
 import numpy as np
 
 from cablesim.control import TensionSolver
+from cablesim.drives import get_drive
 from cablesim.exceptions import CablesimError, InfeasibleTensions
 from cablesim.robots.spec import RobotDescription
 from cablesim.robots.swivel import SwivelHook
@@ -197,25 +198,17 @@ def solve_home(desc: RobotDescription, spec: mujoco.MjSpec, info: Any) -> HomeSo
         ) from None
     t = np.asarray(sol.tensions, dtype=float)
 
-    drive = info.drive
+    drive = get_drive(info.drive)
     ctrl = np.zeros(model.nu)
     acts = np.array(
-        [
-            model.actuator(f"{'cable' if drive == 'force' else 'winch'}_{i}").id
-            for i in range(1, m + 1)
-        ]
+        [model.actuator(f"{drive.actuator_prefix}{i}").id for i in range(1, m + 1)], dtype=int
     )
-    if drive == "force":
-        ctrl[acts] = t
-    elif drive == "rigid_pulley":
-        ctrl[acts] = r * t
-    elif drive == "elastic_winch":
+    ctrl[acts] = drive.command_at_rest(t, r)
+    if drive.elastic:  # each spring stretched by T/K: pay-out −T/K from the home length
         stiffness = model.tendon_stiffness[cables]
         for i in range(m):
             data.qpos[_qpos_adr(model, f"winch_{i + 1}")] = -t[i] / stiffness[i]
-        ctrl[acts] = -r * t
-    else:  # slack_pulley
-        ctrl[acts] = r * t
+    elif drive.has_spool:  # inextensible cables on spools: pay out until each limit holds T
         _solve_slack_payouts(model, data, ctrl, t)
     data.ctrl[:] = ctrl
     data.qvel[:] = 0.0

@@ -248,12 +248,11 @@ class RobotDescription(_Section):
 
     @property
     def drive_kind(self) -> str:
-        """``cablesim_drive`` of the built robot."""
-        if self.drive.type == "force":
-            return "force"
-        return {"rigid": "rigid_pulley", "elastic": "elastic_winch", "slack": "slack_pulley"}[
-            self.cable_model
-        ]
+        """``cablesim_drive`` of the built robot: the registered drive built from this
+        ``drive.type`` and cable model (``Drive.built_from``, :mod:`cablesim.drives`)."""
+        from cablesim.drives import drive_built_from
+
+        return drive_built_from(self.drive.type, self.cable_model).name
 
     def anchors(self) -> list[tuple[float, float, float]]:
         """A_i in the world frame [m], 3-vectors."""

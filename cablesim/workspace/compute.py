@@ -56,7 +56,7 @@ def default_tension_max(robot: Robot) -> np.ndarray:
     actuators (the ``elastic_winch`` robot): inf.
     """
     model = robot.model
-    prefix = "cable_" if robot.drive == "force" else "winch_"
+    prefix = robot.drive.actuator_prefix
     out = np.full(robot.n_cables, np.inf)
     for i in range(robot.n_cables):
         act = model.actuator(f"{prefix}{i + 1}")
