@@ -280,7 +280,8 @@ class Robot:
         if drive is None:
             raise ModelError(
                 f"{name}: <custom><text name='cablesim_drive'> must be one of "
-                f"{drive_names()} (registered drives), got {drive_name!r}"
+                f"{drive_names()} (registered drives), got {drive_name!r} (add a drive with "
+                "register_drive or --plugin FILE.py)"
             )
         if task not in TASK_DOF:
             raise ModelError(

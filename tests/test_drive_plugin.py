@@ -145,3 +145,10 @@ def test_plugin_drive_runs_in_the_python_loop(drive_loaded: None, tmp_path: Path
     assert "no compiled kernel for the viscoelastic_winch drive" in result.summary["engine"]
     log = read_mcap(result.path)
     assert log.fields["tension"].shape[1] == 4 and np.isfinite(log.fields["tension"]).all()
+
+
+def test_extending_page_shows_this_example() -> None:
+    page = (REPO / "docs" / "extending.md").read_text()
+    assert "## Adding a drive" in page
+    assert "--plugin examples/viscoelastic_winch.py" in page
+    assert "no compiled kernel for the viscoelastic_winch drive" in page
