@@ -67,12 +67,10 @@ class ViscoelasticWinch(SpoolDrive):
         self, model: mujoco.MjModel, data: mujoco.MjData, binding: DriveBinding, rates: CableRates
     ) -> np.ndarray:
         ids = binding.tendons
+        stiffness, damping = model.tendon_stiffness[ids], model.tendon_damping[ids]
+        spring_length = model.tendon_lengthspring[ids, 1]  # the dead band's upper end [m]
         return tension_law(
-            model.tendon_stiffness[ids],
-            model.tendon_damping[ids],
-            data.ten_length[ids],
-            model.tendon_lengthspring[ids, 1],
-            data.ten_velocity[ids],
+            stiffness, damping, data.ten_length[ids], spring_length, data.ten_velocity[ids]
         )
 
 

@@ -11,7 +11,7 @@ A robot asks its drive (``robot.drive``) what its MJCF must hold, the tension la
 cable maps and what a controller commands; see docs/extending.md, "Adding a drive".
 """
 
-from cablesim.drives.base import CableRates, Drive, DriveBinding, model_ids
+from cablesim.drives.base import CableBuild, CableRates, Drive, DriveBinding, model_ids
 from cablesim.drives.elastic_winch import ElasticWinch
 from cablesim.drives.force import Force
 from cablesim.drives.registry import (
@@ -27,6 +27,7 @@ from cablesim.drives.slack_pulley import SlackPulley
 from cablesim.drives.spool import SpoolDrive
 
 __all__ = [
+    "CableBuild",
     "CableRates",
     "Drive",
     "DriveBinding",

@@ -23,13 +23,34 @@ import numpy as np
 
 from cablesim.exceptions import ModelError
 
-__all__ = ["CableRates", "Drive", "DriveBinding", "custom_numeric", "model_ids"]
+__all__ = ["CableBuild", "CableRates", "Drive", "DriveBinding", "custom_numeric", "model_ids"]
 
 #: ``rates() -> (L̇, L̈)`` [m/s, m/s²], shape (m,) each: the cables' length rate and acceleration
 #: at the current state and command (after MuJoCo's acceleration stage)
 CableRates = Callable[[], tuple[np.ndarray, np.ndarray]]
 
 _EMPTY = np.zeros(0, dtype=int)
+
+
+@dataclass(frozen=True)
+class CableBuild:
+    """What the robot builder knows of one cable when it writes its tendon
+    (:meth:`Drive.configure_tendon`)."""
+
+    rest: float
+    """the tendon's length at zero pay-out (spools) or the cable's length at home [m]"""
+    stiffness: float | None
+    """the cable's axial stiffness K [N/m] (``None``: rigid)"""
+    damping: float
+    """the cable's damping [N·s/m]"""
+    timestep: float
+    """the physics step [s]"""
+    radius: float | None
+    """the winch's effective radius r [m] (``None``: no winch)"""
+    inertia: float | None
+    """the winch's inertia [kg·m²] (``None``: no winch)"""
+    friction: float | None
+    """the winch's viscous friction [N·m·s] (``None``: no winch)"""
 
 
 @dataclass(frozen=True)
@@ -262,23 +283,9 @@ class Drive(str):
         raise ModelError(f"{self.name} cables have no winch")
 
     # ------------------------------------------------------------------ building the MJCF
-    def configure_tendon(
-        self,
-        tendon: mujoco.MjsTendon,
-        *,
-        rest: float,
-        stiffness: float | None,
-        damping: float,
-        timestep: float,
-        radius: float | None,
-        inertia: float | None,
-        friction: float | None,
-    ) -> None:
-        """Give the tendon ``cable_<i>`` what this drive needs (:mod:`cablesim.robots.build`):
-        ``rest`` [m] is the tendon's length at zero pay-out (spools) or the cable's length at
-        home; ``stiffness`` [N/m] and ``damping`` [N·s/m] the cable's; ``timestep`` [s] the
-        physics step; ``radius`` [m], ``inertia`` [kg·m²], ``friction`` [N·m·s] the winch's
-        (``None`` without a winch). Here: nothing (an ideal cable)."""
+    def configure_tendon(self, tendon: mujoco.MjsTendon, cable: CableBuild) -> None:
+        """Give the tendon ``cable_<i>`` what this drive needs (:mod:`cablesim.robots.build`).
+        Here: nothing (an ideal cable)."""
 
     def add_motor(self, spec: mujoco.MjSpec, i: int, radius: float | None) -> mujoco.MjsActuator:
         """Add cable ``i``'s actuator ``<actuator_prefix><i>``: on the spool slide

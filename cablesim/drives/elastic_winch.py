@@ -13,7 +13,7 @@ from typing import ClassVar
 import mujoco
 import numpy as np
 
-from cablesim.drives.base import CableRates, DriveBinding
+from cablesim.drives.base import CableBuild, CableRates, DriveBinding
 from cablesim.drives.spool import SpoolDrive
 
 __all__ = ["ElasticWinch", "tension_law"]
@@ -40,21 +40,10 @@ class ElasticWinch(SpoolDrive):
     built_from: ClassVar[tuple[str, str] | None] = ("winch", "elastic")
     kernel_code: ClassVar[int | None] = 0
 
-    def configure_tendon(
-        self,
-        tendon: mujoco.MjsTendon,
-        *,
-        rest: float,
-        stiffness: float | None,
-        damping: float,
-        timestep: float,
-        radius: float | None,
-        inertia: float | None,
-        friction: float | None,
-    ) -> None:
-        tendon.stiffness = [float(stiffness or 0.0), 0.0, 0.0]
-        tendon.springlength = [0.0, float(rest)]  # tension only: no force below the rest length
-        tendon.damping = [float(damping), 0.0, 0.0]
+    def configure_tendon(self, tendon: mujoco.MjsTendon, cable: CableBuild) -> None:
+        tendon.stiffness = [float(cable.stiffness or 0.0), 0.0, 0.0]
+        tendon.springlength = [0.0, cable.rest]  # tension only: no force below the rest length
+        tendon.damping = [cable.damping, 0.0, 0.0]
 
     def tension(
         self, model: mujoco.MjModel, data: mujoco.MjData, binding: DriveBinding, rates: CableRates

@@ -15,7 +15,7 @@ from typing import ClassVar
 import mujoco
 import numpy as np
 
-from cablesim.drives.base import CableRates, Drive, DriveBinding
+from cablesim.drives.base import CableBuild, CableRates, Drive, DriveBinding
 
 __all__ = ["RigidPulley", "pulley_angle", "pulley_rate", "tension_law"]
 
@@ -58,22 +58,12 @@ class RigidPulley(Drive):
     built_from: ClassVar[tuple[str, str] | None] = ("winch", "rigid")
     kernel_code: ClassVar[int | None] = 2
 
-    def configure_tendon(
-        self,
-        tendon: mujoco.MjsTendon,
-        *,
-        rest: float,
-        stiffness: float | None,
-        damping: float,
-        timestep: float,
-        radius: float | None,
-        inertia: float | None,
-        friction: float | None,
-    ) -> None:
-        assert radius is not None and inertia is not None
+    def configure_tendon(self, tendon: mujoco.MjsTendon, cable: CableBuild) -> None:
+        r = cable.radius
+        assert r is not None and cable.inertia is not None
         # the pulley's inertia and friction reflected onto the cable
-        tendon.armature = inertia / radius**2
-        tendon.damping = [(friction or 0.0) / radius**2, 0.0, 0.0]
+        tendon.armature = cable.inertia / r**2
+        tendon.damping = [(cable.friction or 0.0) / r**2, 0.0, 0.0]
 
     def tension(
         self, model: mujoco.MjModel, data: mujoco.MjData, binding: DriveBinding, rates: CableRates

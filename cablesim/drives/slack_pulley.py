@@ -13,7 +13,7 @@ from typing import ClassVar
 import mujoco
 import numpy as np
 
-from cablesim.drives.base import CableRates, DriveBinding
+from cablesim.drives.base import CableBuild, CableRates, DriveBinding
 from cablesim.drives.spool import SpoolDrive
 from cablesim.exceptions import ModelError
 
@@ -38,21 +38,10 @@ class SlackPulley(SpoolDrive):
     built_from: ClassVar[tuple[str, str] | None] = ("winch", "slack")
     kernel_code: ClassVar[int | None] = 1
 
-    def configure_tendon(
-        self,
-        tendon: mujoco.MjsTendon,
-        *,
-        rest: float,
-        stiffness: float | None,
-        damping: float,
-        timestep: float,
-        radius: float | None,
-        inertia: float | None,
-        friction: float | None,
-    ) -> None:
+    def configure_tendon(self, tendon: mujoco.MjsTendon, cable: CableBuild) -> None:
         tendon.limited = mujoco.mjtLimited.mjLIMITED_TRUE
-        tendon.range = [0.0, float(rest)]  # slack below, no stretch above
-        tendon.solref_limit = [2.0 * timestep, 1.0]  # the stiffest limit the step resolves
+        tendon.range = [0.0, cable.rest]  # slack below, no stretch above
+        tendon.solref_limit = [2.0 * cable.timestep, 1.0]  # the stiffest limit the step resolves
 
     def add_sensors(self, spec: mujoco.MjSpec, m: int) -> None:
         for i in range(1, m + 1):

@@ -34,7 +34,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from cablesim.drives import get_drive
+from cablesim.drives import CableBuild, get_drive
 from cablesim.robots.spec import RobotDescription
 from cablesim.robots.swivel import pulley_frame, swivel_path
 
@@ -349,8 +349,7 @@ def build_spec(desc: RobotDescription) -> tuple[mujoco.MjSpec, BuildInfo]:
             geom, side = wraps[k]  # type: ignore[misc]
             tendon.wrap_geom(geom, side)
         tendon.wrap_site(f"attachment_{i}")
-        drive.configure_tendon(
-            tendon,
+        cable = CableBuild(
             rest=float(offsets[k] + home_lengths[k]),
             stiffness=stiffness[k],
             damping=float(damping[k]),
@@ -359,6 +358,7 @@ def build_spec(desc: RobotDescription) -> tuple[mujoco.MjSpec, BuildInfo]:
             inertia=info.inertia,
             friction=info.damping,
         )
+        drive.configure_tendon(tendon, cable)
 
     tmax = desc.drive.torque_max
     for i in range(1, m + 1):
