@@ -135,7 +135,8 @@ def warmup_scenario(path: str | os.PathLike[str], compare: bool = False) -> Warm
     nothing is simulated or written but the cache."""
     from cablesim.compiled._cache import KernelsNotCached
     from cablesim.control.registry import build_controller
-    from cablesim.runner import _make_plant, compile_loop, prepare_run
+    from cablesim.runner import compile_loop, prepare_run
+    from cablesim.runner.compare import _make_plant
     from cablesim.scenario import load_scenario
 
     start = time.perf_counter()

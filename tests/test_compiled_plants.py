@@ -18,7 +18,8 @@ from cablesim.exceptions import SimulationDiverged
 from cablesim.plants import analytic_plant
 from cablesim.recording.reader import read_mcap
 from cablesim.recording.recorder import ANALYTIC_TOPIC
-from cablesim.runner import _make_controller, prepare_run, run_scenario
+from cablesim.runner import prepare_run, run_scenario
+from cablesim.runner.setup import _make_controller
 from cablesim.scenario import load_scenario
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"

@@ -19,7 +19,8 @@ import pytest
 
 from cablesim.recording import read_mcap
 from cablesim.robot import Robot
-from cablesim.runner import _preflight, prepare_run, run_scenario
+from cablesim.runner import prepare_run, run_scenario
+from cablesim.runner.setup import _preflight
 from cablesim.scenario import load_scenario
 from cablesim.workspace import wrench_feasible_workspace
 

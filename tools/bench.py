@@ -133,7 +133,7 @@ def _prepared(scenario: Scenario) -> tuple[Robot, Any, Any]:
 def floor(scenario: Scenario, sizes: Sizes) -> dict[str, float]:
     """µs per bare ``mj_step`` on the scenario's model, the command held at the controller's
     first output (so that the platform moves as in the run, not in free fall)."""
-    from cablesim.runner import _reference
+    from cablesim.runner.tracking import _reference
 
     robot, trajectory, controller = _prepared(scenario)
     state = robot.state()
@@ -297,7 +297,9 @@ def stage_loop(
     ``profiler`` runs during the loop only (not the set-up). ``tools/profile_step.py`` uses this
     loop too: it follows :func:`cablesim.runner.run_scenario` (recording stride, writer thread,
     tensions read only where the runner reads them)."""
-    from cablesim.runner import _RECORDER_MODE, _make_controller, _reference, _Stats, _update
+    from cablesim.runner.run import _RECORDER_MODE
+    from cablesim.runner.setup import _make_controller
+    from cablesim.runner.tracking import _reference, _Stats, _update
 
     robot, trajectory, controller = _prepared(scenario)
     plant = plant_controller = None

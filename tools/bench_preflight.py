@@ -3,7 +3,7 @@
     python tools/bench_preflight.py [--repeats N] [--scenario NAME ...] [--json PATH]
 
 For each seed scenario in ``scenarios/`` (or those named), N times: the pre-flight check alone
-on the prepared run (``cablesim.runner._preflight``), then the whole ``run_scenario`` call (robot,
+on the prepared run (``runner.setup._preflight``), then the whole ``run_scenario`` call (robot,
 pre-flight check, compiled loop from its cache, stepping, log). Headline ("in run", "of run"): the
 check as the run times it (the summary's ``preflight.wall_time_s``) and its share of that same
 run, check / (run − check), median over the runs. Goal: share < 2 %. Then the check alone (its
@@ -38,7 +38,8 @@ from typing import Any
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from cablesim.runner import _preflight, prepare_run, run_scenario  # noqa: E402
+from cablesim.runner import prepare_run, run_scenario  # noqa: E402
+from cablesim.runner.setup import _preflight  # noqa: E402
 from cablesim.scenario import load_scenario  # noqa: E402
 
 SCENARIOS = REPO / "scenarios"

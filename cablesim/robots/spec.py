@@ -33,16 +33,13 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from cablesim.scenario import (
-    ScenarioError,
-    TomlLocator,
+from cablesim.scenario import ScenarioError, TomlLocator, format_path, read_text
+from cablesim.scenario.issues import (
     _Collector,
     _nonfinite_paths,
     _oversized_int_paths,
     _reason,
     _toml_issue,
-    format_path,
-    read_text,
 )
 
 if sys.version_info >= (3, 11):

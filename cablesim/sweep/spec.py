@@ -36,14 +36,11 @@ from cablesim.scenario import (
     ScenarioError,
     ScenarioIssue,
     TomlLocator,
-    _Collector,
-    _model_in,
-    _reason,
-    _Section,
-    _toml_issue,
     load_scenario,
     read_text,
 )
+from cablesim.scenario.issues import _Collector, _model_in, _reason, _toml_issue
+from cablesim.scenario.values import _Section
 
 if sys.version_info >= (3, 11):
     import tomllib

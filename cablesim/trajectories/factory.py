@@ -165,7 +165,7 @@ def validate_trajectory(spec: Mapping[str, Any]) -> tuple[TrajectoryEntry, Any]:
     try:
         return entry, model.model_validate(dict(spec))
     except ValidationError as err:
-        from cablesim.scenario import _reason
+        from cablesim.scenario.issues import _reason
 
         issues = [
             (tuple(e["loc"]), _reason(e, model, tuple(e["loc"])))
