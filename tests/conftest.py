@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from hypothesis.configuration import set_hypothesis_home_dir
 
 __all__ = [
     "ASSETS",
@@ -38,6 +39,9 @@ DOCS = REPO / "docs"
 SCENARIO_FILES: list[Path] = sorted(SCENARIOS.glob("*.toml"))
 #: the command line, run with this interpreter
 CABLESIM = [sys.executable, "-m", "cablesim.cli"]
+
+# hypothesis keeps its example database beside the tests, not in the working directory
+set_hypothesis_home_dir(REPO / ".hypothesis")
 
 
 def scenario_path(name: str) -> str:

@@ -39,7 +39,16 @@ def _tolerance(robot: str) -> float:
     raise AssertionError(f"no comparison bound for robot {robot}")
 
 
-@pytest.mark.parametrize("path", SCENARIOS, ids=[p.stem for p in SCENARIOS])
+#: scenarios whose comparison took over 8 s in the full suite (2 workers on 2 shared cores):
+#: marked slow, so that the quick loop (``-m "not slow"``) keeps the others
+SLOW_SCENARIOS = {"kntu_lspb_pinv"}
+
+
+@pytest.mark.parametrize(
+    "path",
+    [pytest.param(p, marks=pytest.mark.slow) if p.stem in SLOW_SCENARIOS else p for p in SCENARIOS],
+    ids=[p.stem for p in SCENARIOS],
+)
 def test_mujoco_and_analytic_plant_agree(path: Path, tmp_path: Path) -> None:
     scenario = load_scenario(path)
     period = scenario.period

@@ -58,7 +58,19 @@ def _scenario(name: str) -> Scenario:
     return scenario
 
 
-@pytest.mark.parametrize("name", SEEDS)
+#: seeds whose comparison took over 8 s in the full suite (2 workers on 2 shared cores): marked
+#: slow, so that the quick loop (``-m "not slow"``) keeps the others
+SLOW_SEEDS = {
+    "khosravi2011_setpoint",
+    "kntu_lspb_pinv",
+    "kntu_tilt_beyond_workspace",
+    "trevisani2006_circle",
+}
+
+
+@pytest.mark.parametrize(
+    "name", [pytest.param(s, marks=pytest.mark.slow) if s in SLOW_SEEDS else s for s in SEEDS]
+)
 def test_compiled_loop_logs_what_the_python_loop_logs(name: str, tmp_path: Path) -> None:
     scenario = _scenario(name)
     fast = run_scenario(scenario, tmp_path / "compiled", quiet=True, engine="compiled")

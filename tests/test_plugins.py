@@ -316,6 +316,7 @@ def test_example_kernel_against_numpy(example: Any) -> None:
     np.testing.assert_allclose(structure @ out.command, wrench, rtol=0, atol=TENSION_TOL * 10)
 
 
+@pytest.mark.slow  # 15 s: compiles the plug-in's kernels (full suite, 2 workers)
 def test_example_runs_compiled_and_matches_the_python_loop(example: Any, tmp_path: Path) -> None:
     scenario = load_scenario(EXAMPLE_SCENARIO).with_duration(1.0)
     compiled = run_scenario(scenario, tmp_path / "c", quiet=True, engine="compiled")
@@ -339,6 +340,7 @@ def _cli(*args: str, cwd: Path, env: dict[str, str] | None = None) -> subprocess
     )
 
 
+@pytest.mark.slow  # 12 s: command-line processes (full suite, 2 workers)
 def test_docs_extending_example_through_the_command_line(tmp_path: Path) -> None:
     """What docs/extending.md shows: the example runs with --plugin, in the compiled loop, and
     without --plugin its name is unknown (exit 2, FILE:LINE, no traceback)."""
@@ -425,6 +427,7 @@ def test_entry_point_of_an_installed_package(tmp_path: Path) -> None:
     np.testing.assert_array_equal(log.fields["tension_command"][0], np.full(8, 90.0))
 
 
+@pytest.mark.slow  # 13 s: worker processes (full suite, 2 workers)
 def test_sweep_workers_load_the_plugin(tmp_path: Path) -> None:
     """``cablesim sweep --plugin``: the cases name the plug-in's controller, and the worker
     processes (spawned, so they start with empty registries) load it before their case."""
@@ -548,6 +551,7 @@ def test_a_worker_without_the_file_loads_the_carried_source(tmp_path: Path) -> N
         controllers.remove("carried_ctrl")
 
 
+@pytest.mark.slow  # 12 s: a dask cluster (full suite, 2 workers)
 def test_dask_workers_load_the_plugin(tmp_path: Path) -> None:
     """Dask worker processes (fresh interpreters) load the plug-in before their case."""
     distributed = pytest.importorskip("distributed")

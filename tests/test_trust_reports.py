@@ -125,6 +125,7 @@ def test_log_and_summary_count_the_same_flagged_records(tmp_path: Path) -> None:
     assert table_value(ok.stdout, "infeasible-tension steps") == "0"
 
 
+@pytest.mark.slow  # 8 s (full suite, 2 workers)
 def test_tension_within_the_solver_tolerance_is_shown_as_zero(tmp_path: Path) -> None:
     """Rigid pulleys at t_min = 0 report -1.8e-13 N from rounding; the table showed it as is."""
     from cablesim.runner import TENSION_ZERO_TOL, run_scenario

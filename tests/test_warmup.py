@@ -78,6 +78,7 @@ def _wait_gone(pid: int) -> None:
             os.kill(pid, signal.SIGKILL)
 
 
+@pytest.mark.slow  # 27 s: a cold compile (full suite, 2 workers)
 def test_a_cold_first_run_runs_python_and_the_next_one_compiled(tmp_path: Path) -> None:
     cache = tmp_path / "cache"
     cache.mkdir()
@@ -98,6 +99,7 @@ def test_a_cold_first_run_runs_python_and_the_next_one_compiled(tmp_path: Path) 
     assert len(a) == len(b)
 
 
+@pytest.mark.slow  # 69 s: two compiler processes (full suite, 2 workers)
 def test_two_compilers_at_once_compile_once_and_share_the_cache(tmp_path: Path) -> None:
     cache = tmp_path / "cache"
     cache.mkdir()
@@ -143,6 +145,7 @@ def test_background_compiles_are_off_under_pytest_unless_asked(
     assert warmup.background_compile_allowed()
 
 
+@pytest.mark.slow  # 9 s (full suite, 2 workers)
 def test_without_a_background_compile_the_run_still_says_why_python(tmp_path: Path) -> None:
     cache = tmp_path / "cache"
     cache.mkdir()
