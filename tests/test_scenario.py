@@ -18,6 +18,7 @@ from hypothesis import strategies as st
 
 from cablesim.control.open_loop import OpenLoop
 from cablesim.control.registry import CONTROLLERS, ControllerUnavailable, build_controller
+from cablesim.drives import get_drive
 from cablesim.scenario import (
     PERIOD_TOLERANCE,
     Scenario,
@@ -564,7 +565,7 @@ class _Robot:
     """Just the attributes ``OpenLoop.from_config`` reads."""
 
     def __init__(self, drive: str, n_cables: int) -> None:
-        self.drive = drive
+        self.drive = get_drive(drive)
         self.n_cables = n_cables
 
 

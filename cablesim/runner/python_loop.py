@@ -104,7 +104,7 @@ class PythonLoop:
 
         task = robot.task
         z0 = float(state.position[2])
-        winch = robot.drive != "force"
+        winch = robot.drive.input_kind == "motor_torque"  # commands are motor torques
         period, nsub, n = scenario.period, scenario.steps_per_period, scenario.n_periods
         stride = scenario.record_every
         bad_index = [int(w) for w in bad_state]

@@ -292,7 +292,7 @@ def run_scenario(
             tension_range=bounds,
         )
 
-    winch = robot.drive != "force"
+    winch = robot.drive.input_kind == "motor_torque"  # commands are motor torques
     period, nsub, n = scenario.period, scenario.steps_per_period, scenario.n_periods
     stride = scenario.record_every
     stats = _Stats()

@@ -123,10 +123,6 @@ def _preflight(scenario: Scenario, robot: Robot, state: RobotState, trajectory: 
         return PreflightReport(issues=[PreflightIssue("unchecked", 0.0, None, [], message)])
 
 
-def _input_kind(robot: Robot) -> str:
-    return "cable_tension" if robot.drive == "force" else "motor_torque"
-
-
 def _tension_bounds(scenario: Scenario, robot: Robot) -> tuple[float, float] | None:
     """(t_min, t_max) [N] for colour maps: the scenario's tension bounds, else the force
     actuators' control range, else ``None``."""
@@ -138,7 +134,7 @@ def _tension_bounds(scenario: Scenario, robot: Robot) -> tuple[float, float] | N
     numbers = all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in (lo, hi))
     if numbers and math.isfinite(hi):
         return float(lo), float(hi)
-    if robot.drive == "force":
+    if robot.drive.input_kind == "cable_tension":  # the commands are the tensions
         ranges = robot.model.actuator_ctrlrange[robot._actuator_ids]
         if robot.model.actuator_ctrllimited[robot._actuator_ids].all():
             return float(ranges[:, 0].min()), float(ranges[:, 1].max())
@@ -293,7 +289,7 @@ def _check_controller(controller: Any, scenario: Scenario, robot: Robot) -> Any:
         # controllers that predict over the hold interval need the control period, not the
         # physics timestep they assume by default
         controller.period = scenario.period
-    want = _input_kind(robot)
+    want = robot.drive.input_kind
     if getattr(controller, "input_kind", want) != want:
         name = getattr(scenario.controller, "type", type(controller).__name__)
         raise CablesimError(

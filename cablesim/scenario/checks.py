@@ -22,9 +22,6 @@ from cablesim.scenario.validated import PERIOD_TOLERANCE, _multiple
 
 __all__: list[str] = []
 
-_SPOOL_DRIVES = ("elastic_winch", "slack_pulley")
-_WINCH_DRIVES = ("elastic_winch", "rigid_pulley", "slack_pulley")
-
 
 def _controller_fits(kind: str, facts: RobotFacts) -> str | None:
     """Why the controller class registered as ``kind`` cannot drive the robot of ``facts``
@@ -43,19 +40,25 @@ def _check_semantics(
     top: ScenarioFile, controller: ControllerConfig, facts: RobotFacts, issues: _Collector
 ) -> tuple[float, str, float, int, int, int] | None:
     """Checks that need the robot; returns (timestep, integrator, period, nsub, n, stride)."""
+    from cablesim.drives import find_drive
+
     m, task, drive = facts.n_cables, facts.task or "", facts.drive or ""
+    kind = find_drive(drive)  # None: no registered drive (loading the robot says so)
+    elastic = kind is not None and kind.elastic
+    winch = kind is not None and kind.winch_reflected_on is not None
+    tensions = kind is not None and kind.input_kind == "cable_tension"  # commands are tensions
     ov = top.robot.overrides
     ovp = ("robot", "overrides")
 
     # ---- overrides that apply to this robot only
-    if ov.cable_stiffness is not None and drive != "elastic_winch":
+    if ov.cable_stiffness is not None and not elastic:
         issues.add(
             (*ovp, "cable_stiffness"), f"applies to elastic cables; this robot's are {drive}"
         )
     for key in ("winch_inertia", "winch_damping"):
-        if getattr(ov, key) is not None and drive not in _WINCH_DRIVES:
+        if getattr(ov, key) is not None and not winch:
             issues.add((*ovp, key), f"applies to winch/pulley drives; this robot's is {drive}")
-    if ov.tension_max is not None and drive != "force":
+    if ov.tension_max is not None and not tensions:
         issues.add(
             (*ovp, "tension_max"), f"applies to force-controlled cables; this robot's is {drive}"
         )
@@ -124,7 +127,7 @@ def _check_semantics(
             (*ip, "orientation"), f"only spatial robots take an orientation; this one is {task}"
         )
     if ini.rest_length is not None:
-        if drive not in _SPOOL_DRIVES:
+        if kind is None or not kind.has_spool:
             issues.add((*ip, "rest_length"), f"{drive} cables have no rest length to set")
         elif len(ini.rest_length) != m:
             issues.add(
@@ -144,7 +147,7 @@ def _check_semantics(
         for where, command in commands:
             if len(command) != m:
                 issues.add(where, f"expected {m} entries (one per cable), got {len(command)}")
-            elif drive == "force" and any(x < 0 for x in command):
+            elif tensions and any(x < 0 for x in command):
                 issues.add(where, "cable tensions must be >= 0 N (a cable cannot push)")
     elif isinstance(controller, (CableSpacePDConfig, ComputedTorqueConfig, DecentralizedPDConfig)):
         size = m if isinstance(controller, CableSpacePDConfig) else facts.n_dof
@@ -192,10 +195,10 @@ def _check_semantics(
     for key in ("width", "height"):
         if getattr(top.render, key) % 2:
             issues.add(("render", key), "must be even (H.264 with 4:2:0 chroma)")
-    if top.compare.tolerances and drive == "force":
+    if top.compare.tolerances and kind is not None and not kind.has_winch:
         for key in ("motor_angle", "motor_velocity"):
             if key in top.compare.tolerances:
-                issues.add(("compare", "tolerances", key), "force-controlled cables have no motor")
+                issues.add(("compare", "tolerances", key), f"{drive} cables have no motor")
 
     if nsub is None or n_periods is None:
         return None
