@@ -25,12 +25,13 @@ import sys
 import threading
 import time
 from collections import deque
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from importlib import metadata as importlib_metadata
 from pathlib import Path
 from types import TracebackType
 from typing import Any, Literal
 
+import numpy as np
 import orjson
 
 from cablesim.recording import sink as _sink
@@ -61,6 +62,8 @@ DEFAULT_BATCH = 128
 #: In the background modes the calling thread waits once this many records are queued, so a
 #: writer that cannot keep up slows the loop instead of filling the memory.
 _MAX_QUEUED = 64 * DEFAULT_BATCH
+#: the same for batches (:meth:`Recorder.record_batch`: a block of a few hundred records each)
+_MAX_QUEUED_BATCHES = 32
 _BACKPRESSURE_SLEEP = 1e-4  # [s] poll period while the background writer catches up
 _PIPE_BLOCK = 1 << 17  # [bytes] frames gathered per write to the writer process
 _DUMPS_OPTIONS = orjson.OPT_SERIALIZE_NUMPY | orjson.OPT_SORT_KEYS
@@ -130,7 +133,8 @@ class Recorder:
         # The calling thread and the writer thread share only atomic operations (deque append and
         # popleft, attribute stores, C-level lock acquire/release): a signal handler that runs
         # close() in the calling thread can never find a lock held that the writer needs.
-        self._queue: deque[tuple[int, int, bytes]] = deque()
+        # single records (channel id, log time, payload) and batches (their three lists)
+        self._queue: deque[tuple[Any, Any, Any]] = deque()
         self._wake = _locked()  # released to wake the writer thread
         self._idle = _locked()  # released by the writer thread after each pass
         self._closing = False  # no more records; the writer thread finishes the file
@@ -248,6 +252,62 @@ class Recorder:
         if (self._count + self._raw_count) % DEFAULT_BATCH == 0:
             self._kick()
 
+    def channel_id(self, topic: str) -> int:
+        """The id of a record or extra channel, for :meth:`record_batch`."""
+        found = self._channel_ids.get(topic, self._raw_ids.get(topic))
+        if found is None:
+            raise RecordingError(
+                f"{self.path}: no channel {topic!r} (have {[*self._channel_ids, *self._raw_ids]})"
+            )
+        return found
+
+    def record_batch(
+        self, channel_ids: Sequence[int], log_times: Sequence[int], payloads: Sequence[bytes]
+    ) -> None:
+        """Log ready-made records in file order: per record its channel (:meth:`channel_id`),
+        log time [ns] and JSON payload — on a record channel the object :meth:`record` writes
+        (fields with ``t``, keys sorted, as orjson writes them), on an extra channel what
+        :meth:`record_raw` takes. log_time = publish_time.
+
+        Checked as one at a time: the channels exist, times do not go back per channel, the
+        first record of each record channel matches the schema. The batch is one queue entry,
+        handed to the MCAP writer whole: what the compiled loop logs per block of periods.
+        """
+        if self._closing:
+            raise RecordingError(f"{self.path}: the recorder is closed")
+        n = len(payloads)
+        if len(channel_ids) != n or len(log_times) != n:
+            raise RecordingError(
+                "record_batch: channel_ids, log_times and payloads differ in length"
+            )
+        if n == 0:
+            return
+        ids = np.asarray(channel_ids, dtype=np.int64)
+        times = np.asarray(log_times, dtype=np.int64)
+        topics = {i: t for t, i in (*self._channel_ids.items(), *self._raw_ids.items())}
+        records = 0
+        for channel_id in np.unique(ids).tolist():
+            topic = topics.get(channel_id)
+            if topic is None:
+                raise RecordingError(f"{self.path}: no channel id {channel_id} (have {topics})")
+            mine = ids == channel_id
+            t = times[mine]
+            if t[0] < self._last_ns[channel_id] or bool(np.any(t[1:] < t[:-1])):
+                raise RecordingError(f"{topic}: time went back within or before the batch")
+            if channel_id in self._raw_ids.values():
+                continue
+            records += t.size
+            if channel_id not in self._validated:
+                self._check_first(topic, payloads[int(np.argmax(mine))])
+                self._validated.add(channel_id)
+        for channel_id in np.unique(ids).tolist():
+            self._last_ns[channel_id] = int(times[ids == channel_id][-1])
+        # deque.append is atomic: the batch is queued whole or not at all
+        self._queue.append((list(channel_ids), times.tolist(), list(payloads)))
+        self._count += records
+        self._raw_count += n - records
+        self._kick(_MAX_QUEUED_BATCHES)
+
     def add_metadata(self, name: str, data: Mapping[str, str]) -> None:
         """A further metadata record ``name``, written when the log is finished (before its
         summary): what is known only at the end of a run (its diagnostics)."""
@@ -305,8 +365,9 @@ class Recorder:
                 raise self._error
             raise RecordingError(f"{self.path}: writing failed: {self._error!r}") from self._error
 
-    def _kick(self) -> None:
-        """Wake the writer; wait for it in the foreground, or when too much is queued."""
+    def _kick(self, limit: int = _MAX_QUEUED) -> None:
+        """Wake the writer; wait for it in the foreground, or when more than ``limit`` queue
+        entries wait."""
         if self._done:
             self._raise_error()
             return
@@ -316,7 +377,7 @@ class Recorder:
             self._idle.acquire()
         else:
             _release(self._wake)
-            while len(self._queue) > _MAX_QUEUED and not self._done:
+            while len(self._queue) > limit and not self._done:
                 time.sleep(_BACKPRESSURE_SLEEP)
         if self._done:
             self._raise_error()
@@ -341,18 +402,35 @@ class Recorder:
             _release(self._idle)
 
     def _write_queued(self) -> None:
+        """Write what is queued: single records (channel id, log time, payload) and batches
+        (channel ids, log times, payloads), in queue order."""
         queue = self._queue
         if self._sink is not None:
-            add = self._sink.add_message
+            ids: list[int] = []
+            times: list[int] = []
+            payloads: list[bytes] = []
             while queue:
-                add(*queue.popleft())
+                channel_id, log_time, payload = queue.popleft()
+                if type(channel_id) is int:
+                    ids.append(channel_id)
+                    times.append(log_time)
+                    payloads.append(payload)
+                    continue
+                if payloads:
+                    self._sink.add_messages(ids, times, payloads)
+                    ids, times, payloads = [], [], []
+                self._sink.add_messages(channel_id, log_time, payload)
+            if payloads:
+                self._sink.add_messages(ids, times, payloads)
             return
         frames = bytearray()
         pack = _sink.MESSAGE_FRAME.pack
         while queue:
-            channel_id, log_time, payload = queue.popleft()
-            frames += pack(_sink.KIND_MESSAGE, len(payload) + 10, channel_id, log_time)
-            frames += payload
+            item = queue.popleft()
+            batch = zip(*item, strict=True) if type(item[0]) is not int else (item,)
+            for channel_id, log_time, payload in batch:
+                frames += pack(_sink.KIND_MESSAGE, len(payload) + 10, channel_id, log_time)
+                frames += payload
             if len(frames) >= _PIPE_BLOCK:
                 self._send(frames)
                 frames = bytearray()

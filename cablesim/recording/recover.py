@@ -5,11 +5,9 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from mcap.writer import CompressionType, IndexType, Writer
-
+from cablesim.recording.mcap_writer import McapWriter
 from cablesim.recording.reader import read_contents
 from cablesim.recording.recorder import DEFAULT_CHUNK_SIZE, open_output
-from cablesim.recording.sink import FdStream
 
 __all__ = ["recover"]
 
@@ -31,57 +29,48 @@ def recover(path: str | os.PathLike[str], out: str | os.PathLike[str]) -> int:
     contents = read_contents(source)
     in_place = target.resolve() == source.resolve()
     written = target.with_name(f".{target.name}.recovering") if in_place else target
-    fd = open_output(written)
-    stream = FdStream(fd)
+    writer = McapWriter(
+        open_output(written),
+        DEFAULT_CHUNK_SIZE,
+        library=contents.header.library,
+        profile=contents.header.profile,
+    )
     try:
-        writer = Writer(
-            stream,  # type: ignore[arg-type]  # duck-typed stream
-            chunk_size=DEFAULT_CHUNK_SIZE,
-            compression=CompressionType.ZSTD,
-            index_types=IndexType.ALL,
-        )
-        writer.start(profile=contents.header.profile, library=contents.header.library)
         for attachment in contents.attachments:
             writer.add_attachment(
-                create_time=attachment.create_time,
+                attachment.name,
+                attachment.media_type,
+                attachment.data,
                 log_time=attachment.log_time,
-                name=attachment.name,
-                media_type=attachment.media_type,
-                data=attachment.data,
+                create_time=attachment.create_time,
             )
         for metadata in contents.metadata:
             writer.add_metadata(metadata.name, dict(metadata.metadata))
         schema_ids = {
-            old: writer.register_schema(s.name, s.encoding, s.data)
+            old: writer.add_schema(s.name, s.encoding, s.data)
             for old, s in contents.schemas.items()
         }
         schema_ids[0] = 0  # "no schema"
         channel_ids = {
-            old: writer.register_channel(
+            old: writer.add_channel(
                 c.topic, c.message_encoding, schema_ids[c.schema_id], dict(c.metadata)
             )
             for old, c in contents.channels.items()
             if c.schema_id in schema_ids
         }
-        saved = 0
-        for message in contents.messages:
-            channel_id = channel_ids.get(message.channel_id)
-            if channel_id is None:
-                continue
-            writer.add_message(
-                channel_id=channel_id,
-                log_time=message.log_time,
-                data=message.data,
-                publish_time=message.publish_time,
-                sequence=message.sequence,
-            )
-            saved += 1
+        kept = [m for m in contents.messages if m.channel_id in channel_ids]
+        writer.add_messages(
+            [channel_ids[m.channel_id] for m in kept],
+            [m.log_time for m in kept],
+            [m.data for m in kept],
+            publish_times=[m.publish_time for m in kept],
+            sequences=[m.sequence for m in kept],
+        )
         writer.finish()
     except BaseException:
-        stream.close()
+        writer.close()
         written.unlink(missing_ok=True)
         raise
-    stream.close()
     if in_place:
         os.replace(written, target)
-    return saved
+    return len(kept)

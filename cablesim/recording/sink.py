@@ -1,14 +1,15 @@
 """The MCAP writing end of a recorder, in-process or as a separate writer process.
 
-:class:`McapSink` makes every call into ``mcap.Writer`` that a log needs, in one fixed order, so a
-recorder writing in the calling thread and one feeding a writer process through a pipe produce
-byte-identical files. The file descriptor is written without a user-space buffer: each chunk
-reaches the operating system as soon as it is complete, so a killed process leaves every finished
-chunk on disk for :func:`cablesim.recording.recover`.
+:class:`McapSink` makes every call into :class:`~cablesim.recording.mcap_writer.McapWriter`
+that a log needs, in one fixed order, so a recorder writing in the calling thread and one feeding
+a writer process through a pipe produce byte-identical files. Each chunk reaches the operating
+system as soon as it is complete, so a killed process leaves every finished chunk on disk for
+:func:`cablesim.recording.recover`.
 
 Run as a script (``python sink.py FD``), this module is the writer process: it reads frames from
 standard input and writes the log to the inherited descriptor ``FD``. It imports only the standard
-library and ``mcap`` so that it starts quickly and does not load the simulator.
+library and :mod:`cablesim.recording.mcap_writer` (standard library and ``zstandard``) so that it
+starts quickly and does not load the simulator.
 """
 
 from __future__ import annotations
@@ -19,12 +20,15 @@ import signal
 import struct
 import sys
 import traceback
+from collections.abc import Sequence
 from typing import Any
 
-from mcap.well_known import MessageEncoding, SchemaEncoding
-from mcap.writer import LIBRARY_IDENTIFIER, CompressionType, IndexType, Writer
+if __name__ == "__main__":  # the writer process: the module beside this file, not the package
+    from mcap_writer import McapWriter
+else:
+    from cablesim.recording.mcap_writer import McapWriter
 
-__all__ = ["FRAME", "KIND_CALL", "KIND_MESSAGE", "MESSAGE_FRAME", "FdStream", "McapSink"]
+__all__ = ["FRAME", "KIND_CALL", "KIND_MESSAGE", "MESSAGE_FRAME", "McapSink"]
 
 #: frame header in the pipe: kind, body length [bytes]
 FRAME = struct.Struct("<BI")
@@ -34,36 +38,9 @@ _MESSAGE_BODY = struct.Struct("<HQ")
 KIND_CALL = 0  # body: pickled (method name, args) of McapSink
 KIND_MESSAGE = 1
 
-_SEQUENCE_MODULUS = 2**32  # MCAP's sequence field is uint32
-
-
-class FdStream:
-    """A write-only stream over an OS file descriptor, without user-space buffering.
-
-    ``mcap.Writer`` only needs ``write`` and ``tell``; it writes whole records (a chunk with its
-    message indexes at a time), so skipping the buffer costs a few system calls per chunk.
-    """
-
-    def __init__(self, fd: int) -> None:
-        self._fd = fd
-        self._position = 0
-
-    def write(self, data: bytes | bytearray | memoryview) -> int:
-        view = memoryview(data)
-        while view:
-            written = os.write(self._fd, view)
-            view = view[written:]
-            self._position += written
-        return len(data)
-
-    def tell(self) -> int:
-        return self._position
-
-    def flush(self) -> None:
-        """Nothing is buffered here."""
-
-    def close(self) -> None:
-        os.close(self._fd)
+#: MCAP's schema and message encodings of every channel of a log
+SCHEMA_ENCODING = "jsonschema"
+MESSAGE_ENCODING = "json"
 
 
 class McapSink:
@@ -76,61 +53,50 @@ class McapSink:
     """
 
     def __init__(self, fd: int, chunk_size: int, library: str) -> None:
-        self._stream = FdStream(fd)
-        self._writer = Writer(
-            self._stream,  # type: ignore[arg-type]  # duck-typed stream
-            chunk_size=chunk_size,
-            compression=CompressionType.ZSTD,
-            index_types=IndexType.ALL,
-        )
-        self._writer.start(profile="", library=f"{library} {LIBRARY_IDENTIFIER}")
-        self._sequence: dict[int, int] = {}
-        self._finished = False
+        self._writer = McapWriter(fd, chunk_size, library)
 
     def add_attachment(self, name: str, media_type: str, data: bytes) -> None:
         # times are 0 (the start of simulation) so that a log depends on its inputs only
-        self._writer.add_attachment(
-            create_time=0, log_time=0, name=name, media_type=media_type, data=data
-        )
+        self._writer.add_attachment(name, media_type, data, log_time=0, create_time=0)
 
     def add_metadata(self, name: str, data: dict[str, str]) -> None:
         self._writer.add_metadata(name, data)
 
     def add_schema(self, name: str, data: bytes) -> int:
-        return self._writer.register_schema(name, SchemaEncoding.JSONSchema, data)
+        return self._writer.add_schema(name, SCHEMA_ENCODING, data)
 
     def add_channel(self, topic: str, schema_id: int) -> int:
-        channel_id = self._writer.register_channel(topic, MessageEncoding.JSON, schema_id)
-        self._sequence[channel_id] = 0
-        return channel_id
+        return self._writer.add_channel(topic, MESSAGE_ENCODING, schema_id)
 
-    def add_message(self, channel_id: int, log_time: int, data: bytes) -> None:
-        """One message; log time = publish time [ns]; sequence = its index on the channel."""
-        sequence = self._sequence[channel_id]
-        self._sequence[channel_id] = (sequence + 1) % _SEQUENCE_MODULUS
-        self._writer.add_message(
-            channel_id=channel_id,
-            log_time=log_time,
-            data=data,
-            publish_time=log_time,
-            sequence=sequence,
-        )
+    def add_messages(
+        self, channel_ids: Sequence[int], log_times: Sequence[int], payloads: Sequence[bytes]
+    ) -> None:
+        """Messages in file order; log time = publish time [ns]; sequence = the message's index
+        on its channel."""
+        self._writer.add_messages(channel_ids, log_times, payloads)
 
     def finish(self) -> None:
         """Write the last chunk and the summary (indexes, statistics), then close the file."""
-        if self._finished:
-            return
-        self._finished = True
-        try:
-            self._writer.finish()
-        finally:
-            self._stream.close()
+        self._writer.finish()
 
 
 def _serve(out_fd: int) -> int:
     """Writer-process loop: apply frames from stdin to a sink until a ``finish`` call or EOF."""
     sink: McapSink | None = None
     buffer = bytearray()
+    # the messages of the frames read so far, written before the next call and after each read
+    channel_ids: list[int] = []
+    log_times: list[int] = []
+    payloads: list[bytes] = []
+
+    def flush() -> None:
+        if payloads:
+            assert sink is not None
+            sink.add_messages(channel_ids, log_times, payloads)
+            channel_ids.clear()
+            log_times.clear()
+            payloads.clear()
+
     while True:
         block = os.read(0, 1 << 20)
         if not block:
@@ -145,11 +111,11 @@ def _serve(out_fd: int) -> int:
                 break
             if kind == KIND_MESSAGE:
                 channel_id, log_time = _MESSAGE_BODY.unpack_from(buffer, start)
-                assert sink is not None
-                sink.add_message(
-                    channel_id, log_time, bytes(buffer[start + _MESSAGE_BODY.size : start + length])
-                )
+                channel_ids.append(channel_id)
+                log_times.append(log_time)
+                payloads.append(bytes(buffer[start + _MESSAGE_BODY.size : start + length]))
             else:
+                flush()
                 method, args = pickle.loads(buffer[start : start + length])
                 if method == "open":
                     sink = McapSink(out_fd, *args)
@@ -160,6 +126,7 @@ def _serve(out_fd: int) -> int:
                         return 0
             position = start + length
         del buffer[:position]
+        flush()
     if sink is not None:
         sink.finish()
     return 0

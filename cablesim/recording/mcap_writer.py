@@ -1,0 +1,383 @@
+"""An MCAP file writer for trajectory logs: chunked, zstd-compressed, fully indexed.
+
+It writes the records of the MCAP format (https://mcap.dev/spec) itself, in the layout of the
+``mcap`` package's ``Writer(chunk_size=..., compression=ZSTD, index_types=ALL)`` with its other
+defaults (schemas and channels repeated in the summary, statistics, summary offsets, CRCs of the
+chunks, attachments and summary, no data-section CRC): given the same calls, the two write the
+same bytes (``tests/test_mcap_writer.py`` checks that). What it saves is the per-message Python
+work of that writer: :meth:`McapWriter.add_messages` takes a batch of messages, packs each
+message record with one ``struct`` call, and builds a chunk's message indexes, statistics and
+chunk index once per chunk from the offsets and times it collected.
+
+Records reach the file descriptor without a user-space buffer: a chunk with its message indexes
+is one ``writev`` as soon as it is complete, so a killed process leaves every finished chunk on
+disk for :func:`cablesim.recording.recover`. It imports only the standard library and
+``zstandard`` (it runs in the writer process of :mod:`cablesim.recording.sink` too).
+
+All integers are little-endian; times are nanoseconds.
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+import struct
+import zlib
+from collections.abc import Iterable, Mapping, Sequence
+
+import zstandard
+
+__all__ = ["MAGIC", "ZSTD_LEVEL", "McapWriter"]
+
+#: the file's first and last 8 bytes
+MAGIC = b"\x89MCAP0\r\n"
+#: zstd level of the chunks: the level of ``zstandard.compress``, which ``mcap.Writer`` calls
+ZSTD_LEVEL = 3
+
+# opcodes of the MCAP records
+_HEADER = 0x01
+_FOOTER = 0x02
+_SCHEMA = 0x03
+_CHANNEL = 0x04
+_MESSAGE = 0x05
+_CHUNK = 0x06
+_MESSAGE_INDEX = 0x07
+_CHUNK_INDEX = 0x08
+_ATTACHMENT = 0x09
+_ATTACHMENT_INDEX = 0x0A
+_STATISTICS = 0x0B
+_METADATA = 0x0C
+_METADATA_INDEX = 0x0D
+_SUMMARY_OFFSET = 0x0E
+_DATA_END = 0x0F
+
+#: a message record up to its data: opcode, record length, channel id, sequence, log time,
+#: publish time
+_MESSAGE_HEAD = struct.Struct("<BQHIQQ")
+_MESSAGE_OVERHEAD = _MESSAGE_HEAD.size - 9  # record length of a message = this + data bytes
+#: a chunk record up to its compressed records: opcode, length, start and end time,
+#: uncompressed size and CRC, then the compression string and the records' byte length
+_CHUNK_HEAD = struct.Struct("<BQQQQI")
+_COMPRESSION = b"zstd"
+_SEQUENCE_MASK = 0xFFFFFFFF  # the sequence field is a uint32: it wraps
+_U16 = struct.Struct("<H")
+_U32 = struct.Struct("<I")
+_U64 = struct.Struct("<Q")
+_RECORD_HEAD = struct.Struct("<BQ")
+_SUMMARY_OFFSET_RECORD = struct.Struct("<BQBQQ")
+_FOOTER_HEAD = struct.Struct("<BQQQ")
+_FOOTER_LENGTH = 8 + 8 + 4
+
+
+def _text(value: str) -> bytes:
+    """A string field: its UTF-8 byte length (uint32), then the bytes."""
+    data = value.encode()
+    return _U32.pack(len(data)) + data
+
+
+def _string_map(values: Mapping[str, str]) -> bytes:
+    """A map<string, string> field: its byte length (uint32), then key, value, key, ..."""
+    body = b"".join(_text(k) + _text(v) for k, v in values.items())
+    return _U32.pack(len(body)) + body
+
+
+def _record(opcode: int, *fields: bytes) -> bytes:
+    body = b"".join(fields)
+    return _RECORD_HEAD.pack(opcode, len(body)) + body
+
+
+def _id_map(entries: Iterable[tuple[int, int]]) -> bytes:
+    """A map<uint16, uint64> field (channel id to offset or count)."""
+    body = b"".join(_U16.pack(key) + _U64.pack(value) for key, value in entries)
+    return _U32.pack(len(body)) + body
+
+
+class McapWriter:
+    """Writes one MCAP file to an open, empty, writable file descriptor (owned from then on).
+
+    Args:
+        fd: the file descriptor; closed by :meth:`finish` (or :meth:`close`).
+        chunk_size: a chunk is compressed and written as soon as its uncompressed records
+            exceed this many bytes [bytes].
+        library: the header's library string.
+        profile: the header's profile string.
+
+    Call :meth:`add_schema` and :meth:`add_channel` before the channel's messages;
+    :meth:`add_attachment` and :meth:`add_metadata` write their record at once (before the
+    chunk in progress); :meth:`finish` writes the last chunk and the summary.
+    """
+
+    def __init__(self, fd: int, chunk_size: int, library: str, profile: str = "") -> None:
+        self._fd = fd
+        self._position = 0
+        self._chunk_size = int(chunk_size)
+        self._compressor = zstandard.ZstdCompressor(level=ZSTD_LEVEL)
+        # the chunk in progress: its records, their byte count, and per channel (in the order
+        # of the channels' first message in it) the flat list time, offset, time, offset, ...
+        self._parts: list[bytes] = []
+        self._count = 0
+        self._index: dict[int, list[int]] = {}
+        self._schemas: list[bytes] = []  # schema records, by id - 1
+        self._channels: list[bytes] = []  # channel records, by id - 1
+        self._sequence: dict[int, itertools.count[int]] = {}
+        # the summary's parts
+        self._chunk_indexes: list[bytes] = []
+        self._attachment_indexes: list[bytes] = []
+        self._metadata_indexes: list[bytes] = []
+        self._message_counts: dict[int, int] = {}
+        self._message_count = 0
+        self._start_time = 0
+        self._end_time = 0
+        self._attachments = 0
+        self._metadata = 0
+        self._finished = False
+        self._write(MAGIC, _record(_HEADER, _text(profile), _text(library)))
+
+    # -- records before and beside the messages --------------------------------------------------
+
+    def add_attachment(
+        self, name: str, media_type: str, data: bytes, log_time: int = 0, create_time: int = 0
+    ) -> None:
+        """An attachment record (with its CRC) and its index; times [ns]."""
+        body = (
+            _U64.pack(log_time) + _U64.pack(create_time) + _text(name) + _text(media_type)
+        ) + _U64.pack(len(data))
+        crc = zlib.crc32(data, zlib.crc32(body))
+        head = _RECORD_HEAD.pack(_ATTACHMENT, len(body) + len(data) + 4)
+        offset = self._position
+        self._write(head, body, data, _U32.pack(crc))
+        length = self._position - offset
+        self._attachments += 1
+        fields = (offset, length, log_time, create_time, len(data))
+        self._attachment_indexes.append(
+            _record(
+                _ATTACHMENT_INDEX,
+                *(_U64.pack(v) for v in fields),
+                _text(name),
+                _text(media_type),
+            )
+        )
+
+    def add_metadata(self, name: str, data: Mapping[str, str]) -> None:
+        """A metadata record (a string map) and its index."""
+        record = _record(_METADATA, _text(name), _string_map(data))
+        offset = self._position
+        self._write(record)
+        self._metadata += 1
+        self._metadata_indexes.append(
+            _record(_METADATA_INDEX, _U64.pack(offset), _U64.pack(len(record)), _text(name))
+        )
+
+    def add_schema(self, name: str, encoding: str, data: bytes) -> int:
+        """A schema record in the chunk in progress; returns its id (1, 2, ...)."""
+        schema_id = len(self._schemas) + 1
+        record = _record(
+            _SCHEMA,
+            _U16.pack(schema_id),
+            _text(name),
+            _text(encoding),
+            _U32.pack(len(data)),
+            bytes(data),
+        )
+        self._schemas.append(record)
+        self._add_to_chunk(record)
+        return schema_id
+
+    def add_channel(
+        self,
+        topic: str,
+        message_encoding: str,
+        schema_id: int,
+        metadata: Mapping[str, str] | None = None,
+    ) -> int:
+        """A channel record in the chunk in progress; returns its id (1, 2, ...)."""
+        channel_id = len(self._channels) + 1
+        record = _record(
+            _CHANNEL,
+            _U16.pack(channel_id),
+            _U16.pack(schema_id),
+            _text(topic),
+            _text(message_encoding),
+            _string_map(metadata or {}),
+        )
+        self._channels.append(record)
+        self._sequence[channel_id] = itertools.count()
+        self._add_to_chunk(record)
+        return channel_id
+
+    def _add_to_chunk(self, record: bytes) -> None:
+        self._parts.append(record)
+        self._count += len(record)
+        if self._count > self._chunk_size and self._index:
+            self._finish_chunk()
+
+    # -- messages ------------------------------------------------------------------------------
+
+    def add_messages(
+        self,
+        channel_ids: Sequence[int],
+        log_times: Sequence[int],
+        payloads: Sequence[bytes],
+        publish_times: Sequence[int] | None = None,
+        sequences: Sequence[int] | None = None,
+    ) -> None:
+        """Messages, in file order: channel ids, log times [ns] and payloads of equal length.
+
+        ``publish_times`` default to the log times; ``sequences`` to each channel's message
+        count so far (mod 2³², the field's range).
+        """
+        if sequences is None:
+            counters = self._sequence
+            sequences = [next(counters[c]) & _SEQUENCE_MASK for c in channel_ids]
+        pack = _MESSAGE_HEAD.pack
+        parts, index, limit = self._parts, self._index, self._chunk_size
+        count = self._count
+        for channel_id, log_time, publish_time, sequence, data in zip(
+            channel_ids,
+            log_times,
+            log_times if publish_times is None else publish_times,
+            sequences,
+            payloads,
+            strict=True,
+        ):
+            entries = index.get(channel_id)
+            if entries is None:
+                entries = index[channel_id] = []
+            entries += (log_time, count)
+            size = len(data)
+            parts += (
+                pack(
+                    _MESSAGE, _MESSAGE_OVERHEAD + size, channel_id, sequence, log_time, publish_time
+                ),
+                data,
+            )
+            count += _MESSAGE_HEAD.size + size
+            if count > limit:
+                self._count = count
+                self._finish_chunk()
+                count = 0
+        self._count = count
+
+    def _finish_chunk(self) -> None:
+        """Compress and write the chunk in progress, then its message indexes."""
+        records = b"".join(self._parts)
+        compressed = self._compressor.compress(records)
+        index = self._index
+        times = [t for entries in index.values() for t in entries[0::2]]
+        start, end = min(times), max(times)
+        head = _CHUNK_HEAD.pack(
+            _CHUNK,
+            _CHUNK_HEAD.size - 9 + 4 + len(_COMPRESSION) + 8 + len(compressed),
+            start,
+            end,
+            len(records),
+            zlib.crc32(records),
+        )
+        head += _U32.pack(len(_COMPRESSION)) + _COMPRESSION + _U64.pack(len(compressed))
+        chunk_start = self._position
+        chunk_length = len(head) + len(compressed)
+        # message indexes, one per channel in the order of its first message in the chunk
+        offsets: list[tuple[int, int]] = []
+        indexes: list[bytes] = []
+        at = chunk_start + chunk_length
+        for channel_id, entries in index.items():
+            body = _U16.pack(channel_id) + _U32.pack(8 * len(entries))
+            body += struct.pack(f"<{len(entries)}Q", *entries)
+            offsets.append((channel_id, at))
+            indexes.append(_RECORD_HEAD.pack(_MESSAGE_INDEX, len(body)) + body)
+            at += len(indexes[-1])
+            n = len(entries) // 2
+            self._message_counts[channel_id] = self._message_counts.get(channel_id, 0) + n
+            self._message_count += n
+        self._write(head, compressed, *indexes)
+        index_length = self._position - chunk_start - chunk_length
+        if len(self._chunk_indexes) == 0:
+            self._start_time = start
+        self._start_time = min(self._start_time, start)
+        self._end_time = max(self._end_time, end)
+        self._chunk_indexes.append(
+            _record(
+                _CHUNK_INDEX,
+                _U64.pack(start),
+                _U64.pack(end),
+                _U64.pack(chunk_start),
+                _U64.pack(chunk_length),
+                _id_map(offsets),
+                _U64.pack(index_length),
+                _U32.pack(len(_COMPRESSION)) + _COMPRESSION,
+                _U64.pack(len(compressed)),
+                _U64.pack(len(records)),
+            )
+        )
+        self._parts.clear()
+        self._count = 0
+        index.clear()
+
+    # -- the end -------------------------------------------------------------------------------
+
+    def finish(self) -> None:
+        """Write the last chunk (if it holds a message), the data end, the summary (schemas,
+        channels, statistics, chunk, attachment and metadata indexes, summary offsets), the
+        footer and the closing magic; then close the file descriptor. Idempotent."""
+        if self._finished:
+            return
+        self._finished = True
+        try:
+            if self._index:
+                self._finish_chunk()
+            self._write(_record(_DATA_END, _U32.pack(0)))
+            summary_start = self._position
+            statistics = _record(
+                _STATISTICS,
+                _U64.pack(self._message_count),
+                _U16.pack(len(self._schemas)),
+                _U32.pack(len(self._channels)),
+                _U32.pack(self._attachments),
+                _U32.pack(self._metadata),
+                _U32.pack(len(self._chunk_indexes)),
+                _U64.pack(self._start_time),
+                _U64.pack(self._end_time),
+                _id_map(self._message_counts.items()),
+            )
+            groups = (
+                (_SCHEMA, self._schemas),
+                (_CHANNEL, self._channels),
+                (_STATISTICS, [statistics]),
+                (_CHUNK_INDEX, self._chunk_indexes),
+                (_ATTACHMENT_INDEX, self._attachment_indexes),
+                (_METADATA_INDEX, self._metadata_indexes),
+            )
+            summary = bytearray()
+            offsets = bytearray()
+            for opcode, records in groups:
+                start = summary_start + len(summary)
+                for record in records:
+                    summary += record
+                offsets += _SUMMARY_OFFSET_RECORD.pack(
+                    _SUMMARY_OFFSET, 17, opcode, start, summary_start + len(summary) - start
+                )
+            offsets_start = summary_start + len(summary)
+            summary += offsets
+            footer = _FOOTER_HEAD.pack(_FOOTER, _FOOTER_LENGTH, summary_start, offsets_start)
+            crc = zlib.crc32(footer, zlib.crc32(summary))
+            self._write(bytes(summary), footer, _U32.pack(crc), MAGIC)
+        finally:
+            os.close(self._fd)
+
+    def close(self) -> None:
+        """Close the file descriptor without finishing the file (after a failure)."""
+        if not self._finished:
+            self._finished = True
+            os.close(self._fd)
+
+    def _write(self, *buffers: bytes) -> None:
+        """Write the buffers in order, all of them (one system call unless the OS writes less)."""
+        written = os.writev(self._fd, buffers)
+        total = sum(len(b) for b in buffers)
+        self._position += written
+        if written < total:
+            rest = memoryview(b"".join(buffers))[written:]
+            while rest:
+                n = os.write(self._fd, rest)
+                rest = rest[n:]
+                self._position += n
