@@ -434,6 +434,28 @@ def test_rate_publishes_the_first_poll_at_or_after_each_slot(
     assert every.poll(times[49], *pose) is None
 
 
+@pytest.mark.parametrize("rate_hz", [30.0, 7.0, 2000.0, None])
+def test_first_due_finds_the_polls_that_publish(
+    kntu_geometry: SceneGeometry, rate_hz: float | None
+) -> None:
+    # the block search against a poll at every time: the same messages at the same times
+    pose = ([0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0], np.full(8, 100.0))
+    times = [j * 1e-3 for j in range(700)] + [0.7] * 3 + [0.7005 + j * 0.3 for j in range(4)]
+    every = SceneTopic(kntu_geometry, TENSION_RANGE, rate_hz=rate_hz)
+    expected = [i for i, t in enumerate(times) if every.poll(t, *pose) is not None]
+    topic = SceneTopic(kntu_geometry, TENSION_RANGE, rate_hz=rate_hz)
+    found: list[int] = []
+    for start in range(0, len(times), 256):  # blocks of the compiled loop
+        block = times[start : start + 256]
+        ns = np.array([round(t * 1e9) for t in block], dtype=np.int64)
+        i = topic.first_due(ns)
+        while i is not None:
+            assert topic.poll(block[i], *pose) is not None
+            found.append(start + i)
+            i = topic.first_due(ns, i + 1)
+    assert found == expected
+
+
 # ------------------------------------------------------------------------------- MCAP round trip
 
 

@@ -37,6 +37,7 @@ import copy
 import cProfile
 import importlib.util
 import json
+import os
 import platform
 import pstats
 import subprocess
@@ -832,38 +833,98 @@ def _cpu_table(rows: list[dict[str, Any]]) -> list[str]:
 RECORD_STRIDES = (1, 10, 100)
 
 
+def _run_costs(scenario: Scenario, sizes: Sizes, folder: Path) -> tuple[float, float]:
+    """(wall, CPU) µs per physics step of ``run_scenario``: (T₂ − T₁)/(n₂ − n₁) of each, best of
+    the repeats; wall is the run's own wall time, CPU the whole process's (every thread: the
+    loop, the payload and MCAP writer threads)."""
+    n1, n2 = sizes.run_short, sizes.run_short + sizes.run_extra
+    wall = {n1: np.inf, n2: np.inf}
+    cpu = {n1: np.inf, n2: np.inf}
+    for _ in range(sizes.repeats):
+        for n in (n1, n2):
+            c0 = time.process_time()
+            result = run_scenario(scenario, folder, quiet=True, duration=n * scenario.period)
+            cpu[n] = min(cpu[n], time.process_time() - c0)
+            wall[n] = min(wall[n], float(result.summary["wall_time_s"]))
+    steps = (n2 - n1) * scenario.steps_per_period
+    return 1e6 * (wall[n2] - wall[n1]) / steps, 1e6 * (cpu[n2] - cpu[n1]) / steps
+
+
 def recording_rates(path: Path, sizes: Sizes, folder: Path) -> dict[str, Any]:
     """The compiled loop's wall and CPU time per physics step (all threads of the process: the
     loop, the payload and MCAP writer threads) against the record stride, MuJoCo alone: runs of
     two lengths, (T₂ − T₁)/(n₂ − n₁) as :func:`run_step` (best of the repeats), with the floor
     of the same run."""
     scenario = _without_compare(load_scenario(path))
-    n1, n2 = sizes.run_short, sizes.run_short + sizes.run_extra
     base = floor(scenario, sizes)["mj_step_nstep_us"]
     base_cpu = _floor_cpu_us(scenario, sizes)
     rows = []
     for stride in RECORD_STRIDES:
         case = replace(scenario, record_every=stride)
-        wall = {n1: np.inf, n2: np.inf}
-        cpu = {n1: np.inf, n2: np.inf}
-        for _ in range(sizes.repeats):
-            for n in (n1, n2):
-                c0 = time.process_time()
-                result = run_scenario(case, folder, quiet=True, duration=n * case.period)
-                cpu[n] = min(cpu[n], time.process_time() - c0)
-                wall[n] = min(wall[n], float(result.summary["wall_time_s"]))
-        steps = (n2 - n1) * case.steps_per_period
-        wall_s, cpu_s = wall[n2] - wall[n1], cpu[n2] - cpu[n1]
+        wall_us, cpu_us = _run_costs(case, sizes, folder)
         rows.append(
             {
                 "records_per_s": 1.0 / (stride * case.period),
-                "wall_us_per_step": 1e6 * wall_s / steps,
-                "cpu_us_per_step": 1e6 * cpu_s / steps,
-                "wall_ratio": 1e6 * wall_s / steps / base,
-                "cpu_ratio": 1e6 * cpu_s / steps / base_cpu,
+                "wall_us_per_step": wall_us,
+                "cpu_us_per_step": cpu_us,
+                "wall_ratio": wall_us / base,
+                "cpu_ratio": cpu_us / base_cpu,
             }
         )
     return {"scenario": scenario.name, "floor_us": base, "floor_cpu_us": base_cpu, "rows": rows}
+
+
+# ------------------------------------------------------------------------------ log writer
+#: seed scenarios of the log writer's benchmark
+WRITER_SCENARIOS = (
+    "khosravi2011_setpoint",
+    "trevisani2006_circle",
+    "trevisani2006_circle_slack",
+    "kntu_oscillation100",
+    "kntu_lspb_qp",
+)
+#: record strides of the log writer's benchmark; 0: no record but the first and the last
+WRITER_STRIDES = {"every step": 1, "every 10th": 10, "off": 0}
+
+
+def writer_ratios(path: Path, sizes: Sizes, folder: Path) -> dict[str, Any]:
+    """Wall and whole-process CPU time per physics step of the compiled loop, MuJoCo alone,
+    the Foxglove scene channel on, recording every control period, every 10th and none (the
+    first and the final record only), each against the floor ``mj_step(m, d, nstep=N)`` on the
+    same model measured in the same run (its wall and its CPU time)."""
+    scenario = _without_compare(load_scenario(path))
+    recording = scenario.file.recording.model_copy(update={"scene": True})
+    scenario = replace(scenario, file=scenario.file.model_copy(update={"recording": recording}))
+    base = floor(scenario, sizes)["mj_step_nstep_us"]
+    base_cpu = _floor_cpu_us(scenario, sizes)
+    row: dict[str, Any] = {"scenario": scenario.name, "floor_us": base, "floor_cpu_us": base_cpu}
+    for label, stride in WRITER_STRIDES.items():
+        every = stride or sizes.run_short + sizes.run_extra + 1
+        wall_us, cpu_us = _run_costs(replace(scenario, record_every=every), sizes, folder)
+        row[label] = {
+            "wall_us": wall_us,
+            "cpu_us": cpu_us,
+            "wall_ratio": wall_us / base,
+            "cpu_ratio": cpu_us / base_cpu,
+        }
+    return row
+
+
+def _writer_table(rows: list[dict[str, Any]]) -> list[str]:
+    head = " | ".join(f"{label} wall | CPU" for label in WRITER_STRIDES)
+    lines = [
+        f"| scenario | floor wall / CPU [µs/step] | {head} |",
+        "|---|---:|" + "---:|" * (2 * len(WRITER_STRIDES)),
+    ]
+    for r in rows:
+        cells = " | ".join(
+            f"{r[label]['wall_ratio']:.2f}× | {r[label]['cpu_ratio']:.2f}×"
+            for label in WRITER_STRIDES
+        )
+        lines.append(
+            f"| {r['scenario']} | {r['floor_us']:.1f} / {r['floor_cpu_us']:.1f} | {cells} |"
+        )
+    return lines
 
 
 def _rates_table(result: dict[str, Any]) -> list[str]:
@@ -914,8 +975,29 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="also the CPU time per step (MuJoCo only and as file) against the floor's CPU time",
     )
+    parser.add_argument(
+        "--writer",
+        action="store_true",
+        help="only the log writer's cost: wall and CPU ratios to the floor with every-step, "
+        "every-10th and no recording, scene on (default: five seed scenarios)",
+    )
     args = parser.parse_args(argv)
     sizes = QUICK if args.quick else FULL
+    if args.writer:
+        names = args.scenario or WRITER_SCENARIOS
+        load = os.getloadavg()
+        with tempfile.TemporaryDirectory() as tmp:
+            rows = [writer_ratios(SCENARIOS / f"{n}.toml", sizes, Path(tmp)) for n in names]
+        load_end = os.getloadavg()
+        print(
+            f"load average (1, 5, 15 min) {load[0]:.1f} {load[1]:.1f} {load[2]:.1f} at the "
+            f"start, {load_end[0]:.1f} {load_end[1]:.1f} {load_end[2]:.1f} at the end, "
+            f"{os.cpu_count()} cores; ratios to the floor of the same run"
+        )
+        print("\n".join(_writer_table(rows)))
+        if args.json is not None:
+            args.json.write_text(json.dumps({"writer": rows}, indent=2) + "\n")
+        return 0
     if args.live:
         with tempfile.TemporaryDirectory() as tmp:
             rows = live_overhead(sizes, Path(tmp))

@@ -96,6 +96,16 @@ class SceneTopic:
         # integer nanoseconds on both sides: k/rate rounded as the poll times are
         return ns >= round(self._next_k * self._period_ns)
 
+    def first_due(self, ns: np.ndarray, start: int = 0) -> int | None:
+        """The index of the first log time in ``ns`` (non-decreasing integers [ns]) from
+        ``start`` on at which :meth:`poll` would publish, or ``None``; changes nothing. A block
+        of records then costs a search per message instead of a check per record."""
+        threshold = self._last_ns + 1
+        if self._period_ns is not None:
+            threshold = max(threshold, round(self._next_k * self._period_ns))
+        i = start + int(np.searchsorted(ns[start:], threshold))
+        return i if i < len(ns) else None
+
     def message(
         self,
         t: float,
