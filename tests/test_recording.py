@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
+import orjson
 import pytest
 from mcap.reader import SeekingReader
 
@@ -52,6 +53,7 @@ ATTACHMENTS = {
 REPO = Path(__file__).resolve().parents[1]
 # [s] a killed run is given this long to write a few chunks; generous for a loaded 2-core machine
 KILL_WAIT = 30.0
+EXTRA_TOPIC = "/cablesim/extra"  # a channel of ready-made payloads (as the scene's)
 
 
 def make_record(i: int, m: int = CABLES) -> dict[str, Any]:
@@ -336,6 +338,75 @@ def test_background_writes_the_same_bytes_as_foreground(tmp_path: Path) -> None:
     state_only = tmp_path / "state_only.mcap"
     write_log(state_only, 400)
     assert shuffled.read_bytes() == state_only.read_bytes()
+
+
+@pytest.mark.parametrize("background", [False, "thread", "process"])
+def test_a_batch_writes_the_bytes_of_one_record_at_a_time(
+    tmp_path: Path, background: bool | Literal["thread", "process"]
+) -> None:
+    # record_batch with the payloads record() writes, interleaved with an extra channel as the
+    # compiled loop logs a block: the file of record_json and record_raw one at a time
+    options = orjson.OPT_SERIALIZE_NUMPY | orjson.OPT_SORT_KEYS
+    messages = []
+    for i in range(300):
+        messages.append(
+            (STATE_TOPIC, i, orjson.dumps({"t": i * DT, **make_record(i)}, option=options))
+        )
+        messages.append(
+            (ANALYTIC_TOPIC, i, orjson.dumps({"t": i * DT, **make_record(10_000 + i)}, option=options))
+        )
+        if i % 7 == 0:
+            messages.append((EXTRA_TOPIC, i, b'{"frame": %d}' % i))
+    paths = {}
+    for how in ("single", "batch"):
+        paths[how] = tmp_path / f"{how}.mcap"
+        with Recorder(
+            paths[how],
+            metadata=METADATA,
+            attachments=ATTACHMENTS,
+            channels=(STATE_TOPIC, ANALYTIC_TOPIC),
+            n_cables=CABLES,
+            background=background,
+            chunk_size=SMALL_CHUNK,
+            extra_channels={EXTRA_TOPIC: ("extra.Schema", b"{}")},
+        ) as rec:
+            if how == "single":
+                for topic, i, payload in messages:
+                    if topic == EXTRA_TOPIC:
+                        rec.record_raw(topic, round(i * DT * 1e9), payload)
+                    else:
+                        rec.record_json(topic, i * DT, payload)
+            else:
+                for start in range(0, len(messages), 250):  # blocks, cut anywhere
+                    block = messages[start : start + 250]
+                    rec.record_batch(
+                        [rec.channel_id(topic) for topic, _, _ in block],
+                        [round(i * DT * 1e9) for _, i, _ in block],
+                        [payload for _, _, payload in block],
+                    )
+            assert rec.message_count == 600
+    assert paths["batch"].read_bytes() == paths["single"].read_bytes()
+
+
+def test_a_batch_is_checked_as_single_records_are(tmp_path: Path) -> None:
+    good = orjson.dumps({"t": 0.0, **make_record(0)}, option=orjson.OPT_SERIALIZE_NUMPY)
+    with Recorder(tmp_path / "checked.mcap", metadata=METADATA, n_cables=CABLES) as rec:
+        state = rec.channel_id(STATE_TOPIC)
+        with pytest.raises(RecordingError, match="no channel"):
+            rec.channel_id("/nowhere")
+        with pytest.raises(RecordingError, match="no channel ids"):
+            rec.record_batch([state, 9], [0, 1], [good, good])
+        with pytest.raises(RecordingError, match="differ in length"):
+            rec.record_batch([state], [0, 1], [good])
+        with pytest.raises(RecordingError, match="does not match the schema"):
+            rec.record_batch([state], [0], [b'{"t": 0.0, "position": "here"}'])
+        with pytest.raises(RecordingError, match="time went back in the batch"):
+            rec.record_batch([state, state], [5, 4], [good, good])
+        rec.record_batch([state, state], [5, 6], [good, good])
+        with pytest.raises(RecordingError, match="time went back from"):
+            rec.record_batch([state], [4], [good])
+        assert rec.message_count == 2
+    assert len(read_mcap(tmp_path / "checked.mcap")) == 2
 
 
 def test_truncated_file_is_read_and_recovered(tmp_path: Path) -> None:

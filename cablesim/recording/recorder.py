@@ -275,35 +275,43 @@ class Recorder:
         """
         if self._closing:
             raise RecordingError(f"{self.path}: the recorder is closed")
+        ids, times, payloads = list(channel_ids), list(log_times), list(payloads)
         n = len(payloads)
-        if len(channel_ids) != n or len(log_times) != n:
-            raise RecordingError(
-                "record_batch: channel_ids, log_times and payloads differ in length"
-            )
+        if len(ids) != n or len(times) != n:
+            raise RecordingError("record_batch: ids, times and payloads differ in length")
         if n == 0:
             return
-        ids = np.asarray(channel_ids, dtype=np.int64)
-        times = np.asarray(log_times, dtype=np.int64)
+        channels = set(ids)
         topics = {i: t for t, i in (*self._channel_ids.items(), *self._raw_ids.items())}
+        unknown = sorted(channels - topics.keys())
+        if unknown:
+            raise RecordingError(f"{self.path}: no channel ids {unknown} (have {topics})")
+        stamps = np.array(times, dtype=np.int64)
+        if bool(np.any(stamps[1:] < stamps[:-1])):  # not sorted as a whole: look per channel
+            columns = np.array(ids)
+            for channel_id in channels:
+                t = stamps[columns == channel_id]
+                if bool(np.any(t[1:] < t[:-1])):
+                    raise RecordingError(f"{topics[channel_id]}: time went back in the batch")
+        backwards = ids[::-1]
+        last: dict[int, int] = {}
         records = 0
-        for channel_id in np.unique(ids).tolist():
-            topic = topics.get(channel_id)
-            if topic is None:
-                raise RecordingError(f"{self.path}: no channel id {channel_id} (have {topics})")
-            mine = ids == channel_id
-            t = times[mine]
-            if t[0] < self._last_ns[channel_id] or bool(np.any(t[1:] < t[:-1])):
-                raise RecordingError(f"{topic}: time went back within or before the batch")
-            if channel_id in self._raw_ids.values():
-                continue
-            records += t.size
-            if channel_id not in self._validated:
-                self._check_first(topic, payloads[int(np.argmax(mine))])
-                self._validated.add(channel_id)
-        for channel_id in np.unique(ids).tolist():
-            self._last_ns[channel_id] = int(times[ids == channel_id][-1])
+        for channel_id in channels:
+            first = ids.index(channel_id)
+            if times[first] < self._last_ns[channel_id]:
+                raise RecordingError(
+                    f"{topics[channel_id]}: time went back from "
+                    f"{self._last_ns[channel_id] * 1e-9} s to {times[first] * 1e-9} s"
+                )
+            last[channel_id] = times[n - 1 - backwards.index(channel_id)]
+            if channel_id in self._channel_ids.values():
+                records += ids.count(channel_id)
+                if channel_id not in self._validated:
+                    self._check_first(topics[channel_id], payloads[first])
+                    self._validated.add(channel_id)
+        self._last_ns.update(last)
         # deque.append is atomic: the batch is queued whole or not at all
-        self._queue.append((list(channel_ids), times.tolist(), list(payloads)))
+        self._queue.append((ids, times, payloads))
         self._count += records
         self._raw_count += n - records
         self._kick(_MAX_QUEUED_BATCHES)
