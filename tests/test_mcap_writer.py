@@ -16,7 +16,6 @@ import json
 import os
 import random
 import shutil
-import signal
 import subprocess
 import sys
 import time
@@ -26,15 +25,7 @@ from typing import Any
 import orjson
 import pytest
 from mcap.reader import SeekingReader
-from mcap.records import (
-    Attachment,
-    Channel,
-    DataEnd,
-    Header,
-    Message,
-    Metadata,
-    Schema,
-)
+from mcap.records import Attachment, Channel, DataEnd, Header, Message, Metadata, Schema
 from mcap.stream_reader import StreamReader
 from mcap.writer import CompressionType, IndexType, Writer
 
@@ -268,23 +259,24 @@ def test_seed_scenario_logs_are_what_the_mcap_package_writes(name: str, tmp_path
     ts_check(path)
 
 
+def wait_for_bytes(path: Path, size: int, process: subprocess.Popen[bytes]) -> None:
+    """Until ``path`` holds more than ``size`` bytes (the process still running)."""
+    deadline = time.monotonic() + START_WAIT
+    while not (path.exists() and path.stat().st_size > size):
+        assert process.poll() is None, process.communicate()[1]
+        assert time.monotonic() < deadline, f"{path} stayed under {size} bytes"
+        time.sleep(0.05)
+
+
 def test_a_killed_run_is_recovered(tmp_path: Path) -> None:
-    scenario = SCENARIOS / "kntu_oscillation100.toml"
     out = tmp_path / "kntu_oscillation100.mcap"
-    process = subprocess.Popen(
-        [*CABLESIM, "run", str(scenario), "--out", str(tmp_path), "--duration", "1000"],
-        cwd=REPO,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
-    )
+    scenario = str(SCENARIOS / "kntu_oscillation100.toml")
+    command = [*CABLESIM, "run", scenario, "--out", str(tmp_path), "--duration", "1000"]
+    process = subprocess.Popen(command, cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     try:
-        deadline = time.monotonic() + START_WAIT
-        while not (out.exists() and out.stat().st_size > KILL_AFTER_BYTES):
-            assert process.poll() is None, process.communicate()[1]
-            assert time.monotonic() < deadline, "the run wrote too little"
-            time.sleep(0.05)
+        wait_for_bytes(out, KILL_AFTER_BYTES, process)
     finally:
-        process.send_signal(signal.SIGKILL)
+        process.kill()  # SIGKILL: no handler runs, the log keeps what reached the OS
         process.wait()
     cut = read_mcap(out)
     assert not cut.complete and len(cut) > 0

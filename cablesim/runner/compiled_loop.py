@@ -14,6 +14,8 @@ from cablesim.scenario import Scenario
 from cablesim.signals import StopFlag
 
 if TYPE_CHECKING:
+    import numpy as np
+
     from cablesim.robot import Robot
     from cablesim.state import RobotState
 
@@ -104,9 +106,11 @@ class _BlockWriter:
     """Turns the compiled loop's record blocks into log messages on a thread of its own, while
     the loop (which runs without the interpreter lock) steps the next block.
 
-    Blocks are written in the order given; a full queue makes :meth:`put` wait, so a writer
-    that cannot keep up slows the loop instead of filling the memory. An error while writing
-    stops the thread and is raised by the next :meth:`put` or by :meth:`close`.
+    A block goes to the recorder as one batch (:meth:`Recorder.record_batch`), in the order the
+    Python loop logs a period: its record, the scene message when one is due, the analytic
+    plant's record. Blocks are written in the order given; a full queue makes :meth:`put` wait,
+    so a writer that cannot keep up slows the loop instead of filling the memory. An error while
+    writing stops the thread and is raised by the next :meth:`put` or by :meth:`close`.
     """
 
     _QUEUED_BLOCKS = 16
@@ -114,12 +118,8 @@ class _BlockWriter:
     def __init__(self, program: Any, recorder: Any, scene: Any, diagnostics: Any = None) -> None:
         import queue
 
-        from cablesim.recording.recorder import ANALYTIC_TOPIC, STATE_TOPIC
-
         self._program, self._recorder, self._scene = program, recorder, scene
         self._diagnostics = diagnostics
-        self._topic = STATE_TOPIC
-        self._analytic_topic = ANALYTIC_TOPIC
         self._queue: queue.Queue[Any] = queue.Queue(self._QUEUED_BLOCKS)
         self._error: BaseException | None = None
         self._thread = threading.Thread(target=self._run, name="cablesim-blocks", daemon=True)
@@ -144,7 +144,6 @@ class _BlockWriter:
             raise error
 
     def _run(self) -> None:
-        program, recorder, scene, topic = self._program, self._recorder, self._scene, self._topic
         while True:
             block = self._queue.get()
             if block is None:
@@ -152,25 +151,67 @@ class _BlockWriter:
             if self._error is not None:
                 continue  # drain after a failure: the loop must not wait on a full queue
             try:
-                analytic: list[tuple[float, bytes]] = []
+                analytic = None
                 if isinstance(block, tuple):
-                    block, rows = block
-                    analytic = program.payloads(rows)
-                for i, (row, (t, payload)) in enumerate(
-                    zip(block, program.payloads(block), strict=True)
-                ):
-                    recorder.record_json(topic, t, payload)
-                    if scene is not None and scene.due(t):
-                        a = program.row_arrays(row)
-                        update = scene.poll(t, a["position"], a["orientation"], a["tension"])
-                        if update is not None:
-                            recorder.record_raw(scene.topic, *update)
-                    if i < len(analytic):
-                        recorder.record_json(self._analytic_topic, *analytic[i])
+                    block, analytic = block
+                self._recorder.record_batch(*self._messages(block, analytic))
                 if self._diagnostics is not None:
-                    self._diagnostics.add_compiled_rows(program, block)
+                    self._diagnostics.add_compiled_rows(self._program, block)
             except BaseException as err:  # re-raised in the loop's thread
                 self._error = err
+
+    def _messages(
+        self, block: np.ndarray, analytic: np.ndarray | None
+    ) -> tuple[list[int], list[int], list[bytes]]:
+        """(channel ids, log times [ns], payloads) of a block's messages in the log's order."""
+        from cablesim.recording.recorder import ANALYTIC_TOPIC, STATE_TOPIC
+
+        program, recorder, scene = self._program, self._recorder, self._scene
+        ns = _log_times(block)
+        payloads = [payload for _, payload in program.payloads(block)]
+        log_times = ns.tolist()
+        ids = [recorder.channel_id(STATE_TOPIC)] * len(payloads)
+        k = 0  # periods with an analytic record: the first k
+        if analytic is not None and analytic.shape[0]:
+            # state and analytic records alternate over these (never more than the block's)
+            k = min(analytic.shape[0], len(payloads))
+            analytic = analytic[:k]
+            both = len(payloads) + k
+            merged_ids = [recorder.channel_id(ANALYTIC_TOPIC)] * both
+            merged_ids[: 2 * k : 2], merged_ids[2 * k :] = ids[:k], ids[k:]
+            merged_times, merged_payloads = [0] * both, [b""] * both
+            merged_times[: 2 * k : 2] = log_times[:k]
+            merged_times[1 : 2 * k : 2] = _log_times(analytic).tolist()
+            merged_times[2 * k :] = log_times[k:]
+            merged_payloads[: 2 * k : 2] = payloads[:k]
+            merged_payloads[1 : 2 * k : 2] = [p for _, p in program.payloads(analytic)]
+            merged_payloads[2 * k :] = payloads[k:]
+            ids, log_times, payloads = merged_ids, merged_times, merged_payloads
+        if scene is None:
+            return ids, log_times, payloads
+        updates = []
+        i = scene.first_due(ns)
+        while i is not None:
+            a = program.row_arrays(block[i])
+            update = scene.poll(float(block[i, 0]), a["position"], a["orientation"], a["tension"])
+            if update is not None:
+                updates.append((i, update))
+            i = scene.first_due(ns, i + 1)
+        scene_id = recorder.channel_id(scene.topic) if updates else 0
+        for i, (scene_ns, payload) in reversed(updates):  # right after the period's record
+            at = (2 * i if i < k else k + i) + 1
+            ids.insert(at, scene_id)
+            log_times.insert(at, scene_ns)
+            payloads.insert(at, payload)
+        return ids, log_times, payloads
+
+
+def _log_times(rows: np.ndarray) -> np.ndarray:
+    """round(t·1e9) of the rows' times (column 0, [s]): the log times [ns] a recorder gives
+    them (both round half to even, from the same float64 product)."""
+    import numpy as np
+
+    return np.rint(rows[:, 0] * 1e9).astype(np.int64)
 
 
 def _run_compiled(
