@@ -18,7 +18,12 @@ if TYPE_CHECKING:
         RobotNotFound,
         SimulationDiverged,
     )
-    from cablesim.plugins import load_plugin, register_controller, register_trajectory
+    from cablesim.plugins import (
+        load_plugin,
+        register_controller,
+        register_tension_method,
+        register_trajectory,
+    )
     from cablesim.robot import Overrides, Robot
     from cablesim.state import RobotState
 
@@ -35,6 +40,7 @@ _LAZY = {
     "read_mcap": "cablesim.recording",
     "register_controller": "cablesim.plugins",
     "register_trajectory": "cablesim.plugins",
+    "register_tension_method": "cablesim.plugins",
     "load_plugin": "cablesim.plugins",
 }
 
@@ -52,6 +58,7 @@ __all__ = [
     "load_plugin",
     "read_mcap",
     "register_controller",
+    "register_tension_method",
     "register_trajectory",
 ]
 

@@ -65,26 +65,34 @@ def _error(message: str) -> None:
 
 
 def add_plugin_argument(parser: argparse.ArgumentParser) -> None:
-    """``--plugin FILE.py|MODULE`` (repeatable): user code that registers controllers and
-    trajectories (``docs/extending.md``), loaded before the scenario is read."""
+    """``--plugin FILE.py|MODULE`` (repeatable): user code that registers controllers,
+    trajectories and tension methods (``docs/extending.md``), loaded before the scenario is
+    read."""
     parser.add_argument(
         "--plugin",
         action="append",
         default=[],
         metavar="FILE.py|MODULE",
-        help="load a plug-in (a Python file or a module name) that registers controllers or "
-        "trajectories; repeatable",
+        help="load a plug-in (a Python file or a module name) that registers controllers, "
+        "trajectories or tension methods; repeatable",
     )
 
 
 def load_cli_plugins(args: argparse.Namespace) -> bool:
     """Load the entry points of installed packages and ``args.plugin``; on failure print why
     and return False."""
-    from cablesim.plugins import PluginError, controllers, load_plugins, trajectories
+    from cablesim.plugins import (
+        PluginError,
+        controllers,
+        load_plugins,
+        tension_methods,
+        trajectories,
+    )
 
     try:
         controllers.load()  # the installed packages' entry points first
         trajectories.load()
+        tension_methods.load()
         load_plugins(getattr(args, "plugin", None))
     except PluginError as err:
         _error(str(err))

@@ -1,4 +1,5 @@
-"""Plug-ins: controllers and trajectories by name, each registered by one entry.
+"""Plug-ins: controllers, trajectories and tension-distribution methods by name, each registered
+by one entry.
 
 A scenario names a controller in ``[controller] type`` and a trajectory in ``[trajectory] type``;
 the name is looked up here. Each entry says everything cablesim needs to know of the plug-in:
@@ -16,14 +17,20 @@ the name is looked up here. Each entry says everything cablesim needs to know of
   (``"motor_torque"``, ``"cable_tension"`` or ``None`` for either) and an optional
   ``check(config, facts) -> [(field path, reason), ...]`` for the checks that need the robot
   (a list's length against the number of cables, ...).
+- tension methods (``[controller.tension] method``, :func:`register_tension_method`): the
+  ``factory`` is the solver class (``cablesim.tension.TensionMethod``), ``family`` says which
+  problem it solves (``"qp"``, ``"lp"`` or ``"pinv"``: bounded optimum or unbounded minimum
+  norm), and the optional ``kernel(options) -> int | None`` gives its code in the compiled
+  distribution (``cablesim.compiled.tension.solve_distribution``). They have no config model:
+  their options are the ``[controller.tension]`` fields.
 
 ``config``, ``factory``, ``kernel`` and ``check`` may be given as ``"module:attribute"`` strings:
 the module is imported on first use, so a scenario that does not name a plug-in never imports
 it. Plug-ins from outside cablesim arrive in three ways: :func:`register_controller` /
 :func:`register_trajectory` calls in user code, a ``--plugin FILE.py`` (or module name) on the
-command line (:func:`load_plugin`), and the entry-point groups ``cablesim.controllers`` and
-``cablesim.trajectories`` of installed packages (each entry point names a module to import, or a
-callable to call, that registers its plug-ins).
+command line (:func:`load_plugin`), and the entry-point groups ``cablesim.controllers``,
+``cablesim.trajectories`` and ``cablesim.tension_methods`` of installed packages (each entry
+point names a module to import, or a callable to call, that registers its plug-ins).
 
 This module imports neither MuJoCo nor numpy.
 """
@@ -43,11 +50,15 @@ from cablesim.exceptions import CablesimError
 __all__ = [
     "CONTROLLER_GROUP",
     "INPUT_KINDS",
+    "TENSION_FAMILIES",
+    "TENSION_METHOD_GROUP",
     "TRAJECTORY_GROUP",
     "ControllerEntry",
     "ControllerUnavailable",
     "PluginError",
     "Registry",
+    "TensionMethodEntry",
+    "TensionMethodUnavailable",
     "TrajectoryEntry",
     "TrajectoryUnavailable",
     "controllers",
@@ -55,15 +66,21 @@ __all__ = [
     "load_plugins",
     "loaded_plugins",
     "register_controller",
+    "register_tension_method",
     "register_trajectory",
+    "tension_methods",
     "trajectories",
 ]
 
 #: entry-point groups of installed packages that add plug-ins
 CONTROLLER_GROUP = "cablesim.controllers"
 TRAJECTORY_GROUP = "cablesim.trajectories"
+TENSION_METHOD_GROUP = "cablesim.tension_methods"
 #: what a controller's command is: motor torques [N·m] or cable tensions [N]
 INPUT_KINDS = ("motor_torque", "cable_tension")
+#: what a tension method solves: the QP or the LP within the bounds, or the unbounded
+#: minimum-norm tensions (pseudo-inverse plus a null-space term), which the controller checks
+TENSION_FAMILIES = ("qp", "lp", "pinv")
 
 
 class PluginError(CablesimError):
@@ -76,6 +93,10 @@ class ControllerUnavailable(PluginError):
 
 class TrajectoryUnavailable(PluginError):
     """A trajectory name is unknown, or its module cannot be imported."""
+
+
+class TensionMethodUnavailable(PluginError):
+    """A tension method name is unknown, or its module cannot be imported."""
 
 
 def _resolve(ref: Any, what: str, error: type[PluginError] = PluginError) -> Any:
@@ -188,13 +209,37 @@ class TrajectoryEntry(_Entry):
         return self.build(**fields)
 
 
+@dataclass
+class TensionMethodEntry(_Entry):
+    """One registered tension-distribution method (see the module docstring)."""
+
+    family: str = "qp"
+    kind = "tension method"
+    error = TensionMethodUnavailable
+
+    def make(self, options: Any, n_cables: int, n_dof: int, **targets: Any) -> Any:
+        """The method's solver for ``n_cables`` cables and ``n_dof`` task DOF with ``options``
+        (a ``TensionOptions``); ``targets`` (``t_min``, ``t_max``, ``t_ref``, ``cost``) override
+        the options' bounds and target for this controller. Its ``family`` attribute is set to
+        the entry's."""
+        method = self.build(options, n_cables, n_dof, **targets)
+        method.family = self.family
+        return method
+
+    def kernel_code(self, options: Any) -> int | None:
+        """The method's code in the compiled distribution for ``options``, or ``None`` where
+        the compiled loop has no kernel for it (the run then takes the Python loop)."""
+        code = self.kernel_builder
+        return None if code is None else code(options)
+
+
 E = TypeVar("E", bound=_Entry)
 
 
 def _check_config(entry: _Entry) -> None:
     """A config model given as an object must have a ``type`` field that takes the name (one
-    given as a string is checked when first imported)."""
-    if not isinstance(entry.config, str):
+    given as a string is checked when first imported; a tension method has none)."""
+    if entry.config is not None and not isinstance(entry.config, str):
         _check_model(entry, entry.config)
 
 
@@ -318,6 +363,9 @@ controllers: Registry[ControllerEntry] = Registry(
 trajectories: Registry[TrajectoryEntry] = Registry(
     "trajectory", TRAJECTORY_GROUP, "cablesim.trajectories.factory", TrajectoryUnavailable
 )
+tension_methods: Registry[TensionMethodEntry] = Registry(
+    "tension method", TENSION_METHOD_GROUP, "cablesim.tension.registry", TensionMethodUnavailable
+)
 
 
 def _source() -> str:
@@ -404,6 +452,40 @@ def register_trajectory(
     """
     entry = TrajectoryEntry(name, config, factory, kernel, summary, _source())
     return trajectories.add(entry, replace)
+
+
+def register_tension_method(
+    name: str,
+    *,
+    factory: Any,
+    family: str,
+    kernel: Any = None,
+    summary: str = "",
+    replace: bool = False,
+) -> TensionMethodEntry:
+    """Register a tension-distribution method under ``name`` (what ``[controller.tension]
+    method`` says).
+
+    Args:
+        name: an identifier.
+        factory: ``factory(options, n_cables, n_dof, *, t_min=None, t_max=None, t_ref=None,
+            cost=None)`` returning a ``cablesim.tension.TensionMethod`` (its ``solve(W, w,
+            t_min=None, t_max=None) -> TensionSolution``); a subclass is such a factory.
+        family: ``"qp"`` or ``"lp"`` (its tensions keep the bounds; a wrench out of reach goes
+            to the options' fallback) or ``"pinv"`` (unbounded minimum-norm tensions, which the
+            controller checks against its bounds).
+        kernel: optional ``kernel(options) -> int | None``, the method's code in the compiled
+            distribution; without one a controller using the method runs in the Python loop.
+        summary: one line for listings.
+        replace: replace an entry of the same name.
+
+    Raises:
+        PluginError: a bad name or family, or the name is taken.
+    """
+    if family not in TENSION_FAMILIES:
+        raise PluginError(f"family must be one of {TENSION_FAMILIES}, got {family!r}")
+    entry = TensionMethodEntry(name, None, factory, kernel, summary, _source(), family=family)
+    return tension_methods.add(entry, replace)
 
 
 # ------------------------------------------------------------------------------ loading code

@@ -19,14 +19,16 @@ Covered:
   J(task_position) when the state has none of shape (m, 3)) and ``"target"`` (the distribution
   at the target pose, solved once per target and kept);
 - gravity compensation on and off;
-- tension methods ``"qp"`` and ``"lp"`` with the ``"daqp"`` solver (the reusable
+- the registered tension methods with a compiled form (``kernel_method_code``): ``"qp"`` and
+  ``"lp"`` with the ``"daqp"`` solver (the reusable
   :class:`~cablesim.control.tension_solver.TensionSolver` path, through
   :func:`cablesim.compiled.tension.solve_distribution`), and ``"pinv"`` (any solver name: the
   Python controller ignores it there), with every fallback policy.
 
-Not covered (the builder returns ``None``): methods ``"qp"``/``"lp"`` with another backend than
-``"daqp"``, and a cable-space target under ``internal_force = "target"`` whose static equilibrium
-cannot be found (the Python controller raises at its first call).
+Not covered (the builder returns ``None``): a method without a compiled form (``"qp"``/``"lp"``
+with another backend than ``"daqp"``, a plug-in's method), and a cable-space target under
+``internal_force = "target"`` whose static equilibrium cannot be found (the Python
+controller raises at its first call).
 
 For a cable-space target under ``internal_force = "target"`` the equilibrium pose of L2_d (a
 nonlinear solve) is found once, in Python, by the controller's own :meth:`target_pose`; the
@@ -56,13 +58,13 @@ from cablesim.compiled.tension import (
     RESULT_OPTIMAL,
     RESULT_RAISE,
     fallback_code,
-    method_code,
     minimum_norm,
     solve_distribution,
 )
 from cablesim.control.cable_space_pd import CableSpacePD
 from cablesim.control.tension_problem import default_reference_tension
 from cablesim.control.tension_solution import BOUND_TOL, RESIDUAL_TOL
+from cablesim.tension.registry import kernel_method_code
 
 __all__ = [
     "ERROR_INFEASIBLE",
@@ -309,11 +311,12 @@ def compile_cable_space_pd(controller: CableSpacePD) -> CompiledController | Non
     trajectory target is not remembered (the first call distributes at the reference pose).
     """
     options = controller.tension_options
-    try:
-        method_code(options.method), fallback_code(options.fallback)
-    except ValueError:  # a method or policy the kernel does not know
+    method = kernel_method_code(options)  # the registered method's compiled form
+    if method is None:
         return None
-    if options.method != "pinv" and options.solver != "daqp":
+    try:
+        fallback = fallback_code(options.fallback)
+    except ValueError:  # a policy the kernel does not know
         return None
     p = controller.params
     m = controller.n_cables
@@ -339,7 +342,7 @@ def compile_cable_space_pd(controller: CableSpacePD) -> CompiledController | Non
         rho, cost = np.ones(m), np.ones(m)
 
     cfg = np.array(
-        [int(fixed), int(at_target), method_code(options.method), fallback_code(options.fallback)],
+        [int(fixed), int(at_target), method, fallback],
         dtype=np.int64,
     )
     params = CableSpacePDParams(

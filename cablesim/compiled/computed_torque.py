@@ -22,8 +22,9 @@ Covered: feedback ``"task"`` and ``"pulleys"``; tension methods ``"lp"`` and ``"
 ``solver = "daqp"`` (the controller's reusable
 :class:`~cablesim.control.tension_solver.TensionSolver` path) and ``"pinv"`` (any solver name:
 it uses none); every fallback policy. Not covered (the builder returns ``None``): ``"lp"`` and
-``"qp"`` with another qpsolvers backend (the torque-space LP of eqs. 27–28 as written), and
-subclasses of ``ComputedTorque``.
+``"qp"`` with another qpsolvers backend (the torque-space LP of eqs. 27–28 as written), a
+registered tension method without a compiled form (``cablesim.tension.kernel_method_code``: a
+plug-in's), and subclasses of ``ComputedTorque``.
 
 The constants are read when the kernel is built: a controller whose parameters change afterwards
 needs a new :func:`compile_computed_torque`.
@@ -39,7 +40,6 @@ import numpy as np
 
 from cablesim.compiled.buffers import CompiledController, status_code
 from cablesim.compiled.tension import (
-    METHOD_LP,
     METHOD_PINV,
     METHOD_QP,
     RESULT_EDGE,
@@ -51,6 +51,7 @@ from cablesim.compiled.tension import (
     solve_distribution,
 )
 from cablesim.control.tension_solution import FALLBACKS
+from cablesim.tension.registry import kernel_method_code
 
 if TYPE_CHECKING:
     from cablesim.control.computed_torque import ComputedTorque
@@ -593,17 +594,17 @@ def compile_computed_torque(controller: ComputedTorque) -> CompiledController | 
     opts = kp_.tension
     p = kp_.params
     n = int(kp_.anchors.shape[0])
-    if opts.method == "pinv":
-        method = METHOD_PINV
-    else:
+    method = kernel_method_code(opts)  # the registered method's compiled form
+    if method is None:
+        return None
+    if method != METHOD_PINV:
         solver = kp_.solver
-        if opts.solver != "daqp" or solver is None:
+        if solver is None:
             return None
         if solver.residual_tol != _default_tol("RESIDUAL_TOL") or solver.bound_tol != _default_tol(
             "BOUND_TOL"
         ):
             return None
-        method = METHOD_LP if opts.method == "lp" else METHOD_QP
     fallback = FALLBACKS.index(opts.fallback)
     geom = np.zeros(_N_GEOM, dtype=np.float64)
     geom[_G_R] = p.r

@@ -21,8 +21,10 @@ Covered:
   ``"pinv"`` (minimum-norm tensions, command clamped to [0, command_max]).
 
 Not covered (:func:`compile_decentralized_pd` returns ``None``): the qpsolvers backends
-(``tension.solver`` other than ``"daqp"``). The hold behaviour for ``reference=None`` is not
-ported: the kernel always reads the :class:`~cablesim.compiled.buffers.KReference` it is given.
+(``tension.solver`` other than ``"daqp"``) and the registered tension methods without a compiled
+form (``cablesim.tension.kernel_method_code``: a plug-in's). The hold behaviour for
+``reference=None`` is not ported: the kernel always reads the
+:class:`~cablesim.compiled.buffers.KReference` it is given.
 
 The kernel reads the controller's configuration (gains, model, bounds, period) when it is
 compiled: change the controller afterwards (e.g. its ``period``) and compile it again.
@@ -42,7 +44,6 @@ from cablesim.compiled.tension import (
     FALLBACK_LEAST_VIOLATION,
     FALLBACK_NONE,
     FALLBACK_RAISE,
-    METHOD_LP,
     METHOD_PINV,
     METHOD_QP,
     RESULT_EDGE,
@@ -53,6 +54,7 @@ from cablesim.compiled.tension import (
     minimum_norm,
     solve_distribution,
 )
+from cablesim.tension.registry import kernel_method_code
 
 if TYPE_CHECKING:
     from cablesim.control.decentralized_pd import DecentralizedPD
@@ -77,7 +79,6 @@ FEEDFORWARD_GRAVITY = 1
 FEEDFORWARD_NONE = 2
 _FEEDFORWARD = {"full": FEEDFORWARD_FULL, "gravity": FEEDFORWARD_GRAVITY, "none": FEEDFORWARD_NONE}
 
-_METHOD = {"qp": METHOD_QP, "lp": METHOD_LP, "pinv": METHOD_PINV}
 _FALLBACK = {
     "raise": FALLBACK_RAISE,
     "least_violation": FALLBACK_LEAST_VIOLATION,
@@ -562,14 +563,15 @@ def compile_decentralized_pd(controller: DecentralizedPD) -> CompiledController 
     after changing the controller.
     """
     opts = controller.tension
-    if opts.method not in _METHOD or opts.fallback not in _FALLBACK:
+    method = kernel_method_code(opts)  # the registered method's compiled form
+    if method is None or opts.fallback not in _FALLBACK:
         return None
     solver = controller.kernel_params()["solver"]
-    if opts.method != "pinv" and (opts.solver != "daqp" or solver is None):
+    if method != METHOD_PINV and solver is None:
         return None
     prm = controller.params
     m = int(prm.anchors.shape[0])
-    if opts.method == "pinv":
+    if method == METHOD_PINV:
         t_min = np.zeros(m)
         t_max = np.full(m, float(opts.t_max))
         t_ref = np.zeros(m)
@@ -579,7 +581,7 @@ def compile_decentralized_pd(controller: DecentralizedPD) -> CompiledController 
         assert solver is not None  # qp and lp on DAQP always build it
         t_min = solver.t_min
         t_max = solver.t_max
-        t_ref = solver.t_ref if opts.method == "qp" else np.zeros(m)
+        t_ref = solver.t_ref if method == METHOD_QP else np.zeros(m)
         weights = solver.weights
         cost = solver.cost
     half_period = 0.0 if controller.period is None else 0.5 * float(controller.period)
@@ -596,7 +598,7 @@ def compile_decentralized_pd(controller: DecentralizedPD) -> CompiledController 
         int(_FEEDFORWARD[controller.feedforward]),
         bool(controller.cable_inertia),
         bool(controller.cable_weight),
-        int(_METHOD[opts.method]),
+        int(method),
         int(_FALLBACK[opts.fallback]),
         t_min,
         t_max,

@@ -70,12 +70,11 @@ from cablesim.analytic.khosravi2011 import (
     static_equilibrium,
 )
 from cablesim.control.controller import Controller, ControlOutput
-from cablesim.control.tension_distribution import pseudo_inverse_tensions, solve_tensions
+from cablesim.control.tension_distribution import pseudo_inverse_tensions
 from cablesim.control.tension_options import TensionOptions
-from cablesim.control.tension_problem import build_tension_lp, build_tension_qp
-from cablesim.control.tension_solution import BOUND_TOL, RESIDUAL_TOL, TensionSolution
-from cablesim.control.tension_solver import TensionSolver
+from cablesim.control.tension_solution import TensionSolution
 from cablesim.state import RobotState
+from cablesim.tension.registry import make_distribution
 
 if TYPE_CHECKING:
     from cablesim.robot import Robot
@@ -98,53 +97,6 @@ def gain_matrix(gain: float | Sequence[float] | np.ndarray, m: int, name: str) -
     if g.shape == (m, m):
         return g
     raise ValueError(f"{name} must be a scalar, shape ({m},) or ({m}, {m}), got shape {g.shape}")
-
-
-class _Distribution:
-    """The tension distribution a :class:`TensionOptions` asks for, for W of shape (3, m).
-
-    DAQP (the default) runs through the reusable :class:`TensionSolver`; another backend goes
-    through ``solve_tensions``; ``pinv`` is the unbounded minimum-norm solution.
-    """
-
-    def __init__(self, options: TensionOptions, m: int) -> None:
-        self.options = options
-        self.m = m
-        self._solver: TensionSolver | None = None
-        if options.method != "pinv" and options.solver == "daqp":
-            self._solver = TensionSolver(
-                m,
-                _TASK_DOF,
-                options.t_min,
-                options.t_max,
-                method=options.method,
-                t_ref=options.t_ref,
-                fallback=options.fallback,
-            )
-
-    def solve(self, W: np.ndarray, w: np.ndarray) -> TensionSolution:
-        o = self.options
-        if self._solver is not None:
-            return self._solver.solve(W, w)
-        if o.method == "pinv":
-            t = pseudo_inverse_tensions(W, w)
-            residual = float(np.linalg.norm(W @ t - w))
-            lo, hi = np.full(self.m, o.t_min), np.full(self.m, o.t_max)
-            within = bool(np.all(t >= lo - BOUND_TOL) and np.all(t <= hi + BOUND_TOL))
-            return TensionSolution(
-                t,
-                "feasible" if within else "infeasible",
-                "pseudo_inverse",
-                residual,
-                lo,
-                hi,
-                feasible=within and residual <= RESIDUAL_TOL,
-            )
-        if o.method == "qp":
-            problem = build_tension_qp(W, w, o.t_min, o.t_max, t_ref=o.t_ref)
-        else:
-            problem = build_tension_lp(W, w, 1.0, o.t_min, o.t_max)
-        return solve_tensions(problem, solver=o.solver, fallback=o.fallback)
 
 
 def _minimum_norm_tensions(W: np.ndarray, w: np.ndarray) -> np.ndarray:
@@ -210,7 +162,8 @@ class CableSpacePD(Controller):
         self.gravity_compensation = bool(gravity_compensation)
         self.internal_force = internal_force
         self.tension_options = tension or TensionOptions()
-        self._distribution = _Distribution(self.tension_options, m)
+        # the registered tension method of the options (cablesim.tension), for W of shape (3, m)
+        self._distribution = make_distribution(self.tension_options, m, _TASK_DOF)
         r = params.winch_radius
         # the wrench the distribution produces: W t = −m g (hold the weight) or 0
         self._wrench = -params.gravity_wrench if self.gravity_compensation else np.zeros(_TASK_DOF)
@@ -265,11 +218,10 @@ class CableSpacePD(Controller):
         cable-space target is set), ``wrench`` (the wrench the internal force balances [N, N·m],
         shape (3,), a copy) and ``solver`` (:meth:`TensionSolver.kernel_params` of the reusable
         DAQP solver, None where the distribution uses none)."""
-        solver = self._distribution._solver
         return {
             "fixed_target": bool(self._fixed_target),
             "wrench": np.array(self._wrench, dtype=np.float64),
-            "solver": None if solver is None else solver.kernel_params(),
+            "solver": self._distribution.kernel_params(),
         }
 
     @classmethod

@@ -46,12 +46,14 @@ from cablesim.analytic.trevisani2006 import (
     forward_velocity,
 )
 from cablesim.control.controller import Controller, ControlOutput
-from cablesim.control.tension_distribution import pseudo_inverse_tensions, solve_tensions
+from cablesim.control.tension_distribution import solve_tensions
 from cablesim.control.tension_options import TensionOptions
-from cablesim.control.tension_problem import build_tension_lp, build_tension_qp
+from cablesim.control.tension_problem import build_tension_lp
 from cablesim.control.tension_solution import TensionSolution
-from cablesim.control.tension_solver import TensionSolver, TensionSolverParams
+from cablesim.control.tension_solver import TensionSolverParams
 from cablesim.state import RobotState
+from cablesim.tension.lp import LPTensions
+from cablesim.tension.registry import make_distribution
 
 if TYPE_CHECKING:
     from cablesim.bridges.pulley_point import PulleyPlanarParams, PulleyPointParams
@@ -188,20 +190,16 @@ class ComputedTorque(Controller):
         p = self.params
         if not p.tau_max > 0.0:
             raise ValueError(f"the torque limit must be > 0 N·m, got {p.tau_max}")
-        opts = self.tension
-        self._solver: TensionSolver | None = None
-        if opts.method != "pinv" and opts.solver == "daqp":
-            self._solver = TensionSolver(
-                self.n_cables,
-                self.n_dof,
-                opts.t_min,
-                self._initial_t_max(),
-                method=opts.method,
-                # A fixed QP target: the per-step torque bounds must not move it.
-                t_ref=self._qp_target() if opts.method == "qp" else None,
-                cost=np.full(self.n_cables, p.r),
-                fallback=opts.fallback,
-            )
+        # the registered tension method (cablesim.tension): the QP's target is fixed, so that
+        # the per-step torque bounds do not move it; the LP's cost is r per newton (Σ τ)
+        self._distribution = make_distribution(
+            self.tension,
+            self.n_cables,
+            self.n_dof,
+            t_max=self._initial_t_max(),
+            t_ref=self._qp_target(),
+            cost=np.full(self.n_cables, p.r),
+        )
 
     @classmethod
     def fits(cls, facts: RobotFacts) -> str | None:
@@ -238,7 +236,7 @@ class ComputedTorque(Controller):
             feedback=self.feedback,
             branch=self.branch,
             tension=self.tension,
-            solver=None if self._solver is None else self._solver.kernel_params(),
+            solver=self._distribution.kernel_params(),
             qp_target=float(self._qp_target()),
         )
 
@@ -365,8 +363,9 @@ class ComputedTorque(Controller):
         W = -U.T  # S of eq. 15
 
         opts = self.tension
-        if opts.method == "pinv":
-            tensions = pseudo_inverse_tensions(W, (force - W @ offset) / p.r)
+        if self._distribution.family == "pinv":
+            # unbounded: the law's own check of the tensions and torques
+            tensions = self._distribution.solve(W, (force - W @ offset) / p.r).tensions
             tau = p.r * tensions + offset
             ok = bool(np.all(tensions >= opts.t_min) and np.all(np.abs(tau) <= p.tau_max))
             solution = None
@@ -402,15 +401,12 @@ class ComputedTorque(Controller):
         """Tensions [N], shape (n,), of the LP/QP with the per-step bounds ``lo``, ``hi`` [N]."""
         p, opts = self.params, self.tension
         w = (force - W @ offset) / p.r
-        if self._solver is not None:
-            return self._solver.solve(W, w, lo, hi)
-        if opts.method == "lp":
-            # Eqs. 27–28 as written, in the torques: min Σ τ, S τ = S(X)τ, T(τ) ≥ t_min,
-            # |τ| ≤ τ_max, with T = τ/r − (J β̈ + c β̇)/r.
+        if type(self._distribution) is LPTensions and opts.solver != "daqp":
+            # The LP on a qpsolvers backend: eqs. 27–28 as written, in the torques: min Σ τ,
+            # S τ = S(X)τ, T(τ) ≥ t_min, |τ| ≤ τ_max, with T = τ/r − (J β̈ + c β̇)/r.
             T_map = (np.eye(self.n_cables) / p.r, -offset / p.r)
             problem = build_tension_lp(
                 W, w, 1.0, lo, hi, tension_map=T_map, x_min=-p.tau_max, x_max=p.tau_max
             )
-        else:
-            problem = build_tension_qp(W, w, lo, hi, self._qp_target())
-        return solve_tensions(problem, solver=opts.solver, fallback=opts.fallback)
+            return solve_tensions(problem, solver=opts.solver, fallback=opts.fallback)
+        return self._distribution.solve(W, w, lo, hi)

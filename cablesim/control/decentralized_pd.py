@@ -58,11 +58,9 @@ from cablesim.bridges.spatial_platform import (
     dynamics_terms,
 )
 from cablesim.control.controller import Controller, ControlOutput
-from cablesim.control.tension_distribution import pseudo_inverse_tensions, solve_tensions
 from cablesim.control.tension_options import TensionOptions
-from cablesim.control.tension_problem import build_tension_lp, build_tension_qp
-from cablesim.control.tension_solver import TensionSolver
 from cablesim.state import RobotState
+from cablesim.tension.registry import make_distribution
 
 if TYPE_CHECKING:
     from cablesim.robot import Robot
@@ -213,19 +211,10 @@ class DecentralizedPD(Controller):
         self.period = None if period is None else float(period)
         """control period T [s] of the half-period prediction; None = evaluate at the sample"""
         self.n_cables = int(params.anchors.shape[0])
-        opts = self.tension
-        # The reusable DAQP solver for the control loop; other backends go through qpsolvers.
-        self._solver: TensionSolver | None = None
-        if opts.method in ("qp", "lp") and opts.solver == "daqp":
-            self._solver = TensionSolver(
-                self.n_cables,
-                _N_DOF,
-                opts.t_min,
-                opts.t_max,
-                method=opts.method,
-                t_ref=opts.reference if opts.method == "qp" else None,
-                fallback=opts.fallback,
-            )
+        # the registered tension method (cablesim.tension) for W of shape (6, m)
+        self._distribution = make_distribution(
+            self.tension, self.n_cables, _N_DOF, t_ref=self.tension.reference
+        )
         self._hold: tuple[np.ndarray, np.ndarray] | None = None
         self._zero3 = np.zeros(3)
 
@@ -319,7 +308,7 @@ class DecentralizedPD(Controller):
             "command_max": self.command_max,
             "period": self.period,
             "tension": self.tension,
-            "solver": None if self._solver is None else self._solver.kernel_params(),
+            "solver": self._distribution.kernel_params(),
         }
 
     # ------------------------------------------------------------------ control
@@ -396,15 +385,15 @@ class DecentralizedPD(Controller):
         if geo is None:
             geo = cable_geometry(self.params, p, q)
         W = -geo.jacobian.T
-        opts = self.tension
         info: dict[str, Any] = {
             "wrench": F,
             "structure_matrix": W,
             "position_error": error[:3],
             "orientation_error": error[3:],
         }
-        if opts.method == "pinv":
-            requested = pseudo_inverse_tensions(W, F)
+        if self._distribution.family == "pinv":
+            # unbounded: clamped to the actuators' range, the step flagged
+            requested = self._distribution.solve(W, F).tensions
             command = np.clip(requested, 0.0, self.command_max)
             clamped = np.flatnonzero(command != requested)
             info["clamped"] = clamped
@@ -417,15 +406,7 @@ class DecentralizedPD(Controller):
                 feasible=ok,
                 info=info,
             )
-        if self._solver is not None:
-            sol = self._solver.solve(W, F)
-        else:
-            problem = (
-                build_tension_qp(W, F, opts.t_min, opts.t_max, t_ref=opts.reference)
-                if opts.method == "qp"
-                else build_tension_lp(W, F, 1.0, opts.t_min, opts.t_max)
-            )
-            sol = solve_tensions(problem, solver=opts.solver, fallback=opts.fallback)
+        sol = self._distribution.solve(W, F)
         requested = sol.tensions
         info["wrench_residual"] = sol.residual
         info["active_lower"] = sol.active_lower

@@ -14,8 +14,9 @@ class TensionOptions:
     """How a controller turns a requested wrench into cable tensions.
 
     Attributes:
-        method: ``"qp"`` (min ½‖t − t_ref‖², the default), ``"lp"`` (min Σ t or Σ τ, paper 001) or
-            ``"pinv"`` (minimum-norm pseudo-inverse without bounds, paper 002).
+        method: a registered tension method (:mod:`cablesim.tension`): ``"qp"`` (min
+            ½‖t − t_ref‖², the default), ``"lp"`` (min Σ t or Σ τ, paper 001), ``"pinv"``
+            (minimum-norm pseudo-inverse without bounds, paper 002) or a plug-in's.
         solver: ``"daqp"`` (the fast direct path, default) or any qpsolvers backend name
             (``"clarabel"``, ``"quadprog"``, ...).
         t_min: lower tension bound [N] (all cables taut above it).
@@ -33,8 +34,10 @@ class TensionOptions:
     fallback: str = "least_violation"
 
     def __post_init__(self) -> None:
-        if self.method not in ("qp", "lp", "pinv"):
-            raise ValueError(f"method must be 'qp', 'lp' or 'pinv', got {self.method!r}")
+        from cablesim.plugins import tension_methods
+
+        if self.method not in tension_methods:
+            raise ValueError(f"unknown tension method {self.method!r}; {tension_methods.known()}")
         if self.fallback not in ("least_violation", "clip", "raise"):
             raise ValueError(
                 f"fallback must be 'least_violation', 'clip' or 'raise', got {self.fallback!r}"
