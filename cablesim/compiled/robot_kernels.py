@@ -218,6 +218,51 @@ def _inverse(a: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True)
+def _solve_right(b: np.ndarray, a: np.ndarray, n: int, rows: int, x: np.ndarray) -> None:
+    """x[:rows] = b[:rows] a[:n, :n]⁻¹ (x a = b, row by row), by Gaussian elimination with
+    partial pivoting on aᵀ, as ``np.linalg.solve(a.T, b.T).T`` computes it; no LAPACK call and
+    two small work arrays per call."""
+    lu = np.empty((n, n))
+    piv = np.empty(n, np.int64)
+    for i in range(n):
+        for j in range(n):
+            lu[i, j] = a[j, i]  # aᵀ
+    for k in range(n):
+        p = k
+        big = abs(lu[k, k])
+        for i in range(k + 1, n):
+            if abs(lu[i, k]) > big:
+                big = abs(lu[i, k])
+                p = i
+        piv[k] = p
+        if p != k:
+            for j in range(n):
+                lu[k, j], lu[p, j] = lu[p, j], lu[k, j]
+        for i in range(k + 1, n):
+            f = lu[i, k] / lu[k, k]
+            lu[i, k] = f
+            for j in range(k + 1, n):
+                lu[i, j] -= f * lu[k, j]
+    for r in range(rows):
+        for i in range(n):
+            x[r, i] = b[r, i]
+        for k in range(n):
+            p = piv[k]
+            if p != k:
+                x[r, k], x[r, p] = x[r, p], x[r, k]
+        for i in range(1, n):
+            s = x[r, i]
+            for j in range(i):
+                s -= lu[i, j] * x[r, j]
+            x[r, i] = s
+        for i in range(n - 1, -1, -1):
+            s = x[r, i]
+            for j in range(i + 1, n):
+                s -= lu[i, j] * x[r, j]
+            x[r, i] = s / lu[i, i]
+
+
+@njit(cache=True)
 def _jacobian(rp: Any, nt: int, jac_out: np.ndarray) -> None:
     """J (m, nt) from ten_J and the task Jacobian held in rp.jt[:nt]: J jt = jq."""
     ids, dof_col = rp.tendons, rp.dof_column
@@ -233,6 +278,10 @@ def _jacobian(rp: Any, nt: int, jac_out: np.ndarray) -> None:
             col = dof_col[colind[adr + k]]
             if col >= 0:
                 jq[i, col] = ten_J[adr + k]
+    if nt == npd and nt > 3:
+        # J = jq jt⁻¹ by an LU solve in place (a spatial platform: 6×6, every period)
+        _solve_right(jq, jt, nt, m, jac_out)
+        return
     if nt == npd:
         # J = jq jt⁻¹
         inv = _inverse(np.ascontiguousarray(jt[:nt, :]))
