@@ -4,7 +4,9 @@
                           [--profile] [--no-extras] [--live]
 
 For each seed scenario in ``scenarios/``, and the plug-in example ``examples/sliding_mode.toml``
-(a controller from outside cablesim, with its own kernel, loaded as ``--plugin`` loads it):
+(a controller from outside cablesim, with its own kernel, loaded as ``--plugin`` loads it; it is
+followed by the same scenario with a built-in controller, :data:`PLUGIN_BASELINE`, so that the
+plug-in's ratio has a built-in one of the same run beside it):
 
 * **floor**: MuJoCo alone on the scenario's own model (the robot with its overrides, integrator
   and timestep), the command held at the controller's first output, measured both as
@@ -74,6 +76,10 @@ SEED_SCENARIOS = (
 PLUGIN_EXAMPLES = (
     (REPO / "examples" / "sliding_mode.toml", REPO / "examples" / "sliding_mode.py"),
 )
+#: the built-in controller benched beside each plug-in example on the example's own scenario
+#: (robot, trajectory, timing, recording), so that the two ratios come from the same run: paper
+#: 002's PD with the pseudo-inverse distribution (force-controlled cables, spatial task)
+PLUGIN_BASELINE = {"type": "decentralized_pd", "tension": {"method": "pinv"}}
 #: one scenario per robot for the stage profile
 PROFILE_SCENARIOS = ("khosravi2011_setpoint", "trevisani2006_line", "kntu_lspb_qp")
 #: the ratio the full step should stay within, against the bare physics step
@@ -115,6 +121,31 @@ def _scenario_files(names: list[str] | None) -> list[Path]:
     files = [SCENARIOS / f"{n}.toml" for n in SEED_SCENARIOS]
     examples = [scenario for scenario, _ in PLUGIN_EXAMPLES if scenario.is_file()]
     return [f for f in files if f.is_file()] + sorted(SCENARIOS.glob("kntu_*.toml")) + examples
+
+
+def with_builtin_controller(scenario: Scenario) -> Scenario:
+    """``scenario`` with the :data:`PLUGIN_BASELINE` controller in place of its own, named
+    ``<name>_<controller type>``."""
+    from cablesim.scenario import DecentralizedPDConfig
+
+    config = DecentralizedPDConfig.model_validate(PLUGIN_BASELINE)
+    path = Path(f"{scenario.name}_{config.type}.toml")
+    if scenario.path is not None:
+        path = scenario.path.with_name(path.name)
+    file = scenario.file.model_copy(update={"controller": config})
+    return replace(scenario, file=file, controller=config, path=path)
+
+
+def _benched(names: list[str] | None) -> list[Scenario]:
+    """The scenarios of :func:`_scenario_files`, each plug-in example followed by
+    :func:`with_builtin_controller` of it (measured in the same run)."""
+    examples = {scenario.resolve() for scenario, _ in PLUGIN_EXAMPLES}
+    out = []
+    for path in _scenario_files(names):
+        out.append(load_scenario(path))
+        if path.resolve() in examples:
+            out.append(with_builtin_controller(out[-1]))
+    return out
 
 
 def _without_compare(scenario: Scenario) -> Scenario:
@@ -248,8 +279,8 @@ def run_step(
     }
 
 
-def bench_scenario(path: Path, sizes: Sizes, folder: Path) -> dict[str, Any]:
-    scenario = load_scenario(path)
+def bench_scenario(path: Path | Scenario, sizes: Sizes, folder: Path) -> dict[str, Any]:
+    scenario = path if isinstance(path, Scenario) else load_scenario(path)
     row: dict[str, Any] = {
         "scenario": scenario.name,
         "robot": scenario.file.robot.name,
@@ -792,12 +823,12 @@ def _run_cpu_us(scenario: Scenario, sizes: Sizes, folder: Path) -> tuple[float, 
     return 1e6 * per_step, engine
 
 
-def cpu_ratios(path: Path, sizes: Sizes, folder: Path) -> dict[str, Any]:
+def cpu_ratios(path: Path | Scenario, sizes: Sizes, folder: Path) -> dict[str, Any]:
     """CPU time per physics step (every thread of the process: loop, plant, log writers) of the
     run MuJoCo alone and as the file says (with its analytic comparison), against the floor's
     CPU time: on a machine busy with other work, wall time also counts the time the process
     waits for a core, CPU time does not."""
-    scenario = load_scenario(path)
+    scenario = path if isinstance(path, Scenario) else load_scenario(path)
     base = _floor_cpu_us(scenario, sizes)
     alone, engine_alone = _run_cpu_us(_without_compare(scenario), sizes, folder)
     as_file, engine_file = _run_cpu_us(scenario, sizes, folder)
@@ -940,9 +971,8 @@ def main(argv: list[str] | None = None) -> int:
     }
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
-        report["scenarios"] = [
-            bench_scenario(f, sizes, folder) for f in _scenario_files(args.scenario)
-        ]
+        benched = _benched(args.scenario)
+        report["scenarios"] = [bench_scenario(s, sizes, folder) for s in benched]
         if args.profile:
             report["profile"] = [
                 profile(SCENARIOS / f"{n}.toml", sizes, folder)
@@ -950,7 +980,7 @@ def main(argv: list[str] | None = None) -> int:
                 if (SCENARIOS / f"{n}.toml").is_file()
             ]
         if args.cpu:
-            report["cpu"] = [cpu_ratios(f, sizes, folder) for f in _scenario_files(args.scenario)]
+            report["cpu"] = [cpu_ratios(s, sizes, folder) for s in benched]
         if args.rates:
             report["rates"] = recording_rates(SCENARIOS / f"{args.rates}.toml", sizes, folder)
         if args.first_run:
