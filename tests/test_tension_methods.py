@@ -25,7 +25,7 @@ from typing import ClassVar
 import numpy as np
 import pytest
 
-from cablesim.control import TensionOptions, TensionSolution
+from cablesim.control import BOUND_TOL, TensionOptions, TensionSolution
 from cablesim.control.decentralized_pd import DecentralizedPD
 from cablesim.control.tension_distribution import solve_tensions
 from cablesim.control.tension_problem import build_tension_qp
@@ -45,6 +45,7 @@ from cablesim.tension.pinv import PseudoInverseTensions
 from cablesim.tension.qp import QPTensions
 
 REPO = Path(__file__).resolve().parents[1]
+CABLESIM = [sys.executable, "-m", "cablesim.cli"]
 #: a subprocess imports MuJoCo, numpy and numba (and may compile kernels on first use)
 CLI_TIMEOUT = 300.0  # [s]
 #: the method's normal equations against the KKT solve: both exact up to the conditioning of
@@ -89,6 +90,23 @@ SCENARIO = textwrap.dedent(
     t_ref = {T_REF}
     """
 )
+
+
+def _with_method(name: str) -> str:
+    """:data:`SCENARIO` with ``[controller.tension] method = name`` (on the table's last line)."""
+    return SCENARIO + f'method = "{name}"\n'
+
+
+def _cli(*args: str, cwd: Path, env: dict[str, str] | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [*CABLESIM, *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        env=env or {**os.environ, "PYTHONPATH": str(REPO)},
+        timeout=CLI_TIMEOUT,
+        check=False,
+    )
 
 
 class WeightedClosedForm(TensionMethod):
@@ -248,21 +266,18 @@ def test_entry_point_group_of_an_installed_package(tmp_path: Path) -> None:
             """
         )
     )
-    code = (
-        "from cablesim.plugins import tension_methods as t; "
-        "print(','.join(t), t.get('midpoint').family)"
-    )
+    path = tmp_path / "s.toml"
+    path.write_text(_with_method("midpoint"))
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(REPO), str(site)])}
-    proc = subprocess.run(
-        [sys.executable, "-c", code],
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=CLI_TIMEOUT,
-        check=False,
-    )
+    proc = _cli("run", str(path), "--quiet", "--out", str(tmp_path), cwd=tmp_path, env=env)
     assert proc.returncode == 0, proc.stderr
-    assert proc.stdout.split() == ["lp,pinv,qp,midpoint", "pinv"]
+    log = read_mcap(tmp_path / "s.mcap")
+    assert "no compiled kernel" in log.metadata["control_loop"]
+    # the minimum-norm tensions, as paper 002's controller treats them (clamped to the
+    # actuators' range [0, t_max] where they leave it, the step flagged)
+    assert set(log.fields["solver_status"]) <= {"pseudo_inverse", "pseudo_inverse:clamped"}
+    applied = log.fields["tension"]
+    assert np.all(applied >= 0.0) and np.all(applied <= T_MAX)
 
 
 #: the documented example of docs/extending.md, "Add a tension method"
@@ -305,3 +320,28 @@ def test_the_documented_plugin_file(closed_form_plugin: Path) -> None:
     assert np.linalg.norm(W @ sol.tensions - w) <= WRENCH_TOL
     exact = solve_tensions(build_tension_qp(W, w, 10.0, 90.0, t_ref=50.0)).tensions
     np.testing.assert_allclose(sol.tensions, exact, rtol=0, atol=TENSION_TOL)
+
+
+def test_cablesim_run_with_the_plugin(tmp_path: Path, closed_form_plugin: Path) -> None:
+    """``cablesim run --plugin my_tension.py`` on a scenario naming the method: it runs (in the
+    Python loop), every command within the bounds and the wrench met (status "optimal" is what
+    paper 002's controller reports for a feasible distribution); without the flag the file is
+    refused at the method's line, exit 2."""
+    path = tmp_path / "s.toml"
+    text = _with_method("closed_form")
+    path.write_text(text)
+    args = ("run", str(path), "--quiet", "--out", str(tmp_path))
+    proc = _cli(*args, "--plugin", str(closed_form_plugin), cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    log = read_mcap(tmp_path / "s.mcap")
+    assert "no compiled kernel" in log.metadata["control_loop"]
+    assert set(log.fields["solver_status"]) == {"optimal"}
+    command = log.fields["tension_command"]
+    assert np.all(command >= T_MIN - BOUND_TOL) and np.all(command <= T_MAX + BOUND_TOL)
+    proc = _cli(*args, cwd=tmp_path)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    line = text.splitlines().index('method = "closed_form"') + 1
+    assert proc.stderr.startswith(
+        f"{path}:{line}: controller.tension.method: unknown tension method 'closed_form'; "
+        "registered: lp, pinv, qp"
+    ), proc.stderr

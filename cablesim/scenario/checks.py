@@ -26,6 +26,13 @@ _SPOOL_DRIVES = ("elastic_winch", "slack_pulley")
 _WINCH_DRIVES = ("elastic_winch", "rigid_pulley", "slack_pulley")
 
 
+def _is_lp(method: str) -> bool:
+    """Whether the registered tension method ``method`` solves the tension LP (its family)."""
+    from cablesim.plugins import tension_methods
+
+    return method in tension_methods and tension_methods.get(method).family == "lp"
+
+
 def _controller_fits(kind: str, facts: RobotFacts) -> str | None:
     """Why the controller class registered as ``kind`` cannot drive the robot of ``facts``
     (its ``fits`` class method), or ``None`` where it can or says nothing."""
@@ -155,10 +162,7 @@ def _check_semantics(
                 issues.add(
                     (*cp, key), f"expected one number or {size} (one per {what}), got {len(gain)}"
                 )
-        if isinstance(controller, DecentralizedPDConfig) and controller.tension.method not in (
-            "qp",
-            "pinv",
-        ):
+        if isinstance(controller, DecentralizedPDConfig) and _is_lp(controller.tension.method):
             issues.add(
                 (*cp, "tension", "method"),
                 f"decentralized_pd resolves the redundancy with 'qp' or 'pinv', "

@@ -28,7 +28,9 @@ CONTROLLER_TYPES = ("open_loop", "cable_space_pd", "computed_torque", "decentral
 class TensionSection(_Section):
     """``[controller.tension]``: options of the tension distribution (``TensionOptions``)."""
 
-    method: Literal["qp", "lp", "pinv"] = "qp"
+    method: str = "qp"
+    """a registered tension method (``cablesim.plugins.tension_methods``): "qp", "lp", "pinv"
+    or a plug-in's"""
     solver: str = "daqp"
     t_min: NonNegativeFloat = 1.0
     """[N]"""
@@ -37,6 +39,15 @@ class TensionSection(_Section):
     t_ref: NonNegativeFloat | None = None
     """[N]"""
     fallback: Literal["least_violation", "clip", "raise"] = "least_violation"
+
+    @field_validator("method")
+    @classmethod
+    def _registered(cls, name: str) -> str:
+        from cablesim.plugins import tension_methods
+
+        if name not in tension_methods:
+            raise ValueError(f"unknown tension method {name!r}; {tension_methods.known()}")
+        return name
 
     @model_validator(mode="after")
     def _check(self) -> TensionSection:
