@@ -475,7 +475,8 @@ def register_tension_method(
             to the options' fallback) or ``"pinv"`` (unbounded minimum-norm tensions, which the
             controller checks against its bounds).
         kernel: optional ``kernel(options) -> int | None``, the method's code in the compiled
-            distribution; without one a controller using the method runs in the Python loop.
+            distribution (``cablesim.compiled.tension``, which knows the built-in methods
+            only); without one a controller using the method runs in the Python loop.
         summary: one line for listings.
         replace: replace an entry of the same name.
 
