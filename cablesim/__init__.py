@@ -19,7 +19,12 @@ if TYPE_CHECKING:
         RobotNotFound,
         SimulationDiverged,
     )
-    from cablesim.plugins import load_plugin, register_controller, register_trajectory
+    from cablesim.plugins import (
+        load_plugin,
+        register_controller,
+        register_tension_method,
+        register_trajectory,
+    )
     from cablesim.robot import Overrides, Robot
     from cablesim.state import RobotState
 
@@ -39,6 +44,7 @@ _LAZY = {
     "register_drive": "cablesim.drives",
     "register_controller": "cablesim.plugins",
     "register_trajectory": "cablesim.plugins",
+    "register_tension_method": "cablesim.plugins",
     "load_plugin": "cablesim.plugins",
 }
 
@@ -59,6 +65,7 @@ __all__ = [
     "read_mcap",
     "register_controller",
     "register_drive",
+    "register_tension_method",
     "register_trajectory",
 ]
 
