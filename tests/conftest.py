@@ -9,8 +9,11 @@ them at collection time, and take the fixtures otherwise.
 from __future__ import annotations
 
 import sys
+from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
+import numpy as np
 import pytest
 
 __all__ = [
@@ -21,6 +24,7 @@ __all__ = [
     "SCENARIOS",
     "SCENARIO_FILES",
     "TOOLS",
+    "assert_same_logs",
     "scenario_path",
 ]
 
@@ -46,6 +50,22 @@ def scenario_path(name: str) -> str:
     if not path.is_file():
         raise FileNotFoundError(f"no shipped scenario {path}; the files are {SCENARIO_FILES}")
     return str(path)
+
+
+def assert_same_logs(a: Any, b: Any, tolerance: Mapping[str, float], default: float) -> None:
+    """Two logs (:func:`cablesim.recording.read_mcap`) hold the same records: the same number, at
+    the same times, with the same fields; each numeric field within ``tolerance[field]`` (else
+    ``default``) in absolute terms (NaN where the other is NaN), every other field equal."""
+    assert len(a) == len(b)
+    np.testing.assert_array_equal(a.t, b.t)
+    assert sorted(a.fields) == sorted(b.fields)
+    for field in sorted(a.fields):
+        x, y = np.asarray(a[field]), np.asarray(b[field])
+        if x.dtype.kind not in "fi":
+            assert (x == y).all(), field
+            continue
+        tol = tolerance.get(field, default)
+        np.testing.assert_allclose(x, y, rtol=0.0, atol=tol, equal_nan=True, err_msg=field)
 
 
 @pytest.fixture(scope="session")

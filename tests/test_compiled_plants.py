@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import assert_same_logs
 
 from cablesim.analytic.kntu import KntuModel
 from cablesim.compiled.plant_dop853 import TABLEAU
@@ -128,13 +129,6 @@ def test_the_compiled_comparison_gives_the_python_loops(
     for topic in topics:
         a = read_mcap(fast.path) if topic is None else read_mcap(fast.path, topic)
         b = read_mcap(slow.path) if topic is None else read_mcap(slow.path, topic)
-        assert len(a) == len(b) > 0
-        np.testing.assert_array_equal(a.t, b.t)
-        assert sorted(a.fields) == sorted(b.fields)
-        for field in sorted(a.fields):
-            x, y = np.asarray(a[field]), np.asarray(b[field])
-            if x.dtype.kind not in "fi":
-                assert (x == y).all(), field
-                continue
-            tol = FORCE_TOL if "tension" in field else KINEMATIC_TOL
-            np.testing.assert_allclose(x, y, rtol=0, atol=tol, equal_nan=True, err_msg=field)
+        assert len(a) > 0
+        tensions = {field: FORCE_TOL for field in a.fields if "tension" in field}
+        assert_same_logs(a, b, tensions, KINEMATIC_TOL)

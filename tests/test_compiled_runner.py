@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import assert_same_logs
 
 from cablesim.recording import read_mcap
 from cablesim.runner import EngineUnavailable, run_scenario
@@ -43,6 +44,8 @@ _FORCE_FIELDS = ("tension", "tension_command", "motor_torque")
 #: tension difference above through their own inertia (seen 5.0e-8 rad/s there)
 MOTOR_TOL = 1e-6
 _MOTOR_FIELDS = ("motor_angle", "motor_velocity")
+#: the tolerance of each field that is not kinematic
+FIELD_TOLERANCES = {f: FORCE_TOL for f in _FORCE_FIELDS} | {f: MOTOR_TOL for f in _MOTOR_FIELDS}
 
 
 def _mujoco_only(scenario: Scenario) -> Scenario:
@@ -67,22 +70,8 @@ def test_compiled_loop_logs_what_the_python_loop_logs(name: str, tmp_path: Path)
     assert slow.summary["engine"].startswith("python")
     assert fast.status == slow.status == "completed"
     a, b = read_mcap(fast.path), read_mcap(slow.path)
-    assert len(a) == len(b) == slow.summary["records"]
-    assert sorted(a.fields) == sorted(b.fields)
-    np.testing.assert_array_equal(a.t, b.t)
-    for field in sorted(a.fields):
-        x, y = np.asarray(a[field]), np.asarray(b[field])
-        if x.dtype.kind not in "fi":
-            assert (x == y).all(), field
-            continue
-        tol = (
-            FORCE_TOL
-            if field in _FORCE_FIELDS
-            else MOTOR_TOL
-            if field in _MOTOR_FIELDS
-            else KINEMATIC_TOL
-        )
-        np.testing.assert_allclose(x, y, rtol=0.0, atol=tol, equal_nan=True, err_msg=field)
+    assert len(a) == slow.summary["records"]
+    assert_same_logs(a, b, FIELD_TOLERANCES, KINEMATIC_TOL)
     for key in ("control_steps", "physics_steps", "infeasible_tension_steps", "records"):
         assert fast.summary[key] == slow.summary[key], key
     for key in ("max_position_error_m", "max_orientation_error_rad"):

@@ -24,6 +24,7 @@ from cablesim.compiled.cable_space_pd import cable_space_pd_kernel
 from cablesim.compiled.computed_torque import computed_torque_kernel
 from cablesim.compiled.decentralized_pd import decentralized_pd_kernel
 from cablesim.compiled.open_loop import open_loop_kernel
+from cablesim.compiled.swivel import _kernel as swivel_kernel
 
 __all__ = [
     "CONTROLLER_KINDS",
@@ -55,7 +56,7 @@ CONTROLLER_KINDS = {
     decentralized_pd_kernel: 3,
 }
 #: step-hook kernel → kind code
-HOOK_KINDS = {no_hook: 0, cable_inertia_kernel: 1}
+HOOK_KINDS = {no_hook: 0, cable_inertia_kernel: 1, swivel_kernel: 2}
 _CONTROLLERS = {code: kernel for kernel, code in CONTROLLER_KINDS.items()}
 _HOOKS = {code: kernel for kernel, code in HOOK_KINDS.items()}
 #: trajectory kernel → the loop compiled in memory around it (plug-in kernels only)

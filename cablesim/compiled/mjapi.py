@@ -29,8 +29,10 @@ __all__ = [
     "mj_jac",
     "mj_jacDot",
     "mj_jacSite",
+    "mj_kinematics",
     "mj_sensorAcc",
     "mj_step1",
+    "mju_mat2Quat",
 ]
 
 
@@ -63,6 +65,7 @@ def _fn(name: str, *argtypes: Any) -> Any:
 
 
 mj_step1 = _fn("mj_step1", _ptr, _ptr)
+mj_kinematics = _fn("mj_kinematics", _ptr, _ptr)
 mj_fwdActuation = _fn("mj_fwdActuation", _ptr, _ptr)
 mj_fwdAcceleration = _fn("mj_fwdAcceleration", _ptr, _ptr)
 mj_fwdConstraint = _fn("mj_fwdConstraint", _ptr, _ptr)
@@ -76,3 +79,5 @@ mj_jacSite = _fn("mj_jacSite", _ptr, _ptr, _ptr, _ptr, types.intc)
 # (m, d, jacp, jacr, point (3,), body)
 mj_jac = _fn("mj_jac", _ptr, _ptr, _ptr, _ptr, _ptr, types.intc)
 mj_jacDot = _fn("mj_jacDot", _ptr, _ptr, _ptr, _ptr, _ptr, types.intc)
+# (quat (4,), mat (9,), row major): the unit quaternion of a rotation matrix
+mju_mat2Quat = _fn("mju_mat2Quat", _ptr, _ptr)

@@ -38,7 +38,10 @@ _NUMPY = orjson.OPT_SERIALIZE_NUMPY
 #: moves the progress bar (a block of 256 periods is a few milliseconds of wall time)
 BLOCK_PERIODS = 256
 
-_HOOKS = {"CableInertia": ("cablesim.compiled.cable_inertia", "compile_cable_inertia")}
+_HOOKS = {
+    "CableInertia": ("cablesim.compiled.cable_inertia", "compile_cable_inertia"),
+    "SwivelHook": ("cablesim.compiled.swivel", "compile_swivel"),
+}
 
 
 def _kernel_builder(registry: Any, obj: Any) -> Callable[[Any], Any] | None:

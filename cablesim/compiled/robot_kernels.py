@@ -20,6 +20,7 @@ from numba import njit
 
 from cablesim.compiled import mjapi
 from cablesim.compiled.dispatch import call_hook
+from cablesim.compiled.swivel import swivel_length_ids
 
 if TYPE_CHECKING:
     from cablesim.robot import Robot
@@ -97,6 +98,10 @@ class RobotParams(NamedTuple):
     jt: Any
     warnings: Any
     point: Any
+    swivel_rows: Any
+    swivel_tendons: Any
+    swivel_first_sites: Any
+    swivel_anchors: Any
 
 
 def robot_params(robot: Robot) -> RobotParams:
@@ -125,6 +130,7 @@ def robot_params(robot: Robot) -> RobotParams:
         group_body[g] = body
         group_of[cables] = g
     ids = k["tendons"]
+    swivel_rows, swivel_tendons, swivel_first, swivel_anchors = swivel_length_ids(robot)
     integrator = _INTEGRATOR_CODES.get(int(model.opt.integrator), 2)
     return RobotParams(
         model=np.uint64(model._address),
@@ -182,6 +188,11 @@ def robot_params(robot: Robot) -> RobotParams:
         jt=np.zeros((6, len(k["platform_dofs"]))),  # the task Jacobian
         warnings=data.warning.number,  # warning counters (int32, strided view)
         point=np.zeros(3),  # an attachment point
+        # cables over swivel pulleys: their rows, tendons, first path sites and anchor sites
+        swivel_rows=swivel_rows,
+        swivel_tendons=swivel_tendons,
+        swivel_first_sites=swivel_first,
+        swivel_anchors=swivel_anchors,
     )
 
 
@@ -351,6 +362,20 @@ def acceleration_stage(rp: Any) -> None:
 
 
 @njit(cache=True)
+def _swivel_lengths(rp: Any, lengths: np.ndarray) -> None:
+    """The wrapped lengths l = r_p β + l_f [m] of the cables over swivel pulleys into
+    ``lengths`` (SwivelLengths): the tendon's length less its straight upstream segment."""
+    xpos, ten_length = rp.site_xpos, rp.ten_length
+    first, anchors = rp.swivel_first_sites, rp.swivel_anchors
+    for j in range(rp.swivel_rows.shape[0]):
+        d0 = xpos[first[j], 0] - xpos[anchors[j], 0]
+        d1 = xpos[first[j], 1] - xpos[anchors[j], 1]
+        d2 = xpos[first[j], 2] - xpos[anchors[j], 2]
+        upstream = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+        lengths[rp.swivel_rows[j]] = ten_length[rp.swivel_tendons[j]] - upstream
+
+
+@njit(cache=True)
 def read_state(rp: Any, st: Any, with_tension: bool, time: float) -> None:
     """Fill ``st`` (a KState) as ``Robot.state(tension=with_tension)`` does at simulation time
     ``time`` [s] (MuJoCo's ``data.time``, which the caller tracks); the kinematics of the
@@ -384,6 +409,7 @@ def read_state(rp: Any, st: Any, with_tension: bool, time: float) -> None:
         d1 = xpos[attach[i], 1] - xpos[anchors[i], 1]
         d2 = xpos[attach[i], 2] - xpos[anchors[i], 2]
         st.cable_length[i] = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+    _swivel_lengths(rp, st.cable_length)
     r = rp.winch_radius
     ref_length = rp.reference_length
     if drive == 2:
