@@ -1,6 +1,7 @@
 """The CASPR importer: the built robot's structure matrix equals the one computed straight from
-CASPR's XML (parsed here with xml.etree, no importer or builder code) at random poses, and what is
-out of scope is refused with the element named (exit 2)."""
+CASPR's XML (parsed here with xml.etree, no importer or builder code) at random wrench-feasible
+poses (tests/feasible_poses.py), and what is out of scope is refused with the element named
+(exit 2)."""
 
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
+from feasible_poses import feasible_poses, set_pose
 
 from cablesim.robot import Robot
 from cablesim.robots.catalogue import CATALOGUE
@@ -115,22 +117,13 @@ def test_structure_matrix_matches_the_source(entry) -> None:  # type: ignore[no-
     cables = _caspr_cables(SOURCES / entry.source, entry.cable_set)
     robot = Robot.load(entry.name)
     motion = {"spatial": "3R3T", "planar": "1R2T", "planar_translational": "2T"}[robot.task]
-    rng = np.random.default_rng(20261220)
-    robot.reset("home")
-    home = robot.task_position()
-    scale = 0.05 * float(np.ptp([c.get("anchor", c.get("pulley", [0])[0]) for c in cables]))
-    for _ in range(POSES):
+    for pose in feasible_poses(robot, POSES, seed=20261220):
+        set_pose(robot, pose)
+        x = pose.position
         if motion == "3R3T":
-            x = home[:3] + rng.uniform(-scale, scale, 3)
-            quat = rng.normal(size=4) * np.array([0.0, 0.1, 0.1, 0.1]) + np.array([1, 0, 0, 0])
-            quat /= np.linalg.norm(quat)
-            robot.set_task_state(x, orientation=quat)
-            rot = _rotation(quat)
+            assert pose.quaternion is not None
+            rot = _rotation(pose.quaternion)
         else:
-            x = home + rng.uniform(-scale, scale, len(home))
-            if motion == "1R2T":
-                x[2] = home[2] + rng.uniform(-0.2, 0.2)
-            robot.set_task_state(x)
             phi = x[2] if motion == "1R2T" else 0.0
             rot = _rotation(np.array([np.cos(phi / 2), 0.0, 0.0, np.sin(phi / 2)]))
         expected = source_structure_matrix(

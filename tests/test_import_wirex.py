@@ -1,7 +1,8 @@
 """The WireX importer: the built robot's structure matrix equals the one computed straight from the
 .wcrfx file (parsed here with xml.etree; WireLib's pulley kinematics written out here) at random
-poses, for the shipped robots and for pulley frames turned away from the world axes; what is out
-of scope is refused with the element named (exit 2)."""
+wrench-feasible poses (tests/feasible_poses.py), for the shipped robots, for pulley frames turned
+away from the world axes and for a planar file; what is out of scope is refused with the element
+named (exit 2)."""
 
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from feasible_poses import feasible_poses, set_pose
 
 from cablesim.robot import Robot
 from cablesim.robots.catalogue import CATALOGUE
@@ -104,16 +106,10 @@ def source_structure_matrix(
 
 
 def _check(robot: Robot, chains: list[dict], seed: int) -> None:  # type: ignore[type-arg]
-    rng = np.random.default_rng(seed)
-    robot.reset("home")
-    home = robot.task_position()[:3]
-    scale = 0.03 * float(np.ptp([c["a"] for c in chains]))
-    for _ in range(POSES):
-        x = home + rng.uniform(-scale, scale, 3)
-        quat = rng.normal(size=4) * np.array([0.0, 0.1, 0.1, 0.1]) + np.array([1.0, 0, 0, 0])
-        quat /= np.linalg.norm(quat)
-        robot.set_task_state(x, orientation=quat)
-        expected = source_structure_matrix(chains, x, _rotation(quat))
+    for pose in feasible_poses(robot, POSES, seed):
+        set_pose(robot, pose)
+        assert pose.quaternion is not None
+        expected = source_structure_matrix(chains, pose.position, _rotation(pose.quaternion))
         np.testing.assert_allclose(robot.structure_matrix(), expected, rtol=0, atol=W_TOL)
 
 
@@ -220,10 +216,9 @@ def test_a_planar_file_matches_the_source(tmp_path: Path) -> None:
     assert "pulley radii" in " ".join(imported.not_imported)
     robot = Robot.load(built.robot_file)
     assert robot.task == "planar"
-    rng = np.random.default_rng(5)
-    for _ in range(POSES):
-        x = np.array([0.1, 0.05, 0.0]) + rng.uniform(-0.1, 0.1, 3)
-        robot.set_task_state(x)
+    for pose in feasible_poses(robot, POSES, seed=5):
+        set_pose(robot, pose)
+        x = pose.position
         c, s = np.cos(x[2]), np.sin(x[2])
         cols = []
         for a, b in zip(anchors, points, strict=True):

@@ -1,7 +1,8 @@
 """Every robot imported from CASPR and WireX and shipped under assets/imported: it is listed and
 loads by name, its home keyframe is a static equilibrium within its tension limits, it steps one
 second under seeded command noise without MuJoCo warnings, every element is named, and its
-description file, source files and licence travel with it."""
+description file, source files and licence travel with it; and every shipped robot's structure
+matrix equals −Jᵀ from finite differences of its cable lengths at random wrench-feasible poses."""
 
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
+from feasible_poses import feasible_poses, set_pose
 from test_robot_file import COMMAND_NOISE, _net_force
 
 from cablesim.assets import available_robots, resolve_robot
@@ -129,36 +131,52 @@ def test_the_index_and_its_comparison_table_are_current() -> None:
     assert (REPO / "robots" / "imported" / "README.md").read_text() == index_text()
 
 
-# Central differences with step FD_STEP of the tendon lengths: truncation h²/6·|L'''| ≲ 1e-12 for
-# cables ≥ 1 m; rounding 2·eps·L/h for tendon lengths up to L (FAST hangs from 200 m cables:
-# 2·2.2e-16·250/1e-6 ≈ 1.1e-7); poses of planar robots are set by Newton iterations converged to
-# 1e-14 m (1e-14/h = 1e-8). The bound is taken per robot from its longest tendon.
-_IK_TERM = 1e-8
+# W against central differences of the tendon lengths, step h = FD_STEP, at random wrench-feasible
+# poses (tests/feasible_poses.py). The difference (L(q + h) − L(q − h))/2h is off by
+# - truncation h²/6·|L‴|: for a cable of length L whose attachment sits r from the platform's
+#   centre, |L‴| ≤ 3/L² along a translation and ≤ r + 3r²/L + 3r³/L² along a turn (the attachment
+#   moves on a circle of radius r: |B′| = |B″| = |B‴| = r); over a swivel pulley the free
+#   segment's direction turns with the exit point, which adds terms of the same form in the free
+#   length; at h = 1e-6 all of it is ~1e-12 for every shipped robot;
+# - rounding LENGTH_ULPS·eps·S/h: each length is formed from world coordinates (B = x + R b,
+#   |B − A|, a wrapped arc) in a handful of operations, each within half an ulp of the largest
+#   magnitude S in play (a coordinate or a tendon length: FAST hangs 180 m up on ~200 m cables),
+#   so LENGTH_ULPS = 4 ulps bounds one length, and the difference of two over 2h;
+# - for planar robots, the pose itself: set_task_state's Newton iterations stop within
+#   IK_TOLERANCE, which moves a length by ≤ IK_TOLERANCE·(1 + r), i.e. IK_TOLERANCE·(1 + r)/h.
+LENGTH_ULPS = 4
+IK_TOLERANCE = 1e-14  # [m, rad]: cablesim.robot's inverse-kinematics stopping test
+POSES = 5
 _EPS = np.finfo(float).eps
 
 
-def test_structure_matrix_is_minus_jacobian_transpose(shipped: tuple[str, Robot]) -> None:
-    """W = −Jᵀ (MuJoCo's tendon Jacobian) equals the finite differences of the cable lengths at
-    random poses near home (within 2 cm and 0.05 rad of the home equilibrium, which every shipped
-    robot holds with its tensions inside their limits)."""
-    from test_robot_file import FD_STEP, _lengths, _rotate, _set_pose, fd_structure_matrix
+def fd_tolerance(robot: Robot) -> float:
+    """The bound above at the robot's current pose [m/m, m/rad]."""
+    from test_robot_file import FD_STEP, _lengths
 
-    _, robot = shipped
-    rng = np.random.default_rng(11)
-    robot.reset("home")
-    home_x = robot.task_position().copy()
-    home_q = robot.state().orientation.copy()
-    for _ in range(3):
-        robot.reset("home")
-        x = home_x + rng.uniform(-0.02, 0.02, home_x.size)
-        if robot.task == "planar":
-            x[2] = home_x[2] + rng.uniform(-0.05, 0.05)
-        quat = (
-            _rotate(home_q, int(rng.integers(3)), float(rng.uniform(-0.05, 0.05)))
-            if robot.task == "spatial"
-            else None
-        )
-        _set_pose(robot, x, quat)
+    h = FD_STEP
+    xpos = robot.data.site_xpos
+    centre = xpos[robot.model.site("platform_center").id]
+    arm = float(np.max(np.linalg.norm(xpos[robot.kernel_ids()["attachments"]] - centre, axis=1)))
+    shortest = float(np.min(robot.cable_lengths()))
+    third = max(3 / shortest**2, arm + 3 * arm**2 / shortest + 3 * arm**3 / shortest**2)
+    scale = max(float(np.max(_lengths(robot))), float(np.max(np.abs(xpos))))
+    pose = IK_TOLERANCE * (1 + arm) / h if robot.task != "spatial" else 0.0
+    return h**2 / 6 * third + LENGTH_ULPS * _EPS * scale / h + pose
+
+
+@pytest.mark.parametrize("name", available_robots())
+def test_structure_matrix_is_minus_jacobian_transpose(name: str) -> None:
+    """Every shipped robot (imported or not): W (MuJoCo's tendon Jacobian, W = −Jᵀ) equals −Jᵀ
+    from central differences of the cable lengths at random wrench-feasible poses
+    (tests/feasible_poses.py: a box of a quarter of the frame around home, turns up to 0.2 rad,
+    the weight held within the tension limits)."""
+    from test_robot_file import fd_structure_matrix
+
+    robot = Robot.load(name)
+    for pose in feasible_poses(robot, POSES, seed=11):
+        set_pose(robot, pose)
         W = robot.structure_matrix()
-        tol = _IK_TERM + 2 * _EPS * float(np.max(_lengths(robot))) / FD_STEP + 1e-12
-        np.testing.assert_allclose(W, fd_structure_matrix(robot, x, quat), rtol=0, atol=tol)
+        tol = fd_tolerance(robot)
+        fd = fd_structure_matrix(robot, pose.position, pose.quaternion)
+        np.testing.assert_allclose(W, fd, rtol=0, atol=tol)
