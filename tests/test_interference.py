@@ -185,10 +185,12 @@ def test_kntu_home_is_interference_free() -> None:
 
 def test_numba_kernel_matches_the_numpy_reference() -> None:
     rng = np.random.default_rng(5)
-    for name in ("kntu_cdrpm", "planar_elastic"):
+    for name in ("kntu_cdrpm", "planar_elastic", "caspr_cogiro", "caspr_fast"):
         robot = Robot.load(name, {"cable_inertia": False} if name == "kntu_cdrpm" else None)
         model = InterferenceModel.from_robot(robot)
-        positions = rng.normal(0.0, 0.3, (300, 3))
+        scale = np.ptp(model.attachments, axis=0).max()  # the platform's size
+        home = robot.data.site("platform_center").xpos
+        positions = home + rng.normal(0.0, 0.3 * scale, (300, 3))
         rotations = rotations_from_quaternions(rng.normal(size=(300, 4)))
         fast = model.check(positions, rotations, method="numba")
         reference = model.check(positions, rotations, method="numpy")
@@ -220,3 +222,35 @@ def test_workspace_command_maps_the_interference_free_set(tmp_path: Path) -> Non
     # level bar: every cable leaves its corner outwards anywhere in the frame; turned by pi:
     # every cable's anchor lies behind the bar (see the turned-platform test above)
     assert free[0].all() and not free[1].any()
+
+
+@pytest.mark.parametrize("name", ["caspr_cogiro", "wirex_cogiro"])
+def test_cogiro_cables_leave_the_platform_outwards(name: str) -> None:
+    """CoGiRo's attachments are not the corners of one box: a cable leaves some of them from
+    inside the attachments' bounding box. The box trimmed to the attachments' hull finds no cable
+    through the platform at home and along the shipped scenario's path; the box alone did (the
+    false alarm); and a cable whose anchor lies behind the platform still cuts through it."""
+    from dataclasses import replace
+
+    robot = Robot.load(name)
+    model = InterferenceModel.from_robot(robot)
+    assert model.box_names == ("platform_body",) and len(model.hull_offsets) >= 6
+    # the builder's box is the attachments' bounding box: every attachment on or in it
+    local = np.einsum("ji,mj->mi", model.box_rotations[0], model.attachments - model.box_centers[0])
+    assert np.all(np.abs(local) <= model.box_half[0] + EXACT_TOL)
+    # the lspb of scenarios/cogiro_suspended_move.toml, 0 → 20° about z
+    s = np.linspace(0.0, 1.0, 21)[:, None]
+    positions = np.array([-2.0, -1.5, 1.5]) + s * np.array([4.0, 3.0, 1.5])
+    rotations = np.array([_rz(math.radians(20.0) * float(k)) for k in s[:, 0]])
+    assert not model.check(positions, rotations).through.any()
+    boxed = replace(model, hull_normals=np.zeros((0, 3)), hull_offsets=np.zeros(0))
+    assert boxed.check(positions, rotations).through.any()
+    # anchor 1 moved behind the platform, on the line from attachment 1 through the box's centre
+    anchors = model.anchors.copy()
+    attachment = positions[0] + rotations[0] @ model.attachments[0]
+    centre = positions[0] + rotations[0] @ model.box_centers[0]
+    anchors[0] = centre + 5.0 * (centre - attachment)
+    behind = replace(model, anchors=anchors).check(positions[:1], rotations[:1])
+    assert behind.through[0, 0] and not behind.through[0, 1:].any()
+    numpy = replace(model, anchors=anchors).check(positions[:1], rotations[:1], method="numpy")
+    assert (numpy.through == behind.through).all()

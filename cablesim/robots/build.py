@@ -536,13 +536,22 @@ def _platform_visual(
     if vis.platform == "none":
         return
     color = list(vis.color) if vis.color is not None else [0.2, 0.4, 0.8, 1.0]
-    extent = np.abs(attach).max(axis=0)
     if vis.platform == "box":
-        size = list(vis.size) if vis.size is not None else list(np.maximum(extent, 0.01 * scale))
+        # default: the attachments' bounding box, so that every attachment lies on (or in) the
+        # box and a cable that leaves its attachment outwards does not cross it
+        lo, hi = attach.min(axis=0), attach.max(axis=0)
+        centre = 0.5 * (lo + hi) if vis.size is None else np.zeros(3)
+        half = np.maximum(0.5 * (hi - lo), 0.01 * scale)
+        size = list(vis.size) if vis.size is not None else [float(h) for h in half]
         if len(size) != 3:
             raise BuildError(("visual", "size"), "a box needs three half-sizes [m]")
         platform.add_geom(
-            d_visual, name="platform_body", type=mujoco.mjtGeom.mjGEOM_BOX, size=size, rgba=color
+            d_visual,
+            name="platform_body",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            pos=[float(c) for c in centre],
+            size=size,
+            rgba=color,
         )
     else:
         r = vis.size[0] if vis.size else float(max(np.linalg.norm(attach, axis=1).max(), 0.02))

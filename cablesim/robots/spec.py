@@ -194,7 +194,8 @@ class VisualSpec(_Section):
 
     platform: Literal["box", "sphere", "none"] = "box"
     size: Vector | None = None
-    """box half-sizes or [radius] [m] (default: the attachments' extent)"""
+    """box half-sizes (centred on the platform frame) or [radius] [m]; default: the attachments'
+    bounding box (a sphere: their largest distance from the platform frame's origin)"""
     frame: bool = True
     """draw the frame as capsules between neighbouring anchors"""
     color: Vector | None = None

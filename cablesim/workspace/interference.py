@@ -16,13 +16,16 @@ enough to evaluate at every recorded step:
   :class:`InterferenceModel` tells a cable that leaves its attachment corner outwards (chord 0)
   from one that cuts through the platform (chord > 0).
 
-Pairs of cables that share an end point (the four cables of ``cddr_scara`` meet at the end
-effector) can only touch there and are not checked against each other.
+The platform's solid is its box geoms trimmed to the convex hull of the attachments (the prism
+over their polygon where they lie in one plane; :func:`attachment_hull`): the cables attach on
+the platform's surface, so its body lies within their hull, while a box drawn around attachments
+that are not the corners of one box (CoGiRo's) sticks out past some of them, and a cable leaving
+such an attachment outwards would cut the box's corner although it clears the platform.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from itertools import combinations
 from typing import Any
 
@@ -30,10 +33,12 @@ import mujoco
 import numpy as np
 
 __all__ = [
+    "FLAT_HULL",
     "SHARED_POINT_TOL",
     "THROUGH_TOL",
     "InterferenceModel",
     "InterferenceResult",
+    "attachment_hull",
     "interference_free_map",
     "rotations_from_quaternions",
     "save_interference_map",
@@ -49,6 +54,10 @@ SHARED_POINT_TOL = 1e-9
 #: the platform shrunk by the same amount: the attachment sits on the box's surface (rounding
 #: ~1e-16 m), so a cable leaving its corner outwards has no chord at all
 THROUGH_TOL = 1e-9
+#: attachments whose spread across their plane is below this fraction of their extent make a flat
+#: platform (the builder draws one as a box of at least 1 % of the frame's size, so a thinner
+#: hull than that is no part of the solid)
+FLAT_HULL = 0.01
 # squared lengths below this [m²] are zero-length segments / parallel lines
 _EPS = 1e-18
 
@@ -126,6 +135,53 @@ def _clip_components(
             s1 = np.minimum(s1, np.where(parallel, np.inf, np.maximum(t_lo, t_hi)))
             s1 = np.where(parallel & (np.abs(ak) > hk), -np.inf, s1)
     return s0, s1
+
+
+def _clip_halfspaces(
+    a: np.ndarray, b: np.ndarray, normals: np.ndarray, offsets: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Clipping of a + s (b − a), s ∈ [0, 1], against n_f · x ≤ d_f − THROUGH_TOL (the hull
+    shrunk as the boxes are), coordinates first (a, b: shape (3, ...)): the interval (s0, s1);
+    (0, 1) without faces."""
+    s0 = np.zeros(np.broadcast_shapes(a.shape[1:], b.shape[1:]))
+    s1 = np.ones_like(s0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for n_f, d_f in zip(normals, offsets, strict=True):
+            na = n_f[0] * a[0] + n_f[1] * a[1] + n_f[2] * a[2]
+            nd = n_f[0] * (b[0] - a[0]) + n_f[1] * (b[1] - a[1]) + n_f[2] * (b[2] - a[2])
+            room = (d_f - THROUGH_TOL) - na
+            parallel = np.abs(nd) <= 1e-300
+            t = room / nd
+            s0 = np.where(~parallel & (nd < 0), np.maximum(s0, t), s0)
+            s1 = np.where(~parallel & (nd > 0), np.minimum(s1, t), s1)
+            s1 = np.where(parallel & (room < 0), -np.inf, s1)
+    return s0, s1
+
+
+def attachment_hull(attachments: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(normals (F, 3), offsets (F,)) of the convex hull n_f · x ≤ d_f of the attachment points
+    [m], shape (m, 3).
+
+    Attachments that lie in one plane (their spread across it below ``FLAT_HULL`` of their
+    extent: a planar robot's, or a flat platform's) give the prism over their polygon: its side
+    faces only. Attachments on one line or at one point give no faces (the boxes alone count).
+    """
+    from scipy.spatial import ConvexHull
+
+    points = np.unique(np.asarray(attachments, dtype=float).reshape(-1, 3), axis=0)
+    empty = np.zeros((0, 3)), np.zeros(0)
+    if len(points) < 3:
+        return empty
+    centre = points.mean(axis=0)
+    _, spread, axes = np.linalg.svd(points - centre)
+    rank = int(np.sum(spread > FLAT_HULL * spread[0])) if spread[0] > 0 else 0
+    if rank < 2 or len(points) <= rank:
+        return empty
+    basis = axes[:rank]  # (rank, 3): the directions the attachments span
+    hull = ConvexHull((points - centre) @ basis.T)
+    normals = hull.equations[:, :rank] @ basis  # unit: the basis is orthonormal
+    offsets = -hull.equations[:, rank] + normals @ centre
+    return normals, offsets
 
 
 def _clip_interval(
@@ -249,6 +305,11 @@ class InterferenceModel:
     box_half: np.ndarray
     """box half sizes [m], shape (B, 3)"""
     box_names: tuple[str, ...] = ()
+    hull_normals: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    """outward unit normals n_f of the faces of the attachments' convex hull, platform frame,
+    shape (F, 3) (F = 0 where the attachments do not span a volume: the boxes alone count)"""
+    hull_offsets: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    """d_f [m], shape (F,): the hull is n_f · x ≤ d_f (x relative to ``platform_center``)"""
 
     @classmethod
     def from_robot(cls, robot: object) -> InterferenceModel:
@@ -294,6 +355,7 @@ class InterferenceModel:
             rotations.append(rot.T @ gr)
             halves.append(model.geom_size[g].copy())
             names.append(model.geom(g).name)
+        normals, offsets = attachment_hull(attachments)
         return cls(
             cable_names=tuple(robot.cable_names),
             anchors=anchors,
@@ -304,6 +366,8 @@ class InterferenceModel:
             box_rotations=np.array(rotations).reshape(-1, 3, 3),
             box_half=np.array(halves).reshape(-1, 3),
             box_names=tuple(names),
+            hull_normals=normals,
+            hull_offsets=offsets,
         )
 
     def _c(self, name: str) -> np.ndarray:
@@ -343,6 +407,8 @@ class InterferenceModel:
                     self._c("box_centers"),
                     self._c("box_rotations"),
                     self._c("box_half"),
+                    self._c("hull_normals"),
+                    self._c("hull_offsets"),
                     THROUGH_TOL,
                     positions,
                     rotations,
@@ -375,6 +441,9 @@ class InterferenceModel:
             hit = np.zeros((n, 0), dtype=bool)
         through = np.zeros((n, m), dtype=bool)
         length = np.sqrt((cable * cable).sum(0))
+        # the attachments' hull in the platform frame, the anchors there: Σ_j R_jk (A_j − x_j)
+        ap = np.einsum("njk,jnm->knm", rotations, anchors - positions.T[:, :, None])
+        h0, h1 = _clip_halfspaces(ap, att[:, None, :], self.hull_normals, self.hull_offsets)
         for c, r, h in zip(self.box_centers, self.box_rotations, self.box_half, strict=True):
             rot = rotations @ r  # box axes in the world, (N, 3, 3)
             center = positions + rotations @ c  # (N, 3)
@@ -388,6 +457,7 @@ class InterferenceModel:
                     lb[k] += w * (b[jj] - center[:, jj, None])
             shrunk = np.maximum(h - THROUGH_TOL, 0.0)[:, None, None]
             s0, s1 = _clip_components(la, lb, shrunk)
+            s0, s1 = np.maximum(s0, h0), np.minimum(s1, h1)
             through |= np.maximum(s1 - s0, 0.0) * length > THROUGH_TOL
         return InterferenceResult(dist, hit, through)
 

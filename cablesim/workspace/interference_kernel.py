@@ -1,9 +1,9 @@
 """The interference check of :class:`~cablesim.workspace.interference.InterferenceModel` as one
 numba kernel over the poses of a block: the same closed forms (the clamped closest-point
-parameters of two segments; slab clipping of a segment against each platform box) written per
-pose and per cable, without numpy's temporaries. The numpy implementation in
-:mod:`cablesim.workspace.interference` stays the reference (tests/test_interference.py compares
-them).
+parameters of two segments; slab clipping of a segment against each platform box and the
+attachments' hull) written per pose and per cable, without numpy's temporaries. The numpy
+implementation in :mod:`cablesim.workspace.interference` stays the reference
+(tests/test_interference.py compares them).
 """
 
 from __future__ import annotations
@@ -55,6 +55,8 @@ def check_block(
     box_centers: np.ndarray,
     box_rotations: np.ndarray,
     box_half: np.ndarray,
+    hull_normals: np.ndarray,
+    hull_offsets: np.ndarray,
     through_tol: float,
     positions: np.ndarray,
     rotations: np.ndarray,
@@ -70,6 +72,9 @@ def check_block(
     lb = np.empty(3)
     center = np.empty(3)
     axes = np.empty((3, 3))
+    ap = np.empty(3)
+    hull_s0 = np.empty(m)
+    hull_s1 = np.empty(m)
     for p in range(n):
         rot = rotations[p]
         for i in range(m):
@@ -85,6 +90,31 @@ def check_block(
             pair_distance[p, q] = _segment_distance(anchors, cable, i, j)
         for i in range(m):
             through[p, i] = False
+            # the part of the cable within the attachments' hull (platform frame; shrunk by
+            # through_tol as the boxes are)
+            for k in range(3):
+                ap[k] = (
+                    rot[0, k] * (anchors[i, 0] - positions[p, 0])
+                    + rot[1, k] * (anchors[i, 1] - positions[p, 1])
+                    + rot[2, k] * (anchors[i, 2] - positions[p, 2])
+                )
+            h0, h1 = 0.0, 1.0
+            for f in range(hull_normals.shape[0]):
+                na = 0.0
+                nd = 0.0
+                for k in range(3):
+                    na += hull_normals[f, k] * ap[k]
+                    nd += hull_normals[f, k] * (attachments[i, k] - ap[k])
+                room = (hull_offsets[f] - through_tol) - na
+                if abs(nd) <= 1e-300:
+                    if room < 0.0:
+                        h1 = -math.inf
+                elif nd > 0.0:
+                    h1 = min(h1, room / nd)
+                else:
+                    h0 = max(h0, room / nd)
+            hull_s0[i] = h0
+            hull_s1[i] = h1
         for g in range(box_centers.shape[0]):
             # the box in the world: axes R·R_g, centre x + R·c_g
             for k in range(3):
@@ -106,7 +136,7 @@ def check_block(
                     for jj in range(3):
                         la[k] += axes[jj, k] * (anchors[i, jj] - center[jj])
                         lb[k] += axes[jj, k] * (b[i, jj] - center[jj])
-                s0, s1 = 0.0, 1.0
+                s0, s1 = hull_s0[i], hull_s1[i]
                 for k in range(3):
                     h = max(box_half[g, k] - through_tol, 0.0)
                     dk = lb[k] - la[k]

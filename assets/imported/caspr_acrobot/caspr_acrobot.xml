@@ -29,7 +29,7 @@
     <body name="platform">
       <inertial pos="0.1645 0.177 0.149" mass="1" diaginertia="1 1 1" />
       <joint name="platform_free" type="free" />
-      <geom name="platform_body" class="visual" size="0.329 0.354 0.138" type="box" rgba="0.2 0.4 0.8 1" />
+      <geom name="platform_body" class="visual" size="0.1645 0.177 0.0635" pos="0.1645 0.177 0.0745" type="box" rgba="0.2 0.4 0.8 1" />
       <site name="platform_center" size="0.00422" rgba="1 1 1 1" />
       <site name="attachment_1" class="attachment" pos="0.306 0 0.137" />
       <site name="attachment_2" class="attachment" pos="0 0.327 0.013" />

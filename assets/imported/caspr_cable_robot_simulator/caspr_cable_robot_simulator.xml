@@ -45,7 +45,7 @@
     <body name="platform">
       <inertial pos="0 0 0" mass="100" diaginertia="10 10 10" />
       <joint name="platform_free" type="free" />
-      <geom name="platform_body" class="visual" size="1.5 1.3 0.7" type="box" rgba="0.2 0.4 0.8 1" />
+      <geom name="platform_body" class="visual" size="1.45 1.25 0.7" pos="0.05 -0.05 0" type="box" rgba="0.2 0.4 0.8 1" />
       <site name="platform_center" size="0.057600000000000005" rgba="1 1 1 1" />
       <site name="attachment_1" class="attachment" pos="-1.4 0.5 -0.7" />
       <site name="attachment_2" class="attachment" pos="-0.8 1.2 0.7" />

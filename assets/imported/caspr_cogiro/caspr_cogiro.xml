@@ -47,7 +47,7 @@
     <body name="platform">
       <inertial pos="-0.034 -0.013 0.264" quat="0.5888085560005931 -0.18814994669255028 -0.7725947232130652 -0.14491885868793652" mass="91.058" diaginertia="24.51087641184676 35.7423262066901 37.76579738146315" />
       <joint name="platform_free" type="free" />
-      <geom name="platform_body" class="visual" size="0.5097 0.4928 0.9996" type="box" rgba="0.2 0.4 0.8 1" />
+      <geom name="platform_body" class="visual" size="0.50645 0.4928 0.50015" pos="-0.00325 0 0.49945" type="box" rgba="0.2 0.4 0.8 1" />
       <site name="platform_center" size="0.0599208" rgba="1 1 1 1" />
       <site name="attachment_1" class="attachment" pos="0.5032 -0.4928 0" />
       <site name="attachment_2" class="attachment" pos="-0.5097 0.3508 0.9976" />

@@ -27,7 +27,7 @@
     <body name="platform">
       <inertial pos="0 0 0" mass="30091.8" diaginertia="10000 10000 10000" />
       <joint name="platform_free" type="free" />
-      <geom name="platform_body" class="visual" size="6.5 6 6" type="box" rgba="0.2 0.4 0.8 1" />
+      <geom name="platform_body" class="visual" size="6 6 6" pos="-1.625 0 0" type="box" rgba="0.2 0.4 0.8 1" />
       <site name="platform_center" size="2.4" rgba="1 1 1 1" />
       <site name="attachment_1" class="attachment" pos="3.25 5.6292 0" />
       <site name="attachment_2" class="attachment" pos="3.25 5.6292 0" />

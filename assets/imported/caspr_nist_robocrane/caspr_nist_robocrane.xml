@@ -27,7 +27,7 @@
     <body name="platform">
       <inertial pos="0 0 0" mass="1" diaginertia="1 1 1" />
       <joint name="platform_free" type="free" />
-      <geom name="platform_body" class="visual" size="0.75 0.866 0.06" type="box" rgba="0.2 0.4 0.8 1" />
+      <geom name="platform_body" class="visual" size="0.75 0.6495 0.06" pos="0 -0.2165 0" type="box" rgba="0.2 0.4 0.8 1" />
       <site name="platform_center" size="0.024" rgba="1 1 1 1" />
       <site name="attachment_1" class="attachment" pos="0 -0.866 0" />
       <site name="attachment_2" class="attachment" pos="-0.75 0.433 0" />

@@ -48,7 +48,7 @@
     <body name="platform">
       <inertial pos="0 0 0" mass="0.125" diaginertia="0.0003 0.0003 0.0003" />
       <joint name="platform_free" type="free" />
-      <geom name="platform_body" class="visual" size="0.04 0.045 0.0385" type="box" rgba="0.2 0.4 0.8 1" />
+      <geom name="platform_body" class="visual" size="0.04 0.045 0.03675" pos="0 0 0.00175" type="box" rgba="0.2 0.4 0.8 1" />
       <site name="platform_center" size="0.00592" rgba="1 1 1 1" />
       <site name="attachment_1" class="attachment" pos="0.04 0 0.035" />
       <site name="attachment_2" class="attachment" pos="-0.04 0 0.035" />

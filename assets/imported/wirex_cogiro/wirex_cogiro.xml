@@ -119,7 +119,7 @@
     <body name="platform">
       <inertial pos="0 0 0" mass="25" diaginertia="14 14 14" />
       <joint name="platform_free" type="free" />
-      <geom name="platform_body" class="visual" size="0.51 0.493 1" type="box" rgba="0.2 0.4 0.8 1" />
+      <geom name="platform_body" class="visual" size="0.5065 0.493 0.5" pos="-0.0035 0 0.5" type="box" rgba="0.2 0.4 0.8 1" />
       <site name="platform_center" size="0.058556" rgba="1 1 1 1" />
       <site name="attachment_1" class="attachment" pos="0.503 -0.493 0" />
       <site name="attachment_2" class="attachment" pos="-0.51 0.351 0.998" />

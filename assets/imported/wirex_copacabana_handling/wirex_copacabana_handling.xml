@@ -119,7 +119,7 @@
     <body name="platform">
       <inertial pos="0 0 0" mass="25" diaginertia="14 14 14" />
       <joint name="platform_free" type="free" />
-      <geom name="platform_body" class="visual" size="0.238218 0.248608 0.51152" type="box" rgba="0.2 0.4 0.8 1" />
+      <geom name="platform_body" class="visual" size="0.229065 0.226244 0.50721" pos="-0.009153 -0.022364 0.00431" type="box" rgba="0.2 0.4 0.8 1" />
       <site name="platform_center" size="0.017416772" rgba="1 1 1 1" />
       <site name="attachment_1" class="attachment" pos="-0.177276 0.197409 -0.500304" />
       <site name="attachment_2" class="attachment" pos="0.123734 0.20388 -0.500574" />

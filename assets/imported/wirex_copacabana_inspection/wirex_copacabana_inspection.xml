@@ -119,7 +119,7 @@
     <body name="platform">
       <inertial pos="0 0 0" mass="25" diaginertia="14 14 14" />
       <joint name="platform_free" type="free" />
-      <geom name="platform_body" class="visual" size="0.480998 0.480944 0.155445" type="box" rgba="0.2 0.4 0.8 1" />
+      <geom name="platform_body" class="visual" size="0.459487 0.45822 0.155184" pos="0.0215105 0.0227245 0.0002615" type="box" rgba="0.2 0.4 0.8 1" />
       <site name="platform_center" size="0.016584871999999997" rgba="1 1 1 1" />
       <site name="attachment_1" class="attachment" pos="-0.285796 0.480944 -0.149339" />
       <site name="attachment_2" class="attachment" pos="0.410017 0.407661 -0.154922" />

@@ -120,7 +120,7 @@
     <body name="platform">
       <inertial pos="0 0 0" mass="25" diaginertia="14 14 14" />
       <joint name="platform_free" type="free" />
-      <geom name="platform_body" class="visual" size="0.15 0.034641 0.5" type="box" rgba="0.2 0.4 0.8 1" />
+      <geom name="platform_body" class="visual" size="0.15 0.034641 0.25" pos="0 0 0.25" type="box" rgba="0.2 0.4 0.8 1" />
       <site name="platform_center" size="0.013856408" rgba="1 1 1 1" />
       <site name="attachment_1" class="attachment" pos="0.15 0 0.5" />
       <site name="attachment_2" class="attachment" pos="0.15 0 0.5" />

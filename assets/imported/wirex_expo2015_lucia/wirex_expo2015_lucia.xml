@@ -119,7 +119,7 @@
     <body name="platform">
       <inertial pos="0 0 0" mass="130" diaginertia="14 14 14" />
       <joint name="platform_free" type="free" />
-      <geom name="platform_body" class="visual" size="0.682028 0.439835 1.14994" type="box" rgba="0.2 0.4 0.8 1" />
+      <geom name="platform_body" class="visual" size="0.679596 0.438321 0.441969" pos="0.0024315 0.001514 0.707976" type="box" rgba="0.2 0.4 0.8 1" />
       <site name="platform_center" size="0.0551293" rgba="1 1 1 1" />
       <site name="attachment_1" class="attachment" pos="0.433029 -0.218309 1.149945" />
       <site name="attachment_2" class="attachment" pos="-0.441023 -0.222854 1.147" />

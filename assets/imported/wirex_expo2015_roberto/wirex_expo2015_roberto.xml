@@ -119,7 +119,7 @@
     <body name="platform">
       <inertial pos="0 0 0" mass="130" diaginertia="14 14 14" />
       <joint name="platform_free" type="free" />
-      <geom name="platform_body" class="visual" size="0.679726 0.441848 1.14718" type="box" rgba="0.2 0.4 0.8 1" />
+      <geom name="platform_body" class="visual" size="0.678687 0.441274 0.442415" pos="-0.0010385 0.000574 0.704769" type="box" rgba="0.2 0.4 0.8 1" />
       <site name="platform_center" size="0.0551309" rgba="1 1 1 1" />
       <site name="attachment_1" class="attachment" pos="0.433287 -0.217653 1.147185" />
       <site name="attachment_2" class="attachment" pos="-0.439492 -0.213906 1.142829" />

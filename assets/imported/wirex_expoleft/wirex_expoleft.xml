@@ -119,7 +119,7 @@
     <body name="platform">
       <inertial pos="0 0 0" mass="25" diaginertia="14 14 14" />
       <joint name="platform_free" type="free" />
-      <geom name="platform_body" class="visual" size="0.677523 0.438143 1.36415" type="box" rgba="0.2 0.4 0.8 1" />
+      <geom name="platform_body" class="visual" size="0.677483 0.43742 0.44757" pos="4e-05 0.0007225 0.916582" type="box" rgba="0.2 0.4 0.8 1" />
       <site name="platform_center" size="0.055249904" rgba="1 1 1 1" />
       <site name="attachment_1" class="attachment" pos="-0.433307 0.219248 1.349059" />
       <site name="attachment_2" class="attachment" pos="0.428557 0.22283 1.354738" />

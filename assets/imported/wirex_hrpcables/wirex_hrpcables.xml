@@ -119,7 +119,7 @@
     <body name="platform">
       <inertial pos="0 0 0.2" mass="5" diaginertia="2 3 4" />
       <joint name="platform_free" type="free" />
-      <geom name="platform_body" class="visual" size="0.25 0.25 0.5" type="box" rgba="0.2 0.4 0.8 1" />
+      <geom name="platform_body" class="visual" size="0.25 0.25 0.25" pos="0 0 0.25" type="box" rgba="0.2 0.4 0.8 1" />
       <site name="platform_center" size="0.0367944" rgba="1 1 1 1" />
       <site name="attachment_1" class="attachment" pos="0.25 -0.25 0" />
       <site name="attachment_2" class="attachment" pos="-0.25 0.17 0.5" />

@@ -119,7 +119,7 @@
     <body name="platform">
       <inertial pos="0 0 0" mass="25" diaginertia="14 14 14" />
       <joint name="platform_free" type="free" />
-      <geom name="platform_body" class="visual" size="0.848 0.125 0.45" type="box" rgba="0.2 0.4 0.8 1" />
+      <geom name="platform_body" class="visual" size="0.75 0.125 0.25" pos="-0.098 0 0.2" type="box" rgba="0.2 0.4 0.8 1" />
       <site name="platform_center" size="0.035017792" rgba="1 1 1 1" />
       <site name="attachment_1" class="attachment" pos="-0.748 0.125 -0.05" />
       <site name="attachment_2" class="attachment" pos="0.552 0.125 -0.05" />

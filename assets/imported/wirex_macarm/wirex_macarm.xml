@@ -81,7 +81,7 @@
     <body name="platform">
       <inertial pos="0 0 0" mass="25" diaginertia="14 14 14" />
       <joint name="platform_free" type="free" />
-      <geom name="platform_body" class="visual" size="0.255 0.165 0.05" type="box" rgba="0.2 0.4 0.8 1" />
+      <geom name="platform_body" class="visual" size="0.255 0.165 0.025" pos="0 0 -0.025" type="box" rgba="0.2 0.4 0.8 1" />
       <site name="platform_center" size="0.00936" rgba="1 1 1 1" />
       <site name="attachment_1" class="attachment" pos="-0.255 0.165 0" />
       <site name="attachment_2" class="attachment" pos="-0.255 -0.165 0" />
