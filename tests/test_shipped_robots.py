@@ -60,11 +60,19 @@ def test_loads_by_name_and_matches_its_description(shipped: tuple[str, Robot]) -
     assert robot.task == desc.task and robot.drive == desc.drive_kind
 
 
+#: the home residual of a winch robot on slack-capable cables [N]: its pay-outs are solved to the
+#: rounding of the tendon-limit forces, a tendon length's last bit (eps·L, L ≤ 32 m here) times
+#: the limit's stiffness (≤ 1e7 N/m at solreflimit 0.002 s), at most 3.6e-8 N over the shipped
+#: robots (3.7e-8 N seen, on wirex_expoleft); 1e-7 N is ten times below HOME_RESIDUAL_TOL
+SLACK_HOME_RESIDUAL = 1e-7
+
+
 def test_home_is_an_equilibrium_within_the_limits(shipped: tuple[str, Robot]) -> None:
     name, robot = shipped
     desc = load_description(REPO / "robots" / "imported" / f"{name}.toml")
     robot.reset("home")
-    assert np.max(np.abs(_net_force(robot))) <= HOME_RESIDUAL_TOL
+    bound = SLACK_HOME_RESIDUAL if robot.drive == "slack_pulley" else HOME_RESIDUAL_TOL
+    assert np.max(np.abs(_net_force(robot))) <= bound
     t_lo, t_hi = (np.array(v) for v in desc.tension_bounds())
     tensions = robot.cable_tensions()
     assert np.all(tensions >= t_lo - BOUND_TOL) and np.all(tensions <= t_hi + BOUND_TOL)

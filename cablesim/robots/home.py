@@ -36,13 +36,18 @@ __all__ = ["HOME_RESIDUAL_TOL", "HomeInfeasible", "HomeSolution", "solve_home"]
 
 #: largest net generalised force [N, N·m] the home keyframe may leave. The QP meets its equality
 #: to ~1e-12 N (DAQP factorises it) and the keyframe reproduces it to rounding for force, rigid and
-#: elastic drives; slack pulleys carry their tension as a constraint force, which MuJoCo's solver
-#: finds to its tolerance (opt.tolerance = 1e-8, relative: ~1e-8 N at hundreds of N). 1e-6 N is
-#: the accuracy asked of a robot that starts at rest.
+#: elastic drives; slack pulleys carry their tension as a tendon-limit force, whose pay-outs are
+#: solved to the rounding of that force (a tendon length's last bit times the limit's stiffness,
+#: ~1e-8 N: see :func:`_solve_slack_payouts`). 1e-6 N is the accuracy asked of a robot that starts
+#: at rest.
 HOME_RESIDUAL_TOL = 1e-6
 #: Newton's method on the slack-pulley pay-outs stops at this tension error [N]
 _SLACK_TOL = 1e-10
 _SLACK_MAX_ITER = 30
+#: tension errors below this [N] are near the forces' rounding: a tendon length's last bit
+#: (eps·L ≈ 2e-15 m at 8 m) times a tendon limit's stiffness (~1e7 N/m at solreflimit 0.002 s)
+#: is ~1e-8 N, so Newton's steps stop halving the error somewhere below it
+_SLACK_ROUNDING = 1e-6
 #: finite-difference step of the pay-out [m] for the Newton Jacobian: the limit force is affine in
 #: the penetration, so the step's size only trades rounding (eps·f/h) against nothing
 _SLACK_FD = 1e-7
@@ -142,6 +147,7 @@ def _tendon_jacobian(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
 
 
 def _net_force(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+    data.qacc_warmstart[:] = 0.0  # as a freshly loaded keyframe starts the constraint solver
     mujoco.mj_forward(model, data)
     return data.qfrc_smooth + data.qfrc_constraint
 
@@ -243,12 +249,17 @@ def _solve_slack_payouts(
     model: mujoco.MjModel, data: mujoco.MjData, ctrl: np.ndarray, t: np.ndarray
 ) -> None:
     """Pay-outs s at which the tendon-limit forces equal ``t`` (Newton, finite-difference
-    Jacobian)."""
+    Jacobian).
+
+    The forces are the limits' *static* forces, at zero acceleration (``mj_constraintUpdate`` at
+    qacc = 0): those the keyframe's equilibrium holds, a smooth function of the pay-outs. The
+    tension sensors read the constraint solver's answer instead, which at a pose a little off
+    equilibrium stops within its tolerance (opt.tolerance) after zero or one iteration — a
+    function with steps of ~1e-7 N, on which Newton's method stalls there (it left IPAnema's
+    keyframe 5.7e-7 N off balance)."""
     m = len(t)
     adrs = np.array([_qpos_adr(model, f"winch_{i}") for i in range(1, m + 1)])
-    sensors = np.array(
-        [model.sensor_adr[model.sensor(f"cable_{i}_tension").id] for i in range(1, m + 1)]
-    )
+    tendons = np.array([model.tendon(f"cable_{i}").id for i in range(1, m + 1)])
     data.ctrl[:] = ctrl
     data.qvel[:] = 0.0
     s = np.full(m, -1e-6)  # slightly past the limit: every limit active
@@ -256,17 +267,29 @@ def _solve_slack_payouts(
     def force(x: np.ndarray) -> np.ndarray:
         data.qpos[adrs] = x
         mujoco.mj_forward(model, data)
-        return np.abs(data.sensordata[sensors]).copy()
+        mujoco.mj_constraintUpdate(model, data, -data.efc_aref.copy(), None)  # qacc = 0
+        limit = data.efc_type == mujoco.mjtConstraint.mjCNSTR_LIMIT_TENDON
+        out = np.zeros(m)
+        for row in np.flatnonzero(limit):
+            out[tendons == data.efc_id[row]] += abs(float(data.efc_force[row]))
+        return out
 
+    # Newton's method, keeping the best iterate: it converges quadratically down to the
+    # rounding of the forces (a tendon length's last bit, ~eps·L, times the limit's stiffness:
+    # ~1e-8 N for the shipped winch robots) and wanders at that level afterwards
+    best, best_err, previous = s, np.inf, np.inf
     for _ in range(_SLACK_MAX_ITER):
-        f = force(s)
-        err = f - t
-        if np.max(np.abs(err)) < _SLACK_TOL:
-            break
+        residual = force(s) - t
+        err = float(np.max(np.abs(residual)))
+        if err < best_err:
+            best, best_err = s, err
+        if err < _SLACK_TOL or (err < _SLACK_ROUNDING and err > 0.5 * previous):
+            break  # done, or at the forces' rounding, where a step no longer halves the error
+        previous = err
         jac = np.empty((m, m))
         for k in range(m):
             ds = np.zeros(m)
             ds[k] = _SLACK_FD
             jac[:, k] = (force(s + ds) - force(s - ds)) / (2 * _SLACK_FD)
-        s = s - np.linalg.solve(jac, err)
-    data.qpos[adrs] = s
+        s = s - np.linalg.solve(jac, residual)
+    data.qpos[adrs] = best
