@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from hypothesis.configuration import set_hypothesis_home_dir
 
 __all__ = [
     "ASSETS",
@@ -42,6 +43,9 @@ DOCS = REPO / "docs"
 SCENARIO_FILES: list[Path] = sorted(SCENARIOS.glob("*.toml"))
 #: the command line, run with this interpreter
 CABLESIM = [sys.executable, "-m", "cablesim.cli"]
+
+# hypothesis keeps its example database beside the tests, not in the working directory
+set_hypothesis_home_dir(REPO / ".hypothesis")
 
 
 def scenario_path(name: str) -> str:
