@@ -4,6 +4,7 @@ solvers, and poses whose feasibility and margin are known by hand."""
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import mujoco
 import numpy as np
@@ -83,6 +84,10 @@ def _highs_feasible(W: np.ndarray, w: np.ndarray, lo: np.ndarray, hi: np.ndarray
         ("kntu_cdrpm", (10.0, -20.0, 30.0), [[0.2, -0.3, 0.5], [-0.5, 0.7, -1.2]]),
         ("planar_elastic", (0.0, 0.0, 15.0), [[1.0, -2.0], [-3.0, 2.5]]),
         ("cddr_scara", (0.0, 0.0, 0.0), [[0.1, 0.05], [-0.3, 0.2]]),
+        # swivel pulleys: the cables pull towards the pulleys' exit points
+        ("wirex_ipanema", (5.0, -5.0, 10.0), [[0.3, -0.4, 1.2], [-0.9, 0.6, 0.7], [1.2, 0.9, 1.5]]),
+        ("caspr_caroca_pulleys", (-4.0, 3.0, -8.0), [[0.5, -1.0, 1.4], [-1.5, 1.2, 0.8]]),
+        ("wirex_cogiro", (0.0, 0.0, 20.0), [[2.0, -1.5, 1.5], [-3.0, 2.0, 3.0]]),
     ],
 )
 def test_structure_matrices_equal_robot(name: str, rpy: tuple, points: list) -> None:
@@ -100,6 +105,10 @@ def test_structure_matrices_equal_robot(name: str, rpy: tuple, points: list) -> 
         )
         np.testing.assert_allclose(W[k], robot.structure_matrix(), rtol=0, atol=W_TOL)
         np.testing.assert_allclose(lengths[k], robot.cable_lengths(), rtol=0, atol=W_TOL)
+    if len(geometry.swivel_rows):
+        # straight lines to the anchors would be wrong by far more than the tolerance
+        straight = replace(geometry, swivel_rows=np.zeros(0, dtype=int))
+        assert np.abs(structure_matrices(straight, positions, rotation)[0] - W).max() > 1e6 * W_TOL
 
 
 @pytest.mark.parametrize(

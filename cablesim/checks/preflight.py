@@ -36,6 +36,7 @@ from cablesim.workspace.geometry import (
     GRID_DIM,
     TASK_ROWS,
     WorkspaceGeometry,
+    structure_matrices,
     task_dynamics_mujoco,
 )
 from cablesim.workspace.interference import InterferenceModel, rotations_from_quaternions
@@ -244,21 +245,7 @@ class _Poses:
         return rotations_from_quaternions(quat)
 
     def _structure(self, pos: np.ndarray, rot: np.ndarray) -> np.ndarray:
-        g = self.geometry
-        rb = np.einsum("nij,mj->nmi", rot, g.attachments)
-        d = g.anchors[None] - pos[:, None, :] - rb
-        length = np.sqrt(np.einsum("pij,pij->pi", d, d))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            u = d / length[..., None]
-        rows = TASK_ROWS[self.task]
-        W = np.empty((len(pos), len(rows), g.n_cables))
-        for k, r in enumerate(rows):
-            if r < 3:
-                W[:, k, :] = u[:, :, r]
-            else:
-                i, j = ((1, 2), (2, 0), (0, 1))[r - 3]
-                W[:, k, :] = rb[:, :, i] * u[:, :, j] - rb[:, :, j] * u[:, :, i]
-        return W
+        return structure_matrices(self.geometry, pos, rot)[0]
 
     def _wrenches(
         self, pos: np.ndarray, rot: np.ndarray, quat: np.ndarray, acc: np.ndarray, task: np.ndarray

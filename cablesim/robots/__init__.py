@@ -35,6 +35,7 @@ _HOMES = {
     "SwivelHook": "swivel",
     "SwivelPath": "swivel",
     "pulley_frame": "swivel",
+    "swivel_exits": "swivel",
     "swivel_path": "swivel",
 }
 
@@ -64,5 +65,6 @@ __all__ = [
     "parse_description",
     "pulley_frame",
     "solve_home",
+    "swivel_exits",
     "swivel_path",
 ]

@@ -41,7 +41,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["SwivelHook", "SwivelLengths", "SwivelPath", "pulley_frame", "swivel_path"]
+__all__ = [
+    "SwivelHook",
+    "SwivelLengths",
+    "SwivelPath",
+    "pulley_frame",
+    "swivel_exits",
+    "swivel_path",
+]
 
 
 @dataclass(frozen=True)
@@ -83,6 +90,27 @@ def pulley_frame(axis: np.ndarray, reference: np.ndarray | None = None) -> np.nd
     return np.column_stack([x, y, z])
 
 
+def _wheel(b: np.ndarray, radius: np.ndarray) -> tuple[np.ndarray, ...]:
+    """The closed form on B in the pulley frame, b shape (..., 3), radius r_p (...,) [m]:
+    (γ, β, l_f, D², wheel centre M, exit point C), the points in the pulley frame, shape
+    (..., 3); NaN where B lies within the wheel's circle (D ≤ r_p)."""
+    gamma = np.arctan2(b[..., 1], b[..., 0])
+    u = np.hypot(b[..., 0], b[..., 1]) - radius
+    w = b[..., 2]
+    d2 = u * u + w * w
+    with np.errstate(invalid="ignore"):
+        free = np.sqrt(np.where(d2 > radius * radius, d2 - radius * radius, np.nan))
+    sin_b = (w * radius + u * free) / d2
+    cos_b = (w * free - u * radius) / d2
+    beta = np.arctan2(sin_b, cos_b) % (2.0 * np.pi)
+    e = np.stack([np.cos(gamma), np.sin(gamma), np.zeros_like(gamma)], axis=-1)
+    z = np.array([0.0, 0.0, 1.0])
+    r = np.asarray(radius)[..., None]
+    centre = r * e
+    exit_local = centre + r * (-np.cos(beta)[..., None] * e + np.sin(beta)[..., None] * z)
+    return gamma, beta, free, d2, centre, exit_local
+
+
 def swivel_path(
     anchor: np.ndarray, frame: np.ndarray, radius: float, attachment: np.ndarray
 ) -> SwivelPath:
@@ -95,31 +123,39 @@ def swivel_path(
     """
     a = np.asarray(anchor, dtype=float)
     b = frame.T @ (np.asarray(attachment, dtype=float) - a)
-    gamma = float(np.arctan2(b[1], b[0]))
-    u = float(np.hypot(b[0], b[1])) - radius
-    w = float(b[2])
-    d2 = u * u + w * w
-    if d2 <= radius * radius:
+    gamma, beta, free, d2, centre, exit_local = _wheel(b, np.asarray(float(radius)))
+    if not d2 > radius * radius:
         raise ValueError(
             f"the attachment lies within the pulley wheel (distance {np.sqrt(d2):.4g} m from "
             f"its centre, radius {radius} m)"
         )
-    free = float(np.sqrt(d2 - radius * radius))
-    s = (w * radius + u * free) / d2
-    c = (w * free - u * radius) / d2
-    beta = float(np.arctan2(s, c) % (2.0 * np.pi))
-    e = np.array([np.cos(gamma), np.sin(gamma), 0.0])
-    z = np.array([0.0, 0.0, 1.0])
-    centre = radius * e
-    exit_local = centre + radius * (-np.cos(beta) * e + np.sin(beta) * z)
     return SwivelPath(
-        gamma=gamma,
-        beta=beta,
-        free_length=free,
-        length=radius * beta + free,
+        gamma=float(gamma),
+        beta=float(beta),
+        free_length=float(free),
+        length=radius * float(beta) + float(free),
         exit_point=a + frame @ exit_local,
         wheel_centre=a + frame @ centre,
     )
+
+
+def swivel_exits(
+    anchors: np.ndarray, frames: np.ndarray, radii: np.ndarray, attachments: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`swivel_path`'s exit points and lengths for many cables and poses at once.
+
+    Args:
+        anchors: A_k [m], shape (k, 3). frames: R_P of each pulley, shape (k, 3, 3).
+        radii: r_p [m], shape (k,). attachments: B [m] in the world, shape (..., k, 3).
+
+    Returns:
+        (C [m], shape (..., k, 3), in the world; l = r_p β + l_f [m], shape (..., k)); NaN where
+        B lies within its wheel's circle.
+    """
+    b = np.einsum("kji,...kj->...ki", frames, attachments - anchors)
+    _, beta, free, _, _, exit_local = _wheel(b, np.broadcast_to(radii, b.shape[:-1]))
+    exits = anchors + np.einsum("kij,...kj->...ki", frames, exit_local)
+    return exits, radii * beta + free
 
 
 @dataclass(frozen=True)

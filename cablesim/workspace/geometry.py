@@ -17,7 +17,7 @@ evaluates them from MuJoCo's mass matrix at each pose.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
@@ -88,6 +88,12 @@ class WorkspaceGeometry:
     """the model's gravity vector [m/s²], shape (3,)"""
     passive: bool
     """the platform is carried by passive joints: use :func:`task_dynamics_mujoco`"""
+    swivel_rows: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
+    """0-based cables that leave over a swivel pulley at their anchor, shape (k,)"""
+    swivel_frames: np.ndarray = field(default_factory=lambda: np.zeros((0, 3, 3)))
+    """their pulley frames R_P (columns: the axes in the world), shape (k, 3, 3)"""
+    swivel_radii: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    """their pulley radii r_p [m], shape (k,)"""
 
     @property
     def n_cables(self) -> int:
@@ -118,6 +124,16 @@ class WorkspaceGeometry:
             r = data.xipos[body] - com_world
             inertia += r_b @ np.diag(model.body_inertia[body]) @ r_b.T
             inertia += mb * (float(r @ r) * np.eye(3) - np.outer(r, r))
+        rows, frames, radii = [], [], []
+        for i in range(1, m + 1):  # swivel pulleys of a built robot: body swivel_<i>
+            body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, f"swivel_{i}")
+            if body < 0:
+                continue
+            rot_p = np.zeros(9)
+            mujoco.mju_quat2Mat(rot_p, model.body_quat[body])
+            rows.append(i - 1)
+            frames.append(rot_p.reshape(3, 3))
+            radii.append(float(model.geom(f"pulley_{i}").size[0]))
         return cls(
             name=robot.name,
             task=robot.task,
@@ -129,6 +145,9 @@ class WorkspaceGeometry:
             inertia=rot.T @ inertia @ rot,
             gravity=np.array(model.opt.gravity, dtype=float),
             passive=bool(robot.passive_joint_names()),
+            swivel_rows=np.array(rows, dtype=int),
+            swivel_frames=np.array(frames).reshape(-1, 3, 3),
+            swivel_radii=np.array(radii, dtype=float),
         )
 
     def platform_rotation(self, rpy_deg: np.ndarray) -> np.ndarray:
@@ -177,30 +196,45 @@ class WorkspaceGeometry:
 def structure_matrices(
     geometry: WorkspaceGeometry, positions: np.ndarray, rotation: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Structure matrices of many poses with one orientation, vectorised.
+    """Structure matrices of many poses, vectorised.
+
+    A cable over a swivel pulley pulls along its free segment, from B_i towards the pulley's
+    exit point C_i (the closed form, :func:`cablesim.robots.swivel.swivel_exits`), not towards
+    A_i; its length is the wrapped r_p β + l_f, as ``Robot.cable_lengths()`` gives it.
 
     Args:
         positions: ``platform_center`` positions [m], shape (N, 3) (z = 0 for planar robots).
-        rotation: platform rotation, shape (3, 3).
+        rotation: platform rotation, shape (3, 3) (one orientation for every pose) or (N, 3, 3).
 
     Returns:
         (W, lengths): W, shape (N, n, m), W t = wrench [N, N·m] about ``platform_center`` in the
-        world frame; cable lengths |A_i − B_i| [m], shape (N, m).
+        world frame; cable lengths [m], shape (N, m).
     """
-    rb = geometry.attachments @ rotation.T  # (m, 3)
-    d = geometry.anchors[None, :, :] - positions[:, None, :] - rb[None, :, :]  # (N, m, 3)
+    rb = np.einsum("...ij,mj->...mi", rotation, geometry.attachments)  # (m, 3) or (N, m, 3)
+    rb = np.broadcast_to(rb, (positions.shape[0], *rb.shape[-2:]))
+    d = geometry.anchors[None, :, :] - positions[:, None, :] - rb  # (N, m, 3)
     lengths = np.sqrt(np.einsum("pij,pij->pi", d, d))
+    rows = geometry.swivel_rows
+    if len(rows):
+        from cablesim.robots.swivel import swivel_exits
+
+        points = positions[:, None, :] + rb[:, rows]
+        exits, wrapped = swivel_exits(
+            geometry.anchors[rows], geometry.swivel_frames, geometry.swivel_radii, points
+        )
+        d[:, rows] = exits - points
+        lengths[:, rows] = wrapped
     with np.errstate(divide="ignore", invalid="ignore"):
-        u = d / lengths[..., None]
-    rows = TASK_ROWS[geometry.task]
-    n, m = len(rows), geometry.n_cables
+        u = d / np.sqrt(np.einsum("pij,pij->pi", d, d))[..., None]
+    task_rows = TASK_ROWS[geometry.task]
+    n, m = len(task_rows), geometry.n_cables
     W = np.empty((positions.shape[0], n, m))
-    for k, row in enumerate(rows):
+    for k, row in enumerate(task_rows):
         if row < 3:
             W[:, k, :] = u[:, :, row]
         else:  # moment (R b) × û, component row − 3
             i, j = ((1, 2), (2, 0), (0, 1))[row - 3]
-            W[:, k, :] = rb[None, :, i] * u[:, :, j] - rb[None, :, j] * u[:, :, i]
+            W[:, k, :] = rb[:, :, i] * u[:, :, j] - rb[:, :, j] * u[:, :, i]
     return W, lengths
 
 
