@@ -25,7 +25,7 @@ from typing import ClassVar
 import numpy as np
 import pytest
 
-from cablesim.control import BOUND_TOL, TensionOptions, TensionSolution
+from cablesim.control import BOUND_TOL, RESIDUAL_TOL, TensionOptions, TensionSolution
 from cablesim.control.decentralized_pd import DecentralizedPD
 from cablesim.control.tension_distribution import solve_tensions
 from cablesim.control.tension_problem import build_tension_qp
@@ -345,3 +345,55 @@ def test_cablesim_run_with_the_plugin(tmp_path: Path, closed_form_plugin: Path) 
         f"{path}:{line}: controller.tension.method: unknown tension method 'closed_form'; "
         "registered: lp, pinv, qp"
     ), proc.stderr
+
+
+#: clarabel (interior point, run at 1e-10 gap and feasibility tolerances by solve_tensions)
+#: against DAQP's exact active set: ~3e-10 N apart on these tensions of up to ~1e3 N
+BACKEND_TOL = 1e-6  # [N]
+
+
+class ClarabelQP(TensionMethod):
+    """The tension QP solved by clarabel through qpsolvers; every solve is kept in ``calls``
+    as (W, w, this step's bounds lo, hi, t)."""
+
+    calls: ClassVar[list[tuple[np.ndarray, ...]]] = []
+
+    def solve(self, W: np.ndarray, w: np.ndarray, t_min=None, t_max=None) -> TensionSolution:
+        lo, hi = self.bounds(t_min, t_max)
+        problem = build_tension_qp(W, w, lo, hi, t_ref=self.t_ref)
+        sol = solve_tensions(problem, solver="clarabel", fallback=self.options.fallback)
+        self.calls.append((W.copy(), np.array(w, dtype=float), lo, hi, sol.tensions.copy()))
+        return sol
+
+
+@pytest.fixture
+def clarabel_qp() -> Iterator[None]:
+    register_tension_method("clarabel_qp", factory=ClarabelQP, family="qp")
+    ClarabelQP.calls = []
+    yield
+    tension_methods.remove("clarabel_qp")
+
+
+def test_a_method_of_ones_own_takes_the_per_step_bounds(tmp_path: Path, clarabel_qp: None) -> None:
+    """Paper 001's computed-torque law on the CDDR gives its method new bounds every period
+    (the torque limit less the pulleys' own inertia and friction): a registered method gets
+    them, keeps them, and its tensions are DAQP's QP optimum for them (a different solver)."""
+    text = (REPO / "scenarios" / "trevisani2006_line.toml").read_text()
+    # no upper tension limit: the torque limit sets the upper bounds; a target inside the
+    # bounds (an interior-point solver meets an active bound only to ~1e-6 N)
+    text = text.replace('method = "lp"', 'method = "clarabel_qp"')
+    text = text.replace("t_min = 0.0 ", "t_min = 5.0\nt_ref = 50.0 ")
+    result = run_scenario(parse_scenario(text), out_dir=tmp_path, quiet=True, duration=0.1)
+    assert result.status == "completed", result.message
+    calls = ClarabelQP.calls
+    assert len(calls) == 100  # one solve per control period
+    uppers = np.array([hi for _, _, _, hi, _ in calls])
+    assert np.ptp(uppers, axis=0).max() > 0.0  # the bounds moved from step to step
+    for W, w, lo, hi, t in calls:
+        assert np.all(t >= lo - BOUND_TOL) and np.all(t <= hi + BOUND_TOL)
+        assert np.linalg.norm(W @ t - w) <= RESIDUAL_TOL
+        exact = solve_tensions(build_tension_qp(W, w, lo, hi, t_ref=50.0)).tensions
+        np.testing.assert_allclose(t, exact, rtol=0, atol=BACKEND_TOL)
+    log = read_mcap(result.path)
+    assert "no compiled kernel" in log.metadata["control_loop"]
+    assert set(log.fields["solver_status"]) == {"optimal"}
