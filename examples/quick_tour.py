@@ -21,7 +21,7 @@ def main() -> None:
             command = np.full(robot.n_cables, 1.0)  # equal pulley torques: balanced at the centre
         robot.step(command, nstep=round(0.5 / robot.timestep))
         s = robot.state()
-        unit = "N" if robot.drive == "force" else "N·m"
+        unit = "N" if robot.drive.input_kind == "cable_tension" else "N·m"
         print(f"{name} ({robot.drive}, {robot.task}) after {s.t:.2f} s")
         print(f"  command [{unit}]     {command}")
         print(f"  platform position [m]  {s.position}")

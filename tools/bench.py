@@ -309,7 +309,7 @@ def stage_loop(
         plant = analytic_plant(robot)
         plant_controller = _make_controller(build_controller, scenario, robot)
     task, nsub = robot.task, scenario.steps_per_period
-    winch = robot.drive != "force"
+    winch = robot.drive.input_kind == "motor_torque"  # commands are motor torques
     period, stride = scenario.period, scenario.record_every
     state = robot.state()
     if plant is not None and plant_controller is not None:

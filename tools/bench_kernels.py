@@ -454,7 +454,7 @@ def state_rows(name: str, sizes: Sizes) -> list[dict[str, Any]]:
     stage for them (rigid and slack pulleys)."""
     scenario, robot, state, trajectory, controller = _prepared(name)
     rp = robot_params(robot)
-    modes = [False] + ([True] if robot.drive in ("rigid_pulley", "slack_pulley") else [])
+    modes = [False] + ([True] if robot.drive.tension_needs_acceleration else [])
     timings: dict[bool, tuple[list[float], list[float]]] = {m: ([], []) for m in modes}
     worst = dict.fromkeys(modes, 0.0)
     for k, *_, sampled in _run(scenario, robot, state, trajectory, controller, sizes):
