@@ -23,7 +23,8 @@ it. Plug-ins from outside cablesim arrive in three ways: :func:`register_control
 :func:`register_trajectory` calls in user code, a ``--plugin FILE.py`` (or module name) on the
 command line (:func:`load_plugin`), and the entry-point groups ``cablesim.controllers`` and
 ``cablesim.trajectories`` of installed packages (each entry point names a module to import, or a
-callable to call, that registers its plug-ins).
+callable to call, that registers its plug-ins). Cable drives (:mod:`cablesim.drives`) arrive the
+same three ways: ``register_drive``, ``--plugin`` and the group ``cablesim.drives``.
 
 This module imports neither MuJoCo nor numpy.
 """
@@ -42,6 +43,7 @@ from cablesim.exceptions import CablesimError
 
 __all__ = [
     "CONTROLLER_GROUP",
+    "DRIVE_GROUP",
     "INPUT_KINDS",
     "TRAJECTORY_GROUP",
     "ControllerEntry",
@@ -51,6 +53,7 @@ __all__ = [
     "TrajectoryEntry",
     "TrajectoryUnavailable",
     "controllers",
+    "load_entry_points",
     "load_plugin",
     "load_plugins",
     "loaded_plugins",
@@ -62,6 +65,8 @@ __all__ = [
 #: entry-point groups of installed packages that add plug-ins
 CONTROLLER_GROUP = "cablesim.controllers"
 TRAJECTORY_GROUP = "cablesim.trajectories"
+#: installed packages' cable drives (:mod:`cablesim.drives`), read when a drive name is missing
+DRIVE_GROUP = "cablesim.drives"
 #: what a controller's command is: motor torques [N·m] or cable tensions [N]
 INPUT_KINDS = ("motor_torque", "cable_tension")
 
@@ -243,18 +248,7 @@ class Registry(Generic[E]):
             return
         self._loaded = True
         importlib.import_module(self._builtins)  # registers the built-ins
-        from importlib.metadata import entry_points
-
-        for point in entry_points(group=self.group):
-            try:
-                value = point.load()
-                if callable(value) and not isinstance(value, type(sys)):
-                    value()
-            except Exception as err:
-                raise PluginError(
-                    f"entry point {point.name} = {point.value} ({self.group}) failed to load: "
-                    f"{type(err).__name__}: {err}"
-                ) from None
+        load_entry_points(self.group)
 
     def add(self, entry: E, replace: bool = False) -> E:
         """Register ``entry``; a name that is taken needs ``replace=True``."""
@@ -412,6 +406,27 @@ def register_trajectory(
 # ------------------------------------------------------------------------------ loading code
 _LOADING: list[str] = []
 _LOADED: dict[str, Any] = {}
+
+
+def load_entry_points(group: str) -> None:
+    """Load every entry point of ``group`` that installed packages declare: import the module
+    it names, or call the callable (either registers the package's plug-ins).
+
+    Raises:
+        PluginError: an entry point fails to load (the message holds the exception).
+    """
+    from importlib.metadata import entry_points
+
+    for point in entry_points(group=group):
+        try:
+            value = point.load()
+            if callable(value) and not isinstance(value, type(sys)):
+                value()
+        except Exception as err:
+            raise PluginError(
+                f"entry point {point.name} = {point.value} ({group}) failed to load: "
+                f"{type(err).__name__}: {err}"
+            ) from None
 
 
 def load_plugin(spec: str | Path) -> Any:

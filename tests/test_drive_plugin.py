@@ -152,3 +152,23 @@ def test_extending_page_shows_this_example() -> None:
     assert "## Adding a drive" in page
     assert "--plugin examples/viscoelastic_winch.py" in page
     assert "no compiled kernel for the viscoelastic_winch drive" in page
+
+
+def test_drive_from_an_installed_package(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A package that declares ``[project.entry-points."cablesim.drives"]`` adds its drive
+    without --plugin (a real distribution on sys.path, found by importlib.metadata)."""
+    site = tmp_path / "site"
+    info = site / "cable_drives-0.1.dist-info"
+    info.mkdir(parents=True)
+    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: cable-drives\nVersion: 0.1\n")
+    (info / "entry_points.txt").write_text("[cablesim.drives]\ncapstan = cable_drives\n")
+    (site / "cable_drives.py").write_text(
+        "from cablesim.drives import Force, register_drive\n\n\n"
+        "class Capstan(Force):\n"
+        '    name = "capstan_force"\n'
+        "    kernel_code = None\n\n\n"
+        "register_drive(Capstan)\n"
+    )
+    monkeypatch.syspath_prepend(str(site))
+    drive = get_drive("capstan_force")
+    assert drive.input_kind == "cable_tension" and drive.kernel_code is None

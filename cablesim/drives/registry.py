@@ -13,7 +13,7 @@ from cablesim.drives.force import Force
 from cablesim.drives.rigid_pulley import RigidPulley
 from cablesim.drives.slack_pulley import SlackPulley
 from cablesim.exceptions import CablesimError
-from cablesim.plugins import PluginError
+from cablesim.plugins import DRIVE_GROUP, INPUT_KINDS, PluginError, load_entry_points
 
 __all__ = [
     "UnknownDrive",
@@ -25,8 +25,6 @@ __all__ = [
 ]
 
 _DRIVES: dict[str, Drive] = {}
-
-_INPUT_KINDS = ("cable_tension", "motor_torque")
 
 
 class UnknownDrive(CablesimError, KeyError):
@@ -56,9 +54,9 @@ def register_drive(drive: Drive | type[Drive], *, replace: bool = False) -> Driv
     name = drive.name
     if not name.isidentifier():
         raise PluginError(f"drive name {name!r} must be a snake_case identifier")
-    if drive.input_kind not in _INPUT_KINDS:
+    if drive.input_kind not in INPUT_KINDS:
         raise PluginError(
-            f"drive {name!r}: input_kind must be one of {_INPUT_KINDS}, got {drive.input_kind!r}"
+            f"drive {name!r}: input_kind must be one of {INPUT_KINDS}, got {drive.input_kind!r}"
         )
     old = _DRIVES.get(name)
     if old is not None and not replace and type(old) is not type(drive):
@@ -76,8 +74,15 @@ def drive_names() -> tuple[str, ...]:
 
 
 def find_drive(name: str | None) -> Drive | None:
-    """The drive registered as ``name``, or ``None``."""
-    return _DRIVES.get(name) if name is not None else None
+    """The drive registered as ``name``, or ``None``. A name not registered yet is looked for
+    in the entry-point group ``cablesim.drives`` of installed packages first."""
+    if name is None:
+        return None
+    drive = _DRIVES.get(name)
+    if drive is None:
+        load_entry_points(DRIVE_GROUP)
+        drive = _DRIVES.get(name)
+    return drive
 
 
 def get_drive(name: str) -> Drive:
