@@ -23,7 +23,15 @@ from cablesim.drives.base import custom_numeric as _custom_numeric
 from cablesim.exceptions import ModelError, SimulationDiverged
 from cablesim.state import RobotState
 
-__all__ = ["TASK_DOF", "Overrides", "Robot", "StepHook"]
+__all__ = [
+    "TASK_DOF",
+    "Overrides",
+    "RateGroup",
+    "Robot",
+    "StepHook",
+    "cable_rates_accel",
+    "rate_groups",
+]
 
 TASK_DOF = {"planar": 3, "planar_translational": 2, "spatial": 6}
 INTEGRATORS = {
@@ -73,6 +81,64 @@ def _check_platform_joints(spec: mujoco.MjSpec, name: str) -> None:
                 f"{name}: joint {joint!r} must be a {kind.name[6:].lower()} joint, got "
                 f"{joints[joint].name[6:].lower()}"
             )
+
+
+#: cables sharing one attachment point: (attachment site, its body, cable indices, their anchor
+#: sites)
+RateGroup = tuple[int, int, np.ndarray, np.ndarray]
+
+
+def rate_groups(
+    model: mujoco.MjModel, attachments: np.ndarray, anchors: np.ndarray
+) -> list[RateGroup]:
+    """The cables grouped by attachment point, for :func:`cable_rates_accel`: cables whose
+    attachment sites coincide (same body, same local position: all four on the SCARA share one
+    point) share one point Jacobian and its derivative. ``attachments``, ``anchors``: site ids
+    in cable order, shape (m,)."""
+    groups: dict[tuple[int, tuple[float, ...]], list[int]] = {}
+    for k, b in enumerate(attachments):
+        key = (int(model.site_bodyid[b]), tuple(float(x) for x in model.site_pos[b]))
+        groups.setdefault(key, []).append(k)
+    return [
+        (
+            int(attachments[ks[0]]),
+            body,
+            np.array(ks, dtype=int),
+            np.asarray(anchors)[np.array(ks, dtype=int)],
+        )
+        for (body, _), ks in groups.items()
+    ]
+
+
+def cable_rates_accel(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    groups: list[RateGroup],
+    m: int,
+    jacp: np.ndarray,
+    jacp_dot: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """L̇ and L̈ [m/s, m/s²], shape (m,), of straight cables from the attachment points'
+    velocity and acceleration (after MuJoCo's acceleration stage): L̇ = ŝ·v,
+    L̈ = ŝ·a + (|v|² − (ŝ·v)²)/L. ``jacp``, ``jacp_dot``: C-contiguous work arrays (3, nv)."""
+    ldot = np.empty(m)
+    lddot = np.empty(m)
+    qvel, qacc, xpos = data.qvel, data.qacc, data.site_xpos
+    jac, jac_dot = mujoco.mj_jac, mujoco.mj_jacDot
+    # only the translational Jacobians: MuJoCo skips the rotational rows when given None
+    for site, body, cables, anchors in groups:
+        point = xpos[site]
+        jac(model, data, jacp, None, point, body)
+        jac_dot(model, data, jacp_dot, None, point, body)
+        v = jacp @ qvel
+        a = jacp @ qacc + jacp_dot @ qvel
+        d = point - xpos[anchors]  # (k, 3)
+        length = np.sqrt(np.einsum("ij,ij->i", d, d))
+        s = d / length[:, None]
+        sv = s @ v
+        ldot[cables] = sv
+        lddot[cables] = s @ a + (v @ v - sv * sv) / length
+    return ldot, lddot
 
 
 class StepHook(Protocol):
@@ -356,22 +422,7 @@ class Robot:
         self._jacp_dot = np.zeros((3, model.nv))
         self._jacr_dot = np.zeros((3, model.nv))
         self._tension_now = np.zeros(m)
-        # Cables whose attachment sites coincide (same body, same local position: all four on the
-        # SCARA share one point) share one point Jacobian and its derivative in the rate
-        # computation: (attachment site, its body, cable indices, their anchor sites) per point.
-        groups: dict[tuple[int, tuple[float, ...]], list[int]] = {}
-        for k, b in enumerate(self._attach_ids):
-            key = (int(model.site_bodyid[b]), tuple(float(x) for x in model.site_pos[b]))
-            groups.setdefault(key, []).append(k)
-        self._rate_groups = [
-            (
-                int(self._attach_ids[ks[0]]),
-                body,
-                np.array(ks, dtype=int),
-                self._anchor_ids[np.array(ks, dtype=int)],
-            )
-            for (body, _), ks in groups.items()
-        ]
+        self._rate_groups = rate_groups(model, self._attach_ids, self._anchor_ids)
 
         self.hooks: list[StepHook] = []
         density = _custom_numeric(model, "cablesim_cable_density")
@@ -642,28 +693,10 @@ class Robot:
         )
 
     def _cable_rates_accel(self) -> tuple[np.ndarray, np.ndarray]:
-        """L̇ and L̈ [m/s, m/s²], shape (m,), of straight cables from the attachment points'
-        velocity and acceleration: L̇ = ŝ·v, L̈ = ŝ·a + (|v|² − (ŝ·v)²)/L."""
-        model, data = self.model, self.data
-        ldot = np.empty(self.n_cables)
-        lddot = np.empty(self.n_cables)
-        jacp, jacp_dot = self._jacp, self._jacp_dot
-        qvel, qacc, xpos = data.qvel, data.qacc, data.site_xpos
-        jac, jac_dot = mujoco.mj_jac, mujoco.mj_jacDot
-        # only the translational Jacobians: MuJoCo skips the rotational rows when given None
-        for site, body, cables, anchors in self._rate_groups:
-            point = xpos[site]
-            jac(model, data, jacp, None, point, body)
-            jac_dot(model, data, jacp_dot, None, point, body)
-            v = jacp @ qvel
-            a = jacp @ qacc + jacp_dot @ qvel
-            d = point - xpos[anchors]  # (k, 3)
-            length = np.sqrt(np.einsum("ij,ij->i", d, d))
-            s = d / length[:, None]
-            sv = s @ v
-            ldot[cables] = sv
-            lddot[cables] = s @ a + (v @ v - sv * sv) / length
-        return ldot, lddot
+        """L̇ and L̈ [m/s, m/s²], shape (m,), of straight cables (:func:`cable_rates_accel`)."""
+        return cable_rates_accel(
+            self.model, self.data, self._rate_groups, self.n_cables, self._jacp, self._jacp_dot
+        )
 
     def cable_tensions(self) -> np.ndarray:
         """Tension each cable carries at the current state under the current command [N], (m,).

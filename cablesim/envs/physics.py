@@ -24,7 +24,7 @@ from dm_control.mujoco import wrapper
 
 from cablesim.drives import Drive, DriveBinding, find_drive
 from cablesim.exceptions import ModelError
-from cablesim.robot import Robot
+from cablesim.robot import Robot, cable_rates_accel, rate_groups
 
 __all__ = ["CablePhysics"]
 
@@ -73,6 +73,13 @@ class CablePhysics(dm_mujoco.Physics):
             "task": _text(model, "cablesim_task"),
             "cables": [f"cable_{i}" for i in range(1, m + 1)],
             "actuators": [f"{drive.actuator_prefix}{i}" for i in range(1, m + 1)],
+            "rate_groups": rate_groups(
+                model,
+                np.array([model.site(f"attachment_{i}").id for i in range(1, m + 1)]),
+                np.array([model.site(f"anchor_{i}").id for i in range(1, m + 1)]),
+            ),
+            "jacp": np.zeros((3, model.nv)),
+            "jacp_dot": np.zeros((3, model.nv)),
         }
         self._cable_meta = meta
         return meta
@@ -139,28 +146,13 @@ class CablePhysics(dm_mujoco.Physics):
             out[i] = np.sqrt(d @ d)
         return out
 
-    def _attachment_rates(self, i: int) -> tuple[float, float]:
-        """(L̇, L̈) of straight cable i from its attachment point's velocity and acceleration."""
-        model, data = self.model.ptr, self.data.ptr
-        site = model.site(f"attachment_{i + 1}").id
-        body = int(model.site_bodyid[site])
-        point = data.site_xpos[site]
-        jacp, jacr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
-        jdp, jdr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
-        mujoco.mj_jac(model, data, jacp, jacr, point, body)
-        mujoco.mj_jacDot(model, data, jdp, jdr, point, body)
-        v = jacp @ data.qvel
-        a = jacp @ data.qacc + jdp @ data.qvel
-        d = point - data.site(f"anchor_{i + 1}").xpos
-        length = float(np.sqrt(d @ d))
-        s = d / length
-        sv = float(s @ v)
-        return sv, float(s @ a) + (float(v @ v) - sv * sv) / length
-
     def _cable_rates(self) -> tuple[np.ndarray, np.ndarray]:
-        """(L̇, L̈) of every cable [m/s, m/s²], shape (m,) each."""
-        rates = np.array([self._attachment_rates(i) for i in range(self.n_cables)])
-        return rates[:, 0].copy(), rates[:, 1].copy()
+        """(L̇, L̈) of every cable [m/s, m/s²], shape (m,) each (the robot's rate code)."""
+        meta = self._meta()
+        model, data = self.model.ptr, self.data.ptr
+        return cable_rates_accel(
+            model, data, meta["rate_groups"], self.n_cables, meta["jacp"], meta["jacp_dot"]
+        )
 
     def cable_tensions(self) -> np.ndarray:
         """Tension each cable carries [N], shape (m,) (the drive's law, see the module
