@@ -50,9 +50,12 @@ Users and tools rely on the following; it changes only with a new schema title.
 * **Layout**: header, attachments, metadata, then chunks (the first one holds the schema and
   the channels), then the summary. Attachments and metadata therefore survive a killed writer.
 
-Writing in the control loop costs one orjson call and a queue append per record; the MCAP writer
-runs in batches on a writer thread, which the calling thread waits for (``background=False``) or
-not (``"thread"``), or in a separate writer process (``"process"``). All modes give the same bytes.
+Writing in the control loop costs one orjson call and a queue append per record (the compiled
+loop queues a block of records at once, :meth:`Recorder.record_batch`); the MCAP writer
+(:class:`~cablesim.recording.mcap_writer.McapWriter`: the layout of the ``mcap`` package's
+writer byte for byte, its per-message work done once per batch) runs on a writer thread, which
+the calling thread waits for (``background=False``) or not (``"thread"``), or in a separate
+writer process (``"process"``). All modes give the same bytes.
 """
 
 from cablesim.recording.errors import RecordingError

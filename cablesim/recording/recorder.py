@@ -1,18 +1,19 @@
 """Recording a run to an MCAP log, one message per control step.
 
 In the control loop :meth:`Recorder.record` only serialises the record (orjson) and appends it to
-a queue. A writer thread — the only thread that touches ``mcap.Writer`` or the pipe — takes the
-queue in batches and either writes the MCAP file itself while the calling thread waits
-(``background=False``), or writes it while the calling thread goes on (``"thread"``; zstd
-releases the interpreter lock, the rest of the MCAP writer does not), or forwards the records
-through a pipe to a separate writer process (``"process"``, or ``True``), which keeps the
-pure-Python MCAP writer off the stepping loop's interpreter lock altogether. All modes make
-byte-identical files.
+a queue; :meth:`Recorder.record_batch` appends a block of ready-made records as one entry. A
+writer thread — the only thread that touches the MCAP writer
+(:class:`~cablesim.recording.mcap_writer.McapWriter`) or the pipe — takes the queue in batches
+and either writes the MCAP file itself while the calling thread waits (``background=False``), or
+writes it while the calling thread goes on (``"thread"``; zstd releases the interpreter lock,
+the rest of the MCAP writer does not), or forwards the records through a pipe to a separate
+writer process (``"process"``, or ``True``), which keeps the MCAP writer off the stepping loop's
+interpreter lock altogether. All modes make byte-identical files.
 
 Keeping the MCAP writer off the thread that runs signal handlers is what makes :meth:`close`
 safe to call from a SIGINT handler: Python runs handlers in the main thread between bytecodes,
-and a handler that lands inside ``mcap.Writer`` and finalises the file would tear the chunk being
-built.
+and a handler that lands inside the MCAP writer and finalises the file would tear the chunk
+being built.
 """
 
 from __future__ import annotations
