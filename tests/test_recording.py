@@ -349,12 +349,9 @@ def test_a_batch_writes_the_bytes_of_one_record_at_a_time(
     options = orjson.OPT_SERIALIZE_NUMPY | orjson.OPT_SORT_KEYS
     messages = []
     for i in range(300):
-        messages.append(
-            (STATE_TOPIC, i, orjson.dumps({"t": i * DT, **make_record(i)}, option=options))
-        )
-        messages.append(
-            (ANALYTIC_TOPIC, i, orjson.dumps({"t": i * DT, **make_record(10_000 + i)}, option=options))
-        )
+        for topic, seed in ((STATE_TOPIC, i), (ANALYTIC_TOPIC, 10_000 + i)):
+            payload = orjson.dumps({"t": i * DT, **make_record(seed)}, option=options)
+            messages.append((topic, i, payload))
         if i % 7 == 0:
             messages.append((EXTRA_TOPIC, i, b'{"frame": %d}' % i))
     paths = {}
@@ -392,8 +389,11 @@ def test_a_batch_is_checked_as_single_records_are(tmp_path: Path) -> None:
     good = orjson.dumps({"t": 0.0, **make_record(0)}, option=orjson.OPT_SERIALIZE_NUMPY)
     with Recorder(tmp_path / "checked.mcap", metadata=METADATA, n_cables=CABLES) as rec:
         state = rec.channel_id(STATE_TOPIC)
+        assert rec.topic(state) == STATE_TOPIC
         with pytest.raises(RecordingError, match="no channel"):
             rec.channel_id("/nowhere")
+        with pytest.raises(RecordingError, match="no channel id 9"):
+            rec.topic(9)
         with pytest.raises(RecordingError, match="no channel ids"):
             rec.record_batch([state, 9], [0, 1], [good, good])
         with pytest.raises(RecordingError, match="differ in length"):

@@ -57,15 +57,16 @@ def state_interval(rate: float, state_rate_hz: float = STATE_RATE_HZ) -> float:
 class Tee:
     """A :class:`~cablesim.recording.Recorder` that also offers each record to a publisher.
 
-    ``record``, ``record_json`` and ``record_raw`` log exactly what the recorder would (``record``
-    serialises once, with the recorder's options, and logs the bytes with ``record_json``); the
-    same bytes go to ``publish(topic, log_time_ns, payload)``. Everything else is the recorder's.
+    ``record``, ``record_json``, ``record_raw`` and ``record_batch`` log exactly what the recorder
+    would (``record`` serialises once, with the recorder's options, and logs the bytes with
+    ``record_json``); the same bytes go to ``publish(topic, log_time_ns, payload)``. Everything
+    else is the recorder's.
     """
 
     def __init__(self, recorder: Any, publish: Callable[[str, int, bytes], None]) -> None:
         self._recorder = recorder
         self._publish = publish
-        # bound once: the compiled loop's writer thread calls record_json ~10⁵ times a second
+        # bound once: the Python loop calls these once per record
         self._record_json = recorder.record_json
         self._record_raw = recorder.record_raw
 
@@ -83,6 +84,16 @@ class Tee:
     def record_raw(self, topic: str, log_time_ns: int, payload: bytes) -> None:
         self._record_raw(topic, log_time_ns, payload)
         self._publish(topic, int(log_time_ns), payload)
+
+    def record_batch(
+        self, channel_ids: Sequence[int], log_times: Sequence[int], payloads: Sequence[bytes]
+    ) -> None:
+        """A block of records (the compiled loop's): logged as one batch, published one by
+        one in the log's order."""
+        self._recorder.record_batch(channel_ids, log_times, payloads)
+        topics = {c: self._recorder.topic(c) for c in set(channel_ids)}
+        for channel_id, log_time, payload in zip(channel_ids, log_times, payloads, strict=True):
+            self._publish(topics[channel_id], int(log_time), payload)
 
     def close(self) -> None:
         self._recorder.close()

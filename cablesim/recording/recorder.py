@@ -262,6 +262,13 @@ class Recorder:
             )
         return found
 
+    def topic(self, channel_id: int) -> str:
+        """The topic of a channel id (:meth:`channel_id`'s inverse)."""
+        for topic, found in (*self._channel_ids.items(), *self._raw_ids.items()):
+            if found == channel_id:
+                return topic
+        raise RecordingError(f"{self.path}: no channel id {channel_id}")
+
     def record_batch(
         self, channel_ids: Sequence[int], log_times: Sequence[int], payloads: Sequence[bytes]
     ) -> None:
