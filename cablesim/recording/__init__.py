@@ -60,6 +60,7 @@ writer process (``"process"``). All modes give the same bytes.
 
 from cablesim.recording.errors import RecordingError
 from cablesim.recording.info import describe
+from cablesim.recording.mcap_writer import McapWriter
 from cablesim.recording.reader import Log, read_mcap
 from cablesim.recording.recorder import (
     ANALYTIC_TOPIC,
@@ -80,6 +81,7 @@ __all__ = [
     "SCHEMA_NAME",
     "STATE_TOPIC",
     "Log",
+    "McapWriter",
     "Recorder",
     "RecordingError",
     "describe",

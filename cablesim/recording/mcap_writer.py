@@ -223,8 +223,9 @@ class McapWriter:
     ) -> None:
         """Messages, in file order: channel ids, log times [ns] and payloads of equal length.
 
-        ``publish_times`` default to the log times; ``sequences`` to each channel's message
-        count so far (mod 2³², the field's range).
+        ``publish_times`` default to the log times; ``sequences`` to the number of messages
+        the channel received before without explicit sequences (mod 2³², the field's range):
+        give them for every message of a channel or for none.
         """
         if sequences is None:
             counters = self._sequence
