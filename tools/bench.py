@@ -1,7 +1,7 @@
 """Simulation speed against the physical floor: bare ``mj_step`` vs the ``cablesim run`` step.
 
     python tools/bench.py [--quick] [--json PATH] [--markdown PATH] [--scenario NAME ...]
-                          [--profile] [--no-extras] [--live]
+                          [--profile] [--no-extras] [--live] [--writer]
 
 For each seed scenario in ``scenarios/``, and the plug-in example ``examples/sliding_mode.toml``
 (a controller from outside cablesim, with its own kernel, loaded as ``--plugin`` loads it):
@@ -24,7 +24,10 @@ absent). ``--profile`` times each stage of the control loop (robot.state, the re
 controller.compute and the tension solve inside it, robot.step, the record, the analytic plant)
 on one scenario per robot. ``--live`` measures only what ``cablesim run --live`` costs with no
 viewer connected and ``--rate 0``: the wall time of a seed scenario's run with the live publisher
-over the same run without it, per control loop (goal < 1.1).
+over the same run without it, per control loop (goal < 1.1). ``--writer`` measures only the log
+writer's share: wall and whole-process CPU time per physics step of five seed scenarios (MuJoCo
+only, scene channel on) recording every step, every 10th and not at all, each against the floor
+``mj_step(m, d, nstep=N)`` of the same run (its wall and its CPU time), with the load average.
 
 Every time is the best of several repeats: the machine is shared, and the minimum is the
 figure least disturbed by other load.
