@@ -30,6 +30,7 @@ from mcap.stream_reader import StreamReader
 from mcap.writer import CompressionType, IndexType, Writer
 
 from cablesim.recording import ANALYTIC_TOPIC, DEFAULT_CHUNK_SIZE, STATE_TOPIC, read_mcap
+from cablesim.recording.foxglove import SCENE_TOPIC
 from cablesim.recording.mcap_writer import McapWriter
 
 REPO = Path(__file__).resolve().parents[1]
@@ -47,6 +48,7 @@ SEED_SCENARIOS = (
     "kntu_lspb_qp",
 )
 RECORD_TOPICS = (STATE_TOPIC, ANALYTIC_TOPIC)
+PERIOD_ORDER = {STATE_TOPIC: 0, SCENE_TOPIC: 1, ANALYTIC_TOPIC: 2}
 # a killed run is given this long to start and write a few chunks (loaded 2-core machine) [s]
 START_WAIT = 120.0
 #: bytes a killed run's log must have reached before the kill: several 256 kB chunks
@@ -256,6 +258,15 @@ def test_seed_scenario_logs_are_what_the_mcap_package_writes(name: str, tmp_path
     for topic in set(topics.values()):
         sequences = [m.sequence for _, _, m in messages if topics[m.channel_id] == topic]
         assert sequences == list(range(len(sequences))), topic
+    # in the file, each period as the Python loop logs it: its record, the scene message when one
+    # is due, the analytic plant's record
+    with path.open("rb") as f:
+        order = [
+            (r.log_time, PERIOD_ORDER[topics[r.channel_id]])
+            for r in StreamReader(f).records
+            if isinstance(r, Message)
+        ]
+    assert order == sorted(order)
     ts_check(path)
 
 
