@@ -100,8 +100,8 @@ class RobotParams(NamedTuple):
     sensordata: Any
     tendon_stiffness: Any
     tendon_lengthspring: Any
-    ctrlrange: Any
-    ctrllimited: Any
+    tension_lower: Any
+    tension_upper: Any
     tendon_armature: Any
     tendon_damping: Any
     jac6: Any
@@ -129,6 +129,9 @@ def robot_params(robot: Robot) -> RobotParams:
         dof_col[int(dof)] = j
     rows = [0, 1, 5] if robot.task == "planar" else ([0, 1] if task == 1 else list(range(6)))
     winch_qpos, winch_dof, sensor_adr = k["winch_qpos"], k["winch_dof"], k["limit_sensor_adr"]
+    lower, upper = np.zeros(m), np.zeros(m)
+    if drive == _FORCE:
+        lower, upper = force.tension_bounds(model, k["actuators"])
     actuators = k["actuators"]
     groups = k["rate_groups"]
     group_of = np.zeros(m, dtype=np.int64)
@@ -185,8 +188,9 @@ def robot_params(robot: Robot) -> RobotParams:
         sensordata=data.sensordata,
         tendon_stiffness=model.tendon_stiffness,
         tendon_lengthspring=model.tendon_lengthspring,
-        ctrlrange=model.actuator_ctrlrange,
-        ctrllimited=model.actuator_ctrllimited,
+        # force actuators' tension bounds [N], ±inf where unlimited (zeros for other drives)
+        tension_lower=lower,
+        tension_upper=upper,
         tendon_armature=model.tendon_armature,
         tendon_damping=model.tendon_damping,
         # work arrays
@@ -325,33 +329,33 @@ def update_tensions(rp: Any) -> None:
     (Robot._update_tension_now; pulley drives need the acceleration stage first)."""
     drive, ids, actuators = rp.drive, rp.tendons, rp.actuators
     out = rp.tension_now
+    ctrl = rp.ctrl
+    m = ids.shape[0]
+    # the drives' laws cable by cable, on floats (no temporary arrays)
     if drive == _ELASTIC:
-        out[:] = _elastic_tension(
-            rp.tendon_stiffness[ids], rp.ten_length[ids], rp.tendon_lengthspring[ids, 1]
-        )
+        stiffness, spring, length = rp.tendon_stiffness, rp.tendon_lengthspring, rp.ten_length
+        for i in range(m):
+            t = ids[i]
+            out[i] = _elastic_tension(stiffness[t], length[t], spring[t, 1])
     elif drive == _FORCE:
-        ranges = rp.ctrlrange
-        out[:] = _force_tension(
-            rp.ctrl[actuators],
-            ranges[actuators, 0],
-            ranges[actuators, 1],
-            rp.ctrllimited[actuators] != 0,
-        )
+        lower, upper = rp.tension_lower, rp.tension_upper
+        for i in range(m):
+            out[i] = _force_tension(ctrl[actuators[i]], lower[i], upper[i])
     elif drive == _SLACK:
-        out[:] = _slack_tension(rp.sensordata[rp.sensor_adr])
+        sensordata, adr = rp.sensordata, rp.sensor_adr
+        for i in range(m):
+            out[i] = _slack_tension(sensordata[adr[i]])
     else:
-        m = ids.shape[0]
+        r = rp.winch_radius
+        armature, damping = rp.tendon_armature, rp.tendon_damping
         ldot = np.empty(m)
         lddot = np.empty(m)
         _rates_accel(rp, ldot, lddot)
-        out[:] = _rigid_tension(
-            rp.ctrl[actuators],
-            rp.winch_radius,
-            rp.tendon_armature[ids],
-            rp.tendon_damping[ids],
-            ldot,
-            lddot,
-        )
+        for i in range(m):
+            t = ids[i]
+            out[i] = _rigid_tension(
+                ctrl[actuators[i]], r, armature[t], damping[t], ldot[i], lddot[i]
+            )
 
 
 @njit(cache=True)
@@ -402,16 +406,20 @@ def read_state(rp: Any, st: Any, with_tension: bool, time: float) -> None:
     r = rp.winch_radius
     ref_length = rp.reference_length
     if drive == _RIGID:
-        st.motor_angle[:] = _pulley_angle(r, ref_length, st.cable_length)
-        st.motor_velocity[:] = _pulley_rate(r, st.cable_velocity)
-        st.cable_rest_length[:] = st.cable_length
+        for i in range(m):
+            st.motor_angle[i] = _pulley_angle(r, ref_length[i], st.cable_length[i])
+            st.motor_velocity[i] = _pulley_rate(r, st.cable_velocity[i])
+            st.cable_rest_length[i] = st.cable_length[i]
     elif drive == _FORCE:
-        st.cable_rest_length[:] = st.cable_length
+        for i in range(m):
+            st.cable_rest_length[i] = st.cable_length[i]
     else:
-        payout = qpos[rp.winch_qpos]
-        st.motor_angle[:] = _spool_angle(rp.gear_sign, r, payout)
-        st.motor_velocity[:] = _spool_angle(rp.gear_sign, r, qvel[rp.winch_dof])
-        st.cable_rest_length[:] = _spool_rest_length(ref_length, payout)
+        wq, wd, sign = rp.winch_qpos, rp.winch_dof, rp.gear_sign
+        for i in range(m):
+            payout = qpos[wq[i]]
+            st.motor_angle[i] = _spool_angle(sign, r, payout)
+            st.motor_velocity[i] = _spool_angle(sign, r, qvel[wd[i]])
+            st.cable_rest_length[i] = _spool_rest_length(ref_length[i], payout)
     for a in range(3):
         st.position[a] = xpos[center, a]
     if task == 0:

@@ -13,16 +13,21 @@ import numpy as np
 
 from cablesim.drives.base import CableRates, Drive, DriveBinding
 
-__all__ = ["Force", "tension_law"]
+__all__ = ["Force", "tension_bounds", "tension_law"]
 
 
-def tension_law(
-    command: np.ndarray, lower: np.ndarray, upper: np.ndarray, limited: np.ndarray
-) -> np.ndarray:
-    """The commanded tension [N] clipped to [lower, upper] where ``limited`` (MuJoCo's
-    ``ctrllimited``), as MuJoCo clips ``ctrl`` (floats or arrays; the compiled kernels wrap it
-    with ``numba.njit``)."""
-    return np.where(limited, np.minimum(np.maximum(command, lower), upper), command)
+def tension_law(command: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+    """The commanded tension [N] clipped to [lower, upper] [N], as MuJoCo clips ``ctrl``
+    (floats or arrays, elementwise; the compiled kernels wrap it with ``numba.njit``)."""
+    return np.minimum(np.maximum(command, lower), upper)
+
+
+def tension_bounds(model: mujoco.MjModel, actuators: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(lower, upper) [N], shape (m,) each: the force actuators' ``ctrlrange``, or ∓inf where
+    ``ctrllimited`` is off (MuJoCo does not clip those)."""
+    limited = model.actuator_ctrllimited[actuators].astype(bool)
+    ranges = model.actuator_ctrlrange[actuators]
+    return np.where(limited, ranges[:, 0], -np.inf), np.where(limited, ranges[:, 1], np.inf)
 
 
 class Force(Drive):
@@ -41,10 +46,5 @@ class Force(Drive):
     def tension(
         self, model: mujoco.MjModel, data: mujoco.MjData, binding: DriveBinding, rates: CableRates
     ) -> np.ndarray:
-        ids = binding.actuators
-        return tension_law(
-            data.ctrl[ids],
-            model.actuator_ctrlrange[ids, 0],
-            model.actuator_ctrlrange[ids, 1],
-            model.actuator_ctrllimited[ids].astype(bool),
-        )
+        lower, upper = tension_bounds(model, binding.actuators)
+        return tension_law(data.ctrl[binding.actuators], lower, upper)
