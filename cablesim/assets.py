@@ -19,8 +19,6 @@ __all__ = ["assets_dir", "available_robots", "resolve_robot", "robot_summary"]
 
 #: the sub-folder of the asset folder that holds the imported robots' folders
 IMPORTED = "imported"
-#: ``cablesim_task`` → the motion pattern it moves in
-_TASK_MOTION = {"planar": "1R2T", "planar_translational": "2T", "spatial": "3R3T"}
 
 
 def assets_dir() -> Path:
@@ -116,4 +114,7 @@ def robot_summary(name: str) -> tuple[int, str]:
     task = next(
         (el.get("data", "") for el in root.iter("text") if el.get("name") == "cablesim_task"), ""
     )
-    return cables, _TASK_MOTION.get(task, task or "?")
+    from cablesim.tasks import TASKS
+
+    kind = TASKS.get(task)
+    return cables, kind.motion if kind is not None else (task or "?")

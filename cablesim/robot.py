@@ -20,11 +20,13 @@ import numpy as np
 from cablesim.assets import resolve_robot
 from cablesim.exceptions import ModelError, SimulationDiverged
 from cablesim.state import RobotState
+from cablesim.tasks import TASKS, TaskKind
 
 __all__ = ["DRIVES", "TASK_DOF", "Overrides", "Robot", "StepHook"]
 
 DRIVES = ("elastic_winch", "rigid_pulley", "slack_pulley", "force")
-TASK_DOF = {"planar": 3, "planar_translational": 2, "spatial": 6}
+#: ``cablesim_task`` → task DOF n (:mod:`cablesim.tasks`)
+TASK_DOF = {name: task.n_dof for name, task in TASKS.items()}
 INTEGRATORS = {
     "euler": mujoco.mjtIntegrator.mjINT_EULER,
     "rk4": mujoco.mjtIntegrator.mjINT_RK4,
@@ -40,14 +42,15 @@ _IK_TOLERANCE = 1e-14
 _IK_MAX_ITER = 50
 
 
+_JOINT_TYPES = {
+    "slide": mujoco.mjtJoint.mjJNT_SLIDE,
+    "hinge": mujoco.mjtJoint.mjJNT_HINGE,
+    "free": mujoco.mjtJoint.mjJNT_FREE,
+}
 #: joints docs/robot-conventions.md names for each task's platform: name → MuJoCo joint type
 _PLATFORM_JOINTS = {
-    "planar": {
-        "platform_x": mujoco.mjtJoint.mjJNT_SLIDE,
-        "platform_y": mujoco.mjtJoint.mjJNT_SLIDE,
-        "platform_yaw": mujoco.mjtJoint.mjJNT_HINGE,
-    },
-    "spatial": {"platform_free": mujoco.mjtJoint.mjJNT_FREE},
+    name: {joint: _JOINT_TYPES[kind] for joint, kind in task.platform_joints}
+    for name, task in TASKS.items()
 }
 #: sign of each drive's motor gear (docs/robot-conventions.md) and what a positive command then
 #: does: elastic winches pay cable out with a positive torque (paper 000 eq. 14), every other
@@ -61,9 +64,10 @@ _GEAR_SIGN = {
 
 
 def _check_platform_joints(spec: mujoco.MjSpec, name: str) -> None:
-    """The platform joints the task needs (``planar``: x, y slides and the yaw hinge;
-    ``spatial``: a free joint), by name and type; checked before compiling, so that a keyframe
-    sized for the missing joint does not hide the cause.
+    """The platform joints the task needs (:attr:`cablesim.tasks.TaskKind.platform_joints`:
+    ``planar``: x, y slides and the yaw hinge; ``spatial``: a free joint;
+    ``spatial_translational``: x, y, z slides), by name and type; checked before compiling, so
+    that a keyframe sized for the missing joint does not hide the cause.
 
     Raises:
         ModelError: naming the missing or mistyped joint and the fix.
@@ -320,7 +324,9 @@ class Robot:
             )
         self.drive: str = drive
         self.task: str = task
-        self.n_dof = TASK_DOF[task]
+        self.task_kind: TaskKind = TASKS[task]
+        """the task kind (:mod:`cablesim.tasks`): coordinates, shapes, wrench rows"""
+        self.n_dof = self.task_kind.n_dof
 
         m = 0
         while True:
@@ -404,7 +410,7 @@ class Robot:
         self._jac6 = np.zeros((6, model.nv))
         self._jacp = self._jac6[:3]
         self._jacr = self._jac6[3:]
-        task_rows = [0, 1, 5] if task == "planar" else list(range(6))
+        task_rows = list(self.task_kind.wrench_rows)
         self._task_rows_cols = np.ix_(np.array(task_rows, dtype=int), self._platform_dofs)
         self._jacp_dot = np.zeros((3, model.nv))
         self._jacr_dot = np.zeros((3, model.nv))
@@ -807,7 +813,7 @@ class Robot:
 
     def platform_quaternion(self) -> np.ndarray:
         """Platform orientation [w, x, y, z], shape (4,); identity for translational robots."""
-        if self.task == "planar_translational":
+        if not self.task_kind.rotates:
             return np.array([1.0, 0.0, 0.0, 0.0])
         return self.data.xquat[self._platform_body].copy()
 
@@ -822,7 +828,7 @@ class Robot:
 
     def platform_angular_velocity(self) -> np.ndarray:
         """Platform angular velocity, world frame [rad/s], shape (3,) (zero if translational)."""
-        if self.task == "planar_translational":
+        if not self.task_kind.rotates:
             return np.zeros(3)
         _, jacr = self._platform_jacobian()
         return jacr @ self.data.qvel
@@ -835,21 +841,20 @@ class Robot:
             return np.vstack([jacp[:2, cols], jacr[2:3, cols]])
         if self.task == "planar_translational":
             return jacp[:2, cols]
+        if self.task == "spatial_translational":
+            return jacp[:, cols]
         return np.vstack([jacp[:, cols], jacr[:, cols]])
 
     def task_position(self) -> np.ndarray:
-        """Task coordinates: planar (x, y, φ); translational (x, y); spatial (x, y, z)."""
-        p = self.platform_position()
-        if self.task == "planar":
-            q = self.data.xquat[self._platform_body]
-            yaw = 2.0 * np.arctan2(q[3], q[0])
-            return np.array([p[0], p[1], (yaw + np.pi) % (2 * np.pi) - np.pi])
-        if self.task == "planar_translational":
-            return p[:2].copy()
-        return p
+        """Task coordinates: planar (x, y, φ); planar translational (x, y); spatial and spatial
+        translational (x, y, z) (:meth:`cablesim.tasks.TaskKind.task_position`)."""
+        return self.task_kind.task_position(
+            self.platform_position(), self.data.xquat[self._platform_body]
+        )
 
     def task_velocity(self) -> np.ndarray:
-        """Task velocity: planar (ẋ, ẏ, φ̇); translational (ẋ, ẏ); spatial (v, ω) world, (6,)."""
+        """Task velocity: planar (ẋ, ẏ, φ̇); translational (ẋ, ẏ) or (ẋ, ẏ, ż); spatial (v, ω)
+        world, (6,)."""
         return self._task_jacobian() @ self.data.qvel[self._platform_dofs]
 
     def jacobian(self) -> np.ndarray:
@@ -960,18 +965,8 @@ class Robot:
                 motor_velocity = -spool_rate / r
             rest = self.reference_length + payout
         position = data.site_xpos[self._center_site].copy()
-        task = self.task
-        if task == "planar":
-            q = data.xquat[self._platform_body]
-            yaw = 2.0 * np.arctan2(q[3], q[0])
-            task_position = np.array(
-                [position[0], position[1], (yaw + np.pi) % (2 * np.pi) - np.pi]
-            )
-        elif task == "planar_translational":
-            task_position = position[:2].copy()
-        else:
-            task_position = position.copy()
-        if task == "planar_translational":
+        task_position = self.task_kind.task_position(position, data.xquat[self._platform_body])
+        if not self.task_kind.rotates:
             orientation = np.array([1.0, 0.0, 0.0, 0.0])
             angular_velocity = np.zeros(3)
         else:
@@ -1010,8 +1005,9 @@ class Robot:
         unchanged."""
         model, data = self.model, self.data
         target = np.asarray(position, dtype=float)
-        if target.shape != (self.n_dof if self.task != "spatial" else 3,):
-            raise ValueError(f"{self.name}: task position must have shape ({self.n_dof},)")
+        size = self.task_kind.position_size
+        if target.shape != (size,):
+            raise ValueError(f"{self.name}: task position must have shape ({size},)")
         if self.task == "spatial":
             adr = model.jnt_qposadr[model.joint("platform_free").id]
             data.qpos[adr : adr + 3] = target

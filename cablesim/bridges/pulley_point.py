@@ -1,21 +1,24 @@
-"""Any planar point-mass robot on pulley-driven cables, seen by the computed-torque law's model.
+"""Any point-mass robot on pulley-driven cables, seen by the computed-torque law's model.
 
 A ``planar_translational`` robot whose platform translates on the slides ``platform_x``,
-``platform_y`` and whose cables are massless and inextensible, each wound on a pulley of radius r,
+``platform_y``, or a ``spatial_translational`` one (a suspended camera) on ``platform_x``,
+``platform_y``, ``platform_z``, whose cables are massless and inextensible, each wound on a
+pulley of radius r,
 inertia J_i and viscous friction c_i (drive ``rigid_pulley`` or, while taut, ``slack_pulley``).
 With the platform at X (its reference point ``platform_center``) and cable i running from the
 anchor A_i to the attachment B_i = X + b_i, the unit vector u_i = (X + b_i − A_i)/L_i and the
 pulley angle β_i = (L0_i − L_i)/r give, for pulley torques τ [N·m],
 
     T_i = τ_i/r + (J_i/r²) L̈_i + (c_i/r²) L̇_i,     L̈_i = u_i·Ẍ + (|Ẋ|² − L̇_i²)/L_i,
-    M_p Ẍ + D_p Ẋ = −Σ u_i T_i + m g_plane,
+    M_p Ẍ + D_p Ẋ = −Σ u_i T_i + m g_task,
 
 so that the control force S τ = −Uᵀ τ the law asks for is
 
-    S τ = r [(M_p + Uᵀ diag(J/r²) U) Ẍ + Uᵀ((c/r²) L̇ + (J/r²) h) + D_p Ẋ − m g_plane].
+    S τ = r [(M_p + Uᵀ diag(J/r²) U) Ẍ + Uᵀ((c/r²) L̇ + (J/r²) h) + D_p Ẋ − m g_task].
 
-M_p = diag(m + a_x, m + a_y): the mass that moves with the slides (the platform body and its
-subtree) plus the slides' armature a; D_p the slides' damping. Only the platform's reference point
+X has d = 2 (x, y) or 3 (x, y, z) coordinates; g_task is gravity along them. M_p = diag(m + a_x,
+m + a_y[, m + a_z]): the mass that moves with the slides (the platform body and its subtree) plus
+the slides' armature a; D_p the slides' damping. Only the platform's reference point
 matters: the platform does not turn, so an offset attachment b_i is an anchor moved to A_i − b_i.
 
 :func:`params_from_robot` reads all of this from the compiled model by name; the SCARA robot of
@@ -48,19 +51,19 @@ PULLEY_DRIVES = ("rigid_pulley", "slack_pulley")
 
 @dataclass(frozen=True, eq=False)
 class PulleyPointParams:
-    """The computed-torque model of a planar point-mass pulley robot (module docstring).
+    """The computed-torque model of a point-mass pulley robot (module docstring).
 
-    Shapes use n for the number of cables.
+    Shapes use n for the number of cables and d for the point's coordinates (2 or 3).
     """
 
     anchors: np.ndarray
-    """effective anchors A_i − b_i [m], shape (n, 2)"""
+    """effective anchors A_i − b_i [m], shape (n, d)"""
     mass: np.ndarray
-    """M_p's diagonal [kg], shape (2,): moving mass plus slide armature along x, y"""
+    """M_p's diagonal [kg], shape (d,): moving mass plus slide armature along each axis"""
     damping: np.ndarray
-    """D_p's diagonal [N·s/m], shape (2,): the slides' viscous damping"""
+    """D_p's diagonal [N·s/m], shape (d,): the slides' viscous damping"""
     gravity_force: np.ndarray
-    """m g_plane [N], shape (2,): the in-plane weight of the moving mass"""
+    """m g_task [N], shape (d,): the weight of the moving mass along the task axes"""
     J: np.ndarray
     """pulley inertias [kg·m²], shape (n,)"""
     c: np.ndarray
@@ -74,41 +77,54 @@ class PulleyPointParams:
     def n_cables(self) -> int:
         return int(self.anchors.shape[0])
 
+    @property
+    def dim(self) -> int:
+        """d: the point's coordinates, 2 (x, y) or 3 (x, y, z)."""
+        return int(self.anchors.shape[1])
+
     def dynamics_terms(
         self, X: np.ndarray, V: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """(M_X [kg·m] (2, 2), N_X [N·m] (2,), U (n, 2), L [m] (n,)) at X [m], Ẋ [m/s]: the
-        control force is S τ = M_X Ẍ + N_X. Written loop by loop as the compiled kernel does."""
-        n = self.n_cables
+        """(M_X [kg·m] (d, d), N_X [N·m] (d,), U (n, d), L [m] (n,)) at X [m], Ẋ [m/s]: the
+        control force is S τ = M_X Ẍ + N_X. Written loop by loop as the compiled kernel does
+        (:func:`cablesim.compiled.computed_torque.point_terms`)."""
+        n, d = self.n_cables, self.dim
         r = self.r
-        U = np.empty((n, 2))
+        U = np.empty((n, d))
         L = np.empty(n)
-        M = np.zeros((2, 2))
-        b = np.zeros(2)
-        vx, vy = float(V[0]), float(V[1])
-        vv = vx * vx + vy * vy
+        M = np.zeros((d, d))
+        b = np.zeros(d)
+        x = [float(v) for v in X[:d]]
+        v = [float(v) for v in V[:d]]
+        vv = 0.0
+        for k in range(d):
+            vv += v[k] * v[k]
+        delta = [0.0] * d
         for i in range(n):
-            dx = float(X[0]) - self.anchors[i, 0]
-            dy = float(X[1]) - self.anchors[i, 1]
-            L[i] = np.sqrt(dx * dx + dy * dy)
-            U[i, 0] = dx / L[i]
-            U[i, 1] = dy / L[i]
+            sq = 0.0
+            for k in range(d):
+                delta[k] = x[k] - self.anchors[i, k]
+                sq += delta[k] * delta[k]
+            L[i] = np.sqrt(sq)
+            for k in range(d):
+                U[i, k] = delta[k] / L[i]
             jr = self.J[i] / r**2
             cr = self.c[i] / r**2
-            M[0, 0] += U[i, 0] * U[i, 0] * jr
-            M[0, 1] += U[i, 0] * U[i, 1] * jr
-            M[1, 1] += U[i, 1] * U[i, 1] * jr
-            ud = U[i, 0] * vx + U[i, 1] * vy
+            ud = 0.0
+            for k in range(d):
+                for j in range(k, d):
+                    M[k, j] += U[i, k] * U[i, j] * jr
+                ud += U[i, k] * v[k]
             per_cable = cr * ud + jr * ((vv - ud * ud) / L[i])
-            b[0] += U[i, 0] * per_cable
-            b[1] += U[i, 1] * per_cable
-        M[1, 0] = M[0, 1]
-        M[0, 0] = (M[0, 0] + self.mass[0]) * r
-        M[0, 1] = M[0, 1] * r
-        M[1, 0] = M[1, 0] * r
-        M[1, 1] = (M[1, 1] + self.mass[1]) * r
-        b[0] = (b[0] + self.damping[0] * vx - self.gravity_force[0]) * r
-        b[1] = (b[1] + self.damping[1] * vy - self.gravity_force[1]) * r
+            for k in range(d):
+                b[k] += U[i, k] * per_cable
+        for k in range(d):
+            for j in range(k + 1, d):
+                M[j, k] = M[k, j]
+        for k in range(d):
+            for j in range(d):
+                M[k, j] = (M[k, j] + self.mass[k]) * r if j == k else M[k, j] * r
+            b[k] = (b[k] + self.damping[k] * v[k] - self.gravity_force[k]) * r
         return M, b, U, L
 
 
@@ -207,27 +223,40 @@ def _numeric(model: mujoco.MjModel, name: str) -> np.ndarray:
         ) from None
 
 
+#: the point-mass tasks and their slides (joint name, world axis)
+POINT_SLIDES = {
+    "planar_translational": (("platform_x", (1, 0, 0)), ("platform_y", (0, 1, 0))),
+    "spatial_translational": (
+        ("platform_x", (1, 0, 0)),
+        ("platform_y", (0, 1, 0)),
+        ("platform_z", (0, 0, 1)),
+    ),
+}
+
+
 def params_from_robot(robot: Robot) -> PulleyPointParams:
     """The point-mass model of ``robot`` read from ``robot.model`` by name (overrides included).
 
     Raises:
-        ModelError: the robot is not a planar point-mass pulley robot (another drive or task, a
+        ModelError: the robot is not a point-mass pulley robot (another drive or task, a
             platform on other joints, anchors off the world, attachments off the platform, motor
             gears other than −1/r or torque ranges that are not symmetric).
     """
     model = robot.model
     name = robot.name
-    if robot.drive not in PULLEY_DRIVES or robot.task != "planar_translational":
+    if robot.drive not in PULLEY_DRIVES or robot.task not in POINT_SLIDES:
         raise ModelError(
             f"{name}: the point-mass pulley model needs drive rigid_pulley or slack_pulley and "
-            f"task planar_translational, got {robot.drive} ({robot.task})"
+            f"task {' or '.join(POINT_SLIDES)}, got {robot.drive} ({robot.task})"
         )
+    slides = POINT_SLIDES[robot.task]
+    d = len(slides)
     n = robot.n_cables
     platform = model.body("platform")
     data = mujoco.MjData(model)
     mujoco.mj_kinematics(model, data)
     center = np.array(data.site("platform_center").xpos)
-    anchors = np.empty((n, 2))
+    anchors = np.empty((n, d))
     for i in range(1, n + 1):
         anchor = model.site(f"anchor_{i}")
         attach = model.site(f"attachment_{i}")
@@ -236,13 +265,13 @@ def params_from_robot(robot: Robot) -> PulleyPointParams:
         if int(attach.bodyid[0]) != int(platform.id):
             raise ModelError(f"{name}: attachment_{i} must sit on body 'platform'")
         b = np.array(data.site(f"attachment_{i}").xpos) - center
-        anchors[i - 1] = np.array(data.site(f"anchor_{i}").xpos)[:2] - b[:2]
+        anchors[i - 1] = np.array(data.site(f"anchor_{i}").xpos)[:d] - b[:d]
 
-    # The slides: their armature and damping act on the platform's x, y directly.
-    mass = np.zeros(2)
-    damping = np.zeros(2)
+    # The slides: their armature and damping act on the platform's coordinates directly.
+    mass = np.zeros(d)
+    damping = np.zeros(d)
     moving = float(model.body_subtreemass[platform.id])
-    for k, (joint_name, axis) in enumerate((("platform_x", (1, 0, 0)), ("platform_y", (0, 1, 0)))):
+    for k, (joint_name, axis) in enumerate(slides):
         joint = model.joint(joint_name)
         if int(joint.type[0]) != int(mujoco.mjtJoint.mjJNT_SLIDE) or not np.allclose(
             data.xaxis[joint.id], axis, rtol=0.0, atol=1e-12
@@ -251,14 +280,15 @@ def params_from_robot(robot: Robot) -> PulleyPointParams:
         dof = int(joint.dofadr[0])
         mass[k] = moving + float(model.dof_armature[dof])
         damping[k] = float(model.dof_damping[dof])
+    names = [joint for joint, _ in slides]
     for j in range(model.njnt):
         jname = model.joint(j).name
-        if jname not in ("platform_x", "platform_y") and not jname.startswith("winch_"):
+        if jname not in names and not jname.startswith("winch_"):
             raise ModelError(
                 f"{name}: joint {jname!r} is not part of a point-mass pulley robot (its model "
-                f"has the slides platform_x, platform_y and the winch_<i> spools only)"
+                f"has the slides {', '.join(names)} and the winch_<i> spools only)"
             )
-    gravity_force = moving * np.array(model.opt.gravity, dtype=float)[:2]
+    gravity_force = moving * np.array(model.opt.gravity, dtype=float)[:d]
 
     r, J, c, tau_max = _pulleys(robot)
     return PulleyPointParams(

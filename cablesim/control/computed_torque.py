@@ -21,7 +21,8 @@ and per-step bounds max(t_min, (−τ_max − J β̈ − c β̇)/r) ≤ T ≤ mi
 
 The model terms (M_eqX, N_X, S, the cable geometry) come from the robot: for the CDDR with its
 passive SCARA (paper 001) from :mod:`cablesim.analytic.trevisani2006` with the controller's own
-parameters, for any other planar point-mass robot on n ≥ 3 pulley-driven cables from
+parameters, for any other point-mass robot (planar on n ≥ 3, spatial (x, y, z) on n ≥ 4
+pulley-driven cables: a suspended camera) from
 :class:`~cablesim.bridges.pulley_point.PulleyPointParams` (the platform's mass, the slides'
 armature and damping, the pulleys' J_i, c_i, the in-plane weight), and for a planar (x, y, φ)
 robot on n ≥ 4 from :class:`~cablesim.bridges.pulley_point.PulleyPlanarParams` (X, Ẋ and a then
@@ -74,9 +75,9 @@ ArrayLike = Sequence[float] | np.ndarray
 
 #: the drives and tasks the law is written for (see :meth:`ComputedTorque.fits`)
 DRIVES = ("rigid_pulley", "slack_pulley")
-TASKS = ("planar_translational", "planar")
+TASKS = ("planar_translational", "planar", "spatial_translational")
 #: per task: its DOF + 1, the fewest cables that can all stay taut
-MIN_CABLES = {"planar_translational": 3, "planar": 4}
+MIN_CABLES = {"planar_translational": 3, "planar": 4, "spatial_translational": 4}
 
 
 @dataclass(frozen=True, eq=False)
@@ -126,10 +127,10 @@ class ComputedTorque(Controller):
     Args:
         params: the controller's model of the robot: :class:`TrevisaniParams`
             (``bridges.cddr_scara.params_from_robot``) for the SCARA robot of paper 001, or
-            :class:`~cablesim.bridges.pulley_point.PulleyPointParams` for any planar point-mass
-            pulley robot; the torque limit is ``params.tau_max``.
+            :class:`~cablesim.bridges.pulley_point.PulleyPointParams` for any (planar or spatial)
+            point-mass pulley robot; the torque limit is ``params.tau_max``.
         kp: K_p [1/s², 1/s² on the yaw], scalar or diagonal, shape (d,) (d = 2, or 3 for a planar
-            robot). kd: K_d [1/s], likewise.
+            (x, y, φ) or a spatial point robot). kd: K_d [1/s], likewise.
         tension: the distribution. ``method="lp"`` is the paper's min Σ τ, ``"qp"`` the tensions
             closest to ``t_ref`` [N], ``"pinv"`` the minimum-norm tensions without bounds.
             ``solver="daqp"`` uses the reusable :class:`TensionSolver`; another qpsolvers name
@@ -165,7 +166,7 @@ class ComputedTorque(Controller):
         """the model is paper 001's SCARA model; else the point-mass or the planar model"""
         self.planar = isinstance(self.params, PulleyPlanarParams)
         """the model is the planar (x, y, φ) one"""
-        self.n_dof = 3 if self.planar else 2
+        self.n_dof = 3 if self.planar else 2 if self.scara else self.params.dim
         self.n_cables = int(self.params.anchors.shape[0])
         if self.n_cables < self.n_dof + 1:
             raise ValueError(
@@ -207,8 +208,8 @@ class ComputedTorque(Controller):
     def fits(cls, facts: RobotFacts) -> str | None:
         """Why the law cannot drive the robot of ``facts`` (a
         :class:`~cablesim.scenario.RobotFacts`), or ``None`` where it can: pulley torques
-        (drive rigid_pulley or slack_pulley), a planar translational task with n ≥ 3 cables or a
-        planar (x, y, φ) one with n ≥ 4."""
+        (drive rigid_pulley or slack_pulley), a planar translational task with n ≥ 3 cables, a
+        planar (x, y, φ) one or a spatial translational (x, y, z) one with n ≥ 4."""
         if facts.drive not in DRIVES or facts.task not in TASKS:
             return (
                 f"computed_torque drives {' or '.join(DRIVES)} robots ({' or '.join(TASKS)}); "
@@ -317,7 +318,7 @@ class ComputedTorque(Controller):
         """Pulley torques [N·m], shape (n,), for the period starting at ``t`` [s].
 
         ``reference`` is a trajectory point (``position``, ``velocity``, ``acceleration``,
-        shape (2,); for a planar robot also ``yaw`` [rad], ``angular_velocity`` and
+        shape (d,); for a planar robot also ``yaw`` [rad], ``angular_velocity`` and
         ``angular_acceleration`` (their z components)).
 
         Raises:
@@ -342,9 +343,10 @@ class ComputedTorque(Controller):
                 )
             )
         else:
-            e = np.asarray(reference.position, dtype=float)[:2] - X
-            v_ref = np.asarray(reference.velocity, dtype=float)[:2]
-            a_ref = np.asarray(reference.acceleration, dtype=float)[:2]
+            d = self.n_dof
+            e = np.asarray(reference.position, dtype=float)[:d] - X
+            v_ref = np.asarray(reference.velocity, dtype=float)[:d]
+            a_ref = np.asarray(reference.acceleration, dtype=float)[:d]
         e_dot = v_ref - V
         a = a_ref + self.kd * e_dot + self.kp * e
         if self.planar:

@@ -41,7 +41,7 @@ register_controller(
     factory="cablesim.control.computed_torque:ComputedTorque",
     kernel="cablesim.compiled.computed_torque:compile_computed_torque",
     drives=("rigid_pulley", "slack_pulley"),
-    tasks=("planar_translational", "planar"),
+    tasks=("planar_translational", "planar", "spatial_translational"),
     input_kind="motor_torque",
     summary="paper 001's computed-torque law with the tension LP",
 )

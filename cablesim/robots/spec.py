@@ -17,7 +17,7 @@ Motion patterns and the coordinates they use:
 | ``1R2T`` | planar (x, y, φ) | ``platform_x``, ``platform_y``, ``platform_yaw`` | [x, y] |
 | ``2T`` | planar_translational (x, y) | ``platform_x``, ``platform_y`` | [x, y] |
 | ``3R3T`` | spatial (x, y, z + rotation) | ``platform_free`` | [x, y, z] |
-| ``3T`` | spatial point (x, y, z): not built yet (no task kind) | — | [x, y, z] |
+| ``3T`` | spatial_translational (x, y, z) | ``platform_x``, ``_y``, ``_z`` | [x, y, z] |
 
 Planar robots move in the world x-y plane (z = 0); gravity is then usually in the plane (−y for a
 vertical robot) or zero (a horizontal one).
@@ -44,6 +44,7 @@ from cablesim.scenario import (
     format_path,
     read_text,
 )
+from cablesim.tasks import BY_MOTION
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -69,10 +70,9 @@ __all__ = [
 ]
 
 #: motion pattern → the ``cablesim_task`` of the built robot
-MOTION_TASK = {"1R2T": "planar", "2T": "planar_translational", "3R3T": "spatial", "3T": "spatial"}
+MOTION_TASK = {motion: task.name for motion, task in BY_MOTION.items()}
 #: motion pattern → degrees of freedom n (rows of the structure matrix)
-MOTION_DOF = {"1R2T": 3, "2T": 2, "3R3T": 6, "3T": 3}
-_PLANAR = ("1R2T", "2T")
+MOTION_DOF = {motion: task.n_dof for motion, task in BY_MOTION.items()}
 
 PositiveFloat = Annotated[float, Field(gt=0)]
 NonNegativeFloat = Annotated[float, Field(ge=0)]
@@ -234,7 +234,7 @@ class RobotDescription(_Section):
     @property
     def planar(self) -> bool:
         """Whether the platform moves in the x-y plane."""
-        return self.motion in _PLANAR
+        return BY_MOTION[self.motion].planar
 
     @property
     def task(self) -> str:
@@ -424,12 +424,6 @@ def check_description(desc: RobotDescription, add: Any) -> None:
                 ("cables", "density"),
                 f"the rod model of cable inertia (cablesim.cable_inertia) does not apply to {why}",
             )
-    if desc.motion == "3T":
-        add(
-            ("motion",),
-            "3T (spatial point, e.g. a suspended camera) has no task kind in cablesim.robot yet "
-            "(it knows planar, planar_translational and spatial); use 3R3T",
-        )
     if good_shape and m > 0:
         _check_anchors_outside(desc, add)
 
