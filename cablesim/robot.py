@@ -51,6 +51,7 @@ _JOINT_TYPES = {
 _PLATFORM_JOINTS = {
     name: {joint: _JOINT_TYPES[kind] for joint, kind in task.platform_joints}
     for name, task in TASKS.items()
+    if task.joints_required
 }
 #: sign of each drive's motor gear (docs/robot-conventions.md) and what a positive command then
 #: does: elastic winches pay cable out with a positive torque (paper 000 eq. 14), every other

@@ -11,9 +11,10 @@ Platform. Pose (p, R) of the body ``platform`` (origin O), world twist ν = (v_O
 
     [m 1, −m[ρ]×; m[ρ]×, I_O] ν̇ + (m ω×(ω×ρ), ω×I_O ω) = 𝓕_cables + (m g, ρ × m g).
 
-A planar task keeps the rows of the platform's joints: (v_x, v_y, ω_z) for ``planar``, (v_x, v_y)
-for ``planar_translational`` (the joints carry the rest: the slides' axes x, y and the hinge's
-axis z pass through O, which the reader checks).
+A task keeps the rows of the platform's joints (:attr:`cablesim.tasks.TaskKind.wrench_rows`):
+(v_x, v_y, ω_z) for ``planar``, (v_x, v_y) for ``planar_translational``, (v_x, v_y, v_z) for
+``spatial_translational`` (the joints carry the rest: the slides' axes and the hinge's axis z pass
+through O, which the reader checks).
 
 Cables. B_i = p + R b_i, s_i = B_i − A_i, L_i = |s_i|, u_i = s_i/L_i, L̇_i = J_i ν with the row
 J_i = (u_iᵀ, (R b_i × u_i)ᵀ), L̈_i = J_i ν̇ + h_i with h_i = u_i·(ω×(ω×R b_i)) + (|ṡ_i|² − L̇_i²)/L_i.
@@ -45,6 +46,7 @@ from cablesim.analytic.base import ATOL, RTOL, AnalyticModel
 from cablesim.cable_inertia import CableInertia
 from cablesim.exceptions import ModelError
 from cablesim.state import RobotState
+from cablesim.tasks import TASKS
 
 if TYPE_CHECKING:
     from cablesim.robot import Robot
@@ -58,8 +60,8 @@ GEOMETRY_TOL = 1e-9
 
 DRIVES = ("force", "rigid_pulley", "slack_pulley", "elastic_winch")
 
-# rows of the world twist (v, ω) each task keeps
-_TASK_ROWS = {"spatial": (0, 1, 2, 3, 4, 5), "planar": (0, 1, 5), "planar_translational": (0, 1)}
+# rows of the world twist (v, ω) each task keeps (cablesim.tasks)
+_TASK_ROWS = {name: task.wrench_rows for name, task in TASKS.items()}
 
 
 def _cross(a: np.ndarray) -> np.ndarray:
@@ -159,11 +161,7 @@ def params_from_robot(robot: Robot) -> GenericParams:
             f"{name}: the generic plant needs platform_center on the platform body's origin, "
             f"it is {center.tolist()} away"
         )
-    platform_joints = {
-        "spatial": {"platform_free"},
-        "planar": {"platform_x", "platform_y", "platform_yaw"},
-        "planar_translational": {"platform_x", "platform_y"},
-    }[task]
+    platform_joints = {joint for joint, _ in TASKS[task].platform_joints}
     for j in range(model.njnt):
         joint = model.joint(j)
         if joint.name in platform_joints:
@@ -450,15 +448,9 @@ class GenericPlatformModel(AnalyticModel):
         rows = self._rows
         J = tm["J"][:, rows]
         L, Ldot = tm["L"], tm["Ldot"]
-        task = prm.task
-        if task == "planar":
-            yaw = 2.0 * np.arctan2(q[3], q[0])
-            task_position = np.array([p[0], p[1], (yaw + np.pi) % (2 * np.pi) - np.pi])
-        elif task == "planar_translational":
-            task_position = p[:2].copy()
-        else:
-            task_position = p.copy()
-        if task == "planar_translational":
+        kind = TASKS[prm.task]
+        task_position = kind.task_position(p, q)
+        if not kind.rotates:
             q = np.array([1.0, 0.0, 0.0, 0.0])
         motor_angle = motor_velocity = np.zeros(0)
         rest = L.copy()

@@ -34,6 +34,7 @@ import mujoco
 import numpy as np
 
 from cablesim.exceptions import ModelError
+from cablesim.tasks import PLANAR_TRANSLATIONAL, SPATIAL_TRANSLATIONAL
 
 if TYPE_CHECKING:
     from cablesim.robot import Robot
@@ -223,14 +224,11 @@ def _numeric(model: mujoco.MjModel, name: str) -> np.ndarray:
         ) from None
 
 
-#: the point-mass tasks and their slides (joint name, world axis)
+_AXES = {"platform_x": (1, 0, 0), "platform_y": (0, 1, 0), "platform_z": (0, 0, 1)}
+#: the point-mass tasks and their slides (joint name, world axis), from :mod:`cablesim.tasks`
 POINT_SLIDES = {
-    "planar_translational": (("platform_x", (1, 0, 0)), ("platform_y", (0, 1, 0))),
-    "spatial_translational": (
-        ("platform_x", (1, 0, 0)),
-        ("platform_y", (0, 1, 0)),
-        ("platform_z", (0, 0, 1)),
-    ),
+    task.name: tuple((joint, _AXES[joint]) for joint, _ in task.platform_joints)
+    for task in (PLANAR_TRANSLATIONAL, SPATIAL_TRANSLATIONAL)
 }
 
 

@@ -41,9 +41,12 @@ class TaskKind:
     spatial"""
     rotates: bool
     """whether the platform turns (else its orientation is the identity)"""
-    platform_joints: tuple[tuple[str, str], ...] = ()
-    """(name, MuJoCo joint type "slide" | "hinge" | "free") the platform must have; empty where
-    the platform may hang on other joints (a planar point on a passive arm)"""
+    platform_joints: tuple[tuple[str, str], ...]
+    """(name, MuJoCo joint type "slide" | "hinge" | "free") of the platform's joints, as
+    docs/robot-conventions.md names them"""
+    joints_required: bool = True
+    """whether every robot of the task has :attr:`platform_joints` (not so where the platform
+    may hang on other joints: a planar point on a passive arm)"""
 
     @property
     def n_dof(self) -> int:

@@ -1,6 +1,6 @@
 """The planar point task (motion pattern ``2T``): a point translating in the x-y plane, task
 coordinates (x, y) [m]. Its platform moves on the slides ``platform_x``, ``platform_y`` or on a
-passive arm (the SCARA of paper 001), so no joints are required by name."""
+passive arm (the SCARA of paper 001), so the slides are not required by name."""
 
 from __future__ import annotations
 
@@ -16,4 +16,6 @@ PLANAR_TRANSLATIONAL = TaskKind(
     wrench_rows=(0, 1),
     dim=2,
     rotates=False,
+    platform_joints=(("platform_x", "slide"), ("platform_y", "slide")),
+    joints_required=False,
 )

@@ -6,10 +6,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cablesim.tasks import TASKS, TaskKind, task_kind
+
 __all__ = ["TASK_KINDS", "TrajectoryPoint"]
 
-#: task-space kinds of docs/robot-conventions.md (``cablesim_task``)
-TASK_KINDS = ("planar", "planar_translational", "spatial")
+#: task-space kinds of docs/robot-conventions.md (``cablesim_task``, :mod:`cablesim.tasks`)
+TASK_KINDS = tuple(TASKS)
 
 
 @dataclass(slots=True)
@@ -56,52 +58,42 @@ class TrajectoryPoint:
         """Task coordinates as in :attr:`cablesim.state.RobotState.task_position`.
 
         ``planar``: (x, y, φ) [m, m, rad], shape (3,); ``planar_translational``: (x, y) [m],
-        shape (2,); ``spatial``: (x, y, z) [m], shape (3,) (orientation in :attr:`orientation`).
+        shape (2,); ``spatial``: (x, y, z) [m], shape (3,) (orientation in :attr:`orientation`);
+        ``spatial_translational``: (x, y, z) [m], shape (3,).
         """
-        if _check_kind(self, kind) == "planar":
-            return np.array((self.position[0], self.position[1], self.yaw))
-        return self.position.copy()
+        return _check_kind(self, kind).reference_position(self.position, self.yaw)
 
     def task_velocity(self, kind: str) -> np.ndarray:
         """Task velocity as in :attr:`cablesim.state.RobotState.task_velocity`.
 
         ``planar``: (ẋ, ẏ, φ̇), shape (3,); ``planar_translational``: (ẋ, ẏ), shape (2,);
-        ``spatial``: (v [m/s], ω [rad/s]), world frame, shape (6,).
+        ``spatial``: (v [m/s], ω [rad/s]), world frame, shape (6,); ``spatial_translational``:
+        (ẋ, ẏ, ż), shape (3,).
         """
-        return _task_rate(self, kind, self.velocity, self.angular_velocity)
+        return _check_kind(self, kind).reference_rate(self.velocity, self.angular_velocity)
 
     def task_acceleration(self, kind: str) -> np.ndarray:
         """Time derivative of :meth:`task_velocity`: ``planar`` (ẍ, ÿ, φ̈), shape (3,);
-        ``planar_translational`` (ẍ, ÿ), shape (2,); ``spatial`` (a [m/s²], α [rad/s²]), shape (6,).
+        ``planar_translational`` (ẍ, ÿ), shape (2,); ``spatial`` (a [m/s²], α [rad/s²]), shape (6,);
+        ``spatial_translational`` (ẍ, ÿ, z̈), shape (3,).
         """
-        return _task_rate(self, kind, self.acceleration, self.angular_acceleration)
+        return _check_kind(self, kind).reference_rate(self.acceleration, self.angular_acceleration)
 
 
-def _check_kind(point: TrajectoryPoint, kind: str) -> str:
-    """Validate that ``point`` can be expressed in task-space ``kind``; return ``kind``."""
+def _check_kind(point: TrajectoryPoint, kind: str) -> TaskKind:
+    """The task kind ``kind``, once ``point`` is known to be expressible in it.
+
+    Raises:
+        ValueError: an unknown kind, a trajectory of the wrong dimension, or (planar) an
+            orientation that is not a turn about z.
+    """
+    task = task_kind(kind)
     d = point.position.shape[0]
-    if kind == "spatial":
-        if d != 3:
-            raise ValueError(f"task kind 'spatial' needs a 3-D trajectory, this one has d={d}")
-    elif kind in ("planar", "planar_translational"):
-        if d != 2:
-            raise ValueError(f"task kind {kind!r} needs a 2-D trajectory, this one has d={d}")
-        if kind == "planar" and np.isnan(point.yaw):
-            raise ValueError(
-                "task kind 'planar' needs an orientation that rotates about z only; "
-                "this trajectory's orientation has no yaw angle"
-            )
-    else:
-        raise ValueError(f"unknown task kind {kind!r}; expected one of {TASK_KINDS}")
-    return kind
-
-
-def _task_rate(
-    point: TrajectoryPoint, kind: str, linear: np.ndarray, angular: np.ndarray
-) -> np.ndarray:
-    kind = _check_kind(point, kind)
-    if kind == "planar":
-        return np.array((linear[0], linear[1], angular[2]))
-    if kind == "spatial":
-        return np.concatenate((linear, angular))
-    return linear.copy()
+    if d != task.dim:
+        raise ValueError(f"task kind {kind!r} needs a {task.dim}-D trajectory, this one has d={d}")
+    if task.planar and task.rotates and np.isnan(point.yaw):
+        raise ValueError(
+            f"task kind {kind!r} needs an orientation that rotates about z only; "
+            "this trajectory's orientation has no yaw angle"
+        )
+    return task

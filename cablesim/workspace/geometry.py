@@ -23,6 +23,7 @@ import mujoco
 import numpy as np
 
 from cablesim.robot import Robot
+from cablesim.tasks import TASKS
 
 __all__ = [
     "TASK_ROWS",
@@ -33,9 +34,9 @@ __all__ = [
 ]
 
 #: rows of the spatial wrench (fx, fy, fz, mx, my, mz) that each task kind keeps
-TASK_ROWS = {"planar": (0, 1, 5), "planar_translational": (0, 1), "spatial": (0, 1, 2, 3, 4, 5)}
+TASK_ROWS = {name: task.wrench_rows for name, task in TASKS.items()}
 #: number of position coordinates spanned by the grid for each task kind
-GRID_DIM = {"planar": 2, "planar_translational": 2, "spatial": 3}
+GRID_DIM = {name: task.dim for name, task in TASKS.items()}
 
 
 def rotation_from_rpy(rx: float, ry: float, rz: float) -> np.ndarray:
@@ -70,7 +71,7 @@ class WorkspaceGeometry:
 
     name: str
     task: str
-    """"planar", "planar_translational" or "spatial" (docs/robot-conventions.md)"""
+    """a ``cablesim_task`` (:mod:`cablesim.tasks`)"""
     anchors: np.ndarray
     """A_i, world frame [m], shape (m, 3)"""
     attachments: np.ndarray
@@ -138,7 +139,7 @@ class WorkspaceGeometry:
         planar: the yaw φ = rz about z (rx = ry = 0); translational: the home orientation.
         """
         rx, ry, rz = (float(v) for v in rpy_deg)
-        if self.task == "planar_translational":
+        if not TASKS[self.task].rotates:
             if rx or ry or rz:
                 raise ValueError(f"{self.name}: a translational platform has no orientation")
             return self.home_rotation
@@ -169,9 +170,7 @@ class WorkspaceGeometry:
         """The task position that ``Robot.set_task_state`` takes for a grid point."""
         if self.task == "planar":
             return np.array([position[0], position[1], np.radians(float(rpy_deg[2]))])
-        if self.task == "planar_translational":
-            return np.asarray(position[:2], dtype=float)
-        return np.asarray(position, dtype=float)
+        return np.asarray(position[: TASKS[self.task].dim], dtype=float)
 
 
 def structure_matrices(
