@@ -10,8 +10,8 @@ closed forms where it calls LAPACK (the 2×2 solve of the pulley feedback):
     β̈ = −(U a + h)/r,   offset = J β̈ + c β̇ [N·m],   W = −Uᵀ,   w = (S(X)τ − W offset)/r [N],
 
 with the SCARA's task-space terms for the CDDR of paper 001, the point-mass model of
-:class:`~cablesim.bridges.pulley_point.PulleyPointParams` for any other planar translational
-robot (n cables), and the planar (x, y, φ) model of
+:class:`~cablesim.bridges.pulley_point.PulleyPointParams` for any other point-mass robot (n
+cables; planar (x, y) or spatial (x, y, z): :func:`point_terms` is written for either), and the planar (x, y, φ) model of
 :class:`~cablesim.bridges.pulley_point.PulleyPlanarParams` (U is then the cable Jacobian of
 shape (n, 3), h its rate term); then
 the tension distribution of :mod:`cablesim.compiled.tension` (LP min Σ r T or QP towards the
@@ -62,6 +62,7 @@ __all__ = [
     "ERR_REACH",
     "compile_computed_torque",
     "computed_torque_kernel",
+    "point_terms",
 ]
 
 #: kernel return codes (keys of ``CompiledController.errors``); 0 is success
@@ -396,6 +397,49 @@ def _planar_law(state, ref, params, out):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True)
+def point_terms(anchors, Jv, cv, r, pmass, pdamp, pgrav, X, V, M, bias, U, L):  # pragma: no cover
+    """The point-mass model's M_X [kg·m] into ``M`` (d, d) and N_X [N·m] into ``bias`` (d,), the
+    unit vectors into ``U`` (n, d) and the lengths [m] into ``L`` (n,) at X [m], Ẋ [m/s] (d,),
+    d = 2 or 3: :meth:`~cablesim.bridges.pulley_point.PulleyPointParams.dynamics_terms`,
+    operation by operation. Returns |Ẋ|² [m²/s²]."""
+    n = anchors.shape[0]
+    d = X.shape[0]
+    vv = 0.0
+    for k in range(d):
+        vv += V[k] * V[k]
+    for k in range(d):
+        bias[k] = 0.0
+        for j in range(d):
+            M[k, j] = 0.0
+    for i in range(n):
+        sq = 0.0
+        for k in range(d):
+            U[i, k] = X[k] - anchors[i, k]
+            sq += U[i, k] * U[i, k]
+        L[i] = np.sqrt(sq)
+        for k in range(d):
+            U[i, k] = U[i, k] / L[i]
+        jri = Jv[i] / r**2
+        cri = cv[i] / r**2
+        ud = 0.0
+        for k in range(d):
+            for j in range(k, d):
+                M[k, j] += U[i, k] * U[i, j] * jri
+            ud += U[i, k] * V[k]
+        per_cable = cri * ud + jri * ((vv - ud * ud) / L[i])
+        for k in range(d):
+            bias[k] += U[i, k] * per_cable
+    for k in range(d):
+        for j in range(k + 1, d):
+            M[j, k] = M[k, j]
+    for k in range(d):
+        for j in range(d):
+            M[k, j] = (M[k, j] + pmass[k]) * r if j == k else M[k, j] * r
+        bias[k] = (bias[k] + pdamp[k] * V[k] - pgrav[k]) * r
+    return vv
+
+
+@numba.njit(cache=True)
 def computed_torque_kernel(t, state, ref, params, out):  # pragma: no cover - compiled
     """``ComputedTorque.compute`` for the period starting at ``t`` [s]: writes ``out``
     (:class:`~cablesim.compiled.buffers.KOutput`: torques [N·m] (n,), tensions [N] (n,), status,
@@ -441,6 +485,7 @@ def computed_torque_kernel(t, state, ref, params, out):  # pragma: no cover - co
     if planar:
         return _planar_law(state, ref, params, out)
     n = anchors.shape[0]
+    d = X.shape[0]
     r = geom[_G_R]
     Jp = geom[_G_J]
     cp = geom[_G_C]
@@ -448,20 +493,22 @@ def computed_torque_kernel(t, state, ref, params, out):  # pragma: no cover - co
     if feedback == _FEEDBACK_PULLEYS:
         _pulley_feedback(geom, anchors, state.motor_angle, state.motor_velocity, X, V)
     else:
-        X[0] = state.task_position[0]
-        X[1] = state.task_position[1]
-        V[0] = state.task_velocity[0]
-        V[1] = state.task_velocity[1]
-    x, y, vx, vy = X[0], X[1], V[0], V[1]
-    e0 = ref.position[0] - x
-    e1 = ref.position[1] - y
-    ed0 = ref.velocity[0] - vx
-    ed1 = ref.velocity[1] - vy
-    a0 = ref.acceleration[0] + kd[0] * ed0 + kp[0] * e0
-    a1 = ref.acceleration[1] + kd[1] * ed1 + kp[1] * e1
+        for k in range(d):
+            X[k] = state.task_position[k]
+            V[k] = state.task_velocity[k]
+    a = np.empty(d)
+    for k in range(d):
+        a[k] = (
+            ref.acceleration[k]
+            + kd[k] * (ref.velocity[k] - V[k])
+            + kp[k] * (ref.position[k] - X[k])
+        )
 
-    # dynamics_terms
+    # dynamics_terms: M_X (d, d) [kg·m] and N_X (d,) [N·m]
+    M = np.empty((d, d))
+    bias = np.empty(d)
     if scara:
+        x, y, vx, vy = X[0], X[1], V[0], V[1]
         if not _scara_task_terms(geom, x, y, vx, vy, branch, m_s, b_s):
             return ERR_REACH
         for i in range(4):
@@ -479,10 +526,10 @@ def computed_torque_kernel(t, state, ref, params, out):  # pragma: no cover - co
             uu01 += U[i, 0] * U[i, 1]
             uu11 += U[i, 1] * U[i, 1]
         pm = geom[_G_M]
-        M00 = (uu00 * jr + m_s[0, 0] + pm) * r
-        M01 = (uu01 * jr + m_s[0, 1]) * r
-        M10 = (uu01 * jr + m_s[1, 0]) * r
-        M11 = (uu11 * jr + m_s[1, 1] + pm) * r
+        M[0, 0] = (uu00 * jr + m_s[0, 0] + pm) * r
+        M[0, 1] = (uu01 * jr + m_s[0, 1]) * r
+        M[1, 0] = (uu01 * jr + m_s[1, 0]) * r
+        M[1, 1] = (uu11 * jr + m_s[1, 1] + pm) * r
         vv = vx * vx + vy * vy
         cr = cp / r**2
         bias0 = 0.0
@@ -492,57 +539,35 @@ def computed_torque_kernel(t, state, ref, params, out):  # pragma: no cover - co
             per_cable = cr * ud + jr * ((vv - ud * ud) / L[i])
             bias0 += U[i, 0] * per_cable
             bias1 += U[i, 1] * per_cable
-        bias0 = (bias0 + b_s[0]) * r
-        bias1 = (bias1 + b_s[1]) * r
+        bias[0] = (bias0 + b_s[0]) * r
+        bias[1] = (bias1 + b_s[1]) * r
     else:
-        # PulleyPointParams.dynamics_terms, operation by operation
-        vv = vx * vx + vy * vy
-        M00 = 0.0
-        M01 = 0.0
-        M11 = 0.0
-        bias0 = 0.0
-        bias1 = 0.0
-        for i in range(n):
-            dx = x - anchors[i, 0]
-            dy = y - anchors[i, 1]
-            L[i] = np.sqrt(dx * dx + dy * dy)
-            U[i, 0] = dx / L[i]
-            U[i, 1] = dy / L[i]
-            jri = Jv[i] / r**2
-            cri = cv[i] / r**2
-            M00 += U[i, 0] * U[i, 0] * jri
-            M01 += U[i, 0] * U[i, 1] * jri
-            M11 += U[i, 1] * U[i, 1] * jri
-            ud = U[i, 0] * vx + U[i, 1] * vy
-            per_cable = cri * ud + jri * ((vv - ud * ud) / L[i])
-            bias0 += U[i, 0] * per_cable
-            bias1 += U[i, 1] * per_cable
-        M10 = M01
-        M00 = (M00 + pmass[0]) * r
-        M01 = M01 * r
-        M10 = M10 * r
-        M11 = (M11 + pmass[1]) * r
-        bias0 = (bias0 + pdamp[0] * vx - pgrav[0]) * r
-        bias1 = (bias1 + pdamp[1] * vy - pgrav[1]) * r
-    f0 = (M00 * a0 + M01 * a1) + bias0  # S(X)τ [N·m], eq. 26
-    f1 = (M10 * a0 + M11 * a1) + bias1
+        vv = point_terms(anchors, Jv, cv, r, pmass, pdamp, pgrav, X, V, M, bias, U, L)
+    f = np.empty(d)  # S(X)τ [N·m], eq. 26
+    for k in range(d):
+        acc = 0.0
+        for j in range(d):
+            acc += M[k, j] * a[j]
+        f[k] = acc + bias[k]
 
     # commanded pulley rates and the torque they absorb; W = −Uᵀ
     for i in range(n):
-        ldot = U[i, 0] * vx + U[i, 1] * vy
+        ldot = 0.0
+        ua = 0.0
+        for k in range(d):
+            ldot += U[i, k] * V[k]
+            ua += U[i, k] * a[k]
         h = (vv - ldot**2) / L[i]
         beta_dot = -ldot / r
-        beta_ddot = -((U[i, 0] * a0 + U[i, 1] * a1) + h) / r
+        beta_ddot = -(ua + h) / r
         offset[i] = Jv[i] * beta_ddot + cv[i] * beta_dot
-        W[0, i] = -U[i, 0]
-        W[1, i] = -U[i, 1]
-    wo0 = 0.0
-    wo1 = 0.0
-    for i in range(n):
-        wo0 += W[0, i] * offset[i]
-        wo1 += W[1, i] * offset[i]
-    w[0] = (f0 - wo0) / r
-    w[1] = (f1 - wo1) / r
+        for k in range(d):
+            W[k, i] = -U[i, k]
+    for k in range(d):
+        wo = 0.0
+        for i in range(n):
+            wo += W[k, i] * offset[i]
+        w[k] = (f[k] - wo) / r
 
     return _command(
         W,
@@ -573,17 +598,19 @@ def compile_computed_torque(controller: ComputedTorque) -> CompiledController | 
     Everything is read through :meth:`ComputedTorque.kernel_params`. ``params`` (a tuple, in
     this order): ``geom`` (15,) [L_A, L_B, z1, z2 [m], link mass, payload m [kg], J [kg·m²],
     c [N·m·s], r [m], τ_max [N·m], L0 [m], SCARA base (x, y) [m], link inertias (2) [kg·m²]]
-    (the point-mass model fills r and τ_max only), ``anchors`` (n, 2) [m], K_p (2,) [1/s²], K_d
-    (2,) [1/s], feedback (0 task, 1 pulleys), branch (±1), tension method and fallback codes
-    (:mod:`cablesim.compiled.tension`), t_min, t_max [N], t_ref (n,) [N] (the QP's fixed target;
-    unused by the LP), the QP weights (n,), the LP cost (n,) [= r, m], then scratch arrays the
-    kernel overwrites: X, Ẋ (2,), the SCARA terms (2, 2), (2,), U (n, 2), L (n,) [m], offset (n,)
-    [N·m], W (2, n), w (2,) [N], the per-step bounds lo, hi (n,) [N], the tensions (n,) [N] and
+    (the point-mass model fills r and τ_max only), ``anchors`` (n, 2) or (n, 3) [m], K_p (d,)
+    [1/s²], K_d (d,) [1/s], feedback (0 task, 1 pulleys), branch (±1), tension method and
+    fallback codes (:mod:`cablesim.compiled.tension`), t_min, t_max [N], t_ref (n,) [N] (the QP's
+    fixed target; unused by the LP), the QP weights (n,), the LP cost (n,) [= r, m], then scratch
+    arrays the kernel overwrites: X, Ẋ (d,), the SCARA terms (d, d), (d,), U (n, d), L (n,) [m],
+    offset (n,) [N·m], W (d, n), w (d,) [N], the per-step bounds lo, hi (n,) [N], the tensions
+    (n,) [N] and
     ``info`` (2,) = [wrench residual [N], iterations] of the last solve; then the model: SCARA
     flag, pulley J (n,) [kg·m²] and c (n,) [N·m·s], and for the point-mass and planar models
     the moving mass (d,) [kg, (kg·m²)], joint damping (d,) and in-plane weight (d,) [N], the
     planar flag and the attachments b_i (n, 2) [m] in the platform frame (planar; zeros
-    otherwise). d = 3 for the planar model (its scratch arrays too), 2 otherwise.
+    otherwise). d = 3 for the planar model, the point's coordinates (2 or 3) for the point-mass
+    model, 2 for the SCARA.
     """
     from cablesim.control.computed_torque import ComputedTorque
 
@@ -638,7 +665,9 @@ def compile_computed_torque(controller: ComputedTorque) -> CompiledController | 
     # the QP's fixed target (unused by the LP, whose clip fallback starts from the midpoint of
     # each step's bounds inside solve_distribution, as Python's does)
     t_ref = np.full(n, kp_.qp_target if method == METHOD_QP else 0.0)
-    d = 3 if kp_.planar else 2
+    # the scratch arrays' d: 3 for the planar model, the point's coordinates for the point-mass
+    # one, 2 for the SCARA
+    d = 3 if kp_.planar else 2 if kp_.scara else int(kp_.anchors.shape[1])
     attach = (
         np.ascontiguousarray(p.attachments, dtype=np.float64).copy()
         if kp_.planar

@@ -88,7 +88,7 @@ class CompiledRun:
         self.output = kernel_output(robot.n_cables)
         self.applied = np.zeros(robot.n_cables)
         winch = robot.drive != "force"
-        n_reference = 3 if robot.task in ("planar", "spatial") else 2
+        n_reference = robot.task_kind.position_size
         self.layout = RecordLayout.for_robot(
             robot.n_cables,
             self.state.task_position.shape[0],

@@ -36,7 +36,8 @@ __all__ = [
 ]
 
 DRIVE_CODES = {"elastic_winch": 0, "slack_pulley": 1, "rigid_pulley": 2, "force": 3}
-TASK_CODES = {"planar": 0, "planar_translational": 1, "spatial": 2}
+#: ``cablesim_task`` → the code the kernels branch on (1 and 3: the platform does not turn)
+TASK_CODES = {"planar": 0, "planar_translational": 1, "spatial": 2, "spatial_translational": 3}
 _INTEGRATOR_CODES = {
     int(mujoco.mjtIntegrator.mjINT_RK4): 0,
     int(mujoco.mjtIntegrator.mjINT_EULER): 1,
@@ -110,7 +111,7 @@ def robot_params(robot: Robot) -> RobotParams:
     dof_col = np.full(model.nv, -1, dtype=np.int64)
     for j, dof in enumerate(k["platform_dofs"]):
         dof_col[int(dof)] = j
-    rows = [0, 1, 5] if robot.task == "planar" else ([0, 1] if task == 1 else list(range(6)))
+    rows = list(robot.task_kind.wrench_rows)
     empty_i = np.zeros(0, dtype=np.int64)
     winch_qpos = k["winch_qpos"] if drive in (0, 1) else empty_i.copy()
     winch_dof = k["winch_dof"] if drive in (0, 1) else empty_i.copy()
@@ -423,8 +424,8 @@ def read_state(rp: Any, st: Any, with_tension: bool, time: float) -> None:
             lin += jac6[a, j] * qvel[j]
             ang += jac6[3 + a, j] * qvel[j]
         st.linear_velocity[a] = lin
-        st.angular_velocity[a] = ang if task != 1 else 0.0
-    if task == 1:
+        st.angular_velocity[a] = ang if task != 1 and task != 3 else 0.0
+    if task == 1 or task == 3:
         st.orientation[0] = 1.0
         st.orientation[1] = 0.0
         st.orientation[2] = 0.0
