@@ -30,6 +30,7 @@ import numpy as np
 
 from cablesim.control.tension_solution import BOUND_TOL
 from cablesim.exceptions import CablesimError
+from cablesim.tasks import TASKS
 from cablesim.workspace.compute import default_tension_max, frame_bounds
 from cablesim.workspace.feasibility import FeasibilityChecker
 from cablesim.workspace.geometry import (
@@ -232,14 +233,15 @@ class _Poses:
         if self.task == "planar":
             acc = np.column_stack([a[:, 0], a[:, 1], alpha[:, 2]])
             task = np.column_stack([p[:, 0], p[:, 1], [pt.yaw for pt in points]])
-        elif self.task == "planar_translational":
-            acc, task = a[:, :2], p[:, :2]
+        elif not TASKS[self.task].rotates:
+            d = TASKS[self.task].dim
+            acc, task = a[:, :d], p[:, :d]
         else:
             acc, task = np.concatenate([a, alpha], axis=1), p
         return pos, quat, acc, task
 
     def _rotations(self, quat: np.ndarray) -> np.ndarray:
-        if self.task == "planar_translational":
+        if not TASKS[self.task].rotates:
             return np.broadcast_to(self.geometry.home_rotation, (len(quat), 3, 3))
         return rotations_from_quaternions(quat)
 
@@ -431,7 +433,7 @@ class _Poses:
         w = self._wrenches(pos, rot, quat, acc, task)
         margin = self.checker.margins(W, w[:, None, :])
         infeasible = ~(margin >= -BOUND_TOL)
-        irot = rot if self.task != "planar_translational" else np.broadcast_to(np.eye(3), rot.shape)
+        irot = rot if TASKS[self.task].rotates else np.broadcast_to(np.eye(3), rot.shape)
         interference = self.interference.check(pos, irot).any
         flags = {"frame": outside, "wrench": infeasible, "interference": interference}
         if expand is not None:
@@ -479,11 +481,7 @@ def _fmt(values: np.ndarray | list[float]) -> str:
 
 
 def _coordinates(task: str) -> str:
-    return {
-        "planar": "(x, y, φ) [m, m, rad]",
-        "planar_translational": "(x, y) [m]",
-        "spatial": "(x, y, z) [m]",
-    }[task]
+    return TASKS[task].units
 
 
 def preflight_check(
@@ -623,7 +621,7 @@ def _start_issue(
     here = np.asarray(state.position, dtype=float)[: p.shape[0]]
     offset = float(np.linalg.norm(p - here))
     angle = 0.0
-    if task != "planar_translational":
+    if TASKS[task].rotates:
         q0 = np.asarray(state.orientation, dtype=float)
         q1 = np.asarray(point.orientation, dtype=float)
         dot = abs(float(q0 @ q1)) / max(float(np.linalg.norm(q0) * np.linalg.norm(q1)), 1e-300)

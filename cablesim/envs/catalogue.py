@@ -126,7 +126,7 @@ def load(
     # cablesim's rod model of the cables' inertia is a hook that cablesim.Robot runs before each
     # of its own steps; dm_control steps MuJoCo directly, so these cables are massless
     model = Robot.load(robot, {**(overrides or {}), "cable_inertia": False})
-    dim = 3 if model.task == "spatial" else 2
+    dim = model.task_kind.dim
     start = model.platform_position()[:dim]
     trajectory = _trajectory(start, kind, size, duration)
     if time_limit is None:

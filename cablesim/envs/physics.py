@@ -28,10 +28,9 @@ from dm_control.mujoco import wrapper
 
 from cablesim.exceptions import ModelError
 from cablesim.robot import Robot
+from cablesim.tasks import TASKS
 
 __all__ = ["CablePhysics"]
-
-_TASK_ROWS = {"planar": (0, 1, 5), "planar_translational": (0, 1), "spatial": (0, 1, 2, 3, 4, 5)}
 
 
 def _text(model: mujoco.MjModel, name: str) -> str:
@@ -91,7 +90,7 @@ class CablePhysics(dm_mujoco.Physics):
 
     @property
     def task_kind(self) -> str:
-        """``planar``, ``planar_translational`` or ``spatial``."""
+        """The ``cablesim_task`` (:mod:`cablesim.tasks`)."""
         return str(self._meta()["task"])
 
     @property
@@ -112,15 +111,16 @@ class CablePhysics(dm_mujoco.Physics):
         model, data = self.model.ptr, self.data.ptr
         jacp, jacr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
         mujoco.mj_jacSite(model, data, jacp, jacr, model.site("platform_center").id)
-        return np.vstack([jacp, jacr])[list(_TASK_ROWS[self.task_kind])]
+        return np.vstack([jacp, jacr])[list(TASKS[self.task_kind].wrench_rows)]
 
     def task_position(self) -> np.ndarray:
-        """Planar (x, y, φ) [m, m, rad]; translational (x, y) [m]; spatial (x, y, z) [m]."""
+        """Planar (x, y, φ) [m, m, rad]; planar translational (x, y) [m]; spatial and spatial
+        translational (x, y, z) [m]."""
         p = self.platform_position()
         if self.task_kind == "planar":
             q = self.platform_quaternion()
             return np.array([p[0], p[1], 2.0 * np.arctan2(q[3], q[0])])
-        return p[:2] if self.task_kind == "planar_translational" else p
+        return p[: TASKS[self.task_kind].dim]
 
     def task_velocity(self) -> np.ndarray:
         """Task velocity, shape (n,): planar (ẋ, ẏ, φ̇); translational (ẋ, ẏ); spatial (v, ω)."""
@@ -128,8 +128,7 @@ class CablePhysics(dm_mujoco.Physics):
 
     def reference_point(self) -> np.ndarray:
         """The tracked point: (x, y) for planar robots, (x, y, z) for spatial ones [m]."""
-        p = self.platform_position()
-        return p if self.task_kind == "spatial" else p[:2]
+        return self.platform_position()[: TASKS[self.task_kind].dim]
 
     # ------------------------------------------------------------------ cables
     def cable_lengths(self) -> np.ndarray:

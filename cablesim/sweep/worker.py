@@ -90,6 +90,7 @@ def run_case(task: CaseTask) -> CaseOutcome:
     try:
         from cablesim.runner import run_scenario
         from cablesim.scenario import parse_scenario
+        from cablesim.tasks import TASKS
 
         load_task_plugins(task.plugins)
         scenario = parse_scenario(task.text, path=task.base_path, display=f"case {task.case_id}")
@@ -97,7 +98,8 @@ def run_case(task: CaseTask) -> CaseOutcome:
         log = Path(result.path).read_bytes() if scratch is not None else None
         summary = dict(result.summary)
         summary.update(_settling(Path(result.path)))
-        if summary.get("task") == "planar_translational":
+        task = TASKS.get(str(summary.get("task")))
+        if task is not None and not task.rotates:
             summary["max_orientation_error_rad"] = None  # the platform cannot rotate
         return CaseOutcome(
             task.case_id,

@@ -265,9 +265,9 @@ class InterferenceModel:
         # translational platforms report the identity orientation (the body may still turn on
         # its passive joint): their points are read in the world's orientation
         rot = (
-            np.eye(3)
-            if robot.task == "planar_translational"
-            else data.body("platform").xmat.reshape(3, 3).copy()
+            data.body("platform").xmat.reshape(3, 3).copy()
+            if robot.task_kind.rotates
+            else np.eye(3)
         )
         anchors = np.array([data.site(f"anchor_{i}").xpos for i in range(1, m + 1)])
         attach = np.array([data.site(f"attachment_{i}").xpos for i in range(1, m + 1)])
@@ -416,9 +416,9 @@ def interference_free_map(robot: Any, result: Any) -> np.ndarray:
     free = np.empty((len(result.orientations), len(points)), dtype=bool)
     for s, rpy in enumerate(result.orientations):
         rotation = (
-            np.eye(3)
-            if robot.task == "planar_translational"
-            else geometry.platform_rotation(np.asarray(rpy, dtype=float))
+            geometry.platform_rotation(np.asarray(rpy, dtype=float))
+            if robot.task_kind.rotates
+            else np.eye(3)
         )
         rotations = np.broadcast_to(rotation, (len(points), 3, 3))
         free[s] = ~model.check(positions, rotations).any
