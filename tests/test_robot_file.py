@@ -22,7 +22,8 @@ EXAMPLES = sorted((REPO / "robots").glob("*.toml"))
 
 # Central differences of the tendon lengths with step h: truncation h²/6·|L'''| with |L'''| ≲ 1/L²
 # ≲ 1 m⁻² here (cables ≥ 1 m, attachments ≤ 0.3 m from the platform origin), i.e. ~2e-13; rounding
-# eps·L/h with the tendon length L ≤ 15 m (a spool segment d0 included): 2.2e-16·15/1e-6 ≈ 3e-9;
+# eps·L/h with the tendon length L ≤ 70 m (skycam_slack4: a 25 m cable and its 37 m spool segment
+# d0): 2.2e-16·70/1e-6 ≈ 1.5e-8;
 # the planar poses are set by Newton iterations converged to 1e-14 m
 # (cablesim.robot._IK_TOLERANCE), which adds 1e-14/h = 1e-8. 1e-7 bounds the sum.
 FD_STEP = 1e-6
@@ -75,6 +76,17 @@ def _variants() -> dict[str, dict[str, Any]]:
     elastic["cable"][0]["stiffness"] = 8000.0
     elastic["home"]["position"] = [0.2, 0.1, 1.0]
     out["spatial_elastic8"] = elastic
+    # 3T force-controlled and slack-capable pulleys: the suspended camera on the other drives
+    camera = _example("skycam4")
+    force_camera = copy.deepcopy(camera)
+    force_camera.update(name="skycam_force4")
+    force_camera["drive"] = {"type": "force"}
+    out["skycam_force4"] = force_camera
+    slack_camera = copy.deepcopy(camera)
+    slack_camera.update(name="skycam_slack4")
+    slack_camera["cables"]["model"] = "slack"
+    slack_camera["home"]["position"] = [3.0, -2.0, 6.0]
+    out["skycam_slack4"] = slack_camera
     return out
 
 

@@ -566,7 +566,9 @@ def _scene_xml(desc: RobotDescription, anchors: np.ndarray) -> str:
         front = f'<camera name="front" pos="{eye}" xyaxes="1 0 0  0 1 0" fovy="45"/>'
         top = f'<camera name="top" pos="{eye}" xyaxes="1 0 0  0 1 0" fovy="45"/>'
     else:
-        floor_z = float(lo[2])
+        # the lowest anchor, or z = 0 below a suspended robot's anchors (all of them high up on
+        # masts or a ceiling frame: the ground is the world's z = 0 plane, not the anchors')
+        floor_z = min(float(lo[2]), 0.0)
         front = (
             f'<camera name="front" pos="{centre[0]:.6g} {centre[1] - 2.4 * extent:.6g} '
             f'{centre[2]:.6g}" xyaxes="1 0 0  0 0 1" fovy="45"/>'
@@ -680,6 +682,14 @@ def _readme(desc: RobotDescription, info: BuildInfo, home: object, source: str |
         "- `cablesim_tension_min` / `cablesim_tension_max` record the description's tension "
         "limits.",
     ]
+    if desc.motion == "3T":
+        lines.append(
+            "- 3T: the platform is a point on the three slides `platform_x`, `platform_y`, "
+            "`platform_z` along the world axes (task `spatial_translational`, "
+            "`cablesim.tasks.spatial_translational`): exactly its three DOF and a square task "
+            "Jacobian; a free joint would leave the rotation to be locked by constraints, and "
+            "nothing else holds it."
+        )
     if info.reference_length is not None:
         lines.append(
             "- The winch reference L0 (`cablesim_reference_length`, the length at which the "

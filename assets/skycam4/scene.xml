@@ -1,0 +1,29 @@
+<!-- skycam4 in a lit world: the robot (skycam4.xml) plus light, floor and
+     cameras. Built by `cablesim robot build` from the robot's description file. -->
+<mujoco model="skycam4_scene">
+  <include file="skycam4.xml"/>
+
+  <statistic center="0 0 15" extent="30"/>
+
+  <visual>
+    <headlight ambient="0.3 0.3 0.3" diffuse="0.5 0.5 0.5" specular="0 0 0"/>
+    <global offwidth="1280" offheight="720"/>
+  </visual>
+
+  <asset>
+    <texture name="floor_grid" type="2d" builtin="checker" width="512" height="512"
+             rgb1="0.25 0.28 0.32" rgb2="0.32 0.35 0.4"/>
+    <material name="floor_material" texture="floor_grid" texrepeat="8 8" reflectance="0.1"/>
+  </asset>
+
+  <worldbody>
+    <light name="sun" pos="0 0 105"
+           dir="0 0 -1" directional="true" diffuse="0.6 0.6 0.6"/>
+    <!-- The floor takes part in no dynamics: every robot geom has contype = 0. -->
+    <geom name="floor" type="plane" pos="0 0 0"
+          size="60 60 0.05" material="floor_material"/>
+    <camera name="front" pos="0 -72 15" xyaxes="1 0 0  0 0 1" fovy="45"/>
+    <camera name="top" pos="0 0 87" xyaxes="1 0 0  0 1 0" fovy="45"/>
+    <camera name="track" pos="30 -45 30" mode="targetbody" target="platform" fovy="45"/>
+  </worldbody>
+</mujoco>
