@@ -18,6 +18,14 @@
     </default>
   </default>
   <worldbody>
+    <geom name="frame_edge_1" class="visual" size="0.09 10" pos="-15 0 15" quat="0.707107 0.707107 0 0" type="capsule" />
+    <geom name="frame_edge_2" class="visual" size="0.09 15" pos="0 -10 15" quat="0.707107 0 -0.707107 0" type="capsule" />
+    <geom name="frame_edge_3" class="visual" size="0.09 15" pos="0 10 15" quat="0.707107 0 -0.707107 0" type="capsule" />
+    <geom name="frame_edge_4" class="visual" size="0.09 10" pos="15 0 15" quat="0.707107 0.707107 0 0" type="capsule" />
+    <geom name="frame_edge_5" class="visual" size="0.09 7.5" pos="-15 -10 7.5" quat="0 1 0 0" type="capsule" />
+    <geom name="frame_edge_6" class="visual" size="0.09 7.5" pos="-15 10 7.5" quat="0 1 0 0" type="capsule" />
+    <geom name="frame_edge_7" class="visual" size="0.09 7.5" pos="15 -10 7.5" quat="0 1 0 0" type="capsule" />
+    <geom name="frame_edge_8" class="visual" size="0.09 7.5" pos="15 10 7.5" quat="0 1 0 0" type="capsule" />
     <site name="anchor_1" class="anchor" pos="15 10 15" />
     <site name="anchor_2" class="anchor" pos="-15 10 15" />
     <site name="anchor_3" class="anchor" pos="-15 -10 15" />

@@ -489,9 +489,20 @@ def full_precision_xml(spec: mujoco.MjSpec) -> str:
 
 
 def _frame_edges(anchors: np.ndarray, planar: bool) -> list[tuple[list[float], list[float]]]:
-    """Edges of the anchors' convex hull (planar: the polygon; spatial: the hull's edges)."""
+    """Edges of the anchors' convex hull (planar: the polygon; spatial: the hull's edges, or the
+    polygon and the posts of anchors that all sit at one height above the ground)."""
     from scipy.spatial import ConvexHull, QhullError
 
+    height = float(anchors[0, 2])
+    if not planar and np.ptp(anchors[:, 2]) <= 1e-9 and height > 0.0:
+        # every anchor in one horizontal plane above the ground (masts, a ceiling frame): the
+        # polygon of their hull there and a post from each down to z = 0, the masts that carry
+        # them
+        top = _frame_edges(anchors, True)
+        lifted = [([p[0], p[1], height], [q[0], q[1], height]) for p, q in top]
+        corners = np.unique(np.round(anchors, 12), axis=0)
+        posts = [([float(c[0]), float(c[1]), 0.0], [float(v) for v in c]) for c in corners]
+        return lifted + posts
     pts = anchors[:, :2] if planar else anchors
     unique = np.unique(np.round(pts, 12), axis=0)
     if len(unique) < (3 if planar else 4):
