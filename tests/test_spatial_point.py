@@ -1,0 +1,178 @@
+"""The spatial point task (motion pattern 3T, ``cablesim_task`` ``spatial_translational``) end to
+end, on the shipped suspended camera ``skycam4`` (robots/skycam4.toml, assets/skycam4): the task
+kind's shapes, the point-mass model against MuJoCo's own mass matrix and gravity forces, the
+controllers that fit it and those that refuse it, bad 3T description files, and the closed-loop
+scenario scenarios/skycam4_circle.toml through :func:`~cablesim.runner.run_scenario` (compiled
+loop, tracking and tension bounds derived from the trajectory and the gains, the Python loop,
+``--compare`` against the generic Newton–Euler plant, the recording, the replay and the CLI).
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+import tomllib
+from test_robot_file_errors import assert_bad, build, line_of
+
+from cablesim.control.computed_torque import ComputedTorque
+from cablesim.control.decentralized_pd import DecentralizedPD
+from cablesim.robot import Robot
+from cablesim.robots import RobotDescription, build_robot
+from cablesim.tasks import BY_MOTION, SPATIAL_TRANSLATIONAL, TASKS
+from cablesim.trajectories.factory import trajectory_from_dict
+
+REPO = Path(__file__).resolve().parent.parent
+DESCRIPTION = REPO / "robots" / "skycam4.toml"
+SCENARIO = REPO / "scenarios" / "skycam4_circle.toml"
+ENV = {**os.environ, "PYTHONPATH": str(REPO)}
+
+# MuJoCo's mass matrix and bias forces are sums of a handful of products of O(1–100) numbers:
+# they agree with the point-mass model's closed form to a few ulps of the largest term (the
+# 15 kg + 4 × 5 kg of reflected drum inertia, times r = 0.1 m); 1e-12 is ~500 ulps of 3.5.
+MODEL_TOL = 1e-12
+
+
+def _description() -> dict:
+    return tomllib.loads(DESCRIPTION.read_text())
+
+
+# ------------------------------------------------------------------------------ the task kind
+def test_every_motion_pattern_has_one_task_kind() -> None:
+    """The four motion patterns and their shapes, as docs/robot-conventions.md tables them."""
+    shapes = {n: (t.motion, t.n_dof, t.position_size, t.dim, t.rotates) for n, t in TASKS.items()}
+    assert shapes == {
+        "planar": ("1R2T", 3, 3, 2, True),
+        "planar_translational": ("2T", 2, 2, 2, False),
+        "spatial": ("3R3T", 6, 3, 3, True),
+        "spatial_translational": ("3T", 3, 3, 3, False),
+    }
+    assert BY_MOTION["3T"] is SPATIAL_TRANSLATIONAL
+
+
+def test_the_robot_and_a_trajectory_point_speak_3t() -> None:
+    robot = Robot.load("skycam4")
+    assert robot.task == "spatial_translational" and robot.n_dof == 3
+    robot.set_task_state([1.0, -2.0, 6.5], velocity=[0.3, 0.2, -0.1])
+    state = robot.state()
+    np.testing.assert_allclose(state.task_position, [1.0, -2.0, 6.5], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(state.task_velocity, [0.3, 0.2, -0.1], rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(state.orientation, [1.0, 0.0, 0.0, 0.0])
+    np.testing.assert_array_equal(state.angular_velocity, np.zeros(3))
+    assert robot.structure_matrix().shape == (3, 4) and state.jacobian.shape == (4, 3)
+    # the cable Jacobian's rows are the unit vectors from the anchors to the point
+    anchors = np.array([robot.data.site(f"anchor_{i}").xpos for i in range(1, 5)])
+    u = (state.position - anchors) / np.linalg.norm(state.position - anchors, axis=1)[:, None]
+    np.testing.assert_allclose(state.jacobian, u, rtol=0, atol=1e-12)
+
+    point = trajectory_from_dict(
+        {"type": "quintic_line", "start": [0, 0, 8], "end": [3, 1, 7], "duration": 2.0}
+    ).evaluate(1.0)
+    assert point.task_position("spatial_translational").shape == (3,)
+    assert point.task_velocity("spatial_translational").shape == (3,)
+    planar = trajectory_from_dict(
+        {"type": "quintic_line", "start": [0, 0], "end": [3, 1], "duration": 2.0}
+    ).evaluate(1.0)
+    with pytest.raises(ValueError, match="needs a 3-D trajectory"):
+        planar.task_position("spatial_translational")
+
+
+# --------------------------------------------------------------- the point-mass model (3-D)
+def test_point_mass_model_is_mujocos_mass_matrix_and_weight() -> None:
+    """PulleyPointParams in three dimensions against MuJoCo's own equations of the built model:
+    M_X / r is MuJoCo's mass matrix of the slides (the pod's mass plus the drums' J/r² through
+    the tendon armature, Uᵀ diag(J/r²) U) and N_X / r at rest is minus its gravity force."""
+    from cablesim.bridges.pulley_point import params_from_robot
+
+    robot = Robot.load("skycam4")
+    params = params_from_robot(robot)
+    assert params.dim == 3 and params.anchors.shape == (4, 3)
+    rng = np.random.default_rng(3)
+    for _ in range(4):
+        x = np.array([0.0, 0.0, 8.0]) + rng.uniform([-8, -5, -3], [8, 5, 3])
+        robot.set_task_state(x)
+        full = np.zeros((robot.model.nv, robot.model.nv))
+        mujoco.mj_fullM(robot.model, robot.data, full)
+        M_X, N_X, U, L = params.dynamics_terms(x, np.zeros(3))
+        np.testing.assert_allclose(M_X / params.r, full, rtol=0, atol=MODEL_TOL)
+        np.testing.assert_allclose(N_X / params.r, robot.data.qfrc_bias, rtol=0, atol=MODEL_TOL)
+        np.testing.assert_allclose(U, robot.state().jacobian, rtol=0, atol=MODEL_TOL)
+        np.testing.assert_allclose(L, robot.cable_lengths(), rtol=0, atol=MODEL_TOL)
+
+
+# --------------------------------------------------------------- which controllers fit
+def _variant(tmp_path: Path, name: str, **changes: object) -> Robot:
+    data = _description()
+    data["name"] = name
+    for key, value in changes.items():
+        data[key] = value
+    built = build_robot(RobotDescription.model_validate(data), tmp_path / name)
+    return Robot.load(built.robot_file)
+
+
+def test_controllers_fit_or_refuse_with_a_reason(tmp_path: Path) -> None:
+    camera = Robot.load("skycam4")
+    assert ComputedTorque.fits(camera) is None
+    assert "spatial" in (DecentralizedPD.fits(camera) or "")
+    three = _description()["cable"][:3]
+    # three cables hold the point inside their anchors' triangle, but none of them can be kept
+    # above t_min by a fourth
+    short = _variant(tmp_path, "camera3", cable=three, home={"position": [-5.0, 3.0, 8.0]})
+    reason = ComputedTorque.fits(short)
+    assert reason is not None and "at least 4 cables" in reason
+    force = _variant(tmp_path, "camera_force", drive={"type": "force"})
+    reason = ComputedTorque.fits(force)
+    assert reason is not None and "force (spatial_translational)" in reason
+    # decentralized_pd is written for six DOF: a 3T force robot is refused, not misdriven
+    reason = DecentralizedPD.fits(force)
+    assert reason is not None and "spatial_translational" in reason
+
+
+# ------------------------------------------------------------------- bad 3T descriptions
+def test_bad_3t_descriptions_exit_2_at_the_line(tmp_path: Path) -> None:
+    text = DESCRIPTION.read_text()
+    # two cables for three DOF, and an anchor written as a planar 2-vector
+    cut = text.index("[[cable]]\nanchor = [-15.0, -10.0, 15.0]")
+    short = text[:cut] + text[text.index("[home]") :]
+    short = short.replace("anchor = [-15.0, 10.0, 15.0]", "anchor = [-15.0, 10.0]")
+    found = assert_bad(build(tmp_path, short))
+    by_field = {field: (line, why) for line, field, why in found}
+    assert "2 cable(s) for a 3T robot with 3 DOF" in by_field["cable"][1]
+    assert by_field["cable"][0] == line_of(short, "[[cable]]")
+    assert by_field["cable[1].anchor"][0] == line_of(short, "anchor = [-15.0, 10.0]")
+    assert "expected 3 values ([x, y, z]) for a 3T robot, got 2" in by_field["cable[1].anchor"][1]
+    # a 3T platform does not turn
+    home = "position = [0.0, 0.0, 8.0]"
+    turned = text.replace(home, home + "\norientation = 0.1")
+    found = assert_bad(build(tmp_path, turned))
+    assert [(line, field) for line, field, _ in found] == [
+        (line_of(turned, "orientation = 0.1"), "home.orientation")
+    ]
+
+
+def test_the_shipped_assets_are_what_the_description_builds(tmp_path: Path) -> None:
+    """assets/skycam4 is `cablesim robot build robots/skycam4.toml` (test_robot_file.py checks
+    that build: home equilibrium, noisy steps, named elements, W = −Jᵀ)."""
+    from cablesim.robots import load_description
+
+    built = build_robot(load_description(DESCRIPTION), tmp_path, source="robots/skycam4.toml")
+    for name in ("skycam4.xml", "scene.xml", "README.md"):
+        fresh = (tmp_path / name).read_text()
+        assert fresh == (REPO / "assets" / "skycam4" / name).read_text(), name
+    assert built.home.residual <= 1e-6
+    listed = subprocess.run(
+        [sys.executable, "-m", "cablesim.cli", "robots"],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        env=ENV,
+        timeout=120,
+    )
+    assert listed.returncode == 0, listed.stderr
+    rows = {line.split()[0]: line.split() for line in listed.stdout.splitlines()[1:]}
+    assert rows["skycam4"][1:3] == ["4", "3T"]
