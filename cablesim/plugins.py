@@ -347,8 +347,8 @@ def register_controller(
         kernel: optional ``kernel(controller) -> CompiledController | None``.
         drives: the robot drives it suits (``"elastic_winch"``, ``"rigid_pulley"``,
             ``"slack_pulley"``, ``"force"``); ``None``: any.
-        tasks: the task kinds it suits (``"planar"``, ``"planar_translational"``, ``"spatial"``);
-            ``None``: any.
+        tasks: the task kinds it suits (``cablesim.tasks``: ``"planar"``,
+            ``"planar_translational"``, ``"spatial"``, ``"spatial_translational"``); ``None``: any.
         input_kind: ``"motor_torque"``, ``"cable_tension"`` or ``None`` (it follows the drive).
         check: optional ``check(config, facts) -> [(path, reason), ...]``, checks of the
             validated table against the robot (:class:`cablesim.scenario.RobotFacts`); paths are

@@ -31,6 +31,7 @@ INPUTS = (
     "robots/planar_winch4.toml",
     "robots/planar_point4.toml",
     "robots/spatial_winch8.toml",
+    "robots/skycam4.toml",
     "examples/planar_winch4_circle.toml",
 )
 
