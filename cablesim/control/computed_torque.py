@@ -166,7 +166,8 @@ class ComputedTorque(Controller):
         """the model is paper 001's SCARA model; else the point-mass or the planar model"""
         self.planar = isinstance(self.params, PulleyPlanarParams)
         """the model is the planar (x, y, φ) one"""
-        self.n_dof = 3 if self.planar else 2 if self.scara else self.params.dim
+        # the point's coordinates: (x, y) on the SCARA and planar points, (x, y, z) in space
+        self.n_dof = 3 if self.planar else int(self.params.anchors.shape[1])
         self.n_cables = int(self.params.anchors.shape[0])
         if self.n_cables < self.n_dof + 1:
             raise ValueError(
