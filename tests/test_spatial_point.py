@@ -10,8 +10,6 @@ loop, tracking and tension bounds derived from the trajectory and the gains, the
 from __future__ import annotations
 
 import os
-import subprocess
-import sys
 from pathlib import Path
 
 import mujoco
@@ -155,7 +153,9 @@ def test_bad_3t_descriptions_exit_2_at_the_line(tmp_path: Path) -> None:
     ]
 
 
-def test_the_shipped_assets_are_what_the_description_builds(tmp_path: Path) -> None:
+def test_the_shipped_assets_are_what_the_description_builds(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     """assets/skycam4 is `cablesim robot build robots/skycam4.toml` (test_robot_file.py checks
     that build: home equilibrium, noisy steps, named elements, W = −Jᵀ)."""
     from cablesim.robots import load_description
@@ -165,14 +165,8 @@ def test_the_shipped_assets_are_what_the_description_builds(tmp_path: Path) -> N
         fresh = (tmp_path / name).read_text()
         assert fresh == (REPO / "assets" / "skycam4" / name).read_text(), name
     assert built.home.residual <= 1e-6
-    listed = subprocess.run(
-        [sys.executable, "-m", "cablesim.cli", "robots"],
-        capture_output=True,
-        text=True,
-        cwd=REPO,
-        env=ENV,
-        timeout=120,
-    )
-    assert listed.returncode == 0, listed.stderr
-    rows = {line.split()[0]: line.split() for line in listed.stdout.splitlines()[1:]}
+    from cablesim.cli import main
+
+    assert main(["robots"]) == 0
+    rows = {line.split()[0]: line.split() for line in capsys.readouterr().out.splitlines()[1:]}
     assert rows["skycam4"][1:3] == ["4", "3T"]

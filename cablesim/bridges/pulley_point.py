@@ -87,45 +87,32 @@ class PulleyPointParams:
         self, X: np.ndarray, V: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(M_X [kg·m] (d, d), N_X [N·m] (d,), U (n, d), L [m] (n,)) at X [m], Ẋ [m/s]: the
-        control force is S τ = M_X Ẍ + N_X. Written loop by loop as the compiled kernel does
-        (:func:`cablesim.compiled.computed_torque.point_terms`)."""
+        control force is S τ = M_X Ẍ + N_X: the compiled kernel's own routine,
+        :func:`cablesim.compiled.computed_torque.point_terms` (one implementation for both
+        loops)."""
+        from cablesim.compiled.computed_torque import point_terms
+
         n, d = self.n_cables, self.dim
-        r = self.r
+        M = np.empty((d, d))
+        b = np.empty(d)
         U = np.empty((n, d))
         L = np.empty(n)
-        M = np.zeros((d, d))
-        b = np.zeros(d)
-        x = [float(v) for v in X[:d]]
-        v = [float(v) for v in V[:d]]
-        vv = 0.0
-        for k in range(d):
-            vv += v[k] * v[k]
-        delta = [0.0] * d
-        for i in range(n):
-            sq = 0.0
-            for k in range(d):
-                delta[k] = x[k] - self.anchors[i, k]
-                sq += delta[k] * delta[k]
-            L[i] = np.sqrt(sq)
-            for k in range(d):
-                U[i, k] = delta[k] / L[i]
-            jr = self.J[i] / r**2
-            cr = self.c[i] / r**2
-            ud = 0.0
-            for k in range(d):
-                for j in range(k, d):
-                    M[k, j] += U[i, k] * U[i, j] * jr
-                ud += U[i, k] * v[k]
-            per_cable = cr * ud + jr * ((vv - ud * ud) / L[i])
-            for k in range(d):
-                b[k] += U[i, k] * per_cable
-        for k in range(d):
-            for j in range(k + 1, d):
-                M[j, k] = M[k, j]
-        for k in range(d):
-            for j in range(d):
-                M[k, j] = (M[k, j] + self.mass[k]) * r if j == k else M[k, j] * r
-            b[k] = (b[k] + self.damping[k] * v[k] - self.gravity_force[k]) * r
+        f64 = np.ascontiguousarray
+        point_terms(
+            f64(self.anchors, dtype=np.float64),
+            f64(np.broadcast_to(self.J, (n,)), dtype=np.float64),
+            f64(np.broadcast_to(self.c, (n,)), dtype=np.float64),
+            float(self.r),
+            f64(self.mass, dtype=np.float64),
+            f64(self.damping, dtype=np.float64),
+            f64(self.gravity_force, dtype=np.float64),
+            f64(X[:d], dtype=np.float64),
+            f64(V[:d], dtype=np.float64),
+            M,
+            b,
+            U,
+            L,
+        )
         return M, b, U, L
 
 

@@ -30,23 +30,35 @@ class TaskKind:
     motion: str
     """the motion pattern of a robot description (``1R2T``, ``2T``, ``3R3T``, ``3T``)"""
     coordinates: tuple[str, ...]
-    """names of the task position's entries, e.g. ("x", "y", "φ")"""
-    units: str
-    """the task position's units, for messages, e.g. "(x, y, φ) [m, m, rad]\""""
+    """names of the task position's entries, e.g. ("x", "y", "φ"): lengths [m], φ an angle [rad]"""
     wrench_rows: tuple[int, ...]
     """rows of the spatial wrench (f_x, f_y, f_z, m_x, m_y, m_z) and of [J_p; J_r] that the task
     keeps: the structure matrix W has these n rows"""
-    dim: int
-    """entries of a position vector (anchors, references, trajectory points): 2 planar, 3
-    spatial"""
-    rotates: bool
-    """whether the platform turns (else its orientation is the identity)"""
     platform_joints: tuple[tuple[str, str], ...]
     """(name, MuJoCo joint type "slide" | "hinge" | "free") of the platform's joints, as
     docs/robot-conventions.md names them"""
     joints_required: bool = True
     """whether every robot of the task has :attr:`platform_joints` (not so where the platform
     may hang on other joints: a planar point on a passive arm)"""
+
+    @property
+    def dim(self) -> int:
+        """Entries of a position vector (anchors, references, trajectory points): 3 where the
+        task keeps f_z, else 2 (planar)."""
+        return 3 if 2 in self.wrench_rows else 2
+
+    @property
+    def rotates(self) -> bool:
+        """Whether the platform turns (the task keeps a moment row); else its orientation is the
+        identity."""
+        return any(row >= 3 for row in self.wrench_rows)
+
+    @property
+    def units(self) -> str:
+        """The task position with its units, for messages, e.g. "(x, y, φ) [m, m, rad]"."""
+        names = ", ".join(self.coordinates)
+        units = ", ".join("rad" if c == "φ" else "m" for c in self.coordinates)
+        return f"({names}) [{units}]" if "φ" in self.coordinates else f"({names}) [m]"
 
     @property
     def n_dof(self) -> int:

@@ -38,9 +38,6 @@ PLANAR = PlanarTask(
     name="planar",
     motion="1R2T",
     coordinates=("x", "y", "φ"),
-    units="(x, y, φ) [m, m, rad]",
     wrench_rows=(0, 1, 5),
-    dim=2,
-    rotates=True,
     platform_joints=(("platform_x", "slide"), ("platform_y", "slide"), ("platform_yaw", "hinge")),
 )

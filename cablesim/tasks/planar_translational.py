@@ -12,10 +12,7 @@ PLANAR_TRANSLATIONAL = TaskKind(
     name="planar_translational",
     motion="2T",
     coordinates=("x", "y"),
-    units="(x, y) [m]",
     wrench_rows=(0, 1),
-    dim=2,
-    rotates=False,
     platform_joints=(("platform_x", "slide"), ("platform_y", "slide")),
     joints_required=False,
 )

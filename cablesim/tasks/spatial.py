@@ -11,9 +11,6 @@ SPATIAL = TaskKind(
     name="spatial",
     motion="3R3T",
     coordinates=("x", "y", "z"),
-    units="(x, y, z) [m]",
     wrench_rows=(0, 1, 2, 3, 4, 5),
-    dim=3,
-    rotates=True,
     platform_joints=(("platform_free", "free"),),
 )

@@ -19,9 +19,6 @@ SPATIAL_TRANSLATIONAL = TaskKind(
     name="spatial_translational",
     motion="3T",
     coordinates=("x", "y", "z"),
-    units="(x, y, z) [m]",
     wrench_rows=(0, 1, 2),
-    dim=3,
-    rotates=False,
     platform_joints=(("platform_x", "slide"), ("platform_y", "slide"), ("platform_z", "slide")),
 )
