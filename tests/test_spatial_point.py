@@ -9,19 +9,33 @@ loop, tracking and tension bounds derived from the trajectory and the gains, the
 
 from __future__ import annotations
 
+import math
 import os
+import subprocess
+import sys
 from pathlib import Path
 
 import mujoco
 import numpy as np
 import pytest
 import tomllib
+from test_generic_robots import (
+    COMPARE_HORIZON,
+    COMPARE_POSITION_TOL,
+    COMPARE_TENSION_TOL,
+    LOOP_POSITION_TOL,
+    _jerk_max,
+)
 from test_robot_file_errors import assert_bad, build, line_of
 
 from cablesim.control.computed_torque import ComputedTorque
 from cablesim.control.decentralized_pd import DecentralizedPD
+from cablesim.control.tension_solution import BOUND_TOL
+from cablesim.recording import read_mcap
 from cablesim.robot import Robot
 from cablesim.robots import RobotDescription, build_robot
+from cablesim.runner import RunResult, prepare_run, run_scenario
+from cablesim.scenario import load_scenario
 from cablesim.tasks import BY_MOTION, SPATIAL_TRANSLATIONAL, TASKS
 from cablesim.trajectories.factory import trajectory_from_dict
 
@@ -170,3 +184,100 @@ def test_the_shipped_assets_are_what_the_description_builds(
     assert main(["robots"]) == 0
     rows = {line.split()[0]: line.split() for line in capsys.readouterr().out.splitlines()[1:]}
     assert rows["skycam4"][1:3] == ["4", "3T"]
+
+
+# ----------------------------------------------------------------- the closed-loop scenario
+def _run(out: Path, **kw: object) -> RunResult:
+    result = run_scenario(load_scenario(SCENARIO), out, quiet=True, **kw)  # type: ignore[arg-type]
+    assert result.status == "completed", result.message
+    return result
+
+
+def test_the_camera_flies_its_circle_in_the_compiled_loop(tmp_path: Path) -> None:
+    """scenarios/skycam4_circle.toml: computed torque in the compiled loop, tracking and tensions
+    within their derived bounds, and the Python loop logs the same."""
+    scenario = load_scenario(SCENARIO)
+    cfg = scenario.controller_config
+    kp, kd = float(cfg["kp"]), float(cfg["kd"])
+    assert kd == pytest.approx(2.0 * math.sqrt(kp))  # critically damped: the bound below
+    fast = _run(tmp_path / "compiled", engine="compiled")
+    s = fast.summary
+    assert s["engine"] == "compiled"
+
+    # Tracking, as for the planar point robots (tests/test_generic_robots.py): the model is
+    # exact, so ë + K_d ė + K_p e = d with |d| ≤ T·max|jerk| from the torques held over the
+    # period; critically damped, |e| ≤ T·max|jerk|/K_p, and a factor 2 covers the pulley terms
+    # (c/r²) L̇, (J/r²) h held with them.
+    traj = trajectory_from_dict(scenario.file.trajectory)
+    jerk = _jerk_max(traj, float(scenario.file.trajectory["duration"]))
+    bound = 2.0 * scenario.period * jerk / kp
+    assert 0.0 < s["max_position_error_m"] <= bound, (s["max_position_error_m"], bound)
+
+    # Tensions: the QP keeps each commanded one in [t_min, min(t_max, τ_max/r)]; the logged one,
+    # T = τ/r + (J/r²) L̈ + (c/r²) L̇ from MuJoCo's accelerations, misses it by (J/r²)|d| (the
+    # drums' 5 kg times the acceleration bound above) and DAQP's primal tolerance.
+    robot = Robot.load("skycam4")
+    r = float(robot.winch_radius)
+    slack = float(robot.model.tendon_armature[0]) * 2.0 * scenario.period * jerk + BOUND_TOL
+    t_min, t_max = float(cfg["tension"]["t_min"]), float(cfg["tension"]["t_max"])
+    t_max = min(t_max, float(robot.model.actuator_ctrlrange[0, 1]) / r)
+    assert s["min_tension_n"] >= t_min - slack
+    assert s["max_tension_n"] <= t_max + slack
+    assert s["infeasible_tension_steps"] == 0
+
+    slow = _run(tmp_path / "python", engine="python")
+    a, b = read_mcap(fast.path), read_mcap(slow.path)
+    assert len(a) == len(b) > 0
+    np.testing.assert_allclose(a["position"], b["position"], rtol=0.0, atol=LOOP_POSITION_TOL)
+    # the log carries the point's pose: (x, y, z) and the identity orientation
+    assert a["task_position"].shape[1] == 3
+    np.testing.assert_array_equal(a["orientation"], np.tile([1.0, 0.0, 0.0, 0.0], (len(a), 1)))
+
+
+def test_compare_against_the_generic_plant(tmp_path: Path) -> None:
+    """``--compare``: MuJoCo and the generic Newton–Euler plant under the same controller agree
+    within the foundation bounds."""
+    from cablesim.analytic.generic import GenericPlatformModel
+    from cablesim.plants import analytic_plant
+
+    scenario = load_scenario(SCENARIO)
+    robot, *_ = prepare_run(scenario)
+    assert isinstance(analytic_plant(robot), GenericPlatformModel)
+    result = run_scenario(scenario, tmp_path, quiet=True, duration=COMPARE_HORIZON, compare=True)
+    assert result.status == "completed", result.message
+    dev = result.comparison
+    assert dev is not None, result.summary.get("comparison")
+    assert 0.0 < dev["position"] <= COMPARE_POSITION_TOL
+    assert dev["tension"] <= COMPARE_TENSION_TOL
+
+
+#: the CLI run's options: half a second is enough to log, replay and plot the point
+QUICK = ("--quiet", "--duration", "0.5", "--out")
+
+
+def test_cli_runs_replays_and_plots_the_camera(tmp_path: Path) -> None:
+    """``cablesim run`` of the scenario (shortened), then the replay places the point where the
+    log says and ``cablesim plot`` draws it."""
+    from cablesim.cli import main
+    from cablesim.rendering.replay import POSE_TOLERANCE, LogReplay
+
+    run = subprocess.run(
+        [sys.executable, "-m", "cablesim.cli", "run", str(SCENARIO), *QUICK, str(tmp_path)],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        env=ENV,
+        timeout=600,
+    )
+    assert run.returncode == 0, run.stderr
+    log = tmp_path / "skycam4_circle.mcap"
+    recorded = read_mcap(log)
+    replay = LogReplay(log)
+    k = len(recorded) // 2
+    data = replay.pose(replay.state_at(float(recorded["t"][k])))
+    # the replay's Newton solve of the three slides stops within POSE_TOLERANCE of the record
+    np.testing.assert_allclose(
+        data.site("platform_center").xpos, recorded["position"][k], rtol=0, atol=POSE_TOLERANCE
+    )
+    assert main(["plot", str(log), "-o", str(tmp_path / "plots")]) == 0
+    assert (tmp_path / "plots" / "skycam4_circle_position.png").is_file()

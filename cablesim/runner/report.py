@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from cablesim.runner.result import RunResult
+from cablesim.tasks import TASKS
 
 __all__ = ["TENSION_ZERO_TOL"]
 
@@ -69,8 +70,8 @@ class _ProgressBar:
 #: accepted bound violation (``cablesim.control.tension_solution.BOUND_TOL``); rigid pulleys at
 #: t_min = 0 report -1.8e-13 N from the rounding of T = tau/r + a L'' + b L'
 TENSION_ZERO_TOL = 1e-6
-#: tasks whose platform rotates: only their summary shows the orientation error
-_ROTATING_TASKS = ("planar", "spatial")
+#: tasks whose platform rotates (cablesim.tasks): only their summary shows the orientation error
+_ROTATING_TASKS = tuple(name for name, task in TASKS.items() if task.rotates)
 
 
 def _tension_text(value: Any) -> Any:

@@ -20,13 +20,15 @@ __all__ = ["prepare_run"]
 
 def _hold_at(state: RobotState, task: str) -> Any:
     """A trajectory that holds the initial pose (the reference when the scenario has none)."""
+    from cablesim.tasks import TASKS
     from cablesim.trajectories import Hold
 
-    if task == "spatial":
+    kind = TASKS[task]
+    if kind.rotates and not kind.planar:
         return Hold(state.position, [float(q) for q in state.orientation])
-    if task == "planar":
+    if kind.rotates:
         return Hold(state.position[:2], float(state.task_position[2]))
-    return Hold(state.position[:2])
+    return Hold(state.position[: kind.dim])
 
 
 def _set_initial_state(robot: Robot, scenario: Scenario, resolve: bool = True) -> None:

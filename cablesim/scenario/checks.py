@@ -19,6 +19,7 @@ from cablesim.scenario.issues import _Collector
 from cablesim.scenario.locator import Path_
 from cablesim.scenario.sections import ScenarioFile
 from cablesim.scenario.validated import PERIOD_TOLERANCE, _multiple
+from cablesim.tasks import TASKS
 
 __all__: list[str] = []
 
@@ -222,11 +223,13 @@ def _written_keys(section: Any) -> list[str]:
 
 
 def _check_rotation_fields(top: ScenarioFile, task: str, issues: _Collector) -> None:
-    """Orientations given to a robot that cannot rotate (``planar_translational``): the run
-    would track a rotation the platform never makes and report it as an error."""
-    if task != "planar_translational":
+    """Orientations given to a robot that cannot rotate (``planar_translational``,
+    ``spatial_translational``): the run would track a rotation the platform never makes and
+    report it as an error."""
+    kind = TASKS.get(task)
+    if kind is None or kind.rotates:
         return
-    why = "a planar_translational robot cannot rotate (its platform only translates); remove it"
+    why = f"a {task} robot cannot rotate (its platform only translates); remove it"
     if top.trajectory is not None:
         for key in _written_keys(top.trajectory):
             if key in _TRAJECTORY_ORIENTATION_FIELDS:

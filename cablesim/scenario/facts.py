@@ -7,11 +7,13 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from cablesim.exceptions import ModelError
+from cablesim.tasks import TASKS
 
 __all__ = ["RobotFacts", "robot_facts"]
 
-_TASK_POSITION_SIZE = {"planar": 3, "planar_translational": 2, "spatial": 3}
-_TASK_VELOCITY_SIZE = {"planar": 3, "planar_translational": 2, "spatial": 6}
+# entries of a task kind's position and velocity (cablesim.tasks)
+_TASK_POSITION_SIZE = {name: task.position_size for name, task in TASKS.items()}
+_TASK_VELOCITY_SIZE = {name: task.n_dof for name, task in TASKS.items()}
 
 
 # --------------------------------------------------------------------------------- robot facts

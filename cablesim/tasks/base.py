@@ -11,9 +11,11 @@ of :mod:`cablesim.tasks`.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import numpy as np
-from numpy.typing import ArrayLike
+if TYPE_CHECKING:
+    import numpy as np
+    from numpy.typing import ArrayLike
 
 __all__ = ["TaskKind"]
 
@@ -80,16 +82,22 @@ class TaskKind:
         """Task coordinates, shape (:attr:`position_size`,), of the platform point ``position``
         [m] (3,) and orientation ``quaternion`` [w, x, y, z] (4,). A planar yaw is wrapped to
         [−π, π)."""
+        import numpy as np
+
         return np.array(position, dtype=float)[: self.dim]
 
     def reference_position(self, position: np.ndarray, yaw: float) -> np.ndarray:
         """Task coordinates of a trajectory point of position ``position`` [m] (d,) and yaw
         [rad] (planar)."""
+        import numpy as np
+
         return np.array(position, dtype=float)
 
     def reference_rate(self, linear: np.ndarray, angular: np.ndarray) -> np.ndarray:
         """A trajectory point's task velocity (or acceleration), shape (n,), from its linear part
         (d,) and its angular part (3,), world frame."""
+        import numpy as np
+
         if self.rotates:
             return np.concatenate((linear, angular))
         return np.array(linear, dtype=float)
