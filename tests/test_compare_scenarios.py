@@ -19,6 +19,8 @@ SCENARIOS = sorted((Path(__file__).resolve().parents[1] / "scenarios").glob("*.t
 POSITION_TOL = {"planar_elastic": 1e-6, "cddr_scara": 1e-6, "kntu_cdrpm": 1e-5}
 # the imported robots' scenarios: massless rigid force-controlled cables against the generic plant
 POSITION_TOL.update({"caspr_": 1e-6, "wirex_": 1e-6})
+# the suspended camera (robots/skycam4.toml): rigid cables on pulleys against the generic plant
+POSITION_TOL["skycam4"] = 1e-6
 # The slack-capable pulleys are compared with the rigid analytic model: the tendon limit's
 # softness costs ~2e-6 m of position while the cables are taut (assets/cddr_scara/README.md), and
 # a cable that goes slack may sag up to 7e-5 m — bounded here by the slack run's measured 6e-6 m
