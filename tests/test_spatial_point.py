@@ -186,6 +186,26 @@ def test_the_shipped_assets_are_what_the_description_builds(
     assert rows["skycam4"][1:3] == ["4", "3T"]
 
 
+# ----------------------------------------------------------------------------- workspace
+def test_the_scenarios_circle_is_in_the_workspace() -> None:
+    """The circle of scenarios/skycam4_circle.toml lies in the wrench-feasible workspace for
+    tensions in [20 N, the motors' 3000 N]: at rest, and with the centripetal acceleration of
+    its peak speed (5.8 m/s² towards the centre) at each point."""
+    from cablesim.workspace import wrench_feasible_workspace
+
+    angles = np.linspace(0.0, 2.0 * np.pi, 25)
+    ring = np.column_stack([6.0 * np.cos(angles), 6.0 * np.sin(angles), np.full(25, 8.0)])
+    rest = wrench_feasible_workspace("skycam4", grid=ring, t_min=20.0)
+    assert rest.task == "spatial_translational" and rest.margin.shape == (1, 25)
+    assert np.all(rest.margin > 0.0)
+    for point in ring:
+        inward = -5.8 * np.append(point[:2] / 6.0, 0.0)
+        turning = wrench_feasible_workspace(
+            "skycam4", grid=point[None], t_min=20.0, accelerations=inward[None]
+        )
+        assert float(turning.margin.min()) > 0.0
+
+
 # ----------------------------------------------------------------- the closed-loop scenario
 def _run(out: Path, **kw: object) -> RunResult:
     result = run_scenario(load_scenario(SCENARIO), out, quiet=True, **kw)  # type: ignore[arg-type]
