@@ -1009,7 +1009,7 @@ class Robot:
         size = self.task_kind.position_size
         if target.shape != (size,):
             raise ValueError(f"{self.name}: task position must have shape ({size},)")
-        if self.task == "spatial":
+        if self.task_kind.free_rotation:
             adr = model.jnt_qposadr[model.joint("platform_free").id]
             data.qpos[adr : adr + 3] = target
             if orientation is not None:

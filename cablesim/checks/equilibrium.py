@@ -152,7 +152,7 @@ def _resolve(
     model, data = robot.model, robot.data
     state = robot.state()
     held = state.tension
-    quat = state.orientation if robot.task == "spatial" else None
+    quat = state.orientation if robot.task_kind.free_rotation else None
     _, gravity = task_dynamics_mujoco(robot, state.task_position, quat)
     W = robot.structure_matrix()
     pose = ", ".join(f"{v:.6g}" for v in state.task_position)

@@ -11,9 +11,9 @@ closed forms where it calls LAPACK (the 2×2 solve of the pulley feedback):
 
 with the SCARA's task-space terms for the CDDR of paper 001, the point-mass model of
 :class:`~cablesim.bridges.pulley_point.PulleyPointParams` for any other point-mass robot (n
-cables; planar (x, y) or spatial (x, y, z): :func:`point_terms` is written for either), and the planar (x, y, φ) model of
-:class:`~cablesim.bridges.pulley_point.PulleyPlanarParams` (U is then the cable Jacobian of
-shape (n, 3), h its rate term); then
+cables; planar (x, y) or spatial (x, y, z): :func:`point_terms` is written for either), and
+the planar (x, y, φ) model of :class:`~cablesim.bridges.pulley_point.PulleyPlanarParams` (U is
+then the cable Jacobian of shape (n, 3), h its rate term); then
 the tension distribution of :mod:`cablesim.compiled.tension` (LP min Σ r T or QP towards the
 fixed target, within the per-step bounds of the torque limit; or the minimum-norm tensions) and
 τ = clip(r T + offset, ±τ_max).

@@ -42,7 +42,7 @@ def _set_initial_state(robot: Robot, scenario: Scenario, resolve: bool = True) -
         state = robot.state()
         position = ini.position if ini.position is not None else state.task_position
         orientation = ini.orientation
-        if orientation is None and robot.task == "spatial":
+        if orientation is None and robot.task_kind.free_rotation:
             orientation = list(state.orientation)
         try:
             robot.set_task_state(position, velocity=ini.velocity, orientation=orientation)

@@ -120,7 +120,7 @@ def _check_semantics(
             f"a {task} robot's task velocity has {_TASK_VELOCITY_SIZE[task]} entries, got "
             f"{len(ini.velocity)}",
         )
-    if ini.orientation is not None and task != "spatial":
+    if ini.orientation is not None and not (task in TASKS and TASKS[task].free_rotation):
         issues.add(
             (*ip, "orientation"), f"only spatial robots take an orientation; this one is {task}"
         )

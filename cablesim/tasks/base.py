@@ -56,6 +56,12 @@ class TaskKind:
         return any(row >= 3 for row in self.wrench_rows)
 
     @property
+    def free_rotation(self) -> bool:
+        """Whether the platform turns about every axis: its orientation is a quaternion held
+        apart from the task position (the spatial task)."""
+        return self.rotates and not self.planar
+
+    @property
     def units(self) -> str:
         """The task position with its units, for messages, e.g. "(x, y, φ) [m, m, rad]"."""
         names = ", ".join(self.coordinates)

@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from cablesim.robot import Robot
+from cablesim.tasks import TASKS
 from cablesim.workspace.feasibility import FeasibilityChecker, FeasibilityStats
 from cablesim.workspace.geometry import (
     GRID_DIM,
@@ -258,7 +259,7 @@ def _pose_wrenches(
             mass_matrix, g = task_dynamics_mujoco(
                 robot,
                 geometry.task_coordinates(pos, rpy),
-                quat if geometry.task == "spatial" else None,
+                quat if TASKS[geometry.task].free_rotation else None,
             )
         except ValueError:  # the passive mechanism cannot reach this point
             continue
