@@ -25,6 +25,7 @@ from test_generic_robots import (
     COMPARE_TENSION_TOL,
     LOOP_POSITION_TOL,
     _jerk_max,
+    _smooth_bound,
 )
 from test_robot_file_errors import assert_bad, build, line_of
 
@@ -140,9 +141,18 @@ def test_controllers_fit_or_refuse_with_a_reason(tmp_path: Path) -> None:
     force = _variant(tmp_path, "camera_force", drive={"type": "force"})
     reason = ComputedTorque.fits(force)
     assert reason is not None and "force (spatial_translational)" in reason
-    # decentralized_pd is written for six DOF: a 3T force robot is refused, not misdriven
-    reason = DecentralizedPD.fits(force)
-    assert reason is not None and "spatial_translational" in reason
+    # decentralized_pd drives the force robot (its three forces), not the pulley one, and
+    # needs four cables on a point
+    assert DecentralizedPD.fits(force) is None
+    short_force = _variant(
+        tmp_path,
+        "camera3_force",
+        cable=three,
+        home={"position": [-5.0, 3.0, 8.0]},
+        drive={"type": "force"},
+    )
+    reason = DecentralizedPD.fits(short_force)
+    assert reason is not None and "at least 4 cables" in reason
 
 
 # ------------------------------------------------------------------- bad 3T descriptions
@@ -269,6 +279,61 @@ def test_compare_against_the_generic_plant(tmp_path: Path) -> None:
     assert dev is not None, result.summary.get("comparison")
     assert 0.0 < dev["position"] <= COMPARE_POSITION_TOL
     assert dev["tension"] <= COMPARE_TENSION_TOL
+
+
+# The decentralised PD on the force-controlled camera: gains for the pod's 15 kg, ω_n = 5 rad/s
+# at ζ = 140 / (2 √(375 · 15)) = 0.93 (the bound below is written for ζ < 1).
+FORCE_GAINS = {"kp": 375.0, "kd": 140.0}
+# Its Python loop over the first third of the circle (the fastest part is at 6 s): the bound is
+# taken over the whole trajectory all the same.
+FORCE_DURATION = 4.0  # [s]
+
+
+def _force_scenario(tmp_path: Path) -> Path:
+    """scenarios/skycam4_circle.toml on skycam4 with force-controlled cables (drive ``force``)
+    under the decentralised PD, the same QP."""
+    data = _description()
+    data.update(name="skycam_force4", drive={"type": "force"})
+    built = build_robot(RobotDescription.model_validate(data), tmp_path / "robot")
+    text = SCENARIO.read_text()
+    text = text.replace('name = "skycam4"', f'name = "{built.robot_file}"')
+    head, rest = text.split("[controller]\n", 1)
+    tension = rest[rest.index("[controller.tension]") :]
+    controller = (
+        '[controller]\ntype = "decentralized_pd"\n'
+        f"kp = {FORCE_GAINS['kp']}\nkd = {FORCE_GAINS['kd']}\n\n"
+    )
+    path = tmp_path / "force_circle.toml"
+    path.write_text(head + controller + tension)
+    return path
+
+
+def test_decentralized_pd_flies_the_force_controlled_camera(tmp_path: Path) -> None:
+    """The decentralised PD controls the three forces of a spatial point on force-controlled
+    cables (the Python loop: its kernel is written for six rows): tracking within the bound
+    derived for it (tests/test_generic_robots.py), tensions within the QP's bounds, and
+    ``--compare`` against the generic plant within the foundation bounds."""
+    path = _force_scenario(tmp_path)
+    scenario = load_scenario(path)
+    assert scenario.facts.drive == "force"
+    result = run_scenario(scenario, tmp_path / "run", quiet=True, duration=FORCE_DURATION)
+    assert result.status == "completed", result.message
+    s = result.summary
+    assert s["engine"].startswith("python")
+    traj = trajectory_from_dict(scenario.file.trajectory)
+    jerk = _jerk_max(traj, float(scenario.file.trajectory["duration"]))
+    kp, kd = FORCE_GAINS["kp"], FORCE_GAINS["kd"]
+    bound = _smooth_bound(jerk, scenario.period, kp, kd, float(_description()["platform"]["mass"]))
+    assert 0.0 < s["max_position_error_m"] <= bound, (s["max_position_error_m"], bound)
+    t_min, t_max = (float(scenario.controller_config["tension"][k]) for k in ("t_min", "t_max"))
+    assert s["min_tension_n"] >= t_min - BOUND_TOL
+    assert s["max_tension_n"] <= t_max
+    assert s["infeasible_tension_steps"] == 0
+    compared = run_scenario(
+        scenario, tmp_path / "compare", quiet=True, duration=COMPARE_HORIZON, compare=True
+    )
+    assert compared.comparison is not None, compared.summary.get("comparison")
+    assert 0.0 < compared.comparison["position"] <= COMPARE_POSITION_TOL
 
 
 #: the CLI run's options: half a second is enough to log, replay and plot the point

@@ -305,10 +305,12 @@ def params_from_robot(robot: Robot) -> SpatialPlatformParams:
     model = robot.model
     name = robot.name
     n = robot.n_cables
-    if robot.task != "spatial" or n < MIN_CABLES:
+    # a free platform on six cables or more, or a spatial point (its slides hold the rotation)
+    least = {"spatial": MIN_CABLES, "spatial_translational": 4}.get(robot.task)
+    if least is None or n < least:
         raise ModelError(
             f"{name}: the spatial platform model needs a spatial platform on at least "
-            f"{MIN_CABLES} cables, got {n} cables and task {robot.task!r}"
+            f"{MIN_CABLES} cables (a spatial point on 4), got {n} cables and task {robot.task!r}"
         )
     platform = model.body("platform")
     pid = int(platform.id)

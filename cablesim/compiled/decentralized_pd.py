@@ -556,7 +556,8 @@ def decentralized_pd_kernel(t, state, ref, params, out):
 
 def compile_decentralized_pd(controller: DecentralizedPD) -> CompiledController | None:
     """The kernel of ``controller`` (a :class:`DecentralizedPD`) with its parameters and work
-    buffers, or ``None`` when its tension distribution uses a solver other than DAQP.
+    buffers, or ``None`` when its tension distribution uses a solver other than DAQP or it
+    drives a spatial point (three rows of the wrench).
 
     The configuration is read now (gains, model, feed-forward, bounds, period): compile again
     after changing the controller.
@@ -564,6 +565,8 @@ def compile_decentralized_pd(controller: DecentralizedPD) -> CompiledController 
     opts = controller.tension
     if opts.method not in _METHOD or opts.fallback not in _FALLBACK:
         return None
+    if len(controller.rows) != 6:
+        return None  # the kernel controls all six rows; a spatial point runs in Python
     solver = controller.kernel_params()["solver"]
     if opts.method != "pinv" and (opts.solver != "daqp" or solver is None):
         return None

@@ -83,6 +83,11 @@ TABLE_I_KD = 10.0
 FEEDFORWARD_MODES = ("full", "gravity", "none")
 
 _N_DOF = 6
+#: the tasks the law drives: (rows of the wrench it controls, the fewest cables): a free platform
+#: (six DOF, every wrench direction) and a spatial point (the three forces; n + 1 = 4 cables keep
+#: all of them taut)
+TASK_ROWS = {"spatial": (0, 1, 2, 3, 4, 5), "spatial_translational": (0, 1, 2)}
+TASK_MIN_CABLES = {"spatial": MIN_CABLES, "spatial_translational": 4}
 
 
 def rotation_error(q_ref: np.ndarray, q: np.ndarray) -> np.ndarray:
@@ -136,8 +141,16 @@ def _extrapolate(
     )
 
 
-def _gain(value: float | Sequence[float] | np.ndarray, name: str) -> np.ndarray:
+def _gain(
+    value: float | Sequence[float] | np.ndarray, name: str, rows: Sequence[int] = range(_N_DOF)
+) -> np.ndarray:
+    """A diagonal gain on the six wrench rows, shape (6,), from one value, six, or one per
+    controlled row ``rows`` (the others 0)."""
     g = np.asarray(value, dtype=float)
+    if g.shape == (len(rows),) and len(rows) != _N_DOF:
+        full = np.zeros(_N_DOF)
+        full[list(rows)] = g
+        g = full
     if g.shape not in ((), (_N_DOF,)):
         raise ValueError(f"{name} must be one value or six, got shape {g.shape}")
     g = np.broadcast_to(g, (_N_DOF,)).copy()
@@ -148,7 +161,10 @@ def _gain(value: float | Sequence[float] | np.ndarray, name: str) -> np.ndarray:
 
 
 class DecentralizedPD(Controller):
-    """Paper 002's decentralised PD for a spatial robot on m ≥ 6 force-controlled cables.
+    """Paper 002's decentralised PD for a spatial robot on m ≥ 6 force-controlled cables, or
+    for a spatial point (``spatial_translational``) on m ≥ 4: then only the three forces
+    (``rows`` (0, 1, 2)) are controlled and distributed, and the compiled kernel declines it
+    (the Python loop runs it).
 
     Args:
         params: the controller's model of the robot (geometry, mass, centre of mass, inertia
@@ -164,6 +180,8 @@ class DecentralizedPD(Controller):
         command_max: upper end of the actuators' range [N]; ``None`` = ``tension.t_max``.
         period: control period T [s] for the half-period prediction (module docstring); ``None``
             evaluates the law at the sample instant.
+        rows: the wrench rows controlled (:data:`TASK_ROWS`): all six, or (0, 1, 2) for a
+            spatial point; the gains may then be given per row (three values).
 
     ``compute`` takes a trajectory point (``position`` [m], ``velocity``, ``acceleration``,
     ``orientation`` [w, x, y, z], ``angular_velocity``, ``angular_acceleration``, world axes) or a
@@ -191,12 +209,15 @@ class DecentralizedPD(Controller):
         cable_weight: bool = False,
         command_max: float | None = None,
         period: float | None = None,
+        rows: Sequence[int] = TASK_ROWS["spatial"],
     ) -> None:
         if isinstance(params, KntuParams):
             params = SpatialPlatformParams.from_kntu(params)
         self.params: SpatialPlatformParams = params
-        self.kp = _gain(kp, "kp")
-        self.kd = _gain(kd, "kd")
+        self.rows = tuple(int(r) for r in rows)
+        """the wrench rows the law controls: all six, or the forces (0, 1, 2) of a point"""
+        self.kp = _gain(kp, "kp", self.rows)
+        self.kd = _gain(kd, "kd", self.rows)
         self.tension = tension if tension is not None else TensionOptions()
         if feedforward is True:
             feedforward = "full"
@@ -219,7 +240,7 @@ class DecentralizedPD(Controller):
         if opts.method in ("qp", "lp") and opts.solver == "daqp":
             self._solver = TensionSolver(
                 self.n_cables,
-                _N_DOF,
+                len(self.rows),
                 opts.t_min,
                 opts.t_max,
                 method=opts.method,
@@ -236,17 +257,19 @@ class DecentralizedPD(Controller):
         ``task``, ``n_cables``), or ``None`` where it can: force-controlled cables on a spatial
         platform, at least six of them (the structure matrix must reach every wrench
         direction; whether the tensions that hold a pose stay in their bounds is the tension
-        distribution's answer, step by step). The platform's rigidity is checked on the
-        compiled model by :meth:`from_config`."""
-        if facts.drive != "force" or facts.task != "spatial":
+        distribution's answer, step by step), or on a spatial point (``spatial_translational``),
+        at least four. The platform's rigidity is checked on the compiled model by
+        :meth:`from_config`."""
+        if facts.drive != "force" or facts.task not in TASK_ROWS:
             return (
-                f"decentralized_pd drives force robots (spatial); this one is {facts.drive} "
-                f"({facts.task})"
+                f"decentralized_pd drives force robots ({' or '.join(TASK_ROWS)}); this one is "
+                f"{facts.drive} ({facts.task})"
             )
-        if facts.n_cables < MIN_CABLES:
+        least = TASK_MIN_CABLES[facts.task]
+        if facts.n_cables < least:
             return (
-                f"decentralized_pd controls six degrees of freedom and needs at least "
-                f"{MIN_CABLES} cables; this robot has {facts.n_cables}"
+                f"decentralized_pd controls {len(TASK_ROWS[facts.task])} degrees of freedom and "
+                f"needs at least {least} cables; this robot has {facts.n_cables}"
             )
         return None
 
@@ -301,6 +324,7 @@ class DecentralizedPD(Controller):
             cable_weight=weight,
             command_max=min(options.t_max, float(ranges[:, 1].min())),
             period=robot.timestep,
+            rows=TASK_ROWS[robot.task],
         )
 
     def kernel_params(self) -> dict[str, Any]:
@@ -396,6 +420,9 @@ class DecentralizedPD(Controller):
         if geo is None:
             geo = cable_geometry(self.params, p, q)
         W = -geo.jacobian.T
+        if len(self.rows) != _N_DOF:
+            # a point: the forces it controls (its moments are the slides', not the cables')
+            W, F = W[list(self.rows)], F[list(self.rows)]
         opts = self.tension
         info: dict[str, Any] = {
             "wrench": F,

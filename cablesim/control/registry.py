@@ -51,7 +51,7 @@ register_controller(
     factory="cablesim.control.decentralized_pd:DecentralizedPD",
     kernel="cablesim.compiled.decentralized_pd:compile_decentralized_pd",
     drives=("force",),
-    tasks=("spatial",),
+    tasks=("spatial", "spatial_translational"),
     input_kind="cable_tension",
     summary="paper 002's task-space PD with redundancy resolution",
 )
