@@ -25,7 +25,7 @@ from cablesim.control.tension_solution import BOUND_TOL
 from cablesim.recording import read_mcap
 from cablesim.robot import Robot
 from cablesim.runner import RunResult, prepare_run, run_scenario
-from cablesim.scenario import load_scenario
+from cablesim.scenario import Scenario, load_scenario
 from cablesim.trajectories.factory import trajectory_from_dict
 
 ASSETS = Path(__file__).resolve().parent / "assets"
@@ -56,6 +56,20 @@ def _jerk_max(trajectory: object, duration: float, dt: float = 1e-4) -> float:
     t = np.arange(dt, duration - dt, dt)
     acc = np.array([np.asarray(trajectory.evaluate(float(s)).acceleration) for s in t])  # type: ignore[attr-defined]
     return float(np.max(np.linalg.norm(np.diff(acc, axis=0), axis=1)) / dt)
+
+
+def generic_comparison(scenario: Scenario, out: Path) -> dict:
+    """``--compare`` of ``scenario`` over COMPARE_HORIZON against the generic Newton–Euler plant
+    (checked to be the plant the run compares with): the largest deviations per field."""
+    from cablesim.analytic.generic import GenericPlatformModel
+    from cablesim.plants import analytic_plant
+
+    robot, *_ = prepare_run(scenario)
+    assert isinstance(analytic_plant(robot), GenericPlatformModel)
+    result = run_scenario(scenario, out, quiet=True, duration=COMPARE_HORIZON, compare=True)
+    assert result.status == "completed", result.message
+    assert result.comparison is not None, result.summary.get("comparison")
+    return dict(result.comparison)
 
 
 def _run(path: Path, out: Path, **kw: object) -> RunResult:
@@ -186,16 +200,7 @@ def test_decentralized_pd_tracks_on_another_spatial_robot(name: str, tmp_path: P
 def test_compare_against_the_generic_plant(path: Path, tmp_path: Path) -> None:
     """``--compare``: MuJoCo and the generic Newton–Euler plant under the same controller agree
     within the foundation bounds."""
-    from cablesim.analytic.generic import GenericPlatformModel
-    from cablesim.plants import analytic_plant
-
-    scenario = load_scenario(path)
-    robot, *_ = prepare_run(scenario)
-    assert isinstance(analytic_plant(robot), GenericPlatformModel)
-    result = run_scenario(scenario, tmp_path, quiet=True, duration=COMPARE_HORIZON, compare=True)
-    assert result.status == "completed", result.message
-    dev = result.comparison
-    assert dev is not None, result.summary.get("comparison")
+    dev = generic_comparison(load_scenario(path), tmp_path)
     assert dev["position"] <= COMPARE_POSITION_TOL
     assert dev["orientation"] <= COMPARE_ORIENTATION_TOL
     assert dev["tension"] <= COMPARE_TENSION_TOL

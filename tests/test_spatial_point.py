@@ -10,22 +10,20 @@ loop, tracking and tension bounds derived from the trajectory and the gains, the
 from __future__ import annotations
 
 import math
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import mujoco
 import numpy as np
 import pytest
 import tomllib
+from test_cli import cli
 from test_generic_robots import (
-    COMPARE_HORIZON,
     COMPARE_POSITION_TOL,
     COMPARE_TENSION_TOL,
     LOOP_POSITION_TOL,
     _jerk_max,
     _smooth_bound,
+    generic_comparison,
 )
 from test_robot_file_errors import assert_bad, build, line_of
 
@@ -35,7 +33,7 @@ from cablesim.control.tension_solution import BOUND_TOL
 from cablesim.recording import read_mcap
 from cablesim.robot import Robot
 from cablesim.robots import RobotDescription, build_robot
-from cablesim.runner import RunResult, prepare_run, run_scenario
+from cablesim.runner import RunResult, run_scenario
 from cablesim.scenario import load_scenario
 from cablesim.tasks import BY_MOTION, SPATIAL_TRANSLATIONAL, TASKS
 from cablesim.trajectories.factory import trajectory_from_dict
@@ -43,7 +41,6 @@ from cablesim.trajectories.factory import trajectory_from_dict
 REPO = Path(__file__).resolve().parent.parent
 DESCRIPTION = REPO / "robots" / "skycam4.toml"
 SCENARIO = REPO / "scenarios" / "skycam4_circle.toml"
-ENV = {**os.environ, "PYTHONPATH": str(REPO)}
 
 # MuJoCo's mass matrix and bias forces are sums of a handful of products of O(1–100) numbers:
 # they agree with the point-mass model's closed form to a few ulps of the largest term (the
@@ -267,16 +264,7 @@ def test_the_camera_flies_its_circle_in_the_compiled_loop(tmp_path: Path) -> Non
 def test_compare_against_the_generic_plant(tmp_path: Path) -> None:
     """``--compare``: MuJoCo and the generic Newton–Euler plant under the same controller agree
     within the foundation bounds."""
-    from cablesim.analytic.generic import GenericPlatformModel
-    from cablesim.plants import analytic_plant
-
-    scenario = load_scenario(SCENARIO)
-    robot, *_ = prepare_run(scenario)
-    assert isinstance(analytic_plant(robot), GenericPlatformModel)
-    result = run_scenario(scenario, tmp_path, quiet=True, duration=COMPARE_HORIZON, compare=True)
-    assert result.status == "completed", result.message
-    dev = result.comparison
-    assert dev is not None, result.summary.get("comparison")
+    dev = generic_comparison(load_scenario(SCENARIO), tmp_path)
     assert 0.0 < dev["position"] <= COMPARE_POSITION_TOL
     assert dev["tension"] <= COMPARE_TENSION_TOL
 
@@ -308,6 +296,7 @@ def _force_scenario(tmp_path: Path) -> Path:
     return path
 
 
+@pytest.mark.slow  # the Python loop over 4 s of simulated time and a comparison: ~14 s
 def test_decentralized_pd_flies_the_force_controlled_camera(tmp_path: Path) -> None:
     """The decentralised PD controls the three forces of a spatial point on force-controlled
     cables (the Python loop: its kernel is written for six rows): tracking within the bound
@@ -329,11 +318,8 @@ def test_decentralized_pd_flies_the_force_controlled_camera(tmp_path: Path) -> N
     assert s["min_tension_n"] >= t_min - BOUND_TOL
     assert s["max_tension_n"] <= t_max
     assert s["infeasible_tension_steps"] == 0
-    compared = run_scenario(
-        scenario, tmp_path / "compare", quiet=True, duration=COMPARE_HORIZON, compare=True
-    )
-    assert compared.comparison is not None, compared.summary.get("comparison")
-    assert 0.0 < compared.comparison["position"] <= COMPARE_POSITION_TOL
+    dev = generic_comparison(scenario, tmp_path / "compare")
+    assert 0.0 < dev["position"] <= COMPARE_POSITION_TOL
 
 
 #: the CLI run's options: half a second is enough to log, replay and plot the point
@@ -346,14 +332,7 @@ def test_cli_runs_replays_and_plots_the_camera(tmp_path: Path) -> None:
     from cablesim.cli import main
     from cablesim.rendering.replay import POSE_TOLERANCE, LogReplay
 
-    run = subprocess.run(
-        [sys.executable, "-m", "cablesim.cli", "run", str(SCENARIO), *QUICK, str(tmp_path)],
-        cwd=REPO,
-        capture_output=True,
-        text=True,
-        env=ENV,
-        timeout=600,
-    )
+    run = cli("run", str(SCENARIO), *QUICK, str(tmp_path), timeout=600)
     assert run.returncode == 0, run.stderr
     log = tmp_path / "skycam4_circle.mcap"
     recorded = read_mcap(log)
