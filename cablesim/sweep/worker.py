@@ -98,8 +98,8 @@ def run_case(task: CaseTask) -> CaseOutcome:
         log = Path(result.path).read_bytes() if scratch is not None else None
         summary = dict(result.summary)
         summary.update(_settling(Path(result.path)))
-        task = TASKS.get(str(summary.get("task")))
-        if task is not None and not task.rotates:
+        kind = TASKS.get(str(summary.get("task")))
+        if kind is not None and not kind.rotates:
             summary["max_orientation_error_rad"] = None  # the platform cannot rotate
         return CaseOutcome(
             task.case_id,
