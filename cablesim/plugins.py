@@ -393,8 +393,8 @@ def register_controller(
         kernel: optional ``kernel(controller) -> CompiledController | None``.
         drives: the names of the robot drives it suits (registered drives,
             :func:`cablesim.drives.drive_names`); ``None``: any.
-        tasks: the task kinds it suits (``"planar"``, ``"planar_translational"``, ``"spatial"``);
-            ``None``: any.
+        tasks: the task kinds it suits (``cablesim.tasks``: ``"planar"``,
+            ``"planar_translational"``, ``"spatial"``, ``"spatial_translational"``); ``None``: any.
         input_kind: ``"motor_torque"``, ``"cable_tension"`` or ``None`` (it follows the drive).
         check: optional ``check(config, facts) -> [(path, reason), ...]``, checks of the
             validated table against the robot (:class:`cablesim.scenario.RobotFacts`); paths are

@@ -557,7 +557,8 @@ def decentralized_pd_kernel(t, state, ref, params, out):
 
 def compile_decentralized_pd(controller: DecentralizedPD) -> CompiledController | None:
     """The kernel of ``controller`` (a :class:`DecentralizedPD`) with its parameters and work
-    buffers, or ``None`` when its tension distribution uses a solver other than DAQP.
+    buffers, or ``None`` when its tension distribution uses a solver other than DAQP or it
+    drives a spatial point (three rows of the wrench).
 
     The configuration is read now (gains, model, feed-forward, bounds, period): compile again
     after changing the controller.
@@ -566,6 +567,8 @@ def compile_decentralized_pd(controller: DecentralizedPD) -> CompiledController 
     method = kernel_method_code(opts)  # the registered method's compiled form
     if method is None or opts.fallback not in _FALLBACK:
         return None
+    if len(controller.rows) != 6:
+        return None  # the kernel controls all six rows; a spatial point runs in Python
     solver = controller.kernel_params()["solver"]
     if method != METHOD_PINV and solver is None:
         return None

@@ -20,8 +20,8 @@ from numba import njit
 
 from cablesim.compiled import mjapi
 from cablesim.compiled.dispatch import call_hook
-from cablesim.drives import elastic_winch, force, rigid_pulley, slack_pulley, spool
 from cablesim.compiled.swivel import swivel_length_ids
+from cablesim.drives import elastic_winch, force, rigid_pulley, slack_pulley, spool
 
 if TYPE_CHECKING:
     from cablesim.robot import Robot
@@ -50,7 +50,8 @@ _pulley_angle = njit(rigid_pulley.pulley_angle)
 _pulley_rate = njit(rigid_pulley.pulley_rate)
 _spool_angle = njit(spool.spool_angle)
 _spool_rest_length = njit(spool.spool_rest_length)
-TASK_CODES = {"planar": 0, "planar_translational": 1, "spatial": 2}
+#: ``cablesim_task`` → the code the kernels branch on (1 and 3: the platform does not turn)
+TASK_CODES = {"planar": 0, "planar_translational": 1, "spatial": 2, "spatial_translational": 3}
 _INTEGRATOR_CODES = {
     int(mujoco.mjtIntegrator.mjINT_RK4): 0,
     int(mujoco.mjtIntegrator.mjINT_EULER): 1,
@@ -132,7 +133,7 @@ def robot_params(robot: Robot) -> RobotParams:
     dof_col = np.full(model.nv, -1, dtype=np.int64)
     for j, dof in enumerate(k["platform_dofs"]):
         dof_col[int(dof)] = j
-    rows = [0, 1, 5] if robot.task == "planar" else ([0, 1] if task == 1 else list(range(6)))
+    rows = list(robot.task_kind.wrench_rows)
     winch_qpos, winch_dof, sensor_adr = k["winch_qpos"], k["winch_dof"], k["limit_sensor_adr"]
     lower, upper = np.zeros(m), np.zeros(m)
     if drive == _FORCE:
@@ -516,8 +517,8 @@ def read_state(rp: Any, st: Any, with_tension: bool, time: float) -> None:
             lin += jac6[a, j] * qvel[j]
             ang += jac6[3 + a, j] * qvel[j]
         st.linear_velocity[a] = lin
-        st.angular_velocity[a] = ang if task != 1 else 0.0
-    if task == 1:
+        st.angular_velocity[a] = ang if task != 1 and task != 3 else 0.0
+    if task == 1 or task == 3:
         st.orientation[0] = 1.0
         st.orientation[1] = 0.0
         st.orientation[2] = 0.0

@@ -41,7 +41,7 @@ register_controller(
     factory="cablesim.control.computed_torque:ComputedTorque",
     kernel="cablesim.compiled.computed_torque:compile_computed_torque",
     drives=("rigid_pulley", "slack_pulley"),
-    tasks=("planar_translational", "planar"),
+    tasks=("planar_translational", "planar", "spatial_translational"),
     input_kind="motor_torque",
     summary="paper 001's computed-torque law with the tension LP",
 )
@@ -51,7 +51,7 @@ register_controller(
     factory="cablesim.control.decentralized_pd:DecentralizedPD",
     kernel="cablesim.compiled.decentralized_pd:compile_decentralized_pd",
     drives=("force",),
-    tasks=("spatial",),
+    tasks=("spatial", "spatial_translational"),
     input_kind="cable_tension",
     summary="paper 002's task-space PD with redundancy resolution",
 )

@@ -458,9 +458,20 @@ def full_precision_xml(spec: mujoco.MjSpec) -> str:
 
 
 def _frame_edges(anchors: np.ndarray, planar: bool) -> list[tuple[list[float], list[float]]]:
-    """Edges of the anchors' convex hull (planar: the polygon; spatial: the hull's edges)."""
+    """Edges of the anchors' convex hull (planar: the polygon; spatial: the hull's edges, or the
+    polygon and the posts of anchors that all sit at one height above the ground)."""
     from scipy.spatial import ConvexHull, QhullError
 
+    height = float(anchors[0, 2])
+    if not planar and np.ptp(anchors[:, 2]) <= 1e-9 and height > 0.0:
+        # every anchor in one horizontal plane above the ground (masts, a ceiling frame): the
+        # polygon of their hull there and a post from each down to z = 0, the masts that carry
+        # them
+        top = _frame_edges(anchors, True)
+        lifted = [([p[0], p[1], height], [q[0], q[1], height]) for p, q in top]
+        corners = np.unique(np.round(anchors, 12), axis=0)
+        posts = [([float(c[0]), float(c[1]), 0.0], [float(v) for v in c]) for c in corners]
+        return lifted + posts
     pts = anchors[:, :2] if planar else anchors
     unique = np.unique(np.round(pts, 12), axis=0)
     if len(unique) < (3 if planar else 4):
@@ -544,7 +555,9 @@ def _scene_xml(desc: RobotDescription, anchors: np.ndarray) -> str:
         front = f'<camera name="front" pos="{eye}" xyaxes="1 0 0  0 1 0" fovy="45"/>'
         top = f'<camera name="top" pos="{eye}" xyaxes="1 0 0  0 1 0" fovy="45"/>'
     else:
-        floor_z = float(lo[2])
+        # the lowest anchor, or z = 0 below a suspended robot's anchors (all of them high up on
+        # masts or a ceiling frame: the ground is the world's z = 0 plane, not the anchors')
+        floor_z = min(float(lo[2]), 0.0)
         front = (
             f'<camera name="front" pos="{centre[0]:.6g} {centre[1] - 2.4 * extent:.6g} '
             f'{centre[2]:.6g}" xyaxes="1 0 0  0 0 1" fovy="45"/>'
@@ -658,6 +671,14 @@ def _readme(desc: RobotDescription, info: BuildInfo, home: object, source: str |
         "- `cablesim_tension_min` / `cablesim_tension_max` record the description's tension "
         "limits.",
     ]
+    if desc.motion == "3T":
+        lines.append(
+            "- 3T: the platform is a point on the three slides `platform_x`, `platform_y`, "
+            "`platform_z` along the world axes (task `spatial_translational`, "
+            "`cablesim.tasks.spatial_translational`): exactly its three DOF and a square task "
+            "Jacobian; a free joint would leave the rotation to be locked by constraints, and "
+            "nothing else holds it."
+        )
     if info.reference_length is not None:
         lines.append(
             "- The winch reference L0 (`cablesim_reference_length`, the length at which the "
