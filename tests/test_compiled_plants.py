@@ -4,15 +4,20 @@ the compiled loop against the Python loop's."""
 
 from __future__ import annotations
 
+import copy
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
 
+from cablesim.analytic.khosravi2011 import KhosraviModel
 from cablesim.analytic.kntu import KntuModel
+from cablesim.analytic.trevisani2006 import TrevisaniModel
+from cablesim.compiled.buffers import KState, kernel_state
 from cablesim.compiled.plant_dop853 import TABLEAU
-from cablesim.compiled.plants import CompiledKntuModel, compiled_plant
+from cablesim.compiled.plants import CompiledPlant, compiled_plant, plant_kernels
 from cablesim.control.registry import build_controller
 from cablesim.exceptions import SimulationDiverged
 from cablesim.plants import analytic_plant
@@ -23,6 +28,14 @@ from cablesim.scenario import load_scenario
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 KNTU_SEEDS = sorted(p.stem for p in SCENARIOS.glob("kntu_*.toml"))
+#: the seed scenarios of the planar papers: elastic winches (Khosravi & Taghirad 2011) and the
+#: pulley-driven point on a passive SCARA (Trevisani et al. 2006; the slack variant's analytic
+#: plant is the rigid model too)
+PAPER_SEEDS = sorted(
+    p.stem for glob in ("khosravi2011_*.toml", "trevisani2006_*.toml") for p in SCENARIOS.glob(glob)
+)
+#: state entries that are the pose's position [m], per plant
+POSE_SIZE = {KntuModel: 3, KhosraviModel: 2, TrevisaniModel: 2}
 
 #: the brief's bound on compiled vs scipy plant positions [m]. Both take the same steps (same
 #: step-size control, same tableau); they differ by the order of floating-point sums (the
@@ -32,6 +45,12 @@ PLANT_POSITION_TOL = 1e-10
 #: the rest of the state (unit quaternion, m/s, rad/s): the same argument, scaled by the state's
 #: magnitudes (velocities up to ~1 m/s)
 PLANT_STATE_TOL = 1e-9
+#: the kernel state against the model's state() of the same y: the same formulas in another
+#: order of floating-point operations (a 2×2 solve by Cramer's rule against LAPACK's); the
+#: largest entries are tensions of ~1e3 N and a SCARA Jacobian inverse near 1e2 rad/m, 1e-12
+#: relative leaves three orders of magnitude above the round-off
+STATE_KERNEL_RTOL = 1e-12
+STATE_KERNEL_ATOL = 1e-12
 #: horizon per seed scenario [s]: the scipy plant costs ~1.3 ms per period; 1.5 s covers the
 #: LSPB moves' acceleration and cruise phases and several oscillation periods' worth of inputs
 HORIZON = 1.5
@@ -56,13 +75,13 @@ def test_the_dop853_tableau_meets_the_order_conditions() -> None:
     assert abs(E3.sum()) < 1e-13 and abs(E5.sum()) < 1e-13
 
 
-def _inputs_and_states(name: str) -> tuple[list[np.ndarray], list[np.ndarray], KntuModel, float]:
-    """The scenario's controller closed around the scipy plant: its inputs and states."""
+def _inputs_and_states(name: str) -> tuple[list[np.ndarray], list[np.ndarray], Any, float]:
+    """The scenario's controller closed around the scipy plant: its inputs, its states after
+    each period and a copy of the plant at the start."""
     scenario = load_scenario(SCENARIOS / f"{name}.toml")
     robot, _, trajectory, _ = prepare_run(scenario)
     plant = analytic_plant(robot)
-    start = KntuModel(plant.params, plant.cable_inertia, plant.cable_weight)
-    start.t, start.y, start.u = plant.t, plant.y.copy(), plant.u.copy()
+    start = copy.deepcopy(plant)
     controller = _make_controller(build_controller, scenario, robot)
     controller.reset(plant.state())
     inputs, states = [], []
@@ -76,22 +95,46 @@ def _inputs_and_states(name: str) -> tuple[list[np.ndarray], list[np.ndarray], K
     return inputs, states, start, scenario.period
 
 
-@pytest.mark.parametrize("name", KNTU_SEEDS)
-def test_the_compiled_kntu_plant_follows_the_scipy_one(name: str) -> None:
+@pytest.mark.parametrize("name", KNTU_SEEDS + PAPER_SEEDS)
+def test_the_compiled_plant_follows_the_scipy_one(name: str) -> None:
     inputs, states, start, period = _inputs_and_states(name)
     twin = compiled_plant(start)
-    assert isinstance(twin, CompiledKntuModel)
+    assert isinstance(twin, CompiledPlant) and isinstance(twin, type(start))
+    n_pose = POSE_SIZE[type(start)]
     worst_position, worst_state = 0.0, 0.0
     for u, y in zip(inputs, states, strict=True):
         twin.advance(u, period)
-        worst_position = max(worst_position, float(np.abs(twin.y[:3] - y[:3]).max()))
+        worst_position = max(worst_position, float(np.abs(twin.y[:n_pose] - y[:n_pose]).max()))
         worst_state = max(worst_state, float(np.abs(twin.y - y).max()))
     assert worst_position <= PLANT_POSITION_TOL, worst_position
     assert worst_state <= PLANT_STATE_TOL, worst_state
-    assert math.isclose(twin.t, len(inputs) * period, rel_tol=1e-12)
-    # the rest of the model is the Python one's
+    assert math.isclose(twin.t, start.t + len(inputs) * period, rel_tol=1e-12)
+    # the rest of the model is the Python one's, on the compiled state
     state = twin.state()
-    assert np.allclose(state.position, states[-1][:3], atol=PLANT_POSITION_TOL)
+    assert np.allclose(state.position[:2], states[-1][:2], rtol=0, atol=PLANT_POSITION_TOL)
+
+
+@pytest.mark.parametrize("name", ["kntu_lspb_qp", "khosravi2011_setpoint", "trevisani2006_circle"])
+def test_the_state_kernel_gives_the_models_state(name: str) -> None:
+    # after a few periods under the scenario's inputs, the kernel state of the compiled plant
+    # against the Python model's state() of the same y and input
+    inputs, _, start, period = _inputs_and_states(name)
+    twin = compiled_plant(start)
+    for u in inputs[:50]:
+        twin.advance(u, period)
+    kernels = plant_kernels(start)
+    assert kernels is not None
+    expected = twin.state()
+    st = kernel_state(expected)
+    for array in st:
+        array[...] = np.nan
+    held = np.array(kernels.held_input(twin), dtype=float)
+    kernels.state(kernels.params(twin), np.array(twin.y), held, twin.t, st)
+    for field in KState._fields:
+        want = np.asarray(getattr(expected, field), dtype=float).reshape(getattr(st, field).shape)
+        np.testing.assert_allclose(
+            getattr(st, field), want, rtol=STATE_KERNEL_RTOL, atol=STATE_KERNEL_ATOL, err_msg=field
+        )
 
 
 def test_a_non_finite_input_stops_the_compiled_plant() -> None:

@@ -26,7 +26,12 @@ from numba import literally, njit
 from cablesim.compiled.buffers import kernel_output, kernel_reference, kernel_state
 from cablesim.compiled.dispatch import call_controller
 from cablesim.compiled.loop import FIELDS, _reference_fields, _write_row
-from cablesim.compiled.plants import call_plant_advance, call_plant_state, plant_kernel_params
+from cablesim.compiled.plants import (
+    call_plant_advance,
+    call_plant_state,
+    plant_kernel_params,
+    plant_kernels,
+)
 from cablesim.compiled.trajectories import trajectory_kernel
 
 if TYPE_CHECKING:
@@ -136,7 +141,10 @@ class CompiledComparison:
         self.state = kernel_state(plant.state())
         self.reference = kernel_reference(None, program.reference.position.shape[0])
         self.output = kernel_output(program.robot.n_cables)
-        self.u = np.array(plant.u, dtype=np.float64)
+        kernels = plant_kernels(plant)
+        assert kernels is not None
+        self._kernels = kernels
+        self.u = np.array(self._kernels.held_input(plant), dtype=np.float64)
         self.y = np.array(plant.y, dtype=np.float64)
         self.clock = np.array([float(plant.t)])
         self.records = np.zeros_like(program.records)
@@ -192,7 +200,7 @@ class CompiledComparison:
         """Give the Python plant the compiled one's time, state and last input."""
         self.plant.t = float(self.clock[0])
         self.plant.y = self.y.copy()
-        self.plant.u = self.u.copy()
+        self._kernels.hold_input(self.plant, self.u.copy())
 
 
 class Deviation:

@@ -32,7 +32,7 @@ needs a new :func:`compile_computed_torque`.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numba
 import numpy as np
@@ -62,6 +62,9 @@ __all__ = [
     "ERR_REACH",
     "compile_computed_torque",
     "computed_torque_kernel",
+    "scara_angles",
+    "scara_geometry",
+    "scara_task_terms",
 ]
 
 #: kernel return codes (keys of ``CompiledController.errors``); 0 is success
@@ -105,20 +108,32 @@ _N_GEOM = 15
 
 
 @numba.njit(cache=True)
-def _scara_task_terms(geom, x, y, vx, vy, branch, m_x, b_x):  # pragma: no cover - compiled
-    """SCARA task-space inertia [kg] into ``m_x`` (2, 2) and bias force [N] into ``b_x`` (2,) at
-    X = (x, y) [m], Ẋ = (vx, vy) [m/s]: ``trevisani2006._scara_task_terms`` operation by operation.
-    Returns False when X is out of the SCARA's reach."""
+def scara_angles(geom, x, y, branch):  # pragma: no cover - compiled
+    """The SCARA's inverse kinematics on ``branch`` (±1) at the tip X = (x, y) [m]: (in reach,
+    φ1, φ2), the absolute link angles [rad] (φ1 not wrapped), as
+    ``trevisani2006._scara_task_terms`` computes them. ``geom``: :func:`scara_geometry`."""
     x1 = x - geom[_G_BASE_X]
     y1 = y - geom[_G_BASE_Y]
     z1 = geom[_G_Z1]
     z2 = geom[_G_Z2]
     c2 = (x1**2 + y1**2 - z1**2 - z2**2) / (2.0 * z1 * z2)
     if abs(c2) > 1.0:
-        return False
+        return False, 0.0, 0.0
     p2r = math.atan2(branch * math.sqrt(1.0 - c2**2), c2)
     p1 = math.atan2(y1, x1) - math.atan2(z2 * math.sin(p2r), z2 * math.cos(p2r) + z1)
-    p2 = p1 + p2r
+    return True, p1, p1 + p2r
+
+
+@numba.njit(cache=True)
+def scara_task_terms(geom, x, y, vx, vy, branch, m_x, b_x):  # pragma: no cover - compiled
+    """SCARA task-space inertia [kg] into ``m_x`` (2, 2) and bias force [N] into ``b_x`` (2,) at
+    X = (x, y) [m], Ẋ = (vx, vy) [m/s]: ``trevisani2006._scara_task_terms`` operation by operation.
+    Returns False when X is out of the SCARA's reach."""
+    ok, p1, p2 = scara_angles(geom, x, y, branch)
+    if not ok:
+        return False
+    z1 = geom[_G_Z1]
+    z2 = geom[_G_Z2]
     s1, c1, s2, c2a = math.sin(p1), math.cos(p1), math.sin(p2), math.cos(p2)
     det = z1 * z2 * (s2 * c1 - c2a * s1)
     i00, i01 = z2 * c2a / det, z2 * s2 / det
@@ -462,7 +477,7 @@ def computed_torque_kernel(t, state, ref, params, out):  # pragma: no cover - co
 
     # dynamics_terms
     if scara:
-        if not _scara_task_terms(geom, x, y, vx, vy, branch, m_s, b_s):
+        if not scara_task_terms(geom, x, y, vx, vy, branch, m_s, b_s):
             return ERR_REACH
         for i in range(4):
             dx = x - anchors[i, 0]
@@ -609,24 +624,7 @@ def compile_computed_torque(controller: ComputedTorque) -> CompiledController | 
     geom[_G_R] = p.r
     geom[_G_TAU_MAX] = p.tau_max
     if kp_.scara:
-        in1, in2 = p.link_inertia
-        geom[:] = [
-            p.L_A,
-            p.L_B,
-            p.z1,
-            p.z2,
-            p.link_mass,
-            p.m,
-            p.J,
-            p.c,
-            p.r,
-            p.tau_max,
-            p.L0,
-            float(p.base[0]),
-            float(p.base[1]),
-            in1,
-            in2,
-        ]
+        geom = scara_geometry(p)
         pmass = np.full(2, float(p.m))
         pdamp = np.zeros(2)
         pgrav = np.zeros(2)
@@ -681,6 +679,17 @@ def compile_computed_torque(controller: ComputedTorque) -> CompiledController | 
         attach,
     )
     return CompiledController(computed_torque_kernel, params, dict(_ERRORS))
+
+
+def scara_geometry(p: Any) -> np.ndarray:
+    """The geometry array ``geom`` (15,) of :func:`scara_angles` and :func:`scara_task_terms`
+    for :class:`~cablesim.analytic.trevisani2006.TrevisaniParams` ``p``: (L_A, L_B, z1, z2
+    [m], link mass [kg], payload m [kg], pulley J [kg·m²], c [N·m·s], r [m], τ_max [N·m], L0,
+    base x, base y [m], link inertias [kg·m²])."""
+    in1, in2 = p.link_inertia
+    values = [p.L_A, p.L_B, p.z1, p.z2, p.link_mass, p.m, p.J, p.c, p.r, p.tau_max, p.L0]
+    values += [float(p.base[0]), float(p.base[1]), in1, in2]
+    return np.array(values, dtype=np.float64)
 
 
 def _default_tol(name: str) -> float:

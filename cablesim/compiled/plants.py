@@ -4,53 +4,96 @@ the compiled DOP853 (:mod:`cablesim.compiled.plant_dop853`) on a derivative kern
 same tolerances, no MuJoCo; everything but ``advance`` (the state, the geometry) stays the
 Python model's.
 
-:func:`compiled_plant` gives the compiled twin of a plant, or ``None`` where there is none.
+A plant with kernels declares them in :data:`PLANT_KINDS` (its model's class → a
+:class:`PlantKernels`): the kind code, the advance and state kernels, the builder of their
+parameters and the accessors of the input the model holds. :func:`compiled_plant` gives the
+compiled twin of a plant (``None`` where its class declares no kernels), and the comparison in
+the compiled loop (:mod:`cablesim.compiled.compare`) picks the kernels of the plant it is given
+from the same table.
 
 Adopting it for another analytic plant (``FooModel``):
 
 1. a derivative kernel ``foo_derivative(t, y, u, params, dy)`` (numba, ``cache=True``;
-   ``params`` a tuple of arrays and scalars, ``dy`` written in place), in a module of this
-   package (so that the kernel cache's stamp covers it), with a function that builds ``params``
-   from a ``FooModel``;
+   ``params`` a tuple of arrays and scalars, ``dy`` written in place) and a state kernel
+   ``foo_state(params, y, u, t, st)`` that fills a :class:`~cablesim.compiled.buffers.KState`
+   as ``FooModel.state()`` does, in a module of this package (so that the kernel cache's stamp
+   covers it), with a function that builds ``params`` from a ``FooModel``;
 2. one entry ``foo_derivative: <next code>`` in
    :data:`cablesim.compiled.plant_dop853.DERIVATIVE_KINDS`;
 3. here: an ``advance`` kernel calling ``plant_dop853.advance(<code>, params, y, u, t0, T,
-   rtol, atol)`` and then doing the model's ``post_step``, a ``CompiledFooModel(FooModel)``
-   overriding ``advance`` as :class:`CompiledKntuModel` does, and a line in :data:`_TWINS`;
-4. for the comparison in the compiled loop (:mod:`cablesim.compiled.compare`): a state kernel
-   ``foo_state(params, y, u, t, st)`` that fills a :class:`~cablesim.compiled.buffers.KState`
-   as ``FooModel.state()`` does, and a line in :data:`PLANT_KINDS` (the model's class → (code,
-   advance kernel, state kernel, params builder)).
+   rtol, atol)`` with what the model's ``advance`` does around its integration (clipping the
+   input, renormalising a quaternion), a twin ``CompiledFooModel(CompiledPlant, FooModel)``
+   and a line in :data:`PLANT_KINDS`.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
-from typing import Any
+from collections.abc import Callable, Sequence
+from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
 from numba import njit, types
 from numba.extending import overload
 
 from cablesim.analytic.base import ATOL, RTOL
+from cablesim.analytic.khosravi2011 import KhosraviModel
 from cablesim.analytic.kntu import KntuModel
+from cablesim.analytic.trevisani2006 import TrevisaniModel
 from cablesim.compiled.decentralized_pd import kntu_geometry
 from cablesim.compiled.plant_dop853 import ADVANCE_OK, DERIVATIVE_KINDS, advance
+from cablesim.compiled.plant_khosravi import (
+    khosravi_derivative,
+    khosravi_plant_params,
+    khosravi_state,
+)
 from cablesim.compiled.plant_kntu import kntu_derivative, kntu_plant_params
+from cablesim.compiled.plant_trevisani import (
+    trevisani_derivative,
+    trevisani_plant_params,
+    trevisani_saturate,
+    trevisani_state,
+)
 
 __all__ = [
     "PLANT_KINDS",
+    "CompiledKhosraviModel",
     "CompiledKntuModel",
+    "CompiledPlant",
+    "CompiledTrevisaniModel",
+    "PlantKernels",
     "call_plant_advance",
     "call_plant_state",
     "compiled_plant",
+    "khosravi_advance",
     "kntu_advance",
     "kntu_state",
     "plant_kernel_params",
+    "plant_kernels",
+    "trevisani_advance",
 ]
 
 _KNTU = DERIVATIVE_KINDS[kntu_derivative]
+_KHOSRAVI = DERIVATIVE_KINDS[khosravi_derivative]
+_TREVISANI = DERIVATIVE_KINDS[trevisani_derivative]
+
+
+class PlantKernels(NamedTuple):
+    """What an analytic plant declares to run in compiled code."""
+
+    code: int
+    """the kind code of its kernels (a compile-time constant of the comparison's kernel)"""
+    advance: Any
+    """``advance(params, y, u, t0, duration, rtol, atol) -> status``: the model's ``advance``
+    in place in ``y`` (``u`` may be rewritten: the input as the model holds it, e.g. clipped)"""
+    state: Any
+    """``state(params, y, u, t, st)``: the model's ``state()`` into a kernel state"""
+    params: Callable[[Any], tuple[Any, ...]]
+    """the kernels' parameters of a model"""
+    held_input: Callable[[Any], np.ndarray]
+    """the input a model holds (what its reported state refers to), shape (m,)"""
+    hold_input: Callable[[Any, np.ndarray], None]
+    """give a model the input its kernels held last"""
 
 
 @njit(cache=True)
@@ -67,17 +110,41 @@ def kntu_advance(
     return status
 
 
-class CompiledKntuModel(KntuModel):
-    """:class:`~cablesim.analytic.kntu.KntuModel` with :meth:`advance` in compiled code (same
-    steps, same tolerances); everything else is the Python model's."""
+@njit(cache=True)
+def khosravi_advance(
+    params: Any, y: np.ndarray, u: np.ndarray, t0: float, duration: float, rtol: float, atol: float
+) -> int:
+    """:meth:`KhosraviModel.advance` in place in ``y`` (14,): DOP853 over ``duration`` [s] with
+    the motor torques ``u`` [N·m] held. Returns the integrator's status."""
+    return advance(_KHOSRAVI, params, y, u, t0, duration, rtol, atol)
+
+
+@njit(cache=True)
+def trevisani_advance(
+    params: Any, y: np.ndarray, u: np.ndarray, t0: float, duration: float, rtol: float, atol: float
+) -> int:
+    """:meth:`TrevisaniModel.advance` in place in ``y`` (4,): the pulley torques ``u`` [N·m]
+    clipped to ±τ_max in place, then DOP853 over ``duration`` [s] with them held. Returns the
+    integrator's status."""
+    trevisani_saturate(params, u)
+    return advance(_TREVISANI, params, y, u, t0, duration, rtol, atol)
+
+
+class CompiledPlant:
+    """Mixin of an analytic model's compiled twin: :meth:`advance` by the kernels of
+    :attr:`kernels` (same steps, same tolerances); everything else is the Python model's."""
+
+    kernels: ClassVar[PlantKernels]
+    t: float
+    y: np.ndarray
 
     @classmethod
-    def of(cls, model: KntuModel) -> CompiledKntuModel:
-        """A compiled twin of ``model``: its parameters, cable flags, time, state and input."""
-        twin = cls(model.params, cable_inertia=model.cable_inertia, cable_weight=model.cable_weight)
-        twin.t = model.t
+    def of(cls, model: Any) -> Any:
+        """A compiled twin of ``model``: its parameters, flags, time, state and held input."""
+        twin = object.__new__(cls)
+        twin.__dict__.update(model.__dict__)
         twin.y = np.array(model.y, dtype=float)
-        twin.u = np.array(model.u, dtype=float)
+        cls.kernels.hold_input(twin, np.array(cls.kernels.held_input(model), dtype=float))
         return twin
 
     def advance(
@@ -87,12 +154,14 @@ class CompiledKntuModel(KntuModel):
         rtol: float = RTOL,
         atol: float = ATOL,
     ) -> None:
-        """Integrate ``duration`` [s] with the tensions ``u`` [N] held (zero-order hold)."""
-        self.u = np.array(u, dtype=float)
-        if not hasattr(self, "_kernel_params"):
-            self._kernel_params = kntu_plant_params(self)
+        """Integrate ``duration`` [s] with the input ``u`` held (zero-order hold)."""
+        kernels = self.kernels
+        held = np.array(u, dtype=float)
+        if "_kernel_params" not in self.__dict__:
+            self._kernel_params = kernels.params(self)
         y = np.ascontiguousarray(self.y, dtype=float)
-        status = kntu_advance(self._kernel_params, y, self.u, self.t, float(duration), rtol, atol)
+        status = kernels.advance(self._kernel_params, y, held, self.t, float(duration), rtol, atol)
+        kernels.hold_input(self, held)
         if status != ADVANCE_OK:
             from cablesim.exceptions import SimulationDiverged
 
@@ -104,15 +173,29 @@ class CompiledKntuModel(KntuModel):
         self.t = self.t + float(duration)
 
 
-# Python plant class → its compiled twin's class
-_TWINS: dict[type, Any] = {KntuModel: CompiledKntuModel}
+def _input_u(model: Any) -> np.ndarray:
+    return np.asarray(model.u, dtype=float)
 
 
-def compiled_plant(plant: Any) -> Any:
-    """The compiled twin of the analytic plant ``plant`` (its parameters and current state), or
-    ``None`` where its class has none."""
-    twin = _TWINS.get(type(plant))
-    return twin.of(plant) if twin is not None else None
+def _hold_u(model: Any, u: np.ndarray) -> None:
+    model.u = u
+
+
+def _trevisani_input(model: Any) -> np.ndarray:
+    return np.asarray(model._u, dtype=float)
+
+
+def _hold_trevisani_input(model: Any, u: np.ndarray) -> None:
+    model._u = u
+
+
+def _no_input(model: Any) -> np.ndarray:
+    # the elastic cables' tensions follow from the state: the model keeps no input
+    return np.zeros(model.n_cables)
+
+
+def _hold_nothing(model: Any, u: np.ndarray) -> None:
+    return None
 
 
 @njit(cache=True)
@@ -147,21 +230,72 @@ def kntu_state(params: Any, y: np.ndarray, u: np.ndarray, t: float, st: Any) -> 
         st.tension[c] = u[c]
 
 
-#: analytic model class → (kind code, advance kernel, state kernel, params builder)
-PLANT_KINDS: dict[type, tuple[int, Any, Any, Any]] = {
-    KntuModel: (0, kntu_advance, kntu_state, kntu_plant_params),
+#: analytic model class → its kernels
+PLANT_KINDS: dict[type, PlantKernels] = {
+    KntuModel: PlantKernels(0, kntu_advance, kntu_state, kntu_plant_params, _input_u, _hold_u),
+    KhosraviModel: PlantKernels(
+        1, khosravi_advance, khosravi_state, khosravi_plant_params, _no_input, _hold_nothing
+    ),
+    TrevisaniModel: PlantKernels(
+        2,
+        trevisani_advance,
+        trevisani_state,
+        trevisani_plant_params,
+        _trevisani_input,
+        _hold_trevisani_input,
+    ),
 }
-_ADVANCE = {code: adv for code, adv, _, _ in PLANT_KINDS.values()}
-_STATE = {code: st for code, _, st, _ in PLANT_KINDS.values()}
+_ADVANCE = {k.code: k.advance for k in PLANT_KINDS.values()}
+_STATE = {k.code: k.state for k in PLANT_KINDS.values()}
+
+
+class CompiledKntuModel(CompiledPlant, KntuModel):
+    """:class:`~cablesim.analytic.kntu.KntuModel` with :meth:`advance` in compiled code."""
+
+    kernels = PLANT_KINDS[KntuModel]
+
+
+class CompiledKhosraviModel(CompiledPlant, KhosraviModel):
+    """:class:`~cablesim.analytic.khosravi2011.KhosraviModel` with :meth:`advance` in compiled
+    code."""
+
+    kernels = PLANT_KINDS[KhosraviModel]
+
+
+class CompiledTrevisaniModel(CompiledPlant, TrevisaniModel):
+    """:class:`~cablesim.analytic.trevisani2006.TrevisaniModel` with :meth:`advance` in compiled
+    code (the torques clipped as the Python model clips them)."""
+
+    kernels = PLANT_KINDS[TrevisaniModel]
+
+
+# Python plant class → its compiled twin's class
+_TWINS: dict[type, Any] = {
+    KntuModel: CompiledKntuModel,
+    KhosraviModel: CompiledKhosraviModel,
+    TrevisaniModel: CompiledTrevisaniModel,
+}
+
+
+def plant_kernels(plant: Any) -> PlantKernels | None:
+    """The kernels the analytic plant ``plant``'s class declares, or ``None``."""
+    return PLANT_KINDS.get(type(plant))
+
+
+def compiled_plant(plant: Any) -> Any:
+    """The compiled twin of the analytic plant ``plant`` (its parameters and current state), or
+    ``None`` where its class has none."""
+    twin = _TWINS.get(type(plant))
+    return twin.of(plant) if twin is not None else None
 
 
 def plant_kernel_params(plant: Any) -> tuple[int, tuple[Any, ...]] | None:
     """(kind code, kernel parameters) of the analytic plant ``plant``, or ``None`` where its
     class has no kernels."""
-    entry = PLANT_KINDS.get(type(plant))
+    entry = plant_kernels(plant)
     if entry is None:
         return None
-    return entry[0], entry[3](plant)
+    return entry.code, entry.params(plant)
 
 
 def call_plant_advance(
