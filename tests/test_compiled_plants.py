@@ -1,6 +1,7 @@
-"""The compiled analytic plants: the DOP853 tableau against the order conditions, the compiled KNTU
-plant against the scipy one over the seed scenarios' inputs, and the compiled comparison beside
-the compiled loop against the Python loop's."""
+"""The compiled analytic plants: the DOP853 tableau against the order conditions, each compiled
+plant (KNTU, Khosravi 2011, Trevisani 2006, the generic Newton–Euler one) against its scipy plant
+over the seed scenarios' inputs, the state kernels against the models' states, and the compiled
+comparison beside the compiled loop against the Python loop's."""
 
 from __future__ import annotations
 
@@ -12,12 +13,18 @@ from typing import Any
 import numpy as np
 import pytest
 
+from cablesim.analytic.generic import GenericPlatformModel
 from cablesim.analytic.khosravi2011 import KhosraviModel
 from cablesim.analytic.kntu import KntuModel
 from cablesim.analytic.trevisani2006 import TrevisaniModel
 from cablesim.compiled.buffers import KState, kernel_state
 from cablesim.compiled.plant_dop853 import TABLEAU
-from cablesim.compiled.plants import CompiledPlant, compiled_plant, plant_kernels
+from cablesim.compiled.plants import (
+    CompiledPlant,
+    compiled_plant,
+    plant_kernels,
+    plant_unsupported,
+)
 from cablesim.control.registry import build_controller
 from cablesim.exceptions import SimulationDiverged
 from cablesim.plants import analytic_plant
@@ -34,8 +41,10 @@ KNTU_SEEDS = sorted(p.stem for p in SCENARIOS.glob("kntu_*.toml"))
 PAPER_SEEDS = sorted(
     p.stem for glob in ("khosravi2011_*.toml", "trevisani2006_*.toml") for p in SCENARIOS.glob(glob)
 )
+#: the imported robots' scenarios (force-controlled cables): the generic Newton–Euler plant
+GENERIC_SEEDS = ["cogiro_suspended_move", "ipanema1_pick_and_place"]
 #: state entries that are the pose's position [m], per plant
-POSE_SIZE = {KntuModel: 3, KhosraviModel: 2, TrevisaniModel: 2}
+POSE_SIZE = {KntuModel: 3, KhosraviModel: 2, TrevisaniModel: 2, GenericPlatformModel: 3}
 
 #: the brief's bound on compiled vs scipy plant positions [m]. Both take the same steps (same
 #: step-size control, same tableau); they differ by the order of floating-point sums (the
@@ -95,7 +104,7 @@ def _inputs_and_states(name: str) -> tuple[list[np.ndarray], list[np.ndarray], A
     return inputs, states, start, scenario.period
 
 
-@pytest.mark.parametrize("name", KNTU_SEEDS + PAPER_SEEDS)
+@pytest.mark.parametrize("name", KNTU_SEEDS + PAPER_SEEDS + GENERIC_SEEDS)
 def test_the_compiled_plant_follows_the_scipy_one(name: str) -> None:
     inputs, states, start, period = _inputs_and_states(name)
     twin = compiled_plant(start)
@@ -114,7 +123,10 @@ def test_the_compiled_plant_follows_the_scipy_one(name: str) -> None:
     assert np.allclose(state.position[:2], states[-1][:2], rtol=0, atol=PLANT_POSITION_TOL)
 
 
-@pytest.mark.parametrize("name", ["kntu_lspb_qp", "khosravi2011_setpoint", "trevisani2006_circle"])
+@pytest.mark.parametrize(
+    "name",
+    ["kntu_lspb_qp", "khosravi2011_setpoint", "trevisani2006_circle", "cogiro_suspended_move"],
+)
 def test_the_state_kernel_gives_the_models_state(name: str) -> None:
     # after a few periods under the scenario's inputs, the kernel state of the compiled plant
     # against the Python model's state() of the same y and input
@@ -147,9 +159,25 @@ def test_a_non_finite_input_stops_the_compiled_plant() -> None:
 
 def test_a_plant_without_kernels_has_no_twin() -> None:
     assert compiled_plant(object()) is None
+    # the generic plant has kernels for force-controlled cables only
+    from cablesim.analytic.generic import params_from_robot
+
+    robot, *_ = prepare_run(load_scenario(SCENARIOS / "khosravi2011_setpoint.toml"))
+    elastic = GenericPlatformModel(params_from_robot(robot))
+    assert compiled_plant(elastic) is None
+    assert "force-controlled" in plant_unsupported(elastic)
 
 
-@pytest.mark.parametrize(("name", "duration"), [("kntu_lspb_qp", 0.6), ("kntu_static100", 0.3)])
+@pytest.mark.parametrize(
+    ("name", "duration"),
+    [
+        ("kntu_lspb_qp", 0.6),
+        ("kntu_static100", 0.3),
+        ("khosravi2011_setpoint", 0.3),
+        ("trevisani2006_circle", 0.3),
+        ("trevisani2006_circle_slack", 0.3),
+    ],
+)
 def test_the_compiled_comparison_gives_the_python_loops(
     name: str, duration: float, tmp_path: Path
 ) -> None:

@@ -116,12 +116,24 @@ def test_a_part_without_kernel_runs_in_python_or_is_refused(tmp_path: Path) -> N
     assert not (tmp_path / "compiled" / "clarabel.mcap").exists()
 
 
-def test_a_comparison_without_plant_kernels_runs_the_python_loop(tmp_path: Path) -> None:
-    # the KNTU plant has kernels (tests/test_compiled_plants.py); the SCARA's has none
-    scenario = load_scenario(SCENARIOS / "trevisani2006_line.toml").with_duration(0.05)
-    result = run_scenario(scenario, tmp_path, quiet=True, compare=True)
-    assert result.status == "completed"
-    assert result.summary["engine"].startswith("python (the analytic comparison")
+def test_a_comparison_without_plant_kernels_is_not_compiled(tmp_path: Path) -> None:
+    # every paper's plant has kernels (tests/test_compiled_plants.py); the generic plant has
+    # them for force-controlled cables only: on the elastic winches of the planar robot the
+    # loop is not compiled, and the reason says so
+    from cablesim.analytic.generic import GenericPlatformModel, params_from_robot
+    from cablesim.control.registry import build_controller
+    from cablesim.runner import _make_controller, compile_loop, prepare_run
+
+    scenario = load_scenario(SCENARIOS / "khosravi2011_setpoint.toml").with_duration(0.05)
+    robot, state, trajectory, controller = prepare_run(scenario)
+    plant = GenericPlatformModel(params_from_robot(robot))
+    plant_controller = _make_controller(build_controller, scenario, robot)
+    program, comparison, why = compile_loop(
+        scenario, robot, state, trajectory, controller, plant, plant_controller
+    )
+    assert program is None and comparison is None
+    assert "the analytic comparison runs beside the loop" in why
+    assert "force-controlled cables" in why
 
 
 def test_a_compiler_failure_falls_back_to_python(

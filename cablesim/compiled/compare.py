@@ -9,9 +9,9 @@ the analytic log topic's records, the same fields the Python loop logs there);
 :class:`Deviation` takes the largest deviation of MuJoCo from the plant over the rows of both,
 as the runner's ``_accumulate`` does state by state.
 
-Where this runs: plants with kernels (:data:`cablesim.compiled.plants.PLANT_KINDS`), robots
-whose logged tension at a period is the one the previous command applied (force-controlled
-cables), and a MuJoCo loop that writes a row every period (the runner asks for that and keeps
+Where this runs: plants with kernels (:data:`cablesim.compiled.plants.PLANT_KINDS`), any drive
+(the MuJoCo loop keeps each state's own tensions beside its rows, :class:`Deviation` compares
+those), and a MuJoCo loop that writes a row every period (the runner asks for that and keeps
 the rows it logs).
 """
 
@@ -25,13 +25,15 @@ from numba import literally, njit
 
 from cablesim.compiled.buffers import kernel_output, kernel_reference, kernel_state
 from cablesim.compiled.dispatch import call_controller
-from cablesim.compiled.loop import FIELDS, _reference_fields, _write_row
+from cablesim.compiled.loop import FIELDS, RecordLayout, _reference_fields, _write_row
 from cablesim.compiled.plants import (
     call_plant_advance,
     call_plant_state,
     plant_kernel_params,
     plant_kernels,
+    plant_unsupported,
 )
+from cablesim.compiled.program import RecordRows
 from cablesim.compiled.trajectories import trajectory_kernel
 
 if TYPE_CHECKING:
@@ -147,7 +149,12 @@ class CompiledComparison:
         self.u = np.array(self._kernels.held_input(plant), dtype=np.float64)
         self.y = np.array(plant.y, dtype=np.float64)
         self.clock = np.array([float(plant.t)])
-        self.records = np.zeros_like(program.records)
+        #: the plant's rows: its state's widths (a plant may model fewer passive joints)
+        self.layout = RecordLayout.for_state(
+            self.state, int(program.layout.width[FIELDS.index("task_reference")]), program.winch
+        )
+        self.rows = RecordRows(self.layout)
+        self.records = np.zeros((program.records.shape[0], self.layout.size))
         self.rtol, self.atol = float(rtol), float(atol)
         self._entry, self.compiled_here = self._entry_point(cached_only)
 
@@ -164,8 +171,8 @@ class CompiledComparison:
             self.y,
             self.clock,
             self.records,
-            p.layout.start,
-            p.layout.width,
+            self.layout.start,
+            self.layout.width,
             int(k0),
             int(k1),
             p.n_periods,
@@ -196,6 +203,14 @@ class CompiledComparison:
         """A copy of the first ``rows`` record rows."""
         return self.records[:rows].copy()
 
+    def payloads(self, block: np.ndarray) -> list[tuple[float, bytes]]:
+        """(t [s], JSON payload) of each of the plant's record rows in ``block``."""
+        return self.rows.payloads(block)
+
+    def deviation(self, fields: tuple[str, ...]) -> Deviation:
+        """A :class:`Deviation` of MuJoCo's rows from this plant's over ``fields``."""
+        return Deviation(self.program, fields, plant_layout=self.layout)
+
     def sync(self) -> None:
         """Give the Python plant the compiled one's time, state and last input."""
         self.plant.t = float(self.clock[0])
@@ -207,37 +222,47 @@ class Deviation:
     """The largest deviation of MuJoCo from the analytic plant per compared field, over record
     rows of both taken at the same periods (the runner's ``_accumulate``, row by row).
 
-    A MuJoCo row at period k logs the tension the command of period k applied; the state at k
-    (what the Python loop compares) carries the tension applied over period k − 1: the row
-    before's (for k = 0 the initial state's; the final row is the state's own)."""
+    A MuJoCo row at period k logs the tensions the command of period k produced; the state at
+    k (what the Python loop compares) carries its own, under the command held into it: the
+    loop keeps those beside the rows (:meth:`CompiledRun.keep_state_tensions`, which
+    :func:`compile_comparison` asks for), and :meth:`update` reads them for the block the
+    loop ran last. ``tension0`` is not needed (the loop keeps the initial state's too)."""
 
-    def __init__(self, program: CompiledRun, fields: tuple[str, ...], tension0: np.ndarray):
-        layout = program.layout
+    def __init__(
+        self,
+        program: CompiledRun,
+        fields: tuple[str, ...],
+        tension0: np.ndarray | None = None,
+        *,
+        plant_layout: RecordLayout | None = None,
+    ):
+        self._program = program
         self.values = dict.fromkeys(fields, 0.0)
-        self._ranges = {}
+        # field → (MuJoCo's columns, the plant's columns)
+        self._ranges: dict[str, tuple[tuple[int, int], tuple[int, int]]] = {}
+        layouts = (program.layout, program.layout if plant_layout is None else plant_layout)
         for name in fields:
             i = FIELDS.index(name) if name in FIELDS else -1
-            width = int(layout.width[i]) if i >= 0 else 0
-            if width == 0:
-                self.values[name] = math.nan  # absent on both sides (as np.size(x) == 0)
+            widths = [int(layout.width[i]) if i >= 0 else 0 for layout in layouts]
+            if widths[0] == 0 or widths[0] != widths[1]:
+                # absent, or of other shapes on the two sides (as np.size(x) == 0 or
+                # np.shape(x) != np.shape(y))
+                self.values[name] = math.nan
             else:
-                s = int(layout.start[i])
-                self._ranges[name] = (s, s + width)
-        self._prev_tension = np.array(tension0, dtype=np.float64)
+                a, b = (int(layout.start[i]) for layout in layouts)
+                self._ranges[name] = ((a, a + widths[0]), (b, b + widths[1]))
 
     def update(self, mujoco_rows: np.ndarray, plant_rows: np.ndarray, final: bool) -> None:
-        """Rows of the same periods, in order; ``final``: the last row is the final state's."""
+        """Rows of the same periods, in order: those of the block the loop ran last (its
+        states' tensions are read from the loop's buffer); ``final``: the last row is the final
+        state's."""
         rows = min(mujoco_rows.shape[0], plant_rows.shape[0])
         if rows == 0:
             return
         a, b = mujoco_rows[:rows], plant_rows[:rows]
-        for name, (s, e) in self._ranges.items():
-            x = a[:, s:e]
-            if name == "tension":
-                x = np.vstack([self._prev_tension[None, :], a[:-1, s:e]])
-                if final:
-                    x[-1] = a[-1, s:e]
-            y = b[:, s:e]
+        for name, ((s, e), (sp, ep)) in self._ranges.items():
+            x = self._program.state_tension[:rows] if name == "tension" else a[:, s:e]
+            y = b[:, sp:ep]
             if name == "orientation":
                 na = np.sqrt((x * x).sum(axis=1))
                 nb = np.sqrt((y * y).sum(axis=1))
@@ -246,9 +271,6 @@ class Deviation:
             else:
                 d = np.abs(x - y).max(axis=1)
             self._merge(name, d)
-        t0, t1 = self._ranges["tension"] if "tension" in self._ranges else (0, 0)
-        if t1 > t0:
-            self._prev_tension = a[-1, t0:t1].copy()
 
     def _merge(self, name: str, d: np.ndarray) -> None:
         old = self.values[name]
@@ -262,11 +284,7 @@ class Deviation:
 
 def comparison_unsupported(robot: Any, plant: Any) -> str:
     """Why the comparison of ``robot`` with ``plant`` cannot run compiled (``""``: it can)."""
-    if robot.drive != "force":
-        return "the compiled comparison takes force-controlled cables"
-    if plant_kernel_params(plant) is None:
-        return f"no compiled kernel for the analytic plant {type(plant).__name__}"
-    return ""
+    return plant_unsupported(plant)
 
 
 def compile_comparison(
@@ -295,6 +313,7 @@ def compile_comparison(
     if compiled is None or compiled.kernel not in CONTROLLER_KINDS:
         return None, "no compiled kernel for the analytic plant's controller"
     kind, params = entry
+    program.keep_state_tensions()
     comparison = CompiledComparison(
         program,
         plant,

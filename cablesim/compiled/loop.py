@@ -110,6 +110,19 @@ class RecordLayout(NamedTuple):
         start = np.concatenate(([0], np.cumsum(width)[:-1])).astype(np.int64)
         return cls(start, width, int(width.sum()))
 
+    @classmethod
+    def for_state(cls, st: Any, n_reference: int, winch: bool) -> RecordLayout:
+        """The layout of the rows of a kernel state ``st`` (its fields' widths), a reference of
+        ``n_reference`` task coordinates and, for ``winch`` drives, the motor torques."""
+        return cls.for_robot(
+            st.cable_length.shape[0],
+            st.task_position.shape[0],
+            n_reference,
+            st.motor_angle.size > 0,
+            winch,
+            st.passive_joint_angle.shape[0],
+        )
+
 
 @njit(cache=True)
 def _put(row: np.ndarray, start: np.ndarray, width: np.ndarray, i: int, values: np.ndarray) -> None:
@@ -150,6 +163,14 @@ def _write_row(
     _put(row, start, width, 16, out.command)
     _put(row, start, width, 17, st.passive_joint_angle)
     _put(row, start, width, 18, st.passive_joint_velocity)
+
+
+@njit(cache=True)
+def _keep_tension(state_tension: np.ndarray, row: int, tension: np.ndarray) -> None:
+    # the state's own tensions beside record row ``row`` (where the buffer has rows)
+    if state_tension.shape[0] > 0:
+        for i in range(tension.shape[0]):
+            state_tension[row, i] = tension[i]
 
 
 @njit(cache=True)
@@ -214,9 +235,13 @@ def run_block(controller: int, hook: int, args: tuple[Any, ...]) -> Any:
 
     ``args`` = (rp, hook_params, controller_params, trajectory_params, st, ref, out, applied,
     records, start, width, stats, warnings0, bad_warnings, clock, k0, k1, n, nsub, stride,
-    period, timestep, z0, winch). ``st`` holds the state at t = k0·period (with fresh
-    kinematics), ``clock[0]`` MuJoCo's time [s]; ``out`` the last command. Records go to
-    ``records`` rows from 0.
+    period, timestep, z0, winch, state_tension). ``st`` holds the state at t = k0·period (with
+    fresh kinematics), ``clock[0]`` MuJoCo's time [s]; ``out`` the last command. Records go to
+    ``records`` rows from 0. ``state_tension`` (rows, m): with rows > 0, each period's state
+    carries its own tensions (under the command held into it, as ``Robot.state(tension=True)``;
+    for pulleys an extra acceleration stage) and row ``i`` of it gets those of record row
+    ``i``'s state (the analytic comparison compares them; the record rows log the tensions
+    each command produced); with no rows, states skip them where they cost.
 
     It runs without the interpreter lock (nothing in it is a Python object): the log's writer
     threads go on while it steps.
@@ -251,10 +276,12 @@ def run_block(controller: int, hook: int, args: tuple[Any, ...]) -> Any:
         timestep,
         z0,
         winch,
+        state_tension,
     ) = args
     literally(controller)
     literally(hook)
     row = 0
+    with_tension = state_tension.shape[0] > 0
     task_ref = np.zeros(width[13])
     ref_pos = np.zeros(3)
     planar = ref.position.shape[0] == 2
@@ -267,6 +294,7 @@ def run_block(controller: int, hook: int, args: tuple[Any, ...]) -> Any:
             if n > 0:
                 tension = st.tension
                 _write_row(records[row], start, width, t, st, tension, ref_pos, ref, task_ref, out)
+                _keep_tension(state_tension, row, st.tension)
                 row += 1
             return 1, k, row, 0
         code = call_controller(controller, t, st, ref, controller_params, out)
@@ -280,15 +308,17 @@ def run_block(controller: int, hook: int, args: tuple[Any, ...]) -> Any:
         if not ok:
             if k % stride == 0:
                 _write_row(records[row], start, width, t, st, applied, ref_pos, ref, task_ref, out)
+                _keep_tension(state_tension, row, st.tension)
                 row += 1
             return 4, k, row, 0
         if k % stride == 0:
             _write_row(records[row], start, width, t, st, applied, ref_pos, ref, task_ref, out)
+            _keep_tension(state_tension, row, st.tension)
             row += 1
         _update_stats(stats, st, applied, ref_pos, ref, out, winch)
         for j in range(bad_warnings.shape[0]):
             w = bad_warnings[j]
             if warnings[w] != warnings0[j]:
                 return 5, k, row, j
-        read_state(rp, st, k + 1 == n, clock[0])
+        read_state(rp, st, with_tension or k + 1 == n, clock[0])
     return 0, k1, row, 0

@@ -13,8 +13,8 @@ tests. The right-hand side is chosen at compile time from a literal kind code, a
 controllers are (:mod:`cablesim.compiled.dispatch`): :data:`DERIVATIVE_KINDS` maps each plant's
 derivative kernel ``f(t, y, u, params, dy)`` to its code. A new analytic plant adopts the
 integrator with a derivative kernel and one entry in that table (see
-:mod:`cablesim.compiled.plant_kntu`, :mod:`~cablesim.compiled.plant_khosravi` and
-:mod:`~cablesim.compiled.plant_trevisani`).
+:mod:`cablesim.compiled.plant_kntu`, :mod:`~cablesim.compiled.plant_khosravi`,
+:mod:`~cablesim.compiled.plant_trevisani` and :mod:`~cablesim.compiled.plant_generic`).
 """
 
 from __future__ import annotations
@@ -27,6 +27,7 @@ from numba import literally, njit, types
 from numba.extending import overload
 from scipy.integrate._ivp import dop853_coefficients as _tableau
 
+from cablesim.compiled.plant_generic import generic_derivative
 from cablesim.compiled.plant_khosravi import khosravi_derivative
 from cablesim.compiled.plant_kntu import kntu_derivative
 from cablesim.compiled.plant_trevisani import trevisani_derivative
@@ -60,7 +61,12 @@ _MAX_FACTOR = 10.0
 _ERROR_EXPONENT = -1.0 / 8.0  # −1 / (error estimator order 7 + 1)
 
 #: derivative kernel → kind code (the literal :func:`advance` is compiled for)
-DERIVATIVE_KINDS = {kntu_derivative: 0, khosravi_derivative: 1, trevisani_derivative: 2}
+DERIVATIVE_KINDS = {
+    kntu_derivative: 0,
+    khosravi_derivative: 1,
+    trevisani_derivative: 2,
+    generic_derivative: 3,
+}
 _DERIVATIVES = {code: kernel for kernel, code in DERIVATIVE_KINDS.items()}
 
 

@@ -22,11 +22,11 @@ from numba import njit
 
 from cablesim.analytic.kntu import KntuModel
 
-__all__ = ["kntu_derivative", "kntu_plant_params"]
+__all__ = ["kntu_derivative", "kntu_plant_params", "solve_linear"]
 
 
 @njit(cache=True)
-def _solve(a: np.ndarray, b: np.ndarray, x: np.ndarray) -> None:
+def solve_linear(a: np.ndarray, b: np.ndarray, x: np.ndarray) -> None:
     """x = a⁻¹ b for a (n, n) (overwritten by its LU factors) by Gaussian elimination with
     partial pivoting; b (n,) overwritten."""
     n = b.shape[0]
@@ -183,7 +183,7 @@ def kntu_derivative(t: float, y: np.ndarray, u: np.ndarray, params: Any, dy: np.
     Mm[5, 3] -= p02
     Mm[4, 5] -= p12
     Mm[5, 4] -= p12
-    _solve(Mm, rhs, acc)
+    solve_linear(Mm, rhs, acc)
     dy[0] = v0
     dy[1] = v1
     dy[2] = v2

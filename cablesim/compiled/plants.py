@@ -23,7 +23,8 @@ Adopting it for another analytic plant (``FooModel``):
 3. here: an ``advance`` kernel calling ``plant_dop853.advance(<code>, params, y, u, t0, T,
    rtol, atol)`` with what the model's ``advance`` does around its integration (clipping the
    input, renormalising a quaternion), a twin ``CompiledFooModel(CompiledPlant, FooModel)``
-   and a line in :data:`PLANT_KINDS`.
+   and a line in :data:`PLANT_KINDS` (with ``unsupported`` where only some models of the class
+   have kernels).
 """
 
 from __future__ import annotations
@@ -37,11 +38,18 @@ from numba import njit, types
 from numba.extending import overload
 
 from cablesim.analytic.base import ATOL, RTOL
+from cablesim.analytic.generic import GenericPlatformModel
 from cablesim.analytic.khosravi2011 import KhosraviModel
 from cablesim.analytic.kntu import KntuModel
 from cablesim.analytic.trevisani2006 import TrevisaniModel
 from cablesim.compiled.decentralized_pd import kntu_geometry
 from cablesim.compiled.plant_dop853 import ADVANCE_OK, DERIVATIVE_KINDS, advance
+from cablesim.compiled.plant_generic import (
+    generic_derivative,
+    generic_plant_params,
+    generic_state,
+    generic_unsupported,
+)
 from cablesim.compiled.plant_khosravi import (
     khosravi_derivative,
     khosravi_plant_params,
@@ -57,6 +65,7 @@ from cablesim.compiled.plant_trevisani import (
 
 __all__ = [
     "PLANT_KINDS",
+    "CompiledGenericModel",
     "CompiledKhosraviModel",
     "CompiledKntuModel",
     "CompiledPlant",
@@ -65,17 +74,20 @@ __all__ = [
     "call_plant_advance",
     "call_plant_state",
     "compiled_plant",
+    "generic_advance",
     "khosravi_advance",
     "kntu_advance",
     "kntu_state",
     "plant_kernel_params",
     "plant_kernels",
+    "plant_unsupported",
     "trevisani_advance",
 ]
 
 _KNTU = DERIVATIVE_KINDS[kntu_derivative]
 _KHOSRAVI = DERIVATIVE_KINDS[khosravi_derivative]
 _TREVISANI = DERIVATIVE_KINDS[trevisani_derivative]
+_GENERIC = DERIVATIVE_KINDS[generic_derivative]
 
 
 class PlantKernels(NamedTuple):
@@ -94,6 +106,16 @@ class PlantKernels(NamedTuple):
     """the input a model holds (what its reported state refers to), shape (m,)"""
     hold_input: Callable[[Any, np.ndarray], None]
     """give a model the input its kernels held last"""
+    unsupported: Callable[[Any], str] = lambda model: ""
+    """why a model of the class has no kernels after all (``""``: it has)"""
+
+
+@njit(cache=True)
+def _normalise_quaternion(y: np.ndarray, first: int) -> None:
+    # the quaternion y[first:first + 4] to unit length (the models' post_step)
+    n = math.sqrt(y[first] ** 2 + y[first + 1] ** 2 + y[first + 2] ** 2 + y[first + 3] ** 2)
+    for i in range(first, first + 4):
+        y[i] /= n
 
 
 @njit(cache=True)
@@ -104,9 +126,19 @@ def kntu_advance(
     tensions ``u`` [N] held, then the quaternion renormalised. Returns the integrator's status
     (:data:`cablesim.compiled.plant_dop853.ADVANCE_OK` on success)."""
     status = advance(_KNTU, params, y, u, t0, duration, rtol, atol)
-    n = math.sqrt(y[3] * y[3] + y[4] * y[4] + y[5] * y[5] + y[6] * y[6])
-    for i in range(3, 7):
-        y[i] /= n
+    _normalise_quaternion(y, 3)
+    return status
+
+
+@njit(cache=True)
+def generic_advance(
+    params: Any, y: np.ndarray, u: np.ndarray, t0: float, duration: float, rtol: float, atol: float
+) -> int:
+    """:meth:`GenericPlatformModel.advance` in place in ``y`` (force-controlled cables): DOP853
+    over ``duration`` [s] with the commanded tensions ``u`` [N] held, then the quaternion
+    renormalised. Returns the integrator's status."""
+    status = advance(_GENERIC, params, y, u, t0, duration, rtol, atol)
+    _normalise_quaternion(y, 3)
     return status
 
 
@@ -244,6 +276,15 @@ PLANT_KINDS: dict[type, PlantKernels] = {
         _trevisani_input,
         _hold_trevisani_input,
     ),
+    GenericPlatformModel: PlantKernels(
+        3,
+        generic_advance,
+        generic_state,
+        generic_plant_params,
+        _input_u,
+        _hold_u,
+        generic_unsupported,
+    ),
 }
 _ADVANCE = {k.code: k.advance for k in PLANT_KINDS.values()}
 _STATE = {k.code: k.state for k in PLANT_KINDS.values()}
@@ -269,24 +310,41 @@ class CompiledTrevisaniModel(CompiledPlant, TrevisaniModel):
     kernels = PLANT_KINDS[TrevisaniModel]
 
 
+class CompiledGenericModel(CompiledPlant, GenericPlatformModel):
+    """:class:`~cablesim.analytic.generic.GenericPlatformModel` with :meth:`advance` in compiled
+    code (force-controlled cables)."""
+
+    kernels = PLANT_KINDS[GenericPlatformModel]
+
+
 # Python plant class → its compiled twin's class
 _TWINS: dict[type, Any] = {
     KntuModel: CompiledKntuModel,
     KhosraviModel: CompiledKhosraviModel,
     TrevisaniModel: CompiledTrevisaniModel,
+    GenericPlatformModel: CompiledGenericModel,
 }
 
 
+def plant_unsupported(plant: Any) -> str:
+    """Why the analytic plant ``plant`` has no compiled kernels (``""``: it has)."""
+    entry = PLANT_KINDS.get(type(plant))
+    if entry is None:
+        return f"no compiled kernel for the analytic plant {type(plant).__name__}"
+    return entry.unsupported(plant)
+
+
 def plant_kernels(plant: Any) -> PlantKernels | None:
-    """The kernels the analytic plant ``plant``'s class declares, or ``None``."""
-    return PLANT_KINDS.get(type(plant))
+    """The kernels the analytic plant ``plant``'s class declares (``None``: none, or none for
+    this plant, :func:`plant_unsupported` says why)."""
+    return None if plant_unsupported(plant) else PLANT_KINDS[type(plant)]
 
 
 def compiled_plant(plant: Any) -> Any:
     """The compiled twin of the analytic plant ``plant`` (its parameters and current state), or
-    ``None`` where its class has none."""
+    ``None`` where it has no kernels."""
     twin = _TWINS.get(type(plant))
-    return twin.of(plant) if twin is not None else None
+    return twin.of(plant) if twin is not None and not plant_unsupported(plant) else None
 
 
 def plant_kernel_params(plant: Any) -> tuple[int, tuple[Any, ...]] | None:

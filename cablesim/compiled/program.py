@@ -30,7 +30,7 @@ from cablesim.state import RobotState
 if TYPE_CHECKING:
     from cablesim.robot import Robot
 
-__all__ = ["BLOCK_PERIODS", "CompiledRun", "compile_run"]
+__all__ = ["BLOCK_PERIODS", "CompiledRun", "RecordRows", "compile_run"]
 
 _NUMPY = orjson.OPT_SERIALIZE_NUMPY
 
@@ -75,7 +75,7 @@ class CompiledRun:
         cached_only: bool = False,
     ) -> None:
         from cablesim.compiled.dispatch import HOOK_KINDS, controller_kind, no_hook
-        from cablesim.compiled.loop import FIELDS, RecordLayout
+        from cablesim.compiled.loop import RecordLayout
         from cablesim.compiled.robot_kernels import robot_params
 
         self.robot = robot
@@ -89,15 +89,11 @@ class CompiledRun:
         self.applied = np.zeros(robot.n_cables)
         winch = robot.drive != "force"
         n_reference = 3 if robot.task in ("planar", "spatial") else 2
-        self.layout = RecordLayout.for_robot(
-            robot.n_cables,
-            self.state.task_position.shape[0],
-            n_reference,
-            self.state.motor_angle.size > 0,
-            winch,
-            self.state.passive_joint_angle.shape[0],
-        )
+        self.layout = RecordLayout.for_state(self.state, n_reference, winch)
         self.records = np.zeros((BLOCK_PERIODS + 1, self.layout.size))
+        #: the states' own tensions beside the record rows, once :meth:`keep_state_tensions`
+        #: asks for them (no rows: the loop skips them where they cost)
+        self.state_tension = np.zeros((0, robot.n_cables))
         self.stats = np.array([0.0, 0.0, np.inf, -np.inf, 0.0, 0.0, 0.0])
         self.bad_warnings = np.array(bad_warnings, dtype=np.int64)
         self.warnings0 = np.array(
@@ -111,25 +107,7 @@ class CompiledRun:
         self.timestep = float(robot.model.opt.timestep)
         self.z0 = float(z0)
         self.winch = winch
-        self._fields = [
-            (name, int(s), int(s + w))
-            for name, s, w in zip(FIELDS, self.layout.start, self.layout.width, strict=True)
-            if w > 0 and name not in ("t", "solver_status")
-        ]
-        self._status_column = int(self.layout.start[FIELDS.index("solver_status")])
-        # the JSON object's keys in orjson's sorted order, each with what precedes its value
-        self._columns = {name: (a, b) for name, a, b in self._fields}
-        self._sorted_names = sorted([*self._columns, "t", "solver_status"])
-        self._prefixes = []
-        for i, name in enumerate(self._sorted_names):
-            lead = b"{" if i == 0 else b","
-            bracket = b"[" if name in self._columns else b""
-            close = b"]" if i > 0 and self._sorted_names[i - 1] in self._columns else b""
-            self._prefixes.append(close + lead + orjson.dumps(name) + b":" + bracket)
-        suffix = (b"]" if self._sorted_names[-1] in self._columns else b"") + b"}"
-        # the whole object as one bytes template: each value's text goes in a %s
-        self._template = b"".join(p.replace(b"%", b"%%") + b"%s" for p in self._prefixes) + suffix
-        self._status_json = [orjson.dumps(name) for name in STATUS_NAMES]
+        self.rows = RecordRows(self.layout)
         self._kinds = (controller_kind(controller.kernel), HOOK_KINDS[self.hook.kernel])
         self._entry = self._entry_point(cached_only)
 
@@ -159,6 +137,7 @@ class CompiledRun:
             self.timestep,
             self.z0,
             self.winch,
+            self.state_tension,
         )
 
     def _entry_point(self, cached_only: bool = False) -> Any:
@@ -205,18 +184,66 @@ class CompiledRun:
         result = self._entry(self._kinds[0], self._kinds[1], self._args(k0, k1))
         return int(result[0]), int(result[1]), int(result[2]), int(result[3])
 
+    def keep_state_tensions(self) -> None:
+        """From the next block on, each record row's state carries its own tensions, in
+        :attr:`state_tension` (the rows of the analytic comparison; see
+        :func:`cablesim.compiled.loop.run_block`). The machine code is the same."""
+        self.state_tension = np.zeros((BLOCK_PERIODS + 1, self.robot.n_cables))
+
     def records_of(self, rows: int) -> Iterator[tuple[float, dict[str, Any]]]:
         """(t [s], fields) of the first ``rows`` rows, as ``state_record`` builds them."""
-        fields = self._fields
-        status_column = self._status_column
-        for values in self.records[:rows].tolist():
-            record: dict[str, Any] = {name: values[a:b] for name, a, b in fields}
-            record["solver_status"] = STATUS_NAMES[int(values[status_column])]
-            yield values[0], record
+        return self.rows.records_of(self.records[:rows])
 
     def take(self, rows: int) -> np.ndarray:
         """A copy of the first ``rows`` record rows (the buffer is reused by the next block)."""
         return self.records[:rows].copy()
+
+    def payloads(self, block: np.ndarray) -> list[tuple[float, bytes]]:
+        """(t [s], JSON payload) of each record row in ``block`` (:meth:`RecordRows.payloads`)."""
+        return self.rows.payloads(block)
+
+    def row_arrays(self, row: np.ndarray) -> dict[str, np.ndarray]:
+        """The arrays of one record row (views), by field name."""
+        return self.rows.row_arrays(row)
+
+
+class RecordRows:
+    """Record rows of one :class:`~cablesim.compiled.loop.RecordLayout` as log records: the
+    MuJoCo loop's (:class:`CompiledRun`) and the analytic plant's beside it, whose state may
+    have other widths (:mod:`cablesim.compiled.compare`)."""
+
+    def __init__(self, layout: Any) -> None:
+        from cablesim.compiled.loop import FIELDS
+
+        self.layout = layout
+        self._fields = [
+            (name, int(s), int(s + w))
+            for name, s, w in zip(FIELDS, layout.start, layout.width, strict=True)
+            if w > 0 and name not in ("t", "solver_status")
+        ]
+        self._status_column = int(layout.start[FIELDS.index("solver_status")])
+        # the JSON object's keys in orjson's sorted order, each with what precedes its value
+        self._columns = {name: (a, b) for name, a, b in self._fields}
+        self._sorted_names = sorted([*self._columns, "t", "solver_status"])
+        self._prefixes = []
+        for i, name in enumerate(self._sorted_names):
+            lead = b"{" if i == 0 else b","
+            bracket = b"[" if name in self._columns else b""
+            close = b"]" if i > 0 and self._sorted_names[i - 1] in self._columns else b""
+            self._prefixes.append(close + lead + orjson.dumps(name) + b":" + bracket)
+        suffix = (b"]" if self._sorted_names[-1] in self._columns else b"") + b"}"
+        # the whole object as one bytes template: each value's text goes in a %s
+        self._template = b"".join(p.replace(b"%", b"%%") + b"%s" for p in self._prefixes) + suffix
+        self._status_json = [orjson.dumps(name) for name in STATUS_NAMES]
+
+    def records_of(self, block: np.ndarray) -> Iterator[tuple[float, dict[str, Any]]]:
+        """(t [s], fields) of each row of ``block``, as ``state_record`` builds them."""
+        fields = self._fields
+        status_column = self._status_column
+        for values in block.tolist():
+            record: dict[str, Any] = {name: values[a:b] for name, a, b in fields}
+            record["solver_status"] = STATUS_NAMES[int(values[status_column])]
+            yield values[0], record
 
     def payloads(self, block: np.ndarray) -> list[tuple[float, bytes]]:
         """(t [s], JSON payload) of each record row in ``block``: the bytes
