@@ -157,6 +157,8 @@ class CompiledComparison:
         self.records = np.zeros((program.records.shape[0], self.layout.size))
         self.rtol, self.atol = float(rtol), float(atol)
         self._entry, self.compiled_here = self._entry_point(cached_only)
+        self._worker: Any = None  # the thread of start_block, made on first use
+        self._pending: Any = None
 
     def _args(self, k0: int, k1: int) -> tuple[Any, ...]:
         p = self.program
@@ -199,6 +201,28 @@ class CompiledComparison:
         result = self._entry(self._kinds[0], self._kinds[1], self._args(k0, k1))
         return int(result[0]), int(result[1]), int(result[2]), int(result[3])
 
+    def start_block(self, k0: int, k1: int) -> None:
+        """Start :meth:`run_block` (k0, k1) on a thread of its own (the kernel runs without the
+        interpreter lock, beside the MuJoCo loop's block); :meth:`finish_block` waits for it."""
+        if self._worker is None:
+            from concurrent.futures import ThreadPoolExecutor
+
+            self._worker = ThreadPoolExecutor(1, thread_name_prefix="cablesim-plant")
+        self._pending = self._worker.submit(self.run_block, k0, k1)
+
+    def finish_block(self) -> tuple[int, int, int, int]:
+        """What the block :meth:`start_block` started returns (its error, if any, is raised)."""
+        assert self._pending is not None, "no block started"
+        pending, self._pending = self._pending, None
+        return pending.result()
+
+    def close(self) -> None:
+        """Wait for a block started and stop the thread of :meth:`start_block`."""
+        if self._worker is not None:
+            self._worker.shutdown(wait=True)
+            self._worker = None
+        self._pending = None
+
     def take(self, rows: int) -> np.ndarray:
         """A copy of the first ``rows`` record rows."""
         return self.records[:rows].copy()
@@ -226,14 +250,14 @@ class Deviation:
     k (what the Python loop compares) carries its own, under the command held into it: the
     loop keeps those beside the rows (:meth:`CompiledRun.keep_state_tensions`, which
     :func:`compile_comparison` asks for), and :meth:`update` reads them for the block the
-    loop ran last. ``tension0`` is not needed (the loop keeps the initial state's too)."""
+    loop ran last (the initial state's included). ``plant_layout``: the plant's rows' layout
+    (default: the loop's); a field of other widths on the two sides is NaN, as the runner's
+    ``_accumulate`` makes it."""
 
     def __init__(
         self,
         program: CompiledRun,
         fields: tuple[str, ...],
-        tension0: np.ndarray | None = None,
-        *,
         plant_layout: RecordLayout | None = None,
     ):
         self._program = program

@@ -177,10 +177,14 @@ class CompiledRun:
                     self.compiled_here = True
         return getattr(run_block.overloads[signature], "entry_point")  # noqa: B009
 
+    def block_end(self, k0: int) -> int:
+        """The period after the last of the block from ``k0``: min(k0 + BLOCK_PERIODS, n + 1)."""
+        return min(k0 + BLOCK_PERIODS, self.n_periods + 1)
+
     def run_block(self, k0: int) -> tuple[int, int, int, int]:
-        """Run periods k0 … min(k0 + BLOCK_PERIODS, n + 1) − 1 (see
-        :func:`cablesim.compiled.loop.run_block` for what it returns)."""
-        k1 = min(k0 + BLOCK_PERIODS, self.n_periods + 1)
+        """Run periods k0 … :meth:`block_end` − 1 (see :func:`cablesim.compiled.loop.run_block`
+        for what it returns)."""
+        k1 = self.block_end(k0)
         result = self._entry(self._kinds[0], self._kinds[1], self._args(k0, k1))
         return int(result[0]), int(result[1]), int(result[2]), int(result[3])
 

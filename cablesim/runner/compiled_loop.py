@@ -111,12 +111,21 @@ class _BlockWriter:
 
     _QUEUED_BLOCKS = 16
 
-    def __init__(self, program: Any, recorder: Any, scene: Any, diagnostics: Any = None) -> None:
+    def __init__(
+        self,
+        program: Any,
+        recorder: Any,
+        scene: Any,
+        diagnostics: Any = None,
+        comparison: Any = None,
+    ) -> None:
         import queue
 
         from cablesim.recording.recorder import ANALYTIC_TOPIC, STATE_TOPIC
 
         self._program, self._recorder, self._scene = program, recorder, scene
+        # the analytic plant's rows are in its own layout
+        self._comparison = comparison
         self._diagnostics = diagnostics
         self._topic = STATE_TOPIC
         self._analytic_topic = ANALYTIC_TOPIC
@@ -155,7 +164,7 @@ class _BlockWriter:
                 analytic: list[tuple[float, bytes]] = []
                 if isinstance(block, tuple):
                     block, rows = block
-                    analytic = program.payloads(rows)
+                    analytic = self._comparison.payloads(rows)
                 for i, (row, (t, payload)) in enumerate(
                     zip(block, program.payloads(block), strict=True)
                 ):
@@ -191,9 +200,12 @@ def _run_compiled(
     thread), signals and progress between blocks; (status, message, the period it ended at).
 
     ``comparison``: the analytic plant in compiled code (:mod:`cablesim.compiled.compare`), run
-    over each block's periods after it; the loop then writes a row every period, and the
-    records of every ``stride``-th one (and the final state's) are logged. Its deviations go to
-    ``deviation``; where the run stops early, the periods before the stop are compared."""
+    over each block's periods on a thread of its own while the loop runs them (both without the
+    interpreter lock); the loop then writes a row every period, and the records of every
+    ``stride``-th one (and the final state's) are logged. Its deviations go to ``deviation``;
+    where the run stops early, the periods before the stop are compared (the plant has run to
+    the block's end: its periods after MuJoCo's stop are left out, as the Python loop, which
+    steps MuJoCo first, never runs them)."""
     import mujoco
 
     from cablesim.compiled.loop import (
@@ -208,12 +220,10 @@ def _run_compiled(
     n, period = program.n_periods, program.period
     robot = program.robot
     status, message, k = "completed", "", 0
-    writer = _BlockWriter(program, recorder, scene, diagnostics)
+    writer = _BlockWriter(program, recorder, scene, diagnostics, comparison)
     tracker = None
     if comparison is not None:
-        from cablesim.compiled.compare import Deviation
-
-        tracker = Deviation(program, tuple(deviation or ()), comparison.program.state.tension)
+        tracker = comparison.deviation(tuple(deviation or ()))
     try:
         while True:
             if stop.signum is not None:
@@ -221,13 +231,19 @@ def _run_compiled(
                 status = "interrupted"
                 message = f"{signame} at t = {k * period:.6g} s (step {k} of {n})"
                 break
+            k1 = program.block_end(k)
+            if comparison is not None:
+                comparison.start_block(k, k1)
             code, k_end, rows, detail = program.run_block(k)
             if comparison is None:
                 writer.put(program.take(rows))
             else:
                 block = program.take(rows)
-                plant_end = n + 1 if code == LOOP_COMPLETED else k_end
-                p_code, p_k, p_rows, p_detail = comparison.run_block(k, plant_end)
+                p_code, p_k, p_rows, p_detail = comparison.finish_block()
+                if code not in (LOOP_RUNNING, LOOP_COMPLETED):  # MuJoCo stopped at k_end
+                    if p_code not in (0, 1) and p_k >= k_end:
+                        p_code = 0  # the plant stopped after MuJoCo did: not reached
+                    p_rows = min(p_rows, k_end - k)
                 analytic = comparison.take(p_rows)
                 if tracker is not None:
                     tracker.update(block, analytic, final=p_code == 1)
@@ -286,6 +302,8 @@ def _run_compiled(
                 )
             break
     finally:
+        if comparison is not None:
+            comparison.close()
         writer.close()
     if comparison is not None and tracker is not None and deviation is not None:
         deviation.update(tracker.values)
