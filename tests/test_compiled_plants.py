@@ -177,6 +177,7 @@ def test_a_plant_without_kernels_has_no_twin() -> None:
         ("khosravi2011_setpoint", 0.3),
         ("trevisani2006_circle", 0.3),
         ("trevisani2006_circle_slack", 0.3),
+        ("cogiro_suspended_move", 0.2),
     ],
 )
 def test_the_compiled_comparison_gives_the_python_loops(
@@ -210,3 +211,24 @@ def test_the_compiled_comparison_gives_the_python_loops(
                 continue
             tol = FORCE_TOL if "tension" in field else KINEMATIC_TOL
             np.testing.assert_allclose(x, y, rtol=0, atol=tol, equal_nan=True, err_msg=field)
+
+
+@pytest.mark.parametrize("name", ["khosravi2011_setpoint", "trevisani2006_step"])
+def test_warmup_with_compare_compiles_the_plant_kernels(name: str) -> None:
+    # `cablesim warmup FILE --compare`: afterwards the loop and the comparison beside it load
+    # from the kernel cache alone (cached_only raises KernelsNotCached for anything missing)
+    from cablesim.runner import _make_plant, compile_loop
+    from cablesim.warmup import warmup_scenario
+
+    path = SCENARIOS / f"{name}.toml"
+    result = warmup_scenario(path, compare=True)
+    assert result.status in ("compiled", "cached"), result
+    scenario = load_scenario(path)
+    robot, state, trajectory, controller = prepare_run(scenario)
+    plant, plant_controller, note = _make_plant(build_controller, scenario, robot)
+    assert plant is not None, note
+    program, comparison, why = compile_loop(
+        scenario, robot, state, trajectory, controller, plant, plant_controller, cached_only=True
+    )
+    assert program is not None and comparison is not None, why
+    assert type(plant) in (KhosraviModel, TrevisaniModel)
