@@ -217,7 +217,8 @@ def test_the_compiled_comparison_gives_the_python_loops(
 def test_warmup_with_compare_compiles_the_plant_kernels(name: str) -> None:
     # `cablesim warmup FILE --compare`: afterwards the loop and the comparison beside it load
     # from the kernel cache alone (cached_only raises KernelsNotCached for anything missing)
-    from cablesim.runner import _make_plant, compile_loop
+    from cablesim.runner import compile_loop
+    from cablesim.runner.compare import _make_plant
     from cablesim.warmup import warmup_scenario
 
     path = SCENARIOS / f"{name}.toml"
