@@ -134,7 +134,8 @@ def test_a_comparison_without_plant_kernels_is_not_compiled(tmp_path: Path) -> N
     # loop is not compiled, and the reason says so
     from cablesim.analytic.generic import GenericPlatformModel, params_from_robot
     from cablesim.control.registry import build_controller
-    from cablesim.runner import _make_controller, compile_loop, prepare_run
+    from cablesim.runner import compile_loop, prepare_run
+    from cablesim.runner.setup import _make_controller
 
     scenario = load_scenario(SCENARIOS / "khosravi2011_setpoint.toml").with_duration(0.05)
     robot, state, trajectory, controller = prepare_run(scenario)
