@@ -69,6 +69,7 @@ __all__ = [
     "decentralized_pd_kernel",
     "kntu_dynamics",
     "kntu_geometry",
+    "rotation_matrix",
 ]
 
 #: feed-forward modes of the kernel (``DecentralizedPD.feedforward``)
@@ -144,22 +145,28 @@ def _rotation_error(q_ref, q, out):
 
 
 @numba.njit(cache=True)
+def rotation_matrix(qw, qx, qy, qz, R):  # pragma: no cover - compiled
+    """R (3, 3) ← the rotation of the unit quaternion [w, x, y, z] (``quat_to_matrix`` of
+    :mod:`cablesim.analytic.kntu`, operation by operation)."""
+    R[0, 0] = 1 - 2 * (qy * qy + qz * qz)
+    R[0, 1] = 2 * (qx * qy - qw * qz)
+    R[0, 2] = 2 * (qx * qz + qw * qy)
+    R[1, 0] = 2 * (qx * qy + qw * qz)
+    R[1, 1] = 1 - 2 * (qx * qx + qz * qz)
+    R[1, 2] = 2 * (qy * qz - qw * qx)
+    R[2, 0] = 2 * (qx * qz - qw * qy)
+    R[2, 1] = 2 * (qy * qz + qw * qx)
+    R[2, 2] = 1 - 2 * (qx * qx + qy * qy)
+
+
+@numba.njit(cache=True)
 def kntu_geometry(anchors, attachments, p, q, R, arm, attach, length, unit, jac):
     """Cable geometry of the KNTU platform at the pose (g [m], shape (3,); q [w, x, y, z],
     shape (4,)), written into the buffers: R (3, 3) rotation, arm (m, 3) E_i = R b_i [m],
     attach (m, 3) B_i = g + E_i [m], length (m,) L_i [m], unit (m, 3) ŝ_i (A_i → B_i), jac (m, 6)
     J = [ŝ_iᵀ, (E_i × ŝ_i)ᵀ]. ``anchors`` A_i and ``attachments`` b_i: (m, 3) [m].
     Same operations as :func:`cablesim.analytic.kntu.cable_geometry`."""
-    w, x, y, z = q[0], q[1], q[2], q[3]
-    R[0, 0] = 1 - 2 * (y * y + z * z)
-    R[0, 1] = 2 * (x * y - w * z)
-    R[0, 2] = 2 * (x * z + w * y)
-    R[1, 0] = 2 * (x * y + w * z)
-    R[1, 1] = 1 - 2 * (x * x + z * z)
-    R[1, 2] = 2 * (y * z - w * x)
-    R[2, 0] = 2 * (x * z - w * y)
-    R[2, 1] = 2 * (y * z + w * x)
-    R[2, 2] = 1 - 2 * (x * x + y * y)
+    rotation_matrix(q[0], q[1], q[2], q[3], R)
     for i in range(anchors.shape[0]):
         b0, b1, b2 = attachments[i, 0], attachments[i, 1], attachments[i, 2]
         ss = 0.0

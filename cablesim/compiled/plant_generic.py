@@ -26,6 +26,7 @@ import numpy as np
 from numba import njit
 
 from cablesim.analytic.generic import GenericPlatformModel
+from cablesim.compiled.decentralized_pd import rotation_matrix
 from cablesim.compiled.plant_kntu import solve_linear
 
 __all__ = [
@@ -57,15 +58,7 @@ def _accelerations(y: np.ndarray, u: np.ndarray, params: Any) -> None:
         nu[rows[j]] = y[7 + j]
     nq = math.sqrt(y[3] * y[3] + y[4] * y[4] + y[5] * y[5] + y[6] * y[6])
     qw, qx, qy, qz = y[3] / nq, y[4] / nq, y[5] / nq, y[6] / nq
-    R[0, 0] = 1 - 2 * (qy * qy + qz * qz)
-    R[0, 1] = 2 * (qx * qy - qw * qz)
-    R[0, 2] = 2 * (qx * qz + qw * qy)
-    R[1, 0] = 2 * (qx * qy + qw * qz)
-    R[1, 1] = 1 - 2 * (qx * qx + qz * qz)
-    R[1, 2] = 2 * (qy * qz - qw * qx)
-    R[2, 0] = 2 * (qx * qz - qw * qy)
-    R[2, 1] = 2 * (qy * qz + qw * qx)
-    R[2, 2] = 1 - 2 * (qx * qx + qy * qy)
+    rotation_matrix(qw, qx, qy, qz, R)
     w0, w1, w2 = nu[3], nu[4], nu[5]
     r0 = R[0, 0] * com[0] + R[0, 1] * com[1] + R[0, 2] * com[2]
     r1 = R[1, 0] * com[0] + R[1, 1] * com[1] + R[1, 2] * com[2]

@@ -21,6 +21,7 @@ import numpy as np
 from numba import njit
 
 from cablesim.analytic.kntu import KntuModel
+from cablesim.compiled.decentralized_pd import rotation_matrix
 
 __all__ = ["kntu_derivative", "kntu_plant_params", "solve_linear"]
 
@@ -68,15 +69,7 @@ def kntu_derivative(t: float, y: np.ndarray, u: np.ndarray, params: Any, dy: np.
     qw, qx, qy, qz = y[3], y[4], y[5], y[6]
     v0, v1, v2 = y[7], y[8], y[9]
     w0, w1, w2 = y[10], y[11], y[12]
-    R[0, 0] = 1 - 2 * (qy * qy + qz * qz)
-    R[0, 1] = 2 * (qx * qy - qw * qz)
-    R[0, 2] = 2 * (qx * qz + qw * qy)
-    R[1, 0] = 2 * (qx * qy + qw * qz)
-    R[1, 1] = 1 - 2 * (qx * qx + qz * qz)
-    R[1, 2] = 2 * (qy * qz - qw * qx)
-    R[2, 0] = 2 * (qx * qz - qw * qy)
-    R[2, 1] = 2 * (qy * qz + qw * qx)
-    R[2, 2] = 1 - 2 * (qx * qx + qy * qy)
+    rotation_matrix(qw, qx, qy, qz, R)
     k = rho / 3.0
     ww = w0 * w0 + w1 * w1 + w2 * w2
     g0, g1, g2 = gravity[0], gravity[1], gravity[2]

@@ -20,9 +20,9 @@ Adopting it for another analytic plant (``FooModel``):
    covers it), with a function that builds ``params`` from a ``FooModel``;
 2. one entry ``foo_derivative: <next code>`` in
    :data:`cablesim.compiled.plant_dop853.DERIVATIVE_KINDS`;
-3. here: an ``advance`` kernel calling ``plant_dop853.advance(<code>, params, y, u, t0, T,
-   rtol, atol)`` with what the model's ``advance`` does around its integration (clipping the
-   input, renormalising a quaternion), a twin ``CompiledFooModel(CompiledPlant, FooModel)``
+3. here: the advance kernel (``plant_dop853.advance`` itself, or a kernel that calls it with
+   what the model's ``advance`` does around its integration: clipping the input,
+   renormalising a quaternion), a twin ``CompiledFooModel(CompiledPlant, FooModel)``
    and a line in :data:`PLANT_KINDS` (with ``unsupported`` where only some models of the class
    have kernels).
 """
@@ -34,7 +34,7 @@ from collections.abc import Callable, Sequence
 from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
-from numba import njit, types
+from numba import literally, njit, types
 from numba.extending import overload
 
 from cablesim.analytic.base import ATOL, RTOL
@@ -71,17 +71,15 @@ __all__ = [
     "CompiledPlant",
     "CompiledTrevisaniModel",
     "PlantKernels",
+    "advance_clipped_torques",
+    "advance_unit_quaternion",
     "call_plant_advance",
     "call_plant_state",
     "compiled_plant",
-    "generic_advance",
-    "khosravi_advance",
-    "kntu_advance",
     "kntu_state",
     "plant_kernel_params",
     "plant_kernels",
     "plant_unsupported",
-    "trevisani_advance",
 ]
 
 _KNTU = DERIVATIVE_KINDS[kntu_derivative]
@@ -96,8 +94,10 @@ class PlantKernels(NamedTuple):
     code: int
     """the kind code of its kernels (a compile-time constant of the comparison's kernel)"""
     advance: Any
-    """``advance(params, y, u, t0, duration, rtol, atol) -> status``: the model's ``advance``
-    in place in ``y`` (``u`` may be rewritten: the input as the model holds it, e.g. clipped)"""
+    """``advance(kind, params, y, u, t0, duration, rtol, atol) -> status``: the model's
+    ``advance`` in place in ``y`` for the literal ``kind`` = :attr:`code` (``u`` may be
+    rewritten: the input as the model holds it, e.g. clipped); :func:`~cablesim.compiled.
+    plant_dop853.advance` itself where the model does nothing around the integration"""
     state: Any
     """``state(params, y, u, t, st)``: the model's ``state()`` into a kernel state"""
     params: Callable[[Any], tuple[Any, ...]]
@@ -111,55 +111,28 @@ class PlantKernels(NamedTuple):
 
 
 @njit(cache=True)
-def _normalise_quaternion(y: np.ndarray, first: int) -> None:
-    # the quaternion y[first:first + 4] to unit length (the models' post_step)
-    n = math.sqrt(y[first] ** 2 + y[first + 1] ** 2 + y[first + 2] ** 2 + y[first + 3] ** 2)
-    for i in range(first, first + 4):
+def advance_unit_quaternion(kind, params, y, u, t0, duration, rtol, atol):
+    """The advance of a model whose state holds a quaternion at y[3:7] (:class:`KntuModel`,
+    :class:`GenericPlatformModel`): DOP853 on the derivative kernel of ``kind`` over
+    ``duration`` [s] with ``u`` held, then the quaternion renormalised (their ``post_step``).
+    Returns the integrator's status (:data:`~cablesim.compiled.plant_dop853.ADVANCE_OK` on
+    success)."""
+    literally(kind)
+    status = advance(kind, params, y, u, t0, duration, rtol, atol)
+    n = math.sqrt(y[3] * y[3] + y[4] * y[4] + y[5] * y[5] + y[6] * y[6])
+    for i in range(3, 7):
         y[i] /= n
-
-
-@njit(cache=True)
-def kntu_advance(
-    params: Any, y: np.ndarray, u: np.ndarray, t0: float, duration: float, rtol: float, atol: float
-) -> int:
-    """:meth:`KntuModel.advance` in place in ``y`` (13,): DOP853 over ``duration`` [s] with the
-    tensions ``u`` [N] held, then the quaternion renormalised. Returns the integrator's status
-    (:data:`cablesim.compiled.plant_dop853.ADVANCE_OK` on success)."""
-    status = advance(_KNTU, params, y, u, t0, duration, rtol, atol)
-    _normalise_quaternion(y, 3)
     return status
 
 
 @njit(cache=True)
-def generic_advance(
-    params: Any, y: np.ndarray, u: np.ndarray, t0: float, duration: float, rtol: float, atol: float
-) -> int:
-    """:meth:`GenericPlatformModel.advance` in place in ``y`` (force-controlled cables): DOP853
-    over ``duration`` [s] with the commanded tensions ``u`` [N] held, then the quaternion
-    renormalised. Returns the integrator's status."""
-    status = advance(_GENERIC, params, y, u, t0, duration, rtol, atol)
-    _normalise_quaternion(y, 3)
-    return status
-
-
-@njit(cache=True)
-def khosravi_advance(
-    params: Any, y: np.ndarray, u: np.ndarray, t0: float, duration: float, rtol: float, atol: float
-) -> int:
-    """:meth:`KhosraviModel.advance` in place in ``y`` (14,): DOP853 over ``duration`` [s] with
-    the motor torques ``u`` [N·m] held. Returns the integrator's status."""
-    return advance(_KHOSRAVI, params, y, u, t0, duration, rtol, atol)
-
-
-@njit(cache=True)
-def trevisani_advance(
-    params: Any, y: np.ndarray, u: np.ndarray, t0: float, duration: float, rtol: float, atol: float
-) -> int:
-    """:meth:`TrevisaniModel.advance` in place in ``y`` (4,): the pulley torques ``u`` [N·m]
-    clipped to ±τ_max in place, then DOP853 over ``duration`` [s] with them held. Returns the
-    integrator's status."""
+def advance_clipped_torques(kind, params, y, u, t0, duration, rtol, atol):
+    """:meth:`TrevisaniModel.advance`: the pulley torques ``u`` [N·m] clipped to ±τ_max in
+    place, then DOP853 on the derivative kernel of ``kind`` over ``duration`` [s] with them
+    held. Returns the integrator's status."""
+    literally(kind)
     trevisani_saturate(params, u)
-    return advance(_TREVISANI, params, y, u, t0, duration, rtol, atol)
+    return advance(kind, params, y, u, t0, duration, rtol, atol)
 
 
 class CompiledPlant:
@@ -179,6 +152,23 @@ class CompiledPlant:
         cls.kernels.hold_input(twin, np.array(cls.kernels.held_input(model), dtype=float))
         return twin
 
+    def _params(self) -> tuple[Any, ...]:
+        if "_kernel_params" not in self.__dict__:
+            self._kernel_params = self.kernels.params(self)
+        return self._kernel_params
+
+    def _entry(self, args: tuple[Any, ...]) -> Any:
+        # the advance kernel's machine code for the literal kind code and these argument types,
+        # looked up once: a call through numba's dispatcher would redo the literal dispatch
+        if "_kernel_entry" not in self.__dict__:
+            from numba import typeof
+
+            from cablesim.compiled._cache import entry_point
+
+            signature = (types.literal(args[0]), *(typeof(a) for a in args[1:]))
+            self._kernel_entry, _ = entry_point(self.kernels.advance, signature, False)
+        return self._kernel_entry
+
     def advance(
         self,
         u: Sequence[float] | np.ndarray,
@@ -189,10 +179,10 @@ class CompiledPlant:
         """Integrate ``duration`` [s] with the input ``u`` held (zero-order hold)."""
         kernels = self.kernels
         held = np.array(u, dtype=float)
-        if "_kernel_params" not in self.__dict__:
-            self._kernel_params = kernels.params(self)
-        y = np.ascontiguousarray(self.y, dtype=float)
-        status = kernels.advance(self._kernel_params, y, held, self.t, float(duration), rtol, atol)
+        y = np.array(self.y, dtype=float)
+        t0, span, rtol, atol = float(self.t), float(duration), float(rtol), float(atol)
+        args = (kernels.code, self._params(), y, held, t0, span, rtol, atol)
+        status = self._entry(args)(*args)
         kernels.hold_input(self, held)
         if status != ADVANCE_OK:
             from cablesim.exceptions import SimulationDiverged
@@ -264,21 +254,23 @@ def kntu_state(params: Any, y: np.ndarray, u: np.ndarray, t: float, st: Any) -> 
 
 #: analytic model class → its kernels
 PLANT_KINDS: dict[type, PlantKernels] = {
-    KntuModel: PlantKernels(0, kntu_advance, kntu_state, kntu_plant_params, _input_u, _hold_u),
+    KntuModel: PlantKernels(
+        _KNTU, advance_unit_quaternion, kntu_state, kntu_plant_params, _input_u, _hold_u
+    ),
     KhosraviModel: PlantKernels(
-        1, khosravi_advance, khosravi_state, khosravi_plant_params, _no_input, _hold_nothing
+        _KHOSRAVI, advance, khosravi_state, khosravi_plant_params, _no_input, _hold_nothing
     ),
     TrevisaniModel: PlantKernels(
-        2,
-        trevisani_advance,
+        _TREVISANI,
+        advance_clipped_torques,
         trevisani_state,
         trevisani_plant_params,
         _trevisani_input,
         _hold_trevisani_input,
     ),
     GenericPlatformModel: PlantKernels(
-        3,
-        generic_advance,
+        _GENERIC,
+        advance_unit_quaternion,
         generic_state,
         generic_plant_params,
         _input_u,
@@ -376,10 +368,12 @@ def _call_plant_advance(
         return None
     kernel = _ADVANCE[kind.literal_value]
 
+    code = kind.literal_value
+
     def call(
         kind: Any, params: Any, y: Any, u: Any, t0: Any, duration: Any, rtol: Any, atol: Any
     ) -> int:
-        return kernel(params, y, u, t0, duration, rtol, atol)
+        return kernel(code, params, y, u, t0, duration, rtol, atol)
 
     return call
 
