@@ -52,8 +52,9 @@ POSE_SIZE = {KntuModel: 3, KhosraviModel: 2, TrevisaniModel: 2, GenericPlatformM
 #: linear solve, the matrix products), ~1e-15 relative per evaluation, far below the
 #: integrators' own tolerance (rtol 1e-11)
 PLANT_POSITION_TOL = 1e-10
-#: the rest of the state (unit quaternion, m/s, rad/s): the same argument, scaled by the state's
-#: magnitudes (velocities up to ~1 m/s)
+#: the rest of the state (unit quaternion, m/s, rad/s, the Khosravi winch angles [rad] and
+#: rates): the same argument, scaled by the state's magnitudes (velocities up to ~1 m/s, winch
+#: angles up to ~30 rad, where the scipy plant's own rtol 1e-11 is 3e-10 rad)
 PLANT_STATE_TOL = 1e-9
 #: the kernel state against the model's state() of the same y: the same formulas in another
 #: order of floating-point operations (a 2×2 solve by Cramer's rule against LAPACK's); the
