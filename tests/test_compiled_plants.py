@@ -54,7 +54,7 @@ POSE_SIZE = {KntuModel: 3, KhosraviModel: 2, TrevisaniModel: 2, GenericPlatformM
 PLANT_POSITION_TOL = 1e-10
 #: the rest of the state (unit quaternion, m/s, rad/s, the Khosravi winch angles [rad] and
 #: rates): the same argument, scaled by the state's magnitudes (velocities up to ~1 m/s, winch
-#: angles up to ~30 rad, where the scipy plant's own rtol 1e-11 is 3e-10 rad)
+#: angles up to 40 rad over the whole set-point move, where rtol 1e-11 is 4e-10 rad)
 PLANT_STATE_TOL = 1e-9
 #: the kernel state against the model's state() of the same y: the same formulas in another
 #: order of floating-point operations (a 2×2 solve by Cramer's rule against LAPACK's); the
