@@ -1,19 +1,31 @@
-"""The compiled analytic plants: the DOP853 tableau against the order conditions, the compiled KNTU
-plant against the scipy one over the seed scenarios' inputs, and the compiled comparison beside
-the compiled loop against the Python loop's."""
+"""The compiled analytic plants: the DOP853 tableau against the order conditions, each compiled
+plant (KNTU, Khosravi 2011, Trevisani 2006, the generic Newton–Euler one) against its scipy plant
+over the seed scenarios' inputs, the state kernels against the models' states, and the compiled
+comparison beside the compiled loop against the Python loop's."""
 
 from __future__ import annotations
 
+import copy
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
 from conftest import assert_same_logs
 
+from cablesim.analytic.generic import GenericPlatformModel
+from cablesim.analytic.khosravi2011 import KhosraviModel
 from cablesim.analytic.kntu import KntuModel
+from cablesim.analytic.trevisani2006 import TrevisaniModel
+from cablesim.compiled.buffers import KState, kernel_state
 from cablesim.compiled.plant_dop853 import TABLEAU
-from cablesim.compiled.plants import CompiledKntuModel, compiled_plant
+from cablesim.compiled.plants import (
+    CompiledPlant,
+    compiled_plant,
+    plant_kernels,
+    plant_unsupported,
+)
 from cablesim.control.registry import build_controller
 from cablesim.exceptions import SimulationDiverged
 from cablesim.plants import analytic_plant
@@ -25,15 +37,32 @@ from cablesim.scenario import load_scenario
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 KNTU_SEEDS = sorted(p.stem for p in SCENARIOS.glob("kntu_*.toml"))
+#: the seed scenarios of the planar papers: elastic winches (Khosravi & Taghirad 2011) and the
+#: pulley-driven point on a passive SCARA (Trevisani et al. 2006; the slack variant's analytic
+#: plant is the rigid model too)
+PAPER_SEEDS = sorted(
+    p.stem for glob in ("khosravi2011_*.toml", "trevisani2006_*.toml") for p in SCENARIOS.glob(glob)
+)
+#: the imported robots' scenarios (force-controlled cables): the generic Newton–Euler plant
+GENERIC_SEEDS = ["cogiro_suspended_move", "ipanema1_pick_and_place"]
+#: state entries that are the pose's position [m], per plant
+POSE_SIZE = {KntuModel: 3, KhosraviModel: 2, TrevisaniModel: 2, GenericPlatformModel: 3}
 
 #: the brief's bound on compiled vs scipy plant positions [m]. Both take the same steps (same
 #: step-size control, same tableau); they differ by the order of floating-point sums (the
 #: linear solve, the matrix products), ~1e-15 relative per evaluation, far below the
 #: integrators' own tolerance (rtol 1e-11)
 PLANT_POSITION_TOL = 1e-10
-#: the rest of the state (unit quaternion, m/s, rad/s): the same argument, scaled by the state's
-#: magnitudes (velocities up to ~1 m/s)
+#: the rest of the state (unit quaternion, m/s, rad/s, the Khosravi winch angles [rad] and
+#: rates): the same argument, scaled by the state's magnitudes (velocities up to ~1 m/s, winch
+#: angles up to 40 rad over the whole set-point move, where rtol 1e-11 is 4e-10 rad)
 PLANT_STATE_TOL = 1e-9
+#: the kernel state against the model's state() of the same y: the same formulas in another
+#: order of floating-point operations (a 2×2 solve by Cramer's rule against LAPACK's); the
+#: largest entries are tensions of ~1e3 N and a SCARA Jacobian inverse near 1e2 rad/m, 1e-12
+#: relative leaves three orders of magnitude above the round-off
+STATE_KERNEL_RTOL = 1e-12
+STATE_KERNEL_ATOL = 1e-12
 #: horizon per seed scenario [s]: the scipy plant costs ~1.3 ms per period; 1.5 s covers the
 #: LSPB moves' acceleration and cruise phases and several oscillation periods' worth of inputs
 HORIZON = 1.5
@@ -58,13 +87,13 @@ def test_the_dop853_tableau_meets_the_order_conditions() -> None:
     assert abs(E3.sum()) < 1e-13 and abs(E5.sum()) < 1e-13
 
 
-def _inputs_and_states(name: str) -> tuple[list[np.ndarray], list[np.ndarray], KntuModel, float]:
-    """The scenario's controller closed around the scipy plant: its inputs and states."""
+def _inputs_and_states(name: str) -> tuple[list[np.ndarray], list[np.ndarray], Any, float]:
+    """The scenario's controller closed around the scipy plant: its inputs, its states after
+    each period and a copy of the plant at the start."""
     scenario = load_scenario(SCENARIOS / f"{name}.toml")
     robot, _, trajectory, _ = prepare_run(scenario)
     plant = analytic_plant(robot)
-    start = KntuModel(plant.params, plant.cable_inertia, plant.cable_weight)
-    start.t, start.y, start.u = plant.t, plant.y.copy(), plant.u.copy()
+    start = copy.deepcopy(plant)
     controller = _make_controller(build_controller, scenario, robot)
     controller.reset(plant.state())
     inputs, states = [], []
@@ -78,22 +107,49 @@ def _inputs_and_states(name: str) -> tuple[list[np.ndarray], list[np.ndarray], K
     return inputs, states, start, scenario.period
 
 
-@pytest.mark.parametrize("name", KNTU_SEEDS)
-def test_the_compiled_kntu_plant_follows_the_scipy_one(name: str) -> None:
+@pytest.mark.parametrize("name", KNTU_SEEDS + PAPER_SEEDS + GENERIC_SEEDS)
+def test_the_compiled_plant_follows_the_scipy_one(name: str) -> None:
     inputs, states, start, period = _inputs_and_states(name)
     twin = compiled_plant(start)
-    assert isinstance(twin, CompiledKntuModel)
+    assert isinstance(twin, CompiledPlant) and isinstance(twin, type(start))
+    n_pose = POSE_SIZE[type(start)]
     worst_position, worst_state = 0.0, 0.0
     for u, y in zip(inputs, states, strict=True):
         twin.advance(u, period)
-        worst_position = max(worst_position, float(np.abs(twin.y[:3] - y[:3]).max()))
+        worst_position = max(worst_position, float(np.abs(twin.y[:n_pose] - y[:n_pose]).max()))
         worst_state = max(worst_state, float(np.abs(twin.y - y).max()))
     assert worst_position <= PLANT_POSITION_TOL, worst_position
     assert worst_state <= PLANT_STATE_TOL, worst_state
-    assert math.isclose(twin.t, len(inputs) * period, rel_tol=1e-12)
-    # the rest of the model is the Python one's
+    assert math.isclose(twin.t, start.t + len(inputs) * period, rel_tol=1e-12)
+    # the rest of the model is the Python one's, on the compiled state
     state = twin.state()
-    assert np.allclose(state.position, states[-1][:3], atol=PLANT_POSITION_TOL)
+    assert np.allclose(state.position[:2], states[-1][:2], rtol=0, atol=PLANT_POSITION_TOL)
+
+
+@pytest.mark.parametrize(
+    "name",
+    ["kntu_lspb_qp", "khosravi2011_setpoint", "trevisani2006_circle", "cogiro_suspended_move"],
+)
+def test_the_state_kernel_gives_the_models_state(name: str) -> None:
+    # after a few periods under the scenario's inputs, the kernel state of the compiled plant
+    # against the Python model's state() of the same y and input
+    inputs, _, start, period = _inputs_and_states(name)
+    twin = compiled_plant(start)
+    for u in inputs[:50]:
+        twin.advance(u, period)
+    kernels = plant_kernels(start)
+    assert kernels is not None
+    expected = twin.state()
+    st = kernel_state(expected)
+    for array in st:
+        array[...] = np.nan
+    held = np.array(kernels.held_input(twin), dtype=float)
+    kernels.state(kernels.params(twin), np.array(twin.y), held, twin.t, st)
+    for field in KState._fields:
+        want = np.asarray(getattr(expected, field), dtype=float).reshape(getattr(st, field).shape)
+        np.testing.assert_allclose(
+            getattr(st, field), want, rtol=STATE_KERNEL_RTOL, atol=STATE_KERNEL_ATOL, err_msg=field
+        )
 
 
 def test_a_non_finite_input_stops_the_compiled_plant() -> None:
@@ -106,9 +162,26 @@ def test_a_non_finite_input_stops_the_compiled_plant() -> None:
 
 def test_a_plant_without_kernels_has_no_twin() -> None:
     assert compiled_plant(object()) is None
+    # the generic plant has kernels for force-controlled cables only
+    from cablesim.analytic.generic import params_from_robot
+
+    robot, *_ = prepare_run(load_scenario(SCENARIOS / "khosravi2011_setpoint.toml"))
+    elastic = GenericPlatformModel(params_from_robot(robot))
+    assert compiled_plant(elastic) is None
+    assert "force-controlled" in plant_unsupported(elastic)
 
 
-@pytest.mark.parametrize(("name", "duration"), [("kntu_lspb_qp", 0.6), ("kntu_static100", 0.3)])
+@pytest.mark.parametrize(
+    ("name", "duration"),
+    [
+        ("kntu_lspb_qp", 0.6),
+        ("kntu_static100", 0.3),
+        ("khosravi2011_setpoint", 0.3),
+        ("trevisani2006_circle", 0.3),
+        ("trevisani2006_circle_slack", 0.3),
+        ("cogiro_suspended_move", 0.2),
+    ],
+)
 def test_the_compiled_comparison_gives_the_python_loops(
     name: str, duration: float, tmp_path: Path
 ) -> None:
@@ -133,3 +206,25 @@ def test_the_compiled_comparison_gives_the_python_loops(
         assert len(a) > 0
         tensions = {field: FORCE_TOL for field in a.fields if "tension" in field}
         assert_same_logs(a, b, tensions, KINEMATIC_TOL)
+
+
+@pytest.mark.parametrize("name", ["khosravi2011_setpoint", "trevisani2006_step"])
+def test_warmup_with_compare_compiles_the_plant_kernels(name: str) -> None:
+    # `cablesim warmup FILE --compare`: afterwards the loop and the comparison beside it load
+    # from the kernel cache alone (cached_only raises KernelsNotCached for anything missing)
+    from cablesim.runner import compile_loop
+    from cablesim.runner.compare import _make_plant
+    from cablesim.warmup import warmup_scenario
+
+    path = SCENARIOS / f"{name}.toml"
+    result = warmup_scenario(path, compare=True)
+    assert result.status in ("compiled", "cached"), result
+    scenario = load_scenario(path)
+    robot, state, trajectory, controller = prepare_run(scenario)
+    plant, plant_controller, note = _make_plant(build_controller, scenario, robot)
+    assert plant is not None, note
+    program, comparison, why = compile_loop(
+        scenario, robot, state, trajectory, controller, plant, plant_controller, cached_only=True
+    )
+    assert program is not None and comparison is not None, why
+    assert type(plant) in (KhosraviModel, TrevisaniModel)

@@ -115,10 +115,19 @@ class _BlockWriter:
 
     _QUEUED_BLOCKS = 16
 
-    def __init__(self, program: Any, recorder: Any, scene: Any, diagnostics: Any = None) -> None:
+    def __init__(
+        self,
+        program: Any,
+        recorder: Any,
+        scene: Any,
+        diagnostics: Any = None,
+        comparison: Any = None,
+    ) -> None:
         import queue
 
         self._program, self._recorder, self._scene = program, recorder, scene
+        # the analytic plant's rows are in its own layout
+        self._comparison = comparison
         self._diagnostics = diagnostics
         self._queue: queue.Queue[Any] = queue.Queue(self._QUEUED_BLOCKS)
         self._error: BaseException | None = None
@@ -153,7 +162,9 @@ class _BlockWriter:
             try:
                 analytic = None
                 if isinstance(block, tuple):
-                    block, analytic = block
+                    block, rows = block
+                    # the analytic plant's rows are in its own layout: its own payloads
+                    analytic = self._comparison.payloads(rows)
                 self._recorder.record_batch(*self._messages(block, analytic))
                 if self._diagnostics is not None:
                     self._diagnostics.add_compiled_rows(self._program, block)
@@ -161,7 +172,7 @@ class _BlockWriter:
                 self._error = err
 
     def _messages(
-        self, block: np.ndarray, analytic: np.ndarray | None
+        self, block: np.ndarray, analytic: list[tuple[float, bytes]] | None
     ) -> tuple[list[int], list[int], list[bytes]]:
         """(channel ids, log times [ns], payloads) of a block's messages in the log's order."""
         from cablesim.recording.recorder import ANALYTIC_TOPIC, STATE_TOPIC
@@ -172,19 +183,20 @@ class _BlockWriter:
         log_times = ns.tolist()
         ids = [recorder.channel_id(STATE_TOPIC)] * len(payloads)
         k = 0  # periods with an analytic record: the first k
-        if analytic is not None and analytic.shape[0]:
+        if analytic:
             # state and analytic records alternate over these (never more than the block's)
-            k = min(analytic.shape[0], len(payloads))
+            k = min(len(analytic), len(payloads))
             analytic = analytic[:k]
             both = len(payloads) + k
             merged_ids = [recorder.channel_id(ANALYTIC_TOPIC)] * both
             merged_ids[: 2 * k : 2], merged_ids[2 * k :] = ids[:k], ids[k:]
             merged_times, merged_payloads = [0] * both, [b""] * both
             merged_times[: 2 * k : 2] = log_times[:k]
-            merged_times[1 : 2 * k : 2] = _log_times(analytic).tolist()
+            # round(t·1e9) as the recorder rounds (half to even, the same float64 product)
+            merged_times[1 : 2 * k : 2] = [round(t * 1e9) for t, _ in analytic]
             merged_times[2 * k :] = log_times[k:]
             merged_payloads[: 2 * k : 2] = payloads[:k]
-            merged_payloads[1 : 2 * k : 2] = [p for _, p in program.payloads(analytic)]
+            merged_payloads[1 : 2 * k : 2] = [p for _, p in analytic]
             merged_payloads[2 * k :] = payloads[k:]
             ids, log_times, payloads = merged_ids, merged_times, merged_payloads
         if scene is None:
@@ -232,9 +244,12 @@ def _run_compiled(
     thread), signals and progress between blocks; (status, message, the period it ended at).
 
     ``comparison``: the analytic plant in compiled code (:mod:`cablesim.compiled.compare`), run
-    over each block's periods after it; the loop then writes a row every period, and the
-    records of every ``stride``-th one (and the final state's) are logged. Its deviations go to
-    ``deviation``; where the run stops early, the periods before the stop are compared."""
+    over each block's periods on a thread of its own while the loop runs them (both without the
+    interpreter lock); the loop then writes a row every period, and the records of every
+    ``stride``-th one (and the final state's) are logged. Its deviations go to ``deviation``;
+    where the run stops early, the periods before the stop are compared (the plant has run to
+    the block's end: its periods after MuJoCo's stop are left out, as the Python loop, which
+    steps MuJoCo first, never runs them)."""
     import mujoco
 
     from cablesim.compiled.loop import (
@@ -249,12 +264,10 @@ def _run_compiled(
     n, period = program.n_periods, program.period
     robot = program.robot
     status, message, k = "completed", "", 0
-    writer = _BlockWriter(program, recorder, scene, diagnostics)
+    writer = _BlockWriter(program, recorder, scene, diagnostics, comparison)
     tracker = None
     if comparison is not None:
-        from cablesim.compiled.compare import Deviation
-
-        tracker = Deviation(program, tuple(deviation or ()), comparison.program.state.tension)
+        tracker = comparison.deviation(tuple(deviation or ()))
     try:
         while True:
             if stop.signum is not None:
@@ -262,13 +275,19 @@ def _run_compiled(
                 status = "interrupted"
                 message = f"{signame} at t = {k * period:.6g} s (step {k} of {n})"
                 break
+            k1 = program.block_end(k)
+            if comparison is not None:
+                comparison.start_block(k, k1)
             code, k_end, rows, detail = program.run_block(k)
             if comparison is None:
                 writer.put(program.take(rows))
             else:
                 block = program.take(rows)
-                plant_end = n + 1 if code == LOOP_COMPLETED else k_end
-                p_code, p_k, p_rows, p_detail = comparison.run_block(k, plant_end)
+                p_code, p_k, p_rows, p_detail = comparison.finish_block()
+                if code not in (LOOP_RUNNING, LOOP_COMPLETED):  # MuJoCo stopped at k_end
+                    if p_code not in (0, 1) and p_k >= k_end:
+                        p_code = 0  # the plant stopped after MuJoCo did: not reached
+                    p_rows = min(p_rows, k_end - k)
                 analytic = comparison.take(p_rows)
                 if tracker is not None:
                     tracker.update(block, analytic, final=p_code == 1)
@@ -327,6 +346,8 @@ def _run_compiled(
                 )
             break
     finally:
+        if comparison is not None:
+            comparison.close()
         writer.close()
     if comparison is not None and tracker is not None and deviation is not None:
         deviation.update(tracker.values)
