@@ -25,6 +25,7 @@ from cablesim.compiled.buffers import (
     kernel_reference,
     kernel_state,
 )
+from cablesim.recording.protobuf import RecordEncoder
 from cablesim.state import RobotState
 
 if TYPE_CHECKING:
@@ -130,6 +131,7 @@ class CompiledRun:
         # the whole object as one bytes template: each value's text goes in a %s
         self._template = b"".join(p.replace(b"%", b"%%") + b"%s" for p in self._prefixes) + suffix
         self._status_json = [orjson.dumps(name) for name in STATUS_NAMES]
+        self._protobuf: RecordEncoder | None = None
         self._kinds = (controller_kind(controller.kernel), HOOK_KINDS[self.hook.kernel])
         self._entry = self._entry_point(cached_only)
 
@@ -241,6 +243,15 @@ class CompiledRun:
         template = self._template
         rows = zip(*columns, strict=True)
         return [(t, template % pieces) for t, pieces in zip(times, rows, strict=True)]
+
+    def protobuf_payloads(self, block: np.ndarray) -> list[bytes]:
+        """The protobuf payloads (:mod:`cablesim.recording.protobuf`) of the record rows in
+        ``block``: the bytes a protobuf :class:`Recorder` writes for :meth:`records_of`'s
+        fields, the whole block in one vectorised pass."""
+        if self._protobuf is None:
+            self._protobuf = RecordEncoder([("t", 0, 1), *self._fields])
+        codes = block[:, self._status_column].astype(np.intp).tolist()
+        return self._protobuf.encode(block, [STATUS_NAMES[c] for c in codes])
 
     def row_arrays(self, row: np.ndarray) -> dict[str, np.ndarray]:
         """The arrays of one record row (views), by field name."""

@@ -73,7 +73,7 @@ class Tee:
     def record(self, topic: str, t: float, fields: Mapping[str, Any]) -> None:
         if "t" in fields:
             self._recorder.record(topic, t, fields)  # the recorder's own error
-        payload = orjson.dumps({"t": t, **fields}, option=_DUMPS_OPTIONS)
+        payload = self._recorder.encode(t, fields)
         self._record_json(topic, t, payload)
         self._publish(topic, round(t * 1e9), payload)
 
@@ -156,10 +156,17 @@ class LivePublisher:
         """
         from cablesim.recording.schema import SCHEMA_NAME, record_schema
 
-        schema = orjson.dumps(record_schema(n_cables), option=orjson.OPT_INDENT_2)
+        encoding = getattr(recorder, "encoding", "json")
+        if encoding == "protobuf":
+            from cablesim.recording import protobuf
+
+            schema, kind = protobuf.file_descriptor_set(), protobuf.ENCODING
+        else:
+            schema = orjson.dumps(record_schema(n_cables), option=orjson.OPT_INDENT_2)
+            kind = "jsonschema"
         interval = state_interval(self.rate, self.state_rate_hz)
         for topic in channels:
-            self._channels[topic] = self.server.channel(topic, SCHEMA_NAME, schema)
+            self._channels[topic] = self.server.channel(topic, SCHEMA_NAME, schema, encoding, kind)
             self._decimators[topic] = Decimator(interval)
         for topic, (name, data) in extra_channels.items():
             self._channels[topic] = self.server.channel(topic, name, data)

@@ -66,14 +66,15 @@ class Replay:
         self.times = [m.log_time for m in messages]
         self._payloads = [bytes(m.data) for m in messages]
         self._channel_ids = [m.channel_id for m in messages]
-        #: channel id → (topic, schema name, schema bytes, message encoding)
-        self.channels: dict[int, tuple[str, str, bytes, str]] = {}
+        #: channel id → (topic, schema name, schema bytes, message encoding, schema encoding)
+        self.channels: dict[int, tuple[str, str, bytes, str, str]] = {}
         self._state_ids: set[int] = set()
         for cid, channel in contents.channels.items():
             schema = contents.schemas.get(channel.schema_id)
             name = schema.name if schema is not None else ""
             data = bytes(schema.data) if schema is not None else b""
-            self.channels[cid] = (channel.topic, name, data, channel.message_encoding)
+            kind = schema.encoding if schema is not None else ""
+            self.channels[cid] = (channel.topic, name, data, channel.message_encoding, kind)
             if name == SCHEMA_NAME:
                 self._state_ids.add(cid)
         self._server: LiveServer | None = None
@@ -103,8 +104,8 @@ class Replay:
         """Advertise the log's channels on ``server``."""
         self._server = server
         interval = state_interval(self.rate, self.state_rate_hz)
-        for cid, (topic, name, data, encoding) in self.channels.items():
-            self._live[cid] = server.channel(topic, name, data, encoding)
+        for cid, (topic, name, data, encoding, kind) in self.channels.items():
+            self._live[cid] = server.channel(topic, name, data, encoding, kind)
             if cid in self._state_ids:
                 self._decimators[cid] = Decimator(interval)
 

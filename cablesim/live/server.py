@@ -106,16 +106,22 @@ class LiveServer:
         return f"ws://{host}:{self.port}"
 
     def channel(
-        self, topic: str, schema_name: str, schema: bytes, encoding: str = MESSAGE_ENCODING
+        self,
+        topic: str,
+        schema_name: str,
+        schema: bytes,
+        encoding: str = MESSAGE_ENCODING,
+        schema_encoding: str = SCHEMA_ENCODING,
     ) -> Any:
-        """The channel ``topic`` (created and advertised on first use) with the JSON Schema
-        ``schema`` (the bytes of the log's schema record) named ``schema_name``."""
+        """The channel ``topic`` (created and advertised on first use) with the schema
+        ``schema`` (the bytes of the log's schema record: a JSON Schema, or a protobuf
+        ``FileDescriptorSet`` with ``schema_encoding="protobuf"``) named ``schema_name``."""
         channel = self._channels.get(topic)
         if channel is None:
             fx = self._foxglove
             channel = fx.Channel(
                 topic,
-                schema=fx.Schema(name=schema_name, encoding=SCHEMA_ENCODING, data=bytes(schema)),
+                schema=fx.Schema(name=schema_name, encoding=schema_encoding, data=bytes(schema)),
                 message_encoding=encoding,
                 context=self.context,
             )

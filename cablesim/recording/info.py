@@ -5,8 +5,8 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-import orjson
-
+from cablesim.recording.decode import decoder
+from cablesim.recording.errors import RecordingError
 from cablesim.recording.reader import read_contents
 
 __all__ = ["describe"]
@@ -63,7 +63,11 @@ def describe(path: str | os.PathLike[str]) -> str:
             f"{channel.message_encoding}, {kind}"
         )
         if channel_id in first:
-            record = orjson.loads(first[channel_id])
+            try:
+                record = decoder(channel.topic, channel.message_encoding, schema)(first[channel_id])
+            except RecordingError as err:
+                lines.append(f"      fields: not decoded ({err})")
+                continue
             shapes = [
                 f"{name}[{len(value)}]" if isinstance(value, list) else name
                 for name, value in record.items()

@@ -101,17 +101,20 @@ class McapWriter:
             exceed this many bytes [bytes].
         library: the header's library string.
         profile: the header's profile string.
+        level: zstd level of the chunks (:data:`ZSTD_LEVEL`, ``mcap.Writer``'s, by default).
 
     Call :meth:`add_schema` and :meth:`add_channel` before the channel's messages;
     :meth:`add_attachment` and :meth:`add_metadata` write their record at once (before the
     chunk in progress); :meth:`finish` writes the last chunk and the summary.
     """
 
-    def __init__(self, fd: int, chunk_size: int, library: str, profile: str = "") -> None:
+    def __init__(
+        self, fd: int, chunk_size: int, library: str, profile: str = "", level: int = ZSTD_LEVEL
+    ) -> None:
         self._fd = fd
         self._position = 0
         self._chunk_size = int(chunk_size)
-        self._compressor = zstandard.ZstdCompressor(level=ZSTD_LEVEL)
+        self._compressor = zstandard.ZstdCompressor(level=level)
         # the chunk in progress: its records, their byte count, and per channel (in the order
         # of the channels' first message in it) the flat list time, offset, time, offset, ...
         self._parts: list[bytes] = []

@@ -16,7 +16,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import orjson
 import zstandard
 from mcap.exceptions import McapError
 from mcap.reader import SeekingReader
@@ -24,6 +23,7 @@ from mcap.records import Attachment, Channel, Header, Message, Metadata, Schema
 from mcap.stream_reader import StreamReader
 from mcap.summary import Summary
 
+from cablesim.recording.decode import decode_schema, decoder
 from cablesim.recording.errors import RecordingError
 from cablesim.recording.recorder import METADATA_NAME, STATE_TOPIC
 
@@ -176,7 +176,9 @@ class Log:
     metadata_records: dict[str, dict[str, str]] = field(default_factory=dict)
     """every metadata record by name"""
     schema: dict[str, Any] | None = None
-    """the topic's JSON Schema"""
+    """the topic's JSON Schema (``None`` for a protobuf channel: see :attr:`encoding`)"""
+    encoding: str = "json"
+    """the topic's message encoding: ``json`` or ``protobuf``"""
     complete: bool = True
     """False for a file without summary (killed writer): :func:`recover` can index it"""
     damage: str = ""
@@ -201,7 +203,9 @@ class Log:
 def read_mcap(path: str | os.PathLike[str], topic: str = STATE_TOPIC) -> Log:
     """Read the messages of ``topic`` from an MCAP log written by :class:`Recorder`.
 
-    Reads logs without a summary (the writer was killed) up to the first damaged record.
+    Reads logs without a summary (the writer was killed) up to the first damaged record, in
+    either message encoding (``json`` or ``protobuf``, :mod:`cablesim.recording.decode`): the
+    same record gives the same arrays.
 
     Raises:
         RecordingError: the file cannot be read, is not MCAP, or has no channel ``topic``.
@@ -212,7 +216,8 @@ def read_mcap(path: str | os.PathLike[str], topic: str = STATE_TOPIC) -> Log:
         have = sorted({c.topic for c in contents.channels.values()})
         raise RecordingError(f"{path}: no topic {topic!r} (have {have})")
     schema_record = contents.schemas.get(channel.schema_id)
-    records = [orjson.loads(m.data) for m in contents.messages]
+    decode = decoder(topic, channel.message_encoding, schema_record)
+    records = [decode(m.data) for m in contents.messages]
     metadata_records = {m.name: dict(m.metadata) for m in contents.metadata}
     return Log(
         path=Path(path),
@@ -224,7 +229,8 @@ def read_mcap(path: str | os.PathLike[str], topic: str = STATE_TOPIC) -> Log:
         attachments={a.name: a.data for a in contents.attachments},
         attachment_media_types={a.name: a.media_type for a in contents.attachments},
         metadata_records=metadata_records,
-        schema=orjson.loads(schema_record.data) if schema_record and schema_record.data else None,
+        schema=decode_schema(schema_record),
+        encoding=channel.message_encoding,
         complete=contents.complete,
         damage=contents.damage,
     )

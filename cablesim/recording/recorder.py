@@ -35,8 +35,11 @@ from typing import Any, Literal
 import numpy as np
 import orjson
 
+from cablesim.recording import protobuf as _protobuf
 from cablesim.recording import sink as _sink
+from cablesim.recording.decode import ENCODINGS, decode_json, protobuf_decoder
 from cablesim.recording.errors import RecordingError
+from cablesim.recording.mcap_writer import ZSTD_LEVEL
 from cablesim.recording.schema import SCHEMA_NAME, record_schema, validate
 
 __all__ = [
@@ -73,6 +76,7 @@ _PIPE_SIZE = 1 << 20
 _WRITER_PROCESS_TIMEOUT = 120.0  # [s] to finalise a file after close(); summaries are small
 
 Mode = Literal["thread", "process"]
+Encoding = Literal["json", "protobuf"]
 
 
 def _library() -> str:
@@ -97,6 +101,9 @@ class Recorder:
             ``"thread"``, or ``"process"`` / ``True`` (see the module docstring).
         chunk_size: uncompressed chunk size [bytes] (see :data:`DEFAULT_CHUNK_SIZE`).
         make_dirs: create the output directory if it is missing.
+        encoding: message encoding of the record channels: ``"json"`` (the default) or
+            ``"protobuf"`` (:mod:`cablesim.recording.protobuf`: smaller and cheaper to write;
+            Foxglove reads both). Extra channels are always JSON.
 
     Raises:
         RecordingError: the file cannot be created (nothing is written then), or an argument is
@@ -118,8 +125,14 @@ class Recorder:
         chunk_size: int = DEFAULT_CHUNK_SIZE,
         make_dirs: bool = False,
         extra_channels: Mapping[str, tuple[str, bytes]] | None = None,
+        encoding: Encoding = "json",
     ) -> None:
         self.path = Path(path)
+        if encoding not in ENCODINGS:
+            raise RecordingError(
+                f"encoding must be one of {', '.join(ENCODINGS)}, not {encoding!r}"
+            )
+        self.encoding: Encoding = encoding
         topics = tuple(channels)
         extras = dict(extra_channels or {})
         clash = sorted(set(extras) & set(topics))
@@ -149,7 +162,16 @@ class Recorder:
         self._late_metadata: list[tuple[str, dict[str, str]]] = []
 
         fd = open_output(self.path, make_dirs)
-        schema = record_schema(n_cables)
+        if encoding == "protobuf":
+            schema_call = (SCHEMA_NAME, _protobuf.file_descriptor_set(), _protobuf.ENCODING)
+            level = _protobuf.ZSTD_LEVEL
+            self._decode = protobuf_decoder(SCHEMA_NAME, schema_call[1])
+        else:
+            schema_json = orjson.dumps(record_schema(n_cables), option=orjson.OPT_INDENT_2)
+            schema_call = (SCHEMA_NAME, schema_json, _sink.SCHEMA_ENCODING)
+            level = ZSTD_LEVEL
+            self._decode = decode_json
+        self._encoders: dict[Any, _protobuf.RecordEncoder] = {}
         # records are checked against the schema that admits null (a non-finite value)
         self._schema = record_schema(n_cables, nullable=True)
         # mcap numbers schemas and channels from 1 in registration order
@@ -162,15 +184,15 @@ class Recorder:
         calls: list[tuple[str, tuple[Any, ...]]] = [
             *(("add_attachment", (n, mt, bytes(d))) for n, (mt, d) in (attachments or {}).items()),
             ("add_metadata", (METADATA_NAME, dict(metadata))),
-            ("add_schema", (SCHEMA_NAME, orjson.dumps(schema, option=orjson.OPT_INDENT_2))),
-            *(("add_channel", (topic, 1)) for topic in topics),
+            ("add_schema", schema_call),
+            *(("add_channel", (topic, 1, encoding)) for topic in topics),
             *(("add_schema", (name, bytes(data))) for name, data in extras.values()),
             *(("add_channel", (topic, i)) for i, topic in enumerate(extras, start=2)),
         ]
         if self.mode == "process":
-            self._start_process(fd, chunk_size, calls)
+            self._start_process(fd, chunk_size, level, calls)
         else:
-            self._sink = _sink.McapSink(fd, chunk_size, _library())
+            self._sink = _sink.McapSink(fd, chunk_size, _library(), level)
             for method, args in calls:
                 getattr(self._sink, method)(*args)
         self._thread = threading.Thread(target=self._run, name=f"mcap writer {self.path.name}")
@@ -190,12 +212,19 @@ class Recorder:
         if "t" in fields:
             raise RecordingError("pass the time as the argument t, not as a field")
         channel_id, log_time = self._slot(topic, t)
-        payload = orjson.dumps({"t": t, **fields}, option=_DUMPS_OPTIONS)
-        self._append(topic, channel_id, log_time, payload)
+        self._append(topic, channel_id, log_time, self.encode(t, fields))
+
+    def encode(self, t: float, fields: Mapping[str, Any]) -> bytes:
+        """The payload :meth:`record` logs for ``fields`` at ``t`` [s], in the log's encoding:
+        the JSON object (keys sorted, as orjson writes them) or the protobuf message."""
+        if self.encoding == "protobuf":
+            return _protobuf.encode_record({"t": t, **fields}, self._encoders)
+        return orjson.dumps({"t": t, **fields}, option=_DUMPS_OPTIONS)
 
     def record_json(self, topic: str, t: float, payload: bytes) -> None:
-        """Log one record on ``topic`` at ``t`` [s] that is already serialised: the JSON object
-        :meth:`record` would write (its fields with ``t``, keys sorted, as orjson writes them).
+        """Log one record on ``topic`` at ``t`` [s] that is already serialised in the log's
+        encoding: what :meth:`encode` gives (for JSON: the object :meth:`record` would write,
+        its fields with ``t``, keys sorted, as orjson writes them).
 
         The first record of each channel is checked against the schema, as in :meth:`record`.
         """
@@ -370,7 +399,7 @@ class Recorder:
 
     def _check_first(self, topic: str, payload: bytes) -> None:
         # Validating every record would cost ~20 µs each; the first one catches a wrong layout.
-        errors = validate(orjson.loads(payload), self._schema)
+        errors = validate(self._decode(payload), self._schema)
         if errors:
             raise RecordingError(f"{topic}: record does not match the schema: {'; '.join(errors)}")
 
@@ -475,7 +504,7 @@ class Recorder:
             pass
 
     def _start_process(
-        self, fd: int, chunk_size: int, calls: list[tuple[str, tuple[Any, ...]]]
+        self, fd: int, chunk_size: int, level: int, calls: list[tuple[str, tuple[Any, ...]]]
     ) -> None:
         try:
             self._process = subprocess.Popen(
@@ -496,7 +525,7 @@ class Recorder:
         except OSError:
             pass  # the default 64 KiB pipe works, it only blocks sooner
         self._send(
-            _sink.call_frame("open", chunk_size, _library())
+            _sink.call_frame("open", chunk_size, _library(), level)
             + b"".join(_sink.call_frame(method, *args) for method, args in calls)
         )
 

@@ -24,9 +24,9 @@ from collections.abc import Sequence
 from typing import Any
 
 if __name__ == "__main__":  # the writer process: the module beside this file, not the package
-    from mcap_writer import McapWriter
+    from mcap_writer import ZSTD_LEVEL, McapWriter
 else:
-    from cablesim.recording.mcap_writer import McapWriter
+    from cablesim.recording.mcap_writer import ZSTD_LEVEL, McapWriter
 
 __all__ = ["FRAME", "KIND_CALL", "KIND_MESSAGE", "MESSAGE_FRAME", "McapSink"]
 
@@ -38,7 +38,7 @@ _MESSAGE_BODY = struct.Struct("<HQ")
 KIND_CALL = 0  # body: pickled (method name, args) of McapSink
 KIND_MESSAGE = 1
 
-#: MCAP's schema and message encodings of every channel of a log
+#: MCAP's schema and message encodings of a channel unless given (the JSON records and scene)
 SCHEMA_ENCODING = "jsonschema"
 MESSAGE_ENCODING = "json"
 
@@ -50,10 +50,11 @@ class McapSink:
         fd: an open, writable, empty file; the sink owns and closes it.
         chunk_size: uncompressed bytes after which a chunk is compressed (zstd) and written.
         library: the header's library string.
+        level: zstd level of the chunks.
     """
 
-    def __init__(self, fd: int, chunk_size: int, library: str) -> None:
-        self._writer = McapWriter(fd, chunk_size, library)
+    def __init__(self, fd: int, chunk_size: int, library: str, level: int = ZSTD_LEVEL) -> None:
+        self._writer = McapWriter(fd, chunk_size, library, level=level)
 
     def add_attachment(self, name: str, media_type: str, data: bytes) -> None:
         # times are 0 (the start of simulation) so that a log depends on its inputs only
@@ -62,11 +63,11 @@ class McapSink:
     def add_metadata(self, name: str, data: dict[str, str]) -> None:
         self._writer.add_metadata(name, data)
 
-    def add_schema(self, name: str, data: bytes) -> int:
-        return self._writer.add_schema(name, SCHEMA_ENCODING, data)
+    def add_schema(self, name: str, data: bytes, encoding: str = SCHEMA_ENCODING) -> int:
+        return self._writer.add_schema(name, encoding, data)
 
-    def add_channel(self, topic: str, schema_id: int) -> int:
-        return self._writer.add_channel(topic, MESSAGE_ENCODING, schema_id)
+    def add_channel(self, topic: str, schema_id: int, encoding: str = MESSAGE_ENCODING) -> int:
+        return self._writer.add_channel(topic, encoding, schema_id)
 
     def add_messages(
         self, channel_ids: Sequence[int], log_times: Sequence[int], payloads: Sequence[bytes]

@@ -120,6 +120,7 @@ class _BlockWriter:
 
         self._program, self._recorder, self._scene = program, recorder, scene
         self._diagnostics = diagnostics
+        self._protobuf = getattr(recorder, "encoding", "json") == "protobuf"
         self._queue: queue.Queue[Any] = queue.Queue(self._QUEUED_BLOCKS)
         self._error: BaseException | None = None
         self._thread = threading.Thread(target=self._run, name="cablesim-blocks", daemon=True)
@@ -160,6 +161,12 @@ class _BlockWriter:
             except BaseException as err:  # re-raised in the loop's thread
                 self._error = err
 
+    def _payloads(self, rows: np.ndarray) -> list[bytes]:
+        """The payloads of record rows in the recorder's encoding."""
+        if self._protobuf:
+            return self._program.protobuf_payloads(rows)
+        return [payload for _, payload in self._program.payloads(rows)]
+
     def _messages(
         self, block: np.ndarray, analytic: np.ndarray | None
     ) -> tuple[list[int], list[int], list[bytes]]:
@@ -168,7 +175,7 @@ class _BlockWriter:
 
         program, recorder, scene = self._program, self._recorder, self._scene
         ns = _log_times(block)
-        payloads = [payload for _, payload in program.payloads(block)]
+        payloads = self._payloads(block)
         log_times = ns.tolist()
         ids = [recorder.channel_id(STATE_TOPIC)] * len(payloads)
         k = 0  # periods with an analytic record: the first k
@@ -184,7 +191,7 @@ class _BlockWriter:
             merged_times[1 : 2 * k : 2] = _log_times(analytic).tolist()
             merged_times[2 * k :] = log_times[k:]
             merged_payloads[: 2 * k : 2] = payloads[:k]
-            merged_payloads[1 : 2 * k : 2] = [p for _, p in program.payloads(analytic)]
+            merged_payloads[1 : 2 * k : 2] = self._payloads(analytic)
             merged_payloads[2 * k :] = payloads[k:]
             ids, log_times, payloads = merged_ids, merged_times, merged_payloads
         if scene is None:

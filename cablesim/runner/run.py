@@ -272,6 +272,7 @@ def run_scenario(
         n_cables=robot.n_cables,
         background=_RECORDER_MODE,
         extra_channels=extra_channels,
+        encoding=scenario.file.recording.encoding,
     )
 
     recorder_video = None

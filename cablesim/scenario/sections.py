@@ -4,7 +4,7 @@ overrides, physics, control, initial state, recording, render, compare; and the 
 from __future__ import annotations
 
 import math
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 from pydantic import Field, field_validator
 
@@ -121,6 +121,9 @@ class RecordingSection(_Section):
     """log the analytic plant on /cablesim/analytic/state when the comparison runs"""
     scene: bool = True
     """log a Foxglove 3-D scene (frame, platform, cables coloured by tension) on /cablesim/scene"""
+    encoding: Literal["json", "protobuf"] = "json"
+    """message encoding of the record channels: "json" or "protobuf" (smaller, cheaper to write;
+    Foxglove and every cablesim reader read both)"""
 
 
 class RenderSection(_Section):
