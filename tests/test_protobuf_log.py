@@ -1,0 +1,288 @@
+"""The ``protobuf`` encoding of the cable-robot records against ``google.protobuf`` and against the
+JSON encoding of the same run.
+
+The references are independent of cablesim's encoder: ``google.protobuf``'s own parser (upb),
+given the message class built from the ``FileDescriptorSet`` in the log's schema record, must
+decode the block encoder's bytes to the values put in, bit for bit; and a seed scenario logged
+once as JSON and once as protobuf must read back (``read_mcap``, ``cablesim plot``'s loader,
+``cablesim info``, ``recover``) to equal records, exact doubles included.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
+
+from cablesim.recording import (
+    ANALYTIC_TOPIC,
+    SCHEMA_NAME,
+    STATE_TOPIC,
+    Recorder,
+    RecordingError,
+    describe,
+    read_mcap,
+    recover,
+)
+from cablesim.recording.protobuf import FIELD_NUMBERS, RecordEncoder, file_descriptor_set
+from cablesim.recording.reader import read_contents
+from cablesim.scenario import ScenarioError, parse_scenario
+
+REPO = Path(__file__).resolve().parents[1]
+SCENARIOS = REPO / "scenarios"
+TS_CHECK = Path("/work/shared/tools/mcap-ts/check.sh")
+#: simulated time of each run [s]: a few compiled blocks (256 periods each) and chunks
+DURATION = 0.6
+#: the statuses the tension distribution reports, and two strings no status has
+STATUSES = ("optimal", "fallback:least_violation", "pseudo_inverse:clamped", "", "ünïcode")
+#: doubles whose bits a careless encoder loses: signed zero, subnormal, extremes, non-finite
+SPECIAL = (-0.0, 5e-324, -1.7976931348623157e308, np.inf, -np.inf, np.nan, 1 / 3)
+
+
+def message_class() -> type:
+    """``cablesim.RobotRecord`` as google.protobuf builds it from the schema record's bytes."""
+    files = descriptor_pb2.FileDescriptorSet.FromString(file_descriptor_set())
+    pool = descriptor_pool.DescriptorPool()
+    for proto in files.file:
+        pool.Add(proto)
+    return message_factory.GetMessageClass(pool.FindMessageTypeByName(SCHEMA_NAME))
+
+
+def layout(widths: dict[str, int]) -> list[tuple[str, int, int]]:
+    """(name, start, stop) of consecutive columns of the given widths."""
+    columns, at = [], 0
+    for name, width in widths.items():
+        columns.append((name, at, at + width))
+        at += width
+    return columns
+
+
+def bits(values: object) -> np.ndarray:
+    return np.asarray(values, dtype=np.float64).view(np.int64)
+
+
+# a 4-cable winch robot, and an 8-cable force-driven one with passive joints and columns in
+# another order than the field numbers
+SHAPES = {
+    "winch4": {
+        "t": 1,
+        "position": 3,
+        "orientation": 4,
+        "linear_velocity": 3,
+        "angular_velocity": 3,
+        "reference_position": 3,
+        "reference_orientation": 4,
+        "cable_length": 4,
+        "cable_rest_length": 4,
+        "tension": 4,
+        "tension_command": 4,
+        "task_position": 3,
+        "task_reference": 3,
+        "motor_angle": 4,
+        "motor_velocity": 4,
+        "motor_torque": 4,
+    },
+    "force8_passive": {
+        "passive_joint_velocity": 2,
+        "tension": 8,
+        "t": 1,
+        "position": 3,
+        "orientation": 4,
+        "linear_velocity": 3,
+        "angular_velocity": 3,
+        "reference_position": 3,
+        "reference_orientation": 4,
+        "cable_length": 8,
+        "cable_rest_length": 8,
+        "tension_command": 8,
+        "motor_angle": 0,  # not logged: left out of the message
+        "task_position": 2,
+        "passive_joint_angle": 2,
+    },
+}
+
+
+@pytest.mark.parametrize("shape", sorted(SHAPES))
+def test_google_protobuf_parses_the_block_encoder_bytes_to_the_same_values(shape: str) -> None:
+    widths = SHAPES[shape]
+    columns = layout(widths)
+    rng = np.random.default_rng(7)
+    n = 300
+    rows = rng.normal(size=(n, sum(widths.values()))) * 10.0 ** rng.integers(-300, 300, (n, 1))
+    rows.flat[rng.choice(rows.size, size=60, replace=False)] = rng.choice(SPECIAL, size=60)
+    statuses = [STATUSES[i] for i in rng.integers(0, len(STATUSES), n)]
+    # a non-contiguous block (every other row of a larger array), as a stride would give
+    wide = np.zeros((2 * n, rows.shape[1] + 1))
+    wide[::2, 1:] = rows
+    payloads = RecordEncoder(columns).encode(wide[::2, 1:], statuses)
+    parse = message_class().FromString
+    for row, status, payload in zip(rows, statuses, payloads, strict=True):
+        message = parse(payload)
+        assert message.solver_status == status
+        for name, start, stop in columns:
+            value = getattr(message, name)
+            if name == "t":
+                assert bits(value) == bits(row[start])
+            else:
+                assert bits(list(value)).tolist() == bits(row[start:stop]).tolist(), name
+        # nothing but the fields put in (an empty field decodes as absent)
+        present = {f.name for f, _ in message.ListFields()}
+        assert present <= {name for name, a, b in columns if b > a} | {"solver_status", "t"}
+
+
+def test_field_numbers_and_types_of_the_schema() -> None:
+    fields = {f.name: f for f in message_class().DESCRIPTOR.fields}
+    assert {name: f.number for name, f in fields.items()} == FIELD_NUMBERS
+    assert sorted(n for n, f in fields.items() if not f.is_repeated) == ["solver_status", "t"]
+    assert fields["t"].type == fields["tension"].type == fields["tension"].TYPE_DOUBLE
+    assert fields["solver_status"].type == fields["solver_status"].TYPE_STRING
+
+
+def test_fields_without_a_protobuf_field_are_refused(tmp_path: Path) -> None:
+    with pytest.raises(RecordingError, match=r"\['wind_speed'\] have no field.*encoding 'json'"):
+        RecordEncoder([("t", 0, 1), ("wind_speed", 1, 2)])
+    with Recorder(tmp_path / "x.mcap", metadata={}, encoding="protobuf") as recorder:
+        with pytest.raises(RecordingError, match="wind_speed"):
+            recorder.record(STATE_TOPIC, 0.0, {"wind_speed": [1.0], "solver_status": "optimal"})
+    with pytest.raises(RecordingError, match="encoding must be one of json, protobuf"):
+        Recorder(tmp_path / "y.mcap", metadata={}, encoding="cbor")  # type: ignore[arg-type]
+
+
+def with_encoding(name: str, encoding: str) -> object:
+    """The seed scenario ``name`` with ``[recording] encoding`` set."""
+    path = SCENARIOS / f"{name}.toml"
+    text = path.read_text()
+    assert "[recording]\n" in text
+    text = text.replace("[recording]\n", f'[recording]\nencoding = "{encoding}"   # here\n', 1)
+    return parse_scenario(text, path=path)
+
+
+def test_an_unknown_encoding_in_the_scenario_names_its_line() -> None:
+    with pytest.raises(ScenarioError) as info:
+        with_encoding("kntu_oscillation100", "cbor")
+    (issue,) = info.value.issues
+    text = (SCENARIOS / "kntu_oscillation100.toml").read_text()
+    line = text.splitlines().index("[recording]") + 2
+    assert (issue.line, issue.path) == (line, "recording.encoding")
+    assert "json" in issue.reason and "protobuf" in issue.reason
+
+
+def assert_same_log(a: object, b: object) -> None:
+    assert list(a.fields) == list(b.fields)  # type: ignore[attr-defined]
+    for name, values in a.fields.items():  # type: ignore[attr-defined]
+        other = b.fields[name]  # type: ignore[attr-defined]
+        assert values.dtype == other.dtype, name
+        if values.dtype.kind == "f":  # exact doubles: equal bits (JSON logs write NaN as null)
+            assert np.array_equal(values, other, equal_nan=True), name
+            finite = np.isfinite(values)
+            assert bits(values[finite]).tolist() == bits(other[finite]).tolist(), name
+        else:
+            assert values.tolist() == other.tolist(), name
+    assert a.log_time.tolist() == b.log_time.tolist()  # type: ignore[attr-defined]
+
+
+def ts_check(path: Path) -> None:
+    if shutil.which("node") is None or not TS_CHECK.is_file():
+        return
+    done = subprocess.run(
+        ["bash", str(TS_CHECK), str(path)], capture_output=True, text=True, timeout=600
+    )
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert "[protobuf/protobuf]" in done.stdout, done.stdout
+
+
+# kntu_oscillation100: the compiled loop with the compiled analytic comparison (winch robot);
+# trevisani2006_circle: the Python loop (its comparison has no kernel for force-driven cables)
+@pytest.mark.parametrize("name", ["kntu_oscillation100", "trevisani2006_circle"])
+def test_a_seed_scenario_reads_back_the_same_in_both_encodings(name: str, tmp_path: Path) -> None:
+    from cablesim.plotting.source import load_source
+    from cablesim.runner import run_scenario
+
+    paths = {}
+    for encoding in ("json", "protobuf"):
+        scenario = with_encoding(name, encoding)
+        result = run_scenario(
+            scenario, tmp_path / encoding, quiet=True, duration=DURATION, compare=True
+        )
+        assert result.status == "completed", result.message
+        paths[encoding] = Path(result.path)
+    contents = read_contents(paths["protobuf"])
+    channels = {c.topic: c for c in contents.channels.values()}
+    for topic in (STATE_TOPIC, ANALYTIC_TOPIC):
+        assert channels[topic].message_encoding == "protobuf"
+        assert contents.schemas[channels[topic].schema_id].encoding == "protobuf"
+        json_log, protobuf_log = (
+            read_mcap(paths["json"], topic),
+            read_mcap(paths["protobuf"], topic),
+        )
+        assert len(json_log) > 0 and protobuf_log.encoding == "protobuf"
+        assert_same_log(json_log, protobuf_log)
+    # the scene stays JSON
+    assert {
+        c.message_encoding for t, c in channels.items() if t not in (STATE_TOPIC, ANALYTIC_TOPIC)
+    } == {"json"}
+    # cablesim plot's loader and cablesim info
+    plotted = {e: load_source(p) for e, p in paths.items()}
+    assert_same_log(plotted["json"].log, plotted["protobuf"].log)
+    assert plotted["protobuf"].analytic is not None and plotted["json"].analytic is not None
+    assert_same_log(plotted["json"].analytic, plotted["protobuf"].analytic)
+    info = describe(paths["protobuf"])
+    assert "protobuf, cablesim.RobotRecord (protobuf)" in info and "tension[" in info
+    ts_check(paths["protobuf"])
+
+
+def test_a_cut_protobuf_log_is_recovered(tmp_path: Path) -> None:
+    from cablesim.runner import run_scenario
+
+    scenario = with_encoding("kntu_oscillation100", "protobuf")
+    result = run_scenario(scenario, tmp_path, quiet=True, duration=4.0)
+    assert result.status == "completed", result.message
+    whole = read_mcap(result.path)
+    data = Path(result.path).read_bytes()
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(data[: len(data) * 2 // 3])  # what a killed writer leaves: no summary
+    cut_log = read_mcap(cut)
+    assert not cut_log.complete and 0 < len(cut_log) < len(whole)
+    fixed = tmp_path / "fixed.mcap"
+    done = subprocess.run(
+        [sys.executable, "-m", "cablesim.cli", "recover", str(cut), "-o", str(fixed)],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 0, done.stderr
+    assert (
+        recover(cut, tmp_path / "again.mcap")
+        == read_contents(fixed).summary.statistics.message_count
+    )
+    recovered = read_mcap(fixed)
+    assert recovered.complete and recovered.encoding == "protobuf"
+    assert_same_log(cut_log, recovered)
+    prefix = whole.fields
+    n = len(recovered)
+    for name, values in recovered.fields.items():
+        if values.dtype.kind == "f":
+            assert np.array_equal(values, prefix[name][:n], equal_nan=True), name
+        else:
+            assert values.tolist() == prefix[name][:n].tolist(), name
+    ts_check(fixed)
+
+
+def test_a_message_encoding_no_reader_knows_is_a_clear_error(tmp_path: Path) -> None:
+    from cablesim.recording.mcap_writer import McapWriter
+    from cablesim.recording.recorder import open_output
+
+    path = tmp_path / "cbor.mcap"
+    writer = McapWriter(open_output(path), 1 << 16, library="test")
+    schema = writer.add_schema(SCHEMA_NAME, "cbor-schema", b"")
+    channel = writer.add_channel(STATE_TOPIC, "cbor", schema)
+    writer.add_messages([channel], [0], [b"\xa0"])
+    writer.finish()
+    with pytest.raises(RecordingError, match=r"message encoding 'cbor' is not one cablesim reads"):
+        read_mcap(path)
+    assert "fields: not decoded" in describe(path)
