@@ -286,3 +286,43 @@ def test_a_message_encoding_no_reader_knows_is_a_clear_error(tmp_path: Path) -> 
     with pytest.raises(RecordingError, match=r"message encoding 'cbor' is not one cablesim reads"):
         read_mcap(path)
     assert "fields: not decoded" in describe(path)
+
+
+def test_serve_advertises_and_replays_a_protobuf_log(tmp_path: Path) -> None:
+    """``cablesim serve`` on a protobuf log: its record channels advertised with the protobuf
+    schema (the descriptor set, base64 as the WebSocket protocol sends binary schemas) and
+    their messages sent as logged."""
+    import base64
+    import signal
+
+    from test_live import START_WAIT, finish, free_port, listen, logged, start
+
+    from cablesim.runner import run_scenario
+
+    scenario = with_encoding("kntu_oscillation100", "protobuf")
+    result = run_scenario(scenario, tmp_path, quiet=True, duration=DURATION)
+    assert result.status == "completed", result.message
+    path = Path(result.path)
+    port = free_port()
+    process = start("serve", str(path), "--port", str(port), "--rate", "1", "--loop")
+    try:
+        got = listen(port, START_WAIT, listen_for=1.0)
+        process.send_signal(signal.SIGINT)
+        _, stderr = finish(process)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.wait()
+    assert process.returncode == 130, stderr
+    channel = got.topic(STATE_TOPIC)
+    assert (channel["encoding"], channel["schemaEncoding"]) == ("protobuf", "protobuf")
+    assert channel["schemaName"] == SCHEMA_NAME
+    assert base64.b64decode(channel["schema"]) == file_descriptor_set()
+    assert got.topic("/cablesim/scene")["encoding"] == "json"
+    raw = logged(path, STATE_TOPIC)
+    received = got.messages[STATE_TOPIC]
+    assert len(received) >= 10
+    parse = message_class().FromString
+    for stamp, payload, _ in received:
+        assert payload == raw[stamp]
+        assert round(parse(payload).t * 1e9) == stamp

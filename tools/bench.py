@@ -890,45 +890,110 @@ WRITER_SCENARIOS = (
 )
 #: record strides of the log writer's benchmark; 0: no record but the first and the last
 WRITER_STRIDES = {"every step": 1, "every 10th": 10, "off": 0}
+#: the same with the protobuf message encoding (recording off is the same in both)
+PROTOBUF_STRIDES = {"every step protobuf": 1, "every 10th protobuf": 10}
+#: zstd levels compared on the chunks of each encoding's every-step log
+ZSTD_LEVELS = (1, 2, 3)
+
+
+def _with_recording(scenario: Scenario, **update: Any) -> Scenario:
+    recording = scenario.file.recording.model_copy(update=update)
+    return replace(scenario, file=scenario.file.model_copy(update={"recording": recording}))
+
+
+def zstd_levels(path: Path, repeats: int = 7) -> dict[str, dict[str, float]]:
+    """CPU µs per record and compressed bytes per record of the state channel's payloads of the
+    log ``path``, cut into chunks of the log's chunk size, at each of :data:`ZSTD_LEVELS`
+    (best of ``repeats``)."""
+    import zstandard
+
+    from cablesim.recording import DEFAULT_CHUNK_SIZE
+    from cablesim.recording.reader import read_contents
+
+    contents = read_contents(path)
+    payloads = [
+        m.data for m in contents.messages if contents.channels[m.channel_id].topic == STATE_TOPIC
+    ]
+    data = b"".join(payloads)
+    chunks = [data[i : i + DEFAULT_CHUNK_SIZE] for i in range(0, len(data), DEFAULT_CHUNK_SIZE)]
+    out = {}
+    for level in ZSTD_LEVELS:
+        compress = zstandard.ZstdCompressor(level=level).compress
+        best, size = np.inf, 0
+        for _ in range(repeats):
+            c0 = time.process_time()
+            size = sum(len(compress(chunk)) for chunk in chunks)
+            best = min(best, time.process_time() - c0)
+        out[str(level)] = {
+            "record_bytes": len(data) / len(payloads),
+            "cpu_us_per_record": 1e6 * best / len(payloads),
+            "compressed_bytes_per_record": size / len(payloads),
+        }
+    return out
 
 
 def writer_ratios(path: Path, sizes: Sizes, folder: Path) -> dict[str, Any]:
     """Wall and whole-process CPU time per physics step of the compiled loop, MuJoCo alone,
     the Foxglove scene channel on, recording every control period, every 10th and none (the
-    first and the final record only), each against the floor ``mj_step(m, d, nstep=N)`` on the
-    same model measured in the same run (its wall and its CPU time)."""
-    scenario = _without_compare(load_scenario(path))
-    recording = scenario.file.recording.model_copy(update={"scene": True})
-    scenario = replace(scenario, file=scenario.file.model_copy(update={"recording": recording}))
+    first and the final record only), in the JSON and (every step, every 10th) the protobuf
+    message encoding, each against the floor ``mj_step(m, d, nstep=N)`` on the same model
+    measured in the same run (its wall and its CPU time); and the zstd levels on the chunks of
+    each encoding's every-step log (:func:`zstd_levels`)."""
+    scenario = _with_recording(_without_compare(load_scenario(path)), scene=True)
     base = floor(scenario, sizes)["mj_step_nstep_us"]
     base_cpu = _floor_cpu_us(scenario, sizes)
     row: dict[str, Any] = {"scenario": scenario.name, "floor_us": base, "floor_cpu_us": base_cpu}
-    for label, stride in WRITER_STRIDES.items():
+    cases = [(label, stride, "json") for label, stride in WRITER_STRIDES.items()]
+    cases += [(label, stride, "protobuf") for label, stride in PROTOBUF_STRIDES.items()]
+    row["zstd"] = {}
+    for label, stride, encoding in cases:
         every = stride or sizes.run_short + sizes.run_extra + 1
-        wall_us, cpu_us = _run_costs(replace(scenario, record_every=every), sizes, folder)
+        case = replace(_with_recording(scenario, encoding=encoding), record_every=every)
+        wall_us, cpu_us = _run_costs(case, sizes, folder)
         row[label] = {
             "wall_us": wall_us,
             "cpu_us": cpu_us,
             "wall_ratio": wall_us / base,
             "cpu_ratio": cpu_us / base_cpu,
         }
+        if stride == 1:  # the log of the case's last run
+            row["zstd"][encoding] = zstd_levels(folder / f"{scenario.name}.mcap")
     return row
 
 
 def _writer_table(rows: list[dict[str, Any]]) -> list[str]:
-    head = " | ".join(f"{label} wall | CPU" for label in WRITER_STRIDES)
+    labels = [*WRITER_STRIDES, *PROTOBUF_STRIDES]
+    head = " | ".join(f"{label} wall | CPU" for label in labels)
     lines = [
         f"| scenario | floor wall / CPU [µs/step] | {head} |",
-        "|---|---:|" + "---:|" * (2 * len(WRITER_STRIDES)),
+        "|---|---:|" + "---:|" * (2 * len(labels)),
     ]
     for r in rows:
         cells = " | ".join(
-            f"{r[label]['wall_ratio']:.2f}× | {r[label]['cpu_ratio']:.2f}×"
-            for label in WRITER_STRIDES
+            f"{r[label]['wall_ratio']:.2f}× | {r[label]['cpu_ratio']:.2f}×" for label in labels
         )
         lines.append(
             f"| {r['scenario']} | {r['floor_us']:.1f} / {r['floor_cpu_us']:.1f} | {cells} |"
         )
+    lines += [
+        "",
+        "zstd on the state channel's chunks of the every-step logs: CPU µs per record, "
+        "compressed bytes per record",
+        "",
+        "| scenario | encoding | bytes/record | "
+        + " | ".join(f"level {level}" for level in ZSTD_LEVELS)
+        + " |",
+        "|---|---|---:|" + "---:|" * len(ZSTD_LEVELS),
+    ]
+    for r in rows:
+        for encoding, levels in r["zstd"].items():
+            cells = " | ".join(
+                f"{levels[str(v)]['cpu_us_per_record']:.2f} µs, "
+                f"{levels[str(v)]['compressed_bytes_per_record']:.0f} B"
+                for v in ZSTD_LEVELS
+            )
+            size = levels[str(ZSTD_LEVELS[0])]["record_bytes"]
+            lines.append(f"| {r['scenario']} | {encoding} | {size:.0f} | {cells} |")
     return lines
 
 
