@@ -384,12 +384,13 @@ def recorded(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return folder / "kntu_freefall.mcap"
 
 
-def test_serve_replays_the_log_in_a_loop(recorded: Path) -> None:
+def serve_in_a_loop(path: Path, listen_for: float) -> tuple[Received, int]:
+    """What a client receives in ``listen_for`` seconds of ``cablesim serve PATH --loop`` at
+    real time, which Ctrl-C then stops (exit 130); and the port it served on."""
     port = free_port()
-    process = start("serve", str(recorded), "--port", str(port), "--loop", "--rate", "1")
+    process = start("serve", str(path), "--port", str(port), "--loop", "--rate", "1")
     try:
-        # the log is 0.5 s: 1.6 s of listening sees it start again at least twice
-        got = listen(port, START_WAIT, listen_for=1.6)
+        got = listen(port, START_WAIT, listen_for=listen_for)
         process.send_signal(signal.SIGINT)
         _, stderr = finish(process)
     finally:
@@ -397,6 +398,12 @@ def test_serve_replays_the_log_in_a_loop(recorded: Path) -> None:
             process.kill()
             process.wait()
     assert process.returncode == 130, stderr
+    return got, port
+
+
+def test_serve_replays_the_log_in_a_loop(recorded: Path) -> None:
+    # the log is 0.5 s: 1.6 s of listening sees it start again at least twice
+    got, port = serve_in_a_loop(recorded, 1.6)
     contents = read_contents(recorded)
     check_channels(got, recorded, sorted(c.topic for c in contents.channels.values()))
     assert "playbackControl" in got.server_info["capabilities"]

@@ -10,32 +10,23 @@ once as JSON and once as protobuf must read back (``read_mcap``, ``cablesim plot
 
 from __future__ import annotations
 
-import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
+from test_mcap_writer import CABLESIM, REPO, SCENARIOS, ts_check
 
-from cablesim.recording import (
-    ANALYTIC_TOPIC,
-    SCHEMA_NAME,
-    STATE_TOPIC,
-    Recorder,
-    RecordingError,
-    describe,
-    read_mcap,
-    recover,
-)
+from cablesim.recording.errors import RecordingError
+from cablesim.recording.info import describe
 from cablesim.recording.protobuf import FIELD_NUMBERS, RecordEncoder, file_descriptor_set
-from cablesim.recording.reader import read_contents
+from cablesim.recording.reader import read_contents, read_mcap
+from cablesim.recording.recorder import ANALYTIC_TOPIC, STATE_TOPIC, Recorder
+from cablesim.recording.recover import recover
+from cablesim.recording.schema import SCHEMA_NAME
 from cablesim.scenario import ScenarioError, parse_scenario
 
-REPO = Path(__file__).resolve().parents[1]
-SCENARIOS = REPO / "scenarios"
-TS_CHECK = Path("/work/shared/tools/mcap-ts/check.sh")
 #: simulated time of each run [s]: a few compiled blocks (256 periods each) and chunks
 DURATION = 0.6
 #: the statuses the tension distribution reports, and two strings no status has
@@ -53,67 +44,35 @@ def message_class() -> type:
     return message_factory.GetMessageClass(pool.FindMessageTypeByName(SCHEMA_NAME))
 
 
-def layout(widths: dict[str, int]) -> list[tuple[str, int, int]]:
-    """(name, start, stop) of consecutive columns of the given widths."""
-    columns, at = [], 0
-    for name, width in widths.items():
-        columns.append((name, at, at + width))
-        at += width
-    return columns
-
-
 def bits(values: object) -> np.ndarray:
     return np.asarray(values, dtype=np.float64).view(np.int64)
 
 
-# a 4-cable winch robot, and an 8-cable force-driven one with passive joints and columns in
-# another order than the field numbers
-SHAPES = {
-    "winch4": {
-        "t": 1,
-        "position": 3,
-        "orientation": 4,
-        "linear_velocity": 3,
-        "angular_velocity": 3,
-        "reference_position": 3,
-        "reference_orientation": 4,
-        "cable_length": 4,
-        "cable_rest_length": 4,
-        "tension": 4,
-        "tension_command": 4,
-        "task_position": 3,
-        "task_reference": 3,
-        "motor_angle": 4,
-        "motor_velocity": 4,
-        "motor_torque": 4,
-    },
-    "force8_passive": {
-        "passive_joint_velocity": 2,
-        "tension": 8,
-        "t": 1,
-        "position": 3,
-        "orientation": 4,
-        "linear_velocity": 3,
-        "angular_velocity": 3,
-        "reference_position": 3,
-        "reference_orientation": 4,
-        "cable_length": 8,
-        "cable_rest_length": 8,
-        "tension_command": 8,
-        "motor_angle": 0,  # not logged: left out of the message
-        "task_position": 2,
-        "passive_joint_angle": 2,
-    },
-}
+def robot_columns(shape: str) -> list[tuple[str, int, int]]:
+    """(name, start, stop) of the numeric fields of the compiled loop's record rows: a 4-cable
+    winch robot, and an 8-cable force-driven one with passive joints whose columns come in
+    another order than the field numbers (a motor field of width 0: left out)."""
+    from cablesim.compiled.loop import FIELDS, RecordLayout
+
+    if shape == "winch4":
+        layout = RecordLayout.for_robot(4, 3, 3, True, True, 0)
+    else:
+        layout = RecordLayout.for_robot(8, 2, 2, False, False, 2)
+    columns = [
+        (name, int(a), int(a + w))
+        for name, a, w in zip(FIELDS, layout.start, layout.width, strict=True)
+        if name != "solver_status"
+    ]
+    return columns if shape == "winch4" else columns[::-1]
 
 
-@pytest.mark.parametrize("shape", sorted(SHAPES))
+@pytest.mark.parametrize("shape", ["winch4", "force8_passive"])
 def test_google_protobuf_parses_the_block_encoder_bytes_to_the_same_values(shape: str) -> None:
-    widths = SHAPES[shape]
-    columns = layout(widths)
+    columns = robot_columns(shape)
+    width = max(b for _, _, b in columns) + 1  # the status code's column stays unused
     rng = np.random.default_rng(7)
     n = 300
-    rows = rng.normal(size=(n, sum(widths.values()))) * 10.0 ** rng.integers(-300, 300, (n, 1))
+    rows = rng.normal(size=(n, width)) * 10.0 ** rng.integers(-300, 300, (n, 1))
     rows.flat[rng.choice(rows.size, size=60, replace=False)] = rng.choice(SPECIAL, size=60)
     statuses = [STATUSES[i] for i in rng.integers(0, len(STATUSES), n)]
     # a non-contiguous block (every other row of a larger array), as a stride would give
@@ -186,16 +145,6 @@ def assert_same_log(a: object, b: object) -> None:
     assert a.log_time.tolist() == b.log_time.tolist()  # type: ignore[attr-defined]
 
 
-def ts_check(path: Path) -> None:
-    if shutil.which("node") is None or not TS_CHECK.is_file():
-        return
-    done = subprocess.run(
-        ["bash", str(TS_CHECK), str(path)], capture_output=True, text=True, timeout=600
-    )
-    assert done.returncode == 0, done.stdout + done.stderr
-    assert "[protobuf/protobuf]" in done.stdout, done.stdout
-
-
 # kntu_oscillation100: the compiled loop with the compiled analytic comparison (winch robot);
 # trevisani2006_circle: the Python loop (its comparison has no kernel for force-driven cables)
 @pytest.mark.parametrize("name", ["kntu_oscillation100", "trevisani2006_circle"])
@@ -250,7 +199,7 @@ def test_a_cut_protobuf_log_is_recovered(tmp_path: Path) -> None:
     assert not cut_log.complete and 0 < len(cut_log) < len(whole)
     fixed = tmp_path / "fixed.mcap"
     done = subprocess.run(
-        [sys.executable, "-m", "cablesim.cli", "recover", str(cut), "-o", str(fixed)],
+        [*CABLESIM, "recover", str(cut), "-o", str(fixed)],
         cwd=REPO,
         capture_output=True,
         text=True,
@@ -293,9 +242,8 @@ def test_serve_advertises_and_replays_a_protobuf_log(tmp_path: Path) -> None:
     schema (the descriptor set, base64 as the WebSocket protocol sends binary schemas) and
     their messages sent as logged."""
     import base64
-    import signal
 
-    from test_live import START_WAIT, finish, free_port, listen, logged, start
+    from test_live import logged, serve_in_a_loop
 
     from cablesim.runner import run_scenario
 
@@ -303,17 +251,7 @@ def test_serve_advertises_and_replays_a_protobuf_log(tmp_path: Path) -> None:
     result = run_scenario(scenario, tmp_path, quiet=True, duration=DURATION)
     assert result.status == "completed", result.message
     path = Path(result.path)
-    port = free_port()
-    process = start("serve", str(path), "--port", str(port), "--rate", "1", "--loop")
-    try:
-        got = listen(port, START_WAIT, listen_for=1.0)
-        process.send_signal(signal.SIGINT)
-        _, stderr = finish(process)
-    finally:
-        if process.poll() is None:
-            process.kill()
-            process.wait()
-    assert process.returncode == 130, stderr
+    got, _ = serve_in_a_loop(path, 1.0)
     channel = got.topic(STATE_TOPIC)
     assert (channel["encoding"], channel["schemaEncoding"]) == ("protobuf", "protobuf")
     assert channel["schemaName"] == SCHEMA_NAME
