@@ -216,6 +216,20 @@ def port_is_free(port: int) -> bool:
 
 
 # ------------------------------------------------------------------------------------ run --live
+def listen_to_run(process: subprocess.Popen[str], port: int) -> tuple[Received, str, str]:
+    """What a client receives from a ``cablesim run --live`` on ``port`` until the run ends
+    (exit 0); and the run's stdout and stderr."""
+    try:
+        got = listen(port, START_WAIT)
+    except BaseException:
+        process.kill()  # finish() below would wait for the run first
+        process.wait()
+        raise
+    stdout, stderr = finish(process)  # kills the run should it not end in time
+    assert process.returncode == 0, stderr
+    return got, stdout, stderr
+
+
 @pytest.mark.parametrize(
     ("scenario", "engine", "extra", "topics"),
     [
@@ -251,14 +265,7 @@ def test_live_run_publishes_the_logged_records(
         str(rate),
         *extra,
     )
-    try:
-        got = listen(port, START_WAIT)
-        stdout, stderr = finish(process)
-    finally:
-        if process.poll() is None:
-            process.kill()
-            process.wait()
-    assert process.returncode == 0, stderr
+    got, stdout, stderr = listen_to_run(process, port)
     assert f"ws://127.0.0.1:{port}" in stderr
     assert f"ws://127.0.0.1:{port}" in stdout  # the summary
     path = tmp_path / f"{scenario}.mcap"

@@ -112,13 +112,16 @@ def test_fields_without_a_protobuf_field_are_refused(tmp_path: Path) -> None:
         Recorder(tmp_path / "y.mcap", metadata={}, encoding="cbor")  # type: ignore[arg-type]
 
 
+def encoded_text(name: str, encoding: str) -> str:
+    """The TOML text of the seed scenario ``name`` with ``[recording] encoding`` set."""
+    text = (SCENARIOS / f"{name}.toml").read_text()
+    assert "[recording]\n" in text
+    return text.replace("[recording]\n", f'[recording]\nencoding = "{encoding}"   # here\n', 1)
+
+
 def with_encoding(name: str, encoding: str) -> object:
     """The seed scenario ``name`` with ``[recording] encoding`` set."""
-    path = SCENARIOS / f"{name}.toml"
-    text = path.read_text()
-    assert "[recording]\n" in text
-    text = text.replace("[recording]\n", f'[recording]\nencoding = "{encoding}"   # here\n', 1)
-    return parse_scenario(text, path=path)
+    return parse_scenario(encoded_text(name, encoding), path=SCENARIOS / f"{name}.toml")
 
 
 def test_an_unknown_encoding_in_the_scenario_names_its_line() -> None:
@@ -264,3 +267,31 @@ def test_serve_advertises_and_replays_a_protobuf_log(tmp_path: Path) -> None:
     for stamp, payload, _ in received:
         assert payload == raw[stamp]
         assert round(parse(payload).t * 1e9) == stamp
+
+
+@pytest.mark.parametrize("engine", ["compiled", "python"])
+def test_a_live_run_publishes_its_protobuf_records(engine: str, tmp_path: Path) -> None:
+    """``cablesim run --live`` with the protobuf encoding: the record channel advertised with
+    the protobuf schema and each published message the logged bytes (the compiled loop's
+    batches and the Python loop's single records)."""
+    import base64
+
+    from test_live import free_port, listen_to_run, logged, start
+
+    scenario = tmp_path / "kntu_oscillation100.toml"
+    scenario.write_text(encoded_text("kntu_oscillation100", "protobuf"))
+    port = free_port()
+    process = start(
+        *("run", str(scenario), "--out", str(tmp_path), "--duration", "1.0", "--engine", engine),
+        *("--live", "--port", str(port), "--rate", "1"),
+    )
+    got, _, _ = listen_to_run(process, port)
+    path = tmp_path / "kntu_oscillation100.mcap"
+    assert read_mcap(path).metadata["control_loop"].startswith(engine)
+    channel = got.topic(STATE_TOPIC)
+    assert (channel["encoding"], channel["schemaEncoding"]) == ("protobuf", "protobuf")
+    assert base64.b64decode(channel["schema"]) == file_descriptor_set()
+    raw = logged(path, STATE_TOPIC)
+    received = got.messages[STATE_TOPIC]
+    assert len(received) >= 10
+    assert all(payload == raw[stamp] for stamp, payload, _ in received)
