@@ -270,6 +270,13 @@ def test_seed_scenario_logs_are_what_the_mcap_package_writes(name: str, tmp_path
     ts_check(path)
 
 
+def encoded_text(name: str, encoding: str) -> str:
+    """The TOML text of the seed scenario ``name`` with ``[recording] encoding`` set."""
+    text = (SCENARIOS / f"{name}.toml").read_text()
+    assert "[recording]\n" in text
+    return text.replace("[recording]\n", f'[recording]\nencoding = "{encoding}"   # here\n', 1)
+
+
 def wait_for_bytes(path: Path, size: int, process: subprocess.Popen[bytes]) -> None:
     """Until ``path`` holds more than ``size`` bytes (the process still running)."""
     deadline = time.monotonic() + START_WAIT
@@ -279,9 +286,13 @@ def wait_for_bytes(path: Path, size: int, process: subprocess.Popen[bytes]) -> N
         time.sleep(0.05)
 
 
-def test_a_killed_run_is_recovered(tmp_path: Path) -> None:
+@pytest.mark.parametrize("encoding", ["json", "protobuf"])
+def test_a_killed_run_is_recovered(encoding: str, tmp_path: Path) -> None:
     out = tmp_path / "kntu_oscillation100.mcap"
     scenario = str(SCENARIOS / "kntu_oscillation100.toml")
+    if encoding != "json":
+        scenario = str(tmp_path / "kntu_oscillation100.toml")
+        Path(scenario).write_text(encoded_text("kntu_oscillation100", encoding))
     command = [*CABLESIM, "run", scenario, "--out", str(tmp_path), "--duration", "1000"]
     process = subprocess.Popen(command, cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     try:
@@ -298,6 +309,9 @@ def test_a_killed_run_is_recovered(tmp_path: Path) -> None:
     assert done.returncode == 0, done.stderr
     recovered = read_mcap(fixed)
     assert recovered.complete and len(recovered) == len(cut)
+    assert cut.encoding == recovered.encoding == encoding
+    for name, values in cut.fields.items():
+        assert values.tolist() == recovered[name].tolist(), name
     assert set(recovered.attachments) == {"scenario.toml", "model.xml"}
     # the recovered file is what the mcap package writes for its records, and reads in node
     assert rewrite_with_mcap(fixed) == fixed.read_bytes()

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
-from test_mcap_writer import CABLESIM, REPO, SCENARIOS, ts_check
+from test_mcap_writer import CABLESIM, REPO, SCENARIOS, encoded_text, ts_check
 
 from cablesim.recording.errors import RecordingError
 from cablesim.recording.info import describe
@@ -112,13 +112,6 @@ def test_fields_without_a_protobuf_field_are_refused(tmp_path: Path) -> None:
         Recorder(tmp_path / "y.mcap", metadata={}, encoding="cbor")  # type: ignore[arg-type]
 
 
-def encoded_text(name: str, encoding: str) -> str:
-    """The TOML text of the seed scenario ``name`` with ``[recording] encoding`` set."""
-    text = (SCENARIOS / f"{name}.toml").read_text()
-    assert "[recording]\n" in text
-    return text.replace("[recording]\n", f'[recording]\nencoding = "{encoding}"   # here\n', 1)
-
-
 def with_encoding(name: str, encoding: str) -> object:
     """The seed scenario ``name`` with ``[recording] encoding`` set."""
     return parse_scenario(encoded_text(name, encoding), path=SCENARIOS / f"{name}.toml")
@@ -154,6 +147,7 @@ def assert_same_log(a: object, b: object) -> None:
 def test_a_seed_scenario_reads_back_the_same_in_both_encodings(name: str, tmp_path: Path) -> None:
     from cablesim.plotting.source import load_source
     from cablesim.runner import run_scenario
+    from cablesim.sweep.worker import _settling
 
     paths = {}
     for encoding in ("json", "protobuf"):
@@ -183,6 +177,9 @@ def test_a_seed_scenario_reads_back_the_same_in_both_encodings(name: str, tmp_pa
     assert_same_log(plotted["json"].log, plotted["protobuf"].log)
     assert plotted["protobuf"].analytic is not None and plotted["json"].analytic is not None
     assert_same_log(plotted["json"].analytic, plotted["protobuf"].analytic)
+    # a sweep case's settling metrics
+    settling = {e: _settling(p) for e, p in paths.items()}
+    assert settling["json"] and settling["json"] == settling["protobuf"]
     info = describe(paths["protobuf"])
     assert "protobuf, cablesim.RobotRecord (protobuf)" in info and "tension[" in info
     ts_check(paths["protobuf"])
