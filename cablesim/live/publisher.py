@@ -4,9 +4,9 @@
 
 * :meth:`LivePublisher.attach` wraps the run's :class:`~cablesim.recording.Recorder` in a
   :class:`Tee` that writes every record to the MCAP log exactly as before and offers the same
-  payload bytes to the live channel of the same topic (same schema name and schema bytes,
-  encoding ``json``): ``/cablesim/state``, ``/cablesim/scene`` and, with the comparison,
-  ``/cablesim/analytic/state``.
+  payload bytes to the live channel of the same topic (same schema name, schema bytes and
+  encoding: ``json``, or ``protobuf`` for the record channels of a protobuf log):
+  ``/cablesim/state``, ``/cablesim/scene`` and, with the comparison, ``/cablesim/analytic/state``.
 * :meth:`LivePublisher.paced` wraps the run's progress callback so that the loop — between
   records in the Python loop, between blocks of 256 periods in the compiled one — keeps simulated
   time ≤ wall time × rate.
@@ -40,9 +40,6 @@ __all__ = ["STATE_RATE_HZ", "LivePublisher", "Tee", "state_interval"]
 #: state messages per wall second on the live channels (a browser's plots keep up with this;
 #: the full rate stays in the log)
 STATE_RATE_HZ = 60.0
-#: serialisation of a record, as :meth:`cablesim.recording.Recorder.record` does it (the tests
-#: compare the live bytes with the log's)
-_DUMPS_OPTIONS = orjson.OPT_SERIALIZE_NUMPY | orjson.OPT_SORT_KEYS
 _CLOSE_TIMEOUT = 5.0  # [s] to hand the last queued messages to the server
 
 
@@ -58,9 +55,9 @@ class Tee:
     """A :class:`~cablesim.recording.Recorder` that also offers each record to a publisher.
 
     ``record``, ``record_json``, ``record_raw`` and ``record_batch`` log exactly what the recorder
-    would (``record`` serialises once, with the recorder's options, and logs the bytes with
-    ``record_json``); the same bytes go to ``publish(topic, log_time_ns, payload)``. Everything
-    else is the recorder's.
+    would (``record`` serialises once, in the recorder's encoding (:meth:`Recorder.encode`), and
+    logs the bytes with ``record_json``); the same bytes go to
+    ``publish(topic, log_time_ns, payload)``. Everything else is the recorder's.
     """
 
     def __init__(self, recorder: Any, publish: Callable[[str, int, bytes], None]) -> None:
