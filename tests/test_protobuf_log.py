@@ -146,6 +146,7 @@ def assert_same_log(a: object, b: object) -> None:
 @pytest.mark.parametrize("name", ["kntu_oscillation100", "trevisani2006_circle"])
 def test_a_seed_scenario_reads_back_the_same_in_both_encodings(name: str, tmp_path: Path) -> None:
     from cablesim.plotting.source import load_source
+    from cablesim.rendering.replay import LogReplay
     from cablesim.runner import run_scenario
     from cablesim.sweep.worker import _settling
 
@@ -177,6 +178,11 @@ def test_a_seed_scenario_reads_back_the_same_in_both_encodings(name: str, tmp_pa
     assert_same_log(plotted["json"].log, plotted["protobuf"].log)
     assert plotted["protobuf"].analytic is not None and plotted["json"].analytic is not None
     assert_same_log(plotted["json"].analytic, plotted["protobuf"].analytic)
+    # the video replay's pose halfway through
+    replays = {e: LogReplay(p) for e, p in paths.items()}
+    middle = 0.5 * replays["json"].duration
+    posed = {e: r.pose(r.state_at(middle)).qpos.tolist() for e, r in replays.items()}
+    assert posed["json"] == posed["protobuf"]
     # a sweep case's settling metrics
     settling = {e: _settling(p) for e, p in paths.items()}
     assert settling["json"] and settling["json"] == settling["protobuf"]
