@@ -10,6 +10,9 @@ once as JSON and once as protobuf must read back (``read_mcap``, ``cablesim plot
 
 from __future__ import annotations
 
+import json
+import os
+import shutil
 import subprocess
 from pathlib import Path
 
@@ -141,6 +144,39 @@ def assert_same_log(a: object, b: object) -> None:
     assert a.log_time.tolist() == b.log_time.tolist()  # type: ignore[attr-defined]
 
 
+def protobufjs_check(path: Path) -> None:
+    """Where node and the npm packages of ``check.sh`` are installed: protobufjs (Foxglove's
+    protobuf library), given the log's descriptor set, decodes every record message to the
+    values ``read_mcap`` gives, exact doubles included (JSON numbers are the doubles'
+    shortest round-trip text)."""
+    ts_check(path)  # installs the npm packages where node is present
+    folder = Path(os.environ.get("MCAP_TS_DIR", "/tmp/mcap-ts"))
+    if shutil.which("node") is None or not (folder / "node_modules" / "protobufjs").is_dir():
+        return
+    script = folder / "protobufjs_decode.mjs"
+    shutil.copyfile(Path(__file__).with_name("protobufjs_decode.mjs"), script)
+    done = subprocess.run(
+        ["node", script.name, str(path.resolve())],
+        cwd=folder,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert done.returncode == 0, done.stderr
+    decoded: dict[str, list[dict[str, object]]] = {}
+    for line in done.stdout.splitlines():
+        message = json.loads(line)
+        fields = {k: v for k, v in message["fields"].items() if v != []}  # absent arrays
+        assert round(fields["t"] * 1e9) == int(message["log_time"])
+        decoded.setdefault(message["topic"], []).append(fields)
+    assert set(decoded) == {STATE_TOPIC, ANALYTIC_TOPIC}
+    for topic, records in decoded.items():
+        log = read_mcap(path, topic)
+        assert len(records) == len(log)
+        for name, values in log.fields.items():
+            assert [r[name] for r in records] == values.tolist(), (topic, name)
+
+
 # kntu_oscillation100: the compiled loop with the compiled analytic comparison (winch robot);
 # trevisani2006_circle: the Python loop (its comparison has no kernel for force-driven cables)
 @pytest.mark.parametrize("name", ["kntu_oscillation100", "trevisani2006_circle"])
@@ -188,7 +224,7 @@ def test_a_seed_scenario_reads_back_the_same_in_both_encodings(name: str, tmp_pa
     assert settling["json"] and settling["json"] == settling["protobuf"]
     info = describe(paths["protobuf"])
     assert "protobuf, cablesim.RobotRecord (protobuf)" in info and "tension[" in info
-    ts_check(paths["protobuf"])
+    protobufjs_check(paths["protobuf"])
 
 
 def test_a_cut_protobuf_log_is_recovered(tmp_path: Path) -> None:
