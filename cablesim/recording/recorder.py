@@ -1,8 +1,9 @@
 """Recording a run to an MCAP log, one message per control step.
 
-In the control loop :meth:`Recorder.record` only serialises the record (orjson) and appends it to
-a queue; :meth:`Recorder.record_batch` appends a block of ready-made records as one entry. A
-writer thread — the only thread that touches the MCAP writer
+In the control loop :meth:`Recorder.record` only serialises the record (orjson, or the protobuf
+encoder of :mod:`cablesim.recording.protobuf`) and appends it to a queue;
+:meth:`Recorder.record_batch` appends a block of ready-made records as one entry. A writer
+thread — the only thread that touches the MCAP writer
 (:class:`~cablesim.recording.mcap_writer.McapWriter`) or the pipe — takes the queue in batches
 and either writes the MCAP file itself while the calling thread waits (``background=False``), or
 writes it while the calling thread goes on (``"thread"``; zstd releases the interpreter lock,
@@ -302,9 +303,10 @@ class Recorder:
         self, channel_ids: Sequence[int], log_times: Sequence[int], payloads: Sequence[bytes]
     ) -> None:
         """Log ready-made records in file order: per record its channel (:meth:`channel_id`),
-        log time [ns] and JSON payload — on a record channel the object :meth:`record` writes
-        (fields with ``t``, keys sorted, as orjson writes them), on an extra channel what
-        :meth:`record_raw` takes. log_time = publish_time.
+        log time [ns] and payload — on a record channel what :meth:`encode` gives (JSON: the
+        object :meth:`record` writes, fields with ``t``, keys sorted, as orjson writes them;
+        protobuf: the message), on an extra channel what :meth:`record_raw` takes.
+        log_time = publish_time.
 
         Checked as one at a time: the channels exist, times do not go back per channel, the
         first record of each record channel matches the schema. The batch is one queue entry,
