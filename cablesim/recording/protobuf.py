@@ -2,8 +2,8 @@
 
 The record's protobuf message ``cablesim.RobotRecord`` has one field per field of the JSON
 record, with the same name: ``t`` a ``double``, ``solver_status`` a ``string``, every array a
-packed ``repeated double``. Field numbers (:data:`FIELD_NUMBERS`) are part of the file contract and never
-change. The schema record of a log holds the message as a serialised
+packed ``repeated double``. Field numbers (:data:`FIELD_NUMBERS`) are part of the file contract
+and never change. The schema record of a log holds the message as a serialised
 ``google.protobuf.FileDescriptorSet`` (schema encoding ``protobuf``, message encoding
 ``protobuf``), which is what Foxglove reads.
 
