@@ -334,3 +334,32 @@ def test_a_live_run_publishes_its_protobuf_records(engine: str, tmp_path: Path) 
     received = got.messages[STATE_TOPIC]
     assert len(received) >= 10
     assert all(payload == raw[stamp] for stamp, payload, _ in received)
+
+
+def test_protobuf_logs_are_the_same_bytes_in_every_writer_mode(tmp_path: Path) -> None:
+    """The calling thread, the writer thread and the writer process write the same protobuf
+    log (the process gets the schema, encodings and zstd level through its pipe); single
+    records and a batch of the same records give the same file."""
+    from test_recording import DT, make_record
+
+    n = 700  # more than one 256 kB chunk of ~0.5 kB records
+    files = []
+    for mode in (False, "thread", "process"):
+        path = tmp_path / f"{mode}.mcap"
+        with Recorder(path, metadata={}, n_cables=4, background=mode, encoding="protobuf") as r:
+            for i in range(n):
+                r.record(STATE_TOPIC, i * DT, make_record(i))
+        files.append(path.read_bytes())
+    batch = tmp_path / "batch.mcap"
+    with Recorder(batch, metadata={}, n_cables=4, encoding="protobuf") as r:
+        payloads = [r.encode(i * DT, make_record(i)) for i in range(n)]
+        channel = r.channel_id(STATE_TOPIC)
+        r.record_batch([channel] * n, [round(i * DT * 1e9) for i in range(n)], payloads)
+    files.append(batch.read_bytes())
+    assert all(data == files[0] for data in files)
+    log = read_mcap(batch)
+    assert len(log) == n and log.encoding == "protobuf"
+    expected = make_record(n - 1)
+    for name in ("tension", "motor_torque", "passive_joint_angle"):
+        assert bits(log[name][-1]).tolist() == bits(expected[name]).tolist(), name
+    assert log["solver_status"][-1] == expected["solver_status"]
