@@ -25,6 +25,7 @@ from cablesim.compiled.buffers import (
     kernel_reference,
     kernel_state,
 )
+from cablesim.recording.protobuf import RecordEncoder
 from cablesim.state import RobotState
 
 if TYPE_CHECKING:
@@ -209,6 +210,10 @@ class CompiledRun:
         """(t [s], JSON payload) of each record row in ``block`` (:meth:`RecordRows.payloads`)."""
         return self.rows.payloads(block)
 
+    def protobuf_payloads(self, block: np.ndarray) -> list[bytes]:
+        """The protobuf payloads of the record rows in ``block`` (:meth:`RecordRows.protobuf_payloads`)."""
+        return self.rows.protobuf_payloads(block)
+
     def row_arrays(self, row: np.ndarray) -> dict[str, np.ndarray]:
         """The arrays of one record row (views), by field name."""
         return self.rows.row_arrays(row)
@@ -242,6 +247,7 @@ class RecordRows:
         # the whole object as one bytes template: each value's text goes in a %s
         self._template = b"".join(p.replace(b"%", b"%%") + b"%s" for p in self._prefixes) + suffix
         self._status_json = [orjson.dumps(name) for name in STATUS_NAMES]
+        self._protobuf: RecordEncoder | None = None
 
     def records_of(self, block: np.ndarray) -> Iterator[tuple[float, dict[str, Any]]]:
         """(t [s], fields) of each row of ``block``, as ``state_record`` builds them."""
@@ -275,6 +281,15 @@ class RecordRows:
         template = self._template
         rows = zip(*columns, strict=True)
         return [(t, template % pieces) for t, pieces in zip(times, rows, strict=True)]
+
+    def protobuf_payloads(self, block: np.ndarray) -> list[bytes]:
+        """The protobuf payloads (:mod:`cablesim.recording.protobuf`) of the record rows in
+        ``block``: the bytes a protobuf :class:`Recorder` writes for :meth:`records_of`'s
+        fields, the whole block in one vectorised pass."""
+        if self._protobuf is None:
+            self._protobuf = RecordEncoder([("t", 0, 1), *self._fields])
+        codes = block[:, self._status_column].astype(np.intp).tolist()
+        return self._protobuf.encode(block, [STATUS_NAMES[c] for c in codes])
 
     def row_arrays(self, row: np.ndarray) -> dict[str, np.ndarray]:
         """The arrays of one record row (views), by field name."""

@@ -4,9 +4,9 @@
 
 * :meth:`LivePublisher.attach` wraps the run's :class:`~cablesim.recording.Recorder` in a
   :class:`Tee` that writes every record to the MCAP log exactly as before and offers the same
-  payload bytes to the live channel of the same topic (same schema name and schema bytes,
-  encoding ``json``): ``/cablesim/state``, ``/cablesim/scene`` and, with the comparison,
-  ``/cablesim/analytic/state``.
+  payload bytes to the live channel of the same topic (same schema name, schema bytes and
+  encoding: ``json``, or ``protobuf`` for the record channels of a protobuf log):
+  ``/cablesim/state``, ``/cablesim/scene`` and, with the comparison, ``/cablesim/analytic/state``.
 * :meth:`LivePublisher.paced` wraps the run's progress callback so that the loop — between
   records in the Python loop, between blocks of 256 periods in the compiled one — keeps simulated
   time ≤ wall time × rate.
@@ -40,9 +40,6 @@ __all__ = ["STATE_RATE_HZ", "LivePublisher", "Tee", "state_interval"]
 #: state messages per wall second on the live channels (a browser's plots keep up with this;
 #: the full rate stays in the log)
 STATE_RATE_HZ = 60.0
-#: serialisation of a record, as :meth:`cablesim.recording.Recorder.record` does it (the tests
-#: compare the live bytes with the log's)
-_DUMPS_OPTIONS = orjson.OPT_SERIALIZE_NUMPY | orjson.OPT_SORT_KEYS
 _CLOSE_TIMEOUT = 5.0  # [s] to hand the last queued messages to the server
 
 
@@ -58,9 +55,9 @@ class Tee:
     """A :class:`~cablesim.recording.Recorder` that also offers each record to a publisher.
 
     ``record``, ``record_json``, ``record_raw`` and ``record_batch`` log exactly what the recorder
-    would (``record`` serialises once, with the recorder's options, and logs the bytes with
-    ``record_json``); the same bytes go to ``publish(topic, log_time_ns, payload)``. Everything
-    else is the recorder's.
+    would (``record`` serialises once, in the recorder's encoding (:meth:`Recorder.encode`), and
+    logs the bytes with ``record_json``); the same bytes go to
+    ``publish(topic, log_time_ns, payload)``. Everything else is the recorder's.
     """
 
     def __init__(self, recorder: Any, publish: Callable[[str, int, bytes], None]) -> None:
@@ -73,7 +70,7 @@ class Tee:
     def record(self, topic: str, t: float, fields: Mapping[str, Any]) -> None:
         if "t" in fields:
             self._recorder.record(topic, t, fields)  # the recorder's own error
-        payload = orjson.dumps({"t": t, **fields}, option=_DUMPS_OPTIONS)
+        payload = self._recorder.encode(t, fields)
         self._record_json(topic, t, payload)
         self._publish(topic, round(t * 1e9), payload)
 
@@ -156,10 +153,17 @@ class LivePublisher:
         """
         from cablesim.recording.schema import SCHEMA_NAME, record_schema
 
-        schema = orjson.dumps(record_schema(n_cables), option=orjson.OPT_INDENT_2)
+        encoding = getattr(recorder, "encoding", "json")
+        if encoding == "protobuf":
+            from cablesim.recording import protobuf
+
+            schema, kind = protobuf.file_descriptor_set(), protobuf.ENCODING
+        else:
+            schema = orjson.dumps(record_schema(n_cables), option=orjson.OPT_INDENT_2)
+            kind = "jsonschema"
         interval = state_interval(self.rate, self.state_rate_hz)
         for topic in channels:
-            self._channels[topic] = self.server.channel(topic, SCHEMA_NAME, schema)
+            self._channels[topic] = self.server.channel(topic, SCHEMA_NAME, schema, encoding, kind)
             self._decimators[topic] = Decimator(interval)
         for topic, (name, data) in extra_channels.items():
             self._channels[topic] = self.server.channel(topic, name, data)

@@ -129,6 +129,7 @@ class _BlockWriter:
         # the analytic plant's rows are in its own layout
         self._comparison = comparison
         self._diagnostics = diagnostics
+        self._protobuf = getattr(recorder, "encoding", "json") == "protobuf"
         self._queue: queue.Queue[Any] = queue.Queue(self._QUEUED_BLOCKS)
         self._error: BaseException | None = None
         self._thread = threading.Thread(target=self._run, name="cablesim-blocks", daemon=True)
@@ -164,12 +165,20 @@ class _BlockWriter:
                 if isinstance(block, tuple):
                     block, rows = block
                     # the analytic plant's rows are in its own layout: its own payloads
-                    analytic = self._comparison.payloads(rows)
+                    times = rows[:, 0].tolist()
+                    analytic = list(zip(times, self._payloads(rows, self._comparison.rows)))
                 self._recorder.record_batch(*self._messages(block, analytic))
                 if self._diagnostics is not None:
                     self._diagnostics.add_compiled_rows(self._program, block)
             except BaseException as err:  # re-raised in the loop's thread
                 self._error = err
+
+    def _payloads(self, rows: np.ndarray, source: Any) -> list[bytes]:
+        """The payloads of record rows in the recorder's encoding; ``source``: the rows' layout
+        (the program, or the analytic plant's :class:`~cablesim.compiled.program.RecordRows`)."""
+        if self._protobuf:
+            return source.protobuf_payloads(rows)
+        return [payload for _, payload in source.payloads(rows)]
 
     def _messages(
         self, block: np.ndarray, analytic: list[tuple[float, bytes]] | None
@@ -179,7 +188,7 @@ class _BlockWriter:
 
         program, recorder, scene = self._program, self._recorder, self._scene
         ns = _log_times(block)
-        payloads = [payload for _, payload in program.payloads(block)]
+        payloads = self._payloads(block, self._program)
         log_times = ns.tolist()
         ids = [recorder.channel_id(STATE_TOPIC)] * len(payloads)
         k = 0  # periods with an analytic record: the first k
