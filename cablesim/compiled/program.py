@@ -211,7 +211,8 @@ class CompiledRun:
         return self.rows.payloads(block)
 
     def protobuf_payloads(self, block: np.ndarray) -> list[bytes]:
-        """The protobuf payloads of the record rows in ``block`` (:meth:`RecordRows.protobuf_payloads`)."""
+        """The protobuf payloads of the record rows in ``block``
+        (:meth:`RecordRows.protobuf_payloads`)."""
         return self.rows.protobuf_payloads(block)
 
     def row_arrays(self, row: np.ndarray) -> dict[str, np.ndarray]:

@@ -166,7 +166,8 @@ class _BlockWriter:
                     block, rows = block
                     # the analytic plant's rows are in its own layout: its own payloads
                     times = rows[:, 0].tolist()
-                    analytic = list(zip(times, self._payloads(rows, self._comparison.rows)))
+                    payloads = self._payloads(rows, self._comparison.rows)
+                    analytic = list(zip(times, payloads, strict=True))
                 self._recorder.record_batch(*self._messages(block, analytic))
                 if self._diagnostics is not None:
                     self._diagnostics.add_compiled_rows(self._program, block)
