@@ -6,7 +6,9 @@ of record rows, the Python loop each record (buffered into blocks of the same si
 evaluates every condition vectorised over a block. Both loops record the same rows, so both give
 the same counts. The counts are over the **recorded** control instants: with ``[recording] rate``
 below the control rate, a condition that lasts less than a record period between two records is
-not seen (the summary says the record period the counts refer to).
+not seen (the summary says the record period the counts refer to). The same rows give how the
+tracking ended (:meth:`RunDiagnostics.settling`: the error at the last record and the settling
+time, :class:`cablesim.settling.SettlingTracker`).
 
 Conditions, per record (a record is the state at a control instant with the command applied
 from it):
@@ -39,6 +41,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from cablesim.control.tension_solution import BOUND_TOL
+from cablesim.settling import SettlingTracker
 from cablesim.workspace.interference import InterferenceModel, rotations_from_quaternions
 
 if TYPE_CHECKING:
@@ -137,7 +140,8 @@ class RunDiagnostics:
         self.cpu_s = 0.0
         """CPU time spent evaluating the records [s] (of the thread that evaluates them)"""
         self.counts = {key: ConditionCount() for key in CONDITIONS}
-        self._rows: list[tuple[float, Any, Any, Any, Any]] = []
+        self.tracking = SettlingTracker()
+        self._rows: list[tuple[float, Any, Any, Any, Any, Any]] = []
 
     # ------------------------------------------------------------------------------ feeding
     def add_record(
@@ -147,6 +151,7 @@ class RunDiagnostics:
         orientation: np.ndarray,
         tension: np.ndarray,
         command: np.ndarray,
+        reference: np.ndarray | None = None,
     ) -> None:
         """One record (buffered; evaluated every :data:`BUFFER_ROWS` records and by
         :meth:`flush`). Arguments as :meth:`add_rows`, for one row."""
@@ -157,6 +162,7 @@ class RunDiagnostics:
                 np.array(orientation, dtype=float),
                 np.array(tension, dtype=float),
                 np.array(command, dtype=float),
+                np.full(3, np.nan) if reference is None else np.array(reference, dtype=float),
             )
         )
         if len(self._rows) >= BUFFER_ROWS:
@@ -167,8 +173,8 @@ class RunDiagnostics:
         if not self._rows:
             return
         rows, self._rows = self._rows, []
-        t, p, q, ten, cmd = (np.array(c) for c in zip(*rows, strict=True))
-        self.add_rows(t, p, q, ten, cmd)
+        t, p, q, ten, cmd, ref = (np.array(c) for c in zip(*rows, strict=True))
+        self.add_rows(t, p, q, ten, cmd, ref)
 
     def add_rows(
         self,
@@ -177,6 +183,7 @@ class RunDiagnostics:
         orientation: np.ndarray,
         tension: np.ndarray,
         command: np.ndarray,
+        reference: np.ndarray | None = None,
     ) -> None:
         """Evaluate N records.
 
@@ -187,6 +194,8 @@ class RunDiagnostics:
             tension: cable tensions [N], shape (N, m).
             command: the commands applied (motor torques [N·m], or tensions [N] for force
                 drives), shape (N, m).
+            reference: the reference position [m], shape (N, 3) (``None``: not followed, the
+                tracking metrics stay empty).
         """
         t = np.asarray(t, dtype=float)
         if t.size == 0:
@@ -194,6 +203,9 @@ class RunDiagnostics:
         start = time.thread_time()
         try:
             self._evaluate(t, position, orientation, tension, command)
+            self.tracking.add(
+                t, position, np.full((t.size, 3), np.nan) if reference is None else reference
+            )
         finally:
             self.cpu_s += time.thread_time() - start
 
@@ -245,6 +257,7 @@ class RunDiagnostics:
             column("orientation"),
             column("tension"),
             command,
+            column("reference_position"),
         )
 
     def _count(self, key: str, t: np.ndarray, mask: np.ndarray, names: Any) -> None:
@@ -278,6 +291,13 @@ class RunDiagnostics:
                 "which": sorted(c.which),
             }
         return out
+
+    def settling(self) -> dict[str, float | None]:
+        """How the tracking ended over the records fed with their reference
+        (:meth:`cablesim.settling.SettlingTracker.metrics`): ``final_position_error_m`` [m],
+        ``settling_time_s`` [s]."""
+        self.flush()
+        return self.tracking.metrics()
 
     def warnings(self) -> list[str]:
         """One line per condition that held at least once."""

@@ -189,8 +189,10 @@ def test_dask_cluster_gives_the_same_results(
     distributed = pytest.importorskip("distributed")
     sweep, local_out, proc = grid_run
     assert proc.returncode == 0, proc.stderr
+    # a real scheduler and two worker processes (spawned, as `dask worker` runs them: each
+    # imports cablesim and loads the kernels itself), talking over TCP
     with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
     ) as cluster:
         result = run_sweep(
             sweep,

@@ -1,42 +1,72 @@
-"""Local-pool speedup of ``cablesim sweep``: the same N cases on 1 worker and on W workers.
+"""Local-pool speed-up of ``cablesim sweep``: the same sweep on 1 worker and on W workers, measured
+back to back in one run.
 
-The cases are the Trevisani double step (``scenarios/trevisani2006_step.toml``) with N distinct
-gains Kp spread over [200, 400] 1/s², each run for ``--duration`` seconds of simulated time. Each
-configuration is one whole sweep in a fresh folder, timed from start to results table: worker
-start-up (spawn, imports), validation and log writing included, as a user sees it. Reported:
-wall time per configuration, the sum of the cases' own times, the speedup t(1) / t(W) and the
-parallel efficiency speedup / W (goal: speedup >= 0.8 W). The sweeps must agree on every metric.
+The sweep is ``sweeps/trevisani2006_circle_gains.toml`` (16 cases of 5 s simulated: paper 001's
+circle under four gains and four payloads) unless ``--sweep`` names another. Each measurement is
+one whole :func:`cablesim.sweep.run_sweep` into a fresh folder, timed from its call to the
+results table: worker start-up (spawn, imports, the kernels loaded from the cache), validation,
+every case and its log, as a user meets it. The pool sizes are measured in turn, ``--repeats``
+rounds (1, 2, 1, 2, ...), and the best wall time of each is kept: the machine is shared, and
+adjacent measurements are what makes a ratio meaningful. Reported per pool size: wall time,
+cases/s, the CPU time of the sweep (this process and its workers, every thread), the load
+average around the measurement, the speed-up t(1) / t(W) and the parallel efficiency
+speed-up / W (goal >= 0.8). Every sweep must give the same metrics.
 
-Usage: ``python tools/bench_sweep.py [--cases N] [--duration S] [--workers 1 2] [--json PATH]``
+The shipped sweep logs its cases at 100 Hz; ``--every-step`` measures the same cases logging
+every control period as well (the base scenario's rate), where writing each log costs about as
+much CPU as simulating it (the log writer's thread already keeps the second core busy under one
+worker).
+
+The load average is printed around each measurement. Where other sessions keep the cores busy,
+the kernel shares the CPU between sessions (autogroups), not processes: the sweep then gets its
+session's share whatever its pool size, and the "cores used" column (CPU time / wall time) says
+so; a speed-up is only meaningful where 2 workers used close to 2 cores.
+
+Usage: ``python tools/bench_sweep.py [--sweep FILE] [--workers 1 2] [--repeats N]
+[--duration S] [--every-step] [--json PATH]``
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import os
+import resource
 import tempfile
 import time
 from pathlib import Path
 from typing import Any
 
-from cablesim.sweep import parse_sweep, run_sweep
+from cablesim.sweep import SweepSpec, load_sweep, run_sweep
 from cablesim.sweep.results import METRIC_COLUMNS
 
 REPO = Path(__file__).resolve().parents[1]
-BASE = REPO / "scenarios" / "trevisani2006_step.toml"
-#: the speedup a pool of W workers should reach on W free cores (start-up and the parent's own
+SWEEP = REPO / "sweeps" / "trevisani2006_circle_gains.toml"
+#: the speed-up a pool of W workers should reach on W free cores (start-up and the parent's own
 #: work, validation and writing the table, are the serial part)
 GOAL_EFFICIENCY = 0.8
+#: columns that measure the machine, not the simulation
+_TIME_COLUMNS = {"wall_time_s"}
 
 
-def sweep_text(n: int) -> str:
-    gains = [200.0 + 200.0 * k / max(1, n - 1) for k in range(n)]
-    return f'base = "{BASE.as_posix()}"\n\n[grid]\n"controller.kp" = {gains}\n'
+def _cpu_s() -> float:
+    """CPU time [s] of this process and of its children that have exited (the pool's workers,
+    once the pool is shut down)."""
+    own = resource.getrusage(resource.RUSAGE_SELF)
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
 
 
-def run(n: int, duration: float, workers: int, folder: Path) -> dict[str, Any]:
-    spec = parse_sweep(sweep_text(n), path=folder / "bench.toml")
+def every_step(spec: SweepSpec) -> SweepSpec:
+    """``spec`` with every case logging every control period."""
+    return dataclasses.replace(spec, grid={**spec.grid, "recording.rate": ["every_step"]})
+
+
+def run(spec: SweepSpec, workers: int, folder: Path, duration: float | None) -> dict[str, Any]:
+    """One whole sweep on ``workers`` local workers."""
+    load0 = os.getloadavg()[0]
+    cpu0 = _cpu_s()
     t0 = time.perf_counter()
     result = run_sweep(
         spec,
@@ -47,65 +77,105 @@ def run(n: int, duration: float, workers: int, folder: Path) -> dict[str, Any]:
         force=True,
     )
     wall = time.perf_counter() - t0
+    cpu = _cpu_s() - cpu0
     if result.exit_code != 0:
-        raise SystemExit(f"{workers} workers: {len(result.failed)} cases failed")
+        raise SystemExit(f"{workers} workers: {len(result.failed)} cases did not complete")
     return {
         "workers": workers,
+        "cases": len(result.rows),
         "wall_s": wall,
+        "cases_per_s": len(result.rows) / wall,
+        "cpu_s": cpu,
+        "cores_used": cpu / wall,
         "case_time_sum_s": sum(float(r["case_time_s"]) for r in result.rows),
-        "metrics": [[r[c] for c in METRIC_COLUMNS if c != "wall_time_s"] for r in result.rows],
+        "load_before": load0,
+        "load_after": os.getloadavg()[0],
+        "metrics": [[r[c] for c in METRIC_COLUMNS if c not in _TIME_COLUMNS] for r in result.rows],
     }
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--cases", type=int, default=8, help="cases per sweep (default 8)")
-    parser.add_argument(
-        "--duration", type=float, default=5.0, help="simulated time per case [s] (default 5)"
-    )
-    parser.add_argument(
-        "--workers", type=int, nargs="+", default=[1, 2], help="pool sizes (default: 1 2)"
-    )
-    parser.add_argument("--json", metavar="PATH", help="also write the numbers as JSON")
-    args = parser.parse_args()
-
+def measure(
+    spec: SweepSpec, pool_sizes: list[int], repeats: int, duration: float | None = None
+) -> dict[str, Any]:
+    """Every pool size ``repeats`` times, in turn; the best wall time of each (see the module
+    docstring)."""
+    runs: dict[int, list[dict[str, Any]]] = {w: [] for w in pool_sizes}
     with tempfile.TemporaryDirectory(prefix="cablesim-bench-sweep-") as tmp:
-        results = [run(args.cases, args.duration, w, Path(tmp)) for w in args.workers]
-    reference = results[0]
-    same = all(r["metrics"] == reference["metrics"] for r in results)
-    print(
-        f"{args.cases} cases x {args.duration:g} s simulated (trevisani2006_step), "
-        f"{os.cpu_count()} CPUs"
-    )
+        for _ in range(repeats):
+            for w in pool_sizes:
+                runs[w].append(run(spec, w, Path(tmp), duration))
+    best = {w: min(rs, key=lambda r: r["wall_s"]) for w, rs in runs.items()}
+    first = best[pool_sizes[0]]
     rows = []
-    for r in results:
+    for w in pool_sizes:
+        b = best[w]
         # against the first pool size (1 by default): efficiency 1 is perfect scaling from it
-        speedup = reference["wall_s"] / r["wall_s"]
-        efficiency = speedup / (r["workers"] / reference["workers"])
+        speedup = first["wall_s"] / b["wall_s"]
+        efficiency = speedup / (w / pool_sizes[0])
         rows.append(
             {
-                "workers": r["workers"],
-                "wall_s": r["wall_s"],
-                "case_time_sum_s": r["case_time_sum_s"],
+                **{k: v for k, v in b.items() if k != "metrics"},
+                "wall_s_all": [r["wall_s"] for r in runs[w]],
                 "speedup": speedup,
                 "efficiency": efficiency,
                 "goal_met": efficiency >= GOAL_EFFICIENCY,
             }
         )
+    metrics = [r["metrics"] for rs in runs.values() for r in rs]
+    sweep = spec.path or Path(spec.display)
+    rate = spec.grid.get("recording.rate", ["the base's"])
+    return {
+        "sweep": str(sweep.relative_to(REPO) if sweep.is_relative_to(REPO) else sweep),
+        "recording_rate": rate[0] if len(rate) == 1 else rate,
+        "cases": first["cases"],
+        "duration_s": duration,
+        "cpus": os.cpu_count(),
+        "repeats": repeats,
+        "metrics_identical": all(m == metrics[0] for m in metrics),
+        "runs": rows,
+    }
+
+
+def print_report(report: dict[str, Any]) -> None:
+    print(
+        f"{report['sweep']}: {report['cases']} cases logging at {report['recording_rate']}, "
+        f"{report['cpus']} CPUs, best of {report['repeats']} (pool sizes measured in turn)"
+    )
+    for r in report["runs"]:
         print(
-            f"  {r['workers']:2d} workers: {r['wall_s']:6.2f} s wall, "
-            f"cases {r['case_time_sum_s']:6.2f} s in all, speedup {speedup:4.2f} "
-            f"(efficiency {efficiency:4.2f}, goal >= {GOAL_EFFICIENCY})"
+            f"  {r['workers']:2d} workers: {r['wall_s']:6.2f} s wall ({r['cases_per_s']:5.2f} "
+            f"cases/s), CPU {r['cpu_s']:6.2f} s ({r['cores_used']:.2f} cores used), load "
+            f"{r['load_before']:.1f}–{r['load_after']:.1f}; speed-up {r['speedup']:4.2f} "
+            f"(efficiency {r['efficiency']:4.2f}, goal >= {GOAL_EFFICIENCY})"
         )
-    print(f"  metrics identical across pool sizes: {same}")
+    print(f"  metrics identical across pool sizes and repeats: {report['metrics_identical']}")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sweep", type=Path, default=SWEEP, help="sweep file (default: 16 cases)")
+    parser.add_argument(
+        "--workers", type=int, nargs="+", default=[1, 2], help="pool sizes (default: 1 2)"
+    )
+    parser.add_argument("--repeats", type=int, default=2, help="rounds (default 2)")
+    parser.add_argument(
+        "--duration", type=float, help="simulated time per case [s] (default: the sweep's)"
+    )
+    parser.add_argument(
+        "--every-step",
+        action="store_true",
+        help="also the same cases logging every control period",
+    )
+    parser.add_argument("--json", metavar="PATH", help="also write the numbers as JSON")
+    args = parser.parse_args()
+    spec = load_sweep(args.sweep.resolve())
+    specs = [spec, every_step(spec)] if args.every_step else [spec]
+    reports = []
+    for s in specs:
+        reports.append(measure(s, args.workers, max(1, args.repeats), args.duration))
+        print_report(reports[-1])
     if args.json:
-        payload = {
-            "cases": args.cases,
-            "duration_s": args.duration,
-            "cpus": os.cpu_count(),
-            "metrics_identical": same,
-            "runs": rows,
-        }
+        payload = reports[0] if len(reports) == 1 else {**reports[0], "every_step": reports[1]}
         Path(args.json).write_text(json.dumps(payload, indent=2) + "\n")
 
 

@@ -87,7 +87,8 @@ def cli_main(args: argparse.Namespace) -> int:
         failed = len(result.failed)
         print(
             f"{result.total} cases: {result.total - failed} completed, {failed} not "
-            f"({result.ran} run now, {result.skipped} finished before); {result.results_path}"
+            f"({result.ran} run now in {result.wall_time_s:.1f} s, {result.cases_per_s:.2f} "
+            f"cases/s; {result.skipped} finished before); {result.results_path}"
         )
     if result.interrupted:
         _error("interrupted: rerun the same command to finish the remaining cases")

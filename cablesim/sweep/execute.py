@@ -21,6 +21,7 @@ from __future__ import annotations
 import itertools
 import multiprocessing
 import os
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -81,6 +82,13 @@ class SweepResult:
     """cases finished by an earlier run"""
     interrupted: bool = False
     cases: list[Case] = field(default_factory=list, repr=False)
+    wall_time_s: float = 0.0
+    """[s] of the whole sweep: validation, workers' start-up, the cases, the table"""
+
+    @property
+    def cases_per_s(self) -> float:
+        """Cases run this time per second of :attr:`wall_time_s`."""
+        return self.ran / self.wall_time_s if self.wall_time_s > 0 else 0.0
 
     @property
     def failed(self) -> list[dict[str, str]]:
@@ -127,6 +135,7 @@ def run_sweep(
     """
     from cablesim.runner import check_writable
 
+    start = time.perf_counter()
     spec = sweep if isinstance(sweep, SweepSpec) else load_sweep(sweep)
     cases = build_cases(spec, duration)
     out = Path(out_dir) if out_dir is not None else spec.run.out or Path("out") / spec.name
@@ -196,6 +205,7 @@ def run_sweep(
         skipped=len(kept),
         interrupted=interrupted,
         cases=cases,
+        wall_time_s=time.perf_counter() - start,
     )
 
 

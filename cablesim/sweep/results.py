@@ -3,8 +3,8 @@ pyarrow is installed.
 
 Columns: ``case_id``, ``index``, one column per swept field (named by its path, values as TOML
 writes them: ``400.0``, ``true``, ``"lp"`` without the quotes, ``[1.0, 2.0]``), then the run's
-metrics (:data:`METRIC_COLUMNS`: the run's summary, and the errors after the reference settles of
-:func:`settling_metrics`), ``status``, ``exit_code``, ``message`` and ``mcap`` (the case's
+metrics (:data:`METRIC_COLUMNS`: the run's summary, with the errors after the reference settles
+of :mod:`cablesim.settling`), ``status``, ``exit_code``, ``message`` and ``mcap`` (the case's
 log, relative to the table's folder). Missing numbers are empty cells.
 
 The file grows one row per finished case (appended and flushed at once), so a sweep that is
@@ -22,6 +22,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import IO, Any
 
+from cablesim.settling import SETTLING_FRACTION, settling_metrics
 from cablesim.sweep.toml_text import dumps_value
 
 __all__ = [
@@ -51,54 +52,6 @@ METRIC_COLUMNS = (
     "wall_time_s",
 )
 STATUS_COLUMNS = ("case_time_s", "status", "exit_code", "message", "mcap")
-#: the settling band as a fraction of the reference's travel (the classic 2 % criterion): a step
-#: of 0.1414 m has settled once the error stays within 2.8 mm
-SETTLING_FRACTION = 0.02
-
-
-def settling_metrics(
-    t: Sequence[float] | Any, position: Any, reference: Any
-) -> dict[str, float | None]:
-    """Errors after the reference settles, from a run's records: ``final_position_error_m``
-    (|position − reference| at the last record [m]) and ``settling_time_s`` [s], the time from
-    the reference's last change until the error enters the band of :data:`SETTLING_FRACTION` of
-    the reference's travel (its largest distance from the platform's initial position) and
-    stays there: 0 when the error is inside as the reference settles, inf when it is still
-    outside at the end, None when the reference never leaves the initial position.
-
-    Args:
-        t: record times [s], shape (N,).
-        position, reference: the reference point and the reference [m], shape (N, 3).
-
-    The resolution is the recording period (``recording.rate``).
-    """
-    import numpy as np
-
-    times = np.asarray(t, dtype=float)
-    p, r = np.asarray(position, dtype=float), np.asarray(reference, dtype=float)
-    if times.size == 0 or p.shape != r.shape or p.ndim != 2:
-        return {"final_position_error_m": None, "settling_time_s": None}
-    error = np.linalg.norm(p - r, axis=1)
-    out: dict[str, float | None] = {
-        "final_position_error_m": float(error[-1]),
-        "settling_time_s": None,
-    }
-    # how far the reference leads from where the platform starts (a step at t = 0 is recorded
-    # already at its end point)
-    travel = float(np.max(np.linalg.norm(r - p[0], axis=1)))
-    if not travel > 0:
-        return out
-    changed = np.flatnonzero(np.any(r != r[-1], axis=1))
-    k_ref = int(changed[-1]) + 1 if changed.size else 0
-    band = SETTLING_FRACTION * travel
-    outside = np.flatnonzero(~(error[k_ref:] <= band))  # NaN counts as outside
-    if not outside.size:
-        out["settling_time_s"] = 0.0
-    elif k_ref + int(outside[-1]) == len(error) - 1:
-        out["settling_time_s"] = math.inf
-    else:
-        out["settling_time_s"] = float(times[k_ref + int(outside[-1]) + 1] - times[k_ref])
-    return out
 
 
 def result_columns(fields: Sequence[str]) -> list[str]:
