@@ -4,18 +4,21 @@ The compiled loop (:mod:`cablesim.compiled`) is compiled once per controller, ro
 (tens of seconds) and then loaded from numba's disk cache in well under a second. Two ways to pay
 that once, ahead of the run that wants it:
 
-- :func:`warmup` (``cablesim warmup [FILE ...]``) compiles the kernels of the given scenario
-  files, or of every shipped one, in the foreground.
+- :func:`warmup` (``cablesim warmup [FILE ...] [--jobs N]``) compiles the kernels of the given
+  scenario files, or of every shipped one, in the foreground: in parallel processes (one per
+  core by default), the first file of each distinct loop first, a line per file as it is done.
+  Ctrl-C skips the rest (exit 0): a run whose kernels are missing compiles them or takes the
+  Python loop, as without a warmup.
 - :func:`start_background_compile`: when a run finds its kernels missing and the Python loop is
   quicker for it than compiling them (:func:`python_loop_is_quicker`), the runner runs the Python
   loop and starts a detached, low-priority process (``python -m cablesim.warmup --background
   FILE``) that compiles them for the next run, once the run is over (or after the time the run
   should take, if its process lives on).
 
-Every compile holds the cache's lock (:func:`cablesim.compiled._cache.cache_lock`): two compilers
-never write numba's index at the same time, and the second loads what the first wrote instead of
-compiling it again. Background compiles are off under pytest and where
-``CABLESIM_BACKGROUND_COMPILE=0``.
+Every compile holds its kernel's lock (:func:`cablesim.compiled._cache.compile_locked`): two
+processes that need the same kernel compile it once (the second loads what the first wrote),
+while distinct kernels compile at the same time; writes of numba's index hold the cache's lock.
+Background compiles are off under pytest and where ``CABLESIM_BACKGROUND_COMPILE=0``.
 """
 
 from __future__ import annotations
@@ -25,7 +28,7 @@ import os
 import subprocess
 import sys
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -39,6 +42,8 @@ __all__ = [
     "PYTHON_PERIOD_SECONDS",
     "WarmupResult",
     "background_compile_allowed",
+    "compile_order",
+    "loop_key",
     "python_loop_is_quicker",
     "python_loop_seconds",
     "shipped_scenarios",
@@ -165,19 +170,96 @@ def shipped_scenarios() -> list[Path]:
     return sorted(folder.glob("*.toml"))
 
 
+def loop_key(path: str | os.PathLike[str]) -> tuple[str, ...]:
+    """What decides a scenario file's compiled loop, as far as its text says (robot, controller,
+    trajectory, comparison): files with equal keys mostly share their kernels."""
+    if sys.version_info >= (3, 11):
+        import tomllib
+    else:  # pragma: no cover - Python 3.10
+        import tomli as tomllib
+
+    try:
+        data = tomllib.loads(Path(path).read_text("utf-8"))
+    except (OSError, ValueError):
+        return (str(path),)
+
+    def field(table: str, key: str) -> str:
+        value = data.get(table, {})
+        return str(value.get(key, "")) if isinstance(value, dict) else ""
+
+    return (
+        field("robot", "name"),
+        field("controller", "type"),
+        field("trajectory", "type"),
+        field("compare", "enabled"),
+    )
+
+
+def compile_order(paths: Sequence[str | os.PathLike[str]]) -> list[int]:
+    """Indices of ``paths`` in the order to compile them: the first file of each distinct
+    :func:`loop_key` first (they compile side by side), then the rest (mostly found cached)."""
+    seen: set[tuple[str, ...]] = set()
+    first, later = [], []
+    for i, path in enumerate(paths):
+        key = loop_key(path)
+        (later if key in seen else first).append(i)
+        seen.add(key)
+    return first + later
+
+
 def warmup(
     paths: Sequence[str | os.PathLike[str]] | None = None,
     report: Callable[[WarmupResult], None] | None = None,
+    jobs: int = 1,
+    compare: bool = False,
 ) -> list[WarmupResult]:
     """Compile the kernels of the scenario files ``paths`` (default: :func:`shipped_scenarios`)
-    one after the other; ``report`` is called with each result as it comes."""
-    results = []
-    for path in paths if paths is not None else shipped_scenarios():
-        result = warmup_scenario(path)
+    in ``jobs`` processes at once (1: one after the other, in this process), in the order of
+    :func:`compile_order`; ``report`` is called with each result as it comes; the results are
+    returned in the order of ``paths``. ``compare``: also the analytic comparison's kernels.
+
+    Raises:
+        ScenarioError: a file is invalid (checked before anything compiles).
+        KeyboardInterrupt: interrupted; the kernels compiled so far stay in the cache.
+    """
+    from cablesim.scenario import load_scenario
+
+    files = [str(p) for p in (paths if paths is not None else shipped_scenarios())]
+    for path in files:
+        load_scenario(path)  # every file valid before anything compiles
+    results: dict[int, WarmupResult] = {}
+    for i, result in _compiled(files, max(1, jobs), compare):
+        results[i] = result
         if report is not None:
             report(result)
-        results.append(result)
-    return results
+    return [results[i] for i in range(len(files))]
+
+
+def _compiled(files: list[str], jobs: int, compare: bool) -> Iterator[tuple[int, WarmupResult]]:
+    order = compile_order(files)
+    if jobs == 1 or len(files) == 1:
+        for i in order:
+            yield i, warmup_scenario(files[i], compare)
+        return
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    # spawn: numba and MuJoCo are not safe to fork; each process compiles one file at a time
+    context = multiprocessing.get_context("spawn")
+    pool = ProcessPoolExecutor(max_workers=min(jobs, len(files)), mp_context=context)
+    try:
+        futures = {pool.submit(warmup_scenario, files[i], compare): i for i in order}
+        for future in as_completed(futures):
+            yield futures[future], future.result()
+    except BaseException:
+        # Ctrl-C (or a failed file): nothing queued starts, and a compile under way is stopped
+        # now rather than at its end (a killed compiler leaves the cache as it was, and its
+        # locks go with it)
+        for process in list(getattr(pool, "_processes", {}).values()):
+            process.terminate()
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown()
 
 
 def _alive(pid: int) -> bool:
@@ -228,6 +310,13 @@ def add_cli_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--compare", action="store_true", help="also the analytic comparison's kernels"
     )
+    parser.add_argument(
+        "--jobs",
+        type=int,
+        metavar="N",
+        default=os.cpu_count() or 1,
+        help="compile in N processes at once (default: the CPU count)",
+    )
     parser.add_argument("--background", action="store_true", help=argparse.SUPPRESS)
     parser.add_argument("--after", type=int, default=0, help=argparse.SUPPRESS)
     parser.add_argument("--defer", type=float, default=0.0, help=argparse.SUPPRESS)
@@ -255,16 +344,43 @@ def cli_main(args: argparse.Namespace) -> int:
     if not files:
         print("cablesim warmup: no shipped scenarios here; name the files", file=sys.stderr)
         return 2
+    if args.jobs < 1:
+        print(f"--jobs: expected an integer >= 1, got {args.jobs}", file=sys.stderr)
+        return 2
     start = time.perf_counter()
-    for path in files:
-        try:
-            _line(warmup_scenario(path, args.compare))
-        except ScenarioError as err:
-            print(str(err), file=sys.stderr)
-            return 2
-        except (CablesimError, OSError) as err:
-            print(f"{path}: {err}", file=sys.stderr)
-            return 2
+    jobs = min(args.jobs, len(files))
+    if len(files) > 1:
+        loops = len({loop_key(f) for f in files})
+        print(
+            f"compiling the control loops of {len(files)} scenario files (~{loops} distinct) "
+            f"in {jobs} process(es); Ctrl-C skips the rest",
+            flush=True,
+        )
+    done: list[WarmupResult] = []
+
+    def report(result: WarmupResult) -> None:
+        done.append(result)
+        prefix = f"[{len(done)}/{len(files)}] " if len(files) > 1 else ""
+        print(prefix, end="")
+        _line(result)
+
+    try:
+        warmup(files, report, jobs, args.compare)
+    except ScenarioError as err:
+        print(str(err), file=sys.stderr)
+        return 2
+    except (CablesimError, OSError) as err:
+        print(f"{err}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        # skipping is not a failure: what is missing compiles at its first run (or that run
+        # takes the Python loop), as without a warmup
+        print(
+            f"\nwarmup skipped after {time.perf_counter() - start:.1f} s: {len(done)} of "
+            f"{len(files)} scenario(s) ready; the others compile at their first run",
+            flush=True,
+        )
+        return 0
     print(f"kernels of {len(files)} scenario(s) ready in {time.perf_counter() - start:.1f} s")
     return 0
 

@@ -190,3 +190,32 @@ def test_the_background_compiler_waits_for_a_live_run_only() -> None:
     child = subprocess.Popen([sys.executable, "-c", "pass"])
     child.wait()
     assert not warmup._alive(child.pid)
+
+
+def test_distinct_kernels_have_their_own_compile_locks(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # flock conflicts between two opens of one file even in one process: what another process
+    # would see
+    from cablesim.compiled._cache import cache_lock
+
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
+    with cache_lock(kernel="run_block(controller 1)") as held:
+        assert held
+        with cache_lock(wait=False, kernel="run_block(controller 1)") as again:
+            assert not again  # the same kernel: wait for the compiler that holds it
+        with cache_lock(wait=False, kernel="run_block(controller 2)") as other:
+            assert other  # another kernel compiles at the same time
+        with cache_lock(wait=False) as index:
+            assert index  # the index lock is held only while numba writes its index
+
+
+def test_warmup_compiles_one_file_of_each_loop_first() -> None:
+    files = warmup.shipped_scenarios()
+    order = warmup.compile_order(files)
+    assert sorted(order) == list(range(len(files)))
+    keys = [warmup.loop_key(files[i]) for i in order]
+    distinct = len(set(keys))
+    assert len(set(keys[:distinct])) == distinct  # every distinct loop before any repeat
+    # the KNTU files share the robot; their controllers differ
+    assert warmup.loop_key(ROOT / "scenarios" / "kntu_lspb_qp.toml")[0] == "kntu_cdrpm"

@@ -637,6 +637,9 @@ def markdown(report: dict[str, Any], scenarios: bool = True) -> str:
         out += ["## Recording rate", "", *_rates_table(report["rates"]), ""]
     if report.get("first_run"):
         out += ["## First run", "", *_first_run_table(report["first_run"]), ""]
+    if report.get("scaling"):
+        out += ["## Step cost against the number of cables", ""]
+        out += [*_scaling_table(report["scaling"]), ""]
     if report.get("tension"):
         out += ["## Tension distribution", "", *_tension_table(report["tension"]), ""]
     if report.get("recording"):
@@ -883,6 +886,132 @@ def _rates_table(result: dict[str, Any]) -> list[str]:
     return lines
 
 
+# --------------------------------------------------------------------------- cable count
+#: cables of the generated spatial robots (3R3T: six cables at least, the platform suspended)
+SCALING_CABLES = (6, 8, 12, 16)
+
+
+def ring_robot(m: int) -> str:
+    """Description file (``cablesim robot build``) of a suspended 6-DOF robot with ``m`` force
+    cables: anchors on a circle of radius 2 m at 3 m height, attachments on the platform's top
+    face at radius 0.2 m, turned by ±15° about the vertical in turn (the cables lean both ways,
+    so the platform resists yaw), a 20 kg platform homed at 1 m height."""
+    lines = [
+        f'name = "ring{m}"',
+        f'description = "Suspended spatial robot, {m} force cables on a ring (benchmark)."',
+        'motion = "3R3T"',
+        "gravity = [0.0, 0.0, -9.81]",
+        "[platform]",
+        "mass = 20.0",
+        "inertia = [0.1, 0.1, 0.15]",
+        "[cables]",
+        'model = "rigid"',
+        "t_min = 10.0",
+        "t_max = 2000.0",
+        "[drive]",
+        'type = "force"',
+    ]
+    for i in range(m):
+        a = 2.0 * np.pi * i / m
+        b = a + np.radians(15.0 if i % 2 == 0 else -15.0)
+        lines += [
+            "[[cable]]",
+            f"anchor = [{2.0 * np.cos(a):.9f}, {2.0 * np.sin(a):.9f}, 3.0]",
+            f"attachment = [{0.2 * np.cos(b):.9f}, {0.2 * np.sin(b):.9f}, 0.05]",
+        ]
+    lines += ["[home]", "position = [0.0, 0.0, 1.0]", "orientation = [1.0, 0.0, 0.0, 0.0]"]
+    lines += ["[visual]", 'platform = "box"', "size = [0.2, 0.2, 0.05]"]
+    return "\n".join(lines) + "\n"
+
+
+def ring_scenario(robot_xml: Path) -> str:
+    """A 10 cm move of the ring robot under the decentralised PD (feed-forward from the
+    platform model, the tension QP), logging every period: the same loop for every cable
+    count."""
+    return f"""duration = 1.0
+[robot]
+name = "{robot_xml.as_posix()}"
+[physics]
+timestep = 0.001
+integrator = "RK4"
+[control]
+period = 0.001
+[initial]
+keyframe = "home"
+position = [0.0, 0.0, 1.0]
+orientation = [1.0, 0.0, 0.0, 0.0]
+[trajectory]
+type = "lspb"
+start = [0.0, 0.0, 1.0]
+end = [0.1, 0.1, 1.1]
+duration = 1.0
+blend_time = 0.3
+[controller]
+type = "decentralized_pd"
+kp = 2000.0
+kd = 200.0
+feedforward = true
+[controller.tension]
+method = "qp"
+t_min = 10.0
+t_max = 2000.0
+t_ref = 50.0
+fallback = "least_violation"
+[recording]
+rate = "every_step"
+"""
+
+
+def cable_scaling(sizes: Sizes, folder: Path) -> list[dict[str, Any]]:
+    """The step of the compiled loop against bare ``mj_step`` on generated spatial robots of
+    :data:`SCALING_CABLES` cables (:func:`ring_robot`, built by cablesim's robot builder): wall
+    and CPU time per physics step as :func:`run_step` and :func:`cpu_ratios` measure them, each
+    against the floor of its own model, measured beside it."""
+    from cablesim.robots.build import build_file
+
+    rows = []
+    for m in SCALING_CABLES:
+        description = folder / f"ring{m}.toml"
+        description.write_text(ring_robot(m))
+        built = build_file(description, folder / f"ring{m}")
+        assert built.robot_file is not None
+        path = folder / f"ring{m}_move.toml"
+        path.write_text(ring_scenario(built.robot_file))
+        scenario = load_scenario(path)
+        base = floor(scenario, sizes)["mj_step_nstep_us"]
+        run = run_step(scenario, sizes, folder)
+        base_cpu = _floor_cpu_us(scenario, sizes)
+        cpu, _ = _run_cpu_us(scenario, sizes, folder)
+        rows.append(
+            {
+                "cables": m,
+                "floor_us": base,
+                "run_us": run["us_per_physics_step"],
+                "ratio": run["us_per_physics_step"] / base,
+                "floor_cpu_us": base_cpu,
+                "run_cpu_us": cpu,
+                "cpu_ratio": cpu / base_cpu,
+                "engine": run["engine"],
+                "infeasible_steps": run["infeasible_steps_long_run"],
+            }
+        )
+    return rows
+
+
+def _scaling_table(rows: list[dict[str, Any]]) -> list[str]:
+    lines = [
+        "| cables | floor `nstep` [µs/step] | run, compiled [µs/step] | ratio "
+        "| floor CPU [µs/step] | run CPU [µs/step] | ratio |",
+        "|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['cables']} | {r['floor_us']:.1f} | {r['run_us']:.1f} | {r['ratio']:.1f}× "
+            f"| {r['floor_cpu_us']:.1f} | {r['run_cpu_us']:.1f} | {r['cpu_ratio']:.1f}× |"
+        )
+    return lines
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer steps and repeats (~1 min)")
@@ -908,6 +1037,11 @@ def main(argv: list[str] | None = None) -> int:
         "--rates",
         metavar="NAME",
         help="also time one scenario's compiled loop (wall and CPU) at 1000, 100, 10 records/s",
+    )
+    parser.add_argument(
+        "--scaling",
+        action="store_true",
+        help="also the step cost against the cable count (6, 8, 12, 16 cables, generated)",
     )
     parser.add_argument(
         "--cpu",
@@ -951,6 +1085,8 @@ def main(argv: list[str] | None = None) -> int:
             ]
         if args.cpu:
             report["cpu"] = [cpu_ratios(f, sizes, folder) for f in _scenario_files(args.scenario)]
+        if args.scaling:
+            report["scaling"] = cable_scaling(sizes, folder)
         if args.rates:
             report["rates"] = recording_rates(SCENARIOS / f"{args.rates}.toml", sizes, folder)
         if args.first_run:

@@ -8,19 +8,17 @@ results table: worker start-up (spawn, imports, the kernels loaded from the cach
 every case and its log, as a user meets it. The pool sizes are measured in turn, ``--repeats``
 rounds (1, 2, 1, 2, ...), and the best wall time of each is kept: the machine is shared, and
 adjacent measurements are what makes a ratio meaningful. Reported per pool size: wall time,
-cases/s, the CPU time of the sweep (this process and its workers, every thread), the load
-average around the measurement, the speed-up t(1) / t(W) and the parallel efficiency
-speed-up / W (goal >= 0.8). Every sweep must give the same metrics.
+cases/s, the load average around the measurement, the speed-up t(1) / t(W) and the parallel
+efficiency speed-up / W (goal >= 0.8). Every sweep must give the same metrics.
 
 The shipped sweep logs its cases at 100 Hz; ``--every-step`` measures the same cases logging
 every control period as well (the base scenario's rate), where writing each log costs about as
 much CPU as simulating it (the log writer's thread already keeps the second core busy under one
 worker).
 
-The load average is printed around each measurement. Where other sessions keep the cores busy,
-the kernel shares the CPU between sessions (autogroups), not processes: the sweep then gets its
-session's share whatever its pool size, and the "cores used" column (CPU time / wall time) says
-so; a speed-up is only meaningful where 2 workers used close to 2 cores.
+Where other sessions keep the cores busy (the load average above the core count), Linux shares
+the CPU between sessions (autogroups), not processes: the sweep then gets its session's share
+whatever its pool size, and no speed-up measured then says what the pool does on free cores.
 
 Usage: ``python tools/bench_sweep.py [--sweep FILE] [--workers 1 2] [--repeats N]
 [--duration S] [--every-step] [--json PATH]``
@@ -32,7 +30,6 @@ import argparse
 import dataclasses
 import json
 import os
-import resource
 import tempfile
 import time
 from pathlib import Path
@@ -50,14 +47,6 @@ GOAL_EFFICIENCY = 0.8
 _TIME_COLUMNS = {"wall_time_s"}
 
 
-def _cpu_s() -> float:
-    """CPU time [s] of this process and of its children that have exited (the pool's workers,
-    once the pool is shut down)."""
-    own = resource.getrusage(resource.RUSAGE_SELF)
-    children = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
-
-
 def every_step(spec: SweepSpec) -> SweepSpec:
     """``spec`` with every case logging every control period."""
     return dataclasses.replace(spec, grid={**spec.grid, "recording.rate": ["every_step"]})
@@ -66,7 +55,6 @@ def every_step(spec: SweepSpec) -> SweepSpec:
 def run(spec: SweepSpec, workers: int, folder: Path, duration: float | None) -> dict[str, Any]:
     """One whole sweep on ``workers`` local workers."""
     load0 = os.getloadavg()[0]
-    cpu0 = _cpu_s()
     t0 = time.perf_counter()
     result = run_sweep(
         spec,
@@ -77,7 +65,6 @@ def run(spec: SweepSpec, workers: int, folder: Path, duration: float | None) -> 
         force=True,
     )
     wall = time.perf_counter() - t0
-    cpu = _cpu_s() - cpu0
     if result.exit_code != 0:
         raise SystemExit(f"{workers} workers: {len(result.failed)} cases did not complete")
     return {
@@ -85,8 +72,6 @@ def run(spec: SweepSpec, workers: int, folder: Path, duration: float | None) -> 
         "cases": len(result.rows),
         "wall_s": wall,
         "cases_per_s": len(result.rows) / wall,
-        "cpu_s": cpu,
-        "cores_used": cpu / wall,
         "case_time_sum_s": sum(float(r["case_time_s"]) for r in result.rows),
         "load_before": load0,
         "load_after": os.getloadavg()[0],
@@ -144,8 +129,8 @@ def print_report(report: dict[str, Any]) -> None:
     for r in report["runs"]:
         print(
             f"  {r['workers']:2d} workers: {r['wall_s']:6.2f} s wall ({r['cases_per_s']:5.2f} "
-            f"cases/s), CPU {r['cpu_s']:6.2f} s ({r['cores_used']:.2f} cores used), load "
-            f"{r['load_before']:.1f}–{r['load_after']:.1f}; speed-up {r['speedup']:4.2f} "
+            f"cases/s), load {r['load_before']:.1f}–{r['load_after']:.1f}; speed-up "
+            f"{r['speedup']:4.2f} "
             f"(efficiency {r['efficiency']:4.2f}, goal >= {GOAL_EFFICIENCY})"
         )
     print(f"  metrics identical across pool sizes and repeats: {report['metrics_identical']}")
@@ -157,7 +142,7 @@ def main() -> None:
     parser.add_argument(
         "--workers", type=int, nargs="+", default=[1, 2], help="pool sizes (default: 1 2)"
     )
-    parser.add_argument("--repeats", type=int, default=2, help="rounds (default 2)")
+    parser.add_argument("--repeats", type=int, default=3, help="rounds (default 3)")
     parser.add_argument(
         "--duration", type=float, help="simulated time per case [s] (default: the sweep's)"
     )

@@ -1,9 +1,20 @@
-"""numba cache locators for the compiled loop: one source stamp for all kernel sources.
+"""numba cache locators for the compiled loop: one source stamp for all kernel sources; the
+locks that let several processes compile into one cache.
 
 numba stamps a cached function with the hash of the file that defines it. The loop kernel
 inlines the controllers, the trajectory, the step hooks and the tension solver from other files
 (and constants from :mod:`cablesim.control`), so a change in any of them must invalidate every
 cached kernel: the stamp here hashes all of those sources together.
+
+Locks (``flock`` on files in the temporary folder, named after the cache folder; they go with
+the process, so a killed compiler leaves none behind):
+
+* one per kernel and signature (:func:`compile_locked`): two processes that need the same
+  machine code compile it once; the second waits and loads what the first wrote. Distinct
+  kernels (the loops of other controllers or robots) compile at the same time;
+* one per cache (:func:`cache_lock`) around every write of numba's index of a function (one
+  index file holds every signature of a kernel: two processes adding to it at once would lose
+  one entry).
 """
 
 from __future__ import annotations
@@ -23,6 +34,7 @@ __all__ = [
     "KernelsNotCached",
     "cache_lock",
     "cache_lock_path",
+    "compile_locked",
     "entry_point",
     "load_cached",
     "register_cache_locators",
@@ -90,11 +102,21 @@ class _UserWide(_Stamped, caching.UserWideCacheLocator):
 def register_cache_locators() -> None:
     """Put the locators first in numba's list (idempotent): a user-set ``NUMBA_CACHE_DIR``
     first, then ``__pycache__`` beside the sources, then numba's per-user folder, all stamped by
-    :func:`source_stamp`."""
+    :func:`source_stamp`; and make every save into numba's cache hold :func:`cache_lock`."""
     classes = caching.CacheImpl._locator_classes
     for locator in (_UserWide, _InTree, _UserProvided):
         if locator not in classes:
             classes.insert(0, locator)
+    save = caching.Cache.save_overload
+    if not getattr(save, "_cablesim_locked", False):
+
+        @functools.wraps(save)
+        def locked_save(self: Any, sig: Any, data: Any) -> None:
+            with cache_lock():
+                save(self, sig, data)
+
+        locked_save._cablesim_locked = True  # type: ignore[attr-defined]
+        caching.Cache.save_overload = locked_save  # type: ignore[method-assign]
 
 
 def load_cached(dispatcher: Any, signature: tuple[Any, ...]) -> bool | None:
@@ -124,27 +146,29 @@ def load_cached(dispatcher: Any, signature: tuple[Any, ...]) -> bool | None:
         return None
 
 
-def cache_lock_path() -> Path:
+def cache_lock_path(kernel: str = "") -> Path:
     """The lock file of the kernel cache in use (one per cache folder: ``NUMBA_CACHE_DIR`` or
-    the package's), in the temporary folder."""
+    the package's), in the temporary folder; ``kernel``: the lock of one kernel's compile in
+    that cache (:func:`compile_locked`)."""
     where = os.environ.get("NUMBA_CACHE_DIR", "") + "|" + str(_PACKAGE)
     key = hashlib.sha256(where.encode()).hexdigest()[:16]
+    if kernel:
+        key += "-" + hashlib.sha256(kernel.encode()).hexdigest()[:16]
     return Path(tempfile.gettempdir()) / f"cablesim-kernels-{key}.lock"
 
 
 @contextlib.contextmanager
-def cache_lock(wait: bool = True) -> Iterator[bool]:
-    """Hold the kernel cache's lock while compiling into it, so that two processes never
-    compile (and write numba's per-function index) at the same time: the second waits and then
-    loads what the first wrote. Yields ``False`` without waiting when ``wait`` is false and
-    another process holds the lock. The lock goes with the process (``flock``): a killed
-    compiler leaves none behind."""
+def cache_lock(wait: bool = True, kernel: str = "") -> Iterator[bool]:
+    """Hold the kernel cache's lock (``kernel``: the lock of that kernel's compile; see the
+    module docstring). Yields ``False`` without waiting when ``wait`` is false and another
+    process holds the lock. The lock goes with the process (``flock``): a killed compiler
+    leaves none behind."""
     try:
         import fcntl
     except ImportError:  # no flock (Windows): numba's own atomic file replacement only
         yield True
         return
-    path = cache_lock_path()
+    path = cache_lock_path(kernel)
     with open(path, "a+b") as handle:
         flags = fcntl.LOCK_EX if wait else fcntl.LOCK_EX | fcntl.LOCK_NB
         try:
@@ -158,18 +182,25 @@ def cache_lock(wait: bool = True) -> Iterator[bool]:
             fcntl.flock(handle.fileno(), fcntl.LOCK_UN)
 
 
+def compile_locked(dispatcher: Any, signature: tuple[Any, ...]) -> bool:
+    """Compile ``dispatcher`` for ``signature`` into the cache holding that kernel's lock,
+    unless another process wrote it meanwhile (then it is loaded); whether this process
+    compiled it. Other kernels compile in other processes at the same time."""
+    kernel = f"{dispatcher.py_func.__module__}.{dispatcher.py_func.__qualname__}{signature!r}"
+    with cache_lock(kernel=kernel):
+        # another process may have compiled it while this one waited for the lock
+        if load_cached(dispatcher, signature):
+            return False
+        dispatcher.compile(signature)
+        return True
+
+
 def entry_point(dispatcher: Any, signature: tuple[Any, ...], cached_only: bool) -> tuple[Any, bool]:
     """(the machine code's entry point of ``dispatcher`` for ``signature``, whether this process
     compiled it). Loaded from the cache where it is there; else :class:`KernelsNotCached` when
-    ``cached_only``, or compiled holding :func:`cache_lock` (after waiting for another compiler,
-    what it wrote is loaded instead)."""
+    ``cached_only``, or compiled by :func:`compile_locked`."""
     found = load_cached(dispatcher, signature)
     if found is False and cached_only:
         raise KernelsNotCached(f"{dispatcher.__name__} of this run is not in the kernel cache")
-    compiled_here = False
-    if not found:
-        with cache_lock():
-            if not load_cached(dispatcher, signature):
-                dispatcher.compile(signature)
-                compiled_here = True
+    compiled_here = not found and compile_locked(dispatcher, signature)
     return getattr(dispatcher.overloads[signature], "entry_point"), compiled_here  # noqa: B009

@@ -165,12 +165,12 @@ class CompiledRun:
         # the loop's machine code for these kinds and argument types, compiled (or loaded from
         # numba's cache) once; calling it directly skips numba's dispatch, which would redo the
         # literal-argument analysis on every call. ``cached_only``: KernelsNotCached instead of
-        # compiling. A compile holds the cache's lock (another process compiling the same
-        # kernels is waited for, and its machine code loaded).
+        # compiling. A compile holds the kernel's lock (another process compiling the same
+        # kernel is waited for, and its machine code loaded).
         from numba import typeof, types
 
         from cablesim.compiled import loop
-        from cablesim.compiled._cache import KernelsNotCached, cache_lock, load_cached
+        from cablesim.compiled._cache import KernelsNotCached, compile_locked, load_cached
         from cablesim.compiled.dispatch import loop_for
 
         run_block = loop_for(self._kinds[0], self.trajectory.kernel)
@@ -191,11 +191,7 @@ class CompiledRun:
             run_block.compile(signature)
             self.compiled_here = True
         elif not found:
-            with cache_lock():
-                # another process may have compiled it while this one waited for the lock
-                if not load_cached(run_block, signature):
-                    run_block.compile(signature)
-                    self.compiled_here = True
+            self.compiled_here = compile_locked(run_block, signature)
         return getattr(run_block.overloads[signature], "entry_point")  # noqa: B009
 
     def run_block(self, k0: int) -> tuple[int, int, int, int]:

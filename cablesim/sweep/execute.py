@@ -4,9 +4,11 @@
 nothing runs if one is invalid), skips the cases an earlier run of the same sweep finished (a
 results row with a final status and its MCAP file), and runs the rest:
 
-* locally on a :class:`concurrent.futures.ProcessPoolExecutor` with the ``spawn`` start method
-  (MuJoCo and the MCAP writer threads are not fork-safe); workers write their logs straight into
-  ``DIR/cases``;
+* locally on a :class:`concurrent.futures.ProcessPoolExecutor` whose workers are forked from a
+  fork server (:func:`worker_context`): a clean, single-threaded process that has imported
+  cablesim, MuJoCo and numba once, so a worker starts in milliseconds instead of paying the
+  imports (a second or more on two cores) itself; ``spawn`` where there is no fork server.
+  Workers write their logs straight into ``DIR/cases``;
 * on a Dask distributed cluster when a scheduler address is given; workers send each log back with
   its outcome and this process writes it, so workers need no shared file system.
 
@@ -43,9 +45,11 @@ __all__ = [
     "ENV_SCHEDULER",
     "EXIT_INTERRUPTED",
     "FINISHED_STATUSES",
+    "WORKER_PRELOAD",
     "SchedulerUnavailable",
     "SweepResult",
     "run_sweep",
+    "worker_context",
 ]
 
 #: environment variable with the Dask scheduler address (``tcp://host:8786``)
@@ -56,6 +60,15 @@ FINISHED_STATUSES = ("completed", "diverged", "failed")
 EXIT_INTERRUPTED = 130
 #: how long to wait for the Dask scheduler to answer before giving up [s]
 _CONNECT_TIMEOUT = 10.0
+#: what the local pool's fork server imports before it forks the workers (imports only: no
+#: model, no thread, nothing that is unsafe to fork)
+WORKER_PRELOAD = (
+    "cablesim.sweep.worker",
+    "cablesim.runner",
+    "cablesim.compiled.program",
+    "cablesim.compiled.loop",
+    "cablesim.workspace.interference_kernel",
+)
 
 OnOutcome = Callable[[CaseOutcome], None]
 
@@ -211,7 +224,7 @@ def run_sweep(
 
 # ----------------------------------------------------------------------------------- backends
 def _run_local(tasks: Sequence[CaseTask], workers: int, on_outcome: OnOutcome) -> bool:
-    """Run ``tasks`` on a spawn-context process pool; True if interrupted.
+    """Run ``tasks`` on a local process pool (:func:`worker_context`); True if interrupted.
 
     At most ``workers`` cases are in flight, so on Ctrl-C nothing is queued: the running cases
     (which got the terminal's SIGINT too) finish as "interrupted" with their logs finalised and
@@ -219,7 +232,7 @@ def _run_local(tasks: Sequence[CaseTask], workers: int, on_outcome: OnOutcome) -
     """
     from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 
-    context = multiprocessing.get_context("spawn")
+    context = worker_context()
     n = max(1, min(workers, len(tasks)))
     pending = iter(tasks)
     running: dict[Future[CaseOutcome], CaseTask] = {}
@@ -250,6 +263,35 @@ def _run_local(tasks: Sequence[CaseTask], workers: int, on_outcome: OnOutcome) -
                 collect(f)
             return True
     return False
+
+
+def worker_context() -> multiprocessing.context.BaseContext:
+    """The start method of the local pool's workers: ``forkserver`` with :data:`WORKER_PRELOAD`
+    where the platform has it (the server is started once per process, with one BLAS/OpenMP
+    thread per worker in its environment, as :func:`~cablesim.sweep.worker.init_worker` sets),
+    else ``spawn``. Neither forks this process: MuJoCo, numba's and the log writers' threads
+    are not safe to fork."""
+    if "forkserver" not in multiprocessing.get_all_start_methods():
+        return multiprocessing.get_context("spawn")
+    from multiprocessing import forkserver
+
+    from cablesim.sweep.worker import THREAD_VARIABLES
+
+    context = multiprocessing.get_context("forkserver")
+    context.set_forkserver_preload(list(WORKER_PRELOAD))
+    # the server reads the thread variables as it imports numpy: set them for its start only
+    saved = {name: os.environ.get(name) for name in THREAD_VARIABLES}
+    try:
+        for name in THREAD_VARIABLES:
+            os.environ.setdefault(name, "1")
+        forkserver.ensure_running()
+    finally:
+        for name, value in saved.items():
+            if value is None:
+                os.environ.pop(name, None)
+            else:
+                os.environ[name] = value
+    return context
 
 
 def _connect(address: str) -> Any:

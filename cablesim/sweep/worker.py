@@ -23,6 +23,7 @@ from typing import Any
 
 __all__ = [
     "STATUS_ERROR",
+    "THREAD_VARIABLES",
     "CaseOutcome",
     "CaseTask",
     "init_worker",
@@ -35,7 +36,7 @@ __all__ = [
 STATUS_ERROR = "error"
 #: one thread per linear-algebra library in each worker: the matrices of a cable robot are tiny
 #: (m × 6) and the sweep's parallelism is across cases, so more threads only oversubscribe cores
-_THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 
 
 @dataclass(frozen=True)
@@ -77,7 +78,7 @@ def init_worker() -> None:
     """Process-pool initialiser: one BLAS/OpenMP thread per worker unless set already, and
     SIGINT ignored between cases (the run installs its own handler, so Ctrl-C interrupts a
     running case cleanly but never kills an idle worker and breaks the pool)."""
-    for name in _THREAD_VARIABLES:
+    for name in THREAD_VARIABLES:
         os.environ.setdefault(name, "1")
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
@@ -96,7 +97,6 @@ def run_case(task: CaseTask) -> CaseOutcome:
         result = run_scenario(scenario, out_dir, quiet=True, compare=task.compare)
         log = Path(result.path).read_bytes() if scratch is not None else None
         summary = dict(result.summary)
-        summary.update(_settling(Path(result.path)))
         if summary.get("task") == "planar_translational":
             summary["max_orientation_error_rad"] = None  # the platform cannot rotate
         return CaseOutcome(
@@ -117,19 +117,6 @@ def run_case(task: CaseTask) -> CaseOutcome:
     finally:
         if scratch is not None:
             shutil.rmtree(scratch, ignore_errors=True)
-
-
-def _settling(log: Path) -> dict[str, Any]:
-    """The errors after the reference settles (:func:`cablesim.sweep.results.settling_metrics`)
-    from the case's log; empty when the log cannot be read."""
-    from cablesim.recording import RecordingError, read_mcap
-    from cablesim.sweep.results import settling_metrics
-
-    try:
-        records = read_mcap(log)
-        return settling_metrics(records.t, records["position"], records["reference_position"])
-    except (RecordingError, KeyError, OSError):
-        return {}
 
 
 def task_plugins(specs: list[str]) -> tuple[tuple[str, str | None], ...]:
