@@ -4,6 +4,7 @@ reading of their definition, written here as plain loops over the whole record l
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -87,3 +88,22 @@ def test_no_records_and_bad_shapes_give_no_metrics() -> None:
     empty = {"final_position_error_m": None, "settling_time_s": None}
     assert SettlingTracker().metrics() == empty
     assert settling_metrics([0.0], np.zeros((1, 3)), np.zeros((2, 3))) == empty
+
+
+@pytest.mark.parametrize("engine", ["compiled", "python"])
+def test_both_loops_report_the_settling_of_their_own_log(engine: str, tmp_path: Path) -> None:
+    """The double step of paper 001 for 0.3 s: the summary's final error and settling time,
+    accumulated as the loop ran, are those of the whole log read back."""
+    from cablesim.recording import read_mcap
+    from cablesim.runner import run_scenario
+
+    step = Path(__file__).resolve().parents[1] / "scenarios" / "trevisani2006_step.toml"
+    result = run_scenario(step, tmp_path, quiet=True, duration=0.3, engine=engine)
+    assert result.status == "completed" and result.summary["engine"].startswith(engine)
+    log = read_mcap(result.path)
+    expected = settling_metrics(log.t, log["position"], log["reference_position"])
+    assert expected["settling_time_s"] is not None  # the step moves the reference
+    assert result.summary["settling_time_s"] == expected["settling_time_s"]
+    assert result.summary["final_position_error_m"] == pytest.approx(
+        expected["final_position_error_m"], rel=ROUNDING, abs=ROUNDING
+    )

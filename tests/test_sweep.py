@@ -28,7 +28,7 @@ from cablesim.cli import main as cli_main_of
 from cablesim.runner import run_scenario
 from cablesim.scenario import ScenarioError
 from cablesim.sweep import SweepError, build_cases, load_sweep, parse_sweep, run_sweep
-from cablesim.sweep.results import METRIC_COLUMNS
+from cablesim.sweep.results import METRIC_COLUMNS, settling_metrics
 from cablesim.sweep.toml_text import dumps
 
 if sys.version_info >= (3, 11):
@@ -50,6 +50,8 @@ PAYLOAD = [10.0, 20.0]  # [kg]
 # writes the shortest repr that reads back to the same double. So the metrics of a case must agree
 # exactly between backends and with its own log; any difference is a real one.
 EXACT = 0.0
+# math.dist and numpy's norm may round the last bit of a distance differently
+ROUNDING = 1e-15
 # Columns that measure the machine, not the simulation
 TIME_COLUMNS = {"wall_time_s", "case_time_s"}
 # Random sampling check: the mean of 4000 draws lies within 5 standard errors of the
@@ -157,6 +159,16 @@ def test_grid_on_local_pool(grid_run: tuple[Path, Path, Any]) -> None:
         assert abs(float(row["max_position_error_m"]) - error) <= EXACT
         assert abs(float(row["min_tension_n"]) - min(tensions)) <= EXACT
         assert abs(float(row["max_tension_n"]) - max(tensions)) <= EXACT
+        # how the tracking ended, accumulated as the case ran: the last record's error, and
+        # the settling time over the whole log at once
+        last = records[-1]
+        final = math.dist(last["position"], last["reference_position"])
+        assert abs(float(row["final_position_error_m"]) - final) <= ROUNDING
+        t = [r["t"] for r in records]
+        position = [r["position"] for r in records]
+        reference = [r["reference_position"] for r in records]
+        settling = settling_metrics(t, position, reference)["settling_time_s"]
+        assert row["settling_time_s"] == ("" if settling is None else repr(settling))
         assert float(row["simulated_time_s"]) == pytest.approx(DURATION, rel=1e-12)
     # the payload and the gain reach the physics: the four cases' tension ranges all differ
     assert len({r["max_tension_n"] for r in rows}) == 4

@@ -3,6 +3,7 @@ the start; the counts of the summary at the end."""
 
 from __future__ import annotations
 
+import functools
 import subprocess
 from importlib import metadata as importlib_metadata
 from pathlib import Path
@@ -23,7 +24,10 @@ _VERSIONED_PACKAGES = ("cablesim", "mujoco", "numpy", "scipy", "qpsolvers", "daq
 RUN_METADATA_NAME = "cablesim_run"
 
 
+@functools.lru_cache(maxsize=1)
 def _versions() -> dict[str, str]:
+    # read once per process: the modules this process has loaded do not change with a later
+    # install (and a sweep's worker runs many cases)
     out = {}
     for name in _VERSIONED_PACKAGES:
         try:

@@ -127,7 +127,7 @@ class PythonLoop:
             recorder.record(topic, t, fields)
             if topic == STATE_TOPIC:
                 applied = out.command if winch else out.tension_command
-                diagnostics.add_record(t, s.position, s.orientation, s.tension, applied)
+                diagnostics.add_record(t, s.position, s.orientation, s.tension, applied, ref_pos)
             if scene is not None and topic == STATE_TOPIC:
                 update = scene.poll(t, s.position, s.orientation, s.tension)
                 if update is not None:

@@ -389,6 +389,8 @@ def run_scenario(
         "real_time_factor": simulated / wall if wall > 0 else math.inf,
         "max_position_error_m": stats.position_error,
         "max_orientation_error_rad": stats.orientation_error,
+        # the error at the last record and the settling time (cablesim.settling)
+        **diagnostics.settling(),
         "min_tension_n": stats.tension_min if periods else math.nan,
         "max_tension_n": stats.tension_max if periods else math.nan,
         "max_motor_torque_nm": stats.torque_max if winch else None,
