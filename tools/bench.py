@@ -628,7 +628,7 @@ def _tension_table(result: dict[str, Any]) -> list[str]:
 def markdown(report: dict[str, Any], scenarios: bool = True) -> str:
     """The report as Markdown tables (``scenarios=False``: every section but the first)."""
     out = []
-    if scenarios:
+    if scenarios and report["scenarios"]:
         out += ["## Simulation step against the floor", "", *_scenario_table(report["scenarios"])]
         out.append("")
     if report.get("profile"):
@@ -639,6 +639,8 @@ def markdown(report: dict[str, Any], scenarios: bool = True) -> str:
         out += ["## Recording rate", "", *_rates_table(report["rates"]), ""]
     if report.get("first_run"):
         out += ["## First run", "", *_first_run_table(report["first_run"]), ""]
+    if report.get("quickstart"):
+        out += ["## First run after install", "", *_quickstart_table(report["quickstart"]), ""]
     if report.get("scaling"):
         out += ["## Step cost against the number of cables", ""]
         out += [*_scaling_table(report["scaling"]), ""]
@@ -765,6 +767,72 @@ def _first_run_table(rows: list[dict[str, Any]]) -> list[str]:
         lines.append(
             f"| {r['scenario']} | {r['cold_wall_s']:.1f} | {loop} | {r['second_wall_s']:.1f} "
             f"| {r['warmup_s']:.0f} | {r['after_warmup_wall_s']:.1f} |"
+        )
+    return lines
+
+
+# ------------------------------------------------------------------------------ quickstart
+def quickstart(files: list[Path], folder: Path) -> dict[str, Any]:
+    """What a fresh install meets (each run a whole process, as the command line runs it):
+
+    * **cold**: each file's first run on an empty kernel cache, as ``cablesim run`` does it
+      (the Python loop where it is quicker than compiling; files that compile first are not
+      run, their row says so; no background compile is started);
+    * **warmup**: ``cablesim warmup FILE ...`` of all the files on another empty cache, in
+      parallel processes, as the Quickstart runs it;
+    * **after warmup**: each file's first run on that cache.
+    """
+    import os
+
+    from cablesim.warmup import python_loop_is_quicker
+
+    def env(cache: Path) -> dict[str, str]:
+        out = _cold_env(cache)
+        out["CABLESIM_BACKGROUND_COMPILE"] = "0"  # nothing left running after the benchmark
+        return out
+
+    def first(path: Path, cache: Path) -> tuple[float, str]:
+        wall, out = _timed([sys.executable, "-c", _FIRST_RUN, str(path), str(folder)], env(cache))
+        return wall, str(json.loads(out.strip().splitlines()[-1])["engine"])
+
+    cold_cache = Path(tempfile.mkdtemp(dir=folder))
+    warm_cache = Path(tempfile.mkdtemp(dir=folder))
+    rows: list[dict[str, Any]] = []
+    load = [os.getloadavg()[0]]
+    for path in files:
+        scenario = load_scenario(path)
+        row: dict[str, Any] = {"scenario": path.stem}
+        if python_loop_is_quicker(scenario.n_periods, scenario.file.compare.enabled):
+            row["cold_wall_s"], row["cold_engine"] = first(path, cold_cache)
+        else:
+            row["cold_wall_s"], row["cold_engine"] = None, "compiles first"
+        rows.append(row)
+    load.append(os.getloadavg()[0])
+    warmup_s, _ = _timed(
+        [sys.executable, "-m", "cablesim.cli", "warmup", *map(str, files)], env(warm_cache)
+    )
+    load.append(os.getloadavg()[0])
+    for row, path in zip(rows, files, strict=True):
+        row["after_warmup_wall_s"], row["after_warmup_engine"] = first(path, warm_cache)
+    load.append(os.getloadavg()[0])
+    return {"warmup_s": warmup_s, "load": load, "rows": rows}
+
+
+def _quickstart_table(result: dict[str, Any]) -> list[str]:
+    load = result["load"]
+    lines = [
+        f"`cablesim warmup` of these files on an empty cache: {result['warmup_s']:.0f} s; load "
+        f"average {min(load):.1f}–{max(load):.1f}",
+        "",
+        "| scenario | first run, empty cache [s] | loop it ran | first run after warmup [s] "
+        "| loop it ran |",
+        "|---|---:|---|---:|---|",
+    ]
+    for r in result["rows"]:
+        cold = "–" if r["cold_wall_s"] is None else f"{r['cold_wall_s']:.1f}"
+        lines.append(
+            f"| {r['scenario']} | {cold} | {r['cold_engine'].split(' (')[0]} "
+            f"| {r['after_warmup_wall_s']:.1f} | {r['after_warmup_engine'].split(' (')[0]} |"
         )
     return lines
 
@@ -1041,6 +1109,17 @@ def main(argv: list[str] | None = None) -> int:
         help="also time one scenario's compiled loop (wall and CPU) at 1000, 100, 10 records/s",
     )
     parser.add_argument(
+        "--no-steps",
+        action="store_true",
+        help="skip the step-against-the-floor table (for the other measurements alone)",
+    )
+    parser.add_argument(
+        "--quickstart",
+        action="store_true",
+        help="also each file's first run on an empty cache and after `cablesim warmup` of all "
+        "of them (minutes: the kernels are compiled)",
+    )
+    parser.add_argument(
         "--scaling",
         action="store_true",
         help="also the step cost against the cable count (6, 8, 12, 16 cables, generated)",
@@ -1076,9 +1155,11 @@ def main(argv: list[str] | None = None) -> int:
     }
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
-        report["scenarios"] = [
-            bench_scenario(f, sizes, folder) for f in _scenario_files(args.scenario)
-        ]
+        report["scenarios"] = (
+            []
+            if args.no_steps
+            else [bench_scenario(f, sizes, folder) for f in _scenario_files(args.scenario)]
+        )
         if args.profile:
             report["profile"] = [
                 profile(SCENARIOS / f"{n}.toml", sizes, folder)
@@ -1089,6 +1170,10 @@ def main(argv: list[str] | None = None) -> int:
             report["cpu"] = [cpu_ratios(f, sizes, folder) for f in _scenario_files(args.scenario)]
         if args.scaling:
             report["scaling"] = cable_scaling(sizes, folder)
+        if args.quickstart:
+            # the shipped scenario files (a plug-in example needs its --plugin)
+            files = [f for f in _scenario_files(args.scenario) if f.parent == SCENARIOS]
+            report["quickstart"] = quickstart(files, folder)
         if args.rates:
             report["rates"] = recording_rates(SCENARIOS / f"{args.rates}.toml", sizes, folder)
         if args.first_run:
