@@ -136,17 +136,29 @@ class WarmupResult:
 
 def warmup_scenario(path: str | os.PathLike[str], compare: bool = False) -> WarmupResult:
     """Compile (or find in the cache) the compiled loop of the scenario file ``path``, as
-    ``cablesim run FILE`` would build it (``compare``: as ``cablesim run FILE --compare``);
-    nothing is simulated or written but the cache."""
+    ``cablesim run FILE`` would build it (``compare``: as ``cablesim run FILE --compare``), and
+    the kernels of its pre-flight check and diagnostics (the interference test); nothing is
+    simulated or written but the cache."""
+    import numpy as np
+
     from cablesim.compiled._cache import KernelsNotCached
     from cablesim.control.registry import build_controller
+    from cablesim.diagnostics import RunDiagnostics
     from cablesim.runner import compile_loop, prepare_run
     from cablesim.runner.compare import _make_plant
+    from cablesim.runner.setup import _preflight
     from cablesim.scenario import load_scenario
 
     start = time.perf_counter()
     scenario = load_scenario(path)
     robot, state, trajectory, controller = prepare_run(scenario)
+    # what the run evaluates before and beside its loop, on the same inputs: their kernels
+    # (cablesim.workspace.interference_kernel) compile here too, not in the first run
+    _preflight(scenario, robot, state, trajectory)
+    diagnostics = RunDiagnostics(robot, scenario.period)
+    command = np.zeros(robot.n_cables)
+    diagnostics.add_record(0.0, state.position, state.orientation, state.tension, command)
+    diagnostics.flush()
     plant = plant_controller = None
     if compare or scenario.file.compare.enabled:  # the analytic plant beside MuJoCo
         plant, plant_controller, _ = _make_plant(build_controller, scenario, robot)
@@ -172,8 +184,10 @@ def shipped_scenarios() -> list[Path]:
 
 
 def loop_key(path: str | os.PathLike[str]) -> tuple[str, ...]:
-    """What decides a scenario file's compiled loop, as far as its text says (robot, controller,
-    trajectory, comparison): files with equal keys mostly share their kernels."""
+    """What mostly decides a scenario file's compiled loop, as far as its text says: the
+    controller and whether the analytic comparison runs beside it (the loop is one kernel per
+    controller kind; robots of one drive and task share it). Files with equal keys mostly share
+    their kernels."""
     if sys.version_info >= (3, 11):
         import tomllib
     else:  # pragma: no cover - Python 3.10
@@ -188,12 +202,7 @@ def loop_key(path: str | os.PathLike[str]) -> tuple[str, ...]:
         value = data.get(table, {})
         return str(value.get(key, "")) if isinstance(value, dict) else ""
 
-    return (
-        field("robot", "name"),
-        field("controller", "type"),
-        field("trajectory", "type"),
-        field("compare", "enabled"),
-    )
+    return (field("controller", "type"), str(field("compare", "enabled") == "True"))
 
 
 def compile_order(paths: Sequence[str | os.PathLike[str]]) -> list[int]:
@@ -351,10 +360,9 @@ def cli_main(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     jobs = min(args.jobs, len(files))
     if len(files) > 1:
-        loops = len({loop_key(f) for f in files})
         print(
-            f"compiling the control loops of {len(files)} scenario files (~{loops} distinct) "
-            f"in {jobs} process(es); Ctrl-C skips the rest",
+            f"compiling the control loops of {len(files)} scenario files in {jobs} "
+            "process(es), one line per file as it is done; Ctrl-C skips the rest",
             flush=True,
         )
     done: list[WarmupResult] = []

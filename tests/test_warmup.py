@@ -220,5 +220,6 @@ def test_warmup_compiles_one_file_of_each_loop_first() -> None:
     keys = [warmup.loop_key(files[i]) for i in order]
     distinct = len(set(keys))
     assert len(set(keys[:distinct])) == distinct  # every distinct loop before any repeat
-    # the KNTU files share the robot; their controllers differ
-    assert warmup.loop_key(ROOT / "scenarios" / "kntu_lspb_qp.toml")[0] == "kntu_cdrpm"
+    # the two LSPB files share their controller and the comparison; the free fall runs open loop
+    lspb = [warmup.loop_key(ROOT / "scenarios" / f"kntu_lspb_{m}.toml") for m in ("qp", "pinv")]
+    assert lspb[0] == lspb[1] != warmup.loop_key(ROOT / "scenarios" / "kntu_freefall.toml")
