@@ -772,8 +772,10 @@ def _first_run_table(rows: list[dict[str, Any]]) -> list[str]:
 
 
 # ------------------------------------------------------------------------------ quickstart
-def quickstart(files: list[Path], folder: Path) -> dict[str, Any]:
-    """What a fresh install meets (each run a whole process, as the command line runs it):
+def quickstart(files: list[Path], folder: Path, warm: Path | None = None) -> dict[str, Any]:
+    """What a fresh install meets (each run a whole process, as the command line runs it; wall
+    time, and the process's CPU time, every thread, which the machine's other load does not
+    inflate):
 
     * **cold**: each file's first run on an empty kernel cache, as ``cablesim run`` does it
       (the Python loop where it is quicker than compiling; files that compile first are not
@@ -781,8 +783,12 @@ def quickstart(files: list[Path], folder: Path) -> dict[str, Any]:
     * **warmup**: ``cablesim warmup FILE ...`` of all the files on another empty cache, in
       parallel processes, as the Quickstart runs it;
     * **after warmup**: each file's first run on that cache.
+
+    ``warm``: a cache folder to warm instead of an empty one (one a previous measurement
+    warmed: the warmup then only checks it, and its time says so).
     """
     import os
+    import resource
 
     from cablesim.warmup import python_loop_is_quicker
 
@@ -791,21 +797,27 @@ def quickstart(files: list[Path], folder: Path) -> dict[str, Any]:
         out["CABLESIM_BACKGROUND_COMPILE"] = "0"  # nothing left running after the benchmark
         return out
 
-    def first(path: Path, cache: Path) -> tuple[float, str]:
+    def children_cpu() -> float:
+        usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return usage.ru_utime + usage.ru_stime
+
+    def first(path: Path, cache: Path) -> tuple[float, float, str]:
+        cpu = children_cpu()
         wall, out = _timed([sys.executable, "-c", _FIRST_RUN, str(path), str(folder)], env(cache))
-        return wall, str(json.loads(out.strip().splitlines()[-1])["engine"])
+        engine = str(json.loads(out.strip().splitlines()[-1])["engine"])
+        return wall, children_cpu() - cpu, engine
 
     cold_cache = Path(tempfile.mkdtemp(dir=folder))
-    warm_cache = Path(tempfile.mkdtemp(dir=folder))
+    warm_cache = warm if warm is not None else Path(tempfile.mkdtemp(dir=folder))
     rows: list[dict[str, Any]] = []
     load = [os.getloadavg()[0]]
     for path in files:
         scenario = load_scenario(path)
         row: dict[str, Any] = {"scenario": path.stem}
         if python_loop_is_quicker(scenario.n_periods, scenario.file.compare.enabled):
-            row["cold_wall_s"], row["cold_engine"] = first(path, cold_cache)
+            row["cold_wall_s"], row["cold_cpu_s"], row["cold_engine"] = first(path, cold_cache)
         else:
-            row["cold_wall_s"], row["cold_engine"] = None, "compiles first"
+            row["cold_wall_s"], row["cold_cpu_s"], row["cold_engine"] = None, None, "compiles first"
         rows.append(row)
     load.append(os.getloadavg()[0])
     warmup_s, _ = _timed(
@@ -813,26 +825,35 @@ def quickstart(files: list[Path], folder: Path) -> dict[str, Any]:
     )
     load.append(os.getloadavg()[0])
     for row, path in zip(rows, files, strict=True):
-        row["after_warmup_wall_s"], row["after_warmup_engine"] = first(path, warm_cache)
+        wall, cpu, engine = first(path, warm_cache)
+        row["after_warmup_wall_s"], row["after_warmup_cpu_s"], row["after_warmup_engine"] = (
+            wall,
+            cpu,
+            engine,
+        )
     load.append(os.getloadavg()[0])
-    return {"warmup_s": warmup_s, "load": load, "rows": rows}
+    return {"warmup_s": warmup_s, "warm_cache_given": warm is not None, "load": load, "rows": rows}
 
 
 def _quickstart_table(result: dict[str, Any]) -> list[str]:
     load = result["load"]
+    cache = "a cache warmed before" if result.get("warm_cache_given") else "an empty cache"
     lines = [
-        f"`cablesim warmup` of these files on an empty cache: {result['warmup_s']:.0f} s; load "
-        f"average {min(load):.1f}–{max(load):.1f}",
+        f"`cablesim warmup` of these files on {cache}: {result['warmup_s']:.0f} s; load "
+        f"average {min(load):.1f}–{max(load):.1f}; wall time (CPU time) of each whole process",
         "",
         "| scenario | first run, empty cache [s] | loop it ran | first run after warmup [s] "
         "| loop it ran |",
         "|---|---:|---|---:|---|",
     ]
     for r in result["rows"]:
-        cold = "–" if r["cold_wall_s"] is None else f"{r['cold_wall_s']:.1f}"
+        cold = "–"
+        if r["cold_wall_s"] is not None:
+            cold = f"{r['cold_wall_s']:.1f} ({r['cold_cpu_s']:.1f})"
+        after = f"{r['after_warmup_wall_s']:.1f} ({r['after_warmup_cpu_s']:.1f})"
         lines.append(
             f"| {r['scenario']} | {cold} | {r['cold_engine'].split(' (')[0]} "
-            f"| {r['after_warmup_wall_s']:.1f} | {r['after_warmup_engine'].split(' (')[0]} |"
+            f"| {after} | {r['after_warmup_engine'].split(' (')[0]} |"
         )
     return lines
 
@@ -999,44 +1020,40 @@ def ring_scenario(robot_xml: Path) -> str:
     platform model, the tension QP), logging every period: the same loop for every cable
     count."""
     return f"""duration = 1.0
-[robot]
-name = "{robot_xml.as_posix()}"
-[physics]
-timestep = 0.001
-integrator = "RK4"
-[control]
-period = 0.001
-[initial]
-keyframe = "home"
-position = [0.0, 0.0, 1.0]
-orientation = [1.0, 0.0, 0.0, 0.0]
+robot = {{ name = "{robot_xml.as_posix()}" }}
+physics = {{ timestep = 0.001, integrator = "RK4" }}
+control = {{ period = 0.001 }}
+initial = {{ keyframe = "home", position = [0.0, 0.0, 1.0], orientation = [1.0, 0.0, 0.0, 0.0] }}
+recording = {{ rate = "every_step" }}
+
 [trajectory]
 type = "lspb"
 start = [0.0, 0.0, 1.0]
 end = [0.1, 0.1, 1.1]
 duration = 1.0
 blend_time = 0.3
+
 [controller]
 type = "decentralized_pd"
 kp = 2000.0
 kd = 200.0
 feedforward = true
+
 [controller.tension]
 method = "qp"
 t_min = 10.0
 t_max = 2000.0
 t_ref = 50.0
 fallback = "least_violation"
-[recording]
-rate = "every_step"
 """
 
 
 def cable_scaling(sizes: Sizes, folder: Path) -> list[dict[str, Any]]:
     """The step of the compiled loop against bare ``mj_step`` on generated spatial robots of
     :data:`SCALING_CABLES` cables (:func:`ring_robot`, built by cablesim's robot builder): wall
-    and CPU time per physics step as :func:`run_step` and :func:`cpu_ratios` measure them, each
-    against the floor of its own model, measured beside it."""
+    and CPU time per physics step as :func:`run_step` and :func:`cpu_ratios` measure them (a
+    record every period), and the CPU time at 10 records per second (the loop without most of
+    the log's work), each against the floor of its own model, measured beside it."""
     from cablesim.robots.build import build_file
 
     rows = []
@@ -1052,6 +1069,8 @@ def cable_scaling(sizes: Sizes, folder: Path) -> list[dict[str, Any]]:
         run = run_step(scenario, sizes, folder)
         base_cpu = _floor_cpu_us(scenario, sizes)
         cpu, _ = _run_cpu_us(scenario, sizes, folder)
+        # the loop's own growth, with the log's writer mostly idle: 10 records per second
+        sparse, _ = _run_cpu_us(replace(scenario, record_every=100), sizes, folder)
         rows.append(
             {
                 "cables": m,
@@ -1061,6 +1080,8 @@ def cable_scaling(sizes: Sizes, folder: Path) -> list[dict[str, Any]]:
                 "floor_cpu_us": base_cpu,
                 "run_cpu_us": cpu,
                 "cpu_ratio": cpu / base_cpu,
+                "run_cpu_sparse_us": sparse,
+                "cpu_ratio_sparse": sparse / base_cpu,
                 "engine": run["engine"],
                 "infeasible_steps": run["infeasible_steps_long_run"],
             }
@@ -1068,18 +1089,24 @@ def cable_scaling(sizes: Sizes, folder: Path) -> list[dict[str, Any]]:
     return rows
 
 
+#: the cable-count table: (heading, key, format)
+_SCALING_COLUMNS = (
+    ("cables", "cables", "{}"),
+    ("floor `nstep` [µs/step]", "floor_us", "{:.1f}"),
+    ("run, compiled [µs/step]", "run_us", "{:.1f}"),
+    ("ratio", "ratio", "{:.1f}×"),
+    ("floor CPU [µs/step]", "floor_cpu_us", "{:.1f}"),
+    ("run CPU [µs/step]", "run_cpu_us", "{:.1f}"),
+    ("CPU ratio", "cpu_ratio", "{:.1f}×"),
+    ("run CPU, 10 records/s [µs/step]", "run_cpu_sparse_us", "{:.1f}"),
+    ("CPU ratio", "cpu_ratio_sparse", "{:.1f}×"),
+)
+
+
 def _scaling_table(rows: list[dict[str, Any]]) -> list[str]:
-    lines = [
-        "| cables | floor `nstep` [µs/step] | run, compiled [µs/step] | ratio "
-        "| floor CPU [µs/step] | run CPU [µs/step] | ratio |",
-        "|---:|---:|---:|---:|---:|---:|---:|",
-    ]
-    for r in rows:
-        lines.append(
-            f"| {r['cables']} | {r['floor_us']:.1f} | {r['run_us']:.1f} | {r['ratio']:.1f}× "
-            f"| {r['floor_cpu_us']:.1f} | {r['run_cpu_us']:.1f} | {r['cpu_ratio']:.1f}× |"
-        )
-    return lines
+    heads = [h for h, _, _ in _SCALING_COLUMNS]
+    cells = [[f.format(r[k]) for _, k, f in _SCALING_COLUMNS] for r in rows]
+    return [" | ".join(["", *line, ""]).strip() for line in [heads, ["---:"] * len(heads), *cells]]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -1118,6 +1145,12 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="also each file's first run on an empty cache and after `cablesim warmup` of all "
         "of them (minutes: the kernels are compiled)",
+    )
+    parser.add_argument(
+        "--warm-cache",
+        type=Path,
+        metavar="DIR",
+        help="with --quickstart: warm this kernel cache folder instead of an empty one",
     )
     parser.add_argument(
         "--scaling",
@@ -1173,7 +1206,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.quickstart:
             # the shipped scenario files (a plug-in example needs its --plugin)
             files = [f for f in _scenario_files(args.scenario) if f.parent == SCENARIOS]
-            report["quickstart"] = quickstart(files, folder)
+            report["quickstart"] = quickstart(files, folder, args.warm_cache)
         if args.rates:
             report["rates"] = recording_rates(SCENARIOS / f"{args.rates}.toml", sizes, folder)
         if args.first_run:
