@@ -53,7 +53,7 @@ EXACT = 0.0
 # math.dist and numpy's norm may round the last bit of a distance differently
 ROUNDING = 1e-15
 # Columns that measure the machine, not the simulation
-TIME_COLUMNS = {"wall_time_s", "case_time_s"}
+TIME_COLUMNS = {"wall_time_s", "case_time_s", "case_cpu_s"}
 # Random sampling check: the mean of 4000 draws lies within 5 standard errors of the
 # distribution's mean (chance of a false alarm ~6e-7 for an independent draw).
 N_SAMPLES = 4000

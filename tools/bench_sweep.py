@@ -19,6 +19,8 @@ worker).
 Where other sessions keep the cores busy (the load average above the core count), Linux shares
 the CPU between sessions (autogroups), not processes: the sweep then gets its session's share
 whatever its pool size, and no speed-up measured then says what the pool does on free cores.
+The "cores busy" figure (the cases' CPU time, from the results table's ``case_cpu_s``, over the
+sweep's wall time) shows it: two workers on two free cores keep close to two cores busy.
 
 Usage: ``python tools/bench_sweep.py [--sweep FILE] [--workers 1 2] [--repeats N]
 [--duration S] [--every-step] [--json PATH]``
@@ -73,6 +75,7 @@ def run(spec: SweepSpec, workers: int, folder: Path, duration: float | None) -> 
         "wall_s": wall,
         "cases_per_s": len(result.rows) / wall,
         "case_time_sum_s": sum(float(r["case_time_s"]) for r in result.rows),
+        "case_cpu_sum_s": sum(float(r["case_cpu_s"]) for r in result.rows),
         "load_before": load0,
         "load_after": os.getloadavg()[0],
         "metrics": [[r[c] for c in METRIC_COLUMNS if c not in _TIME_COLUMNS] for r in result.rows],
@@ -129,7 +132,9 @@ def print_report(report: dict[str, Any]) -> None:
     for r in report["runs"]:
         print(
             f"  {r['workers']:2d} workers: {r['wall_s']:6.2f} s wall ({r['cases_per_s']:5.2f} "
-            f"cases/s), load {r['load_before']:.1f}–{r['load_after']:.1f}; speed-up "
+            f"cases/s), the cases' CPU {r['case_cpu_sum_s']:.1f} s ("
+            f"{r['case_cpu_sum_s'] / r['wall_s']:.2f} cores busy), load "
+            f"{r['load_before']:.1f}–{r['load_after']:.1f}; speed-up "
             f"{r['speedup']:4.2f} "
             f"(efficiency {r['efficiency']:4.2f}, goal >= {GOAL_EFFICIENCY})"
         )

@@ -344,6 +344,7 @@ def _row(case: Case, outcome: CaseOutcome, out: Path) -> dict[str, str]:
     row.update({k: summary.get(k) for k in METRIC_COLUMNS})
     row.update(
         case_time_s=outcome.case_time_s,
+        case_cpu_s=outcome.case_cpu_s,
         status=outcome.status,
         exit_code=outcome.exit_code,
         # one line per row: a cell with line breaks is valid CSV but awkward in every viewer

@@ -39,6 +39,7 @@ __all__ = [
 
 #: columns taken from the run summary (:attr:`cablesim.runner.RunResult.summary`), named by its
 #: keys, units in the suffix; wall_time_s is the simulation loop's, case_time_s the whole case's
+#: (and case_cpu_s its worker process's CPU time, every thread)
 METRIC_COLUMNS = (
     "max_position_error_m",
     "final_position_error_m",
@@ -51,7 +52,7 @@ METRIC_COLUMNS = (
     "simulated_time_s",
     "wall_time_s",
 )
-STATUS_COLUMNS = ("case_time_s", "status", "exit_code", "message", "mcap")
+STATUS_COLUMNS = ("case_time_s", "case_cpu_s", "status", "exit_code", "message", "mcap")
 
 
 def result_columns(fields: Sequence[str]) -> list[str]:

@@ -70,6 +70,9 @@ class CaseOutcome:
     """the run's summary (:attr:`cablesim.runner.RunResult.summary`)"""
     case_time_s: float = 0.0
     """[s] wall time of the whole case on the worker: validation, model build, run, log"""
+    case_cpu_s: float = 0.0
+    """[s] CPU time of the worker's process over the case (every thread: the loop and the log's
+    writers)"""
     log: bytes | None = field(default=None, repr=False)
     """the MCAP file, when the task asked for it back"""
 
@@ -85,7 +88,7 @@ def init_worker() -> None:
 
 def run_case(task: CaseTask) -> CaseOutcome:
     """Validate and run ``task``'s scenario, quietly; never raises for a case's own failure."""
-    t0 = time.perf_counter()
+    t0, cpu0 = time.perf_counter(), time.process_time()
     scratch = tempfile.mkdtemp(prefix="cablesim-case-") if task.out_dir is None else None
     out_dir = scratch if scratch is not None else str(task.out_dir)
     try:
@@ -106,6 +109,7 @@ def run_case(task: CaseTask) -> CaseOutcome:
             result.message,
             _plain(summary),
             time.perf_counter() - t0,
+            time.process_time() - cpu0,
             log,
         )
     except Exception as err:  # a case's failure is its outcome, not the sweep's
@@ -113,7 +117,8 @@ def run_case(task: CaseTask) -> CaseOutcome:
         frame = traceback.extract_tb(err.__traceback__)[-1:]
         if frame:
             message += f" ({Path(frame[0].filename).name}:{frame[0].lineno})"
-        return CaseOutcome(task.case_id, STATUS_ERROR, 1, message, {}, time.perf_counter() - t0)
+        wall, cpu = time.perf_counter() - t0, time.process_time() - cpu0
+        return CaseOutcome(task.case_id, STATUS_ERROR, 1, message, {}, wall, cpu)
     finally:
         if scratch is not None:
             shutil.rmtree(scratch, ignore_errors=True)
