@@ -1,13 +1,14 @@
 """Local-pool speed-up of ``cablesim sweep``: the same sweep on 1 worker and on W workers, measured
 back to back in one run.
 
-The sweep is ``sweeps/trevisani2006_circle_gains.toml`` (16 cases of 5 s simulated: paper 001's
-circle under four gains and four payloads) unless ``--sweep`` names another. Each measurement is
-one whole :func:`cablesim.sweep.run_sweep` into a fresh folder, timed from its call to the
-results table: worker start-up (spawn, imports, the kernels loaded from the cache), validation,
-every case and its log, as a user meets it. The pool sizes are measured in turn, ``--repeats``
-rounds (1, 2, 1, 2, ...), and the best wall time of each is kept: the machine is shared, and
-adjacent measurements are what makes a ratio meaningful. Reported per pool size: wall time,
+The sweep is ``sweeps/trevisani2006_circle_gains.toml`` (48 cases of 5 s simulated: paper 001's
+circle under four Kp, three Kd and four payloads) unless ``--sweep`` names another. Each
+measurement is one whole ``cablesim sweep FILE --workers W`` process into a fresh folder, timed
+as a user meets it: the interpreter and cablesim's imports, validation, the workers' start-up
+(the fork server's imports, the kernels loaded from the cache), every case and its log, the
+table. The pool sizes are measured in turn, ``--repeats`` rounds (1, 2, 1, 2, ...), and the best
+wall time of each is kept: the machine is shared, and adjacent measurements are what makes a
+ratio meaningful. Reported per pool size: wall time,
 cases/s, the load average around the measurement, the speed-up t(1) / t(W) and the parallel
 efficiency speed-up / W (goal >= 0.8). Every sweep must give the same metrics.
 
@@ -29,16 +30,19 @@ Usage: ``python tools/bench_sweep.py [--sweep FILE] [--workers 1 2] [--repeats N
 from __future__ import annotations
 
 import argparse
-import dataclasses
+import csv
 import json
 import os
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
 from typing import Any
 
-from cablesim.sweep import SweepSpec, load_sweep, run_sweep
+from cablesim.sweep import SweepSpec, load_sweep
 from cablesim.sweep.results import METRIC_COLUMNS
+from cablesim.sweep.toml_text import dumps
 
 REPO = Path(__file__).resolve().parents[1]
 SWEEP = REPO / "sweeps" / "trevisani2006_circle_gains.toml"
@@ -49,41 +53,51 @@ GOAL_EFFICIENCY = 0.8
 _TIME_COLUMNS = {"wall_time_s"}
 
 
-def every_step(spec: SweepSpec) -> SweepSpec:
-    """``spec`` with every case logging every control period."""
-    return dataclasses.replace(spec, grid={**spec.grid, "recording.rate": ["every_step"]})
+def every_step_file(spec: SweepSpec, folder: Path) -> Path:
+    """A copy of the grid sweep ``spec`` whose cases log every control period."""
+    if spec.random is not None:
+        raise SystemExit("--every-step: only for a grid sweep")
+    table: dict[str, Any] = {
+        "base": str(spec.base_path),
+        "grid": {**spec.grid, "recording.rate": ["every_step"]},
+    }
+    if spec.run.duration is not None:
+        table["run"] = {"duration": spec.run.duration}
+    path = folder / f"{spec.name}_every_step.toml"
+    path.write_text(dumps(table))
+    return path
 
 
-def run(spec: SweepSpec, workers: int, folder: Path, duration: float | None) -> dict[str, Any]:
-    """One whole sweep on ``workers`` local workers."""
+def run(sweep: Path, workers: int, folder: Path, duration: float | None) -> dict[str, Any]:
+    """One whole ``cablesim sweep`` process on ``workers`` local workers."""
+    out = folder / f"w{workers}"
+    command = [sys.executable, "-m", "cablesim.cli", "sweep", str(sweep), "--out", str(out)]
+    command += ["--workers", str(workers), "--quiet", "--force"]
+    if duration is not None:
+        command += ["--duration", str(duration)]
     load0 = os.getloadavg()[0]
     t0 = time.perf_counter()
-    result = run_sweep(
-        spec,
-        out_dir=folder / f"w{workers}",
-        workers=workers,
-        duration=duration,
-        quiet=True,
-        force=True,
-    )
+    done = subprocess.run(command, capture_output=True, text=True, check=False)
     wall = time.perf_counter() - t0
-    if result.exit_code != 0:
-        raise SystemExit(f"{workers} workers: {len(result.failed)} cases did not complete")
+    if done.returncode != 0:
+        raise SystemExit(f"{workers} workers: exit {done.returncode}: {done.stderr.strip()}")
+    with (out / "results.csv").open(newline="", encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
     return {
         "workers": workers,
-        "cases": len(result.rows),
+        "cases": len(rows),
         "wall_s": wall,
-        "cases_per_s": len(result.rows) / wall,
-        "case_time_sum_s": sum(float(r["case_time_s"]) for r in result.rows),
-        "case_cpu_sum_s": sum(float(r["case_cpu_s"]) for r in result.rows),
+        "cases_per_s": len(rows) / wall,
+        "case_time_sum_s": sum(float(r["case_time_s"]) for r in rows),
+        "case_cpu_sum_s": sum(float(r["case_cpu_s"]) for r in rows),
         "load_before": load0,
         "load_after": os.getloadavg()[0],
-        "metrics": [[r[c] for c in METRIC_COLUMNS if c not in _TIME_COLUMNS] for r in result.rows],
+        "metrics": [[r[c] for c in METRIC_COLUMNS if c not in _TIME_COLUMNS] for r in rows],
     }
 
 
 def measure(
-    spec: SweepSpec, pool_sizes: list[int], repeats: int, duration: float | None = None
+    sweep: Path, pool_sizes: list[int], repeats: int, duration: float | None = None
 ) -> dict[str, Any]:
     """Every pool size ``repeats`` times, in turn; the best wall time of each (see the module
     docstring)."""
@@ -91,7 +105,7 @@ def measure(
     with tempfile.TemporaryDirectory(prefix="cablesim-bench-sweep-") as tmp:
         for _ in range(repeats):
             for w in pool_sizes:
-                runs[w].append(run(spec, w, Path(tmp), duration))
+                runs[w].append(run(sweep, w, Path(tmp), duration))
     best = {w: min(rs, key=lambda r: r["wall_s"]) for w, rs in runs.items()}
     first = best[pool_sizes[0]]
     rows = []
@@ -110,7 +124,7 @@ def measure(
             }
         )
     metrics = [r["metrics"] for rs in runs.values() for r in rs]
-    sweep = spec.path or Path(spec.display)
+    spec = load_sweep(sweep)
     rate = spec.grid.get("recording.rate", ["the base's"])
     return {
         "sweep": str(sweep.relative_to(REPO) if sweep.is_relative_to(REPO) else sweep),
@@ -158,12 +172,15 @@ def main() -> None:
     )
     parser.add_argument("--json", metavar="PATH", help="also write the numbers as JSON")
     args = parser.parse_args()
-    spec = load_sweep(args.sweep.resolve())
-    specs = [spec, every_step(spec)] if args.every_step else [spec]
+    sweep = args.sweep.resolve()
     reports = []
-    for s in specs:
-        reports.append(measure(s, args.workers, max(1, args.repeats), args.duration))
-        print_report(reports[-1])
+    with tempfile.TemporaryDirectory(prefix="cablesim-bench-sweep-") as tmp:
+        files = [sweep]
+        if args.every_step:
+            files.append(every_step_file(load_sweep(sweep), Path(tmp)))
+        for f in files:
+            reports.append(measure(f, args.workers, max(1, args.repeats), args.duration))
+            print_report(reports[-1])
     if args.json:
         payload = reports[0] if len(reports) == 1 else {**reports[0], "every_step": reports[1]}
         Path(args.json).write_text(json.dumps(payload, indent=2) + "\n")
