@@ -1016,9 +1016,9 @@ def ring_robot(m: int) -> str:
 
 
 def ring_scenario(robot_xml: Path) -> str:
-    """A 10 cm move of the ring robot under the decentralised PD (feed-forward from the
-    platform model, the tension QP), logging every period: the same loop for every cable
-    count."""
+    """A move of 5 cm along x, y and z of the ring robot under the decentralised PD
+    (feed-forward from the platform model, the tension QP; no infeasible step over the bench's
+    runs), logging every period: the same loop for every cable count."""
     return f"""duration = 1.0
 robot = {{ name = "{robot_xml.as_posix()}" }}
 physics = {{ timestep = 0.001, integrator = "RK4" }}
@@ -1029,14 +1029,14 @@ recording = {{ rate = "every_step" }}
 [trajectory]
 type = "lspb"
 start = [0.0, 0.0, 1.0]
-end = [0.1, 0.1, 1.1]
+end = [0.05, 0.05, 1.05]
 duration = 1.0
 blend_time = 0.3
 
 [controller]
 type = "decentralized_pd"
-kp = 2000.0
-kd = 200.0
+kp = 500.0
+kd = 60.0
 feedforward = true
 
 [controller.tension]
