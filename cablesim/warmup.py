@@ -209,7 +209,8 @@ def compile_order(paths: Sequence[str | os.PathLike[str]]) -> list[int]:
     """Indices of ``paths`` in the order to compile them: the first file of each distinct
     :func:`loop_key` first (they compile side by side), then the rest (mostly found cached)."""
     seen: set[tuple[str, ...]] = set()
-    first, later = [], []
+    first: list[int] = []
+    later: list[int] = []
     for i, path in enumerate(paths):
         key = loop_key(path)
         (later if key in seen else first).append(i)
