@@ -130,8 +130,12 @@ def grid_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path, Any]
 def test_grid_on_local_pool(grid_run: tuple[Path, Path, Any]) -> None:
     sweep, out, proc = grid_run
     assert proc.returncode == 0, proc.stderr
+    # the summary line gives the sweep's rate
+    assert re.search(r"4 run now in [0-9.]+ s, [0-9.]+ cases/s", proc.stdout), proc.stdout
     rows = read_csv(out / "results.csv")
     assert len(rows) == 4
+    # each case ran on its worker, which spent CPU time on it
+    assert all(float(r["case_cpu_s"]) > 0 for r in rows)
     assert [
         (float(r["controller.kp"]), float(r["robot.overrides.payload_mass"])) for r in rows
     ] == [(kp, m) for kp in KP for m in PAYLOAD]
