@@ -60,15 +60,9 @@ FINISHED_STATUSES = ("completed", "diverged", "failed")
 EXIT_INTERRUPTED = 130
 #: how long to wait for the Dask scheduler to answer before giving up [s]
 _CONNECT_TIMEOUT = 10.0
-#: what the local pool's fork server imports before it forks the workers (imports only: no
-#: model, no thread, nothing that is unsafe to fork)
-WORKER_PRELOAD = (
-    "cablesim.sweep.worker",
-    "cablesim.runner",
-    "cablesim.compiled.program",
-    "cablesim.compiled.loop",
-    "cablesim.workspace.interference_kernel",
-)
+#: what the local pool's fork server imports before it forks the workers
+#: (:mod:`cablesim.sweep.preload`: imports and numba's registries; nothing unsafe to fork)
+WORKER_PRELOAD = ("cablesim.sweep.preload",)
 
 OnOutcome = Callable[[CaseOutcome], None]
 
@@ -149,6 +143,9 @@ def run_sweep(
     from cablesim.runner import check_writable
 
     start = time.perf_counter()
+    if scheduler is None:
+        # the fork server imports on the other core while this process validates the cases
+        worker_context()
     spec = sweep if isinstance(sweep, SweepSpec) else load_sweep(sweep)
     cases = build_cases(spec, duration)
     out = Path(out_dir) if out_dir is not None else spec.run.out or Path("out") / spec.name
