@@ -28,7 +28,7 @@ from cablesim.cli import main as cli_main_of
 from cablesim.runner import run_scenario
 from cablesim.scenario import ScenarioError
 from cablesim.sweep import SweepError, build_cases, load_sweep, parse_sweep, run_sweep
-from cablesim.sweep.results import METRIC_COLUMNS
+from cablesim.sweep.results import METRIC_COLUMNS, settling_metrics
 from cablesim.sweep.toml_text import dumps
 
 if sys.version_info >= (3, 11):
@@ -50,8 +50,10 @@ PAYLOAD = [10.0, 20.0]  # [kg]
 # writes the shortest repr that reads back to the same double. So the metrics of a case must agree
 # exactly between backends and with its own log; any difference is a real one.
 EXACT = 0.0
+# math.dist and numpy's norm may round the last bit of a distance differently
+ROUNDING = 1e-15
 # Columns that measure the machine, not the simulation
-TIME_COLUMNS = {"wall_time_s", "case_time_s"}
+TIME_COLUMNS = {"wall_time_s", "case_time_s", "case_cpu_s"}
 # Random sampling check: the mean of 4000 draws lies within 5 standard errors of the
 # distribution's mean (chance of a false alarm ~6e-7 for an independent draw).
 N_SAMPLES = 4000
@@ -128,8 +130,12 @@ def grid_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path, Any]
 def test_grid_on_local_pool(grid_run: tuple[Path, Path, Any]) -> None:
     sweep, out, proc = grid_run
     assert proc.returncode == 0, proc.stderr
+    # the summary line gives the sweep's rate
+    assert re.search(r"4 run now in [0-9.]+ s, [0-9.]+ cases/s", proc.stdout), proc.stdout
     rows = read_csv(out / "results.csv")
     assert len(rows) == 4
+    # each case ran on its worker, which spent CPU time on it
+    assert all(float(r["case_cpu_s"]) > 0 for r in rows)
     assert [
         (float(r["controller.kp"]), float(r["robot.overrides.payload_mass"])) for r in rows
     ] == [(kp, m) for kp in KP for m in PAYLOAD]
@@ -157,6 +163,16 @@ def test_grid_on_local_pool(grid_run: tuple[Path, Path, Any]) -> None:
         assert abs(float(row["max_position_error_m"]) - error) <= EXACT
         assert abs(float(row["min_tension_n"]) - min(tensions)) <= EXACT
         assert abs(float(row["max_tension_n"]) - max(tensions)) <= EXACT
+        # how the tracking ended, accumulated as the case ran: the last record's error, and
+        # the settling time over the whole log at once
+        last = records[-1]
+        final = math.dist(last["position"], last["reference_position"])
+        assert abs(float(row["final_position_error_m"]) - final) <= ROUNDING
+        t = [r["t"] for r in records]
+        position = [r["position"] for r in records]
+        reference = [r["reference_position"] for r in records]
+        settling = settling_metrics(t, position, reference)["settling_time_s"]
+        assert row["settling_time_s"] == ("" if settling is None else repr(settling))
         assert float(row["simulated_time_s"]) == pytest.approx(DURATION, rel=1e-12)
     # the payload and the gain reach the physics: the four cases' tension ranges all differ
     assert len({r["max_tension_n"] for r in rows}) == 4
@@ -189,8 +205,10 @@ def test_dask_cluster_gives_the_same_results(
     distributed = pytest.importorskip("distributed")
     sweep, local_out, proc = grid_run
     assert proc.returncode == 0, proc.stderr
+    # a real scheduler and two worker processes (spawned, as `dask worker` runs them: each
+    # imports cablesim and loads the kernels itself), talking over TCP
     with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
     ) as cluster:
         result = run_sweep(
             sweep,

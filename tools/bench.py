@@ -663,7 +663,7 @@ def _tension_table(result: dict[str, Any]) -> list[str]:
 def markdown(report: dict[str, Any], scenarios: bool = True) -> str:
     """The report as Markdown tables (``scenarios=False``: every section but the first)."""
     out = []
-    if scenarios:
+    if scenarios and report["scenarios"]:
         out += ["## Simulation step against the floor", "", *_scenario_table(report["scenarios"])]
         out.append("")
     if report.get("profile"):
@@ -674,6 +674,11 @@ def markdown(report: dict[str, Any], scenarios: bool = True) -> str:
         out += ["## Recording rate", "", *_rates_table(report["rates"]), ""]
     if report.get("first_run"):
         out += ["## First run", "", *_first_run_table(report["first_run"]), ""]
+    if report.get("quickstart"):
+        out += ["## First run after install", "", *_quickstart_table(report["quickstart"]), ""]
+    if report.get("scaling"):
+        out += ["## Step cost against the number of cables", ""]
+        out += [*_scaling_table(report["scaling"]), ""]
     if report.get("tension"):
         out += ["## Tension distribution", "", *_tension_table(report["tension"]), ""]
     if report.get("recording"):
@@ -797,6 +802,93 @@ def _first_run_table(rows: list[dict[str, Any]]) -> list[str]:
         lines.append(
             f"| {r['scenario']} | {r['cold_wall_s']:.1f} | {loop} | {r['second_wall_s']:.1f} "
             f"| {r['warmup_s']:.0f} | {r['after_warmup_wall_s']:.1f} |"
+        )
+    return lines
+
+
+# ------------------------------------------------------------------------------ quickstart
+def quickstart(files: list[Path], folder: Path, warm: Path | None = None) -> dict[str, Any]:
+    """What a fresh install meets (each run a whole process, as the command line runs it; wall
+    time, and the process's CPU time, every thread, which the machine's other load does not
+    inflate):
+
+    * **cold**: each file's first run on an empty kernel cache, as ``cablesim run`` does it
+      (the Python loop where it is quicker than compiling; files that compile first are not
+      run, their row says so; no background compile is started);
+    * **warmup**: ``cablesim warmup FILE ...`` of all the files on another empty cache, in
+      parallel processes, as the Quickstart runs it;
+    * **after warmup**: each file's first run on that cache.
+
+    ``warm``: a cache folder to warm instead of an empty one (one a previous measurement
+    warmed: the warmup then only checks it, and its time says so).
+    """
+    import os
+    import resource
+
+    from cablesim.warmup import python_loop_is_quicker
+
+    def env(cache: Path) -> dict[str, str]:
+        out = _cold_env(cache)
+        out["CABLESIM_BACKGROUND_COMPILE"] = "0"  # nothing left running after the benchmark
+        return out
+
+    def children_cpu() -> float:
+        usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return usage.ru_utime + usage.ru_stime
+
+    def first(path: Path, cache: Path) -> tuple[float, float, str]:
+        cpu = children_cpu()
+        wall, out = _timed([sys.executable, "-c", _FIRST_RUN, str(path), str(folder)], env(cache))
+        engine = str(json.loads(out.strip().splitlines()[-1])["engine"])
+        return wall, children_cpu() - cpu, engine
+
+    cold_cache = Path(tempfile.mkdtemp(dir=folder))
+    warm_cache = warm if warm is not None else Path(tempfile.mkdtemp(dir=folder))
+    rows: list[dict[str, Any]] = []
+    load = [os.getloadavg()[0]]
+    for path in files:
+        scenario = load_scenario(path)
+        row: dict[str, Any] = {"scenario": path.stem}
+        if python_loop_is_quicker(scenario.n_periods, scenario.file.compare.enabled):
+            row["cold_wall_s"], row["cold_cpu_s"], row["cold_engine"] = first(path, cold_cache)
+        else:
+            row["cold_wall_s"], row["cold_cpu_s"], row["cold_engine"] = None, None, "compiles first"
+        rows.append(row)
+    load.append(os.getloadavg()[0])
+    warmup_s, _ = _timed(
+        [sys.executable, "-m", "cablesim.cli", "warmup", *map(str, files)], env(warm_cache)
+    )
+    load.append(os.getloadavg()[0])
+    for row, path in zip(rows, files, strict=True):
+        wall, cpu, engine = first(path, warm_cache)
+        row["after_warmup_wall_s"], row["after_warmup_cpu_s"], row["after_warmup_engine"] = (
+            wall,
+            cpu,
+            engine,
+        )
+    load.append(os.getloadavg()[0])
+    return {"warmup_s": warmup_s, "warm_cache_given": warm is not None, "load": load, "rows": rows}
+
+
+def _quickstart_table(result: dict[str, Any]) -> list[str]:
+    load = result["load"]
+    cache = "a cache warmed before" if result.get("warm_cache_given") else "an empty cache"
+    lines = [
+        f"`cablesim warmup` of these files on {cache}: {result['warmup_s']:.0f} s; load "
+        f"average {min(load):.1f}–{max(load):.1f}; wall time (CPU time) of each whole process",
+        "",
+        "| scenario | first run, empty cache [s] | loop it ran | first run after warmup [s] "
+        "| loop it ran |",
+        "|---|---:|---|---:|---|",
+    ]
+    for r in result["rows"]:
+        cold = "–"
+        if r["cold_wall_s"] is not None:
+            cold = f"{r['cold_wall_s']:.1f} ({r['cold_cpu_s']:.1f})"
+        after = f"{r['after_warmup_wall_s']:.1f} ({r['after_warmup_cpu_s']:.1f})"
+        lines.append(
+            f"| {r['scenario']} | {cold} | {r['cold_engine'].split(' (')[0]} "
+            f"| {after} | {r['after_warmup_engine'].split(' (')[0]} |"
         )
     return lines
 
@@ -1045,6 +1137,138 @@ def _rates_table(result: dict[str, Any]) -> list[str]:
     return lines
 
 
+# --------------------------------------------------------------------------- cable count
+#: cables of the generated spatial robots (3R3T: six cables at least, the platform suspended)
+SCALING_CABLES = (6, 8, 12, 16)
+
+
+def ring_robot(m: int) -> str:
+    """Description file (``cablesim robot build``) of a suspended 6-DOF robot with ``m`` force
+    cables: anchors on a circle of radius 2 m at 3 m height, attachments on the platform's top
+    face at radius 0.2 m, turned by ±15° about the vertical in turn (the cables lean both ways,
+    so the platform resists yaw), a 20 kg platform homed at 1 m height."""
+    lines = [
+        f'name = "ring{m}"',
+        f'description = "Suspended spatial robot, {m} force cables on a ring (benchmark)."',
+        'motion = "3R3T"',
+        "gravity = [0.0, 0.0, -9.81]",
+        "[platform]",
+        "mass = 20.0",
+        "inertia = [0.1, 0.1, 0.15]",
+        "[cables]",
+        'model = "rigid"',
+        "t_min = 10.0",
+        "t_max = 2000.0",
+        "[drive]",
+        'type = "force"',
+    ]
+    for i in range(m):
+        a = 2.0 * np.pi * i / m
+        b = a + np.radians(15.0 if i % 2 == 0 else -15.0)
+        lines += [
+            "[[cable]]",
+            f"anchor = [{2.0 * np.cos(a):.9f}, {2.0 * np.sin(a):.9f}, 3.0]",
+            f"attachment = [{0.2 * np.cos(b):.9f}, {0.2 * np.sin(b):.9f}, 0.05]",
+        ]
+    lines += ["[home]", "position = [0.0, 0.0, 1.0]", "orientation = [1.0, 0.0, 0.0, 0.0]"]
+    lines += ["[visual]", 'platform = "box"', "size = [0.2, 0.2, 0.05]"]
+    return "\n".join(lines) + "\n"
+
+
+def ring_scenario(robot_xml: Path) -> str:
+    """A move of 5 cm along x, y and z of the ring robot under the decentralised PD
+    (feed-forward from the platform model, the tension QP; no infeasible step over the bench's
+    runs), logging every period: the same loop for every cable count."""
+    return f"""duration = 1.0
+robot = {{ name = "{robot_xml.as_posix()}" }}
+physics = {{ timestep = 0.001, integrator = "RK4" }}
+control = {{ period = 0.001 }}
+initial = {{ keyframe = "home", position = [0.0, 0.0, 1.0], orientation = [1.0, 0.0, 0.0, 0.0] }}
+recording = {{ rate = "every_step" }}
+
+[trajectory]
+type = "lspb"
+start = [0.0, 0.0, 1.0]
+end = [0.05, 0.05, 1.05]
+duration = 1.0
+blend_time = 0.3
+
+[controller]
+type = "decentralized_pd"
+kp = 500.0
+kd = 60.0
+feedforward = true
+
+[controller.tension]
+method = "qp"
+t_min = 10.0
+t_max = 2000.0
+t_ref = 50.0
+fallback = "least_violation"
+"""
+
+
+def cable_scaling(sizes: Sizes, folder: Path) -> list[dict[str, Any]]:
+    """The step of the compiled loop against bare ``mj_step`` on generated spatial robots of
+    :data:`SCALING_CABLES` cables (:func:`ring_robot`, built by cablesim's robot builder): wall
+    and CPU time per physics step as :func:`run_step` and :func:`cpu_ratios` measure them (a
+    record every period), and the CPU time at 10 records per second (the loop without most of
+    the log's work), each against the floor of its own model, measured beside it."""
+    from cablesim.robots.build import build_file
+
+    rows = []
+    for m in SCALING_CABLES:
+        description = folder / f"ring{m}.toml"
+        description.write_text(ring_robot(m))
+        built = build_file(description, folder / f"ring{m}")
+        assert built.robot_file is not None
+        path = folder / f"ring{m}_move.toml"
+        path.write_text(ring_scenario(built.robot_file))
+        scenario = load_scenario(path)
+        base = floor(scenario, sizes)["mj_step_nstep_us"]
+        run = run_step(scenario, sizes, folder)
+        base_cpu = _floor_cpu_us(scenario, sizes)
+        cpu, _ = _run_cpu_us(scenario, sizes, folder)
+        # the loop's own growth, with the log's writer mostly idle: 10 records per second
+        sparse, _ = _run_cpu_us(replace(scenario, record_every=100), sizes, folder)
+        rows.append(
+            {
+                "cables": m,
+                "floor_us": base,
+                "run_us": run["us_per_physics_step"],
+                "ratio": run["us_per_physics_step"] / base,
+                "floor_cpu_us": base_cpu,
+                "run_cpu_us": cpu,
+                "cpu_ratio": cpu / base_cpu,
+                "run_cpu_sparse_us": sparse,
+                "cpu_ratio_sparse": sparse / base_cpu,
+                "engine": run["engine"],
+                "infeasible_steps": run["infeasible_steps_long_run"],
+            }
+        )
+    return rows
+
+
+#: the cable-count table: (heading, key, format)
+_SCALING_COLUMNS = (
+    ("cables", "cables", "{}"),
+    ("floor `nstep` [µs/step]", "floor_us", "{:.1f}"),
+    ("run, compiled [µs/step]", "run_us", "{:.1f}"),
+    ("ratio", "ratio", "{:.1f}×"),
+    ("floor CPU [µs/step]", "floor_cpu_us", "{:.1f}"),
+    ("run CPU [µs/step]", "run_cpu_us", "{:.1f}"),
+    ("CPU ratio", "cpu_ratio", "{:.1f}×"),
+    ("run CPU, 10 records/s [µs/step]", "run_cpu_sparse_us", "{:.1f}"),
+    ("CPU ratio", "cpu_ratio_sparse", "{:.1f}×"),
+)
+
+
+def _scaling_table(rows: list[dict[str, Any]]) -> list[str]:
+    heads = [h for h, _, _ in _SCALING_COLUMNS]
+    cells = [[f.format(r[k]) for _, k, f in _SCALING_COLUMNS] for r in rows]
+    return [" | ".join(["", *line, ""]).strip() for line in [heads, ["---:"] * len(heads), *cells]]
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer steps and repeats (~1 min)")
@@ -1070,6 +1294,28 @@ def main(argv: list[str] | None = None) -> int:
         "--rates",
         metavar="NAME",
         help="also time one scenario's compiled loop (wall and CPU) at 1000, 100, 10 records/s",
+    )
+    parser.add_argument(
+        "--no-steps",
+        action="store_true",
+        help="skip the step-against-the-floor table (for the other measurements alone)",
+    )
+    parser.add_argument(
+        "--quickstart",
+        action="store_true",
+        help="also each file's first run on an empty cache and after `cablesim warmup` of all "
+        "of them (minutes: the kernels are compiled)",
+    )
+    parser.add_argument(
+        "--warm-cache",
+        type=Path,
+        metavar="DIR",
+        help="with --quickstart: warm this kernel cache folder instead of an empty one",
+    )
+    parser.add_argument(
+        "--scaling",
+        action="store_true",
+        help="also the step cost against the cable count (6, 8, 12, 16 cables, generated)",
     )
     parser.add_argument(
         "--cpu",
@@ -1123,7 +1369,7 @@ def main(argv: list[str] | None = None) -> int:
     }
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
-        benched = _benched(args.scenario)
+        benched = [] if args.no_steps else _benched(args.scenario)
         report["scenarios"] = [bench_scenario(s, sizes, folder) for s in benched]
         if args.profile:
             report["profile"] = [
@@ -1132,7 +1378,13 @@ def main(argv: list[str] | None = None) -> int:
                 if (SCENARIOS / f"{n}.toml").is_file()
             ]
         if args.cpu:
-            report["cpu"] = [cpu_ratios(s, sizes, folder) for s in benched]
+            report["cpu"] = [cpu_ratios(s, sizes, folder) for s in _benched(args.scenario)]
+        if args.scaling:
+            report["scaling"] = cable_scaling(sizes, folder)
+        if args.quickstart:
+            # the shipped scenario files (a plug-in example needs its --plugin)
+            files = [f for f in _scenario_files(args.scenario) if f.parent == SCENARIOS]
+            report["quickstart"] = quickstart(files, folder, args.warm_cache)
         if args.rates:
             report["rates"] = recording_rates(SCENARIOS / f"{args.rates}.toml", sizes, folder)
         if args.first_run:

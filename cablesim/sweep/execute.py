@@ -4,9 +4,11 @@
 nothing runs if one is invalid), skips the cases an earlier run of the same sweep finished (a
 results row with a final status and its MCAP file), and runs the rest:
 
-* locally on a :class:`concurrent.futures.ProcessPoolExecutor` with the ``spawn`` start method
-  (MuJoCo and the MCAP writer threads are not fork-safe); workers write their logs straight into
-  ``DIR/cases``;
+* locally on a :class:`concurrent.futures.ProcessPoolExecutor` whose workers are forked from a
+  fork server (:func:`worker_context`): a clean, single-threaded process that has imported
+  cablesim, MuJoCo and numba once, so a worker starts in milliseconds instead of paying the
+  imports (a second or more on two cores) itself; ``spawn`` where there is no fork server.
+  Workers write their logs straight into ``DIR/cases``;
 * on a Dask distributed cluster when a scheduler address is given; workers send each log back with
   its outcome and this process writes it, so workers need no shared file system.
 
@@ -21,6 +23,7 @@ from __future__ import annotations
 import itertools
 import multiprocessing
 import os
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -42,9 +45,11 @@ __all__ = [
     "ENV_SCHEDULER",
     "EXIT_INTERRUPTED",
     "FINISHED_STATUSES",
+    "WORKER_PRELOAD",
     "SchedulerUnavailable",
     "SweepResult",
     "run_sweep",
+    "worker_context",
 ]
 
 #: environment variable with the Dask scheduler address (``tcp://host:8786``)
@@ -55,6 +60,9 @@ FINISHED_STATUSES = ("completed", "diverged", "failed")
 EXIT_INTERRUPTED = 130
 #: how long to wait for the Dask scheduler to answer before giving up [s]
 _CONNECT_TIMEOUT = 10.0
+#: what the local pool's fork server imports before it forks the workers
+#: (:mod:`cablesim.sweep.preload`: imports and numba's registries; nothing unsafe to fork)
+WORKER_PRELOAD = ("cablesim.sweep.preload",)
 
 OnOutcome = Callable[[CaseOutcome], None]
 
@@ -81,6 +89,13 @@ class SweepResult:
     """cases finished by an earlier run"""
     interrupted: bool = False
     cases: list[Case] = field(default_factory=list, repr=False)
+    wall_time_s: float = 0.0
+    """[s] of the whole sweep: validation, workers' start-up, the cases, the table"""
+
+    @property
+    def cases_per_s(self) -> float:
+        """Cases run this time per second of :attr:`wall_time_s`."""
+        return self.ran / self.wall_time_s if self.wall_time_s > 0 else 0.0
 
     @property
     def failed(self) -> list[dict[str, str]]:
@@ -127,6 +142,10 @@ def run_sweep(
     """
     from cablesim.runner import check_writable
 
+    start = time.perf_counter()
+    if scheduler is None:
+        # the fork server imports on the other core while this process validates the cases
+        worker_context()
     spec = sweep if isinstance(sweep, SweepSpec) else load_sweep(sweep)
     cases = build_cases(spec, duration)
     out = Path(out_dir) if out_dir is not None else spec.run.out or Path("out") / spec.name
@@ -196,12 +215,13 @@ def run_sweep(
         skipped=len(kept),
         interrupted=interrupted,
         cases=cases,
+        wall_time_s=time.perf_counter() - start,
     )
 
 
 # ----------------------------------------------------------------------------------- backends
 def _run_local(tasks: Sequence[CaseTask], workers: int, on_outcome: OnOutcome) -> bool:
-    """Run ``tasks`` on a spawn-context process pool; True if interrupted.
+    """Run ``tasks`` on a local process pool (:func:`worker_context`); True if interrupted.
 
     At most ``workers`` cases are in flight, so on Ctrl-C nothing is queued: the running cases
     (which got the terminal's SIGINT too) finish as "interrupted" with their logs finalised and
@@ -209,7 +229,7 @@ def _run_local(tasks: Sequence[CaseTask], workers: int, on_outcome: OnOutcome) -
     """
     from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 
-    context = multiprocessing.get_context("spawn")
+    context = worker_context()
     n = max(1, min(workers, len(tasks)))
     pending = iter(tasks)
     running: dict[Future[CaseOutcome], CaseTask] = {}
@@ -240,6 +260,35 @@ def _run_local(tasks: Sequence[CaseTask], workers: int, on_outcome: OnOutcome) -
                 collect(f)
             return True
     return False
+
+
+def worker_context() -> multiprocessing.context.BaseContext:
+    """The start method of the local pool's workers: ``forkserver`` with :data:`WORKER_PRELOAD`
+    where the platform has it (the server is started once per process, with one BLAS/OpenMP
+    thread per worker in its environment, as :func:`~cablesim.sweep.worker.init_worker` sets),
+    else ``spawn``. Neither forks this process: MuJoCo, numba's and the log writers' threads
+    are not safe to fork."""
+    if "forkserver" not in multiprocessing.get_all_start_methods():
+        return multiprocessing.get_context("spawn")
+    from multiprocessing import forkserver
+
+    from cablesim.sweep.worker import THREAD_VARIABLES
+
+    context = multiprocessing.get_context("forkserver")
+    context.set_forkserver_preload(list(WORKER_PRELOAD))
+    # the server reads the thread variables as it imports numpy: set them for its start only
+    saved = {name: os.environ.get(name) for name in THREAD_VARIABLES}
+    try:
+        for name in THREAD_VARIABLES:
+            os.environ.setdefault(name, "1")
+        forkserver.ensure_running()
+    finally:
+        for name, value in saved.items():
+            if value is None:
+                os.environ.pop(name, None)
+            else:
+                os.environ[name] = value
+    return context
 
 
 def _connect(address: str) -> Any:
@@ -292,6 +341,7 @@ def _row(case: Case, outcome: CaseOutcome, out: Path) -> dict[str, str]:
     row.update({k: summary.get(k) for k in METRIC_COLUMNS})
     row.update(
         case_time_s=outcome.case_time_s,
+        case_cpu_s=outcome.case_cpu_s,
         status=outcome.status,
         exit_code=outcome.exit_code,
         # one line per row: a cell with line breaks is valid CSV but awkward in every viewer

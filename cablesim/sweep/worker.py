@@ -23,6 +23,7 @@ from typing import Any
 
 __all__ = [
     "STATUS_ERROR",
+    "THREAD_VARIABLES",
     "CaseOutcome",
     "CaseTask",
     "init_worker",
@@ -35,7 +36,7 @@ __all__ = [
 STATUS_ERROR = "error"
 #: one thread per linear-algebra library in each worker: the matrices of a cable robot are tiny
 #: (m × 6) and the sweep's parallelism is across cases, so more threads only oversubscribe cores
-_THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 
 
 @dataclass(frozen=True)
@@ -69,6 +70,9 @@ class CaseOutcome:
     """the run's summary (:attr:`cablesim.runner.RunResult.summary`)"""
     case_time_s: float = 0.0
     """[s] wall time of the whole case on the worker: validation, model build, run, log"""
+    case_cpu_s: float = 0.0
+    """[s] CPU time of the worker's process over the case (every thread: the loop and the log's
+    writers)"""
     log: bytes | None = field(default=None, repr=False)
     """the MCAP file, when the task asked for it back"""
 
@@ -77,14 +81,14 @@ def init_worker() -> None:
     """Process-pool initialiser: one BLAS/OpenMP thread per worker unless set already, and
     SIGINT ignored between cases (the run installs its own handler, so Ctrl-C interrupts a
     running case cleanly but never kills an idle worker and breaks the pool)."""
-    for name in _THREAD_VARIABLES:
+    for name in THREAD_VARIABLES:
         os.environ.setdefault(name, "1")
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def run_case(task: CaseTask) -> CaseOutcome:
     """Validate and run ``task``'s scenario, quietly; never raises for a case's own failure."""
-    t0 = time.perf_counter()
+    t0, cpu0 = time.perf_counter(), time.process_time()
     scratch = tempfile.mkdtemp(prefix="cablesim-case-") if task.out_dir is None else None
     out_dir = scratch if scratch is not None else str(task.out_dir)
     try:
@@ -97,7 +101,6 @@ def run_case(task: CaseTask) -> CaseOutcome:
         result = run_scenario(scenario, out_dir, quiet=True, compare=task.compare)
         log = Path(result.path).read_bytes() if scratch is not None else None
         summary = dict(result.summary)
-        summary.update(_settling(Path(result.path)))
         kind = TASKS.get(str(summary.get("task")))
         if kind is not None and not kind.rotates:
             summary["max_orientation_error_rad"] = None  # the platform cannot rotate
@@ -108,6 +111,7 @@ def run_case(task: CaseTask) -> CaseOutcome:
             result.message,
             _plain(summary),
             time.perf_counter() - t0,
+            time.process_time() - cpu0,
             log,
         )
     except Exception as err:  # a case's failure is its outcome, not the sweep's
@@ -115,23 +119,11 @@ def run_case(task: CaseTask) -> CaseOutcome:
         frame = traceback.extract_tb(err.__traceback__)[-1:]
         if frame:
             message += f" ({Path(frame[0].filename).name}:{frame[0].lineno})"
-        return CaseOutcome(task.case_id, STATUS_ERROR, 1, message, {}, time.perf_counter() - t0)
+        wall, cpu = time.perf_counter() - t0, time.process_time() - cpu0
+        return CaseOutcome(task.case_id, STATUS_ERROR, 1, message, {}, wall, cpu)
     finally:
         if scratch is not None:
             shutil.rmtree(scratch, ignore_errors=True)
-
-
-def _settling(log: Path) -> dict[str, Any]:
-    """The errors after the reference settles (:func:`cablesim.sweep.results.settling_metrics`)
-    from the case's log; empty when the log cannot be read."""
-    from cablesim.recording import RecordingError, read_mcap
-    from cablesim.sweep.results import settling_metrics
-
-    try:
-        records = read_mcap(log)
-        return settling_metrics(records.t, records["position"], records["reference_position"])
-    except (RecordingError, KeyError, OSError):
-        return {}
 
 
 def task_plugins(specs: list[str]) -> tuple[tuple[str, str | None], ...]:
