@@ -116,7 +116,7 @@ def _resolve(ref: Any, what: str, error: type[PluginError] = PluginError) -> Any
         if err.name is not None and module_name.startswith(err.name):
             raise error(f"{what} is not available (module {module_name} is missing)") from None
         raise
-    value = module
+    value: Any = module
     for part in attr.split(".") if attr else ():
         value = getattr(value, part, None)
         if value is None:
@@ -155,7 +155,7 @@ class _Entry:
     @property
     def build(self) -> Callable[..., Any]:
         """The factory (see the module docstring)."""
-        return self._get("factory")  # type: ignore[no-any-return]
+        return self._get("factory")
 
     @property
     def kernel_builder(self) -> Callable[[Any], Any] | None:

@@ -336,7 +336,9 @@ class GenericPlatformModel(AnalyticModel):
     def post_step(self) -> None:
         self.y[3:7] /= np.linalg.norm(self.y[3:7])
 
-    def _split(self, y: np.ndarray) -> tuple[np.ndarray, ...]:
+    def _split(
+        self, y: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None, np.ndarray | None]:
         k, n = self._k, self.n_cables
         nu = np.zeros(6)
         nu[self._rows] = y[7 : 7 + k]

@@ -33,7 +33,7 @@ needs a new :func:`compile_computed_torque`.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numba
 import numpy as np
@@ -54,6 +54,8 @@ from cablesim.control.tension_solution import FALLBACKS
 from cablesim.tension.registry import kernel_method_code
 
 if TYPE_CHECKING:
+    from cablesim.analytic.trevisani2006 import TrevisaniParams
+    from cablesim.bridges.pulley_point import PulleyPlanarParams, PulleyPointParams
     from cablesim.control.computed_torque import ComputedTorque
 
 __all__ = [
@@ -651,16 +653,18 @@ def compile_computed_torque(controller: ComputedTorque) -> CompiledController | 
     geom = np.zeros(_N_GEOM, dtype=np.float64)
     geom[_G_R] = p.r
     geom[_G_TAU_MAX] = p.tau_max
+    # kp_.scara / kp_.planar say which of the three models p is
     if kp_.scara:
         geom = scara_geometry(p)
-        pmass = np.full(2, float(p.m))
+        pmass = np.full(2, float(cast("TrevisaniParams", p).m))
         pdamp = np.zeros(2)
         pgrav = np.zeros(2)
     else:
         # the point-mass model (2,) or the planar one (3,)
-        pmass = np.ascontiguousarray(p.mass, dtype=np.float64).copy()
-        pdamp = np.ascontiguousarray(p.damping, dtype=np.float64).copy()
-        pgrav = np.ascontiguousarray(p.gravity_force, dtype=np.float64).copy()
+        point = cast("PulleyPointParams | PulleyPlanarParams", p)
+        pmass = np.ascontiguousarray(point.mass, dtype=np.float64).copy()
+        pdamp = np.ascontiguousarray(point.damping, dtype=np.float64).copy()
+        pgrav = np.ascontiguousarray(point.gravity_force, dtype=np.float64).copy()
     # the QP's fixed target (unused by the LP, whose clip fallback starts from the midpoint of
     # each step's bounds inside solve_distribution, as Python's does)
     t_ref = np.full(n, kp_.qp_target if method == METHOD_QP else 0.0)
@@ -668,7 +672,7 @@ def compile_computed_torque(controller: ComputedTorque) -> CompiledController | 
     # one, 2 for the SCARA
     d = 3 if kp_.planar else 2 if kp_.scara else int(kp_.anchors.shape[1])
     attach = (
-        np.ascontiguousarray(p.attachments, dtype=np.float64).copy()
+        np.ascontiguousarray(cast("PulleyPlanarParams", p).attachments, dtype=np.float64).copy()
         if kp_.planar
         else np.zeros((n, 2))
     )

@@ -36,7 +36,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Protocol, cast
 
 import numpy as np
 
@@ -59,7 +59,6 @@ from cablesim.tension.registry import make_distribution
 if TYPE_CHECKING:
     from cablesim.bridges.pulley_point import PulleyPlanarParams, PulleyPointParams
     from cablesim.robot import Robot
-    from cablesim.scenario import RobotFacts
 
 __all__ = ["PAPER_GAINS", "PAPER_TENSION", "ComputedTorque", "ComputedTorqueKernelParams"]
 
@@ -80,6 +79,18 @@ DRIVES = ("rigid_pulley", "slack_pulley")
 TASKS = ("planar_translational", "planar", "spatial_translational")
 #: per task: its DOF + 1, the fewest cables that can all stay taut
 MIN_CABLES = {"planar_translational": 3, "planar": 4, "spatial_translational": 4}
+
+
+class _DriveAndTask(Protocol):
+    """What :meth:`ComputedTorque.fits` reads of a robot: a
+    :class:`~cablesim.scenario.RobotFacts` or a ``cablesim.Robot``."""
+
+    @property
+    def drive(self) -> str | None: ...
+    @property
+    def task(self) -> str | None: ...
+    @property
+    def n_cables(self) -> int: ...
 
 
 @dataclass(frozen=True, eq=False)
@@ -154,7 +165,7 @@ class ComputedTorque(Controller):
 
     def __init__(
         self,
-        params: TrevisaniParams | None = None,
+        params: TrevisaniParams | PulleyPointParams | PulleyPlanarParams | None = None,
         kp: float | ArrayLike = PAPER_GAINS[0],
         kd: float | ArrayLike = PAPER_GAINS[1],
         tension: TensionOptions | None = None,
@@ -163,7 +174,9 @@ class ComputedTorque(Controller):
     ) -> None:
         from cablesim.bridges.pulley_point import PulleyPlanarParams
 
-        self.params = params if params is not None else TrevisaniParams()
+        self.params: TrevisaniParams | PulleyPointParams | PulleyPlanarParams = (
+            params if params is not None else TrevisaniParams()
+        )
         self.scara = isinstance(self.params, TrevisaniParams)
         """the model is paper 001's SCARA model; else the point-mass or the planar model"""
         self.planar = isinstance(self.params, PulleyPlanarParams)
@@ -204,11 +217,12 @@ class ComputedTorque(Controller):
         )
 
     @classmethod
-    def fits(cls, facts: RobotFacts) -> str | None:
+    def fits(cls, facts: _DriveAndTask) -> str | None:
         """Why the law cannot drive the robot of ``facts`` (a
-        :class:`~cablesim.scenario.RobotFacts`), or ``None`` where it can: pulley torques
-        (drive rigid_pulley or slack_pulley), a planar translational task with n ≥ 3 cables, a
-        planar (x, y, φ) one or a spatial translational (x, y, z) one with n ≥ 4."""
+        :class:`~cablesim.scenario.RobotFacts` or a ``cablesim.Robot``), or ``None`` where it
+        can: pulley torques (drive rigid_pulley or slack_pulley), a planar translational task
+        with n ≥ 3 cables, a planar (x, y, φ) one or a spatial translational (x, y, z) one with
+        n ≥ 4."""
         if facts.drive not in DRIVES or facts.task not in TASKS:
             return (
                 f"computed_torque drives {' or '.join(DRIVES)} robots ({' or '.join(TASKS)}); "
@@ -305,9 +319,10 @@ class ComputedTorque(Controller):
     def measured(self, state: RobotState) -> tuple[np.ndarray, np.ndarray]:
         """(X [m], Ẋ [m/s]), each shape (d,) (planar: (x, y, φ) [m, m, rad] and its rates), as
         the controller's feedback sees them."""
-        if self.feedback == "pulleys":
-            X = forward_kinematics(self.params, state.motor_angle[:2])
-            return X, forward_velocity(self.params, X, state.motor_velocity[:2])
+        if self.feedback == "pulleys":  # the SCARA model only (checked at construction)
+            scara = cast(TrevisaniParams, self.params)
+            X = forward_kinematics(scara, state.motor_angle[:2])
+            return X, forward_velocity(scara, X, state.motor_velocity[:2])
         return (
             np.asarray(state.task_position, dtype=float)[: self.n_dof],
             np.asarray(state.task_velocity, dtype=float)[: self.n_dof],
@@ -348,13 +363,14 @@ class ComputedTorque(Controller):
             a_ref = np.asarray(reference.acceleration, dtype=float)[:d]
         e_dot = v_ref - V
         a = a_ref + self.kd * e_dot + self.kp * e
+        # self.planar / self.scara say which of the three models self.params is
         if self.planar:
-            mass, bias, U, Ldot, h = p.dynamics_terms(X, V)
+            mass, bias, U, Ldot, h = cast("PulleyPlanarParams", p).dynamics_terms(X, V)
         else:
             if self.scara:
-                mass, bias, U, L = dynamics_terms(p, X, V, self.branch)
+                mass, bias, U, L = dynamics_terms(cast(TrevisaniParams, p), X, V, self.branch)
             else:
-                mass, bias, U, L = p.dynamics_terms(X, V)
+                mass, bias, U, L = cast("PulleyPointParams", p).dynamics_terms(X, V)
             Ldot = U @ V
             h = (V @ V - Ldot**2) / L
         force = mass @ a + bias  # S(X)τ [N·m], eq. 26

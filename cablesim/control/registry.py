@@ -90,4 +90,4 @@ def build_controller(kind: str, config: Mapping[str, Any], robot: Any) -> Contro
     Raises:
         ControllerUnavailable: unknown name, or the controller's module is missing.
     """
-    return controllers.get(kind).make(dict(config), robot)  # type: ignore[no-any-return]
+    return controllers.get(kind).make(dict(config), robot)

@@ -30,6 +30,7 @@ import itertools
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
@@ -37,6 +38,9 @@ import numpy as np
 from cablesim.drives import CableBuild, get_drive
 from cablesim.robots.spec import RobotDescription
 from cablesim.robots.swivel import pulley_frame, swivel_path
+
+if TYPE_CHECKING:
+    from cablesim.robots.home import HomeSolution
 
 __all__ = [
     "ENTRY_OFFSET",
@@ -93,8 +97,8 @@ class BuiltRobot:
 
     spec: mujoco.MjSpec
     info: BuildInfo
-    home: object
-    """the :class:`~cablesim.robots.home.HomeSolution`"""
+    home: HomeSolution
+    """the home keyframe and the tensions that hold it"""
     robot_file: Path | None = None
     scene_file: Path | None = None
     readme_file: Path | None = None
@@ -482,7 +486,7 @@ def _frame_edges(anchors: np.ndarray, planar: bool) -> list[tuple[list[float], l
         return []
     edges: set[tuple[int, int]] = set()
     if planar:
-        edges = {tuple(sorted(e)) for e in hull.simplices.tolist()}  # type: ignore[misc]
+        edges = {tuple(sorted(e)) for e in hull.simplices.tolist()}
     else:
         for tri in hull.simplices:
             for a, b in itertools.combinations(tri.tolist(), 2):

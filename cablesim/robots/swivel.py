@@ -38,8 +38,12 @@ neglects the swivel's own inertia, as the closed-form kinematics do.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    import mujoco
 
 __all__ = [
     "SwivelHook",
@@ -209,8 +213,8 @@ class SwivelHook:
         self._rot = np.zeros(9)
 
     @classmethod
-    def from_model(cls, model: object) -> SwivelHook | None:
-        """The hook for ``model`` (a ``mujoco.MjModel``), or None without swivel pulleys."""
+    def from_model(cls, model: mujoco.MjModel) -> SwivelHook | None:
+        """The hook for ``model``, or None without swivel pulleys."""
         import mujoco
 
         mocap, sites, anchors, frames = [], [], [], []

@@ -75,7 +75,7 @@ def _metadata(
         "record_period": repr(scenario.period * scenario.record_every),
         "duration": repr(scenario.duration),
         "scenario": scenario.name,
-        "controller": controller or scenario.controller.type,
+        "controller": controller or scenario.controller_type,
         "control_loop": engine,
         **_versions(),
     }

@@ -210,7 +210,7 @@ def run_scenario(
             # a controller the registry built: its entry's kernel; an object: the entry of its
             # class (looked up by compile_run)
             controller_kernel = (
-                controllers.get(scenario.controller.type).kernel_builder
+                controllers.get(scenario.controller_type).kernel_builder
                 if given_controller is None
                 else None
             )

@@ -133,9 +133,9 @@ def _tension_bounds(scenario: Scenario, robot: Robot) -> tuple[float, float] | N
     tension = config.get("tension")
     tension = dict(tension) if isinstance(tension, Mapping) else config
     lo, hi = tension.get("t_min"), tension.get("t_max")
-    numbers = all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in (lo, hi))
-    if numbers and math.isfinite(hi):
-        return float(lo), float(hi)
+    numbers = [x for x in (lo, hi) if isinstance(x, (int, float)) and not isinstance(x, bool)]
+    if len(numbers) == 2 and math.isfinite(numbers[1]):  # both set, and an upper bound
+        return float(numbers[0]), float(numbers[1])
     if robot.drive.input_kind == "cable_tension":  # the commands are the tensions
         ranges = robot.model.actuator_ctrlrange[robot._actuator_ids]
         if robot.model.actuator_ctrllimited[robot._actuator_ids].all():
@@ -214,7 +214,7 @@ def _does_not_fit(scenario: Scenario, robot: Robot, err: Exception) -> ScenarioE
                 str(scenario.path or "<scenario>"),
                 scenario.locator.line(where),
                 "controller.type",
-                f"{scenario.controller.type} does not fit the robot {robot.name} "
+                f"{scenario.controller_type} does not fit the robot {robot.name} "
                 f"({scenario.robot_path}): {text}",
             )
         ]
@@ -235,7 +235,7 @@ def _with_plugins(scenario: Scenario, controller: Any, trajectory: Any) -> Scena
     from cablesim.scenario.issues import _Collector
     from cablesim.scenario.load import _validate_controller
 
-    if isinstance(controller, str) and controller != scenario.controller.type:
+    if isinstance(controller, str) and controller != scenario.controller_type:
         controllers.get(controller)  # ControllerUnavailable for an unknown name
         issues = _Collector(str(scenario.path or "<scenario>"), scenario.locator)
         config = _validate_controller({"type": controller}, issues, set())
@@ -250,7 +250,7 @@ def _with_plugins(scenario: Scenario, controller: Any, trajectory: Any) -> Scena
 
 def _make_controller(build: Callable[..., Any], scenario: Scenario, robot: Robot) -> Any:
     try:
-        controller = build(scenario.controller.type, scenario.controller_config, robot)
+        controller = build(scenario.controller_type, scenario.controller_config, robot)
     except (ValueError, TypeError) as err:
         # the controller rejected a value the schema let through: report it at [controller]
         where = ("controller",)

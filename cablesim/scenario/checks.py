@@ -277,12 +277,13 @@ def _check_controller_plugin(
     from cablesim.plugins import controllers
 
     cp = ("controller",)
-    entry = controllers.get(str(getattr(controller, "type", "")))
+    name = str(getattr(controller, "type", ""))
+    entry = controllers.get(name)
     why = entry.fits(facts.drive or "", facts.task or "")
     if why is not None:
         issues.add((*cp, "type"), why)
         return
-    reason = _controller_fits(str(controller.type), facts)
+    reason = _controller_fits(name, facts)
     if reason is not None:
         issues.add((*cp, "type"), reason)
         return

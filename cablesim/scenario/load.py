@@ -155,7 +155,7 @@ def _validate_controller(
         issues.add(("controller", "type"), str(err))
         return None
     try:
-        return model.model_validate(dict(raw))  # type: ignore[return-value]
+        return model.model_validate(dict(raw))
     except ValidationError as err:
         for e in err.errors():
             loc = ("controller", *e["loc"])

@@ -80,19 +80,26 @@ class Scenario:
         return values
 
     @property
+    def controller_type(self) -> str:
+        """The ``[controller]`` table's ``type``: the registered controller's name (every
+        controller config model has the field, see :mod:`cablesim.plugins`)."""
+        # a field of the registered config model, which the BaseModel annotation does not know
+        return str(getattr(self.controller, "type"))  # noqa: B009
+
+    @property
     def controller_config(self) -> dict[str, Any]:
         """The ``[controller]`` table without ``type``, with defaults filled in: what
         ``Controller.from_config`` receives. ``tension`` holds only the keys the file sets, so
         ``TensionOptions.from_dict`` applies its own defaults to the rest."""
         tension = getattr(self.controller, "tension", None)
-        options = isinstance(tension, TensionSection)
+        options = tension if isinstance(tension, TensionSection) else None
         values = self.controller.model_dump(
-            exclude_none=True, exclude={"type", "tension"} if options else {"type"}
+            exclude_none=True, exclude={"type", "tension"} if options is not None else {"type"}
         )
         if "schedule" in values:
             values["schedule"] = [dict(e) for e in values["schedule"]]
-        if options:
-            values["tension"] = tension.model_dump(exclude_unset=True)
+        if options is not None:
+            values["tension"] = options.model_dump(exclude_unset=True)
         return values
 
     def with_duration(self, duration: float) -> Scenario:

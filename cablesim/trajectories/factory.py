@@ -188,7 +188,7 @@ def trajectory_from_dict(spec: Mapping[str, Any]) -> Trajectory:
     if not hasattr(config, "factory_arguments"):
         fields = config.model_dump(exclude_unset=True, exclude={"type"})
     try:
-        return entry.make(fields)  # type: ignore[no-any-return]
+        return entry.make(fields)
     except PluginError:
         raise
     except (TypeError, ValueError) as err:
