@@ -108,7 +108,7 @@ def source_structure_matrix(
             a = np.asarray(c["anchor"])
         u = (a - point_b) / np.linalg.norm(a - point_b)
         m = np.cross(b, u)
-        cols.append({"3R3T": np.r_[u, m], "1R2T": np.r_[u[:2], m[2]], "2T": u[:2]}[motion])
+        cols.append({"3R3T": np.r_[u, m], "3T": u, "1R2T": np.r_[u[:2], m[2]], "2T": u[:2]}[motion])
     return np.array(cols).T
 
 
@@ -170,8 +170,8 @@ def _copy_model(tmp_path: Path, name: str) -> Path:
         ("cables", "cable_ideal", "cable_vsd_flexure_linear_spring", "<cable_vsd_flexure_linear"),
         # a second link: a multi-link (MCDM) body
         ("bodies", "</links>", '<link_rigid num="2" name="arm"/></links>', "<link_rigid>"),
-        # a point-mass 3T joint
-        ("bodies", '"SPATIAL_EULER_XYZ"', '"TRANSLATIONAL_XYZ"', 'joint type="TRANSLATIONAL_XYZ"'),
+        # a spherical joint (rotations alone): no motion pattern has them
+        ("bodies", '"SPATIAL_EULER_XYZ"', '"S_EULER_XYZ"', 'joint type="S_EULER_XYZ"'),
     ],
 )
 def test_out_of_scope_elements_exit_2_naming_them(
@@ -263,3 +263,60 @@ def test_bad_arguments_exit_2_without_a_traceback(tmp_path: Path) -> None:
     assert missing.returncode == 2 and "no such file or folder" in missing.stderr
     for done in (unknown_set, missing):
         assert "Traceback" not in done.stderr
+
+
+POINT_BODIES = """<?xml version="1.0" encoding="utf-8"?>
+<bodies_system>
+  <links>
+    <link_rigid num="1" name="camera pod">
+      <joint type="T_XYZ" q_initial="0.2 -0.1 0.8"/>
+      <physical>
+        <mass>3.0</mass>
+        <com_location>0.0 0.0 0.0</com_location>
+        <end_location>0.0 0.0 0.0</end_location>
+        <inertia ref="com"><Ixx>0</Ixx><Iyy>0</Iyy><Izz>0</Izz></inertia>
+      </physical>
+      <parent><num>0</num><location>0.0 0.0 0.0</location></parent>
+    </link_rigid>
+  </links>
+</bodies_system>
+"""
+POINT_CABLE = """    <cable_ideal name="cable {i}" attachment_reference="joint">
+      <properties><force_min>5.0</force_min><force_max>400.0</force_max></properties>
+      <attachments>
+        <attachment><link>0</link><location>{a}</location></attachment>
+        <attachment><link>1</link><location>0.0 0.0 0.0</location></attachment>
+      </attachments>
+    </cable_ideal>"""
+
+
+def test_a_point_model_imports_as_3t(tmp_path: Path) -> None:
+    """A T_XYZ (CASPR's TranslationalXYZ) point on four cables from high anchors: a 3T robot
+    whose W = [u_i] (3 × m) equals the source's at a few points, with the source's mass; the
+    zero inertia is replaced (it does not act on a point)."""
+    from cablesim.robots.caspr import import_caspr
+    from cablesim.robots.importer import write_imported
+
+    folder = tmp_path / "Camera_pod"
+    folder.mkdir()
+    anchors = ["-2.0 1.5 2.0", "2.0 1.5 2.0", "2.0 -1.5 2.0", "-2.0 -1.5 2.0"]
+    (folder / "Camera_pod_bodies.xml").write_text(POINT_BODIES)
+    cables = "\n".join(POINT_CABLE.format(i=i + 1, a=a) for i, a in enumerate(anchors))
+    (folder / "Camera_pod_cables.xml").write_text(
+        '<cables default_cable_set="basic">\n  <cable_set id="basic">\n'
+        f"{cables}\n  </cable_set>\n</cables>\n"
+    )
+    imported = import_caspr(folder)
+    assert imported.mapping["motion"] == "3T"
+    assert imported.mapping["home"] == {"position": [0.2, -0.1, 0.8]}
+    assert any("inertia 2/5" in c for c in imported.choices)
+    built = write_imported(imported, tmp_path / "out")
+    robot = Robot.load(built.robot_file)
+    assert robot.task == "spatial_translational"
+    assert float(robot.model.body("platform").mass[0]) == 3.0
+    parsed = _caspr_cables(folder, None)
+    for x in ([0.2, -0.1, 0.8], [0.0, 0.0, 1.2], [-1.1, 0.7, 0.5], [1.5, -1.0, 1.6]):
+        point = np.array(x)
+        robot.set_task_state(point)
+        expected = source_structure_matrix(parsed, point, np.eye(3), "3T")
+        np.testing.assert_allclose(robot.structure_matrix(), expected, rtol=0, atol=W_TOL)

@@ -158,7 +158,7 @@ def _cli(*args: str) -> subprocess.CompletedProcess[str]:
     )
 
 
-@pytest.mark.parametrize("pattern", ["3T", "2R3T"])
+@pytest.mark.parametrize("pattern", ["1T", "2R3T"])
 def test_out_of_scope_motion_patterns_exit_2_naming_the_element(
     tmp_path: Path, pattern: str
 ) -> None:
@@ -227,3 +227,46 @@ def test_a_planar_file_matches_the_source(tmp_path: Path) -> None:
             u = d / np.linalg.norm(d)
             cols.append([u[0], u[1], arm[0] * u[1] - arm[1] * u[0]])
         np.testing.assert_allclose(robot.structure_matrix(), np.array(cols).T, rtol=0, atol=W_TOL)
+
+
+POINT_WCRFX = """<models version="0.31">
+  <robot name="field camera" motionpattern="3T">
+    <geometry>
+{chains}
+    </geometry>
+    <platform name="pod" mass="5.0">
+      <inertiatensor Ixx="0.05" />
+      <centerofgravity x="0.0" y="0.0" z="0.0" />
+    </platform>
+  </robot>
+  <cable name="c" minimum_load="5.0" />
+  <winch name="w"><cable f_max="500.0" /></winch>
+</models>
+"""
+
+
+def test_a_point_file_matches_the_source(tmp_path: Path) -> None:
+    """A 3T file (a suspended point on four cables over swivel pulleys): W = [u_i] (3 × m), u_i
+    from the point towards WireLib's pulley exit point, at a few points under the anchors."""
+    anchors = [(-2.0, 1.5, 2.0), (2.0, 1.5, 2.0), (2.0, -1.5, 2.0), (-2.0, -1.5, 2.0)]
+    # the pulley frames: turned 30° about z (a11 … a33 of Rz(30°), rows × columns)
+    rot = _rot_z(np.pi / 6)
+    frame = " ".join(f'a{j + 1}{k + 1}="{float(rot[j, k])!r}"' for j in range(3) for k in range(3))
+    chains = "\n".join(
+        f'      <chain id="{i + 1}"><base x="{a[0]}" y="{a[1]}" z="{a[2]}" {frame} '
+        'radius="0.05" /><platform x="0" y="0" z="0" /></chain>'
+        for i, a in enumerate(anchors)
+    )
+    path = tmp_path / "camera.wcrfx"
+    path.write_text(POINT_WCRFX.format(chains=chains))
+    # the file has no home; the default (the anchors' box centre) is in the anchors' plane
+    built = write_imported(import_wirex(path, home=[0.0, 0.0, 1.0]), tmp_path / "camera")
+    robot = Robot.load(built.robot_file)
+    assert robot.task == "spatial_translational"
+    assert float(robot.model.body("platform").mass[0]) == 5.0
+    parsed = _wirex_chains(path)
+    for x in ([0.0, 0.0, 1.0], [0.3, -0.2, 0.8], [-0.9, 0.6, 1.4], [1.2, 0.9, 0.4]):
+        point = np.array(x)
+        robot.set_task_state(point)
+        expected = source_structure_matrix(parsed, point, np.eye(3))[:3]
+        np.testing.assert_allclose(robot.structure_matrix(), expected, rtol=0, atol=W_TOL)

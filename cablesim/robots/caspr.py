@@ -8,8 +8,8 @@ the frame, and link 1, the platform; or a ``<base_rotating_pulley>`` on the fram
 Mapping (CASPR → description):
 
 - joint ``SPATIAL_EULER_XYZ`` or ``SPATIAL_QUATERNION`` (q = [x, y, z, e0, e1, e2, e3], e0 the
-  scalar part) → ``3R3T``; ``PLANAR_XY`` → ``1R2T``
-  (x, y, θ); ``P_XY`` / ``PRISMATIC_XY`` → ``2T``;
+  scalar part) → ``3R3T``; ``T_XYZ`` (q = [x, y, z], CASPR's ``TranslationalXYZ``) → ``3T``;
+  ``PLANAR_XY`` → ``1R2T`` (x, y, θ); ``P_XY`` / ``PRISMATIC_XY`` → ``2T``;
 - ``q_initial`` → the home pose (Euler XYZ: R = Rx(a) Ry(b) Rz(c), CASPR's ``SpatialEulerXYZ``);
 - ``<mass>``, ``<com_location>``, ``<inertia ref="com">`` → ``[platform]`` (an inertia given with
   ``ref="joint"`` is moved to the centre of mass);
@@ -23,10 +23,13 @@ Mapping (CASPR → description):
   enters at the fixed point along the entry vector, the pulley turns about it).
 
 CASPR's gravity is −z (9.81 m/s²); for ``PLANAR_XY`` robots it is normal to the plane and does
-not act on them. Out of scope, with an error naming the element: more than one link (CASPR's
-multi-link models), other joint types (3T ``TRANSLATIONAL_XYZ`` included: no task kind yet),
-other cable models (variable-stiffness ``cable_vsd_*``, passive springs), cables routed over more
-than two attachments, other attachment kinds.
+not act on them. Where the source gives a zero moment of inertia that the pattern uses (Izz of a
+planar platform, any of a ``3T`` point), the platform gets a 0.1 m sphere's inertia (it does not
+act on a platform that does not turn). Out of scope, with an error naming the element: more than
+one link (CASPR's multi-link models), other joint types (rotations alone, one-axis and
+other-plane joints: no cablesim motion pattern has their degrees of freedom), other cable models
+(variable-stiffness ``cable_vsd_*``, passive springs), cables routed over more than two
+attachments, other attachment kinds.
 """
 
 from __future__ import annotations
@@ -47,6 +50,7 @@ CASPR_LICENCE = (
 _JOINTS = {
     "SPATIAL_EULER_XYZ": "3R3T",
     "SPATIAL_QUATERNION": "3R3T",
+    "T_XYZ": "3T",
     "PLANAR_XY": "1R2T",
     "P_XY": "2T",
     "PRISMATIC_XY": "2T",
@@ -149,14 +153,10 @@ def import_caspr(
         raise bodies.error(link, "missing <joint>")
     jtype = joint.get("type", "")
     if jtype not in _JOINTS:
-        hint = (
-            " (a point-mass spatial 3T robot: no task kind in cablesim.robot yet)"
-            if jtype == "TRANSLATIONAL_XYZ"
-            else ""
-        )
         raise bodies.error(
             joint,
-            f"joint type {jtype!r} is out of scope{hint}; imported: {', '.join(_JOINTS)}",
+            f"joint type {jtype!r} is out of scope (no cablesim motion pattern has its degrees "
+            f"of freedom); imported: {', '.join(_JOINTS)}",
             f'<joint type="{jtype}">',
         )
     motion = _JOINTS[jtype]
@@ -193,7 +193,7 @@ def import_caspr(
     if q0_text is None:
         raise bodies.error(joint, "missing q_initial (the home pose)", "<joint q_initial>")
     q0 = bodies.numbers(joint, q0_text, "<joint q_initial>")
-    want = {"3R3T": 6, "1R2T": 3, "2T": 2}[motion]
+    want = {"3R3T": 6, "3T": 3, "1R2T": 3, "2T": 2}[motion]
     if jtype == "SPATIAL_QUATERNION":
         want = 7
     if len(q0) != want:
@@ -205,26 +205,29 @@ def import_caspr(
         home = {"position": q0[:3], "orientation": _quat_of_rot(_rot_xyz(*q0[3:6]))}
     elif motion == "1R2T":
         home = {"position": q0[:2], "orientation": q0[2]}
+    elif motion == "3T":
+        home = {"position": q0[:3]}
     else:
         home = {"position": q0[:2]}
-    if planar:
-        # only Izz acts in the plane; CASPR's planar models often give zero Ixx, Iyy
-        if inertia[2][2] <= 0:
-            # a 2T point platform: no moment acts; the default (a 0.1 m sphere's) fills in
-            inertia = [[0.004 * mass, 0.0, 0.0], [0.0, 0.004 * mass, 0.0], [0.0, 0.0, 0.004 * mass]]
-            choices.append(
-                "inertia 2/5·m·(0.1 m)² about every axis (the source gives zero; it does not act "
-                "on a platform that does not rotate)"
-            )
-        elif inertia[0][0] <= 0 or inertia[1][1] <= 0:
-            half = 0.5 * inertia[2][2]
-            inertia = [[half, 0.0, 0.0], [0.0, half, 0.0], [0.0, 0.0, inertia[2][2]]]
-            choices.append(
-                "out-of-plane moments Ixx = Iyy = Izz/2 (the source gives zero; they do not act on "
-                "a planar platform)"
-            )
-        if any(abs(v) > 0 for v in com[2:]):
-            raise bodies.error(physical, "a planar robot's centre of mass must have z = 0")
+    # the moments that act: Izz in the plane, none on a 3T point (it does not turn either); where
+    # one the pattern uses (every one for 3T) is zero, the default (a 0.1 m sphere's) fills in
+    used = (2,) if planar else (0, 1, 2) if motion == "3T" else ()
+    if any(inertia[k][k] <= 0 for k in used):
+        inertia = [[0.004 * mass, 0.0, 0.0], [0.0, 0.004 * mass, 0.0], [0.0, 0.0, 0.004 * mass]]
+        choices.append(
+            "inertia 2/5·m·(0.1 m)² about every axis (the source gives zero; it does not act "
+            "on a platform that does not rotate)"
+        )
+    elif planar and (inertia[0][0] <= 0 or inertia[1][1] <= 0):
+        # CASPR's planar models often give zero Ixx, Iyy
+        half = 0.5 * inertia[2][2]
+        inertia = [[half, 0.0, 0.0], [0.0, half, 0.0], [0.0, 0.0, inertia[2][2]]]
+        choices.append(
+            "out-of-plane moments Ixx = Iyy = Izz/2 (the source gives zero; they do not act on "
+            "a planar platform)"
+        )
+    if planar and any(abs(v) > 0 for v in com[2:]):
+        raise bodies.error(physical, "a planar robot's centre of mass must have z = 0")
     for tag in ("q_min", "q_max"):
         if joint.get(tag) is not None:
             not_imported.append(f"joint limits {tag} = {joint.get(tag)} (the workspace box)")

@@ -9,7 +9,8 @@ optionally an ``<application min_cable_load max_cable_load>``, a ``<cable>`` and
 
 Mapping (WireX → description):
 
-- ``motionpattern`` ``3R3T`` / ``1R2T`` / ``2T`` → the same pattern (planar: the x-y plane);
+- ``motionpattern`` ``3R3T`` / ``3T`` / ``1R2T`` / ``2T`` → the same pattern (planar: the x-y
+  plane; ``3T``: a point on three slides, its platform points kept as given);
 - ``<base>`` x, y, z → anchor A_i; ``<platform>`` x, y, z → attachment B_i;
 - ``<base radius>`` > 0 with a11 … a33 → a swivel pulley of radius r_p whose ``axis`` is the
   matrix's third column and ``reference`` its first (WireLib's ``doInverseKinematicsPulleyEx``:
@@ -29,9 +30,9 @@ for all three axes) but not the default centre of gravity (1 m off a platform a 
 wide): the platform origin, recorded under "not imported". The file has no home pose: the
 centre of the anchors' bounding box (identity orientation) unless one is given.
 
-Out of scope, with an error naming the element: ``3T`` (a point-mass spatial robot: no task kind
-in cablesim.robot yet), ``1T``, ``2R3T`` and unknown motion patterns, a chain without ``<base>``
-or ``<platform>``.
+Out of scope, with an error naming the element: ``1T`` (a point on a line) and ``2R3T`` (an
+axisymmetric platform: no cablesim motion pattern has the two rotations without the third) and
+unknown motion patterns, a chain without ``<base>`` or ``<platform>``.
 """
 
 from __future__ import annotations
@@ -51,7 +52,13 @@ WIREX_LICENCE = (
 )
 #: WireLib's constructor default centre of gravity [m], written by its model writer
 WIRELIB_DEFAULT_COG = (0.0, 1.0, 0.2)
-_PATTERNS = ("3R3T", "1R2T", "2T")
+_PATTERNS = ("3R3T", "3T", "1R2T", "2T")
+#: why the other WireLib motion patterns are not imported
+_NO_PATTERN = {
+    "1T": "a point on a line: cablesim has no one-DOF motion pattern",
+    "2R3T": "an axisymmetric platform: no cablesim motion pattern has two rotations without "
+    "the third",
+}
 _AXES = ("a11", "a21", "a31", "a12", "a22", "a32", "a13", "a23", "a33")
 
 
@@ -100,17 +107,13 @@ def import_wirex(
     not_imported: list[str] = []
     pattern = robot.get("motionpattern", "3R3T")
     if pattern not in _PATTERNS:
-        why = (
-            "a point-mass spatial (3T) robot: cablesim.robot has no task kind for it yet"
-            if pattern == "3T"
-            else "out of scope"
-        )
+        why = _NO_PATTERN.get(pattern, "out of scope")
         raise doc.error(
             robot,
             f"motion pattern {pattern!r}: {why}; imported: {', '.join(_PATTERNS)}",
             f'<robot motionpattern="{pattern}">',
         )
-    planar = pattern != "3R3T"
+    planar = pattern in ("1R2T", "2T")
     geometry = robot.find("geometry")
     if geometry is None:
         raise doc.error(robot, "missing <geometry>")
@@ -272,7 +275,8 @@ def import_wirex(
             round(0.5 * (min(a[k] for a in anchors) + max(a[k] for a in anchors)), 6)
             for k in range(dim)
         ]
-        choices.append(f"home pose {home} m, identity orientation: the anchors' box centre")
+        posture = "" if pattern in ("2T", "3T") else ", identity orientation"
+        choices.append(f"home pose {home} m{posture}: the anchors' box centre")
     else:
         choices.append(f"home pose {home} m (given; the file has none)")
     for tag in ("controller", "application"):
@@ -290,7 +294,7 @@ def import_wirex(
         "drive": drive,
         "cable": cables,
         "home": {"position": home}
-        if pattern == "2T"
+        if pattern in ("2T", "3T")
         else {
             "position": home,
             "orientation": 0.0 if planar else [1.0, 0.0, 0.0, 0.0],
