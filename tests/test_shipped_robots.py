@@ -133,6 +133,24 @@ def test_the_shipped_files_are_what_the_sources_give(tmp_path: Path) -> None:
         assert fresh == (REPO / "robots" / "imported" / f"{name}.toml").read_text()
 
 
+def test_the_shipped_assets_are_what_their_descriptions_build(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """assets/imported/<name> is `cablesim robot build robots/imported/<name>.toml` as the
+    catalogue runs it (from the repository root), the README followed by the importer's
+    section; a builder change that is not rebuilt into the assets fails here."""
+    from cablesim.robots.build import build_file
+
+    monkeypatch.chdir(REPO)  # the built files name the description relative to the root
+    for name in NAMES:
+        built = build_file(Path("robots") / "imported" / f"{name}.toml", tmp_path / name)
+        shipped = REPO / "assets" / "imported" / name
+        for fresh in (built.robot_file, built.scene_file):
+            assert fresh.read_text() == (shipped / fresh.name).read_text(), f"{name}/{fresh.name}"
+        readme = (shipped / "README.md").read_text()
+        assert readme.startswith(built.readme_file.read_text()), f"{name}/README.md"
+
+
 def test_the_index_and_its_comparison_table_are_current() -> None:
     from cablesim.robots.catalogue import index_text
 

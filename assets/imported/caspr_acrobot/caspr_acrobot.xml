@@ -18,6 +18,22 @@
     </default>
   </default>
   <worldbody>
+    <geom name="frame_edge_1" class="visual" size="0.003165 0.47" pos="0.045 0.57 1.165" quat="0.707107 0.707107 0 0" type="capsule" />
+    <geom name="frame_edge_2" class="visual" size="0.003165 0.0390512" pos="0.07 0.07 1.165" quat="0.707107 -0.543214 -0.452679 0" type="capsule" />
+    <geom name="frame_edge_3" class="visual" size="0.003165 0.0371652" pos="0.07 1.0675 1.165" quat="0.707107 0.523217 -0.475651 0" type="capsule" />
+    <geom name="frame_edge_4" class="visual" size="0.003165 0.470007" pos="0.565 0.0425 1.165" quat="0.707107 0.00376115 -0.707097 0" type="capsule" />
+    <geom name="frame_edge_5" class="visual" size="0.003165 0.47" pos="0.565 1.095 1.165" quat="0.707107 0 -0.707107 0" type="capsule" />
+    <geom name="frame_edge_6" class="visual" size="0.003165 0.0371652" pos="1.0625 0.07 1.165" quat="0.707107 0.475651 -0.523217 0" type="capsule" />
+    <geom name="frame_edge_7" class="visual" size="0.003165 0.0371652" pos="1.06 1.0675 1.165" quat="0.707107 -0.523217 -0.475651 0" type="capsule" />
+    <geom name="frame_edge_8" class="visual" size="0.003165 0.472507" pos="1.0875 0.5675 1.165" quat="0.707107 -0.707097 -0.00374125 0" type="capsule" />
+    <geom name="frame_edge_9" class="visual" size="0.003165 0.5825" pos="0.045 0.1 0.5825" quat="0 1 0 0" type="capsule" />
+    <geom name="frame_edge_10" class="visual" size="0.003165 0.5825" pos="0.045 1.04 0.5825" quat="0 1 0 0" type="capsule" />
+    <geom name="frame_edge_11" class="visual" size="0.003165 0.5825" pos="0.095 0.04 0.5825" quat="0 1 0 0" type="capsule" />
+    <geom name="frame_edge_12" class="visual" size="0.003165 0.5825" pos="0.095 1.095 0.5825" quat="0 1 0 0" type="capsule" />
+    <geom name="frame_edge_13" class="visual" size="0.003165 0.5825" pos="1.035 0.045 0.5825" quat="0 1 0 0" type="capsule" />
+    <geom name="frame_edge_14" class="visual" size="0.003165 0.5825" pos="1.035 1.095 0.5825" quat="0 1 0 0" type="capsule" />
+    <geom name="frame_edge_15" class="visual" size="0.003165 0.5825" pos="1.085 1.04 0.5825" quat="0 1 0 0" type="capsule" />
+    <geom name="frame_edge_16" class="visual" size="0.003165 0.5825" pos="1.09 0.095 0.5825" quat="0 1 0 0" type="capsule" />
     <site name="anchor_1" class="anchor" pos="0.095 0.04 1.165" />
     <site name="anchor_2" class="anchor" pos="0.045 0.1 1.165" />
     <site name="anchor_3" class="anchor" pos="0.045 1.04 1.165" />

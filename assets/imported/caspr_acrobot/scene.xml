@@ -20,7 +20,7 @@
     <light name="sun" pos="0.5675 0.5675 4.33"
            dir="0 0 -1" directional="true" diffuse="0.6 0.6 0.6"/>
     <!-- The floor takes part in no dynamics: every robot geom has contype = 0. -->
-    <geom name="floor" type="plane" pos="0.5675 0.5675 1.165"
+    <geom name="floor" type="plane" pos="0.5675 0.5675 0"
           size="2.11 2.11 0.05" material="floor_material"/>
     <camera name="front" pos="0.5675 -1.9645 1.165" xyaxes="1 0 0  0 0 1" fovy="45"/>
     <camera name="top" pos="0.5675 0.5675 3.697" xyaxes="1 0 0  0 1 0" fovy="45"/>

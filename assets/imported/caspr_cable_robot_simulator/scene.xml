@@ -20,7 +20,7 @@
     <light name="sun" pos="5.86 7.7 51.2"
            dir="0 0 -1" directional="true" diffuse="0.6 0.6 0.6"/>
     <!-- The floor takes part in no dynamics: every robot geom has contype = 0. -->
-    <geom name="floor" type="plane" pos="5.86 7.7 0.6"
+    <geom name="floor" type="plane" pos="5.86 7.7 0"
           size="28.8 28.8 0.05" material="floor_material"/>
     <camera name="front" pos="5.86 -26.86 4.3" xyaxes="1 0 0  0 0 1" fovy="45"/>
     <camera name="top" pos="5.86 7.7 42.56" xyaxes="1 0 0  0 1 0" fovy="45"/>

@@ -18,6 +18,22 @@
     </default>
   </default>
   <worldbody>
+    <geom name="frame_edge_1" class="visual" size="0.018954 2.85" pos="-1.659 0 3.221" quat="0.707107 0.707107 0 0" type="capsule" />
+    <geom name="frame_edge_2" class="visual" size="0.018954 0.218496" pos="-1.5045 -3.0045 3.221" quat="0.707107 -0.5 -0.5 0" type="capsule" />
+    <geom name="frame_edge_3" class="visual" size="0.018954 0.218496" pos="-1.5045 3.0045 3.221" quat="0.707107 0.5 -0.5 0" type="capsule" />
+    <geom name="frame_edge_4" class="visual" size="0.018954 1.35" pos="0 -3.159 3.221" quat="0.707107 0 -0.707107 0" type="capsule" />
+    <geom name="frame_edge_5" class="visual" size="0.018954 1.3545" pos="0.0045 3.159 3.221" quat="0.707107 0 -0.707107 0" type="capsule" />
+    <geom name="frame_edge_6" class="visual" size="0.018954 0.218496" pos="1.5045 -3.0045 3.221" quat="0.707107 0.5 -0.5 0" type="capsule" />
+    <geom name="frame_edge_7" class="visual" size="0.018954 0.215338" pos="1.509 3.0045 3.221" quat="0.707107 -0.507334 -0.492557 0" type="capsule" />
+    <geom name="frame_edge_8" class="visual" size="0.018954 2.85" pos="1.659 0 3.221" quat="0.707107 0.707107 0 0" type="capsule" />
+    <geom name="frame_edge_9" class="visual" size="0.018954 1.6105" pos="-1.659 -2.85 1.6105" quat="0 1 0 0" type="capsule" />
+    <geom name="frame_edge_10" class="visual" size="0.018954 1.6105" pos="-1.659 2.85 1.6105" quat="0 1 0 0" type="capsule" />
+    <geom name="frame_edge_11" class="visual" size="0.018954 1.6105" pos="-1.35 -3.159 1.6105" quat="0 1 0 0" type="capsule" />
+    <geom name="frame_edge_12" class="visual" size="0.018954 1.6105" pos="-1.35 3.159 1.6105" quat="0 1 0 0" type="capsule" />
+    <geom name="frame_edge_13" class="visual" size="0.018954 1.6105" pos="1.35 -3.159 1.6105" quat="0 1 0 0" type="capsule" />
+    <geom name="frame_edge_14" class="visual" size="0.018954 1.6105" pos="1.359 3.159 1.6105" quat="0 1 0 0" type="capsule" />
+    <geom name="frame_edge_15" class="visual" size="0.018954 1.6105" pos="1.659 -2.85 1.6105" quat="0 1 0 0" type="capsule" />
+    <geom name="frame_edge_16" class="visual" size="0.018954 1.6105" pos="1.659 2.85 1.6105" quat="0 1 0 0" type="capsule" />
     <site name="anchor_1" class="anchor" pos="1.659 -2.85 3.221" />
     <site name="anchor_2" class="anchor" pos="1.35 -3.159 3.221" />
     <site name="anchor_3" class="anchor" pos="-1.35 -3.159 3.221" />

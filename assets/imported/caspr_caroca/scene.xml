@@ -20,7 +20,7 @@
     <light name="sun" pos="0 0 22.175"
            dir="0 0 -1" directional="true" diffuse="0.6 0.6 0.6"/>
     <!-- The floor takes part in no dynamics: every robot geom has contype = 0. -->
-    <geom name="floor" type="plane" pos="0 0 3.221"
+    <geom name="floor" type="plane" pos="0 0 0"
           size="12.636 12.636 0.05" material="floor_material"/>
     <camera name="front" pos="0 -15.1632 3.221" xyaxes="1 0 0  0 0 1" fovy="45"/>
     <camera name="top" pos="0 0 18.3842" xyaxes="1 0 0  0 1 0" fovy="45"/>

@@ -20,7 +20,7 @@
     <light name="sun" pos="0.0307 -0.02945 50.3606"
            dir="0 0 -1" directional="true" diffuse="0.6 0.6 0.6"/>
     <!-- The floor takes part in no dynamics: every robot geom has contype = 0. -->
-    <geom name="floor" type="plane" pos="0.0307 -0.02945 5.3874"
+    <geom name="floor" type="plane" pos="0.0307 -0.02945 0"
           size="29.9604 29.9604 0.05" material="floor_material"/>
     <camera name="front" pos="0.0307 -35.9819 5.4037" xyaxes="1 0 0  0 0 1" fovy="45"/>
     <camera name="top" pos="0.0307 -0.02945 41.3725" xyaxes="1 0 0  0 1 0" fovy="45"/>

@@ -18,6 +18,18 @@
     </default>
   </default>
   <worldbody>
+    <geom name="frame_edge_1" class="visual" size="1.8 150" pos="-259.808 0 270" quat="0.707107 0.707107 0 0" type="capsule" />
+    <geom name="frame_edge_2" class="visual" size="1.8 150" pos="-129.904 -225 270" quat="0.707107 -0.353553 -0.612372 0" type="capsule" />
+    <geom name="frame_edge_3" class="visual" size="1.8 150" pos="-129.904 225 270" quat="0.707107 0.353553 -0.612372 0" type="capsule" />
+    <geom name="frame_edge_4" class="visual" size="1.8 150" pos="129.904 -225 270" quat="0.707107 0.353553 -0.612372 0" type="capsule" />
+    <geom name="frame_edge_5" class="visual" size="1.8 150" pos="129.904 225 270" quat="0.707107 -0.353553 -0.612372 0" type="capsule" />
+    <geom name="frame_edge_6" class="visual" size="1.8 150" pos="259.808 0 270" quat="0.707107 0.707107 0 0" type="capsule" />
+    <geom name="frame_edge_7" class="visual" size="1.8 135" pos="-259.808 -150 135" quat="0 1 0 0" type="capsule" />
+    <geom name="frame_edge_8" class="visual" size="1.8 135" pos="-259.808 150 135" quat="0 1 0 0" type="capsule" />
+    <geom name="frame_edge_9" class="visual" size="1.8 135" pos="0 -300 135" quat="0 1 0 0" type="capsule" />
+    <geom name="frame_edge_10" class="visual" size="1.8 135" pos="0 300 135" quat="0 1 0 0" type="capsule" />
+    <geom name="frame_edge_11" class="visual" size="1.8 135" pos="259.808 -150 135" quat="0 1 0 0" type="capsule" />
+    <geom name="frame_edge_12" class="visual" size="1.8 135" pos="259.808 150 135" quat="0 1 0 0" type="capsule" />
     <site name="anchor_1" class="anchor" pos="259.8076 150 270" />
     <site name="anchor_2" class="anchor" pos="0 300 270" />
     <site name="anchor_3" class="anchor" pos="-259.8076 150 270" />

@@ -20,7 +20,7 @@
     <light name="sun" pos="0 0 2070"
            dir="0 0 -1" directional="true" diffuse="0.6 0.6 0.6"/>
     <!-- The floor takes part in no dynamics: every robot geom has contype = 0. -->
-    <geom name="floor" type="plane" pos="0 0 270"
+    <geom name="floor" type="plane" pos="0 0 0"
           size="1200 1200 0.05" material="floor_material"/>
     <camera name="front" pos="0 -1440 270" xyaxes="1 0 0  0 0 1" fovy="45"/>
     <camera name="top" pos="0 0 1710" xyaxes="1 0 0  0 1 0" fovy="45"/>

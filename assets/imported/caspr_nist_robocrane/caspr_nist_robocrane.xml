@@ -18,6 +18,12 @@
     </default>
   </default>
   <worldbody>
+    <geom name="frame_edge_1" class="visual" size="0.018 3.00006" pos="-1.5 0.86605 3" quat="0.707107 0.612377 -0.353546 0" type="capsule" />
+    <geom name="frame_edge_2" class="visual" size="0.018 3" pos="0 -1.7321 3" quat="0.707107 0 -0.707107 0" type="capsule" />
+    <geom name="frame_edge_3" class="visual" size="0.018 3.00006" pos="1.5 0.86605 3" quat="0.707107 -0.612377 -0.353546 0" type="capsule" />
+    <geom name="frame_edge_4" class="visual" size="0.018 1.5" pos="-3 -1.7321 1.5" quat="0 1 0 0" type="capsule" />
+    <geom name="frame_edge_5" class="visual" size="0.018 1.5" pos="0 3.4642 1.5" quat="0 1 0 0" type="capsule" />
+    <geom name="frame_edge_6" class="visual" size="0.018 1.5" pos="3 -1.7321 1.5" quat="0 1 0 0" type="capsule" />
     <site name="anchor_1" class="anchor" pos="-3 -1.7321 3" />
     <site name="anchor_2" class="anchor" pos="-3 -1.7321 3" />
     <site name="anchor_3" class="anchor" pos="3 -1.7321 3" />

@@ -20,7 +20,7 @@
     <light name="sun" pos="0 0.86605 21"
            dir="0 0 -1" directional="true" diffuse="0.6 0.6 0.6"/>
     <!-- The floor takes part in no dynamics: every robot geom has contype = 0. -->
-    <geom name="floor" type="plane" pos="0 0.86605 3"
+    <geom name="floor" type="plane" pos="0 0.86605 0"
           size="12 12 0.05" material="floor_material"/>
     <camera name="front" pos="0 -13.5339 3" xyaxes="1 0 0  0 0 1" fovy="45"/>
     <camera name="top" pos="0 0.86605 17.4" xyaxes="1 0 0  0 1 0" fovy="45"/>

@@ -20,7 +20,7 @@
     <light name="sun" pos="0.0035 0.0515 49.416"
            dir="0 0 -1" directional="true" diffuse="0.6 0.6 0.6"/>
     <!-- The floor takes part in no dynamics: every robot geom has contype = 0. -->
-    <geom name="floor" type="plane" pos="0.0035 0.0515 5.462"
+    <geom name="floor" type="plane" pos="0.0035 0.0515 0"
           size="29.278 29.278 0.05" material="floor_material"/>
     <camera name="front" pos="0.0035 -35.0821 5.4805" xyaxes="1 0 0  0 0 1" fovy="45"/>
     <camera name="top" pos="0.0035 0.0515 40.6326" xyaxes="1 0 0  0 1 0" fovy="45"/>

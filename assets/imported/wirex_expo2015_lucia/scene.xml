@@ -20,7 +20,7 @@
     <light name="sun" pos="-0.526927 -0.0395145 48.4282"
            dir="0 0 -1" directional="true" diffuse="0.6 0.6 0.6"/>
     <!-- The floor takes part in no dynamics: every robot geom has contype = 0. -->
-    <geom name="floor" type="plane" pos="-0.526927 -0.0395145 6.04404"
+    <geom name="floor" type="plane" pos="-0.526927 -0.0395145 0"
           size="27.5647 27.5647 0.05" material="floor_material"/>
     <camera name="front" pos="-0.526927 -33.1171 6.56262" xyaxes="1 0 0  0 0 1" fovy="45"/>
     <camera name="top" pos="-0.526927 -0.0395145 40.1588" xyaxes="1 0 0  0 1 0" fovy="45"/>

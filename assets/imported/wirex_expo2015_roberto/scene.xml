@@ -20,7 +20,7 @@
     <light name="sun" pos="0.423373 -0.0494125 48.43"
            dir="0 0 -1" directional="true" diffuse="0.6 0.6 0.6"/>
     <!-- The floor takes part in no dynamics: every robot geom has contype = 0. -->
-    <geom name="floor" type="plane" pos="0.423373 -0.0494125 6.05689"
+    <geom name="floor" type="plane" pos="0.423373 -0.0494125 0"
           size="27.5654 27.5654 0.05" material="floor_material"/>
     <camera name="front" pos="0.423373 -33.128 6.56937" xyaxes="1 0 0  0 0 1" fovy="45"/>
     <camera name="top" pos="0.423373 -0.0494125 40.1604" xyaxes="1 0 0  0 1 0" fovy="45"/>

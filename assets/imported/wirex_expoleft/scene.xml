@@ -20,7 +20,7 @@
     <light name="sun" pos="0.597554 -0.017863 48.7673"
            dir="0 0 -1" directional="true" diffuse="0.6 0.6 0.6"/>
     <!-- The floor takes part in no dynamics: every robot geom has contype = 0. -->
-    <geom name="floor" type="plane" pos="0.597554 -0.017863 6.31459"
+    <geom name="floor" type="plane" pos="0.597554 -0.017863 0"
           size="27.625 27.625 0.05" material="floor_material"/>
     <camera name="front" pos="0.597554 -33.1678 6.82224" xyaxes="1 0 0  0 0 1" fovy="45"/>
     <camera name="top" pos="0.597554 -0.017863 40.4798" xyaxes="1 0 0  0 1 0" fovy="45"/>

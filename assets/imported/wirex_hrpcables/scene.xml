@@ -20,7 +20,7 @@
     <light name="sun" pos="-0.0394 0.0102 30.6186"
            dir="0 0 -1" directional="true" diffuse="0.6 0.6 0.6"/>
     <!-- The floor takes part in no dynamics: every robot geom has contype = 0. -->
-    <geom name="floor" type="plane" pos="-0.0394 0.0102 3.0079"
+    <geom name="floor" type="plane" pos="-0.0394 0.0102 0"
           size="18.3972 18.3972 0.05" material="floor_material"/>
     <camera name="front" pos="-0.0394 -22.0664 3.01535" xyaxes="1 0 0  0 0 1" fovy="45"/>
     <camera name="top" pos="-0.0394 0.0102 25.0994" xyaxes="1 0 0  0 1 0" fovy="45"/>

@@ -20,7 +20,7 @@
     <light name="sun" pos="-0.040375 -0.0524905 30.9822"
            dir="0 0 -1" directional="true" diffuse="0.6 0.6 0.6"/>
     <!-- The floor takes part in no dynamics: every robot geom has contype = 0. -->
-    <geom name="floor" type="plane" pos="-0.040375 -0.0524905 0.509426"
+    <geom name="floor" type="plane" pos="-0.040375 -0.0524905 0"
           size="17.5089 17.5089 0.05" material="floor_material"/>
     <camera name="front" pos="-0.040375 -21.0632 2.61412" xyaxes="1 0 0  0 0 1" fovy="45"/>
     <camera name="top" pos="-0.040375 -0.0524905 25.7295" xyaxes="1 0 0  0 1 0" fovy="45"/>
