@@ -185,20 +185,29 @@ def test_import_writes_description_build_and_readme(tmp_path: Path) -> None:
     assert "[0.0, 1.0, 0.2]" in readme.split("### Not imported")[1]
 
 
-PLANAR_WCRFX = """<models version="0.31">
-  <robot name="planar bar" motionpattern="1R2T">
+#: a small .wcrfx file: the fields the tests set, the rest as WireLib writes them
+WCRFX = """<models version="0.31">
+  <robot name="{name}" motionpattern="{pattern}">
     <geometry>
 {chains}
     </geometry>
-    <platform name="bar" mass="2.0">
-      <inertiatensor Ixx="0.01" Iyy="0.01" Izz="0.02" />
+    <platform name="platform" mass="{mass}">
+      <inertiatensor {inertia} />
       <centerofgravity x="0.0" y="0.0" z="0.0" />
     </platform>
   </robot>
   <cable name="c" minimum_load="5.0" />
-  <winch name="w"><cable f_max="200.0" /></winch>
+  <winch name="w"><cable f_max="{f_max}" /></winch>
 </models>
 """
+
+
+def _wcrfx(path: Path, name: str, pattern: str, chains: str, platform: str, f_max: float) -> Path:
+    """Write a small .wcrfx file: ``platform`` is the mass and inertia attributes."""
+    mass, inertia = platform.split(" ", 1)
+    fields = {"name": name, "pattern": pattern, "chains": chains, "mass": mass}
+    path.write_text(WCRFX.format(inertia=inertia, f_max=f_max, **fields))
+    return path
 
 
 def test_a_planar_file_matches_the_source(tmp_path: Path) -> None:
@@ -209,8 +218,8 @@ def test_a_planar_file_matches_the_source(tmp_path: Path) -> None:
         f'<platform x="{b[0]}" y="{b[1]}" z="0" /></chain>'
         for i, (a, b) in enumerate(zip(anchors, points, strict=True))
     )
-    path = tmp_path / "bar.wcrfx"
-    path.write_text(PLANAR_WCRFX.format(chains=chains))
+    platform = '2.0 Ixx="0.01" Iyy="0.01" Izz="0.02"'
+    path = _wcrfx(tmp_path / "bar.wcrfx", "planar bar", "1R2T", chains, platform, 200.0)
     imported = import_wirex(path, home=[0.1, 0.05])
     built = write_imported(imported, tmp_path / "bar")
     assert "pulley radii" in " ".join(imported.not_imported)
@@ -229,22 +238,6 @@ def test_a_planar_file_matches_the_source(tmp_path: Path) -> None:
         np.testing.assert_allclose(robot.structure_matrix(), np.array(cols).T, rtol=0, atol=W_TOL)
 
 
-POINT_WCRFX = """<models version="0.31">
-  <robot name="field camera" motionpattern="3T">
-    <geometry>
-{chains}
-    </geometry>
-    <platform name="pod" mass="5.0">
-      <inertiatensor Ixx="0.05" />
-      <centerofgravity x="0.0" y="0.0" z="0.0" />
-    </platform>
-  </robot>
-  <cable name="c" minimum_load="5.0" />
-  <winch name="w"><cable f_max="500.0" /></winch>
-</models>
-"""
-
-
 def test_a_point_file_matches_the_source(tmp_path: Path) -> None:
     """A 3T file (a suspended point on four cables over swivel pulleys): W = [u_i] (3 × m), u_i
     from the point towards WireLib's pulley exit point, at a few points under the anchors."""
@@ -257,8 +250,7 @@ def test_a_point_file_matches_the_source(tmp_path: Path) -> None:
         'radius="0.05" /><platform x="0" y="0" z="0" /></chain>'
         for i, a in enumerate(anchors)
     )
-    path = tmp_path / "camera.wcrfx"
-    path.write_text(POINT_WCRFX.format(chains=chains))
+    path = _wcrfx(tmp_path / "camera.wcrfx", "field camera", "3T", chains, '5.0 Ixx="0.05"', 500.0)
     # the file has no home; the default (the anchors' box centre) is in the anchors' plane
     built = write_imported(import_wirex(path, home=[0.0, 0.0, 1.0]), tmp_path / "camera")
     robot = Robot.load(built.robot_file)
