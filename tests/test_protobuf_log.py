@@ -184,7 +184,7 @@ def test_a_seed_scenario_reads_back_the_same_in_both_encodings(name: str, tmp_pa
     from cablesim.plotting.source import load_source
     from cablesim.rendering.replay import LogReplay
     from cablesim.runner import run_scenario
-    from cablesim.sweep.worker import _settling
+    from cablesim.settling import settling_metrics
 
     paths = {}
     for encoding in ("json", "protobuf"):
@@ -219,8 +219,12 @@ def test_a_seed_scenario_reads_back_the_same_in_both_encodings(name: str, tmp_pa
     middle = 0.5 * replays["json"].duration
     posed = {e: r.pose(r.state_at(middle)).qpos.tolist() for e, r in replays.items()}
     assert posed["json"] == posed["protobuf"]
-    # a sweep case's settling metrics
-    settling = {e: _settling(p) for e, p in paths.items()}
+    # the settling metrics of each log's records (as a sweep's table defines them)
+    logs = {e: read_mcap(p) for e, p in paths.items()}
+    settling = {
+        e: settling_metrics(log.t, log["position"], log["reference_position"])
+        for e, log in logs.items()
+    }
     assert settling["json"] and settling["json"] == settling["protobuf"]
     info = describe(paths["protobuf"])
     assert "protobuf, cablesim.RobotRecord (protobuf)" in info and "tension[" in info

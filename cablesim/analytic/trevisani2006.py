@@ -462,6 +462,16 @@ class TrevisaniModel(AnalyticModel):
         super().__init__()
 
     @property
+    def held_torque(self) -> np.ndarray:
+        """The motor torques [N·m], shape (4,), held over the current advance (the last input,
+        saturated)."""
+        return self._u
+
+    @held_torque.setter
+    def held_torque(self, u: np.ndarray) -> None:
+        self._u = u
+
+    @property
     def state_size(self) -> int:
         return 4
 

@@ -110,14 +110,14 @@ def register_cache_locators() -> None:
         if locator not in classes:
             classes.insert(0, locator)
     save = caching.Cache.save_overload
-    if not getattr(save, "_cablesim_locked", False):
+    if not getattr(save, "cablesim_locked", False):
 
         @functools.wraps(save)
         def locked_save(self: Any, sig: Any, data: Any) -> None:
             with cache_lock():
                 save(self, sig, data)
 
-        locked_save._cablesim_locked = True  # type: ignore[attr-defined]
+        locked_save.cablesim_locked = True  # type: ignore[attr-defined]
         caching.Cache.save_overload = locked_save  # type: ignore[method-assign]
 
 

@@ -204,7 +204,7 @@ def generic_plant_params(model: GenericPlatformModel) -> tuple[Any, ...]:
     task's rows of ν (k,), A_i (n, 3) [m], b_i (n, 3) [m], m [kg], c (3,) [m], I_G (3, 3)
     [kg·m²], g (3,) [m/s²], the command range (n,), (n,) [N], work buffers)."""
     p = model.params
-    rows = np.array(model._rows, dtype=np.int64)
+    rows = np.array(model.wrench_rows, dtype=np.int64)
     n, k = p.n_cables, rows.shape[0]
     work = (
         np.empty((3, 3)),  # R

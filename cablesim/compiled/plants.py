@@ -204,11 +204,11 @@ def _hold_u(model: Any, u: np.ndarray) -> None:
 
 
 def _trevisani_input(model: Any) -> np.ndarray:
-    return np.asarray(model._u, dtype=float)
+    return np.asarray(model.held_torque, dtype=float)
 
 
 def _hold_trevisani_input(model: Any, u: np.ndarray) -> None:
-    model._u = u
+    model.held_torque = u
 
 
 def _no_input(model: Any) -> np.ndarray:
