@@ -282,13 +282,13 @@ class GenericPlatformModel(AnalyticModel):
         self._family = params.drive.plant_family
         self._elastic = self._family == "elastic_spool"
         super().__init__()
+        self.y[3] = 1.0
+        self.u = np.zeros(self.n_cables)
 
     @property
     def wrench_rows(self) -> np.ndarray:
         """The rows of the platform's twist ν and wrench the task keeps (indices into 6)."""
         return self._rows
-        self.y[3] = 1.0
-        self.u = np.zeros(self.n_cables)
 
     @property
     def state_size(self) -> int:
