@@ -254,3 +254,95 @@ def test_cogiro_cables_leave_the_platform_outwards(name: str) -> None:
     assert behind.through[0, 0] and not behind.through[0, 1:].any()
     numpy = replace(model, anchors=anchors).check(positions[:1], rotations[:1], method="numpy")
     assert (numpy.through == behind.through).all()
+
+
+# ------------------------------------------------------------------------- swivel pulleys
+def _one_swivel_cable(radius: float) -> InterferenceModel:
+    """One cable from A = (0.3, 0, 3) over a swivel pulley of ``radius`` (axis +z: the cable runs
+    up into A) to B = (0.5, 0, 0) on the side face x = 0.5 of a 1 x 1 x 0.1 m platform box at the
+    origin. The straight line from A reaches B from inside the face's plane (x < 0.5), the free
+    segment from the exit point C (on the wheel's far side, x ≈ 0.3 + 2 r_p) from outside it."""
+    from cablesim.robots.swivel import pulley_frame
+
+    return InterferenceModel(
+        cable_names=("cable_1",),
+        anchors=np.array([[0.3, 0.0, 3.0]]),
+        attachments=np.array([[0.5, 0.0, 0.0]]),
+        diameter=np.array([0.01]),
+        pairs=np.zeros((0, 2), dtype=int),
+        box_centers=np.zeros((1, 3)),
+        box_rotations=np.eye(3)[None],
+        box_half=np.array([[0.5, 0.5, 0.05]]),
+        swivel_rows=np.array([0]),
+        swivel_frames=pulley_frame(np.array([0.0, 0.0, 1.0]))[None],
+        swivel_radii=np.array([radius]),
+    )
+
+
+def _without_swivels(model: InterferenceModel) -> InterferenceModel:
+    """The same cables drawn straight from their anchors A_i."""
+    from dataclasses import replace
+
+    return replace(
+        model,
+        swivel_rows=np.zeros(0, dtype=int),
+        swivel_frames=np.zeros((0, 3, 3)),
+        swivel_radii=np.zeros(0),
+    )
+
+
+@pytest.mark.parametrize("method", ["numpy", "numba"])
+def test_swivel_cables_are_drawn_from_the_exit_point(method: str) -> None:
+    """The line from A cuts through the platform, the free segment from C does not (chords by
+    :func:`segment_box_chords`, C by :func:`cablesim.robots.swivel.swivel_path`): the model
+    follows C; without the swivel (or at r_p → 0, C → A) it follows A."""
+    from cablesim.robots.swivel import swivel_path
+
+    model = _one_swivel_cable(0.15)
+    pose, rot = np.zeros((1, 3)), np.eye(3)[None]
+    a, b = model.anchors[0], model.attachments[0]
+    c = swivel_path(a, model.swivel_frames[0], 0.15, b).exit_point
+    box = (np.zeros(3), np.eye(3), model.box_half[0])
+    assert segment_box_chords(a, b, *box) > 0.01  # [m]: A's line is 5 cm inside the box
+    assert segment_box_chords(c, b, *box) == 0.0
+    assert not model.check(pose, rot, method=method).through[0, 0]
+    straight = _without_swivels(model)
+    assert straight.check(pose, rot, method=method).through[0, 0]
+    # a small wheel: C within 2 r_p = 2 cm of A, still behind the face's plane -> through
+    assert (
+        model.check(pose, rot, method=method).through[0, 0]
+        != (_one_swivel_cable(0.01).check(pose, rot, method=method).through[0, 0])
+    )
+
+
+def test_swivel_pairs_are_measured_between_free_segments() -> None:
+    """CAROCA with pulleys at random poses: each pair's distance is the segment distance of the
+    free segments C_i B_i (C by the scalar closed form, one cable at a time); numba equals numpy."""
+    from cablesim.robots.swivel import swivel_path
+
+    robot = Robot.load("caspr_caroca_pulleys")
+    model = InterferenceModel.from_robot(robot)
+    assert list(model.swivel_rows) == list(range(8)) and len(model.pairs) == 28
+    rng = np.random.default_rng(9)
+    positions = np.array([0.0, 0.0, 1.2]) + rng.uniform(-0.8, 0.8, (200, 3))
+    rotations = rotations_from_quaternions(
+        np.array([1.0, 0.0, 0.0, 0.0]) + rng.normal(0.0, 0.6, (200, 4))
+    )
+    fast = model.check(positions, rotations, method="numba")
+    reference = model.check(positions, rotations, method="numpy")
+    assert np.abs(fast.pair_distance - reference.pair_distance).max() <= EXACT_TOL
+    assert (fast.through == reference.through).all()
+    assert fast.through.any() and not fast.through.all()  # both outcomes occur
+    attach = model.attachment_points(positions, rotations)
+    for n in range(0, 200, 20):
+        frames, radii = model.swivel_frames, model.swivel_radii
+        exits = [
+            swivel_path(model.anchors[k], frames[k], radii[k], attach[n, k]).exit_point
+            for k in range(8)
+        ]
+        for q, (i, j) in enumerate(model.pairs):
+            expected = segment_distances(exits[i], attach[n, i], exits[j], attach[n, j])
+            assert reference.pair_distance[n, q] == pytest.approx(expected, abs=EXACT_TOL)
+    # drawn from A instead, the distances differ by up to centimetres: another model
+    straight = _without_swivels(model).check(positions, rotations)
+    assert np.abs(straight.pair_distance - reference.pair_distance).max() > 1e-3

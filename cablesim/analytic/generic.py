@@ -1,4 +1,5 @@
-"""A generic analytic plant: a rigid platform on massless straight cables, by Newton–Euler.
+"""A generic analytic plant: a rigid platform on massless cables (straight, or over swivel pulleys),
+by Newton–Euler.
 
 For any robot that follows docs/robot-conventions.md, independently of MuJoCo's equations: the
 geometry (anchors A_i, attachments b_i in the platform frame), the platform's mass m, centre of
@@ -17,7 +18,11 @@ axis z pass through O, which the reader checks).
 
 Cables. B_i = p + R b_i, s_i = B_i − A_i, L_i = |s_i|, u_i = s_i/L_i, L̇_i = J_i ν with the row
 J_i = (u_iᵀ, (R b_i × u_i)ᵀ), L̈_i = J_i ν̇ + h_i with h_i = u_i·(ω×(ω×R b_i)) + (|ṡ_i|² − L̇_i²)/L_i.
-The tensions T ≥ 0 pull: 𝓕_cables = −Jᵀ T. Drives:
+The tensions T ≥ 0 pull: 𝓕_cables = −Jᵀ T. A cable over a swivel pulley (built robots' bodies
+``swivel_<i>``) runs from the pulley's exit point C_i instead (the closed form of
+:mod:`cablesim.robots.swivel`): L_i = r_p β_i + l_f is the wrapped length, u_i = (B_i − C_i)/l_f
+(∂L_i/∂B_i: the wrap only moves C along u_i), and h_i has its free segment l_f for L_i and the
+swivel's turn (:func:`_swivel_terms`). Drives:
 
 - ``force``: T = the command clipped to the actuators' range.
 - ``rigid_pulley`` (and ``slack_pulley`` while every cable is taut): a pulley of radius r,
@@ -35,7 +40,7 @@ s (n), ṡ (n)). The reported task state follows :meth:`cablesim.robot.Robot.sta
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import mujoco
@@ -44,6 +49,7 @@ import numpy as np
 from cablesim.analytic.base import ATOL, RTOL, AnalyticModel
 from cablesim.cable_inertia import CableInertia
 from cablesim.exceptions import ModelError
+from cablesim.robots.swivel import swivel_exits, swivel_pulleys
 from cablesim.state import RobotState
 
 if TYPE_CHECKING:
@@ -114,6 +120,12 @@ class GenericParams:
     """elastic winch: d_s [N·s/m], shape (n,)"""
     motor_gear: np.ndarray | None = None
     """elastic winch: g [1/m], shape (n,)"""
+    swivel_rows: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
+    """0-based cables that leave over a swivel pulley at their anchor, shape (k,)"""
+    swivel_frames: np.ndarray = field(default_factory=lambda: np.zeros((0, 3, 3)))
+    """their pulley frames R_P (columns: the axes in the world, origin A_i), shape (k, 3, 3)"""
+    swivel_radii: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    """their pulley radii r_p [m], shape (k,)"""
 
     @property
     def n_cables(self) -> int:
@@ -254,7 +266,11 @@ def params_from_robot(robot: Robot) -> GenericParams:
             )
             kw["spool_damping"] = np.array([float(j.damping[0]) for j in joints])
             kw["motor_gear"] = gears
+    rows, frames, radii = swivel_pulleys(model, n)
     return GenericParams(
+        swivel_rows=rows,
+        swivel_frames=frames,
+        swivel_radii=radii,
         drive=drive,
         task=task,
         anchors=anchors,
@@ -266,6 +282,30 @@ def params_from_robot(robot: Robot) -> GenericParams:
         command_range=ranges,
         **kw,  # type: ignore[arg-type]
     )
+
+
+def _swivel_terms(
+    prm: GenericParams, points: np.ndarray, rates: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The swivel cables' (free segment B − C [m], shape (k, 3); wrapped length r_p β + l_f [m],
+    shape (k,); ρ_C ρ_B γ̇² [m²/s²], shape (k,)) for their attachments B [m] and velocities Ḃ
+    [m/s], shape (k, 3) (the closed form, :func:`cablesim.robots.swivel.swivel_exits`).
+
+    The exit point C moves along the free segment as the wrap β changes (no change of the
+    direction u = (B − C)/l_f) and about the swivel axis at γ̇ = (b_x ḃ_y − b_y ḃ_x)/ρ_B²
+    (b = R_Pᵀ (B − A), ρ_B = √(b_x² + b_y²)), perpendicular to the wheel plane that holds u:
+    u̇ = (1 − u uᵀ)(Ḃ − Ċ)/l_f, so l̈ = u·B̈ + (|Ḃ|² − l̇² − γ̇ (ẑ × (C − A))·Ḃ)/l_f, and the last
+    product is ρ_C ρ_B γ̇² with ρ_C = |C − A| off the axis."""
+    rows = prm.swivel_rows
+    anchors, frames = prm.anchors[rows], prm.swivel_frames
+    exits, wrapped = swivel_exits(anchors, frames, prm.swivel_radii, points)
+    b = np.einsum("kji,kj->ki", frames, points - anchors)
+    db = np.einsum("kji,kj->ki", frames, rates)
+    c = np.einsum("kji,kj->ki", frames, exits - anchors)
+    rho_b2 = b[:, 0] ** 2 + b[:, 1] ** 2
+    gamma_dot = (b[:, 0] * db[:, 1] - b[:, 1] * db[:, 0]) / rho_b2
+    turn = np.hypot(c[:, 0], c[:, 1]) * np.sqrt(rho_b2) * gamma_dot**2
+    return points - exits, wrapped, turn
 
 
 class GenericPlatformModel(AnalyticModel):
@@ -364,14 +404,20 @@ class GenericPlatformModel(AnalyticModel):
         )
         arms = prm.attachments @ R.T  # R b_i, shape (n, 3)
         d = p + arms - prm.anchors
-        L = np.sqrt(np.einsum("ij,ij->i", d, d))
-        u = d / L[:, None]
-        J = np.hstack((u, np.cross(arms, u)))
         sdot = v + np.cross(w, arms)
+        free = np.sqrt(np.einsum("ij,ij->i", d, d))
+        L = free.copy()
+        turn = np.zeros(len(L))  # the swivels' term of h, [m²/s²]
+        rows = prm.swivel_rows
+        if len(rows):
+            d[rows], L[rows], turn[rows] = _swivel_terms(prm, p + arms[rows], sdot[rows])
+            free[rows] = np.sqrt(np.einsum("ij,ij->i", d[rows], d[rows]))
+        u = d / free[:, None]
+        J = np.hstack((u, np.cross(arms, u)))
         Ldot = J @ nu
         h = (
             np.einsum("ij,ij->i", u, np.cross(w, np.cross(w, arms)))
-            + (np.einsum("ij,ij->i", sdot, sdot) - Ldot**2) / L
+            + (np.einsum("ij,ij->i", sdot, sdot) - Ldot**2 - turn) / free
         )
         return {
             "M": M,

@@ -37,6 +37,8 @@ _HOMES = {
     "pulley_frame": "swivel",
     "swivel_exits": "swivel",
     "swivel_path": "swivel",
+    "swivel_pulleys": "swivel",
+    "wheel_closed_form": "swivel",
 }
 
 
@@ -67,4 +69,6 @@ __all__ = [
     "solve_home",
     "swivel_exits",
     "swivel_path",
+    "swivel_pulleys",
+    "wheel_closed_form",
 ]

@@ -38,6 +38,7 @@ neglects the swivel's own inertia, as the closed-form kinematics do.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -48,6 +49,8 @@ __all__ = [
     "pulley_frame",
     "swivel_exits",
     "swivel_path",
+    "swivel_pulleys",
+    "wheel_closed_form",
 ]
 
 
@@ -90,24 +93,42 @@ def pulley_frame(axis: np.ndarray, reference: np.ndarray | None = None) -> np.nd
     return np.column_stack([x, y, z])
 
 
-def _wheel(b: np.ndarray, radius: np.ndarray) -> tuple[np.ndarray, ...]:
-    """The closed form on B in the pulley frame, b shape (..., 3), radius r_p (...,) [m]:
-    (γ, β, l_f, D², wheel centre M, exit point C), the points in the pulley frame, shape
-    (..., 3); NaN where B lies within the wheel's circle (D ≤ r_p)."""
-    gamma = np.arctan2(b[..., 1], b[..., 0])
-    u = np.hypot(b[..., 0], b[..., 1]) - radius
-    w = b[..., 2]
-    d2 = u * u + w * w
-    with np.errstate(invalid="ignore"):
-        free = np.sqrt(np.where(d2 > radius * radius, d2 - radius * radius, np.nan))
-    sin_b = (w * radius + u * free) / d2
-    cos_b = (w * free - u * radius) / d2
+def wheel_closed_form(
+    bx: Any, by: Any, bz: Any, radius: Any
+) -> tuple[Any, Any, Any, Any, Any, Any, Any]:
+    """The closed form (module docstring) on B = (b_x, b_y, b_z) in the pulley frame [m] and
+    the wheel's radius r_p [m]: (γ [rad], β [rad] in [0, 2π), l_f [m], D² [m²], and the exit
+    point C's coordinates (c_x, c_y, c_z) [m] in the pulley frame).
+
+    Element-wise arithmetic only, so one law serves numpy arrays of any (broadcast) shape and
+    numba, which compiles this same function for its kernels
+    (:mod:`cablesim.workspace.interference_kernel`). l_f is NaN where B lies within the wheel's
+    circle (D ≤ r_p: no tangent); numpy then warns unless the caller silences ``invalid``.
+    r_p = 0 is the straight cable: C = A, l_f = |b|.
+    """
+    gamma = np.arctan2(by, bx)
+    u = np.hypot(bx, by) - radius
+    d2 = u * u + bz * bz
+    free = np.sqrt(d2 - radius * radius)
+    sin_b = (bz * radius + u * free) / d2
+    cos_b = (bz * free - u * radius) / d2
     beta = np.arctan2(sin_b, cos_b) % (2.0 * np.pi)
-    e = np.stack([np.cos(gamma), np.sin(gamma), np.zeros_like(gamma)], axis=-1)
-    z = np.array([0.0, 0.0, 1.0])
+    # C = M + r_p (−cos β ê + sin β ẑ), M = r_p ê, ê = (cos γ, sin γ, 0)
+    arm = radius * (1.0 - np.cos(beta))
+    return gamma, beta, free, d2, arm * np.cos(gamma), arm * np.sin(gamma), radius * np.sin(beta)
+
+
+def _wheel(b: np.ndarray, radius: np.ndarray) -> tuple[np.ndarray, ...]:
+    """:func:`wheel_closed_form` on b shape (..., 3), radius r_p (...,) [m]: (γ, β, l_f, D²,
+    wheel centre M, exit point C), the points in the pulley frame, shape (..., 3); NaN where B
+    lies within the wheel's circle (D ≤ r_p)."""
+    with np.errstate(invalid="ignore"):
+        gamma, beta, free, d2, cx, cy, cz = wheel_closed_form(
+            b[..., 0], b[..., 1], b[..., 2], radius
+        )
     r = np.asarray(radius)[..., None]
-    centre = r * e
-    exit_local = centre + r * (-np.cos(beta)[..., None] * e + np.sin(beta)[..., None] * z)
+    centre = r * np.stack([np.cos(gamma), np.sin(gamma), np.zeros_like(gamma)], axis=-1)
+    exit_local = np.stack([cx, cy, cz], axis=-1)
     return gamma, beta, free, d2, centre, exit_local
 
 
@@ -156,6 +177,30 @@ def swivel_exits(
     _, beta, free, _, _, exit_local = _wheel(b, np.broadcast_to(radii, b.shape[:-1]))
     exits = anchors + np.einsum("kij,...kj->...ki", frames, exit_local)
     return exits, radii * beta + free
+
+
+def swivel_pulleys(model: Any, n_cables: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The swivel pulleys of a built robot's ``mujoco.MjModel`` (bodies ``swivel_<i>`` with the
+    wheel geom ``pulley_<i>``): (0-based cable rows, shape (k,) int; their pulley frames R_P,
+    columns the axes in the world, shape (k, 3, 3); their radii r_p [m], shape (k,)), empty
+    for a robot without swivels. The frame's origin is the cable's anchor A_i."""
+    import mujoco
+
+    rows, frames, radii = [], [], []
+    for i in range(1, n_cables + 1):
+        body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, f"swivel_{i}")
+        if body < 0:
+            continue
+        rot = np.zeros(9)
+        mujoco.mju_quat2Mat(rot, model.body_quat[body])
+        rows.append(i - 1)
+        frames.append(rot.reshape(3, 3))
+        radii.append(float(model.geom(f"pulley_{i}").size[0]))
+    return (
+        np.array(rows, dtype=int),
+        np.array(frames, dtype=float).reshape(-1, 3, 3),
+        np.array(radii, dtype=float),
+    )
 
 
 @dataclass(frozen=True)

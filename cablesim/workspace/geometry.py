@@ -23,6 +23,7 @@ import mujoco
 import numpy as np
 
 from cablesim.robot import Robot
+from cablesim.robots.swivel import swivel_exits, swivel_pulleys
 
 __all__ = [
     "TASK_ROWS",
@@ -124,16 +125,8 @@ class WorkspaceGeometry:
             r = data.xipos[body] - com_world
             inertia += r_b @ np.diag(model.body_inertia[body]) @ r_b.T
             inertia += mb * (float(r @ r) * np.eye(3) - np.outer(r, r))
-        rows, frames, radii = [], [], []
-        for i in range(1, m + 1):  # swivel pulleys of a built robot: body swivel_<i>
-            body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, f"swivel_{i}")
-            if body < 0:
-                continue
-            rot_p = np.zeros(9)
-            mujoco.mju_quat2Mat(rot_p, model.body_quat[body])
-            rows.append(i - 1)
-            frames.append(rot_p.reshape(3, 3))
-            radii.append(float(model.geom(f"pulley_{i}").size[0]))
+        # swivel pulleys of a built robot: body swivel_<i>
+        rows, frames, radii = swivel_pulleys(model, m)
         return cls(
             name=robot.name,
             task=robot.task,
@@ -145,9 +138,9 @@ class WorkspaceGeometry:
             inertia=rot.T @ inertia @ rot,
             gravity=np.array(model.opt.gravity, dtype=float),
             passive=bool(robot.passive_joint_names()),
-            swivel_rows=np.array(rows, dtype=int),
-            swivel_frames=np.array(frames).reshape(-1, 3, 3),
-            swivel_radii=np.array(radii, dtype=float),
+            swivel_rows=rows,
+            swivel_frames=frames,
+            swivel_radii=radii,
         )
 
     def platform_rotation(self, rpy_deg: np.ndarray) -> np.ndarray:
@@ -216,8 +209,6 @@ def structure_matrices(
     lengths = np.sqrt(np.einsum("pij,pij->pi", d, d))
     rows = geometry.swivel_rows
     if len(rows):
-        from cablesim.robots.swivel import swivel_exits
-
         points = positions[:, None, :] + rb[:, rows]
         exits, wrapped = swivel_exits(
             geometry.anchors[rows], geometry.swivel_frames, geometry.swivel_radii, points

@@ -1,11 +1,13 @@
 """Cable interference of straight cables: two cables closer than their diameter, or a cable that
 passes through the platform.
 
-Cables are straight segments from the anchor A_i to the attachment B_i. Two cables interfere
-where the distance between their segments is below the cable diameter (the sum of the two
-radii); a cable passes through the platform where its segment runs through one of the
-platform's box geoms. All distances are closed forms, vectorised over poses (numpy), cheap
-enough to evaluate at every recorded step:
+Cables are straight segments from the anchor A_i to the attachment B_i; a cable over a swivel pulley
+from the pulley's exit point C_i instead (its free segment, the closed form of
+:mod:`cablesim.robots.swivel`; the few centimetres wrapped on the wheel are left out). Two cables
+interfere where the distance between their segments is below the cable diameter (the sum of the two
+radii); a cable passes through the platform where its segment runs through one of the platform's box
+geoms. All distances are closed forms, vectorised over poses (numpy), cheap enough to evaluate at
+every recorded step:
 
 - :func:`segment_distances`: the distance between two segments (the clamped closest-point
   parameters of the two lines, with parallel and zero-length segments handled);
@@ -31,6 +33,8 @@ from typing import Any
 
 import mujoco
 import numpy as np
+
+from cablesim.robots.swivel import swivel_exits, swivel_pulleys
 
 __all__ = [
     "FLAT_HULL",
@@ -310,6 +314,13 @@ class InterferenceModel:
     shape (F, 3) (F = 0 where the attachments do not span a volume: the boxes alone count)"""
     hull_offsets: np.ndarray = field(default_factory=lambda: np.zeros(0))
     """d_f [m], shape (F,): the hull is n_f · x ≤ d_f (x relative to ``platform_center``)"""
+    swivel_rows: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
+    """0-based cables that leave over a swivel pulley at their anchor, shape (k,): drawn from
+    the pulley's exit point C_i"""
+    swivel_frames: np.ndarray = field(default_factory=lambda: np.zeros((0, 3, 3)))
+    """their pulley frames R_P (columns: the axes in the world, origin A_i), shape (k, 3, 3)"""
+    swivel_radii: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    """their pulley radii r_p [m], shape (k,)"""
 
     @classmethod
     def from_robot(cls, robot: object) -> InterferenceModel:
@@ -356,6 +367,7 @@ class InterferenceModel:
             halves.append(model.geom_size[g].copy())
             names.append(model.geom(g).name)
         normals, offsets = attachment_hull(attachments)
+        rows, frames, radii = swivel_pulleys(model, m)
         return cls(
             cable_names=tuple(robot.cable_names),
             anchors=anchors,
@@ -368,6 +380,9 @@ class InterferenceModel:
             box_names=tuple(names),
             hull_normals=normals,
             hull_offsets=offsets,
+            swivel_rows=rows,
+            swivel_frames=frames,
+            swivel_radii=radii,
         )
 
     def _c(self, name: str) -> np.ndarray:
@@ -381,6 +396,27 @@ class InterferenceModel:
         """B_i in the world [m], shape (N, m, 3), for ``platform_center`` positions (N, 3) and
         platform rotations (N, 3, 3)."""
         return positions[:, None, :] + np.einsum("nij,mj->nmi", rotations, self.attachments)
+
+    def start_points(self, attachments: np.ndarray) -> np.ndarray:
+        """Where each cable's straight part starts [m], shape (N, m, 3), for the attachments B_i
+        in the world [m], shape (N, m, 3): A_i, or the exit point C_i of a swivel pulley."""
+        start = np.array(np.broadcast_to(self.anchors, attachments.shape))
+        rows = self.swivel_rows
+        if len(rows):
+            start[:, rows], _ = swivel_exits(
+                self.anchors[rows], self.swivel_frames, self.swivel_radii, attachments[:, rows]
+            )
+        return start
+
+    def _pulleys(self) -> tuple[np.ndarray, np.ndarray]:
+        """(r_p [m], shape (m,), 0 for a cable without a swivel; R_P, shape (m, 3, 3), the
+        identity there): the swivels as the numba kernel takes them."""
+        m = len(self.anchors)
+        radii = np.zeros(m)
+        frames = np.tile(np.eye(3), (m, 1, 1))
+        radii[self.swivel_rows] = self.swivel_radii
+        frames[self.swivel_rows] = self.swivel_frames
+        return radii, frames
 
     def check(
         self, positions: np.ndarray, rotations: np.ndarray, method: str = "auto"
@@ -400,8 +436,11 @@ class InterferenceModel:
             if kernel is not None:
                 dist = np.empty((len(positions), len(self.pairs)))
                 through = np.empty((len(positions), len(self.anchors)), dtype=np.bool_)
+                radii, frames = self._pulleys()
                 kernel(
                     self._c("anchors"),
+                    radii,
+                    frames,
                     self._c("attachments"),
                     np.ascontiguousarray(self.pairs, dtype=np.int64),
                     self._c("box_centers"),
@@ -421,8 +460,8 @@ class InterferenceModel:
             if method == "numba":
                 raise RuntimeError("numba is not available for the interference kernel")
         n, m = positions.shape[0], len(self.anchors)
-        # coordinates first, (3, N, m): the anchors, the attachments and the cable vectors
-        anchors = self.anchors.T[:, None, :]
+        # coordinates first, (3, N, m): the start points (A_i, or C_i of a swivel pulley), the
+        # attachments and the cable vectors
         att = self.attachments.T
         b = np.empty((3, n, m))
         for k in range(3):
@@ -431,6 +470,7 @@ class InterferenceModel:
                 + rotations[:, k, 1, None] * att[1]
                 + rotations[:, k, 2, None] * att[2]
             )
+        anchors = np.moveaxis(self.start_points(np.moveaxis(b, 0, -1)), -1, 0)
         cable = b - anchors
         i, j = self.pairs[:, 0], self.pairs[:, 1]
         if len(self.pairs):

@@ -3,7 +3,9 @@ numba kernel over the poses of a block: the same closed forms (the clamped close
 parameters of two segments; slab clipping of a segment against each platform box and the
 attachments' hull) written per pose and per cable, without numpy's temporaries. The numpy
 implementation in :mod:`cablesim.workspace.interference` stays the reference
-(tests/test_interference.py compares them).
+(tests/test_interference.py compares them). A cable over a swivel pulley starts at the
+pulley's exit point C_i: the closed form is :func:`cablesim.robots.swivel.wheel_closed_form`
+itself, compiled here (one law for numpy and numba).
 """
 
 from __future__ import annotations
@@ -13,9 +15,13 @@ import math
 import numpy as np
 from numba import njit
 
+from cablesim.robots.swivel import wheel_closed_form
+
 __all__ = ["check_block"]
 
 _EPS = 1e-18  # [m²]: as interference._EPS
+
+_wheel = njit(cache=True, inline="always")(wheel_closed_form)
 
 
 @njit(cache=True, inline="always")
@@ -50,6 +56,8 @@ def _segment_distance(
 @njit(cache=True)
 def check_block(
     anchors: np.ndarray,
+    radii: np.ndarray,
+    frames: np.ndarray,
     attachments: np.ndarray,
     pairs: np.ndarray,
     box_centers: np.ndarray,
@@ -64,9 +72,11 @@ def check_block(
     through: np.ndarray,
 ) -> None:  # pragma: no cover - compiled
     """Fill ``pair_distance`` (N, P) [m] and ``through`` (N, m) bool for N poses (arguments as
-    :meth:`InterferenceModel.check` and the model's fields)."""
+    :meth:`InterferenceModel.check` and the model's fields; ``radii`` (m,) [m] and ``frames``
+    (m, 3, 3) the swivel pulleys, radius 0 for a cable without one)."""
     n, m = positions.shape[0], anchors.shape[0]
     b = np.empty((m, 3))
+    start = anchors.copy()
     cable = np.empty((m, 3))
     la = np.empty(3)
     lb = np.empty(3)
@@ -84,19 +94,33 @@ def check_block(
                     + rot[k, 1] * attachments[i, 1]
                     + rot[k, 2] * attachments[i, 2]
                 )
-                cable[i, k] = b[i, k] - anchors[i, k]
+            if radii[i] > 0.0:  # from the swivel's exit point C = A + R_P c
+                fr = frames[i]
+                d0 = b[i, 0] - anchors[i, 0]
+                d1 = b[i, 1] - anchors[i, 1]
+                d2 = b[i, 2] - anchors[i, 2]
+                _, _, _, _, c0, c1, c2 = _wheel(
+                    fr[0, 0] * d0 + fr[1, 0] * d1 + fr[2, 0] * d2,
+                    fr[0, 1] * d0 + fr[1, 1] * d1 + fr[2, 1] * d2,
+                    fr[0, 2] * d0 + fr[1, 2] * d1 + fr[2, 2] * d2,
+                    radii[i],
+                )
+                for k in range(3):
+                    start[i, k] = anchors[i, k] + fr[k, 0] * c0 + fr[k, 1] * c1 + fr[k, 2] * c2
+            for k in range(3):
+                cable[i, k] = b[i, k] - start[i, k]
         for q in range(pairs.shape[0]):
             i, j = pairs[q, 0], pairs[q, 1]
-            pair_distance[p, q] = _segment_distance(anchors, cable, i, j)
+            pair_distance[p, q] = _segment_distance(start, cable, i, j)
         for i in range(m):
             through[p, i] = False
             # the part of the cable within the attachments' hull (platform frame; shrunk by
             # through_tol as the boxes are)
             for k in range(3):
                 ap[k] = (
-                    rot[0, k] * (anchors[i, 0] - positions[p, 0])
-                    + rot[1, k] * (anchors[i, 1] - positions[p, 1])
-                    + rot[2, k] * (anchors[i, 2] - positions[p, 2])
+                    rot[0, k] * (start[i, 0] - positions[p, 0])
+                    + rot[1, k] * (start[i, 1] - positions[p, 1])
+                    + rot[2, k] * (start[i, 2] - positions[p, 2])
                 )
             h0, h1 = 0.0, 1.0
             for f in range(hull_normals.shape[0]):
@@ -134,7 +158,7 @@ def check_block(
                     la[k] = 0.0
                     lb[k] = 0.0
                     for jj in range(3):
-                        la[k] += axes[jj, k] * (anchors[i, jj] - center[jj])
+                        la[k] += axes[jj, k] * (start[i, jj] - center[jj])
                         lb[k] += axes[jj, k] * (b[i, jj] - center[jj])
                 s0, s1 = hull_s0[i], hull_s1[i]
                 for k in range(3):
