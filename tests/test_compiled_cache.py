@@ -13,9 +13,13 @@ from cablesim.compiled.tension import solve_distribution
 
 
 def test_kernels_are_stamped_by_every_kernel_source() -> None:
+    import numba
+
+    # a NUMBA_CACHE_DIR (numba reads it into config.CACHE_DIR) is the folder used, stamped too
+    expected = _cache._UserProvided if numba.config.CACHE_DIR else _cache._InTree | _cache._UserWide
     for kernel in (run_block, solve_distribution):
         locator = kernel._cache._impl._locator
-        assert isinstance(locator, _cache._InTree | _cache._UserWide)
+        assert isinstance(locator, expected)
         assert locator.get_source_stamp() == _cache.source_stamp()
 
 
