@@ -50,3 +50,29 @@ def test_the_stamp_follows_kernel_sources_and_ignores_the_python_side(
         assert stamp() not in (first, second)
     finally:
         _cache.source_stamp.cache_clear()
+
+
+def test_the_interference_kernel_is_stamped_by_the_swivel_closed_form_too(
+    tmp_path: Path,
+) -> None:
+    """check_block compiles in cablesim.robots.swivel.wheel_closed_form: its cached machine code
+    is stamped by both files (not by the loop's stamp, nor by its own file alone), and the stamp
+    changes with either file."""
+    from cablesim.robots import swivel
+    from cablesim.workspace import interference_kernel
+
+    locator = interference_kernel.check_block._cache._impl._locator
+    files = (Path(interference_kernel.__file__).resolve(), Path(swivel.__file__).resolve())
+    assert locator.get_source_stamp() == _cache.files_stamp(files)
+    assert locator.get_source_stamp() != _cache.source_stamp()
+
+    kernel, inlined = tmp_path / "kernel.py", tmp_path / "law.py"
+    kernel.write_text("x = 1\n")
+    inlined.write_text("y = 1\n")
+    try:
+        first = _cache.files_stamp((kernel, inlined))
+        inlined.write_text("y = 2\n")
+        _cache.files_stamp.cache_clear()
+        assert _cache.files_stamp((kernel, inlined)) != first
+    finally:
+        _cache.files_stamp.cache_clear()

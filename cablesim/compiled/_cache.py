@@ -3,7 +3,9 @@
 numba stamps a cached function with the hash of the file that defines it. The loop kernel
 inlines the controllers, the trajectory, the step hooks and the tension solver from other files
 (and constants from :mod:`cablesim.control`), so a change in any of them must invalidate every
-cached kernel: the stamp here hashes all of those sources together.
+cached kernel: the stamp here hashes all of those sources together. A kernel module elsewhere that
+compiles in another file's function (the interference kernel, the swivel pulley's closed form)
+names its files with :func:`stamp_with`.
 """
 
 from __future__ import annotations
@@ -24,9 +26,11 @@ __all__ = [
     "cache_lock",
     "cache_lock_path",
     "entry_point",
+    "files_stamp",
     "load_cached",
     "register_cache_locators",
     "source_stamp",
+    "stamp_with",
 ]
 
 _PACKAGE = Path(__file__).resolve().parent
@@ -37,18 +41,53 @@ _SOURCES = (_PACKAGE, _PACKAGE.parent / "control")
 _NOT_KERNELS = {"__init__.py", "_cache.py", "program.py"}
 
 
+#: kernel modules outside this package whose kernels compile in functions of other files: module
+#: file → the files that stamp its machine code (:func:`stamp_with`)
+_FOREIGN: dict[Path, tuple[Path, ...]] = {}
+
+
+def _digest(paths: Iterator[Path] | tuple[Path, ...]) -> str:
+    digest = hashlib.sha256()
+    for path in paths:
+        digest.update(path.name.encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
 @functools.lru_cache(maxsize=1)
 def source_stamp() -> str:
     """SHA-256 over the kernel sources (the ``.py`` files of this package but the ones in
     ``_NOT_KERNELS``, and every one of :mod:`cablesim.control`), computed once per process."""
-    digest = hashlib.sha256()
-    for folder in _SOURCES:
-        for path in sorted(folder.glob("*.py")):
-            if folder == _PACKAGE and path.name in _NOT_KERNELS:
-                continue
-            digest.update(path.name.encode())
-            digest.update(path.read_bytes())
-    return digest.hexdigest()
+    return _digest(
+        path
+        for folder in _SOURCES
+        for path in sorted(folder.glob("*.py"))
+        if not (folder == _PACKAGE and path.name in _NOT_KERNELS)
+    )
+
+
+@functools.cache
+def files_stamp(paths: tuple[Path, ...]) -> str:
+    """SHA-256 over the files ``paths`` (in this order), computed once per process."""
+    return _digest(paths)
+
+
+def stamp_with(py_file: str | os.PathLike[str], *sources: str | os.PathLike[str]) -> None:
+    """Stamp the cached kernels of the module file ``py_file`` (outside this package) by
+    :func:`files_stamp` of its own source and ``sources``, the files whose functions its kernels
+    compile in: numba checks only the defining file, so an edit there would leave stale machine
+    code. Call it before the module's ``njit(cache=True)`` decorators (a dispatcher picks its
+    locator when it is made); it registers the locators."""
+    register_cache_locators()
+    own = Path(py_file).resolve()
+    _FOREIGN[own] = (own, *(Path(s).resolve() for s in sources))
+
+
+def _foreign(py_file: str) -> tuple[Path, ...] | None:
+    try:
+        return _FOREIGN.get(Path(py_file).resolve())
+    except OSError:
+        return None
 
 
 class KernelsNotCached(LookupError):
@@ -63,16 +102,24 @@ def _ours(py_file: str) -> bool:
 
 
 class _Stamped:
-    """Applies to this package's sources only, stamped by :func:`source_stamp`."""
+    """Applies to this package's sources, stamped by :func:`source_stamp`, and to the modules
+    :func:`stamp_with` names, stamped by their files."""
+
+    _cablesim_sources: tuple[Path, ...] | None = None
 
     def get_source_stamp(self) -> Any:
-        return source_stamp()
+        sources = self._cablesim_sources
+        return source_stamp() if sources is None else files_stamp(sources)
 
     @classmethod
     def from_function(cls, py_func: Any, py_file: str) -> Any:
-        if not _ours(py_file):
+        sources = _foreign(py_file)
+        if sources is None and not _ours(py_file):
             return None
-        return super().from_function(py_func, py_file)  # type: ignore[misc]
+        locator = super().from_function(py_func, py_file)  # type: ignore[misc]
+        if locator is not None and sources is not None:
+            locator._cablesim_sources = sources
+        return locator
 
 
 class _UserProvided(_Stamped, caching.UserProvidedCacheLocator):

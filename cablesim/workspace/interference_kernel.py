@@ -15,7 +15,12 @@ import math
 import numpy as np
 from numba import njit
 
+from cablesim.compiled._cache import stamp_with
+from cablesim.robots import swivel
 from cablesim.robots.swivel import wheel_closed_form
+
+# the kernel compiles in the swivel's closed form: its cached machine code follows both files
+stamp_with(__file__, swivel.__file__)
 
 __all__ = ["check_block"]
 
