@@ -55,14 +55,18 @@ def test_the_stamp_follows_kernel_sources_and_ignores_the_python_side(
 def test_the_interference_kernel_is_stamped_by_the_swivel_closed_form_too(
     tmp_path: Path,
 ) -> None:
-    """check_block compiles in cablesim.robots.swivel.wheel_closed_form: its cached machine code
-    is stamped by both files (not by the loop's stamp, nor by its own file alone), and the stamp
-    changes with either file."""
+    """check_block compiles in cablesim.robots.swivel.wheel_closed_form (through
+    cablesim.compiled.swivel.swivel_exit): its cached machine code is stamped by those files
+    (not by the loop's stamp, nor by its own file alone), and the stamp changes with them."""
+    from cablesim.compiled import swivel as compiled_swivel
     from cablesim.robots import swivel
     from cablesim.workspace import interference_kernel
 
     locator = interference_kernel.check_block._cache._impl._locator
-    files = (Path(interference_kernel.__file__).resolve(), Path(swivel.__file__).resolve())
+    files = tuple(
+        Path(f).resolve()
+        for f in (interference_kernel.__file__, swivel.__file__, compiled_swivel.__file__)
+    )
     assert locator.get_source_stamp() == _cache.files_stamp(files)
     assert locator.get_source_stamp() != _cache.source_stamp()
 

@@ -4,7 +4,7 @@
 pick-and-place), ``scenarios/cogiro_suspended_move.toml`` (CoGiRo, 8 suspended cables, centre of
 mass 0.26 m off the reference point, an LSPB move with a turn) and
 ``scenarios/caroca_pulleys_pick_and_place.toml`` (CAROCA, 8 cables over swivel pulleys, a
-three-segment LSPB pick-and-place; the generic plant on the wrapped cables) run through
+three-segment LSPB pick-and-place; controller and generic plant on the wrapped cables) run through
 ``cablesim run`` (a subprocess, the compiled loop): the logged tracking error within the bound
 derived from the trajectory, the gains and the platform's mass matrix
 (tests/test_generic_decentralized_pd.py's ``tracking_bound``), every tension within the QP's
@@ -48,53 +48,6 @@ FLAGSHIPS = {
 }
 
 
-def _swivel_model_error(robot: Robot, log: object, kp: float, kd: float) -> tuple[float, float]:
-    """What the controller's model misses on a swivel-pulley robot, as tracking error bounds
-    (position [m], rotation [rad]); (0, 0) without swivels.
-
-    The decentralised PD's platform model draws cable i straight from its anchor A_i; the cable
-    pulls from the pulley's exit point C_i (:func:`cablesim.robots.swivel.swivel_exits`). Under
-    the logged tensions t the law misses f = Σ t_i (û_i(C) − û_i(A)) and the moment
-    Σ t_i R b_i × (û_i(C) − û_i(A)), evaluated at every logged pose (they change by < 1e-4 of
-    themselves over a period). With the centre of mass on ``platform_center`` (CAROCA: checked)
-    M is block diagonal, so the force drives the translation (mass m) and the moment the
-    rotation: by Minkowski, |e_p| ≤ sup|f| ∫|g_m| and |e_r| ≤ sup|moment| Σ_k ∫|g_k| over the
-    rotational modes, ∫|g| = ``_impulse_area``/λ (tests/test_generic_decentralized_pd.py).
-    """
-    from test_generic_decentralized_pd import _impulse_area, _modes
-
-    from cablesim.robots.swivel import swivel_exits
-    from cablesim.workspace.geometry import WorkspaceGeometry
-    from cablesim.workspace.interference import rotations_from_quaternions
-
-    geometry = WorkspaceGeometry.from_robot(robot)
-    if len(geometry.swivel_rows) == 0:
-        return 0.0, 0.0
-    assert np.allclose(geometry.com, 0.0)
-    rows = geometry.swivel_rows
-    rotations = rotations_from_quaternions(log["orientation"])  # type: ignore[index]
-    arms = np.einsum("nij,mj->nmi", rotations, geometry.attachments)[:, rows]
-    b = log["position"][:, None, :] + arms  # type: ignore[index]
-    anchors = geometry.anchors[rows]
-    exits, _ = swivel_exits(anchors, geometry.swivel_frames, geometry.swivel_radii, b)
-
-    def unit(v: np.ndarray) -> np.ndarray:
-        return v / np.linalg.norm(v, axis=-1)[..., None]
-
-    du = unit(exits - b) - unit(anchors - b)
-    t = log["tension"][:, rows]  # type: ignore[index]
-    force = np.linalg.norm(np.einsum("nm,nmi->ni", t, du), axis=1).max()
-    moment = np.linalg.norm(np.einsum("nm,nmi->ni", t, np.cross(arms, du)), axis=1).max()
-    modes = _modes(robot)
-    mass = geometry.mass
-    assert np.sum(np.isclose(modes, mass, rtol=1e-12)) == 3
-    rotational = [lam for lam in modes if not np.isclose(lam, mass, rtol=1e-12)]
-    return (
-        float(force * _impulse_area(mass, kp, kd) / mass),
-        float(moment * sum(_impulse_area(lam, kp, kd) / lam for lam in rotational)),
-    )
-
-
 def _cli(*args: str, timeout: float = 900) -> subprocess.CompletedProcess[str]:
     proc = subprocess.run(
         [sys.executable, "-m", "cablesim.cli", *args],
@@ -120,12 +73,8 @@ def test_the_flagship_runs_within_its_bounds(name: str, tmp_path: Path) -> None:
     scenario = load_scenario(path)
     assert len(log) == scenario.n_periods + 1
 
-    # Tracking (derivation in tracking_bound): position and rotation error together, plus what
-    # the controller's straight-cable model misses on swivel pulleys.
-    robot = Robot.load(robot_name)
-    bound = tracking_bound(scenario, robot, piecewise=True)
-    cfg = scenario.controller_config
-    missed_p, missed_r = _swivel_model_error(robot, log, float(cfg["kp"]), float(cfg["kd"]))
+    # Tracking (derivation in tracking_bound): position and rotation error together.
+    bound = tracking_bound(scenario, Robot.load(robot_name), piecewise=True)
     position = np.linalg.norm(log["position"] - log["reference_position"], axis=1)
     turn = np.array(
         [
@@ -133,12 +82,12 @@ def test_the_flagship_runs_within_its_bounds(name: str, tmp_path: Path) -> None:
             for qr, q in zip(log["reference_orientation"], log["orientation"], strict=True)
         ]
     )
-    assert 0.0 < float(np.max(position)) <= bound + missed_p, (float(np.max(position)), bound)
-    assert float(np.max(turn)) <= bound + missed_r, (float(np.max(turn)), bound)
+    assert 0.0 < float(np.max(position)) <= bound, (float(np.max(position)), bound)
+    assert float(np.max(turn)) <= bound, (float(np.max(turn)), bound)
 
     # Tensions: every step solved by the QP (no fallback), each tension within its bounds up
     # to DAQP's primal tolerance; the force-controlled cables carry the command.
-    cfg = cfg["tension"]
+    cfg = scenario.controller_config["tension"]
     assert set(np.unique(log["solver_status"])) == {"optimal"}
     assert float(np.min(log["tension"])) >= float(cfg["t_min"]) - BOUND_TOL
     assert float(np.max(log["tension"])) <= float(cfg["t_max"])
@@ -146,7 +95,7 @@ def test_the_flagship_runs_within_its_bounds(name: str, tmp_path: Path) -> None:
     # The move happened: the platform rests at the end point (within the bound).
     spec = scenario.file.trajectory
     end = np.asarray(spec["waypoints"][-1] if "waypoints" in spec else spec["end"], dtype=float)
-    assert np.linalg.norm(log["position"][-1] - end) <= bound + missed_p
+    assert np.linalg.norm(log["position"][-1] - end) <= bound
     start = np.asarray(scenario.file.initial.position, dtype=float)
     assert np.linalg.norm(end - start) > 1.0
 

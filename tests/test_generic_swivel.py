@@ -1,6 +1,7 @@
-"""The generic analytic plant on swivel-pulley cables: its wrapped geometry against MuJoCo's
-tendons at random poses, and its l̈ = J ν̇ + h against finite differences of its own length along
-a constant twist (an independent check of the swivel's turn term in h)."""
+"""The generic analytic plant and the decentralised PD's model on swivel-pulley cables: their
+wrapped geometry against MuJoCo's tendons at random poses, and the plant's l̈ = J ν̇ + h against
+finite differences of its own length along a constant twist (an independent check of the
+swivel's turn term in h)."""
 
 from __future__ import annotations
 
@@ -98,3 +99,20 @@ def test_swivel_length_acceleration_against_finite_differences(robot: Robot) -> 
         free, _, turn = _swivel_terms(params, position + arms, v + np.cross(w, arms))
         turn_seen = max(turn_seen, float(np.max(turn / np.linalg.norm(free, axis=1))))
     assert turn_seen > 100.0 * FD_TOL
+
+
+def test_the_decentralised_pd_model_follows_the_swivels(robot: Robot) -> None:
+    """The controller's platform model (``spatial_platform.cable_geometry``): lengths and
+    Jacobian rows of the wrapped cables equal MuJoCo's at random poses, as the plant's do."""
+    from cablesim.bridges import spatial_platform
+
+    params = spatial_platform.params_from_robot(robot)
+    assert list(params.swivel_rows) == list(range(8))
+    rng = np.random.default_rng(13)
+    for position, quat in zip(*_poses(rng, 20), strict=True):
+        robot.set_task_state(position, orientation=quat)
+        expected = robot.state()
+        geo = spatial_platform.cable_geometry(params, position, quat)
+        jacobian = np.hstack((geo.unit, np.cross(geo.arm, geo.unit)))
+        assert np.abs(geo.length - expected.cable_length).max() <= LENGTH_TOL
+        assert np.abs(jacobian - expected.jacobian).max() <= JACOBIAN_TOL

@@ -3,7 +3,9 @@
 The platform (mass m, inertia I_G about its centre of mass G, both constant) has its pose given
 at the reference point P (site ``platform_center``) by (p, R), and its world twist ν = (v_P, ω).
 Cable i runs from the anchor A_i (world) to B_i = p + E_i, E_i = R b_i, with b_i the attachment
-in the platform's axes measured from P. With ρ = R c the centre of mass seen from P and
+in the platform's axes measured from P; over a swivel pulley from the pulley's exit point C_i
+(ŝ_i = (B_i − C_i)/l_f, the closed form of :mod:`cablesim.robots.swivel`; no cable rods there). With
+ρ = R c the centre of mass seen from P and
 
     I_P = R I_G Rᵀ + m (|ρ|² 1 − ρ ρᵀ)                                   inertia about P [kg·m²]
 
@@ -27,7 +29,7 @@ rods' density.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import mujoco
@@ -36,6 +38,7 @@ import numpy as np
 from cablesim.analytic.kntu import CableGeometry, KntuParams, quat_to_matrix
 from cablesim.cable_inertia import CableInertia
 from cablesim.exceptions import ModelError
+from cablesim.robots.swivel import swivel_exits, swivel_pulleys
 
 if TYPE_CHECKING:
     from cablesim.robot import Robot
@@ -77,6 +80,13 @@ class SpatialPlatformParams:
     """cable density ρ_c [kg/m] (the rod model; 0 for massless cables)"""
     gravity: np.ndarray
     """g⃗ [m/s²], shape (3,)"""
+    swivel_rows: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
+    """0-based cables that leave over a swivel pulley at their anchor, shape (k,): they pull
+    from the pulley's exit point C_i (:func:`cablesim.robots.swivel.swivel_exits`)"""
+    swivel_frames: np.ndarray = field(default_factory=lambda: np.zeros((0, 3, 3)))
+    """their pulley frames R_P (columns: the axes in the world, origin A_i), shape (k, 3, 3)"""
+    swivel_radii: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    """their pulley radii r_p [m], shape (k,)"""
 
     def __post_init__(self) -> None:
         anchors = np.array(self.anchors, dtype=float)
@@ -134,13 +144,23 @@ def cable_geometry(
     params: SpatialPlatformParams, position: np.ndarray, quaternion: np.ndarray
 ) -> CableGeometry:
     """Cable geometry at the pose (p [m] of P, shape (3,); q [w, x, y, z], shape (4,)); arrays of
-    m rows. The operations of :func:`cablesim.analytic.kntu.cable_geometry`."""
+    m rows. The operations of :func:`cablesim.analytic.kntu.cable_geometry`; a cable over a
+    swivel pulley runs from its exit point C_i (unit (B_i − C_i)/l_f, length r_p β + l_f)."""
     R = quat_to_matrix(np.asarray(quaternion, dtype=float))
     arm = params.attachments @ R.T
     attachment = np.asarray(position, dtype=float) + arm
     d = attachment - params.anchors
     length = np.sqrt((d * d).sum(axis=1))
-    return CableGeometry(R, arm, attachment, length, d / length[:, None])
+    rows = params.swivel_rows
+    if len(rows) == 0:
+        return CableGeometry(R, arm, attachment, length, d / length[:, None])
+    free = length.copy()
+    exits, length[rows] = swivel_exits(
+        params.anchors[rows], params.swivel_frames, params.swivel_radii, attachment[rows]
+    )
+    d[rows] = attachment[rows] - exits
+    free[rows] = np.sqrt((d[rows] * d[rows]).sum(axis=1))
+    return CableGeometry(R, arm, attachment, length, d / free[:, None])
 
 
 def _skew(a: np.ndarray) -> np.ndarray:
@@ -365,6 +385,7 @@ def params_from_robot(robot: Robot) -> SpatialPlatformParams:
         for mb, cb, Ib in bodies:
             d = cb - com
             inertia_g += Ib + mb * (np.dot(d, d) * np.eye(3) - np.outer(d, d))
+    rows, frames, radii = swivel_pulleys(model, robot.n_cables)
     return SpatialPlatformParams(
         anchors=anchors,
         attachments=attachments,
@@ -373,4 +394,7 @@ def params_from_robot(robot: Robot) -> SpatialPlatformParams:
         inertia=inertia_g,
         rho=cable_density(robot),
         gravity=np.array(model.opt.gravity, dtype=float),
+        swivel_rows=rows,
+        swivel_frames=frames,
+        swivel_radii=radii,
     )

@@ -34,8 +34,9 @@ __all__ = [
 ]
 
 _PACKAGE = Path(__file__).resolve().parent
-# sources whose code or constants the kernels compile in
+# sources whose code or constants the kernels compile in: folders, and single files elsewhere
 _SOURCES = (_PACKAGE, _PACKAGE.parent / "control")
+_SOURCE_FILES = (_PACKAGE.parent / "robots" / "swivel.py",)  # the swivel's closed form
 # modules of this package that hold no kernel code and no constant a kernel reads (the Python
 # side of the loop): changing them must not throw the compiled kernels away
 _NOT_KERNELS = {"__init__.py", "_cache.py", "program.py"}
@@ -57,13 +58,15 @@ def _digest(paths: Iterator[Path] | tuple[Path, ...]) -> str:
 @functools.lru_cache(maxsize=1)
 def source_stamp() -> str:
     """SHA-256 over the kernel sources (the ``.py`` files of this package but the ones in
-    ``_NOT_KERNELS``, and every one of :mod:`cablesim.control`), computed once per process."""
-    return _digest(
+    ``_NOT_KERNELS``, every one of :mod:`cablesim.control`, and ``_SOURCE_FILES``), computed
+    once per process."""
+    folders = (
         path
         for folder in _SOURCES
         for path in sorted(folder.glob("*.py"))
         if not (folder == _PACKAGE and path.name in _NOT_KERNELS)
     )
+    return _digest((*folders, *(p for p in _SOURCE_FILES if p.exists())))
 
 
 @functools.cache

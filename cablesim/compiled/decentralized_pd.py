@@ -37,6 +37,7 @@ import numba
 import numpy as np
 
 from cablesim.compiled.buffers import CompiledController, status_code
+from cablesim.compiled.swivel import swivel_exit
 from cablesim.compiled.tension import (
     FALLBACK_CLIP,
     FALLBACK_LEAST_VIOLATION,
@@ -53,6 +54,7 @@ from cablesim.compiled.tension import (
     minimum_norm,
     solve_distribution,
 )
+from cablesim.robots.swivel import per_cable
 
 if TYPE_CHECKING:
     from cablesim.control.decentralized_pd import DecentralizedPD
@@ -173,15 +175,40 @@ def kntu_geometry(anchors, attachments, p, q, R, arm, attach, length, unit, jac)
             ss += d * d
         L = math.sqrt(ss)
         length[i] = L
-        u0 = unit[i, 0] / L
-        u1 = unit[i, 1] / L
-        u2 = unit[i, 2] / L
-        unit[i, 0], unit[i, 1], unit[i, 2] = u0, u1, u2
-        e0, e1, e2 = arm[i, 0], arm[i, 1], arm[i, 2]
-        jac[i, 0], jac[i, 1], jac[i, 2] = u0, u1, u2
-        jac[i, 3] = e1 * u2 - e2 * u1
-        jac[i, 4] = e2 * u0 - e0 * u2
-        jac[i, 5] = e0 * u1 - e1 * u0
+        _direction(i, L, arm, unit, jac)
+
+
+@numba.njit(cache=True, inline="always")
+def _direction(i, norm, arm, unit, jac):
+    """Row i: ``unit[i]`` (holding the cable vector, of length ``norm`` [m]) made the unit ŝ_i,
+    and the Jacobian row J_i = [ŝ_iᵀ, (E_i × ŝ_i)ᵀ]."""
+    u0 = unit[i, 0] / norm
+    u1 = unit[i, 1] / norm
+    u2 = unit[i, 2] / norm
+    unit[i, 0], unit[i, 1], unit[i, 2] = u0, u1, u2
+    e0, e1, e2 = arm[i, 0], arm[i, 1], arm[i, 2]
+    jac[i, 0], jac[i, 1], jac[i, 2] = u0, u1, u2
+    jac[i, 3] = e1 * u2 - e2 * u1
+    jac[i, 4] = e2 * u0 - e0 * u2
+    jac[i, 5] = e0 * u1 - e1 * u0
+
+
+@numba.njit(cache=True)
+def swivel_geometry(anchors, radii, frames, attach, arm, length, unit, jac, exit_point):
+    """After :func:`kntu_geometry`: the rows of cables over a swivel pulley (``radii`` r_p (m,)
+    [m] > 0; ``frames`` R_P (m, 3, 3)) run from the pulley's exit point C_i (``exit_point``
+    (3,), a work buffer): length r_p β + l_f, ŝ_i = (B_i − C_i)/l_f and its Jacobian row, as
+    :func:`cablesim.bridges.spatial_platform.cable_geometry`."""
+    for i in range(radii.shape[0]):
+        if radii[i] <= 0.0:
+            continue
+        length[i] = swivel_exit(anchors, frames, radii, i, attach[i], exit_point)
+        ss = 0.0
+        for j in range(3):
+            d = attach[i, j] - exit_point[j]
+            unit[i, j] = d
+            ss += d * d
+        _direction(i, math.sqrt(ss), arm, unit, jac)
 
 
 @numba.njit(cache=True)
@@ -423,6 +450,9 @@ def decentralized_pd_kernel(t, state, ref, params, out):
         F,
         info,
         com,
+        swivel_radii,
+        swivel_frames,
+        exit_point,
     ) = params
     hp = half_period
     # the reference carried half a period ahead at constant acceleration
@@ -477,6 +507,9 @@ def decentralized_pd_kernel(t, state, ref, params, out):
         F[j] = kp[j] * err[j] + kd[j] * (v_d[j] - v[j])
         F[3 + j] = kp[3 + j] * err[3 + j] + kd[3 + j] * (w_d[j] - w[j])
     kntu_geometry(anchors, attachments, p, q, R, arm, attach, length, unit, jac)
+    swivel_geometry(
+        anchors, swivel_radii, swivel_frames, attach, arm, length, unit, jac, exit_point
+    )
     if feedforward == FEEDFORWARD_FULL:
         kntu_dynamics(
             mass, inertia, com, rho, gravity, anchors, R, arm, attach, length, unit, v, w,
@@ -583,6 +616,7 @@ def compile_decentralized_pd(controller: DecentralizedPD) -> CompiledController 
         weights = solver.weights
         cost = solver.cost
     half_period = 0.0 if controller.period is None else 0.5 * float(controller.period)
+    radii, frames = per_cable(m, prm.swivel_rows, prm.swivel_frames, prm.swivel_radii)
     params = (
         np.ascontiguousarray(controller.kp, dtype=np.float64).copy(),
         np.ascontiguousarray(controller.kd, dtype=np.float64).copy(),
@@ -618,6 +652,9 @@ def compile_decentralized_pd(controller: DecentralizedPD) -> CompiledController 
         np.zeros(6),  # requested wrench 𝓕
         np.zeros(2),  # distribution info: [residual, iterations]
         np.ascontiguousarray(prm.com, dtype=np.float64).copy(),  # centre of mass c from P
+        radii,  # swivel pulleys: r_p (0 for a cable without one)
+        frames,  # and their frames R_P
+        np.zeros(3),  # exit point C_i
     )
     assert np.shape(params[WRENCH_PARAM]) == (6,)
     assert np.shape(params[STRUCTURE_PARAM]) == (6, m)

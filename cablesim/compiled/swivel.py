@@ -12,6 +12,9 @@ robot_kernels.read_state`) needs to report a swivel cable's wrapped length l = r
 ``Robot.cable_lengths()`` does: the tendon's length less its straight upstream segment from the
 first site of its path to A_i (:class:`~cablesim.robots.swivel.SwivelLengths`).
 
+:func:`swivel_exit` is the closed form's exit point and wrapped length for kernels (the
+decentralised PD's cable geometry, the interference check).
+
 ``params`` holds views of the model's and data's memory and their ``_address`` pointers: it is
 valid while both live, and for the ``MjData`` it was built on.
 """
@@ -27,12 +30,12 @@ import numpy as np
 
 from cablesim.compiled import mjapi
 from cablesim.compiled.buffers import CompiledHook
-from cablesim.robots.swivel import SwivelHook
+from cablesim.robots.swivel import SwivelHook, wheel_closed_form
 
 if TYPE_CHECKING:
     from cablesim.robot import Robot
 
-__all__ = ["compile_swivel", "swivel_kernel", "swivel_length_ids"]
+__all__ = ["compile_swivel", "swivel_exit", "swivel_kernel", "swivel_length_ids"]
 
 
 @numba.njit(cache=True)
@@ -77,6 +80,37 @@ def swivel_kernel(
             rot[3 * a + 2] = f[a, 2]
         quat = mocap_quat[mocap_ids[k]]
         mjapi.mju_mat2Quat(np.uint64(quat.ctypes.data), np.uint64(rot.ctypes.data))
+
+
+_wheel = numba.njit(cache=True, inline="always")(wheel_closed_form)
+
+
+@numba.njit(cache=True, inline="always")
+def swivel_exit(
+    anchors: np.ndarray,
+    frames: np.ndarray,
+    radii: np.ndarray,
+    i: int,
+    point: np.ndarray,
+    out: np.ndarray,
+) -> float:
+    """The exit point C_i [m] (world) of cable i's swivel pulley into ``out`` (3,), for its
+    attachment ``point`` B_i [m] (3,); returns the wrapped length r_p β + l_f [m]. ``anchors``
+    A (m, 3) [m], ``frames`` R_P (m, 3, 3), ``radii`` r_p (m,) [m]. The closed form is
+    :func:`cablesim.robots.swivel.wheel_closed_form`, compiled."""
+    f = frames[i]
+    d0 = point[0] - anchors[i, 0]
+    d1 = point[1] - anchors[i, 1]
+    d2 = point[2] - anchors[i, 2]
+    _, beta, free, _, c0, c1, c2 = _wheel(
+        f[0, 0] * d0 + f[1, 0] * d1 + f[2, 0] * d2,
+        f[0, 1] * d0 + f[1, 1] * d1 + f[2, 1] * d2,
+        f[0, 2] * d0 + f[1, 2] * d1 + f[2, 2] * d2,
+        radii[i],
+    )
+    for k in range(3):
+        out[k] = anchors[i, k] + f[k, 0] * c0 + f[k, 1] * c1 + f[k, 2] * c2
+    return radii[i] * beta + free
 
 
 @numba.njit(cache=True)

@@ -46,6 +46,7 @@ __all__ = [
     "SwivelHook",
     "SwivelLengths",
     "SwivelPath",
+    "per_cable",
     "pulley_frame",
     "swivel_exits",
     "swivel_path",
@@ -201,6 +202,18 @@ def swivel_pulleys(model: Any, n_cables: int) -> tuple[np.ndarray, np.ndarray, n
         np.array(frames, dtype=float).reshape(-1, 3, 3),
         np.array(radii, dtype=float),
     )
+
+
+def per_cable(
+    n_cables: int, rows: np.ndarray, frames: np.ndarray, radii: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """The swivels of :func:`swivel_pulleys` as kernels take them, one row per cable: (r_p [m],
+    shape (m,), 0 for a cable without a swivel; R_P, shape (m, 3, 3), the identity there)."""
+    all_radii = np.zeros(n_cables)
+    all_frames = np.tile(np.eye(3), (n_cables, 1, 1))
+    all_radii[rows] = radii
+    all_frames[rows] = frames
+    return all_radii, all_frames
 
 
 @dataclass(frozen=True)

@@ -34,7 +34,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from cablesim.robots.swivel import swivel_exits, swivel_pulleys
+from cablesim.robots.swivel import per_cable, swivel_exits, swivel_pulleys
 
 __all__ = [
     "FLAT_HULL",
@@ -409,14 +409,8 @@ class InterferenceModel:
         return start
 
     def _pulleys(self) -> tuple[np.ndarray, np.ndarray]:
-        """(r_p [m], shape (m,), 0 for a cable without a swivel; R_P, shape (m, 3, 3), the
-        identity there): the swivels as the numba kernel takes them."""
-        m = len(self.anchors)
-        radii = np.zeros(m)
-        frames = np.tile(np.eye(3), (m, 1, 1))
-        radii[self.swivel_rows] = self.swivel_radii
-        frames[self.swivel_rows] = self.swivel_frames
-        return radii, frames
+        """The swivels as the numba kernel takes them (``per_cable``)."""
+        return per_cable(len(self.anchors), self.swivel_rows, self.swivel_frames, self.swivel_radii)
 
     def check(
         self, positions: np.ndarray, rotations: np.ndarray, method: str = "auto"

@@ -5,7 +5,7 @@ attachments' hull) written per pose and per cable, without numpy's temporaries. 
 implementation in :mod:`cablesim.workspace.interference` stays the reference
 (tests/test_interference.py compares them). A cable over a swivel pulley starts at the
 pulley's exit point C_i: the closed form is :func:`cablesim.robots.swivel.wheel_closed_form`
-itself, compiled here (one law for numpy and numba).
+itself, compiled (:func:`cablesim.compiled.swivel.swivel_exit`; one law for numpy and numba).
 """
 
 from __future__ import annotations
@@ -15,18 +15,17 @@ import math
 import numpy as np
 from numba import njit
 
+from cablesim.compiled import swivel as compiled_swivel
 from cablesim.compiled._cache import stamp_with
 from cablesim.robots import swivel
-from cablesim.robots.swivel import wheel_closed_form
 
-# the kernel compiles in the swivel's closed form: its cached machine code follows both files
-stamp_with(__file__, swivel.__file__)
+# the kernel compiles in the swivel's closed form: its cached machine code follows those files
+stamp_with(__file__, swivel.__file__, compiled_swivel.__file__)
+swivel_exit = compiled_swivel.swivel_exit
 
 __all__ = ["check_block"]
 
 _EPS = 1e-18  # [m²]: as interference._EPS
-
-_wheel = njit(cache=True, inline="always")(wheel_closed_form)
 
 
 @njit(cache=True, inline="always")
@@ -99,19 +98,8 @@ def check_block(
                     + rot[k, 1] * attachments[i, 1]
                     + rot[k, 2] * attachments[i, 2]
                 )
-            if radii[i] > 0.0:  # from the swivel's exit point C = A + R_P c
-                fr = frames[i]
-                d0 = b[i, 0] - anchors[i, 0]
-                d1 = b[i, 1] - anchors[i, 1]
-                d2 = b[i, 2] - anchors[i, 2]
-                _, _, _, _, c0, c1, c2 = _wheel(
-                    fr[0, 0] * d0 + fr[1, 0] * d1 + fr[2, 0] * d2,
-                    fr[0, 1] * d0 + fr[1, 1] * d1 + fr[2, 1] * d2,
-                    fr[0, 2] * d0 + fr[1, 2] * d1 + fr[2, 2] * d2,
-                    radii[i],
-                )
-                for k in range(3):
-                    start[i, k] = anchors[i, k] + fr[k, 0] * c0 + fr[k, 1] * c1 + fr[k, 2] * c2
+            if radii[i] > 0.0:  # from the swivel's exit point C
+                swivel_exit(anchors, frames, radii, i, b[i], start[i])
             for k in range(3):
                 cable[i, k] = b[i, k] - start[i, k]
         for q in range(pairs.shape[0]):
