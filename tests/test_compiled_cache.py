@@ -13,9 +13,13 @@ from cablesim.compiled.tension import solve_distribution
 
 
 def test_kernels_are_stamped_by_every_kernel_source() -> None:
+    import numba
+
+    # a NUMBA_CACHE_DIR (numba reads it into config.CACHE_DIR) is the folder used, stamped too
+    expected = _cache._UserProvided if numba.config.CACHE_DIR else _cache._InTree | _cache._UserWide
     for kernel in (run_block, solve_distribution):
         locator = kernel._cache._impl._locator
-        assert isinstance(locator, _cache._InTree | _cache._UserWide)
+        assert isinstance(locator, expected)
         assert locator.get_source_stamp() == _cache.source_stamp()
 
 
@@ -46,3 +50,33 @@ def test_the_stamp_follows_kernel_sources_and_ignores_the_python_side(
         assert stamp() not in (first, second)
     finally:
         _cache.source_stamp.cache_clear()
+
+
+def test_the_interference_kernel_is_stamped_by_the_swivel_closed_form_too(
+    tmp_path: Path,
+) -> None:
+    """check_block compiles in cablesim.robots.swivel.wheel_closed_form (through
+    cablesim.compiled.swivel.swivel_exit): its cached machine code is stamped by those files
+    (not by the loop's stamp, nor by its own file alone), and the stamp changes with them."""
+    from cablesim.compiled import swivel as compiled_swivel
+    from cablesim.robots import swivel
+    from cablesim.workspace import interference_kernel
+
+    locator = interference_kernel.check_block._cache._impl._locator
+    files = tuple(
+        Path(f).resolve()
+        for f in (interference_kernel.__file__, swivel.__file__, compiled_swivel.__file__)
+    )
+    assert locator.get_source_stamp() == _cache.files_stamp(files)
+    assert locator.get_source_stamp() != _cache.source_stamp()
+
+    kernel, inlined = tmp_path / "kernel.py", tmp_path / "law.py"
+    kernel.write_text("x = 1\n")
+    inlined.write_text("y = 1\n")
+    try:
+        first = _cache.files_stamp((kernel, inlined))
+        inlined.write_text("y = 2\n")
+        _cache.files_stamp.cache_clear()
+        assert _cache.files_stamp((kernel, inlined)) != first
+    finally:
+        _cache.files_stamp.cache_clear()

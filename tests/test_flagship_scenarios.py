@@ -1,14 +1,16 @@
 """The flagship scenarios on real imported robots, and the tools on an imported robot.
 
 ``scenarios/ipanema1_pick_and_place.toml`` (IPAnema 1, 8 cables, a three-segment LSPB
-pick-and-place) and ``scenarios/cogiro_suspended_move.toml`` (CoGiRo, 8 suspended cables, centre
-of mass 0.26 m off the reference point, an LSPB move with a turn) run through ``cablesim run``
-(a subprocess, the compiled loop): the logged tracking error within the bound derived from the
-trajectory, the gains and the platform's mass matrix (tests/test_generic_decentralized_pd.py's
-``tracking_bound``), every tension within the QP's bounds, the platform at the end point; and
-``--compare`` against the generic Newton–Euler plant within the foundation bound. Then a smoke
-test of ``cablesim workspace``, ``cablesim render``, ``cablesim plot`` and a dm_control
-environment on imported robots.
+pick-and-place), ``scenarios/cogiro_suspended_move.toml`` (CoGiRo, 8 suspended cables, centre of
+mass 0.26 m off the reference point, an LSPB move with a turn) and
+``scenarios/caroca_pulleys_pick_and_place.toml`` (CAROCA, 8 cables over swivel pulleys, a
+three-segment LSPB pick-and-place; controller and generic plant on the wrapped cables) run through
+``cablesim run`` (a subprocess, the compiled loop): the logged tracking error within the bound
+derived from the trajectory, the gains and the platform's mass matrix
+(tests/test_generic_decentralized_pd.py's ``tracking_bound``), every tension within the QP's
+bounds, the platform at the end point; and ``--compare`` against the generic Newton–Euler plant
+within the foundation bound. Then a smoke test of ``cablesim workspace``, ``cablesim render``,
+``cablesim plot`` and a dm_control environment on imported robots.
 """
 
 from __future__ import annotations
@@ -38,10 +40,11 @@ COMPARE_ORIENTATION_TOL = 1e-6  # [rad]
 # Horizon of the comparison [s] (the analytic plant takes ~10 ms per period).
 COMPARE_HORIZON = 0.3
 
-#: scenario → robot (both move on LSPB pieces: piecewise-constant accelerations)
+#: scenario → robot (all move on LSPB pieces: piecewise-constant accelerations)
 FLAGSHIPS = {
     "ipanema1_pick_and_place": "caspr_ipanema_1",
     "cogiro_suspended_move": "caspr_cogiro",
+    "caroca_pulleys_pick_and_place": "caspr_caroca_pulleys",
 }
 
 

@@ -5,7 +5,9 @@ numba stamps a cached function with the hash of the file that defines it. The lo
 inlines the controllers, the trajectory, the step hooks and the tension solver from other files
 (constants from :mod:`cablesim.control`, the drives' laws from :mod:`cablesim.drives`), so a
 change in any of them must invalidate every cached kernel: the stamp here hashes all of those
-sources together.
+sources together. A kernel module elsewhere that
+compiles in another file's function (the interference kernel, the swivel pulley's closed form)
+names its files with :func:`stamp_with`.
 
 Locks (``flock`` on files in the temporary folder, named after the cache folder; they go with
 the process, so a killed compiler leaves none behind):
@@ -37,32 +39,71 @@ __all__ = [
     "cache_lock_path",
     "compile_locked",
     "entry_point",
+    "files_stamp",
     "load_cached",
     "register_cache_locators",
     "source_stamp",
+    "stamp_with",
 ]
 
 _PACKAGE = Path(__file__).resolve().parent
-# sources whose code or constants the kernels compile in
+# sources whose code or constants the kernels compile in: folders, and single files elsewhere
 _SOURCES = (_PACKAGE, _PACKAGE.parent / "control", _PACKAGE.parent / "drives")
+_SOURCE_FILES = (_PACKAGE.parent / "robots" / "swivel.py",)  # the swivel's closed form
 # modules of this package that hold no kernel code and no constant a kernel reads (the Python
 # side of the loop): changing them must not throw the compiled kernels away
 _NOT_KERNELS = {"__init__.py", "_cache.py", "program.py"}
 
 
+#: kernel modules outside this package whose kernels compile in functions of other files: module
+#: file → the files that stamp its machine code (:func:`stamp_with`)
+_FOREIGN: dict[Path, tuple[Path, ...]] = {}
+
+
+def _digest(paths: Iterator[Path] | tuple[Path, ...]) -> str:
+    digest = hashlib.sha256()
+    for path in paths:
+        digest.update(path.name.encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
 @functools.lru_cache(maxsize=1)
 def source_stamp() -> str:
     """SHA-256 over the kernel sources (the ``.py`` files of this package but the ones in
-    ``_NOT_KERNELS``, and every one of :mod:`cablesim.control` and :mod:`cablesim.drives`, whose
-    laws the robot kernels compile in), computed once per process."""
-    digest = hashlib.sha256()
-    for folder in _SOURCES:
-        for path in sorted(folder.glob("*.py")):
-            if folder == _PACKAGE and path.name in _NOT_KERNELS:
-                continue
-            digest.update(path.name.encode())
-            digest.update(path.read_bytes())
-    return digest.hexdigest()
+    ``_NOT_KERNELS``, every one of :mod:`cablesim.control` and :mod:`cablesim.drives`, whose
+    laws the robot kernels compile in, and ``_SOURCE_FILES``), computed once per process."""
+    folders = (
+        path
+        for folder in _SOURCES
+        for path in sorted(folder.glob("*.py"))
+        if not (folder == _PACKAGE and path.name in _NOT_KERNELS)
+    )
+    return _digest((*folders, *(p for p in _SOURCE_FILES if p.exists())))
+
+
+@functools.cache
+def files_stamp(paths: tuple[Path, ...]) -> str:
+    """SHA-256 over the files ``paths`` (in this order), computed once per process."""
+    return _digest(paths)
+
+
+def stamp_with(py_file: str | os.PathLike[str], *sources: str | os.PathLike[str]) -> None:
+    """Stamp the cached kernels of the module file ``py_file`` (outside this package) by
+    :func:`files_stamp` of its own source and ``sources``, the files whose functions its kernels
+    compile in: numba checks only the defining file, so an edit there would leave stale machine
+    code. Call it before the module's ``njit(cache=True)`` decorators (a dispatcher picks its
+    locator when it is made); it registers the locators."""
+    register_cache_locators()
+    own = Path(py_file).resolve()
+    _FOREIGN[own] = (own, *(Path(s).resolve() for s in sources))
+
+
+def _foreign(py_file: str) -> tuple[Path, ...] | None:
+    try:
+        return _FOREIGN.get(Path(py_file).resolve())
+    except OSError:
+        return None
 
 
 class KernelsNotCached(LookupError):
@@ -77,16 +118,24 @@ def _ours(py_file: str) -> bool:
 
 
 class _Stamped:
-    """Applies to this package's sources only, stamped by :func:`source_stamp`."""
+    """Applies to this package's sources, stamped by :func:`source_stamp`, and to the modules
+    :func:`stamp_with` names, stamped by their files."""
+
+    _cablesim_sources: tuple[Path, ...] | None = None
 
     def get_source_stamp(self) -> Any:
-        return source_stamp()
+        sources = self._cablesim_sources
+        return source_stamp() if sources is None else files_stamp(sources)
 
     @classmethod
     def from_function(cls, py_func: Any, py_file: str) -> Any:
-        if not _ours(py_file):
+        sources = _foreign(py_file)
+        if sources is None and not _ours(py_file):
             return None
-        return super().from_function(py_func, py_file)  # type: ignore[misc]
+        locator = super().from_function(py_func, py_file)  # type: ignore[misc]
+        if locator is not None and sources is not None:
+            locator._cablesim_sources = sources
+        return locator
 
 
 class _UserProvided(_Stamped, caching.UserProvidedCacheLocator):

@@ -34,9 +34,12 @@ _HOMES = {
     "parse_description": "spec",
     "SwivelHook": "swivel",
     "SwivelPath": "swivel",
+    "per_cable": "swivel",
     "pulley_frame": "swivel",
     "swivel_exits": "swivel",
     "swivel_path": "swivel",
+    "swivel_pulleys": "swivel",
+    "wheel_closed_form": "swivel",
 }
 
 
@@ -63,8 +66,11 @@ __all__ = [
     "cache_build",
     "load_description",
     "parse_description",
+    "per_cable",
     "pulley_frame",
     "solve_home",
     "swivel_exits",
     "swivel_path",
+    "swivel_pulleys",
+    "wheel_closed_form",
 ]
