@@ -3,6 +3,10 @@
 The command is what the robot's actuators take: motor torques [N·m] for winch and pulley drives,
 cable tensions [N] for force-controlled cables (paper 002's open-loop tests set every tension to
 0 N or 100 N). The state and the reference are ignored.
+
+The law is :func:`schedule_entry` and :func:`write_open_loop_command`: plain functions over
+arrays that :class:`OpenLoop` calls as they are and the compiled loop compiles
+(:mod:`cablesim.compiled.open_loop`).
 """
 
 from __future__ import annotations
@@ -15,12 +19,41 @@ import numpy as np
 from cablesim.control.controller import Controller, ControlOutput
 from cablesim.state import RobotState
 
-__all__ = ["SCHEDULE_TIME_TOLERANCE", "OpenLoop"]
+__all__ = ["SCHEDULE_TIME_TOLERANCE", "OpenLoop", "schedule_entry", "write_open_loop_command"]
 
 #: A schedule entry starting at t_k applies from the first control instant t >= t_k − tol with
 #: tol = 1e-9·max(1, |t_k|) [s]: control instants k·T carry a few ulps of rounding, so an entry
 #: written at a multiple of the period starts exactly there rather than one period late.
 SCHEDULE_TIME_TOLERANCE = 1e-9
+
+
+def schedule_entry(times: np.ndarray, t: float) -> int:
+    """Index of the schedule entry in force at ``t`` [s]: the last k with
+    t_k <= t + SCHEDULE_TIME_TOLERANCE·max(1, |t|) (0 before the first), for the start times
+    ``times`` (K,) [s] in increasing order."""
+    tol = SCHEDULE_TIME_TOLERANCE * max(1.0, abs(t))
+    k = np.searchsorted(times, t + tol, side="right") - 1
+    return max(k, 0)
+
+
+def write_open_loop_command(
+    times: np.ndarray,
+    commands: np.ndarray,
+    tension_is_command: bool,
+    t: float,
+    command: np.ndarray,
+    tension_command: np.ndarray,
+) -> None:
+    """The command in force at ``t`` [s] into ``command`` (m,), and into ``tension_command``
+    (m,) the tensions asked for: the command itself for force-controlled cables
+    (``tension_is_command``), NaN for torque-driven winches. ``commands`` (K, m) holds the
+    schedule's commands [N·m or N], one row per start time of ``times`` (K,) [s]."""
+    row = commands[schedule_entry(times, t)]
+    command[:] = row
+    if tension_is_command:
+        tension_command[:] = row
+    else:
+        tension_command[:] = np.nan
 
 
 class OpenLoop(Controller):
@@ -68,7 +101,8 @@ class OpenLoop(Controller):
         self.commands = commands
         for c in self.commands:
             c.flags.writeable = False
-        self._nan = np.full(commands[0].shape, np.nan)
+        self._schedule = np.vstack(commands)
+        self._schedule.flags.writeable = False
 
     @property
     def n_cables(self) -> int:
@@ -76,13 +110,28 @@ class OpenLoop(Controller):
 
     def command_at(self, t: float) -> np.ndarray:
         """The command in force at time ``t`` [s], shape (m,) (read-only)."""
-        tol = SCHEDULE_TIME_TOLERANCE * max(1.0, abs(t))
-        k = int(np.searchsorted(self.times, t + tol, side="right")) - 1
-        return self.commands[max(k, 0)]
+        return self.commands[schedule_entry(self.times, t)]
+
+    def kernel_params(self) -> dict[str, Any]:
+        """What :func:`write_open_loop_command` takes of the controller: ``times`` (K,) [s],
+        ``commands`` (K, m) [N·m or N] (read-only) and ``tension_is_command``."""
+        return {
+            "times": self.times,
+            "commands": self._schedule,
+            "tension_is_command": self.input_kind == "cable_tension",
+        }
 
     def compute(self, t: float, state: RobotState, reference: Any) -> ControlOutput:
-        command = self.command_at(t).copy()
-        tension = command.copy() if self.input_kind == "cable_tension" else self._nan.copy()
+        command = np.empty(self.n_cables)
+        tension = np.empty(self.n_cables)
+        write_open_loop_command(
+            self.times,
+            self._schedule,
+            self.input_kind == "cable_tension",
+            t,
+            command,
+            tension,
+        )
         return ControlOutput(
             command=command, tension_command=tension, solver_status="open_loop", feasible=True
         )
