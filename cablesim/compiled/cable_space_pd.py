@@ -1,14 +1,14 @@
 """Compiled :class:`~cablesim.control.cable_space_pd.CableSpacePD` (paper 000, eq. 18) as a numba
 kernel.
 
-The kernel computes what :meth:`CableSpacePD.compute` computes, in the same order:
-
-    u = Kp (q_d − q) − Kv q̇ + Q + r Q_G + Ks (r q̇ − L̇1)    [N·m], shape (m,)
-
-with q_d = (L2_d − L0)/r, t the tension distribution (W t = w, W = −Jᵀ, w = −m g or 0), t_G =
-W⁺ w, Q_G = −t_G and Q = −r (t − t_G). The planar kinematics (J(x) and L1(x) of
-``cablesim.analytic.khosravi2011``) are evaluated in the kernel where the Python code evaluates
-them.
+The law, u = Kp (q_d − q) − Kv q̇ + Q + r Q_G + Ks (r q̇ − L̇1) [N·m] with q_d = (L2_d − L0)/r,
+Q_G = −t_G and Q = −r (t − t_G), is the Python controller's own
+:func:`~cablesim.control.cable_space_pd.cable_space_pd_torques` (and L2_d = L1(x_d) − t_d/K,
+:func:`~cablesim.control.cable_space_pd.stretched_target`), compiled here. The kernel adds what
+the Python controller keeps in its objects: the target memory, the tension distribution t
+(W t = w, W = −Jᵀ, w = −m g or 0, through :mod:`cablesim.compiled.tension`), its minimum-norm
+part t_G = W⁺ w, and the planar kinematics J(x), L1(x) of ``cablesim.analytic.khosravi2011``,
+evaluated where the Python controller evaluates them.
 
 Covered:
 
@@ -46,6 +46,7 @@ from typing import NamedTuple
 
 import numba
 import numpy as np
+from numba.extending import register_jitable
 
 from cablesim.analytic.khosravi2011 import EquilibriumNotFound
 from cablesim.compiled.buffers import CompiledController, status_code
@@ -61,7 +62,12 @@ from cablesim.compiled.tension import (
     minimum_norm,
     solve_distribution,
 )
-from cablesim.control.cable_space_pd import CableSpacePD
+from cablesim.control.cable_space_pd import (
+    CableSpacePD,
+    cable_space_pd_torques,
+    motor_angle_of,
+    stretched_target,
+)
 from cablesim.control.tension_problem import default_reference_tension
 from cablesim.control.tension_solution import BOUND_TOL, RESIDUAL_TOL
 from cablesim.tension.registry import kernel_method_code
@@ -85,6 +91,11 @@ _INFEASIBLE = status_code("infeasible")
 _PSEUDO_INVERSE = status_code("pseudo_inverse")
 _LEAST_VIOLATION = status_code("fallback:least_violation")
 _CLIP = status_code("fallback:clip")
+
+# the law's plain functions (cablesim.control.cable_space_pd), compiled where the kernel calls them
+register_jitable(motor_angle_of)
+register_jitable(stretched_target)
+register_jitable(cable_space_pd_torques)
 
 
 # cfg entries
@@ -121,6 +132,7 @@ class CableSpacePDParams(NamedTuple):
     W: np.ndarray  # (3, m)
     tensions: np.ndarray  # (m,) [N]
     gravity_tension: np.ndarray  # (m,) t_G = W⁺ w [N]
+    internal_force: np.ndarray  # (m,) Q [N·m]
     info: np.ndarray  # (2,) residual, iterations of the last solve
 
 
@@ -239,8 +251,7 @@ def cable_space_pd_kernel(t, state, ref, p, out):
             p.target_pose[2] = phi
             p.mem[_HAS_KEY] = 1
             # stretch the cables by t_d / K at x_d so that they carry exactly t_d there
-            for i in range(m):
-                p.target_rest_length[i] = lengths[i] - p.target_tensions[i] / K
+            p.target_rest_length[:] = stretched_target(lengths, p.target_tensions, K)
     elif cfg[_AT_TARGET] == 1 and p.mem[_HAS_SOLUTION] == 0:
         tp = p.target_pose
         _structure_matrix(tp[0], tp[1], tp[2], p.anchors, p.attachments, W, lengths)
@@ -272,27 +283,11 @@ def cable_space_pd_kernel(t, state, ref, p, out):
 
     g = p.gravity_tension
     minimum_norm(W, p.wrench, g)
-    q = state.motor_angle
-    qdot = state.motor_velocity
-    L1dot = state.cable_velocity
-    L2d = p.target_rest_length
-    err_q = np.empty(m)
-    stretch_rate = np.empty(m)
-    for i in range(m):
-        err_q[i] = (L2d[i] - p.L0[i]) / r - q[i]
-        stretch_rate[i] = r * qdot[i] - L1dot[i]  # L̇2 − L̇1
-    for i in range(m):
-        a = 0.0
-        b = 0.0
-        c = 0.0
-        for j in range(m):
-            a += p.kp[i, j] * err_q[j]
-            b += p.kv[i, j] * qdot[j]
-            c += p.ks[i, j] * stretch_rate[j]
-        internal = -r * (tensions[i] - g[i])  # Q [N·m], Jᵀ Q = 0
-        gravity = r * (-g[i])  # r Q_G [N·m], Jᵀ Q_G = G
-        out.command[i] = a - b + internal + gravity + c
-        out.tension_command[i] = tensions[i]
+    cable_space_pd_torques(
+        p.kp, p.kv, p.ks, r, p.L0, p.target_rest_length, state.motor_angle,
+        state.motor_velocity, state.cable_velocity, tensions, g, out.command, p.internal_force,
+    )  # fmt: skip
+    out.tension_command[:] = tensions
     out.status[0] = status
     out.feasible[0] = feasible
     return 0
@@ -369,6 +364,7 @@ def compile_cable_space_pd(controller: CableSpacePD) -> CompiledController | Non
         W=np.zeros((3, m)),
         tensions=np.zeros(m),
         gravity_tension=np.zeros(m),
+        internal_force=np.zeros(m),
         info=np.zeros(2),
     )
     errors = {

@@ -79,7 +79,14 @@ from cablesim.tension.registry import make_distribution
 if TYPE_CHECKING:
     from cablesim.robot import Robot
 
-__all__ = ["INTERNAL_FORCE_MODES", "CableSpacePD", "gain_matrix"]
+__all__ = [
+    "INTERNAL_FORCE_MODES",
+    "CableSpacePD",
+    "cable_space_pd_torques",
+    "gain_matrix",
+    "motor_angle_of",
+    "stretched_target",
+]
 
 #: where the internal force Q and the gravity term Q_G are evaluated (see the module docstring)
 INTERNAL_FORCE_MODES = ("current", "target")
@@ -97,6 +104,56 @@ def gain_matrix(gain: float | Sequence[float] | np.ndarray, m: int, name: str) -
     if g.shape == (m, m):
         return g
     raise ValueError(f"{name} must be a scalar, shape ({m},) or ({m}, {m}), got shape {g.shape}")
+
+
+# ---------------------------------------------------------------------- the law (one home)
+# Plain functions over arrays: CableSpacePD calls them as they are, the compiled loop compiles
+# them (cablesim.compiled.cable_space_pd); written in numpy that numba also compiles.
+
+
+def motor_angle_of(rest_length: np.ndarray, L0: np.ndarray, r: float) -> np.ndarray:
+    """Motor angles q = (L2 − L0)/r [rad], shape (m,), that unwind the unstretched lengths
+    L2 [m] from L0 [m] (q = 0) on winches of radius r [m]."""
+    return (rest_length - L0) / r
+
+
+def stretched_target(lengths: np.ndarray, tensions: np.ndarray, K: float) -> np.ndarray:
+    """L2_d = L1(x_d) − t_d/K [m], shape (m,): the unstretched lengths at which cables of
+    stiffness K [N/m] and lengths L1(x_d) [m] carry exactly the tensions t_d [N]."""
+    return lengths - tensions / K
+
+
+def cable_space_pd_torques(
+    kp: np.ndarray,
+    kv: np.ndarray,
+    ks: np.ndarray,
+    r: float,
+    L0: np.ndarray,
+    target_rest_length: np.ndarray,
+    q: np.ndarray,
+    qdot: np.ndarray,
+    cable_velocity: np.ndarray,
+    tensions: np.ndarray,
+    gravity_tension: np.ndarray,
+    command: np.ndarray,
+    internal_force: np.ndarray,
+) -> None:
+    """Eq. 18, u = Kp (q_d − q) − Kv q̇ + Q + r Q_G + Ks (L̇2 − L̇1), into ``command`` (m,)
+    [N·m], and Q = −r (t − t_G) [N·m] into ``internal_force`` (m,).
+
+    Args:
+        kp, kv, ks: gains (m, m) [N·m/rad, N·m·s/rad, N·m·s/m]; r: winch radius [m].
+        L0: unstretched lengths at q = 0 [m]; target_rest_length: L2_d [m] (q_d follows).
+        q, qdot: motor angles [rad] and rates [rad/s]; cable_velocity: L̇1 = J ẋ [m/s].
+        tensions: the distribution's t [N]; gravity_tension: its minimum-norm part
+            t_G = W⁺ w [N] (Q_G = −t_G, Jᵀ Q_G = G). All (m,).
+    """
+    internal_force[:] = -r * (tensions - gravity_tension)  # Q [N·m], Jᵀ Q = 0
+    stretch_rate = r * qdot - cable_velocity  # L̇2 − L̇1 [m/s]
+    q_d = motor_angle_of(target_rest_length, L0, r)
+    command[:] = (
+        kp @ (q_d - q) - kv @ qdot + internal_force + r * (-gravity_tension) + ks @ stretch_rate
+    )
 
 
 def _minimum_norm_tensions(W: np.ndarray, w: np.ndarray) -> np.ndarray:
@@ -298,7 +355,7 @@ class CableSpacePD(Controller):
     def target_motor_angle(self) -> np.ndarray:
         """q_d = (L2_d − L0)/r [rad], shape (m,)."""
         p = self.params
-        return (self._target_rest_length - p.L0) / p.winch_radius
+        return motor_angle_of(self._target_rest_length, p.L0, p.winch_radius)
 
     def target_pose(self) -> np.ndarray:
         """The target pose (x, y, φ) [m, m, rad]: x_d, or the static equilibrium of L2_d."""
@@ -318,7 +375,9 @@ class CableSpacePD(Controller):
         self._target_pose = pose.copy()
         self._target_solution = solution
         # stretch the cables by t_d / K at x_d so that they carry exactly t_d there
-        self._target_rest_length = cable_lengths(pose, p) - solution.tensions / p.stiffness
+        self._target_rest_length = stretched_target(
+            cable_lengths(pose, p), solution.tensions, p.stiffness
+        )
 
     def _target_feedforward(self) -> TensionSolution:
         if self._target_solution is None:
@@ -364,15 +423,26 @@ class CableSpacePD(Controller):
             W = -cable_jacobian(self.target_pose(), p).T
         tensions = solution.tensions
 
-        q = np.asarray(state.motor_angle, dtype=float)
-        qdot = np.asarray(state.motor_velocity, dtype=float)
-        q_d = (self._target_rest_length - p.L0) / r
-        stretch_rate = r * qdot - np.asarray(state.cable_velocity, dtype=float)  # L̇2 − L̇1
         # minimum-norm part of the distribution carries the weight; the rest is internal force
         gravity_tension = _minimum_norm_tensions(W, self._wrench)
-        Q_G = -gravity_tension  # [N], Jᵀ Q_G = G
-        Q = -r * (tensions - gravity_tension)  # [N·m], Jᵀ Q = 0
-        u = self.kp @ (q_d - q) - self.kv @ qdot + Q + r * Q_G + self.ks @ stretch_rate
+        m = p.n_cables
+        u = np.empty(m)
+        Q = np.empty(m)
+        cable_space_pd_torques(
+            self.kp,
+            self.kv,
+            self.ks,
+            r,
+            p.L0,
+            self._target_rest_length,
+            np.asarray(state.motor_angle, dtype=float),
+            np.asarray(state.motor_velocity, dtype=float),
+            np.asarray(state.cable_velocity, dtype=float),
+            tensions,
+            gravity_tension,
+            u,
+            Q,
+        )
         return ControlOutput(
             command=u,
             tension_command=tensions.copy(),
@@ -380,9 +450,9 @@ class CableSpacePD(Controller):
             feasible=bool(solution.feasible),
             info={
                 "target_rest_length": self._target_rest_length.copy(),
-                "target_motor_angle": q_d,
+                "target_motor_angle": self.target_motor_angle,
                 "internal_force": Q,
-                "gravity_term": Q_G,
+                "gravity_term": -gravity_tension,  # Q_G [N], Jᵀ Q_G = G
                 "tension_residual": solution.residual,
             },
         )
