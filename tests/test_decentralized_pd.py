@@ -32,7 +32,7 @@ from cablesim.control.tension_solution import BOUND_TOL, RESIDUAL_TOL
 from cablesim.robot import Robot
 from cablesim.scenario import load_scenario
 from cablesim.state import RobotState
-from cablesim.trajectories import LSPB, trajectory_from_dict
+from cablesim.trajectories import LSPB, TrajectoryPoint, trajectory_from_dict
 
 # Paper 002, §IV / fig. 9: tracking errors below 0.1 mm in position and 0.05° in orientation.
 PAPER_POSITION_TOL = 1e-4  # [m]
@@ -144,6 +144,52 @@ def test_rotation_error_is_the_rotation_vector_of_r_ref_rt() -> None:
             assert np.allclose(got, expected, atol=ROTVEC_TOL, rtol=0.0)
     tiny = np.array([1.0, 1e-14, 0.0, 0.0])
     assert np.allclose(rotation_error(tiny, np.array([1.0, 0, 0, 0])), [2e-14, 0, 0], rtol=1e-12)
+
+
+def test_pd_wrench_with_half_period_prediction_by_hand() -> None:
+    """𝓕 = K_p e + K_d ė half a period ahead (module docstring), written out with scipy's
+    rotations: the reference point carried h ahead at constant acceleration (about a fixed axis,
+    where that is exact), the platform by its measured twist, its twist by the reference
+    accelerations. Feed-forward off: the PD part alone."""
+    T = 2e-3  # [s] control period
+    h = 0.5 * T
+    kp = np.array([100.0, 120.0, 140.0, 20.0, 30.0, 40.0])
+    kd = np.array([10.0, 11.0, 12.0, 2.0, 3.0, 4.0])
+    ctrl = DecentralizedPD(
+        KntuParams(), kp=kp, kd=kd, tension=TensionOptions(method="pinv"), feedforward="none",
+        period=T,
+    )  # fmt: skip
+    rng = np.random.default_rng(11)
+    for _ in range(20):
+        axis = rng.normal(size=3)
+        axis /= np.linalg.norm(axis)
+        angle, rate, accel = rng.uniform(-0.3, 0.3), rng.uniform(-2, 2), rng.uniform(-5, 5)
+        p_r, v_r, a_r = rng.uniform(-0.2, 0.2, 3), rng.uniform(-1, 1, 3), rng.uniform(-3, 3, 3)
+        r_ref = Rotation.from_rotvec(angle * axis)
+        ref = TrajectoryPoint(
+            0.0, p_r, v_r, a_r, np.roll(r_ref.as_quat(), 1), rate * axis, accel * axis, math.nan
+        )
+        r_s = Rotation.random(random_state=rng)
+        p_s, v_s, w_s = rng.uniform(-0.2, 0.2, 3), rng.uniform(-1, 1, 3), rng.uniform(-2, 2, 3)
+        zeros8 = np.zeros(8)
+        state = RobotState(
+            0.0, np.zeros(6), np.zeros(6), p_s, np.roll(r_s.as_quat(), 1), v_s, w_s,
+            zeros8, zeros8, zeros8, zeros8,
+        )  # fmt: skip
+        # expected, by hand
+        g_d = p_r + h * v_r + 0.5 * h * h * a_r
+        v_d, w_d = v_r + h * a_r, (rate + h * accel) * axis
+        R_d = Rotation.from_rotvec((angle + h * rate + 0.5 * h * h * accel) * axis)
+        g, v, w = p_s + h * v_s, v_s + h * a_r, w_s + h * accel * axis
+        R = Rotation.from_rotvec(h * w_s) * r_s
+        e = np.concatenate((g_d - g, (R_d * R.inv()).as_rotvec()))
+        expected = kp * e + kd * np.concatenate((v_d - v, w_d - w))
+        F, error, pos, quat = ctrl.wrench(0.0, state, ref)
+        np.testing.assert_allclose(error, e, rtol=0, atol=ROTVEC_TOL)
+        np.testing.assert_allclose(pos, g, rtol=0, atol=ROTVEC_TOL)
+        assert abs(abs(float(quat @ np.roll(R.as_quat(), 1))) - 1.0) <= ROTVEC_TOL
+        # the gains times the errors' few ulps of 1
+        np.testing.assert_allclose(F, expected, rtol=0, atol=float(kp.max()) * ROTVEC_TOL)
 
 
 def test_params_follow_the_robot_and_its_overrides() -> None:

@@ -1,10 +1,12 @@
 """Paper 002's decentralised PD (:class:`~cablesim.control.decentralized_pd.DecentralizedPD`) as a
 numba kernel.
 
-The kernel does what ``DecentralizedPD.compute(t, state, point)`` does for a trajectory point:
-the reference carried half a control period ahead at constant acceleration, the measured pose
-carried forward by the measured twist (the twist by the reference acceleration), the PD wrench
-𝓕 = K_p e + K_d ė plus the feed-forward of the controller's platform model
+The kernel does what ``DecentralizedPD.compute(t, state, point)`` does for a trajectory point,
+with the law's own functions of :mod:`cablesim.control.decentralized_pd` compiled
+(``pd_wrench_ahead``, ``add_feedforward``, ``clamp_command``): the reference carried half a
+control period ahead at constant acceleration, the measured pose carried forward by the measured
+twist (the twist by the reference acceleration), the PD wrench 𝓕 = K_p e + K_d ė plus the
+feed-forward of the controller's platform model
 (:mod:`cablesim.bridges.spatial_platform`, paper 002's :mod:`cablesim.analytic.kntu` for any m
 cables, with the centre of mass anywhere on the platform and a full inertia tensor:
 M(x) ν̇_d + h(x, ν), or the static bias, or nothing), then the tension distribution at the
@@ -37,6 +39,7 @@ from typing import TYPE_CHECKING
 
 import numba
 import numpy as np
+from numba.extending import register_jitable
 
 from cablesim.compiled.buffers import CompiledController, status_code
 from cablesim.compiled.tension import (
@@ -53,6 +56,15 @@ from cablesim.compiled.tension import (
     RESULT_RAISE,
     minimum_norm,
     solve_distribution,
+)
+from cablesim.control.decentralized_pd import (
+    POSE_SIZE,
+    add_feedforward,
+    clamp_command,
+    pd_wrench_ahead,
+    pose_views,
+    rotate_quaternion,
+    write_rotation_error,
 )
 from cablesim.tension.registry import kernel_method_code
 
@@ -103,47 +115,20 @@ _ST_LEAST_VIOLATION = status_code("fallback:least_violation")
 _ST_CLIP = status_code("fallback:clip")
 _ST_NONE = status_code("fallback:none")
 
+# the law's plain functions (cablesim.control.decentralized_pd), compiled where the kernel calls
+# them
+for _law in (
+    pose_views,
+    rotate_quaternion,
+    write_rotation_error,
+    pd_wrench_ahead,
+    add_feedforward,
+    clamp_command,
+):
+    register_jitable(_law)
+
 
 # ---------------------------------------------------------------------------------- kinematics
-@numba.njit(cache=True)
-def _rotate(q, th0, th1, th2, out):
-    """out = exp(θ) ⊗ q: the quaternion q [w, x, y, z] turned by the world rotation vector
-    θ = (th0, th1, th2) [rad]; ``out`` (4,) may be ``q``."""
-    angle = math.sqrt(th0 * th0 + th1 * th1 + th2 * th2)
-    qw, qx, qy, qz = q[0], q[1], q[2], q[3]
-    if angle == 0.0:
-        out[0], out[1], out[2], out[3] = qw, qx, qy, qz
-        return
-    c = math.cos(0.5 * angle)
-    s = math.sin(0.5 * angle) / angle
-    pw, px, py, pz = c, s * th0, s * th1, s * th2
-    out[0] = pw * qw - px * qx - py * qy - pz * qz
-    out[1] = pw * qx + px * qw + py * qz - pz * qy
-    out[2] = pw * qy - px * qz + py * qw + pz * qx
-    out[3] = pw * qz + px * qy - py * qx + pz * qw
-
-
-@numba.njit(cache=True)
-def _rotation_error(q_ref, q, out):
-    """out[0:3] = rotation vector θ of R_ref Rᵀ (world axes) [rad], |θ| ≤ π, for unit
-    quaternions [w, x, y, z] (the shorter rotation)."""
-    rw, rx, ry, rz = q_ref[0], q_ref[1], q_ref[2], q_ref[3]
-    w, x, y, z = q[0], q[1], q[2], q[3]
-    ew = rw * w + rx * x + ry * y + rz * z
-    ex = -rw * x + rx * w - ry * z + rz * y
-    ey = -rw * y + rx * z + ry * w - rz * x
-    ez = -rw * z - rx * y + ry * x + rz * w
-    if ew < 0.0:
-        ew, ex, ey, ez = -ew, -ex, -ey, -ez
-    s = math.sqrt(ex * ex + ey * ey + ez * ez)
-    if s < 1e-12:
-        # θ = 2 asin(s) ≈ 2 s: the vector part is half the rotation vector to O(s³)
-        out[0], out[1], out[2] = 2.0 * ex, 2.0 * ey, 2.0 * ez
-        return
-    k = 2.0 * math.atan2(s, ew) / s
-    out[0], out[1], out[2] = k * ex, k * ey, k * ez
-
-
 @numba.njit(cache=True)
 def kntu_geometry(anchors, attachments, p, q, R, arm, attach, length, unit, jac):
     """Cable geometry of the KNTU platform at the pose (g [m], shape (3,); q [w, x, y, z],
@@ -426,81 +411,31 @@ def decentralized_pd_kernel(t, state, ref, params, out):
         com,
     ) = params
     hp = half_period
-    # the reference carried half a period ahead at constant acceleration
+    # the reference carried half a period ahead at constant acceleration, the measured pose
+    # carried forward by the measured twist, the PD wrench there
     a_d = ref.acceleration
     al_d = ref.angular_acceleration
-    vr = ref.velocity
-    wr = ref.angular_velocity
-    hh = 0.5 * hp * hp
-    # pose: [p_d (3) | q_d (4) | v_d (3) | w_d (3) | p (3) | q (4) | v (3) | w (3) | e (6) |
-    # zero twist (3), never written]
-    p_d = pose[0:3]
-    q_d = pose[3:7]
-    v_d = pose[7:10]
-    w_d = pose[10:13]
-    p = pose[13:16]
-    q = pose[16:20]
-    v = pose[20:23]
-    w = pose[23:26]
-    err = pose[26:32]
-    if hp > 0.0:
-        for j in range(3):
-            p_d[j] = ref.position[j] + hp * vr[j] + hh * a_d[j]
-            v_d[j] = vr[j] + hp * a_d[j]
-            w_d[j] = wr[j] + hp * al_d[j]
-        _rotate(
-            ref.orientation,
-            hp * wr[0] + hh * al_d[0],
-            hp * wr[1] + hh * al_d[1],
-            hp * wr[2] + hh * al_d[2],
-            q_d,
-        )
-    else:
-        for j in range(3):
-            p_d[j] = ref.position[j]
-            v_d[j] = vr[j]
-            w_d[j] = wr[j]
-        for j in range(4):
-            q_d[j] = ref.orientation[j]
-    # the measured pose carried forward by the measured twist, the twist by the reference rates
-    for j in range(3):
-        sv = state.linear_velocity[j]
-        sw = state.angular_velocity[j]
-        p[j] = state.position[j] + hp * sv
-        v[j] = sv + hp * a_d[j]
-        w[j] = sw + hp * al_d[j]
-    sw = state.angular_velocity
-    _rotate(state.orientation, hp * sw[0], hp * sw[1], hp * sw[2], q)
-    for j in range(3):
-        err[j] = p_d[j] - p[j]
-    _rotation_error(q_d, q, err[3:6])
-    for j in range(3):
-        F[j] = kp[j] * err[j] + kd[j] * (v_d[j] - v[j])
-        F[3 + j] = kp[3 + j] * err[3 + j] + kd[3 + j] * (w_d[j] - w[j])
+    pd_wrench_ahead(
+        kp, kd, ref.position, ref.orientation, ref.velocity, ref.angular_velocity, a_d, al_d,
+        hp, state.position, state.orientation, state.linear_velocity, state.angular_velocity,
+        hp, pose, F,
+    )  # fmt: skip
+    _, _, _, _, p, q, v, w, _ = pose_views(pose)
     kntu_geometry(anchors, attachments, p, q, R, arm, attach, length, unit, jac)
     if feedforward == FEEDFORWARD_FULL:
         kntu_dynamics(
             mass, inertia, com, rho, gravity, anchors, R, arm, attach, length, unit, v, w,
             cable_inertia, cable_weight, True, Mm, hx, force,
         )  # fmt: skip
-        for i in range(6):
-            s = 0.0
-            for j in range(3):
-                s += Mm[i, j] * a_d[j]
-            for j in range(3):
-                s += Mm[i, 3 + j] * al_d[j]
-            F[i] += s
-        for i in range(6):
-            F[i] += hx[i]
+        add_feedforward(F, Mm, hx, a_d, al_d, True)
     elif feedforward == FEEDFORWARD_GRAVITY:
         # the static bias: weight of the platform (and of the rods when modelled)
-        z3 = pose[32:35]
+        z3 = np.zeros(3)
         kntu_dynamics(
             mass, inertia, com, rho, gravity, anchors, R, arm, attach, length, unit, z3, z3,
             cable_inertia, cable_weight, False, Mm, hx, force,
         )  # fmt: skip
-        for i in range(6):
-            F[i] += hx[i]
+        add_feedforward(F, Mm, hx, a_d, al_d, False)
     m = anchors.shape[0]
     for i in range(m):
         for j in range(6):
@@ -509,17 +444,7 @@ def decentralized_pd_kernel(t, state, ref, params, out):
     cmd = out.command
     if method == METHOD_PINV:
         minimum_norm(W, F, t_out)
-        clamped = False
-        for i in range(m):
-            r = t_out[i]
-            c = r
-            if c < 0.0:
-                c = 0.0
-            if c > command_max:
-                c = command_max
-            cmd[i] = c
-            if c != r:
-                clamped = True
+        clamped = clamp_command(t_out, command_max, cmd)
         out.status[0] = _ST_PINV_CLAMPED if clamped else _ST_PINV
         out.feasible[0] = 0 if clamped else 1
         return 0
@@ -534,13 +459,7 @@ def decentralized_pd_kernel(t, state, ref, params, out):
         return ERROR_SOLVER
     # DAQP may leave an inactive bound crossed by up to its primal tolerance: the actuators'
     # range is the hard limit
-    for i in range(m):
-        c = t_out[i]
-        if c < 0.0:
-            c = 0.0
-        if c > command_max:
-            c = command_max
-        cmd[i] = c
+    clamp_command(t_out, command_max, cmd)
     if result == RESULT_FALLBACK:
         out.feasible[0] = 0
         if fallback == FALLBACK_LEAST_VIOLATION:
@@ -606,7 +525,7 @@ def compile_decentralized_pd(controller: DecentralizedPD) -> CompiledController 
         weights,
         cost,
         float(controller.command_max),
-        np.zeros(35),  # pose: reference and predicted pose, error, a zero 3-vector
+        np.zeros(POSE_SIZE),  # pose: reference and predicted pose, error (pose_views)
         np.zeros((3, 3)),  # R
         np.zeros((m, 3)),  # arm E_i
         np.zeros((m, 3)),  # attachment B_i

@@ -49,7 +49,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from cablesim.analytic.kntu import CableGeometry, KntuParams, quat_multiply
+from cablesim.analytic.kntu import CableGeometry, KntuParams
 from cablesim.bridges.spatial_platform import (
     MIN_CABLES,
     SpatialPlatformParams,
@@ -67,10 +67,17 @@ if TYPE_CHECKING:
 
 __all__ = [
     "FEEDFORWARD_MODES",
+    "POSE_SIZE",
     "TABLE_I_KD",
     "TABLE_I_KP",
     "DecentralizedPD",
+    "add_feedforward",
+    "clamp_command",
+    "pd_wrench_ahead",
+    "pose_views",
+    "rotate_quaternion",
     "rotation_error",
+    "write_rotation_error",
 ]
 
 #: Table I of paper 002: proportional gain [N/m, N·m/rad] and derivative gain [N·s/m, N·m·s/rad]
@@ -83,15 +90,55 @@ FEEDFORWARD_MODES = ("full", "gravity", "none")
 _N_DOF = 6
 
 
-def rotation_error(q_ref: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """Rotation vector θ of R_ref Rᵀ (world axes) [rad], shape (3,), |θ| ≤ π.
+# ---------------------------------------------------------------------- the law (one home)
+# Plain functions over arrays: DecentralizedPD calls them as they are, the compiled loop
+# compiles them (cablesim.compiled.decentralized_pd). Quaternions are [w, x, y, z], twists and
+# rotation vectors in world axes.
 
-    ``q_ref`` and ``q`` are unit quaternions [w, x, y, z]; either sign of each gives the same θ
-    (the shorter rotation is taken).
-    """
-    rw, rx, ry, rz = (float(c) for c in q_ref)
+#: length of the work vector of :func:`pd_wrench_ahead` (:func:`pose_views` names its parts)
+POSE_SIZE = 32
+
+
+def pose_views(pose: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Views of the work vector ``pose`` (:data:`POSE_SIZE`,): (g_d [m], q_d, v_d [m/s],
+    ω_d [rad/s], g, q, v, ω, e) — the reference and the platform carried to the instant the
+    wrench is meant for, and the error e = (g_d − g, θ(R_d Rᵀ)) (6,) [m, rad]."""
+    return (
+        pose[0:3],
+        pose[3:7],
+        pose[7:10],
+        pose[10:13],
+        pose[13:16],
+        pose[16:20],
+        pose[20:23],
+        pose[23:26],
+        pose[26:32],
+    )
+
+
+def rotate_quaternion(q: np.ndarray, th0: float, th1: float, th2: float, out: np.ndarray) -> None:
+    """exp(θ) ⊗ q into ``out`` (4,) (which may be ``q``): the quaternion q turned by the world
+    rotation vector θ = (th0, th1, th2) [rad]."""
+    angle = math.sqrt(th0 * th0 + th1 * th1 + th2 * th2)
+    qw, qx, qy, qz = q[0], q[1], q[2], q[3]
+    if angle == 0.0:
+        out[0], out[1], out[2], out[3] = qw, qx, qy, qz
+        return
+    c = math.cos(0.5 * angle)
+    s = math.sin(0.5 * angle) / angle
+    pw, px, py, pz = c, s * th0, s * th1, s * th2
+    out[0] = pw * qw - px * qx - py * qy - pz * qz
+    out[1] = pw * qx + px * qw + py * qz - pz * qy
+    out[2] = pw * qy - px * qz + py * qw + pz * qx
+    out[3] = pw * qz + px * qy - py * qx + pz * qw
+
+
+def write_rotation_error(q_ref: np.ndarray, q: np.ndarray, out: np.ndarray) -> None:
+    """The rotation vector θ of R_ref Rᵀ (world axes) [rad], |θ| ≤ π, into ``out`` (3,), for
+    unit quaternions; either sign of each gives the same θ (the shorter rotation)."""
+    rw, rx, ry, rz = q_ref[0], q_ref[1], q_ref[2], q_ref[3]
     # q_ref ⊗ q̄, q̄ = (w, −x, −y, −z)
-    w, x, y, z = (float(c) for c in q)
+    w, x, y, z = q[0], q[1], q[2], q[3]
     ew = rw * w + rx * x + ry * y + rz * z
     ex = -rw * x + rx * w - ry * z + rz * y
     ey = -rw * y + rx * z + ry * w - rz * x
@@ -101,37 +148,97 @@ def rotation_error(q_ref: np.ndarray, q: np.ndarray) -> np.ndarray:
     s = math.sqrt(ex * ex + ey * ey + ez * ez)
     if s < 1e-12:
         # θ = 2 asin(s) ≈ 2 s: the vector part is half the rotation vector to O(s³)
-        return np.array((2.0 * ex, 2.0 * ey, 2.0 * ez))
+        out[0], out[1], out[2] = 2.0 * ex, 2.0 * ey, 2.0 * ez
+        return
     k = 2.0 * math.atan2(s, ew) / s
-    return np.array((k * ex, k * ey, k * ez))
+    out[0], out[1], out[2] = k * ex, k * ey, k * ez
 
 
-def _rotate(q: np.ndarray, theta: np.ndarray) -> np.ndarray:
-    """exp(θ) ⊗ q: the quaternion q turned by the world rotation vector θ [rad], shape (4,)."""
-    angle = math.sqrt(float(theta @ theta))
-    if angle == 0.0:
-        return np.array(q, dtype=float)
-    dq = np.concatenate(((math.cos(0.5 * angle),), (math.sin(0.5 * angle) / angle) * theta))
-    return quat_multiply(dq, q)
-
-
-def _extrapolate(
-    p: np.ndarray,
-    q: np.ndarray,
-    v: np.ndarray,
-    w: np.ndarray,
-    a: np.ndarray,
-    alpha: np.ndarray,
+def pd_wrench_ahead(
+    kp: np.ndarray,
+    kd: np.ndarray,
+    ref_position: np.ndarray,
+    ref_orientation: np.ndarray,
+    ref_velocity: np.ndarray,
+    ref_angular_velocity: np.ndarray,
+    ref_acceleration: np.ndarray,
+    ref_angular_acceleration: np.ndarray,
+    h_reference: float,
+    position: np.ndarray,
+    orientation: np.ndarray,
+    velocity: np.ndarray,
+    angular_velocity: np.ndarray,
     h: float,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """A reference point carried ``h`` [s] ahead at constant acceleration: exact on the
-    parabolic and linear pieces of an LSPB (a fixed rotation axis makes ω, α parallel)."""
-    return (
-        p + h * v + (0.5 * h * h) * a,
-        _rotate(q, h * w + (0.5 * h * h) * alpha),
-        v + h * a,
-        w + h * alpha,
-    )
+    pose: np.ndarray,
+    F: np.ndarray,
+) -> None:
+    """The PD wrench 𝓕 = K_p e + K_d ė [N, N·m] into ``F`` (6,), for the instant ``h`` [s]
+    after the sample (half a control period; 0: at the sample).
+
+    The reference point (g_d, q_d, v_d, ω_d; its accelerations a_d, α_d) is carried
+    ``h_reference`` [s] ahead at constant acceleration (0: taken as it is, e.g. a trajectory
+    evaluated at t + h; a zero step changes no finite number); the measured pose (g, q) ahead
+    by ``h`` with the measured twist (v, ω), the twist with the reference accelerations (which
+    the feed-forward makes the platform follow). Both, and the error e = (g_d − g, θ(R_d Rᵀ)),
+    are written into the work vector ``pose`` (:func:`pose_views`). ``kp``, ``kd``: diagonal
+    gains (6,).
+    """
+    p_d, q_d, v_d, w_d, p, q, v, w, error = pose_views(pose)
+    hr = h_reference
+    hh = 0.5 * hr * hr
+    p_d[:] = ref_position + hr * ref_velocity + hh * ref_acceleration
+    th = hr * ref_angular_velocity + hh * ref_angular_acceleration
+    rotate_quaternion(ref_orientation, th[0], th[1], th[2], q_d)
+    v_d[:] = ref_velocity + hr * ref_acceleration
+    w_d[:] = ref_angular_velocity + hr * ref_angular_acceleration
+    # q̇ = ½ (0, ω) ⊗ q for the world-frame ω: q(t + h) = exp(½ h ω) ⊗ q for constant ω
+    p[:] = position + h * velocity
+    th = h * angular_velocity
+    rotate_quaternion(orientation, th[0], th[1], th[2], q)
+    v[:] = velocity + h * ref_acceleration
+    w[:] = angular_velocity + h * ref_angular_acceleration
+    error[0:3] = p_d - p
+    write_rotation_error(q_d, q, error[3:6])
+    F[0:3] = kp[0:3] * error[0:3] + kd[0:3] * (v_d - v)
+    F[3:6] = kp[3:6] * error[3:6] + kd[3:6] * (w_d - w)
+
+
+def add_feedforward(
+    F: np.ndarray,
+    M: np.ndarray,
+    bias: np.ndarray,
+    acceleration: np.ndarray,
+    angular_acceleration: np.ndarray,
+    with_mass: bool,
+) -> None:
+    """𝓕 += M(x) ν̇_d + h(x, ν) (``with_mass``: feed-forward "full") or 𝓕 += h (the static
+    bias, "gravity") [N, N·m], for the model's mass matrix ``M`` (6, 6) and bias ``bias`` (6,)
+    and the reference accelerations a_d [m/s²], α_d [rad/s²] (3,) each."""
+    if with_mass:
+        nu_dot = np.empty(6)
+        nu_dot[0:3] = acceleration
+        nu_dot[3:6] = angular_acceleration
+        F += M @ nu_dot
+    F += bias
+
+
+def clamp_command(requested: np.ndarray, command_max: float, command: np.ndarray) -> bool:
+    """The requested tensions [N] clamped to the actuators' range [0, command_max] into
+    ``command`` (m,); whether any was clamped (a NaN counts as clamped)."""
+    command[:] = np.minimum(np.maximum(requested, 0.0), command_max)
+    return bool(np.any(command != requested))
+
+
+def rotation_error(q_ref: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """Rotation vector θ of R_ref Rᵀ (world axes) [rad], shape (3,), |θ| ≤ π
+    (:func:`write_rotation_error`).
+
+    ``q_ref`` and ``q`` are unit quaternions [w, x, y, z]; either sign of each gives the same θ
+    (the shorter rotation is taken).
+    """
+    out = np.empty(3)
+    write_rotation_error(np.asarray(q_ref, dtype=float), np.asarray(q, dtype=float), out)
+    return out
 
 
 def _gain(value: float | Sequence[float] | np.ndarray, name: str) -> np.ndarray:
@@ -217,6 +324,7 @@ class DecentralizedPD(Controller):
         )
         self._hold: tuple[np.ndarray, np.ndarray] | None = None
         self._zero3 = np.zeros(3)
+        self._zero66 = np.zeros((6, 6))
 
     @classmethod
     def fits(cls, facts: Any) -> str | None:
@@ -316,25 +424,6 @@ class DecentralizedPD(Controller):
         """Remember the initial pose (the set point when no reference is given)."""
         self._hold = (state.position.copy(), state.orientation.copy())
 
-    def _predict(
-        self, state: RobotState, a_d: np.ndarray, alpha_d: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """(g, q, v, ω) half a control period ahead of ``state`` (unchanged without a period).
-
-        The tensions are held over the period while the pose moves; the wrench they give is, to
-        second order in the period, the wrench at the middle of it. The pose advances with the
-        measured twist, the twist with the reference acceleration (which the feed-forward makes
-        the platform follow).
-        """
-        p, q = state.position, state.orientation
-        v, w = state.linear_velocity, state.angular_velocity
-        if self.period is None:
-            return p, q, v, w
-        h = 0.5 * self.period
-        p = p + h * v
-        # q̇ = ½ (0, ω) ⊗ q for the world-frame ω: q(t + h) = exp(½ h ω) ⊗ q for constant ω
-        return p, _rotate(q, h * w), v + h * a_d, w + h * alpha_d
-
     def wrench(self, t: float, state: RobotState, reference: Any) -> tuple[np.ndarray, ...]:
         """(requested wrench 𝓕 [N, N·m], shape (6,); error e = (position [m], rotation [rad]),
         shape (6,); the pose (g [m], q) the wrench is meant for) for ``reference`` (a trajectory,
@@ -357,26 +446,46 @@ class DecentralizedPD(Controller):
             assert self._hold is not None
             p_d, q_d = self._hold
             v_d = w_d = a_d = alpha_d = self._zero3
+            h_reference = 0.0
         else:
             p_d, q_d = point.position, point.orientation
             v_d, w_d = point.velocity, point.angular_velocity
             a_d, alpha_d = point.acceleration, point.angular_acceleration
-            if h > 0.0 and not hasattr(reference, "evaluate"):
-                p_d, q_d, v_d, w_d = _extrapolate(p_d, q_d, v_d, w_d, a_d, alpha_d, h)
-        p, q, v, w = self._predict(state, a_d, alpha_d)
-        error = np.empty(_N_DOF)
-        error[:3] = p_d - p
-        error[3:] = rotation_error(q_d, q)
-        rate = np.concatenate((v_d - v, w_d - w))
-        F = self.kp * error + self.kd * rate
+            # a point is carried half a period ahead; a trajectory was evaluated there
+            h_reference = 0.0 if hasattr(reference, "evaluate") else h
+        pose = np.empty(POSE_SIZE)
+        F = np.empty(_N_DOF)
+        a_d = np.asarray(a_d, dtype=float)
+        alpha_d = np.asarray(alpha_d, dtype=float)
+        pd_wrench_ahead(
+            self.kp,
+            self.kd,
+            np.asarray(p_d, dtype=float),
+            np.asarray(q_d, dtype=float),
+            np.asarray(v_d, dtype=float),
+            np.asarray(w_d, dtype=float),
+            a_d,
+            alpha_d,
+            h_reference,
+            state.position,
+            state.orientation,
+            state.linear_velocity,
+            state.angular_velocity,
+            h,
+            pose,
+            F,
+        )
+        _, _, _, _, p, q, v, w, error = pose_views(pose)
         prm = self.params
         if self.feedforward == "full":
             geo, M, h_x = dynamics_terms(prm, p, q, v, w, self.cable_inertia, self.cable_weight)
-            F += M @ np.concatenate((a_d, alpha_d))
-            F += h_x
+            add_feedforward(F, M, h_x, a_d, alpha_d, True)
         elif self.feedforward == "gravity":
             # the static bias: weight of the platform (and of the rods when modelled)
-            F += bias(prm, p, q, self._zero3, self._zero3, self.cable_inertia, self.cable_weight)
+            static = bias(
+                prm, p, q, self._zero3, self._zero3, self.cable_inertia, self.cable_weight
+            )
+            add_feedforward(F, self._zero66, static, a_d, alpha_d, False)
         return F, error, p, q, geo
 
     def compute(self, t: float, state: RobotState, reference: Any) -> ControlOutput:
@@ -394,11 +503,10 @@ class DecentralizedPD(Controller):
         if self._distribution.family == "pinv":
             # unbounded: clamped to the actuators' range, the step flagged
             requested = self._distribution.solve(W, F).tensions
-            command = np.clip(requested, 0.0, self.command_max)
-            clamped = np.flatnonzero(command != requested)
-            info["clamped"] = clamped
+            command = np.empty(self.n_cables)
+            ok = not clamp_command(requested, self.command_max, command)
+            info["clamped"] = np.flatnonzero(command != requested)
             info["wrench_residual"] = float(np.linalg.norm(W @ command - F))
-            ok = clamped.size == 0
             return ControlOutput(
                 command=command,
                 tension_command=requested,
@@ -413,7 +521,8 @@ class DecentralizedPD(Controller):
         info["active_upper"] = sol.active_upper
         # DAQP may leave an inactive bound crossed by up to its primal tolerance (BOUND_TOL):
         # the actuators' range is the hard limit, on the MuJoCo robot and the analytic plant alike
-        command = np.clip(requested, 0.0, self.command_max)
+        command = np.empty(self.n_cables)
+        clamp_command(requested, self.command_max, command)
         return ControlOutput(
             command=command,
             tension_command=requested,
