@@ -1,7 +1,11 @@
-"""The compiled open-loop controller against :meth:`OpenLoop.compute`.
+"""The open-loop schedule law against the schedule read by hand, as the Python controller and the
+compiled kernel give it.
 
-Reference: the Python controller itself, at every control instant of the closed loop run the way
-``cablesim.runner.run_scenario`` runs it, and at instants placed on and around schedule times.
+The law is one function (:func:`cablesim.control.open_loop.write_open_loop_command`), called as
+it is by :class:`OpenLoop` and compiled into its kernel, so the two are checked against the
+expected entries, not against each other; the logs of the Python and the compiled loop are
+compared end to end in ``test_compiled_runner.py`` (kntu_freefall, kntu_static100,
+kntu_oscillation100).
 """
 
 from __future__ import annotations
@@ -25,64 +29,45 @@ from cablesim.scenario import load_scenario
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 
-# Control periods stepped per scenario (the whole of kntu_freefall's 0.5 s at 1 ms).
-PERIODS = 500
-# The kernel copies the schedule's numbers: the command must be the same float64, bit for bit.
-EXACT = 0.0
+SCHEDULE = [(0.0, [1.0, 2.0, 3.0]), (0.3, [4.0, 5.0, 6.0]), (1.7, [7.0, 8.0, 9.0])]
 
 
-def _compare(controller: OpenLoop, compiled, t: float, state, ref) -> None:
-    """Kernel output at ``t`` [s] equals ``controller.compute`` exactly (NaN where it is NaN)."""
-    expected = controller.compute(t, state, ref)
-    out = kernel_output(controller.n_cables)
-    rc = compiled.kernel(t, kernel_state(state), kernel_reference(ref), compiled.params, out)
-    assert rc == 0
-    np.testing.assert_allclose(out.command, expected.command, rtol=0, atol=EXACT)
-    np.testing.assert_allclose(
-        out.tension_command, expected.tension_command, rtol=0, atol=EXACT, equal_nan=True
-    )
-    assert STATUS_NAMES[int(out.status[0])] == expected.solver_status
-    assert bool(out.feasible[0]) == expected.feasible
-
-
-@pytest.mark.parametrize(
-    "name", ["kntu_freefall.toml", "kntu_static100.toml", "kntu_oscillation100.toml"]
-)
-def test_scenario_periods(name: str) -> None:
-    scenario = load_scenario(SCENARIOS / name)
-    robot, state, trajectory, controller = prepare_run(scenario)
-    assert isinstance(controller, OpenLoop)
-    compiled = compile_open_loop(controller)
-    controller.reset(state)
-    for k in range(PERIODS):
-        t = k * scenario.period
-        ref = trajectory.evaluate(t)
-        _compare(controller, compiled, t, state, ref)
-        out = controller.compute(t, state, ref)
-        robot.step(out.command, scenario.steps_per_period)
-        state = robot.state()
+def _instants() -> list[tuple[float, int]]:
+    """(t [s], index of the entry in force) read off the schedule: on each start time, within
+    its tolerance before it (the entry applies), just outside that tolerance (the one before),
+    between entries and past the last one. 3·0.1 = 0.30000000000000004 and
+    17·0.1 = 1.7000000000000002 lie on the second and third start times."""
+    cases = [(0.0, 0), (1e-12, 0), (0.1, 0), (3 * 0.1, 1), (0.3, 1), (1.7, 2), (17 * 0.1, 2)]
+    cases += [(5.0, 2), (1e6, 2)]
+    for k, (t_k, _) in enumerate(SCHEDULE):
+        tol = SCHEDULE_TIME_TOLERANCE * max(1.0, t_k)
+        cases += [(t_k - 0.5 * tol, k), (float(np.nextafter(t_k, -np.inf)), k)]
+        cases += [(t_k - 2.0 * tol, max(k - 1, 0))]  # before the first entry: the first
+    return cases
 
 
 @pytest.mark.parametrize("input_kind", ["motor_torque", "cable_tension"])
-def test_three_entry_schedule(input_kind: str) -> None:
-    """Instants on each schedule time, within its tolerance before it, just outside that
-    tolerance, between entries and past the last one."""
-    schedule = [(0.0, [1.0, 2.0, 3.0]), (0.3, [4.0, 5.0, 6.0]), (1.7, [7.0, 8.0, 9.0])]
-    controller = OpenLoop(schedule=schedule, input_kind=input_kind)
+def test_three_entry_schedule_by_hand(input_kind: str) -> None:
+    controller = OpenLoop(schedule=SCHEDULE, input_kind=input_kind)
     compiled = compile_open_loop(controller)
     scenario = load_scenario(SCENARIOS / "kntu_static100.toml")
     _, state, trajectory, _ = prepare_run(scenario)
     ref = trajectory.evaluate(0.0)
-    instants = [0.0, 1e-12, 0.1, 3 * 0.1, 0.3, 1.7, 17 * 0.1, 5.0, 1e6]
-    for t_k, _ in schedule:
-        tol = SCHEDULE_TIME_TOLERANCE * max(1.0, t_k)
-        instants += [t_k - 0.5 * tol, t_k - 2.0 * tol, np.nextafter(t_k, -np.inf)]
-    for t in instants:
-        _compare(controller, compiled, float(t), state, ref)
-    # 3·0.1 = 0.30000000000000004 and 17·0.1 = 1.7000000000000002: the entries apply there
-    out = kernel_output(3)
-    compiled.kernel(3 * 0.1, kernel_state(state), kernel_reference(ref), compiled.params, out)
-    assert out.command.tolist() == [4.0, 5.0, 6.0]
+    ks, kr, out = kernel_state(state), kernel_reference(ref), kernel_output(3)
+    for t, k in _instants():
+        command = np.array(SCHEDULE[k][1])
+        # the command itself for force-controlled cables; none asked of torque-driven winches
+        tension = command if input_kind == "cable_tension" else np.full(3, np.nan)
+        python = controller.compute(t, state, ref)
+        assert compiled.kernel(t, ks, kr, compiled.params, out) == 0
+        for got, status, feasible in (
+            (python.command, python.solver_status, python.feasible),
+            (out.command, STATUS_NAMES[int(out.status[0])], bool(out.feasible[0])),
+        ):
+            assert got.tolist() == command.tolist(), f"t = {t!r}"
+            assert status == "open_loop" and feasible
+        for got in (python.tension_command, out.tension_command):
+            np.testing.assert_array_equal(got, tension)
 
 
 def test_kernel_in_a_compiled_loop() -> None:
