@@ -1,6 +1,11 @@
 """The compiled cable-space PD (paper 000, eq. 18) against :meth:`CableSpacePD.compute`.
 
-Reference: the Python controller itself. Each test runs the MuJoCo closed loop the way
+The torque law itself is one function (``cable_space_pd_torques``, checked against eq. 18 written
+out in ``test_cable_space_pd.py``); what the kernel does on its own is compared here: its target
+memory, its compiled tension distribution and the status it reports, against the Python
+controller's (DAQP's reusable solver, the controller's attributes).
+
+Reference: the Python controller. Each test runs the MuJoCo closed loop the way
 ``cablesim.runner.run_scenario`` runs it (state → reference → Python controller → step) and calls
 the kernel at every visited state with the same time and reference, its memory carried from call
 to call in its own params: command, tension command, status and feasibility must agree at every

@@ -1,5 +1,10 @@
 """The compiled decentralised PD (paper 002) against its Python implementation.
 
+The law's arithmetic (prediction, rotation error, PD wrench, feed-forward sum, clamp) is one set of
+functions (``cablesim.control.decentralized_pd``, the PD wrench checked by hand in
+``test_decentralized_pd.py``); what the kernel computes on its own is compared here: the
+platform model (cable geometry, M(x), h(x, ν)), the tension distribution and the statuses.
+
 Each test steps the Python closed loop on the MuJoCo KNTU robot the way the runner does (a
 trajectory point per period, the half-period prediction) and, at the visited states, calls the
 kernel on the same state and reference: command, tension command, status and feasibility must be
@@ -47,8 +52,8 @@ PINV_SCENARIO = scenario_path("kntu_lspb_pinv")
 # Compare at every STRIDE-th period of the 3500: 700 states spread over the whole move and rest.
 STRIDE = 5
 
-# Wrench path (prediction, rotation error, geometry, M(x), h(x, ν)) and the pseudo-inverse: the
-# kernel does the Python code's operations in another order (loops instead of BLAS, the normal
+# Wrench path (the kernel's own geometry, M(x), h(x, ν)) and the pseudo-inverse: the kernel
+# does the Python model's operations in another order (loops instead of BLAS, the normal
 # equations W ᵀ(W Wᵀ)⁻¹ instead of lstsq's SVD). Tensions of 10–1000 N, a structure matrix
 # with condition number ~10² (short moment arms): the normal equations lose cond(W)² ≈ 1e4
 # ulps, ~1e-12 relative; 1e-9 N is that with three decades of room.
