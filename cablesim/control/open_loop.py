@@ -98,11 +98,10 @@ class OpenLoop(Controller):
             raise ValueError("commands must be finite")
         if input_kind == "cable_tension" and any(np.any(c < 0) for c in commands):
             raise ValueError("cable tensions must be >= 0 N")
-        self.commands = commands
-        for c in self.commands:
-            c.flags.writeable = False
-        self._schedule = np.vstack(commands)
+        self._schedule = np.vstack(commands)  # (K, m), one row per entry
         self._schedule.flags.writeable = False
+        self.commands = list(self._schedule)
+        """the schedule's commands, shape (m,) each (read-only rows of one array)"""
 
     @property
     def n_cables(self) -> int:
