@@ -121,10 +121,10 @@ class _Stamped:
     """Applies to this package's sources, stamped by :func:`source_stamp`, and to the modules
     :func:`stamp_with` names, stamped by their files."""
 
-    _cablesim_sources: tuple[Path, ...] | None = None
+    cablesim_sources: tuple[Path, ...] | None = None
 
     def get_source_stamp(self) -> Any:
-        sources = self._cablesim_sources
+        sources = self.cablesim_sources
         return source_stamp() if sources is None else files_stamp(sources)
 
     @classmethod
@@ -134,7 +134,7 @@ class _Stamped:
             return None
         locator = super().from_function(py_func, py_file)  # type: ignore[misc]
         if locator is not None and sources is not None:
-            locator._cablesim_sources = sources
+            locator.cablesim_sources = sources
         return locator
 
 

@@ -196,6 +196,9 @@ def generic_unsupported(model: GenericPlatformModel) -> str:
     """Why ``model`` has no compiled kernels (``""``: it has)."""
     if model.params.drive != "force":
         return f"the compiled generic plant takes force-controlled cables, not {model.params.drive}"
+    if model.params.swivel_rows.size:
+        # its kernels draw straight cables from the anchors
+        return "the compiled generic plant takes straight cables, not cables over swivel pulleys"
     return ""
 
 
