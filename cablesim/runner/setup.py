@@ -18,6 +18,21 @@ if TYPE_CHECKING:
 __all__ = ["prepare_run"]
 
 
+def _field_error(scenario: Scenario, where: tuple[str, ...], reason: str) -> ScenarioError:
+    """A :class:`ScenarioError` of one problem at the scenario field ``where`` (its path parts),
+    ``FILE:LINE: field.path: reason`` as the schema's own errors read."""
+    return ScenarioError(
+        [
+            ScenarioIssue(
+                str(scenario.path or "<scenario>"),
+                scenario.locator.line(where),
+                ".".join(where),
+                reason,
+            )
+        ]
+    )
+
+
 def _hold_at(state: RobotState, task: str) -> Any:
     """A trajectory that holds the initial pose (the reference when the scenario has none)."""
     from cablesim.tasks import TASKS
@@ -50,15 +65,8 @@ def _set_initial_state(robot: Robot, scenario: Scenario, resolve: bool = True) -
             # an initial pose the robot cannot take (out of the passive arm's reach, absurd
             # numbers): bad input, reported at the field like every other scenario error
             where = ("initial", "position") if ini.position is not None else ("initial",)
-            raise ScenarioError(
-                [
-                    ScenarioIssue(
-                        str(scenario.path or "<scenario>"),
-                        scenario.locator.line(where),
-                        ".".join(where),
-                        f"the robot cannot take this initial state: {err}",
-                    )
-                ]
+            raise _field_error(
+                scenario, where, f"the robot cannot take this initial state: {err}"
             ) from None
     if resolve:
         _resolve_equilibrium(robot, scenario)
@@ -84,15 +92,8 @@ def _resolve_equilibrium(robot: Robot, scenario: Scenario) -> None:
         )
     except EquilibriumUnavailable as err:
         where = ("robot", "overrides")
-        raise ScenarioError(
-            [
-                ScenarioIssue(
-                    str(scenario.path or "<scenario>"),
-                    scenario.locator.line(where),
-                    ".".join(where),
-                    f"{err}; set [initial] rest_length, or change the overrides",
-                )
-            ]
+        raise _field_error(
+            scenario, where, f"{err}; set [initial] rest_length, or change the overrides"
         ) from None
 
 
@@ -172,16 +173,7 @@ def prepare_run(
         text = str(err)
         if str(scenario.robot_path) not in text:
             text = f"{scenario.robot_path}: {text}"
-        raise ScenarioError(
-            [
-                ScenarioIssue(
-                    str(scenario.path or "<scenario>"),
-                    scenario.locator.line(where),
-                    "robot.name",
-                    text,
-                )
-            ]
-        ) from None
+        raise _field_error(scenario, where, text) from None
     _set_initial_state(robot, scenario)
     state = robot.state()
     if trajectory is None or isinstance(trajectory, (str, Mapping)):
@@ -208,16 +200,11 @@ def _does_not_fit(scenario: Scenario, robot: Robot, err: Exception) -> ScenarioE
     robot breaks the controller's assumptions), reported at ``controller.type``."""
     text = str(err.args[0]) if isinstance(err, KeyError) and err.args else str(err)
     where = ("controller", "type")
-    return ScenarioError(
-        [
-            ScenarioIssue(
-                str(scenario.path or "<scenario>"),
-                scenario.locator.line(where),
-                "controller.type",
-                f"{scenario.controller_type} does not fit the robot {robot.name} "
-                f"({scenario.robot_path}): {text}",
-            )
-        ]
+    return _field_error(
+        scenario,
+        where,
+        f"{scenario.controller_type} does not fit the robot {robot.name} "
+        f"({scenario.robot_path}): {text}",
     )
 
 
@@ -254,16 +241,7 @@ def _make_controller(build: Callable[..., Any], scenario: Scenario, robot: Robot
     except (ValueError, TypeError) as err:
         # the controller rejected a value the schema let through: report it at [controller]
         where = ("controller",)
-        raise ScenarioError(
-            [
-                ScenarioIssue(
-                    str(scenario.path or "<scenario>"),
-                    scenario.locator.line(where),
-                    "controller",
-                    str(err),
-                )
-            ]
-        ) from None
+        raise _field_error(scenario, where, str(err)) from None
     return _check_controller(controller, scenario, robot)
 
 
