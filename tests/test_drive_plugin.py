@@ -101,11 +101,12 @@ def test_plugin_drive_tension_is_mujocos_passive_force(drive_loaded: None, tmp_p
     assert robot.drive == "viscoelastic_winch"
     robot.set_winch_velocities(np.array([0.02, -0.01, 0.015, -0.02]))  # [rad/s]
     _check(robot)
-    # the dashpot's share is felt: without it the tension is the elastic winch's
-    elastic = get_drive("elastic_winch").tension(
-        robot.model, robot.data, robot._binding, lambda: (np.zeros(4), np.zeros(4))
+    # the dashpot's share is felt: without it the tension is the spring's alone
+    model, data, ids = robot.model, robot.data, robot._binding.tendons
+    spring = model.tendon_stiffness[ids] * np.maximum(
+        data.ten_length[ids] - model.tendon_lengthspring[ids, 1], 0.0
     )
-    assert np.abs(robot.cable_tensions() - elastic).min() > 0.1  # [N]
+    assert np.abs(robot.cable_tensions() - spring).min() > 0.1  # [N]
     # stepping the Python robot: the platform moves too
     robot.step(np.zeros(robot.n_cables), 20)
     assert np.abs(robot.task_velocity()).max() > 0.0

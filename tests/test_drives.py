@@ -103,6 +103,66 @@ def test_elastic_winch_tension_is_the_spring_force_on_the_spool() -> None:
     assert want[0] > 0.0 and want[2] == 0.0  # stretched further; paid out into slack
 
 
+#: tendon damping of the damped elastic cables below [N·s/m]: at the spool rates set there the
+#: damper D = c·L̇ is of the order of the spring S (~400 N), where MuJoCo's cable law is far
+#: from S + D
+CABLE_DAMPING = 200.0
+
+
+def _spool_force(robot: Robot) -> np.ndarray:
+    """MuJoCo's tension of each elastic cable [N]: the tendon's spring and damper act on its
+    spool slide alone, qfrc_spring + qfrc_damper = −J_tendon,slide · T there, besides the slide's
+    own joint damping −d·ṡ (which is taken out)."""
+    model, data = robot.model, robot.data
+    dense = np.zeros((model.ntendon, model.nv))
+    mujoco.mju_sparse2dense(
+        dense, data.ten_J, model.ten_J_rownnz, model.ten_J_rowadr, model.ten_J_colind
+    )
+    want = np.empty(robot.n_cables)
+    for i in range(robot.n_cables):
+        dof = int(model.joint(f"winch_{i + 1}").dofadr[0])
+        tendon_force = (
+            data.qfrc_spring[dof] + data.qfrc_damper[dof] + model.dof_damping[dof] * data.qvel[dof]
+        )
+        want[i] = -tendon_force / dense[model.tendon(f"cable_{i + 1}").id, dof]
+    return want
+
+
+def test_elastic_winch_tension_is_mujocos_damped_cable_force() -> None:
+    """With tendon damping the tension is MuJoCo's pull-only cable tension (spring and damper
+    combined), in the Python robot and in the compiled kernel, at states where the damper pulls,
+    pushes and meets a slack cable."""
+    from cablesim.compiled.robot_kernels import robot_params, update_tensions
+
+    robot = Robot.load("planar_elastic")
+    model, data = robot.model, robot.data
+    ids = [model.tendon(name).id for name in robot.cable_names]
+    model.tendon_damping[ids] = CABLE_DAMPING
+    rest = robot.cable_rest_lengths() - np.array([0.01, 0.002, 0.03, 0.0])  # [m]: stretched
+    rest[3] = robot.cable_lengths()[3] + 0.01  # [m]: cable 4 paid out into slack
+    robot.set_rest_lengths(rest)
+    rp = robot_params(robot)
+    # spool rates [m/s] (L̇_t = L̇ − ṡ): reeling in (the damper pulls), paying out (it pushes,
+    # a lot and a little), and the slack cable's
+    spools = [model.joint(f"winch_{i}").dofadr[0] for i in range(1, 5)]
+    for platform_rate in (np.zeros(3), np.array([0.05, -0.02, 0.1])):
+        data.qvel[:3] = platform_rate
+        data.qvel[spools] = [-2.0, 2.5, 0.001, -0.2]
+        robot.forward()
+        want = _spool_force(robot)
+        spring = model.tendon_stiffness[ids] * np.maximum(
+            data.ten_length[ids] - model.tendon_lengthspring[ids, 1], 0.0
+        )
+        # the damper matters on cables 1, 2 (|D| ~ S): MuJoCo's force is neither S nor S + D
+        damper = CABLE_DAMPING * data.ten_velocity[ids]
+        assert np.all(np.abs(want[:2] - spring[:2]) > 100.0), (want, spring)
+        assert np.all(np.abs(want[:2] - spring[:2] - damper[:2]) > 10.0), (want, spring, damper)
+        assert want[3] == 0.0 and data.ten_velocity[ids[3]] != 0.0  # slack: no damping either
+        _close(robot.cable_tensions(), want)
+        update_tensions(rp)
+        _close(rp.tension_now, want)
+
+
 def test_slack_pulley_tension_is_the_tendon_limit_force() -> None:
     robot = Robot.load(ASSETS / "cddr_scara" / "scene_slack.xml")
     command = np.array([5.0, 3.0, 4.0, 2.0])  # [N·m], every cable pulled

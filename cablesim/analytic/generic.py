@@ -32,9 +32,10 @@ swivel's turn (:func:`_swivel_terms`). Drives, by their ``plant_family``
   T = τ/r + (J_p/r²) L̈ + (c_p/r²) L̇ for the motor torque τ clipped to its range; the L̈ term
   moves to the left-hand side, adding Jᵀ diag(J_p/r²) J to the mass matrix.
 - ``elastic_spool`` (``elastic_winch``): spool pay-out s_i [m] on a slide of mass m_s and
-  damping d_s, unstretched length L2 = L0 + s, T = K max(0, L − L2) + c_t (L̇ − ṡ) (the
-  tendon's damping acts in slack too), and m_s s̈ + d_s ṡ = g u + T for the command u through
-  the motor gear g (= 1/r).
+  damping d_s, unstretched length L2 = L0 + s, the tension T of MuJoCo's cable law
+  (:func:`cablesim.drives.elastic_winch.tension_law`: the spring K max(0, L − L2) and the
+  tendon's damper c_t (L̇ − ṡ) combined, pull-only, zero in slack), and m_s s̈ + d_s ṡ = g u + T
+  for the command u through the motor gear g (= 1/r).
 
 The state is y = (p (3), quaternion of R (4), the task's velocities (k), and for elastic winches
 s (n), ṡ (n)). The reported task state follows :meth:`cablesim.robot.Robot.state`.
@@ -52,6 +53,7 @@ import numpy as np
 from cablesim.analytic.base import ATOL, RTOL, AnalyticModel
 from cablesim.cable_inertia import CableInertia
 from cablesim.drives import Drive
+from cablesim.drives.elastic_winch import tension_law as elastic_tension
 from cablesim.exceptions import ModelError
 from cablesim.robots.swivel import swivel_exits, swivel_pulleys
 from cablesim.state import RobotState
@@ -468,7 +470,7 @@ class GenericPlatformModel(AnalyticModel):
             assert prm.spool_damping is not None and prm.motor_gear is not None
             s, sd = tm["s"], tm["sd"]
             L2 = prm.reference_length + s
-            T = prm.stiffness * np.maximum(0.0, L - L2) + prm.cable_damping * (Ldot - sd)
+            T = elastic_tension(prm.stiffness, prm.cable_damping, L, L2, Ldot - sd)
             A = M
             rhs = f - J.T @ T
             sdd = (prm.motor_gear * cmd + T - prm.spool_damping * sd) / prm.spool_mass

@@ -94,6 +94,7 @@ class RobotParams(NamedTuple):
     site_xpos: Any
     xquat: Any
     ten_length: Any
+    ten_velocity: Any
     ten_J: Any
     ten_J_rownnz: Any
     ten_J_rowadr: Any
@@ -187,6 +188,7 @@ def robot_params(robot: Robot) -> RobotParams:
         site_xpos=data.site_xpos,
         xquat=data.xquat,
         ten_length=data.ten_length,
+        ten_velocity=data.ten_velocity,
         ten_J=data.ten_J,
         ten_J_rownnz=model.ten_J_rownnz,
         ten_J_rowadr=model.ten_J_rowadr,
@@ -395,9 +397,10 @@ def update_tensions(rp: Any) -> None:
     # the drives' laws cable by cable, on floats (no temporary arrays)
     if drive == _ELASTIC:
         stiffness, spring, length = rp.tendon_stiffness, rp.tendon_lengthspring, rp.ten_length
+        damping, rate = rp.tendon_damping, rp.ten_velocity
         for i in range(m):
             t = ids[i]
-            out[i] = _elastic_tension(stiffness[t], length[t], spring[t, 1])
+            out[i] = _elastic_tension(stiffness[t], damping[t], length[t], spring[t, 1], rate[t])
     elif drive == _FORCE:
         lower, upper = rp.tension_lower, rp.tension_upper
         for i in range(m):
