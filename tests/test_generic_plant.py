@@ -12,6 +12,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -134,6 +135,59 @@ def test_generic_plant_agrees_with_mujoco_on_an_anisotropic_turning_platform(
     robot, *_ = prepare_run(scenario)
     robot.step(np.array([90.0, 50.0, 90.0, 50.0, 40.0, 70.0, 40.0, 70.0]), nstep=200)
     assert float(np.linalg.norm(robot.state().angular_velocity)) > 0.1
+
+
+#: armature of box_spatial's free joint below, per DOF (MuJoCo adds it to the diagonal of the
+#: joint-space inertia): [kg] on the world-frame translations, against the platform's 8 kg, and
+#: [kg·m²] on the body-frame rotations, anisotropic, against its 0.06 kg·m²
+ARMATURE = np.array([0.4, 0.8, 1.2, 0.01, 0.03, 0.06])
+#: the open-loop tensions [N] of the spin above: unbalanced, the platform turns and drifts
+SPIN = np.array([90.0, 50.0, 90.0, 50.0, 40.0, 70.0, 40.0, 70.0])
+
+
+def test_generic_plant_agrees_with_mujoco_with_joint_armature(tmp_path: Path) -> None:
+    """Armature on the platform's free joint, other on each DOF (set on the compiled model, as
+    an XML free joint takes one value for all six): the generic plant, scipy and compiled,
+    against MuJoCo under unbalanced tensions, within the foundation bound; without the armature
+    the plant misses MuJoCo by far more."""
+    from dataclasses import replace
+
+    from cablesim import Robot
+    from cablesim.analytic.generic import params_from_robot
+    from cablesim.compiled.plants import compiled_plant
+
+    robot = Robot.load(ASSETS / "box_spatial" / "box_spatial.xml")
+    dof = int(robot.model.joint("platform_free").dofadr[0])
+    robot.model.dof_armature[dof : dof + 6] = ARMATURE
+    # the compiler's constants that hold the armature (dof_M0 of a simple body), as the XML
+    # compiler would have set them
+    mujoco.mj_setConst(robot.model, robot.data)
+    robot.reset()
+    robot.set_command(SPIN)
+    robot.forward()
+    plant = generic_plant(robot)
+    np.testing.assert_array_equal(plant.params.armature, ARMATURE)
+    twin = compiled_plant(plant)
+    assert twin is not None
+    bare = GenericPlatformModel(replace(params_from_robot(robot), armature=np.zeros(6)))
+    bare.set_state(plant.y[:3], plant.y[3:7], np.zeros(3), np.zeros(3), command=SPIN)
+    period, steps = 0.001, 1
+    worst = {"plant": 0.0, "twin": 0.0, "bare": 0.0}
+    for _ in range(round(HORIZON / period)):
+        robot.step(SPIN, nstep=steps)
+        state = robot.state()
+        for key, model in (("plant", plant), ("twin", twin), ("bare", bare)):
+            model.advance(SPIN, period)
+            other = model.state()
+            err = max(
+                float(np.max(np.abs(other.position - state.position))),
+                float(np.max(np.abs(other.orientation - state.orientation))),
+            )
+            worst[key] = max(worst[key], err)
+    assert worst["plant"] <= MUJOCO_POSITION_TOL, worst
+    assert worst["twin"] <= MUJOCO_POSITION_TOL, worst
+    assert worst["bare"] > 1e3 * MUJOCO_POSITION_TOL, worst  # the armature is felt
+    assert float(np.linalg.norm(robot.state().angular_velocity)) > 0.1  # it turns
 
 
 # ------------------------------------------------------------------ robots a law cannot drive

@@ -10,7 +10,11 @@ of :mod:`cablesim.analytic.base`.
 Platform. Pose (p, R) of the body ``platform`` (origin O), world twist ν = (v_O, ω). With
 ρ = R c the centre of mass offset and I_O = I_G + m([ρ]ᵀ[ρ]) the inertia about O (world axes),
 
-    [m 1, −m[ρ]×; m[ρ]×, I_O] ν̇ + (m ω×(ω×ρ), ω×I_O ω) = 𝓕_cables + (m g, ρ × m g).
+    ([m 1, −m[ρ]×; m[ρ]×, I_O] + A) ν̇ + (m ω×(ω×ρ), ω×I_O ω) = 𝓕_cables + (m g, ρ × m g),
+
+A = diag(a_v, R diag(a_ω) Rᵀ) the platform joints' armature (MuJoCo adds a joint's armature to
+the diagonal of the joint-space inertia: a free joint's translations are v_O in the world's axes,
+its rotations ω in the body's; a slide or the hinge moves one row of ν; no gyroscopic term).
 
 A task keeps the rows of the platform's joints (:attr:`cablesim.tasks.TaskKind.wrench_rows`):
 (v_x, v_y, ω_z) for ``planar``, (v_x, v_y) for ``planar_translational``, (v_x, v_y, v_z) for
@@ -130,6 +134,10 @@ class GenericParams:
     """elastic winch: d_s [N·s/m], shape (n,)"""
     motor_gear: np.ndarray | None = None
     """elastic winch: g [1/m], shape (n,)"""
+    armature: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    """the platform joints' armature on each row of the twist ν = (v_O, ω), shape (6,): [kg] on
+    v_O in the world's axes, [kg·m²] on ω in the platform body's axes (a free joint's
+    rotational DOFs; a hinge's axis z is the body's and the world's)"""
     swivel_rows: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
     """0-based cables that leave over a swivel pulley at their anchor, shape (k,)"""
     swivel_frames: np.ndarray = field(default_factory=lambda: np.zeros((0, 3, 3)))
@@ -149,12 +157,44 @@ def _numeric(model: mujoco.MjModel, name: str) -> np.ndarray:
         raise ModelError(f"generic analytic plant: missing <numeric name={name!r}>") from None
 
 
+def _add_armature(
+    model: mujoco.MjModel, data: mujoco.MjData, name: str, joint: str, armature: np.ndarray
+) -> None:
+    """Add platform joint ``joint``'s armature to ``armature`` (6,), on the twist rows it moves
+    (``data`` after ``mj_kinematics``).
+
+    MuJoCo adds a joint's armature to the diagonal of the joint-space inertia, on every DOF
+    the joint has: a free joint's translations are v_O in the world's axes, its rotations ω
+    in the body's; a slide's or the hinge's DOF must be one row of ν (its axis a world axis).
+
+    Raises:
+        ModelError: armature on a slide or hinge whose axis is no world axis."""
+    jid = int(model.joint(joint).id)
+    dof = int(model.jnt_dofadr[jid])
+    if int(model.jnt_type[jid]) == int(mujoco.mjtJoint.mjJNT_FREE):
+        armature += model.dof_armature[dof : dof + 6]
+        return
+    value = float(model.dof_armature[dof])
+    if value == 0.0:
+        return
+    axis = np.array(data.xaxis[jid])
+    row = int(np.argmax(np.abs(axis)))
+    if abs(abs(axis[row]) - 1.0) > GEOMETRY_TOL:
+        raise ModelError(
+            f"{name}: the generic plant takes armature on joint {joint} only along a world "
+            f"axis; its axis is {axis.tolist()}"
+        )
+    is_hinge = int(model.jnt_type[jid]) == int(mujoco.mjtJoint.mjJNT_HINGE)
+    armature[row + 3 if is_hinge else row] += value
+
+
 def params_from_robot(robot: Robot) -> GenericParams:
     """The generic plant's parameters for ``robot`` (overrides included), read by name.
 
     Raises:
         ModelError: a robot the generic plant does not describe (cable inertia on, a platform
-            joint off the platform's origin, platform_center off it, other joints than the
+            joint off the platform's origin, damping on it, armature on a slide or hinge off
+            the world's axes, platform_center off it, other joints than the
             platform's and the spools', sites off the world or the platform, armature on an
             elastic cable).
     """
@@ -185,15 +225,15 @@ def params_from_robot(robot: Robot) -> GenericParams:
             f"it is {center.tolist()} away"
         )
     platform_joints = {joint for joint, _ in TASKS[task].platform_joints}
+    armature = np.zeros(6)
     for j in range(model.njnt):
         joint = model.joint(j)
         if joint.name in platform_joints:
             if int(joint.bodyid[0]) != pid or np.max(np.abs(joint.pos)) > GEOMETRY_TOL:
                 raise ModelError(f"{name}: joint {joint.name} must sit on the platform's origin")
-            if float(joint.armature[0]) != 0.0 or float(joint.damping[0]) != 0.0:
-                raise ModelError(
-                    f"{name}: the generic plant has no armature/damping on {joint.name}"
-                )
+            if float(joint.damping[0]) != 0.0:
+                raise ModelError(f"{name}: the generic plant has no damping on {joint.name}")
+            _add_armature(model, data, name, joint.name, armature)
         elif not (joint.name.startswith("winch_") and drive.has_spool):
             raise ModelError(
                 f"{name}: joint {joint.name!r} is not a platform or spool joint: the generic "
@@ -281,6 +321,7 @@ def params_from_robot(robot: Robot) -> GenericParams:
         mass=mass,
         com=com,
         inertia=inertia_g,
+        armature=armature,
         gravity=np.array(model.opt.gravity, dtype=float),
         command_range=ranges,
         **kw,  # type: ignore[arg-type]
@@ -406,6 +447,10 @@ class GenericPlatformModel(AnalyticModel):
         M[:3, 3:] = -prm.mass * _cross(rho)
         M[3:, :3] = prm.mass * _cross(rho)
         M[3:, 3:] = I_o
+        # the joints' armature: on the diagonal of the joint-space inertia, i.e. on v_O in the
+        # world's axes and on ω in the body's (R diag(a) Rᵀ); no gyroscopic term (MuJoCo's)
+        M[:3, :3] += np.diag(prm.armature[:3])
+        M[3:, 3:] += R @ np.diag(prm.armature[3:]) @ R.T
         weight = prm.mass * prm.gravity
         f = np.concatenate(
             (

@@ -48,7 +48,6 @@ from cablesim.compiled.plant_generic import (
     generic_derivative,
     generic_plant_params,
     generic_state,
-    generic_unsupported,
 )
 from cablesim.compiled.plant_khosravi import (
     khosravi_derivative,
@@ -275,7 +274,6 @@ PLANT_KINDS: dict[type, PlantKernels] = {
         generic_plant_params,
         _input_u,
         _hold_u,
-        generic_unsupported,
     ),
 }
 _ADVANCE = {k.code: k.advance for k in PLANT_KINDS.values()}
@@ -304,7 +302,7 @@ class CompiledTrevisaniModel(CompiledPlant, TrevisaniModel):
 
 class CompiledGenericModel(CompiledPlant, GenericPlatformModel):
     """:class:`~cablesim.analytic.generic.GenericPlatformModel` with :meth:`advance` in compiled
-    code (force-controlled cables)."""
+    code (every drive family, straight cables and swivels)."""
 
     kernels = PLANT_KINDS[GenericPlatformModel]
 
