@@ -35,7 +35,8 @@ from cablesim.runner import prepare_run, run_scenario
 from cablesim.runner.setup import _make_controller
 from cablesim.scenario import load_scenario
 
-SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+REPO = Path(__file__).resolve().parents[1]
+SCENARIOS = REPO / "scenarios"
 KNTU_SEEDS = sorted(p.stem for p in SCENARIOS.glob("kntu_*.toml"))
 #: the seed scenarios of the planar papers: elastic winches (Khosravi & Taghirad 2011) and the
 #: pulley-driven point on a passive SCARA (Trevisani et al. 2006; the slack variant's analytic
@@ -43,8 +44,20 @@ KNTU_SEEDS = sorted(p.stem for p in SCENARIOS.glob("kntu_*.toml"))
 PAPER_SEEDS = sorted(
     p.stem for glob in ("khosravi2011_*.toml", "trevisani2006_*.toml") for p in SCENARIOS.glob(glob)
 )
-#: the imported robots' scenarios (force-controlled cables): the generic Newton–Euler plant
-GENERIC_SEEDS = ["cogiro_suspended_move", "ipanema1_pick_and_place"]
+#: the seed scenarios the generic Newton–Euler plant compares with: imported robots on
+#: force-controlled cables (straight, and over swivel pulleys) and a camera on rigid pulleys
+GENERIC_SEEDS = [
+    "cogiro_suspended_move",
+    "ipanema1_pick_and_place",
+    "caroca_pulleys_pick_and_place",
+    "skycam4_circle",
+]
+ASSETS = Path(__file__).resolve().parent / "assets"
+#: tendon damping of the damped copy of paper 000's robot below [N·s/m]: its damper is then a
+#: tenth of the springs' ~400 N at 0.2 m/s of cable rate
+CABLE_DAMPING = 200.0
+#: horizon of the generic plant on the other drives [s]: the scipy plant costs ~1.3 ms per period
+GENERIC_HORIZON = 0.5
 #: state entries that are the pose's position [m], per plant
 POSE_SIZE = {KntuModel: 3, KhosraviModel: 2, TrevisaniModel: 2, GenericPlatformModel: 3}
 
@@ -87,17 +100,21 @@ def test_the_dop853_tableau_meets_the_order_conditions() -> None:
     assert abs(E3.sum()) < 1e-13 and abs(E5.sum()) < 1e-13
 
 
-def _inputs_and_states(name: str) -> tuple[list[np.ndarray], list[np.ndarray], Any, float]:
-    """The scenario's controller closed around the scipy plant: its inputs, its states after
-    each period and a copy of the plant at the start."""
-    scenario = load_scenario(SCENARIOS / f"{name}.toml")
+def _inputs_and_states(
+    name: str | Path, plant_of: Any = analytic_plant, horizon: float = HORIZON
+) -> tuple[list[np.ndarray], list[np.ndarray], Any, float]:
+    """The scenario's controller closed around the scipy plant (``plant_of(robot)``, default
+    the robot's own analytic plant): its inputs, its states after each period and a copy of the
+    plant at the start. ``name``: a seed scenario's name or a scenario file."""
+    path = name if isinstance(name, Path) else SCENARIOS / f"{name}.toml"
+    scenario = load_scenario(path)
     robot, _, trajectory, _ = prepare_run(scenario)
-    plant = analytic_plant(robot)
+    plant = plant_of(robot)
     start = copy.deepcopy(plant)
     controller = _make_controller(build_controller, scenario, robot)
     controller.reset(plant.state())
     inputs, states = [], []
-    for k in range(round(min(HORIZON, scenario.duration) / scenario.period)):
+    for k in range(round(min(horizon, scenario.duration) / scenario.period)):
         t = k * scenario.period
         out = controller.compute(t, plant.state(), trajectory.evaluate(t))
         u = np.asarray(out.command, dtype=float)
@@ -107,9 +124,48 @@ def _inputs_and_states(name: str) -> tuple[list[np.ndarray], list[np.ndarray], A
     return inputs, states, start, scenario.period
 
 
-@pytest.mark.parametrize("name", KNTU_SEEDS + PAPER_SEEDS + GENERIC_SEEDS)
-def test_the_compiled_plant_follows_the_scipy_one(name: str) -> None:
-    inputs, states, start, period = _inputs_and_states(name)
+def _damped_paper_000(folder: Path) -> Path:
+    """A scenario on a copy of paper 000's robot with tendon damping on its cables (which paper
+    000's model does not have: only the generic plant describes it)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    source = REPO / "assets" / "planar_elastic"
+    text = (source / "planar_elastic.xml").read_text(encoding="utf-8")
+    undamped = '<tendon stiffness="100" damping="0"'
+    assert undamped in text
+    text = text.replace(undamped, f'<tendon stiffness="100" damping="{CABLE_DAMPING}"')
+    (folder / "planar_elastic.xml").write_text(text, encoding="utf-8")
+    (folder / "scene.xml").write_text(
+        (source / "scene.xml").read_text(encoding="utf-8"), encoding="utf-8"
+    )
+    path = folder / "damped.toml"
+    path.write_text(DAMPED_SCENARIO, encoding="utf-8")
+    return path
+
+
+#: paper 000's robot with damped cables released from its home pose under unbalanced winch
+#: torques [N·m] (its paper's controller takes undamped cables only): the platform swings, the
+#: cables' rates load their dampers
+DAMPED_SCENARIO = """\
+duration = 0.5
+[robot]
+name = "scene.xml"
+[physics]
+timestep = 0.001
+integrator = "RK4"
+[control]
+period = 0.001
+[initial]
+keyframe = "home"
+[controller]
+type = "open_loop"
+command = [20.0, -20.0, 10.0, 0.0]
+"""
+
+
+def _follows(name: str | Path, plant_of: Any = analytic_plant, horizon: float = HORIZON) -> None:
+    """The compiled twin of the scipy plant under the inputs the scipy plant got, within the
+    bounds above."""
+    inputs, states, start, period = _inputs_and_states(name, plant_of, horizon)
     twin = compiled_plant(start)
     assert isinstance(twin, CompiledPlant) and isinstance(twin, type(start))
     n_pose = POSE_SIZE[type(start)]
@@ -126,9 +182,40 @@ def test_the_compiled_plant_follows_the_scipy_one(name: str) -> None:
     assert np.allclose(state.position[:2], states[-1][:2], rtol=0, atol=PLANT_POSITION_TOL)
 
 
+@pytest.mark.parametrize("name", KNTU_SEEDS + PAPER_SEEDS + GENERIC_SEEDS)
+def test_the_compiled_plant_follows_the_scipy_one(name: str) -> None:
+    _follows(name)
+
+
 @pytest.mark.parametrize(
     "name",
-    ["kntu_lspb_qp", "khosravi2011_setpoint", "trevisani2006_circle", "cogiro_suspended_move"],
+    ["tri_point", "quad_planar", "paper_000", "paper_000_damped"],
+)
+def test_the_compiled_generic_plant_follows_the_scipy_one_on_every_drive(
+    name: str, tmp_path: Path
+) -> None:
+    """The generic plant on pulleys (a point, a turning platform) and elastic winches (paper
+    000's robot as it is, and with damped cables): compiled against scipy."""
+    from cablesim.analytic.generic import analytic_plant as generic_plant
+
+    path = {
+        "tri_point": ASSETS / "tri_point" / "line.toml",
+        "quad_planar": ASSETS / "quad_planar" / "circle.toml",
+        "paper_000": SCENARIOS / "khosravi2011_setpoint.toml",
+    }.get(name) or _damped_paper_000(tmp_path / "robot")
+    _follows(path, generic_plant, GENERIC_HORIZON)
+
+
+@pytest.mark.parametrize(
+    "name",
+    [
+        "kntu_lspb_qp",
+        "khosravi2011_setpoint",
+        "trevisani2006_circle",
+        "cogiro_suspended_move",
+        "caroca_pulleys_pick_and_place",
+        "skycam4_circle",
+    ],
 )
 def test_the_state_kernel_gives_the_models_state(name: str) -> None:
     # after a few periods under the scenario's inputs, the kernel state of the compiled plant
@@ -162,13 +249,14 @@ def test_a_non_finite_input_stops_the_compiled_plant() -> None:
 
 def test_a_plant_without_kernels_has_no_twin() -> None:
     assert compiled_plant(object()) is None
-    # the generic plant has kernels for force-controlled cables only
+    assert "no compiled kernel" in plant_unsupported(object())
+    # the generic plant has kernels for every drive it describes (elastic winches here)
     from cablesim.analytic.generic import params_from_robot
 
     robot, *_ = prepare_run(load_scenario(SCENARIOS / "khosravi2011_setpoint.toml"))
     elastic = GenericPlatformModel(params_from_robot(robot))
-    assert compiled_plant(elastic) is None
-    assert "force-controlled" in plant_unsupported(elastic)
+    assert isinstance(compiled_plant(elastic), GenericPlatformModel)
+    assert plant_unsupported(elastic) == ""
 
 
 @pytest.mark.parametrize(
@@ -180,6 +268,7 @@ def test_a_plant_without_kernels_has_no_twin() -> None:
         ("trevisani2006_circle", 0.3),
         ("trevisani2006_circle_slack", 0.3),
         ("cogiro_suspended_move", 0.2),
+        ("skycam4_circle", 0.2),
     ],
 )
 def test_the_compiled_comparison_gives_the_python_loops(
@@ -206,6 +295,34 @@ def test_the_compiled_comparison_gives_the_python_loops(
         assert len(a) > 0
         tensions = {field: FORCE_TOL for field in a.fields if "tension" in field}
         assert_same_logs(a, b, tensions, KINEMATIC_TOL)
+
+
+#: MuJoCo (RK4, 1 ms) against the generic plant on damped elastic cables: the foundation bound
+#: on positions (tests/test_compare_scenarios.py); on tensions K·1e-6 m + c·1e-6 m/s = 2e-4 N
+#: (K = 100 N/m, c = 200 N·s/m), kept at the 5e-4 N the pulley robots' comparisons take
+DAMPED_POSITION_TOL = 1e-6  # [m]
+DAMPED_TENSION_TOL = 5e-4  # [N]
+
+
+def test_the_compiled_comparison_agrees_with_mujoco_on_damped_elastic_cables(
+    tmp_path: Path,
+) -> None:
+    """``--compare`` in compiled code on damped elastic cables: MuJoCo's cable tension (spring
+    and damper combined) and the generic plant's agree, and the damper is felt (the tensions
+    are not the springs')."""
+    path = _damped_paper_000(tmp_path / "robot")
+    result = run_scenario(path, tmp_path / "out", quiet=True, compare=True, engine="compiled")
+    assert result.status == "completed", result.message
+    assert result.summary["engine"] == "compiled"
+    dev = result.comparison
+    assert dev is not None, result.summary.get("comparison")
+    assert 0.0 < dev["position"] <= DAMPED_POSITION_TOL, dev
+    assert dev["tension"] <= DAMPED_TENSION_TOL, dev
+    log = read_mcap(result.path)
+    spring = 100.0 * np.maximum(
+        np.asarray(log["cable_length"]) - np.asarray(log["cable_rest_length"]), 0.0
+    )
+    assert float(np.max(np.abs(np.asarray(log["tension"]) - spring))) > 1.0  # [N]
 
 
 @pytest.mark.parametrize("name", ["khosravi2011_setpoint", "trevisani2006_step"])
