@@ -128,6 +128,71 @@ def test_computed_torque_tracks_on_pulley_robots(asset: Path, name: str, tmp_pat
     np.testing.assert_allclose(a["position"], b["position"], rtol=0.0, atol=LOOP_POSITION_TOL)
 
 
+#: the point from its pulleys against MuJoCo's task state: the lengths L0 − r β are MuJoCo's
+#: tendon lengths to round-off (~1e-15 m), the linear least squares of trilateration scale it
+#: by the anchors' condition (~10 here): 1e-12 m, 1e-12 m/s leave two orders above it
+PULLEY_FEEDBACK_TOL = 1e-12
+#: the run on pulley feedback against the run on task feedback: the same law on the same
+#: numbers to the bound above, which the closed loop carries along (the loops' own bound)
+PULLEY_RUN_TOL = LOOP_POSITION_TOL
+
+
+def test_pulley_feedback_on_a_point_robot(tmp_path: Path) -> None:
+    """``feedback = "pulleys"`` on the three-cable point (not paper 001's SCARA): the position
+    and velocity from the pulley angles are MuJoCo's, and a run on them tracks as the run on
+    the task state does (the Python loop runs it: the kernel's pulley feedback is the SCARA's)."""
+    from cablesim.control.computed_torque import ComputedTorque, point_from_pulleys
+
+    robot = Robot.load(TRI / "tri_point.xml")
+    law = ComputedTorque.from_config({"feedback": "pulleys"}, robot)
+    robot.set_task_state([0.07, -0.04], velocity=[0.3, -0.2])
+    state = robot.state()
+    X, V = point_from_pulleys(law.params, state.motor_angle, state.motor_velocity)  # type: ignore[arg-type]
+    np.testing.assert_allclose(X, state.task_position, rtol=0, atol=PULLEY_FEEDBACK_TOL)
+    np.testing.assert_allclose(V, state.task_velocity, rtol=0, atol=PULLEY_FEEDBACK_TOL)
+    assert np.abs(state.task_velocity).min() > 0.1  # a moving point
+
+    text = (TRI / "line.toml").read_text(encoding="utf-8")
+    assert 'type = "computed_torque"\n' in text
+    pulleys = tmp_path / "line_pulleys.toml"
+    pulleys.write_text(
+        text.replace(
+            'type = "computed_torque"\n', 'type = "computed_torque"\nfeedback = "pulleys"\n'
+        ).replace('name = "tri_point.xml"', f'name = "{TRI / "tri_point.xml"}"'),
+        encoding="utf-8",
+    )
+    scenario = load_scenario(pulleys).with_duration(0.3)
+    fast = run_scenario(scenario, tmp_path / "p", quiet=True)
+    assert fast.status == "completed", fast.message
+    assert fast.summary["engine"].startswith("python"), fast.summary["engine"]
+    task = run_scenario(
+        load_scenario(TRI / "line.toml").with_duration(0.3), tmp_path / "t", quiet=True,
+        engine="python",
+    )  # fmt: skip
+    a, b = read_mcap(fast.path), read_mcap(task.path)
+    assert len(a) == len(b) > 0
+    np.testing.assert_allclose(a["position"], b["position"], rtol=0.0, atol=PULLEY_RUN_TOL)
+
+
+def test_pulley_feedback_refuses_a_turning_platform(tmp_path: Path) -> None:
+    """On the turning planar platform the pose has no closed form from the cable lengths: the
+    scenario is refused at ``controller``, saying so and what to use."""
+    from cablesim.scenario import ScenarioError
+
+    text = (QUAD / "line.toml").read_text(encoding="utf-8")
+    path = tmp_path / "line.toml"
+    path.write_text(
+        text.replace(
+            'type = "computed_torque"\n', 'type = "computed_torque"\nfeedback = "pulleys"\n'
+        ).replace('name = "quad_planar.xml"', f'name = "{QUAD / "quad_planar.xml"}"'),
+        encoding="utf-8",
+    )
+    with pytest.raises(ScenarioError) as info:
+        prepare_run(load_scenario(path))
+    message = str(info.value)
+    assert "turning platform has no closed form" in message and "use 'task'" in message
+
+
 # ------------------------------------------------------------- decentralised PD, box_spatial
 def _lspb_bound(traj_cfg: dict, period: float, kp: float, kd: float, mass: float) -> float:
     """Tracking bound of the decentralised PD on an LSPB (see the test)."""

@@ -74,6 +74,9 @@ class PulleyPointParams:
     """pulley radius [m]"""
     tau_max: float
     """torque limit [N·m] (the smallest of the motors' symmetric ranges)"""
+    reference_length: np.ndarray | None = None
+    """L0 [m], shape (n,): the cable lengths at zero pulley angle, L = L0 − r β (what the pulley
+    feedback of :class:`~cablesim.control.computed_torque.ComputedTorque` reads)"""
 
     @property
     def n_cables(self) -> int:
@@ -286,6 +289,9 @@ def params_from_robot(robot: Robot) -> PulleyPointParams:
         c=c,
         r=r,
         tau_max=tau_max,
+        reference_length=None
+        if robot.reference_length is None
+        else np.array(robot.reference_length, dtype=float),
     )
 
 

@@ -635,6 +635,8 @@ def compile_computed_torque(controller: ComputedTorque) -> CompiledController | 
     if type(controller) is not ComputedTorque:
         return None
     kp_ = controller.kernel_params()
+    if kp_.feedback == "pulleys" and not kp_.scara:
+        return None  # the kernel's pulley feedback is the SCARA's (eqs. 3, 8)
     opts = kp_.tension
     p = kp_.params
     n = int(kp_.anchors.shape[0])

@@ -60,7 +60,13 @@ if TYPE_CHECKING:
     from cablesim.bridges.pulley_point import PulleyPlanarParams, PulleyPointParams
     from cablesim.robot import Robot
 
-__all__ = ["PAPER_GAINS", "PAPER_TENSION", "ComputedTorque", "ComputedTorqueKernelParams"]
+__all__ = [
+    "PAPER_GAINS",
+    "PAPER_TENSION",
+    "ComputedTorque",
+    "ComputedTorqueKernelParams",
+    "point_from_pulleys",
+]
 
 #: K_p [1/s²] and K_d [1/s] of §6: critically damped, K_d = 2√K_p.
 PAPER_GAINS = (289.0, 34.0)
@@ -126,6 +132,25 @@ class ComputedTorqueKernelParams:
     """the QP's fixed target tension [N]"""
 
 
+def point_from_pulleys(
+    params: PulleyPointParams, angle: np.ndarray, rate: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """(X [m], Ẋ [m/s]), shape (d,) each, of a point on n ≥ d + 1 pulley-driven cables from
+    the pulley angles β [rad] and rates β̇ [rad/s], shape (n,): the lengths L = L0 − r β about
+    the (effective) anchors A_i, |X − A_i| = L_i, less the first cable's equation, are linear
+    in X, 2 (A_i − A_1)·X = |A_i|² − |A_1|² − L_i² + L_1² (i ≥ 2), solved in least squares;
+    then L̇ = −r β̇ = U Ẋ with the unit vectors u_i = (X − A_i)/L_i."""
+    assert params.reference_length is not None
+    anchors = np.asarray(params.anchors, dtype=float)
+    lengths = params.reference_length - params.r * np.asarray(angle, dtype=float)
+    sq = np.einsum("ij,ij->i", anchors, anchors) - lengths**2
+    X = np.linalg.lstsq(2.0 * (anchors[1:] - anchors[0]), sq[1:] - sq[0], rcond=None)[0]
+    d = X - anchors
+    U = d / np.sqrt(np.einsum("ij,ij->i", d, d))[:, None]
+    V = np.linalg.lstsq(U, -params.r * np.asarray(rate, dtype=float), rcond=None)[0]
+    return X, V
+
+
 def _gain(value: float | ArrayLike, name: str, n_dof: int = 2) -> np.ndarray:
     """A diagonal gain as its diagonal, shape (n_dof,)."""
     g = np.broadcast_to(np.asarray(value, dtype=float), (n_dof,)).copy()
@@ -152,8 +177,8 @@ class ComputedTorque(Controller):
         branch: SCARA inverse-kinematics branch of the plant (+1: elbow angle in (0, π)).
         feedback: ``"task"`` reads X, Ẋ from ``state.task_position``/``task_velocity`` (the SCARA
             metrology of §5); ``"pulleys"`` computes them from pulley angles and rates 1, 2 by the
-            forward kinematics of eqs. (3) and (8), as fig. 5 does (SCARA model only: it needs
-            the rectangle of anchors).
+            forward kinematics of eqs. (3) and (8), as fig. 5 does, and on a point-mass robot
+            from all its pulleys (:func:`point_from_pulleys`); not on a turning planar platform.
 
     ``compute`` returns the torques [N·m], shape (n,), the tensions the distribution chose [N] and,
     in ``info``: ``error`` e [m], ``commanded_acceleration`` a [m/s²], ``control_force`` S(X)τ
@@ -196,11 +221,18 @@ class ComputedTorque(Controller):
         self.branch = branch
         if feedback not in FEEDBACKS:
             raise ValueError(f"feedback must be one of {FEEDBACKS}, got {feedback!r}")
-        if feedback == "pulleys" and not self.scara:
+        if feedback == "pulleys" and self.planar:
             raise ValueError(
-                "feedback = 'pulleys' reads the pose from pulleys 1, 2 by the forward kinematics "
-                "of paper 001's rectangle of anchors; this robot has another layout: use 'task'"
+                "feedback = 'pulleys' finds a point's position from its cable lengths "
+                "(L = L0 − r β); the pose (x, y, φ) of a turning platform has no closed form "
+                "from them: use 'task'"
             )
+        if feedback == "pulleys" and not self.scara:
+            if getattr(self.params, "reference_length", None) is None:
+                raise ValueError(
+                    "feedback = 'pulleys' needs the cables' reference lengths L0 "
+                    "(<numeric> cablesim_reference_length) to turn pulley angles into lengths"
+                )
         self.feedback = feedback
         p = self.params
         if not p.tau_max > 0.0:
@@ -319,10 +351,14 @@ class ComputedTorque(Controller):
     def measured(self, state: RobotState) -> tuple[np.ndarray, np.ndarray]:
         """(X [m], Ẋ [m/s]), each shape (d,) (planar: (x, y, φ) [m, m, rad] and its rates), as
         the controller's feedback sees them."""
-        if self.feedback == "pulleys":  # the SCARA model only (checked at construction)
+        if self.feedback == "pulleys" and self.scara:
             scara = cast(TrevisaniParams, self.params)
             X = forward_kinematics(scara, state.motor_angle[:2])
             return X, forward_velocity(scara, X, state.motor_velocity[:2])
+        if self.feedback == "pulleys":  # a point (checked at construction)
+            return point_from_pulleys(
+                cast("PulleyPointParams", self.params), state.motor_angle, state.motor_velocity
+            )
         return (
             np.asarray(state.task_position, dtype=float)[: self.n_dof],
             np.asarray(state.task_velocity, dtype=float)[: self.n_dof],
