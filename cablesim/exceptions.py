@@ -8,6 +8,7 @@ from typing import Any
 __all__ = [
     "CablesimError",
     "InfeasibleTensions",
+    "MassiveCables",
     "ModelError",
     "RobotNotFound",
     "SimulationDiverged",
@@ -24,6 +25,11 @@ class RobotNotFound(CablesimError):
 
 class ModelError(CablesimError):
     """An MJCF model does not follow cablesim's naming conventions (docs/robot-conventions.md)."""
+
+
+class MassiveCables(ModelError):
+    """An analytic model of massless cables was asked to describe a robot that simulates the
+    cables' mass: the comparison cannot be made (it is refused, not skipped)."""
 
 
 class SimulationDiverged(CablesimError):

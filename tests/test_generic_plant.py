@@ -190,6 +190,34 @@ def test_generic_plant_agrees_with_mujoco_with_joint_armature(tmp_path: Path) ->
     assert float(np.linalg.norm(robot.state().angular_velocity)) > 0.1  # it turns
 
 
+def test_compare_refuses_massive_cables_with_exit_2(tmp_path: Path) -> None:
+    """A robot that simulates its cables' mass (paper 002's asset under another name, so no
+    paper's model claims it: its cable density turns the rod model on) has no generic plant,
+    which is massless cables by definition: ``--compare`` exits 2 before the run with
+    ``FILE:LINE: robot: ...`` saying why and what to do, no traceback."""
+    folder = tmp_path / "massive"
+    folder.mkdir()
+    for name in ("scene.xml", "kntu_cdrpm.xml"):
+        text = (REPO / "assets" / "kntu_cdrpm" / name).read_text(encoding="utf-8")
+        (folder / name).write_text(text, encoding="utf-8")
+    scenario = (SCENARIOS / "kntu_freefall.toml").read_text(encoding="utf-8")
+    assert 'name = "kntu_cdrpm"' in scenario and "cable_inertia = true" in scenario
+    path = tmp_path / "freefall.toml"
+    path.write_text(scenario.replace('"kntu_cdrpm"', '"massive/scene.xml"'), encoding="utf-8")
+    out = str(tmp_path / "o")
+    proc = subprocess.run(
+        [sys.executable, "-m", "cablesim.cli", "run", str(path), "--compare", "--out", out],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert proc.returncode == 2, (proc.stdout, proc.stderr)
+    assert "Traceback" not in proc.stderr
+    assert f"{path}:" in proc.stderr and ": robot: " in proc.stderr, proc.stderr
+    assert "massless cables" in proc.stderr and "cable_inertia = false" in proc.stderr
+
+
 # ------------------------------------------------------------------ robots a law cannot drive
 def _strip_cables(xml: str, cables: list[int]) -> str:
     """The MJCF without the lines that name the given cables' sites, tendons and actuators."""

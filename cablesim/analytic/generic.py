@@ -58,7 +58,7 @@ from cablesim.analytic.base import ATOL, RTOL, AnalyticModel
 from cablesim.cable_inertia import CableInertia
 from cablesim.drives import Drive
 from cablesim.drives.elastic_winch import tension_law as elastic_tension
-from cablesim.exceptions import ModelError
+from cablesim.exceptions import MassiveCables, ModelError
 from cablesim.robots.swivel import swivel_exits, swivel_pulleys
 from cablesim.state import RobotState
 from cablesim.tasks import TASKS
@@ -207,9 +207,11 @@ def params_from_robot(robot: Robot) -> GenericParams:
             f"{name}: the generic plant has no model of drive {str(drive)!r} or task {task!r}"
         )
     if any(isinstance(h, CableInertia) for h in robot.hooks):
-        raise ModelError(
-            f"{name}: the generic plant has massless cables; this run simulates the cables' "
-            f"inertia (set [robot.overrides] cable_inertia = false to compare)"
+        raise MassiveCables(
+            f"{name}: --compare needs massless cables: the generic analytic plant is a rigid "
+            f"platform on massless cables, and this robot simulates the cables' mass "
+            f"(cablesim_cable_density); set [robot.overrides] cable_inertia = false to compare, "
+            f"or run without --compare"
         )
     n = robot.n_cables
     platform = model.body("platform")

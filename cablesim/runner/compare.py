@@ -7,8 +7,8 @@ import math
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
-from cablesim.exceptions import CablesimError
-from cablesim.runner.setup import _make_controller
+from cablesim.exceptions import CablesimError, MassiveCables
+from cablesim.runner.setup import _field_error, _make_controller
 from cablesim.runner.tracking import _quat_angle
 from cablesim.scenario import COMPARE_FIELDS, Scenario
 
@@ -29,6 +29,8 @@ def _make_plant(
         return None, None, f"skipped: no analytic plants (cablesim.plants: {err})"
     try:
         plant = analytic_plant(robot)
+    except MassiveCables as err:  # a comparison that cannot be made: refused, exit 2
+        raise _field_error(scenario, ("robot",), str(err)) from None
     except (CablesimError, KeyError) as err:
         return None, None, f"skipped: {err}"
     # a controller of its own: controllers may keep state (filters, previous commands)
