@@ -60,14 +60,18 @@ def _jerk_max(trajectory: object, duration: float, dt: float = 1e-4) -> float:
 
 def generic_comparison(scenario: Scenario, out: Path) -> dict:
     """``--compare`` of ``scenario`` over COMPARE_HORIZON against the generic Newton–Euler plant
-    (checked to be the plant the run compares with): the largest deviations per field."""
+    (checked to be the plant the run compares with), in compiled code: the largest deviations
+    per field."""
     from cablesim.analytic.generic import GenericPlatformModel
     from cablesim.plants import analytic_plant
 
     robot, *_ = prepare_run(scenario)
     assert isinstance(analytic_plant(robot), GenericPlatformModel)
-    result = run_scenario(scenario, out, quiet=True, duration=COMPARE_HORIZON, compare=True)
+    result = run_scenario(
+        scenario, out, quiet=True, duration=COMPARE_HORIZON, compare=True, engine="compiled"
+    )
     assert result.status == "completed", result.message
+    assert result.summary["engine"] == "compiled"  # the loop and the plant beside it
     assert result.comparison is not None, result.summary.get("comparison")
     return dict(result.comparison)
 
@@ -271,6 +275,35 @@ def test_compare_against_the_generic_plant(path: Path, tmp_path: Path) -> None:
     assert dev["tension"] <= COMPARE_TENSION_TOL
     # 0 would mean the comparison compared a state with itself
     assert dev["position"] > 0.0
+
+
+#: armature on quad_planar's slides [kg] and hinge [kg·m²] below: a sixth and a twelfth of the
+#: platform's 3 kg, 1.6 times its 0.0125 kg·m² yaw inertia (tests/test_generic_plant.py shows a
+#: plant without armature missing MuJoCo by far)
+PLANAR_ARMATURE = {"platform_x": 0.5, "platform_y": 0.25, "platform_yaw": 0.02}
+
+
+def test_compare_against_the_generic_plant_with_joint_armature(tmp_path: Path) -> None:
+    """quad_planar with armature on its slides and hinge (MuJoCo adds it to the diagonal of the
+    joint-space inertia): MuJoCo and the generic plant, compiled beside the compiled loop,
+    agree within the foundation bounds."""
+    xml = (QUAD / "quad_planar.xml").read_text(encoding="utf-8")
+    for joint, value in PLANAR_ARMATURE.items():
+        old = f'<joint name="{joint}" '
+        assert xml.count(old) == 1
+        xml = xml.replace(old, f'<joint name="{joint}" armature="{value}" ')
+    (tmp_path / "quad_planar.xml").write_text(xml, encoding="utf-8")
+    path = tmp_path / "line.toml"
+    path.write_text((QUAD / "line.toml").read_text(encoding="utf-8"), encoding="utf-8")
+    scenario = load_scenario(path)
+    robot, *_ = prepare_run(scenario)
+    from cablesim.analytic.generic import params_from_robot
+
+    np.testing.assert_array_equal(params_from_robot(robot).armature, [0.5, 0.25, 0, 0, 0, 0.02])
+    dev = generic_comparison(scenario, tmp_path / "out")
+    assert 0.0 < dev["position"] <= COMPARE_POSITION_TOL
+    assert dev["orientation"] <= COMPARE_ORIENTATION_TOL
+    assert dev["tension"] <= COMPARE_TENSION_TOL
 
 
 def test_cli_runs_the_three_cable_robot(tmp_path: Path) -> None:
