@@ -145,21 +145,14 @@ def _damped_paper_000(folder: Path) -> Path:
 #: paper 000's robot with damped cables released from its home pose under unbalanced winch
 #: torques [N·m] (its paper's controller takes undamped cables only): the platform swings, the
 #: cables' rates load their dampers
-DAMPED_SCENARIO = """\
-duration = 0.5
-[robot]
-name = "scene.xml"
-[physics]
-timestep = 0.001
-integrator = "RK4"
-[control]
-period = 0.001
-[initial]
-keyframe = "home"
-[controller]
-type = "open_loop"
-command = [20.0, -20.0, 10.0, 0.0]
-"""
+DAMPED_SCENARIO = (
+    "duration = 0.5\n"
+    'robot = { name = "scene.xml" }\n'
+    'physics = { timestep = 0.001, integrator = "RK4" }\n'
+    "control = { period = 0.001 }\n"
+    'initial = { keyframe = "home" }\n'
+    'controller = { type = "open_loop", command = [20.0, -20.0, 10.0, 0.0] }\n'
+)
 
 
 def _follows(name: str | Path, plant_of: Any = analytic_plant, horizon: float = HORIZON) -> None:

@@ -84,25 +84,6 @@ def test_force_tension_is_the_actuator_force() -> None:
     assert want.min() == 0.0 and np.isclose(want.max(), hi.max())
 
 
-def test_elastic_winch_tension_is_the_spring_force_on_the_spool() -> None:
-    robot = Robot.load("planar_elastic")
-    rest = robot.cable_rest_lengths() - np.array([0.01, 0.002, 0.0, 0.0])  # stretched further
-    rest[2] = robot.cable_lengths()[2] + 0.01  # [m]: cable 3 paid out into slack
-    robot.set_rest_lengths(rest)
-    model, data = robot.model, robot.data
-    dense = np.zeros((model.ntendon, model.nv))
-    mujoco.mju_sparse2dense(
-        dense, data.ten_J, model.ten_J_rownnz, model.ten_J_rowadr, model.ten_J_colind
-    )
-    # the tendon's spring acts on its spool slide alone: qfrc_spring = −J_tendon,slide · T
-    want = np.empty(robot.n_cables)
-    for i in range(robot.n_cables):
-        dof = int(model.joint(f"winch_{i + 1}").dofadr[0])
-        want[i] = -data.qfrc_spring[dof] / dense[model.tendon(f"cable_{i + 1}").id, dof]
-    _close(robot.cable_tensions(), want)
-    assert want[0] > 0.0 and want[2] == 0.0  # stretched further; paid out into slack
-
-
 #: tendon damping of the damped elastic cables below [N·s/m]: at the spool rates set there the
 #: damper D = c·L̇ is of the order of the spring S (~400 N), where MuJoCo's cable law is far
 #: from S + D
@@ -126,6 +107,16 @@ def _spool_force(robot: Robot) -> np.ndarray:
         )
         want[i] = -tendon_force / dense[model.tendon(f"cable_{i + 1}").id, dof]
     return want
+
+
+def test_elastic_winch_tension_is_the_spring_force_on_the_spool() -> None:
+    robot = Robot.load("planar_elastic")
+    rest = robot.cable_rest_lengths() - np.array([0.01, 0.002, 0.0, 0.0])  # stretched further
+    rest[2] = robot.cable_lengths()[2] + 0.01  # [m]: cable 3 paid out into slack
+    robot.set_rest_lengths(rest)
+    want = _spool_force(robot)  # (no tendon damping: the spring's alone)
+    _close(robot.cable_tensions(), want)
+    assert want[0] > 0.0 and want[2] == 0.0  # stretched further; paid out into slack
 
 
 def test_elastic_winch_tension_is_mujocos_damped_cable_force() -> None:

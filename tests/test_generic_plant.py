@@ -18,6 +18,7 @@ import pytest
 
 from cablesim.analytic.generic import GenericPlatformModel
 from cablesim.analytic.generic import analytic_plant as generic_plant
+from cablesim.cli import main as cli_main
 from cablesim.control.computed_torque import ComputedTorque
 from cablesim.control.decentralized_pd import DecentralizedPD
 from cablesim.plants import analytic_plant
@@ -190,7 +191,9 @@ def test_generic_plant_agrees_with_mujoco_with_joint_armature(tmp_path: Path) ->
     assert float(np.linalg.norm(robot.state().angular_velocity)) > 0.1  # it turns
 
 
-def test_compare_refuses_massive_cables_with_exit_2(tmp_path: Path) -> None:
+def test_compare_refuses_massive_cables_with_exit_2(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     """A robot that simulates its cables' mass (paper 002's asset under another name, so no
     paper's model claims it: its cable density turns the rod model on) has no generic plant,
     which is massless cables by definition: ``--compare`` exits 2 before the run with
@@ -204,18 +207,11 @@ def test_compare_refuses_massive_cables_with_exit_2(tmp_path: Path) -> None:
     assert 'name = "kntu_cdrpm"' in scenario and "cable_inertia = true" in scenario
     path = tmp_path / "freefall.toml"
     path.write_text(scenario.replace('"kntu_cdrpm"', '"massive/scene.xml"'), encoding="utf-8")
-    out = str(tmp_path / "o")
-    proc = subprocess.run(
-        [sys.executable, "-m", "cablesim.cli", "run", str(path), "--compare", "--out", out],
-        cwd=REPO,
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    assert proc.returncode == 2, (proc.stdout, proc.stderr)
-    assert "Traceback" not in proc.stderr
-    assert f"{path}:" in proc.stderr and ": robot: " in proc.stderr, proc.stderr
-    assert "massless cables" in proc.stderr and "cable_inertia = false" in proc.stderr
+    # the command in process: an exception that escaped it would fail the test here
+    assert cli_main(["run", str(path), "--compare", "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert f"{path}:" in err and ": robot: " in err, err
+    assert "massless cables" in err and "cable_inertia = false" in err
 
 
 # ------------------------------------------------------------------ robots a law cannot drive

@@ -141,6 +141,18 @@ PULLEY_FEEDBACK_TOL = 1e-12
 PULLEY_RUN_TOL = LOOP_POSITION_TOL
 
 
+def _on_pulley_feedback(asset: Path, folder: Path) -> Path:
+    """The asset's line scenario with ``feedback = "pulleys"``, written to ``folder``."""
+    text = (asset / "line.toml").read_text(encoding="utf-8")
+    law = 'type = "computed_torque"\n'
+    assert text.count(law) == 1
+    text = text.replace(law, law + 'feedback = "pulleys"\n')
+    text = text.replace(f'name = "{asset.name}.xml"', f'name = "{asset / (asset.name + ".xml")}"')
+    path = folder / "line_pulleys.toml"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
 def test_pulley_feedback_on_a_point_robot(tmp_path: Path) -> None:
     """``feedback = "pulleys"`` on the three-cable point (not paper 001's SCARA): the position
     and velocity from the pulley angles are MuJoCo's, and a run on them tracks as the run on
@@ -156,16 +168,7 @@ def test_pulley_feedback_on_a_point_robot(tmp_path: Path) -> None:
     np.testing.assert_allclose(V, state.task_velocity, rtol=0, atol=PULLEY_FEEDBACK_TOL)
     assert np.abs(state.task_velocity).min() > 0.1  # a moving point
 
-    text = (TRI / "line.toml").read_text(encoding="utf-8")
-    assert 'type = "computed_torque"\n' in text
-    pulleys = tmp_path / "line_pulleys.toml"
-    pulleys.write_text(
-        text.replace(
-            'type = "computed_torque"\n', 'type = "computed_torque"\nfeedback = "pulleys"\n'
-        ).replace('name = "tri_point.xml"', f'name = "{TRI / "tri_point.xml"}"'),
-        encoding="utf-8",
-    )
-    scenario = load_scenario(pulleys).with_duration(0.3)
+    scenario = load_scenario(_on_pulley_feedback(TRI, tmp_path)).with_duration(0.3)
     fast = run_scenario(scenario, tmp_path / "p", quiet=True)
     assert fast.status == "completed", fast.message
     assert fast.summary["engine"].startswith("python"), fast.summary["engine"]
@@ -183,16 +186,8 @@ def test_pulley_feedback_refuses_a_turning_platform(tmp_path: Path) -> None:
     scenario is refused at ``controller``, saying so and what to use."""
     from cablesim.scenario import ScenarioError
 
-    text = (QUAD / "line.toml").read_text(encoding="utf-8")
-    path = tmp_path / "line.toml"
-    path.write_text(
-        text.replace(
-            'type = "computed_torque"\n', 'type = "computed_torque"\nfeedback = "pulleys"\n'
-        ).replace('name = "quad_planar.xml"', f'name = "{QUAD / "quad_planar.xml"}"'),
-        encoding="utf-8",
-    )
     with pytest.raises(ScenarioError) as info:
-        prepare_run(load_scenario(path))
+        prepare_run(load_scenario(_on_pulley_feedback(QUAD, tmp_path)))
     message = str(info.value)
     assert "turning platform has no closed form" in message and "use 'task'" in message
 
