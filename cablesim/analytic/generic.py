@@ -208,8 +208,8 @@ def params_from_robot(robot: Robot) -> GenericParams:
         )
     if any(isinstance(h, CableInertia) for h in robot.hooks):
         raise MassiveCables(
-            f"{name}: --compare needs massless cables: the generic analytic plant is a rigid "
-            f"platform on massless cables, and this robot simulates the cables' mass "
+            f"{name}: no analytic plant to compare with: the generic one is a rigid platform on "
+            f"massless cables, and this robot simulates the cables' mass "
             f"(cablesim_cable_density); set [robot.overrides] cable_inertia = false to compare, "
             f"or run without --compare"
         )
