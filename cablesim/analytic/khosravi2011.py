@@ -35,6 +35,7 @@ R_B = 0.3 m, θ_B = (200°, 340°, 20°, 160°).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -54,9 +55,11 @@ __all__ = [
     "StaticEquilibrium",
     "attachment_points",
     "cable_jacobian",
+    "cable_kinematics",
     "cable_lengths",
     "cable_tensions",
     "cable_unit_vectors",
+    "planar_cable_kinematics",
     "static_equilibrium",
 ]
 
@@ -160,30 +163,82 @@ def attachment_points(pose: np.ndarray, params: KhosraviParams) -> np.ndarray:
     return pose[:2] + params.attachments @ _rotation(pose[2]).T
 
 
+def planar_cable_kinematics(
+    x: float,
+    y: float,
+    phi: float,
+    anchors: np.ndarray,
+    attachments: np.ndarray,
+    jacobian: np.ndarray,
+    lengths: np.ndarray,
+) -> None:
+    """J(x) into ``jacobian`` (m, 3) and L1(x) [m] into ``lengths`` (m,) at the pose
+    (x, y, φ) [m, m, rad], for frame anchors A_i and platform attachments b_i [m], both (m, 2):
+    row i of J is [s_x, s_y, (R(φ) b_i) × s_i] [1, 1, m] with s_i the unit vector A_i → B_i.
+
+    The one implementation of the planar kinematics: :func:`cable_jacobian` and
+    :func:`cable_lengths` call it as it is, the compiled cable-space PD compiles it
+    (``numba.extending.register_jitable``); written cable by cable in scalars, which numba
+    compiles to a loop without temporaries.
+    """
+    c = math.cos(phi)
+    s = math.sin(phi)
+    for i in range(anchors.shape[0]):
+        bx = attachments[i, 0]
+        by = attachments[i, 1]
+        rbx = c * bx - s * by  # R(φ) b_i
+        rby = s * bx + c * by
+        dx = x + rbx - anchors[i, 0]
+        dy = y + rby - anchors[i, 1]
+        norm = math.sqrt(dx * dx + dy * dy)
+        sx = dx / norm
+        sy = dy / norm
+        jacobian[i, 0] = sx
+        jacobian[i, 1] = sy
+        jacobian[i, 2] = rbx * sy - rby * sx
+        lengths[i] = norm
+
+
+def cable_kinematics(pose: np.ndarray, params: KhosraviParams) -> tuple[np.ndarray, np.ndarray]:
+    """(J(x) (m, 3), L1(x) [m] (m,)) of :func:`planar_cable_kinematics` at ``pose``."""
+    m = params.n_cables
+    jacobian = np.empty((m, 3))
+    lengths = np.empty(m)
+    planar_cable_kinematics(
+        float(pose[0]),
+        float(pose[1]),
+        float(pose[2]),
+        params.anchors,
+        params.attachments,
+        jacobian,
+        lengths,
+    )
+    return jacobian, lengths
+
+
 def cable_lengths(pose: np.ndarray, params: KhosraviParams) -> np.ndarray:
     """Geometric (stretched) cable lengths L1 = |B_i − A_i| [m], shape (m,)."""
-    return np.linalg.norm(attachment_points(pose, params) - params.anchors, axis=1)
+    return cable_kinematics(pose, params)[1]
 
 
 def cable_unit_vectors(pose: np.ndarray, params: KhosraviParams) -> np.ndarray:
     """Unit vectors s_i from A_i to B_i, shape (m, 2). A tension τ_i pulls B_i along −s_i."""
-    d = attachment_points(pose, params) - params.anchors
-    return d / np.linalg.norm(d, axis=1)[:, None]
+    return cable_kinematics(pose, params)[0][:, :2].copy()
 
 
 def cable_jacobian(pose: np.ndarray, params: KhosraviParams) -> np.ndarray:
     """J(x), shape (m, 3), with L̇1 = J ẋ: rows [s_x, s_y, (R(φ) b_i) × s_i] [1, 1, m]."""
-    pose = np.asarray(pose, dtype=float)
-    rb = params.attachments @ _rotation(pose[2]).T
-    d = pose[:2] + rb - params.anchors
-    s = d / np.linalg.norm(d, axis=1)[:, None]
-    moment_arm = rb[:, 0] * s[:, 1] - rb[:, 1] * s[:, 0]
-    return np.column_stack([s, moment_arm])
+    return cable_kinematics(pose, params)[0]
 
 
 def cable_tensions(pose: np.ndarray, rest_length: np.ndarray, params: KhosraviParams) -> np.ndarray:
     """Tension-only spring τ = K max(0, L1 − L2) [N], shape (m,), for unstretched lengths L2 [m]."""
-    stretch = cable_lengths(pose, params) - np.asarray(rest_length, dtype=float)
+    return _spring(cable_lengths(pose, params), rest_length, params)
+
+
+def _spring(lengths: np.ndarray, rest_length: np.ndarray, params: KhosraviParams) -> np.ndarray:
+    """τ = K max(0, L1 − L2) [N], shape (m,), for L1, L2 [m]."""
+    stretch = lengths - np.asarray(rest_length, dtype=float)
     return params.stiffness * np.maximum(stretch, 0.0)
 
 
@@ -330,8 +385,8 @@ class KhosraviModel(AnalyticModel):
         pose, q = y[:3], y[3 : 3 + m]
         xdot, qdot = y[3 + m : 6 + m], y[6 + m :]
         L2 = p.L0 + p.winch_radius * q
-        jac = cable_jacobian(pose, p)
-        tension = cable_tensions(pose, L2, p)
+        jac, lengths = cable_kinematics(pose, p)
+        tension = _spring(lengths, L2, p)
         xddot = self._inv_mass * (p.gravity_wrench - jac.T @ tension)  # eq. 13
         qddot = (u - p.winch_damping * qdot + p.winch_radius * tension) / p.winch_inertia  # eq. 14
         return np.concatenate([xdot, qdot, xddot, qddot])
@@ -342,7 +397,7 @@ class KhosraviModel(AnalyticModel):
         pose, q = self.y[:3].copy(), self.y[3 : 3 + m].copy()
         xdot, qdot = self.y[3 + m : 6 + m].copy(), self.y[6 + m :].copy()
         L2 = p.L0 + p.winch_radius * q
-        jac = cable_jacobian(pose, p)
+        jac, lengths = cable_kinematics(pose, p)
         half = 0.5 * pose[2]
         return RobotState(
             t=self.t,
@@ -352,10 +407,10 @@ class KhosraviModel(AnalyticModel):
             orientation=np.array([np.cos(half), 0.0, 0.0, np.sin(half)]),
             linear_velocity=np.array([xdot[0], xdot[1], 0.0]),
             angular_velocity=np.array([0.0, 0.0, xdot[2]]),
-            cable_length=cable_lengths(pose, p),
+            cable_length=lengths,
             cable_velocity=jac @ xdot,
             cable_rest_length=L2,
-            tension=cable_tensions(pose, L2, p),
+            tension=_spring(lengths, L2, p),
             motor_angle=q,
             motor_velocity=qdot,
             jacobian=jac,

@@ -54,12 +54,17 @@ __all__ = [
     "n_x",
     "pulley_angles",
     "pulley_jacobian",
+    "pulley_position",
+    "pulley_velocity",
+    "scara_angles",
     "scara_bias",
+    "scara_dynamics_terms",
     "scara_forward_kinematics",
     "scara_inverse_kinematics",
     "scara_jacobian",
     "scara_joint_angles",
     "scara_mass_matrix",
+    "scara_task_terms",
     "structure_matrix",
     "task_acceleration",
 ]
@@ -117,6 +122,20 @@ class TrevisaniParams:
         """Moments of inertia of links 1, 2 about their centres of mass [kg·m²]: M z²/12."""
         return (self.link_mass * self.z1**2 / 12.0, self.link_mass * self.z2**2 / 12.0)
 
+    @cached_property
+    def packed(self) -> np.ndarray:
+        """The parameters as one float64 vector, shape (N_PACKED,), indexed by the G_*
+        constants: (L_A, L_B, z1, z2 [m], link mass, payload m [kg], J [kg·m²], c [N·m·s],
+        r [m], τ_max [N·m], L0, base x, base y [m], link inertias [kg·m²]); read-only. The form
+        the model's plain functions (:func:`scara_task_terms`, :func:`scara_dynamics_terms`)
+        take, in Python and compiled alike."""
+        in1, in2 = self.link_inertia
+        values = [self.L_A, self.L_B, self.z1, self.z2, self.link_mass, self.m, self.J, self.c]
+        values += [self.r, self.tau_max, self.L0, float(self.base[0]), float(self.base[1])]
+        packed = np.array([*values, in1, in2], dtype=np.float64)
+        packed.setflags(write=False)
+        return packed
+
 
 # ---------------------------------------------------------------------------------------------
 # Cable kinematics (eqs. 1–16)
@@ -155,24 +174,74 @@ def pulley_jacobian(params: TrevisaniParams, X: ArrayLike) -> np.ndarray:
     return -cable_jacobian(params, X) / params.r
 
 
-def forward_kinematics(params: TrevisaniParams, beta12: ArrayLike) -> np.ndarray:
-    """End-effector position X [m], shape (2,), from pulley angles β1, β2 [rad] (eqs. 1–3).
+def pulley_position(geom: np.ndarray, b1: float, b2: float, X: np.ndarray) -> None:
+    """End-effector position X [m] into ``X`` (2,) from pulley angles β1, β2 [rad] (eqs. 1–3):
+    the intersection of the circles about A1 and A2 on the side y > −L_A/2 (NaN where they do
+    not meet). ``geom``: :attr:`TrevisaniParams.packed`.
 
-    Intersection of the circles about A1 and A2 on the side y > −L_A/2 (inside the rectangle).
-    """
+    The one implementation of the pulley feedback's position: :func:`forward_kinematics` calls it
+    as it is, the compiled computed-torque law compiles it."""
+    r = geom[G_R]
+    L_A = geom[G_LA]
+    L_B = geom[G_LB]
+    L1 = geom[G_L0] - r * b1
+    L2 = geom[G_L0] - r * b2
+    xb = (L_B**2 + L1**2 - L2**2) / (2.0 * L_B)  # x measured from A1
+    X[0] = xb - L_B / 2.0
+    X[1] = np.sqrt(L1**2 - xb**2) - L_A / 2.0
+
+
+def pulley_velocity(
+    geom: np.ndarray, anchors: np.ndarray, X: np.ndarray, bd1: float, bd2: float, V: np.ndarray
+) -> None:
+    """End-effector velocity Ẋ [m/s] into ``V`` (2,) from β̇1, β̇2 [rad/s] at X [m] (2,)
+    (eq. 8): the 2×2 system (−u_1/r; −u_2/r) Ẋ = (β̇1, β̇2) solved by LU with partial
+    pivoting. Singular on side A1A2 (y = −L_A/2), where cables 1 and 2 are collinear.
+
+    The one implementation of the pulley feedback's velocity: :func:`forward_velocity` calls it
+    as it is, the compiled computed-torque law compiles it."""
+    r = geom[G_R]
+    # rows of pulley_jacobian(X)[:2] = −(X − A_i)/(|X − A_i| r)
+    d0x = X[0] - anchors[0, 0]
+    d0y = X[1] - anchors[0, 1]
+    d1x = X[0] - anchors[1, 0]
+    d1y = X[1] - anchors[1, 1]
+    n0 = np.sqrt(d0x * d0x + d0y * d0y)
+    n1 = np.sqrt(d1x * d1x + d1y * d1y)
+    a00 = -(d0x / n0) / r
+    a01 = -(d0y / n0) / r
+    a10 = -(d1x / n1) / r
+    a11 = -(d1y / n1) / r
+    b0 = bd1
+    b1 = bd2
+    if abs(a10) > abs(a00):
+        a00, a01, a10, a11 = a10, a11, a00, a01
+        b0, b1 = b1, b0
+    f = a10 * (1.0 / a00)
+    u11 = a11 - f * a01
+    y1 = b1 - f * b0
+    V[1] = y1 / u11
+    V[0] = (b0 - a01 * V[1]) / a00
+
+
+def forward_kinematics(params: TrevisaniParams, beta12: ArrayLike) -> np.ndarray:
+    """End-effector position X [m], shape (2,), from pulley angles β1, β2 [rad] (eqs. 1–3):
+    :func:`pulley_position`."""
     b1, b2 = np.asarray(beta12, dtype=float)
-    L1 = params.L0 - params.r * b1
-    L2 = params.L0 - params.r * b2
-    xb = (params.L_B**2 + L1**2 - L2**2) / (2.0 * params.L_B)  # x measured from A1
-    return np.array([xb - params.L_B / 2.0, np.sqrt(L1**2 - xb**2) - params.L_A / 2.0])
+    X = np.empty(2)
+    pulley_position(params.packed, float(b1), float(b2), X)
+    return X
 
 
 def forward_velocity(params: TrevisaniParams, X: ArrayLike, beta_dot12: ArrayLike) -> np.ndarray:
-    """End-effector velocity Ẋ [m/s], shape (2,), from β̇1, β̇2 [rad/s] at X (eq. 8).
-
-    Singular on side A1A2 (y = −L_A/2), where cables 1 and 2 are collinear.
-    """
-    return np.linalg.solve(pulley_jacobian(params, X)[:2], np.asarray(beta_dot12, dtype=float))
+    """End-effector velocity Ẋ [m/s], shape (2,), from β̇1, β̇2 [rad/s] at X (eq. 8):
+    :func:`pulley_velocity`. Singular on side A1A2 (y = −L_A/2)."""
+    bd1, bd2 = np.asarray(beta_dot12, dtype=float)
+    V = np.empty(2)
+    pulley_velocity(
+        params.packed, params.anchors, np.asarray(X, dtype=float), float(bd1), float(bd2), V
+    )
+    return V
 
 
 # ---------------------------------------------------------------------------------------------
@@ -198,16 +267,14 @@ def scara_inverse_kinematics(params: TrevisaniParams, X: ArrayLike, branch: int 
     """
     if branch not in (1, -1):
         raise ValueError(f"branch must be +1 or -1, got {branch}")
-    x1, y1 = np.asarray(X, dtype=float) - params.base
-    z1, z2 = params.z1, params.z2
-    c2 = (x1**2 + y1**2 - z1**2 - z2**2) / (2.0 * z1 * z2)
-    if abs(c2) > 1.0:
+    X = np.asarray(X, dtype=float)
+    ok, p1, p2 = scara_angles(params.packed, float(X[0]), float(X[1]), branch)
+    if not ok:
         raise ValueError(f"X = {X} is out of the SCARA's reach")
-    p2r = np.arctan2(branch * np.sqrt(1.0 - c2**2), c2)
-    p1 = np.arctan2(y1, x1) - np.arctan2(z2 * np.sin(p2r), z2 * np.cos(p2r) + z1)
-    p1 = (p1 + np.pi) % (2.0 * np.pi) - np.pi
-    if p1 == -np.pi:
-        p1 = np.pi
+    p2r = p2 - p1
+    p1 = (p1 + math.pi) % (2.0 * math.pi) - math.pi
+    if p1 == -math.pi:
+        p1 = math.pi
     return np.array([p1, p1 + p2r])
 
 
@@ -257,52 +324,75 @@ def scara_bias(params: TrevisaniParams, phi: ArrayLike, phi_dot: ArrayLike) -> n
 # ---------------------------------------------------------------------------------------------
 
 
-def _scara_task_terms(
-    params: TrevisaniParams, X: np.ndarray, Xdot: np.ndarray, branch: int
-) -> tuple[np.ndarray, np.ndarray]:
-    """SCARA inertia J_k⁻ᵀ M_φ J_k⁻¹ [kg] and bias force [N] in task space (the −F_S of eq. 23).
+# The parameters as one float64 vector (TrevisaniParams.packed), the form in which the model's
+# plain functions below take them so that numba compiles them unchanged: indices.
+G_LA, G_LB, G_Z1, G_Z2, G_LINK_MASS, G_M, G_J, G_C, G_R, G_TAU_MAX = range(10)
+G_L0, G_BASE_X, G_BASE_Y, G_IN1, G_IN2 = range(10, 15)
+N_PACKED = 15
+
+
+def scara_angles(geom: np.ndarray, x: float, y: float, branch: int) -> tuple[bool, float, float]:
+    """The SCARA's inverse kinematics (eq. 10) on ``branch`` (±1) at the tip X = (x, y) [m]:
+    (in reach, φ1, φ2), the absolute link angles [rad] (φ1 not wrapped). ``geom``:
+    :attr:`TrevisaniParams.packed`."""
+    x1 = x - geom[G_BASE_X]
+    y1 = y - geom[G_BASE_Y]
+    z1 = geom[G_Z1]
+    z2 = geom[G_Z2]
+    c2 = (x1**2 + y1**2 - z1**2 - z2**2) / (2.0 * z1 * z2)
+    if abs(c2) > 1.0:
+        return False, 0.0, 0.0
+    p2r = math.atan2(branch * math.sqrt(1.0 - c2**2), c2)
+    p1 = math.atan2(y1, x1) - math.atan2(z2 * math.sin(p2r), z2 * math.cos(p2r) + z1)
+    return True, p1, p1 + p2r
+
+
+def scara_task_terms(
+    geom: np.ndarray,
+    x: float,
+    y: float,
+    vx: float,
+    vy: float,
+    branch: int,
+    m_x: np.ndarray,
+    b_x: np.ndarray,
+) -> bool:
+    """SCARA inertia J_k⁻ᵀ M_φ J_k⁻¹ [kg] into ``m_x`` (2, 2) and bias force [N] into ``b_x``
+    (2,) in task space (the −F_S of eq. 23) at X = (x, y) [m], Ẋ = (vx, vy) [m/s]. Returns
+    False (outputs untouched) when X is out of the SCARA's reach.
 
     The 2×2 algebra of :func:`scara_inverse_kinematics`, :func:`scara_jacobian`,
     :func:`scara_mass_matrix` and :func:`scara_bias` written out in scalars (J_k⁻¹ in closed
-    form): a control law evaluates it every period, and NumPy's per-call cost dominates
-    arrays this small.
+    form): the one implementation for the Python model, the computed-torque law and their
+    compiled forms (numba compiles it as it is).
     """
-    if branch not in (1, -1):
-        raise ValueError(f"branch must be +1 or -1, got {branch}")
-    base = params.base
-    x1 = float(X[0]) - float(base[0])
-    y1 = float(X[1]) - float(base[1])
-    z1, z2 = params.z1, params.z2
-    c2 = (x1**2 + y1**2 - z1**2 - z2**2) / (2.0 * z1 * z2)
-    if abs(c2) > 1.0:
-        raise ValueError(f"X = {X} is out of the SCARA's reach")
-    p2r = math.atan2(branch * math.sqrt(1.0 - c2**2), c2)
-    p1 = math.atan2(y1, x1) - math.atan2(z2 * math.sin(p2r), z2 * math.cos(p2r) + z1)
-    p2 = p1 + p2r
+    ok, p1, p2 = scara_angles(geom, x, y, branch)
+    if not ok:
+        return False
+    z1 = geom[G_Z1]
+    z2 = geom[G_Z2]
     s1, c1, s2, c2a = math.sin(p1), math.cos(p1), math.sin(p2), math.cos(p2)
     # J_k = [[−z1 s1, −z2 s2], [z1 c1, z2 c2]], det = z1 z2 sin(φ2 − φ1)
     det = z1 * z2 * (s2 * c1 - c2a * s1)
     i00, i01 = z2 * c2a / det, z2 * s2 / det
     i10, i11 = -z1 * c1 / det, -z1 * s1 / det
-    vx, vy = float(Xdot[0]), float(Xdot[1])
     w1 = i00 * vx + i01 * vy
     w2 = i10 * vx + i11 * vy
     # M_φ = [[A, k], [k, B]] (scara_mass_matrix)
-    m = params.link_mass
-    in1, in2 = params.link_inertia
+    m = geom[G_LINK_MASS]
+    in1 = geom[G_IN1]
+    in2 = geom[G_IN2]
     a1, a2 = z1 / 2.0, z2 / 2.0
     big_a = in1 + m * a1**2 + m * z1**2
     big_b = in2 + m * a2**2
     k = m * z1 * a2 * math.cos(p1 - p2)
-    # M_φ J_k⁻¹
+    # M_φ J_k⁻¹, then J_k⁻ᵀ M_φ J_k⁻¹
     n00, n01 = big_a * i00 + k * i10, big_a * i01 + k * i11
     n10, n11 = k * i00 + big_b * i10, k * i01 + big_b * i11
-    m_x = np.array(
-        [
-            [i00 * n00 + i10 * n10, i00 * n01 + i10 * n11],
-            [i01 * n00 + i11 * n10, i01 * n01 + i11 * n11],
-        ]
-    )
+    m_x[0, 0] = i00 * n00 + i10 * n10
+    m_x[0, 1] = i00 * n01 + i10 * n11
+    m_x[1, 0] = i01 * n00 + i11 * n10
+    m_x[1, 1] = i01 * n01 + i11 * n11
     # J̇_k φ̇ (eq. 13's velocity term): the tip's centripetal acceleration.
     w1s, w2s = w1 * w1, w2 * w2
     jx = -z1 * c1 * w1s - z2 * c2a * w2s
@@ -312,8 +402,72 @@ def _scara_task_terms(
     kb = m * z1 * a2 * math.sin(p1 - p2)  # scara_bias: c_φ = (kb ω2², −kb ω1²)
     r0 = kb * w2s - (big_a * q0 + k * q1)
     r1 = -kb * w1s - (k * q0 + big_b * q1)
-    b_x = np.array([i00 * r0 + i10 * r1, i01 * r0 + i11 * r1])
-    return m_x, b_x
+    b_x[0] = i00 * r0 + i10 * r1
+    b_x[1] = i01 * r0 + i11 * r1
+    return True
+
+
+def scara_dynamics_terms(
+    geom: np.ndarray,
+    anchors: np.ndarray,
+    x: float,
+    y: float,
+    vx: float,
+    vy: float,
+    branch: int,
+    mass: np.ndarray,
+    bias: np.ndarray,
+    U: np.ndarray,
+    L: np.ndarray,
+    m_s: np.ndarray,
+    b_s: np.ndarray,
+) -> bool:
+    """Eq. (25)'s M_eqX [kg·m] into ``mass`` (2, 2) and N_X [N·m] into ``bias`` (2,), the unit
+    cable vectors u_i into ``U`` (n, 2) and the lengths L_i [m] into ``L`` (n,) at X = (x, y)
+    [m], Ẋ = (vx, vy) [m/s], for the anchors A_i (n, 2) [m]; ``m_s`` (2, 2), ``b_s`` (2,)
+    receive the SCARA's terms (:func:`scara_task_terms`). Returns False when X is out of the
+    SCARA's reach.
+
+    The one implementation of the model terms: :func:`dynamics_terms` (the computed-torque law,
+    the plant's :func:`task_acceleration`) calls it as it is, the compiled law compiles it.
+    """
+    if not scara_task_terms(geom, x, y, vx, vy, branch, m_s, b_s):
+        return False
+    n = anchors.shape[0]
+    r = geom[G_R]
+    jr = geom[G_J] / r**2
+    cr = geom[G_C] / r**2
+    uu00 = 0.0
+    uu01 = 0.0
+    uu11 = 0.0
+    for i in range(n):
+        dx = x - anchors[i, 0]
+        dy = y - anchors[i, 1]
+        length = math.sqrt(dx * dx + dy * dy)
+        ux = dx / length
+        uy = dy / length
+        L[i] = length
+        U[i, 0] = ux
+        U[i, 1] = uy
+        uu00 += ux * ux
+        uu01 += ux * uy
+        uu11 += uy * uy
+    pm = geom[G_M]
+    mass[0, 0] = (uu00 * jr + m_s[0, 0] + pm) * r
+    mass[0, 1] = (uu01 * jr + m_s[0, 1]) * r
+    mass[1, 0] = (uu01 * jr + m_s[1, 0]) * r
+    mass[1, 1] = (uu11 * jr + m_s[1, 1] + pm) * r
+    vv = vx * vx + vy * vy
+    bias0 = 0.0
+    bias1 = 0.0
+    for i in range(n):
+        ud = U[i, 0] * vx + U[i, 1] * vy
+        per_cable = cr * ud + jr * ((vv - ud * ud) / L[i])  # (c/r²) L̇_i + (J/r²) h_i
+        bias0 += U[i, 0] * per_cable
+        bias1 += U[i, 1] * per_cable
+    bias[0] = (bias0 + b_s[0]) * r
+    bias[1] = (bias1 + b_s[1]) * r
+    return True
 
 
 def _centripetal(u: np.ndarray, L: np.ndarray, Xdot: np.ndarray) -> np.ndarray:
@@ -323,74 +477,46 @@ def _centripetal(u: np.ndarray, L: np.ndarray, Xdot: np.ndarray) -> np.ndarray:
 
 def m_eqx(params: TrevisaniParams, X: ArrayLike, branch: int = 1) -> np.ndarray:
     """M_eqX(X) of eq. (25) [kg·m], shape (2, 2): r × the task-space mass matrix."""
-    X = np.asarray(X, dtype=float)
-    u = cable_jacobian(params, X)
-    m_s, _ = _scara_task_terms(params, X, np.zeros(2), branch)
-    return params.r * (params.m * np.eye(2) + (params.J / params.r**2) * (u.T @ u) + m_s)
+    return dynamics_terms(params, X, np.zeros(2), branch)[0]
 
 
 def n_x(params: TrevisaniParams, X: ArrayLike, Xdot: ArrayLike, branch: int = 1) -> np.ndarray:
     """N_X(X, Ẋ) of eq. (25) [N·m], shape (2,): pulley friction and velocity-product terms, × r."""
-    X = np.asarray(X, dtype=float)
-    Xdot = np.asarray(Xdot, dtype=float)
-    u = cable_jacobian(params, X)
-    L = cable_lengths(params, X)
-    _, b_s = _scara_task_terms(params, X, Xdot, branch)
-    r = params.r
-    pulleys = u.T @ ((params.c / r**2) * (u @ Xdot) + (params.J / r**2) * _centripetal(u, L, Xdot))
-    return r * (pulleys + b_s)
+    return dynamics_terms(params, X, Xdot, branch)[1]
 
 
 def dynamics_terms(
     params: TrevisaniParams, X: ArrayLike, Xdot: ArrayLike, branch: int = 1
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """M_eqX [kg·m] (2, 2), N_X [N·m] (2,), U (4, 2) and L [m] (4,) at (X, Ẋ) in one pass.
+    """M_eqX [kg·m] (2, 2), N_X [N·m] (2,), U (4, 2) and L [m] (4,) at (X, Ẋ) in one pass
+    (:func:`scara_dynamics_terms`).
 
-    The same numbers as :func:`m_eqx`, :func:`n_x`, :func:`cable_jacobian` and
-    :func:`cable_lengths` (the same operations), with the cable geometry and the SCARA's
-    task-space terms evaluated once instead of once per function: a control law needs all four
-    every period.
+    Raises:
+        ValueError: a branch other than ±1, or X out of the SCARA's reach.
     """
+    if branch not in (1, -1):
+        raise ValueError(f"branch must be +1 or -1, got {branch}")
     X = np.asarray(X, dtype=float)
     Xdot = np.asarray(Xdot, dtype=float)
-    d = X - params.anchors
-    L = np.sqrt(np.einsum("ij,ij->i", d, d))
-    u = d / L[:, None]
-    # the SCARA inertia does not depend on Ẋ: m_eqx's call with Ẋ = 0 gives the same m_s
-    m_s, b_s = _scara_task_terms(params, X, Xdot, branch)
-    r = params.r
-    jr = params.J / r**2
-    mass = u.T @ u
-    mass *= jr
-    mass += m_s
-    mass[0, 0] += params.m
-    mass[1, 1] += params.m
-    mass *= r
-    ud = u @ Xdot
-    per_cable = (params.c / r**2) * ud + jr * ((Xdot @ Xdot - ud * ud) / L)
-    bias = u.T @ per_cable
-    bias += b_s
-    bias *= r
-    return mass, bias, u, L
+    n = params.anchors.shape[0]
+    mass, bias = np.empty((2, 2)), np.empty(2)
+    U, L = np.empty((n, 2)), np.empty(n)
+    x, y, vx, vy = float(X[0]), float(X[1]), float(Xdot[0]), float(Xdot[1])
+    scara = (np.empty((2, 2)), np.empty(2))
+    if not scara_dynamics_terms(
+        params.packed, params.anchors, x, y, vx, vy, branch, mass, bias, U, L, *scara
+    ):
+        raise ValueError(f"X = {X} is out of the SCARA's reach")
+    return mass, bias, U, L
 
 
 def task_acceleration(
     params: TrevisaniParams, X: ArrayLike, Xdot: ArrayLike, tau: ArrayLike, branch: int = 1
 ) -> np.ndarray:
     """Ẍ [m/s²], shape (2,), under pulley torques τ [N·m], shape (4,): eq. (25) solved for Ẍ."""
-    X = np.asarray(X, dtype=float)
-    Xdot = np.asarray(Xdot, dtype=float)
-    u = cable_jacobian(params, X)
-    L = cable_lengths(params, X)
-    m_s, b_s = _scara_task_terms(params, X, Xdot, branch)
-    r = params.r
-    mass = params.m * np.eye(2) + (params.J / r**2) * (u.T @ u) + m_s
-    bias = (
-        u.T @ ((params.c / r**2) * (u @ Xdot) + (params.J / r**2) * _centripetal(u, L, Xdot)) + b_s
-    )
-    # S τ / r is the cable force on the end-effector if the pulleys were massless [N].
-    force = -(u.T @ np.asarray(tau, dtype=float)) / r
-    return np.linalg.solve(mass, force - bias)
+    mass, bias, U, _ = dynamics_terms(params, X, Xdot, branch)
+    # S τ = −Uᵀ τ [N·m]: the cable force on the end-effector, × r, if the pulleys were massless
+    return np.linalg.solve(mass, -(U.T @ np.asarray(tau, dtype=float)) - bias)
 
 
 def cable_tensions(

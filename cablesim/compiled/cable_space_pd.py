@@ -4,17 +4,20 @@ kernel.
 The law, u = Kp (q_d − q) − Kv q̇ + Q + r Q_G + Ks (r q̇ − L̇1) [N·m] with q_d = (L2_d − L0)/r,
 Q_G = −t_G and Q = −r (t − t_G), is the Python controller's own
 :func:`~cablesim.control.cable_space_pd.cable_space_pd_torques` (and L2_d = L1(x_d) − t_d/K,
-:func:`~cablesim.control.cable_space_pd.stretched_target`), compiled here. The kernel adds what
-the Python controller keeps in its objects: the target memory, the tension distribution t
-(W t = w, W = −Jᵀ, w = −m g or 0, through :mod:`cablesim.compiled.tension`), its minimum-norm
-part t_G = W⁺ w, and the planar kinematics J(x), L1(x) of ``cablesim.analytic.khosravi2011``,
-evaluated where the Python controller evaluates them.
+:func:`~cablesim.control.cable_space_pd.stretched_target`), compiled here, as are the
+planar kinematics J(x), L1(x) (:func:`~cablesim.analytic.khosravi2011.planar_cable_kinematics`)
+and the target memory (:class:`~cablesim.control.cable_space_pd.TargetMemory` and the functions
+that update it). The minimum-norm part t_G = W⁺ w is :func:`cablesim.compiled.tension.
+minimum_norm`, which the Python controller calls too. The kernel's own part is the tension
+distribution t (W t = w, W = −Jᵀ, w = −m g or 0, through :mod:`cablesim.compiled.tension`),
+which the Python controller solves with DAQP, evaluated where the Python controller evaluates it.
 
 Covered:
 
 - cable-space target (``target_rest_length``) and trajectory target (the reference point's
   (x, y, yaw) is the pose target x_d; when it changes, the distribution at x_d is solved and
-  L2_d = L1(x_d) − t_d/K is kept in the params arrays, exactly as ``_set_pose_target`` keeps it);
+  L2_d = L1(x_d) − t_d/K is held in the params' target memory by the controller's own
+  ``hold_pose_target``);
 - ``internal_force = "current"`` (one distribution per call at the state's Jacobian, or at
   J(task_position) when the state has none of shape (m, 3)) and ``"target"`` (the distribution
   at the target pose, solved once per target and kept);
@@ -48,7 +51,7 @@ import numba
 import numpy as np
 from numba.extending import register_jitable
 
-from cablesim.analytic.khosravi2011 import EquilibriumNotFound
+from cablesim.analytic.khosravi2011 import EquilibriumNotFound, planar_cable_kinematics
 from cablesim.compiled.buffers import CompiledController, status_code
 from cablesim.compiled.tension import (
     FALLBACK_CLIP,
@@ -63,8 +66,17 @@ from cablesim.compiled.tension import (
     solve_distribution,
 )
 from cablesim.control.cable_space_pd import (
+    HAS_SOLUTION,
     CableSpacePD,
+    TargetMemory,
     cable_space_pd_torques,
+    copy_target_memory,
+    forget_pose_target,
+    forget_solution,
+    hold_pose,
+    hold_pose_target,
+    hold_solution,
+    is_new_pose_target,
     motor_angle_of,
     stretched_target,
 )
@@ -92,16 +104,27 @@ _PSEUDO_INVERSE = status_code("pseudo_inverse")
 _LEAST_VIOLATION = status_code("fallback:least_violation")
 _CLIP = status_code("fallback:clip")
 
-# the law's plain functions (cablesim.control.cable_space_pd), compiled where the kernel calls them
+# the law's and the model's plain functions (cablesim.control.cable_space_pd,
+# cablesim.analytic.khosravi2011), compiled where the kernel calls them
+register_jitable(planar_cable_kinematics)
 register_jitable(motor_angle_of)
 register_jitable(stretched_target)
 register_jitable(cable_space_pd_torques)
+for _memory_function in (
+    is_new_pose_target,
+    hold_solution,
+    hold_pose,
+    hold_pose_target,
+    forget_solution,
+    forget_pose_target,
+):
+    register_jitable(_memory_function)
 
 
 # cfg entries
 _FIXED, _AT_TARGET, _METHOD, _FALLBACK = 0, 1, 2, 3
-# memory entries (mem)
-_HAS_KEY, _HAS_SOLUTION, _SOL_STATUS, _SOL_FEASIBLE = 0, 1, 2, 3
+# report entries: the status code and feasibility of the held target distribution
+_SOL_STATUS, _SOL_FEASIBLE = 0, 1
 
 
 class CableSpacePDParams(NamedTuple):
@@ -121,14 +144,11 @@ class CableSpacePDParams(NamedTuple):
     t_ref: np.ndarray  # (m,) QP target tensions [N]
     rho: np.ndarray  # (m,) QP weights
     cost: np.ndarray  # (m,) LP cost
-    # memory (updated in place): has pose key, has target solution, its status code, feasible
-    mem: np.ndarray  # (4,) int64
-    target_key: np.ndarray  # (3,) last trajectory pose target (x, y, φ) [m, m, rad]
-    target_pose: np.ndarray  # (3,) target pose [m, m, rad]
-    target_rest_length: np.ndarray  # (m,) L2_d [m]
-    target_tensions: np.ndarray  # (m,) distribution at the target pose [N]
-    target_W: np.ndarray  # (3, m) W = −J(x_d)ᵀ
+    # the controller's target memory (updated in place), as CableSpacePD keeps it
+    target: TargetMemory
+    report: np.ndarray  # (2,) int64: status code and feasibility of the held distribution
     # work arrays
+    jacobian: np.ndarray  # (m, 3) J(x)
     W: np.ndarray  # (3, m)
     tensions: np.ndarray  # (m,) [N]
     gravity_tension: np.ndarray  # (m,) t_G = W⁺ w [N]
@@ -137,25 +157,16 @@ class CableSpacePDParams(NamedTuple):
 
 
 @numba.njit(cache=True)
-def _structure_matrix(x, y, phi, anchors, attachments, W, lengths):
-    """W = −J(x)ᵀ, shape (3, m), into ``W``, and L1(x) [m], shape (m,), into ``lengths``, for
-    the pose (x, y, φ) [m, m, rad], as ``cable_jacobian`` and ``cable_lengths`` compute them."""
-    c = np.cos(phi)
-    s = np.sin(phi)
-    for i in range(anchors.shape[0]):
-        bx = attachments[i, 0]
-        by = attachments[i, 1]
-        rbx = bx * c + by * (-s)
-        rby = bx * s + by * c
-        dx = x + rbx - anchors[i, 0]
-        dy = y + rby - anchors[i, 1]
-        norm = np.sqrt(dx * dx + dy * dy)
-        sx = dx / norm
-        sy = dy / norm
-        W[0, i] = -sx
-        W[1, i] = -sy
-        W[2, i] = -(rbx * sy - rby * sx)
-        lengths[i] = norm
+def _structure_matrix(x, y, phi, p, W, lengths):
+    """W = −J(x)ᵀ, shape (3, m), into ``W`` and L1(x) [m], shape (m,), into ``lengths`` at the
+    pose (x, y, φ) [m, m, rad]: the model's :func:`planar_cable_kinematics` (J into the params'
+    work array ``jacobian``)."""
+    jac = p.jacobian
+    planar_cable_kinematics(x, y, phi, p.anchors, p.attachments, jac, lengths)
+    for i in range(jac.shape[0]):
+        W[0, i] = -jac[i, 0]
+        W[1, i] = -jac[i, 1]
+        W[2, i] = -jac[i, 2]
 
 
 @numba.njit(cache=True)
@@ -203,19 +214,15 @@ def _distribute(p, W, t_out):
 
 @numba.njit(cache=True)
 def _set_target(p, W, t_out):
-    """The distribution at the target pose, whose W = −J(x_d)ᵀ is in ``W``, kept with that W
+    """The distribution at the target pose, whose W = −J(x_d)ᵀ is in ``W``, held with that W
     as the target solution. Returns the error code (0: the memory is updated; otherwise it is
     left as it was)."""
     err, status, feasible = _distribute(p, W, t_out)
     if err != 0:
         return err
-    m = t_out.shape[0]
-    p.target_W[:, :] = W
-    for i in range(m):
-        p.target_tensions[i] = t_out[i]
-    p.mem[_HAS_SOLUTION] = 1
-    p.mem[_SOL_STATUS] = status
-    p.mem[_SOL_FEASIBLE] = feasible
+    hold_solution(p.target, W, t_out)
+    p.report[_SOL_STATUS] = status
+    p.report[_SOL_FEASIBLE] = feasible
     return 0
 
 
@@ -236,25 +243,16 @@ def cable_space_pd_kernel(t, state, ref, p, out):
         x = ref.position[0]
         y = ref.position[1]
         phi = ref.yaw[0]
-        key = p.target_key
-        same = p.mem[_HAS_KEY] == 1 and x == key[0] and y == key[1] and phi == key[2]
-        if not same:
-            _structure_matrix(x, y, phi, p.anchors, p.attachments, W, lengths)
+        if is_new_pose_target(p.target, x, y, phi):
+            _structure_matrix(x, y, phi, p, W, lengths)
             err = _set_target(p, W, p.tensions)
             if err != 0:
                 return err
-            key[0] = x
-            key[1] = y
-            key[2] = phi
-            p.target_pose[0] = x
-            p.target_pose[1] = y
-            p.target_pose[2] = phi
-            p.mem[_HAS_KEY] = 1
             # stretch the cables by t_d / K at x_d so that they carry exactly t_d there
-            p.target_rest_length[:] = stretched_target(lengths, p.target_tensions, K)
-    elif cfg[_AT_TARGET] == 1 and p.mem[_HAS_SOLUTION] == 0:
-        tp = p.target_pose
-        _structure_matrix(tp[0], tp[1], tp[2], p.anchors, p.attachments, W, lengths)
+            hold_pose_target(p.target, x, y, phi, lengths, K)
+    elif cfg[_AT_TARGET] == 1 and p.target.flags[HAS_SOLUTION] == 0:
+        tp = p.target.pose
+        _structure_matrix(tp[0], tp[1], tp[2], p, W, lengths)
         err = _set_target(p, W, p.tensions)
         if err != 0:
             return err
@@ -270,21 +268,20 @@ def cable_space_pd_kernel(t, state, ref, p, out):
         else:
             # a state without the cable Jacobian: from the pose, as the plant would give it
             tp = state.task_position
-            _structure_matrix(tp[0], tp[1], tp[2], p.anchors, p.attachments, W, lengths)
+            _structure_matrix(tp[0], tp[1], tp[2], p, W, lengths)
         err, status, feasible = _distribute(p, W, tensions)
         if err != 0:
             return err
     else:
-        W[:, :] = p.target_W
-        for i in range(m):
-            tensions[i] = p.target_tensions[i]
-        status = p.mem[_SOL_STATUS]
-        feasible = p.mem[_SOL_FEASIBLE]
+        W[:, :] = p.target.W
+        tensions[:] = p.target.tensions
+        status = p.report[_SOL_STATUS]
+        feasible = p.report[_SOL_FEASIBLE]
 
     g = p.gravity_tension
     minimum_norm(W, p.wrench, g)
     cable_space_pd_torques(
-        p.kp, p.kv, p.ks, r, p.L0, p.target_rest_length, state.motor_angle,
+        p.kp, p.kv, p.ks, r, p.L0, p.target.rest_length, state.motor_angle,
         state.motor_velocity, state.cable_velocity, tensions, g, out.command, p.internal_force,
     )  # fmt: skip
     out.tension_command[:] = tensions
@@ -319,12 +316,16 @@ def compile_cable_space_pd(controller: CableSpacePD) -> CompiledController | Non
     fixed = memory["fixed_target"]
     at_target = controller.internal_force == "target"
 
-    target_pose = np.zeros(3)
     if fixed and at_target:
         try:
-            target_pose = np.asarray(controller.target_pose(), dtype=np.float64).copy()
+            controller.target_pose()  # held in the controller's memory, copied below
         except EquilibriumNotFound:
             return None
+    # the controller's memory as reset leaves it; the kernel distributes at its first call
+    target = copy_target_memory(controller.target_memory)
+    if not fixed:
+        forget_pose_target(target)
+    forget_solution(target)
 
     solver = memory["solver"]
     if solver is not None:
@@ -355,12 +356,9 @@ def compile_cable_space_pd(controller: CableSpacePD) -> CompiledController | Non
         t_ref=t_ref,
         rho=rho,
         cost=cost,
-        mem=np.zeros(4, dtype=np.int64),
-        target_key=np.zeros(3),
-        target_pose=target_pose,
-        target_rest_length=(_vector(controller.target_rest_length, m) if fixed else np.zeros(m)),
-        target_tensions=np.zeros(m),
-        target_W=np.zeros((3, m)),
+        target=target,
+        report=np.zeros(2, dtype=np.int64),
+        jacobian=np.zeros((m, 3)),
         W=np.zeros((3, m)),
         tensions=np.zeros(m),
         gravity_tension=np.zeros(m),
@@ -381,8 +379,7 @@ def compile_cable_space_pd(controller: CableSpacePD) -> CompiledController | Non
 
 
 def reset_cable_space_pd(params: CableSpacePDParams) -> None:
-    """What :meth:`CableSpacePD.reset` does, on the params' memory: forget a trajectory target
-    (a cable-space target and its solution stay)."""
+    """What :meth:`CableSpacePD.reset` does, on the params' memory (the same function): forget
+    a trajectory target (a cable-space target and its solution stay)."""
     if params.cfg[_FIXED] == 0:
-        params.mem[_HAS_KEY] = 0
-        params.mem[_HAS_SOLUTION] = 0
+        forget_pose_target(params.target)

@@ -2,9 +2,10 @@
 
 :func:`compile_computed_torque` turns a :class:`~cablesim.control.computed_torque.ComputedTorque`
 into a :class:`~cablesim.compiled.buffers.CompiledController` whose kernel does what
-``ComputedTorque.compute`` does, with the same operations in the same order where the Python code
-spells them out (:func:`~cablesim.analytic.trevisani2006.dynamics_terms` and its SCARA terms) and
-closed forms where it calls LAPACK (the 2×2 solve of the pulley feedback):
+``ComputedTorque.compute`` does. The SCARA model's terms are the Python model's own
+:func:`~cablesim.analytic.trevisani2006.scara_dynamics_terms` (behind
+:func:`~cablesim.analytic.trevisani2006.dynamics_terms`), compiled; the rest follows the Python
+law's operations, with closed forms where it calls LAPACK (the 2×2 solve of the pulley feedback):
 
     a = Ẍ_ref + K_d ė + K_p e,   S(X)τ = M_eqX a + N_X,
     β̈ = −(U a + h)/r,   offset = J β̈ + c β̇ [N·m],   W = −Uᵀ,   w = (S(X)τ − W offset)/r [N],
@@ -37,7 +38,18 @@ from typing import TYPE_CHECKING, Any, cast
 
 import numba
 import numpy as np
+from numba.extending import register_jitable
 
+from cablesim.analytic.trevisani2006 import (
+    G_R,
+    G_TAU_MAX,
+    N_PACKED,
+    pulley_position,
+    pulley_velocity,
+    scara_angles,
+    scara_dynamics_terms,
+    scara_task_terms,
+)
 from cablesim.compiled.buffers import CompiledController, status_code
 from cablesim.compiled.tension import (
     METHOD_PINV,
@@ -105,105 +117,21 @@ _ST_FALLBACK = (
     status_code("fallback:none"),
 )
 
-# Indices into the geometry array ``geom`` of the params tuple.
-_G_LA, _G_LB, _G_Z1, _G_Z2, _G_LINK_MASS, _G_M, _G_J, _G_C, _G_R, _G_TAU_MAX = range(10)
-_G_L0, _G_BASE_X, _G_BASE_Y, _G_IN1, _G_IN2 = range(10, 15)
-_N_GEOM = 15
-
-
-@numba.njit(cache=True)
-def scara_angles(geom, x, y, branch):  # pragma: no cover - compiled
-    """The SCARA's inverse kinematics on ``branch`` (±1) at the tip X = (x, y) [m]: (in reach,
-    φ1, φ2), the absolute link angles [rad] (φ1 not wrapped), as
-    ``trevisani2006._scara_task_terms`` computes them. ``geom``: :func:`scara_geometry`."""
-    x1 = x - geom[_G_BASE_X]
-    y1 = y - geom[_G_BASE_Y]
-    z1 = geom[_G_Z1]
-    z2 = geom[_G_Z2]
-    c2 = (x1**2 + y1**2 - z1**2 - z2**2) / (2.0 * z1 * z2)
-    if abs(c2) > 1.0:
-        return False, 0.0, 0.0
-    p2r = math.atan2(branch * math.sqrt(1.0 - c2**2), c2)
-    p1 = math.atan2(y1, x1) - math.atan2(z2 * math.sin(p2r), z2 * math.cos(p2r) + z1)
-    return True, p1, p1 + p2r
-
-
-@numba.njit(cache=True)
-def scara_task_terms(geom, x, y, vx, vy, branch, m_x, b_x):  # pragma: no cover - compiled
-    """SCARA task-space inertia [kg] into ``m_x`` (2, 2) and bias force [N] into ``b_x`` (2,) at
-    X = (x, y) [m], Ẋ = (vx, vy) [m/s]: ``trevisani2006._scara_task_terms`` operation by operation.
-    Returns False when X is out of the SCARA's reach."""
-    ok, p1, p2 = scara_angles(geom, x, y, branch)
-    if not ok:
-        return False
-    z1 = geom[_G_Z1]
-    z2 = geom[_G_Z2]
-    s1, c1, s2, c2a = math.sin(p1), math.cos(p1), math.sin(p2), math.cos(p2)
-    det = z1 * z2 * (s2 * c1 - c2a * s1)
-    i00, i01 = z2 * c2a / det, z2 * s2 / det
-    i10, i11 = -z1 * c1 / det, -z1 * s1 / det
-    w1 = i00 * vx + i01 * vy
-    w2 = i10 * vx + i11 * vy
-    m = geom[_G_LINK_MASS]
-    in1 = geom[_G_IN1]
-    in2 = geom[_G_IN2]
-    a1, a2 = z1 / 2.0, z2 / 2.0
-    big_a = in1 + m * a1**2 + m * z1**2
-    big_b = in2 + m * a2**2
-    k = m * z1 * a2 * math.cos(p1 - p2)
-    n00, n01 = big_a * i00 + k * i10, big_a * i01 + k * i11
-    n10, n11 = k * i00 + big_b * i10, k * i01 + big_b * i11
-    m_x[0, 0] = i00 * n00 + i10 * n10
-    m_x[0, 1] = i00 * n01 + i10 * n11
-    m_x[1, 0] = i01 * n00 + i11 * n10
-    m_x[1, 1] = i01 * n01 + i11 * n11
-    w1s, w2s = w1 * w1, w2 * w2
-    jx = -z1 * c1 * w1s - z2 * c2a * w2s
-    jy = -z1 * s1 * w1s - z2 * s2 * w2s
-    q0 = i00 * jx + i01 * jy
-    q1 = i10 * jx + i11 * jy
-    kb = m * z1 * a2 * math.sin(p1 - p2)
-    r0 = kb * w2s - (big_a * q0 + k * q1)
-    r1 = -kb * w1s - (k * q0 + big_b * q1)
-    b_x[0] = i00 * r0 + i10 * r1
-    b_x[1] = i01 * r0 + i11 * r1
-    return True
+# the model's plain functions (cablesim.analytic.trevisani2006), compiled where the kernels call
+# them (here and in cablesim.compiled.plant_trevisani)
+register_jitable(scara_angles)
+register_jitable(scara_task_terms)
+register_jitable(scara_dynamics_terms)
+register_jitable(pulley_position)
+register_jitable(pulley_velocity)
 
 
 @numba.njit(cache=True)
 def _pulley_feedback(geom, anchors, beta, beta_dot, X, V):  # pragma: no cover - compiled
-    """X [m] and Ẋ [m/s] into ``X``, ``V`` (2,) from pulley angles [rad] and rates [rad/s] 1, 2
-    (``forward_kinematics``, ``forward_velocity``: eqs. 3 and 8). The 2×2 system
-    (−u_1/r; −u_2/r) Ẋ = (β̇1, β̇2) is solved by LU with partial pivoting, as LAPACK does."""
-    r = geom[_G_R]
-    L_A = geom[_G_LA]
-    L_B = geom[_G_LB]
-    L1 = geom[_G_L0] - r * beta[0]
-    L2 = geom[_G_L0] - r * beta[1]
-    xb = (L_B**2 + L1**2 - L2**2) / (2.0 * L_B)
-    X[0] = xb - L_B / 2.0
-    X[1] = np.sqrt(L1**2 - xb**2) - L_A / 2.0
-    # rows of pulley_jacobian(X)[:2] = −(X − A_i)/(|X − A_i| r)
-    d0x = X[0] - anchors[0, 0]
-    d0y = X[1] - anchors[0, 1]
-    d1x = X[0] - anchors[1, 0]
-    d1y = X[1] - anchors[1, 1]
-    n0 = np.sqrt(d0x * d0x + d0y * d0y)
-    n1 = np.sqrt(d1x * d1x + d1y * d1y)
-    a00 = -(d0x / n0) / r
-    a01 = -(d0y / n0) / r
-    a10 = -(d1x / n1) / r
-    a11 = -(d1y / n1) / r
-    b0 = beta_dot[0]
-    b1 = beta_dot[1]
-    if abs(a10) > abs(a00):
-        a00, a01, a10, a11 = a10, a11, a00, a01
-        b0, b1 = b1, b0
-    f = a10 * (1.0 / a00)
-    u11 = a11 - f * a01
-    y1 = b1 - f * b0
-    V[1] = y1 / u11
-    V[0] = (b0 - a01 * V[1]) / a00
+    """X [m] and Ẋ [m/s] into ``X``, ``V`` (2,) from pulley angles [rad] and rates [rad/s] 1, 2:
+    the model's :func:`pulley_position` and :func:`pulley_velocity` (eqs. 3 and 8)."""
+    pulley_position(geom, beta[0], beta[1], X)
+    pulley_velocity(geom, anchors, X, beta_dot[0], beta_dot[1], V)
 
 
 @numba.njit(cache=True)
@@ -320,8 +248,8 @@ def _planar_law(state, ref, params, out):  # pragma: no cover - compiled
         attach,
     ) = params
     n = anchors.shape[0]
-    r = geom[_G_R]
-    tau_max = geom[_G_TAU_MAX]
+    r = geom[G_R]
+    tau_max = geom[G_TAU_MAX]
     for k in range(3):
         X[k] = state.task_position[k]
         V[k] = state.task_velocity[k]
@@ -504,10 +432,8 @@ def computed_torque_kernel(t, state, ref, params, out):  # pragma: no cover - co
         return _planar_law(state, ref, params, out)
     n = anchors.shape[0]
     d = X.shape[0]
-    r = geom[_G_R]
-    Jp = geom[_G_J]
-    cp = geom[_G_C]
-    tau_max = geom[_G_TAU_MAX]
+    r = geom[G_R]
+    tau_max = geom[G_TAU_MAX]
     if feedback == _FEEDBACK_PULLEYS:
         _pulley_feedback(geom, anchors, state.motor_angle, state.motor_velocity, X, V)
     else:
@@ -527,38 +453,9 @@ def computed_torque_kernel(t, state, ref, params, out):  # pragma: no cover - co
     bias = np.empty(d)
     if scara:
         x, y, vx, vy = X[0], X[1], V[0], V[1]
-        if not scara_task_terms(geom, x, y, vx, vy, branch, m_s, b_s):
+        if not scara_dynamics_terms(geom, anchors, x, y, vx, vy, branch, M, bias, U, L, m_s, b_s):
             return ERR_REACH
-        for i in range(4):
-            dx = x - anchors[i, 0]
-            dy = y - anchors[i, 1]
-            L[i] = np.sqrt(dx * dx + dy * dy)
-            U[i, 0] = dx / L[i]
-            U[i, 1] = dy / L[i]
-        jr = Jp / r**2
-        uu00 = 0.0
-        uu01 = 0.0
-        uu11 = 0.0
-        for i in range(4):
-            uu00 += U[i, 0] * U[i, 0]
-            uu01 += U[i, 0] * U[i, 1]
-            uu11 += U[i, 1] * U[i, 1]
-        pm = geom[_G_M]
-        M[0, 0] = (uu00 * jr + m_s[0, 0] + pm) * r
-        M[0, 1] = (uu01 * jr + m_s[0, 1]) * r
-        M[1, 0] = (uu01 * jr + m_s[1, 0]) * r
-        M[1, 1] = (uu11 * jr + m_s[1, 1] + pm) * r
         vv = vx * vx + vy * vy
-        cr = cp / r**2
-        bias0 = 0.0
-        bias1 = 0.0
-        for i in range(4):
-            ud = U[i, 0] * vx + U[i, 1] * vy
-            per_cable = cr * ud + jr * ((vv - ud * ud) / L[i])
-            bias0 += U[i, 0] * per_cable
-            bias1 += U[i, 1] * per_cable
-        bias[0] = (bias0 + b_s[0]) * r
-        bias[1] = (bias1 + b_s[1]) * r
     else:
         vv = point_terms(anchors, Jv, cv, r, pmass, pdamp, pgrav, X, V, M, bias, U, L)
     f = np.empty(d)  # S(X)τ [N·m], eq. 26
@@ -650,9 +547,9 @@ def compile_computed_torque(controller: ComputedTorque) -> CompiledController | 
         ):
             return None
     fallback = FALLBACKS.index(opts.fallback)
-    geom = np.zeros(_N_GEOM, dtype=np.float64)
-    geom[_G_R] = p.r
-    geom[_G_TAU_MAX] = p.tau_max
+    geom = np.zeros(N_PACKED, dtype=np.float64)
+    geom[G_R] = p.r
+    geom[G_TAU_MAX] = p.tau_max
     # kp_.scara / kp_.planar say which of the three models p is
     if kp_.scara:
         geom = scara_geometry(p)
@@ -716,14 +613,10 @@ def compile_computed_torque(controller: ComputedTorque) -> CompiledController | 
 
 
 def scara_geometry(p: Any) -> np.ndarray:
-    """The geometry array ``geom`` (15,) of :func:`scara_angles` and :func:`scara_task_terms`
-    for :class:`~cablesim.analytic.trevisani2006.TrevisaniParams` ``p``: (L_A, L_B, z1, z2
-    [m], link mass [kg], payload m [kg], pulley J [kg·m²], c [N·m·s], r [m], τ_max [N·m], L0,
-    base x, base y [m], link inertias [kg·m²])."""
-    in1, in2 = p.link_inertia
-    values = [p.L_A, p.L_B, p.z1, p.z2, p.link_mass, p.m, p.J, p.c, p.r, p.tau_max, p.L0]
-    values += [float(p.base[0]), float(p.base[1]), in1, in2]
-    return np.array(values, dtype=np.float64)
+    """The geometry array ``geom`` of the kernels for
+    :class:`~cablesim.analytic.trevisani2006.TrevisaniParams` ``p``: a writable copy of
+    :attr:`~cablesim.analytic.trevisani2006.TrevisaniParams.packed` (15,)."""
+    return np.array(p.packed, dtype=np.float64)
 
 
 def _default_tol(name: str) -> float:

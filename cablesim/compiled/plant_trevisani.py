@@ -7,8 +7,8 @@ Python model's tolerances.
 No MuJoCo here: the equations are those of :mod:`cablesim.analytic.trevisani2006` (eq. 25 solved
 for Ẍ), in scalars; the SCARA's task-space inertia and bias (its inverse kinematics on the
 model's branch, J_k⁻¹ in closed form) are the computed-torque controller's kernel
-(:func:`cablesim.compiled.computed_torque.scara_task_terms`), which follows the Python model
-operation by operation. With y = (x, y, ẋ, ẏ) (4,) and the pulley torques
+(:func:`cablesim.analytic.trevisani2006.scara_task_terms`, the Python model's own function
+compiled). With y = (x, y, ẋ, ẏ) (4,) and the pulley torques
 τ [N·m] (4,) clipped to ±τ_max:
 
     (m I + (J/r²) UᵀU + J_k⁻ᵀ M_φ J_k⁻¹) Ẍ = −Uᵀ τ / r − Uᵀ ((c/r²) U Ẋ + (J/r²) h) − b_S
@@ -25,20 +25,20 @@ from typing import Any
 import numpy as np
 from numba import njit
 
-from cablesim.analytic.trevisani2006 import TrevisaniModel
-from cablesim.compiled.computed_torque import (
-    _G_C,
-    _G_J,
-    _G_L0,
-    _G_M,
-    _G_R,
-    _G_TAU_MAX,
-    _G_Z1,
-    _G_Z2,
-    scara_angles,
-    scara_geometry,
-    scara_task_terms,
+from cablesim.analytic.trevisani2006 import (
+    G_C,
+    G_J,
+    G_L0,
+    G_M,
+    G_R,
+    G_TAU_MAX,
+    G_Z1,
+    G_Z2,
+    TrevisaniModel,
 )
+
+# the model's SCARA functions, registered for numba where the computed-torque kernel compiles them
+from cablesim.compiled.computed_torque import scara_angles, scara_geometry, scara_task_terms
 
 __all__ = [
     "trevisani_derivative",
@@ -56,7 +56,7 @@ def _acceleration(
     as :func:`cablesim.analytic.trevisani2006.task_acceleration`; ``cables`` (4, 4) receives
     each cable's (L [m], u_x, u_y, h [m/s²]). False (and zeros) out of the SCARA's reach."""
     geom, anchors, branch, m_s, b_s = params[0], params[1], params[2], params[3], params[4]
-    payload, inertia, friction, r = geom[_G_M], geom[_G_J], geom[_G_C], geom[_G_R]
+    payload, inertia, friction, r = geom[G_M], geom[G_J], geom[G_C], geom[G_R]
     x, yy, vx, vy = y[0], y[1], y[2], y[3]
     if not scara_task_terms(geom, x, yy, vx, vy, branch, m_s, b_s):
         return False, 0.0, 0.0
@@ -108,7 +108,7 @@ def trevisani_derivative(
 def trevisani_saturate(params: Any, u: np.ndarray) -> None:
     """The pulley torques u [N·m] (4,) clipped to ±τ_max in place (as
     :meth:`TrevisaniModel.saturate`)."""
-    top = params[0][_G_TAU_MAX]
+    top = params[0][G_TAU_MAX]
     for i in range(u.shape[0]):
         u[i] = min(max(u[i], -top), top)
 
@@ -120,8 +120,8 @@ def trevisani_state(params: Any, y: np.ndarray, u: np.ndarray, t: float, st: Any
     :meth:`TrevisaniModel.state` does (tensions of eq. 17 under ``u``; SCARA joint angles with
     the shoulder in (−π, π])."""
     geom, branch, cables = params[0], params[2], params[5]
-    z1, z2, inertia, friction, r = geom[_G_Z1], geom[_G_Z2], geom[_G_J], geom[_G_C], geom[_G_R]
-    rest0 = geom[_G_L0]
+    z1, z2, inertia, friction, r = geom[G_Z1], geom[G_Z2], geom[G_J], geom[G_C], geom[G_R]
+    rest0 = geom[G_L0]
     x, yy, vx, vy = y[0], y[1], y[2], y[3]
     ok, ax, ay = _acceleration(params, y, u, cables)
     _, p1, p2 = scara_angles(geom, x, yy, branch)

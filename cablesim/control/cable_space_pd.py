@@ -59,18 +59,17 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Sequence
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
 from cablesim.analytic.khosravi2011 import (
     KhosraviParams,
     cable_jacobian,
-    cable_lengths,
+    cable_kinematics,
     static_equilibrium,
 )
 from cablesim.control.controller import Controller, ControlOutput
-from cablesim.control.tension_distribution import pseudo_inverse_tensions
 from cablesim.control.tension_options import TensionOptions
 from cablesim.control.tension_solution import TensionSolution
 from cablesim.state import RobotState
@@ -80,12 +79,25 @@ if TYPE_CHECKING:
     from cablesim.robot import Robot
 
 __all__ = [
+    "HAS_KEY",
+    "HAS_POSE",
+    "HAS_SOLUTION",
     "INTERNAL_FORCE_MODES",
     "CableSpacePD",
+    "TargetMemory",
     "cable_space_pd_torques",
+    "copy_target_memory",
+    "forget_pose_target",
+    "forget_solution",
     "gain_matrix",
+    "hold_pose",
+    "hold_pose_target",
+    "hold_rest_length_target",
+    "hold_solution",
+    "is_new_pose_target",
     "motor_angle_of",
     "stretched_target",
+    "target_memory",
 ]
 
 #: where the internal force Q and the gravity term Q_G are evaluated (see the module docstring)
@@ -156,17 +168,87 @@ def cable_space_pd_torques(
     )
 
 
-def _minimum_norm_tensions(W: np.ndarray, w: np.ndarray) -> np.ndarray:
-    """W⁺ w [N], shape (m,), for W of shape (n, m) with full row rank: Wᵀ (W Wᵀ)⁻¹ w.
+# ------------------------------------------------------------------ the target memory (one home)
+# flags of TargetMemory
+HAS_KEY, HAS_POSE, HAS_SOLUTION = 0, 1, 2
 
-    The normal equations of the n×n Gram matrix give the minimum-norm tensions as the SVD
-    pseudo-inverse does (to round-off: W is well conditioned in the workspace) at a fraction of
-    its cost; a singular W falls back to the SVD.
-    """
-    try:
-        return W.T @ np.linalg.solve(W @ W.T, w)
-    except np.linalg.LinAlgError:
-        return pseudo_inverse_tensions(W, w)
+
+class TargetMemory(NamedTuple):
+    """What the controller holds of its target between calls, as arrays (m cables): the Python
+    controller keeps one, the compiled kernel a copy in its params, and both update it through
+    the plain functions below (compiled there with ``register_jitable``)."""
+
+    flags: np.ndarray  # (3,) int64: a trajectory pose key, the target pose, its distribution held
+    key: np.ndarray  # (3,) the last trajectory pose target (x, y, φ) [m, m, rad]
+    pose: np.ndarray  # (3,) the target pose: x_d, or the static equilibrium of L2_d [m, m, rad]
+    rest_length: np.ndarray  # (m,) the target L2_d [m]
+    tensions: np.ndarray  # (m,) the distribution at the target pose [N]
+    W: np.ndarray  # (3, m) W = −J(x_d)ᵀ, where those tensions were distributed
+
+
+def target_memory(m: int) -> TargetMemory:
+    """An empty memory for m cables (nothing held, L2_d = 0)."""
+    return TargetMemory(
+        np.zeros(3, dtype=np.int64), np.zeros(3), np.zeros(3), np.zeros(m), np.zeros(m),
+        np.zeros((3, m)),
+    )  # fmt: skip
+
+
+def copy_target_memory(memory: TargetMemory) -> TargetMemory:
+    """An independent copy of ``memory`` (C-contiguous arrays)."""
+    return TargetMemory(*(np.ascontiguousarray(a).copy() for a in memory))
+
+
+def is_new_pose_target(memory: TargetMemory, x: float, y: float, phi: float) -> bool:
+    """Whether the trajectory pose target (x, y, φ) differs from the one held (NaN always does)."""
+    key = memory.key
+    same = memory.flags[HAS_KEY] == 1 and x == key[0] and y == key[1] and phi == key[2]
+    return not same
+
+
+def hold_solution(memory: TargetMemory, W: np.ndarray, tensions: np.ndarray) -> None:
+    """Hold the distribution ``tensions`` [N] (m,) at the target pose, with its W (3, m)."""
+    memory.W[:, :] = W
+    memory.tensions[:] = tensions
+    memory.flags[HAS_SOLUTION] = 1
+
+
+def hold_pose(memory: TargetMemory, x: float, y: float, phi: float) -> None:
+    """Hold the target pose (x, y, φ) [m, m, rad]."""
+    memory.pose[0] = x
+    memory.pose[1] = y
+    memory.pose[2] = phi
+    memory.flags[HAS_POSE] = 1
+
+
+def hold_pose_target(
+    memory: TargetMemory, x: float, y: float, phi: float, lengths: np.ndarray, K: float
+) -> None:
+    """Hold the trajectory pose target x_d = (x, y, φ), its key, and the L2_d that stretches
+    cables of stiffness K [N/m] and lengths L1(x_d) [m] (m,) to the held distribution (held
+    first, by :func:`hold_solution`) exactly there."""
+    memory.key[0] = x
+    memory.key[1] = y
+    memory.key[2] = phi
+    memory.flags[HAS_KEY] = 1
+    hold_pose(memory, x, y, phi)
+    memory.rest_length[:] = stretched_target(lengths, memory.tensions, K)
+
+
+def hold_rest_length_target(memory: TargetMemory, rest_length: np.ndarray) -> None:
+    """Hold the cable-space target L2_d [m] (m,); its pose and distribution are then unknown."""
+    memory.rest_length[:] = rest_length
+    memory.flags[:] = 0
+
+
+def forget_solution(memory: TargetMemory) -> None:
+    """Drop the held distribution (the next call distributes at the target pose again)."""
+    memory.flags[HAS_SOLUTION] = 0
+
+
+def forget_pose_target(memory: TargetMemory) -> None:
+    """Forget a trajectory target: its key, its pose and its distribution."""
+    memory.flags[:] = 0
 
 
 def _status(solution: TensionSolution) -> str:
@@ -221,6 +303,12 @@ class CableSpacePD(Controller):
         self.tension_options = tension or TensionOptions()
         # the registered tension method of the options (cablesim.tension), for W of shape (3, m)
         self._distribution = make_distribution(self.tension_options, m, _TASK_DOF)
+        # t_G = W⁺ w: the compiled distribution's own minimum-norm solve, called as it is (one
+        # implementation for both loops; imported here so that importing this module needs no
+        # numba)
+        from cablesim.compiled.tension import minimum_norm
+
+        self._minimum_norm = minimum_norm
         r = params.winch_radius
         # the wrench the distribution produces: W t = −m g (hold the weight) or 0
         self._wrench = -params.gravity_wrench if self.gravity_compensation else np.zeros(_TASK_DOF)
@@ -239,10 +327,11 @@ class CableSpacePD(Controller):
             )
 
         self._fixed_target = target_rest_length is not None
-        self._target_rest_length = np.zeros(m)
-        self._target_pose: np.ndarray | None = None
+        self.target_memory = target_memory(m)
+        """the target memory (:class:`TargetMemory`), as the compiled kernel keeps it"""
+        # the held distribution as the Python loop reports it (status, residual); its tensions
+        # and W are in the memory
         self._target_solution: TensionSolution | None = None
-        self._target_key: tuple[float, ...] | None = None
         if target_rest_length is not None:
             self.set_target_rest_length(target_rest_length)
 
@@ -341,61 +430,66 @@ class CableSpacePD(Controller):
         if L2.shape != (self.n_cables,):
             raise ValueError(f"target_rest_length must have shape ({self.n_cables},)")
         self._fixed_target = True
-        self._target_rest_length = L2
-        self._target_pose = None
+        hold_rest_length_target(self.target_memory, L2)
         self._target_solution = None
-        self._target_key = None
 
     @property
     def target_rest_length(self) -> np.ndarray:
         """The current target L2_d [m], shape (m,)."""
-        return self._target_rest_length.copy()
+        return self.target_memory.rest_length.copy()
 
     @property
     def target_motor_angle(self) -> np.ndarray:
         """q_d = (L2_d − L0)/r [rad], shape (m,)."""
         p = self.params
-        return motor_angle_of(self._target_rest_length, p.L0, p.winch_radius)
+        return motor_angle_of(self.target_memory.rest_length, p.L0, p.winch_radius)
 
     def target_pose(self) -> np.ndarray:
         """The target pose (x, y, φ) [m, m, rad]: x_d, or the static equilibrium of L2_d."""
-        if self._target_pose is None:
+        memory = self.target_memory
+        if memory.flags[HAS_POSE] == 0:
             # a cable-space target: the pose where the cables of length L2_d hold the platform
-            eq = static_equilibrium(self._target_rest_length, self.params)
-            self._target_pose = eq.pose
-        return self._target_pose.copy()
+            x, y, phi = static_equilibrium(memory.rest_length, self.params).pose
+            hold_pose(memory, float(x), float(y), float(phi))
+        return memory.pose.copy()
 
     def _set_pose_target(self, pose: np.ndarray) -> None:
-        key = tuple(float(v) for v in pose)
-        if key == self._target_key:
+        memory = self.target_memory
+        x, y, phi = (float(v) for v in pose)
+        if not is_new_pose_target(memory, x, y, phi):
             return
         p = self.params
-        solution = self.distribute(pose)
-        self._target_key = key
-        self._target_pose = pose.copy()
+        jac, lengths = cable_kinematics(pose, p)
+        W, solution = self._distribute(jac)
+        hold_solution(memory, W, solution.tensions)
         self._target_solution = solution
         # stretch the cables by t_d / K at x_d so that they carry exactly t_d there
-        self._target_rest_length = stretched_target(
-            cable_lengths(pose, p), solution.tensions, p.stiffness
-        )
+        hold_pose_target(memory, x, y, phi, lengths, p.stiffness)
 
     def _target_feedforward(self) -> TensionSolution:
-        if self._target_solution is None:
-            self._target_solution = self.distribute(self.target_pose())
+        memory = self.target_memory
+        if memory.flags[HAS_SOLUTION] == 0 or self._target_solution is None:
+            W, solution = self._distribute(cable_jacobian(self.target_pose(), self.params))
+            hold_solution(memory, W, solution.tensions)
+            self._target_solution = solution
         return self._target_solution
 
     # ------------------------------------------------------------------ the law
     def distribute(self, pose: np.ndarray) -> TensionSolution:
         """The distribution's tensions [N], shape (m,), at ``pose`` (x, y, φ) with the model's
         structure matrix W = −J(x)ᵀ and the wrench −m g (or 0 without gravity compensation)."""
-        W = -cable_jacobian(pose, self.params).T
-        return self._distribution.solve(W, self._wrench)
+        return self._distribute(cable_jacobian(pose, self.params))[1]
+
+    def _distribute(self, jac: np.ndarray) -> tuple[np.ndarray, TensionSolution]:
+        """(W = −Jᵀ, shape (3, m), the distribution's solution there) for the cable Jacobian J,
+        shape (m, 3)."""
+        W = -jac.T
+        return W, self._distribution.solve(W, self._wrench)
 
     def reset(self, state: RobotState) -> None:
         """Forget a trajectory target (a cable-space target stays)."""
         if not self._fixed_target:
-            self._target_key = None
-            self._target_pose = None
+            forget_pose_target(self.target_memory)
             self._target_solution = None
 
     def compute(self, t: float, state: RobotState, reference: Any) -> ControlOutput:
@@ -416,16 +510,17 @@ class CableSpacePD(Controller):
             if jac.shape != (p.n_cables, 3):
                 # a state without the cable Jacobian: from the pose, as the plant would give it
                 jac = cable_jacobian(np.asarray(state.task_position, dtype=float), p)
-            W = -jac.T
-            solution = self._distribution.solve(W, self._wrench)
+            W, solution = self._distribute(jac)
+            tensions = solution.tensions
         else:
             solution = self._target_feedforward()
-            W = -cable_jacobian(self.target_pose(), p).T
-        tensions = solution.tensions
+            W = self.target_memory.W
+            tensions = self.target_memory.tensions
 
         # minimum-norm part of the distribution carries the weight; the rest is internal force
-        gravity_tension = _minimum_norm_tensions(W, self._wrench)
         m = p.n_cables
+        gravity_tension = np.empty(m)
+        self._minimum_norm(W, self._wrench, gravity_tension)
         u = np.empty(m)
         Q = np.empty(m)
         cable_space_pd_torques(
@@ -434,7 +529,7 @@ class CableSpacePD(Controller):
             self.ks,
             r,
             p.L0,
-            self._target_rest_length,
+            self.target_memory.rest_length,
             np.asarray(state.motor_angle, dtype=float),
             np.asarray(state.motor_velocity, dtype=float),
             np.asarray(state.cable_velocity, dtype=float),
@@ -449,7 +544,7 @@ class CableSpacePD(Controller):
             solver_status=_status(solution),
             feasible=bool(solution.feasible),
             info={
-                "target_rest_length": self._target_rest_length.copy(),
+                "target_rest_length": self.target_rest_length,
                 "target_motor_angle": self.target_motor_angle,
                 "internal_force": Q,
                 "gravity_term": -gravity_tension,  # Q_G [N], Jᵀ Q_G = G
