@@ -1,9 +1,13 @@
 """The compiled cable-space PD (paper 000, eq. 18) against :meth:`CableSpacePD.compute`.
 
-The torque law itself is one function (``cable_space_pd_torques``, checked against eq. 18 written
-out in ``test_cable_space_pd.py``); what the kernel does on its own is compared here: its target
-memory, its compiled tension distribution and the status it reports, against the Python
-controller's (DAQP's reusable solver, the controller's attributes).
+The torque law (``cable_space_pd_torques``, checked against eq. 18 written out in
+``test_cable_space_pd.py``), the planar kinematics (``planar_cable_kinematics``, checked against
+MuJoCo's tendon Jacobian and finite differences in ``test_planar_elastic.py``), the minimum-norm
+tensions (``minimum_norm``, checked against least squares in ``test_compiled_tension.py``) and the
+target memory (``TargetMemory``) are one implementation each, for both loops. What the kernel
+does on its own is compared here: its compiled tension distribution and the status it reports,
+against DAQP's reusable solver in the Python controller; the memory it ends with is checked
+against the paper's equations.
 
 Reference: the Python controller. Each test runs the MuJoCo closed loop the way
 ``cablesim.runner.run_scenario`` runs it (state → reference → Python controller → step) and calls
@@ -21,7 +25,7 @@ import numba
 import numpy as np
 import pytest
 
-from cablesim.analytic.khosravi2011 import cable_jacobian
+from cablesim.analytic.khosravi2011 import cable_jacobian, cable_lengths
 from cablesim.compiled.buffers import STATUS_NAMES, kernel_output, kernel_reference, kernel_state
 from cablesim.compiled.cable_space_pd import (
     ERROR_INFEASIBLE,
@@ -30,7 +34,7 @@ from cablesim.compiled.cable_space_pd import (
 )
 from cablesim.control.cable_space_pd import CableSpacePD
 from cablesim.control.tension_options import TensionOptions
-from cablesim.control.tension_solution import BOUND_TOL
+from cablesim.control.tension_solution import BOUND_TOL, RESIDUAL_TOL
 from cablesim.exceptions import InfeasibleTensions
 from cablesim.runner import prepare_run
 from cablesim.scenario import load_scenario
@@ -69,6 +73,13 @@ AT_BOUND = BOUND_TOL  # [N]
 # early in the set-point step, and q_d = (L2_d − L0)/r carries the ulps of L ≈ 5 m (1e-15 m)
 # times Kp/r = 3e4: a few ulps of 1e5 N·m each, ~1e-11 N·m; 1e-9 N·m is ~50 such ulps.
 ROUND_OFF_TOL = 1e-9  # [N·m]
+# The held L2_d = L1(x_d) − t_d/K put back into the spring law τ = K (L1 − L2) (eq. 8): the
+# difference L1 − L2_d carries a few ulps of L1 ≈ 5 m (1e-15 m each), times K = 100 N/m:
+# ~1e-13 N; 1e-10 N leaves a factor 1000.
+SPRING_TOL = 1e-10  # [N]
+# MuJoCo's tendon Jacobian against the model's J(x): both exact, only rounding differs
+# (``test_planar_elastic.py``'s JACOBIAN_TOL).
+JACOBIAN_TOL = 1e-12
 
 
 def _tension_gain(controller: CableSpacePD) -> float:
@@ -165,15 +176,24 @@ def _run(path: Path, config: dict[str, Any] | None = None, trajectory: Any = Non
         worst["statuses"].add(expected.solver_status)
         robot.step(expected.command, scenario.steps_per_period)
         state = robot.state()
-    # the kernel's memory holds the target the Python controller holds: L2_d = L1 − t_d/K to
-    # the tension tolerance over K, plus a few ulps of L ≈ 5 m
-    np.testing.assert_allclose(
-        compiled.params.target_rest_length,
-        controller.target_rest_length,
-        rtol=0,
-        atol=TENSION_TOL / controller.params.stiffness + 1e-14,
-    )
+    _check_memory(controller, compiled.params.target)
     return worst
+
+
+def _check_memory(controller: CableSpacePD, memory) -> None:
+    """The kernel's target memory against the paper's equations: a cable-space target is the
+    one given; a pose target's L2_d stretches the cables at x_d to the held tensions (eq. 8),
+    and those meet the distribution's wrench there (W t_d = w, eqs. 19–20)."""
+    p = controller.params
+    if controller._fixed_target:
+        np.testing.assert_array_equal(memory.rest_length, controller.target_rest_length)
+        return
+    pose = memory.pose
+    # the paper's linear spring K (L1 − L2) (the pseudo-inverse's tensions may be negative)
+    stretch = cable_lengths(pose, p) - memory.rest_length
+    np.testing.assert_allclose(p.stiffness * stretch, memory.tensions, rtol=0, atol=SPRING_TOL)
+    W = -cable_jacobian(pose, p).T
+    assert np.linalg.norm(W @ memory.tensions - controller._wrench) <= RESIDUAL_TOL
 
 
 def test_setpoint_scenario() -> None:
@@ -215,14 +235,14 @@ def test_pose_target_variants(config: dict[str, Any]) -> None:
     _run(POSE_TARGET, config)
 
 
-@pytest.mark.parametrize("internal_force", ["target", "current"])
-def test_moving_pose_target(internal_force: str) -> None:
+def test_moving_pose_target() -> None:
     """A pose target that changes every period for 1.5 s, then holds: the kernel re-distributes
-    at each new target pose, as ``_set_pose_target`` does."""
+    at each new target pose and feeds the held distribution forward (internal force at the
+    target)."""
     scenario = load_scenario(POSE_TARGET)
     _, state, _, _ = prepare_run(scenario)
     line = QuinticLine(state.task_position[:2], [0.6, -2.0], 1.5, 0.0, 0.0, 0.0)
-    _run(POSE_TARGET, {"internal_force": internal_force}, trajectory=line)
+    _run(POSE_TARGET, {"internal_force": "target"}, trajectory=line)
 
 
 @pytest.mark.parametrize("fallback", ["least_violation", "clip", "raise"])
@@ -257,17 +277,20 @@ def test_out_of_reach_fallbacks(fallback: str) -> None:
 
 
 def test_state_without_jacobian() -> None:
-    """A state without the cable Jacobian: both take J(task_position) of the model."""
+    """A state without the cable Jacobian: the kernel distributes with the model's
+    J(task_position), which is MuJoCo's tendon Jacobian of the same state."""
     _, state, traj, controller, _ = _loop(SETPOINT)
     compiled = compile_cable_space_pd(controller)
+    assert compiled is not None
+    mujoco_jacobian = np.array(state.jacobian)
     state.jacobian = np.zeros((0, 0))
     ref = traj.evaluate(0.0)
-    expected = controller.compute(0.0, state, ref)
     out = kernel_output(controller.n_cables)
     assert (
         compiled.kernel(0.0, kernel_state(state), kernel_reference(ref), compiled.params, out) == 0
     )
-    _compare(controller, state, expected, out, "no Jacobian")
+    np.testing.assert_allclose(compiled.params.W, -mujoco_jacobian.T, rtol=0, atol=JACOBIAN_TOL)
+    assert STATUS_NAMES[int(out.status[0])] == "optimal"
 
 
 def test_other_backend_not_covered() -> None:

@@ -52,6 +52,24 @@ def test_the_stamp_follows_kernel_sources_and_ignores_the_python_side(
         _cache.source_stamp.cache_clear()
 
 
+def test_the_planar_models_that_kernels_compile_in_are_stamped() -> None:
+    """The model functions of papers 000 and 001 live in :mod:`cablesim.analytic` and are
+    compiled into the cable-space PD, computed-torque and plant kernels: their files are among
+    the stamped sources, so that an edit there cannot leave stale machine code."""
+    import inspect
+
+    from cablesim.analytic import khosravi2011, trevisani2006
+
+    stamped = {path.resolve() for path in _cache._SOURCE_FILES}
+    for function in (
+        khosravi2011.planar_cable_kinematics,
+        trevisani2006.scara_dynamics_terms,
+        trevisani2006.pulley_velocity,
+    ):
+        source = inspect.getsourcefile(function)
+        assert source is not None and Path(source).resolve() in stamped, function.__name__
+
+
 def test_the_interference_kernel_is_stamped_by_the_swivel_closed_form_too(
     tmp_path: Path,
 ) -> None:

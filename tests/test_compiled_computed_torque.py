@@ -1,5 +1,12 @@
 """The compiled computed-torque law (paper 001) against the Python ComputedTorque, period by
-period over whole scenarios on the MuJoCo robots cddr_scara and cddr_scara_slack."""
+period over whole scenarios on the MuJoCo robots cddr_scara and cddr_scara_slack.
+
+The model terms (``scara_dynamics_terms``: M_eqX, N_X, U, L) and the pulley feedback
+(``pulley_position``, ``pulley_velocity``) are one implementation for both loops, checked in
+``test_cddr_scara.py`` against MuJoCo's mass matrix and bias, the Lagrangian by finite
+differences and the cable kinematics' round trip. What the kernel does on its own is compared
+here: its tension distribution (against DAQP in the Python law), the per-step bounds, the
+clipping, the status and the error codes."""
 
 from __future__ import annotations
 
@@ -9,7 +16,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cablesim.analytic.trevisani2006 import forward_kinematics, forward_velocity
 from cablesim.compiled.buffers import (
     STATUS_NAMES,
     kernel_output,
@@ -19,7 +25,6 @@ from cablesim.compiled.buffers import (
 from cablesim.compiled.computed_torque import (
     ERR_INFEASIBLE,
     ERR_REACH,
-    _pulley_feedback,
     compile_computed_torque,
 )
 from cablesim.control.computed_torque import ComputedTorque
@@ -44,12 +49,6 @@ TAU_ATOL = 1e-9
 # primal_tol = BOUND_TOL [N] (observed: 3.5e-8 N below a lower bound); the kernel's exact active
 # set sits on it. The tensions may then differ by BOUND_TOL, the torques by BOUND_TOL × r.
 FALLBACK_T_ATOL = BOUND_TOL
-
-# forward kinematics / velocity of the pulley feedback: both evaluate the same closed form
-# (position, 1e-15 m round-off of a few operations on lengths of ~0.7 m, amplified by the
-# cancellation in √(L1² − xb²) near side A1A2) and a 2×2 solve by LU with partial pivoting
-# (LAPACK: the same pivoting, its reciprocal-scaled multiplier): 1e-12 relative.
-FK_RTOL = 1e-12
 
 
 def _compare(
@@ -181,30 +180,6 @@ def test_raise_and_reach_errors() -> None:
         controller.compute(0.0, far, ref)
     rc = compiled.kernel(0.0, kernel_state(far), kernel_reference(ref, 2), compiled.params, out_k)
     assert rc == ERR_REACH
-
-
-def test_pulley_feedback() -> None:
-    """Forward kinematics and velocity from pulleys 1, 2 against the analytic functions over
-    the workspace (random poses and rates)."""
-    scenario = load_scenario(SCENARIOS / "trevisani2006_circle_slack.toml")
-    _, _, _, controller = prepare_run(scenario)
-    compiled = compile_computed_torque(controller)
-    assert compiled is not None
-    geom, anchors = compiled.params[0], compiled.params[1]
-    p = controller.params
-    rng = np.random.default_rng(1)
-    X = np.zeros(2)
-    V = np.zeros(2)
-    for _ in range(500):
-        x = rng.uniform([-0.5, -0.3], [0.5, 0.33])
-        beta = (p.L0 - np.linalg.norm(x - p.anchors, axis=1)) / p.r
-        beta_dot = rng.normal(size=4) * 50.0
-        _pulley_feedback(geom, anchors, beta, beta_dot, X, V)
-        X_ref = forward_kinematics(p, beta[:2])
-        V_ref = forward_velocity(p, X_ref, beta_dot[:2])
-        np.testing.assert_allclose(X, X_ref, rtol=FK_RTOL, atol=FK_RTOL)
-        scale = float(np.max(np.abs(V_ref)))
-        np.testing.assert_allclose(V, V_ref, rtol=FK_RTOL, atol=FK_RTOL * scale)
 
 
 def test_not_covered() -> None:
