@@ -78,9 +78,7 @@ __all__ = [
     "compile_computed_torque",
     "computed_torque_kernel",
     "point_terms",
-    "scara_angles",
     "scara_geometry",
-    "scara_task_terms",
 ]
 
 #: kernel return codes (keys of ``CompiledController.errors``); 0 is success
