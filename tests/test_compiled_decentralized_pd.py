@@ -2,8 +2,11 @@
 
 The law's arithmetic (prediction, rotation error, PD wrench, feed-forward sum, clamp) is one set of
 functions (``cablesim.control.decentralized_pd``, the PD wrench checked by hand in
-``test_decentralized_pd.py``); what the kernel computes on its own is compared here: the
-platform model (cable geometry, M(x), h(x, ν)), the tension distribution and the statuses.
+``test_decentralized_pd.py``), and so is the platform model (cable geometry, M(x), h(x, ν):
+``cablesim.bridges.spatial_platform``, checked against finite differences, paper 002's model and
+MuJoCo in ``test_spatial_platform.py`` and ``test_generic_decentralized_pd.py``); what the
+kernel does on its own is compared here: the choice of the model's terms from the controller's
+options, the tension distribution and the statuses.
 
 Each test steps the Python closed loop on the MuJoCo KNTU robot the way the runner does (a
 trajectory point per period, the half-period prediction) and, at the visited states, calls the
@@ -52,14 +55,15 @@ PINV_SCENARIO = scenario_path("kntu_lspb_pinv")
 # Compare at every STRIDE-th period of the 3500: 700 states spread over the whole move and rest.
 STRIDE = 5
 
-# Wrench path (the kernel's own geometry, M(x), h(x, ν)) and the pseudo-inverse: the kernel
-# does the Python model's operations in another order (loops instead of BLAS, the normal
-# equations W ᵀ(W Wᵀ)⁻¹ instead of lstsq's SVD). Tensions of 10–1000 N, a structure matrix
-# with condition number ~10² (short moment arms): the normal equations lose cond(W)² ≈ 1e4
-# ulps, ~1e-12 relative; 1e-9 N is that with three decades of room.
+# The pseudo-inverse: the kernel solves the normal equations Wᵀ(W Wᵀ)⁻¹ where Python uses
+# lstsq's SVD. Tensions of 10–1000 N, a structure matrix with condition number ~10² (short
+# moment arms): the normal equations lose cond(W)² ≈ 1e4 ulps, ~1e-12 relative; 1e-9 N is that
+# with three decades of room.
 ROUNDOFF_TOL = 1e-9  # [N]
-# The requested wrench and W: the same closed forms summed in another order, a few ulps of the
-# largest term (|𝓕| ~ 50 N from the weight): 1e-12 N is ~20 ulps of 50 N.
+# The requested wrench and W: the same functions, interpreted and compiled. numba compiles
+# without fastmath (the same IEEE operations in the same order); only the library calls (sin,
+# cos, atan2 of the rotation error) may round an ulp apart, carried through the PD gains:
+# 1e-12 N is ~20 ulps of the largest term (|𝓕| ~ 50 N from the weight).
 WRENCH_TOL = 1e-12  # [N, N·m]
 # QP and LP through DAQP on both sides: the same active set, the tensions then solve the same
 # equality-constrained system, so they differ by the round-off of that solve (above) unless the
@@ -277,9 +281,18 @@ def random_points(rng: np.random.Generator, n: int) -> list[TrajectoryPoint]:
     return pts
 
 
-@pytest.mark.parametrize("feedforward", ["full", "gravity", "none"])
-@pytest.mark.parametrize("inertia,weight", [(True, True), (False, False), (False, True)])
-@pytest.mark.parametrize("period", [None, 2e-3])
+# the kernel's choice of the model's terms (feed-forward mode, rod inertia, rod weight) and its
+# half period, each setting once; the terms themselves are one code (module docstring)
+@pytest.mark.parametrize(
+    "feedforward,inertia,weight,period",
+    [
+        ("full", True, True, 2e-3),
+        ("full", False, False, None),
+        ("gravity", False, True, 2e-3),
+        ("gravity", True, False, None),
+        ("none", True, True, 2e-3),
+    ],
+)
 def test_model_options_match_python(
     feedforward: str, inertia: bool, weight: bool, period: float | None
 ) -> None:

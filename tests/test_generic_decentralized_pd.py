@@ -38,8 +38,8 @@ REPO = Path(__file__).resolve().parents[1]
 # MuJoCo's composite-rigid-body mass matrix and RNE bias against the closed forms: the same
 # quantities by other operations, a few ulps of the largest entry (~80 N of weight): 1e-11.
 MODEL_TOL = 1e-11  # [kg, kg·m, kg·m², N, N·m] relative to the largest entry
-# Paper 002's model and the generic one on the KNTU robot: the same operations with zeros added
-# for the centre-of-mass terms; 1e-13 of the largest entry leaves room for BLAS's summation order.
+# Paper 002's model (numpy, BLAS products) and the generic one (scalar loops) on the KNTU robot:
+# the same sums in other orders, a few ulps of the largest entry; 1e-13 of it leaves room.
 KNTU_TOL = 1e-13
 # The foundation bound of MuJoCo against an analytic model for rigid, massless force-controlled
 # cables (tests/test_compare_scenarios.py, tests/test_generic_robots.py: 1e-6 m).

@@ -30,6 +30,7 @@ import mujoco
 import numpy as np
 
 from cablesim.analytic.kntu import KntuModel, KntuParams
+from cablesim.bridges.spatial_platform import cable_density
 from cablesim.cable_inertia import CableInertia
 from cablesim.exceptions import ModelError
 
@@ -45,18 +46,6 @@ __all__ = ["CONSISTENCY_TOL", "analytic_plant", "cable_model_flags", "params_fro
 CONSISTENCY_TOL = 1e-9
 
 N_CABLES = 8
-
-
-def _density(robot: Robot) -> float:
-    """ρ [kg/m]: the density the robot's rod model runs with, else the MJCF's declaration (0 when
-    the file declares none: massless cables)."""
-    for hook in robot.hooks:
-        if isinstance(hook, CableInertia):
-            return hook.density
-    try:
-        return float(robot.model.numeric("cablesim_cable_density").data[0])
-    except KeyError:
-        return 0.0
 
 
 def params_from_robot(robot: Robot) -> KntuParams:
@@ -114,7 +103,7 @@ def params_from_robot(robot: Robot) -> KntuParams:
         C=float(np.max(np.abs(attachments))),
         M=mass,
         I=float(inertia[0]),
-        rho=_density(robot),
+        rho=cable_density(robot),
         anchors=anchors,
         attachments=attachments,
         gravity=np.array(model.opt.gravity, dtype=float),

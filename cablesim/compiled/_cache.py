@@ -49,7 +49,10 @@ __all__ = [
 _PACKAGE = Path(__file__).resolve().parent
 # sources whose code or constants the kernels compile in: folders, and single files elsewhere
 _SOURCES = (_PACKAGE, _PACKAGE.parent / "control", _PACKAGE.parent / "drives")
-_SOURCE_FILES = (_PACKAGE.parent / "robots" / "swivel.py",)  # the swivel's closed form
+_SOURCE_FILES = (
+    _PACKAGE.parent / "robots" / "swivel.py",  # the swivel's closed form
+    _PACKAGE.parent / "bridges" / "spatial_platform.py",  # the spatial platform model
+)
 # modules of this package that hold no kernel code and no constant a kernel reads (the Python
 # side of the loop): changing them must not throw the compiled kernels away
 _NOT_KERNELS = {"__init__.py", "_cache.py", "program.py"}

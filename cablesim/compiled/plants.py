@@ -42,7 +42,7 @@ from cablesim.analytic.generic import GenericPlatformModel
 from cablesim.analytic.khosravi2011 import KhosraviModel
 from cablesim.analytic.kntu import KntuModel
 from cablesim.analytic.trevisani2006 import TrevisaniModel
-from cablesim.compiled.decentralized_pd import kntu_geometry
+from cablesim.compiled.decentralized_pd import platform_geometry
 from cablesim.compiled.plant_dop853 import ADVANCE_OK, DERIVATIVE_KINDS, advance
 from cablesim.compiled.plant_generic import (
     generic_derivative,
@@ -230,7 +230,7 @@ def kntu_state(params: Any, y: np.ndarray, u: np.ndarray, t: float, st: Any) -> 
     arm = np.empty((m, 3))
     attach = np.empty((m, 3))
     unit = np.empty((m, 3))
-    kntu_geometry(
+    platform_geometry(
         anchors, attachments, y[0:3], y[3:7], R, arm, attach, st.cable_length, unit, st.jacobian
     )
     st.t[0] = t

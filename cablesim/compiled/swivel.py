@@ -1,8 +1,9 @@
 """The swivel-pulley step hook (:class:`cablesim.robots.swivel.SwivelHook`) as a numba kernel, and
 the wrapped cable lengths of swivel cables for the compiled state.
 
-``kernel(params)`` does what ``SwivelHook.apply(model, data)`` does: MuJoCo's ``mj_kinematics``
-at the current ``qpos``, then per swivel pulley k the closed-form swivel angle
+``kernel(params)`` does what ``SwivelHook.apply(model, data)`` does, with the same functions of
+:mod:`cablesim.robots.swivel` compiled (``pulley_coordinates``, ``swivel_rotation``): MuJoCo's
+``mj_kinematics`` at the current ``qpos``, then per swivel pulley k the closed-form swivel angle
 γ_k = atan2(b_y, b_x) of its attachment B_k in the pulley frame (b = R_Pᵀ (B_k − A_k)), and the
 swivel body's orientation R_P R_z(γ_k) written into its ``data.mocap_quat`` row (the
 matrix-to-quaternion conversion is MuJoCo's ``mju_mat2Quat``, as in ``apply``).
@@ -12,8 +13,9 @@ robot_kernels.read_state`) needs to report a swivel cable's wrapped length l = r
 ``Robot.cable_lengths()`` does: the tendon's length less its straight upstream segment from the
 first site of its path to A_i (:class:`~cablesim.robots.swivel.SwivelLengths`).
 
-:func:`swivel_exit` is the closed form's exit point and wrapped length for kernels (the
-decentralised PD's cable geometry, the interference check).
+:func:`swivel_exit` (:func:`cablesim.robots.swivel.swivel_exit`, registered here for numba) is
+the closed form's exit point and wrapped length for kernels (the decentralised PD's cable
+geometry, the interference check).
 
 ``params`` holds views of the model's and data's memory and their ``_address`` pointers: it is
 valid while both live, and for the ``MjData`` it was built on.
@@ -27,10 +29,17 @@ from typing import TYPE_CHECKING, Any
 import mujoco
 import numba
 import numpy as np
+from numba.extending import register_jitable
 
 from cablesim.compiled import mjapi
 from cablesim.compiled.buffers import CompiledHook
-from cablesim.robots.swivel import SwivelHook, wheel_closed_form
+from cablesim.robots.swivel import (
+    SwivelHook,
+    pulley_coordinates,
+    swivel_exit,
+    swivel_rotation,
+    wheel_closed_form,
+)
 
 if TYPE_CHECKING:
     from cablesim.robot import Robot
@@ -64,53 +73,17 @@ def swivel_kernel(
     """
     mjapi.mj_kinematics(model, data)
     for k in range(mocap_ids.shape[0]):
-        f = frames[k]
-        s = sites[k]
-        d0 = site_xpos[s, 0] - anchors[k, 0]
-        d1 = site_xpos[s, 1] - anchors[k, 1]
-        d2 = site_xpos[s, 2] - anchors[k, 2]
-        bx = f[0, 0] * d0 + f[1, 0] * d1 + f[2, 0] * d2
-        by = f[0, 1] * d0 + f[1, 1] * d1 + f[2, 1] * d2
-        gamma = math.atan2(by, bx)
-        c = math.cos(gamma)
-        sn = math.sin(gamma)
-        for a in range(3):
-            rot[3 * a] = f[a, 0] * c + f[a, 1] * sn
-            rot[3 * a + 1] = f[a, 1] * c - f[a, 0] * sn
-            rot[3 * a + 2] = f[a, 2]
+        bx, by, _ = pulley_coordinates(anchors, frames, k, site_xpos[sites[k]])
+        swivel_rotation(frames, k, math.atan2(by, bx), rot)
         quat = mocap_quat[mocap_ids[k]]
         mjapi.mju_mat2Quat(np.uint64(quat.ctypes.data), np.uint64(rot.ctypes.data))
 
 
-_wheel = numba.njit(cache=True, inline="always")(wheel_closed_form)
-
-
-@numba.njit(cache=True, inline="always")
-def swivel_exit(
-    anchors: np.ndarray,
-    frames: np.ndarray,
-    radii: np.ndarray,
-    i: int,
-    point: np.ndarray,
-    out: np.ndarray,
-) -> float:
-    """The exit point C_i [m] (world) of cable i's swivel pulley into ``out`` (3,), for its
-    attachment ``point`` B_i [m] (3,); returns the wrapped length r_p β + l_f [m]. ``anchors``
-    A (m, 3) [m], ``frames`` R_P (m, 3, 3), ``radii`` r_p (m,) [m]. The closed form is
-    :func:`cablesim.robots.swivel.wheel_closed_form`, compiled."""
-    f = frames[i]
-    d0 = point[0] - anchors[i, 0]
-    d1 = point[1] - anchors[i, 1]
-    d2 = point[2] - anchors[i, 2]
-    _, beta, free, _, c0, c1, c2 = _wheel(
-        f[0, 0] * d0 + f[1, 0] * d1 + f[2, 0] * d2,
-        f[0, 1] * d0 + f[1, 1] * d1 + f[2, 1] * d2,
-        f[0, 2] * d0 + f[1, 2] * d1 + f[2, 2] * d2,
-        radii[i],
-    )
-    for k in range(3):
-        out[k] = anchors[i, k] + f[k, 0] * c0 + f[k, 1] * c1 + f[k, 2] * c2
-    return radii[i] * beta + free
+# the pulley frame, the closed form and its exit point (cablesim.robots.swivel: the Python
+# hook and the platform model call them as they are), compiled where kernels call them
+register_jitable(wheel_closed_form)
+for _law in (pulley_coordinates, swivel_rotation, swivel_exit):
+    register_jitable(inline="always")(_law)
 
 
 @numba.njit(cache=True)

@@ -49,9 +49,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from cablesim.analytic.kntu import CableGeometry, KntuParams
+from cablesim.analytic.kntu import KntuParams
 from cablesim.bridges.spatial_platform import (
     MIN_CABLES,
+    PlatformGeometry,
     SpatialPlatformParams,
     bias,
     cable_geometry,
@@ -458,10 +459,10 @@ class DecentralizedPD(Controller):
 
     def _wrench(
         self, t: float, state: RobotState, reference: Any
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, CableGeometry | None]:
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, PlatformGeometry | None]:
         """:meth:`wrench` and the cable geometry at its pose where the feed-forward computed it
         (``None`` otherwise): the tension distribution needs the same structure matrix."""
-        geo: CableGeometry | None = None
+        geo: PlatformGeometry | None = None
         h = 0.0 if self.period is None else 0.5 * self.period
         point = reference.evaluate(t + h) if hasattr(reference, "evaluate") else reference
         if point is None:

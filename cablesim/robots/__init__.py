@@ -35,10 +35,13 @@ _HOMES = {
     "SwivelHook": "swivel",
     "SwivelPath": "swivel",
     "per_cable": "swivel",
+    "pulley_coordinates": "swivel",
     "pulley_frame": "swivel",
+    "swivel_exit": "swivel",
     "swivel_exits": "swivel",
     "swivel_path": "swivel",
     "swivel_pulleys": "swivel",
+    "swivel_rotation": "swivel",
     "wheel_closed_form": "swivel",
 }
 
@@ -67,10 +70,13 @@ __all__ = [
     "load_description",
     "parse_description",
     "per_cable",
+    "pulley_coordinates",
     "pulley_frame",
     "solve_home",
+    "swivel_exit",
     "swivel_exits",
     "swivel_path",
     "swivel_pulleys",
+    "swivel_rotation",
     "wheel_closed_form",
 ]

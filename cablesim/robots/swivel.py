@@ -37,6 +37,7 @@ neglects the swivel's own inertia, as the closed-form kinematics do.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -50,10 +51,13 @@ __all__ = [
     "SwivelLengths",
     "SwivelPath",
     "per_cable",
+    "pulley_coordinates",
     "pulley_frame",
+    "swivel_exit",
     "swivel_exits",
     "swivel_path",
     "swivel_pulleys",
+    "swivel_rotation",
     "wheel_closed_form",
 ]
 
@@ -120,6 +124,59 @@ def wheel_closed_form(
     # C = M + r_p (−cos β ê + sin β ẑ), M = r_p ê, ê = (cos γ, sin γ, 0)
     arm = radius * (1.0 - np.cos(beta))
     return gamma, beta, free, d2, arm * np.cos(gamma), arm * np.sin(gamma), radius * np.sin(beta)
+
+
+def pulley_coordinates(
+    anchors: np.ndarray, frames: np.ndarray, i: int, point: np.ndarray
+) -> tuple[float, float, float]:
+    """b = R_Pᵀ (B − A_i) [m]: the world point ``point`` B (3,) in pulley i's frame
+    (``anchors`` A (k, 3) [m], the frames' origins; ``frames`` R_P (k, 3, 3)). Scalar
+    arithmetic on arrays: Python calls it as it is, numba compiles it for the kernels
+    (:mod:`cablesim.compiled.swivel`)."""
+    f = frames[i]
+    d0 = point[0] - anchors[i, 0]
+    d1 = point[1] - anchors[i, 1]
+    d2 = point[2] - anchors[i, 2]
+    return (
+        f[0, 0] * d0 + f[1, 0] * d1 + f[2, 0] * d2,
+        f[0, 1] * d0 + f[1, 1] * d1 + f[2, 1] * d2,
+        f[0, 2] * d0 + f[1, 2] * d1 + f[2, 2] * d2,
+    )
+
+
+def swivel_rotation(frames: np.ndarray, i: int, gamma: float, rot: np.ndarray) -> None:
+    """``rot`` (9,) ← R_P R_z(γ), row major: pulley i's swivel body turned by ``gamma`` [rad]
+    about its axis (``frames`` R_P (k, 3, 3))."""
+    f = frames[i]
+    c = math.cos(gamma)
+    sn = math.sin(gamma)
+    for a in range(3):
+        rot[3 * a] = f[a, 0] * c + f[a, 1] * sn
+        rot[3 * a + 1] = f[a, 1] * c - f[a, 0] * sn
+        rot[3 * a + 2] = f[a, 2]
+
+
+def swivel_exit(
+    anchors: np.ndarray,
+    frames: np.ndarray,
+    radii: np.ndarray,
+    i: int,
+    point: np.ndarray,
+    out: np.ndarray,
+) -> float:
+    """The exit point C_i [m] (world) of cable i's swivel pulley into ``out`` (3,), for its
+    attachment ``point`` B_i [m] (3,); returns the wrapped length r_p β + l_f [m]. ``anchors``
+    A (m, 3) [m], ``frames`` R_P (m, 3, 3), ``radii`` r_p (m,) [m].
+
+    One cable, scalar arithmetic on arrays: the platform model
+    (:func:`cablesim.bridges.spatial_platform.swivel_geometry`) calls it as it is, numba
+    compiles it for the kernels (:mod:`cablesim.compiled.swivel`)."""
+    bx, by, bz = pulley_coordinates(anchors, frames, i, point)
+    _, beta, free, _, c0, c1, c2 = wheel_closed_form(bx, by, bz, radii[i])
+    f = frames[i]
+    for k in range(3):
+        out[k] = anchors[i, k] + f[k, 0] * c0 + f[k, 1] * c1 + f[k, 2] * c2
+    return float(radii[i] * beta + free)
 
 
 def _wheel(b: np.ndarray, radius: np.ndarray) -> tuple[np.ndarray, ...]:
@@ -316,9 +373,12 @@ class SwivelHook:
 
     def angles(self, data: object) -> np.ndarray:
         """γ_i [rad] of the current kinematics (``data.site_xpos``), shape (k,)."""
-        b = data.site_xpos[self.attachment_sites] - self.anchors  # type: ignore[attr-defined]
-        local = np.einsum("kji,kj->ki", self.frames, b)
-        return np.arctan2(local[:, 1], local[:, 0])
+        xpos = data.site_xpos  # type: ignore[attr-defined]
+        gamma = np.empty(len(self.mocap_ids))
+        for k, site in enumerate(self.attachment_sites):
+            bx, by, _ = pulley_coordinates(self.anchors, self.frames, k, xpos[site])
+            gamma[k] = math.atan2(by, bx)
+        return gamma
 
     def apply(self, model: object, data: object) -> None:
         """Set each swivel's orientation from the current ``qpos``."""
@@ -326,7 +386,6 @@ class SwivelHook:
 
         mujoco.mj_kinematics(model, data)
         for k, gamma in enumerate(self.angles(data)):
-            c, s = np.cos(gamma), np.sin(gamma)
-            rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-            mujoco.mju_mat2Quat(self._quat, (self.frames[k] @ rz).reshape(9))
+            swivel_rotation(self.frames, k, float(gamma), self._rot)
+            mujoco.mju_mat2Quat(self._quat, self._rot)
             data.mocap_quat[self.mocap_ids[k]] = self._quat  # type: ignore[attr-defined]
