@@ -370,30 +370,30 @@ def test_fits_the_imported_spatial_force_robots_and_refuses_the_others() -> None
 
 
 # ------------------------------------------------------------------- the kernel, per call
-# The requested wrench: the same closed forms in another order, a few ulps of the largest term
-# (CoGiRo's weight, 893 N): 1e-12 relative.
+# The requested wrench: the same functions (law and platform model), interpreted and compiled;
+# only the library calls of the rotation error may round an ulp apart: 1e-12 relative.
 WRENCH_TOL = 1e-12
 # The tensions: the same DAQP problem on both sides, its primal tolerance.
 COMMAND_TOL = BOUND_TOL  # [N]
 
 
-@pytest.mark.parametrize("which", ["payload_box", "caspr_cogiro"])
-def test_the_kernel_computes_what_the_law_computes(which: str, tmp_path: Path) -> None:
+# The platform model is one code for both loops (tests/test_spatial_platform.py); what is left to
+# compare is the kernel's passing of the model's parameters (centre of mass off P, a welded
+# payload) and the distribution, on one robot.
+def test_the_kernel_computes_what_the_law_computes(tmp_path: Path) -> None:
     """The compiled decentralised PD against ``DecentralizedPD.compute`` at random states and
-    reference points on robots with the centre of mass off P (the wrench and the commands)."""
+    reference points on a robot with the centre of mass off P (the wrench and the commands)."""
     from test_compiled_decentralized_pd import kernel_call
 
     from cablesim.compiled.decentralized_pd import WRENCH_PARAM, compile_decentralized_pd
     from cablesim.trajectories import TrajectoryPoint
 
-    name = str(_payload_box(tmp_path)) if which == "payload_box" else which
-    robot = Robot.load(name)
-    # the scenarios' gains and bounds: the random references stay within reach
-    box = which == "payload_box"
-    t_min, t_max = (10.0, 800.0) if box else (100.0, 5000.0)
+    robot = Robot.load(str(_payload_box(tmp_path)))
+    # the box scenarios' gains and bounds: the random references stay within reach
+    t_min, t_max = 10.0, 800.0
     config = {
-        "kp": 100.0 if box else 2000.0,
-        "kd": 20.0 if box else 600.0,
+        "kp": 100.0,
+        "kd": 20.0,
         "tension": {"method": "qp", "t_min": t_min, "t_max": t_max, "t_ref": 2 * t_min},
     }
     ctrl = DecentralizedPD.from_config(config, robot)
