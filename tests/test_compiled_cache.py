@@ -80,3 +80,13 @@ def test_the_interference_kernel_is_stamped_by_the_swivel_closed_form_too(
         assert _cache.files_stamp((kernel, inlined)) != first
     finally:
         _cache.files_stamp.cache_clear()
+
+
+def test_the_loop_is_stamped_by_the_spatial_platform_model() -> None:
+    """The decentralised PD's kernel (and the KNTU plant's state kernel) compile in the platform
+    model's functions of cablesim.bridges.spatial_platform: its file is one of the sources of the
+    loop's stamp, so an edit there recompiles them."""
+    from cablesim.bridges import spatial_platform
+
+    sources = {p.resolve() for p in _cache._SOURCE_FILES}
+    assert Path(spatial_platform.__file__).resolve() in sources
