@@ -151,8 +151,9 @@ def swivel_rotation(frames: np.ndarray, i: int, gamma: float, rot: np.ndarray) -
     c = math.cos(gamma)
     sn = math.sin(gamma)
     for a in range(3):
-        rot[3 * a] = f[a, 0] * c + f[a, 1] * sn
-        rot[3 * a + 1] = f[a, 1] * c - f[a, 0] * sn
+        fa0, fa1 = f[a, 0], f[a, 1]
+        rot[3 * a] = fa0 * c + fa1 * sn
+        rot[3 * a + 1] = fa1 * c - fa0 * sn
         rot[3 * a + 2] = f[a, 2]
 
 
