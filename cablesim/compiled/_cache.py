@@ -54,6 +54,8 @@ _SOURCE_FILES = (
     # the planar models' kinematics and dynamics terms (papers 000 and 001)
     _PACKAGE.parent / "analytic" / "khosravi2011.py",
     _PACKAGE.parent / "analytic" / "trevisani2006.py",
+    _PACKAGE.parent / "bridges" / "spatial_platform.py",  # the spatial platform model
+    _PACKAGE.parent / "analytic" / "base.py",  # the plants' integration tolerances
 )
 # modules of this package that hold no kernel code and no constant a kernel reads (the Python
 # side of the loop): changing them must not throw the compiled kernels away
