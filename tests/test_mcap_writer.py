@@ -32,6 +32,7 @@ from mcap.writer import CompressionType, IndexType, Writer
 from cablesim.recording import ANALYTIC_TOPIC, DEFAULT_CHUNK_SIZE, STATE_TOPIC, read_mcap
 from cablesim.recording.foxglove import SCENE_TOPIC
 from cablesim.recording.mcap_writer import McapWriter
+from cablesim.recording.packed import MessageBlock
 
 REPO = Path(__file__).resolve().parents[1]
 SCENARIOS = REPO / "scenarios"
@@ -93,13 +94,15 @@ def random_calls(seed: int) -> list[tuple[Any, ...]]:
     return calls
 
 
+@pytest.mark.parametrize("packed", [False, True], ids=["lists", "packed"])
 @pytest.mark.parametrize(
     ("seed", "chunk_size"),
     [(0, DEFAULT_CHUNK_SIZE), (1, 8 * 1024), (2, 1), (3, 1000), (4, 64 * 1024), (5, 8 * 1024)],
 )
 def test_same_calls_give_the_bytes_of_the_mcap_package(
-    seed: int, chunk_size: int, tmp_path: Path
+    seed: int, chunk_size: int, packed: bool, tmp_path: Path
 ) -> None:
+    # packed: the messages as flat arrays (add_packed, what the compiled loop's blocks take)
     calls = random_calls(seed)
     stream = io.BytesIO()
     reference = reference_writer(stream, chunk_size, "cablesim/test", "")
@@ -111,7 +114,11 @@ def test_same_calls_give_the_bytes_of_the_mcap_package(
     def flush() -> None:
         if batch:
             ids, times, payloads = zip(*batch, strict=True)
-            ours.add_messages(list(ids), list(times), list(payloads))
+            if packed:
+                block = MessageBlock.from_payloads(ids, times, payloads)
+                ours.add_packed(ids, times, block.data, block.starts, block.sizes)
+            else:
+                ours.add_messages(list(ids), list(times), list(payloads))
             batch.clear()
 
     for kind, *args in calls:

@@ -14,7 +14,6 @@ from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import orjson
 
 from cablesim.compiled.buffers import (
     STATUS_NAMES,
@@ -25,6 +24,7 @@ from cablesim.compiled.buffers import (
     kernel_reference,
     kernel_state,
 )
+from cablesim.recording.json_rows import JsonRowEncoder
 from cablesim.recording.protobuf import RecordEncoder
 from cablesim.state import RobotState
 
@@ -32,8 +32,6 @@ if TYPE_CHECKING:
     from cablesim.robot import Robot
 
 __all__ = ["BLOCK_PERIODS", "CompiledRun", "RecordRows", "compile_run"]
-
-_NUMPY = orjson.OPT_SERIALIZE_NUMPY
 
 #: control periods per block: between blocks the runner writes the records, answers signals and
 #: moves the progress bar (a block of 256 periods is a few milliseconds of wall time)
@@ -206,11 +204,6 @@ class CompiledRun:
         """(t [s], JSON payload) of each record row in ``block`` (:meth:`RecordRows.payloads`)."""
         return self.rows.payloads(block)
 
-    def protobuf_payloads(self, block: np.ndarray) -> list[bytes]:
-        """The protobuf payloads of the record rows in ``block``
-        (:meth:`RecordRows.protobuf_payloads`)."""
-        return self.rows.protobuf_payloads(block)
-
     def row_arrays(self, row: np.ndarray) -> dict[str, np.ndarray]:
         """The arrays of one record row (views), by field name."""
         return self.rows.row_arrays(row)
@@ -231,19 +224,7 @@ class RecordRows:
             if w > 0 and name not in ("t", "solver_status")
         ]
         self._status_column = int(layout.start[FIELDS.index("solver_status")])
-        # the JSON object's keys in orjson's sorted order, each with what precedes its value
-        self._columns = {name: (a, b) for name, a, b in self._fields}
-        self._sorted_names = sorted([*self._columns, "t", "solver_status"])
-        self._prefixes = []
-        for i, name in enumerate(self._sorted_names):
-            lead = b"{" if i == 0 else b","
-            bracket = b"[" if name in self._columns else b""
-            close = b"]" if i > 0 and self._sorted_names[i - 1] in self._columns else b""
-            self._prefixes.append(close + lead + orjson.dumps(name) + b":" + bracket)
-        suffix = (b"]" if self._sorted_names[-1] in self._columns else b"") + b"}"
-        # the whole object as one bytes template: each value's text goes in a %s
-        self._template = b"".join(p.replace(b"%", b"%%") + b"%s" for p in self._prefixes) + suffix
-        self._status_json = [orjson.dumps(name) for name in STATUS_NAMES]
+        self._json = JsonRowEncoder([("t", 0, 1), *self._fields])
         self._protobuf: RecordEncoder | None = None
 
     def records_of(self, block: np.ndarray) -> Iterator[tuple[float, dict[str, Any]]]:
@@ -257,36 +238,28 @@ class RecordRows:
 
     def payloads(self, block: np.ndarray) -> list[tuple[float, bytes]]:
         """(t [s], JSON payload) of each record row in ``block``: the bytes
-        :meth:`Recorder.record` writes for :meth:`records_of`'s fields (keys sorted), built a
-        column at a time — one orjson call per field for the whole block instead of one per
-        record."""
-        if block.shape[0] == 0:
-            return []
-        times = block[:, 0].tolist()
-        columns: list[list[bytes]] = []
-        for name in self._sorted_names:
-            if name == "t":
-                text = orjson.dumps(np.ascontiguousarray(block[:, 0]), option=_NUMPY)
-                columns.append(text[1:-1].split(b","))
-            elif name == "solver_status":
-                names = self._status_json
-                columns.append([names[int(c)] for c in block[:, self._status_column].tolist()])
-            else:
-                a, b = self._columns[name]
-                text = orjson.dumps(np.ascontiguousarray(block[:, a:b]), option=_NUMPY)
-                columns.append(text[2:-2].split(b"],["))
-        template = self._template
-        rows = zip(*columns, strict=True)
-        return [(t, template % pieces) for t, pieces in zip(times, rows, strict=True)]
+        :meth:`Recorder.record` writes for :meth:`records_of`'s fields (keys sorted), as
+        :meth:`packed` builds them."""
+        data, ends = self.packed(block)
+        text = data.tobytes()
+        starts = [0, *ends[:-1].tolist()]
+        return [
+            (t, text[a:b])
+            for t, a, b in zip(block[:, 0].tolist(), starts, ends.tolist(), strict=True)
+        ]
 
-    def protobuf_payloads(self, block: np.ndarray) -> list[bytes]:
-        """The protobuf payloads (:mod:`cablesim.recording.protobuf`) of the record rows in
-        ``block``: the bytes a protobuf :class:`Recorder` writes for :meth:`records_of`'s
-        fields, the whole block in one vectorised pass."""
+    def packed(self, block: np.ndarray, protobuf: bool = False) -> tuple[np.ndarray, np.ndarray]:
+        """(bytes, ends): the payloads of the record rows in ``block`` back to back, payload
+        ``r`` ending at ``ends[r]`` — JSON (:class:`~cablesim.recording.json_rows.JsonRowEncoder`:
+        the bytes :meth:`Recorder.record` writes for :meth:`records_of`'s fields) or, with
+        ``protobuf``, the messages a protobuf :class:`Recorder` writes for them — for the whole
+        block in one pass."""
+        codes = block[:, self._status_column].astype(np.int64)
+        if not protobuf:
+            return self._json.encode(block, codes, STATUS_NAMES)
         if self._protobuf is None:
             self._protobuf = RecordEncoder([("t", 0, 1), *self._fields])
-        codes = block[:, self._status_column].astype(np.intp).tolist()
-        return self._protobuf.encode(block, [STATUS_NAMES[c] for c in codes])
+        return self._protobuf.packed(block, codes, STATUS_NAMES)
 
     def row_arrays(self, row: np.ndarray) -> dict[str, np.ndarray]:
         """The arrays of one record row (views), by field name."""

@@ -55,9 +55,11 @@ Users and tools rely on the following; it changes only with a new schema title.
   the channels), then the summary. Attachments and metadata therefore survive a killed writer.
 
 Writing in the control loop costs one orjson call and a queue append per record (the compiled
-loop queues a block of records at once, :meth:`Recorder.record_batch`); the MCAP writer
+loop queues a block of records at once as a :class:`MessageBlock` of flat arrays,
+:meth:`Recorder.record_packed`, its payloads built in one pass per block); the MCAP writer
 (:class:`~cablesim.recording.mcap_writer.McapWriter`: the layout of the ``mcap`` package's
-writer byte for byte, its per-message work done once per batch) runs on a writer thread, which
+writer byte for byte, its per-message work done once per batch, a block's message records by
+one compiled call) runs on a writer thread, which
 the calling thread waits for (``background=False``) or not (``"thread"``), or in a separate
 writer process (``"process"``). All modes give the same bytes.
 """
@@ -65,6 +67,7 @@ writer process (``"process"``). All modes give the same bytes.
 from cablesim.recording.errors import RecordingError
 from cablesim.recording.info import describe
 from cablesim.recording.mcap_writer import McapWriter
+from cablesim.recording.packed import MessageBlock
 from cablesim.recording.reader import Log, read_mcap
 from cablesim.recording.recorder import (
     ANALYTIC_TOPIC,
@@ -86,6 +89,7 @@ __all__ = [
     "STATE_TOPIC",
     "Log",
     "McapWriter",
+    "MessageBlock",
     "Recorder",
     "RecordingError",
     "describe",

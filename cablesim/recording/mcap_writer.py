@@ -24,6 +24,7 @@ import os
 import struct
 import zlib
 from collections.abc import Iterable, Mapping, Sequence
+from typing import Any
 
 import zstandard
 
@@ -117,7 +118,7 @@ class McapWriter:
         self._compressor = zstandard.ZstdCompressor(level=level)
         # the chunk in progress: its records, their byte count, and per channel (in the order
         # of the channels' first message in it) the flat list time, offset, time, offset, ...
-        self._parts: list[bytes] = []
+        self._parts: list[Any] = []  # bytes and uint8 arrays
         self._count = 0
         self._index: dict[int, list[int]] = {}
         self._schemas: list[bytes] = []  # schema records, by id - 1
@@ -261,6 +262,69 @@ class McapWriter:
                 self._finish_chunk()
                 count = 0
         self._count = count
+
+    def add_packed(
+        self,
+        channel_ids: Any,
+        log_times: Any,
+        data: Any,
+        starts: Any,
+        sizes: Any,
+    ) -> None:
+        """Messages in file order as flat arrays (int64 but ``data``, uint8): message ``i`` on
+        channel ``channel_ids[i]`` at ``log_times[i]`` [ns] (its publish time too), its data
+        ``data[starts[i]:starts[i] + sizes[i]]``; sequences as :meth:`add_messages` numbers
+        them. The same records as :meth:`add_messages` of those messages, built a chunk's part
+        at a time by a compiled kernel (:mod:`cablesim.recording._kernels`, which this method
+        imports with numpy: the writer process never calls it)."""
+        import numpy as np
+
+        from cablesim.recording._kernels import MESSAGE_HEAD, message_records
+
+        ids = np.asarray(channel_ids, dtype=np.int64)
+        times = np.asarray(log_times, dtype=np.int64)
+        sizes = np.asarray(sizes, dtype=np.int64)
+        n = sizes.shape[0]
+        if not (ids.shape == times.shape == np.shape(starts) == (n,)):
+            raise ValueError("channel ids, log times, starts and sizes differ in length")
+        if n == 0:
+            return
+        sequences = np.empty(n, dtype=np.int64)
+        channels = [int(c) for c in np.unique(ids)]
+        for channel_id in channels:
+            mask = ids == channel_id
+            count = int(np.count_nonzero(mask))
+            first = next(self._sequence[channel_id])
+            self._sequence[channel_id] = itertools.count(first + count)
+            sequences[mask] = np.arange(first, first + count)
+        records = sizes + MESSAGE_HEAD
+        limit, index = self._chunk_size, self._index
+        a = 0
+        while a < n:
+            # the chunk's byte count after each message from a: it ends after the first beyond
+            # the limit
+            after = np.cumsum(records[a:]) + self._count
+            beyond = int(np.searchsorted(after, limit, side="right"))
+            b = a + min(beyond + 1, n - a)
+            part = np.empty(int(after[b - a - 1]) - self._count, dtype=np.uint8)
+            message_records(ids, sequences, times, data, starts, sizes, a, b, part)
+            self._parts.append(part)
+            offsets = after[: b - a] - records[a:b]
+            part_ids = ids[a:b]
+            present, first_at = np.unique(part_ids, return_index=True)
+            for channel_id in present[np.argsort(first_at)].tolist():
+                mask = part_ids == channel_id
+                pairs = np.empty((int(np.count_nonzero(mask)), 2), dtype=np.int64)
+                pairs[:, 0] = times[a:b][mask]
+                pairs[:, 1] = offsets[mask]
+                entries = index.get(channel_id)
+                if entries is None:
+                    entries = index[channel_id] = []
+                entries += pairs.ravel().tolist()
+            self._count = int(after[b - a - 1])
+            if beyond < n - a:
+                self._finish_chunk()
+            a = b
 
     def _finish_chunk(self) -> None:
         """Compress and write the chunk in progress, then its message indexes."""

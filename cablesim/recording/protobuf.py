@@ -156,6 +156,15 @@ class RecordEncoder:
         found = self._status[status] = _tag("solver_status", _WIRE_LEN) + _varint(len(data)) + data
         return found
 
+    def _filled(self, rows: np.ndarray) -> np.ndarray:
+        """The template of each row with its doubles (uint8, shape (N, :attr:`size`))."""
+        n = rows.shape[0]
+        out = np.empty((n, self.size), dtype=np.uint8)
+        out[:] = self._template
+        values = np.ascontiguousarray(rows[:, self._sources], dtype=_DOUBLE)
+        out[:, self._positions] = values.view(np.uint8).reshape(n, -1)
+        return out
+
     def encode(self, rows: np.ndarray, statuses: Sequence[str]) -> list[bytes]:
         """The payloads of ``rows`` (shape (N, columns), float64), each with its
         ``solver_status`` string (N of them)."""
@@ -163,16 +172,32 @@ class RecordEncoder:
         if len(statuses) != n:
             raise RecordingError(f"{n} rows but {len(statuses)} solver statuses")
         size = self.size
-        out = np.empty((n, size), dtype=np.uint8)
-        out[:] = self._template
-        values = np.ascontiguousarray(rows[:, self._sources], dtype=_DOUBLE)
-        out[:, self._positions] = values.view(np.uint8).reshape(n, -1)
-        data = out.tobytes()
+        data = self._filled(rows).tobytes()
         status, make = self._status, self._status_bytes
         return [
             data[i * size : (i + 1) * size] + (status.get(s) or make(s))
             for i, s in enumerate(statuses)
         ]
+
+    def packed(
+        self, rows: np.ndarray, codes: np.ndarray, names: Sequence[str]
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """(bytes, ends): the payloads of ``rows`` back to back, payload ``r`` ending at
+        ``ends[r]``, its ``solver_status`` ``names[codes[r]]`` (what :meth:`encode` gives for
+        those strings, in one compiled pass)."""
+        from cablesim.recording._kernels import rows_with_strings
+        from cablesim.recording.json_rows import string_table
+
+        n = rows.shape[0]
+        codes = np.asarray(codes, dtype=np.int64)
+        if codes.shape != (n,) or (n and (codes.min() < 0 or codes.max() >= len(names))):
+            raise RecordingError(f"{n} rows need {n} status codes below {len(names)}")
+        pieces = [self._status.get(s) or self._status_bytes(s) for s in names]
+        strings, ends_of = string_table(pieces)
+        out = np.empty(n * (self.size + max(map(len, pieces), default=0)), dtype=np.uint8)
+        ends = np.zeros(n, dtype=np.int64)
+        rows_with_strings(self._filled(rows), codes, strings, ends_of, out, ends)
+        return out[: ends[-1] if n else 0], ends
 
 
 def encode_record(fields: Mapping[str, Any], encoders: dict[Any, RecordEncoder]) -> bytes:

@@ -2,8 +2,8 @@
 
 In the control loop :meth:`Recorder.record` only serialises the record (orjson, or the protobuf
 encoder of :mod:`cablesim.recording.protobuf`) and appends it to a queue;
-:meth:`Recorder.record_batch` appends a block of ready-made records as one entry. A writer
-thread — the only thread that touches the MCAP writer
+:meth:`Recorder.record_packed` (and :meth:`Recorder.record_batch`) appends a block of
+ready-made records as one entry. A writer thread — the only thread that touches the MCAP writer
 (:class:`~cablesim.recording.mcap_writer.McapWriter`) or the pipe — takes the queue in batches
 and either writes the MCAP file itself while the calling thread waits (``background=False``), or
 writes it while the calling thread goes on (``"thread"``; zstd releases the interpreter lock,
@@ -41,6 +41,7 @@ from cablesim.recording import sink as _sink
 from cablesim.recording.decode import ENCODINGS, decode_json, protobuf_decoder
 from cablesim.recording.errors import RecordingError
 from cablesim.recording.mcap_writer import ZSTD_LEVEL
+from cablesim.recording.packed import MessageBlock
 from cablesim.recording.schema import SCHEMA_NAME, record_schema, validate
 
 __all__ = [
@@ -148,7 +149,7 @@ class Recorder:
         # The calling thread and the writer thread share only atomic operations (deque append and
         # popleft, attribute stores, C-level lock acquire/release): a signal handler that runs
         # close() in the calling thread can never find a lock held that the writer needs.
-        # single records (channel id, log time, payload) and batches (their three lists)
+        # single records (channel id, log time, payload) and blocks (MessageBlock, None, None)
         self._queue: deque[tuple[Any, Any, Any]] = deque()
         self._wake = _locked()  # released to wake the writer thread
         self._idle = _locked()  # released by the writer thread after each pass
@@ -306,51 +307,55 @@ class Recorder:
         log time [ns] and payload — on a record channel what :meth:`encode` gives (JSON: the
         object :meth:`record` writes, fields with ``t``, keys sorted, as orjson writes them;
         protobuf: the message), on an extra channel what :meth:`record_raw` takes.
-        log_time = publish_time.
+        log_time = publish_time. Checked and written as :meth:`record_packed` of them.
+        """
+        ids, times, payloads = list(channel_ids), list(log_times), list(payloads)
+        if len(ids) != len(payloads) or len(times) != len(payloads):
+            raise RecordingError("record_batch: ids, times and payloads differ in length")
+        self.record_packed(MessageBlock.from_payloads(ids, times, payloads))
+
+    def record_packed(self, block: MessageBlock) -> None:
+        """Log the records of a :class:`~cablesim.recording.packed.MessageBlock` (payloads
+        as :meth:`record_batch` takes them), what the compiled loop logs per block of periods.
 
         Checked as one at a time: the channels exist, times do not go back per channel, the
-        first record of each record channel matches the schema. The batch is one queue entry,
-        handed to the MCAP writer whole: what the compiled loop logs per block of periods.
+        first record of each record channel matches the schema. The block is one queue entry,
+        handed to the MCAP writer whole, which packs its message records in one compiled call
+        (:meth:`McapWriter.add_packed`).
         """
         if self._closing:
             raise RecordingError(f"{self.path}: the recorder is closed")
-        ids, times, payloads = list(channel_ids), list(log_times), list(payloads)
-        n = len(payloads)
-        if len(ids) != n or len(times) != n:
-            raise RecordingError("record_batch: ids, times and payloads differ in length")
+        n = len(block)
         if n == 0:
             return
-        channels = set(ids)
+        ids, stamps = block.channel_ids, block.log_times
+        channels = [int(c) for c in np.unique(ids)]
         topics = {i: t for t, i in (*self._channel_ids.items(), *self._raw_ids.items())}
-        unknown = sorted(channels - topics.keys())
+        unknown = sorted(set(channels) - topics.keys())
         if unknown:
             raise RecordingError(f"{self.path}: no channel ids {unknown} (have {topics})")
-        stamps = np.array(times, dtype=np.int64)
-        if bool(np.any(stamps[1:] < stamps[:-1])):  # not sorted as a whole: look per channel
-            columns = np.array(ids)
-            for channel_id in channels:
-                t = stamps[columns == channel_id]
-                if bool(np.any(t[1:] < t[:-1])):
-                    raise RecordingError(f"{topics[channel_id]}: time went back in the batch")
-        backwards = ids[::-1]
+        sorted_as_a_whole = not bool(np.any(stamps[1:] < stamps[:-1]))
         last: dict[int, int] = {}
         records = 0
         for channel_id in channels:
-            first = ids.index(channel_id)
-            if times[first] < self._last_ns[channel_id]:
+            where = np.flatnonzero(ids == channel_id)
+            t = stamps[where]
+            if not sorted_as_a_whole and bool(np.any(t[1:] < t[:-1])):
+                raise RecordingError(f"{topics[channel_id]}: time went back in the batch")
+            if int(t[0]) < self._last_ns[channel_id]:
                 raise RecordingError(
                     f"{topics[channel_id]}: time went back from "
-                    f"{self._last_ns[channel_id] * 1e-9} s to {times[first] * 1e-9} s"
+                    f"{self._last_ns[channel_id] * 1e-9} s to {int(t[0]) * 1e-9} s"
                 )
-            last[channel_id] = times[n - 1 - backwards.index(channel_id)]
+            last[channel_id] = int(t[-1])
             if channel_id in self._channel_ids.values():
-                records += ids.count(channel_id)
+                records += where.shape[0]
                 if channel_id not in self._validated:
-                    self._check_first(topics[channel_id], payloads[first])
+                    self._check_first(topics[channel_id], block.payload(int(where[0])))
                     self._validated.add(channel_id)
         self._last_ns.update(last)
-        # deque.append is atomic: the batch is queued whole or not at all
-        self._queue.append((ids, times, payloads))
+        # deque.append is atomic: the block is queued whole or not at all
+        self._queue.append((block, None, None))
         self._count += records
         self._raw_count += n - records
         self._kick(_MAX_QUEUED_BATCHES)
@@ -449,8 +454,8 @@ class Recorder:
             _release(self._idle)
 
     def _write_queued(self) -> None:
-        """Write what is queued: single records (channel id, log time, payload) and batches
-        (channel ids, log times, payloads), in queue order."""
+        """Write what is queued: single records (channel id, log time, payload) and blocks
+        (a :class:`MessageBlock`, None, None), in queue order."""
         queue = self._queue
         if self._sink is not None:
             ids: list[int] = []
@@ -466,7 +471,7 @@ class Recorder:
                 if payloads:
                     self._sink.add_messages(ids, times, payloads)
                     ids, times, payloads = [], [], []
-                self._sink.add_messages(channel_id, log_time, payload)
+                self._sink.add_packed(channel_id)
             if payloads:
                 self._sink.add_messages(ids, times, payloads)
             return
@@ -474,7 +479,7 @@ class Recorder:
         pack = _sink.MESSAGE_FRAME.pack
         while queue:
             item = queue.popleft()
-            batch = zip(*item, strict=True) if type(item[0]) is not int else (item,)
+            batch = zip(*item[0].lists(), strict=True) if type(item[0]) is not int else (item,)
             for channel_id, log_time, payload in batch:
                 frames += pack(_sink.KIND_MESSAGE, len(payload) + 10, channel_id, log_time)
                 frames += payload

@@ -76,6 +76,13 @@ class McapSink:
         on its channel."""
         self._writer.add_messages(channel_ids, log_times, payloads)
 
+    def add_packed(self, block: Any) -> None:
+        """The messages of a :class:`~cablesim.recording.packed.MessageBlock`, as
+        :meth:`add_messages` writes them."""
+        self._writer.add_packed(
+            block.channel_ids, block.log_times, block.data, block.starts, block.sizes
+        )
+
     def finish(self) -> None:
         """Write the last chunk and the summary (indexes, statistics), then close the file."""
         self._writer.finish()

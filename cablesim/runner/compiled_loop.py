@@ -16,6 +16,7 @@ from cablesim.signals import StopFlag
 if TYPE_CHECKING:
     import numpy as np
 
+    from cablesim.recording.packed import MessageBlock
     from cablesim.robot import Robot
     from cablesim.state import RobotState
 
@@ -106,7 +107,8 @@ class _BlockWriter:
     """Turns the compiled loop's record blocks into log messages on a thread of its own, while
     the loop (which runs without the interpreter lock) steps the next block.
 
-    A block goes to the recorder as one batch (:meth:`Recorder.record_batch`), in the order the
+    A block goes to the recorder as one :class:`~cablesim.recording.packed.MessageBlock`
+    (:meth:`Recorder.record_packed`), in the order the
     Python loop logs a period: its record, the scene message when one is due, the analytic
     plant's record. Blocks are written in the order given; a full queue makes :meth:`put` wait,
     so a writer that cannot keep up slows the loop instead of filling the memory. An error while
@@ -130,6 +132,9 @@ class _BlockWriter:
         self._comparison = comparison
         self._diagnostics = diagnostics
         self._protobuf = getattr(recorder, "encoding", "json") == "protobuf"
+        from cablesim.recording.recorder import Recorder
+
+        self._packed = isinstance(recorder, Recorder)
         self._queue: queue.Queue[Any] = queue.Queue(self._QUEUED_BLOCKS)
         self._error: BaseException | None = None
         self._thread = threading.Thread(target=self._run, name="cablesim-blocks", daemon=True)
@@ -163,69 +168,60 @@ class _BlockWriter:
             try:
                 analytic = None
                 if isinstance(block, tuple):
-                    block, rows = block
-                    # the analytic plant's rows are in its own layout: its own payloads
-                    times = rows[:, 0].tolist()
-                    payloads = self._payloads(rows, self._comparison.rows)
-                    analytic = list(zip(times, payloads, strict=True))
-                self._recorder.record_batch(*self._messages(block, analytic))
+                    block, analytic = block
+                messages = self._messages(block, analytic)
+                if self._packed:
+                    self._recorder.record_packed(messages)
+                else:  # a recorder that also publishes each message (the live view's)
+                    self._recorder.record_batch(*messages.lists())
                 if self._diagnostics is not None:
                     self._diagnostics.add_compiled_rows(self._program, block)
             except BaseException as err:  # re-raised in the loop's thread
                 self._error = err
 
-    def _payloads(self, rows: np.ndarray, source: Any) -> list[bytes]:
-        """The payloads of record rows in the recorder's encoding; ``source``: the rows' layout
-        (the program, or the analytic plant's :class:`~cablesim.compiled.program.RecordRows`)."""
-        if self._protobuf:
-            return source.protobuf_payloads(rows)
-        return [payload for _, payload in source.payloads(rows)]
+    def _messages(self, block: np.ndarray, analytic: np.ndarray | None) -> MessageBlock:
+        """A block's messages in the log's order: per period its record, the scene message
+        when one is due, the analytic plant's record (``analytic``: its rows of the first
+        periods, in its own layout)."""
+        import numpy as np
 
-    def _messages(
-        self, block: np.ndarray, analytic: list[tuple[float, bytes]] | None
-    ) -> tuple[list[int], list[int], list[bytes]]:
-        """(channel ids, log times [ns], payloads) of a block's messages in the log's order."""
+        from cablesim.recording.packed import MessageBlock
         from cablesim.recording.recorder import ANALYTIC_TOPIC, STATE_TOPIC
 
         program, recorder, scene = self._program, self._recorder, self._scene
         ns = _log_times(block)
-        payloads = self._payloads(block, self._program)
-        log_times = ns.tolist()
-        ids = [recorder.channel_id(STATE_TOPIC)] * len(payloads)
-        k = 0  # periods with an analytic record: the first k
-        if analytic:
-            # state and analytic records alternate over these (never more than the block's)
-            k = min(len(analytic), len(payloads))
-            analytic = analytic[:k]
-            both = len(payloads) + k
-            merged_ids = [recorder.channel_id(ANALYTIC_TOPIC)] * both
-            merged_ids[: 2 * k : 2], merged_ids[2 * k :] = ids[:k], ids[k:]
-            merged_times, merged_payloads = [0] * both, [b""] * both
-            merged_times[: 2 * k : 2] = log_times[:k]
-            # round(t·1e9) as the recorder rounds (half to even, the same float64 product)
-            merged_times[1 : 2 * k : 2] = [round(t * 1e9) for t, _ in analytic]
-            merged_times[2 * k :] = log_times[k:]
-            merged_payloads[: 2 * k : 2] = payloads[:k]
-            merged_payloads[1 : 2 * k : 2] = [p for _, p in analytic]
-            merged_payloads[2 * k :] = payloads[k:]
-            ids, log_times, payloads = merged_ids, merged_times, merged_payloads
-        if scene is None:
-            return ids, log_times, payloads
-        updates = []
-        i = scene.first_due(ns)
-        while i is not None:
-            a = program.row_arrays(block[i])
-            update = scene.poll(float(block[i, 0]), a["position"], a["orientation"], a["tension"])
-            if update is not None:
-                updates.append((i, update))
-            i = scene.first_due(ns, i + 1)
-        scene_id = recorder.channel_id(scene.topic) if updates else 0
-        for i, (scene_ns, payload) in reversed(updates):  # right after the period's record
-            at = (2 * i if i < k else k + i) + 1
-            ids.insert(at, scene_id)
-            log_times.insert(at, scene_ns)
-            payloads.insert(at, payload)
-        return ids, log_times, payloads
+        n = ns.shape[0]
+        state = program.rows.packed(block, self._protobuf)
+        parts = [MessageBlock.of_channel(recorder.channel_id(STATE_TOPIC), ns, *state)]
+        # each message's period (its row) and its place in the period
+        periods, places = [np.arange(n)], [np.zeros(n, dtype=np.int64)]
+        if analytic is not None and analytic.shape[0] and n:
+            rows = analytic[: min(analytic.shape[0], n)]
+            payloads = self._comparison.rows.packed(rows, self._protobuf)
+            channel_id = recorder.channel_id(ANALYTIC_TOPIC)
+            parts.append(MessageBlock.of_channel(channel_id, _log_times(rows), *payloads))
+            periods.append(np.arange(rows.shape[0]))
+            places.append(np.full(rows.shape[0], 2))
+        if scene is not None:
+            updates = []
+            i = scene.first_due(ns)
+            while i is not None:
+                a = program.row_arrays(block[i])
+                t = float(block[i, 0])
+                update = scene.poll(t, a["position"], a["orientation"], a["tension"])
+                if update is not None:
+                    updates.append((i, *update))
+                i = scene.first_due(ns, i + 1)
+            if updates:
+                at, times, payloads = zip(*updates, strict=True)
+                ids = [recorder.channel_id(scene.topic)] * len(updates)
+                parts.append(MessageBlock.from_payloads(ids, times, payloads))
+                periods.append(np.array(at))
+                places.append(np.ones(len(updates), dtype=np.int64))
+        if len(parts) == 1:
+            return parts[0]
+        order = np.argsort(3 * np.concatenate(periods) + np.concatenate(places), kind="stable")
+        return MessageBlock.merge(parts, order)
 
 
 def _log_times(rows: np.ndarray) -> np.ndarray:

@@ -1,0 +1,147 @@
+"""Compiled kernels (numba, without the interpreter lock) that build a block of log messages as
+flat byte arrays: the JSON text of record rows, protobuf rows with their status strings, and the
+MCAP message records of a chunk.
+
+Each works on a whole block in one call, so the writer threads make no Python object per
+message. Imported on first use (numba takes a while to load); the machine code is compiled once,
+into numba's disk cache, and loaded from there afterwards.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+__all__ = ["json_rows", "message_records", "rows_with_strings"]
+
+_COMMA = 44  # ","
+_CLOSE = 93  # "]"
+#: the bytes of a message record before its data: opcode, record length, channel id,
+#: sequence, log time, publish time
+MESSAGE_HEAD = 1 + 8 + 2 + 4 + 8 + 8
+_MESSAGE = 0x05
+
+
+@njit(cache=True, nogil=True)
+def _put(out: np.ndarray, at: int, value: int, size: int) -> None:
+    """``value`` as a little-endian unsigned integer of ``size`` bytes at ``out[at]``."""
+    for j in range(size):
+        out[at + j] = (value >> (8 * j)) & 0xFF
+
+
+@njit(cache=True, nogil=True)
+def _copy(out: np.ndarray, at: int, source: np.ndarray, start: int, stop: int) -> int:
+    """``source[start:stop]`` into ``out`` at ``at``; returns the position after it. (Unsigned
+    indices: no check for negative ones, so the loop compiles to a block copy.)"""
+    shift = np.uint64(at) - np.uint64(start)
+    for j in range(np.uint64(start), np.uint64(stop)):
+        out[j + shift] = source[j]
+    return at + stop - start
+
+
+@njit(cache=True, nogil=True)
+def _copy_piece(out: np.ndarray, at: int, table: np.ndarray, ends: np.ndarray, c: int) -> int:
+    """Piece ``c`` of ``table`` (pieces back to back, piece ``c`` ending at ``ends[c]``) into
+    ``out`` at ``at``; returns the position after it."""
+    return _copy(out, at, table, ends[c - 1] if c > 0 else 0, ends[c])
+
+
+@njit(cache=True, nogil=True)
+def json_rows(
+    text: np.ndarray,
+    n_rows: int,
+    prefixes: np.ndarray,
+    prefix_ends: np.ndarray,
+    widths: np.ndarray,
+    codes: np.ndarray,
+    strings: np.ndarray,
+    string_ends: np.ndarray,
+    suffix: np.ndarray,
+    out: np.ndarray,
+    ends: np.ndarray,
+) -> None:
+    """The JSON objects of ``n_rows`` rows into ``out``, object ``r`` ending at ``ends[r]``.
+
+    ``text``: orjson's text of the rows' numbers as one 2-D array (``[[a,b,...],[...]]``: a
+    number's text has no comma and no bracket), the columns field after field in key order.
+    Field ``f`` (in key order) is ``prefixes[prefix_ends[f-1]:prefix_ends[f]]`` (what precedes
+    its value: the closing bracket of the field before, the comma or brace, the key, the
+    opening bracket) followed by its ``widths[f]`` numbers, or, where ``widths[f] < 0``, by the
+    string ``codes[r]`` of ``strings`` (``string_ends`` as ``prefix_ends``). ``suffix`` closes
+    each object. ``out`` must hold them all.
+    """
+    p = 2  # after "[["
+    at = 0
+    n_fields = widths.shape[0]
+    for r in range(n_rows):
+        for f in range(n_fields):
+            at = _copy_piece(out, at, prefixes, prefix_ends, f)
+            w = widths[f]
+            if w < 0:
+                at = _copy_piece(out, at, strings, string_ends, codes[r])
+                continue
+            # the field's numbers run to the w-th comma, or to the row's closing bracket
+            start = p
+            seen = 0
+            byte = text[np.uint64(p)]
+            while byte != _CLOSE:
+                if byte == _COMMA:
+                    seen += 1
+                    if seen == w:
+                        break
+                p += 1
+                byte = text[np.uint64(p)]
+            at = _copy(out, at, text, start, p)
+            p += 1  # the comma or bracket after the field
+        if text[p] == _COMMA:  # "],[": the next row
+            p += 2
+        at = _copy(out, at, suffix, 0, suffix.shape[0])
+        ends[r] = at
+
+
+@njit(cache=True, nogil=True)
+def rows_with_strings(
+    rows: np.ndarray,
+    codes: np.ndarray,
+    strings: np.ndarray,
+    string_ends: np.ndarray,
+    out: np.ndarray,
+    ends: np.ndarray,
+) -> None:
+    """Each row of ``rows`` (uint8, shape (N, width)) followed by the string ``codes[r]`` of
+    ``strings`` (``string_ends[c]``: where string ``c`` ends) into ``out``; row ``r`` ends at
+    ``ends[r]``."""
+    at = 0
+    width = rows.shape[1]
+    for r in range(rows.shape[0]):
+        for j in range(np.uint64(width)):
+            out[np.uint64(at) + j] = rows[r, j]
+        ends[r] = at = _copy_piece(out, at + width, strings, string_ends, codes[r])
+
+
+@njit(cache=True, nogil=True)
+def message_records(
+    channel_ids: np.ndarray,
+    sequences: np.ndarray,
+    log_times: np.ndarray,
+    data: np.ndarray,
+    starts: np.ndarray,
+    sizes: np.ndarray,
+    first: int,
+    stop: int,
+    out: np.ndarray,
+) -> None:
+    """The MCAP message records of messages ``first`` … ``stop - 1`` into ``out``, one after
+    the other: each its head (opcode, record length, channel id, sequence mod 2³², log time,
+    publish time = log time; little-endian) and its ``sizes[i]`` bytes of ``data`` from
+    ``starts[i]``."""
+    at = 0
+    for i in range(first, stop):
+        size = sizes[i]
+        out[at] = _MESSAGE
+        _put(out, at + 1, MESSAGE_HEAD - 9 + size, 8)
+        _put(out, at + 9, channel_ids[i], 2)
+        _put(out, at + 11, sequences[i] & 0xFFFFFFFF, 4)
+        _put(out, at + 15, log_times[i], 8)
+        _put(out, at + 23, log_times[i], 8)
+        at = _copy(out, at + MESSAGE_HEAD, data, starts[i], starts[i] + size)

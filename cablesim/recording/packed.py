@@ -1,0 +1,86 @@
+"""A block of log messages as flat arrays: what the compiled loop's writer thread hands the
+recorder per block of control periods (:meth:`Recorder.record_packed`), and the MCAP writer packs
+into chunk records in one compiled call (:meth:`McapWriter.add_packed`), with no Python object
+per message on the way."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["MessageBlock"]
+
+
+@dataclass(frozen=True)
+class MessageBlock:
+    """Messages in file order: message ``i`` is on channel ``channel_ids[i]`` at
+    ``log_times[i]`` [ns] (= its publish time), its payload ``data[starts[i]:starts[i] +
+    sizes[i]]``. All arrays are 1-D: ``data`` uint8, the others int64 of one length."""
+
+    channel_ids: np.ndarray
+    log_times: np.ndarray
+    data: np.ndarray
+    starts: np.ndarray
+    sizes: np.ndarray
+
+    def __len__(self) -> int:
+        return int(self.sizes.shape[0])
+
+    @classmethod
+    def of_channel(
+        cls, channel_id: int, log_times: np.ndarray, data: np.ndarray, ends: np.ndarray
+    ) -> MessageBlock:
+        """Messages on one channel whose payloads lie back to back in ``data``, message ``i``
+        ending at ``ends[i]`` (what the row encoders give)."""
+        ends = np.asarray(ends, dtype=np.int64)
+        starts = np.empty_like(ends)
+        starts[:1] = 0
+        starts[1:] = ends[:-1]
+        ids = np.full(ends.shape[0], channel_id, dtype=np.int64)
+        return cls(ids, np.asarray(log_times, dtype=np.int64), data, starts, ends - starts)
+
+    @classmethod
+    def from_payloads(
+        cls, channel_ids: Sequence[int], log_times: Sequence[int], payloads: Sequence[bytes]
+    ) -> MessageBlock:
+        """Messages given one by one (channel ids, log times [ns], payloads)."""
+        sizes = np.fromiter(map(len, payloads), dtype=np.int64, count=len(payloads))
+        starts = np.zeros_like(sizes)
+        np.cumsum(sizes[:-1], out=starts[1:])
+        data = np.frombuffer(b"".join(payloads), dtype=np.uint8)
+        return cls(
+            np.asarray(channel_ids, dtype=np.int64).reshape(-1),
+            np.asarray(log_times, dtype=np.int64).reshape(-1),
+            data,
+            starts,
+            sizes,
+        )
+
+    @classmethod
+    def merge(cls, parts: Sequence[MessageBlock], order: np.ndarray) -> MessageBlock:
+        """The messages of ``parts`` in the order ``order`` (indices into the parts' messages
+        one part after the other)."""
+        shifts = np.cumsum([0, *(p.data.shape[0] for p in parts[:-1])])
+        starts = np.concatenate([p.starts + s for p, s in zip(parts, shifts, strict=True)])
+        return cls(
+            np.concatenate([p.channel_ids for p in parts])[order],
+            np.concatenate([p.log_times for p in parts])[order],
+            np.concatenate([p.data for p in parts]),
+            starts[order],
+            np.concatenate([p.sizes for p in parts])[order],
+        )
+
+    def payload(self, i: int) -> bytes:
+        """The payload of message ``i``."""
+        start = int(self.starts[i])
+        return self.data[start : start + int(self.sizes[i])].tobytes()
+
+    def lists(self) -> tuple[list[int], list[int], list[bytes]]:
+        """(channel ids, log times [ns], payloads) one by one."""
+        data = self.data.tobytes()
+        payloads = [
+            data[a : a + s] for a, s in zip(self.starts.tolist(), self.sizes.tolist(), strict=True)
+        ]
+        return self.channel_ids.tolist(), self.log_times.tolist(), payloads

@@ -1,0 +1,127 @@
+"""The payloads of a block of record rows built in one pass (JSON and protobuf), against the
+record written one at a time, and the flat message blocks that carry them to the MCAP writer."""
+
+from __future__ import annotations
+
+import numpy as np
+import orjson
+import pytest
+from google.protobuf import descriptor_pool, message_factory
+from google.protobuf.descriptor_pb2 import FileDescriptorSet
+
+from cablesim.recording import RecordingError
+from cablesim.recording.json_rows import JsonRowEncoder
+from cablesim.recording.packed import MessageBlock
+from cablesim.recording.protobuf import RecordEncoder, file_descriptor_set
+from cablesim.recording.schema import SCHEMA_NAME
+
+#: what Recorder.record writes for numpy fields (the log's JSON contract)
+DUMPS = orjson.OPT_SERIALIZE_NUMPY | orjson.OPT_SORT_KEYS
+STATUSES = ("optimal", "feasible", "infeasible", "pseudo_inverse")
+#: a record's fields and their widths in the rows (t first), in an order that is not the keys'
+FIELDS = (
+    ("t", 1),
+    ("tension", 4),
+    ("position", 3),
+    ("orientation", 4),
+    ("cable_length", 4),
+    ("task_position", 2),
+    ("motor_angle", 0),  # left out of the record
+    ("angular_velocity", 3),
+    ("passive_joint_angle", 1),
+)
+
+
+def columns() -> list[tuple[str, int, int]]:
+    out, at = [], 0
+    for name, width in FIELDS:
+        out.append((name, at, at + width))
+        at += width
+    return out
+
+
+def random_rows(seed: int, n: int) -> np.ndarray:
+    """Rows of doubles of every kind orjson writes differently: exponents from 1e-300 to 1e300,
+    integers, zero and −0, subnormals, NaN and infinities (written as null)."""
+    rng = np.random.default_rng(seed)
+    width = sum(w for _, w in FIELDS)
+    rows = rng.standard_normal((n, width)) * 10.0 ** rng.integers(-300, 300, (n, width))
+    special = np.array([0.0, -0.0, 1.0, 5e-324, 1e16, np.nan, np.inf, -np.inf, 0.1, 123.0])
+    mask = rng.random((n, width)) < 0.1
+    rows[mask] = rng.choice(special, int(mask.sum()))
+    rows[:, 0] = np.cumsum(rng.random(n)) * 1e-3
+    return rows
+
+
+def one_at_a_time(rows: np.ndarray, codes: np.ndarray) -> list[bytes]:
+    """orjson of each record as Recorder.record builds it (numpy fields, t added)."""
+    out = []
+    for row, code in zip(rows, codes, strict=True):
+        fields = {name: row[a:b] for name, a, b in columns() if name != "t" and b > a}
+        fields["solver_status"] = STATUSES[code]
+        out.append(orjson.dumps({"t": row[0], **fields}, option=DUMPS))
+    return out
+
+
+def split(data: np.ndarray, ends: np.ndarray) -> list[bytes]:
+    text = data.tobytes()
+    starts = [0, *ends[:-1].tolist()]
+    return [text[a:b] for a, b in zip(starts, ends.tolist(), strict=True)]
+
+
+@pytest.mark.parametrize(("seed", "n"), [(0, 1), (1, 257), (2, 1000)])
+def test_json_rows_are_the_bytes_of_each_record_written_alone(seed: int, n: int) -> None:
+    rows = random_rows(seed, n)
+    codes = np.random.default_rng(seed).integers(0, len(STATUSES), n)
+    data, ends = JsonRowEncoder(columns()).encode(rows, codes, STATUSES)
+    assert split(data, ends) == one_at_a_time(rows, codes)
+    assert ends[-1] == data.shape[0]
+
+
+def test_json_rows_of_no_rows_and_bad_input() -> None:
+    encoder = JsonRowEncoder(columns())
+    data, ends = encoder.encode(random_rows(0, 0), np.zeros(0, dtype=int), STATUSES)
+    assert data.shape == ends.shape == (0,)
+    with pytest.raises(RecordingError, match="string codes"):
+        encoder.encode(random_rows(0, 3), np.array([0, 1, 4]), STATUSES)
+    with pytest.raises(RecordingError, match="one number"):
+        JsonRowEncoder([("t", 0, 2)])
+    with pytest.raises(RecordingError, match="given twice"):
+        JsonRowEncoder([("t", 0, 1), ("position", 1, 4), ("position", 4, 7)])
+
+
+def record_class() -> type:
+    files = FileDescriptorSet.FromString(file_descriptor_set())
+    pool = descriptor_pool.DescriptorPool()
+    for proto in files.file:
+        pool.Add(proto)
+    return message_factory.GetMessageClass(pool.FindMessageTypeByName(SCHEMA_NAME))
+
+
+def test_protobuf_rows_parse_back_bit_for_bit() -> None:
+    rows = random_rows(3, 300)
+    codes = np.random.default_rng(3).integers(0, len(STATUSES), 300)
+    encoder = RecordEncoder(columns())
+    data, ends = encoder.packed(rows, codes, STATUSES)
+    payloads = split(data, ends)
+    # the same bytes as the record encoder's one-payload-per-row path
+    assert payloads == encoder.encode(rows, [STATUSES[c] for c in codes])
+    record = record_class()
+    for row, code, payload in zip(rows, codes, payloads, strict=True):
+        message = record.FromString(payload)
+        assert message.solver_status == STATUSES[code]
+        for name, a, b in columns():
+            got = [message.t] if name == "t" else list(getattr(message, name))
+            assert np.array(got).tobytes() == row[a:b].tobytes(), name
+
+
+def test_message_blocks_merge_in_the_given_order() -> None:
+    a = MessageBlock.from_payloads([1, 1, 1], [10, 20, 30], [b"a0", b"", b"a2"])
+    b = MessageBlock.of_channel(2, np.array([15, 25]), np.frombuffer(b"b0b11", np.uint8), [2, 5])
+    merged = MessageBlock.merge([a, b], np.array([0, 3, 1, 4, 2]))
+    assert merged.lists() == (
+        [1, 2, 1, 2, 1],
+        [10, 15, 20, 25, 30],
+        [b"a0", b"b0", b"", b"b11", b"a2"],
+    )
+    assert [merged.payload(i) for i in range(len(merged))] == merged.lists()[2]
