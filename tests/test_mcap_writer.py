@@ -20,10 +20,14 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any
+from unittest import mock
 
+import mcap.writer
 import orjson
 import pytest
+import zstandard
 from mcap.reader import SeekingReader
 from mcap.records import Attachment, Channel, DataEnd, Header, Message, Metadata, Schema
 from mcap.stream_reader import StreamReader
@@ -31,8 +35,9 @@ from mcap.writer import CompressionType, IndexType, Writer
 
 from cablesim.recording import ANALYTIC_TOPIC, DEFAULT_CHUNK_SIZE, STATE_TOPIC, read_mcap
 from cablesim.recording.foxglove import SCENE_TOPIC
-from cablesim.recording.mcap_writer import McapWriter
+from cablesim.recording.mcap_writer import ZSTD_LEVEL, McapWriter
 from cablesim.recording.packed import MessageBlock
+from cablesim.recording.recorder import CHUNK_ZSTD_LEVEL
 
 REPO = Path(__file__).resolve().parents[1]
 SCENARIOS = REPO / "scenarios"
@@ -175,11 +180,17 @@ def test_explicit_times_and_sequences_and_an_empty_log(tmp_path: Path) -> None:
         assert path.read_bytes() == stream.getvalue()
 
 
-def rewrite_with_mcap(path: Path) -> bytes:
-    """The log's records, in file order, through ``mcap.writer.Writer``."""
+def rewrite_with_mcap(path: Path, level: int = ZSTD_LEVEL) -> bytes:
+    """The log's records, in file order, through ``mcap.writer.Writer``, its chunks compressed
+    at zstd ``level`` (the package calls ``zstandard.compress``, whose level is 3, mcap_writer's
+    ZSTD_LEVEL: for another level the same function with that level)."""
     stream = io.BytesIO()
     writer: Writer | None = None
-    with path.open("rb") as f:
+    compress = zstandard.ZstdCompressor(level=level).compress
+    with (
+        mock.patch.object(mcap.writer, "zstandard", SimpleNamespace(compress=compress)),
+        path.open("rb") as f,
+    ):
         for record in StreamReader(f, validate_crcs=True).records:
             if isinstance(record, Header):
                 writer = reference_writer(
@@ -216,8 +227,8 @@ def rewrite_with_mcap(path: Path) -> bytes:
                 )
             elif isinstance(record, DataEnd):
                 break  # the summary follows: the writer makes its own
-    assert writer is not None
-    writer.finish()
+        assert writer is not None
+        writer.finish()
     return stream.getvalue()
 
 
@@ -241,7 +252,7 @@ def test_seed_scenario_logs_are_what_the_mcap_package_writes(name: str, tmp_path
     assert result.status == "completed", result.message
     path = Path(result.path)
     data = path.read_bytes()
-    assert rewrite_with_mcap(path) == data
+    assert rewrite_with_mcap(path, CHUNK_ZSTD_LEVEL) == data
 
     with path.open("rb") as f:
         reader = SeekingReader(f, validate_crcs=True)

@@ -32,7 +32,6 @@ from cablesim.recording.schema import SCHEMA_NAME
 __all__ = [
     "ENCODING",
     "FIELD_NUMBERS",
-    "ZSTD_LEVEL",
     "RecordEncoder",
     "encode_record",
     "file_descriptor_set",
@@ -40,9 +39,6 @@ __all__ = [
 
 #: MCAP schema and message encoding of a protobuf channel (the names Foxglove expects)
 ENCODING = "protobuf"
-#: zstd level of a protobuf log's chunks (JSON logs keep mcap.Writer's 3): measured with
-#: ``tools/bench.py --writer``, see docs/performance.md
-ZSTD_LEVEL = 1
 #: record field -> protobuf field number: the file contract, as a .proto file fixes it (a
 #: number is never reused; a new field takes the next one)
 FIELD_NUMBERS: dict[str, int] = {

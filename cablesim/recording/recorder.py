@@ -40,12 +40,12 @@ from cablesim.recording import protobuf as _protobuf
 from cablesim.recording import sink as _sink
 from cablesim.recording.decode import ENCODINGS, decode_json, protobuf_decoder
 from cablesim.recording.errors import RecordingError
-from cablesim.recording.mcap_writer import ZSTD_LEVEL
 from cablesim.recording.packed import MessageBlock
 from cablesim.recording.schema import SCHEMA_NAME, record_schema, validate
 
 __all__ = [
     "ANALYTIC_TOPIC",
+    "CHUNK_ZSTD_LEVEL",
     "DEFAULT_BATCH",
     "DEFAULT_CHUNK_SIZE",
     "METADATA_NAME",
@@ -62,6 +62,11 @@ METADATA_NAME = "cablesim"
 #: ~250 records: a killed process loses at most that many plus one batch, and zstd still gets
 #: most of its ratio (JSON numbers repeat their leading digits from step to step).
 DEFAULT_CHUNK_SIZE = 256 * 1024
+#: zstd level of a log's chunks, JSON and protobuf: level 1 takes half the CPU of level 3
+#: (``mcap.Writer``'s, :data:`~cablesim.recording.mcap_writer.ZSTD_LEVEL`) on the seed
+#: scenarios' JSON records and compresses them better (~4.8× against ~4.1×), protobuf ones
+#: within 3 % (``tools/bench.py --writer``, docs/performance.md)
+CHUNK_ZSTD_LEVEL = 1
 #: Records queued before the writer thread is woken: amortises the thread hand-off (tens of µs)
 #: over many records while keeping what a killed process loses small.
 DEFAULT_BATCH = 128
@@ -166,12 +171,10 @@ class Recorder:
         fd = open_output(self.path, make_dirs)
         if encoding == "protobuf":
             schema_call = (SCHEMA_NAME, _protobuf.file_descriptor_set(), _protobuf.ENCODING)
-            level = _protobuf.ZSTD_LEVEL
             self._decode = protobuf_decoder(SCHEMA_NAME, schema_call[1])
         else:
             schema_json = orjson.dumps(record_schema(n_cables), option=orjson.OPT_INDENT_2)
             schema_call = (SCHEMA_NAME, schema_json, _sink.SCHEMA_ENCODING)
-            level = ZSTD_LEVEL
             self._decode = decode_json
         self._encoders: dict[Any, _protobuf.RecordEncoder] = {}
         # records are checked against the schema that admits null (a non-finite value)
@@ -192,9 +195,9 @@ class Recorder:
             *(("add_channel", (topic, i)) for i, topic in enumerate(extras, start=2)),
         ]
         if self.mode == "process":
-            self._start_process(fd, chunk_size, level, calls)
+            self._start_process(fd, chunk_size, CHUNK_ZSTD_LEVEL, calls)
         else:
-            self._sink = _sink.McapSink(fd, chunk_size, _library(), level)
+            self._sink = _sink.McapSink(fd, chunk_size, _library(), CHUNK_ZSTD_LEVEL)
             for method, args in calls:
                 getattr(self._sink, method)(*args)
         self._thread = threading.Thread(target=self._run, name=f"mcap writer {self.path.name}")
