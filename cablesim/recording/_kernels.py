@@ -39,6 +39,47 @@ def _copy(out: np.ndarray, at: int, source: np.ndarray, start: int, stop: int) -
     return at + stop - start
 
 
+# eight bytes at a time (SWAR): a word's bytes equal to "," or "]"
+_LOW7 = np.uint64(0x7F7F7F7F7F7F7F7F)
+_COMMAS = np.uint64(0x2C2C2C2C2C2C2C2C)
+_CLOSES = np.uint64(0x5D5D5D5D5D5D5D5D)
+#: (1 << 8·b) · this >> 56 == b: the index of a word's lowest marked byte
+_BYTE_INDEX = np.uint64(0x0001020304050607)
+
+
+@njit(cache=True, nogil=True)
+def _zero_bytes(x: np.uint64) -> np.uint64:
+    """The high bit of each byte of ``x`` that is zero (exact: no borrow between bytes)."""
+    return ~(((x & _LOW7) + _LOW7) | x | _LOW7)
+
+
+@njit(cache=True, nogil=True)
+def _separators(word: np.uint64) -> np.uint64:
+    return _zero_bytes(word ^ _COMMAS) | _zero_bytes(word ^ _CLOSES)
+
+
+@njit(cache=True, nogil=True)
+def _field_end(text: np.ndarray, words: np.ndarray, p: int, w: int) -> int:
+    """The position of the ``w``-th comma from ``p`` on, or of the first "]" before it:
+    where a field of ``w`` numbers from ``p`` ends (``words``: ``text`` as little-endian
+    uint64, zero-padded)."""
+    k = p >> 3
+    mask = _separators(words[k]) & (~np.uint64(0) << np.uint64(8 * (p & 7)))
+    seen = 0
+    while True:
+        while mask != 0:
+            low = mask & (~mask + np.uint64(1))
+            q = (k << 3) + np.int64(((low >> np.uint64(7)) * _BYTE_INDEX) >> np.uint64(56))
+            if text[q] == _CLOSE:
+                return q
+            seen += 1
+            if seen == w:
+                return q
+            mask ^= low
+        k += 1
+        mask = _separators(words[k])
+
+
 @njit(cache=True, nogil=True)
 def _copy_piece(out: np.ndarray, at: int, table: np.ndarray, ends: np.ndarray, c: int) -> int:
     """Piece ``c`` of ``table`` (pieces back to back, piece ``c`` ending at ``ends[c]``) into
@@ -49,6 +90,7 @@ def _copy_piece(out: np.ndarray, at: int, table: np.ndarray, ends: np.ndarray, c
 @njit(cache=True, nogil=True)
 def json_rows(
     text: np.ndarray,
+    words: np.ndarray,
     n_rows: int,
     prefixes: np.ndarray,
     prefix_ends: np.ndarray,
@@ -63,7 +105,8 @@ def json_rows(
     """The JSON objects of ``n_rows`` rows into ``out``, object ``r`` ending at ``ends[r]``.
 
     ``text``: orjson's text of the rows' numbers as one 2-D array (``[[a,b,...],[...]]``: a
-    number's text has no comma and no bracket), the columns field after field in key order.
+    number's text has no comma and no bracket), the columns field after field in key order;
+    ``words``: the same bytes as little-endian uint64, zero-padded to whole words.
     Field ``f`` (in key order) is ``prefixes[prefix_ends[f-1]:prefix_ends[f]]`` (what precedes
     its value: the closing bracket of the field before, the comma or brace, the key, the
     opening bracket) followed by its ``widths[f]`` numbers, or, where ``widths[f] < 0``, by the
@@ -81,18 +124,9 @@ def json_rows(
                 at = _copy_piece(out, at, strings, string_ends, codes[r])
                 continue
             # the field's numbers run to the w-th comma, or to the row's closing bracket
-            start = p
-            seen = 0
-            byte = text[np.uint64(p)]
-            while byte != _CLOSE:
-                if byte == _COMMA:
-                    seen += 1
-                    if seen == w:
-                        break
-                p += 1
-                byte = text[np.uint64(p)]
-            at = _copy(out, at, text, start, p)
-            p += 1  # the comma or bracket after the field
+            end = _field_end(text, words, p, w)
+            at = _copy(out, at, text, p, end)
+            p = end + 1  # after the comma or bracket
         if text[p] == _COMMA:  # "],[": the next row
             p += 2
         at = _copy(out, at, suffix, 0, suffix.shape[0])

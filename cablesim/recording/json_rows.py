@@ -102,11 +102,15 @@ class JsonRowEncoder:
         if n == 0:
             return np.zeros(0, dtype=np.uint8), ends
         numbers = np.ascontiguousarray(rows[:, self._order], dtype=np.float64)
-        text = np.frombuffer(orjson.dumps(numbers, option=_NUMPY), dtype=np.uint8)
+        dumped = orjson.dumps(numbers, option=_NUMPY)
+        words = np.zeros(len(dumped) // 8 + 1, dtype="<u8")
+        text = words.view(np.uint8)
+        text[: len(dumped)] = np.frombuffer(dumped, dtype=np.uint8)
         strings, string_ends, longest = self._string_table(names)
         out = np.empty(text.shape[0] + n * (self._fixed + longest), dtype=np.uint8)
         json_rows(
             text,
+            words,
             n,
             self._prefixes,
             self._prefix_ends,
