@@ -104,8 +104,6 @@ def test_protobuf_rows_parse_back_bit_for_bit() -> None:
     encoder = RecordEncoder(columns())
     data, ends = encoder.packed(rows, codes, STATUSES)
     payloads = split(data, ends)
-    # the same bytes as the record encoder's one-payload-per-row path
-    assert payloads == encoder.encode(rows, [STATUSES[c] for c in codes])
     record = record_class()
     for row, code, payload in zip(rows, codes, payloads, strict=True):
         message = record.FromString(payload)

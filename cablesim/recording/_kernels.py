@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["json_rows", "message_records", "rows_with_strings"]
+__all__ = ["json_rows", "message_records", "protobuf_rows"]
 
 _COMMA = 44  # ","
 _CLOSE = 93  # "]"
@@ -134,23 +134,31 @@ def json_rows(
 
 
 @njit(cache=True, nogil=True)
-def rows_with_strings(
-    rows: np.ndarray,
+def protobuf_rows(
+    values: np.ndarray,
+    columns: int,
+    template: np.ndarray,
+    segments: np.ndarray,
     codes: np.ndarray,
     strings: np.ndarray,
     string_ends: np.ndarray,
     out: np.ndarray,
     ends: np.ndarray,
 ) -> None:
-    """Each row of ``rows`` (uint8, shape (N, width)) followed by the string ``codes[r]`` of
-    ``strings`` (``string_ends[c]``: where string ``c`` ends) into ``out``; row ``r`` ends at
-    ``ends[r]``."""
+    """The protobuf messages of N rows into ``out``, message ``r`` ending at ``ends[r]``:
+    ``template`` (the tags and lengths), each segment ``(offset, column, width)`` of
+    ``segments`` filled with the row's ``width`` doubles from ``column`` on (``values``: the
+    rows' float64 bytes, ``columns`` doubles a row), then the string ``codes[r]`` of
+    ``strings`` (piece ``c`` ending at ``string_ends[c]``)."""
     at = 0
-    width = rows.shape[1]
-    for r in range(rows.shape[0]):
-        for j in range(np.uint64(width)):
-            out[np.uint64(at) + j] = rows[r, j]
-        ends[r] = at = _copy_piece(out, at + width, strings, string_ends, codes[r])
+    size = template.shape[0]
+    row_bytes = 8 * columns
+    for r in range(codes.shape[0]):
+        _copy(out, at, template, 0, size)
+        for s in range(segments.shape[0]):
+            first = r * row_bytes + 8 * segments[s, 1]
+            _copy(out, at + segments[s, 0], values, first, first + 8 * segments[s, 2])
+        ends[r] = at = _copy_piece(out, at + size, strings, string_ends, codes[r])
 
 
 @njit(cache=True, nogil=True)

@@ -10,8 +10,8 @@ and never change. The schema record of a log holds the message as a serialised
 For a robot the record's shape is fixed (the number of cables, motors, passive joints), so every
 message of a channel has the same bytes up to its doubles and its status string: the tags and
 lengths of a packed field do not depend on the values. :class:`RecordEncoder` therefore writes a
-block of records in one vectorised numpy operation: a byte template per record, with the
-doubles (little-endian IEEE 754, as the wire format prescribes) put at fixed offsets. The
+block of records in one compiled pass: a byte template per record, with the doubles
+(little-endian IEEE 754, as the wire format prescribes) copied to fixed offsets. The
 ``solver_status`` string, the only field of variable length, is written last; protobuf parsers
 accept fields in any order.
 
@@ -123,8 +123,8 @@ class RecordEncoder:
                 f"(it has {list(FIELD_NUMBERS)}); log them with encoding 'json'"
             )
         template = bytearray()
-        positions: list[int] = []
-        sources: list[int] = []
+        # per numeric field: its doubles' offset in the template, first column, width
+        segments: list[tuple[int, int, int]] = []
         for name, start, stop in sorted(columns, key=lambda c: FIELD_NUMBERS[c[0]]):
             width = stop - start
             if name in _STRINGS:
@@ -137,14 +137,12 @@ class RecordEncoder:
                 continue
             else:
                 template += _tag(name, _WIRE_LEN) + _varint(8 * width)
-            positions.extend(range(len(template), len(template) + 8 * width))
-            sources.extend(range(start, stop))
+            segments.append((len(template), start, width))
             template += bytes(8 * width)
         self.size = len(template)
         """bytes of a record up to its status string"""
         self._template = np.frombuffer(bytes(template), dtype=np.uint8)
-        self._positions = np.array(positions, dtype=np.intp)
-        self._sources = np.array(sources, dtype=np.intp)
+        self._segments = np.array(segments, dtype=np.int64).reshape(-1, 3)
         self._status: dict[str, bytes] = {}
 
     def _status_bytes(self, status: str) -> bytes:
@@ -152,47 +150,50 @@ class RecordEncoder:
         found = self._status[status] = _tag("solver_status", _WIRE_LEN) + _varint(len(data)) + data
         return found
 
-    def _filled(self, rows: np.ndarray) -> np.ndarray:
-        """The template of each row with its doubles (uint8, shape (N, :attr:`size`))."""
-        n = rows.shape[0]
-        out = np.empty((n, self.size), dtype=np.uint8)
-        out[:] = self._template
-        values = np.ascontiguousarray(rows[:, self._sources], dtype=_DOUBLE)
-        out[:, self._positions] = values.view(np.uint8).reshape(n, -1)
-        return out
-
     def encode(self, rows: np.ndarray, statuses: Sequence[str]) -> list[bytes]:
         """The payloads of ``rows`` (shape (N, columns), float64), each with its
         ``solver_status`` string (N of them)."""
         n = rows.shape[0]
         if len(statuses) != n:
             raise RecordingError(f"{n} rows but {len(statuses)} solver statuses")
-        size = self.size
-        data = self._filled(rows).tobytes()
-        status, make = self._status, self._status_bytes
-        return [
-            data[i * size : (i + 1) * size] + (status.get(s) or make(s))
-            for i, s in enumerate(statuses)
-        ]
+        names = list(dict.fromkeys(statuses))
+        code_of = {name: c for c, name in enumerate(names)}
+        data, ends = self.packed(rows, np.array([code_of[s] for s in statuses]), names)
+        text = data.tobytes()
+        starts = [0, *ends[:-1].tolist()]
+        return [text[a:b] for a, b in zip(starts, ends.tolist(), strict=True)]
 
     def packed(
         self, rows: np.ndarray, codes: np.ndarray, names: Sequence[str]
     ) -> tuple[np.ndarray, np.ndarray]:
-        """(bytes, ends): the payloads of ``rows`` back to back, payload ``r`` ending at
-        ``ends[r]``, its ``solver_status`` ``names[codes[r]]`` (what :meth:`encode` gives for
-        those strings, in one compiled pass)."""
-        from cablesim.recording._kernels import rows_with_strings
+        """(bytes, ends): the payloads of ``rows`` (shape (N, columns), float64) back to back,
+        payload ``r`` ending at ``ends[r]``, its ``solver_status`` ``names[codes[r]]``: the
+        template of each row with its doubles, then the string, in one compiled pass
+        (:func:`cablesim.recording._kernels.protobuf_rows`)."""
+        from cablesim.recording._kernels import protobuf_rows
         from cablesim.recording.json_rows import string_table
 
         n = rows.shape[0]
-        codes = np.asarray(codes, dtype=np.int64)
+        codes = np.asarray(codes, dtype=np.int64).reshape(-1)
         if codes.shape != (n,) or (n and (codes.min() < 0 or codes.max() >= len(names))):
             raise RecordingError(f"{n} rows need {n} status codes below {len(names)}")
         pieces = [self._status.get(s) or self._status_bytes(s) for s in names]
-        strings, ends_of = string_table(pieces)
+        strings, string_ends = string_table(pieces)
+        values = np.ascontiguousarray(rows, dtype=_DOUBLE)
         out = np.empty(n * (self.size + max(map(len, pieces), default=0)), dtype=np.uint8)
         ends = np.zeros(n, dtype=np.int64)
-        rows_with_strings(self._filled(rows), codes, strings, ends_of, out, ends)
+        if n:
+            protobuf_rows(
+                values.reshape(-1).view(np.uint8),
+                values.shape[1],
+                self._template,
+                self._segments,
+                codes,
+                strings,
+                string_ends,
+                out,
+                ends,
+            )
         return out[: ends[-1] if n else 0], ends
 
 
