@@ -1055,6 +1055,68 @@ def zstd_levels(path: Path, repeats: int = 7) -> dict[str, dict[str, float]]:
     return out
 
 
+def writer_side_cpu(scenario: Scenario, sizes: Sizes, folder: Path) -> dict[str, float]:
+    """CPU µs per recorded period of the compiled loop's writer side alone, per encoding: the
+    record blocks of ``sizes.run_extra`` periods of the scenario's compiled loop (MuJoCo only,
+    a row every period) replayed through the runner's block writer into a :class:`Recorder` in
+    thread mode with the scene channel on — its block thread (payloads, scene, batching) and
+    MCAP writer thread (records, zstd, CRCs, writes), the loop and the run diagnostics left
+    out; the whole process's CPU time, best of the repeats."""
+    from cablesim.compiled.program import compile_run
+    from cablesim.recording.foxglove import (
+        SCENE_SCHEMA_NAME,
+        SCENE_TOPIC,
+        SceneTopic,
+        scene_geometry_from_robot,
+    )
+    from cablesim.runner.compiled_loop import _BlockWriter
+
+    robot, state, trajectory, controller = prepare_run(scenario)
+    controller.reset(state)
+    program, _ = compile_run(
+        robot,
+        state,
+        trajectory,
+        controller,
+        n_periods=sizes.run_extra,
+        steps_per_period=scenario.steps_per_period,
+        record_every=1,
+        period=scenario.period,
+        z0=float(state.position[2]),
+        bad_warnings=[],
+    )
+    if program is None:
+        return {}
+    blocks, k = [], 0
+    while k < sizes.run_extra:
+        _, k, rows, _ = program.run_block(k)
+        blocks.append(program.take(rows))
+    periods = sum(b.shape[0] for b in blocks)
+    top = max(1.0, 2.0 * float(np.nanmax(np.abs(state.tension))))
+    out = {}
+    for encoding in ("json", "protobuf"):
+        best = np.inf
+        for _ in range(sizes.repeats + 1):  # the first also loads the writer's kernels
+            scene = SceneTopic(scene_geometry_from_robot(robot), tension_range=(0.0, top))
+            recorder = Recorder(
+                folder / "writer_side.mcap",
+                metadata={},
+                n_cables=robot.n_cables,
+                background="thread",
+                extra_channels={SCENE_TOPIC: (SCENE_SCHEMA_NAME, scene.schema_bytes)},
+                encoding=encoding,
+            )
+            c0 = time.process_time()
+            writer = _BlockWriter(program, recorder, scene)
+            for block in blocks:
+                writer.put(block)
+            writer.close()
+            recorder.close()
+            best = min(best, time.process_time() - c0)
+        out[encoding] = 1e6 * best / periods
+    return out
+
+
 def writer_ratios(path: Path, sizes: Sizes, folder: Path) -> dict[str, Any]:
     """Wall and whole-process CPU time per physics step of the compiled loop, MuJoCo alone,
     the Foxglove scene channel on, recording every control period, every 10th and none (the
@@ -1081,6 +1143,7 @@ def writer_ratios(path: Path, sizes: Sizes, folder: Path) -> dict[str, Any]:
         }
         if stride == 1:  # the log of the case's last run
             row["zstd"][encoding] = zstd_levels(folder / f"{scenario.name}.mcap")
+    row["writer_side_us"] = writer_side_cpu(scenario, sizes, folder)
     return row
 
 
@@ -1098,6 +1161,18 @@ def _writer_table(rows: list[dict[str, Any]]) -> list[str]:
         lines.append(
             f"| {r['scenario']} | {r['floor_us']:.1f} / {r['floor_cpu_us']:.1f} | {cells} |"
         )
+    lines += [
+        "",
+        "the writer side alone (block and MCAP writer threads, blocks of a run replayed, "
+        "scene on, diagnostics off): CPU µs per recorded period",
+        "",
+        "| scenario | JSON | protobuf |",
+        "|---|---:|---:|",
+    ]
+    for r in rows:
+        side = r.get("writer_side_us") or {}
+        cells = " | ".join(f"{side[e]:.2f}" if e in side else "—" for e in ("json", "protobuf"))
+        lines.append(f"| {r['scenario']} | {cells} |")
     lines += [
         "",
         "zstd on the state channel's chunks of the every-step logs: CPU µs per record, "
