@@ -137,13 +137,14 @@ class WarmupResult:
 def warmup_scenario(path: str | os.PathLike[str], compare: bool = False) -> WarmupResult:
     """Compile (or find in the cache) the compiled loop of the scenario file ``path``, as
     ``cablesim run FILE`` would build it (``compare``: as ``cablesim run FILE --compare``), and
-    the kernels of its pre-flight check and diagnostics (the interference test); nothing is
-    simulated or written but the cache."""
+    the kernels of its pre-flight check and diagnostics (the interference test) and the log
+    writer's; nothing is simulated or written but the cache."""
     import numpy as np
 
     from cablesim.compiled._cache import KernelsNotCached
     from cablesim.control.registry import build_controller
     from cablesim.diagnostics import RunDiagnostics
+    from cablesim.recording._kernels import compile_writer_kernels
     from cablesim.runner import compile_loop, prepare_run
     from cablesim.runner.compare import _make_plant
     from cablesim.runner.setup import _preflight
@@ -159,6 +160,7 @@ def warmup_scenario(path: str | os.PathLike[str], compare: bool = False) -> Warm
     command = np.zeros(robot.n_cables)
     diagnostics.add_record(0.0, state.position, state.orientation, state.tension, command)
     diagnostics.flush()
+    compile_writer_kernels()  # the log writer's, beside the loop in every recorded run
     plant = plant_controller = None
     if compare or scenario.file.compare.enabled:  # the analytic plant beside MuJoCo
         plant, plant_controller, _ = _make_plant(build_controller, scenario, robot)

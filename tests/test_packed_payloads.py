@@ -3,6 +3,11 @@ record written one at a time, and the flat message blocks that carry them to the
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 import orjson
 import pytest
@@ -123,3 +128,51 @@ def test_message_blocks_merge_in_the_given_order() -> None:
         [b"a0", b"b0", b"", b"b11", b"a2"],
     )
     assert [merged.payload(i) for i in range(len(merged))] == merged.lists()[2]
+
+
+#: the writer's path after `cablesim warmup`, in a process of its own (numba's signatures of a
+#: fresh process): the kernels must need no signature that compile_writer_kernels did not compile
+WARM_SCRIPT = """
+import sys, tempfile
+from pathlib import Path
+import numpy as np
+from cablesim.recording import MessageBlock, Recorder
+from cablesim.recording import _kernels
+from cablesim.recording.json_rows import JsonRowEncoder
+from cablesim.recording.protobuf import RecordEncoder
+
+_kernels.compile_writer_kernels()
+kernels = (_kernels.json_rows, _kernels.protobuf_rows, _kernels.message_records)
+warm = [set(k.signatures) for k in kernels]
+columns = [("t", 0, 1), ("position", 1, 4), ("tension", 4, 8)]
+rows = np.random.default_rng(0).random((256, 9))
+rows[:, 0] = np.arange(256) * 1e-3
+codes = rows[:, 8].astype(np.int64) * 0
+times = np.rint(rows[:, 0] * 1e9).astype(np.int64)
+with tempfile.TemporaryDirectory() as folder:
+    for encoding, encode in (
+        ("json", JsonRowEncoder(columns).encode),
+        ("protobuf", RecordEncoder(columns).packed),
+    ):
+        extra = {"/extra": ("extra.Schema", b"{}")}
+        path = Path(folder) / f"{encoding}.mcap"
+        with Recorder(path, metadata={}, extra_channels=extra, background="thread") as recorder:
+            state = MessageBlock.of_channel(2, times, *encode(rows, codes, ("optimal",)))
+            scene = MessageBlock.from_payloads([2], [times[3]], [b"{}"])
+            order = np.array([0, 1, 2, 3, 256, *range(4, 256)])
+            recorder.record_packed(MessageBlock.merge([state, scene], order))
+            recorder.record_batch([2], [10**12], [b"{}"])
+for kernel, before in zip(kernels, warm):
+    extra = set(kernel.signatures) - before
+    assert not extra, (kernel.__name__, extra)
+print("same signatures")
+"""
+
+
+def test_warmup_compiles_the_signatures_the_writer_uses(tmp_path: Path) -> None:
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+    done = subprocess.run(
+        [sys.executable, "-c", WARM_SCRIPT], env=env, capture_output=True, text=True, timeout=600
+    )
+    assert done.returncode == 0, done.stderr
+    assert "same signatures" in done.stdout

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["json_rows", "message_records", "protobuf_rows"]
+__all__ = ["compile_writer_kernels", "json_rows", "message_records", "protobuf_rows"]
 
 _COMMA = 44  # ","
 _CLOSE = 93  # "]"
@@ -187,3 +187,30 @@ def message_records(
         _put(out, at + 15, log_times[i], 8)
         _put(out, at + 23, log_times[i], 8)
         at = _copy(out, at + MESSAGE_HEAD, data, starts[i], starts[i] + size)
+
+
+def compile_writer_kernels() -> None:
+    """Compile (or load from the cache) this module's kernels for the argument types the log
+    writer passes them, by writing a two-record block in each encoding to the null device:
+    what ``cablesim warmup`` does so that a run's first block does not wait for them."""
+    import os
+
+    from cablesim.recording.json_rows import JsonRowEncoder
+    from cablesim.recording.mcap_writer import McapWriter
+    from cablesim.recording.packed import MessageBlock
+    from cablesim.recording.protobuf import RecordEncoder
+
+    columns = [("t", 0, 1), ("position", 1, 4)]
+    rows = np.zeros((2, 4))
+    codes = np.zeros(2, dtype=np.int64)
+    names = ("optimal",)
+    blocks = [
+        JsonRowEncoder(columns).encode(rows, codes, names),
+        RecordEncoder(columns).packed(rows, codes, names),
+    ]
+    writer = McapWriter(os.open(os.devnull, os.O_WRONLY), 1 << 20, "cablesim")
+    writer.add_channel("/warmup", "json", 0)
+    for data, ends in blocks:
+        block = MessageBlock.of_channel(1, np.arange(2), data, ends)
+        writer.add_packed(block.channel_ids, block.log_times, block.data, block.starts, block.sizes)
+    writer.finish()

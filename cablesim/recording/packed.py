@@ -49,7 +49,8 @@ class MessageBlock:
         sizes = np.fromiter(map(len, payloads), dtype=np.int64, count=len(payloads))
         starts = np.zeros_like(sizes)
         np.cumsum(sizes[:-1], out=starts[1:])
-        data = np.frombuffer(b"".join(payloads), dtype=np.uint8)
+        # writable, as the row encoders' buffers are: one signature of the compiled packer
+        data = np.frombuffer(bytearray(b"".join(payloads)), dtype=np.uint8)
         return cls(
             np.asarray(channel_ids, dtype=np.int64).reshape(-1),
             np.asarray(log_times, dtype=np.int64).reshape(-1),
