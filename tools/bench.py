@@ -1062,29 +1062,18 @@ def writer_side_cpu(scenario: Scenario, sizes: Sizes, folder: Path) -> dict[str,
     thread mode with the scene channel on — its block thread (payloads, scene, batching) and
     MCAP writer thread (records, zstd, CRCs, writes), the loop and the run diagnostics left
     out; the whole process's CPU time, best of the repeats."""
-    from cablesim.compiled.program import compile_run
     from cablesim.recording.foxglove import (
         SCENE_SCHEMA_NAME,
         SCENE_TOPIC,
         SceneTopic,
         scene_geometry_from_robot,
     )
-    from cablesim.runner.compiled_loop import _BlockWriter
+    from cablesim.runner.compiled_loop import _BlockWriter, compile_program
 
+    scenario = scenario.with_duration(sizes.run_extra * scenario.period)
     robot, state, trajectory, controller = prepare_run(scenario)
     controller.reset(state)
-    program, _ = compile_run(
-        robot,
-        state,
-        trajectory,
-        controller,
-        n_periods=sizes.run_extra,
-        steps_per_period=scenario.steps_per_period,
-        record_every=1,
-        period=scenario.period,
-        z0=float(state.position[2]),
-        bad_warnings=[],
-    )
+    program, _ = compile_program(scenario, robot, state, trajectory, controller, every_period=True)
     if program is None:
         return {}
     blocks, k = [], 0
