@@ -176,3 +176,16 @@ def test_warmup_compiles_the_signatures_the_writer_uses(tmp_path: Path) -> None:
     )
     assert done.returncode == 0, done.stderr
     assert "same signatures" in done.stdout
+
+
+def test_packed_messages_outside_their_data_are_refused(tmp_path: Path) -> None:
+    from cablesim.recording.mcap_writer import McapWriter
+
+    writer = McapWriter(os.open(tmp_path / "bad.mcap", os.O_WRONLY | os.O_CREAT), 1000, "test")
+    writer.add_channel("/a", "json", 0)
+    data = np.frombuffer(bytearray(b"{}{}"), dtype=np.uint8)
+    for starts, sizes in (([0, 2], [2, 3]), ([-1, 2], [2, 2]), ([0, 2], [2, -1])):
+        with pytest.raises(ValueError, match="outside the data"):
+            writer.add_packed([1, 1], [0, 1], data, starts, sizes)
+    writer.add_packed([1, 1], [0, 1], data, [0, 2], [2, 2])
+    writer.finish()

@@ -283,12 +283,18 @@ class McapWriter:
 
         ids = np.asarray(channel_ids, dtype=np.int64)
         times = np.asarray(log_times, dtype=np.int64)
+        starts = np.asarray(starts, dtype=np.int64)
         sizes = np.asarray(sizes, dtype=np.int64)
+        if not isinstance(data, np.ndarray):
+            data = np.frombuffer(data, dtype=np.uint8)
         n = sizes.shape[0]
         if not (ids.shape == times.shape == np.shape(starts) == (n,)):
             raise ValueError("channel ids, log times, starts and sizes differ in length")
         if n == 0:
             return
+        # the kernel copies without bounds checks
+        if sizes.min() < 0 or starts.min() < 0 or int((starts + sizes).max()) > data.shape[0]:
+            raise ValueError("a message's data lies outside the data array")
         sequences = np.empty(n, dtype=np.int64)
         channels = [int(c) for c in np.unique(ids)]
         for channel_id in channels:
