@@ -118,6 +118,11 @@ def test_protobuf_rows_parse_back_bit_for_bit() -> None:
             assert np.array(got).tobytes() == row[a:b].tobytes(), name
 
 
+def test_protobuf_rows_too_narrow_are_refused() -> None:
+    with pytest.raises(RecordingError, match="columns needed"):
+        RecordEncoder(columns()).packed(np.zeros((2, 5)), np.zeros(2, dtype=int), STATUSES)
+
+
 def test_message_blocks_merge_in_the_given_order() -> None:
     a = MessageBlock.from_payloads([1, 1, 1], [10, 20, 30], [b"a0", b"", b"a2"])
     b = MessageBlock.of_channel(2, np.array([15, 25]), np.frombuffer(b"b0b11", np.uint8), [2, 5])

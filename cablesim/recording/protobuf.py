@@ -180,6 +180,9 @@ class RecordEncoder:
         pieces = [self._status.get(s) or self._status_bytes(s) for s in names]
         strings, string_ends = string_table(pieces)
         values = np.ascontiguousarray(rows, dtype=_DOUBLE)
+        need = int((self._segments[:, 1] + self._segments[:, 2]).max(initial=0))
+        if values.ndim != 2 or values.shape[1] < need:  # the kernel copies unchecked
+            raise RecordingError(f"rows of {need} columns needed, got shape {values.shape}")
         out = np.empty(n * (self.size + max(map(len, pieces), default=0)), dtype=np.uint8)
         ends = np.zeros(n, dtype=np.int64)
         if n:
