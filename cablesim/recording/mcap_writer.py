@@ -3,16 +3,20 @@
 It writes the records of the MCAP format (https://mcap.dev/spec) itself, in the layout of the
 ``mcap`` package's ``Writer(chunk_size=..., compression=ZSTD, index_types=ALL)`` with its other
 defaults (schemas and channels repeated in the summary, statistics, summary offsets, CRCs of the
-chunks, attachments and summary, no data-section CRC): given the same calls, the two write the
-same bytes (``tests/test_mcap_writer.py`` checks that). What it saves is the per-message Python
-work of that writer: :meth:`McapWriter.add_messages` takes a batch of messages, packs each
-message record with one ``struct`` call, and builds a chunk's message indexes, statistics and
-chunk index once per chunk from the offsets and times it collected.
+chunks, attachments and summary, no data-section CRC): given the same calls and zstd level,
+the two write the same bytes (``tests/test_mcap_writer.py`` checks that). What it saves is the
+per-message Python work of that writer: :meth:`McapWriter.add_messages` takes a batch of
+messages, packs each message record with one ``struct`` call, and builds a chunk's message
+indexes, statistics and chunk index once per chunk from the offsets and times it collected;
+:meth:`McapWriter.add_packed` takes a block of messages as flat arrays and builds its message
+records in one compiled call per chunk part.
 
 Records reach the file descriptor without a user-space buffer: a chunk with its message indexes
 is one ``writev`` as soon as it is complete, so a killed process leaves every finished chunk on
 disk for :func:`cablesim.recording.recover`. It imports only the standard library and
-``zstandard`` (it runs in the writer process of :mod:`cablesim.recording.sink` too).
+``zstandard`` (it runs in the writer process of :mod:`cablesim.recording.sink` too);
+:meth:`McapWriter.add_packed`, which the writer process does not call, imports numpy and the
+compiled kernels of :mod:`cablesim.recording._kernels` when first called.
 
 All integers are little-endian; times are nanoseconds.
 """
