@@ -15,8 +15,9 @@ Users and tools rely on the following; it changes only with a new schema title.
   record (:func:`cablesim.recording.schema.record_schema`). Or, with ``Recorder(...,
   encoding="protobuf")`` (``[recording] encoding``), message and schema encoding ``protobuf``:
   the schema record a ``FileDescriptorSet`` of the proto3 message ``cablesim.RobotRecord``, one
-  field per record field (:mod:`cablesim.recording.protobuf`); chunks at zstd level 1. Every
-  reader decodes both (:mod:`cablesim.recording.decode`).
+  field per record field (:mod:`cablesim.recording.protobuf`). Every reader decodes both
+  (:mod:`cablesim.recording.decode`). Chunks are compressed at zstd level 1 in both encodings
+  (:data:`~cablesim.recording.recorder.CHUNK_ZSTD_LEVEL`).
 * **Messages**: one per recorded step. log_time = publish_time = round(t·1e9), simulation time in
   integer nanoseconds; ``sequence`` counts the channel's messages from 0. The payload is a JSON
   object written by orjson with sorted keys, so the same record gives the same bytes.
@@ -55,9 +56,11 @@ Users and tools rely on the following; it changes only with a new schema title.
   the channels), then the summary. Attachments and metadata therefore survive a killed writer.
 
 Writing in the control loop costs one orjson call and a queue append per record (the compiled
-loop queues a block of records at once, :meth:`Recorder.record_batch`); the MCAP writer
+loop queues a block of records at once as a :class:`MessageBlock` of flat arrays,
+:meth:`Recorder.record_packed`, its payloads built in one pass per block); the MCAP writer
 (:class:`~cablesim.recording.mcap_writer.McapWriter`: the layout of the ``mcap`` package's
-writer byte for byte, its per-message work done once per batch) runs on a writer thread, which
+writer byte for byte, its per-message work done once per batch, a block's message records by
+one compiled call) runs on a writer thread, which
 the calling thread waits for (``background=False``) or not (``"thread"``), or in a separate
 writer process (``"process"``). All modes give the same bytes.
 """
@@ -65,6 +68,7 @@ writer process (``"process"``). All modes give the same bytes.
 from cablesim.recording.errors import RecordingError
 from cablesim.recording.info import describe
 from cablesim.recording.mcap_writer import McapWriter
+from cablesim.recording.packed import MessageBlock
 from cablesim.recording.reader import Log, read_mcap
 from cablesim.recording.recorder import (
     ANALYTIC_TOPIC,
@@ -86,6 +90,7 @@ __all__ = [
     "STATE_TOPIC",
     "Log",
     "McapWriter",
+    "MessageBlock",
     "Recorder",
     "RecordingError",
     "describe",

@@ -1,0 +1,216 @@
+"""Compiled kernels (numba, without the interpreter lock) that build a block of log messages as
+flat byte arrays: the JSON text of record rows, protobuf rows with their status strings, and the
+MCAP message records of a chunk.
+
+Each works on a whole block in one call, so the writer threads make no Python object per
+message. Imported on first use (numba takes a while to load); the machine code is compiled once,
+into numba's disk cache, and loaded from there afterwards.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+__all__ = ["compile_writer_kernels", "json_rows", "message_records", "protobuf_rows"]
+
+_COMMA = 44  # ","
+_CLOSE = 93  # "]"
+#: the bytes of a message record before its data: opcode, record length, channel id,
+#: sequence, log time, publish time
+MESSAGE_HEAD = 1 + 8 + 2 + 4 + 8 + 8
+_MESSAGE = 0x05
+
+
+@njit(cache=True, nogil=True)
+def _put(out: np.ndarray, at: int, value: int, size: int) -> None:
+    """``value`` as a little-endian unsigned integer of ``size`` bytes at ``out[at]``."""
+    for j in range(size):
+        out[at + j] = (value >> (8 * j)) & 0xFF
+
+
+@njit(cache=True, nogil=True)
+def _copy(out: np.ndarray, at: int, source: np.ndarray, start: int, stop: int) -> int:
+    """``source[start:stop]`` into ``out`` at ``at``; returns the position after it. (Unsigned
+    indices: no check for negative ones, so the loop compiles to a block copy.)"""
+    shift = np.uint64(at) - np.uint64(start)
+    for j in range(np.uint64(start), np.uint64(stop)):
+        out[j + shift] = source[j]
+    return at + stop - start
+
+
+# eight bytes at a time (SWAR): a word's bytes equal to "," or "]"
+_LOW7 = np.uint64(0x7F7F7F7F7F7F7F7F)
+_COMMAS = np.uint64(0x2C2C2C2C2C2C2C2C)
+_CLOSES = np.uint64(0x5D5D5D5D5D5D5D5D)
+#: (1 << 8·b) · this >> 56 == b: the index of a word's lowest marked byte
+_BYTE_INDEX = np.uint64(0x0001020304050607)
+
+
+@njit(cache=True, nogil=True)
+def _zero_bytes(x: np.uint64) -> np.uint64:
+    """The high bit of each byte of ``x`` that is zero (exact: no borrow between bytes)."""
+    return ~(((x & _LOW7) + _LOW7) | x | _LOW7)
+
+
+@njit(cache=True, nogil=True)
+def _separators(word: np.uint64) -> np.uint64:
+    return _zero_bytes(word ^ _COMMAS) | _zero_bytes(word ^ _CLOSES)
+
+
+@njit(cache=True, nogil=True)
+def _field_end(text: np.ndarray, words: np.ndarray, p: int, w: int) -> int:
+    """The position of the ``w``-th comma from ``p`` on, or of the first "]" before it:
+    where a field of ``w`` numbers from ``p`` ends (``words``: ``text`` as little-endian
+    uint64, zero-padded)."""
+    k = p >> 3
+    mask = _separators(words[k]) & (~np.uint64(0) << np.uint64(8 * (p & 7)))
+    seen = 0
+    while True:
+        while mask != 0:
+            low = mask & (~mask + np.uint64(1))
+            q = (k << 3) + np.int64(((low >> np.uint64(7)) * _BYTE_INDEX) >> np.uint64(56))
+            if text[q] == _CLOSE:
+                return q
+            seen += 1
+            if seen == w:
+                return q
+            mask ^= low
+        k += 1
+        mask = _separators(words[k])
+
+
+@njit(cache=True, nogil=True)
+def _copy_piece(out: np.ndarray, at: int, table: np.ndarray, ends: np.ndarray, c: int) -> int:
+    """Piece ``c`` of ``table`` (pieces back to back, piece ``c`` ending at ``ends[c]``) into
+    ``out`` at ``at``; returns the position after it."""
+    return _copy(out, at, table, ends[c - 1] if c > 0 else 0, ends[c])
+
+
+@njit(cache=True, nogil=True)
+def json_rows(
+    text: np.ndarray,
+    words: np.ndarray,
+    n_rows: int,
+    prefixes: np.ndarray,
+    prefix_ends: np.ndarray,
+    widths: np.ndarray,
+    codes: np.ndarray,
+    strings: np.ndarray,
+    string_ends: np.ndarray,
+    suffix: np.ndarray,
+    out: np.ndarray,
+    ends: np.ndarray,
+) -> None:
+    """The JSON objects of ``n_rows`` rows into ``out``, object ``r`` ending at ``ends[r]``.
+
+    ``text``: orjson's text of the rows' numbers as one 2-D array (``[[a,b,...],[...]]``: a
+    number's text has no comma and no bracket), the columns field after field in key order;
+    ``words``: the same bytes as little-endian uint64, zero-padded to whole words.
+    Field ``f`` (in key order) is ``prefixes[prefix_ends[f-1]:prefix_ends[f]]`` (what precedes
+    its value: the closing bracket of the field before, the comma or brace, the key, the
+    opening bracket) followed by its ``widths[f]`` numbers, or, where ``widths[f] < 0``, by the
+    string ``codes[r]`` of ``strings`` (``string_ends`` as ``prefix_ends``). ``suffix`` closes
+    each object. ``out`` must hold them all.
+    """
+    p = 2  # after "[["
+    at = 0
+    n_fields = widths.shape[0]
+    for r in range(n_rows):
+        for f in range(n_fields):
+            at = _copy_piece(out, at, prefixes, prefix_ends, f)
+            w = widths[f]
+            if w < 0:
+                at = _copy_piece(out, at, strings, string_ends, codes[r])
+                continue
+            # the field's numbers run to the w-th comma, or to the row's closing bracket
+            end = _field_end(text, words, p, w)
+            at = _copy(out, at, text, p, end)
+            p = end + 1  # after the comma or bracket
+        if text[p] == _COMMA:  # "],[": the next row
+            p += 2
+        at = _copy(out, at, suffix, 0, suffix.shape[0])
+        ends[r] = at
+
+
+@njit(cache=True, nogil=True)
+def protobuf_rows(
+    values: np.ndarray,
+    columns: int,
+    template: np.ndarray,
+    segments: np.ndarray,
+    codes: np.ndarray,
+    strings: np.ndarray,
+    string_ends: np.ndarray,
+    out: np.ndarray,
+    ends: np.ndarray,
+) -> None:
+    """The protobuf messages of N rows into ``out``, message ``r`` ending at ``ends[r]``:
+    ``template`` (the tags and lengths), each segment ``(offset, column, width)`` of
+    ``segments`` filled with the row's ``width`` doubles from ``column`` on (``values``: the
+    rows' float64 bytes, ``columns`` doubles a row), then the string ``codes[r]`` of
+    ``strings`` (piece ``c`` ending at ``string_ends[c]``)."""
+    at = 0
+    size = template.shape[0]
+    row_bytes = 8 * columns
+    for r in range(codes.shape[0]):
+        _copy(out, at, template, 0, size)
+        for s in range(segments.shape[0]):
+            first = r * row_bytes + 8 * segments[s, 1]
+            _copy(out, at + segments[s, 0], values, first, first + 8 * segments[s, 2])
+        ends[r] = at = _copy_piece(out, at + size, strings, string_ends, codes[r])
+
+
+@njit(cache=True, nogil=True)
+def message_records(
+    channel_ids: np.ndarray,
+    sequences: np.ndarray,
+    log_times: np.ndarray,
+    data: np.ndarray,
+    starts: np.ndarray,
+    sizes: np.ndarray,
+    first: int,
+    stop: int,
+    out: np.ndarray,
+) -> None:
+    """The MCAP message records of messages ``first`` … ``stop - 1`` into ``out``, one after
+    the other: each its head (opcode, record length, channel id, sequence mod 2³², log time,
+    publish time = log time; little-endian) and its ``sizes[i]`` bytes of ``data`` from
+    ``starts[i]``."""
+    at = 0
+    for i in range(first, stop):
+        size = sizes[i]
+        out[at] = _MESSAGE
+        _put(out, at + 1, MESSAGE_HEAD - 9 + size, 8)
+        _put(out, at + 9, channel_ids[i], 2)
+        _put(out, at + 11, sequences[i] & 0xFFFFFFFF, 4)
+        _put(out, at + 15, log_times[i], 8)
+        _put(out, at + 23, log_times[i], 8)
+        at = _copy(out, at + MESSAGE_HEAD, data, starts[i], starts[i] + size)
+
+
+def compile_writer_kernels() -> None:
+    """Compile (or load from the cache) this module's kernels for the argument types the log
+    writer passes them, by writing a two-record block in each encoding to the null device:
+    what ``cablesim warmup`` does so that a run's first block does not wait for them."""
+    import os
+
+    from cablesim.recording.json_rows import JsonRowEncoder
+    from cablesim.recording.mcap_writer import McapWriter
+    from cablesim.recording.packed import MessageBlock
+    from cablesim.recording.protobuf import RecordEncoder
+
+    columns = [("t", 0, 1), ("position", 1, 4)]
+    rows = np.zeros((2, 4))
+    codes = np.zeros(2, dtype=np.int64)
+    names = ("optimal",)
+    blocks = [
+        JsonRowEncoder(columns).encode(rows, codes, names),
+        RecordEncoder(columns).packed(rows, codes, names),
+    ]
+    writer = McapWriter(os.open(os.devnull, os.O_WRONLY), 1 << 20, "cablesim")
+    writer.add_channel("/warmup", "json", 0)
+    for data, ends in blocks:
+        block = MessageBlock.of_channel(1, np.arange(2), data, ends)
+        writer.add_packed(block.channel_ids, block.log_times, block.data, block.starts, block.sizes)
+    writer.finish()
