@@ -27,7 +27,7 @@ from numba import njit
 
 from cablesim.analytic.generic import GenericPlatformModel
 from cablesim.compiled.decentralized_pd import rotation_matrix
-from cablesim.compiled.plant_kntu import solve_linear
+from cablesim.compiled.linalg import solve_in_place
 
 __all__ = [
     "generic_derivative",
@@ -47,10 +47,10 @@ _TASK_CODES = {
 
 @njit(cache=True)
 def _accelerations(y: np.ndarray, u: np.ndarray, params: Any) -> None:
-    """The twist rate on the task's rows into ``work[3]`` (k,), with everything the state
+    """The twist rate on the task's rows into ``work[6]`` (k, 1), with everything the state
     needs in the work buffers: R, ν (6,), the cables' (L, u (3), R b_i (3), T) rows (n, 8)."""
     (_, rows, anchors, attachments, mass, com, inertia, gravity, lo, hi, work) = params
-    R, nu, M, rhs, cables, a_rows, b_rows, acc = work
+    R, nu, M, rhs, cables, a_rows, acc = work
     k = rows.shape[0]
     for j in range(6):
         nu[j] = 0.0
@@ -122,10 +122,10 @@ def _accelerations(y: np.ndarray, u: np.ndarray, params: Any) -> None:
         rhs[4] -= (e2 * u0 - e0 * u2) * tension
         rhs[5] -= (e0 * u1 - e1 * u0) * tension
     for i in range(k):
-        b_rows[i] = rhs[rows[i]]
+        acc[i, 0] = rhs[rows[i]]
         for j in range(k):
             a_rows[i, j] = M[rows[i], rows[j]]
-    solve_linear(a_rows, b_rows, acc)
+    solve_in_place(a_rows, k, acc)  # acc ← ν̇ on the task's rows
 
 
 @njit(cache=True)
@@ -135,7 +135,7 @@ def generic_derivative(t: float, y: np.ndarray, u: np.ndarray, params: Any, dy: 
     force-controlled cables. ``params`` from :func:`generic_plant_params` (its work buffers
     are overwritten)."""
     _accelerations(y, u, params)
-    nu, acc = params[-1][1], params[-1][7]
+    nu, acc = params[-1][1], params[-1][6]
     w0, w1, w2 = nu[3], nu[4], nu[5]
     qw, qx, qy, qz = y[3], y[4], y[5], y[6]
     dy[0], dy[1], dy[2] = nu[0], nu[1], nu[2]
@@ -145,7 +145,7 @@ def generic_derivative(t: float, y: np.ndarray, u: np.ndarray, params: Any, dy: 
     dy[5] = 0.5 * (-w0 * qz + w1 * qw + w2 * qx)
     dy[6] = 0.5 * (w0 * qy - w1 * qx + w2 * qw)
     for j in range(acc.shape[0]):
-        dy[7 + j] = acc[j]
+        dy[7 + j] = acc[j, 0]
 
 
 @njit(cache=True)
@@ -216,8 +216,7 @@ def generic_plant_params(model: GenericPlatformModel) -> tuple[Any, ...]:
         np.empty(6),  # the right-hand side
         np.empty((n, 8)),  # per cable: L, u, R b_i, T
         np.empty((k, k)),  # the task's rows of the mass matrix, then their LU factors
-        np.empty(k),
-        np.empty(k),  # ν̇ on the task's rows
+        np.empty((k, 1)),  # the task's rows of the right-hand side, then ν̇ on them
     )
     return (
         _TASK_CODES[p.task],

@@ -5,8 +5,9 @@ right-hand side as a numba kernel, integrated by the compiled DOP853
 No MuJoCo here either: the cable geometry, the mass matrix M(x) and the right-hand side W τ − h of
 eq. (1) are summed cable by cable in one pass (the equations of :mod:`cablesim.analytic.kntu`,
 written out without temporaries: 14 evaluations per control period make this the plant's cost),
-and the twist rate solves M ν̇ = W τ − h by Gaussian elimination with partial pivoting (as
-LAPACK's ``gesv`` that ``np.linalg.solve`` calls). It is tested against the scipy plant, not
+and the twist rate solves M ν̇ = W τ − h by Gaussian elimination with partial pivoting
+(:func:`cablesim.compiled.linalg.solve_in_place`, as LAPACK's ``gesv`` that ``np.linalg.solve``
+calls). It is tested against the scipy plant, not
 against the feed-forward's model kernels (:mod:`cablesim.compiled.decentralized_pd`).
 
 :class:`cablesim.compiled.plants.CompiledKntuModel` integrates it.
@@ -22,38 +23,9 @@ from numba import njit
 
 from cablesim.analytic.kntu import KntuModel
 from cablesim.compiled.decentralized_pd import rotation_matrix
+from cablesim.compiled.linalg import solve_in_place
 
-__all__ = ["kntu_derivative", "kntu_plant_params", "solve_linear"]
-
-
-@njit(cache=True)
-def solve_linear(a: np.ndarray, b: np.ndarray, x: np.ndarray) -> None:
-    """x = a⁻¹ b for a (n, n) (overwritten by its LU factors) by Gaussian elimination with
-    partial pivoting; b (n,) overwritten."""
-    n = b.shape[0]
-    for k in range(n):
-        p = k
-        big = abs(a[k, k])
-        for i in range(k + 1, n):
-            if abs(a[i, k]) > big:
-                big = abs(a[i, k])
-                p = i
-        if p != k:
-            for j in range(n):
-                a[k, j], a[p, j] = a[p, j], a[k, j]
-            b[k], b[p] = b[p], b[k]
-        piv = a[k, k]
-        for i in range(k + 1, n):
-            m = a[i, k] / piv
-            a[i, k] = m
-            for j in range(k + 1, n):
-                a[i, j] -= m * a[k, j]
-            b[i] -= m * b[k]
-    for i in range(n - 1, -1, -1):
-        s = b[i]
-        for j in range(i + 1, n):
-            s -= a[i, j] * x[j]
-        x[i] = s / a[i, i]
+__all__ = ["kntu_derivative", "kntu_plant_params"]
 
 
 @njit(cache=True)
@@ -64,7 +36,7 @@ def kntu_derivative(t: float, y: np.ndarray, u: np.ndarray, params: Any, dy: np.
     weight, solved for ν̇. ``params`` from :func:`kntu_plant_params` (its work buffers are
     overwritten)."""
     (mass, inertia, rho, gravity, anchors, attachments, cable_inertia, cable_weight, work) = params
-    R, Mm, rhs, acc = work
+    R, Mm, rhs = work
     m = anchors.shape[0]
     qw, qx, qy, qz = y[3], y[4], y[5], y[6]
     v0, v1, v2 = y[7], y[8], y[9]
@@ -146,12 +118,12 @@ def kntu_derivative(t: float, y: np.ndarray, u: np.ndarray, params: Any, dy: np.
     iw0 = Mm[3, 3] * w0 + Mm[3, 4] * w1 + Mm[3, 5] * w2
     iw1 = Mm[4, 3] * w0 + Mm[4, 4] * w1 + Mm[4, 5] * w2
     iw2 = Mm[5, 3] * w0 + Mm[5, 4] * w1 + Mm[5, 5] * w2
-    rhs[0] = mass * g0 + f0
-    rhs[1] = mass * g1 + f1
-    rhs[2] = mass * g2 + f2
-    rhs[3] = (w2 * iw1 - w1 * iw2) + n0
-    rhs[4] = (w0 * iw2 - w2 * iw0) + n1
-    rhs[5] = (w1 * iw0 - w0 * iw1) + n2
+    rhs[0, 0] = mass * g0 + f0
+    rhs[1, 0] = mass * g1 + f1
+    rhs[2, 0] = mass * g2 + f2
+    rhs[3, 0] = (w2 * iw1 - w1 * iw2) + n0
+    rhs[4, 0] = (w0 * iw2 - w2 * iw0) + n1
+    rhs[5, 0] = (w1 * iw0 - w0 * iw1) + n2
     # M(x) = [[(M + Σm) I, −[s]×], [[s]×, I_w + Σ m (|E|² I − E Eᵀ)]], s = Σ m E
     for i in range(3):
         for j in range(3):
@@ -176,7 +148,7 @@ def kntu_derivative(t: float, y: np.ndarray, u: np.ndarray, params: Any, dy: np.
     Mm[5, 3] -= p02
     Mm[4, 5] -= p12
     Mm[5, 4] -= p12
-    solve_linear(Mm, rhs, acc)
+    solve_in_place(Mm, 6, rhs)  # rhs ← ν̇
     dy[0] = v0
     dy[1] = v1
     dy[2] = v2
@@ -186,7 +158,7 @@ def kntu_derivative(t: float, y: np.ndarray, u: np.ndarray, params: Any, dy: np.
     dy[5] = 0.5 * (qw * w1 + w2 * qx - w0 * qz)
     dy[6] = 0.5 * (qw * w2 + w0 * qy - w1 * qx)
     for j in range(6):
-        dy[7 + j] = acc[j]
+        dy[7 + j] = rhs[j, 0]
 
 
 def kntu_plant_params(model: KntuModel) -> tuple[Any, ...]:
@@ -197,8 +169,7 @@ def kntu_plant_params(model: KntuModel) -> tuple[Any, ...]:
     work = (
         np.empty((3, 3)),  # R
         np.empty((6, 6)),  # M(x), then its LU factors
-        np.empty(6),  # W τ − h
-        np.empty(6),  # ν̇
+        np.empty((6, 1)),  # W τ − h, then ν̇
     )
     return (
         float(p.M),

@@ -20,6 +20,7 @@ from numba import njit
 
 from cablesim.compiled import mjapi
 from cablesim.compiled.dispatch import call_hook
+from cablesim.compiled.linalg import solve_in_place
 from cablesim.compiled.swivel import swivel_length_ids
 from cablesim.drives import elastic_winch, force, rigid_pulley, slack_pulley, spool
 
@@ -251,47 +252,17 @@ def _inverse(a: np.ndarray) -> np.ndarray:
 
 @njit(cache=True)
 def _solve_right(b: np.ndarray, a: np.ndarray, n: int, rows: int, x: np.ndarray) -> None:
-    """x[:rows] = b[:rows] a[:n, :n]⁻¹ (x a = b, row by row), by Gaussian elimination with
-    partial pivoting on aᵀ, as ``np.linalg.solve(a.T, b.T).T`` computes it; no LAPACK call and
-    two small work arrays per call."""
+    """x[:rows] = b[:rows] a[:n, :n]⁻¹ (x a = b, row by row), as ``np.linalg.solve(a.T, b.T).T``
+    computes it: aᵀ xᵀ = bᵀ by :func:`cablesim.compiled.linalg.solve_in_place` on a copy of aᵀ
+    and the transposed view of ``x``; no LAPACK call and one small work array per call."""
     lu = np.empty((n, n))
-    piv = np.empty(n, np.int64)
     for i in range(n):
         for j in range(n):
             lu[i, j] = a[j, i]  # aᵀ
-    for k in range(n):
-        p = k
-        big = abs(lu[k, k])
-        for i in range(k + 1, n):
-            if abs(lu[i, k]) > big:
-                big = abs(lu[i, k])
-                p = i
-        piv[k] = p
-        if p != k:
-            for j in range(n):
-                lu[k, j], lu[p, j] = lu[p, j], lu[k, j]
-        for i in range(k + 1, n):
-            f = lu[i, k] / lu[k, k]
-            lu[i, k] = f
-            for j in range(k + 1, n):
-                lu[i, j] -= f * lu[k, j]
     for r in range(rows):
         for i in range(n):
             x[r, i] = b[r, i]
-        for k in range(n):
-            p = piv[k]
-            if p != k:
-                x[r, k], x[r, p] = x[r, p], x[r, k]
-        for i in range(1, n):
-            s = x[r, i]
-            for j in range(i):
-                s -= lu[i, j] * x[r, j]
-            x[r, i] = s
-        for i in range(n - 1, -1, -1):
-            s = x[r, i]
-            for j in range(i + 1, n):
-                s -= lu[i, j] * x[r, j]
-            x[r, i] = s / lu[i, i]
+    solve_in_place(lu, n, x[:rows, :n].T)
 
 
 @njit(cache=True)
