@@ -26,6 +26,7 @@ from numba import literally, njit
 from cablesim.compiled.buffers import kernel_output, kernel_reference, kernel_state
 from cablesim.compiled.dispatch import call_controller
 from cablesim.compiled.loop import FIELDS, RecordLayout, _reference_fields, _write_row
+from cablesim.compiled.plant_dop853 import work_arrays
 from cablesim.compiled.plants import (
     call_plant_advance,
     call_plant_state,
@@ -92,6 +93,7 @@ def plant_block(controller: int, plant: int, args: tuple[Any, ...]) -> Any:
     task_ref = np.zeros(width[13])
     ref_pos = np.zeros(3)
     planar = ref.position.shape[0] == 2
+    work = work_arrays(y.shape[0])  # the integrator's, for every period of the block
     for k in range(k0, k1):
         t = k * period
         trajectory_kernel(t, trajectory_params, ref)
@@ -110,7 +112,7 @@ def plant_block(controller: int, plant: int, args: tuple[Any, ...]) -> Any:
         row += 1
         for i in range(u.shape[0]):
             u[i] = out.command[i]
-        status = call_plant_advance(plant, plant_params, y, u, clock[0], period, rtol, atol)
+        status = call_plant_advance(plant, plant_params, y, u, clock[0], period, rtol, atol, work)
         if status != 0:
             return PLANT_FAILED, k, row, 0
         clock[0] = clock[0] + period

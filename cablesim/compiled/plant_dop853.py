@@ -39,6 +39,7 @@ __all__ = [
     "TABLEAU",
     "advance",
     "call_derivative",
+    "work_arrays",
 ]
 
 ADVANCE_OK = 0
@@ -98,6 +99,20 @@ def _rms(x: np.ndarray, scale: np.ndarray) -> float:
 
 
 @njit(cache=True)
+def work_arrays(n: int) -> Any:
+    """The integrator's work arrays for a state of ``n`` values: (K (13, n), f, y_new, stage,
+    scale (n,) each); made once and passed to every :func:`advance` (the plant's block of periods
+    allocates nothing per period)."""
+    return (
+        np.empty((N_STAGES + 1, n)),
+        np.empty(n),
+        np.empty(n),
+        np.empty(n),
+        np.empty(n),
+    )
+
+
+@njit(cache=True)
 def advance(
     kind: int,
     params: Any,
@@ -107,21 +122,18 @@ def advance(
     duration: float,
     rtol: float,
     atol: float,
+    work: Any,
 ) -> int:
     """Integrate dy/dt = f(t, y, u) from ``t0`` over ``duration`` [s] with ``u`` held, in place
     in ``y`` (shape (n,)), ``f`` the derivative kernel of ``kind`` (:data:`DERIVATIVE_KINDS`;
-    a compile-time constant). Returns :data:`ADVANCE_OK` or
-    :data:`ADVANCE_FAILED` (``y`` then holds the last accepted point)."""
+    a compile-time constant); ``work`` from :func:`work_arrays` (n) (overwritten). Returns
+    :data:`ADVANCE_OK` or :data:`ADVANCE_FAILED` (``y`` then holds the last accepted point)."""
     literally(kind)
     n = y.shape[0]
     t_bound = t0 + duration
     if duration <= 0.0:
         return ADVANCE_OK
-    K = np.empty((N_STAGES + 1, n))
-    f = np.empty(n)
-    y_new = np.empty(n)
-    stage = np.empty(n)
-    scale = np.empty(n)
+    K, f, y_new, stage, scale = work
     call_derivative(kind, t0, y, u, params, f)
     # initial step (Hairer, Nørsett & Wanner, Sec. II.4), as scipy's select_initial_step
     for i in range(n):

@@ -43,7 +43,7 @@ from cablesim.analytic.khosravi2011 import KhosraviModel
 from cablesim.analytic.kntu import KntuModel
 from cablesim.analytic.trevisani2006 import TrevisaniModel
 from cablesim.compiled.decentralized_pd import kntu_geometry
-from cablesim.compiled.plant_dop853 import ADVANCE_OK, DERIVATIVE_KINDS, advance
+from cablesim.compiled.plant_dop853 import ADVANCE_OK, DERIVATIVE_KINDS, advance, work_arrays
 from cablesim.compiled.plant_generic import (
     generic_derivative,
     generic_plant_params,
@@ -94,9 +94,10 @@ class PlantKernels(NamedTuple):
     code: int
     """the kind code of its kernels (a compile-time constant of the comparison's kernel)"""
     advance: Any
-    """``advance(kind, params, y, u, t0, duration, rtol, atol) -> status``: the model's
+    """``advance(kind, params, y, u, t0, duration, rtol, atol, work) -> status``: the model's
     ``advance`` in place in ``y`` for the literal ``kind`` = :attr:`code` (``u`` may be
-    rewritten: the input as the model holds it, e.g. clipped); :func:`~cablesim.compiled.
+    rewritten: the input as the model holds it, e.g. clipped; ``work``: the integrator's
+    :func:`~cablesim.compiled.plant_dop853.work_arrays`); :func:`~cablesim.compiled.
     plant_dop853.advance` itself where the model does nothing around the integration"""
     state: Any
     """``state(params, y, u, t, st)``: the model's ``state()`` into a kernel state"""
@@ -111,14 +112,14 @@ class PlantKernels(NamedTuple):
 
 
 @njit(cache=True)
-def advance_unit_quaternion(kind, params, y, u, t0, duration, rtol, atol):
+def advance_unit_quaternion(kind, params, y, u, t0, duration, rtol, atol, work):
     """The advance of a model whose state holds a quaternion at y[3:7] (:class:`KntuModel`,
     :class:`GenericPlatformModel`): DOP853 on the derivative kernel of ``kind`` over
     ``duration`` [s] with ``u`` held, then the quaternion renormalised (their ``post_step``).
     Returns the integrator's status (:data:`~cablesim.compiled.plant_dop853.ADVANCE_OK` on
     success)."""
     literally(kind)
-    status = advance(kind, params, y, u, t0, duration, rtol, atol)
+    status = advance(kind, params, y, u, t0, duration, rtol, atol, work)
     n = math.sqrt(y[3] * y[3] + y[4] * y[4] + y[5] * y[5] + y[6] * y[6])
     for i in range(3, 7):
         y[i] /= n
@@ -126,13 +127,13 @@ def advance_unit_quaternion(kind, params, y, u, t0, duration, rtol, atol):
 
 
 @njit(cache=True)
-def advance_clipped_torques(kind, params, y, u, t0, duration, rtol, atol):
+def advance_clipped_torques(kind, params, y, u, t0, duration, rtol, atol, work):
     """:meth:`TrevisaniModel.advance`: the pulley torques ``u`` [N·m] clipped to ±τ_max in
     place, then DOP853 on the derivative kernel of ``kind`` over ``duration`` [s] with them
     held. Returns the integrator's status."""
     literally(kind)
     trevisani_saturate(params, u)
-    return advance(kind, params, y, u, t0, duration, rtol, atol)
+    return advance(kind, params, y, u, t0, duration, rtol, atol, work)
 
 
 class CompiledPlant:
@@ -181,7 +182,9 @@ class CompiledPlant:
         held = np.array(u, dtype=float)
         y = np.array(self.y, dtype=float)
         t0, span, rtol, atol = float(self.t), float(duration), float(rtol), float(atol)
-        args = (kernels.code, self._params(), y, held, t0, span, rtol, atol)
+        if "_kernel_work" not in self.__dict__:
+            self._kernel_work = work_arrays(y.shape[0])
+        args = (kernels.code, self._params(), y, held, t0, span, rtol, atol, self._kernel_work)
         status = self._entry(args)(*args)
         kernels.hold_input(self, held)
         if status != ADVANCE_OK:
@@ -349,7 +352,15 @@ def plant_kernel_params(plant: Any) -> tuple[int, tuple[Any, ...]] | None:
 
 
 def call_plant_advance(
-    kind: int, params: Any, y: Any, u: Any, t0: float, duration: float, rtol: float, atol: float
+    kind: int,
+    params: Any,
+    y: Any,
+    u: Any,
+    t0: float,
+    duration: float,
+    rtol: float,
+    atol: float,
+    work: Any,
 ) -> int:
     """The advance kernel of plant ``kind`` (compiled code only)."""
     raise NotImplementedError("call_plant_advance runs in compiled code only")
@@ -361,19 +372,15 @@ def call_plant_state(kind: int, params: Any, y: Any, u: Any, t: float, st: Any) 
 
 
 @overload(call_plant_advance, prefer_literal=True)
-def _call_plant_advance(
-    kind: Any, params: Any, y: Any, u: Any, t0: Any, duration: Any, rtol: Any, atol: Any
-) -> Any:
+def _call_plant_advance(kind, params, y, u, t0, duration, rtol, atol, work):
     if not isinstance(kind, types.IntegerLiteral):
         return None
     kernel = _ADVANCE[kind.literal_value]
 
     code = kind.literal_value
 
-    def call(
-        kind: Any, params: Any, y: Any, u: Any, t0: Any, duration: Any, rtol: Any, atol: Any
-    ) -> int:
-        return kernel(code, params, y, u, t0, duration, rtol, atol)
+    def call(kind, params, y, u, t0, duration, rtol, atol, work):
+        return kernel(code, params, y, u, t0, duration, rtol, atol, work)
 
     return call
 
