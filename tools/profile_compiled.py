@@ -1,0 +1,228 @@
+"""Where a control period of the compiled loop spends its time: each stage's kernel in a numba
+loop, timed by the thread's CPU time (less disturbed than the wall clock on a shared machine).
+
+    python tools/profile_compiled.py [SCENARIO ...] [--repeats R]
+
+For each scenario (default: kntu_lspb_qp) the run is built as ``cablesim run`` builds it (the
+kernels come from the cache, or are compiled once) and run for 300 periods; at that state each
+stage runs in a loop of its own and the best of ``R`` repeats is printed in µs per call:
+
+* ``mj_step``: MuJoCo's ``mj_step`` called from numba (the floor, with no Python around it);
+* ``step_period``: the loop's physics step without the step hook (command, acceleration stage,
+  tensions, ``mj_RungeKutta``, ``mj_step1``), and ``hook`` the step hook alone;
+* ``read_state``, ``update_tensions``, ``controller`` (with its tension distribution) and
+  ``trajectory``;
+* with ``[compare]``: the analytic plant's derivative, one period of its DOP853 and its state.
+
+The physics stages restart from the same ``MjData`` for every repeat.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import os
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+from numba import literally, njit, types
+
+from cablesim.compiled.dispatch import call_hook
+from cablesim.compiled.plant_dop853 import call_derivative, work_arrays
+from cablesim.compiled.plants import call_plant_advance, call_plant_state
+from cablesim.compiled.robot_kernels import read_state, step_period, update_tensions
+from cablesim.compiled.trajectories import trajectory_kernel
+from cablesim.control.registry import build_controller
+from cablesim.runner import prepare_run
+from cablesim.runner.compare import _make_plant
+from cablesim.runner.compiled_loop import compile_loop
+from cablesim.scenario import load_scenario
+
+REPO = Path(__file__).resolve().parents[1]
+WARM_PERIODS = 300
+_mj_step = types.ExternalFunction("mj_step", types.void(types.uint64, types.uint64))
+
+
+@njit
+def _floor(n, m, d):
+    for _ in range(n):
+        _mj_step(m, d)
+
+
+@njit
+def _step(n, rp, cmd, applied):
+    for _ in range(n):
+        step_period(rp, 0, (np.zeros(1),), cmd, 1, applied)
+
+
+@njit
+def _hook(n, hook, params):
+    literally(hook)
+    for _ in range(n):
+        call_hook(hook, params)
+
+
+@njit
+def _state(n, rp, st):
+    for _ in range(n):
+        read_state(rp, st, False, 0.0)
+
+
+@njit
+def _tensions(n, rp):
+    for _ in range(n):
+        update_tensions(rp)
+
+
+@njit
+def _trajectory(n, t, params, ref):
+    for i in range(n):
+        trajectory_kernel(t + 1e-9 * i, params, ref)
+
+
+def _controller_loop(kernel: Any) -> Any:
+    @njit
+    def loop(n, t, st, ref, params, out):
+        for _ in range(n):
+            kernel(t, st, ref, params, out)
+
+    return loop
+
+
+@njit
+def _derivative(n, kind, t, y, u, params, dy):
+    literally(kind)
+    for _ in range(n):
+        call_derivative(kind, t, y, u, params, dy)
+
+
+@njit
+def _advance(n, kind, params, y0, u, t, period, rtol, atol):
+    literally(kind)
+    y = y0.copy()
+    work = work_arrays(y0.shape[0])
+    for _ in range(n):
+        y[:] = y0
+        call_plant_advance(kind, params, y, u, t, period, rtol, atol, work)
+
+
+@njit
+def _plant_state(n, kind, params, y, u, t, st):
+    literally(kind)
+    for _ in range(n):
+        call_plant_state(kind, params, y, u, t, st)
+
+
+def _best_us(
+    loop: Callable[..., Any], calls: int, repeats: int, *args: Any, reset: Any = None
+) -> float:
+    loop(2, *args)
+    best = np.inf
+    for _ in range(repeats):
+        if reset is not None:
+            reset()
+        t0 = time.thread_time()
+        loop(calls, *args)
+        best = min(best, time.thread_time() - t0)
+    if reset is not None:
+        reset()
+    return 1e6 * best / calls
+
+
+def profile(name: str, repeats: int) -> list[tuple[str, float]]:
+    """(stage, µs per call) of scenario ``name`` at its state after WARM_PERIODS periods."""
+    scenario = load_scenario(REPO / "scenarios" / f"{name}.toml")
+    robot, state, trajectory, controller = prepare_run(scenario)
+    plant = plant_controller = None
+    if scenario.file.compare.enabled:
+        plant, plant_controller, _ = _make_plant(build_controller, scenario, robot)
+    program, comparison, why = compile_loop(
+        scenario, robot, state, trajectory, controller, plant, plant_controller
+    )
+    if program is None:
+        raise SystemExit(f"{name}: no compiled loop: {why}")
+    k = 0
+    while k < min(WARM_PERIODS, program.n_periods):
+        if comparison is not None:
+            comparison.run_block(k, program.block_end(k))
+        code, k, _, _ = program.run_block(k)
+        if code != 0:
+            break
+    rp, model = program.rp, robot.model
+    start = copy.copy(robot.data)
+
+    def reset() -> None:
+        mujoco.mj_copyData(robot.data, model, start)
+
+    t = k * program.period
+    command = program.output.command.copy()
+    applied = np.zeros_like(program.applied)
+    hook_kind = program._kinds[1]
+    rows = [
+        ("mj_step", _best_us(_floor, 2000, repeats, rp.model, rp.data, reset=reset)),
+        (
+            "step_period (no hook)",
+            _best_us(_step, 2000, repeats, rp, command, applied, reset=reset),
+        ),
+        ("hook", _best_us(_hook, 20000, repeats, hook_kind, program.hook.params, reset=reset)),
+        ("read_state", _best_us(_state, 20000, repeats, rp, program.state)),
+        ("update_tensions", _best_us(_tensions, 20000, repeats, rp)),
+        (
+            "controller",
+            _best_us(
+                _controller_loop(program.controller.kernel),
+                5000,
+                repeats,
+                t,
+                program.state,
+                program.reference,
+                program.controller.params,
+                program.output,
+            ),
+        ),
+        (
+            "trajectory",
+            _best_us(_trajectory, 20000, repeats, t, program.trajectory.params, program.reference),
+        ),
+    ]
+    reset()
+    if comparison is not None:
+        kind = comparison._kinds[1]
+        y, u, pp = comparison.y.copy(), comparison.u.copy(), comparison.plant_params
+        dy = np.empty_like(y)
+        period, rtol, atol = program.period, comparison.rtol, comparison.atol
+        rows += [
+            ("plant derivative", _best_us(_derivative, 20000, repeats, kind, t, y, u, pp, dy)),
+            (
+                "plant advance (one period)",
+                _best_us(_advance, 2000, repeats, kind, pp, y, u, t, period, rtol, atol),
+            ),
+            (
+                "plant state",
+                _best_us(_plant_state, 20000, repeats, kind, pp, y, u, t, comparison.state),
+            ),
+        ]
+    return rows
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("scenarios", nargs="*", default=["kntu_lspb_qp"])
+    parser.add_argument("--repeats", type=int, default=7)
+    args = parser.parse_args(argv)
+    for name in args.scenarios:
+        load = os.getloadavg()[0]
+        rows = profile(name, args.repeats)
+        print(f"{name} (thread CPU µs per call, best of {args.repeats}; load {load:.1f})")
+        for stage, us in rows:
+            print(f"  {stage:28s} {us:8.3f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
