@@ -70,3 +70,24 @@ def test_bench_pairs_the_plugin_example_with_a_builtin_controller() -> None:
     assert paired.file.robot == example.file.robot
     _, _, _, controller = prepare_run(paired)
     assert type(controller) is DecentralizedPD and controller.tension.method == "pinv"
+
+
+def test_profile_compiled_times_every_stage(tmp_path: Path) -> None:
+    done = subprocess.run(
+        [
+            sys.executable,
+            str(REPO / "tools" / "profile_compiled.py"),
+            "kntu_lspb_qp",
+            "--repeats",
+            "1",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=900,
+        cwd=tmp_path,
+        env={**os.environ, "PYTHONPATH": str(REPO)},
+    )
+    assert done.returncode == 0, done.stderr
+    for stage in ("mj_step", "step_period", "read_state", "controller", "plant advance"):
+        line = next(x for x in done.stdout.splitlines() if x.strip().startswith(stage))
+        assert math.isfinite(float(line.split()[-1])) and float(line.split()[-1]) > 0.0
