@@ -73,19 +73,11 @@ def test_bench_pairs_the_plugin_example_with_a_builtin_controller() -> None:
 
 
 def test_profile_compiled_times_every_stage(tmp_path: Path) -> None:
+    tool = REPO / "tools" / "profile_compiled.py"
+    command = [sys.executable, str(tool), "kntu_lspb_qp", "--repeats", "1"]
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
     done = subprocess.run(
-        [
-            sys.executable,
-            str(REPO / "tools" / "profile_compiled.py"),
-            "kntu_lspb_qp",
-            "--repeats",
-            "1",
-        ],
-        capture_output=True,
-        text=True,
-        timeout=900,
-        cwd=tmp_path,
-        env={**os.environ, "PYTHONPATH": str(REPO)},
+        command, capture_output=True, text=True, timeout=900, cwd=tmp_path, env=env
     )
     assert done.returncode == 0, done.stderr
     for stage in ("mj_step", "step_period", "read_state", "controller", "plant advance"):
