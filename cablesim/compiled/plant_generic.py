@@ -32,7 +32,7 @@ from numba import njit
 
 from cablesim.analytic.generic import GenericPlatformModel
 from cablesim.compiled.decentralized_pd import rotation_matrix
-from cablesim.compiled.plant_kntu import solve_linear
+from cablesim.compiled.linalg import solve_in_place
 from cablesim.compiled.swivel import swivel_exit
 from cablesim.drives import elastic_winch
 from cablesim.robots.swivel import per_cable
@@ -224,7 +224,9 @@ def _accelerations(y: np.ndarray, u: np.ndarray, params: Any) -> None:
         b_rows[i] = rhs[rows[i]]
         for j in range(k):
             a_rows[i, j] = M[rows[i], rows[j]]
-    solve_linear(a_rows, b_rows, acc)
+    solve_in_place(a_rows, k, b_rows.reshape((k, 1)))  # b_rows ← ν̇ on the task's rows
+    for i in range(k):
+        acc[i] = b_rows[i]
     if family == _INEXTENSIBLE:
         for c in range(n):
             jacc = 0.0
