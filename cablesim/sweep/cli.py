@@ -54,18 +54,22 @@ def add_cli_arguments(parser: argparse.ArgumentParser) -> None:
 
 def cli_main(args: argparse.Namespace) -> int:
     """Run the sweep; returns the exit code."""
-    from cablesim.runner import OutputNotWritable
-    from cablesim.sweep.execute import SchedulerUnavailable, run_sweep
-    from cablesim.sweep.spec import SweepError
-
     if args.workers is not None and args.workers < 1:
         _error(f"--workers: expected an integer >= 1, got {args.workers}")
         return _EXIT_BAD_INPUT
     scheduler = None if args.scheduler in (None, "", "local") else args.scheduler
+    if scheduler is None:
+        from cablesim.sweep.pool import worker_context
+
+        worker_context()  # first: the fork server imports while this process reads the sweep
     from cablesim.cli import load_cli_plugins
 
     if not load_cli_plugins(args):
         return _EXIT_BAD_INPUT
+    from cablesim.runner import OutputNotWritable
+    from cablesim.sweep.execute import SchedulerUnavailable, run_sweep
+    from cablesim.sweep.spec import SweepError
+
     try:
         result = run_sweep(
             args.file,

@@ -4,11 +4,9 @@
 nothing runs if one is invalid), skips the cases an earlier run of the same sweep finished (a
 results row with a final status and its MCAP file), and runs the rest:
 
-* locally on a :class:`concurrent.futures.ProcessPoolExecutor` whose workers are forked from a
-  fork server (:func:`worker_context`): a clean, single-threaded process that has imported
-  cablesim, MuJoCo and numba once, so a worker starts in milliseconds instead of paying the
-  imports (a second or more on two cores) itself; ``spawn`` where there is no fork server.
-  Workers write their logs straight into ``DIR/cases``;
+* locally on a process pool whose workers are forked from a fork server that has imported
+  cablesim, MuJoCo and numba once (:mod:`cablesim.sweep.pool`). Workers write their logs
+  straight into ``DIR/cases``;
 * on a Dask distributed cluster when a scheduler address is given; workers send each log back with
   its outcome and this process writes it, so workers need no shared file system.
 
@@ -20,17 +18,15 @@ is kept for the rerun.
 
 from __future__ import annotations
 
-import itertools
-import multiprocessing
 import os
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from cablesim.exceptions import CablesimError
-from cablesim.sweep.cases import Case, build_cases
+from cablesim.sweep.pool import run_local, worker_context
 from cablesim.sweep.results import (
     METRIC_COLUMNS,
     ResultsTable,
@@ -38,18 +34,19 @@ from cablesim.sweep.results import (
     read_results,
     result_columns,
 )
-from cablesim.sweep.spec import SweepSpec, load_sweep
-from cablesim.sweep.worker import STATUS_ERROR, CaseOutcome, CaseTask, init_worker, run_case
+from cablesim.sweep.worker import CaseOutcome, CaseTask, lost_outcome, run_case
+
+if TYPE_CHECKING:
+    from cablesim.sweep.cases import Case
+    from cablesim.sweep.spec import SweepSpec
 
 __all__ = [
     "ENV_SCHEDULER",
     "EXIT_INTERRUPTED",
     "FINISHED_STATUSES",
-    "WORKER_PRELOAD",
     "SchedulerUnavailable",
     "SweepResult",
     "run_sweep",
-    "worker_context",
 ]
 
 #: environment variable with the Dask scheduler address (``tcp://host:8786``)
@@ -60,9 +57,6 @@ FINISHED_STATUSES = ("completed", "diverged", "failed")
 EXIT_INTERRUPTED = 130
 #: how long to wait for the Dask scheduler to answer before giving up [s]
 _CONNECT_TIMEOUT = 10.0
-#: what the local pool's fork server imports before it forks the workers
-#: (:mod:`cablesim.sweep.preload`: imports and numba's registries; nothing unsafe to fork)
-WORKER_PRELOAD = ("cablesim.sweep.preload",)
 
 OnOutcome = Callable[[CaseOutcome], None]
 
@@ -140,12 +134,14 @@ def run_sweep(
         OutputNotWritable: the results folder cannot be written.
         SchedulerUnavailable: the Dask scheduler cannot be reached.
     """
-    from cablesim.runner import check_writable
-
     start = time.perf_counter()
     if scheduler is None:
         # the fork server imports on the other core while this process validates the cases
         worker_context()
+    from cablesim.runner import check_writable
+    from cablesim.sweep.cases import build_cases
+    from cablesim.sweep.spec import SweepSpec, load_sweep
+
     spec = sweep if isinstance(sweep, SweepSpec) else load_sweep(sweep)
     cases = build_cases(spec, duration)
     out = Path(out_dir) if out_dir is not None else spec.run.out or Path("out") / spec.name
@@ -197,7 +193,7 @@ def run_sweep(
                 interrupted = _run_dask(tasks, client, on_outcome)
             elif tasks:
                 n = workers or spec.run.workers or os.cpu_count() or 1
-                interrupted = _run_local(tasks, n, on_outcome)
+                interrupted = run_local(tasks, n, on_outcome)
         finally:
             if bar is not None:
                 bar.close()
@@ -220,77 +216,6 @@ def run_sweep(
 
 
 # ----------------------------------------------------------------------------------- backends
-def _run_local(tasks: Sequence[CaseTask], workers: int, on_outcome: OnOutcome) -> bool:
-    """Run ``tasks`` on a local process pool (:func:`worker_context`); True if interrupted.
-
-    At most ``workers`` cases are in flight, so on Ctrl-C nothing is queued: the running cases
-    (which got the terminal's SIGINT too) finish as "interrupted" with their logs finalised and
-    are recorded, and no new case starts.
-    """
-    from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
-
-    context = worker_context()
-    n = max(1, min(workers, len(tasks)))
-    pending = iter(tasks)
-    running: dict[Future[CaseOutcome], CaseTask] = {}
-
-    def collect(f: Future[CaseOutcome]) -> None:
-        task = running.pop(f)
-        try:
-            outcome = f.result()
-        except Exception as err:  # the worker died (killed, out of memory): the case is lost
-            outcome = _lost(task, err)
-        on_outcome(outcome)
-
-    with ProcessPoolExecutor(max_workers=n, mp_context=context, initializer=init_worker) as pool:
-
-        def submit(count: int) -> None:
-            for task in itertools.islice(pending, count):
-                running[pool.submit(run_case, task)] = task
-
-        try:
-            submit(n)
-            while running:
-                done, _ = wait(running, return_when=FIRST_COMPLETED)
-                for f in done:
-                    collect(f)
-                submit(len(done))
-        except KeyboardInterrupt:
-            for f in list(running):
-                collect(f)
-            return True
-    return False
-
-
-def worker_context() -> multiprocessing.context.BaseContext:
-    """The start method of the local pool's workers: ``forkserver`` with :data:`WORKER_PRELOAD`
-    where the platform has it (the server is started once per process, with one BLAS/OpenMP
-    thread per worker in its environment, as :func:`~cablesim.sweep.worker.init_worker` sets),
-    else ``spawn``. Neither forks this process: MuJoCo, numba's and the log writers' threads
-    are not safe to fork."""
-    if "forkserver" not in multiprocessing.get_all_start_methods():
-        return multiprocessing.get_context("spawn")
-    from multiprocessing import forkserver
-
-    from cablesim.sweep.worker import THREAD_VARIABLES
-
-    context = multiprocessing.get_context("forkserver")
-    context.set_forkserver_preload(list(WORKER_PRELOAD))
-    # the server reads the thread variables as it imports numpy: set them for its start only
-    saved = {name: os.environ.get(name) for name in THREAD_VARIABLES}
-    try:
-        for name in THREAD_VARIABLES:
-            os.environ.setdefault(name, "1")
-        forkserver.ensure_running()
-    finally:
-        for name, value in saved.items():
-            if value is None:
-                os.environ.pop(name, None)
-            else:
-                os.environ[name] = value
-    return context
-
-
 def _connect(address: str) -> Any:
     """A ``distributed.Client`` of the scheduler at ``address``."""
     try:
@@ -315,16 +240,12 @@ def _run_dask(tasks: Sequence[CaseTask], client: Any, on_outcome: OnOutcome) -> 
             try:
                 outcome = f.result()
             except Exception as err:  # the task failed on the cluster (worker lost, ...)
-                outcome = _lost(futures[f], err)
+                outcome = lost_outcome(futures[f], err)
             on_outcome(outcome)
     except KeyboardInterrupt:
         client.cancel(list(futures))
         return True
     return False
-
-
-def _lost(task: CaseTask, err: BaseException) -> CaseOutcome:
-    return CaseOutcome(task.case_id, STATUS_ERROR, 1, f"worker lost: {type(err).__name__}: {err}")
 
 
 # ----------------------------------------------------------------------------------- results

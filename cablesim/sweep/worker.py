@@ -28,6 +28,7 @@ __all__ = [
     "CaseTask",
     "init_worker",
     "load_task_plugins",
+    "lost_outcome",
     "run_case",
     "task_plugins",
 ]
@@ -124,6 +125,11 @@ def run_case(task: CaseTask) -> CaseOutcome:
     finally:
         if scratch is not None:
             shutil.rmtree(scratch, ignore_errors=True)
+
+
+def lost_outcome(task: CaseTask, err: BaseException) -> CaseOutcome:
+    """The outcome of a case whose worker died or whose task failed on the cluster."""
+    return CaseOutcome(task.case_id, STATUS_ERROR, 1, f"worker lost: {type(err).__name__}: {err}")
 
 
 def task_plugins(specs: list[str]) -> tuple[tuple[str, str | None], ...]:
