@@ -1138,19 +1138,35 @@ def _rates_table(result: dict[str, Any]) -> list[str]:
 
 
 # --------------------------------------------------------------------------- cable count
-#: cables of the generated spatial robots (3R3T: six cables at least, the platform suspended)
-SCALING_CABLES = (6, 8, 12, 16)
+#: the generated suspended robots of the cable-count table: (cables, motion). A 6-DOF platform
+#: needs six cables at least (3R3T); four cables hold a point (3T: every cable meets at its
+#: centre, one cable more than its three DOF), the 4-cable row
+POINT = "3T"
+SPATIAL = "3R3T"
+SCALING_ROBOTS = ((4, POINT), (6, SPATIAL), (8, SPATIAL), (12, SPATIAL), (16, SPATIAL))
+#: what each row of the table is: the decentralised PD's kernel controls six DOF (a point runs
+#: it in the Python loop), so the point flies under computed torque on winches, as skycam4 does
+_KINDS = {
+    POINT: "3T point, winches, computed torque",
+    SPATIAL: "3R3T platform, force cables, decentralised PD",
+}
+#: [m] winch drum radius of the point robot: 200 N·m for its 2000 N rating
+_DRUM = 0.1
 
 
-def ring_robot(m: int) -> str:
-    """Description file (``cablesim robot build``) of a suspended 6-DOF robot with ``m`` force
-    cables: anchors on a circle of radius 2 m at 3 m height, attachments on the platform's top
-    face at radius 0.2 m, turned by ±15° about the vertical in turn (the cables lean both ways,
-    so the platform resists yaw), a 20 kg platform homed at 1 m height."""
+def ring_robot(m: int, motion: str = SPATIAL) -> str:
+    """Description file (``cablesim robot build``) of a suspended robot with ``m`` cables
+    anchored on a circle of radius 2 m at 3 m height, 10 … 2000 N, a 20 kg platform homed at
+    1 m height. 3R3T: force-controlled cables, the attachments on the platform's top face at
+    radius 0.2 m, turned by ±15° about the vertical in turn (the cables lean both ways, so the
+    platform resists yaw). 3T: every cable attached at the platform's centre (a point: nothing
+    holds a rotation), on winches (100 mm drums, 0.01 kg·m², 0.01 N·m·s, 200 N·m)."""
+    point = motion == POINT
+    kind = "point" if point else "ring"
     lines = [
-        f'name = "ring{m}"',
-        f'description = "Suspended spatial robot, {m} force cables on a ring (benchmark)."',
-        'motion = "3R3T"',
+        f'name = "{kind}{m}"',
+        f'description = "Suspended {_KINDS[motion]}, {m} cables on a ring (benchmark)."',
+        f'motion = "{motion}"',
         "gravity = [0.0, 0.0, -9.81]",
         "[platform]",
         "mass = 20.0",
@@ -1160,30 +1176,48 @@ def ring_robot(m: int) -> str:
         "t_min = 10.0",
         "t_max = 2000.0",
         "[drive]",
-        'type = "force"',
     ]
+    if point:
+        lines += ['type = "winch"', f"radius = {_DRUM}", "inertia = 0.01", "friction = 0.01"]
+        lines += [f"torque_max = {2000.0 * _DRUM}"]
+    else:
+        lines += ['type = "force"']
     for i in range(m):
         a = 2.0 * np.pi * i / m
         b = a + np.radians(15.0 if i % 2 == 0 else -15.0)
+        at = "0.0, 0.0, 0.0" if point else f"{0.2 * np.cos(b):.9f}, {0.2 * np.sin(b):.9f}, 0.05"
         lines += [
             "[[cable]]",
             f"anchor = [{2.0 * np.cos(a):.9f}, {2.0 * np.sin(a):.9f}, 3.0]",
-            f"attachment = [{0.2 * np.cos(b):.9f}, {0.2 * np.sin(b):.9f}, 0.05]",
+            f"attachment = [{at}]",
         ]
-    lines += ["[home]", "position = [0.0, 0.0, 1.0]", "orientation = [1.0, 0.0, 0.0, 0.0]"]
-    lines += ["[visual]", 'platform = "box"', "size = [0.2, 0.2, 0.05]"]
+    lines += ["[home]", "position = [0.0, 0.0, 1.0]"]
+    if point:
+        lines += ["[visual]", 'platform = "sphere"', "size = [0.1]"]
+    else:
+        lines += ["orientation = [1.0, 0.0, 0.0, 0.0]"]
+        lines += ["[visual]", 'platform = "box"', "size = [0.2, 0.2, 0.05]"]
     return "\n".join(lines) + "\n"
 
 
-def ring_scenario(robot_xml: Path) -> str:
-    """A move of 5 cm along x, y and z of the ring robot under the decentralised PD
-    (feed-forward from the platform model, the tension QP; no infeasible step over the bench's
-    runs), logging every period: the same loop for every cable count."""
+def ring_scenario(robot_xml: Path, motion: str = SPATIAL) -> str:
+    """A move of 5 cm along x, y and z of the ring robot, logging every period: for the 3R3T
+    platforms under the decentralised PD (feed-forward from the platform model), for the 3T
+    point under computed torque (a 20 rad/s loop, critically damped), both with the tension QP
+    (no infeasible step over the bench's runs)."""
+    if motion == POINT:
+        turn = ""
+        controller = 'type = "computed_torque"\nkp = 400.0\nkd = 40.0'
+        fallback = ""
+    else:
+        turn = ", orientation = [1.0, 0.0, 0.0, 0.0]"
+        controller = 'type = "decentralized_pd"\nkp = 500.0\nkd = 60.0\nfeedforward = true'
+        fallback = '\nfallback = "least_violation"'
     return f"""duration = 1.0
 robot = {{ name = "{robot_xml.as_posix()}" }}
 physics = {{ timestep = 0.001, integrator = "RK4" }}
 control = {{ period = 0.001 }}
-initial = {{ keyframe = "home", position = [0.0, 0.0, 1.0], orientation = [1.0, 0.0, 0.0, 0.0] }}
+initial = {{ keyframe = "home", position = [0.0, 0.0, 1.0]{turn} }}
 recording = {{ rate = "every_step" }}
 
 [trajectory]
@@ -1194,36 +1228,33 @@ duration = 1.0
 blend_time = 0.3
 
 [controller]
-type = "decentralized_pd"
-kp = 500.0
-kd = 60.0
-feedforward = true
+{controller}
 
 [controller.tension]
 method = "qp"
 t_min = 10.0
 t_max = 2000.0
-t_ref = 50.0
-fallback = "least_violation"
+t_ref = 50.0{fallback}
 """
 
 
 def cable_scaling(sizes: Sizes, folder: Path) -> list[dict[str, Any]]:
-    """The step of the compiled loop against bare ``mj_step`` on generated spatial robots of
-    :data:`SCALING_CABLES` cables (:func:`ring_robot`, built by cablesim's robot builder): wall
+    """The step of the compiled loop against bare ``mj_step`` on the generated suspended robots
+    of :data:`SCALING_ROBOTS` (:func:`ring_robot`, built by cablesim's robot builder): wall
     and CPU time per physics step as :func:`run_step` and :func:`cpu_ratios` measure them (a
     record every period), and the CPU time at 10 records per second (the loop without most of
     the log's work), each against the floor of its own model, measured beside it."""
     from cablesim.robots.build import build_file
 
     rows = []
-    for m in SCALING_CABLES:
-        description = folder / f"ring{m}.toml"
-        description.write_text(ring_robot(m))
-        built = build_file(description, folder / f"ring{m}")
+    for m, motion in SCALING_ROBOTS:
+        name = f"{'point' if motion == POINT else 'ring'}{m}"
+        description = folder / f"{name}.toml"
+        description.write_text(ring_robot(m, motion))
+        built = build_file(description, folder / name)
         assert built.robot_file is not None
-        path = folder / f"ring{m}_move.toml"
-        path.write_text(ring_scenario(built.robot_file))
+        path = folder / f"{name}_move.toml"
+        path.write_text(ring_scenario(built.robot_file, motion))
         scenario = load_scenario(path)
         base = floor(scenario, sizes)["mj_step_nstep_us"]
         run = run_step(scenario, sizes, folder)
@@ -1234,6 +1265,7 @@ def cable_scaling(sizes: Sizes, folder: Path) -> list[dict[str, Any]]:
         rows.append(
             {
                 "cables": m,
+                "robot": _KINDS[motion],
                 "floor_us": base,
                 "run_us": run["us_per_physics_step"],
                 "ratio": run["us_per_physics_step"] / base,
@@ -1252,6 +1284,7 @@ def cable_scaling(sizes: Sizes, folder: Path) -> list[dict[str, Any]]:
 #: the cable-count table: (heading, key, format)
 _SCALING_COLUMNS = (
     ("cables", "cables", "{}"),
+    ("robot", "robot", "{}"),
     ("floor `nstep` [µs/step]", "floor_us", "{:.1f}"),
     ("run, compiled [µs/step]", "run_us", "{:.1f}"),
     ("ratio", "ratio", "{:.1f}×"),
@@ -1266,7 +1299,8 @@ _SCALING_COLUMNS = (
 def _scaling_table(rows: list[dict[str, Any]]) -> list[str]:
     heads = [h for h, _, _ in _SCALING_COLUMNS]
     cells = [[f.format(r[k]) for _, k, f in _SCALING_COLUMNS] for r in rows]
-    return [" | ".join(["", *line, ""]).strip() for line in [heads, ["---:"] * len(heads), *cells]]
+    align = ["---:" if k != "robot" else "---" for _, k, _ in _SCALING_COLUMNS]
+    return [" | ".join(["", *line, ""]).strip() for line in [heads, align, *cells]]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -1315,7 +1349,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--scaling",
         action="store_true",
-        help="also the step cost against the cable count (6, 8, 12, 16 cables, generated)",
+        help="also the step cost against the cable count (generated suspended robots: a 3T "
+        "point on 4 cables, 3R3T platforms on 6, 8, 12, 16)",
     )
     parser.add_argument(
         "--cpu",

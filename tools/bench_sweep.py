@@ -23,6 +23,15 @@ whatever its pool size, and no speed-up measured then says what the pool does on
 The "cores busy" figure (the cases' CPU time, from the results table's ``case_cpu_s``, over the
 sweep's wall time) shows it: two workers on two free cores keep close to two cores busy.
 
+CPU accounting, which the load does not distort as it does the wall time: this process adopts the
+sweep's orphans (a Linux child subreaper), so the fork server, the workers it forked and the
+resource tracker are reaped here and their CPU time is counted with the ``cablesim sweep``
+process's: "all CPU" is the whole process tree's, "outside the cases" that less the cases' own
+(the interpreter, imports, validation, the fork server's imports and exit, the workers' start,
+the processes a case runs, the table). From the best wall times the serial part a pool of W
+workers leaves is estimated as Amdahl's law has it, s = (W t(W) - t(1)) / (W - 1): meaningful
+only on free cores.
+
 Usage: ``python tools/bench_sweep.py [--sweep FILE] [--workers 1 2] [--repeats N]
 [--duration S] [--every-step] [--json PATH]``
 """
@@ -31,8 +40,10 @@ from __future__ import annotations
 
 import argparse
 import csv
+import ctypes
 import json
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -51,6 +62,34 @@ SWEEP = REPO / "sweeps" / "trevisani2006_circle_gains.toml"
 GOAL_EFFICIENCY = 0.8
 #: columns that measure the machine, not the simulation
 _TIME_COLUMNS = {"wall_time_s"}
+#: prctl option: orphaned descendants are reparented to this process (Linux 3.4+)
+_PR_SET_CHILD_SUBREAPER = 36
+
+
+def adopt_orphans() -> bool:
+    """Make this process the subreaper of its descendants (Linux), so that the sweep's fork
+    server and its workers, which outlive the ``cablesim sweep`` process by a moment, are reaped
+    here and their CPU time is counted in ``RUSAGE_CHILDREN``; False where that is not
+    available."""
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        return libc.prctl(_PR_SET_CHILD_SUBREAPER, 1, 0, 0, 0) == 0
+    except (OSError, AttributeError):
+        return False
+
+
+def _children_cpu_s() -> float:
+    """[s] user + system CPU time of this process's reaped descendants, once every orphan left
+    is reaped."""
+    while True:
+        try:
+            pid, _ = os.waitpid(-1, 0)
+        except ChildProcessError:
+            break
+        if pid == 0:
+            break
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
 
 
 def every_step_file(spec: SweepSpec, folder: Path) -> Path:
@@ -76,20 +115,25 @@ def run(sweep: Path, workers: int, folder: Path, duration: float | None) -> dict
     if duration is not None:
         command += ["--duration", str(duration)]
     load0 = os.getloadavg()[0]
+    cpu0 = _children_cpu_s()
     t0 = time.perf_counter()
     done = subprocess.run(command, capture_output=True, text=True, check=False)
     wall = time.perf_counter() - t0
+    cpu = _children_cpu_s() - cpu0
     if done.returncode != 0:
         raise SystemExit(f"{workers} workers: exit {done.returncode}: {done.stderr.strip()}")
     with (out / "results.csv").open(newline="", encoding="utf-8") as f:
         rows = list(csv.DictReader(f))
+    case_cpu = sum(float(r["case_cpu_s"]) for r in rows)
     return {
         "workers": workers,
         "cases": len(rows),
         "wall_s": wall,
         "cases_per_s": len(rows) / wall,
         "case_time_sum_s": sum(float(r["case_time_s"]) for r in rows),
-        "case_cpu_sum_s": sum(float(r["case_cpu_s"]) for r in rows),
+        "case_cpu_sum_s": case_cpu,
+        "cpu_s": cpu,
+        "cpu_outside_cases_s": cpu - case_cpu,
         "load_before": load0,
         "load_after": os.getloadavg()[0],
         "metrics": [[r[c] for c in METRIC_COLUMNS if c not in _TIME_COLUMNS] for r in rows],
@@ -112,15 +156,21 @@ def measure(
     for w in pool_sizes:
         b = best[w]
         # against the first pool size (1 by default): efficiency 1 is perfect scaling from it
+        scale = w / pool_sizes[0]
         speedup = first["wall_s"] / b["wall_s"]
-        efficiency = speedup / (w / pool_sizes[0])
+        efficiency = speedup / scale
         rows.append(
             {
                 **{k: v for k, v in b.items() if k != "metrics"},
                 "wall_s_all": [r["wall_s"] for r in runs[w]],
+                "cpu_s_all": [r["cpu_s"] for r in runs[w]],
                 "speedup": speedup,
                 "efficiency": efficiency,
                 "goal_met": efficiency >= GOAL_EFFICIENCY,
+                # Amdahl: t(w) = s + p / scale against the first pool size, t(1) = s + p
+                "serial_s": (
+                    (scale * b["wall_s"] - first["wall_s"]) / (scale - 1) if scale > 1 else None
+                ),
             }
         )
     metrics = [r["metrics"] for rs in runs.values() for r in rs]
@@ -152,6 +202,11 @@ def print_report(report: dict[str, Any]) -> None:
             f"{r['speedup']:4.2f} "
             f"(efficiency {r['efficiency']:4.2f}, goal >= {GOAL_EFFICIENCY})"
         )
+        serial = "" if r["serial_s"] is None else f"; Amdahl's serial part {r['serial_s']:.2f} s"
+        print(
+            f"             all CPU {r['cpu_s']:.1f} s, outside the cases "
+            f"{r['cpu_outside_cases_s']:.2f} s{serial}"
+        )
     print(f"  metrics identical across pool sizes and repeats: {report['metrics_identical']}")
 
 
@@ -172,6 +227,8 @@ def main() -> None:
     )
     parser.add_argument("--json", metavar="PATH", help="also write the numbers as JSON")
     args = parser.parse_args()
+    if not adopt_orphans():
+        print("no child subreaper here: the CPU totals miss the fork server and its workers")
     sweep = args.sweep.resolve()
     reports = []
     with tempfile.TemporaryDirectory(prefix="cablesim-bench-sweep-") as tmp:
