@@ -569,3 +569,46 @@ def test_run_table_and_duration_override(tmp_path: Path) -> None:
     # --duration would silently undo the swept one
     with pytest.raises(SweepError, match=r"^--duration:1: the sweep varies duration"):
         build_cases(spec, duration=0.5)
+
+
+# ------------------------------------------------------------------------ the pool's start
+#: modules the sweep's command must not have imported when it starts the fork server: the
+#: scenario modules and the numerical libraries the server imports on the other core meanwhile
+_HEAVY = ("cablesim.scenario", "numpy", "mujoco", "numba", "scipy", "pydantic")
+
+
+def test_the_fork_server_starts_before_the_heavy_imports() -> None:
+    # what `cablesim sweep` has imported when cli_main starts the fork server: its parser
+    # (build_parser imports the command's module) and the pool
+    code = (
+        "import sys\n"
+        "from cablesim.cli import build_parser\n"
+        "build_parser(['sweep', 'x.toml'])\n"
+        "import cablesim.sweep.pool, cablesim.sweep.execute\n"
+        f"print(sorted(m for m in {_HEAVY!r} if m in sys.modules))\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=REPO
+    )
+    assert done.stdout.strip() == "[]"
+    # the package's names still load on first use
+    import cablesim.sweep as sweep_package
+
+    assert sweep_package.run_sweep is run_sweep
+    with pytest.raises(AttributeError, match="no attribute 'nothing'"):
+        _ = sweep_package.nothing  # type: ignore[attr-defined]
+
+
+def test_the_fork_servers_preload_ends_without_teardown() -> None:
+    # an exit handler registered before the preload would run in the interpreter's teardown;
+    # the preload's own handler runs first and ends the process, its output flushed
+    code = (
+        "import atexit, sys\n"
+        "atexit.register(lambda: print('teardown', flush=True))\n"
+        "import cablesim.sweep.preload\n"
+        "sys.stdout.write('preloaded')\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=False, cwd=REPO
+    )
+    assert (done.returncode, done.stdout) == (0, "preloaded")

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import atexit
 import os
+import sys
 
 from numba.core.registry import cpu_target
 
@@ -26,8 +27,17 @@ import cablesim.workspace.interference_kernel  # noqa: F401
 
 __all__: list[str] = []
 
+
+def _exit_now() -> None:
+    """End the process here, its output flushed, without the interpreter's teardown."""
+    for stream in (sys.stdout, sys.stderr):
+        if stream is not None:
+            stream.flush()
+    os._exit(0)
+
+
 cpu_target.typing_context.refresh()
 cpu_target.target_context.refresh()
 # registered last, so it runs first at exit: the handlers of the modules above (teardown only;
 # the server has opened no file) are skipped with the rest
-atexit.register(os._exit, 0)
+atexit.register(_exit_now)
