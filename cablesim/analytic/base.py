@@ -11,7 +11,6 @@ from abc import ABC, abstractmethod
 from collections.abc import Sequence
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from cablesim.state import RobotState
 
@@ -62,6 +61,8 @@ class AnalyticModel(ABC):
     ) -> None:
         """Integrate ``duration`` [s] with the input ``u`` held constant (zero-order hold)."""
         u = np.asarray(u, dtype=float)
+        from scipy.integrate import solve_ivp  # on first use: slow to import, seldom needed
+
         sol = solve_ivp(
             lambda t, y: self.derivative(t, y, u),
             (self.t, self.t + duration),

@@ -39,7 +39,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import minimize, root
 
 from cablesim.analytic.base import AnalyticModel
 from cablesim.exceptions import CablesimError
@@ -257,6 +256,8 @@ def static_equilibrium(
 
     # Minimising V picks a stable equilibrium; the root polish then removes the optimiser's
     # gradient tolerance.
+    from scipy.optimize import minimize, root  # on first use: slow to import
+
     coarse = minimize(potential, x0, jac=gradient, method="BFGS", options={"gtol": 1e-8})
     sol = root(gradient, coarse.x, method="hybr", options={"xtol": 1e-14})
     pose = sol.x

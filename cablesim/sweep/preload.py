@@ -17,6 +17,7 @@ import atexit
 import os
 import sys
 
+import scipy.spatial  # noqa: F401  (the cases' interference model: its convex hulls)
 from numba.core.registry import cpu_target
 
 import cablesim.compiled.loop

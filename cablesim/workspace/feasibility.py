@@ -32,7 +32,6 @@ from itertools import combinations
 import daqp
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.optimize import linprog
 
 from cablesim.control.tension_problem import default_reference_tension
 from cablesim.control.tension_solution import BOUND_TOL, RESIDUAL_TOL
@@ -223,6 +222,8 @@ class FeasibilityChecker:
             (lo, None if math.isinf(hi) else hi)
             for lo, hi in zip(self.t_min, self.t_max, strict=True)
         ]
+        from scipy.optimize import linprog  # on first use: DAQP settles most poses
+
         res = linprog(np.zeros(self.n_cables), A_eq=W, b_eq=w, bounds=bounds, method="highs")
         return bool(res.status == 0 and self._check(W, w, res.x))
 
@@ -249,6 +250,8 @@ class FeasibilityChecker:
         b_ub = np.concatenate([-self.t_min, self.t_max])
         finite = np.isfinite(b_ub)
         a_eq = np.hstack([W, np.zeros((n, 1))])
+        from scipy.optimize import linprog  # on first use: DAQP settles most poses
+
         res = linprog(
             cost,
             A_ub=a_ub[finite],
