@@ -18,7 +18,7 @@ import mujoco
 import numpy as np
 
 from cablesim.assets import resolve_robot
-from cablesim.drives import Drive, drive_names, find_drive, model_ids
+from cablesim.drives import Drive, DriveBinding, drive_names, find_drive, model_ids
 from cablesim.drives.base import custom_numeric as _custom_numeric
 from cablesim.exceptions import ModelError, SimulationDiverged
 from cablesim.state import RobotState
@@ -835,6 +835,11 @@ class Robot:
             inv = np.array([[g11, -g01], [-g01, g00]]) / det
             return (jq @ jt.T) @ inv
         return np.linalg.solve(gram, jt @ jq.T).T
+
+    @property
+    def binding(self) -> DriveBinding:
+        """The MuJoCo ids and constants the drive reads in this model (:meth:`Drive.bind`)."""
+        return self._binding
 
     def kernel_ids(self) -> dict[str, Any]:
         """The MuJoCo ids and addresses a compiled kernel reads, by name (copies; int64 arrays):

@@ -13,16 +13,21 @@ with L_t, L̇_t MuJoCo's tendon length and rate. MuJoCo's tendon damping acts wh
 slack too (it then pushes, and T < 0 says so: the run's diagnostics count it as pushing), so the
 model suits cables that stay taut.
 
+The same law, compiled (:func:`tension_kernel`, the drive's ``tension_kernel``), runs in the
+compiled loop: the drive's ``kernel_params`` hands it the tendon ids and live views of MuJoCo's
+arrays; the spool's motor angles and rest lengths come with :class:`SpoolDrive`'s kernel.
+
 Use: ``cablesim run my_scenario.toml --plugin examples/viscoelastic_winch.py`` (the scenario's
 robot file names the drive), or ``cablesim.load_plugin("examples/viscoelastic_winch.py")`` in
-Python. There is no compiled kernel for it: runs take the Python loop and say so.
+Python.
 """
 
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import mujoco
+import numba
 import numpy as np
 
 from cablesim.drives import CableRates, DriveBinding, SpoolDrive, register_drive
@@ -41,6 +46,20 @@ def tension_law(
     return stiffness * np.maximum(length - spring_length, 0.0) + damping * length_rate
 
 
+_law = numba.njit(tension_law)  # the same function, compiled: both loops compute one law
+
+
+@numba.njit
+def tension_kernel(rp, params, out):  # type: ignore[no-untyped-def]
+    """The compiled loop's tension law: ``out`` [N], shape (m,), from ``params`` (see
+    :meth:`ViscoelasticWinch.kernel_params`); ``rp``, the robot's kernel parameters, is not
+    needed here."""
+    ids, stiffness, damping, spring_length, length, rate = params
+    for i in range(ids.shape[0]):
+        t = ids[i]
+        out[i] = _law(stiffness[t], damping[t], length[t], spring_length[t, 1], rate[t])
+
+
 class ViscoelasticWinch(SpoolDrive):
     """Viscoelastic cables on winches that pay out with a positive torque."""
 
@@ -51,7 +70,7 @@ class ViscoelasticWinch(SpoolDrive):
     gear_sign: ClassVar[float] = 1.0
     gear_form: ClassVar[str] = "positive (1/r)"
     positive_command: ClassVar[str] = "pays cable out"
-    # kernel_code stays None: no compiled kernel, so runs take the Python loop
+    tension_kernel: ClassVar[Any] = tension_kernel  # the compiled loop's law
 
     def bind(self, model: mujoco.MjModel, robot: str, tendons: np.ndarray) -> DriveBinding:
         binding = super().bind(model, robot, tendons)  # actuators, spools, gears, metadata
@@ -62,6 +81,20 @@ class ViscoelasticWinch(SpoolDrive):
                     f"cable_{i} has {model.tendon_damping[tendon]:g}"
                 )
         return binding
+
+    def kernel_params(
+        self, model: mujoco.MjModel, data: mujoco.MjData, binding: DriveBinding
+    ) -> tuple[Any, ...]:
+        """(tendon ids, K, c, spring lengths, L_t, L̇_t): the ids and views of the whole
+        MuJoCo arrays (they alias its memory: the kernel sees each step's lengths and rates)."""
+        return (
+            np.asarray(binding.tendons, dtype=np.int64),
+            model.tendon_stiffness,
+            model.tendon_damping,
+            model.tendon_lengthspring,
+            data.ten_length,
+            data.ten_velocity,
+        )
 
     def tension(
         self, model: mujoco.MjModel, data: mujoco.MjData, binding: DriveBinding, rates: CableRates

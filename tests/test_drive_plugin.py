@@ -1,24 +1,27 @@
 """A cable drive from outside cablesim, as docs/extending.md ("Adding a drive") describes it:
 the worked example ``examples/viscoelastic_winch.py`` is loaded as ``--plugin`` loads it, a
 robot file names the drive, the robot steps with it, its tension agrees with MuJoCo's own
-passive forces on the spools, and a scenario with it runs in the Python loop and says why."""
+passive forces on the spools, and a scenario with it runs in the compiled loop (the drive's own
+kernel) with the Python loop's log."""
 
 from __future__ import annotations
 
+import os
+import re
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import mujoco
 import numpy as np
 import pytest
-from conftest import ASSETS, REPO
+from conftest import ASSETS, REPO, assert_same_logs
 
 from cablesim import ModelError, Robot
 from cablesim.drives import get_drive
 from cablesim.plugins import load_plugin
 from cablesim.recording import read_mcap
-from cablesim.runner import run_scenario
-from cablesim.scenario import load_scenario
 
 EXAMPLE = REPO / "examples" / "viscoelastic_winch.py"
 #: tendon damping of the test robot's cables [N·s/m]: the dashpot's force c·L̇ is then of the
@@ -38,6 +41,18 @@ DASHPOT_TOL = 1e-6
 @pytest.fixture(scope="module")
 def drive_loaded() -> None:
     load_plugin(EXAMPLE)
+
+
+CABLESIM = [sys.executable, "-m", "cablesim.cli"]
+#: a subprocess imports MuJoCo, numpy and numba and compiles the plug-in's loop [s]
+CLI_TIMEOUT = 600.0
+
+
+def _cli(*args: str, cwd: Path) -> subprocess.CompletedProcess:
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    return subprocess.run(
+        [*CABLESIM, *args], capture_output=True, text=True, timeout=CLI_TIMEOUT, cwd=cwd, env=env
+    )
 
 
 def _robot_files(folder: Path) -> Path:
@@ -91,7 +106,7 @@ def _check(robot: Robot) -> None:
 
 def test_plugin_drive_registers_by_name(drive_loaded: None) -> None:
     drive = get_drive("viscoelastic_winch")
-    assert drive.input_kind == "motor_torque" and drive.kernel_code is None
+    assert drive.input_kind == "motor_torque" and drive.tension_kernel is not None
     load_plugin(EXAMPLE)  # loading it again does nothing
     assert get_drive("viscoelastic_winch") is drive
 
@@ -120,13 +135,25 @@ def test_plugin_drive_checks_its_mjcf(drive_loaded: None, tmp_path: Path) -> Non
         Robot.load(scene)
 
 
-def test_plugin_drive_runs_in_the_python_loop(drive_loaded: None, tmp_path: Path) -> None:
-    _robot_files(tmp_path / "robot")
-    scenario = tmp_path / "s.toml"
+#: compiled log against the Python loop's, every field [m, m/s, rad, N, N·m]: the two loops make
+#: the same MuJoCo calls in the same order, and the open-loop command does not read the state,
+#: so the physics is the same and only the kernels' own arithmetic differs (lengths, Jacobians
+#: and the law summed in another order: ~1e-15 relative per operation on lengths of ~10 m and
+#: tensions of ~100 N, i.e. ~1e-13). 1e-8 is the compiled-against-Python bound of the seed
+#: scenarios (tests/test_compiled_runner.py, KINEMATIC_TOL) and still catches a law that misses
+#: its dashpot (c·L̇ ≥ 0.1 N here) or a state one physics step late (~1e-5 m).
+LOOPS_TOL = 1e-8
+#: the open-loop winch torques [N·m]: the platform moves, so L̇ ≠ 0 and the dashpot acts
+COMMAND = "[0.5, -0.3, 0.4, -0.6]"
+
+
+def _scenario_file(folder: Path) -> Path:
+    _robot_files(folder / "robot")
+    scenario = folder / "s.toml"
     scenario.write_text(
         "\n".join(
             [
-                "duration = 0.05",
+                "duration = 0.2",
                 "[robot]",
                 'name = "robot/scene.xml"',
                 "[physics]",
@@ -135,23 +162,84 @@ def test_plugin_drive_runs_in_the_python_loop(drive_loaded: None, tmp_path: Path
                 'keyframe = "home"',
                 "[controller]",
                 'type = "open_loop"',
-                "command = [0.0, 0.0, 0.0, 0.0]",
+                f"command = {COMMAND}",
             ]
         )
         + "\n"
     )
-    result = run_scenario(load_scenario(scenario), tmp_path, quiet=True)
-    assert result.status == "completed"
-    assert "no compiled kernel for the viscoelastic_winch drive" in result.summary["engine"]
-    log = read_mcap(result.path)
-    assert log.fields["tension"].shape[1] == 4 and np.isfinite(log.fields["tension"]).all()
+    return scenario
+
+
+def test_plugin_drive_law_compiled_is_the_hand_computed_law(drive_loaded: None) -> None:
+    """The example's compiled law on numbers worked by hand: T = K·max(0, L − L_s) + c·L̇."""
+    tension_kernel = load_plugin(EXAMPLE).tension_kernel  # loaded once: the same module
+    params = (
+        np.array([1, 0]),  # cable 1 on tendon 1, cable 2 on tendon 0
+        np.array([100.0, 200.0]),  # K [N/m]
+        np.array([2.0, 3.0]),  # c [N·s/m]
+        np.array([[0.0, 1.0], [0.0, 2.0]]),  # springlength (lower, upper) [m]
+        np.array([1.5, 2.25]),  # L_t [m]
+        np.array([0.1, -0.2]),  # L̇_t [m/s]
+    )
+    out = np.zeros(2)
+    tension_kernel(None, params, out)
+    # tendon 1: 200·(2.25 − 2) + 3·(−0.2) = 49.4 N; tendon 0: 100·(1.5 − 1) + 2·0.1 = 50.2 N
+    np.testing.assert_allclose(out, [49.4, 50.2], rtol=1e-15, atol=0.0)
+    params[4][0] = 0.5  # tendon 0 shorter than its spring length: only the dashpot, 2·0.1 N
+    tension_kernel(None, params, out)
+    np.testing.assert_allclose(out, [49.4, 0.2], rtol=1e-15, atol=0.0)
+
+
+@pytest.mark.slow  # command-line processes and a loop compiled for the plug-in drive
+def test_plugin_drive_runs_in_the_compiled_loop(tmp_path: Path) -> None:
+    """``cablesim run … --plugin examples/viscoelastic_winch.py``: the compiled loop runs the
+    drive's kernel (the summary says so), and its log is the Python loop's."""
+    scenario = _scenario_file(tmp_path)
+    logs = {}
+    for engine in ("auto", "python"):
+        out = tmp_path / engine
+        proc = _cli(
+            "run", str(scenario), "--plugin", str(EXAMPLE), "--engine", engine,
+            "--out", str(out), cwd=tmp_path,
+        )  # fmt: skip
+        assert proc.returncode == 0, proc.stderr
+        # the summary's row says which loop ran
+        loop = re.search(r"control loop\W+(\w+)", proc.stdout)
+        assert loop is not None, proc.stdout
+        logs[engine] = (loop.group(1), read_mcap(next(out.glob("*.mcap"))))
+    assert logs["auto"][0] == "compiled" and logs["python"][0] == "python"
+    compiled, python = logs["auto"][1], logs["python"][1]
+    assert compiled.metadata["control_loop"] == "compiled"
+    assert_same_logs(compiled, python, {}, LOOPS_TOL)
+    # the platform moved: the logged tensions carry the dashpot's share c·L̇
+    assert np.abs(np.diff(python.fields["cable_length"], axis=0)).max() > 0.0
+
+
+def test_a_subclass_that_changes_the_law_without_its_kernel_takes_the_python_loop() -> None:
+    """A kernel counts only where the class that gives it defines the law (or is below it)."""
+    from cablesim.compiled.robot_kernels import drive_kernels
+    from cablesim.drives import Force
+
+    class Capstan(Force):
+        name = "capstan"
+
+        def tension(self, model, data, binding, rates):  # type: ignore[no-untyped-def]
+            return 0.9 * super().tension(model, data, binding, rates)
+
+    class Relabelled(Force):
+        name = "relabelled"  # the law unchanged: Force's kernel applies
+
+    with pytest.raises(ValueError, match=r"Capstan.tension is newer than its tension_kernel"):
+        drive_kernels(Capstan())
+    tension, motor = drive_kernels(Relabelled())
+    assert tension.__name__ == "force_tension" and motor.__name__ == "no_motor_state"
 
 
 def test_extending_page_shows_this_example() -> None:
     page = (REPO / "docs" / "extending.md").read_text()
     assert "## Adding a drive" in page
     assert "--plugin examples/viscoelastic_winch.py" in page
-    assert "no compiled kernel for the viscoelastic_winch drive" in page
+    assert "tension_kernel" in page and "runs in the compiled loop" in page
 
 
 def test_drive_from_an_installed_package(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
@@ -166,9 +254,9 @@ def test_drive_from_an_installed_package(tmp_path: Path, monkeypatch: pytest.Mon
         "from cablesim.drives import Force, register_drive\n\n\n"
         "class Capstan(Force):\n"
         '    name = "capstan_force"\n'
-        "    kernel_code = None\n\n\n"
+        "    tension_kernel = None\n\n\n"
         "register_drive(Capstan)\n"
     )
     monkeypatch.syspath_prepend(str(site))
     drive = get_drive("capstan_force")
-    assert drive.input_kind == "cable_tension" and drive.kernel_code is None
+    assert drive.input_kind == "cable_tension" and drive.tension_kernel is None

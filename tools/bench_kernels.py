@@ -165,7 +165,7 @@ def _state_loop(calls, rp, st, with_tension, t):
     """``calls`` robot-state reads."""
     s = 0.0
     for _ in range(calls):
-        read_state(rp, st, with_tension, t)
+        read_state(rp, st, with_tension, t, int(rp.drive))
         s += st.cable_length[0]
     return s
 
@@ -466,7 +466,7 @@ def state_rows(name: str, sizes: Sizes) -> list[dict[str, Any]]:
             st = kernel_state(robot.state(tension=with_tension))
             for a in st:
                 a[...] = np.nan
-            read_state(rp, st, with_tension, t)
+            read_state(rp, st, with_tension, t, int(rp.drive))
             dev = max(_deviation(a, b) for a, b in zip(st, expected, strict=True))
             label = f"read_state {name} period {k} tension={with_tension}"
             worst[with_tension] = max(worst[with_tension], _check(label, dev))

@@ -13,6 +13,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from cablesim.control.solver_status import SOLVER_STATUSES, status_code
 from cablesim.state import RobotState
 
 __all__ = [
@@ -29,26 +30,9 @@ __all__ = [
     "status_code",
 ]
 
-#: ``solver_status`` strings a compiled controller reports, by code (``KOutput.status[0]``)
-STATUS_NAMES: tuple[str, ...] = (
-    "optimal",
-    "feasible",
-    "infeasible",
-    "pseudo_inverse",
-    "pseudo_inverse:clamped",
-    "open_loop",
-    "fallback:least_violation",
-    "fallback:clip",
-    "fallback:none",
-)
-
-
-def status_code(name: str) -> int:
-    """The code of a ``solver_status`` string (ValueError for one the kernels never report)."""
-    try:
-        return STATUS_NAMES.index(name)
-    except ValueError:
-        raise ValueError(f"no compiled status {name!r}; known: {STATUS_NAMES}") from None
+#: ``solver_status`` strings a compiled controller reports, by code (``KOutput.status[0]``): the
+#: names and codes of :mod:`cablesim.control.solver_status`, their one home
+STATUS_NAMES: tuple[str, ...] = SOLVER_STATUSES
 
 
 class KState(NamedTuple):

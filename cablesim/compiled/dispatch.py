@@ -5,10 +5,16 @@ The loop takes the controller and the step hook as integer codes (``CONTROLLER_K
 machine code, with the chosen kernel called directly. (Passing the kernels themselves as
 arguments would also work, but numba cannot cache a function whose signature holds kernels.)
 
+The robot's drive is a third code (``DRIVE_KINDS``, :func:`drive_kind`): its pair of kernels,
+the tension law and the motor ↔ cable maps (:mod:`cablesim.compiled.drive_kernels`), called
+through :func:`call_drive_tension` and :func:`call_drive_state`. Built-in drives and plug-in
+drives take the same path.
+
 The built-in kernels have fixed codes, so the loop's machine code for them is cached on disk. A
-plug-in's kernel (:func:`controller_kind` gives it a code of :data:`PLUGIN_KINDS` or above, for
-this process only) runs in a loop compiled in memory (:func:`loop_for`): a code that meant
-another kernel in another process must never reach the disk cache.
+plug-in's kernel (:func:`controller_kind` and :func:`drive_kind` give it a code of
+:data:`PLUGIN_KINDS` or above, for this process only) runs in a loop compiled in memory
+(:func:`loop_for`): a code that meant another kernel in another process must never reach the
+disk cache.
 """
 
 from __future__ import annotations
@@ -23,16 +29,29 @@ from cablesim.compiled.cable_inertia import _kernel as cable_inertia_kernel
 from cablesim.compiled.cable_space_pd import cable_space_pd_kernel
 from cablesim.compiled.computed_torque import computed_torque_kernel
 from cablesim.compiled.decentralized_pd import decentralized_pd_kernel
+from cablesim.compiled.drive_kernels import (
+    elastic_tension,
+    force_tension,
+    no_motor_state,
+    pulley_state,
+    rigid_tension,
+    slack_tension,
+    spool_state,
+)
 from cablesim.compiled.open_loop import open_loop_kernel
 from cablesim.compiled.swivel import _kernel as swivel_kernel
 
 __all__ = [
     "CONTROLLER_KINDS",
+    "DRIVE_KINDS",
     "HOOK_KINDS",
     "PLUGIN_KINDS",
     "call_controller",
+    "call_drive_state",
+    "call_drive_tension",
     "call_hook",
     "controller_kind",
+    "drive_kind",
     "is_kernel",
     "loop_for",
     "no_hook",
@@ -57,7 +76,15 @@ CONTROLLER_KINDS = {
 }
 #: step-hook kernel → kind code
 HOOK_KINDS = {no_hook: 0, cable_inertia_kernel: 1, swivel_kernel: 2}
+#: (tension kernel, motor-state kernel) of a drive → kind code (the built-in drives')
+DRIVE_KINDS = {
+    (elastic_tension, spool_state): 0,
+    (slack_tension, spool_state): 1,
+    (rigid_tension, pulley_state): 2,
+    (force_tension, no_motor_state): 3,
+}
 _CONTROLLERS = {code: kernel for kernel, code in CONTROLLER_KINDS.items()}
+_DRIVES = {code: kernels for kernels, code in DRIVE_KINDS.items()}
 _HOOKS = {code: kernel for kernel, code in HOOK_KINDS.items()}
 #: trajectory kernel → the loop compiled in memory around it (plug-in kernels only)
 _LOOPS: dict[Any, Any] = {}
@@ -90,14 +117,37 @@ def controller_kind(kernel: Any) -> int:
     return code
 
 
-def loop_for(controller: int, trajectory_kernel: Any) -> Any:
-    """The ``run_block`` dispatcher for a controller kind and a trajectory kernel: the cached
-    one of :mod:`cablesim.compiled.loop` for built-in kernels, else the same loop compiled in
-    memory (not cached) with ``trajectory_kernel`` in place of the built-in one."""
+def drive_kind(tension: Any, motor_state: Any) -> int:
+    """The kind code of a drive's pair of kernels: a built-in drive's fixed code, or a
+    plug-in's (given on first use, ``PLUGIN_KINDS`` and up, valid in this process only).
+
+    Raises:
+        TypeError: a kernel is not an ``@numba.njit`` function.
+    """
+    code = DRIVE_KINDS.get((tension, motor_state))
+    if code is not None:
+        return code
+    for kernel in (tension, motor_state):
+        if not is_kernel(kernel):
+            raise TypeError(
+                f"a drive kernel must be an @numba.njit function, got {type(kernel).__name__}"
+            )
+    code = PLUGIN_KINDS + sum(1 for c in _DRIVES if c >= PLUGIN_KINDS)
+    DRIVE_KINDS[(tension, motor_state)] = code
+    _DRIVES[code] = (tension, motor_state)
+    return code
+
+
+def loop_for(controller: int, trajectory_kernel: Any, drive: int = 0) -> Any:
+    """The ``run_block`` dispatcher for a controller kind, a trajectory kernel and a drive
+    kind: the cached one of :mod:`cablesim.compiled.loop` for built-in kernels, else the same
+    loop compiled in memory (not cached) with ``trajectory_kernel`` in place of the built-in
+    one."""
     from cablesim.compiled import loop
     from cablesim.compiled.trajectories import trajectory_kernel as builtin_trajectory
 
-    if controller < PLUGIN_KINDS and trajectory_kernel is builtin_trajectory:
+    builtin = controller < PLUGIN_KINDS and drive < PLUGIN_KINDS
+    if builtin and trajectory_kernel is builtin_trajectory:
         return loop.run_block
     if not is_kernel(trajectory_kernel):
         raise TypeError(
@@ -127,6 +177,16 @@ def call_hook(kind: int, params: Any) -> None:
     raise NotImplementedError("call_hook runs in compiled code only")
 
 
+def call_drive_tension(kind: int, rp: Any, params: Any, out: Any) -> None:
+    """The tension kernel of the drive of ``kind`` (compiled code only)."""
+    raise NotImplementedError("call_drive_tension runs in compiled code only")
+
+
+def call_drive_state(kind: int, rp: Any, params: Any, st: Any) -> None:
+    """The motor-state kernel of the drive of ``kind`` (compiled code only)."""
+    raise NotImplementedError("call_drive_state runs in compiled code only")
+
+
 @overload(call_controller, prefer_literal=True)
 def _call_controller(kind: Any, t: Any, st: Any, ref: Any, params: Any, out: Any) -> Any:
     if not isinstance(kind, types.IntegerLiteral):
@@ -149,3 +209,23 @@ def _call_hook(kind: Any, params: Any) -> Any:
         kernel(params)
 
     return call
+
+
+def _drive_call(index: int) -> Any:
+    """The overload of a drive's kernel ``index`` (0: tension, 1: motor state) of a kind."""
+
+    def typer(kind: Any, rp: Any, params: Any, arg: Any) -> Any:
+        if not isinstance(kind, types.IntegerLiteral):
+            return None
+        kernel = _DRIVES[kind.literal_value][index]
+
+        def call(kind: Any, rp: Any, params: Any, arg: Any) -> None:
+            kernel(rp, params, arg)
+
+        return call
+
+    return typer
+
+
+overload(call_drive_tension, prefer_literal=True)(_drive_call(0))
+overload(call_drive_state, prefer_literal=True)(_drive_call(1))

@@ -228,9 +228,9 @@ def _update_stats(
 
 
 @njit(cache=True, nogil=True)
-def run_block(controller: int, hook: int, args: tuple[Any, ...]) -> Any:
-    """Control periods k0 ≤ k < k1 of n (k = n: the final state's record), with the controller
-    and step-hook kernels of the kind codes ``controller`` and ``hook``
+def run_block(controller: int, hook: int, drive: int, args: tuple[Any, ...]) -> Any:
+    """Control periods k0 ≤ k < k1 of n (k = n: the final state's record), with the controller,
+    step-hook and drive kernels of the kind codes ``controller``, ``hook`` and ``drive``
     (:mod:`cablesim.compiled.dispatch`; compile-time constants) and the trajectory kernel.
 
     ``args`` = (rp, hook_params, controller_params, trajectory_params, st, ref, out, applied,
@@ -280,6 +280,7 @@ def run_block(controller: int, hook: int, args: tuple[Any, ...]) -> Any:
     ) = args
     literally(controller)
     literally(hook)
+    literally(drive)
     row = 0
     with_tension = state_tension.shape[0] > 0
     task_ref = np.zeros(width[13])
@@ -303,7 +304,7 @@ def run_block(controller: int, hook: int, args: tuple[Any, ...]) -> Any:
         for i in range(out.command.shape[0]):
             if not math.isfinite(out.command[i]):
                 return 3, k, row, 0
-        ok = step_period(rp, hook, hook_params, out.command, nsub, applied)
+        ok = step_period(rp, hook, hook_params, out.command, nsub, applied, drive)
         clock[0] += nsub * timestep
         if not ok:
             if k % stride == 0:
@@ -320,5 +321,5 @@ def run_block(controller: int, hook: int, args: tuple[Any, ...]) -> Any:
             w = bad_warnings[j]
             if warnings[w] != warnings0[j]:
                 return 5, k, row, j
-        read_state(rp, st, with_tension or k + 1 == n, clock[0])
+        read_state(rp, st, with_tension or k + 1 == n, clock[0], drive)
     return 0, k1, row, 0

@@ -112,7 +112,11 @@ class CompiledRun:
         self.z0 = float(z0)
         self.winch = winch
         self.rows = RecordRows(self.layout)
-        self._kinds = (controller_kind(controller.kernel), HOOK_KINDS[self.hook.kernel])
+        self._kinds = (
+            controller_kind(controller.kernel),
+            HOOK_KINDS[self.hook.kernel],
+            int(self.rp.drive),
+        )
         self._entry = self._entry_point(cached_only)
 
     def _args(self, k0: int, k1: int) -> tuple[Any, ...]:
@@ -156,13 +160,14 @@ class CompiledRun:
         from cablesim.compiled._cache import KernelsNotCached, compile_locked, load_cached
         from cablesim.compiled.dispatch import loop_for
 
-        run_block = loop_for(self._kinds[0], self.trajectory.kernel)
+        run_block = loop_for(self._kinds[0], self.trajectory.kernel, self._kinds[2])
         # a plug-in's kernels make a loop compiled in memory (never cached): compiled here
         in_memory = run_block is not loop.run_block
 
         signature: tuple[Any, ...] = (
             types.literal(self._kinds[0]),
             types.literal(self._kinds[1]),
+            types.literal(self._kinds[2]),
             typeof(self._args(0, 0)),
         )
         found = load_cached(run_block, signature)
@@ -185,7 +190,7 @@ class CompiledRun:
         """Run periods k0 … :meth:`block_end` − 1 (see :func:`cablesim.compiled.loop.run_block`
         for what it returns)."""
         k1 = self.block_end(k0)
-        result = self._entry(self._kinds[0], self._kinds[1], self._args(k0, k1))
+        result = self._entry(*self._kinds, self._args(k0, k1))
         return int(result[0]), int(result[1]), int(result[2]), int(result[3])
 
     def keep_state_tensions(self) -> None:
@@ -323,8 +328,13 @@ def compile_run(
         import numba  # noqa: F401
     except ImportError:
         return None, "numba is not installed"
-    if robot.drive.kernel_code is None:
-        return None, f"no compiled kernel for the {robot.drive} drive (a plug-in drive)"
+    from cablesim.compiled.dispatch import drive_kind
+    from cablesim.compiled.robot_kernels import drive_kernels
+
+    try:
+        drive_kind(*drive_kernels(robot.drive))
+    except (ValueError, TypeError) as err:
+        return None, str(err)
     from cablesim.plugins import controllers, trajectories
 
     name = type(controller).__name__

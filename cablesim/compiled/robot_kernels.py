@@ -16,12 +16,12 @@ from typing import TYPE_CHECKING, Any, NamedTuple
 
 import mujoco
 import numpy as np
-from numba import njit
+from numba import literally, njit
 
 from cablesim.compiled import mjapi
-from cablesim.compiled.dispatch import call_hook
+from cablesim.compiled.dispatch import call_drive_state, call_drive_tension, call_hook, drive_kind
 from cablesim.compiled.swivel import swivel_length_ids
-from cablesim.drives import elastic_winch, force, rigid_pulley, slack_pulley, spool
+from cablesim.plugins import _resolve
 
 if TYPE_CHECKING:
     from cablesim.robot import Robot
@@ -30,26 +30,13 @@ __all__ = [
     "TASK_CODES",
     "RobotParams",
     "acceleration_stage",
+    "drive_kernels",
     "read_state",
     "robot_params",
     "step_period",
     "update_tensions",
 ]
 
-# the drives' laws (cablesim.drives, one home each), compiled; the kernels switch on the drive's
-# kernel_code (Drive.kernel_code)
-_ELASTIC = elastic_winch.ElasticWinch.kernel_code
-_SLACK = slack_pulley.SlackPulley.kernel_code
-_RIGID = rigid_pulley.RigidPulley.kernel_code
-_FORCE = force.Force.kernel_code
-_elastic_tension = njit(elastic_winch.tension_law)
-_slack_tension = njit(slack_pulley.tension_law)
-_rigid_tension = njit(rigid_pulley.tension_law)
-_force_tension = njit(force.tension_law)
-_pulley_angle = njit(rigid_pulley.pulley_angle)
-_pulley_rate = njit(rigid_pulley.pulley_rate)
-_spool_angle = njit(spool.spool_angle)
-_spool_rest_length = njit(spool.spool_rest_length)
 #: ``cablesim_task`` → the code the kernels branch on (1 and 3: the platform does not turn)
 TASK_CODES = {"planar": 0, "planar_translational": 1, "spatial": 2, "spatial_translational": 3}
 _INTEGRATOR_CODES = {
@@ -65,6 +52,7 @@ class RobotParams(NamedTuple):
     model: Any
     data: Any
     drive: Any
+    drive_params: Any
     gear_sign: Any
     tension_needs_acceleration: Any
     task: Any
@@ -102,8 +90,6 @@ class RobotParams(NamedTuple):
     sensordata: Any
     tendon_stiffness: Any
     tendon_lengthspring: Any
-    tension_lower: Any
-    tension_upper: Any
     tendon_armature: Any
     tendon_damping: Any
     jac6: Any
@@ -120,14 +106,54 @@ class RobotParams(NamedTuple):
     swivel_anchors: Any
 
 
+def _owner(cls: type, name: str) -> type:
+    """The class of ``cls``'s MRO whose body defines ``name``."""
+    return next(c for c in cls.__mro__ if name in c.__dict__)
+
+
+def drive_kernels(drive: Any) -> tuple[Any, Any]:
+    """(tension kernel, motor-state kernel) of ``drive`` (its ``tension_kernel`` and
+    ``motor_kernel``, resolved; :mod:`cablesim.compiled.drive_kernels`).
+
+    Raises:
+        ValueError: the drive has no tension kernel, or a subclass changed a law
+            (``tension``, ``motor_angle``, ``motor_rate``, ``rest_length``) below the class
+            that gives its kernel; the message says which.
+        PluginError: a ``"module:attribute"`` reference cannot be imported.
+    """
+    cls = type(drive)
+    if drive.tension_kernel is None:
+        raise ValueError(f"no compiled kernel for the {drive} drive (a plug-in drive)")
+    laws = {
+        "tension_kernel": ("tension",),
+        "motor_kernel": ("motor_angle", "motor_rate", "rest_length"),
+    }
+    for kernel, methods in laws.items():
+        for method in methods:
+            if not issubclass(_owner(cls, kernel), _owner(cls, method)):
+                raise ValueError(
+                    f"no compiled kernel for the {drive} drive ({_owner(cls, method).__name__}."
+                    f"{method} is newer than its {kernel})"
+                )
+    # read from the class body: a numba function is a descriptor, which an instance would bind
+    tension = _owner(cls, "tension_kernel").__dict__["tension_kernel"]
+    motor = _owner(cls, "motor_kernel").__dict__["motor_kernel"]
+    tension = _resolve(tension, f"the {drive} drive's tension_kernel")
+    motor = _resolve(motor, f"the {drive} drive's motor_kernel")
+    return tension, motor
+
+
 def robot_params(robot: Robot) -> RobotParams:
     """The constants and array views the kernels read. The views alias MuJoCo's memory: the
-    kernels see every change the physics makes."""
+    kernels see every change the physics makes.
+
+    Raises:
+        ValueError: the robot's drive has no compiled kernels (:func:`drive_kernels`).
+        TypeError: a drive kernel is not an ``@numba.njit`` function.
+    """
     model, data = robot.model, robot.data
     m = robot.n_cables
-    drive = robot.drive.kernel_code
-    if drive is None:
-        raise ValueError(f"the {robot.drive} drive has no compiled kernel")
+    drive = drive_kind(*drive_kernels(robot.drive))
     task = TASK_CODES[robot.task]
     k = robot.kernel_ids()
     dof_col = np.full(model.nv, -1, dtype=np.int64)
@@ -135,9 +161,6 @@ def robot_params(robot: Robot) -> RobotParams:
         dof_col[int(dof)] = j
     rows = list(robot.task_kind.wrench_rows)
     winch_qpos, winch_dof, sensor_adr = k["winch_qpos"], k["winch_dof"], k["limit_sensor_adr"]
-    lower, upper = np.zeros(m), np.zeros(m)
-    if drive == _FORCE:
-        lower, upper = force.tension_bounds(model, k["actuators"])
     actuators = k["actuators"]
     groups = k["rate_groups"]
     group_of = np.zeros(m, dtype=np.int64)
@@ -153,7 +176,8 @@ def robot_params(robot: Robot) -> RobotParams:
     return RobotParams(
         model=np.uint64(model._address),
         data=np.uint64(data._address),
-        drive=np.int64(drive),
+        drive=np.int64(drive),  # the drive's kind code (dispatch.drive_kind), for callers
+        drive_params=robot.drive.kernel_params(model, data, robot.binding),
         gear_sign=float(robot.drive.gear_sign),
         tension_needs_acceleration=bool(robot.drive.tension_needs_acceleration),
         task=np.int64(task),
@@ -195,9 +219,6 @@ def robot_params(robot: Robot) -> RobotParams:
         sensordata=data.sensordata,
         tendon_stiffness=model.tendon_stiffness,
         tendon_lengthspring=model.tendon_lengthspring,
-        # force actuators' tension bounds [N], ±inf where unlimited (zeros for other drives)
-        tension_lower=lower,
-        tension_upper=upper,
         tendon_armature=model.tendon_armature,
         tendon_damping=model.tendon_damping,
         # work arrays
@@ -344,79 +365,15 @@ def _jacobian(rp: Any, nt: int, jac_out: np.ndarray) -> None:
             jac_out[i, a] = s
 
 
-@njit(cache=True)
-def _rates_accel(rp: Any, ldot: np.ndarray, lddot: np.ndarray) -> None:
-    """L̇, L̈ [m/s, m/s²] of straight cables (Robot._cable_rates_accel)."""
-    mp, dp = rp.model, rp.data
-    anchors, group_of = rp.anchors, rp.group_of
-    group_site, group_body = rp.group_site, rp.group_body
-    qvel, qacc, xpos = rp.qvel, rp.qacc, rp.site_xpos
-    jacp, jacp_dot, point = rp.jacp, rp.jacp_dot, rp.point
-    nv = qvel.shape[0]
-    for g in range(group_site.shape[0]):
-        site = group_site[g]
-        for a in range(3):
-            point[a] = xpos[site, a]
-        mjapi.mj_jac(mp, dp, jacp.ctypes.data, 0, point.ctypes.data, group_body[g])
-        mjapi.mj_jacDot(mp, dp, jacp_dot.ctypes.data, 0, point.ctypes.data, group_body[g])
-        v = np.zeros(3)
-        acc = np.zeros(3)
-        for a in range(3):
-            sv = 0.0
-            sa = 0.0
-            for j in range(nv):
-                sv += jacp[a, j] * qvel[j]
-                sa += jacp[a, j] * qacc[j] + jacp_dot[a, j] * qvel[j]
-            v[a] = sv
-            acc[a] = sa
-        vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
-        for i in range(group_of.shape[0]):
-            if group_of[i] != g:
-                continue
-            anchor = anchors[i]
-            d0 = point[0] - xpos[anchor, 0]
-            d1 = point[1] - xpos[anchor, 1]
-            d2 = point[2] - xpos[anchor, 2]
-            length = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
-            s0, s1, s2 = d0 / length, d1 / length, d2 / length
-            sv = s0 * v[0] + s1 * v[1] + s2 * v[2]
-            ldot[i] = sv
-            lddot[i] = s0 * acc[0] + s1 * acc[1] + s2 * acc[2] + (vv - sv * sv) / length
-
-
-@njit(cache=True)
-def update_tensions(rp: Any) -> None:
+@njit
+def update_tensions(rp: Any, drive: int) -> None:
     """rp.tension_now ← the tensions [N] at the current state and command
-    (Robot._update_tension_now; pulley drives need the acceleration stage first)."""
-    drive, ids, actuators = rp.drive, rp.tendons, rp.actuators
-    out = rp.tension_now
-    ctrl = rp.ctrl
-    m = ids.shape[0]
-    # the drives' laws cable by cable, on floats (no temporary arrays)
-    if drive == _ELASTIC:
-        stiffness, spring, length = rp.tendon_stiffness, rp.tendon_lengthspring, rp.ten_length
-        for i in range(m):
-            t = ids[i]
-            out[i] = _elastic_tension(stiffness[t], length[t], spring[t, 1])
-    elif drive == _FORCE:
-        lower, upper = rp.tension_lower, rp.tension_upper
-        for i in range(m):
-            out[i] = _force_tension(ctrl[actuators[i]], lower[i], upper[i])
-    elif drive == _SLACK:
-        sensordata, adr = rp.sensordata, rp.sensor_adr
-        for i in range(m):
-            out[i] = _slack_tension(sensordata[adr[i]])
-    else:
-        r = rp.winch_radius
-        armature, damping = rp.tendon_armature, rp.tendon_damping
-        ldot = np.empty(m)
-        lddot = np.empty(m)
-        _rates_accel(rp, ldot, lddot)
-        for i in range(m):
-            t = ids[i]
-            out[i] = _rigid_tension(
-                ctrl[actuators[i]], r, armature[t], damping[t], ldot[i], lddot[i]
-            )
+    (Robot._update_tension_now; pulley drives need the acceleration stage first), by the
+    tension kernel of the drive of kind ``drive`` (:func:`cablesim.compiled.dispatch.drive_kind`,
+    a compile-time constant; not cached on disk: a plug-in's kind means nothing in another
+    process, and the loops compile it in)."""
+    literally(drive)
+    call_drive_tension(drive, rp, rp.drive_params, rp.tension_now)
 
 
 @njit(cache=True)
@@ -444,13 +401,15 @@ def _swivel_lengths(rp: Any, lengths: np.ndarray) -> None:
         lengths[rp.swivel_rows[j]] = ten_length[rp.swivel_tendons[j]] - upstream
 
 
-@njit(cache=True)
-def read_state(rp: Any, st: Any, with_tension: bool, time: float) -> None:
+@njit
+def read_state(rp: Any, st: Any, with_tension: bool, time: float, drive: int) -> None:
     """Fill ``st`` (a KState) as ``Robot.state(tension=with_tension)`` does at simulation time
     ``time`` [s] (MuJoCo's ``data.time``, which the caller tracks); the kinematics of the
-    current state must be fresh (after ``mj_step1``)."""
+    current state must be fresh (after ``mj_step1``). ``drive``: the drive's kind code
+    (``rp.drive``), a compile-time constant, as for :func:`update_tensions`."""
+    literally(drive)
     mp, dp = rp.model, rp.data
-    drive, task = rp.drive, rp.task
+    task = rp.task
     anchors, attach, center, body = rp.anchors, rp.attachments, rp.center_site, rp.platform_body
     pdofs, rows = rp.platform_dofs, rp.task_rows
     qpos, qvel, xpos, xquat = rp.qpos, rp.qvel, rp.site_xpos, rp.xquat
@@ -479,23 +438,7 @@ def read_state(rp: Any, st: Any, with_tension: bool, time: float) -> None:
         d2 = xpos[attach[i], 2] - xpos[anchors[i], 2]
         st.cable_length[i] = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
     _swivel_lengths(rp, st.cable_length)
-    r = rp.winch_radius
-    ref_length = rp.reference_length
-    if drive == _RIGID:
-        for i in range(m):
-            st.motor_angle[i] = _pulley_angle(r, ref_length[i], st.cable_length[i])
-            st.motor_velocity[i] = _pulley_rate(r, st.cable_velocity[i])
-            st.cable_rest_length[i] = st.cable_length[i]
-    elif drive == _FORCE:
-        for i in range(m):
-            st.cable_rest_length[i] = st.cable_length[i]
-    else:
-        wq, wd, sign = rp.winch_qpos, rp.winch_dof, rp.gear_sign
-        for i in range(m):
-            payout = qpos[wq[i]]
-            st.motor_angle[i] = _spool_angle(sign, r, payout)
-            st.motor_velocity[i] = _spool_angle(sign, r, qvel[wd[i]])
-            st.cable_rest_length[i] = _spool_rest_length(ref_length[i], payout)
+    call_drive_state(drive, rp, rp.drive_params, st)
     for a in range(3):
         st.position[a] = xpos[center, a]
     if task == 0:
@@ -531,11 +474,11 @@ def read_state(rp: Any, st: Any, with_tension: bool, time: float) -> None:
         st.passive_joint_angle[j] = qpos[pq[j]]
         st.passive_joint_velocity[j] = qvel[pd[j]]
     if not rp.tension_needs_acceleration:
-        update_tensions(rp)
+        update_tensions(rp, drive)
         st.tension[:] = rp.tension_now
     elif with_tension:
         acceleration_stage(rp)
-        update_tensions(rp)
+        update_tensions(rp, drive)
         st.tension[:] = rp.tension_now
     else:
         st.tension[:] = np.nan
@@ -562,11 +505,12 @@ def step_period(
     command: np.ndarray,
     nstep: int,
     applied: np.ndarray,
+    drive: int,
 ) -> bool:
     """Robot.step(command, nstep) from fresh kinematics: the tensions the command produces at
     the period's start go to ``applied`` [N], shape (m,). Returns False when the state became
-    non-finite (Robot.step raises SimulationDiverged there). ``hook``: the step hook's kind code
-    (:mod:`cablesim.compiled.dispatch`), a compile-time constant."""
+    non-finite (Robot.step raises SimulationDiverged there). ``hook``, ``drive``: the step hook's
+    and the drive's kind codes (:mod:`cablesim.compiled.dispatch`), compile-time constants."""
 
     mp, dp = rp.model, rp.data
     actuators = rp.actuators
@@ -574,7 +518,7 @@ def step_period(
     for i in range(actuators.shape[0]):
         ctrl[actuators[i]] = command[i]
     acceleration_stage(rp)
-    update_tensions(rp)
+    update_tensions(rp, drive)
     applied[:] = rp.tension_now
     _advance(rp)
     for _ in range(nstep - 1):

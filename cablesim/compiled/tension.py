@@ -43,7 +43,8 @@ import numpy as np
 from numba import njit
 
 from cablesim.control.tension_distribution import _CLEARLY_REACHABLE
-from cablesim.control.tension_solution import BOUND_TOL, RESIDUAL_TOL
+from cablesim.control.tension_solution import BOUND_TOL, FALLBACKS, RESIDUAL_TOL
+from cablesim.plugins import TENSION_FAMILIES
 
 __all__ = [
     "FALLBACK_CLIP",
@@ -86,8 +87,8 @@ RESULT_RAISE = 3
 #: reachable but no valid answer found (TensionSolverError)
 RESULT_FAILED = 4
 
-_METHOD_NAMES = ("qp", "lp", "pinv")
-_FALLBACK_NAMES = ("raise", "least_violation", "clip", "none")
+_METHOD_NAMES = TENSION_FAMILIES  # ("qp", "lp", "pinv"): METHOD_* in this order
+_FALLBACK_NAMES = FALLBACKS  # FALLBACK_* in this order
 
 # Bounds the iteration count of each active-set phase: every iteration adds or removes one bound,
 # an LP visits a few vertices; a problem of m ≤ 16 cables needs far fewer than this.

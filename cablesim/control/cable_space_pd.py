@@ -70,6 +70,7 @@ from cablesim.analytic.khosravi2011 import (
     static_equilibrium,
 )
 from cablesim.control.controller import Controller, ControlOutput
+from cablesim.control.solver_status import PSEUDO_INVERSE, fallback_status
 from cablesim.control.tension_distribution import pseudo_inverse_tensions
 from cablesim.control.tension_options import TensionOptions
 from cablesim.control.tension_solution import TensionSolution
@@ -171,9 +172,9 @@ def _minimum_norm_tensions(W: np.ndarray, w: np.ndarray) -> np.ndarray:
 
 def _status(solution: TensionSolution) -> str:
     if solution.fallback is not None:
-        return f"fallback:{solution.fallback}"
+        return fallback_status(solution.fallback)
     if solution.solver == "pseudo_inverse":
-        return "pseudo_inverse"
+        return PSEUDO_INVERSE
     return solution.status
 
 

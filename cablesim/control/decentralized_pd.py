@@ -58,6 +58,12 @@ from cablesim.bridges.spatial_platform import (
     dynamics_terms,
 )
 from cablesim.control.controller import Controller, ControlOutput
+from cablesim.control.solver_status import (
+    OPTIMAL,
+    PSEUDO_INVERSE,
+    PSEUDO_INVERSE_CLAMPED,
+    fallback_status,
+)
 from cablesim.control.tension_options import TensionOptions
 from cablesim.state import RobotState
 from cablesim.tension.registry import make_distribution
@@ -537,7 +543,7 @@ class DecentralizedPD(Controller):
             return ControlOutput(
                 command=command,
                 tension_command=requested,
-                solver_status="pseudo_inverse" if ok else "pseudo_inverse:clamped",
+                solver_status=PSEUDO_INVERSE if ok else PSEUDO_INVERSE_CLAMPED,
                 feasible=ok,
                 info=info,
             )
@@ -553,7 +559,7 @@ class DecentralizedPD(Controller):
         return ControlOutput(
             command=command,
             tension_command=requested,
-            solver_status="optimal" if sol.feasible else f"fallback:{sol.fallback}",
+            solver_status=OPTIMAL if sol.feasible else fallback_status(str(sol.fallback)),
             feasible=sol.feasible,
             info=info,
         )

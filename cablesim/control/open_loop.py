@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from cablesim.control.controller import Controller, ControlOutput
+from cablesim.control.solver_status import OPEN_LOOP
 from cablesim.state import RobotState
 
 __all__ = ["SCHEDULE_TIME_TOLERANCE", "OpenLoop", "schedule_entry", "write_open_loop_command"]
@@ -132,7 +133,7 @@ class OpenLoop(Controller):
             tension,
         )
         return ControlOutput(
-            command=command, tension_command=tension, solver_status="open_loop", feasible=True
+            command=command, tension_command=tension, solver_status=OPEN_LOOP, feasible=True
         )
 
     @classmethod

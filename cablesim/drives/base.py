@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import mujoco
 import numpy as np
@@ -147,9 +147,19 @@ class Drive(str):
     built_from: ClassVar[tuple[str, str] | None] = None
     """(``drive.type``, cable ``model``) of a robot description (:mod:`cablesim.robots.spec`)
     that :mod:`cablesim.robots.build` builds with this drive; ``None``: the builder makes none"""
-    kernel_code: ClassVar[int | None] = None
-    """the drive's code in the compiled robot kernels (:mod:`cablesim.compiled.robot_kernels`);
-    ``None``: runs take the Python loop"""
+    tension_kernel: ClassVar[Any] = None
+    """the tension law for the compiled loop: an ``@numba.njit`` function
+    ``(rp, params, out) -> None`` that writes each cable's tension [N] into ``out``, shape (m),
+    as :meth:`tension` gives it, or a ``"module:attribute"`` string naming one
+    (:mod:`cablesim.compiled.drive_kernels` documents the arguments and holds the built-ins');
+    ``None``: runs take the Python loop. It must be given by the class that defines
+    :meth:`tension` (or a subclass of it): a subclass that changes the law without its kernel
+    takes the Python loop"""
+    motor_kernel: ClassVar[Any] = "cablesim.compiled.drive_kernels:no_motor_state"
+    """the motor ↔ cable maps for the compiled loop: ``(rp, params, st) -> None`` writing the
+    motor angles, rates and rest lengths of a kernel state as :meth:`motor_angle`,
+    :meth:`motor_rate` and :meth:`rest_length` give them (here: no motor, the rest length is
+    the length); given by the class that defines those three, like :attr:`tension_kernel`"""
 
     def __new__(cls) -> Drive:
         return super().__new__(cls, cls.name)
@@ -225,6 +235,14 @@ class Drive(str):
                     f"{opposite}; a {self.name} motor's gear must be {self.gear_form}, so that "
                     f"a positive command {self.positive_command} (docs/robot-conventions.md)"
                 )
+
+    def kernel_params(
+        self, model: mujoco.MjModel, data: mujoco.MjData, binding: DriveBinding
+    ) -> tuple[Any, ...]:
+        """The ``params`` tuple the drive's kernels read (arrays and numbers; views of
+        ``model``'s and ``data``'s arrays where the kernels must see them change), built once
+        per compiled run. Here: none."""
+        return ()
 
     # ------------------------------------------------------------------ the cables
     def tension(

@@ -8,7 +8,7 @@ eq. 14). The unstretched length is L2 = L0 + r·q and the tension K·max(0, L1 �
 
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import mujoco
 import numpy as np
@@ -38,7 +38,7 @@ class ElasticWinch(SpoolDrive):
     positive_command: ClassVar[str] = "pays cable out (paper 000 eq. 14)"
     plant_family: ClassVar[str | None] = "elastic_spool"
     built_from: ClassVar[tuple[str, str] | None] = ("winch", "elastic")
-    kernel_code: ClassVar[int | None] = 0
+    tension_kernel: ClassVar[Any] = "cablesim.compiled.drive_kernels:elastic_tension"
 
     def configure_tendon(self, tendon: mujoco.MjsTendon, cable: CableBuild) -> None:
         tendon.stiffness = [float(cable.stiffness or 0.0), 0.0, 0.0]

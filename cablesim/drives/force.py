@@ -6,7 +6,7 @@ command is the cable tension [N], clipped to the actuator's range.
 
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import mujoco
 import numpy as np
@@ -41,7 +41,13 @@ class Force(Drive):
     gear_form: ClassVar[str] = "negative (-1)"
     plant_family: ClassVar[str | None] = "tension"
     built_from: ClassVar[tuple[str, str] | None] = ("force", "rigid")
-    kernel_code: ClassVar[int | None] = 3
+    tension_kernel: ClassVar[Any] = "cablesim.compiled.drive_kernels:force_tension"
+
+    def kernel_params(
+        self, model: mujoco.MjModel, data: mujoco.MjData, binding: DriveBinding
+    ) -> tuple[Any, ...]:
+        """(lower, upper) [N], shape (m,) each: :func:`tension_bounds`."""
+        return tension_bounds(model, binding.actuators)
 
     def tension(
         self, model: mujoco.MjModel, data: mujoco.MjData, binding: DriveBinding, rates: CableRates

@@ -10,7 +10,7 @@ means the command pushed.
 
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import mujoco
 import numpy as np
@@ -56,7 +56,8 @@ class RigidPulley(Drive):
     tension_needs_acceleration: ClassVar[bool] = True
     plant_family: ClassVar[str | None] = "inextensible"
     built_from: ClassVar[tuple[str, str] | None] = ("winch", "rigid")
-    kernel_code: ClassVar[int | None] = 2
+    tension_kernel: ClassVar[Any] = "cablesim.compiled.drive_kernels:rigid_tension"
+    motor_kernel: ClassVar[Any] = "cablesim.compiled.drive_kernels:pulley_state"
 
     def configure_tendon(self, tendon: mujoco.MjsTendon, cable: CableBuild) -> None:
         r = cable.radius

@@ -8,7 +8,7 @@ force, which is the tension.
 
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import mujoco
 import numpy as np
@@ -36,7 +36,7 @@ class SlackPulley(SpoolDrive):
     tension_needs_acceleration: ClassVar[bool] = True
     plant_family: ClassVar[str | None] = "inextensible"
     built_from: ClassVar[tuple[str, str] | None] = ("winch", "slack")
-    kernel_code: ClassVar[int | None] = 1
+    tension_kernel: ClassVar[Any] = "cablesim.compiled.drive_kernels:slack_tension"
 
     def configure_tendon(self, tendon: mujoco.MjsTendon, cable: CableBuild) -> None:
         tendon.limited = mujoco.mjtLimited.mjLIMITED_TRUE

@@ -8,7 +8,7 @@ wrap them with ``numba.njit``, so both loops compute the same numbers.
 
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -35,6 +35,7 @@ class SpoolDrive(Drive):
 
     has_spool: ClassVar[bool] = True
     winch_reflected_on: ClassVar[str | None] = "joint"
+    motor_kernel: ClassVar[Any] = "cablesim.compiled.drive_kernels:spool_state"
 
     def motor_angle(
         self, binding: DriveBinding, qpos: np.ndarray, length: np.ndarray

@@ -21,6 +21,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from cablesim.control.solver_status import FEASIBLE, INFEASIBLE
 from cablesim.control.tension_distribution import solve_tensions
 from cablesim.control.tension_options import TensionOptions
 from cablesim.control.tension_problem import TensionProblem
@@ -118,7 +119,7 @@ def checked_tensions(
     within = bool(np.all(tensions >= t_min - BOUND_TOL) and np.all(tensions <= t_max + BOUND_TOL))
     return TensionSolution(
         tensions,
-        "feasible" if within else "infeasible",
+        FEASIBLE if within else INFEASIBLE,
         solver,
         residual,
         t_min,
