@@ -20,8 +20,9 @@ the name is looked up here. Each entry says everything cablesim needs to know of
 - tension methods (``[controller.tension] method``, :func:`register_tension_method`): the
   ``factory`` is the solver class (``cablesim.tension.TensionMethod``), ``family`` says which
   problem it solves (``"qp"``, ``"lp"`` or ``"pinv"``: bounded optimum or unbounded minimum
-  norm), and the optional ``kernel(options) -> int | None`` gives its code in the compiled
-  distribution (``cablesim.compiled.tension.solve_distribution``). They have no config model:
+  norm), and the optional ``kernel`` is the method's own numba kernel, which the built-in
+  controllers' compiled kernels call (or, for the built-ins, ``kernel(options) -> int | None``,
+  its code in ``cablesim.compiled.tension.solve_distribution``). They have no config model:
   their options are the ``[controller.tension]`` fields.
 
 ``config``, ``factory``, ``kernel`` and ``check`` may be given as ``"module:attribute"`` strings:
@@ -237,9 +238,23 @@ class TensionMethodEntry(_Entry):
 
     def kernel_code(self, options: Any) -> int | None:
         """The method's code in the compiled distribution for ``options``, or ``None`` where
-        the compiled loop has no kernel for it (the run then takes the Python loop)."""
+        the compiled loop has no kernel for it (the run then takes the Python loop). A method
+        with its own kernel (:meth:`own_kernel`) has its family's code (``"qp"`` 0, ``"lp"`` 1:
+        the compiled distribution of its family runs where the kernel finds no tensions), with
+        the DAQP backend; a ``"pinv"`` one has none."""
         code = self.kernel_builder
-        return None if code is None else code(options)
+        if code is None:
+            return None
+        if self.own_kernel() is not None:
+            bounded = self.family != "pinv" and options.solver == "daqp"
+            return TENSION_FAMILIES.index(self.family) if bounded else None
+        return code(options)
+
+    def own_kernel(self) -> Any:
+        """The method's own ``@numba.njit`` kernel ``(W, w, t_min, t_max, t_out) -> int`` (the
+        entry's ``kernel`` is one), or ``None`` (a builtin's code builder, or no kernel)."""
+        kernel = self.kernel_builder
+        return kernel if getattr(kernel, "py_func", None) is not None else None
 
 
 E = TypeVar("E", bound=_Entry)
@@ -472,9 +487,15 @@ def register_tension_method(
         family: ``"qp"`` or ``"lp"`` (its tensions keep the bounds; a wrench out of reach goes
             to the options' fallback) or ``"pinv"`` (unbounded minimum-norm tensions, which the
             controller checks against its bounds).
-        kernel: optional ``kernel(options) -> int | None``, the method's code in the compiled
-            distribution (``cablesim.compiled.tension``, which knows the built-in methods
-            only); without one a controller using the method runs in the Python loop.
+        kernel: optional: the method's own ``@numba.njit`` kernel ``kernel(W, w, t_min, t_max,
+            t_out) -> int`` (W (n, m), w (n,) [N, N·m], this step's bounds (m,) [N]; it writes
+            the tensions [N] into ``t_out`` (m,) and returns 0 where they meet the wrench within
+            the bounds, else nonzero: the family's compiled QP or LP then solves, with the
+            options' fallback; ``"qp"``/``"lp"`` families, DAQP backend), which the built-in
+            controllers' compiled kernels call (``docs/extending.md``, "Adding a tension
+            method"); or ``kernel(options) -> int | None``, a built-in method's code in the
+            compiled distribution (``cablesim.compiled.tension``). Without one a controller
+            using the method runs in the Python loop.
         summary: one line for listings.
         replace: replace an entry of the same name.
 

@@ -377,7 +377,10 @@ def compile_cable_space_pd(controller: CableSpacePD) -> CompiledController | Non
             "requested wrench is not finite, or a reachable one found no verified answer"
         ),
     }
-    return CompiledController(cable_space_pd_kernel, params, errors)
+    from cablesim.compiled.tension_plugins import with_tension_method  # (imports dispatch)
+
+    # a plug-in method's own kernel in place of the compiled distribution, where it has one
+    return with_tension_method(CompiledController(cable_space_pd_kernel, params, errors), options)
 
 
 def reset_cable_space_pd(params: CableSpacePDParams) -> None:

@@ -712,7 +712,11 @@ def compile_computed_torque(controller: ComputedTorque) -> CompiledController | 
         bool(kp_.planar),
         attach,
     )
-    return CompiledController(computed_torque_kernel, params, dict(_ERRORS))
+    from cablesim.compiled.tension_plugins import with_tension_method  # (imports dispatch)
+
+    # a plug-in method's own kernel in place of the compiled distribution, where it has one
+    compiled = CompiledController(computed_torque_kernel, params, dict(_ERRORS))
+    return with_tension_method(compiled, opts)
 
 
 def scara_geometry(p: Any) -> np.ndarray:

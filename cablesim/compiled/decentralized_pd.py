@@ -600,4 +600,7 @@ def compile_decentralized_pd(controller: DecentralizedPD) -> CompiledController 
             "answer"
         ),
     }
-    return CompiledController(decentralized_pd_kernel, params, errors)
+    from cablesim.compiled.tension_plugins import with_tension_method  # (imports dispatch)
+
+    # a plug-in method's own kernel in place of the compiled distribution, where it has one
+    return with_tension_method(CompiledController(decentralized_pd_kernel, params, errors), opts)

@@ -55,6 +55,7 @@ __all__ = [
     "is_kernel",
     "loop_for",
     "no_hook",
+    "rebound",
 ]
 
 #: first kind code of a plug-in's controller kernel (codes below are the built-ins')
@@ -165,6 +166,50 @@ def loop_for(controller: int, trajectory_kernel: Any, drive: int = 0) -> Any:
         found = njit(nogil=True)(function)
         _LOOPS[trajectory_kernel] = found
     return found
+
+
+def _global_names(code: pytypes.CodeType) -> set[str]:
+    """The global names ``code`` and the code objects nested in it read."""
+    names = set(code.co_names)
+    for const in code.co_consts:
+        if isinstance(const, pytypes.CodeType):
+            names |= _global_names(const)
+    return names
+
+
+def rebound(kernel: Any, name: str, replacement: Any, _memo: dict[Any, Any] | None = None) -> Any:
+    """``kernel`` (an ``@numba.njit`` function) with the global ``name`` read as
+    ``replacement`` in it and in every numba function it calls that reads it, directly or
+    further down: copies of those functions, compiled in memory (never cached: the replacement
+    is this process's); ``kernel`` itself where nothing it reaches reads ``name``. A plug-in's
+    part goes in the place of a built-in one this way without an edit of the kernels."""
+    memo: dict[Any, Any] = {} if _memo is None else _memo
+    if kernel in memo:
+        return memo[kernel]
+    memo[kernel] = kernel  # (recursive kernels: the original until the copy is made)
+    source = kernel.py_func
+    scope = source.__globals__
+    changes: dict[str, Any] = {}
+    for global_name in _global_names(source.__code__):
+        value = scope.get(global_name)
+        if global_name == name and value is not None:
+            changes[global_name] = replacement
+        elif is_kernel(value):
+            copy = rebound(value, name, replacement, memo)
+            if copy is not value:
+                changes[global_name] = copy
+    if not changes:
+        return kernel
+    function = pytypes.FunctionType(
+        source.__code__,
+        {**scope, **changes},
+        source.__name__,
+        source.__defaults__,
+        source.__closure__,
+    )
+    options = {k: v for k, v in kernel.targetoptions.items() if k not in ("cache", "nopython")}
+    memo[kernel] = njit(**options)(function)
+    return memo[kernel]
 
 
 def call_controller(kind: int, t: float, st: Any, ref: Any, params: Any, out: Any) -> int:

@@ -14,6 +14,7 @@ from cablesim.tension.registry import (
     kernel_method_code,
     make_distribution,
     method_entry,
+    method_kernel,
 )
 
 __all__ = [
@@ -21,4 +22,5 @@ __all__ = [
     "kernel_method_code",
     "make_distribution",
     "method_entry",
+    "method_kernel",
 ]

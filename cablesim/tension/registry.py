@@ -16,7 +16,13 @@ from cablesim.plugins import (
     tension_methods,
 )
 
-__all__ = ["TensionMethodUnavailable", "kernel_method_code", "make_distribution", "method_entry"]
+__all__ = [
+    "TensionMethodUnavailable",
+    "kernel_method_code",
+    "make_distribution",
+    "method_entry",
+    "method_kernel",
+]
 
 # in the order of the names, as the registry lists them
 register_tension_method(
@@ -62,3 +68,9 @@ def kernel_method_code(options: Any) -> int | None:
     """The compiled distribution's code for ``options`` (its method and backend), or ``None``
     where the compiled loop has no kernel for them."""
     return method_entry(options.method).kernel_code(options)
+
+
+def method_kernel(options: Any) -> Any:
+    """The own ``@numba.njit`` kernel of the method ``options.method`` names (a plug-in's,
+    :meth:`~cablesim.plugins.TensionMethodEntry.own_kernel`), or ``None``."""
+    return method_entry(options.method).own_kernel()

@@ -1,0 +1,109 @@
+"""A tension method of one's own with its own numba kernel, as docs/extending.md ("Adding a
+tension method") describes it: ``examples/closed_form_tension.py`` (the improved closed form)
+gives the tensions worked by hand, and ``cablesim run examples/closed_form_tension.toml --plugin
+examples/closed_form_tension.py`` runs the built-in ``decentralized_pd`` in the compiled loop
+with the method's kernel, logging what the Python loop logs."""
+
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import REPO, assert_same_logs
+
+from cablesim.control import TensionOptions
+from cablesim.plugins import load_plugin
+from cablesim.recording import read_mcap
+from cablesim.tension import make_distribution
+
+EXAMPLE = REPO / "examples" / "closed_form_tension.py"
+EXAMPLE_SCENARIO = REPO / "examples" / "closed_form_tension.toml"
+CABLESIM = [sys.executable, "-m", "cablesim.cli"]
+#: a subprocess imports MuJoCo, numpy and numba and compiles the loop around the kernel [s]
+CLI_TIMEOUT = 600.0
+#: the hand-worked tensions below are sums of a few exact binary fractions and thirds: a few
+#: units of round-off at 100 N
+HAND_TOL = 1e-12  # [N]
+#: positions, lengths, velocities [m, m/s, rad], compiled log against the Python loop's: both
+#: call the same kernel for the tensions and the same law functions for the wrench, so they
+#: differ by the kernels' round-off (~1e-15 relative per operation) carried through 200
+#: periods of a stable closed loop; the built-in seeds stay below 1.1e-10 m
+#: (tests/test_compiled_runner.py, KINEMATIC_TOL = 1e-8, whose two orders of margin this keeps)
+LOOPS_TOL = 1e-8
+#: tensions and commands [N]: where the closed form finds none, the tension QP solves, by DAQP
+#: in Python and by the active-set kernel compiled, which agree to DAQP's primal tolerance
+#: BOUND_TOL = 1e-6 N (tests/test_compiled_runner.py, FORCE_TOL)
+FORCE_TOL = 1e-4
+FIELD_TOLERANCES = {"tension": FORCE_TOL, "tension_command": FORCE_TOL}
+
+
+@pytest.fixture(scope="module")
+def example() -> object:
+    return load_plugin(EXAMPLE)
+
+
+def _cli(*args: str, cwd: Path) -> subprocess.CompletedProcess:
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    return subprocess.run(
+        [*CABLESIM, *args], capture_output=True, text=True, timeout=CLI_TIMEOUT, cwd=cwd, env=env
+    )
+
+
+def test_the_kernel_gives_the_tensions_worked_by_hand(example: object) -> None:
+    kernel = example.closed_form_kernel  # type: ignore[attr-defined]
+    t = np.zeros(2)
+    # two opposed cables on a line, bounds [0, 100] N: t = 50 + [1, −1]/2 · 10 = (55, 45) N
+    assert kernel(np.array([[1.0, -1.0]]), np.array([10.0]), np.zeros(2), np.full(2, 100.0), t) == 0
+    np.testing.assert_allclose(t, [55.0, 45.0], rtol=0, atol=HAND_TOL)
+    # W = [1, 2, −1], bounds [0, 60] N, w = 180 N: around t_mid = 30 N the closed form is
+    # 30 + [1, 2, −1]·120/6 = (50, 70, 10), cable 2 above 60 is held there, and the free cables
+    # 1 and 3 meet the rest: 30 + [1, −1]·60/2 = (60, 0) — inside the bounds, W t = 180
+    t = np.zeros(3)
+    W = np.array([[1.0, 2.0, -1.0]])
+    assert kernel(W, np.array([180.0]), np.zeros(3), np.full(3, 60.0), t) == 0
+    np.testing.assert_allclose(t, [60.0, 60.0, 0.0], rtol=0, atol=HAND_TOL)
+    # out of reach of the bounds [0, 60] N (w = 90 N on two opposed cables): it says so
+    t = np.zeros(2)
+    assert kernel(np.array([[1.0, -1.0]]), np.array([90.0]), np.zeros(2), np.full(2, 60.0), t) == 1
+
+
+def test_the_method_is_the_kernel_and_the_qp_where_it_fails(example: object) -> None:
+    W = np.array([[1.0, -1.0]])
+    found = make_distribution(TensionOptions(method="improved_closed_form", t_max=100.0), 2, 1)
+    sol = found.solve(W, np.array([10.0]), 0.0, 100.0)
+    assert sol.status == "optimal" and sol.solver == "improved_closed_form"
+    np.testing.assert_allclose(sol.tensions, [55.0, 45.0], rtol=0, atol=HAND_TOL)
+    # out of reach: the tension QP's least-violation fallback, (60, 0) N, 30 N short
+    sol = found.solve(W, np.array([90.0]), 0.0, 60.0)
+    assert sol.solver == "daqp" and sol.fallback == "least_violation" and not sol.feasible
+    np.testing.assert_allclose(sol.tensions, [60.0, 0.0], rtol=0, atol=1e-6)  # DAQP: BOUND_TOL
+
+
+@pytest.mark.slow  # command-line processes and a loop compiled around the method's kernel
+def test_the_method_runs_in_the_compiled_loop(tmp_path: Path) -> None:
+    assert (
+        "cablesim run examples/closed_form_tension.toml --plugin examples/closed_form_tension.py"
+        in (REPO / "docs" / "extending.md").read_text()
+    )
+    logs = {}
+    for engine in ("auto", "python"):
+        out = tmp_path / engine
+        proc = _cli(
+            "run", str(EXAMPLE_SCENARIO), "--plugin", str(EXAMPLE), "--engine", engine,
+            "--duration", "0.2", "--out", str(out), cwd=tmp_path,
+        )  # fmt: skip
+        assert proc.returncode == 0, proc.stderr
+        loop = re.search(r"control loop\W+(\w+)", proc.stdout)  # the summary's row
+        assert loop is not None, proc.stdout
+        logs[engine] = (loop.group(1), read_mcap(next(out.glob("*.mcap"))))
+    assert logs["auto"][0] == "compiled" and logs["python"][0] == "python"
+    compiled, python = logs["auto"][1], logs["python"][1]
+    assert_same_logs(compiled, python, FIELD_TOLERANCES, LOOPS_TOL)
+    assert set(python.fields["solver_status"]) == {"optimal"}
+    command = python.fields["tension_command"]
+    assert np.all(command >= 10.0 - 1e-6) and np.all(command <= 500.0 + 1e-6)
