@@ -14,7 +14,6 @@ from cablesim.tension.registry import (
     kernel_method_code,
     make_distribution,
     method_entry,
-    method_kernel,
 )
 
 __all__ = [
@@ -22,5 +21,4 @@ __all__ = [
     "kernel_method_code",
     "make_distribution",
     "method_entry",
-    "method_kernel",
 ]
