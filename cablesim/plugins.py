@@ -239,15 +239,15 @@ class TensionMethodEntry(_Entry):
     def kernel_code(self, options: Any) -> int | None:
         """The method's code in the compiled distribution for ``options``, or ``None`` where
         the compiled loop has no kernel for it (the run then takes the Python loop). A method
-        with its own kernel (:meth:`own_kernel`) has its family's code (``"qp"`` 0, ``"lp"`` 1:
-        the compiled distribution of its family runs where the kernel finds no tensions), with
-        the DAQP backend; a ``"pinv"`` one has none."""
+        with its own kernel (:meth:`own_kernel`) has the QP's code 0 (the compiled QP runs where
+        the kernel finds no tensions, as :class:`cablesim.tension.kernel.KernelTensions` does in
+        Python), for the ``"qp"`` family and the DAQP backend; other families have none."""
         code = self.kernel_builder
         if code is None:
             return None
         if self.own_kernel() is not None:
-            bounded = self.family != "pinv" and options.solver == "daqp"
-            return TENSION_FAMILIES.index(self.family) if bounded else None
+            bounded = self.family == "qp" and options.solver == "daqp"
+            return TENSION_FAMILIES.index("qp") if bounded else None
         return code(options)
 
     def own_kernel(self) -> Any:
@@ -491,7 +491,7 @@ def register_tension_method(
             t_out) -> int`` (W (n, m), w (n,) [N, N·m], this step's bounds (m,) [N]; it writes
             the tensions [N] into ``t_out`` (m,) and returns 0 where they meet the wrench within
             the bounds, else nonzero: the family's compiled QP or LP then solves, with the
-            options' fallback; ``"qp"``/``"lp"`` families, DAQP backend), which the built-in
+            options' fallback; the ``"qp"`` family, DAQP backend), which the built-in
             controllers' compiled kernels call (``docs/extending.md``, "Adding a tension
             method"); or ``kernel(options) -> int | None``, a built-in method's code in the
             compiled distribution (``cablesim.compiled.tension``). Without one a controller
