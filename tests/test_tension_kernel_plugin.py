@@ -107,3 +107,23 @@ def test_the_method_runs_in_the_compiled_loop(tmp_path: Path) -> None:
     assert set(python.fields["solver_status"]) == {"optimal"}
     command = python.fields["tension_command"]
     assert np.all(command >= 10.0 - 1e-6) and np.all(command <= 500.0 + 1e-6)
+
+
+def test_only_a_qp_method_on_daqp_gets_the_compiled_distribution(example: object) -> None:
+    """The kernel goes in place of the compiled QP: a ``"qp"`` method with the DAQP backend
+    (``KernelTensions`` falls back on DAQP's QP); another backend or family takes the Python
+    loop."""
+    from cablesim.plugins import register_tension_method, tension_methods
+
+    entry = tension_methods.get("improved_closed_form")
+    assert entry.own_kernel() is example.closed_form_kernel  # type: ignore[attr-defined]
+    assert entry.kernel_code(TensionOptions(method="improved_closed_form")) == 0  # METHOD_QP
+    other = TensionOptions(method="improved_closed_form", solver="quadprog")
+    assert entry.kernel_code(other) is None
+    kernel = example.closed_form_kernel  # type: ignore[attr-defined]
+    register_tension_method("unbounded_kernel", factory=object, family="pinv", kernel=kernel)
+    try:
+        options = TensionOptions(method="unbounded_kernel")
+        assert tension_methods.get("unbounded_kernel").kernel_code(options) is None
+    finally:
+        tension_methods.remove("unbounded_kernel")
