@@ -161,11 +161,13 @@ def _hook_loop(calls, kernel, params):
 
 
 @numba.njit
-def _state_loop(calls, rp, st, with_tension, t):
-    """``calls`` robot-state reads."""
+def _state_loop(calls, rp, st, with_tension, t, drive):
+    """``calls`` robot-state reads (``drive``: the drive's kind code, a compile-time
+    constant)."""
+    numba.literally(drive)
     s = 0.0
     for _ in range(calls):
-        read_state(rp, st, with_tension, t, int(rp.drive))
+        read_state(rp, st, with_tension, t, drive)
         s += st.cable_length[0]
     return s
 
@@ -471,7 +473,16 @@ def state_rows(name: str, sizes: Sizes) -> list[dict[str, Any]]:
             label = f"read_state {name} period {k} tension={with_tension}"
             worst[with_tension] = max(worst[with_tension], _check(label, dev))
             timings[with_tension][0].append(
-                _loop_us(_state_loop, sizes.kernel_calls, sizes.repeats, rp, st, with_tension, t)
+                _loop_us(
+                    _state_loop,
+                    sizes.kernel_calls,
+                    sizes.repeats,
+                    rp,
+                    st,
+                    with_tension,
+                    t,
+                    int(rp.drive),
+                )
             )
             timings[with_tension][1].append(
                 _python_us(
