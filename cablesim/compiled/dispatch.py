@@ -157,13 +157,17 @@ def loop_for(controller: int, trajectory_kernel: Any, drive: int = 0) -> Any:
         )
     found = _LOOPS.get(trajectory_kernel)
     if found is None:
-        source = loop.run_block.py_func
-        scope = dict(source.__globals__)
-        scope["trajectory_kernel"] = trajectory_kernel
-        function = pytypes.FunctionType(
-            source.__code__, scope, source.__name__, source.__defaults__, source.__closure__
+        # the loop with ``trajectory_kernel``, and the robot kernels that read the drive's kind
+        # (cached on disk for the built-in kinds), as copies compiled in memory: a plug-in's
+        # kind code must never reach the disk cache
+        found = rebound(
+            loop.run_block,
+            {
+                "trajectory_kernel": trajectory_kernel,
+                "call_drive_tension": call_drive_tension,
+                "call_drive_state": call_drive_state,
+            },
         )
-        found = njit(nogil=True)(function)
         _LOOPS[trajectory_kernel] = found
     return found
 
@@ -177,12 +181,13 @@ def _global_names(code: pytypes.CodeType) -> set[str]:
     return names
 
 
-def rebound(kernel: Any, name: str, replacement: Any, _memo: dict[Any, Any] | None = None) -> Any:
-    """``kernel`` (an ``@numba.njit`` function) with the global ``name`` read as
-    ``replacement`` in it and in every numba function it calls that reads it, directly or
-    further down: copies of those functions, compiled in memory (never cached: the replacement
-    is this process's); ``kernel`` itself where nothing it reaches reads ``name``. A plug-in's
-    part goes in the place of a built-in one this way without an edit of the kernels."""
+def rebound(kernel: Any, replacements: dict[str, Any], _memo: dict[Any, Any] | None = None) -> Any:
+    """``kernel`` (an ``@numba.njit`` function) with each global ``name`` of ``replacements``
+    read as ``replacements[name]`` in it and in every numba function it calls that reads one,
+    directly or further down: copies of those functions, compiled in memory (never cached: a
+    replacement is this process's); ``kernel`` itself where nothing it reaches reads one. A
+    plug-in's part goes in the place of a built-in one this way without an edit of the
+    kernels (a name replaced by its own value gives in-memory copies of what reads it)."""
     memo: dict[Any, Any] = {} if _memo is None else _memo
     if kernel in memo:
         return memo[kernel]
@@ -192,10 +197,10 @@ def rebound(kernel: Any, name: str, replacement: Any, _memo: dict[Any, Any] | No
     changes: dict[str, Any] = {}
     for global_name in _global_names(source.__code__):
         value = scope.get(global_name)
-        if global_name == name and value is not None:
-            changes[global_name] = replacement
+        if global_name in replacements and value is not None:
+            changes[global_name] = replacements[global_name]
         elif is_kernel(value):
-            copy = rebound(value, name, replacement, memo)
+            copy = rebound(value, replacements, memo)
             if copy is not value:
                 changes[global_name] = copy
     if not changes:

@@ -370,8 +370,10 @@ def update_tensions(rp: Any, drive: int) -> None:
     """rp.tension_now ← the tensions [N] at the current state and command
     (Robot._update_tension_now; pulley drives need the acceleration stage first), by the
     tension kernel of the drive of kind ``drive`` (:func:`cablesim.compiled.dispatch.drive_kind`,
-    a compile-time constant; not cached on disk: a plug-in's kind means nothing in another
-    process, and the loops compile it in)."""
+    a compile-time constant). Not cached on disk (the cached loops compile it in): called from
+    Python with a plug-in drive's kind, which means nothing in another process, it must not
+    leave machine code there; a plug-in drive's loop calls a copy compiled in memory
+    (:func:`cablesim.compiled.dispatch.loop_for`)."""
     literally(drive)
     call_drive_tension(drive, rp, rp.drive_params, rp.tension_now)
 

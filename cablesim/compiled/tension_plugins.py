@@ -69,6 +69,6 @@ def with_tension_method(compiled: CompiledController, options: Any) -> CompiledC
     controller = _CONTROLLERS.get(key)
     if controller is None:
         replacement = distribution_with(kernel)
-        controller = rebound(compiled.kernel, "solve_distribution", replacement)
+        controller = rebound(compiled.kernel, {"solve_distribution": replacement})
         _CONTROLLERS[key] = controller
     return compiled._replace(kernel=controller)
