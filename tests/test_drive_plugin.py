@@ -215,6 +215,30 @@ def test_plugin_drive_runs_in_the_compiled_loop(tmp_path: Path) -> None:
     assert np.abs(np.diff(python.fields["cable_length"], axis=0)).max() > 0.0
 
 
+def test_a_plugin_drive_loop_never_reaches_the_kernel_cache(drive_loaded: None) -> None:
+    """The plug-in drive's kind code is this process's: its loop, and every robot kernel in it
+    that reads the drive's kind, is compiled in memory; a built-in drive's loop is the cached
+    one."""
+    from numba.core.caching import NullCache
+
+    from cablesim.compiled import loop, robot_kernels
+    from cablesim.compiled.dispatch import PLUGIN_KINDS, drive_kind, loop_for
+    from cablesim.compiled.robot_kernels import drive_kernels
+    from cablesim.compiled.trajectories import trajectory_kernel
+
+    kind = drive_kind(*drive_kernels(get_drive("viscoelastic_winch")))
+    assert kind >= PLUGIN_KINDS
+    run_block = loop_for(0, trajectory_kernel, kind)
+    assert run_block is not loop.run_block and isinstance(run_block._cache, NullCache)
+    scope = run_block.py_func.__globals__
+    for name in ("read_state", "step_period"):
+        copy = scope[name]
+        assert copy is not getattr(robot_kernels, name) and isinstance(copy._cache, NullCache)
+    builtin = drive_kind(*drive_kernels(get_drive("elastic_winch")))
+    assert builtin < PLUGIN_KINDS and loop_for(0, trajectory_kernel, builtin) is loop.run_block
+    assert not isinstance(loop.run_block._cache, NullCache)
+
+
 def test_a_subclass_that_changes_the_law_without_its_kernel_takes_the_python_loop() -> None:
     """A kernel counts only where the class that gives it defines the law (or is below it)."""
     from cablesim.compiled.robot_kernels import drive_kernels
