@@ -127,3 +127,42 @@ def test_only_a_qp_method_on_daqp_gets_the_compiled_distribution(example: object
         assert tension_methods.get("unbounded_kernel").kernel_code(options) is None
     finally:
         tension_methods.remove("unbounded_kernel")
+
+
+def test_the_controller_kernel_around_the_method_is_an_in_memory_copy(example: object) -> None:
+    """The built-in ``decentralized_pd`` compiled with the method: its kernel is a copy compiled
+    in memory (never cached: the method is this process's) whose distribution is the method's;
+    with the built-in ``qp`` it is the cached kernel itself."""
+    from numba.core.caching import NullCache
+
+    from cablesim.compiled.decentralized_pd import (
+        compile_decentralized_pd,
+        decentralized_pd_kernel,
+    )
+    from cablesim.compiled.tension_plugins import distribution_with
+    from cablesim.runner import prepare_run
+    from cablesim.scenario import load_scenario, parse_scenario
+
+    scenario = load_scenario(EXAMPLE_SCENARIO)
+    controller = prepare_run(scenario)[3]
+    compiled = compile_decentralized_pd(controller)
+    assert compiled is not None
+    assert compiled.kernel is not decentralized_pd_kernel
+    assert isinstance(compiled.kernel._cache, NullCache)
+    replacement = distribution_with(example.closed_form_kernel)  # type: ignore[attr-defined]
+
+    def reaches(kernel: object, seen: set[int]) -> bool:  # the replacement, somewhere below
+        if id(kernel) in seen:
+            return False
+        seen.add(id(kernel))
+        scope = kernel.py_func.__globals__  # type: ignore[attr-defined]
+        names = kernel.py_func.__code__.co_names  # type: ignore[attr-defined]
+        found = [scope.get(n) for n in names]
+        return any(f is replacement for f in found) or any(
+            reaches(f, seen) for f in found if hasattr(f, "py_func") and f is not replacement
+        )
+
+    assert reaches(compiled.kernel, set())
+    text = EXAMPLE_SCENARIO.read_text().replace('"improved_closed_form"', '"qp"')
+    builtin = compile_decentralized_pd(prepare_run(parse_scenario(text))[3])
+    assert builtin is not None and builtin.kernel is decentralized_pd_kernel
