@@ -10,14 +10,16 @@ import os
 import re
 import subprocess
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
 import pytest
 from conftest import REPO, assert_same_logs
 
+from cablesim import plugins
 from cablesim.control import TensionOptions
-from cablesim.plugins import load_plugin
+from cablesim.plugins import load_plugin, tension_methods
 from cablesim.recording import read_mcap
 from cablesim.tension import make_distribution
 
@@ -43,8 +45,12 @@ FIELD_TOLERANCES = {"tension": FORCE_TOL, "tension_command": FORCE_TOL}
 
 
 @pytest.fixture(scope="module")
-def example() -> object:
-    return load_plugin(EXAMPLE)
+def example() -> Iterator[object]:
+    """The example loaded as ``--plugin`` loads it; its method unregistered afterwards (other
+    tests list the registered methods)."""
+    yield load_plugin(EXAMPLE)
+    tension_methods.remove("improved_closed_form")
+    plugins._LOADED.pop(str(EXAMPLE.resolve()), None)  # a later load registers it again
 
 
 def _cli(*args: str, cwd: Path) -> subprocess.CompletedProcess:
@@ -113,7 +119,7 @@ def test_only_a_qp_method_on_daqp_gets_the_compiled_distribution(example: object
     """The kernel goes in place of the compiled QP: a ``"qp"`` method with the DAQP backend
     (``KernelTensions`` falls back on DAQP's QP); another backend or family takes the Python
     loop."""
-    from cablesim.plugins import register_tension_method, tension_methods
+    from cablesim.plugins import register_tension_method
 
     entry = tension_methods.get("improved_closed_form")
     assert entry.own_kernel() is example.closed_form_kernel  # type: ignore[attr-defined]
