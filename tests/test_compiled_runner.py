@@ -118,24 +118,27 @@ def test_a_part_without_kernel_runs_in_python_or_is_refused(tmp_path: Path) -> N
 
 
 def test_a_comparison_without_plant_kernels_is_not_compiled(tmp_path: Path) -> None:
-    # every paper's plant has kernels (tests/test_compiled_plants.py); the generic plant has
-    # them for force-controlled cables only: on the elastic winches of the planar robot the
-    # loop is not compiled, and the reason says so
+    # every paper's plant and the generic plant of every drive have kernels
+    # (tests/test_compiled_plants.py); an analytic plant of another class (here a user's
+    # subclass of the generic plant) has none: the loop is not compiled, and the reason says so
     from cablesim.analytic.generic import GenericPlatformModel, params_from_robot
     from cablesim.control.registry import build_controller
     from cablesim.runner import compile_loop, prepare_run
     from cablesim.runner.setup import _make_controller
 
+    class MyPlant(GenericPlatformModel):
+        pass
+
     scenario = load_scenario(SCENARIOS / "khosravi2011_setpoint.toml").with_duration(0.05)
     robot, state, trajectory, controller = prepare_run(scenario)
-    plant = GenericPlatformModel(params_from_robot(robot))
+    plant = MyPlant(params_from_robot(robot))
     plant_controller = _make_controller(build_controller, scenario, robot)
     program, comparison, why = compile_loop(
         scenario, robot, state, trajectory, controller, plant, plant_controller
     )
     assert program is None and comparison is None
     assert "the analytic comparison runs beside the loop" in why
-    assert "force-controlled cables" in why
+    assert "no compiled kernel for the analytic plant MyPlant" in why
 
 
 def test_a_compiler_failure_falls_back_to_python(

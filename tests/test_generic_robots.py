@@ -58,20 +58,21 @@ def _jerk_max(trajectory: object, duration: float, dt: float = 1e-4) -> float:
     return float(np.max(np.linalg.norm(np.diff(acc, axis=0), axis=1)) / dt)
 
 
-def generic_comparison(scenario: Scenario, out: Path) -> dict:
+def generic_comparison(scenario: Scenario, out: Path, engine: str = "compiled") -> dict:
     """``--compare`` of ``scenario`` over COMPARE_HORIZON against the generic Newton–Euler plant
-    (checked to be the plant the run compares with), in compiled code: the largest deviations
-    per field."""
+    (checked to be the plant the run compares with), in compiled code (``engine="python"``:
+    for a controller with no kernel): the largest deviations per field."""
     from cablesim.analytic.generic import GenericPlatformModel
     from cablesim.plants import analytic_plant
 
     robot, *_ = prepare_run(scenario)
     assert isinstance(analytic_plant(robot), GenericPlatformModel)
     result = run_scenario(
-        scenario, out, quiet=True, duration=COMPARE_HORIZON, compare=True, engine="compiled"
+        scenario, out, quiet=True, duration=COMPARE_HORIZON, compare=True, engine=engine
     )
     assert result.status == "completed", result.message
-    assert result.summary["engine"] == "compiled"  # the loop and the plant beside it
+    if engine == "compiled":
+        assert result.summary["engine"] == "compiled"  # the loop and the plant beside it
     assert result.comparison is not None, result.summary.get("comparison")
     return dict(result.comparison)
 

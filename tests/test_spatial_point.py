@@ -318,7 +318,7 @@ def test_decentralized_pd_flies_the_force_controlled_camera(tmp_path: Path) -> N
     assert s["min_tension_n"] >= t_min - BOUND_TOL
     assert s["max_tension_n"] <= t_max
     assert s["infeasible_tension_steps"] == 0
-    dev = generic_comparison(scenario, tmp_path / "compare")
+    dev = generic_comparison(scenario, tmp_path / "compare", engine="python")
     assert 0.0 < dev["position"] <= COMPARE_POSITION_TOL
 
 

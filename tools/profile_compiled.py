@@ -55,9 +55,10 @@ def _floor(n, m, d):
 
 
 @njit
-def _step(n, rp, cmd, applied):
+def _step(n, rp, cmd, applied, drive):
+    literally(drive)
     for _ in range(n):
-        step_period(rp, 0, (np.zeros(1),), cmd, 1, applied)
+        step_period(rp, 0, (np.zeros(1),), cmd, 1, applied, drive)
 
 
 @njit
@@ -68,15 +69,17 @@ def _hook(n, hook, params):
 
 
 @njit
-def _state(n, rp, st):
+def _state(n, rp, st, drive):
+    literally(drive)
     for _ in range(n):
-        read_state(rp, st, False, 0.0)
+        read_state(rp, st, False, 0.0, drive)
 
 
 @njit
-def _tensions(n, rp):
+def _tensions(n, rp, drive):
+    literally(drive)
     for _ in range(n):
-        update_tensions(rp)
+        update_tensions(rp, drive)
 
 
 @njit
@@ -162,16 +165,16 @@ def profile(name: str, repeats: int) -> list[tuple[str, float]]:
     t = k * program.period
     command = program.output.command.copy()
     applied = np.zeros_like(program.applied)
-    hook_kind = program._kinds[1]
+    hook_kind, drive_kind = program._kinds[1], program._kinds[2]
     rows = [
         ("mj_step", _best_us(_floor, 2000, repeats, rp.model, rp.data, reset=reset)),
         (
             "step_period (no hook)",
-            _best_us(_step, 2000, repeats, rp, command, applied, reset=reset),
+            _best_us(_step, 2000, repeats, rp, command, applied, drive_kind, reset=reset),
         ),
         ("hook", _best_us(_hook, 20000, repeats, hook_kind, program.hook.params, reset=reset)),
-        ("read_state", _best_us(_state, 20000, repeats, rp, program.state)),
-        ("update_tensions", _best_us(_tensions, 20000, repeats, rp)),
+        ("read_state", _best_us(_state, 20000, repeats, rp, program.state, drive_kind)),
+        ("update_tensions", _best_us(_tensions, 20000, repeats, rp, drive_kind)),
         (
             "controller",
             _best_us(

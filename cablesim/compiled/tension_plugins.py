@@ -71,4 +71,4 @@ def with_tension_method(compiled: CompiledController, options: Any) -> CompiledC
         replacement = distribution_with(kernel)
         controller = rebound(compiled.kernel, {"solve_distribution": replacement})
         _CONTROLLERS[key] = controller
-    return compiled._replace(kernel=controller)
+    return CompiledController(controller, compiled.params, compiled.errors)

@@ -722,10 +722,15 @@ def build_robot(
 
     spec, info = build_spec(desc)
     home = solve_home(desc, spec, info)
-    key = spec.add_key(name="home", qpos=list(home.qpos), ctrl=list(home.ctrl))
+    # + 0.0: a computed zero written as 0, not -0 (MuJoCo writes the sign of a negative zero)
+    key = spec.add_key(
+        name="home",
+        qpos=[float(q) + 0.0 for q in home.qpos],
+        ctrl=[float(c) + 0.0 for c in home.ctrl],
+    )
     if len(home.mocap_quat):
-        key.mpos = list(home.mocap_pos.ravel())
-        key.mquat = list(home.mocap_quat.ravel())
+        key.mpos = [float(v) + 0.0 for v in home.mocap_pos.ravel()]
+        key.mquat = [float(v) + 0.0 for v in home.mocap_quat.ravel()]
     built = BuiltRobot(spec=spec, info=info, home=home)
     if out_dir is not None:
         out = Path(out_dir)
