@@ -13,6 +13,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+import mujoco
 import numpy as np
 import pytest
 from hypothesis.configuration import set_hypothesis_home_dir
@@ -70,6 +71,26 @@ def assert_same_logs(a: Any, b: Any, tolerance: Mapping[str, float], default: fl
             continue
         tol = tolerance.get(field, default)
         np.testing.assert_allclose(x, y, rtol=0.0, atol=tol, equal_nan=True, err_msg=field)
+
+
+def spool_cable_force(robot: Any) -> np.ndarray:
+    """MuJoCo's tension of each cable that runs from a spool slide ``winch_<i>`` [N], shape (m,):
+    the tendon's spring and damper act on its spool slide alone, qfrc_spring + qfrc_damper =
+    −J_tendon,slide · T there, besides the slide's own joint damping −d·ṡ (which is taken out).
+    An independent reference for a drive's tension law: MuJoCo's own passive forces."""
+    model, data = robot.model, robot.data
+    dense = np.zeros((model.ntendon, model.nv))
+    mujoco.mju_sparse2dense(
+        dense, data.ten_J, model.ten_J_rownnz, model.ten_J_rowadr, model.ten_J_colind
+    )
+    want = np.empty(robot.n_cables)
+    for i in range(robot.n_cables):
+        dof = int(model.joint(f"winch_{i + 1}").dofadr[0])
+        tendon_force = (
+            data.qfrc_spring[dof] + data.qfrc_damper[dof] + model.dof_damping[dof] * data.qvel[dof]
+        )
+        want[i] = -tendon_force / dense[model.tendon(f"cable_{i + 1}").id, dof]
+    return want
 
 
 @pytest.fixture(scope="session")

@@ -1,8 +1,8 @@
 """A cable drive from outside cablesim, as docs/extending.md ("Adding a drive") describes it:
-the worked example ``examples/viscoelastic_winch.py`` is loaded as ``--plugin`` loads it, a
-robot file names the drive, the robot steps with it, its tension agrees with MuJoCo's own
-passive forces on the spools, and a scenario with it runs in the compiled loop (the drive's own
-kernel) with the Python loop's log."""
+the worked example ``examples/linear_viscoelastic_winch.py`` is loaded as ``--plugin`` loads
+it, a robot file names the drive, the robot steps with it, its tension (Python and compiled)
+agrees with MuJoCo's own passive forces on the spools, pushing included, and a scenario with it
+runs in the compiled loop (the drive's own kernel) with the Python loop's log."""
 
 from __future__ import annotations
 
@@ -13,29 +13,25 @@ import subprocess
 import sys
 from pathlib import Path
 
-import mujoco
 import numpy as np
 import pytest
-from conftest import ASSETS, REPO, assert_same_logs
+from conftest import ASSETS, REPO, assert_same_logs, spool_cable_force
 
 from cablesim import ModelError, Robot
 from cablesim.drives import get_drive
+from cablesim.drives.elastic_winch import tension_law as cable_tension_law
 from cablesim.plugins import load_plugin
 from cablesim.recording import read_mcap
 
-EXAMPLE = REPO / "examples" / "viscoelastic_winch.py"
-#: tendon damping of the test robot's cables [N·s/m]: the dashpot's force c·L̇ is then of the
-#: order of the spring's at the winch rates set below
+EXAMPLE = REPO / "examples" / "linear_viscoelastic_winch.py"
+NAME = "linear_viscoelastic_winch"
+#: tendon damping of the test robot's cables [N·s/m]: the damper's force c·L̇ is then of the
+#: order of the spring's at the rates set below
 DAMPING = 200.0
-#: relative to 1 + |T| [N]: the spring's force by two routes from the same MuJoCo arrays (its
-#: generalised force on the spool divided by the tendon's Jacobian entry −1 there): ~1e-15 per
-#: operation
+#: relative to 1 + |T| [N]: the law against MuJoCo's spring and damper forces on the spool,
+#: read from the same MuJoCo arrays (a force divided by the tendon's Jacobian entry −1 there):
+#: ~1e-15 per operation over a few operations
 FORCE_RTOL = 1e-10
-#: step of the central difference of the tendon lengths [s]: its truncation error h²/6·L⃛ is
-#: ~1e-12 m/s at these rates, its rounding ε·L_t/h ≈ 2.2e-16·30 m/1e-5 s ≈ 7e-10 m/s
-FD_STEP = 1e-5
-#: the dashpot's share c·L̇ [N] from that difference: c = 200 N·s/m times 7e-10 m/s ≈ 1.4e-7 N
-DASHPOT_TOL = 1e-6
 
 
 @pytest.fixture(scope="module")
@@ -55,84 +51,100 @@ def _cli(*args: str, cwd: Path) -> subprocess.CompletedProcess:
     )
 
 
-def _robot_files(folder: Path) -> Path:
-    """planar_elastic with the drive renamed and tendon damping on its cables, written to
-    ``folder``; returns the scene file."""
+def _robot_files(folder: Path, damping: float = DAMPING) -> Path:
+    """planar_elastic with the drive renamed, one spring length per cable (no dead band) and
+    tendon damping ``damping`` [N·s/m] on its cables, written to ``folder``; returns the scene
+    file."""
     folder.mkdir(parents=True, exist_ok=True)
     source = ASSETS / "planar_elastic"
     text = (source / "planar_elastic.xml").read_text()
-    text = text.replace('data="elastic_winch"', 'data="viscoelastic_winch"')
+    text = text.replace('data="elastic_winch"', f'data="{NAME}"')
     text = text.replace(
-        '<tendon stiffness="100" damping="0"', f'<tendon stiffness="100" damping="{DAMPING}"'
+        '<tendon stiffness="100" damping="0"', f'<tendon stiffness="100" damping="{damping}"'
     )
-    assert "viscoelastic_winch" in text and f'damping="{DAMPING}"' in text
+    text, cables = re.subn(r'springlength="0 ([^"]+)"', r'springlength="\1"', text)
+    assert cables == 4 and NAME in text and f'damping="{damping}"' in text
     (folder / "planar_elastic.xml").write_text(text)
     shutil.copy(source / "scene.xml", folder / "scene.xml")
     return folder / "scene.xml"
 
 
-def _reference_tension(robot: Robot) -> np.ndarray:
-    """T [N] from MuJoCo's spring force on each spool slide (the tendon's spring acts there as
-    −J·T_spring, J the tendon's Jacobian entry on the slide) plus c·L̇ with L̇ a central
-    difference of MuJoCo's tendon lengths along the current velocity."""
-    model, data = robot.model, robot.data
-    dense = np.zeros((model.ntendon, model.nv))
-    mujoco.mju_sparse2dense(
-        dense, data.ten_J, model.ten_J_rownnz, model.ten_J_rowadr, model.ten_J_colind
-    )
-    ids = [model.tendon(name).id for name in robot.cable_names]
-    work = mujoco.MjData(model)
-    lengths = []
-    for sign in (1.0, -1.0):
-        work.qpos[:] = data.qpos
-        mujoco.mj_integratePos(model, work.qpos, data.qvel, sign * FD_STEP)
-        mujoco.mj_fwdPosition(model, work)
-        lengths.append(work.ten_length[ids].copy())
-    rate = (lengths[0] - lengths[1]) / (2.0 * FD_STEP)
-    spring = np.empty(robot.n_cables)
-    for i, tendon in enumerate(ids):
-        dof = int(model.joint(f"winch_{i + 1}").dofadr[0])
-        spring[i] = -data.qfrc_spring[dof] / dense[tendon, dof]
-    return spring + model.tendon_damping[ids] * rate
+def _tensions(robot: Robot) -> tuple[np.ndarray, np.ndarray]:
+    """The drive's tension [N] at the robot's state: the Python law, the compiled kernel."""
+    drive, binding = robot.drive, robot._binding
+    kernel = type(drive).tension_kernel  # the class's function (an instance binds it)
+    out = np.empty(robot.n_cables)
+    kernel(None, drive.kernel_params(robot.model, robot.data, binding), out)
+    return robot.cable_tensions(), out
 
 
-def _check(robot: Robot) -> None:
-    got, want = robot.cable_tensions(), _reference_tension(robot)
-    assert np.all(np.abs(got - want) <= FORCE_RTOL * (1.0 + np.abs(want)) + DASHPOT_TOL), (
-        got,
-        want,
-    )
+def _check(robot: Robot) -> np.ndarray:
+    """Both tensions against MuJoCo's force; returns MuJoCo's [N]."""
+    want = spool_cable_force(robot)
+    for got in _tensions(robot):
+        assert np.all(np.abs(got - want) <= FORCE_RTOL * (1.0 + np.abs(want))), (got, want)
+    return want
 
 
 def test_plugin_drive_registers_by_name(drive_loaded: None) -> None:
-    drive = get_drive("viscoelastic_winch")
+    drive = get_drive(NAME)
     assert drive.input_kind == "motor_torque" and drive.tension_kernel is not None
+    assert not drive.can_go_slack  # it pushes instead: the diagnostics count pushing
     load_plugin(EXAMPLE)  # loading it again does nothing
-    assert get_drive("viscoelastic_winch") is drive
+    assert get_drive(NAME) is drive
 
 
-def test_plugin_drive_tension_is_mujocos_passive_force(drive_loaded: None, tmp_path: Path) -> None:
+#: random states below: pay-outs around the taut length [m] (K = 100 N/m: ±5 N of spring) and
+#: spool and platform rates [m/s, rad/s] (c = 200 N·s/m: tens of N of damper)
+STRETCH, SPOOL_RATE, PLATFORM_RATE = 0.05, 0.1, 0.05
+STATES = 50
+
+
+def test_plugin_drive_tension_is_mujocos_force_at_random_states(
+    drive_loaded: None, tmp_path: Path
+) -> None:
+    """MuJoCo's force with a single spring length is K·(L − L_s) + c·L̇, both signs of each
+    term: cables shorter than L_s, damper pulling and pushing, pushing cables (T < 0)."""
     robot = Robot.load(_robot_files(tmp_path / "robot"))
-    assert robot.drive == "viscoelastic_winch"
-    robot.set_winch_velocities(np.array([0.02, -0.01, 0.015, -0.02]))  # [rad/s]
-    _check(robot)
-    # the dashpot's share is felt: without it the tension is the spring's alone
+    assert robot.drive == NAME
     model, data, ids = robot.model, robot.data, robot._binding.tendons
-    spring = model.tendon_stiffness[ids] * np.maximum(
-        data.ten_length[ids] - model.tendon_lengthspring[ids, 1], 0.0
-    )
-    assert np.abs(robot.cable_tensions() - spring).min() > 0.1  # [N]
-    # stepping the Python robot: the platform moves too
+    spools = [int(model.joint(f"winch_{i}").dofadr[0]) for i in range(1, robot.n_cables + 1)]
+    rng = np.random.default_rng(4)
+    taut = robot.cable_lengths()
+    seen = {"short": 0, "damper_pulls": 0, "damper_pushes": 0, "pushing": 0, "far": 0}
+    for _ in range(STATES):
+        robot.set_rest_lengths(taut + rng.uniform(-STRETCH, STRETCH, robot.n_cables))
+        data.qvel[:3] = rng.uniform(-PLATFORM_RATE, PLATFORM_RATE, 3)
+        data.qvel[spools] = rng.uniform(-SPOOL_RATE, SPOOL_RATE, robot.n_cables)
+        robot.forward()
+        want = _check(robot)
+        stretch = data.ten_length[ids] - model.tendon_lengthspring[ids, 1]
+        seen["short"] += int((stretch < 0.0).sum())
+        seen["damper_pulls"] += int((data.ten_velocity[ids] > 0.0).sum())
+        seen["damper_pushes"] += int((data.ten_velocity[ids] < 0.0).sum())
+        seen["pushing"] += int((want < 0.0).sum())
+        # not MuJoCo's pull-only cable (the elastic_winch drive) at these states
+        cable = cable_tension_law(
+            model.tendon_stiffness[ids], DAMPING, data.ten_length[ids],
+            model.tendon_lengthspring[ids, 1], data.ten_velocity[ids],
+        )  # fmt: skip
+        seen["far"] += int((np.abs(cable - want) > 1.0).sum())  # [N]
+    assert min(seen.values()) >= 10, seen
+    # stepping the Python robot: the platform moves, and the tension is still MuJoCo's
+    robot.set_rest_lengths(taut)
     robot.step(np.zeros(robot.n_cables), 20)
     assert np.abs(robot.task_velocity()).max() > 0.0
     _check(robot)
 
 
 def test_plugin_drive_checks_its_mjcf(drive_loaded: None, tmp_path: Path) -> None:
-    scene = _robot_files(tmp_path / "robot")
+    with pytest.raises(ModelError, match=r"cable_1: .*needs tendon damping > 0 N·s/m, got 0"):
+        Robot.load(_robot_files(tmp_path / "undamped", damping=0.0))
+    scene = _robot_files(tmp_path / "dead_band")
     xml = scene.parent / "planar_elastic.xml"
-    xml.write_text(xml.read_text().replace(f'damping="{DAMPING}"', 'damping="0"'))
-    with pytest.raises(ModelError, match="needs tendon damping > 0 N·s/m; cable_1 has 0"):
+    xml.write_text(xml.read_text().replace('springlength="', 'springlength="0 '))
+    fix = r'cable_1: springlength="0 14.8\d*" is a dead band .*needs one spring length, '
+    with pytest.raises(ModelError, match=fix + r'springlength="14.8\d*"'):
         Robot.load(scene)
 
 
@@ -142,9 +154,9 @@ def test_plugin_drive_checks_its_mjcf(drive_loaded: None, tmp_path: Path) -> Non
 #: and the law summed in another order: ~1e-15 relative per operation on lengths of ~10 m and
 #: tensions of ~100 N, i.e. ~1e-13). 1e-8 is the compiled-against-Python bound of the seed
 #: scenarios (tests/test_compiled_runner.py, KINEMATIC_TOL) and still catches a law that misses
-#: its dashpot (c·L̇ ≥ 0.1 N here) or a state one physics step late (~1e-5 m).
+#: its damper (c·L̇ ≥ 0.1 N here) or a state one physics step late (~1e-5 m).
 LOOPS_TOL = 1e-8
-#: the open-loop winch torques [N·m]: the platform moves, so L̇ ≠ 0 and the dashpot acts
+#: the open-loop winch torques [N·m]: the platform moves, so L̇ ≠ 0 and the damper acts
 COMMAND = "[0.5, -0.3, 0.4, -0.6]"
 
 
@@ -172,13 +184,13 @@ def _scenario_file(folder: Path) -> Path:
 
 
 def test_plugin_drive_law_compiled_is_the_hand_computed_law(drive_loaded: None) -> None:
-    """The example's compiled law on numbers worked by hand: T = K·max(0, L − L_s) + c·L̇."""
+    """The example's compiled law on numbers worked by hand: T = K·(L − L_s) + c·L̇."""
     tension_kernel = load_plugin(EXAMPLE).tension_kernel  # loaded once: the same module
     params = (
         np.array([1, 0]),  # cable 1 on tendon 1, cable 2 on tendon 0
         np.array([100.0, 200.0]),  # K [N/m]
         np.array([2.0, 3.0]),  # c [N·s/m]
-        np.array([[0.0, 1.0], [0.0, 2.0]]),  # springlength (lower, upper) [m]
+        np.array([[1.0, 1.0], [2.0, 2.0]]),  # springlength (one value: both ends) [m]
         np.array([1.5, 2.25]),  # L_t [m]
         np.array([0.1, -0.2]),  # L̇_t [m/s]
     )
@@ -186,14 +198,15 @@ def test_plugin_drive_law_compiled_is_the_hand_computed_law(drive_loaded: None) 
     tension_kernel(None, params, out)
     # tendon 1: 200·(2.25 − 2) + 3·(−0.2) = 49.4 N; tendon 0: 100·(1.5 − 1) + 2·0.1 = 50.2 N
     np.testing.assert_allclose(out, [49.4, 50.2], rtol=1e-15, atol=0.0)
-    params[4][0] = 0.5  # tendon 0 shorter than its spring length: only the dashpot, 2·0.1 N
+    params[4][0] = 0.5  # tendon 0 shorter than its spring length: it pushes
     tension_kernel(None, params, out)
-    np.testing.assert_allclose(out, [49.4, 0.2], rtol=1e-15, atol=0.0)
+    # 100·(0.5 − 1) + 2·0.1 = −49.8 N
+    np.testing.assert_allclose(out, [49.4, -49.8], rtol=1e-15, atol=0.0)
 
 
 @pytest.mark.slow  # command-line processes and a loop compiled for the plug-in drive
 def test_plugin_drive_runs_in_the_compiled_loop(tmp_path: Path) -> None:
-    """``cablesim run … --plugin examples/viscoelastic_winch.py``: the compiled loop runs the
+    """``cablesim run … --plugin examples/linear_viscoelastic_winch.py``: the compiled loop runs the
     drive's kernel (the summary says so), and its log is the Python loop's."""
     scenario = _scenario_file(tmp_path)
     logs = {}
@@ -212,7 +225,7 @@ def test_plugin_drive_runs_in_the_compiled_loop(tmp_path: Path) -> None:
     compiled, python = logs["auto"][1], logs["python"][1]
     assert compiled.metadata["control_loop"] == "compiled"
     assert_same_logs(compiled, python, {}, LOOPS_TOL)
-    # the platform moved: the logged tensions carry the dashpot's share c·L̇
+    # the platform moved: the logged tensions carry the damper's share c·L̇
     assert np.abs(np.diff(python.fields["cable_length"], axis=0)).max() > 0.0
 
 
@@ -227,7 +240,7 @@ def test_a_plugin_drive_loop_never_reaches_the_kernel_cache(drive_loaded: None) 
     from cablesim.compiled.robot_kernels import drive_kernels
     from cablesim.compiled.trajectories import trajectory_kernel
 
-    kind = drive_kind(*drive_kernels(get_drive("viscoelastic_winch")))
+    kind = drive_kind(*drive_kernels(get_drive(NAME)))
     assert kind >= PLUGIN_KINDS
     run_block = loop_for(0, trajectory_kernel, kind)
     assert run_block is not loop.run_block and isinstance(run_block._cache, NullCache)
@@ -261,10 +274,17 @@ def test_a_subclass_that_changes_the_law_without_its_kernel_takes_the_python_loo
 
 
 def test_extending_page_shows_this_example() -> None:
+    """The page's section names the file, and its listing is the file below its docstring."""
     page = (REPO / "docs" / "extending.md").read_text()
-    assert "## Adding a drive" in page
-    assert "--plugin examples/viscoelastic_winch.py" in page
-    assert "tension_kernel" in page and "runs in the compiled loop" in page
+    section = page[page.index("## Adding a drive") :]
+    section = section[: section.index("\n## ", 1)]
+    assert "--plugin examples/linear_viscoelastic_winch.py" in section
+    assert "tension_kernel" in section and "runs in the compiled loop" in section
+    listing = re.search(r"below its module docstring:\n\n```python\n(.*?)```", section, re.S)
+    assert listing is not None, "the section's listing of the file"
+    source = EXAMPLE.read_text()
+    docstring_end = source.index('"""\n', 3) + len('"""\n')
+    assert listing.group(1) == source[docstring_end:].lstrip("\n")
 
 
 def test_drive_from_an_installed_package(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:

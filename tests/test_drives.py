@@ -7,7 +7,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 import pytest
-from conftest import ASSETS
+from conftest import ASSETS, spool_cable_force
 
 import cablesim
 from cablesim import ModelError, Robot
@@ -90,31 +90,12 @@ def test_force_tension_is_the_actuator_force() -> None:
 CABLE_DAMPING = 200.0
 
 
-def _spool_force(robot: Robot) -> np.ndarray:
-    """MuJoCo's tension of each elastic cable [N]: the tendon's spring and damper act on its
-    spool slide alone, qfrc_spring + qfrc_damper = −J_tendon,slide · T there, besides the slide's
-    own joint damping −d·ṡ (which is taken out)."""
-    model, data = robot.model, robot.data
-    dense = np.zeros((model.ntendon, model.nv))
-    mujoco.mju_sparse2dense(
-        dense, data.ten_J, model.ten_J_rownnz, model.ten_J_rowadr, model.ten_J_colind
-    )
-    want = np.empty(robot.n_cables)
-    for i in range(robot.n_cables):
-        dof = int(model.joint(f"winch_{i + 1}").dofadr[0])
-        tendon_force = (
-            data.qfrc_spring[dof] + data.qfrc_damper[dof] + model.dof_damping[dof] * data.qvel[dof]
-        )
-        want[i] = -tendon_force / dense[model.tendon(f"cable_{i + 1}").id, dof]
-    return want
-
-
 def test_elastic_winch_tension_is_the_spring_force_on_the_spool() -> None:
     robot = Robot.load("planar_elastic")
     rest = robot.cable_rest_lengths() - np.array([0.01, 0.002, 0.0, 0.0])  # stretched further
     rest[2] = robot.cable_lengths()[2] + 0.01  # [m]: cable 3 paid out into slack
     robot.set_rest_lengths(rest)
-    want = _spool_force(robot)  # (no tendon damping: the spring's alone)
+    want = spool_cable_force(robot)  # (no tendon damping: the spring's alone)
     _close(robot.cable_tensions(), want)
     assert want[0] > 0.0 and want[2] == 0.0  # stretched further; paid out into slack
 
@@ -140,7 +121,7 @@ def test_elastic_winch_tension_is_mujocos_damped_cable_force() -> None:
         data.qvel[:3] = platform_rate
         data.qvel[spools] = [-2.0, 2.5, 0.001, -0.2]
         robot.forward()
-        want = _spool_force(robot)
+        want = spool_cable_force(robot)
         spring = model.tendon_stiffness[ids] * np.maximum(
             data.ten_length[ids] - model.tendon_lengthspring[ids, 1], 0.0
         )
