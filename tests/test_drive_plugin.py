@@ -12,6 +12,7 @@ import shutil
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -69,19 +70,20 @@ def _robot_files(folder: Path, damping: float = DAMPING) -> Path:
     return folder / "scene.xml"
 
 
-def _tensions(robot: Robot) -> tuple[np.ndarray, np.ndarray]:
-    """The drive's tension [N] at the robot's state: the Python law, the compiled kernel."""
-    drive, binding = robot.drive, robot._binding
-    kernel = type(drive).tension_kernel  # the class's function (an instance binds it)
-    out = np.empty(robot.n_cables)
-    kernel(None, drive.kernel_params(robot.model, robot.data, binding), out)
-    return robot.cable_tensions(), out
+def _tensions(robot: Robot, rp: Any) -> tuple[np.ndarray, np.ndarray]:
+    """The drive's tension [N] at the robot's state: the Python robot's, and the compiled
+    loop's (its kernel reached through the loop's dispatch on the drive's kind code, on the
+    robot's kernel parameters ``rp``, :func:`cablesim.compiled.robot_kernels.robot_params`)."""
+    from cablesim.compiled.robot_kernels import update_tensions
+
+    update_tensions(rp, int(rp.drive))
+    return robot.cable_tensions(), rp.tension_now.copy()
 
 
-def _check(robot: Robot) -> np.ndarray:
+def _check(robot: Robot, rp: Any) -> np.ndarray:
     """Both tensions against MuJoCo's force; returns MuJoCo's [N]."""
     want = spool_cable_force(robot)
-    for got in _tensions(robot):
+    for got in _tensions(robot, rp):
         assert np.all(np.abs(got - want) <= FORCE_RTOL * (1.0 + np.abs(want))), (got, want)
     return want
 
@@ -105,8 +107,11 @@ def test_plugin_drive_tension_is_mujocos_force_at_random_states(
 ) -> None:
     """MuJoCo's force with a single spring length is K·(L − L_s) + c·L̇, both signs of each
     term: cables shorter than L_s, damper pulling and pushing, pushing cables (T < 0)."""
+    from cablesim.compiled.robot_kernels import robot_params
+
     robot = Robot.load(_robot_files(tmp_path / "robot"))
     assert robot.drive == NAME
+    rp = robot_params(robot)  # views of MuJoCo's arrays: they follow every state set below
     model, data, ids = robot.model, robot.data, robot._binding.tendons
     spools = [int(model.joint(f"winch_{i}").dofadr[0]) for i in range(1, robot.n_cables + 1)]
     rng = np.random.default_rng(4)
@@ -117,7 +122,7 @@ def test_plugin_drive_tension_is_mujocos_force_at_random_states(
         data.qvel[:3] = rng.uniform(-PLATFORM_RATE, PLATFORM_RATE, 3)
         data.qvel[spools] = rng.uniform(-SPOOL_RATE, SPOOL_RATE, robot.n_cables)
         robot.forward()
-        want = _check(robot)
+        want = _check(robot, rp)
         stretch = data.ten_length[ids] - model.tendon_lengthspring[ids, 1]
         seen["short"] += int((stretch < 0.0).sum())
         seen["damper_pulls"] += int((data.ten_velocity[ids] > 0.0).sum())
@@ -134,7 +139,7 @@ def test_plugin_drive_tension_is_mujocos_force_at_random_states(
     robot.set_rest_lengths(taut)
     robot.step(np.zeros(robot.n_cables), 20)
     assert np.abs(robot.task_velocity()).max() > 0.0
-    _check(robot)
+    _check(robot, rp)
 
 
 def test_plugin_drive_checks_its_mjcf(drive_loaded: None, tmp_path: Path) -> None:

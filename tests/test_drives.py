@@ -131,7 +131,7 @@ def test_elastic_winch_tension_is_mujocos_damped_cable_force() -> None:
         assert np.all(np.abs(want[:2] - spring[:2] - damper[:2]) > 10.0), (want, spring, damper)
         assert want[3] == 0.0 and data.ten_velocity[ids[3]] != 0.0  # slack: no damping either
         _close(robot.cable_tensions(), want)
-        update_tensions(rp)
+        update_tensions(rp, int(rp.drive))  # the drive kind code robot_params chose
         _close(rp.tension_now, want)
 
 
