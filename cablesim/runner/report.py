@@ -158,7 +158,7 @@ def _diagnostic_rows(row: Callable[..., None], s: dict[str, Any]) -> None:
     for key, (label, _) in CONDITIONS.items():
         c = diag[key]
         if key == "slack" and not diag.get("slack_applies", True):
-            row(f"{label} [records]", "– (rigid cables stay taut; 0 N is the lower bound)")
+            row(f"{label} [records]", "– (these cables stay taut; 0 N is the lower bound)")
             continue
         if c["records"]:
             row(
