@@ -33,20 +33,22 @@ import mujoco
 import numba
 import numpy as np
 
-from cablesim.drives import CableRates, DriveBinding, SpoolDrive, register_drive
+from cablesim.drives import (
+    CableRates,
+    DriveBinding,
+    SpoolDrive,
+    register_drive,
+    tendon_spring_state,
+)
 from cablesim.exceptions import ModelError
 
+Array = np.ndarray  # floats or arrays of one shape: the law is elementwise
 
-def tension_law(
-    stiffness: np.ndarray,
-    damping: np.ndarray,
-    length: np.ndarray,
-    spring_length: np.ndarray,
-    length_rate: np.ndarray,
-) -> np.ndarray:
-    """T = K·(L − L_s) + c·L̇ [N], elementwise: stiffness K [N/m], damping c [N·s/m], tendon
-    length L [m], spring length L_s [m], tendon rate L̇ [m/s]; negative where the cable pushes."""
-    return stiffness * (length - spring_length) + damping * length_rate
+
+def tension_law(K: Array, c: Array, L: Array, L_s: Array, L_dot: Array) -> Array:
+    """T = K·(L − L_s) + c·L̇ [N]: stiffness K [N/m], damping c [N·s/m], tendon length L [m],
+    spring length L_s [m], tendon rate L̇ [m/s]; negative where the cable pushes."""
+    return K * (L - L_s) + c * L_dot
 
 
 _law = numba.njit(tension_law)  # the same function, compiled: both loops compute one law
@@ -110,14 +112,8 @@ class LinearViscoelasticWinch(SpoolDrive):
     def tension(
         self, model: mujoco.MjModel, data: mujoco.MjData, binding: DriveBinding, rates: CableRates
     ) -> np.ndarray:
-        ids = binding.tendons
-        return tension_law(
-            model.tendon_stiffness[ids],
-            model.tendon_damping[ids],
-            data.ten_length[ids],
-            model.tendon_lengthspring[ids, 1],  # L_s (both ends of the single value)
-            data.ten_velocity[ids],
-        )
+        # (K, c, L_t, L_s, L̇_t): MuJoCo's spring and damper parameters and tendon state
+        return tension_law(*tendon_spring_state(model, data, binding.tendons))
 
 
 register_drive(LinearViscoelasticWinch)

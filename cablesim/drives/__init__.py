@@ -4,6 +4,7 @@
   :mod:`~cablesim.drives.slack_pulley` (paper 001), :mod:`~cablesim.drives.force` (paper 002);
 - :mod:`~cablesim.drives.base`: the :class:`Drive` interface and :class:`DriveBinding`;
 - :mod:`~cablesim.drives.spool`: the spool slide two drives share;
+- :mod:`~cablesim.drives.tendon_spring`: the tendon spring and damper a tension law reads;
 - :mod:`~cablesim.drives.registry`: the drives by name (:func:`get_drive`,
   :func:`register_drive`).
 
@@ -25,6 +26,7 @@ from cablesim.drives.registry import (
 from cablesim.drives.rigid_pulley import RigidPulley
 from cablesim.drives.slack_pulley import SlackPulley
 from cablesim.drives.spool import SpoolDrive
+from cablesim.drives.tendon_spring import tendon_spring_state
 
 __all__ = [
     "CableBuild",
@@ -43,4 +45,5 @@ __all__ = [
     "get_drive",
     "model_ids",
     "register_drive",
+    "tendon_spring_state",
 ]

@@ -17,6 +17,7 @@ import numpy as np
 
 from cablesim.drives.base import CableBuild, CableRates, DriveBinding
 from cablesim.drives.spool import SpoolDrive
+from cablesim.drives.tendon_spring import tendon_spring_state
 
 __all__ = ["ElasticWinch", "tension_law"]
 
@@ -71,11 +72,4 @@ class ElasticWinch(SpoolDrive):
     def tension(
         self, model: mujoco.MjModel, data: mujoco.MjData, binding: DriveBinding, rates: CableRates
     ) -> np.ndarray:
-        ids = binding.tendons
-        return tension_law(
-            model.tendon_stiffness[ids],
-            model.tendon_damping[ids],
-            data.ten_length[ids],
-            model.tendon_lengthspring[ids, 1],
-            data.ten_velocity[ids],
-        )
+        return tension_law(*tendon_spring_state(model, data, binding.tendons))
