@@ -84,7 +84,7 @@ class LinearViscoelasticWinch(SpoolDrive):
             if low != high:
                 raise ModelError(
                     f'{robot}: cable_{i}: springlength="{low:.17g} {high:.17g}" is a dead '
-                    "band (MuJoCo's pull-only cable: the elastic_winch drive); a "
+                    "band (from 0: MuJoCo's pull-only cable, the elastic_winch drive); a "
                     "linear_viscoelastic_winch cable needs one spring length, "
                     f'springlength="{high:.17g}"'
                 )
