@@ -23,8 +23,8 @@ from cablesim.compiled.buffers import (
     kernel_state,
 )
 from cablesim.compiled.computed_torque import (
-    ERR_INFEASIBLE,
     ERR_REACH,
+    ERROR_INFEASIBLE,
     compile_computed_torque,
 )
 from cablesim.control.computed_torque import ComputedTorque
@@ -157,7 +157,7 @@ def test_torque_limit_fallbacks(method: str, fallback: str) -> None:
 
 
 def test_raise_and_reach_errors() -> None:
-    """fallback "raise": the kernel returns ERR_INFEASIBLE where Python raises
+    """fallback "raise": the kernel returns ERROR_INFEASIBLE where Python raises
     InfeasibleTensions; a position out of the SCARA's reach returns ERR_REACH (ValueError)."""
     scenario = load_scenario(SCENARIOS / "trevisani2006_step.toml")
     robot, state, trajectory, controller = prepare_run(scenario)
@@ -172,7 +172,7 @@ def test_raise_and_reach_errors() -> None:
         controller.compute(0.0, state, ref)
     out_k = kernel_output(4)
     rc = compiled.kernel(0.0, kernel_state(state), kernel_reference(ref, 2), compiled.params, out_k)
-    assert rc == ERR_INFEASIBLE
+    assert rc == ERROR_INFEASIBLE
     assert "InfeasibleTensions" in compiled.errors[rc]
 
     far = replace(state, task_position=np.array([0.0, 1.5]))  # 1.85 m from the SCARA base

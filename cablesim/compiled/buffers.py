@@ -17,6 +17,8 @@ from cablesim.control.solver_status import SOLVER_STATUSES, status_code
 from cablesim.state import RobotState
 
 __all__ = [
+    "ERROR_INFEASIBLE",
+    "ERROR_SOLVER",
     "STATUS_NAMES",
     "CompiledController",
     "CompiledHook",
@@ -28,6 +30,7 @@ __all__ = [
     "kernel_reference",
     "kernel_state",
     "status_code",
+    "tension_errors",
 ]
 
 #: ``solver_status`` strings a compiled controller reports, by code (``KOutput.status[0]``): the
@@ -138,6 +141,30 @@ def kernel_reference(point: Any, d: int = 3) -> KReference:
 def kernel_output(m: int) -> KOutput:
     """An empty :class:`KOutput` for ``m`` cables."""
     return KOutput(np.zeros(m), np.zeros(m), np.zeros(1, dtype=np.int64), np.zeros(1, np.int64))
+
+
+#: a controller kernel's return code: no tensions in [t_min, t_max] produce the wrench its
+#: distribution is asked for, under the tension fallback "raise" (``InfeasibleTensions``)
+ERROR_INFEASIBLE = 1
+#: a controller kernel's return code: the distribution found no valid tensions although the
+#: wrench is reachable, or the wrench is not finite (``TensionSolverError``)
+ERROR_SOLVER = 2
+
+
+def tension_errors(wrench: str, infeasible_detail: str = "") -> dict[int, str]:
+    """The messages of :data:`ERROR_INFEASIBLE` and :data:`ERROR_SOLVER` for a controller whose
+    tension distribution is asked for ``wrench`` (e.g. ``"the wrench the decentralized PD
+    requests"``), as ``CompiledController.errors``; ``infeasible_detail`` is added to the first."""
+    return {
+        ERROR_INFEASIBLE: (
+            f"InfeasibleTensions: no tensions in [t_min, t_max] produce {wrench}"
+            f"{infeasible_detail} (tension fallback 'raise')"
+        ),
+        ERROR_SOLVER: (
+            f"TensionSolverError: the tension distribution found no valid tensions: {wrench} "
+            "is not finite, or a reachable one found no verified answer"
+        ),
+    }
 
 
 class CompiledController(NamedTuple):

@@ -52,7 +52,13 @@ import numpy as np
 from numba.extending import register_jitable
 
 from cablesim.analytic.khosravi2011 import EquilibriumNotFound, planar_cable_kinematics
-from cablesim.compiled.buffers import CompiledController, status_code
+from cablesim.compiled.buffers import (
+    ERROR_INFEASIBLE,
+    ERROR_SOLVER,
+    CompiledController,
+    status_code,
+    tension_errors,
+)
 from cablesim.compiled.tension import (
     FALLBACK_CLIP,
     FALLBACK_LEAST_VIOLATION,
@@ -93,10 +99,6 @@ __all__ = [
     "reset_cable_space_pd",
 ]
 
-#: kernel return code: no tensions in [t_min, t_max] meet the wrench, fallback "raise"
-ERROR_INFEASIBLE = 1
-#: kernel return code: the distribution failed although the wrench is reachable
-ERROR_SOLVER = 2
 
 _OPTIMAL = status_code("optimal")
 _INFEASIBLE = status_code("infeasible")
@@ -365,16 +367,7 @@ def compile_cable_space_pd(controller: CableSpacePD) -> CompiledController | Non
         internal_force=np.zeros(m),
         info=np.zeros(2),
     )
-    errors = {
-        ERROR_INFEASIBLE: (
-            "InfeasibleTensions: no tensions in [t_min, t_max] produce the wrench of the "
-            "cable-space PD's tension distribution"
-        ),
-        ERROR_SOLVER: (
-            "TensionSolverError: the tension distribution found no valid tensions: the "
-            "requested wrench is not finite, or a reachable one found no verified answer"
-        ),
-    }
+    errors = tension_errors("the wrench of the cable-space PD's tension distribution")
     from cablesim.compiled.tension_plugins import with_tension_method  # (imports dispatch)
 
     # a plug-in method's own kernel in place of the compiled distribution, where it has one

@@ -50,7 +50,13 @@ from cablesim.analytic.trevisani2006 import (
     scara_dynamics_terms,
     scara_task_terms,
 )
-from cablesim.compiled.buffers import CompiledController, status_code
+from cablesim.compiled.buffers import (
+    ERROR_INFEASIBLE,
+    ERROR_SOLVER,
+    CompiledController,
+    status_code,
+    tension_errors,
+)
 from cablesim.compiled.tension import (
     METHOD_PINV,
     METHOD_QP,
@@ -59,10 +65,10 @@ from cablesim.compiled.tension import (
     RESULT_FALLBACK,
     RESULT_OPTIMAL,
     RESULT_RAISE,
+    fallback_code,
     minimum_norm,
     solve_distribution,
 )
-from cablesim.control.tension_solution import FALLBACKS
 from cablesim.tension.registry import kernel_method_code
 
 if TYPE_CHECKING:
@@ -71,9 +77,9 @@ if TYPE_CHECKING:
     from cablesim.control.computed_torque import ComputedTorque
 
 __all__ = [
+    "ERROR_INFEASIBLE",
+    "ERROR_SOLVER",
     "ERR_BOUNDS",
-    "ERR_FAILED",
-    "ERR_INFEASIBLE",
     "ERR_REACH",
     "compile_computed_torque",
     "computed_torque_kernel",
@@ -81,20 +87,15 @@ __all__ = [
     "scara_geometry",
 ]
 
-#: kernel return codes (keys of ``CompiledController.errors``); 0 is success
-ERR_INFEASIBLE = 1  # InfeasibleTensions (fallback "raise")
-ERR_FAILED = 2  # TensionSolverError (the solver failed on a reachable control force)
+#: kernel return codes besides 0 (success) and the distribution's ERROR_INFEASIBLE (1) and
+#: ERROR_SOLVER (2) (keys of ``CompiledController.errors``)
 ERR_REACH = 3  # ValueError: the measured X is out of the SCARA's reach
 ERR_BOUNDS = 4  # ValueError: non-finite per-step tension bounds (a non-finite state)
 
 _ERRORS = {
-    ERR_INFEASIBLE: (
-        "InfeasibleTensions: no tensions in [t_min, t_max] produce the control force: the "
-        "closest reachable force misses it by more than RESIDUAL_TOL (fallback 'raise')"
-    ),
-    ERR_FAILED: (
-        "TensionSolverError: the tension distribution found no valid tensions: the control "
-        "force is not finite, or a reachable one found no verified answer"
+    **tension_errors(
+        "the control force",
+        ": the closest reachable force misses it by more than RESIDUAL_TOL",
     ),
     ERR_REACH: "ValueError: the measured end-effector position is out of the SCARA's reach",
     ERR_BOUNDS: (
@@ -184,9 +185,9 @@ def _command(
             return ERR_BOUNDS
         result = solve_distribution(method, fallback, W, w, lo, hi, t_ref, rho, cost, tens, info)
         if result == RESULT_RAISE:
-            return ERR_INFEASIBLE
+            return ERROR_INFEASIBLE
         if result == RESULT_FAILED:
-            return ERR_FAILED
+            return ERROR_SOLVER
         ok = result == RESULT_OPTIMAL or result == RESULT_EDGE
         if ok:
             out.status[0] = _ST_OPTIMAL
@@ -546,7 +547,7 @@ def compile_computed_torque(controller: ComputedTorque) -> CompiledController | 
             "BOUND_TOL"
         ):
             return None
-    fallback = FALLBACKS.index(opts.fallback)
+    fallback = fallback_code(opts.fallback)
     geom = np.zeros(N_PACKED, dtype=np.float64)
     geom[G_R] = p.r
     geom[G_TAU_MAX] = p.tau_max

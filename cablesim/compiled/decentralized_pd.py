@@ -50,12 +50,16 @@ from cablesim.bridges.spatial_platform import (
     swivel_geometry,
 )
 from cablesim.compiled import swivel as _swivel  # noqa: F401 - registers swivel_exit for numba
-from cablesim.compiled.buffers import CompiledController, status_code
+from cablesim.compiled.buffers import (
+    ERROR_INFEASIBLE,
+    ERROR_SOLVER,
+    CompiledController,
+    status_code,
+    tension_errors,
+)
 from cablesim.compiled.tension import (
     FALLBACK_CLIP,
     FALLBACK_LEAST_VIOLATION,
-    FALLBACK_NONE,
-    FALLBACK_RAISE,
     METHOD_PINV,
     METHOD_QP,
     RESULT_EDGE,
@@ -63,6 +67,7 @@ from cablesim.compiled.tension import (
     RESULT_FALLBACK,
     RESULT_OPTIMAL,
     RESULT_RAISE,
+    fallback_code,
     minimum_norm,
     solve_distribution,
 )
@@ -75,6 +80,7 @@ from cablesim.control.decentralized_pd import (
     rotate_quaternion,
     write_rotation_error,
 )
+from cablesim.control.tension_solution import FALLBACKS
 from cablesim.robots.swivel import per_cable
 from cablesim.tension.registry import kernel_method_code
 
@@ -102,12 +108,6 @@ FEEDFORWARD_GRAVITY = 1
 FEEDFORWARD_NONE = 2
 _FEEDFORWARD = {"full": FEEDFORWARD_FULL, "gravity": FEEDFORWARD_GRAVITY, "none": FEEDFORWARD_NONE}
 
-_FALLBACK = {
-    "raise": FALLBACK_RAISE,
-    "least_violation": FALLBACK_LEAST_VIOLATION,
-    "clip": FALLBACK_CLIP,
-    "none": FALLBACK_NONE,
-}
 
 #: where ``CompiledController.params`` holds, after each call, the requested wrench 𝓕 (6,)
 #: [N, N·m] and the structure matrix W (6, m) it was distributed with (``info["wrench"]`` and
@@ -115,9 +115,6 @@ _FALLBACK = {
 WRENCH_PARAM = 31
 STRUCTURE_PARAM = 30
 
-#: kernel return codes (keys of ``CompiledController.errors``)
-ERROR_INFEASIBLE = 1
-ERROR_SOLVER = 2
 
 _ST_OPTIMAL = status_code("optimal")
 _ST_PINV = status_code("pseudo_inverse")
@@ -268,7 +265,7 @@ def compile_decentralized_pd(controller: DecentralizedPD) -> CompiledController 
     """
     opts = controller.tension
     method = kernel_method_code(opts)  # the registered method's compiled form
-    if method is None or opts.fallback not in _FALLBACK:
+    if method is None or opts.fallback not in FALLBACKS:
         return None
     if len(controller.rows) != 6:
         return None  # the kernel controls all six rows; a spatial point runs in Python
@@ -306,7 +303,7 @@ def compile_decentralized_pd(controller: DecentralizedPD) -> CompiledController 
         bool(controller.cable_inertia),
         bool(controller.cable_weight),
         int(method),
-        int(_FALLBACK[opts.fallback]),
+        fallback_code(opts.fallback),
         t_min,
         t_max,
         t_ref,
@@ -333,17 +330,7 @@ def compile_decentralized_pd(controller: DecentralizedPD) -> CompiledController 
     )
     assert np.shape(params[WRENCH_PARAM]) == (6,)
     assert np.shape(params[STRUCTURE_PARAM]) == (6, m)
-    errors = {
-        ERROR_INFEASIBLE: (
-            "InfeasibleTensions: no tensions in [t_min, t_max] produce the wrench the "
-            "decentralized PD requests (tension fallback 'raise')"
-        ),
-        ERROR_SOLVER: (
-            "TensionSolverError: the tension distribution found no valid tensions: the wrench "
-            "the decentralized PD requests is not finite, or a reachable one found no verified "
-            "answer"
-        ),
-    }
+    errors = tension_errors("the wrench the decentralized PD requests")
     from cablesim.compiled.tension_plugins import with_tension_method  # (imports dispatch)
 
     # a plug-in method's own kernel in place of the compiled distribution, where it has one
