@@ -78,8 +78,11 @@ def _state(n, rp, st, drive):
 @njit
 def _tensions(n, rp, drive):
     literally(drive)
+    total = 0.0  # read back, so the calls are kept
     for _ in range(n):
         update_tensions(rp, drive)
+        total += rp.tension_now[0]
+    return total
 
 
 @njit
