@@ -277,5 +277,5 @@ def _drive_call(index: int) -> Any:
     return typer
 
 
-overload(call_drive_tension, prefer_literal=True)(_drive_call(0))
-overload(call_drive_state, prefer_literal=True)(_drive_call(1))
+overload(call_drive_tension, prefer_literal=True, inline="always")(_drive_call(0))
+overload(call_drive_state, prefer_literal=True, inline="always")(_drive_call(1))

@@ -90,7 +90,7 @@ def cable_rates(rp: Any, ldot: np.ndarray, lddot: np.ndarray) -> None:
 
 
 # ---------------------------------------------------------------------- tension laws
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def elastic_tension(rp: Any, params: Any, out: np.ndarray) -> None:
     """``elastic_winch``: MuJoCo's pull-only cable tension of each tendon, spring K·max(0, L −
     L_spring) and damper c·L̇ combined (:func:`cablesim.drives.elastic_winch.tension_law`)."""
@@ -102,7 +102,7 @@ def elastic_tension(rp: Any, params: Any, out: np.ndarray) -> None:
         out[i] = _elastic_law(stiffness[t], damping[t], length[t], spring[t, 1], rate[t])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def force_tension(rp: Any, params: Any, out: np.ndarray) -> None:
     """``force``: the command clipped to the actuator's range; ``params`` = (lower, upper) [N],
     shape (m,) each (:func:`cablesim.drives.force.tension_bounds`)."""
@@ -112,7 +112,7 @@ def force_tension(rp: Any, params: Any, out: np.ndarray) -> None:
         out[i] = _force_law(ctrl[actuators[i]], lower[i], upper[i])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def slack_tension(rp: Any, params: Any, out: np.ndarray) -> None:
     """``slack_pulley``: |f| of each tendon-length limit's force sensor."""
     sensordata, adr = rp.sensordata, rp.sensor_adr
@@ -120,7 +120,7 @@ def slack_tension(rp: Any, params: Any, out: np.ndarray) -> None:
         out[i] = _slack_law(sensordata[adr[i]])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def rigid_tension(rp: Any, params: Any, out: np.ndarray) -> None:
     """``rigid_pulley``: τ/r + (J/r²) L̈ + (c/r²) L̇ of each cable."""
     ids, actuators, ctrl = rp.tendons, rp.actuators, rp.ctrl
@@ -136,7 +136,7 @@ def rigid_tension(rp: Any, params: Any, out: np.ndarray) -> None:
 
 
 # ---------------------------------------------------------------------- motor ↔ cable maps
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def spool_state(rp: Any, params: Any, st: Any) -> None:
     """Spool slides ``winch_<i>``: angle sign·s/r, rate sign·ṡ/r, rest length L0 + s."""
     wq, wd, sign, r = rp.winch_qpos, rp.winch_dof, rp.gear_sign, rp.winch_radius
@@ -148,7 +148,7 @@ def spool_state(rp: Any, params: Any, st: Any) -> None:
         st.cable_rest_length[i] = _spool_rest_length(ref_length[i], payout)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def pulley_state(rp: Any, params: Any, st: Any) -> None:
     """Pulleys on inextensible cables: β = (L0 − L)/r, β̇ = −L̇/r, rest length L."""
     r, ref_length = rp.winch_radius, rp.reference_length
@@ -158,7 +158,7 @@ def pulley_state(rp: Any, params: Any, st: Any) -> None:
         st.cable_rest_length[i] = st.cable_length[i]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def no_motor_state(rp: Any, params: Any, st: Any) -> None:
     """No motor angle (force-controlled cables): the rest length is the length."""
     for i in range(st.cable_length.shape[0]):
