@@ -69,7 +69,7 @@ def _cable_row(
     L̈ = J ν̇ + h (:meth:`GenericPlatformModel._terms`)."""
     anchors, attachments = params[3], params[4]
     swivel_radii, swivel_frames = params[20], params[21]
-    point, exit_point = params[-1][9], params[-1][10]
+    point, exit_point = params[-1][8], params[-1][9]
     b0, b1, b2 = attachments[c, 0], attachments[c, 1], attachments[c, 2]
     e0 = R[0, 0] * b0 + R[0, 1] * b1 + R[0, 2] * b2
     e1 = R[1, 0] * b0 + R[1, 1] * b1 + R[1, 2] * b2
@@ -129,7 +129,7 @@ def _cable_row(
 
 @njit(cache=True)
 def _accelerations(y: np.ndarray, u: np.ndarray, params: Any) -> None:
-    """The twist rate on the task's rows into ``work[7]`` (k,), with everything the state
+    """The twist rate on the task's rows into ``work[6]`` (k,), with everything the state
     needs in the work buffers: R, ν (6,), the cables' rows (n, 16) (L, u, R b_i, T, L̇, l_f,
     J), s̈ (n,) for elastic winches."""
     (_, family, rows, _, _, mass, com, inertia, gravity, lo, hi, armature) = params[:12]
@@ -140,7 +140,7 @@ def _accelerations(y: np.ndarray, u: np.ndarray, params: Any) -> None:
         params[15],
     )
     stiffness, spool_mass, spool_damping, gear = params[16:20]
-    R, nu, M, rhs, cables, a_rows, b_rows, acc, sdd = params[-1][:9]
+    R, nu, M, rhs, cables, a_rows, acc, sdd = params[-1][:8]
     n = cables.shape[0]
     k = rows.shape[0]
     for j in range(6):
@@ -221,12 +221,10 @@ def _accelerations(y: np.ndarray, u: np.ndarray, params: Any) -> None:
         for j in range(6):
             rhs[j] -= row[_J + j] * tension
     for i in range(k):
-        b_rows[i] = rhs[rows[i]]
+        acc[i] = rhs[rows[i]]
         for j in range(k):
             a_rows[i, j] = M[rows[i], rows[j]]
-    solve_in_place(a_rows, k, b_rows.reshape((k, 1)))  # b_rows ← ν̇ on the task's rows
-    for i in range(k):
-        acc[i] = b_rows[i]
+    solve_in_place(a_rows, k, acc.reshape((k, 1)))  # acc ← ν̇ on the task's rows
     if family == _INEXTENSIBLE:
         for c in range(n):
             jacc = 0.0
@@ -243,7 +241,7 @@ def generic_derivative(t: float, y: np.ndarray, u: np.ndarray, params: Any, dy: 
     (its work buffers are overwritten)."""
     _accelerations(y, u, params)
     work = params[-1]
-    nu, acc, sdd = work[1], work[7], work[8]
+    nu, acc, sdd = work[1], work[6], work[7]
     w0, w1, w2 = nu[3], nu[4], nu[5]
     qw, qx, qy, qz = y[3], y[4], y[5], y[6]
     dy[0], dy[1], dy[2] = nu[0], nu[1], nu[2]
@@ -335,8 +333,7 @@ def generic_plant_params(model: GenericPlatformModel) -> tuple[Any, ...]:
         np.empty(6),  # the right-hand side
         np.empty((n, _CABLE_COLUMNS)),  # per cable: L, u, R b_i, T, L̇, l_f, J
         np.empty((k, k)),  # the task's rows of the mass matrix, then their LU factors
-        np.empty(k),
-        np.empty(k),  # ν̇ on the task's rows
+        np.empty(k),  # the right-hand side on the task's rows, then ν̇ there
         np.zeros(n),  # s̈ (elastic winches)
         np.empty(3),  # an attachment point B
         np.empty(3),  # a swivel's exit point C
