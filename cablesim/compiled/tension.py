@@ -10,8 +10,14 @@ structure matrix W, shape (n, m), and a wrench w, shape (n,), m ≤ 16 cables:
 
 Method (exact active sets, no iteration tolerance):
 
-1. Where no bound is active the QP optimum is the closed form t_ref + D⁻¹Wᵀ(W D⁻¹Wᵀ)⁻¹(w − W t_ref)
-   (D = diag ρ); it is returned when it lies within the bounds.
+1. The active set the last verified solve ended with (kept in the work arrays; at first none)
+   is tried: the QP's optimum with those cables held at their bounds (with none held, the closed
+   form t_ref + D⁻¹Wᵀ(W D⁻¹Wᵀ)⁻¹(w − W t_ref), D = diag ρ), or the LP's vertex with exactly n
+   free cables. It is returned when it satisfies the optimality conditions (the free cables
+   within their bounds, every held cable's multiplier of its bound's sign; for the LP by a margin
+   that makes the vertex the unique optimum): the same solution, to round-off, as steps 2–3
+   give, which run otherwise. A control loop's active set changes seldom from one period to the
+   next, so most periods end here.
 2. Otherwise the least-violation problem min ½‖W t − w‖² over the box is solved by a primal
    active set (Lawson–Hanson style: from the vertex t = t_min, the free cables' columns stay
    linearly independent, each step a Householder least-squares solve). Its minimiser t* gives the
@@ -549,6 +555,126 @@ def _objective_phase(method, W, wt, lo, hi, t_ref, rho, cost, t, state, work):
     return iterations, False
 
 
+# Margin [-], relative to the largest |cost|, by which every held cable's reduced cost must have
+# the sign of its bound for a guessed LP vertex to be taken. Then the vertex is the LP's unique
+# optimum (any other feasible point moves a held cable off its bound, which costs more), and it is
+# the vertex the active-set phases end on: their zero is _ZERO_REL, a thousand times smaller, so
+# they cannot stop elsewhere on a rounding error.
+_UNIQUE_REL = 1e-9
+
+
+@njit(cache=True)
+def _verified_guess(method, W, w, lo, hi, t_ref, rho, cost, t_out, work):
+    """The optimum for the active set ``work.last`` (the last verified solve's), into ``t_out``,
+    when it satisfies the QP's or LP's optimality conditions: the free cables meet W t = w within
+    their bounds, and the multiplier of every held cable has the sign of its bound (LP: by the
+    margin ``_UNIQUE_REL``, with exactly n free cables: a vertex). Returns whether it does.
+
+    Where it does, ``t_out`` is the solution the active-set phases give, to round-off: the QP's
+    optimum is unique (ρ > 0: strictly convex), and so is the LP's at a vertex with these margins.
+    With every cable free this is the QP's closed form t_ref + D⁻¹Wᵀ(W D⁻¹ Wᵀ)⁻¹(w − W t_ref)
+    (D = diag ρ). Writes ``work``'s F, res, g (1/ρ), G, A, V, beta, p and lam."""
+    n, m = W.shape
+    last, F, res = work.last, work.F, work.res
+    qp = method == METHOD_QP
+    nf = 0
+    for k in range(m):
+        held = last[k]
+        if held == _FREE:
+            F[nf] = k
+            nf += 1
+            t_out[k] = t_ref[k] if qp else 0.0
+        elif held == _AT_LOWER:
+            t_out[k] = lo[k]
+        else:
+            t_out[k] = hi[k]
+        if not np.isfinite(t_out[k]):
+            return False
+    if nf < n or (not qp and nf != n):
+        return False
+    # the free cables' share of the wrench: res = w − W t₀ (t₀ the held bounds, the free t_ref)
+    for i in range(n):
+        s = w[i]
+        for k in range(m):
+            s -= W[i, k] * t_out[k]
+        res[i] = s
+    if qp:
+        # t_F = t_ref,F + D_F⁻¹ W_Fᵀ y with (W_F D_F⁻¹ W_Fᵀ) y = res; multipliers of the held
+        # cables ρ (t − t_ref) − Wᵀ y (≥ 0 at a lower bound, ≤ 0 at an upper one)
+        G, inv = work.G, work.g
+        for k in range(m):
+            inv[k] = 1.0 / rho[k]
+        for i in range(n):
+            for j in range(i + 1):
+                s = 0.0
+                for a in range(nf):
+                    k = F[a]
+                    s += W[i, k] * W[j, k] * inv[k]
+                G[i, j] = s
+                G[j, i] = s
+        if not _cholesky_solve(G, n, res):
+            return False
+        for k in range(m):
+            s = 0.0
+            for i in range(n):
+                s += W[i, k] * res[i]
+            if last[k] == _FREE:
+                tk = t_ref[k] + s * inv[k]
+                t_out[k] = tk
+                if not (lo[k] <= tk <= hi[k]):
+                    return False
+            elif lo[k] != hi[k]:
+                mu = rho[k] * (t_out[k] - t_ref[k]) - s
+                if not (mu >= 0.0 if last[k] == _AT_LOWER else mu <= 0.0):
+                    return False
+        return True
+    # LP at a vertex: W_Fᵀ = Q R (n × n); W_F t_F = res by Rᵀ z = res, t_F = Q z; multipliers
+    # W_Fᵀ λ = c_F by R λ = Qᵀ c_F; reduced costs c − Wᵀ λ of the held cables
+    A, V, beta, p, lam = work.A, work.V, work.beta, work.p, work.lam
+    rscale = 0.0
+    for a in range(n):
+        k = F[a]
+        for q in range(n):
+            A[a, q] = W[q, k]
+            rscale = max(rscale, abs(W[q, k]))
+    _householder(A, n, n, V, beta)
+    for q in range(n):
+        if not abs(A[q, q]) > _ZERO_REL * rscale:
+            return False  # the free columns are (nearly) dependent: no vertex
+    for q in range(n):
+        s = res[q]
+        for qq in range(q):
+            s -= A[qq, q] * p[qq]
+        p[q] = s / A[q, q]
+    _apply_q(V, beta, n, n, p)
+    for a in range(n):
+        k = F[a]
+        t_out[k] = p[a]
+        if not (lo[k] <= p[a] <= hi[k]):
+            return False
+    gscale = 0.0
+    for a in range(n):
+        p[a] = cost[F[a]]
+    for k in range(m):
+        gscale = max(gscale, abs(cost[k]))
+    _apply_qt(V, beta, n, n, p)
+    for q in range(n - 1, -1, -1):
+        s = p[q]
+        for qq in range(q + 1, n):
+            s -= A[q, qq] * lam[qq]
+        lam[q] = s / A[q, q]
+    for k in range(m):
+        if last[k] == _FREE or lo[k] == hi[k]:
+            continue
+        mu = cost[k]
+        for q in range(n):
+            mu -= W[q, k] * lam[q]
+        score = mu if last[k] == _AT_LOWER else -mu
+        if not score > _UNIQUE_REL * gscale:
+            return False
+    return True
+
+
 @njit(cache=True)
 def _checks(W, w, t, lo, hi, res):
     """(‖W t − w‖, worst bound violation) of t, as TensionSolver.solve checks them."""
@@ -602,36 +728,14 @@ def solve_distribution(method, fallback, W, w, t_min, t_max, t_ref, rho, cost, t
             info[0] = np.nan
             info[1] = 0.0
             return RESULT_FAILED
-    if method == 0:
-        # no active bound: t = t_ref + D⁻¹Wᵀ y with (W D⁻¹ Wᵀ) y = w − W t_ref
-        G = work.G
-        for i in range(n):
-            s = w[i]
-            for k in range(m):
-                s -= W[i, k] * t_ref[k]
-            res[i] = s
-            for j in range(i + 1):
-                s = 0.0
-                for k in range(m):
-                    s += W[i, k] * W[j, k] / rho[k]
-                G[i, j] = s
-                G[j, i] = s
-        if _cholesky_solve(G, n, res):
-            inside = True
-            for k in range(m):
-                s = 0.0
-                for i in range(n):
-                    s += W[i, k] * res[i]
-                tk = t_ref[k] + s / rho[k]
-                t_out[k] = tk
-                if not (t_min[k] <= tk <= t_max[k]):
-                    inside = False
-            if inside:
-                r, _ = _checks(W, w, t_out, t_min, t_max, res)
-                info[0] = r
-                info[1] = 0.0
-                if r <= RESIDUAL_TOL:
-                    return RESULT_OPTIMAL
+    # the last verified solve's active set first (at the first call: no bound active, the QP's
+    # closed form); taken only where it meets the optimality conditions
+    if _verified_guess(method, W, w, t_min, t_max, t_ref, rho, cost, t_out, work):
+        r, _ = _checks(W, w, t_out, t_min, t_max, res)
+        info[0] = r
+        info[1] = 0.0
+        if r <= RESIDUAL_TOL:
+            return RESULT_OPTIMAL
     # least violation, then the objective over the reachable wrench
     t, state, wt = work.t, work.state, work.wt
     r_lv, it1, ok1 = _least_violation(W, w, t_min, t_max, t, state, res, work)
@@ -660,6 +764,9 @@ def solve_distribution(method, fallback, W, w, t_min, t_max, t_ref, rho, cost, t
     info[0] = r
     if reachable:
         verified = ok2 and r <= RESIDUAL_TOL and worst <= BOUND_TOL
+        if verified:
+            for k in range(m):
+                work.last[k] = state[k]
         return RESULT_OPTIMAL if verified else RESULT_FAILED
     if r_lv <= RESIDUAL_TOL:
         return RESULT_EDGE

@@ -5,8 +5,9 @@
 :class:`TensionWork` instead of allocating it: a numba ``np.empty`` costs a heap allocation and
 its release (~34 ns each, ~14 arrays per active-set solve), a visible part of a control period.
 Each controller's kernel parameters carry one :class:`TensionWork` made by :func:`tension_work`
-for its W of shape (n, m); a solve overwrites it and leaves nothing in it that the next one
-reads (every entry is written before it is read).
+for its W of shape (n, m); a solve overwrites it and leaves in it one thing the next one reads:
+the active set it ended with (``last``), the first guess of the next period's solve (verified
+before it is used, so any contents give the same tensions).
 """
 
 from __future__ import annotations
@@ -42,6 +43,7 @@ class TensionWork(NamedTuple):
     V: np.ndarray  # (mm, mm) Householder reflectors
     beta: np.ndarray  # (mm,) Householder factors
     p: np.ndarray  # (2 mm,) step of the free cables and its right-hand side
+    last: np.ndarray  # (m,) int64: the active set of the last verified solve (all free at first)
 
 
 @njit(cache=True)
@@ -68,4 +70,5 @@ def tension_work(n: int, m: int) -> TensionWork:
         np.zeros((mm, mm)),
         np.zeros(mm),
         np.zeros(2 * mm),
+        np.zeros(m, np.int64),
     )
