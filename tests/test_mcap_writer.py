@@ -29,15 +29,15 @@ import orjson
 import pytest
 import zstandard
 from mcap.reader import SeekingReader
-from mcap.records import Attachment, Channel, DataEnd, Header, Message, Metadata, Schema
+from mcap.records import Attachment, Channel, Chunk, DataEnd, Header, Message, Metadata, Schema
 from mcap.stream_reader import StreamReader
 from mcap.writer import CompressionType, IndexType, Writer
 
 from cablesim.recording import ANALYTIC_TOPIC, DEFAULT_CHUNK_SIZE, STATE_TOPIC, read_mcap
 from cablesim.recording.foxglove import SCENE_TOPIC
-from cablesim.recording.mcap_writer import ZSTD_LEVEL, McapWriter
+from cablesim.recording.mcap_writer import ZSTD_LEVEL, McapWriter, ZstdSettings, chunk_compressor
 from cablesim.recording.packed import MessageBlock
-from cablesim.recording.recorder import CHUNK_ZSTD_LEVEL, CHUNK_ZSTD_LEVELS
+from cablesim.recording.recorder import CHUNK_ZSTD
 
 REPO = Path(__file__).resolve().parents[1]
 SCENARIOS = REPO / "scenarios"
@@ -108,11 +108,55 @@ def test_same_calls_give_the_bytes_of_the_mcap_package(
     seed: int, chunk_size: int, packed: bool, tmp_path: Path
 ) -> None:
     # packed: the messages as flat arrays (add_packed, what the compiled loop's blocks take)
-    calls = random_calls(seed)
+    path = tmp_path / "ours.mcap"
+    assert write_both(random_calls(seed), chunk_size, packed, path) == path.read_bytes()
+
+
+@pytest.mark.parametrize("packed", [False, True], ids=["lists", "packed"])
+@pytest.mark.parametrize("encoding", sorted(CHUNK_ZSTD))
+@pytest.mark.parametrize(("seed", "chunk_size"), [(0, DEFAULT_CHUNK_SIZE), (1, 8 * 1024)])
+def test_the_logs_zstd_parameters_give_the_bytes_of_the_mcap_package(
+    seed: int, chunk_size: int, encoding: str, packed: bool, tmp_path: Path
+) -> None:
+    # the chunks compressed at a log's own zstd parameters: the mcap package's bytes when its
+    # zstandard.compress is a compressor made from those parameters here (not by
+    # chunk_compressor); every chunk a zstd frame with its content size and no checksum
+    zstd = CHUNK_ZSTD[encoding]
+    assert not isinstance(zstd, int)
+    compress = zstandard.ZstdCompressor(
+        compression_params=zstandard.ZstdCompressionParameters(**zstd)
+    ).compress
+    path = tmp_path / "ours.mcap"
+    with mock.patch.object(mcap.writer, "zstandard", SimpleNamespace(compress=compress)):
+        reference = write_both(random_calls(seed), chunk_size, packed, path, zstd)
+    data = path.read_bytes()
+    assert reference == data
+    assert data != write_both(random_calls(seed), chunk_size, packed, tmp_path / "3.mcap")
+    with path.open("rb") as f:
+        records = StreamReader(f, emit_chunks=True, validate_crcs=True).records
+        chunks = [r for r in records if isinstance(r, Chunk)]
+    assert chunks
+    for chunk in chunks:
+        frame = zstandard.get_frame_parameters(chunk.data)
+        assert frame.content_size == chunk.uncompressed_size
+        assert not frame.has_checksum
+        assert chunk_compressor(zstd).compress(zstandard.decompress(chunk.data)) == chunk.data
+
+
+def write_both(
+    calls: list[tuple[Any, ...]],
+    chunk_size: int,
+    packed: bool,
+    path: Path,
+    zstd: ZstdSettings = ZSTD_LEVEL,
+) -> bytes:
+    """The log of ``calls`` by :class:`McapWriter` (to ``path``, at ``zstd``) and by the
+    ``mcap`` package's writer (returned)."""
     stream = io.BytesIO()
     reference = reference_writer(stream, chunk_size, "cablesim/test", "")
-    path = tmp_path / "ours.mcap"
-    ours = McapWriter(os.open(path, os.O_WRONLY | os.O_CREAT), chunk_size, "cablesim/test")
+    ours = McapWriter(
+        os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC), chunk_size, "cablesim/test", zstd=zstd
+    )
     sequence: dict[int, int] = {}
     batch: list[tuple[int, int, bytes]] = []
 
@@ -150,7 +194,7 @@ def test_same_calls_give_the_bytes_of_the_mcap_package(
     flush()
     reference.finish()
     ours.finish()
-    assert path.read_bytes() == stream.getvalue()
+    return stream.getvalue()
 
 
 def test_explicit_times_and_sequences_and_an_empty_log(tmp_path: Path) -> None:
@@ -180,13 +224,17 @@ def test_explicit_times_and_sequences_and_an_empty_log(tmp_path: Path) -> None:
         assert path.read_bytes() == stream.getvalue()
 
 
-def rewrite_with_mcap(path: Path, level: int = ZSTD_LEVEL) -> bytes:
+def rewrite_with_mcap(path: Path, zstd: ZstdSettings = ZSTD_LEVEL) -> bytes:
     """The log's records, in file order, through ``mcap.writer.Writer``, its chunks compressed
-    at zstd ``level`` (the package calls ``zstandard.compress``, whose level is 3, mcap_writer's
-    ZSTD_LEVEL: for another level the same function with that level)."""
+    at the zstd settings ``zstd`` (the package calls ``zstandard.compress``, level 3,
+    mcap_writer's ZSTD_LEVEL: for other settings zstandard's compressor at those)."""
     stream = io.BytesIO()
     writer: Writer | None = None
-    compress = zstandard.ZstdCompressor(level=level).compress
+    if isinstance(zstd, int):
+        compress = zstandard.ZstdCompressor(level=zstd).compress
+    else:  # the parameters given one by one, not through the writer's own function
+        params = zstandard.ZstdCompressionParameters(**zstd)
+        compress = zstandard.ZstdCompressor(compression_params=params).compress
     with (
         mock.patch.object(mcap.writer, "zstandard", SimpleNamespace(compress=compress)),
         path.open("rb") as f,
@@ -252,7 +300,7 @@ def test_seed_scenario_logs_are_what_the_mcap_package_writes(name: str, tmp_path
     assert result.status == "completed", result.message
     path = Path(result.path)
     data = path.read_bytes()
-    assert rewrite_with_mcap(path, CHUNK_ZSTD_LEVEL) == data
+    assert rewrite_with_mcap(path, CHUNK_ZSTD["json"]) == data
 
     with path.open("rb") as f:
         reader = SeekingReader(f, validate_crcs=True)
@@ -305,8 +353,8 @@ def wait_for_bytes(path: Path, size: int, process: subprocess.Popen[bytes]) -> N
 
 
 def test_protobuf_logs_are_what_the_mcap_package_writes_at_their_level(tmp_path: Path) -> None:
-    # protobuf chunks are compressed at their own zstd level (CHUNK_ZSTD_LEVELS): the bytes are
-    # still the mcap package's for those records at that level
+    # protobuf chunks are compressed at their own zstd parameters (CHUNK_ZSTD): the bytes are
+    # still the mcap package's for those records at those parameters
     from cablesim.runner import run_scenario
     from cablesim.scenario import load_scenario
 
@@ -316,8 +364,8 @@ def test_protobuf_logs_are_what_the_mcap_package_writes_at_their_level(tmp_path:
     assert result.status == "completed", result.message
     log = Path(result.path)
     assert read_mcap(log).encoding == "protobuf"
-    assert CHUNK_ZSTD_LEVELS["protobuf"] != CHUNK_ZSTD_LEVEL  # the test would show nothing
-    assert rewrite_with_mcap(log, CHUNK_ZSTD_LEVELS["protobuf"]) == log.read_bytes()
+    assert CHUNK_ZSTD["protobuf"] != CHUNK_ZSTD["json"]  # the test would show nothing
+    assert rewrite_with_mcap(log, CHUNK_ZSTD["protobuf"]) == log.read_bytes()
 
 
 @pytest.mark.parametrize("encoding", ["json", "protobuf"])

@@ -16,8 +16,8 @@ Users and tools rely on the following; it changes only with a new schema title.
   encoding="protobuf")`` (``[recording] encoding``), message and schema encoding ``protobuf``:
   the schema record a ``FileDescriptorSet`` of the proto3 message ``cablesim.RobotRecord``, one
   field per record field (:mod:`cablesim.recording.protobuf`). Every reader decodes both
-  (:mod:`cablesim.recording.decode`). Chunks are compressed at zstd level 1 in both encodings
-  (:data:`~cablesim.recording.recorder.CHUNK_ZSTD_LEVEL`).
+  (:mod:`cablesim.recording.decode`). Chunks are compressed with zstd at parameters chosen
+  per encoding (:data:`~cablesim.recording.recorder.CHUNK_ZSTD`); any zstd decoder reads them.
 * **Messages**: one per recorded step. log_time = publish_time = round(t·1e9), simulation time in
   integer nanoseconds; ``sequence`` counts the channel's messages from 0. The payload is a JSON
   object written by orjson with sorted keys, so the same record gives the same bytes.

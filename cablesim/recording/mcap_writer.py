@@ -3,7 +3,8 @@
 It writes the records of the MCAP format (https://mcap.dev/spec) itself, in the layout of the
 ``mcap`` package's ``Writer(chunk_size=..., compression=ZSTD, index_types=ALL)`` with its other
 defaults (schemas and channels repeated in the summary, statistics, summary offsets, CRCs of the
-chunks, attachments and summary, no data-section CRC): given the same calls and zstd level,
+chunks, attachments and summary, no data-section CRC): given the same calls and the same zstd
+compressor (:func:`chunk_compressor`; ``mcap.Writer`` calls ``zstandard.compress``, level 3),
 the two write the same bytes (``tests/test_mcap_writer.py`` checks that). What it saves is the
 per-message Python work of that writer: :meth:`McapWriter.add_messages` takes a batch of
 messages, packs each message record with one ``struct`` call, and builds a chunk's message
@@ -33,12 +34,29 @@ from typing import Any
 
 import zstandard
 
-__all__ = ["MAGIC", "ZSTD_LEVEL", "McapWriter"]
+__all__ = ["MAGIC", "ZSTD_LEVEL", "McapWriter", "ZstdSettings", "chunk_compressor"]
 
 #: the file's first and last 8 bytes
 MAGIC = b"\x89MCAP0\r\n"
 #: zstd level of the chunks: the level of ``zstandard.compress``, which ``mcap.Writer`` calls
 ZSTD_LEVEL = 3
+#: how the chunks are compressed: a zstd level, or zstd's compression parameters by name (the
+#: keywords of ``zstandard.ZstdCompressionParameters``: window_log, hash_log, min_match, ...);
+#: plain data, so that it crosses the pipe to the writer process
+ZstdSettings = int | Mapping[str, int]
+
+
+def chunk_compressor(settings: ZstdSettings) -> zstandard.ZstdCompressor:
+    """The zstd compressor of the chunks: ``ZstdCompressor(level=settings)`` for a level, else
+    one with the compression parameters ``settings``. Frames with the content size and without
+    a checksum (``zstandard``'s defaults, which ``zstandard.compress`` and so ``mcap.Writer``
+    use; the chunk record has its own CRC). One is made per file and reused for every chunk."""
+    if isinstance(settings, int):
+        return zstandard.ZstdCompressor(level=settings)
+    return zstandard.ZstdCompressor(
+        compression_params=zstandard.ZstdCompressionParameters(**settings)
+    )
+
 
 # opcodes of the MCAP records
 _HEADER = 0x01
@@ -107,7 +125,8 @@ class McapWriter:
             exceed this many bytes [bytes].
         library: the header's library string.
         profile: the header's profile string.
-        level: zstd level of the chunks (:data:`ZSTD_LEVEL`, ``mcap.Writer``'s, by default).
+        zstd: how the chunks are compressed (:func:`chunk_compressor`; by default at
+            :data:`ZSTD_LEVEL`, as ``mcap.Writer`` compresses them).
 
     Call :meth:`add_schema` and :meth:`add_channel` before the channel's messages;
     :meth:`add_attachment` and :meth:`add_metadata` write their record at once (before the
@@ -115,12 +134,17 @@ class McapWriter:
     """
 
     def __init__(
-        self, fd: int, chunk_size: int, library: str, profile: str = "", level: int = ZSTD_LEVEL
+        self,
+        fd: int,
+        chunk_size: int,
+        library: str,
+        profile: str = "",
+        zstd: ZstdSettings = ZSTD_LEVEL,
     ) -> None:
         self._fd = fd
         self._position = 0
         self._chunk_size = int(chunk_size)
-        self._compressor = zstandard.ZstdCompressor(level=level)
+        self._compressor = chunk_compressor(zstd)
         # the chunk in progress: its records, their byte count, and per channel (in the order
         # of the channels' first message in it) the flat list time, offset, time, offset, ...
         self._parts: list[Any] = []  # bytes and uint8 arrays

@@ -35,18 +35,19 @@ from typing import Any, Literal
 
 import numpy as np
 import orjson
+import zstandard
 
 from cablesim.recording import protobuf as _protobuf
 from cablesim.recording import sink as _sink
 from cablesim.recording.decode import ENCODINGS, decode_json, protobuf_decoder
 from cablesim.recording.errors import RecordingError
+from cablesim.recording.mcap_writer import ZstdSettings
 from cablesim.recording.packed import MessageBlock
 from cablesim.recording.schema import SCHEMA_NAME, record_schema, validate
 
 __all__ = [
     "ANALYTIC_TOPIC",
-    "CHUNK_ZSTD_LEVEL",
-    "CHUNK_ZSTD_LEVELS",
+    "CHUNK_ZSTD",
     "DEFAULT_BATCH",
     "DEFAULT_CHUNK_SIZE",
     "METADATA_NAME",
@@ -63,14 +64,34 @@ METADATA_NAME = "cablesim"
 #: ~250 records: a killed process loses at most that many plus one batch, and zstd still gets
 #: most of its ratio (JSON numbers repeat their leading digits from step to step).
 DEFAULT_CHUNK_SIZE = 256 * 1024
-#: zstd level of a log's chunks by encoding of its records. JSON: level 1 takes half the CPU of
-#: level 3 (``mcap.Writer``'s, :data:`~cablesim.recording.mcap_writer.ZSTD_LEVEL`) on the seed
-#: scenarios' records and compresses them better (~4.8× against ~4.1×; level −1 would halve the
-#: ratio). Protobuf: level −1, 0.41 against 0.68 µs per record of paper 001's robot at level 1
-#: for a ratio of 1.88× against 1.91× (``tools/bench.py --writer``, docs/performance.md).
-CHUNK_ZSTD_LEVELS: dict[str, int] = {"json": 1, "protobuf": -1}
-#: the default (JSON) logs' level
-CHUNK_ZSTD_LEVEL = CHUNK_ZSTD_LEVELS["json"]
+#: How a log's chunks are compressed, by encoding of its records (zstd parameters:
+#: :func:`~cablesim.recording.mcap_writer.chunk_compressor`). Both use zstd's "fast" strategy
+#: with a 256 kB window (a whole chunk) and a hash table of 2¹³ entries (32 kB: it stays in the
+#: first-level cache; level 1 takes 2¹⁴ for a chunk). JSON: matches of 7 bytes or more (a
+#: number's leading digits and its separator), the ratio of level 1 (within 0.5 %) at 26–30 %
+#: less CPU on the seed scenarios' chunks. Protobuf: matches of 6 bytes, every second position
+#: tried where nothing matched (``target_length`` 1), the ratio of level −1 at 15–26 % less
+#: CPU. docs/performance.md gives the numbers. A reader needs nothing but zstd.
+CHUNK_ZSTD: dict[str, ZstdSettings] = {
+    "json": {
+        "window_log": 18,
+        "chain_log": 13,
+        "hash_log": 13,
+        "search_log": 1,
+        "min_match": 7,
+        "target_length": 0,
+        "strategy": zstandard.STRATEGY_FAST,
+    },
+    "protobuf": {
+        "window_log": 18,
+        "chain_log": 13,
+        "hash_log": 13,
+        "search_log": 1,
+        "min_match": 6,
+        "target_length": 1,
+        "strategy": zstandard.STRATEGY_FAST,
+    },
+}
 #: Records queued before the writer thread is woken: amortises the thread hand-off (tens of µs)
 #: over many records while keeping what a killed process loses small.
 DEFAULT_BATCH = 128
@@ -199,9 +220,9 @@ class Recorder:
             *(("add_channel", (topic, i)) for i, topic in enumerate(extras, start=2)),
         ]
         if self.mode == "process":
-            self._start_process(fd, chunk_size, CHUNK_ZSTD_LEVELS[encoding], calls)
+            self._start_process(fd, chunk_size, CHUNK_ZSTD[encoding], calls)
         else:
-            self._sink = _sink.McapSink(fd, chunk_size, _library(), CHUNK_ZSTD_LEVELS[encoding])
+            self._sink = _sink.McapSink(fd, chunk_size, _library(), CHUNK_ZSTD[encoding])
             for method, args in calls:
                 getattr(self._sink, method)(*args)
         self._thread = threading.Thread(target=self._run, name=f"mcap writer {self.path.name}")
@@ -518,7 +539,7 @@ class Recorder:
             pass
 
     def _start_process(
-        self, fd: int, chunk_size: int, level: int, calls: list[tuple[str, tuple[Any, ...]]]
+        self, fd: int, chunk_size: int, zstd: ZstdSettings, calls: list[tuple[str, tuple[Any, ...]]]
     ) -> None:
         try:
             self._process = subprocess.Popen(
@@ -539,7 +560,7 @@ class Recorder:
         except OSError:
             pass  # the default 64 KiB pipe works, it only blocks sooner
         self._send(
-            _sink.call_frame("open", chunk_size, _library(), level)
+            _sink.call_frame("open", chunk_size, _library(), zstd)
             + b"".join(_sink.call_frame(method, *args) for method, args in calls)
         )
 

@@ -24,9 +24,9 @@ from collections.abc import Sequence
 from typing import Any
 
 if __name__ == "__main__":  # the writer process: the module beside this file, not the package
-    from mcap_writer import ZSTD_LEVEL, McapWriter
+    from mcap_writer import ZSTD_LEVEL, McapWriter, ZstdSettings
 else:
-    from cablesim.recording.mcap_writer import ZSTD_LEVEL, McapWriter
+    from cablesim.recording.mcap_writer import ZSTD_LEVEL, McapWriter, ZstdSettings
 
 __all__ = ["FRAME", "KIND_CALL", "KIND_MESSAGE", "MESSAGE_FRAME", "McapSink"]
 
@@ -50,11 +50,14 @@ class McapSink:
         fd: an open, writable, empty file; the sink owns and closes it.
         chunk_size: uncompressed bytes after which a chunk is compressed (zstd) and written.
         library: the header's library string.
-        level: zstd level of the chunks.
+        zstd: how the chunks are compressed (a zstd level or parameters:
+            :func:`~cablesim.recording.mcap_writer.chunk_compressor`).
     """
 
-    def __init__(self, fd: int, chunk_size: int, library: str, level: int = ZSTD_LEVEL) -> None:
-        self._writer = McapWriter(fd, chunk_size, library, level=level)
+    def __init__(
+        self, fd: int, chunk_size: int, library: str, zstd: ZstdSettings = ZSTD_LEVEL
+    ) -> None:
+        self._writer = McapWriter(fd, chunk_size, library, zstd=zstd)
 
     def add_attachment(self, name: str, media_type: str, data: bytes) -> None:
         # times are 0 (the start of simulation) so that a log depends on its inputs only
