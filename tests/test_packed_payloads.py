@@ -135,6 +135,45 @@ def test_message_blocks_merge_in_the_given_order() -> None:
     assert [merged.payload(i) for i in range(len(merged))] == merged.lists()[2]
 
 
+@pytest.mark.parametrize("seed", range(40))
+def test_block_channels_are_those_counted_one_message_at_a_time(seed: int) -> None:
+    # first message, count and last time per channel, against a plain loop over the messages;
+    # None for a channel id out of range or a time that goes back (in the block or from the
+    # channel's last time before it)
+    rng = np.random.default_rng(seed)
+    n, channels = int(rng.integers(1, 60)), int(rng.integers(1, 5))
+    ids = rng.integers(1, channels + 1, n)
+    times = np.cumsum(rng.integers(0, 3, n))
+    # the channels' last times before the block: none, or (seed % 4 == 3) some that it may undercut
+    last = np.full(channels + 1, -1, dtype=np.int64)
+    if seed % 4 == 3:
+        last[1:] = rng.integers(-1, 3, channels)
+    if seed % 4 == 1:
+        ids[rng.integers(n)] = rng.choice([0, channels + 1])
+    elif seed % 4 == 2:
+        times = times[rng.permutation(n)]
+    block = MessageBlock.from_payloads(ids, times, [b"x"] * n)
+    expected: np.ndarray | None = np.zeros((3, channels + 1), dtype=np.int64)
+    previous = dict(enumerate(last.tolist()))
+    for i, (c, t) in enumerate(zip(ids.tolist(), times.tolist(), strict=True)):
+        if expected is None:
+            break
+        if not 1 <= c <= channels or t < previous[c]:
+            expected = None
+            break
+        if expected[1, c] == 0:
+            expected[0, c] = i
+        expected[1, c] += 1
+        expected[2, c] = previous[c] = t
+    found = block.channels(last)
+    if expected is None:
+        assert found is None
+    else:
+        assert found is not None and found.tolist() == expected.tolist()
+    if seed % 4 == 0:
+        assert found is not None  # the test meets both answers
+
+
 #: the writer's path after `cablesim warmup`, in a process of its own (numba's signatures of a
 #: fresh process): the kernels must need no signature that compile_writer_kernels did not compile
 WARM_SCRIPT = """
@@ -149,6 +188,7 @@ from cablesim.recording.protobuf import RecordEncoder
 
 _kernels.compile_writer_kernels()
 kernels = (
+    _kernels.block_channels,
     _kernels.json_rows,
     _kernels.protobuf_rows,
     _kernels.chunk_messages,

@@ -15,6 +15,7 @@ import numpy as np
 from numba import njit
 
 __all__ = [
+    "block_channels",
     "chunk_messages",
     "compile_writer_kernels",
     "json_rows",
@@ -173,6 +174,35 @@ def protobuf_rows(
             first = r * row_bytes + 8 * segments[s, 1]
             _copy(out, at + segments[s, 0], values, first, first + 8 * segments[s, 2])
         ends[r] = at = _copy_piece(out, at + size, strings, string_ends, codes[r])
+
+
+@njit(cache=True, nogil=True)
+def block_channels(
+    channel_ids: np.ndarray,
+    log_times: np.ndarray,
+    last: np.ndarray,
+    first: np.ndarray,
+    counts: np.ndarray,
+    final: np.ndarray,
+) -> bool:
+    """Whether a block's messages (channel ids, log times [ns]) may follow a log whose channel
+    ``c`` (1 … ``last.shape[0]`` − 1) had its last message at ``last[c]`` (−1: none): every id
+    one of those channels, each channel's times non-decreasing from ``last[c]`` on. Per
+    channel its first message's index, its message count and its last time go to ``first``,
+    ``counts`` (zeros on entry) and ``final``; it stops at the first message that fails."""
+    n_channels = last.shape[0]
+    for i in range(channel_ids.shape[0]):
+        channel = channel_ids[i]
+        if channel < 1 or channel >= n_channels:
+            return False
+        time = log_times[i]
+        if time < (last[channel] if counts[channel] == 0 else final[channel]):
+            return False
+        if counts[channel] == 0:
+            first[channel] = i
+        counts[channel] += 1
+        final[channel] = time
+    return True
 
 
 @njit(cache=True, nogil=True)
@@ -460,5 +490,6 @@ def compile_writer_kernels() -> None:
     writer.add_channel("/warmup", "json", 0)
     for data, ends in blocks:
         block = MessageBlock.of_channel(1, np.arange(2), data, ends)
+        block.channels(np.full(2, -1, dtype=np.int64))
         writer.add_packed(block.channel_ids, block.log_times, block.data, block.starts, block.sizes)
     writer.finish()

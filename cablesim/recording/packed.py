@@ -73,6 +73,25 @@ class MessageBlock:
             np.concatenate([p.sizes for p in parts])[order],
         )
 
+    def channels(self, last: np.ndarray) -> np.ndarray | None:
+        """Per channel ``c`` (1 … ``last.shape[0]`` − 1; rows of the (3, channels) result) the
+        index of its first message, its message count and its last log time [ns], in one
+        compiled pass (:func:`cablesim.recording._kernels.block_channels`) — or ``None`` where a
+        message is on no such channel or a channel's times go back, from ``last[c]`` (its last
+        log time before the block [ns], −1 for none, int64) on."""
+        from cablesim.recording._kernels import block_channels
+
+        found = np.zeros((3, last.shape[0]), dtype=np.int64)
+        ok = block_channels(
+            np.ascontiguousarray(self.channel_ids, dtype=np.int64),
+            np.ascontiguousarray(self.log_times, dtype=np.int64),
+            last,
+            found[0],
+            found[1],
+            found[2],
+        )
+        return found if ok else None
+
     def payload(self, i: int) -> bytes:
         """The payload of message ``i``."""
         start = int(self.starts[i])

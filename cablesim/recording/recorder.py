@@ -356,37 +356,52 @@ class Recorder:
         n = len(block)
         if n == 0:
             return
+        # channel ids run 1 … N: the record channels, then the extra ones
+        ids = range(1, len(self._last_ns) + 1)
+        last = np.array([-1, *(self._last_ns[c] for c in ids)], dtype=np.int64)
+        found = block.channels(last)
+        if found is None:  # a bad channel or time: the checks one channel at a time say which
+            self._refuse(block)
+            raise RecordingError(f"{self.path}: the block's channels or times are out of order")
+        first, counts, final = found
+        present = np.flatnonzero(counts).tolist()
+        records = 0
+        topics = self._channel_ids
+        for topic, channel_id in topics.items():
+            if counts[channel_id]:
+                records += int(counts[channel_id])
+                if channel_id not in self._validated:
+                    self._check_first(topic, block.payload(int(first[channel_id])))
+                    self._validated.add(channel_id)
+        self._last_ns.update(zip(present, final[present].tolist(), strict=True))
+        # deque.append is atomic: the block is queued whole or not at all
+        self._queue.append((block, None, None))
+        self._count += records
+        self._raw_count += n - records
+        self._kick(_MAX_QUEUED_BATCHES)
+
+    def _refuse(self, block: MessageBlock) -> None:
+        """Raise what is wrong with a block's channels or times (the first channel, by id,
+        on which the block goes wrong; the schema of its record channels checked on the way,
+        as :meth:`record_packed` checks them)."""
         ids, stamps = block.channel_ids, block.log_times
         channels = [int(c) for c in np.unique(ids)]
         topics = {i: t for t, i in (*self._channel_ids.items(), *self._raw_ids.items())}
         unknown = sorted(set(channels) - topics.keys())
         if unknown:
             raise RecordingError(f"{self.path}: no channel ids {unknown} (have {topics})")
-        sorted_as_a_whole = not bool(np.any(stamps[1:] < stamps[:-1]))
-        last: dict[int, int] = {}
-        records = 0
         for channel_id in channels:
             where = np.flatnonzero(ids == channel_id)
             t = stamps[where]
-            if not sorted_as_a_whole and bool(np.any(t[1:] < t[:-1])):
+            if bool(np.any(t[1:] < t[:-1])):
                 raise RecordingError(f"{topics[channel_id]}: time went back in the batch")
             if int(t[0]) < self._last_ns[channel_id]:
                 raise RecordingError(
                     f"{topics[channel_id]}: time went back from "
                     f"{self._last_ns[channel_id] * 1e-9} s to {int(t[0]) * 1e-9} s"
                 )
-            last[channel_id] = int(t[-1])
-            if channel_id in self._channel_ids.values():
-                records += where.shape[0]
-                if channel_id not in self._validated:
-                    self._check_first(topics[channel_id], block.payload(int(where[0])))
-                    self._validated.add(channel_id)
-        self._last_ns.update(last)
-        # deque.append is atomic: the block is queued whole or not at all
-        self._queue.append((block, None, None))
-        self._count += records
-        self._raw_count += n - records
-        self._kick(_MAX_QUEUED_BATCHES)
+            if channel_id in self._channel_ids.values() and channel_id not in self._validated:
+                self._check_first(topics[channel_id], block.payload(int(where[0])))
 
     def add_metadata(self, name: str, data: Mapping[str, str]) -> None:
         """A further metadata record ``name``, written when the log is finished (before its
