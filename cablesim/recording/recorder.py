@@ -35,18 +35,19 @@ from typing import Any, Literal
 
 import numpy as np
 import orjson
+import zstandard
 
 from cablesim.recording import protobuf as _protobuf
 from cablesim.recording import sink as _sink
 from cablesim.recording.decode import ENCODINGS, decode_json, protobuf_decoder
 from cablesim.recording.errors import RecordingError
+from cablesim.recording.mcap_writer import ZstdSettings
 from cablesim.recording.packed import MessageBlock
 from cablesim.recording.schema import SCHEMA_NAME, record_schema, validate
 
 __all__ = [
     "ANALYTIC_TOPIC",
-    "CHUNK_ZSTD_LEVEL",
-    "CHUNK_ZSTD_LEVELS",
+    "CHUNK_ZSTD",
     "DEFAULT_BATCH",
     "DEFAULT_CHUNK_SIZE",
     "METADATA_NAME",
@@ -63,14 +64,34 @@ METADATA_NAME = "cablesim"
 #: ~250 records: a killed process loses at most that many plus one batch, and zstd still gets
 #: most of its ratio (JSON numbers repeat their leading digits from step to step).
 DEFAULT_CHUNK_SIZE = 256 * 1024
-#: zstd level of a log's chunks by encoding of its records. JSON: level 1 takes half the CPU of
-#: level 3 (``mcap.Writer``'s, :data:`~cablesim.recording.mcap_writer.ZSTD_LEVEL`) on the seed
-#: scenarios' records and compresses them better (~4.8× against ~4.1×; level −1 would halve the
-#: ratio). Protobuf: level −1, 0.41 against 0.68 µs per record of paper 001's robot at level 1
-#: for a ratio of 1.88× against 1.91× (``tools/bench.py --writer``, docs/performance.md).
-CHUNK_ZSTD_LEVELS: dict[str, int] = {"json": 1, "protobuf": -1}
-#: the default (JSON) logs' level
-CHUNK_ZSTD_LEVEL = CHUNK_ZSTD_LEVELS["json"]
+#: How a log's chunks are compressed, by encoding of its records (zstd parameters:
+#: :func:`~cablesim.recording.mcap_writer.chunk_compressor`). Both use zstd's "fast" strategy
+#: with a 256 kB window (a whole chunk) and a hash table of 2¹³ entries (32 kB: it stays in the
+#: first-level cache; level 1 takes 2¹⁴ for a chunk). JSON: matches of 7 bytes or more (a
+#: number's leading digits and its separator), the ratio of level 1 (within 0.5 %) at 26–30 %
+#: less CPU on the seed scenarios' chunks. Protobuf: matches of 6 bytes, every second position
+#: tried where nothing matched (``target_length`` 1), the ratio of level −1 at 15–26 % less
+#: CPU. docs/performance.md gives the numbers. A reader needs nothing but zstd.
+CHUNK_ZSTD: dict[str, ZstdSettings] = {
+    "json": {
+        "window_log": 18,
+        "chain_log": 13,
+        "hash_log": 13,
+        "search_log": 1,
+        "min_match": 7,
+        "target_length": 0,
+        "strategy": zstandard.STRATEGY_FAST,
+    },
+    "protobuf": {
+        "window_log": 18,
+        "chain_log": 13,
+        "hash_log": 13,
+        "search_log": 1,
+        "min_match": 6,
+        "target_length": 1,
+        "strategy": zstandard.STRATEGY_FAST,
+    },
+}
 #: Records queued before the writer thread is woken: amortises the thread hand-off (tens of µs)
 #: over many records while keeping what a killed process loses small.
 DEFAULT_BATCH = 128
@@ -199,9 +220,9 @@ class Recorder:
             *(("add_channel", (topic, i)) for i, topic in enumerate(extras, start=2)),
         ]
         if self.mode == "process":
-            self._start_process(fd, chunk_size, CHUNK_ZSTD_LEVELS[encoding], calls)
+            self._start_process(fd, chunk_size, CHUNK_ZSTD[encoding], calls)
         else:
-            self._sink = _sink.McapSink(fd, chunk_size, _library(), CHUNK_ZSTD_LEVELS[encoding])
+            self._sink = _sink.McapSink(fd, chunk_size, _library(), CHUNK_ZSTD[encoding])
             for method, args in calls:
                 getattr(self._sink, method)(*args)
         self._thread = threading.Thread(target=self._run, name=f"mcap writer {self.path.name}")
@@ -335,37 +356,52 @@ class Recorder:
         n = len(block)
         if n == 0:
             return
+        # channel ids run 1 … N: the record channels, then the extra ones
+        ids = range(1, len(self._last_ns) + 1)
+        last = np.array([-1, *(self._last_ns[c] for c in ids)], dtype=np.int64)
+        found = block.channels(last)
+        if found is None:  # a bad channel or time: the checks one channel at a time say which
+            self._refuse(block)
+            raise RecordingError(f"{self.path}: the block's channels or times are out of order")
+        first, counts, final = found
+        present = np.flatnonzero(counts).tolist()
+        records = 0
+        topics = self._channel_ids
+        for topic, channel_id in topics.items():
+            if counts[channel_id]:
+                records += int(counts[channel_id])
+                if channel_id not in self._validated:
+                    self._check_first(topic, block.payload(int(first[channel_id])))
+                    self._validated.add(channel_id)
+        self._last_ns.update(zip(present, final[present].tolist(), strict=True))
+        # deque.append is atomic: the block is queued whole or not at all
+        self._queue.append((block, None, None))
+        self._count += records
+        self._raw_count += n - records
+        self._kick(_MAX_QUEUED_BATCHES)
+
+    def _refuse(self, block: MessageBlock) -> None:
+        """Raise what is wrong with a block's channels or times (the first channel, by id,
+        on which the block goes wrong; the schema of its record channels checked on the way,
+        as :meth:`record_packed` checks them)."""
         ids, stamps = block.channel_ids, block.log_times
         channels = [int(c) for c in np.unique(ids)]
         topics = {i: t for t, i in (*self._channel_ids.items(), *self._raw_ids.items())}
         unknown = sorted(set(channels) - topics.keys())
         if unknown:
             raise RecordingError(f"{self.path}: no channel ids {unknown} (have {topics})")
-        sorted_as_a_whole = not bool(np.any(stamps[1:] < stamps[:-1]))
-        last: dict[int, int] = {}
-        records = 0
         for channel_id in channels:
             where = np.flatnonzero(ids == channel_id)
             t = stamps[where]
-            if not sorted_as_a_whole and bool(np.any(t[1:] < t[:-1])):
+            if bool(np.any(t[1:] < t[:-1])):
                 raise RecordingError(f"{topics[channel_id]}: time went back in the batch")
             if int(t[0]) < self._last_ns[channel_id]:
                 raise RecordingError(
                     f"{topics[channel_id]}: time went back from "
                     f"{self._last_ns[channel_id] * 1e-9} s to {int(t[0]) * 1e-9} s"
                 )
-            last[channel_id] = int(t[-1])
-            if channel_id in self._channel_ids.values():
-                records += where.shape[0]
-                if channel_id not in self._validated:
-                    self._check_first(topics[channel_id], block.payload(int(where[0])))
-                    self._validated.add(channel_id)
-        self._last_ns.update(last)
-        # deque.append is atomic: the block is queued whole or not at all
-        self._queue.append((block, None, None))
-        self._count += records
-        self._raw_count += n - records
-        self._kick(_MAX_QUEUED_BATCHES)
+            if channel_id in self._channel_ids.values() and channel_id not in self._validated:
+                self._check_first(topics[channel_id], block.payload(int(where[0])))
 
     def add_metadata(self, name: str, data: Mapping[str, str]) -> None:
         """A further metadata record ``name``, written when the log is finished (before its
@@ -518,7 +554,7 @@ class Recorder:
             pass
 
     def _start_process(
-        self, fd: int, chunk_size: int, level: int, calls: list[tuple[str, tuple[Any, ...]]]
+        self, fd: int, chunk_size: int, zstd: ZstdSettings, calls: list[tuple[str, tuple[Any, ...]]]
     ) -> None:
         try:
             self._process = subprocess.Popen(
@@ -539,7 +575,7 @@ class Recorder:
         except OSError:
             pass  # the default 64 KiB pipe works, it only blocks sooner
         self._send(
-            _sink.call_frame("open", chunk_size, _library(), level)
+            _sink.call_frame("open", chunk_size, _library(), zstd)
             + b"".join(_sink.call_frame(method, *args) for method, args in calls)
         )
 
