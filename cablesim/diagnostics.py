@@ -43,12 +43,9 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from cablesim.control.tension_solution import BOUND_TOL
-from cablesim.settling import EVALUATION_METHODS, SettlingTracker
-from cablesim.workspace.interference import (
-    THROUGH_TOL,
-    InterferenceModel,
-    rotations_from_quaternions,
-)
+from cablesim.evaluation import KernelChoice
+from cablesim.settling import SettlingTracker
+from cablesim.workspace.interference import InterferenceModel, rotations_from_quaternions
 
 if TYPE_CHECKING:
     from cablesim.robot import Robot
@@ -123,8 +120,7 @@ class RunDiagnostics:
     """
 
     def __init__(self, robot: Robot, record_period: float, method: str = "auto") -> None:
-        if method not in EVALUATION_METHODS:
-            raise ValueError(f"method must be one of {EVALUATION_METHODS}, got {method!r}")
+        choice = KernelChoice(method, _kernel, "the diagnostics kernel")
         from cablesim.workspace.compute import default_tension_max
         from cablesim.workspace.geometry import GRID_DIM
 
@@ -140,7 +136,7 @@ class RunDiagnostics:
         from cablesim.workspace.compute import frame_bounds
 
         self.frame_low, self.frame_high = frame_bounds(anchors, self._dims)
-        ids = robot._actuator_ids
+        ids = robot.kernel_ids()["actuators"]
         limited = model.actuator_ctrllimited[ids].astype(bool)
         lo = np.where(limited, model.actuator_ctrlrange[ids, 0], -np.inf)
         hi = np.where(limited, model.actuator_ctrlrange[ids, 1], np.inf)
@@ -161,13 +157,9 @@ class RunDiagnostics:
         """CPU time spent evaluating the records [s] (of the thread that evaluates them)"""
         self.counts = {key: ConditionCount() for key in CONDITIONS}
         self.tracking = SettlingTracker("cached" if method == "cached" else "auto")
-        self._cached_only = method == "cached"  # the kernel's cache not looked at yet
-        self._interference_method = "auto"  # of the numpy evaluation
         self._rows: list[tuple[float, Any, Any, Any, Any, Any]] = []
-        self._kernel = None if method == "numpy" else _kernel()
-        if method == "numba" and self._kernel is None:
-            raise RuntimeError("numba is not available for the diagnostics kernel")
-        if self._kernel is not None:
+        self._choice = choice
+        if choice.kernel is not None:
             self._kernel_inputs = self._kernel_arguments()
             # per condition: the names of the columns of the kernel's ``which``
             cables = self.cable_names
@@ -183,21 +175,6 @@ class RunDiagnostics:
         (the same products and sums the numpy evaluation forms)."""
         m = len(self.cable_names)
         model = self.interference
-        radii, frames = model._pulleys()
-        i, j = model.pairs[:, 0], model.pairs[:, 1]
-        interference = (
-            model._c("anchors"),
-            radii,
-            frames,
-            model._c("attachments"),
-            np.ascontiguousarray(model.pairs, dtype=np.int64),
-            model._c("box_centers"),
-            model._c("box_rotations"),
-            model._c("box_half"),
-            model._c("hull_normals"),
-            model._c("hull_offsets"),
-            float(THROUGH_TOL),
-        )
         return (
             bool(self.slack_applies),
             float(SLACK_TENSION),
@@ -206,8 +183,8 @@ class RunDiagnostics:
             np.ascontiguousarray(self.frame_high + FRAME_TOL, dtype=float),
             np.ascontiguousarray(self._command_high_at, dtype=float),
             np.ascontiguousarray(self._command_low_at, dtype=float),
-            np.ascontiguousarray(0.5 * (model.diameter[i] + model.diameter[j]), dtype=float),
-            interference,
+            model.contact_distances(),
+            model.kernel_arguments(),
         )
 
     # ------------------------------------------------------------------------------ feeding
@@ -279,22 +256,16 @@ class RunDiagnostics:
     def _evaluate(self, t: np.ndarray, *columns: np.ndarray) -> None:
         """Count the conditions of the records at times ``t`` (``columns``: position,
         orientation, tension, command, as :meth:`add_rows` takes them)."""
-        if self._kernel is not None:
+        kernel = self._choice.kernel
+        if kernel is not None:
             rows, first, which = self._out_rows, self._out_first, self._out_which
             contiguous = (np.ascontiguousarray(c, dtype=float) for c in columns)
             arguments = (*contiguous, *self._kernel_inputs, rows, first, which)
-            if self._cached_only:  # looked at once, at the first block
-                from cablesim.compiled._cache import kernel_cached
-
-                self._cached_only = False
-                if not kernel_cached(self._kernel, *arguments):
-                    # not compiled: numpy for the whole run, the interference test's too
-                    self._kernel, self._interference_method = None, "numpy"
-        if self._kernel is None:
+        if kernel is None or not self._choice.use_kernel(*arguments):
             self._evaluate_numpy(t, *columns)
             return
         self.records += t.size
-        self._kernel(*arguments)
+        kernel(*arguments)
         for index, key in enumerate(CONDITIONS):
             n = int(rows[index])
             if not n:
@@ -334,7 +305,8 @@ class RunDiagnostics:
             q = np.where(finite[:, None], orientation, [1.0, 0.0, 0.0, 0.0])
             pos = np.where(finite[:, None], position, 0.0)
             rotations = rotations_from_quaternions(q)
-            result = self.interference.check(pos, rotations, self._interference_method)
+            # a "cached" fall-back: the interference test in numpy too (its kernel would compile)
+            result = self.interference.check(pos, rotations, self._choice.inner_method)
             self._count("cable_cable", t, result.pair_hit & finite[:, None], self._pair_names)
             self._count("cable_platform", t, result.through & finite[:, None], self.cable_names)
 

@@ -23,33 +23,27 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
-__all__ = ["EVALUATION_METHODS", "SETTLING_FRACTION", "SettlingTracker", "settling_metrics"]
+from cablesim.evaluation import KernelChoice
+
+__all__ = ["SETTLING_FRACTION", "SettlingTracker", "settling_metrics"]
 
 #: the settling band as a fraction of the reference's travel (the classic 2 % criterion): a step
 #: of 0.1414 m has settled once the error stays within 2.8 mm
 SETTLING_FRACTION = 0.02
 
 
-#: how a block of records is evaluated: by the block's numba kernel ("numba"), by the numpy
-#: reference ("numpy"), by the kernel where numba imports ("auto"), or by the kernel only where
-#: its machine code is already in numba's cache ("cached"); the run diagnostics take the same
-EVALUATION_METHODS = ("auto", "numba", "numpy", "cached")
-
-
 class SettlingTracker:
     """The final error and the settling time of the records fed so far (see the module
     docstring); feed blocks in time order with :meth:`add`, read :meth:`metrics`.
 
-    ``method``: how a block's arrays are evaluated: "numba"
-    (:mod:`cablesim.settling_kernel`, one pass), "numpy" (the reference), "auto" (numba
+    ``method``: how a block's arrays are evaluated (:class:`cablesim.evaluation.KernelChoice`):
+    "numba" (:mod:`cablesim.settling_kernel`, one pass), "numpy" (the reference), "auto" (numba
     where it imports; loaded on the first block), or "cached" (numba where its machine code is
     in numba's cache at the first block, else numpy: no compile on the caller's way)."""
 
     def __init__(self, method: str = "auto") -> None:
-        if method not in EVALUATION_METHODS:
-            raise ValueError(f"method must be one of {EVALUATION_METHODS}, got {method!r}")
-        self._method = method
-        self._kernel: Any = None  # the kernel and its output buffers, on the first block
+        self._choice = KernelChoice(method, _kernel, "the settling kernel")
+        self._out: Any = None  # the kernel's output buffers, on the first block
         self._start: Any = None  # the platform's position at the first record
         self._travel = 0.0  # [m] largest |reference − start| so far (NaN once one is NaN)
         self._records = 0
@@ -77,10 +71,11 @@ class SettlingTracker:
             return
         if self._start is None:
             self._start = p[0].copy()
-        if self._kernel is None and self._method != "numpy":
-            self._kernel = _kernel(self._method == "numba")
-        if self._kernel:
-            kernel, out, index = self._kernel
+        kernel = self._choice.kernel
+        if kernel is not None:
+            if self._out is None:
+                self._out = np.zeros(2), np.zeros(2, dtype=np.int64)
+            out, index = self._out
             previous = r[0] if self._reference is None else self._reference
             arguments = (
                 np.ascontiguousarray(p),
@@ -92,12 +87,7 @@ class SettlingTracker:
                 out,
                 index,
             )
-            if self._method == "cached":  # looked at once: numpy for the run if not compiled
-                from cablesim.compiled._cache import kernel_cached
-
-                self._method = "auto" if kernel_cached(kernel, *arguments) else "numpy"
-                self._kernel = self._kernel if self._method == "auto" else False
-        if self._kernel:
+        if kernel is not None and self._choice.use_kernel(*arguments):
             kernel(*arguments)
             self._travel, self._final_error = float(out[0]), float(out[1])
             start, last = int(index[0]), int(index[1])
@@ -158,18 +148,13 @@ class SettlingTracker:
         return out
 
 
-def _kernel(required: bool) -> Any:
-    """(:func:`cablesim.settling_kernel.settling_rows`, its output buffers), or ``False``
-    without numba (``required``: RuntimeError instead)."""
-    import numpy as np
-
+def _kernel() -> Any:
+    """:func:`cablesim.settling_kernel.settling_rows`, or ``None`` without numba."""
     try:
         from cablesim.settling_kernel import settling_rows
     except ImportError:
-        if required:
-            raise RuntimeError("numba is not available for the settling kernel") from None
-        return False
-    return settling_rows, np.zeros(2), np.zeros(2, dtype=np.int64)
+        return None
+    return settling_rows
 
 
 def settling_metrics(

@@ -165,7 +165,8 @@ def _resolve(
             f"[{t_min:g}, {float(np.min(t_max)):g}] N hold the platform at ({pose}): {err}"
         ) from None
     t = np.asarray(solution.tensions, dtype=float)
-    stiffness = model.tendon_stiffness[robot._tendon_ids]
+    named = robot.kernel_ids()
+    stiffness = model.tendon_stiffness[named["tendons"]]
     rest = state.cable_length - t / stiffness
     if not np.all(rest > 0.0):
         raise EquilibriumUnavailable(
@@ -175,7 +176,7 @@ def _resolve(
     robot.set_rest_lengths(rest)
     # holding commands: with the command at zero, each winch DOF feels a force f0 (its cable's
     # pull, friction is zero at rest); the actuator adds gear·u there, so u = −f0/gear
-    ids = robot._actuator_ids
+    ids = named["actuators"]
     data.ctrl[ids] = 0.0
     robot.forward()
     force = np.zeros(model.nv)

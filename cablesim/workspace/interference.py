@@ -44,6 +44,7 @@ __all__ = [
     "InterferenceResult",
     "attachment_hull",
     "interference_free_map",
+    "interference_kernel",
     "rotations_from_quaternions",
     "save_interference_map",
     "segment_box_chords",
@@ -256,9 +257,10 @@ def segment_box_distances(
     return np.where(s0 <= s1, 0.0, np.minimum(ends, edges))
 
 
-def _kernel() -> Any:
-    """The numba kernel (compiled or loaded from numba's cache on first use), None without
-    numba."""
+def interference_kernel() -> Any:
+    """The numba kernel :func:`cablesim.workspace.interference_kernel.check_block` (compiled or
+    loaded from numba's cache on its first call; it takes :meth:`InterferenceModel.kernel_arguments`
+    then the poses and the outputs), ``None`` without numba."""
     try:
         from cablesim.workspace.interference_kernel import check_block
     except ImportError:
@@ -385,9 +387,6 @@ class InterferenceModel:
             swivel_radii=radii,
         )
 
-    def _c(self, name: str) -> np.ndarray:
-        return np.ascontiguousarray(getattr(self, name), dtype=float)
-
     def pair_names(self) -> list[str]:
         """ "cable_i/cable_j" of each checked pair."""
         return [f"{self.cable_names[i]}/{self.cable_names[j]}" for i, j in self.pairs]
@@ -408,9 +407,45 @@ class InterferenceModel:
             )
         return start
 
-    def _pulleys(self) -> tuple[np.ndarray, np.ndarray]:
-        """The swivels as the numba kernel takes them (``per_cable``)."""
-        return per_cable(len(self.anchors), self.swivel_rows, self.swivel_frames, self.swivel_radii)
+    def kernel_arguments(self) -> tuple[Any, ...]:
+        """The model as :func:`cablesim.workspace.interference_kernel.check_block` takes it, the
+        arguments before the poses (every kernel that runs the interference test passes these):
+
+        ``(anchors, radii, frames, attachments, pairs, box_centers, box_rotations, box_half,
+        hull_normals, hull_offsets, through_tol)``: A_i in the world [m] (m, 3); the swivel
+        pulleys one row per cable, r_p [m] (m,) (0: no pulley) and R_P (m, 3, 3) (the identity
+        there); b_i in the platform frame relative to ``platform_center`` [m] (m, 3); the checked
+        pairs, int64 (P, 2); the platform boxes' centres [m] (B, 3), axes (B, 3, 3) and half
+        sizes [m] (B, 3); the attachments' hull, normals (F, 3) and offsets [m] (F,); and
+        :data:`THROUGH_TOL` [m] (float). The arrays are C-contiguous float64 (the pairs int64),
+        copies where the fields are not.
+        """
+
+        def c(a: np.ndarray) -> np.ndarray:
+            return np.ascontiguousarray(a, dtype=float)
+
+        radii, frames = per_cable(
+            len(self.anchors), self.swivel_rows, self.swivel_frames, self.swivel_radii
+        )
+        return (
+            c(self.anchors),
+            radii,
+            frames,
+            c(self.attachments),
+            np.ascontiguousarray(self.pairs, dtype=np.int64),
+            c(self.box_centers),
+            c(self.box_rotations),
+            c(self.box_half),
+            c(self.hull_normals),
+            c(self.hull_offsets),
+            float(THROUGH_TOL),
+        )
+
+    def contact_distances(self) -> np.ndarray:
+        """The distance [m] below which the two cables of each checked pair touch, shape (P,):
+        the sum of their radii (half the sum of their diameters)."""
+        i, j = self.pairs[:, 0], self.pairs[:, 1]
+        return np.ascontiguousarray(0.5 * (self.diameter[i] + self.diameter[j]), dtype=float)
 
     def check(
         self, positions: np.ndarray, rotations: np.ndarray, method: str = "auto"
@@ -426,31 +461,12 @@ class InterferenceModel:
         positions = np.ascontiguousarray(positions, dtype=float)
         rotations = np.ascontiguousarray(np.broadcast_to(rotations, (len(positions), 3, 3)))
         if method != "numpy":
-            kernel = _kernel()
+            kernel = interference_kernel()
             if kernel is not None:
                 dist = np.empty((len(positions), len(self.pairs)))
                 through = np.empty((len(positions), len(self.anchors)), dtype=np.bool_)
-                radii, frames = self._pulleys()
-                kernel(
-                    self._c("anchors"),
-                    radii,
-                    frames,
-                    self._c("attachments"),
-                    np.ascontiguousarray(self.pairs, dtype=np.int64),
-                    self._c("box_centers"),
-                    self._c("box_rotations"),
-                    self._c("box_half"),
-                    self._c("hull_normals"),
-                    self._c("hull_offsets"),
-                    THROUGH_TOL,
-                    positions,
-                    rotations,
-                    dist,
-                    through,
-                )
-                i, j = self.pairs[:, 0], self.pairs[:, 1]
-                hit = dist < 0.5 * (self.diameter[i] + self.diameter[j])
-                return InterferenceResult(dist, hit, through)
+                kernel(*self.kernel_arguments(), positions, rotations, dist, through)
+                return InterferenceResult(dist, dist < self.contact_distances(), through)
             if method == "numba":
                 raise RuntimeError("numba is not available for the interference kernel")
         n, m = positions.shape[0], len(self.anchors)
@@ -469,7 +485,7 @@ class InterferenceModel:
         i, j = self.pairs[:, 0], self.pairs[:, 1]
         if len(self.pairs):
             dist = _distances(anchors[:, :, i], cable[:, :, i], anchors[:, :, j], cable[:, :, j])
-            hit = dist < 0.5 * (self.diameter[i] + self.diameter[j])
+            hit = dist < self.contact_distances()
         else:
             dist = np.zeros((n, 0))
             hit = np.zeros((n, 0), dtype=bool)
