@@ -214,6 +214,37 @@ def _apply_q(V, beta, r, c, x):
 
 
 @njit(cache=True)
+def _solve_r(A, k, b, x):
+    """x[:k] ← R⁻¹ b[:k] for the upper triangle R of A[:k, :k] (back substitution)."""
+    for q in range(k - 1, -1, -1):
+        s = b[q]
+        for qq in range(q + 1, k):
+            s -= A[q, qq] * x[qq]
+        x[q] = s / A[q, q]
+
+
+@njit(cache=True)
+def _solve_rt(A, k, x):
+    """x[:k] ← R⁻ᵀ x[:k] in place for the upper triangle R of A[:k, :k] (forward
+    substitution)."""
+    for q in range(k):
+        s = x[q]
+        for qq in range(q):
+            s -= A[qq, q] * x[qq]
+        x[q] = s / A[q, q]
+
+
+@njit(cache=True)
+def _reduced_cost(W, i, gi, lam):
+    """g_i − W_iᵀ λ: the multiplier of cable i's bound for the gradient entry ``gi`` and the
+    multipliers λ (n,) of W t = w."""
+    mu = gi
+    for q in range(lam.shape[0]):
+        mu -= W[q, i] * lam[q]
+    return mu
+
+
+@njit(cache=True)
 def minimum_norm(W, w, t_out):
     """:func:`minimum_norm_in` with work arrays of its own (two allocations per call: for
     callers outside a control period)."""
@@ -363,11 +394,7 @@ def _least_violation(W, w, lo, hi, t, state, res, work):
                 p[nf + k] = -res[k]
             x = p[nf:]
             _apply_qt(V, beta, n, nf, x)
-            for a in range(nf - 1, -1, -1):
-                s = x[a]
-                for b in range(a + 1, nf):
-                    s -= A[a, b] * p[b]
-                p[a] = s / A[a, a]
+            _solve_r(A, nf, x, p)
             if _step_to_bound(t, p, F, nf, lo, hi, 1.0, state) < 0:
                 at_min = True
             continue
@@ -518,19 +545,13 @@ def _objective_phase(method, W, wt, lo, hi, t_ref, rho, cost, t, state, work):
         for a in range(nf):
             p[a] = g[F[a]]
         _apply_qt(V, beta, nf, n, p)
-        for q in range(n - 1, -1, -1):
-            s = p[q]
-            for qq in range(q + 1, n):
-                s -= A[q, qq] * lam[qq]
-            lam[q] = s / A[q, q]
+        _solve_r(A, n, p, lam)
         best = 0.0
         pick = -1
         for i in range(m):
             if state[i] == _FREE or lo[i] == hi[i]:
                 continue
-            mu = g[i]
-            for q in range(n):
-                mu -= W[q, i] * lam[q]
+            mu = _reduced_cost(W, i, g[i], lam)
             score = -mu if state[i] == _AT_LOWER else mu
             if score > _ZERO_REL * gscale and score > best:
                 best = score
@@ -541,9 +562,8 @@ def _objective_phase(method, W, wt, lo, hi, t_ref, rho, cost, t, state, work):
                 s = wt[q]
                 for i in range(m):
                     s -= W[q, i] * t[i]
-                for qq in range(q):
-                    s -= A[qq, q] * p[qq]
-                p[q] = s / A[q, q]
+                p[q] = s
+            _solve_rt(A, n, p)
             for a in range(n, nf):
                 p[a] = 0.0
             _apply_q(V, beta, nf, n, p)
@@ -642,10 +662,8 @@ def _verified_guess(method, W, w, lo, hi, t_ref, rho, cost, t_out, work):
         if not abs(A[q, q]) > _ZERO_REL * rscale:
             return False  # the free columns are (nearly) dependent: no vertex
     for q in range(n):
-        s = res[q]
-        for qq in range(q):
-            s -= A[qq, q] * p[qq]
-        p[q] = s / A[q, q]
+        p[q] = res[q]
+    _solve_rt(A, n, p)
     _apply_q(V, beta, n, n, p)
     for a in range(n):
         k = F[a]
@@ -658,17 +676,11 @@ def _verified_guess(method, W, w, lo, hi, t_ref, rho, cost, t_out, work):
     for k in range(m):
         gscale = max(gscale, abs(cost[k]))
     _apply_qt(V, beta, n, n, p)
-    for q in range(n - 1, -1, -1):
-        s = p[q]
-        for qq in range(q + 1, n):
-            s -= A[q, qq] * lam[qq]
-        lam[q] = s / A[q, q]
+    _solve_r(A, n, p, lam)
     for k in range(m):
         if last[k] == _FREE or lo[k] == hi[k]:
             continue
-        mu = cost[k]
-        for q in range(n):
-            mu -= W[q, k] * lam[q]
+        mu = _reduced_cost(W, k, cost[k], lam)
         score = mu if last[k] == _AT_LOWER else -mu
         if not score > _UNIQUE_REL * gscale:
             return False
