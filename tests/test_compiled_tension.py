@@ -150,7 +150,10 @@ def _kernel(
     t_ref: np.ndarray,
     rho: np.ndarray,
     cost: np.ndarray,
+    work: object = None,
 ) -> tuple[int, np.ndarray, np.ndarray]:
+    """(result code, tensions, info) of the kernel; ``work``: the work arrays to reuse (as a
+    controller's kernel does from period to period), fresh ones by default."""
     m = W.shape[1]
     out = np.full(m, -1.0)
     info = np.full(2, -1.0)
@@ -166,7 +169,7 @@ def _kernel(
         cost,
         out,
         info,
-        tension_work(*W.shape),
+        tension_work(*W.shape) if work is None else work,
     )
     return code, out, info
 
@@ -308,6 +311,70 @@ def test_feasible_lp_matches_highs_and_daqp(size: str) -> None:
         assert expected_code == RESULT_OPTIMAL
         unique += _check_lp(W, w, lo, hi, cost, t, expected, f"case {k}")
     assert unique > N_RANDOM // 2
+
+
+# --- warm start: the last period's active set ----------------------------------------------------
+
+# periods of the path of test_warm_start_along_a_path
+N_PATH = 200
+
+
+def _path_layout(size: str, s: float) -> np.ndarray:
+    """W, shape (n, m), at the pose a fraction s ∈ [0, 1] along a straight move of the layout."""
+    if size == "point_4x2":
+        return point_structure_matrix(SQUARE_ANCHORS, np.array([-0.5 + s, 0.3 - 0.6 * s]))
+    if size == "planar_4x3":
+        pose = np.array([-0.4 + 0.8 * s, 0.2, -0.3 + 0.6 * s])
+        return planar_structure_matrix(SQUARE_ANCHORS, PLANAR_ATTACHMENTS, pose)
+    rotation = Rotation.from_rotvec([0.2 * s, -0.1, 0.3 * s]).as_matrix()
+    position = np.array([-0.3 + 0.6 * s, 0.1, 0.2 - 0.4 * s])
+    return spatial_structure_matrix(SPATIAL_ANCHORS, SPATIAL_ATTACHMENTS, position, rotation)
+
+
+@pytest.mark.parametrize("method", ["qp", "lp"])
+@pytest.mark.parametrize("size", SIZES)
+def test_warm_start_along_a_path(size: str, method: str) -> None:
+    """One work reused period by period along a move, then across unrelated random problems: the
+    last active set is taken where it is optimal (no active-set iteration: info[1] = 0) in most
+    periods, and every answer is the independent reference's (quadprog's QP optimum; HiGHS's
+    optimal value, and its vertex where that is the unique optimum)."""
+    rng = np.random.default_rng(11)
+    m = _path_layout(size, 0.0).shape[1]
+    lo, hi = _bounds(m, rng)
+    # a target below the bounds (QP: cables held at t_min); the LP's costs unequal
+    t_ref = lo - 20.0
+    rho = rng.uniform(0.5, 2.0, m)
+    cost = rng.uniform(0.5, 2.0, m)
+    ta, tb = rng.uniform(lo, hi), rng.uniform(lo, hi)
+    work = tension_work(*_path_layout(size, 0.0).shape)
+    warm = held = 0
+    problems = []
+    for k in range(N_PATH):
+        s = k / (N_PATH - 1)
+        W = _path_layout(size, s)
+        problems.append((W, W @ ((1.0 - s) * ta + s * tb), lo, hi))
+    for _ in range(N_RANDOM // 3):
+        W = _layout(size, rng)
+        rlo, rhi = _bounds(m, rng)
+        problems.append((W, W @ rng.uniform(rlo, rhi), rlo, rhi))
+    for k, (W, w, plo, phi) in enumerate(problems):
+        ref = t_ref if method == "qp" else plo
+        code, t, info = _kernel(method, "raise", W, w, plo, phi, ref, rho, cost, work)
+        assert code == RESULT_OPTIMAL, k
+        assert np.linalg.norm(W @ t - w) <= SOLVED_RESIDUAL, k
+        if method == "qp":
+            expected = _qp_reference(W, w, plo, phi, t_ref, rho)
+            np.testing.assert_allclose(t, expected, rtol=0, atol=ACTIVE_SET_TOL, err_msg=f"{k}")
+        else:
+            res = _lp_reference(W, w, plo, phi, cost)
+            assert cost @ t == pytest.approx(res.fun, rel=OBJECTIVE_RTOL, abs=0.0), k
+            if _unique_vertex(res, plo, phi, W.shape[0]):
+                np.testing.assert_allclose(t, res.x, rtol=0, atol=VERTEX_TOL, err_msg=f"{k}")
+        if k < N_PATH and info[1] == 0.0:
+            warm += 1
+            held += bool(np.any(t <= plo + BOUND_TOL) or np.any(t >= phi - BOUND_TOL))
+    assert warm > N_PATH // 2
+    assert held > N_PATH // 2  # warm with bounds active: not only the QP's closed form
 
 
 def test_fixed_cables_and_infinite_bounds() -> None:
