@@ -186,10 +186,11 @@ print("same signatures")
 """
 
 
-def test_warmup_compiles_the_signatures_the_writer_uses(tmp_path: Path) -> None:
-    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+def test_warmup_compiles_the_signatures_the_writer_uses() -> None:
+    # the test process's kernel cache (not an empty one): a signature the warm-up left out
+    # shows in a fresh process as an extra one whether numba compiles it or loads it from there
     done = subprocess.run(
-        [sys.executable, "-c", WARM_SCRIPT], env=env, capture_output=True, text=True, timeout=600
+        [sys.executable, "-c", WARM_SCRIPT], capture_output=True, text=True, timeout=600
     )
     assert done.returncode == 0, done.stderr
     assert "same signatures" in done.stdout
