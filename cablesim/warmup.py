@@ -32,6 +32,7 @@ Background compiles are off under pytest and where ``CABLESIM_BACKGROUND_COMPILE
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import subprocess
 import sys
@@ -39,19 +40,28 @@ import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from cablesim.scenario import Scenario
 
 __all__ = [
     "BACKGROUND_ENV",
+    "COMPARISON_PERIOD_SECONDS",
     "COMPILE_SECONDS",
+    "CONTROLLER_SECONDS",
+    "LOOP_PERIOD_SECONDS",
+    "PLANT_CALL_SECONDS",
+    "PLANT_EVALUATIONS_PER_PERIOD",
+    "PLANT_EVALUATION_SECONDS",
     "PYTHON_PERIOD_SECONDS",
     "WarmupResult",
     "background_compile_allowed",
+    "comparison_period_seconds",
     "compile_order",
+    "controller_seconds",
     "loop_key",
+    "plant_evaluation_seconds",
     "python_loop_is_quicker",
     "python_loop_seconds",
     "shipped_scenarios",
@@ -67,23 +77,112 @@ BACKGROUND_ENV = "CABLESIM_BACKGROUND_COMPILE"
 #: scenarios' controllers, alone on the machine; the low end is taken so that a run the Python
 #: loop would make much longer compiles instead)
 COMPILE_SECONDS = 20.0
-#: what the Python loop costs per control period [s], same machine (measured: 100–370 µs for the
-#: seed scenarios; the analytic comparison's plant adds ~1.3 ms)
-PYTHON_PERIOD_SECONDS = 3.0e-4
+#: what a control period of the Python loop costs besides its controller [s], same machine:
+#: MuJoCo's step and state, the record, the run diagnostics (measured: 0.15–0.35 ms for the seed
+#: scenarios, the fastest tenth of their periods)
+LOOP_PERIOD_SECONDS = 2.0e-4
+#: what a controller's ``compute`` costs [s] where there is none at hand to time (measured:
+#: 70 µs for the computed-torque law with its LP, 200 µs for the decentralized PD with its QP)
+CONTROLLER_SECONDS = 1.0e-4
+#: the Python loop's period with the typical controller [s] (measured: 100–370 µs for the seed
+#: scenarios)
+PYTHON_PERIOD_SECONDS = LOOP_PERIOD_SECONDS + CONTROLLER_SECONDS
+#: what the analytic comparison costs per period besides its controller and its plant's
+#: integration [s]: the plant's state, the deviation and the plant's record (measured ~0.1 ms)
+COMPARISON_PERIOD_SECONDS = 1.0e-4
+#: right-hand side evaluations of an analytic plant per control period: ``solve_ivp`` starts
+#: afresh each period (the first derivative and the initial step's guess) and DOP853 takes one
+#: step of 12 stages over a 1 ms period at the plants' tolerances (counted on the seed plants
+#: under their controllers by tests/test_warmup.py)
+PLANT_EVALUATIONS_PER_PERIOD = 14
+#: what ``solve_ivp`` costs per control period besides the right-hand side [s], same machine
+#: (its set-up, the step-size control; measured ~0.4 ms)
+PLANT_CALL_SECONDS = 4.0e-4
+#: one right-hand side evaluation of a plant [s] where there is none at hand to time (measured:
+#: 20 µs for Khosravi's planar plant, 30 µs for the SCARA's, 65 µs for the KNTU spatial plant)
+PLANT_EVALUATION_SECONDS = 6.5e-5
+#: calls each probe times after a first one (the fastest counts: a short call that the
+#: scheduler did not interrupt, so that a busy machine does not inflate the estimate)
+_PROBE_CALLS = 5
 #: background compiler's niceness: the run in the foreground keeps the cores it needs
 _NICENESS = 10
 
 
-def python_loop_seconds(n_periods: int, compare: bool = False) -> float:
-    """Estimated wall time [s] of ``n_periods`` control periods in the Python loop
-    (:data:`PYTHON_PERIOD_SECONDS`; ``compare``: with the analytic plant beside it)."""
-    return n_periods * (PYTHON_PERIOD_SECONDS + (1.3e-3 if compare else 0.0))
+def _fastest(call: Callable[[], object]) -> float:
+    """The fastest of a first and :data:`_PROBE_CALLS` more calls of ``call`` [s]."""
+    best = math.inf
+    for _ in range(_PROBE_CALLS + 1):
+        start = time.perf_counter()
+        call()
+        best = min(best, time.perf_counter() - start)
+    return best
+
+
+def plant_evaluation_seconds(plant: Any = None) -> float:
+    """What one right-hand side evaluation of the analytic ``plant`` costs [s]: the fastest of a
+    few at its current state under zero input (its state is not changed);
+    :data:`PLANT_EVALUATION_SECONDS` without a plant, or where it cannot be evaluated so."""
+    if plant is None:
+        return PLANT_EVALUATION_SECONDS
+    import numpy as np
+
+    try:
+        y, u = np.array(plant.y, dtype=float), np.zeros(int(plant.n_cables))
+        return _fastest(lambda: plant.derivative(float(plant.t), y.copy(), u))
+    except Exception:  # a plug-in's plant that takes no such call: the typical cost
+        return PLANT_EVALUATION_SECONDS
+
+
+def controller_seconds(controller: Any = None, state: Any = None, trajectory: Any = None) -> float:
+    """What one ``compute`` of ``controller`` costs [s]: the fastest of a few by a copy of it
+    reset to ``state`` (the run's initial state), at the reference's start; the controller
+    itself is not touched. :data:`CONTROLLER_SECONDS` without one, or where a copy cannot
+    compute so."""
+    if controller is None or state is None or trajectory is None:
+        return CONTROLLER_SECONDS
+    import copy
+
+    try:
+        probe = copy.deepcopy(controller)
+        probe.reset(state)
+        reference = trajectory.evaluate(0.0)
+        return _fastest(lambda: probe.compute(0.0, state, reference))
+    except Exception:  # whatever a copy cannot do, the run's controller still may
+        return CONTROLLER_SECONDS
+
+
+def comparison_period_seconds(plant: Any = None, controller: float = CONTROLLER_SECONDS) -> float:
+    """Estimated wall time [s] the analytic comparison adds to a control period of the Python
+    loop: its own controller's ``compute`` (``controller`` [s], :func:`controller_seconds`),
+    :data:`COMPARISON_PERIOD_SECONDS`, and the integration of ``plant`` over the period,
+    :data:`PLANT_CALL_SECONDS` plus :data:`PLANT_EVALUATIONS_PER_PERIOD` right-hand side
+    evaluations (:func:`plant_evaluation_seconds`; without a plant, the typical one's)."""
+    evaluations = PLANT_EVALUATIONS_PER_PERIOD * plant_evaluation_seconds(plant)
+    return controller + COMPARISON_PERIOD_SECONDS + PLANT_CALL_SECONDS + evaluations
+
+
+def python_loop_seconds(
+    n_periods: int,
+    compare: bool = False,
+    plant: Any = None,
+    controller: float = CONTROLLER_SECONDS,
+) -> float:
+    """Estimated wall time [s] of ``n_periods`` control periods in the Python loop: each
+    :data:`LOOP_PERIOD_SECONDS` and the controller's ``compute`` (``controller`` [s],
+    :func:`controller_seconds`; the typical one's by default), and with ``compare`` the analytic
+    comparison beside it (:func:`comparison_period_seconds` of its ``plant``, whose right-hand
+    side is timed, under a controller of the same cost)."""
+    per_period = LOOP_PERIOD_SECONDS + controller
+    if compare:
+        per_period += comparison_period_seconds(plant, controller)
+    return n_periods * per_period
 
 
 def python_loop_is_quicker(n_periods: int, compare: bool = False) -> bool:
     """Whether ``n_periods`` control periods in the Python loop take less time than compiling
-    the compiled loop first (both estimated: :func:`python_loop_seconds`,
-    :data:`COMPILE_SECONDS`). ``compare``: the analytic plant runs beside it."""
+    the compiled loop first (both estimated: :func:`python_loop_seconds` with the typical
+    controller and plant, :data:`COMPILE_SECONDS`). ``compare``: the analytic plant runs beside
+    it."""
     return python_loop_seconds(n_periods, compare) < COMPILE_SECONDS
 
 

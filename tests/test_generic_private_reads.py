@@ -4,7 +4,10 @@ The kernels take their parameters from public methods of the Python objects they
 (``kernel_params()``, ``kernel_ids()``): a builder that reaches into ``controller._solver`` or
 ``robot._platform_dofs`` breaks silently when the class changes its internals. The test parses
 every module of :mod:`cablesim.compiled` and lists each ``X._name`` read whose ``X`` is not
-``self``/``cls`` (a class's own code) and not one of the few third-party handles below.
+``self``/``cls`` (a class's own code) and not one of the few third-party handles below. The
+modules that evaluate a run's records and reference with kernels of their own (the run
+diagnostics and settling metrics, the pre-flight and initial-state checks, the workspace and
+interference models: ``InterferenceModel.kernel_arguments()``) are held to the same.
 """
 
 from __future__ import annotations
@@ -15,6 +18,14 @@ from pathlib import Path
 import cablesim.compiled
 
 COMPILED = Path(cablesim.compiled.__file__).parent
+PACKAGE = COMPILED.parent
+#: the modules around a run that hand other objects' arrays to numba kernels
+ANALYSIS = (
+    *(PACKAGE / name for name in ("diagnostics.py", "diagnostics_kernel.py", "evaluation.py")),
+    *(PACKAGE / name for name in ("settling.py", "settling_kernel.py")),
+    *sorted((PACKAGE / "checks").glob("*.py")),
+    *sorted((PACKAGE / "workspace").glob("*.py")),
+)
 
 # Reads of private names that belong to other libraries, each with its reason:
 ALLOWED = {
@@ -64,6 +75,12 @@ def test_the_check_finds_a_private_read(tmp_path: Path) -> None:
         encoding="utf-8",
     )
     assert _private_reads(sample) == ["sample.py:2: controller._solver"]
+    # a method's reach into an object it holds is another object's private name
+    sample.write_text(
+        "class D:\n    def f(self):\n        return self.interference._pulleys()\n",
+        encoding="utf-8",
+    )
+    assert _private_reads(sample) == ["sample.py:3: self.interference._pulleys"]
 
 
 def test_compiled_builders_read_no_private_attributes() -> None:
@@ -71,3 +88,9 @@ def test_compiled_builders_read_no_private_attributes() -> None:
     assert files, COMPILED
     found = [hit for path in files for hit in _private_reads(path)]
     assert not found, "private attribute reads in cablesim/compiled:\n" + "\n".join(found)
+
+
+def test_run_analysis_modules_read_no_private_attributes() -> None:
+    assert all(path.is_file() for path in ANALYSIS), ANALYSIS
+    found = [hit for path in ANALYSIS for hit in _private_reads(path)]
+    assert not found, "private attribute reads around the run's kernels:\n" + "\n".join(found)

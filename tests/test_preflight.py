@@ -178,6 +178,28 @@ def test_interference_along_the_reference(tmp_path: Path) -> None:
     assert "starts outside the interference-free set" in issue.message
 
 
+@pytest.mark.parametrize("method", ["numpy", "cached"])
+def test_the_interference_test_without_its_kernel_finds_the_same(
+    method: str, tmp_path: Path
+) -> None:
+    """A run that must not wait for the interference kernel's compile evaluates it with numpy
+    ("numpy"; "cached" where the kernel is not in the cache yet): the same report as with the
+    kernel, on the turned platform (every cable through the bar) and on the SCARA's circle."""
+    text = (SCENARIOS / "khosravi2011_pose_target.toml").read_text()
+    turned = tmp_path / "turned.toml"
+    turned.write_text(text.replace("orientation = 0.0 ", f"orientation = {math.pi!r} "))
+    for path in (turned, SCENARIOS / "trevisani2006_circle.toml"):
+        scenario = load_scenario(path)
+        robot, state, trajectory, _ = prepare_run(scenario)
+        kernel = _preflight(scenario, robot, state, trajectory, "numba")
+        other = _preflight(scenario, robot, state, trajectory, method)
+        assert other.summary()["issues"] == kernel.summary()["issues"]
+        assert other.warnings == kernel.warnings
+        assert other.evaluations == kernel.evaluations
+        if path == turned:
+            assert [i.kind for i in kernel.issues if i.kind == "interference"] == ["interference"]
+
+
 def test_passive_dynamics_match_the_workspace_computation() -> None:
     # the check's lean inverse kinematics and mass matrix of the SCARA against
     # cablesim.workspace.task_dynamics_mujoco (the workspace's own, from home every time)

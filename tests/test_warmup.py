@@ -26,9 +26,11 @@ SCENARIO = ROOT / "scenarios" / "kntu_freefall.toml"
 #: how long a compile may take on a loaded 2-core machine before the test gives up [s] (one
 #: loop compiles in 20–60 s alone; this is a hang guard, not a timing check)
 COMPILE_GUARD_S = 900
-#: the kernels every recorded run calls beside its loop (run diagnostics, settling metrics, the
-#: log writer's JSON rows and MCAP message records and indexes): numba's cache file stems
+#: the kernels every recorded run calls beside its loop (the pre-flight check's interference
+#: test, run diagnostics, settling metrics, the log writer's JSON rows and MCAP message records
+#: and indexes): numba's cache file stems
 RUN_KERNELS = (
+    "interference_kernel.check_block",
     "diagnostics_kernel.evaluate_block",
     "settling_kernel.settling_rows",
     "_kernels.json_rows",
@@ -176,8 +178,9 @@ def test_without_a_background_compile_the_run_still_says_why_python(tmp_path: Pa
     assert str(result["engine"]).startswith("python (the compiled loop is not compiled yet")
     assert "background" not in str(result["engine"])
     assert not any(cache.rglob("*run_block*")), "nothing was to be compiled"
-    # nor the run diagnostics' kernels: the Python loop evaluates them with numpy meanwhile
-    for kernel in ("evaluate_block", "settling_rows"):
+    # nor the pre-flight check's and the run diagnostics' kernels: the Python loop's run
+    # evaluates them with numpy meanwhile
+    for kernel in ("check_block", "evaluate_block", "settling_rows"):
         assert not any(cache.rglob(f"*{kernel}*")), f"{kernel} compiled on the run's way"
 
 
@@ -189,6 +192,94 @@ def test_the_python_loop_is_chosen_only_where_it_is_quicker() -> None:
     too_long = int(warmup.COMPILE_SECONDS / warmup.PYTHON_PERIOD_SECONDS) + 1
     assert not warmup.python_loop_is_quicker(too_long)
     assert not warmup.python_loop_is_quicker(20_000, compare=True)
+
+
+#: how far the estimate may be from the cost model built on the work counted in a real run
+#: (the model's constants are the estimate's own; what differs is the counted number of plant
+#: evaluations and controller calls per period against the estimate's fixed ones: DOP853 takes
+#: a step more on some periods, 14–18 evaluations)
+ESTIMATE_FACTOR = 1.25
+#: costs [s] that stand in for the estimate's timing probes (no timed assertion here): a
+#: controller's ``compute`` and a plant's right-hand side, of the order measured
+PROBE_CONTROLLER_S = 2.0e-4
+PROBE_EVALUATION_S = 6.5e-5
+
+
+@pytest.mark.parametrize(
+    "name", ["kntu_lspb_qp", "trevisani2006_circle", "khosravi2011_pose_target"]
+)
+def test_the_comparison_estimate_counts_the_work_of_its_periods(
+    name: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The Python loop's estimate with the analytic comparison against a cost model of the
+    work counted in the first periods of a real comparison run in the Python loop: controller
+    calls, plant integrations and the plant's right-hand side evaluations per period, each at
+    the estimate's (stand-in) cost."""
+    from cablesim.analytic.base import AnalyticModel
+    from cablesim.plants import analytic_plant
+    from cablesim.runner import prepare_run, run_scenario
+    from cablesim.scenario import load_scenario
+
+    scenario = load_scenario(ROOT / "scenarios" / f"{name}.toml").with_duration(0.1)
+    counts = {"compute": 0, "advance": 0, "derivative": 0}
+    robot, _, _, controller = prepare_run(scenario)
+    plant_class, controller_class = type(analytic_plant(robot)), type(controller)
+
+    def counting(cls: type, method: str) -> None:
+        original = getattr(cls, method)
+
+        def counted(self: object, *args: object, **kwargs: object) -> object:
+            counts[method] += 1
+            return original(self, *args, **kwargs)
+
+        monkeypatch.setattr(cls, method, counted)
+
+    counting(controller_class, "compute")
+    counting(plant_class, "derivative")
+    counting(AnalyticModel, "advance")
+    result = run_scenario(scenario, tmp_path, quiet=True, engine="python", compare=True)
+    assert result.status == "completed" and result.summary["comparison"]
+    n = scenario.n_periods
+    per_period = {key: value / n for key, value in counts.items()}
+    assert per_period["compute"] == pytest.approx(2.0)  # the run's controller and the plant's
+    assert per_period["advance"] == pytest.approx(1.0)
+
+    model = n * (
+        warmup.LOOP_PERIOD_SECONDS
+        + per_period["compute"] * PROBE_CONTROLLER_S
+        + warmup.COMPARISON_PERIOD_SECONDS
+        + per_period["advance"] * warmup.PLANT_CALL_SECONDS
+        + per_period["derivative"] * PROBE_EVALUATION_S
+    )
+    monkeypatch.setattr(warmup, "plant_evaluation_seconds", lambda plant=None: PROBE_EVALUATION_S)
+    estimate = warmup.python_loop_seconds(n, True, object(), PROBE_CONTROLLER_S)
+    assert model / ESTIMATE_FACTOR <= estimate <= model * ESTIMATE_FACTOR, (estimate, model)
+    # the plant's evaluations are the comparison's largest part: the estimate counts them
+    evaluations = per_period["derivative"]
+    assert evaluations / ESTIMATE_FACTOR <= warmup.PLANT_EVALUATIONS_PER_PERIOD, evaluations
+    assert warmup.PLANT_EVALUATIONS_PER_PERIOD <= evaluations * ESTIMATE_FACTOR, evaluations
+
+
+def test_the_probes_leave_the_plant_and_the_controller_as_they_were() -> None:
+    import numpy as np
+
+    from cablesim.plants import analytic_plant
+    from cablesim.runner import prepare_run
+    from cablesim.scenario import load_scenario
+
+    scenario = load_scenario(ROOT / "scenarios" / "kntu_lspb_qp.toml")
+    robot, state, trajectory, controller = prepare_run(scenario)
+    plant = analytic_plant(robot)
+    y, t = plant.y.copy(), plant.t
+    assert 0.0 < warmup.plant_evaluation_seconds(plant) < np.inf
+    assert np.array_equal(plant.y, y) and plant.t == t
+    before = controller.__dict__.copy()
+    assert 0.0 < warmup.controller_seconds(controller, state, trajectory) < np.inf
+    assert controller.__dict__.keys() == before.keys()
+    assert all(controller.__dict__[key] is value for key, value in before.items())
+    # nothing to time: the typical costs
+    assert warmup.plant_evaluation_seconds(None) == warmup.PLANT_EVALUATION_SECONDS
+    assert warmup.controller_seconds(None) == warmup.CONTROLLER_SECONDS
 
 
 def test_the_shipped_scenarios_are_what_warmup_compiles() -> None:

@@ -206,11 +206,13 @@ class _Poses:
         z0: float,
         t_min: float,
         t_max: np.ndarray,
+        method: str = "auto",
     ) -> None:
         self.robot, self.trajectory, self.period, self.z0 = robot, trajectory, period, z0
         self.task = robot.task
         self.geometry = WorkspaceGeometry.from_robot(robot)  # (resets the robot)
         self.interference = InterferenceModel.from_robot(robot)
+        self.interference_method = _interference_method(self.interference, method)
         self.checker = FeasibilityChecker(robot.n_cables, self.geometry.n_dof, t_min, t_max)
         anchors = self.geometry.anchors
         d = GRID_DIM[self.task]
@@ -310,7 +312,7 @@ class _Poses:
             # views into the robot's MuJoCo data (its buffers stay put while the check runs)
             self._xpos = data.site_xpos[self._site]
             self._xquat = data.xquat[self._body]
-            self._dofs = robot._platform_dofs
+            self._dofs = robot.kernel_ids()["platform_dofs"]
             self._all_dofs = np.array_equal(self._dofs, np.arange(model.nv))
             rows = np.array(TASK_ROWS[self.task], dtype=int)
             self._rows = rows
@@ -421,7 +423,7 @@ class _Poses:
         margin = self.checker.margins(W, w[:, None, :])
         infeasible = ~(margin >= -BOUND_TOL)
         irot = rot if TASKS[self.task].rotates else np.broadcast_to(np.eye(3), rot.shape)
-        interference = self.interference.check(pos, irot).any
+        interference = self.interference.check(pos, irot, self.interference_method).any
         flags = {"frame": outside, "wrench": infeasible, "interference": interference}
         if expand is not None:
             flags = {kind: value[expand] for kind, value in flags.items()}
@@ -462,6 +464,25 @@ def _inverse_small(a: np.ndarray) -> np.ndarray:
     return np.linalg.inv(a)
 
 
+def _interference_method(model: InterferenceModel, method: str) -> str:
+    """The :meth:`InterferenceModel.check` method of the check's poses for the evaluation
+    ``method`` (:class:`cablesim.evaluation.KernelChoice`; "cached": the kernel's cache looked at
+    once, for the types every batch of poses passes)."""
+    from cablesim.evaluation import KernelChoice
+    from cablesim.workspace.interference import interference_kernel
+
+    choice = KernelChoice(method, interference_kernel, "the interference kernel")
+    if choice.kernel is None:
+        return "numpy"
+    if method != "cached":
+        return "numba"
+    # one pose stands for all: the kernel's types do not depend on the number of poses
+    positions, rotations = np.zeros((1, 3)), np.eye(3)[None]
+    buffers = np.empty((1, len(model.pairs))), np.empty((1, len(model.anchors)), dtype=np.bool_)
+    arguments = (*model.kernel_arguments(), positions, rotations, *buffers)
+    return "numba" if choice.use_kernel(*arguments) else "numpy"
+
+
 # ----------------------------------------------------------------------------------- the check
 def _fmt(values: np.ndarray | list[float]) -> str:
     return "(" + ", ".join(f"{float(v):.4g}" for v in values) + ")"
@@ -481,6 +502,7 @@ def preflight_check(
     t_min: float,
     t_max: np.ndarray | float,
     samples: int | None = None,
+    method: str = "auto",
 ) -> PreflightReport:
     """Check the reference of a run before it steps.
 
@@ -493,6 +515,10 @@ def preflight_check(
         samples: control instants sampled before the boundaries are located (default: one per
             :data:`SAMPLE_SPACING` of the run, at most :data:`PREFLIGHT_SAMPLES`,
             :data:`PASSIVE_SAMPLES` for a passive mechanism).
+        method: how the interference test is evaluated
+            (:data:`cablesim.evaluation.EVALUATION_METHODS`): "cached" takes its numba kernel
+            only where numba's cache holds its machine code, else numpy (the same flags; a run
+            in the Python loop that must not wait for a compile); "auto" compiles it if need be.
 
     Returns:
         the issues found, each with the first control instant at which it holds and the first
@@ -502,7 +528,9 @@ def preflight_check(
     data = robot.data
     snapshot = [a.copy() for a in (data.qpos, data.qvel, data.act, data.ctrl)]
     clock = float(data.time)
-    poses = _Poses(robot, trajectory, period, float(state.position[2]), t_min, np.asarray(t_max))
+    poses = _Poses(
+        robot, trajectory, period, float(state.position[2]), t_min, np.asarray(t_max), method
+    )
     report = PreflightReport(
         t_min=float(t_min), t_max=float(np.min(np.broadcast_to(t_max, (robot.n_cables,))))
     )

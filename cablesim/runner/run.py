@@ -105,7 +105,7 @@ def run_scenario(
             with ``evaluate(t)``), a ``[trajectory]`` table as a dict, or a registered name.
         quick_start: with ``engine="auto"``, where the compiled loop's machine code is not in
             numba's cache yet and the Python loop is quicker than compiling it
-            (:func:`cablesim.warmup.python_loop_is_quicker`), run the Python loop and start a
+            (:func:`cablesim.warmup.python_loop_seconds`), run the Python loop and start a
             detached process that compiles the kernels for the next run
             (:func:`cablesim.warmup.start_background_compile`). The command line does this.
 
@@ -141,7 +141,28 @@ def run_scenario(
     if controller is not None or trajectory is not None:
         scenario = _with_plugins(scenario, controller, trajectory)
     robot, state, trajectory, controller = prepare_run(scenario, given_controller, trajectory)
-    preflight = _preflight(scenario, robot, state, trajectory)
+    compare = compare or scenario.file.compare.enabled
+    plant, plant_controller, compare_note = None, None, ""
+    if compare:
+        plant, plant_controller, compare_note = _make_plant(build_controller, scenario, robot)
+        if given_controller is not None and plant is not None:
+            # the plant's controller of its own: controllers may keep state between periods
+            plant_controller = _check_controller(copy.deepcopy(given_controller), scenario, robot)
+    from cablesim.warmup import COMPILE_SECONDS, controller_seconds, python_loop_seconds
+
+    # whether to take the Python loop where the compiled one is not in the cache: the estimate
+    # times the controller and the plant's right-hand side (only where it decides something)
+    quick, python_seconds = engine == "auto" and quick_start, math.inf
+    if quick:
+        compute = controller_seconds(controller, state, trajectory)
+        python_seconds = python_loop_seconds(scenario.n_periods, plant is not None, plant, compute)
+        quick = python_seconds < COMPILE_SECONDS
+    # a run that takes the Python loop where the compiled one is not in the cache does not
+    # compile the pre-flight check's kernel either: numpy where it is not cached (the
+    # background compile, or `cablesim warmup`, compiles it)
+    live_video = bool(video or (video is None and scenario.file.render.enabled))
+    method = "cached" if engine == "python" or live_video or quick else "auto"
+    preflight = _preflight(scenario, robot, state, trajectory, method)
     if strict and preflight.issues:
         from cablesim.checks.preflight import PreflightFailed
 
@@ -152,14 +173,6 @@ def run_scenario(
     from cablesim.diagnostics import RunDiagnostics
 
     initial_outcome = outcome_of(robot)
-
-    compare = compare or scenario.file.compare.enabled
-    plant, plant_controller, compare_note = None, None, ""
-    if compare:
-        plant, plant_controller, compare_note = _make_plant(build_controller, scenario, robot)
-        if given_controller is not None and plant is not None:
-            # the plant's controller of its own: controllers may keep state between periods
-            plant_controller = _check_controller(copy.deepcopy(given_controller), scenario, robot)
     log_analytic = plant is not None and scenario.file.recording.analytic
 
     channels = [STATE_TOPIC] + ([ANALYTIC_TOPIC] if log_analytic else [])
@@ -186,7 +199,6 @@ def run_scenario(
         )
         extra_channels[SCENE_TOPIC] = (SCENE_SCHEMA_NAME, scene.schema_bytes)
     render = scenario.file.render
-    live_video = bool(video or (video is None and render.enabled))
     bad_state = [getattr(mujoco.mjtWarning, w) for w in _BAD_STATE_WARNINGS]
     bad_index = [int(w) for w in bad_state]
     # The compiled loop is built (or its machine code loaded) before the log is created: once
@@ -200,11 +212,7 @@ def run_scenario(
         else:
             from cablesim.compiled._cache import KernelsNotCached
             from cablesim.plugins import controllers
-            from cablesim.warmup import (
-                python_loop_is_quicker,
-                python_loop_seconds,
-                start_background_compile,
-            )
+            from cablesim.warmup import start_background_compile
 
             # a controller the registry built: its entry's kernel; an object: the entry of its
             # class (looked up by compile_run)
@@ -222,11 +230,7 @@ def run_scenario(
                         *loop, cached_only=True, controller_kernel=controller_kernel
                     )
                 except KernelsNotCached:
-                    if (
-                        engine == "auto"
-                        and quick_start
-                        and python_loop_is_quicker(scenario.n_periods, plant is not None)
-                    ):
+                    if quick:
                         why_python = (
                             "the compiled loop is not compiled yet, and this run is quicker "
                             "in the Python loop than compiling it"
@@ -234,7 +238,7 @@ def run_scenario(
                         compiler = start_background_compile(
                             scenario,
                             plant is not None,
-                            defer=python_loop_seconds(scenario.n_periods, plant is not None) + 2.0,
+                            defer=python_seconds + 2.0,
                         )
                         if compiler is not None:
                             background_pid = compiler.pid

@@ -97,8 +97,12 @@ def _resolve_equilibrium(robot: Robot, scenario: Scenario) -> None:
         ) from None
 
 
-def _preflight(scenario: Scenario, robot: Robot, state: RobotState, trajectory: Any) -> Any:
-    """The pre-flight check of the run's reference (:mod:`cablesim.checks.preflight`)."""
+def _preflight(
+    scenario: Scenario, robot: Robot, state: RobotState, trajectory: Any, method: str = "auto"
+) -> Any:
+    """The pre-flight check of the run's reference (:mod:`cablesim.checks.preflight`;
+    ``method``: how its interference test is evaluated, "cached" for a run that must not wait
+    for its kernel's compile)."""
     import numpy as np
 
     from cablesim.checks.preflight import (
@@ -119,6 +123,7 @@ def _preflight(scenario: Scenario, robot: Robot, state: RobotState, trajectory: 
                 n_periods=scenario.n_periods,
                 t_min=t_min,
                 t_max=t_max,
+                method=method,
             )
     except (ValueError, ArithmeticError, np.linalg.LinAlgError) as err:
         # numbers the check cannot work with (a reference 1e300 m away): said, not fatal
