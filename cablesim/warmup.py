@@ -133,21 +133,21 @@ def plant_evaluation_seconds(plant: Any = None) -> float:
         return PLANT_EVALUATION_SECONDS
 
 
-def controller_seconds(controller: Any = None, state: Any = None, trajectory: Any = None) -> float:
-    """What one ``compute`` of ``controller`` costs [s]: the fastest of a few by a copy of it
-    reset to ``state`` (the run's initial state), at the reference's start; the controller
-    itself is not touched. :data:`CONTROLLER_SECONDS` without one, or where a copy cannot
-    compute so."""
-    if controller is None or state is None or trajectory is None:
+def controller_seconds(
+    make: Callable[[], Any] | None = None, state: Any = None, trajectory: Any = None
+) -> float:
+    """What one ``compute`` of a controller costs [s]: the fastest of a few by one that ``make``
+    builds for the purpose (of the run's kind; it is reset to ``state``, the run's initial
+    state, and computes at the reference's start; the run's own controller is not touched).
+    :data:`CONTROLLER_SECONDS` without one, or where it cannot be built or compute so."""
+    if make is None or state is None or trajectory is None:
         return CONTROLLER_SECONDS
-    import copy
-
     try:
-        probe = copy.deepcopy(controller)
+        probe = make()
         probe.reset(state)
         reference = trajectory.evaluate(0.0)
         return _fastest(lambda: probe.compute(0.0, state, reference))
-    except Exception:  # whatever a copy cannot do, the run's controller still may
+    except Exception:  # whatever the probe cannot do, the run's controller still may
         return CONTROLLER_SECONDS
 
 

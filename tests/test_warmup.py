@@ -273,10 +273,14 @@ def test_the_probes_leave_the_plant_and_the_controller_as_they_were() -> None:
     y, t = plant.y.copy(), plant.t
     assert 0.0 < warmup.plant_evaluation_seconds(plant) < np.inf
     assert np.array_equal(plant.y, y) and plant.t == t
-    before = controller.__dict__.copy()
-    assert 0.0 < warmup.controller_seconds(controller, state, trajectory) < np.inf
-    assert controller.__dict__.keys() == before.keys()
-    assert all(controller.__dict__[key] is value for key, value in before.items())
+    built = []
+
+    def make() -> object:  # a controller of the run's kind, for the probe to use up
+        built.append(prepare_run(scenario)[3])
+        return built[-1]
+
+    assert 0.0 < warmup.controller_seconds(make, state, trajectory) < np.inf
+    assert len(built) == 1 and built[0] is not controller
     # nothing to time: the typical costs
     assert warmup.plant_evaluation_seconds(None) == warmup.PLANT_EVALUATION_SECONDS
     assert warmup.controller_seconds(None) == warmup.CONTROLLER_SECONDS

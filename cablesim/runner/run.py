@@ -32,6 +32,7 @@ from cablesim.runner.result import EXIT_DONE, EXIT_FAILED, RunResult
 from cablesim.runner.setup import (
     _check_controller,
     _controller_name,
+    _make_controller,
     _preflight,
     _tension_bounds,
     _with_plugins,
@@ -154,7 +155,13 @@ def run_scenario(
     # times the controller and the plant's right-hand side (only where it decides something)
     quick, python_seconds = engine == "auto" and quick_start, math.inf
     if quick:
-        compute = controller_seconds(controller, state, trajectory)
+        compute = controller_seconds(
+            (lambda: copy.deepcopy(given_controller))  # an object: a copy of it, if it copies
+            if given_controller is not None
+            else (lambda: _make_controller(build_controller, scenario, robot)),
+            state,
+            trajectory,
+        )
         python_seconds = python_loop_seconds(scenario.n_periods, plant is not None, plant, compute)
         quick = python_seconds < COMPILE_SECONDS
     # a run that takes the Python loop where the compiled one is not in the cache does not
