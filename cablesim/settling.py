@@ -23,9 +23,9 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
-from cablesim.evaluation import KernelChoice
+from cablesim.evaluation import EVALUATION_METHODS, KernelChoice  # (re-exported: its old home)
 
-__all__ = ["SETTLING_FRACTION", "SettlingTracker", "settling_metrics"]
+__all__ = ["EVALUATION_METHODS", "SETTLING_FRACTION", "SettlingTracker", "settling_metrics"]
 
 #: the settling band as a fraction of the reference's travel (the classic 2 % criterion): a step
 #: of 0.1414 m has settled once the error stays within 2.8 mm
