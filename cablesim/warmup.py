@@ -13,9 +13,10 @@ that once, ahead of the run that wants it:
   quicker for it than compiling them (:func:`python_loop_is_quicker`), the runner runs the Python
   loop and starts a detached, low-priority process (``python -m cablesim.warmup --background
   FILE``) that compiles them for the next run, once the run is over (or after the time the run
-  should take, if its process lives on). That run does not compile the kernels of its run
-  diagnostics and settling metrics either (their numpy evaluation is quicker than compiling
-  them): the background process compiles those too.
+  should take, if its process lives on). That run does not compile the kernels of its
+  pre-flight check, run diagnostics and settling metrics either (their numpy evaluation is
+  quicker than compiling them, :class:`cablesim.evaluation.KernelChoice`): the background
+  process compiles those too.
 
 Both compile, beside the loop, every kernel a run calls around it: the pre-flight check's and
 the run diagnostics' interference test, the run diagnostics' conditions and the settling
