@@ -1015,8 +1015,9 @@ WRITER_SCENARIOS = (
 WRITER_STRIDES = {"every step": 1, "every 10th": 10, "off": 0}
 #: the same with the protobuf message encoding (recording off is the same in both)
 PROTOBUF_STRIDES = {"every step protobuf": 1, "every 10th protobuf": 10}
-#: zstd levels compared on the chunks of each encoding's every-step log
-ZSTD_LEVELS = (1, 2, 3)
+#: zstd levels compared on the chunks of each encoding's every-step log, beside the log's own
+#: parameters ("log": CHUNK_ZSTD of its encoding)
+ZSTD_LEVELS: tuple[int | str, ...] = (1, -1, "log")
 
 
 def _with_recording(scenario: Scenario, **update: Any) -> Scenario:
@@ -1024,24 +1025,33 @@ def _with_recording(scenario: Scenario, **update: Any) -> Scenario:
     return replace(scenario, file=scenario.file.model_copy(update={"recording": recording}))
 
 
-def zstd_levels(path: Path, repeats: int = 7) -> dict[str, dict[str, float]]:
+def zstd_levels(path: Path, encoding: str, repeats: int = 7) -> dict[str, dict[str, float]]:
     """CPU µs per record and compressed bytes per record of the state channel's payloads of the
-    log ``path``, cut into chunks of the log's chunk size, at each of :data:`ZSTD_LEVELS`
-    (best of ``repeats``)."""
-    import zstandard
-
+    log ``path``, cut into chunks as the writer cuts them, at each of :data:`ZSTD_LEVELS`
+    (best of ``repeats``; "log": the zstd parameters of ``encoding``'s logs)."""
     from cablesim.recording import DEFAULT_CHUNK_SIZE
+    from cablesim.recording.mcap_writer import chunk_compressor
     from cablesim.recording.reader import read_contents
+    from cablesim.recording.recorder import CHUNK_ZSTD
 
     contents = read_contents(path)
     payloads = [
         m.data for m in contents.messages if contents.channels[m.channel_id].topic == STATE_TOPIC
     ]
     data = b"".join(payloads)
-    chunks = [data[i : i + DEFAULT_CHUNK_SIZE] for i in range(0, len(data), DEFAULT_CHUNK_SIZE)]
+    # cut as the writer cuts: a chunk ends with the record that takes it past the chunk size
+    # (zstd picks a level's parameters by the input's size: a chunk of 256 kB exactly is
+    # compressed with a smaller window than one just over it)
+    chunks, start, end = [], 0, 0
+    for payload in payloads:
+        end += len(payload)
+        if end - start > DEFAULT_CHUNK_SIZE:
+            chunks.append(data[start:end])
+            start = end
+    chunks.append(data[start:end])
     out = {}
     for level in ZSTD_LEVELS:
-        compress = zstandard.ZstdCompressor(level=level).compress
+        compress = chunk_compressor(CHUNK_ZSTD[encoding] if level == "log" else level).compress
         best, size = np.inf, 0
         for _ in range(repeats):
             c0 = time.process_time()
@@ -1131,7 +1141,7 @@ def writer_ratios(path: Path, sizes: Sizes, folder: Path) -> dict[str, Any]:
             "cpu_ratio": cpu_us / base_cpu,
         }
         if stride == 1:  # the log of the case's last run
-            row["zstd"][encoding] = zstd_levels(folder / f"{scenario.name}.mcap")
+            row["zstd"][encoding] = zstd_levels(folder / f"{scenario.name}.mcap", encoding)
     row["writer_side_us"] = writer_side_cpu(scenario, sizes, folder)
     return row
 
@@ -1168,7 +1178,7 @@ def _writer_table(rows: list[dict[str, Any]]) -> list[str]:
         "compressed bytes per record",
         "",
         "| scenario | encoding | bytes/record | "
-        + " | ".join(f"level {level}" for level in ZSTD_LEVELS)
+        + " | ".join("the log's" if v == "log" else f"level {v}" for v in ZSTD_LEVELS)
         + " |",
         "|---|---|---:|" + "---:|" * len(ZSTD_LEVELS),
     ]

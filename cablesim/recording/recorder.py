@@ -65,13 +65,13 @@ METADATA_NAME = "cablesim"
 #: most of its ratio (JSON numbers repeat their leading digits from step to step).
 DEFAULT_CHUNK_SIZE = 256 * 1024
 #: How a log's chunks are compressed, by encoding of its records (zstd parameters:
-#: :func:`~cablesim.recording.mcap_writer.chunk_compressor`). Both use zstd's "fast" strategy
-#: with a 256 kB window (a whole chunk) and a hash table of 2¹³ entries (32 kB: it stays in the
-#: first-level cache; level 1 takes 2¹⁴ for a chunk). JSON: matches of 7 bytes or more (a
-#: number's leading digits and its separator), the ratio of level 1 (within 0.5 %) at 26–30 %
-#: less CPU on the seed scenarios' chunks. Protobuf: matches of 6 bytes, every second position
-#: tried where nothing matched (``target_length`` 1), the ratio of level −1 at 15–26 % less
-#: CPU. docs/performance.md gives the numbers. A reader needs nothing but zstd.
+#: :func:`~cablesim.recording.mcap_writer.chunk_compressor`): the parameters of a zstd level
+#: for a chunk (just over 256 kB) with the window cut from 2¹⁹ to 2¹⁸ bytes, still a whole
+#: chunk, where zstd's fast strategy checks matches without branches. JSON: level 1's (7-byte
+#: matches) with a hash table of 2¹³ instead of 2¹⁴ entries, the ratio of level 1 within 0.5 %
+#: at 26–30 % less CPU on the seed scenarios' chunks. Protobuf: level −1's (2¹³ entries,
+#: 6-byte matches, every second position tried where nothing matched), its ratio at 15–26 %
+#: less CPU. docs/performance.md gives the numbers. A reader needs nothing but zstd.
 CHUNK_ZSTD: dict[str, ZstdSettings] = {
     "json": {
         "window_log": 18,
