@@ -3,7 +3,8 @@ loop, timed by the thread's CPU time (less disturbed than the wall clock on a sh
 
     python tools/profile_compiled.py [SCENARIO ...] [--repeats R] [--allocations]
 
-For each scenario (default: kntu_lspb_qp) the run is built as ``cablesim run`` builds it (the
+For each scenario (default: kntu_lspb_qp; a name from ``scenarios/`` or a path to a ``.toml``
+file) the run is built as ``cablesim run`` builds it (the
 kernels come from the cache, or are compiled once) and run for 300 periods; at that state each
 stage runs in a loop of its own and the best of ``R`` repeats is printed in µs per call:
 
@@ -17,11 +18,15 @@ stage runs in a loop of its own and the best of ``R`` repeats is printed in µs 
   record rows, statistics and warning checks between them).
 
 Each stage's arguments are :func:`~cablesim.compiled.borrow.borrowed` as the block kernel
-borrows them (no reference counting).
+borrows them (no reference counting). Each stage's loop is called through its machine code's
+entry point, as the runner calls the block kernel: numba's dispatch of a call from Python (the
+type resolution of every argument, milliseconds for a kernel with ``literally`` arguments)
+costs as much as thousands of the timed calls, and its time varies with the state of the
+processor's caches after the loop, too much to subtract.
 
 The physics stages restart from the same ``MjData`` for every repeat. Under
 ``NUMBA_NRT_STATS=1`` a last column gives each stage's heap allocations per call (numba's
-runtime count; ``step_period`` makes the tool's own hook argument, one per call).
+runtime count).
 
 ``--allocations`` (which sets ``NUMBA_NRT_STATS=1`` itself, before numba is imported) prints
 instead one line per scenario, ``NAME loop A plant B``: heap allocations per period of the loop's
@@ -47,7 +52,7 @@ if __name__ == "__main__" and "--allocations" in sys.argv:
 
 import mujoco
 import numpy as np
-from numba import literally, njit, types
+from numba import literally, njit, typeof, types
 from numba.core.config import NRT_STATS
 from numba.core.runtime import rtsys
 
@@ -55,7 +60,7 @@ from cablesim.compiled.borrow import borrowed
 from cablesim.compiled.dispatch import call_hook
 from cablesim.compiled.plant_dop853 import call_derivative, work_arrays
 from cablesim.compiled.plants import call_plant_advance, call_plant_state
-from cablesim.compiled.robot_kernels import read_state, step_period, update_tensions
+from cablesim.compiled.robot_kernels import fill_state, step_period, update_tensions
 from cablesim.compiled.trajectories import trajectory_kernel
 from cablesim.control.registry import build_controller
 from cablesim.runner import prepare_run
@@ -77,11 +82,11 @@ def _floor(n, m, d):
 
 
 @njit
-def _step(n, rp, cmd, applied, drive):
+def _step(n, rp, cmd, applied, no_hook_params, drive):
     literally(drive)
-    rp, cmd, applied = borrowed((rp, cmd, applied))
+    rp, cmd, applied, no_hook_params = borrowed((rp, cmd, applied, no_hook_params))
     for _ in range(n):
-        step_period(rp, 0, (np.zeros(1),), cmd, 1, applied, drive)
+        step_period(rp, 0, no_hook_params, cmd, 1, applied, drive)
 
 
 @njit
@@ -97,7 +102,7 @@ def _state(n, rp, st, drive):
     literally(drive)
     rp, st = borrowed((rp, st))
     for _ in range(n):
-        read_state(rp, st, False, 0.0, drive)
+        fill_state(rp, st, False, 0.0, drive)
 
 
 @njit
@@ -155,13 +160,27 @@ def _plant_state(n, kind, params, y, u, t, st):
         call_plant_state(kind, params, y, u, t, st)
 
 
+def _entry_point(loop: Any, *args: Any) -> Callable[..., Any]:
+    """The machine code of the numba function ``loop`` for a call ``loop(calls, *args)``
+    (compiled here), to call without numba's dispatch (see the module docstring)."""
+    loop(2, *args)
+    values = (2, *args)
+    wanted = [typeof(v) for v in values]
+    for signature, compiled in loop.overloads.items():
+        if len(signature) == len(values) and all(
+            t == w or (isinstance(t, types.Literal) and t.literal_value == v)
+            for t, w, v in zip(signature, wanted, values, strict=True)
+        ):
+            return compiled.entry_point
+    raise LookupError(f"no machine code of {loop} for {wanted}")
+
+
 def _best_us(
     loop: Callable[..., Any], calls: int, repeats: int, *args: Any, reset: Any = None
 ) -> float:
-    loop(2, *args)
-    # A call from Python costs the dispatcher's type resolution, milliseconds for a kernel
-    # with ``literally`` arguments (the compiled loop calls its resolved entry point, ~10 µs
-    # per block): timed with no calls and subtracted.
+    loop = _entry_point(loop, *args)
+    # what remains of a call from Python, the unboxing of its arguments (microseconds): timed
+    # with no calls and subtracted
     call = np.inf
     for _ in range(repeats):
         t0 = time.thread_time()
@@ -208,10 +227,19 @@ def _allocations() -> int:
     return int(rtsys.get_allocation_stats().alloc) if NRT_STATS else 0
 
 
+def scenario_path(name: str) -> Path:
+    """The scenario file of ``name``: a path to a ``.toml`` file, or the name of one in
+    ``scenarios/``."""
+    path = Path(name)
+    if path.suffix == ".toml" or path.parent != Path("."):
+        return path
+    return REPO / "scenarios" / f"{name}.toml"
+
+
 def _build(name: str) -> tuple[Any, Any, Any]:
-    """(robot, compiled loop, compiled comparison or None) of scenario ``name``, as ``cablesim
-    run`` builds them."""
-    scenario = load_scenario(REPO / "scenarios" / f"{name}.toml")
+    """(robot, compiled loop, compiled comparison or None) of scenario ``name`` (see
+    :func:`scenario_path`), as ``cablesim run`` builds them."""
+    scenario = load_scenario(scenario_path(name))
     robot, state, trajectory, controller = prepare_run(scenario)
     plant = plant_controller = None
     if scenario.file.compare.enabled:
@@ -244,10 +272,7 @@ def allocations_per_period(name: str) -> tuple[float, float | None]:
     an analytic comparison); see the module docstring."""
     _, program, comparison = _build(name)
 
-    def loop(k0: int, k1: int) -> Any:
-        # the block kernel as CompiledProgram.run_block calls it, for any k1
-        return program._entry(*program._kinds, program._args(k0, k1))
-
+    loop = program.run_periods
     k = program.run_block(0)[1]  # warm-up (compiles or loads the kernels)
     per_loop = _per_period(loop, k, program.block_end(k + 1))
     if comparison is None:
@@ -276,12 +301,15 @@ def profile(name: str, repeats: int) -> list[tuple[str, float]]:
     t = k * program.period
     command = program.output.command.copy()
     applied = np.zeros_like(program.applied)
-    hook_kind, drive_kind = program._kinds[1], program._kinds[2]
+    _, hook_kind, drive_kind = program.kinds
+    no_hook_params = (np.zeros(1),)
     rows = [
         ("mj_step", _best_us(_floor, 2000, repeats, rp.model, rp.data, reset=reset)),
         (
             "step_period (no hook)",
-            _best_us(_step, 2000, repeats, rp, command, applied, drive_kind, reset=reset),
+            _best_us(
+                _step, 2000, repeats, rp, command, applied, no_hook_params, drive_kind, reset=reset
+            ),
         ),
         ("hook", _best_us(_hook, 20000, repeats, hook_kind, program.hook.params, reset=reset)),
         ("read_state", _best_us(_state, 20000, repeats, rp, program.state, drive_kind)),

@@ -187,9 +187,25 @@ class CompiledRun:
     def run_block(self, k0: int) -> tuple[int, int, int, int]:
         """Run periods k0 … :meth:`block_end` − 1 (see :func:`cablesim.compiled.loop.run_block`
         for what it returns)."""
-        k1 = self.block_end(k0)
+        return self.run_periods(k0, self.block_end(k0))
+
+    def run_periods(self, k0: int, k1: int) -> tuple[int, int, int, int]:
+        """Run periods k0 … k1 − 1 of the block from ``k0`` (k1 ≤ :meth:`block_end` (k0): the
+        record rows hold one block), as :meth:`run_block`.
+
+        Raises:
+            ValueError: ``k1`` is past the block's end.
+        """
+        if k1 > self.block_end(k0):
+            raise ValueError(f"periods {k0} … {k1 - 1}: past the block's end {self.block_end(k0)}")
         result = self._entry(*self._kinds, self._args(k0, k1))
         return int(result[0]), int(result[1]), int(result[2]), int(result[3])
+
+    @property
+    def kinds(self) -> tuple[int, int, int]:
+        """The loop's (controller, step hook, drive) kind codes (:mod:`cablesim.compiled.dispatch`),
+        the compile-time constants of its machine code."""
+        return self._kinds
 
     def keep_state_tensions(self) -> None:
         """From the next block on, each record row's state carries its own tensions, in
