@@ -250,7 +250,7 @@ def test_a_plugin_drive_loop_never_reaches_the_kernel_cache(drive_loaded: None) 
     run_block = loop_for(0, trajectory_kernel, kind)
     assert run_block is not loop.run_block and isinstance(run_block._cache, NullCache)
     scope = run_block.py_func.__globals__
-    for name in ("fill_state", "step_period"):
+    for name in ("read_state", "step_period"):
         copy = scope[name]
         assert copy is not getattr(robot_kernels, name) and isinstance(copy._cache, NullCache)
     builtin = drive_kind(*drive_kernels(get_drive("elastic_winch")))

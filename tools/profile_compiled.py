@@ -60,7 +60,7 @@ from cablesim.compiled.borrow import borrowed
 from cablesim.compiled.dispatch import call_hook
 from cablesim.compiled.plant_dop853 import call_derivative, work_arrays
 from cablesim.compiled.plants import call_plant_advance, call_plant_state
-from cablesim.compiled.robot_kernels import fill_state, step_period, update_tensions
+from cablesim.compiled.robot_kernels import read_state, step_period, update_tensions
 from cablesim.compiled.trajectories import trajectory_kernel
 from cablesim.control.registry import build_controller
 from cablesim.runner import prepare_run
@@ -102,7 +102,7 @@ def _state(n, rp, st, drive):
     literally(drive)
     rp, st = borrowed((rp, st))
     for _ in range(n):
-        fill_state(rp, st, False, 0.0, drive)
+        read_state(rp, st, False, 0.0, drive)
 
 
 @njit

@@ -17,7 +17,7 @@ from numba import literally, njit
 
 from cablesim.compiled.borrow import borrowed
 from cablesim.compiled.dispatch import call_controller
-from cablesim.compiled.robot_kernels import fill_state, step_period
+from cablesim.compiled.robot_kernels import read_state, step_period
 from cablesim.compiled.trajectories import trajectory_kernel
 
 __all__ = [
@@ -322,5 +322,5 @@ def run_block(controller: int, hook: int, drive: int, args: tuple[Any, ...]) -> 
             w = bad_warnings[j]
             if warnings[w] != warnings0[j]:
                 return 5, k, row, j
-        fill_state(rp, st, with_tension or k + 1 == n, clock[0], drive)
+        read_state(rp, st, with_tension or k + 1 == n, clock[0], drive)
     return 0, k1, row, 0

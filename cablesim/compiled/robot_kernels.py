@@ -32,7 +32,6 @@ __all__ = [
     "RobotParams",
     "acceleration_stage",
     "drive_kernels",
-    "fill_state",
     "read_state",
     "robot_params",
     "step_period",
@@ -394,18 +393,8 @@ def read_state(rp: Any, st: Any, with_tension: bool, time: float, drive: int) ->
     """Fill ``st`` (a KState) as ``Robot.state(tension=with_tension)`` does at simulation time
     ``time`` [s] (MuJoCo's ``data.time``, which the caller tracks); the kinematics of the
     current state must be fresh (after ``mj_step1``). ``drive``: the drive's kind code
-    (``rp.drive``), a compile-time constant, as for :func:`update_tensions`. Callable from
-    Python; compiled loops call :func:`fill_state`."""
+    (``rp.drive``), a compile-time constant, as for :func:`update_tensions`."""
     literally(drive)
-    fill_state(rp, st, with_tension, time, drive)
-
-
-@njit(inline="always")
-def fill_state(rp: Any, st: Any, with_tension: bool, time: float, drive: int) -> None:
-    """:func:`read_state`, inlined into its caller (numba's ``inline="always"``), whose
-    ``drive`` must be a compile-time constant already (an inlined ``literally`` cannot ask for
-    one). As for :func:`step_period`, a call would pass ``rp`` (a named tuple of some 60
-    arrays, each a handful of words) by value, hundreds of arguments, every period."""
     mp, dp = rp.model, rp.data
     task = rp.task
     anchors, attach, center, body = rp.anchors, rp.attachments, rp.center_site, rp.platform_body
