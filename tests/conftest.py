@@ -96,10 +96,12 @@ def spool_cable_force(robot: Any) -> np.ndarray:
 @pytest.hookimpl(trylast=True)
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
     """The tests marked ``slow`` first, in their collection order, then the others: under ``-n``
-    the workers start on the long ones and share out the short ones at the end (``--dist
-    worksteal`` in pyproject's addopts), instead of one worker running a long test alone after
-    the other has run out of work. Last of the hooks, so that pytest's grouping of the tests
-    that share a module-scoped fixture holds within each part (the sort is stable)."""
+    (xdist's load scheduling hands each worker the next tests as it finishes) the long ones start
+    early and the short ones fill in at the end, instead of one worker running a long test alone
+    after the other has run out of work. The other tests keep their order, so that those which
+    run the compiled loop on a cold kernel cache still come after the kernel tests that compile
+    it. Last of the hooks, so that pytest's grouping of the tests that share a module-scoped
+    fixture holds within each part (the sort is stable)."""
     items.sort(key=lambda item: item.get_closest_marker("slow") is None)
 
 
