@@ -335,7 +335,7 @@ def profile(name: str, repeats: int) -> list[tuple[str, float]]:
     ]
     reset()
     if comparison is not None:
-        kind = comparison._kinds[1]
+        kind = comparison.kinds[1]
         y, u, pp = comparison.y.copy(), comparison.u.copy(), comparison.plant_params
         dy = np.empty_like(y)
         period, rtol, atol = program.period, comparison.rtol, comparison.atol

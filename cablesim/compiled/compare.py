@@ -204,6 +204,12 @@ class CompiledComparison:
         result = self._entry(self._kinds[0], self._kinds[1], self._args(k0, k1))
         return int(result[0]), int(result[1]), int(result[2]), int(result[3])
 
+    @property
+    def kinds(self) -> tuple[int, int]:
+        """The comparison's (controller, analytic plant) kind codes
+        (:mod:`cablesim.compiled.dispatch`), the compile-time constants of its machine code."""
+        return self._kinds
+
     def start_block(self, k0: int, k1: int) -> None:
         """Start :meth:`run_block` (k0, k1) on a thread of its own (the kernel runs without the
         interpreter lock, beside the MuJoCo loop's block); :meth:`finish_block` waits for it."""

@@ -37,8 +37,10 @@ classify a wrench differently from these exact solves; the tensions then differ 
 
 Not covered: a structure matrix without full row rank (RESULT_FAILED where the wrench is
 reachable), tension maps other than the identity (``build_tension_lp``'s torque variables: pass the
-LP in tensions, as TensionSolver does). Cost per call (8 cables, 6 DOF, one core): QP 0.6 µs with
-no active bound, ~1.6 µs with some, ~5.5 µs out of reach; LP ~5 µs.
+LP in tensions, as TensionSolver does). Cost per call from a cold start (8 cables, 6 DOF, one
+core): QP 0.6 µs with no active bound, ~1.6 µs with some, ~5.5 µs out of reach; LP ~5 µs. A call
+that ends at step 1 costs about what the closed form does (paper 001's minimum-torque LP, 4 cables
+and 2 DOF: 0.35 µs against 1.9 µs cold).
 """
 
 from __future__ import annotations
