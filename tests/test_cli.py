@@ -41,8 +41,10 @@ ROD_MODEL_TOL = 1e-6  # [m]
 STATIC_TOL = 1e-12  # [m]
 # Integration tolerances of the reference ODE (DOP853): global error ~1e-12 m over 0.2 s.
 REF_RTOL, REF_ATOL = 1e-12, 1e-14
-# A killed run is given this long to start and write its first records (loaded 2-core machine)
-START_WAIT = 60.0  # [s]
+# A killed run is given this long to start and write its first records: in a fresh checkout its
+# first run compiles the loop's kernels before the log opens (~1-3 min on a loaded 2-core machine,
+# the slow tests running first, before any other test has compiled them), as in test_live.py
+START_WAIT = 400.0  # [s]
 
 CONTRACT_FIELDS = {
     "t",
