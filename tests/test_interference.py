@@ -199,6 +199,29 @@ def test_numba_kernel_matches_the_numpy_reference() -> None:
         assert fast.through.any() and not fast.through.all()  # both outcomes occur
 
 
+def test_the_kernel_arguments_of_n_poses_have_one_type_for_every_n() -> None:
+    """What the kernel-or-numpy probe relies on: the arguments :meth:`block_arguments` builds
+    for one pose have the numba types of those for many (one machine code serves all), and
+    calling the kernel on them fills the outputs as :meth:`check` reports them."""
+    numba = pytest.importorskip("numba")
+    from cablesim.workspace.interference import interference_kernel
+
+    robot = Robot.load("planar_elastic")
+    model = InterferenceModel.from_robot(robot)
+    one = model.block_arguments(np.zeros((1, 3)), np.eye(3))
+    turns = np.stack([_rz(a) for a in np.linspace(0.0, math.pi, 5)])
+    many = model.block_arguments(np.zeros((5, 3)), turns)
+    assert [numba.typeof(a) for a in one] == [numba.typeof(a) for a in many]
+    n_pairs, n_cables = len(model.pairs), len(model.anchors)
+    assert one[-2].shape == (1, n_pairs) and one[-1].shape == (1, n_cables)
+    assert many[-4].shape == (5, 3) and many[-3].shape == (5, 3, 3)
+    interference_kernel()(*many)
+    reference = model.check(np.zeros((5, 3)), turns, method="numpy")
+    assert np.abs(many[-2] - reference.pair_distance).max() <= EXACT_TOL
+    assert (many[-1] == reference.through).all()
+    assert many[-1][-1].all() and not many[-1][0].any()  # turned by π: through the bar
+
+
 def test_rotations_from_quaternions_match_mujoco() -> None:
     import mujoco
 

@@ -257,6 +257,14 @@ def segment_box_distances(
     return np.where(s0 <= s1, 0.0, np.minimum(ends, edges))
 
 
+def _poses(positions: np.ndarray, rotations: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """N poses as C-contiguous float64: positions (N, 3), rotations (N, 3, 3) (one rotation
+    broadcast to every pose)."""
+    positions = np.ascontiguousarray(positions, dtype=float)
+    shape = (len(positions), 3, 3)
+    return positions, np.ascontiguousarray(np.broadcast_to(rotations, shape), dtype=float)
+
+
 def interference_kernel() -> Any:
     """The numba kernel :func:`cablesim.workspace.interference_kernel.check_block` (compiled or
     loaded from numba's cache on its first call; it takes :meth:`InterferenceModel.kernel_arguments`
@@ -441,6 +449,19 @@ class InterferenceModel:
             float(THROUGH_TOL),
         )
 
+    def block_arguments(self, positions: np.ndarray, rotations: np.ndarray) -> tuple[Any, ...]:
+        """Every argument of :func:`cablesim.workspace.interference_kernel.check_block` for N
+        poses, in its order: :meth:`kernel_arguments`, the ``platform_center`` positions [m]
+        (N, 3) and platform rotations (N, 3, 3) (C-contiguous float64; rotations of shape
+        (3, 3) or (1, 3, 3) hold for every pose), then the outputs it fills: the pair distances
+        [m] (N, P) and whether each cable passes through the platform, bool (N, m). The types,
+        and so the kernel's machine code, are the same for every N."""
+        positions, rotations = _poses(positions, rotations)
+        n = len(positions)
+        distances = np.empty((n, len(self.pairs)))
+        through = np.empty((n, len(self.anchors)), dtype=np.bool_)
+        return (*self.kernel_arguments(), positions, rotations, distances, through)
+
     def contact_distances(self) -> np.ndarray:
         """The distance [m] below which the two cables of each checked pair touch, shape (P,):
         the sum of their radii (half the sum of their diameters)."""
@@ -458,17 +479,16 @@ class InterferenceModel:
         """
         if method not in ("auto", "numba", "numpy"):
             raise ValueError(f"method must be 'auto', 'numba' or 'numpy', got {method!r}")
-        positions = np.ascontiguousarray(positions, dtype=float)
-        rotations = np.ascontiguousarray(np.broadcast_to(rotations, (len(positions), 3, 3)))
         if method != "numpy":
             kernel = interference_kernel()
             if kernel is not None:
-                dist = np.empty((len(positions), len(self.pairs)))
-                through = np.empty((len(positions), len(self.anchors)), dtype=np.bool_)
-                kernel(*self.kernel_arguments(), positions, rotations, dist, through)
+                arguments = self.block_arguments(positions, rotations)
+                kernel(*arguments)
+                dist, through = arguments[-2:]
                 return InterferenceResult(dist, dist < self.contact_distances(), through)
             if method == "numba":
                 raise RuntimeError("numba is not available for the interference kernel")
+        positions, rotations = _poses(positions, rotations)
         n, m = positions.shape[0], len(self.anchors)
         # coordinates first, (3, N, m): the start points (A_i, or C_i of a swivel pulley), the
         # attachments and the cable vectors
