@@ -52,17 +52,16 @@ __all__ = [
     "COMPILE_SECONDS",
     "CONTROLLER_SECONDS",
     "LOOP_PERIOD_SECONDS",
-    "PLANT_CALL_SECONDS",
-    "PLANT_EVALUATIONS_PER_PERIOD",
-    "PLANT_EVALUATION_SECONDS",
+    "PLANT_PERIOD_SECONDS",
     "PYTHON_PERIOD_SECONDS",
     "WarmupResult",
     "background_compile_allowed",
-    "comparison_period_seconds",
     "compile_order",
     "controller_seconds",
     "loop_key",
-    "plant_evaluation_seconds",
+    "plant_period_seconds",
+    "present_slowdown",
+    "python_loop_estimate",
     "python_loop_is_quicker",
     "python_loop_seconds",
     "shipped_scenarios",
@@ -74,34 +73,28 @@ __all__ = [
 #: ``0``: never start a background compile; ``1``: start them even under pytest
 BACKGROUND_ENV = "CABLESIM_BACKGROUND_COMPILE"
 
-#: what compiling one run's loop costs [s] on a 2-core machine (measured: 20–50 s for the seed
-#: scenarios' controllers, alone on the machine; the low end is taken so that a run the Python
-#: loop would make much longer compiles instead)
+#: what compiling one run's loop costs [s] on a 2-core machine to itself (measured: 20–50 s for
+#: the seed scenarios' controllers; the low end is taken so that a run the Python loop would make
+#: much longer compiles instead)
 COMPILE_SECONDS = 20.0
-#: what a control period of the Python loop costs besides its controller [s], same machine:
-#: MuJoCo's step and state, the record, the run diagnostics (measured: 0.15–0.35 ms for the seed
-#: scenarios, the fastest tenth of their periods)
-LOOP_PERIOD_SECONDS = 2.0e-4
+#: what a control period of the Python loop costs besides its controller [s], CPU time on the
+#: same machine: MuJoCo's step and state, the record, the run diagnostics (measured: 0.18–0.55 ms
+#: for the seed scenarios, 0.25 ms for most)
+LOOP_PERIOD_SECONDS = 2.5e-4
 #: what a controller's ``compute`` costs [s] where there is none at hand to time (measured:
-#: 70 µs for the computed-torque law with its LP, 200 µs for the decentralized PD with its QP)
+#: 10–170 µs for the seed scenarios' controllers)
 CONTROLLER_SECONDS = 1.0e-4
-#: the Python loop's period with the typical controller [s] (measured: 100–370 µs for the seed
-#: scenarios)
+#: the Python loop's period with the typical controller [s]
 PYTHON_PERIOD_SECONDS = LOOP_PERIOD_SECONDS + CONTROLLER_SECONDS
-#: what the analytic comparison costs per period besides its controller and its plant's
-#: integration [s]: the plant's state, the deviation and the plant's record (measured ~0.1 ms)
-COMPARISON_PERIOD_SECONDS = 1.0e-4
-#: right-hand side evaluations of an analytic plant per control period: ``solve_ivp`` starts
-#: afresh each period (the first derivative and the initial step's guess) and DOP853 takes one
-#: step of 12 stages over a 1 ms period at the plants' tolerances (counted on the seed plants
-#: under their controllers by tests/test_warmup.py)
-PLANT_EVALUATIONS_PER_PERIOD = 14
-#: what ``solve_ivp`` costs per control period besides the right-hand side [s], same machine
-#: (its set-up, the step-size control; measured ~0.4 ms)
-PLANT_CALL_SECONDS = 4.0e-4
-#: one right-hand side evaluation of a plant [s] where there is none at hand to time (measured:
-#: 20 µs for Khosravi's planar plant, 30 µs for the SCARA's, 65 µs for the KNTU spatial plant)
-PLANT_EVALUATION_SECONDS = 6.5e-5
+#: one period of the analytic plant under its controller [s] (the controller's ``compute`` on
+#: the plant's state and ``solve_ivp`` over the period) where there is none at hand to time
+#: (measured: 0.36 ms for Khosravi's planar plant, 0.67 ms for the SCARA's, 1.6–1.8 ms for the
+#: KNTU spatial plant under its QP or pseudo-inverse controller)
+PLANT_PERIOD_SECONDS = 1.5e-3
+#: what the analytic comparison costs per period besides its plant's period [s]: the plant's
+#: state, the deviation and the plant's record (measured 0.45–0.7 ms: the Python loop with the
+#: comparison less the loop without it and the timed plant period)
+COMPARISON_PERIOD_SECONDS = 5.0e-4
 #: calls each probe times after a first one (the fastest counts: a short call that the
 #: scheduler did not interrupt, so that a busy machine does not inflate the estimate)
 _PROBE_CALLS = 5
@@ -117,21 +110,6 @@ def _fastest(call: Callable[[], object]) -> float:
         call()
         best = min(best, time.perf_counter() - start)
     return best
-
-
-def plant_evaluation_seconds(plant: Any = None) -> float:
-    """What one right-hand side evaluation of the analytic ``plant`` costs [s]: the fastest of a
-    few at its current state under zero input (its state is not changed);
-    :data:`PLANT_EVALUATION_SECONDS` without a plant, or where it cannot be evaluated so."""
-    if plant is None:
-        return PLANT_EVALUATION_SECONDS
-    import numpy as np
-
-    try:
-        y, u = np.array(plant.y, dtype=float), np.zeros(int(plant.n_cables))
-        return _fastest(lambda: plant.derivative(float(plant.t), y.copy(), u))
-    except Exception:  # a plug-in's plant that takes no such call: the typical cost
-        return PLANT_EVALUATION_SECONDS
 
 
 def controller_seconds(
@@ -152,38 +130,95 @@ def controller_seconds(
         return CONTROLLER_SECONDS
 
 
-def comparison_period_seconds(plant: Any = None, controller: float = CONTROLLER_SECONDS) -> float:
-    """Estimated wall time [s] the analytic comparison adds to a control period of the Python
-    loop: its own controller's ``compute`` (``controller`` [s], :func:`controller_seconds`),
-    :data:`COMPARISON_PERIOD_SECONDS`, and the integration of ``plant`` over the period,
-    :data:`PLANT_CALL_SECONDS` plus :data:`PLANT_EVALUATIONS_PER_PERIOD` right-hand side
-    evaluations (:func:`plant_evaluation_seconds`; without a plant, the typical one's)."""
-    evaluations = PLANT_EVALUATIONS_PER_PERIOD * plant_evaluation_seconds(plant)
-    return controller + COMPARISON_PERIOD_SECONDS + PLANT_CALL_SECONDS + evaluations
+def plant_period_seconds(
+    plant: Any = None,
+    make: Callable[[], Any] | None = None,
+    trajectory: Any = None,
+    period: float = 0.0,
+) -> float:
+    """What one period of the analytic ``plant`` under its controller costs [s]: the fastest of
+    the first few periods of the comparison, run on a copy of the plant (``copy.deepcopy``)
+    under a controller that ``make`` builds for the purpose, each its ``compute`` at
+    ``t = k·period`` on the plant's state and the plant's ``advance`` over ``period`` [s] (the
+    run's plant and controller are not touched). :data:`PLANT_PERIOD_SECONDS` without them, or
+    where they cannot be copied, built or run so."""
+    if plant is None or make is None or trajectory is None or not period > 0.0:
+        return PLANT_PERIOD_SECONDS
+    import copy
+
+    import numpy as np
+
+    try:
+        probe, controller = copy.deepcopy(plant), make()
+        controller.reset(probe.state())
+        periods = iter(range(_PROBE_CALLS + 1))
+
+        def one_period() -> None:
+            t = next(periods) * period
+            out = controller.compute(t, probe.state(), trajectory.evaluate(t))
+            probe.advance(np.asarray(out.command, dtype=float), period)
+
+        return _fastest(one_period)
+    except Exception:  # a plug-in's plant or controller that takes no such calls
+        return PLANT_PERIOD_SECONDS
 
 
 def python_loop_seconds(
     n_periods: int,
     compare: bool = False,
-    plant: Any = None,
     controller: float = CONTROLLER_SECONDS,
+    plant_period: float = PLANT_PERIOD_SECONDS,
 ) -> float:
-    """Estimated wall time [s] of ``n_periods`` control periods in the Python loop: each
+    """Estimated time [s] of ``n_periods`` control periods in the Python loop on a machine to
+    itself (:func:`present_slowdown` gives the present one's factor): each
     :data:`LOOP_PERIOD_SECONDS` and the controller's ``compute`` (``controller`` [s],
-    :func:`controller_seconds`; the typical one's by default), and with ``compare`` the analytic
-    comparison beside it (:func:`comparison_period_seconds` of its ``plant``, whose right-hand
-    side is timed, under a controller of the same cost)."""
+    :func:`controller_seconds`), and with ``compare`` the analytic comparison beside it, the
+    plant's period (``plant_period`` [s], :func:`plant_period_seconds`) and
+    :data:`COMPARISON_PERIOD_SECONDS`. The defaults are the typical costs."""
     per_period = LOOP_PERIOD_SECONDS + controller
     if compare:
-        per_period += comparison_period_seconds(plant, controller)
+        per_period += plant_period + COMPARISON_PERIOD_SECONDS
     return n_periods * per_period
+
+
+def python_loop_estimate(
+    n_periods: int,
+    period: float,
+    make: Callable[[], Any] | None,
+    state: Any,
+    trajectory: Any,
+    plant: Any = None,
+) -> float:
+    """Estimated time [s] of a run of ``n_periods`` control periods of ``period`` [s] in the
+    Python loop on a machine to itself (:func:`python_loop_seconds`): the ``compute`` of a
+    controller that ``make`` builds, of the run's kind, timed at the run's initial ``state``
+    and the start of its ``trajectory`` (:func:`controller_seconds`), and with the analytic
+    ``plant`` the plant's period timed on a copy of it under another
+    (:func:`plant_period_seconds`); the run's own controller and plant are not touched."""
+    compute = controller_seconds(make, state, trajectory)
+    if plant is None:
+        return python_loop_seconds(n_periods, False, compute)
+    plant_period = plant_period_seconds(plant, make, trajectory, period)
+    return python_loop_seconds(n_periods, True, compute, plant_period)
+
+
+def present_slowdown() -> float:
+    """How many times longer than on a machine to itself a CPU-bound run takes now: the load
+    average of the last minute per CPU, at least 1 (1 where the system does not say). A
+    compile is slowed as much as the Python loop (measured on 2 cores at load 5–6: the Python
+    loop took 2.4–2.7× its CPU time; the load per CPU read 2.9–3.0)."""
+    try:
+        load = os.getloadavg()[0]
+    except (AttributeError, OSError):
+        return 1.0
+    return max(1.0, load / (os.cpu_count() or 1))
 
 
 def python_loop_is_quicker(n_periods: int, compare: bool = False) -> bool:
     """Whether ``n_periods`` control periods in the Python loop take less time than compiling
-    the compiled loop first (both estimated: :func:`python_loop_seconds` with the typical
-    controller and plant, :data:`COMPILE_SECONDS`). ``compare``: the analytic plant runs beside
-    it."""
+    the compiled loop first (both estimated, for a machine to itself: a busy one slows both
+    alike: :func:`python_loop_seconds` with the typical controller and plant,
+    :data:`COMPILE_SECONDS`). ``compare``: the analytic plant runs beside it."""
     return python_loop_seconds(n_periods, compare) < COMPILE_SECONDS
 
 

@@ -194,73 +194,26 @@ def test_the_python_loop_is_chosen_only_where_it_is_quicker() -> None:
     assert not warmup.python_loop_is_quicker(20_000, compare=True)
 
 
-#: how far the estimate may be from the cost model built on the work counted in a real run
-#: (the model's constants are the estimate's own; what differs is the counted number of plant
-#: evaluations and controller calls per period against the estimate's fixed ones: DOP853 takes
-#: a step more on some periods, 14–18 evaluations)
-ESTIMATE_FACTOR = 1.25
-#: costs [s] that stand in for the estimate's timing probes (no timed assertion here): a
-#: controller's ``compute`` and a plant's right-hand side, of the order measured
-PROBE_CONTROLLER_S = 2.0e-4
-PROBE_EVALUATION_S = 6.5e-5
+def test_the_estimate_adds_the_costs_of_a_period() -> None:
+    # the arithmetic, on given costs [s] (nothing timed): the loop's own, the controller's,
+    # and with the comparison the plant's period and the comparison's bookkeeping
+    controller, plant = 2.0e-4, 1.5e-3
+    alone = warmup.python_loop_seconds(1000, False, controller, plant)
+    assert alone == pytest.approx(1000 * (warmup.LOOP_PERIOD_SECONDS + controller))
+    both = warmup.python_loop_seconds(1000, True, controller, plant)
+    extra = plant + warmup.COMPARISON_PERIOD_SECONDS
+    assert both == pytest.approx(alone + 1000 * extra)
+    # the defaults are the typical costs, and the typical period is their sum
+    assert warmup.python_loop_seconds(10) == pytest.approx(10 * warmup.PYTHON_PERIOD_SECONDS)
+    assert warmup.present_slowdown() >= 1.0
 
 
-@pytest.mark.parametrize(
-    "name", ["kntu_lspb_qp", "trevisani2006_circle", "khosravi2011_pose_target"]
-)
-def test_the_comparison_estimate_counts_the_work_of_its_periods(
-    name: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+def test_the_plant_period_probe_runs_the_comparisons_first_periods(
+    monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    """The Python loop's estimate with the analytic comparison against a cost model of the
-    work counted in the first periods of a real comparison run in the Python loop: controller
-    calls, plant integrations and the plant's right-hand side evaluations per period, each at
-    the estimate's (stand-in) cost."""
-    from cablesim.analytic.base import AnalyticModel
-    from cablesim.plants import analytic_plant
-    from cablesim.runner import prepare_run, run_scenario
-    from cablesim.scenario import load_scenario
-
-    scenario = load_scenario(ROOT / "scenarios" / f"{name}.toml").with_duration(0.1)
-    counts = {"compute": 0, "advance": 0, "derivative": 0}
-    robot, _, _, controller = prepare_run(scenario)
-    plant_class, controller_class = type(analytic_plant(robot)), type(controller)
-
-    def counting(cls: type, method: str) -> None:
-        original = getattr(cls, method)
-
-        def counted(self: object, *args: object, **kwargs: object) -> object:
-            counts[method] += 1
-            return original(self, *args, **kwargs)
-
-        monkeypatch.setattr(cls, method, counted)
-
-    counting(controller_class, "compute")
-    counting(plant_class, "derivative")
-    counting(AnalyticModel, "advance")
-    result = run_scenario(scenario, tmp_path, quiet=True, engine="python", compare=True)
-    assert result.status == "completed" and result.summary["comparison"]
-    n = scenario.n_periods
-    per_period = {key: value / n for key, value in counts.items()}
-    assert per_period["compute"] == pytest.approx(2.0)  # the run's controller and the plant's
-    assert per_period["advance"] == pytest.approx(1.0)
-
-    model = n * (
-        warmup.LOOP_PERIOD_SECONDS
-        + per_period["compute"] * PROBE_CONTROLLER_S
-        + warmup.COMPARISON_PERIOD_SECONDS
-        + per_period["advance"] * warmup.PLANT_CALL_SECONDS
-        + per_period["derivative"] * PROBE_EVALUATION_S
-    )
-    monkeypatch.setattr(warmup, "plant_evaluation_seconds", lambda plant=None: PROBE_EVALUATION_S)
-    estimate = warmup.python_loop_seconds(n, True, object(), PROBE_CONTROLLER_S)
-    assert model / ESTIMATE_FACTOR <= estimate <= model * ESTIMATE_FACTOR, (estimate, model)
-    # the plant's evaluations are the comparison's largest part: the estimate counts them
-    evaluations = per_period["derivative"]
-    assert evaluations / ESTIMATE_FACTOR <= warmup.PLANT_EVALUATIONS_PER_PERIOD, evaluations
-    assert warmup.PLANT_EVALUATIONS_PER_PERIOD <= evaluations * ESTIMATE_FACTOR, evaluations
-
-
-def test_the_probes_leave_the_plant_and_the_controller_as_they_were() -> None:
+    """The plant's period is timed on a copy of the plant under a controller built for it:
+    each timed call is one ``compute`` at ``t = k·period`` on the copy's state and one
+    ``advance`` over the period; the run's plant is left as it was."""
     import numpy as np
 
     from cablesim.plants import analytic_plant
@@ -268,11 +221,54 @@ def test_the_probes_leave_the_plant_and_the_controller_as_they_were() -> None:
     from cablesim.scenario import load_scenario
 
     scenario = load_scenario(ROOT / "scenarios" / "kntu_lspb_qp.toml")
-    robot, state, trajectory, controller = prepare_run(scenario)
+    robot, _, trajectory, _ = prepare_run(scenario)
     plant = analytic_plant(robot)
     y, t = plant.y.copy(), plant.t
-    assert 0.0 < warmup.plant_evaluation_seconds(plant) < np.inf
+    names: list[str] = []
+    times: list[float] = []
+
+    class Counted:
+        def __init__(self) -> None:
+            self.inner = prepare_run(scenario)[3]
+
+        def reset(self, state: object) -> None:
+            self.inner.reset(state)
+
+        def compute(self, t: float, state: object, reference: object) -> object:
+            names.append("compute")
+            times.append(t)
+            return self.inner.compute(t, state, reference)
+
+    advance = type(plant).advance
+
+    def counted(self: object, u: object, duration: float, *args: object) -> None:
+        names.append("advance")
+        times.append(duration)
+        advance(self, u, duration, *args)
+
+    monkeypatch.setattr(type(plant), "advance", counted)
+    seconds = warmup.plant_period_seconds(plant, Counted, trajectory, scenario.period)
+    monkeypatch.undo()
+    assert 0.0 < seconds < np.inf
+    n = warmup._PROBE_CALLS + 1
+    assert names == ["compute", "advance"] * n
+    period = scenario.period
+    assert times == pytest.approx([x for k in range(n) for x in (k * period, period)])
     assert np.array_equal(plant.y, y) and plant.t == t
+    # nothing to time: the typical cost
+    typical = warmup.PLANT_PERIOD_SECONDS
+    assert warmup.plant_period_seconds(None) == typical
+    assert warmup.plant_period_seconds(plant, None, trajectory, period) == typical
+
+
+def test_the_controller_probe_leaves_the_run_controller_as_it_was() -> None:
+    import numpy as np
+
+    from cablesim.runner import prepare_run
+    from cablesim.scenario import load_scenario
+
+    scenario = load_scenario(ROOT / "scenarios" / "kntu_lspb_qp.toml")
+    _, state, trajectory, controller = prepare_run(scenario)
     built = []
 
     def make() -> object:  # a controller of the run's kind, for the probe to use up
@@ -281,8 +277,7 @@ def test_the_probes_leave_the_plant_and_the_controller_as_they_were() -> None:
 
     assert 0.0 < warmup.controller_seconds(make, state, trajectory) < np.inf
     assert len(built) == 1 and built[0] is not controller
-    # nothing to time: the typical costs
-    assert warmup.plant_evaluation_seconds(None) == warmup.PLANT_EVALUATION_SECONDS
+    # nothing to time: the typical cost
     assert warmup.controller_seconds(None) == warmup.CONTROLLER_SECONDS
 
 

@@ -125,6 +125,9 @@ class PreflightReport:
     t_max: float = math.inf
     """tension bounds of the wrench test [N]"""
     wall_s: float = 0.0
+    interference_method: str = ""
+    """how the interference test was evaluated: "numba" (its kernel) or "numpy" (the reference,
+    where the kernel was not to be compiled)"""
 
     @property
     def warnings(self) -> list[str]:
@@ -477,9 +480,7 @@ def _interference_method(model: InterferenceModel, method: str) -> str:
     if method != "cached":
         return "numba"
     # one pose stands for all: the kernel's types do not depend on the number of poses
-    positions, rotations = np.zeros((1, 3)), np.eye(3)[None]
-    buffers = np.empty((1, len(model.pairs))), np.empty((1, len(model.anchors)), dtype=np.bool_)
-    arguments = (*model.kernel_arguments(), positions, rotations, *buffers)
+    arguments = model.block_arguments(np.zeros((1, 3)), np.eye(3))
     return "numba" if choice.use_kernel(*arguments) else "numpy"
 
 
@@ -555,6 +556,7 @@ def preflight_check(
         data.time = clock
         robot.forward()
     report.evaluations = poses.evaluations
+    report.interference_method = poses.interference_method
     report.wall_s = time.perf_counter() - start
     return report
 

@@ -149,24 +149,10 @@ def run_scenario(
         if given_controller is not None and plant is not None:
             # the plant's controller of its own: controllers may keep state between periods
             plant_controller = _check_controller(copy.deepcopy(given_controller), scenario, robot)
-    from cablesim.warmup import COMPILE_SECONDS, controller_seconds, python_loop_seconds
-
-    # whether to take the Python loop where the compiled one is not in the cache: the estimate
-    # times the controller and the plant's right-hand side (only where it decides something)
-    quick, python_seconds = engine == "auto" and quick_start, math.inf
-    if quick:
-        compute = controller_seconds(
-            (lambda: copy.deepcopy(given_controller))  # an object: a copy of it, if it copies
-            if given_controller is not None
-            else (lambda: _make_controller(build_controller, scenario, robot)),
-            state,
-            trajectory,
-        )
-        python_seconds = python_loop_seconds(scenario.n_periods, plant is not None, plant, compute)
-        quick = python_seconds < COMPILE_SECONDS
-    # a run that takes the Python loop where the compiled one is not in the cache does not
-    # compile the pre-flight check's kernel either: numpy where it is not cached (the
-    # background compile, or `cablesim warmup`, compiles it)
+    # a quick start never waits for the pre-flight check's kernel to compile: numba where its
+    # machine code is cached, numpy otherwise (the same report; the background compile, or
+    # `cablesim warmup`, compiles it)
+    quick = engine == "auto" and quick_start
     live_video = bool(video or (video is None and scenario.file.render.enabled))
     method = "cached" if engine == "python" or live_video or quick else "auto"
     preflight = _preflight(scenario, robot, state, trajectory, method)
@@ -219,7 +205,12 @@ def run_scenario(
         else:
             from cablesim.compiled._cache import KernelsNotCached
             from cablesim.plugins import controllers
-            from cablesim.warmup import start_background_compile
+            from cablesim.warmup import (
+                COMPILE_SECONDS,
+                present_slowdown,
+                python_loop_estimate,
+                start_background_compile,
+            )
 
             # a controller the registry built: its entry's kernel; an object: the entry of its
             # class (looked up by compile_run)
@@ -237,15 +228,37 @@ def run_scenario(
                         *loop, cached_only=True, controller_kernel=controller_kernel
                     )
                 except KernelsNotCached:
-                    if quick:
+                    # whether the Python loop is quicker than compiling: estimated only here,
+                    # where it decides something (it times the controller and the plant)
+                    python_seconds = (
+                        python_loop_estimate(
+                            scenario.n_periods,
+                            scenario.period,
+                            # of the run's kind: a copy of an object (if it copies), else one
+                            # the registry builds
+                            (lambda: copy.deepcopy(given_controller))
+                            if given_controller is not None
+                            else (lambda: _make_controller(build_controller, scenario, robot)),
+                            state,
+                            trajectory,
+                            plant,
+                        )
+                        if quick
+                        else math.inf
+                    )
+                    # (both slowed alike by a busy machine: the present one's time for the
+                    # reason and the background compile's start)
+                    at_present = python_seconds * present_slowdown()
+                    if python_seconds < COMPILE_SECONDS:
                         why_python = (
                             "the compiled loop is not compiled yet, and this run is quicker "
-                            "in the Python loop than compiling it"
+                            f"in the Python loop (~{at_present:.0f} s estimated) than compiling "
+                            "it"
                         )
                         compiler = start_background_compile(
                             scenario,
                             plant is not None,
-                            defer=python_seconds + 2.0,
+                            defer=at_present + 2.0,
                         )
                         if compiler is not None:
                             background_pid = compiler.pid
@@ -260,6 +273,13 @@ def run_scenario(
                             program, comparison, why_python = compile_loop(
                                 *loop, controller_kernel=controller_kernel
                             )
+                        if quick and preflight.interference_method == "numpy":
+                            # the pre-flight kernel did not compile on the quick start's way:
+                            # compiled in the background once this run is over
+                            compiler = start_background_compile(
+                                scenario, plant is not None, defer=at_present + 2.0
+                            )
+                            background_pid = None if compiler is None else compiler.pid
             except Exception as err:
                 # whatever the compiler stumbles on, the Python loop runs the scenario
                 why_python = f"compiling the loop failed: {type(err).__name__}: {err}"
