@@ -105,7 +105,7 @@ def test_a_cold_short_run_takes_the_python_loop(
     at_present = seconds * SLOWDOWN
     assert engine == (
         "python (the compiled loop is not compiled yet, and this run is quicker in the Python "
-        f"loop (~{at_present:.0f} s estimated) than compiling it)"
+        f"loop (~{at_present:.1f} s estimated) than compiling it)"
     )
     # the kernels compile for the next run once this one should be over (under pytest the
     # real one starts nothing; the stand-in records it)

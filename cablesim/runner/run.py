@@ -252,7 +252,7 @@ def run_scenario(
                     if python_seconds < COMPILE_SECONDS:
                         why_python = (
                             "the compiled loop is not compiled yet, and this run is quicker "
-                            f"in the Python loop (~{at_present:.0f} s estimated) than compiling "
+                            f"in the Python loop (~{at_present:.1f} s estimated) than compiling "
                             "it"
                         )
                         compiler = start_background_compile(
