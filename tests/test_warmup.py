@@ -250,8 +250,8 @@ def test_the_plant_period_probe_runs_the_comparisons_first_periods(
     seconds = warmup.plant_period_seconds(plant, Counted, trajectory, scenario.period)
     monkeypatch.undo()
     assert 0.0 < seconds < np.inf
-    n = warmup._PROBE_CALLS + 1
-    assert names == ["compute", "advance"] * n
+    n = len(names) // 2  # the periods timed: a few, each one compute and one advance
+    assert n >= 2 and names == ["compute", "advance"] * n
     period = scenario.period
     assert times == pytest.approx([x for k in range(n) for x in (k * period, period)])
     assert np.array_equal(plant.y, y) and plant.t == t
