@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
+from numba import typeof, types
 
+from cablesim.compiled._cache import entry_point
 from cablesim.compiled.buffers import kernel_state
 from cablesim.compiled.robot_kernels import _inverse, read_state, robot_params
 from cablesim.runner import prepare_run
@@ -28,6 +31,24 @@ PERIODS = 200
 STATE_RTOL = 1e-11
 
 
+def _read_state(rp: Any, st: Any, with_tension: bool, time: float) -> None:
+    """:func:`read_state` for the drive of ``rp``, by the machine code the compiled loop compiles
+    in (the drive's kind a literal), called as the runner calls the loop: through its entry point.
+    numba's dispatch of a call from Python would redo the literal-argument analysis on every call
+    (~0.1 s each, most of this test's time); the types of every argument still pick the machine
+    code, as the dispatch would."""
+    signature = (typeof(rp), typeof(st), typeof(with_tension), typeof(time))
+    signature += (types.literal(int(rp.drive)),)
+    code = _READ_STATE.get(signature)
+    if code is None:
+        code = _READ_STATE[signature] = entry_point(read_state, signature, cached_only=False)[0]
+    code(rp, st, with_tension, time, int(rp.drive))
+
+
+#: :func:`read_state`'s entry points by argument types
+_READ_STATE: dict[tuple[Any, ...], Any] = {}
+
+
 @pytest.mark.parametrize("name", CASES)
 def test_read_state_is_robot_state(name: str) -> None:
     robot, state, trajectory, controller = prepare_run(load_scenario(SCENARIOS / f"{name}.toml"))
@@ -43,7 +64,7 @@ def test_read_state_is_robot_state(name: str) -> None:
             got = kernel_state(expected)
             for field in got._fields:
                 getattr(got, field)[...] = -1.0  # every field must be written
-            read_state(params, got, with_tension, robot.time, int(params.drive))
+            _read_state(params, got, with_tension, robot.time)
             for field in got._fields:
                 a = np.asarray(getattr(expected, field), dtype=float)
                 b = getattr(got, field)
