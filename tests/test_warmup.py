@@ -1,5 +1,5 @@
 """A first run without compiled kernels: the Python loop now, the kernels compiled in the
-background for the next run; ``cablesim warmup``; two compilers sharing one cache.
+background for the next run; two compilers sharing one cache; ``cablesim warmup``.
 
 Each test that compiles points numba at an empty cache folder of its own (``NUMBA_CACHE_DIR``,
 read when numba is imported, so the runs are subprocesses) and compiles the cheapest seed loop
@@ -94,8 +94,13 @@ def _wait_gone(pid: int) -> None:
             os.kill(pid, signal.SIGKILL)
 
 
-@pytest.mark.slow  # 27 s: a cold compile (full suite, 2 workers)
-def test_a_cold_first_run_runs_python_and_the_next_one_compiled(tmp_path: Path) -> None:
+@pytest.mark.slow  # one cold compile, then the loop's alone (~2 min on 2 loaded cores)
+def test_a_cold_first_run_and_two_compilers_at_once(tmp_path: Path) -> None:
+    """A cold first run takes the Python loop and compiles in the background, and the next run
+    is compiled and compiles nothing; then, the loop's machine code taken out of that cache
+    again, two ``cablesim warmup`` processes at once compile it once and share it. (One test,
+    so that the second part finds the kernels beside the loop in the cache: it compiles the
+    loop alone, the kernel that its lock is for.)"""
     cache = tmp_path / "cache"
     cache.mkdir()
     first = _run(cache, tmp_path / "first")
@@ -121,11 +126,11 @@ def test_a_cold_first_run_runs_python_and_the_next_one_compiled(tmp_path: Path) 
     b = read_mcap(tmp_path / "second" / "kntu_freefall.mcap")
     assert len(a) == len(b)
 
-
-@pytest.mark.slow  # 69 s: two compiler processes (full suite, 2 workers)
-def test_two_compilers_at_once_compile_once_and_share_the_cache(tmp_path: Path) -> None:
-    cache = tmp_path / "cache"
-    cache.mkdir()
+    # two compilers at once: the loop's machine code and numba's index of it out of the cache
+    loop_files = list(cache.rglob("*run_block*"))
+    assert loop_files, "no machine code of the loop in the cache"
+    for path in loop_files:
+        path.unlink()
     command = [sys.executable, "-m", "cablesim.warmup", str(SCENARIO)]
     procs = [
         subprocess.Popen(
