@@ -372,7 +372,9 @@ def test_other_backend_is_not_covered() -> None:
 
 
 # ------------------------------------------------------------------------- compiled callers
-@numba.njit(cache=True)
+# not cached: numba stamps a cached function by its own file alone, and this one's machine code
+# holds the kernel's, so a cached copy would keep testing the kernel as it was before an edit
+@numba.njit
 def _call_loop(n, state, ref, params, out):
     code = 0
     for k in range(n):
