@@ -13,6 +13,9 @@ from __future__ import annotations
 
 import copy
 import math
+import os
+import subprocess
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -50,6 +53,8 @@ POSITION_TOL = 1e-12
 # Colour components are a linear blend of 0 and 1: exact to a few ulps.
 COLOR_TOL = 1e-12
 TENSION_RANGE = (10.0, 1000.0)  # [N] colour-map bounds used throughout
+#: how the scene template evaluates its payloads: its compiled kernels, or their numpy twins
+METHODS = ("auto", "numpy")
 
 # Required fields of Foxglove's published schema (foxglove-sdk schemas/jsonschema/SceneUpdate.json)
 FOXGLOVE_REQUIRED = {
@@ -558,14 +563,16 @@ def random_pose(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
     return p, q
 
 
+@pytest.mark.parametrize("method", METHODS)
 @pytest.mark.parametrize("name", ROBOTS)
-def test_poll_payloads_are_the_scene_update_bytes(name: str) -> None:
+def test_poll_payloads_are_the_scene_update_bytes(name: str, method: str) -> None:
     robot = Robot.load(name)
     rng = np.random.default_rng(sum(map(ord, name)))
     # the runner's topic: geometry at the initial state, 30 Hz; colour ranges as it picks them
     # (the controller's bounds, or (0, max(1, 2·max tension)) without bounds)
     for low, high in (TENSION_RANGE, (0.0, 1.0)):
-        topic = SceneTopic(scene_geometry_from_robot(robot), tension_range=(low, high), rate_hz=30)
+        geometry = scene_geometry_from_robot(robot)
+        topic = SceneTopic(geometry, tension_range=(low, high), rate_hz=30, method=method)
         m = robot.n_cables
         # t = 0, then steps of 0.05 s (each past the next 1/30 s slot), then t ≈ 1e9 s
         times = [0.05 * k for k in range(N_RANDOM_MESSAGES // 2)]
@@ -586,18 +593,22 @@ def test_poll_payloads_are_the_scene_update_bytes(name: str) -> None:
             assert out[1] == reference_payload(topic, t, p, q, tensions), (t, p, q, tensions)
 
 
+@pytest.mark.parametrize(("rate", "method"), [(30, "auto"), (30, "numpy"), (None, "auto")])
 @pytest.mark.parametrize("name", ROBOTS)
-def test_poll_rows_publishes_what_polls_row_by_row_do(name: str) -> None:
+def test_poll_rows_publishes_what_polls_row_by_row_do(
+    name: str, rate: float | None, method: str
+) -> None:
     # a block of control periods (1 ms, with a jump past several slots and repeated times) as
     # the compiled loop's writer polls it: the same rows publish as with one poll per row, and
-    # each payload is the scene_update bytes of its row
+    # each payload is the scene_update bytes of its row. The second block starts before the
+    # first one's end (its first rows publish nothing), the last one starts off the 1 ms grid.
     robot = Robot.load(name)
     rng = np.random.default_rng(sum(map(ord, name)) + 1)
     m = robot.n_cables
     geometry = scene_geometry_from_robot(robot)
-    by_row = SceneTopic(geometry, tension_range=TENSION_RANGE, rate_hz=30)
-    by_block = SceneTopic(geometry, tension_range=TENSION_RANGE, rate_hz=30)
-    for start in (0.0, 0.2561, 7.0):
+    by_row = SceneTopic(geometry, tension_range=TENSION_RANGE, rate_hz=rate)
+    by_block = SceneTopic(geometry, tension_range=TENSION_RANGE, rate_hz=rate, method=method)
+    for start in (0.0, 0.2561, 7.0 + 1 / 3):
         times = start + 1e-3 * np.arange(256)
         times[100:110] = times[100]  # a period repeated: it publishes once at most
         times[200:] += 0.1  # a gap over three slots: one message
@@ -613,13 +624,15 @@ def test_poll_rows_publishes_what_polls_row_by_row_do(name: str) -> None:
         ns = np.rint(times * 1e9).astype(np.int64)
         got = by_block.poll_rows(ns, times, positions, orientations, tensions)
         assert [g[:2] for g in got] == [w[:2] for w in want]
-        assert len(got) >= 5  # 0.36 s of 1/30 s slots, the gap covering three of them
+        # 0.36 s of 1/30 s slots, the gap covering three of them; without a rate every new time
+        assert len(got) >= (5 if rate else 100)
         for i, _, payload in got:
             ref = reference_payload(by_block, times[i], positions[i], orientations[i], tensions[i])
             assert payload == ref
 
 
-def test_poll_payloads_with_an_offset_rotated_cube_and_list_inputs() -> None:
+@pytest.mark.parametrize("method", METHODS)
+def test_poll_payloads_with_an_offset_rotated_cube_and_list_inputs(method: str) -> None:
     rng = np.random.default_rng(7)
     anchors = rng.uniform(-2.0, 2.0, (5, 3))
     geometry = SceneGeometry.from_anchors(
@@ -631,7 +644,9 @@ def test_poll_payloads_with_an_offset_rotated_cube_and_list_inputs() -> None:
         anchor_radius=0.0125,
     )
     style = SceneStyle(cable_thickness=2.25, slack_thickness=0.7, platform_color=(1, 0, 0, 0.3))
-    topic = SceneTopic(geometry, (2.0, 30.0), rate_hz=None, slack_tension=1.5, style=style)
+    topic = SceneTopic(
+        geometry, (2.0, 30.0), rate_hz=None, slack_tension=1.5, style=style, method=method
+    )
     for k in range(200):
         t = 1e-3 * k + 1e-10 * (k % 3)  # times off the nanosecond grid round as log times do
         p, q = random_pose(rng)
@@ -644,7 +659,7 @@ def test_poll_payloads_with_an_offset_rotated_cube_and_list_inputs() -> None:
         assert out is not None
         assert out[1] == reference_payload(topic, t, *args, tensions), k
     # a colour range so wide that its span overflows: an infinite tension's colour is NaN
-    wide = SceneTopic(geometry, (-1e308, 1e308), rate_hz=None, style=style)
+    wide = SceneTopic(geometry, (-1e308, 1e308), rate_hz=None, style=style, method=method)
     for k, t in enumerate([0.0, 1.0]):
         tensions = np.array([np.inf, -np.inf, 1e308, np.nan, 5.0])[np.roll(np.arange(5), k)]
         out = wide.poll(t, [0.1, 0.2, 0.3], [1.0, 0.0, 0.0, 0.0], tensions)
@@ -710,3 +725,47 @@ def test_poll_rejects_what_scene_update_rejects(
         reference_payload(topic, t, position, orientation, tensions)
     with pytest.raises(error):
         topic.poll(t, position, orientation, tensions)
+
+
+#: a run's scene on an empty kernel cache with method "cached" (the Python loop of a first run):
+#: payloads of single polls and of a block, each the scene_update bytes, and no kernel compiled
+COLD_SCENE_SCRIPT = """
+import numpy as np
+import orjson
+from cablesim.recording import _kernels
+from cablesim.recording.foxglove import SceneGeometry, SceneTopic, scene_update
+
+geometry = SceneGeometry.from_anchors(np.eye(3), -0.1 * np.eye(3), [0.1, 0.1, 0.1])
+topic = SceneTopic(geometry, (0.0, 2.0), method="cached")
+rng = np.random.default_rng(3)
+def reference(t, p, q, tensions):
+    message = scene_update(
+        geometry, t, p, q, tensions, topic.tension_range, topic.slack_tension, topic.style
+    )
+    return orjson.dumps(message, option=orjson.OPT_SORT_KEYS)
+for k in range(3):
+    p, q, tensions = rng.normal(size=3), rng.normal(size=4), rng.uniform(-1.0, 3.0, 3)
+    ns, payload = topic.poll(0.1 * k, p, q, tensions)
+    assert payload == reference(0.1 * k, p, q, tensions)
+times = 1.0 + 1e-3 * np.arange(200)
+p, q, tensions = rng.normal(size=(200, 3)), rng.normal(size=(200, 4)), rng.uniform(0, 2, (200, 3))
+got = topic.poll_rows(np.rint(times * 1e9).astype(np.int64), times, p, q, tensions)
+assert len(got) == 6
+for i, _, payload in got:
+    assert payload == reference(times[i], p[i], q[i], tensions[i])
+assert not _kernels.scene_numbers.signatures and not _kernels.scene_payloads.signatures
+print("no kernel compiled")
+"""
+
+
+def test_a_scene_on_an_empty_kernel_cache_compiles_nothing(tmp_path: Path) -> None:
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
+    done = subprocess.run(
+        [sys.executable, "-c", COLD_SCENE_SCRIPT],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        env=env,
+    )
+    assert done.returncode == 0, done.stderr
+    assert "no kernel compiled" in done.stdout

@@ -143,11 +143,24 @@ class RecordEncoder:
         """bytes of a record up to its status string"""
         self._template = np.frombuffer(bytes(template), dtype=np.uint8)
         self._segments = np.array(segments, dtype=np.int64).reshape(-1, 3)
-        self._status: dict[str, bytes] = {}
+        # the columns a row must have (the kernel copies unchecked)
+        self._need = int((self._segments[:, 1] + self._segments[:, 2]).max(initial=0))
+        # per tuple of status names: their fields back to back, the ends, the longest
+        self._status: dict[tuple[str, ...], tuple[np.ndarray, np.ndarray, int]] = {}
 
-    def _status_bytes(self, status: str) -> bytes:
-        data = status.encode()
-        found = self._status[status] = _tag("solver_status", _WIRE_LEN) + _varint(len(data)) + data
+    def _status_table(self, names: Sequence[str]) -> tuple[np.ndarray, np.ndarray, int]:
+        """The ``solver_status`` fields (tag, length, UTF-8 bytes) of ``names`` as a string
+        table (:func:`~cablesim.recording.json_rows.string_table`) and the longest's bytes."""
+        from cablesim.recording.json_rows import string_table
+
+        key = tuple(names)
+        found = self._status.get(key)
+        if found is None:
+            pieces = []
+            for status in key:
+                data = status.encode()
+                pieces.append(_tag("solver_status", _WIRE_LEN) + _varint(len(data)) + data)
+            found = self._status[key] = (*string_table(pieces), max(map(len, pieces), default=0))
         return found
 
     def encode(self, rows: np.ndarray, statuses: Sequence[str]) -> list[bytes]:
@@ -171,19 +184,16 @@ class RecordEncoder:
         template of each row with its doubles, then the string, in one compiled pass
         (:func:`cablesim.recording._kernels.protobuf_rows`)."""
         from cablesim.recording._kernels import protobuf_rows
-        from cablesim.recording.json_rows import string_table
 
         n = rows.shape[0]
         codes = np.asarray(codes, dtype=np.int64).reshape(-1)
         if codes.shape != (n,) or (n and (codes.min() < 0 or codes.max() >= len(names))):
             raise RecordingError(f"{n} rows need {n} status codes below {len(names)}")
-        pieces = [self._status.get(s) or self._status_bytes(s) for s in names]
-        strings, string_ends = string_table(pieces)
+        strings, string_ends, longest = self._status_table(names)
         values = np.ascontiguousarray(rows, dtype=_DOUBLE)
-        need = int((self._segments[:, 1] + self._segments[:, 2]).max(initial=0))
-        if values.ndim != 2 or values.shape[1] < need:  # the kernel copies unchecked
-            raise RecordingError(f"rows of {need} columns needed, got shape {values.shape}")
-        out = np.empty(n * (self.size + max(map(len, pieces), default=0)), dtype=np.uint8)
+        if values.ndim != 2 or values.shape[1] < self._need:  # the kernel copies unchecked
+            raise RecordingError(f"rows of {self._need} columns needed, got shape {values.shape}")
+        out = np.empty(n * (self.size + longest), dtype=np.uint8)
         ends = np.zeros(n, dtype=np.int64)
         if n:
             protobuf_rows(

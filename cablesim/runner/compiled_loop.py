@@ -204,19 +204,18 @@ class _BlockWriter:
             places.append(np.full(rows.shape[0], 2))
         if scene is not None:
             columns = program.row_arrays(block.T)  # each field's columns, transposed
-            updates = scene.poll_rows(
+            at, times, data, ends = scene.poll_block(
                 ns,
                 block[:, 0],
                 columns["position"].T,
                 columns["orientation"].T,
                 columns["tension"].T,
             )
-            if updates:
-                at, times, payloads = zip(*updates, strict=True)
-                ids = [recorder.channel_id(scene.topic)] * len(updates)
-                parts.append(MessageBlock.from_payloads(ids, times, payloads))
-                periods.append(np.array(at))
-                places.append(np.ones(len(updates), dtype=np.int64))
+            if at.shape[0]:
+                channel_id = recorder.channel_id(scene.topic)
+                parts.append(MessageBlock.of_channel(channel_id, times, data, ends))
+                periods.append(at)
+                places.append(np.ones(at.shape[0], dtype=np.int64))
         if len(parts) == 1:
             return parts[0]
         order = np.argsort(3 * np.concatenate(periods) + np.concatenate(places), kind="stable")

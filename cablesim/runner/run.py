@@ -271,6 +271,8 @@ def run_scenario(
     diagnostics = RunDiagnostics(
         robot, scenario.period * scenario.record_every, "auto" if program is not None else "cached"
     )
+    if scene is not None and program is None:  # nor for the scene template's
+        scene.method = "cached"
 
     recorder = Recorder(
         path,

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import operator
 import re
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 import orjson
 
-from cablesim.recording.foxglove.constants import _DUMPS_OPTIONS, BLUE, GREY, RED
+from cablesim.evaluation import KernelChoice
+from cablesim.recording.foxglove.constants import _DUMPS_OPTIONS, _NS_PER_S, BLUE, GREY, RED
 from cablesim.recording.foxglove.geometry import SceneGeometry
 from cablesim.recording.foxglove.messages import SceneStyle, scene_update
 from cablesim.recording.json_rows import string_table
@@ -20,6 +23,8 @@ _SLOT = "@@slot:{}@@"
 _SLOT_PATTERN = re.compile(rb'"@@slot:(\d+)@@"')
 #: the longest timestamp object as orjson writes it (sorted keys, decimal integers)
 _STAMP_BYTES = len(b'{"nsec":999999999,"sec":9223372036}')
+#: the timestamp object as orjson writes it (sorted keys): nanoseconds, seconds
+_STAMP = b'{"nsec":%d,"sec":%d}'
 #: log times [ns] from here on do not fit the kernel's int64 (scene_update writes them)
 _INT64_LIMIT = 1 << 63
 #: the first per-message values: the timestamp object, the platform cube's centre (3) and
@@ -49,8 +54,16 @@ class _SceneTemplate:
     is written as the same Python float), and the tension texts through the same ``.6g``
     conversion (``%.6g`` of a float is ``format(x, ".6g")``).
 
+    Each of the two kernels has a numpy twin with the same operations in the same order (the
+    numbers column by column, the fill as a ``%`` format of the pieces), taken where
+    ``method`` (:class:`~cablesim.evaluation.KernelChoice`) does not take the kernel: a run
+    that must not wait for a compile (``"cached"``: the Python loop of a first run) writes the
+    same bytes without it.
+
     Args:
         geometry, style, tension_range, slack_tension: as :func:`scene_update`.
+        method: how the numbers and the fill are evaluated, one of
+            :data:`~cablesim.evaluation.EVALUATION_METHODS`.
     """
 
     def __init__(
@@ -59,11 +72,15 @@ class _SceneTemplate:
         style: SceneStyle,
         tension_range: tuple[float, float],
         slack_tension: float,
+        method: str = "auto",
     ) -> None:
         self.geometry = geometry
         self.style = style
         self.tension_range = tension_range
         self.slack_tension = slack_tension
+        self.method = method
+        self._numbers_choice = KernelChoice(method, _kernel("scene_numbers"), "the scene kernel")
+        self._fill_choice = KernelChoice(method, _kernel("scene_payloads"), "the scene kernel")
         self.n_cables = geometry.n_cables
         self.low, self.high = (float(v) for v in tension_range)
         self.slack = float(slack_tension)
@@ -80,8 +97,12 @@ class _SceneTemplate:
         ]
         flags += [b'"false"', b'"true"']
         self.flags, self.flag_ends = string_table(flags)
+        self._flag_texts = flags
         pieces, self.slots = self._build()
         self.pieces, self.piece_ends = string_table(pieces)
+        # the numpy fill: the pieces as one format, a message's values picked in slot order
+        self._format = b"%s".join(piece.replace(b"%", b"%%") for piece in pieces)
+        self._slot_values = operator.itemgetter(*self.slots.tolist())
         # bytes of a message besides its numbers' and tensions' texts: the pieces, its
         # timestamps, thickness and slack texts, the tensions' quotes
         stamps = int(np.count_nonzero(self.slots == 0))
@@ -137,13 +158,15 @@ class _SceneTemplate:
         style: SceneStyle,
         tension_range: tuple[float, float],
         slack_tension: float,
+        method: str = "auto",
     ) -> bool:
-        """Whether the template was built for these (the same objects)."""
+        """Whether the template was built for these (the same objects, the same method)."""
         return (
             self.geometry is geometry
             and self.style is style
             and self.tension_range is tension_range
             and self.slack_tension is slack_tension
+            and self.method == method
         )
 
     def payload(
@@ -173,43 +196,169 @@ class _SceneTemplate:
         tensions: np.ndarray,
     ) -> list[bytes | None]:
         """:meth:`payload` of k messages: log times ``ns`` [ns], ``positions`` (k, 3),
-        ``orientations`` (k, 4), ``tensions`` (k, m); their numbers in one compiled call."""
-        from cablesim.recording._kernels import scene_numbers, scene_payloads
+        ``orientations`` (k, 4), ``tensions`` (k, m) (:meth:`packed`, cut into payloads)."""
+        k = len(ns)
+        found = self.packed(ns, positions, orientations, tensions)
+        if found is None:
+            return [None] * k
+        return _cut(*found)
 
+    def packed(
+        self,
+        ns: Sequence[int] | np.ndarray,
+        positions: np.ndarray,
+        orientations: np.ndarray,
+        tensions: np.ndarray,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        """(data, ends, ok): the payloads of k messages back to back in ``data`` (uint8,
+        writable), payload ``r`` ending at ``ends[r]`` (int64) — log times ``ns`` [ns],
+        ``positions`` (k, 3), ``orientations`` (k, 4), ``tensions`` (k, m) — where ``ok[r]``;
+        a row that is not ok holds bytes to be replaced (input that :meth:`payload` leaves to
+        :func:`scene_update`). ``None`` where a shape is wrong.
+
+        The numbers and the fill each by their compiled kernel where :attr:`method` takes it
+        (:class:`~cablesim.evaluation.KernelChoice`), else by numpy and a ``%`` format of the
+        same pieces: the same floating-point operations in the same order, the same bytes."""
         k = len(ns)
         p = np.ascontiguousarray(positions, dtype=float)
         q = np.ascontiguousarray(orientations, dtype=float)
         t_cable = np.ascontiguousarray(tensions, dtype=float)
         m = self.n_cables
         if p.shape != (k, 3) or q.shape != (k, 4) or t_cable.shape != (k, m):
-            return [None] * k
+            return None
         numbers = np.empty((k, 7 + 7 * m))
         taut = np.empty((k, m), dtype=np.bool_)
         good = np.empty(k, dtype=np.bool_)
-        scene_numbers(
+        arguments = (
             p, q, t_cable, self.attachments, self.offset, self.box, self.colours, self.bounds,
             numbers, taut, good,
         )  # fmt: skip
-        ok = good.tolist()
+        if self._numbers_choice.use_kernel(*arguments):
+            self._numbers_choice.kernel(*arguments)
+        else:
+            self._numbers_numpy(*arguments)
+        ok = good
         stamps = np.zeros(k, dtype=np.int64)
         for j, stamp in enumerate(ns):
             if 0 <= stamp < _INT64_LIMIT:  # beyond (~292 years), orjson's path in scene_update
                 stamps[j] = stamp
             else:
                 ok[j] = False
+        if k == 0:
+            return np.zeros(0, dtype=np.uint8), np.zeros(0, dtype=np.int64), ok
         text = orjson.dumps(numbers, option=orjson.OPT_SERIALIZE_NUMPY)
         tension_text = b",".join([b"%.6g"] * (k * m)) % tuple(t_cable.ravel().tolist())
         tension_bytes = np.frombuffer(tension_text or b"\0", dtype=np.uint8)
         out = np.empty(k * self.fixed + len(text) + len(tension_text), dtype=np.uint8)
         ends = np.zeros(k, dtype=np.int64)
-        scene_payloads(
+        fill = (
             self.pieces, self.piece_ends, self.slots, 7 + 7 * m,
             np.frombuffer(text, dtype=np.uint8), stamps, taut, self.flags, self.flag_ends,
             tension_bytes, out, ends,
         )  # fmt: skip
-        data = out[: ends[-1]].tobytes()
-        starts = [0, *ends[:-1].tolist()]
-        return [
-            data[a:b] if good else None
-            for a, b, good in zip(starts, ends.tolist(), ok, strict=True)
-        ]
+        if self._fill_choice.use_kernel(*fill):
+            self._fill_choice.kernel(*fill)
+            return out[: ends[-1]], ends, ok
+        payloads = self._fill_format(text, tension_text, stamps, taut)
+        np.cumsum([len(b) for b in payloads], out=ends)
+        return np.frombuffer(bytearray(b"".join(payloads)), dtype=np.uint8), ends, ok
+
+    def _fill_format(
+        self, text: bytes, tension_text: bytes, stamps: np.ndarray, taut: np.ndarray
+    ) -> list[bytes]:
+        """The payloads that :func:`~cablesim.recording._kernels.scene_payloads` writes, by a
+        ``%`` format of the pieces: ``text`` orjson's text of the rows' numbers, the tension
+        texts comma-separated, log times ``stamps`` [ns], ``taut`` (k, m)."""
+        m = self.n_cables
+        rows = text[2:-2].split(b"],[")  # "[[...],[...]]": no number's text has "," or "]"
+        quoted = [b'"' + t + b'"' for t in tension_text.split(b",")]
+        thickness, slack = self._flag_texts[:2], self._flag_texts[2:]
+        out = []
+        for r, (stamp, flags) in enumerate(zip(stamps.tolist(), taut.tolist(), strict=True)):
+            values = [_STAMP % (stamp % _NS_PER_S, stamp // _NS_PER_S)]
+            values += rows[r].split(b",")
+            for f in flags:
+                values += (thickness[0 if f else 1], slack[0 if f else 1])
+            values += quoted[r * m : (r + 1) * m]
+            out.append(self._format % self._slot_values(values))
+        return out
+
+    def _numbers_numpy(
+        self,
+        positions: np.ndarray,
+        orientations: np.ndarray,
+        tensions: np.ndarray,
+        attachments: np.ndarray,
+        offset: np.ndarray,
+        box: np.ndarray,
+        colours: np.ndarray,
+        bounds: np.ndarray,
+        numbers: np.ndarray,
+        taut: np.ndarray,
+        ok: np.ndarray,
+    ) -> None:
+        """:func:`~cablesim.recording._kernels.scene_numbers` in numpy, column by column: its
+        operations in its order (and :func:`scene_update`'s), so the same roundings."""
+        m = attachments.shape[0]
+        low, high, slack = bounds.tolist()
+        span = high - low
+        bw, bx, by, bz = box.tolist()
+        o0, o1, o2 = offset.tolist()
+        px, py, pz = (positions[:, j : j + 1] for j in range(3))
+        w, x, y, z = (orientations[:, j : j + 1] for j in range(4))
+        with np.errstate(all="ignore"):  # x / 0 is ±inf or NaN, as the kernel's
+            norm = np.sqrt(w * w + x * x + y * y + z * z)
+            ok[:] = (np.isfinite(px + py + pz) & np.isfinite(w + x + y + z) & (norm != 0.0))[:, 0]
+            w, x, y, z = w / norm, x / norm, y / norm, z / norm
+            r00 = 1 - 2 * (y * y + z * z)
+            r01 = 2 * (x * y - w * z)
+            r02 = 2 * (x * z + w * y)
+            r10 = 2 * (x * y + w * z)
+            r11 = 1 - 2 * (x * x + z * z)
+            r12 = 2 * (y * z - w * x)
+            r20 = 2 * (x * z - w * y)
+            r21 = 2 * (y * z + w * x)
+            r22 = 1 - 2 * (x * x + y * y)
+            numbers[:, 0:1] = px + (o0 * r00 + o1 * r01 + o2 * r02)
+            numbers[:, 1:2] = py + (o0 * r10 + o1 * r11 + o2 * r12)
+            numbers[:, 2:3] = pz + (o0 * r20 + o1 * r21 + o2 * r22)
+            numbers[:, 3:4] = w * bx + bw * x + (y * bz - z * by)
+            numbers[:, 4:5] = w * by + bw * y + (z * bx - x * bz)
+            numbers[:, 5:6] = w * bz + bw * z + (x * by - y * bx)
+            numbers[:, 6:7] = w * bw - (x * bx + y * by + z * bz)
+            a0, a1, a2 = attachments[:, 0], attachments[:, 1], attachments[:, 2]
+            ends = numbers[:, 7 : 7 + 3 * m].reshape(-1, m, 3)
+            ends[:, :, 0] = (a0 * r00 + a1 * r01 + a2 * r02) + px
+            ends[:, :, 1] = (a0 * r10 + a1 * r11 + a2 * r12) + py
+            ends[:, :, 2] = (a0 * r20 + a1 * r21 + a2 * r22) + pz
+            taut[:] = tensions > slack  # NaN is slack
+            u = (np.where(tensions == np.inf, np.finfo(np.float64).max, tensions) - low) / span
+            u = np.where(u < 0.0, 0.0, np.where(u > 1.0, 1.0, u))  # np.clip: NaN passes
+            v = 1.0 - u
+            rgba = numbers[:, 7 + 3 * m :].reshape(-1, m, 4)
+            for c in range(4):
+                rgba[:, :, c] = np.where(taut, v * colours[0, c] + u * colours[1, c], colours[2, c])
+
+
+def _kernel(name: str) -> Callable[[], Any]:
+    """A loader of the scene kernel ``name`` of :mod:`cablesim.recording._kernels` (``None``
+    where numba does not import)."""
+
+    def load() -> Any:
+        try:
+            from cablesim.recording import _kernels
+        except ImportError:
+            return None
+        return getattr(_kernels, name)
+
+    return load
+
+
+def _cut(data: np.ndarray, ends: np.ndarray, ok: np.ndarray) -> list[bytes | None]:
+    """The payloads of :meth:`_SceneTemplate.packed`'s (data, ends, ok), ``None`` where not ok."""
+    text = data.tobytes()
+    starts = [0, *ends[:-1].tolist()]
+    return [
+        text[a:b] if good else None
+        for a, b, good in zip(starts, ends.tolist(), ok.tolist(), strict=True)
+    ]

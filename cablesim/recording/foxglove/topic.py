@@ -22,7 +22,7 @@ from cablesim.recording.foxglove.constants import (
 from cablesim.recording.foxglove.geometry import SceneGeometry
 from cablesim.recording.foxglove.messages import SceneStyle, _nanoseconds, scene_update
 from cablesim.recording.foxglove.schema import scene_update_schema
-from cablesim.recording.foxglove.template import _SceneTemplate
+from cablesim.recording.foxglove.template import _cut, _SceneTemplate
 
 if TYPE_CHECKING:
     from mcap.writer import Writer
@@ -32,6 +32,11 @@ if TYPE_CHECKING:
 __all__ = [
     "SceneTopic",
 ]
+
+#: log times [ns] below which :meth:`SceneTopic._due_rows` counts slots for a whole block: the
+#: float64 quotient ns / period is then within an ulp of the exact one, too little to cross a
+#: slot boundary that round(k·period) puts a whole nanosecond away
+_EXACT_NS = 1 << 51
 
 
 class SceneTopic:
@@ -47,6 +52,12 @@ class SceneTopic:
         slack_tension: cables at or below this tension [N] are drawn slack.
         style: line widths and colours.
         topic: the channel's topic.
+        method: how the payloads' numbers and text are made, one of
+            :data:`~cablesim.evaluation.EVALUATION_METHODS`: by the template's compiled kernels
+            (``"auto"``: compiled on first use where numba's cache does not hold them), or
+            ``"cached"``: by them where they are cached, else by numpy (what a run that must not
+            wait for a compile takes; the bytes are the same). :attr:`method` may be set before
+            the first poll.
 
     Use :meth:`register` then :meth:`write` with an ``mcap.writer.Writer``, or :meth:`poll` to
     get (log time, payload) pairs for another writer.
@@ -60,6 +71,7 @@ class SceneTopic:
         slack_tension: float = SLACK_TENSION,
         style: SceneStyle | None = None,
         topic: str = SCENE_TOPIC,
+        method: str = "auto",
     ) -> None:
         if rate_hz is not None and not (math.isfinite(rate_hz) and rate_hz > 0):
             raise ValueError(f"rate_hz must be positive or None, got {rate_hz}")
@@ -72,6 +84,7 @@ class SceneTopic:
         self.slack_tension = slack_tension
         self.style = style or SceneStyle()
         self.topic = topic
+        self.method = method
         self.schema = scene_update_schema()
         self._period_ns = None if rate_hz is None else _NS_PER_S / rate_hz
         self._next_k = 0  # index of the next message due
@@ -156,7 +169,7 @@ class SceneTopic:
 
     def _current_template(self) -> _SceneTemplate:
         """The template of the topic's settings (built again when one of them has changed)."""
-        key = (self.geometry, self.style, self.tension_range, self.slack_tension)
+        key = (self.geometry, self.style, self.tension_range, self.slack_tension, self.method)
         template = self._template
         if template is None or not template.matches(*key):
             template = self._template = _SceneTemplate(*key)
@@ -170,34 +183,105 @@ class SceneTopic:
         orientations: np.ndarray,
         tensions: np.ndarray,
     ) -> list[tuple[int, int, bytes]]:
-        """(row, log time [ns], JSON payload) of each message due when :meth:`poll` is called
-        at each of N times in turn: ``times`` [s], shape (N,), non-decreasing, ``ns`` their
-        log times [ns]; ``positions`` (N, 3), ``orientations`` (N, 4), ``tensions`` (N, m) the
-        rows' arguments of :meth:`poll`. The messages of those polls, looking only at the rows
-        that publish (:meth:`first_due`), their payloads built together
-        (:meth:`_SceneTemplate.payloads`)."""
-        due: list[tuple[int, int]] = []
+        """(row, log time [ns], JSON payload) of each message of :meth:`poll_block`."""
+        rows, stamps, data, ends = self.poll_block(ns, times, positions, orientations, tensions)
+        text = data.tobytes()
+        starts = [0, *ends[:-1].tolist()]
+        return [
+            (i, n, text[a:b])
+            for i, n, a, b in zip(
+                rows.tolist(), stamps.tolist(), starts, ends.tolist(), strict=True
+            )
+        ]
+
+    def poll_block(
+        self,
+        ns: np.ndarray,
+        times: np.ndarray,
+        positions: np.ndarray,
+        orientations: np.ndarray,
+        tensions: np.ndarray,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The messages due when :meth:`poll` is called at each of N times in turn, as flat
+        arrays: (rows, log times [ns], data, ends), the payload of the message of row
+        ``rows[j]`` (int64) being ``data[ends[j-1]:ends[j]]`` (uint8; ``ends`` int64).
+
+        ``times`` [s], shape (N,), non-decreasing, ``ns`` their log times (int64 [ns]:
+        round(t·1e9)); ``positions`` (N, 3), ``orientations`` (N, 4), ``tensions`` (N, m) the
+        rows' arguments of :meth:`poll`. The publishing rows are found for the whole block
+        (:meth:`_due_rows`) and their payloads built together
+        (:meth:`_SceneTemplate.packed`)."""
+        rows, stamps = self._due_rows(np.asarray(ns, dtype=np.int64), times)
+        found = None
+        if rows.shape[0]:
+            found = self._current_template().packed(
+                stamps, positions[rows], orientations[rows], tensions[rows]
+            )
+        if found is not None and bool(found[2].all()):
+            return rows, stamps, found[0], found[1]
+        payloads: list[bytes | None] = [None] * rows.shape[0] if found is None else _cut(*found)
+        for j, i in enumerate(rows.tolist()):
+            if payloads[j] is None:  # what the template leaves to scene_update (may raise)
+                payloads[j] = self._payload(
+                    int(stamps[j]), float(times[i]), positions[i], orientations[i], tensions[i]
+                )
+        done = [b for b in payloads if b is not None]
+        ends = np.cumsum([len(b) for b in done], dtype=np.int64)
+        return rows, stamps, np.frombuffer(bytearray(b"".join(done)), dtype=np.uint8), ends
+
+    def _due_rows(self, ns: np.ndarray, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(rows, log times [ns]) at which :meth:`poll` at each of the times in turn would
+        publish; the topic's state then is as after those polls.
+
+        A poll publishes where its slot count (the slots k with round(k·period) ≤ its log
+        time, as :meth:`_published` counts them) exceeds those of the polls before and the
+        topic's next slot (its log time exceeds theirs and the last published one, without a
+        rate), so for log
+        times in [0, :data:`_EXACT_NS`) one pass over the block finds them; elsewhere (and for
+        times that go back) the polls run one at a time, :meth:`poll`'s checks and errors
+        with them."""
+        n = ns.shape[0]
+        if n == 0:
+            return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+        if not (0 <= ns[0] and ns[-1] < _EXACT_NS) or bool(np.any(ns[1:] < ns[:-1])):
+            return self._due_rows_one_by_one(ns, times)
+        before = np.empty_like(ns)
+        if self._period_ns is None:
+            before[0] = self._last_ns
+            before[1:] = ns[:-1]
+            rows = np.flatnonzero(ns > np.maximum(before, self._last_ns))
+        else:
+            period = self._period_ns
+            # what _published sets the next slot to after a poll at each time
+            slots = np.floor(ns / period) + 1.0
+            behind = np.rint(slots * period) <= ns
+            while bool(behind.any()):
+                slots += behind
+                behind = np.rint(slots * period) <= ns
+            before = np.empty_like(slots)  # the next slot when each poll comes
+            before[0] = self._next_k
+            np.maximum(slots[:-1], self._next_k, out=before[1:])
+            rows = np.flatnonzero(slots > before)
+        stamps = ns[rows]
+        if rows.shape[0]:
+            self._published(int(stamps[-1]))
+        return rows, stamps
+
+    def _due_rows_one_by_one(
+        self, ns: np.ndarray, times: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`_due_rows` by one check per due message (:meth:`first_due`)."""
+        rows: list[int] = []
+        stamps: list[int] = []
         i = self.first_due(ns)
         while i is not None:
             ns_i = _nanoseconds(float(times[i]))
             if self._due_ns(ns_i):
-                due.append((i, ns_i))
+                rows.append(i)
+                stamps.append(ns_i)
                 self._published(ns_i)
             i = self.first_due(ns, i + 1)
-        if not due:
-            return []
-        rows = [i for i, _ in due]
-        payloads = self._current_template().payloads(
-            [n for _, n in due], positions[rows], orientations[rows], tensions[rows]
-        )
-        out = []
-        for (i, ns_i), payload in zip(due, payloads, strict=True):
-            if payload is None:  # what the template leaves to scene_update (which may raise)
-                payload = self._payload(
-                    ns_i, float(times[i]), positions[i], orientations[i], tensions[i]
-                )
-            out.append((i, ns_i, payload))
-        return out
+        return np.array(rows, dtype=np.int64), np.array(stamps, dtype=np.int64)
 
     def _payload(
         self,
