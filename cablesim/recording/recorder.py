@@ -22,6 +22,7 @@ from __future__ import annotations
 import atexit
 import fcntl
 import os
+import stat
 import subprocess
 import sys
 import threading
@@ -656,6 +657,14 @@ def open_output(path: Path, make_dirs: bool = False) -> int:
         raise RecordingError(f"cannot write {path}: directory {directory} does not exist")
     if path.is_dir():
         raise RecordingError(f"cannot write {path}: it is a directory")
+    try:
+        # a log that replaces one is a new file, not the old one truncated: ext4 writes a
+        # truncated and rewritten file out when it is closed (~1 ms of CPU per 8 MB, and
+        # waits), and a reader of the old log keeps reading it. A link is written through.
+        if stat.S_ISREG(os.lstat(path).st_mode):
+            os.unlink(path)
+    except OSError:
+        pass  # none there, or a folder that may not lose it: truncated then
     try:
         return os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
     except OSError as err:
