@@ -239,7 +239,7 @@ class _SceneTemplate:
             self._numbers_numpy(*arguments)
         ok = good
         stamps = np.zeros(k, dtype=np.int64)
-        for j, stamp in enumerate(ns):
+        for j, stamp in enumerate(ns.tolist() if isinstance(ns, np.ndarray) else ns):
             if 0 <= stamp < _INT64_LIMIT:  # beyond (~292 years), orjson's path in scene_update
                 stamps[j] = stamp
             else:
