@@ -523,6 +523,16 @@ def reference_payload(topic: SceneTopic, t: float, p: Any, q: Any, tensions: Any
     return orjson.dumps(message, option=orjson.OPT_SORT_KEYS)
 
 
+def block_messages(block: tuple[np.ndarray, ...]) -> list[tuple[int, int, bytes]]:
+    """(row, log time [ns], payload) of each message of :meth:`SceneTopic.poll_block`."""
+    rows, stamps, data, ends = block
+    starts = [0, *ends[:-1].tolist()]
+    return [
+        (int(i), int(n), data[a:b].tobytes())
+        for i, n, a, b in zip(rows, stamps, starts, ends.tolist(), strict=True)
+    ]
+
+
 def edge_tensions(m: int, low: float, high: float, rng: np.random.Generator) -> np.ndarray:
     """Tensions [N], shape (m,), drawn among the colour map's and the slack rule's edge cases."""
     special = np.array(
@@ -595,7 +605,7 @@ def test_poll_payloads_are_the_scene_update_bytes(name: str, method: str) -> Non
 
 @pytest.mark.parametrize(("rate", "method"), [(30, "auto"), (30, "numpy"), (None, "auto")])
 @pytest.mark.parametrize("name", ROBOTS)
-def test_poll_rows_publishes_what_polls_row_by_row_do(
+def test_poll_block_publishes_what_polls_row_by_row_do(
     name: str, rate: float | None, method: str
 ) -> None:
     # a block of control periods (1 ms, with a jump past several slots and repeated times) as
@@ -622,7 +632,7 @@ def test_poll_rows_publishes_what_polls_row_by_row_do(
             if out is not None:
                 want.append((i, *out))
         ns = np.rint(times * 1e9).astype(np.int64)
-        got = by_block.poll_rows(ns, times, positions, orientations, tensions)
+        got = block_messages(by_block.poll_block(ns, times, positions, orientations, tensions))
         assert [g[:2] for g in got] == [w[:2] for w in want]
         # 0.36 s of 1/30 s slots, the gap covering three of them; without a rate every new time
         assert len(got) >= (5 if rate else 100)
@@ -749,7 +759,10 @@ for k in range(3):
     assert payload == reference(0.1 * k, p, q, tensions)
 times = 1.0 + 1e-3 * np.arange(200)
 p, q, tensions = rng.normal(size=(200, 3)), rng.normal(size=(200, 4)), rng.uniform(0, 2, (200, 3))
-got = topic.poll_rows(np.rint(times * 1e9).astype(np.int64), times, p, q, tensions)
+rows, stamps, data, ends = topic.poll_block(
+    np.rint(times * 1e9).astype(np.int64), times, p, q, tensions
+)
+got = [(i, 0, data[a:b].tobytes()) for i, a, b in zip(rows, [0, *ends[:-1]], ends)]
 assert len(got) == 6
 for i, _, payload in got:
     assert payload == reference(times[i], p[i], q[i], tensions[i])

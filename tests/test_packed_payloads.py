@@ -218,7 +218,7 @@ with tempfile.TemporaryDirectory() as folder:
 geometry = SceneGeometry.from_anchors(rows[:4, 1:4], rows[4:8, 1:4], [0.1, 0.05, 0.02])
 topic = SceneTopic(geometry, (0.0, 2.0))
 poses = rows[:, 1:4], rows[:, 4:8] + 1.0, rows[:, 4:8]
-assert len(topic.poll_rows(times, rows[:, 0], *poses)) > 1
+assert len(topic.poll_block(times, rows[:, 0], *poses)[0]) > 1
 for kernel, before in zip(kernels, warm):
     extra = set(kernel.signatures) - before
     assert not extra, (kernel.__name__, extra)

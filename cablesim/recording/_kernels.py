@@ -483,7 +483,7 @@ def compile_writer_kernels() -> None:
         RecordEncoder(columns).packed(rows, codes, names),
     ]
     geometry = SceneGeometry.from_anchors(np.eye(3), np.zeros((3, 3)), [0.1, 0.1, 0.1])
-    SceneTopic(geometry, (0.0, 1.0)).poll_rows(
+    SceneTopic(geometry, (0.0, 1.0)).poll_block(
         np.arange(2), np.arange(2) * 1e-9, np.zeros((2, 3)), np.eye(4)[[0, 0]], np.ones((2, 3))
     )
     writer = McapWriter(os.open(os.devnull, os.O_WRONLY), 1 << 20, "cablesim")

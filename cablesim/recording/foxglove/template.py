@@ -54,11 +54,11 @@ class _SceneTemplate:
     is written as the same Python float), and the tension texts through the same ``.6g``
     conversion (``%.6g`` of a float is ``format(x, ".6g")``).
 
-    Each of the two kernels has a numpy twin with the same operations in the same order (the
-    numbers column by column, the fill as a ``%`` format of the pieces), taken where
-    ``method`` (:class:`~cablesim.evaluation.KernelChoice`) does not take the kernel: a run
-    that must not wait for a compile (``"cached"``: the Python loop of a first run) writes the
-    same bytes without it.
+    Where ``method`` (:class:`~cablesim.evaluation.KernelChoice`) does not take the kernels, the
+    numbers come from the numbers kernel's Python function run uncompiled (the same operations
+    in the same order) and the fill from a ``%`` format of the pieces: a run that must not wait
+    for a compile (``"cached"``: the Python loop of a first run) writes the same bytes without
+    them.
 
     Args:
         geometry, style, tension_range, slack_tension: as :func:`scene_update`.
@@ -217,8 +217,9 @@ class _SceneTemplate:
         :func:`scene_update`). ``None`` where a shape is wrong.
 
         The numbers and the fill each by their compiled kernel where :attr:`method` takes it
-        (:class:`~cablesim.evaluation.KernelChoice`), else by numpy and a ``%`` format of the
-        same pieces: the same floating-point operations in the same order, the same bytes."""
+        (:class:`~cablesim.evaluation.KernelChoice`), else the numbers by the kernel's Python
+        function (uncompiled: the same floating-point operations in the same order) and the
+        fill by a ``%`` format of the same pieces: the same bytes."""
         k = len(ns)
         p = np.ascontiguousarray(positions, dtype=float)
         q = np.ascontiguousarray(orientations, dtype=float)
@@ -235,8 +236,11 @@ class _SceneTemplate:
         )  # fmt: skip
         if self._numbers_choice.use_kernel(*arguments):
             self._numbers_choice.kernel(*arguments)
-        else:
-            self._numbers_numpy(*arguments)
+        else:  # the kernel's own Python function: its operations, uncompiled
+            from cablesim.recording._kernels import scene_numbers
+
+            with np.errstate(all="ignore"):  # x / 0 is ±inf or NaN, as the kernel's
+                scene_numbers.py_func(*arguments)
         ok = good
         stamps = np.zeros(k, dtype=np.int64)
         for j, stamp in enumerate(ns.tolist() if isinstance(ns, np.ndarray) else ns):
@@ -282,62 +286,6 @@ class _SceneTemplate:
             values += quoted[r * m : (r + 1) * m]
             out.append(self._format % self._slot_values(values))
         return out
-
-    def _numbers_numpy(
-        self,
-        positions: np.ndarray,
-        orientations: np.ndarray,
-        tensions: np.ndarray,
-        attachments: np.ndarray,
-        offset: np.ndarray,
-        box: np.ndarray,
-        colours: np.ndarray,
-        bounds: np.ndarray,
-        numbers: np.ndarray,
-        taut: np.ndarray,
-        ok: np.ndarray,
-    ) -> None:
-        """:func:`~cablesim.recording._kernels.scene_numbers` in numpy, column by column: its
-        operations in its order (and :func:`scene_update`'s), so the same roundings."""
-        m = attachments.shape[0]
-        low, high, slack = bounds.tolist()
-        span = high - low
-        bw, bx, by, bz = box.tolist()
-        o0, o1, o2 = offset.tolist()
-        px, py, pz = (positions[:, j : j + 1] for j in range(3))
-        w, x, y, z = (orientations[:, j : j + 1] for j in range(4))
-        with np.errstate(all="ignore"):  # x / 0 is ±inf or NaN, as the kernel's
-            norm = np.sqrt(w * w + x * x + y * y + z * z)
-            ok[:] = (np.isfinite(px + py + pz) & np.isfinite(w + x + y + z) & (norm != 0.0))[:, 0]
-            w, x, y, z = w / norm, x / norm, y / norm, z / norm
-            r00 = 1 - 2 * (y * y + z * z)
-            r01 = 2 * (x * y - w * z)
-            r02 = 2 * (x * z + w * y)
-            r10 = 2 * (x * y + w * z)
-            r11 = 1 - 2 * (x * x + z * z)
-            r12 = 2 * (y * z - w * x)
-            r20 = 2 * (x * z - w * y)
-            r21 = 2 * (y * z + w * x)
-            r22 = 1 - 2 * (x * x + y * y)
-            numbers[:, 0:1] = px + (o0 * r00 + o1 * r01 + o2 * r02)
-            numbers[:, 1:2] = py + (o0 * r10 + o1 * r11 + o2 * r12)
-            numbers[:, 2:3] = pz + (o0 * r20 + o1 * r21 + o2 * r22)
-            numbers[:, 3:4] = w * bx + bw * x + (y * bz - z * by)
-            numbers[:, 4:5] = w * by + bw * y + (z * bx - x * bz)
-            numbers[:, 5:6] = w * bz + bw * z + (x * by - y * bx)
-            numbers[:, 6:7] = w * bw - (x * bx + y * by + z * bz)
-            a0, a1, a2 = attachments[:, 0], attachments[:, 1], attachments[:, 2]
-            ends = numbers[:, 7 : 7 + 3 * m].reshape(-1, m, 3)
-            ends[:, :, 0] = (a0 * r00 + a1 * r01 + a2 * r02) + px
-            ends[:, :, 1] = (a0 * r10 + a1 * r11 + a2 * r12) + py
-            ends[:, :, 2] = (a0 * r20 + a1 * r21 + a2 * r22) + pz
-            taut[:] = tensions > slack  # NaN is slack
-            u = (np.where(tensions == np.inf, np.finfo(np.float64).max, tensions) - low) / span
-            u = np.where(u < 0.0, 0.0, np.where(u > 1.0, 1.0, u))  # np.clip: NaN passes
-            v = 1.0 - u
-            rgba = numbers[:, 7 + 3 * m :].reshape(-1, m, 4)
-            for c in range(4):
-                rgba[:, :, c] = np.where(taut, v * colours[0, c] + u * colours[1, c], colours[2, c])
 
 
 def _kernel(name: str) -> Callable[[], Any]:

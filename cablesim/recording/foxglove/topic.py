@@ -175,25 +175,6 @@ class SceneTopic:
             template = self._template = _SceneTemplate(*key)
         return template
 
-    def poll_rows(
-        self,
-        ns: np.ndarray,
-        times: np.ndarray,
-        positions: np.ndarray,
-        orientations: np.ndarray,
-        tensions: np.ndarray,
-    ) -> list[tuple[int, int, bytes]]:
-        """(row, log time [ns], JSON payload) of each message of :meth:`poll_block`."""
-        rows, stamps, data, ends = self.poll_block(ns, times, positions, orientations, tensions)
-        text = data.tobytes()
-        starts = [0, *ends[:-1].tolist()]
-        return [
-            (i, n, text[a:b])
-            for i, n, a, b in zip(
-                rows.tolist(), stamps.tolist(), starts, ends.tolist(), strict=True
-            )
-        ]
-
     def poll_block(
         self,
         ns: np.ndarray,
