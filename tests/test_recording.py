@@ -299,6 +299,27 @@ def test_attachments_and_metadata_round_trip(tmp_path: Path) -> None:
     assert not (tmp_path / "x.mcap").exists()
 
 
+def test_a_log_that_replaces_one_is_a_new_file_and_a_link_is_written_through(
+    tmp_path: Path,
+) -> None:
+    # a reader of the old log keeps reading the old file (its inode); the new log is whole
+    path = tmp_path / "run.mcap"
+    write_log(path, 5)
+    old = path.read_bytes()
+    with path.open("rb") as reader:
+        write_log(path, 7)
+        assert reader.read() == old
+    assert_records(read_mcap(path), 0, 7)
+    # a symbolic link: the file it names gets the log, the link stays a link
+    target = tmp_path / "target.mcap"
+    link = tmp_path / "link.mcap"
+    write_log(target, 3)
+    link.symlink_to(target)
+    write_log(link, 4)
+    assert link.is_symlink()
+    assert_records(read_mcap(target), 0, 4)
+
+
 def test_chunks_are_zstd_and_indexed(tmp_path: Path) -> None:
     path = tmp_path / "chunks.mcap"
     write_log(path, 300)
