@@ -55,9 +55,9 @@ class SceneTopic:
         method: how the payloads' numbers and text are made, one of
             :data:`~cablesim.evaluation.EVALUATION_METHODS`: by the template's compiled kernels
             (``"auto"``: compiled on first use where numba's cache does not hold them), or
-            ``"cached"``: by them where they are cached, else by numpy (what a run that must not
-            wait for a compile takes; the bytes are the same). :attr:`method` may be set before
-            the first poll.
+            ``"cached"``: by them where they are cached, else uncompiled (the numbers kernel's
+            Python function and a ``%`` format: what a run that must not wait for a compile
+            takes; the bytes are the same). :attr:`method` may be set before the first poll.
 
     Use :meth:`register` then :meth:`write` with an ``mcap.writer.Writer``, or :meth:`poll` to
     get (log time, payload) pairs for another writer.
@@ -216,18 +216,17 @@ class SceneTopic:
 
         A poll publishes where its slot count (the slots k with round(k·period) ≤ its log
         time, as :meth:`_published` counts them) exceeds those of the polls before and the
-        topic's next slot (its log time exceeds theirs and the last published one, without a
-        rate), so for log
-        times in [0, :data:`_EXACT_NS`) one pass over the block finds them; elsewhere (and for
-        times that go back) the polls run one at a time, :meth:`poll`'s checks and errors
-        with them."""
+        topic's next slot (without a rate: where its log time exceeds theirs and the last
+        published one), so for log times in [0, :data:`_EXACT_NS`) one pass over the block
+        finds them; elsewhere (and for times that go back) the polls run one at a time,
+        :meth:`poll`'s checks and errors with them."""
         n = ns.shape[0]
         if n == 0:
             return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
         if not (0 <= ns[0] and ns[-1] < _EXACT_NS) or bool(np.any(ns[1:] < ns[:-1])):
             return self._due_rows_one_by_one(ns, times)
-        before = np.empty_like(ns)
         if self._period_ns is None:
+            before = np.empty_like(ns)  # the last published time when each poll comes
             before[0] = self._last_ns
             before[1:] = ns[:-1]
             rows = np.flatnonzero(ns > np.maximum(before, self._last_ns))
