@@ -70,7 +70,7 @@ def robot_columns(shape: str) -> list[tuple[str, int, int]]:
 
 
 @pytest.mark.parametrize("shape", ["winch4", "force8_passive"])
-def test_google_protobuf_parses_the_block_encoder_bytes_to_the_same_values(shape: str) -> None:
+def test_google_protobuf_parses_the_encoders_bytes_to_the_same_values(shape: str) -> None:
     columns = robot_columns(shape)
     width = max(b for _, _, b in columns) + 1  # the status code's column stays unused
     rng = np.random.default_rng(7)
@@ -81,7 +81,13 @@ def test_google_protobuf_parses_the_block_encoder_bytes_to_the_same_values(shape
     # a non-contiguous block (every other row of a larger array), as a stride would give
     wide = np.zeros((2 * n, rows.shape[1] + 1))
     wide[::2, 1:] = rows
-    payloads = RecordEncoder(columns).encode(wide[::2, 1:], statuses)
+    encoder = RecordEncoder(columns)
+    payloads = encoder.encode(wide[::2, 1:], statuses)  # joined in Python
+    # the block path's compiled copies give the same bytes
+    names = list(dict.fromkeys(statuses))
+    data, ends = encoder.packed(wide[::2, 1:], np.array([names.index(s) for s in statuses]), names)
+    starts = [0, *ends[:-1].tolist()]
+    assert [data[a:b].tobytes() for a, b in zip(starts, ends, strict=True)] == payloads
     parse = message_class().FromString
     for row, status, payload in zip(rows, statuses, payloads, strict=True):
         message = parse(payload)

@@ -141,6 +141,12 @@ class RecordEncoder:
             template += bytes(8 * width)
         self.size = len(template)
         """bytes of a record up to its status string"""
+        # the template as (bytes before a segment, its doubles' first and last byte in a row)
+        self._literals: list[tuple[bytes, int, int]] = []
+        end = 0
+        for offset, start, width in segments:
+            self._literals.append((bytes(template[end:offset]), 8 * start, 8 * (start + width)))
+            end = offset + 8 * width
         self._template = np.frombuffer(bytes(template), dtype=np.uint8)
         self._segments = np.array(segments, dtype=np.int64).reshape(-1, 3)
         # the columns a row must have (the kernel copies unchecked)
@@ -156,25 +162,37 @@ class RecordEncoder:
         key = tuple(names)
         found = self._status.get(key)
         if found is None:
-            pieces = []
-            for status in key:
-                data = status.encode()
-                pieces.append(_tag("solver_status", _WIRE_LEN) + _varint(len(data)) + data)
+            pieces = [_status_field(status) for status in key]
             found = self._status[key] = (*string_table(pieces), max(map(len, pieces), default=0))
         return found
 
     def encode(self, rows: np.ndarray, statuses: Sequence[str]) -> list[bytes]:
         """The payloads of ``rows`` (shape (N, columns), float64), each with its
-        ``solver_status`` string (N of them)."""
+        ``solver_status`` string (N of them): :meth:`packed`'s bytes, joined from the template's
+        pieces and the rows' doubles in Python (a record at a time, as :meth:`Recorder.record`
+        logs them, costs about one compiled call, and needs no compile)."""
         n = rows.shape[0]
         if len(statuses) != n:
             raise RecordingError(f"{n} rows but {len(statuses)} solver statuses")
-        names = list(dict.fromkeys(statuses))
-        code_of = {name: c for c, name in enumerate(names)}
-        data, ends = self.packed(rows, np.array([code_of[s] for s in statuses]), names)
-        text = data.tobytes()
-        starts = [0, *ends[:-1].tolist()]
-        return [text[a:b] for a, b in zip(starts, ends.tolist(), strict=True)]
+        values = self._values(rows)
+        raw = values.tobytes()
+        row_bytes = 8 * values.shape[1]
+        out = []
+        for r, status in enumerate(statuses):
+            base = r * row_bytes
+            parts: list[bytes] = []
+            for literal, first, last in self._literals:
+                parts += (literal, raw[base + first : base + last])
+            parts.append(_status_field(status))
+            out.append(b"".join(parts))
+        return out
+
+    def _values(self, rows: np.ndarray) -> np.ndarray:
+        """``rows`` as a C-contiguous float64 array, checked to hold every segment's columns."""
+        values = np.ascontiguousarray(rows, dtype=_DOUBLE)
+        if values.ndim != 2 or values.shape[1] < self._need:  # the kernel copies unchecked
+            raise RecordingError(f"rows of {self._need} columns needed, got shape {values.shape}")
+        return values
 
     def packed(
         self, rows: np.ndarray, codes: np.ndarray, names: Sequence[str]
@@ -190,9 +208,7 @@ class RecordEncoder:
         if codes.shape != (n,) or (n and (codes.min() < 0 or codes.max() >= len(names))):
             raise RecordingError(f"{n} rows need {n} status codes below {len(names)}")
         strings, string_ends, longest = self._status_table(names)
-        values = np.ascontiguousarray(rows, dtype=_DOUBLE)
-        if values.ndim != 2 or values.shape[1] < self._need:  # the kernel copies unchecked
-            raise RecordingError(f"rows of {self._need} columns needed, got shape {values.shape}")
+        values = self._values(rows)
         out = np.empty(n * (self.size + longest), dtype=np.uint8)
         ends = np.zeros(n, dtype=np.int64)
         if n:
@@ -208,6 +224,12 @@ class RecordEncoder:
                 ends,
             )
         return out[: ends[-1] if n else 0], ends
+
+
+def _status_field(status: str) -> bytes:
+    """The ``solver_status`` field of a record: its tag, its length, its UTF-8 bytes."""
+    data = status.encode()
+    return _tag("solver_status", _WIRE_LEN) + _varint(len(data)) + data
 
 
 def encode_record(fields: Mapping[str, Any], encoders: dict[Any, RecordEncoder]) -> bytes:
