@@ -100,7 +100,7 @@ class _SceneTemplate:
         self._flag_texts = flags
         pieces, self.slots = self._build()
         self.pieces, self.piece_ends = string_table(pieces)
-        # the numpy fill: the pieces as one format, a message's values picked in slot order
+        # the fill without its kernel: the pieces as one format, the values picked in slot order
         self._format = b"%s".join(piece.replace(b"%", b"%%") for piece in pieces)
         self._slot_values = operator.itemgetter(*self.slots.tolist())
         # bytes of a message besides its numbers' and tensions' texts: the pieces, its
