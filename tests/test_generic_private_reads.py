@@ -35,8 +35,6 @@ ALLOWED = {
     "data._address",
     # numba's cache locator list: the kernel cache stamp registers its locator there
     "caching.CacheImpl._locator_classes",
-    # the path of MuJoCo's shared library, found by cablesim.compiled.mjapi
-    "mjapi._library_path",
     # numba's dispatcher cache, read to load machine code without compiling (_cache.load_cached;
     # numba's version is bounded in pyproject and tests/test_numba_cache_api.py checks it)
     "dispatcher._cache",

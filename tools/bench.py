@@ -10,7 +10,9 @@ plug-in's ratio has a built-in one of the same run beside it):
 
 * **floor**: MuJoCo alone on the scenario's own model (the robot with its overrides, integrator
   and timestep), the command held at the controller's first output, measured both as
-  ``mujoco.mj_step(m, d, nstep=N)`` (the loop in C) and as a Python loop of ``mj_step`` calls;
+  ``mujoco.mj_step(m, d, nstep=N)`` (the loop in C) and as a Python loop of ``mj_step`` calls,
+  with MuJoCo's stage timers off as in a run (:mod:`cablesim.stage_timers`; the bindings' default,
+  timers on, is reported beside it as ``mj_step_timed_us``);
 * **run**: :func:`cablesim.runner.run_scenario` (state, reference, controller with its tension
   distribution, zero-order-hold stepping, MCAP recording) for two durations; the start-up (model
   compilation, log header, git revision) cancels in (T₂ − T₁)/(steps₂ − steps₁). Measured as the
@@ -63,6 +65,7 @@ from cablesim.recording.schema import state_record
 from cablesim.robot import Robot
 from cablesim.runner import prepare_run, run_scenario
 from cablesim.scenario import CompareSection, Scenario, load_scenario
+from cablesim.stage_timers import stage_timers_off
 
 REPO = Path(__file__).resolve().parents[1]
 TOOLS = REPO / "tools"
@@ -176,19 +179,28 @@ def floor(scenario: Scenario, sizes: Sizes) -> dict[str, float]:
     robot.set_command(np.asarray(controller.compute(0.0, state, ref).command, dtype=float))
     model, start = robot.model, copy.copy(robot.data)
     n = sizes.floor_steps
-    c_loop, py_loop = np.inf, np.inf
+    c_loop, py_loop, timed = np.inf, np.inf, np.inf
     for _ in range(sizes.repeats):
         data = copy.copy(start)
         t0 = time.perf_counter()
-        mujoco.mj_step(model, data, nstep=n)
-        c_loop = min(c_loop, time.perf_counter() - t0)
-        data = copy.copy(start)
-        step = mujoco.mj_step
-        t0 = time.perf_counter()
-        for _ in range(n):
-            step(model, data)
-        py_loop = min(py_loop, time.perf_counter() - t0)
-    return {"mj_step_nstep_us": 1e6 * c_loop / n, "mj_step_python_us": 1e6 * py_loop / n}
+        mujoco.mj_step(model, data, nstep=n)  # the bindings' default: every stage timed
+        timed = min(timed, time.perf_counter() - t0)
+        with stage_timers_off():  # as cablesim runs it
+            data = copy.copy(start)
+            t0 = time.perf_counter()
+            mujoco.mj_step(model, data, nstep=n)
+            c_loop = min(c_loop, time.perf_counter() - t0)
+            data = copy.copy(start)
+            step = mujoco.mj_step
+            t0 = time.perf_counter()
+            for _ in range(n):
+                step(model, data)
+            py_loop = min(py_loop, time.perf_counter() - t0)
+    return {
+        "mj_step_nstep_us": 1e6 * c_loop / n,
+        "mj_step_python_us": 1e6 * py_loop / n,
+        "mj_step_timed_us": 1e6 * timed / n,
+    }
 
 
 # ------------------------------------------------------------------------------------- live
@@ -901,9 +913,10 @@ def _floor_cpu_us(scenario: Scenario, sizes: Sizes) -> float:
     best = np.inf
     for _ in range(sizes.repeats):
         data = copy.copy(start)
-        c0 = time.process_time()
-        mujoco.mj_step(model, data, nstep=sizes.floor_steps)
-        best = min(best, time.process_time() - c0)
+        with stage_timers_off():  # as cablesim runs it
+            c0 = time.process_time()
+            mujoco.mj_step(model, data, nstep=sizes.floor_steps)
+            best = min(best, time.process_time() - c0)
     return 1e6 * best / sizes.floor_steps
 
 

@@ -382,4 +382,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    from cablesim.stage_timers import stage_timers_off
+
+    with stage_timers_off():  # as cablesim runs it
+        sys.exit(main())

@@ -38,7 +38,7 @@ __all__ = ["cable_inertia_kernel", "compile_cable_inertia"]
 
 # MuJoCo's C functions, declared as mjapi declares its own: external symbols of the library the
 # bindings ship (loaded into the JIT's symbol table), pointers passed as uint64
-llvm.load_library_permanently(mjapi._library_path())
+llvm.load_library_permanently(mjapi.LIBRARY)
 _ptr = types.uint64
 # (quat (4,), vel (3,), scale): quat ← quat ⊗ exp(½ scale vel), vel in the body frame
 mju_quatIntegrate = types.ExternalFunction(

@@ -9,13 +9,12 @@ exactly what ``mujoco.mj_step`` steps.
 
 from __future__ import annotations
 
-import glob
-import os
 from typing import Any
 
 import llvmlite.binding as llvm
-import mujoco
 from numba import types
+
+from cablesim.mujoco_library import library_path
 
 __all__ = [
     "LIBRARY",
@@ -36,22 +35,7 @@ __all__ = [
 ]
 
 
-def _library_path() -> str:
-    here = os.path.dirname(mujoco.__file__)
-    version = getattr(mujoco, "__version__", "")
-    exact = os.path.join(here, f"libmujoco.so.{version}")
-    if os.path.exists(exact):
-        return exact
-    found = sorted(glob.glob(os.path.join(here, "libmujoco.so*")))
-    if not found:
-        raise ImportError(
-            f"no libmujoco.so beside the mujoco package in {here}: the compiled step loop needs "
-            "the C library the Python bindings ship (pip install mujoco)"
-        )
-    return found[0]
-
-
-LIBRARY = _library_path()
+LIBRARY = library_path()
 # Loaded into the JIT's symbol table: kernels name the C functions as external symbols, which
 # keeps them cacheable (a ctypes pointer would tie the compiled code to one process).
 llvm.load_library_permanently(LIBRARY)

@@ -41,6 +41,7 @@ from cablesim.runner.setup import (
 from cablesim.runner.tracking import _BAD_STATE_WARNINGS, _Stats
 from cablesim.scenario import COMPARE_FIELDS, Scenario, load_scenario
 from cablesim.signals import StopFlag, catch_signals
+from cablesim.stage_timers import stage_timers_off
 
 __all__ = ["ENGINES", "EngineUnavailable", "run_scenario"]
 
@@ -64,6 +65,7 @@ _Stop = StopFlag
 _signals = catch_signals
 
 
+@stage_timers_off()  # the steps' clock reads cost a third of a step; nothing here reads them
 def run_scenario(
     scenario: Scenario | str | os.PathLike[str],
     out_dir: str | os.PathLike[str] = "out",
@@ -80,6 +82,9 @@ def run_scenario(
     quick_start: bool = False,
 ) -> RunResult:
     """Run ``scenario`` and log it to ``out_dir/<scenario stem>.mcap``.
+
+    MuJoCo's stage timers (``data.timer``) are off while it runs and set back after
+    (:mod:`cablesim.stage_timers`).
 
     Args:
         scenario: a validated :class:`~cablesim.scenario.Scenario` or a scenario file.
