@@ -15,7 +15,6 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
 __all__ = ["TensionWork", "tension_work"]
 
@@ -46,10 +45,12 @@ class TensionWork(NamedTuple):
     last: np.ndarray  # (m,) int64: the active set of the last verified solve (all free at first)
 
 
-@njit(cache=True)
 def tension_work(n: int, m: int) -> TensionWork:
-    """A :class:`TensionWork` for a structure matrix of n rows and m cables (callable from
-    Python and from compiled code)."""
+    """A :class:`TensionWork` for a structure matrix of n rows and m cables, all zeros.
+
+    Plain numpy: the controllers' kernel builders call it from Python (also where the run then
+    takes the Python loop, which must not wait for a compile); the compiled code only reads and
+    overwrites the arrays it is given."""
     mm = max(n, m)
     return TensionWork(
         np.zeros((n, n)),
