@@ -71,8 +71,10 @@ from cablesim.analytic.khosravi2011 import (
 )
 from cablesim.control.controller import Controller, ControlOutput
 from cablesim.control.solver_status import PSEUDO_INVERSE, fallback_status
+from cablesim.control.tension_distribution import pseudo_inverse_tensions
 from cablesim.control.tension_options import TensionOptions
 from cablesim.control.tension_solution import TensionSolution
+from cablesim.evaluation import KernelChoice
 from cablesim.state import RobotState
 from cablesim.tension.registry import make_distribution
 
@@ -269,6 +271,20 @@ def _status(solution: TensionSolution) -> str:
     return solution.status
 
 
+def _minimum_norm_kernel() -> Any:
+    """The compiled distribution's minimum-norm solve (``cablesim.compiled.tension``)."""
+    from cablesim.compiled.tension import minimum_norm
+
+    return minimum_norm
+
+
+def _torque_kernel() -> Any:
+    """:func:`cable_space_pd_torques` compiled (``cablesim.compiled.cable_space_pd``)."""
+    from cablesim.compiled.cable_space_pd import compiled_torques
+
+    return compiled_torques
+
+
 class CableSpacePD(Controller):
     """Paper 000's cable-space PD with internal force and gravity compensation (eq. 18).
 
@@ -313,14 +329,13 @@ class CableSpacePD(Controller):
         self.tension_options = tension or TensionOptions()
         # the registered tension method of the options (cablesim.tension), for W of shape (3, m)
         self._distribution = make_distribution(self.tension_options, m, _TASK_DOF)
-        # t_G = W⁺ w: the compiled distribution's own minimum-norm solve, called as it is (one
-        # implementation for both loops; imported here so that importing this module needs no
-        # numba)
-        from cablesim.compiled.cable_space_pd import compiled_torques
-        from cablesim.compiled.tension import minimum_norm
-
-        self._minimum_norm = minimum_norm
-        self._torques = compiled_torques  # cable_space_pd_torques, compiled
+        # t_G = W⁺ w and the torque law: the compiled distribution's own minimum-norm solve and
+        # the law compiled (one implementation for both loops) where numba's cache holds their
+        # machine code at the first step, else numpy's least squares and the law run by Python
+        # (the same operations): the Python loop of a first run does not wait seconds for
+        # their compile (loaded on first use, so that importing this module needs no numba)
+        self._minimum_norm = KernelChoice("cached", _minimum_norm_kernel, "the minimum-norm solve")
+        self._torques = KernelChoice("cached", _torque_kernel, "the cable-space PD torque law")
         r = params.winch_radius
         # the wrench the distribution produces: W t = −m g (hold the weight) or 0
         self._wrench = -params.gravity_wrench if self.gravity_compensation else np.zeros(_TASK_DOF)
@@ -532,10 +547,13 @@ class CableSpacePD(Controller):
         # minimum-norm part of the distribution carries the weight; the rest is internal force
         m = p.n_cables
         gravity_tension = np.empty(m)
-        self._minimum_norm(W, self._wrench, gravity_tension)
+        if self._minimum_norm.use_kernel(W, self._wrench, gravity_tension):
+            self._minimum_norm.kernel(W, self._wrench, gravity_tension)
+        else:
+            gravity_tension[:] = pseudo_inverse_tensions(W, self._wrench)
         u = np.empty(m)
         Q = np.empty(m)
-        self._torques(
+        arguments = (
             self.kp,
             self.kv,
             self.ks,
@@ -550,6 +568,10 @@ class CableSpacePD(Controller):
             u,
             Q,
         )
+        if self._torques.use_kernel(*arguments):
+            self._torques.kernel(*arguments)
+        else:
+            cable_space_pd_torques(*arguments)
         return ControlOutput(
             command=u,
             tension_command=tensions.copy(),
