@@ -1,0 +1,119 @@
+"""A first run on an empty kernel cache that takes the Python loop compiles nothing on its way.
+
+The runner takes the Python loop where the compiled loop is not in numba's cache and the run is
+quicker than compiling it (:func:`cablesim.warmup.python_loop_seconds`); that run must then not
+wait for numba either: every kernel it would call (the controllers' kernel builders, the Python
+controllers' compiled helpers, the pre-flight check, run diagnostics and settling metrics) is
+taken only where its machine code is cached, with its numpy twin otherwise
+(:class:`cablesim.evaluation.KernelChoice`). Each run here is a fresh process (numba reads
+``NUMBA_CACHE_DIR`` at import) on an empty cache folder of its own, with the background compile
+off, and counts numba's compiles through its event API (``numba:compile``, sent only for a
+compile, not for machine code loaded from the cache).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cablesim import warmup
+
+ROOT = Path(__file__).resolve().parent.parent
+#: the Quickstart's scenario (computed torque of a planar pulley robot, paper 001) and paper
+#: 000's cable-space PD (its Python controller calls compiled helpers where they are cached)
+SCENARIOS = ("trevisani2006_circle", "khosravi2011_pose_target")
+#: a few control periods: enough to reach the controller, the log writer and the diagnostics [s]
+DURATION_S = 0.02
+#: hang guard for one cold process on a loaded 2-core machine [s] (not a timing check)
+GUARD_S = 600
+#: compiles a cold Python-loop run may still do, with the reason; every other one fails the test
+ALLOWED_COMPILES = {
+    # the Foxglove scene channel's payload kernels: the scene template calls them on its first
+    # message (cablesim.recording.foxglove.template) where their machine code is not cached
+    "cablesim.recording._kernels.scene_numbers": "the scene template's numbers kernel",
+    "cablesim.recording._kernels.scene_payloads": "the scene template's payload kernel",
+}
+#: pseudo-inverse against the compiled minimum-norm solve: two orderings of an n×n solve with
+#: n = 3 on a well-conditioned W, a few ulps of the largest tension
+MIN_NORM_RTOL = 1e-12
+
+_RUN = """
+import json, sys
+from numba.core import event
+
+compiles, depth = [], [0]
+
+class Compiles(event.Listener):
+    def on_start(self, ev):
+        f = ev.data["dispatcher"].py_func
+        if depth[0] == 0:  # a kernel's callees compile inside its compile: count the kernel
+            compiles.append(f.__module__ + "." + f.__qualname__)
+        depth[0] += 1
+
+    def on_end(self, ev):
+        depth[0] -= 1
+
+event.register("numba:compile", Compiles())
+from cablesim.runner import run_scenario
+
+r = run_scenario(sys.argv[1], sys.argv[2], quiet=True, duration=float(sys.argv[3]),
+                 quick_start=True)
+print(json.dumps({"engine": r.summary["engine"], "status": r.status, "compiles": compiles}))
+"""
+
+
+def _cold_run(scenario: Path, tmp: Path) -> dict[str, object]:
+    env = dict(os.environ)
+    env["NUMBA_CACHE_DIR"] = str(tmp / "numba")  # empty: nothing compiled yet
+    env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")
+    env[warmup.BACKGROUND_ENV] = "0"
+    done = subprocess.run(
+        [sys.executable, "-c", _RUN, str(scenario), str(tmp / "out"), str(DURATION_S)],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=GUARD_S,
+    )
+    assert done.returncode == 0, done.stderr
+    result: dict[str, object] = json.loads(done.stdout.strip().splitlines()[-1])
+    return result
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_cold_python_loop_run_compiles_no_kernel(name: str, tmp_path: Path) -> None:
+    result = _cold_run(ROOT / "scenarios" / f"{name}.toml", tmp_path)
+    assert result["status"] == "completed", result
+    engine = str(result["engine"])
+    assert engine.startswith("python (the compiled loop is not compiled yet"), engine
+    compiles = list(result["compiles"])  # type: ignore[call-overload]
+    unexpected = [c for c in compiles if c not in ALLOWED_COMPILES]
+    assert unexpected == [], f"numba compiled on the cold Python-loop path: {unexpected}"
+
+
+def test_cable_space_pd_minimum_norm_twin_matches_the_kernel() -> None:
+    """The numpy least squares that the Python cable-space PD takes where the compiled solve is
+    not cached gives the compiled minimum-norm tensions (paper 000's robot at its start pose),
+    and both meet W t = w with t in W's row space (the minimum-norm solution)."""
+    from cablesim.analytic.khosravi2011 import KhosraviParams, cable_jacobian
+    from cablesim.compiled.tension import minimum_norm
+    from cablesim.control.tension_distribution import pseudo_inverse_tensions
+
+    params = KhosraviParams()
+    W = -cable_jacobian(np.array([0.43, -2.335, 0.02]), params).T
+    w = -params.gravity_wrench
+    compiled = np.empty(W.shape[1])
+    minimum_norm(W, w, compiled)
+    twin = pseudo_inverse_tensions(W, w)
+    scale = float(np.max(np.abs(compiled)))
+    np.testing.assert_allclose(twin, compiled, rtol=0, atol=MIN_NORM_RTOL * scale)
+    # independent of either: W t = w, and t = Wᵀ y for the y of W Wᵀ y = w
+    y = np.linalg.solve(W @ W.T, w)
+    np.testing.assert_allclose(W @ twin, w, rtol=0, atol=MIN_NORM_RTOL * scale)
+    np.testing.assert_allclose(twin, W.T @ y, rtol=0, atol=MIN_NORM_RTOL * scale)
