@@ -331,9 +331,10 @@ class CableSpacePD(Controller):
         self._distribution = make_distribution(self.tension_options, m, _TASK_DOF)
         # t_G = W⁺ w and the torque law: the compiled distribution's own minimum-norm solve and
         # the law compiled (one implementation for both loops) where numba's cache holds their
-        # machine code at the first step, else numpy's least squares and the law run by Python
-        # (the same operations): the Python loop of a first run does not wait seconds for
-        # their compile (loaded on first use, so that importing this module needs no numba)
+        # machine code at the first step, else numpy's least squares (equal to rounding: ~1e-13
+        # N·m in the torques of khosravi2011_pose_target) and the law run by Python (the same
+        # operations; ~35 µs more per period): the Python loop of a first run does not wait
+        # seconds for their compile (loaded on first use: importing this module needs no numba)
         self._minimum_norm = KernelChoice("cached", _minimum_norm_kernel, "the minimum-norm solve")
         self._torques = KernelChoice("cached", _torque_kernel, "the cable-space PD torque law")
         r = params.winch_radius
