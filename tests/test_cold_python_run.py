@@ -33,11 +33,9 @@ DURATION_S = 0.02
 #: hang guard for one cold process on a loaded 2-core machine [s] (not a timing check)
 GUARD_S = 600
 #: compiles a cold Python-loop run may still do, with the reason; every other one fails the test
-ALLOWED_COMPILES = {
-    # the Foxglove scene channel's payload kernels: the scene template calls them on its first
-    # message (cablesim.recording.foxglove.template) where their machine code is not cached
-    "cablesim.recording._kernels.scene_numbers": "the scene template's numbers kernel",
-    "cablesim.recording._kernels.scene_payloads": "the scene template's payload kernel",
+ALLOWED_COMPILES: dict[str, str] = {
+    # none: the scene template, the log writer and the controllers take their uncompiled paths
+    # where their machine code is not cached (cablesim.evaluation.KernelChoice)
 }
 #: pseudo-inverse against the compiled minimum-norm solve: two orderings of an n×n solve with
 #: n = 3 on a well-conditioned W, a few ulps of the largest tension
