@@ -86,6 +86,12 @@ class KernelChoice:
                 return False
         return True
 
+    def compile_on_use(self) -> None:
+        """From here on as ``"auto"``: the kernel, compiled on its next call where numba's cache
+        does not hold it (``cablesim warmup`` compiles a controller's kernels so)."""
+        if self.method == "cached" and not self.fell_back:
+            self.method, self._look = "auto", False
+
     @property
     def inner_method(self) -> str:
         """The method for kernels that the numpy evaluation calls in turn: ``"numpy"`` after a

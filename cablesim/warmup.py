@@ -56,6 +56,7 @@ __all__ = [
     "PYTHON_PERIOD_SECONDS",
     "WarmupResult",
     "background_compile_allowed",
+    "compile_controller_kernels",
     "compile_order",
     "controller_seconds",
     "loop_key",
@@ -322,7 +323,26 @@ def warmup_scenario(path: str | os.PathLike[str], compare: bool = False) -> Warm
         status = "compiled" if compiled else "cached"
     if program is None:
         status = "python"
+    compile_controller_kernels(controller, state, trajectory)
     return WarmupResult(scenario.name, status, time.perf_counter() - start, why)
+
+
+def compile_controller_kernels(controller: Any, state: Any, trajectory: Any) -> int:
+    """Compile the kernels that a controller's Python side takes only where they are cached
+    (its :class:`cablesim.evaluation.KernelChoice` attributes: the Python loop of a video,
+    live or first run) by one ``compute`` at the reference's start after ``reset(state)``.
+
+    Returns:
+        how many kernel choices the controller holds (0: nothing was computed)."""
+    from cablesim.evaluation import KernelChoice
+
+    choices = [v for v in vars(controller).values() if isinstance(v, KernelChoice)]
+    if choices:
+        for choice in choices:
+            choice.compile_on_use()
+        controller.reset(state)
+        controller.compute(0.0, state, trajectory.evaluate(0.0))
+    return len(choices)
 
 
 def shipped_scenarios() -> list[Path]:

@@ -115,3 +115,55 @@ def test_cable_space_pd_minimum_norm_twin_matches_the_kernel() -> None:
     y = np.linalg.solve(W @ W.T, w)
     np.testing.assert_allclose(W @ twin, w, rtol=0, atol=MIN_NORM_RTOL * scale)
     np.testing.assert_allclose(twin, W.T @ y, rtol=0, atol=MIN_NORM_RTOL * scale)
+
+
+_CONTROLLER = """
+import json, sys
+from cablesim import warmup
+from cablesim.evaluation import KernelChoice
+from cablesim.runner import prepare_run
+from cablesim.scenario import load_scenario
+
+_, state, trajectory, controller = prepare_run(load_scenario(sys.argv[1]))
+if sys.argv[2] == "warmup":
+    print(json.dumps(warmup.compile_controller_kernels(controller, state, trajectory)))
+else:  # as a later Python-loop run builds and calls it
+    controller.reset(state)
+    controller.compute(0.0, state, trajectory.evaluate(0.0))
+    choices = [v for v in vars(controller).values() if isinstance(v, KernelChoice)]
+    print(json.dumps([[c.method, c.fell_back] for c in choices]))
+"""
+
+
+def _controller_process(scenario: Path, cache: Path, what: str) -> object:
+    env = dict(os.environ)
+    env["NUMBA_CACHE_DIR"] = str(cache)
+    env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")
+    done = subprocess.run(
+        [sys.executable, "-c", _CONTROLLER, str(scenario), what],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=GUARD_S,
+    )
+    assert done.returncode == 0, done.stderr
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+@pytest.mark.slow
+def test_warmup_compiles_the_kernels_a_python_controller_takes_where_cached(
+    tmp_path: Path,
+) -> None:
+    """`cablesim warmup` leaves the cable-space PD's compiled helpers in the cache, so that a
+    later Python-loop run (video, live) takes them rather than their numpy twins; on a cache
+    without them the same process falls back (fresh processes, empty caches)."""
+    scenario = ROOT / "scenarios" / "khosravi2011_pose_target.toml"
+    assert _controller_process(scenario, tmp_path / "cold", "run") == [
+        ["cached", True],
+        ["cached", True],
+    ]
+    assert _controller_process(scenario, tmp_path / "warm", "warmup") == 2
+    assert _controller_process(scenario, tmp_path / "warm", "run") == [
+        ["cached", False],
+        ["cached", False],
+    ]
