@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from cablesim.compiled.buffers import kernel_state
-from cablesim.compiled.robot_kernels import _inverse, read_state, robot_params
+from cablesim.compiled.robot_kernels import _inverse, read_state_kernel, robot_params
 from cablesim.runner import prepare_run
 from cablesim.scenario import load_scenario
 
@@ -43,7 +43,7 @@ def test_read_state_is_robot_state(name: str) -> None:
             got = kernel_state(expected)
             for field in got._fields:
                 getattr(got, field)[...] = -1.0  # every field must be written
-            read_state(params, got, with_tension, robot.time, int(params.drive))
+            read_state_kernel(params, got, with_tension, robot.time, int(params.drive))
             for field in got._fields:
                 a = np.asarray(getattr(expected, field), dtype=float)
                 b = getattr(got, field)

@@ -51,7 +51,7 @@ from cablesim.compiled.cable_space_pd import compile_cable_space_pd
 from cablesim.compiled.computed_torque import compile_computed_torque
 from cablesim.compiled.decentralized_pd import compile_decentralized_pd
 from cablesim.compiled.open_loop import compile_open_loop
-from cablesim.compiled.robot_kernels import read_state, robot_params
+from cablesim.compiled.robot_kernels import read_state, read_state_kernel, robot_params
 from cablesim.compiled.tension import (
     RESULT_FAILED,
     RESULT_RAISE,
@@ -471,7 +471,7 @@ def state_rows(name: str, sizes: Sizes) -> list[dict[str, Any]]:
             st = kernel_state(robot.state(tension=with_tension))
             for a in st:
                 a[...] = np.nan
-            read_state(rp, st, with_tension, t, int(rp.drive))
+            read_state_kernel(rp, st, with_tension, t, int(rp.drive))
             dev = max(_deviation(a, b) for a, b in zip(st, expected, strict=True))
             label = f"read_state {name} period {k} tension={with_tension}"
             worst[with_tension] = max(worst[with_tension], _check(label, dev))

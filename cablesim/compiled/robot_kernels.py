@@ -33,6 +33,7 @@ __all__ = [
     "acceleration_stage",
     "drive_kernels",
     "read_state",
+    "read_state_kernel",
     "robot_params",
     "step_period",
     "update_tensions",
@@ -299,7 +300,7 @@ def _solve_right(
     solve_in_place(lu, n, x[:rows, :n].T)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _jacobian(rp: Any, nt: int, jac_out: np.ndarray) -> None:
     """J (m, nt) from ten_J and the task Jacobian held in rp.jt[:nt]: J jt = jq."""
     ids, dof_col = rp.tendons, rp.dof_column
@@ -350,6 +351,13 @@ def _jacobian(rp: Any, nt: int, jac_out: np.ndarray) -> None:
             jac_out[i, a] = s
 
 
+@njit(inline="always")
+def _tensions_now(rp: Any, drive: int) -> None:
+    # rp.tension_now ← the tensions [N] (update_tensions), inlined: ``drive`` is a compile-time
+    # constant of the caller
+    call_drive_tension(drive, rp, rp.drive_params, rp.tension_now)
+
+
 @njit
 def update_tensions(rp: Any, drive: int) -> None:
     """rp.tension_now ← the tensions [N] at the current state and command
@@ -360,10 +368,10 @@ def update_tensions(rp: Any, drive: int) -> None:
     leave machine code there; a plug-in drive's loop calls a copy compiled in memory
     (:func:`cablesim.compiled.dispatch.loop_for`)."""
     literally(drive)
-    call_drive_tension(drive, rp, rp.drive_params, rp.tension_now)
+    _tensions_now(rp, drive)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def acceleration_stage(rp: Any) -> None:
     """The acceleration stage at the current state and command (Robot._ensure_acceleration)."""
     mp, dp = rp.model, rp.data
@@ -374,7 +382,7 @@ def acceleration_stage(rp: Any) -> None:
     mjapi.mj_checkAcc(mp, dp)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _swivel_lengths(rp: Any, lengths: np.ndarray) -> None:
     """The wrapped lengths l = r_p β + l_f [m] of the cables over swivel pulleys into
     ``lengths`` (SwivelLengths): the tendon's length less its straight upstream segment."""
@@ -388,13 +396,18 @@ def _swivel_lengths(rp: Any, lengths: np.ndarray) -> None:
         lengths[rp.swivel_rows[j]] = ten_length[rp.swivel_tendons[j]] - upstream
 
 
-@njit
+@njit(inline="always")
 def read_state(rp: Any, st: Any, with_tension: bool, time: float, drive: int) -> None:
     """Fill ``st`` (a KState) as ``Robot.state(tension=with_tension)`` does at simulation time
     ``time`` [s] (MuJoCo's ``data.time``, which the caller tracks); the kinematics of the
     current state must be fresh (after ``mj_step1``). ``drive``: the drive's kind code
-    (``rp.drive``), a compile-time constant, as for :func:`update_tensions`."""
-    literally(drive)
+    (``rp.drive``), a compile-time constant in the caller (``literally``), as for
+    :func:`update_tensions`; from Python, :func:`read_state_kernel`.
+
+    Inlined into its caller, as :func:`step_period`: a call would pass ``rp`` by value. The
+    stores into ``st``'s fields then sit in the loop kernel, which reaches ``st`` by unpacking
+    its borrowed argument tuple, and numba (0.68) would drop them as dead
+    (:mod:`cablesim.compiled.array_stores` keeps them; its test shows the case)."""
     mp, dp = rp.model, rp.data
     task = rp.task
     anchors, attach, center, body = rp.anchors, rp.attachments, rp.center_site, rp.platform_body
@@ -461,18 +474,26 @@ def read_state(rp: Any, st: Any, with_tension: bool, time: float, drive: int) ->
         st.passive_joint_angle[j] = qpos[pq[j]]
         st.passive_joint_velocity[j] = qvel[pd[j]]
     if not rp.tension_needs_acceleration:
-        update_tensions(rp, drive)
+        _tensions_now(rp, drive)
         st.tension[:] = rp.tension_now
     elif with_tension:
         acceleration_stage(rp)
-        update_tensions(rp, drive)
+        _tensions_now(rp, drive)
         st.tension[:] = rp.tension_now
     else:
         st.tension[:] = np.nan
     st.t[0] = time
 
 
-@njit(cache=True)
+@njit
+def read_state_kernel(rp: Any, st: Any, with_tension: bool, time: float, drive: int) -> None:
+    """:func:`read_state` as a kernel of its own, to call from Python (``drive`` an ``int``).
+    Not cached on disk, as :func:`update_tensions`."""
+    literally(drive)
+    read_state(rp, st, with_tension, time, drive)
+
+
+@njit(cache=True, inline="always")
 def _advance(rp: Any) -> None:
     mp, dp = rp.model, rp.data
     integrator = rp.integrator
@@ -509,7 +530,7 @@ def step_period(
     for i in range(actuators.shape[0]):
         ctrl[actuators[i]] = command[i]
     acceleration_stage(rp)
-    update_tensions(rp, drive)
+    _tensions_now(rp, drive)
     applied[:] = rp.tension_now
     _advance(rp)
     for _ in range(nstep - 1):
