@@ -141,6 +141,14 @@ for _law in (
 ):
     register_jitable(_law)
 
+# the law's steps of a period, inlined into the kernel (numba's ``inline="always"``): a call
+# passes each array by value (seven to nine machine words), 10–19 arrays a step
+_pd_wrench_ahead = numba.njit(inline="always")(pd_wrench_ahead)
+_platform_geometry = numba.njit(inline="always")(platform_geometry)
+_swivel_geometry = numba.njit(inline="always")(swivel_geometry)
+_platform_dynamics = numba.njit(inline="always")(platform_dynamics)
+_add_feedforward = numba.njit(inline="always")(add_feedforward)
+
 
 # ---------------------------------------------------------------------------------- the law
 @numba.njit(cache=True)
@@ -196,29 +204,27 @@ def decentralized_pd_kernel(t, state, ref, params, out):
     # carried forward by the measured twist, the PD wrench there
     a_d = ref.acceleration
     al_d = ref.angular_acceleration
-    pd_wrench_ahead(
+    _pd_wrench_ahead(
         kp, kd, ref.position, ref.orientation, ref.velocity, ref.angular_velocity, a_d, al_d,
         hp, state.position, state.orientation, state.linear_velocity, state.angular_velocity,
         hp, pose, F,
     )  # fmt: skip
     _, _, _, _, p, q, v, w, _ = pose_views(pose)
-    platform_geometry(anchors, attachments, p, q, R, arm, attach, length, unit, jac)
-    swivel_geometry(
+    _platform_geometry(anchors, attachments, p, q, R, arm, attach, length, unit, jac)
+    _swivel_geometry(
         anchors, swivel_radii, swivel_frames, attach, arm, length, unit, jac, exit_point
     )
-    if feedforward == FEEDFORWARD_FULL:
-        platform_dynamics(
-            mass, inertia, com, rho, gravity, anchors, R, arm, attach, length, unit, v, w,
-            cable_inertia, cable_weight, True, Mm, hx, force,
+    if feedforward != FEEDFORWARD_NONE:
+        # "full": M(x) ν̇_d + h(x, ν); "gravity": the static bias, the weight of the platform
+        # (and of the rods when modelled), at zero twist and without the acceleration term
+        full = feedforward == FEEDFORWARD_FULL
+        v_ff = v if full else zero3
+        w_ff = w if full else zero3
+        _platform_dynamics(
+            mass, inertia, com, rho, gravity, anchors, R, arm, attach, length, unit, v_ff, w_ff,
+            cable_inertia, cable_weight, full, Mm, hx, force,
         )  # fmt: skip
-        add_feedforward(F, Mm, hx, a_d, al_d, True)
-    elif feedforward == FEEDFORWARD_GRAVITY:
-        # the static bias: weight of the platform (and of the rods when modelled)
-        platform_dynamics(
-            mass, inertia, com, rho, gravity, anchors, R, arm, attach, length, unit, zero3, zero3,
-            cable_inertia, cable_weight, False, Mm, hx, force,
-        )  # fmt: skip
-        add_feedforward(F, Mm, hx, a_d, al_d, False)
+        _add_feedforward(F, Mm, hx, a_d, al_d, full)
     m = anchors.shape[0]
     for i in range(m):
         for j in range(6):
