@@ -11,7 +11,7 @@ from numba import typeof, types
 
 from cablesim.compiled._cache import entry_point
 from cablesim.compiled.buffers import kernel_state
-from cablesim.compiled.robot_kernels import _inverse, read_state, robot_params
+from cablesim.compiled.robot_kernels import _inverse, read_state_kernel, robot_params
 from cablesim.runner import prepare_run
 from cablesim.scenario import load_scenario
 
@@ -32,8 +32,9 @@ STATE_RTOL = 1e-11
 
 
 def _read_state(rp: Any, st: Any, with_tension: bool, time: float) -> None:
-    """:func:`read_state` for the drive of ``rp``, by the machine code the compiled loop compiles
-    in (the drive's kind a literal), called as the runner calls the loop: through its entry point.
+    """:func:`read_state` for the drive of ``rp``, by the machine code of
+    :func:`read_state_kernel` (the drive's kind a literal), called as the runner calls the loop:
+    through its entry point.
     numba's dispatch of a call from Python would redo the literal-argument analysis on every call
     (~0.1 s each, most of this test's time); the types of every argument still pick the machine
     code, as the dispatch would."""
@@ -41,11 +42,12 @@ def _read_state(rp: Any, st: Any, with_tension: bool, time: float) -> None:
     signature += (types.literal(int(rp.drive)),)
     code = _READ_STATE.get(signature)
     if code is None:
-        code = _READ_STATE[signature] = entry_point(read_state, signature, cached_only=False)[0]
+        code = entry_point(read_state_kernel, signature, cached_only=False)[0]
+        _READ_STATE[signature] = code
     code(rp, st, with_tension, time, int(rp.drive))
 
 
-#: :func:`read_state`'s entry points by argument types
+#: :func:`read_state_kernel`'s entry points by argument types
 _READ_STATE: dict[tuple[Any, ...], Any] = {}
 
 
