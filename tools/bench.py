@@ -1137,9 +1137,15 @@ def writer_ratios(path: Path, sizes: Sizes, folder: Path) -> dict[str, Any]:
     measured in the same run (its wall and its CPU time); and the zstd levels on the chunks of
     each encoding's every-step log (:func:`zstd_levels`)."""
     scenario = _with_recording(_without_compare(load_scenario(path)), scene=True)
-    base = floor(scenario, sizes)["mj_step_nstep_us"]
+    floors = floor(scenario, sizes)
+    base = floors["mj_step_nstep_us"]
     base_cpu = _floor_cpu_us(scenario, sizes)
-    row: dict[str, Any] = {"scenario": scenario.name, "floor_us": base, "floor_cpu_us": base_cpu}
+    row: dict[str, Any] = {
+        "scenario": scenario.name,
+        "floor_us": base,
+        "floor_cpu_us": base_cpu,
+        "floor_timed_us": floors["mj_step_timed_us"],  # the bindings' default: stages timed
+    }
     cases = [(label, stride, "json") for label, stride in WRITER_STRIDES.items()]
     cases += [(label, stride, "protobuf") for label, stride in PROTOBUF_STRIDES.items()]
     row["zstd"] = {}
@@ -1163,7 +1169,7 @@ def _writer_table(rows: list[dict[str, Any]]) -> list[str]:
     labels = [*WRITER_STRIDES, *PROTOBUF_STRIDES]
     head = " | ".join(f"{label} wall | CPU" for label in labels)
     lines = [
-        f"| scenario | floor wall / CPU [µs/step] | {head} |",
+        f"| scenario | floor wall / CPU [µs/step] (stages timed) | {head} |",
         "|---|---:|" + "---:|" * (2 * len(labels)),
     ]
     for r in rows:
@@ -1171,7 +1177,8 @@ def _writer_table(rows: list[dict[str, Any]]) -> list[str]:
             f"{r[label]['wall_ratio']:.2f}× | {r[label]['cpu_ratio']:.2f}×" for label in labels
         )
         lines.append(
-            f"| {r['scenario']} | {r['floor_us']:.1f} / {r['floor_cpu_us']:.1f} | {cells} |"
+            f"| {r['scenario']} | {r['floor_us']:.1f} / {r['floor_cpu_us']:.1f} "
+            f"({r.get('floor_timed_us', float('nan')):.1f}) | {cells} |"
         )
     lines += [
         "",
