@@ -320,6 +320,17 @@ def test_a_log_that_replaces_one_is_a_new_file_and_a_link_is_written_through(
     assert_records(read_mcap(target), 0, 4)
 
 
+@pytest.mark.skipif(os.geteuid() == 0, reason="root may write a read-only file")
+def test_a_read_only_log_is_not_replaced(tmp_path: Path) -> None:
+    path = tmp_path / "kept.mcap"
+    write_log(path, 5)
+    old = path.read_bytes()
+    path.chmod(0o444)
+    with pytest.raises(RecordingError, match=r"kept\.mcap"):
+        write_log(path, 7)
+    assert path.read_bytes() == old
+
+
 def test_chunks_are_zstd_and_indexed(tmp_path: Path) -> None:
     path = tmp_path / "chunks.mcap"
     write_log(path, 300)

@@ -660,8 +660,9 @@ def open_output(path: Path, make_dirs: bool = False) -> int:
     try:
         # a log that replaces one is a new file, not the old one truncated: ext4 writes a
         # truncated and rewritten file out when it is closed (~1 ms of CPU per 8 MB, and
-        # waits), and a reader of the old log keeps reading it. A link is written through.
-        if stat.S_ISREG(os.lstat(path).st_mode):
+        # waits), and a reader of the old log keeps reading it. A link is written through; a
+        # file this process may not write is left to the open below, which refuses it.
+        if stat.S_ISREG(os.lstat(path).st_mode) and os.access(path, os.W_OK):
             os.unlink(path)
     except OSError:
         pass  # none there, or a folder that may not lose it: truncated then
