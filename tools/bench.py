@@ -42,6 +42,7 @@ from __future__ import annotations
 import argparse
 import copy
 import cProfile
+import importlib.metadata
 import importlib.util
 import json
 import os
@@ -672,12 +673,31 @@ def _tension_table(result: dict[str, Any]) -> list[str]:
     return lines
 
 
+def _load_text(start: tuple[float, ...], end: tuple[float, ...]) -> str:
+    """The load average (1, 5 and 15 min) at a benchmark's start and end, and the cores."""
+    return (
+        f"load average (1, 5, 15 min) {start[0]:.1f} {start[1]:.1f} {start[2]:.1f} at the "
+        f"start, {end[0]:.1f} {end[1]:.1f} {end[2]:.1f} at the end, {os.cpu_count()} cores"
+    )
+
+
+def _conditions(report: dict[str, Any]) -> str:
+    """One line: the versions the report was measured with, and the load where it has one."""
+    m = report["machine"]
+    line = f"{m['processor']}, Python {m['python']}, MuJoCo {m['mujoco']}, numpy {m['numpy']}"
+    if "numba" in m:
+        line += f", numba {m['numba']}"
+    if "load" in report:
+        line += "; " + _load_text(report["load"]["start"], report["load"]["end"])
+    return line
+
+
 def markdown(report: dict[str, Any], scenarios: bool = True) -> str:
     """The report as Markdown tables (``scenarios=False``: every section but the first)."""
     out = []
     if scenarios and report["scenarios"]:
-        out += ["## Simulation step against the floor", "", *_scenario_table(report["scenarios"])]
-        out.append("")
+        out += ["## Simulation step against the floor", "", _conditions(report), ""]
+        out += [*_scenario_table(report["scenarios"]), ""]
     if report.get("profile"):
         out += ["## Where the time goes", "", *_profile_table(report["profile"]), ""]
     if report.get("cpu"):
@@ -690,6 +710,8 @@ def markdown(report: dict[str, Any], scenarios: bool = True) -> str:
         out += ["## First run after install", "", *_quickstart_table(report["quickstart"]), ""]
     if report.get("scaling"):
         out += ["## Step cost against the number of cables", ""]
+        out += [*_scaling_summary_table(report["scaling"]), ""]
+        out += ["Every column (wall time as well as CPU time):", ""]
         out += [*_scaling_table(report["scaling"]), ""]
     if report.get("tension"):
         out += ["## Tension distribution", "", *_tension_table(report["tension"]), ""]
@@ -1214,6 +1236,59 @@ def _writer_table(rows: list[dict[str, Any]]) -> list[str]:
     return lines
 
 
+#: the README's whole-process table: (heading, case of :func:`writer_ratios`, ratio key)
+_WRITER_SUMMARY_COLUMNS = (
+    ("CPU, every period, protobuf", "every step protobuf", "cpu_ratio"),
+    ("CPU, every period, JSON", "every step", "cpu_ratio"),
+    ("CPU, recording off", "off", "cpu_ratio"),
+    ("wall, every period, protobuf", "every step protobuf", "wall_ratio"),
+)
+
+
+def _writer_summary_table(rows: list[dict[str, Any]]) -> list[str]:
+    """The whole process against the floor, as the README shows it: the floor's CPU time
+    (stage timers off, as a run steps) beside its wall time with the stages timed (the
+    bindings' default), then the ratios of every-period and no recording."""
+    heads = " | ".join(h for h, _, _ in _WRITER_SUMMARY_COLUMNS)
+    lines = [
+        f"| scenario | floor [µs/step]: CPU, untimed / wall, stages timed | {heads} |",
+        "|---|---:|" + "---:|" * len(_WRITER_SUMMARY_COLUMNS),
+    ]
+    for r in rows:
+        cells = " | ".join(f"{r[case][key]:.2f}×" for _, case, key in _WRITER_SUMMARY_COLUMNS)
+        floors = f"{r['floor_cpu_us']:.1f} / {r.get('floor_timed_us', float('nan')):.1f}"
+        lines.append(f"| {r['scenario']} | {floors} | {cells} |")
+    return lines
+
+
+def _writer_side_line(rows: list[dict[str, Any]]) -> str:
+    """The range over the scenarios of the writer side's CPU per recorded period, per encoding
+    (:func:`writer_side_cpu`); empty where no row has it."""
+    parts = []
+    for encoding, name in (("json", "JSON"), ("protobuf", "protobuf")):
+        values = [r["writer_side_us"][encoding] for r in rows if r.get("writer_side_us")]
+        if values:
+            parts.append(f"{name} {min(values):.1f}–{max(values):.1f} µs")
+    if not parts:
+        return ""
+    return f"The writer side alone, per recorded period: {', '.join(parts)} of CPU."
+
+
+def writer_markdown(
+    rows: list[dict[str, Any]], start: tuple[float, ...], end: tuple[float, ...]
+) -> str:
+    """``--writer``'s report as Markdown: the README's table and the writer side's range, then
+    every measured column (:func:`_writer_table`)."""
+    out = ["## Whole process with the log writer", ""]
+    out += [_load_text(start, end) + "; ratios to the floor of the same run", ""]
+    out += [*_writer_summary_table(rows), ""]
+    side = _writer_side_line(rows)
+    if side:
+        out += [side, ""]
+    out += ["Every column:", "", *_writer_table(rows), ""]
+    return "\n".join(out)
+
+
 def _rates_table(result: dict[str, Any]) -> list[str]:
     lines = [
         f"{result['scenario']}, floor {result['floor_us']:.1f} µs per step wall, "
@@ -1390,11 +1465,37 @@ _SCALING_COLUMNS = (
 )
 
 
+#: the README's cable-count table, CPU time only: (heading, key), formatted as
+#: :data:`_SCALING_COLUMNS` formats the key
+_SCALING_SUMMARY = (
+    ("cables", "cables"),
+    ("robot", "robot"),
+    ("bare `mj_step` CPU [µs/step]", "floor_cpu_us"),
+    ("compiled loop, 10 records/s, CPU [µs/step]", "run_cpu_sparse_us"),
+    ("ratio", "cpu_ratio_sparse"),
+    ("logging every period, CPU [µs/step]", "run_cpu_us"),
+    ("ratio", "cpu_ratio"),
+)
+
+
+def _columns_table(
+    columns: tuple[tuple[str, str, str], ...], rows: list[dict[str, Any]]
+) -> list[str]:
+    """A table of ``rows`` by ``columns`` ((heading, key, format) each), numbers right-aligned."""
+    lines = ["| " + " | ".join(h for h, _, _ in columns) + " |"]
+    lines.append("|" + "".join("---|" if k == "robot" else "---:|" for _, k, _ in columns))
+    lines += ["| " + " | ".join(f.format(r[k]) for _, k, f in columns) + " |" for r in rows]
+    return lines
+
+
+def _scaling_summary_table(rows: list[dict[str, Any]]) -> list[str]:
+    """The cable-count table as the README shows it (CPU time per physics step)."""
+    formats = {key: form for _, key, form in _SCALING_COLUMNS}
+    return _columns_table(tuple((h, k, formats[k]) for h, k in _SCALING_SUMMARY), rows)
+
+
 def _scaling_table(rows: list[dict[str, Any]]) -> list[str]:
-    heads = [h for h, _, _ in _SCALING_COLUMNS]
-    cells = [[f.format(r[k]) for _, k, f in _SCALING_COLUMNS] for r in rows]
-    align = ["---:" if k != "robot" else "---" for _, k, _ in _SCALING_COLUMNS]
-    return [" | ".join(["", *line, ""]).strip() for line in [heads, align, *cells]]
+    return _columns_table(_SCALING_COLUMNS, rows)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -1465,14 +1566,12 @@ def main(argv: list[str] | None = None) -> int:
         with tempfile.TemporaryDirectory() as tmp:
             rows = [writer_ratios(SCENARIOS / f"{n}.toml", sizes, Path(tmp)) for n in names]
         load_end = os.getloadavg()
-        print(
-            f"load average (1, 5, 15 min) {load[0]:.1f} {load[1]:.1f} {load[2]:.1f} at the "
-            f"start, {load_end[0]:.1f} {load_end[1]:.1f} {load_end[2]:.1f} at the end, "
-            f"{os.cpu_count()} cores; ratios to the floor of the same run"
-        )
+        print(_load_text(load, load_end) + "; ratios to the floor of the same run")
         print("\n".join(_writer_table(rows)))
         if args.json is not None:
             args.json.write_text(json.dumps({"writer": rows}, indent=2) + "\n")
+        if args.markdown is not None:
+            args.markdown.write_text(writer_markdown(rows, load, load_end) + "\n")
         return 0
     if args.live:
         with tempfile.TemporaryDirectory() as tmp:
@@ -1492,9 +1591,11 @@ def main(argv: list[str] | None = None) -> int:
             "python": sys.version.split()[0],
             "mujoco": mujoco.__version__,
             "numpy": np.__version__,
+            "numba": importlib.metadata.version("numba"),
         },
         "quick": args.quick,
         "sizes": sizes.__dict__,
+        "load": {"start": os.getloadavg()},
     }
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
@@ -1522,6 +1623,7 @@ def main(argv: list[str] | None = None) -> int:
             report["tension"] = tension(sizes)
             report["recording"] = recording(sizes, folder)
             report["extras"] = extras(args.quick, folder)
+    report["load"]["end"] = os.getloadavg()
     _print_console(report)
     if args.json is not None:
         args.json.write_text(json.dumps(report, indent=2) + "\n")
