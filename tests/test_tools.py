@@ -171,6 +171,8 @@ def test_writer_table_is_the_readmes(bench_tool: ModuleType) -> None:
     assert "\n".join(bench_tool._writer_table(rows)) in text
     without = bench_tool.writer_markdown([_writer_row("c", 1.0, None)], (0.0,) * 3, (0.0,) * 3)
     assert "writer side alone, per recorded period" not in without
+    one = bench_tool._writer_side_line([_writer_row("d", 1.0, {"json": 5.81, "protobuf": 3.7})])
+    assert one.endswith(": JSON 5.8 µs, protobuf 3.7 µs of CPU.")
 
 
 def _scaling_row(cables: int) -> dict[str, Any]:

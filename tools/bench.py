@@ -35,6 +35,11 @@ only, scene channel on) recording every step, every 10th and not at all, each ag
 
 Every time is the best of several repeats: the machine is shared, and the minimum is the
 figure least disturbed by other load.
+
+``--markdown PATH`` writes the tables as the README's Performance section shows them (the step
+table; with ``--writer`` the whole-process table, with ``--quickstart`` the first-run table, with
+``--scaling`` the cable-count table), the last two followed by every column measured, with
+the versions and the load average of the run.
 """
 
 from __future__ import annotations
@@ -693,11 +698,12 @@ def _conditions(report: dict[str, Any]) -> str:
 
 
 def markdown(report: dict[str, Any], scenarios: bool = True) -> str:
-    """The report as Markdown tables (``scenarios=False``: every section but the first)."""
-    out = []
+    """The report as Markdown tables, after a line of the versions and the load average
+    (``scenarios=False``: every section but the first, without that line)."""
+    out = [_conditions(report), ""] if scenarios else []
     if scenarios and report["scenarios"]:
-        out += ["## Simulation step against the floor", "", _conditions(report), ""]
-        out += [*_scenario_table(report["scenarios"]), ""]
+        out += ["## Simulation step against the floor", "", *_scenario_table(report["scenarios"])]
+        out.append("")
     if report.get("profile"):
         out += ["## Where the time goes", "", *_profile_table(report["profile"]), ""]
     if report.get("cpu"):
@@ -1268,7 +1274,8 @@ def _writer_side_line(rows: list[dict[str, Any]]) -> str:
     for encoding, name in (("json", "JSON"), ("protobuf", "protobuf")):
         values = [r["writer_side_us"][encoding] for r in rows if r.get("writer_side_us")]
         if values:
-            parts.append(f"{name} {min(values):.1f}–{max(values):.1f} µs")
+            low, high = f"{min(values):.1f}", f"{max(values):.1f}"
+            parts.append(f"{name} {low if low == high else low + '–' + high} µs")
     if not parts:
         return ""
     return f"The writer side alone, per recorded period: {', '.join(parts)} of CPU."
