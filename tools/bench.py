@@ -168,16 +168,22 @@ def _prepared(scenario: Scenario) -> tuple[Robot, Any, Any]:
 
 
 # ------------------------------------------------------------------------------------ floor
-def floor(scenario: Scenario, sizes: Sizes) -> dict[str, float]:
-    """µs per bare ``mj_step`` on the scenario's model, the command held at the controller's
-    first output (so that the platform moves as in the run, not in free fall)."""
+def _floor_start(scenario: Scenario) -> tuple[Any, Any]:
+    """(model, data) the floors step from: the scenario's model in its initial state, the
+    command held at the controller's first output (so that the platform moves as in the run,
+    not in free fall)."""
     from cablesim.runner.tracking import _reference
 
     robot, trajectory, controller = _prepared(scenario)
     state = robot.state()
     ref, _ = _reference(trajectory, 0.0, robot.task, float(state.position[2]))
     robot.set_command(np.asarray(controller.compute(0.0, state, ref).command, dtype=float))
-    model, start = robot.model, copy.copy(robot.data)
+    return robot.model, copy.copy(robot.data)
+
+
+def floor(scenario: Scenario, sizes: Sizes) -> dict[str, float]:
+    """µs per bare ``mj_step`` on the scenario's model from :func:`_floor_start`'s state."""
+    model, start = _floor_start(scenario)
     n = sizes.floor_steps
     c_loop, py_loop, timed = np.inf, np.inf, np.inf
     for _ in range(sizes.repeats):
@@ -907,9 +913,9 @@ def _quickstart_table(result: dict[str, Any]) -> list[str]:
 
 # -------------------------------------------------------------------------------- CPU time
 def _floor_cpu_us(scenario: Scenario, sizes: Sizes) -> float:
-    # the floor as process CPU time: what the machine's other load does not inflate
-    robot, _, _ = _prepared(scenario)
-    model, start = robot.model, copy.copy(robot.data)
+    # the floor as process CPU time: what the machine's other load does not inflate; from the
+    # same state as floor()'s
+    model, start = _floor_start(scenario)
     best = np.inf
     for _ in range(sizes.repeats):
         data = copy.copy(start)
