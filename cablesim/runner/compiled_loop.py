@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import signal
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING, Any
 
 from cablesim.runner.report import _ProgressBar
@@ -116,6 +116,11 @@ class _BlockWriter:
     """
 
     _QUEUED_BLOCKS = 16
+    #: consecutive blocks of rows a packed recorder's thread takes as one (:meth:`_joined`):
+    #: what a block costs the thread once (~0.4 ms at load: the kernels' calls from Python and
+    #: numpy's small calls for the payloads, scene, diagnostics and message block) spread over
+    #: 4 blocks' rows, ~1.5 µs less CPU per record; the same messages in the same order
+    _JOINED_BLOCKS = 4
 
     def __init__(
         self,
@@ -158,11 +163,29 @@ class _BlockWriter:
             error, self._error = self._error, None
             raise error
 
-    def _run(self) -> None:
+    def _joined(self) -> Iterator[Any]:
+        """The queued items up to the end mark, in order: for a packed recorder, up to
+        :data:`_JOINED_BLOCKS` consecutive blocks of rows alone (not an analytic pair) joined
+        into one block; the rest as queued."""
+        import numpy as np
+
+        held: list[np.ndarray] = []
         while True:
-            block = self._queue.get()
-            if block is None:
+            item = self._queue.get()
+            if item is not None and self._packed and not isinstance(item, tuple):
+                held.append(item)
+                if len(held) < self._JOINED_BLOCKS:
+                    continue
+            if held:
+                yield held[0] if len(held) == 1 else np.concatenate(held)
+                held = []
+            if item is None:
                 return
+            if isinstance(item, tuple) or not self._packed:
+                yield item
+
+    def _run(self) -> None:
+        for block in self._joined():
             if self._error is not None:
                 continue  # drain after a failure: the loop must not wait on a full queue
             try:
