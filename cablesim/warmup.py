@@ -58,6 +58,7 @@ __all__ = [
     "background_compile_allowed",
     "compile_controller_kernels",
     "compile_order",
+    "controller_kernel_choices",
     "controller_seconds",
     "loop_key",
     "plant_period_seconds",
@@ -327,16 +328,23 @@ def warmup_scenario(path: str | os.PathLike[str], compare: bool = False) -> Warm
     return WarmupResult(scenario.name, status, time.perf_counter() - start, why)
 
 
+def controller_kernel_choices(controller: Any) -> list[Any]:
+    """The :class:`cablesim.evaluation.KernelChoice` attributes of ``controller`` and of its
+    attributes (its model's, e.g. the point-mass model of computed torque)."""
+    from cablesim.evaluation import KernelChoice
+
+    holders = [controller, *(v for v in vars(controller).values() if hasattr(v, "__dict__"))]
+    return [v for h in holders for v in vars(h).values() if isinstance(v, KernelChoice)]
+
+
 def compile_controller_kernels(controller: Any, state: Any, trajectory: Any) -> int:
     """Compile the kernels that a controller's Python side takes only where they are cached
-    (its :class:`cablesim.evaluation.KernelChoice` attributes: the Python loop of a video,
-    live or first run) by one ``compute`` at the reference's start after ``reset(state)``.
+    (:func:`controller_kernel_choices`: the Python loop of a video, live or first run) by one
+    ``compute`` at the reference's start after ``reset(state)``.
 
     Returns:
         how many kernel choices the controller holds (0: nothing was computed)."""
-    from cablesim.evaluation import KernelChoice
-
-    choices = [v for v in vars(controller).values() if isinstance(v, KernelChoice)]
+    choices = controller_kernel_choices(controller)
     if choices:
         for choice in choices:
             choice.compile_on_use()

@@ -25,9 +25,10 @@ import pytest
 from cablesim import warmup
 
 ROOT = Path(__file__).resolve().parent.parent
-#: the Quickstart's scenario (computed torque of a planar pulley robot, paper 001) and paper
-#: 000's cable-space PD (its Python controller calls compiled helpers where they are cached)
-SCENARIOS = ("trevisani2006_circle", "khosravi2011_pose_target")
+#: the Quickstart's scenario (computed torque of a planar pulley robot, paper 001), paper
+#: 000's cable-space PD (its Python controller calls compiled helpers where they are cached) and
+#: computed torque of the spatial point robot (its point-mass model has a kernel, likewise)
+SCENARIOS = ("trevisani2006_circle", "khosravi2011_pose_target", "skycam4_circle")
 #: a few control periods: enough to reach the controller, the log writer and the diagnostics [s]
 DURATION_S = 0.02
 #: hang guard for one cold process on a loaded 2-core machine [s] (not a timing check)
@@ -37,6 +38,10 @@ ALLOWED_COMPILES: dict[str, str] = {
     # none: the scene template, the log writer and the controllers take their uncompiled paths
     # where their machine code is not cached (cablesim.evaluation.KernelChoice)
 }
+#: the point-mass model's numpy twin against its kernel, per output relative to its largest
+#: entry: sums of n ≤ 4 products of order-one factors taken in another order (and Ẋ·u_i from the
+#: normalised rows), a few ulps (2.2e-16) each
+POINT_TERMS_RTOL = 1e-14
 #: pseudo-inverse against the compiled minimum-norm solve: two orderings of an n×n solve with
 #: n = 3 on a well-conditioned W, a few ulps of the largest tension
 MIN_NORM_RTOL = 1e-12
@@ -117,30 +122,71 @@ def test_cable_space_pd_minimum_norm_twin_matches_the_kernel() -> None:
     np.testing.assert_allclose(twin, W.T @ y, rtol=0, atol=MIN_NORM_RTOL * scale)
 
 
+def test_point_mass_model_twin_matches_the_kernel() -> None:
+    """The numpy point-mass model that computed torque takes where the compiled one is not
+    cached gives the kernel's M_X, N_X, U and L: on the spatial camera robot (d = 3) at moving
+    states across its field, and on a planar point robot (d = 2) of three cables."""
+    from cablesim.bridges.pulley_point import params_from_robot, point_dynamics_terms
+    from cablesim.compiled.computed_torque import point_terms
+    from cablesim.robot import Robot
+
+    sky = params_from_robot(Robot.load("skycam4"))
+    spatial = (sky.anchors, sky.J, sky.c, sky.r, sky.mass, sky.damping, sky.gravity_force)
+    planar = (
+        np.array([[0.0, 0.0], [2.0, 0.0], [1.0, 1.5]]),  # anchors [m]
+        np.array([0.01, 0.02, 0.015]),  # J [kg·m²]
+        np.array([0.002, 0.001, 0.003]),  # c [N·m·s]
+        0.05,  # r [m]
+        np.array([3.2, 3.1]),  # M_p [kg]
+        np.array([0.4, 0.5]),  # D_p [N·s/m]
+        np.array([0.0, -29.4]),  # m g [N]
+    )
+    rng = np.random.default_rng(11)
+    states = []
+    for _ in range(4):  # across the field and its heights [m], moving at metres per second
+        states.append((spatial, rng.uniform([-8, -5, 5], [8, 5, 11]), rng.normal(0, 3, 3)))
+        states.append((planar, rng.uniform([0.6, 0.3], [1.4, 0.9]), rng.normal(0, 0.5, 2)))
+    for model, X, V in states:
+        n, d = model[0].shape
+        compiled = (np.empty((d, d)), np.empty(d), np.empty((n, d)), np.empty(n))
+        point_terms(*model, X, V, *compiled)
+        twin = point_dynamics_terms(*model, X, V)
+        for got, want in zip(twin, compiled, strict=True):
+            scale = float(np.max(np.abs(want)))
+            np.testing.assert_allclose(got, want, rtol=0, atol=POINT_TERMS_RTOL * scale)
+
+
 _CONTROLLER = """
 import json, sys
 from cablesim import warmup
-from cablesim.evaluation import KernelChoice
 from cablesim.runner import prepare_run
 from cablesim.scenario import load_scenario
 
-_, state, trajectory, controller = prepare_run(load_scenario(sys.argv[1]))
-if sys.argv[2] == "warmup":
-    print(json.dumps(warmup.compile_controller_kernels(controller, state, trajectory)))
-else:  # as a later Python-loop run builds and calls it
-    controller.reset(state)
-    controller.compute(0.0, state, trajectory.evaluate(0.0))
-    choices = [v for v in vars(controller).values() if isinstance(v, KernelChoice)]
-    print(json.dumps([[c.method, c.fell_back] for c in choices]))
+found = []
+for path in sys.argv[2:]:
+    _, state, trajectory, controller = prepare_run(load_scenario(path))
+    if sys.argv[1] == "warmup":
+        found.append(warmup.compile_controller_kernels(controller, state, trajectory))
+    else:  # as a later Python-loop run builds and calls it
+        controller.reset(state)
+        controller.compute(0.0, state, trajectory.evaluate(0.0))
+        choices = warmup.controller_kernel_choices(controller)
+        found.append([[c.method, c.fell_back] for c in choices])
+print(json.dumps(found))
 """
+#: the Python controllers with compiled helpers, and how many each holds: paper 000's cable-space
+#: PD (the minimum-norm solve, the torque law) and computed torque on the spatial point robot (its
+#: point-mass model)
+CONTROLLER_SCENARIOS = {"khosravi2011_pose_target": 2, "skycam4_circle": 1}
 
 
-def _controller_process(scenario: Path, cache: Path, what: str) -> object:
+def _controller_process(cache: Path, what: str) -> object:
     env = dict(os.environ)
     env["NUMBA_CACHE_DIR"] = str(cache)
     env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")
+    scenarios = [str(ROOT / "scenarios" / f"{name}.toml") for name in CONTROLLER_SCENARIOS]
     done = subprocess.run(
-        [sys.executable, "-c", _CONTROLLER, str(scenario), what],
+        [sys.executable, "-c", _CONTROLLER, what, *scenarios],
         env=env,
         capture_output=True,
         text=True,
@@ -154,16 +200,12 @@ def _controller_process(scenario: Path, cache: Path, what: str) -> object:
 def test_warmup_compiles_the_kernels_a_python_controller_takes_where_cached(
     tmp_path: Path,
 ) -> None:
-    """`cablesim warmup` leaves the cable-space PD's compiled helpers in the cache, so that a
-    later Python-loop run (video, live) takes them rather than their numpy twins; on a cache
-    without them the same process falls back (fresh processes, empty caches)."""
-    scenario = ROOT / "scenarios" / "khosravi2011_pose_target.toml"
-    assert _controller_process(scenario, tmp_path / "cold", "run") == [
-        ["cached", True],
-        ["cached", True],
-    ]
-    assert _controller_process(scenario, tmp_path / "warm", "warmup") == 2
-    assert _controller_process(scenario, tmp_path / "warm", "run") == [
-        ["cached", False],
-        ["cached", False],
-    ]
+    """`cablesim warmup` leaves the cable-space PD's compiled helpers and computed torque's
+    point-mass model in the cache, so that a later Python-loop run (video, live) takes them
+    rather than their numpy twins; on a cache without them the same process falls back (fresh
+    processes, empty caches)."""
+    counts = list(CONTROLLER_SCENARIOS.values())
+    cold, warm = tmp_path / "cold", tmp_path / "warm"
+    assert _controller_process(cold, "run") == [[["cached", True]] * n for n in counts]
+    assert _controller_process(warm, "warmup") == counts
+    assert _controller_process(warm, "run") == [[["cached", False]] * n for n in counts]

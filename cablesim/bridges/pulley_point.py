@@ -27,12 +27,13 @@ paper 001 has its own exact model (:mod:`cablesim.bridges.cddr_scara`).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 import mujoco
 import numpy as np
 
+from cablesim.evaluation import KernelChoice
 from cablesim.exceptions import ModelError
 from cablesim.tasks import PLANAR_TRANSLATIONAL, SPATIAL_TRANSLATIONAL
 
@@ -45,6 +46,7 @@ __all__ = [
     "has_scara",
     "params_from_robot",
     "planar_params_from_robot",
+    "point_dynamics_terms",
 ]
 
 #: the drives this model describes: taut inextensible cables on pulleys (``Drive.plant_family``)
@@ -87,22 +89,26 @@ class PulleyPointParams:
         """d: the point's coordinates, 2 (x, y) or 3 (x, y, z)."""
         return int(self.anchors.shape[1])
 
+    terms_choice: KernelChoice = field(
+        default_factory=lambda: KernelChoice("cached", _point_terms_kernel, "the point model"),
+        init=False,
+        repr=False,
+    )
+    """which of the compiled :func:`cablesim.compiled.computed_torque.point_terms` and
+    :func:`point_dynamics_terms` :meth:`dynamics_terms` takes: the kernel only where numba's
+    cache holds it (a Python-loop run does not wait for a compile; ``cablesim warmup`` compiles
+    it for the next run, :meth:`KernelChoice.compile_on_use`)"""
+
     def dynamics_terms(
         self, X: np.ndarray, V: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(M_X [kg·m] (d, d), N_X [N·m] (d,), U (n, d), L [m] (n,)) at X [m], Ẋ [m/s]: the
-        control force is S τ = M_X Ẍ + N_X: the compiled kernel's own routine,
-        :func:`cablesim.compiled.computed_torque.point_terms` (one implementation for both
-        loops)."""
-        from cablesim.compiled.computed_torque import point_terms
-
+        control force is S τ = M_X Ẍ + N_X. The compiled loop's own routine,
+        :func:`cablesim.compiled.computed_torque.point_terms`, where :attr:`terms_choice` takes
+        it, else its numpy twin :func:`point_dynamics_terms` (the same numbers to round-off)."""
         n, d = self.n_cables, self.dim
-        M = np.empty((d, d))
-        b = np.empty(d)
-        U = np.empty((n, d))
-        L = np.empty(n)
         f64 = np.ascontiguousarray
-        point_terms(
+        model = (
             f64(self.anchors, dtype=np.float64),
             f64(np.broadcast_to(self.J, (n,)), dtype=np.float64),
             f64(np.broadcast_to(self.c, (n,)), dtype=np.float64),
@@ -112,12 +118,50 @@ class PulleyPointParams:
             f64(self.gravity_force, dtype=np.float64),
             f64(X[:d], dtype=np.float64),
             f64(V[:d], dtype=np.float64),
-            M,
-            b,
-            U,
-            L,
         )
-        return M, b, U, L
+        out = (np.empty((d, d)), np.empty(d), np.empty((n, d)), np.empty(n))
+        if self.terms_choice.use_kernel(*model, *out):
+            self.terms_choice.kernel(*model, *out)
+            return out
+        return point_dynamics_terms(*model)
+
+
+def _point_terms_kernel() -> Any:
+    """The compiled point-mass model (``cablesim.compiled.computed_torque.point_terms``)."""
+    from cablesim.compiled.computed_torque import point_terms
+
+    return point_terms
+
+
+def point_dynamics_terms(
+    anchors: np.ndarray,
+    J: np.ndarray,
+    c: np.ndarray,
+    r: float,
+    mass: np.ndarray,
+    damping: np.ndarray,
+    gravity_force: np.ndarray,
+    X: np.ndarray,
+    V: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The point-mass model (module docstring) in numpy: (M_X [kg·m] (d, d), N_X [N·m] (d,),
+    U (n, d), L [m] (n,)) for the effective anchors (n, d) [m], pulley inertias J (n,)
+    [kg·m²] and friction c (n,) [N·m·s], radius r [m], M_p's and D_p's diagonals (d,), m g_task
+    (d,) [N], at X [m] and Ẋ [m/s] (d,). The twin of the compiled
+    :func:`cablesim.compiled.computed_torque.point_terms`, for a run that does not wait for its
+    compile.
+
+    With L̇_i = u_i·Ẋ and h_i = (|Ẋ|² − L̇_i²)/L_i: M_X = r (M_p + Uᵀ diag(J/r²) U) and
+    N_X = r (Uᵀ((c/r²) L̇ + (J/r²) h) + D_p Ẋ − m g_task)."""
+    s = X - anchors
+    L = np.sqrt(np.sum(s * s, axis=1))
+    U = s / L[:, None]
+    jr = J / r**2
+    Ldot = U @ V
+    per_cable = (c / r**2) * Ldot + jr * ((V @ V - Ldot * Ldot) / L)
+    M = r * (np.diag(mass) + U.T @ (jr[:, None] * U))
+    bias = r * (U.T @ per_cable + damping * V - gravity_force)
+    return M, bias, U, L
 
 
 @dataclass(frozen=True, eq=False)
