@@ -396,6 +396,7 @@ def test_runs_are_deterministic(tmp_path: Path) -> None:
     assert payloads[0] == payloads[1]
 
 
+@pytest.mark.slow  # the first of the two compiles the scenario's loop on a cold cache (~70 s in CI)
 @pytest.mark.parametrize(("signum", "code"), [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
 def test_signal_mid_run_finalises_the_log(tmp_path: Path, signum: int, code: int) -> None:
     scenario = SCENARIOS / "kntu_oscillation100.toml"

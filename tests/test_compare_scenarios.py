@@ -41,9 +41,17 @@ def _tolerance(robot: str) -> float:
     raise AssertionError(f"no comparison bound for robot {robot}")
 
 
-#: scenarios whose comparison took over 8 s in the full suite (2 workers on 2 shared cores):
-#: marked slow, so that the quick loop (``-m "not slow"``) keeps the others
-SLOW_SCENARIOS = {"kntu_lspb_pinv"}
+#: scenarios whose comparison took over 8 s in the full suite (2 workers on 2 shared cores, cold
+#: kernel cache: 20-104 s, most of it compiling the loop with its plant): marked slow, so that
+#: the quick loop (``-m "not slow"``) keeps the others and the full suite starts them first
+SLOW_SCENARIOS = {
+    "kntu_lspb_pinv",
+    "caroca_pulleys_pick_and_place",
+    "cddr_scara_figure_eight",
+    "trevisani2006_circle_slack",
+    "skycam4_circle",
+    "khosravi2011_pose_target",
+}
 
 
 @pytest.mark.parametrize(

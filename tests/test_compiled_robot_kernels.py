@@ -51,6 +51,7 @@ def _read_state(rp: Any, st: Any, with_tension: bool, time: float) -> None:
 _READ_STATE: dict[tuple[Any, ...], Any] = {}
 
 
+@pytest.mark.slow  # compiles the state kernel for the drive (30-50 s each in CI)
 @pytest.mark.parametrize("name", CASES)
 def test_read_state_is_robot_state(name: str) -> None:
     robot, state, trajectory, controller = prepare_run(load_scenario(SCENARIOS / f"{name}.toml"))

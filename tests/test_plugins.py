@@ -53,6 +53,36 @@ KINEMATIC_TOL = 1e-8  # [m, rad]
 TENSION_TOL = 1e-9  # [N]
 
 
+#: a plug-in file with a Python-only controller (no kernel: the Python loop), ``hold_tension``:
+#: every cable at ``tension`` [N]
+HOLD_TENSION_PLUGIN = textwrap.dedent(
+    """\
+    from typing import Literal
+    import numpy as np
+    from pydantic import BaseModel, ConfigDict
+    from cablesim import register_controller
+    from cablesim.control import Controller, ControlOutput
+
+    class Config(BaseModel):
+        model_config = ConfigDict(strict=True, extra="forbid")
+        type: Literal["hold_tension"] = "hold_tension"
+        tension: float
+
+    class HoldTension(Controller):
+        input_kind = "cable_tension"
+        def __init__(self, config, robot):
+            self.tension, self.m = config["tension"], robot.n_cables
+        def compute(self, t, state, reference):
+            c = np.full(self.m, self.tension)
+            return ControlOutput(c, c.copy(), "open_loop")
+
+    register_controller(
+        "hold_tension", config=Config, factory=HoldTension, input_kind="cable_tension"
+    )
+    """
+)
+
+
 def _scenario_text(*controller: str) -> str:
     """A KNTU scenario whose ``[controller]`` table holds the lines ``controller`` (from line
     9 on)."""
@@ -316,23 +346,6 @@ def test_example_kernel_against_numpy(example: Any) -> None:
     np.testing.assert_allclose(structure @ out.command, wrench, rtol=0, atol=TENSION_TOL * 10)
 
 
-@pytest.mark.slow  # 15 s: compiles the plug-in's kernels (full suite, 2 workers)
-def test_example_runs_compiled_and_matches_the_python_loop(example: Any, tmp_path: Path) -> None:
-    scenario = load_scenario(EXAMPLE_SCENARIO).with_duration(1.0)
-    compiled = run_scenario(scenario, tmp_path / "c", quiet=True, engine="compiled")
-    python = run_scenario(scenario, tmp_path / "p", quiet=True, engine="python")
-    assert compiled.summary["engine"] == "compiled"
-    assert python.summary["engine"].startswith("python")
-    a, b = read_mcap(compiled.path).fields, read_mcap(python.path).fields
-    assert a["t"].shape == b["t"].shape
-    for name in ("position", "orientation", "linear_velocity", "cable_length"):
-        np.testing.assert_allclose(a[name], b[name], rtol=0, atol=KINEMATIC_TOL, err_msg=name)
-    assert list(a["solver_status"]) == list(b["solver_status"])
-    # and it tracks: the move is well inside the wrench-feasible workspace
-    assert compiled.summary["max_position_error_m"] < 1e-4
-    assert compiled.summary["infeasible_tension_steps"] == 0
-
-
 def _cli(*args: str, cwd: Path, env: dict[str, str] | None = None) -> subprocess.CompletedProcess:
     full = {**os.environ, "PYTHONPATH": str(REPO), **(env or {})}
     return subprocess.run(
@@ -340,10 +353,11 @@ def _cli(*args: str, cwd: Path, env: dict[str, str] | None = None) -> subprocess
     )
 
 
-@pytest.mark.slow  # 12 s: command-line processes (full suite, 2 workers)
-def test_docs_extending_example_through_the_command_line(tmp_path: Path) -> None:
+@pytest.mark.slow  # a command line that compiles the plug-in's loop, and the Python loop
+def test_docs_extending_example_through_the_command_line(example: Any, tmp_path: Path) -> None:
     """What docs/extending.md shows: the example runs with --plugin, in the compiled loop, and
-    without --plugin its name is unknown (exit 2, FILE:LINE, no traceback)."""
+    logs what the Python loop logs (the loop of a plug-in is compiled in memory in each process:
+    one compile here); without --plugin its name is unknown (exit 2, FILE:LINE, no traceback)."""
     assert (
         "cablesim run examples/sliding_mode.toml --plugin examples/sliding_mode.py"
         in (REPO / "docs" / "extending.md").read_text()
@@ -354,14 +368,27 @@ def test_docs_extending_example_through_the_command_line(tmp_path: Path) -> None
         "--plugin",
         str(EXAMPLE),
         "--duration",
-        "0.2",
+        "1.0",
         "--quiet",
         "--out",
         str(tmp_path),
         cwd=tmp_path,
     )
     assert proc.returncode == 0, proc.stderr
-    assert read_mcap(tmp_path / "sliding_mode.mcap").metadata["control_loop"] == "compiled"
+    compiled = read_mcap(tmp_path / "sliding_mode.mcap")
+    assert compiled.metadata["control_loop"] == "compiled"
+    scenario = load_scenario(EXAMPLE_SCENARIO).with_duration(1.0)
+    python = run_scenario(scenario, tmp_path / "p", quiet=True, engine="python")
+    assert python.summary["engine"].startswith("python")
+    a, b = compiled.fields, read_mcap(python.path).fields
+    assert a["t"].shape == b["t"].shape
+    for name in ("position", "orientation", "linear_velocity", "cable_length"):
+        np.testing.assert_allclose(a[name], b[name], rtol=0, atol=KINEMATIC_TOL, err_msg=name)
+    assert list(a["solver_status"]) == list(b["solver_status"])
+    # and it tracks: the move is well inside the wrench-feasible workspace (the Python loop's
+    # summary; the compiled loop's positions are the same to KINEMATIC_TOL)
+    assert python.summary["max_position_error_m"] < 1e-4
+    assert python.summary["infeasible_tension_steps"] == 0
     proc = _cli("run", str(EXAMPLE_SCENARIO), "--out", str(tmp_path), cwd=tmp_path)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
     line = next(
@@ -388,34 +415,7 @@ def test_entry_point_of_an_installed_package(tmp_path: Path) -> None:
     (site / "cable_extras-0.1.dist-info" / "entry_points.txt").write_text(
         "[cablesim.controllers]\nhold_tension = cable_extras\n"
     )
-    (site / "cable_extras.py").write_text(
-        textwrap.dedent(
-            """\
-            from typing import Literal
-            import numpy as np
-            from pydantic import BaseModel, ConfigDict
-            from cablesim import register_controller
-            from cablesim.control import Controller, ControlOutput
-
-            class Config(BaseModel):
-                model_config = ConfigDict(strict=True, extra="forbid")
-                type: Literal["hold_tension"] = "hold_tension"
-                tension: float
-
-            class HoldTension(Controller):
-                input_kind = "cable_tension"
-                def __init__(self, config, robot):
-                    self.tension, self.m = config["tension"], robot.n_cables
-                def compute(self, t, state, reference):
-                    c = np.full(self.m, self.tension)
-                    return ControlOutput(c, c.copy(), "open_loop")
-
-            register_controller(
-                "hold_tension", config=Config, factory=HoldTension, input_kind="cable_tension"
-            )
-            """
-        )
-    )
+    (site / "cable_extras.py").write_text(HOLD_TENSION_PLUGIN)
     path = tmp_path / "s.toml"
     path.write_text(_scenario_text('type = "hold_tension"', "tension = 90.0"))
     env = {"PYTHONPATH": os.pathsep.join([str(REPO), str(site)])}
@@ -427,34 +427,42 @@ def test_entry_point_of_an_installed_package(tmp_path: Path) -> None:
     np.testing.assert_array_equal(log.fields["tension_command"][0], np.full(8, 90.0))
 
 
-@pytest.mark.slow  # 13 s: worker processes (full suite, 2 workers)
+@pytest.mark.slow  # worker processes (full suite, 2 workers)
 def test_sweep_workers_load_the_plugin(tmp_path: Path) -> None:
     """``cablesim sweep --plugin``: the cases name the plug-in's controller, and the worker
-    processes (spawned, so they start with empty registries) load it before their case."""
-    sweep = tmp_path / "gains.toml"
+    processes (spawned, so they start with empty registries) load it before their case. The
+    plug-in is Python-only, so that the workers run at once; a worker that loads a plug-in with a
+    kernel and compiles its loop is test_dask_workers_load_the_plugin's."""
+    plugin = tmp_path / "hold_tension.py"
+    plugin.write_text(HOLD_TENSION_PLUGIN)
+    base = tmp_path / "s.toml"
+    base.write_text(_scenario_text('type = "hold_tension"', "tension = 90.0"))
+    sweep = tmp_path / "tensions.toml"
     sweep.write_text(
-        f'base = "{EXAMPLE_SCENARIO}"\n'
-        "[grid]\n"
-        '"controller.slope" = [10.0, 20.0]\n'
-        "[run]\n"
-        "duration = 0.05\n"
+        f'base = "{base}"\n[grid]\n"controller.tension" = [80.0, 90.0]\n[run]\nduration = 0.05\n'
     )
     out = tmp_path / "out"
     args = ["sweep", str(sweep), "--out", str(out), "--workers", "1", "--quiet"]
-    proc = _cli(*args, "--plugin", str(EXAMPLE), cwd=tmp_path)
+    proc = _cli(*args, "--plugin", str(plugin), cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     import csv
 
     with (out / "results.csv").open() as f:
         rows = list(csv.DictReader(f))
-    assert sorted(r["controller.slope"] for r in rows) == ["10.0", "20.0"]
+    assert sorted(r["controller.tension"] for r in rows) == ["80.0", "90.0"]
     assert {r["status"] for r in rows} == {"completed"}
-    for case in (out / "cases").glob("*.mcap"):
-        assert read_mcap(case).metadata["controller"] == "sliding_mode"
+    cases = sorted((out / "cases").glob("*.mcap"))
+    assert len(cases) == 2
+    for case in cases:
+        log = read_mcap(case)
+        assert log.metadata["controller"] == "hold_tension"
+        want = float(np.unique(log.fields["tension_command"])[0])
+        assert want in (80.0, 90.0)
+        np.testing.assert_array_equal(log.fields["tension_command"][0], np.full(8, want))
     # without it the cases are refused before anything runs
     proc = _cli(*args, "--force", cwd=tmp_path)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
-    assert "unknown controller 'sliding_mode'" in proc.stderr
+    assert "unknown controller 'hold_tension'" in proc.stderr
 
 
 @numba.njit(cache=True)
@@ -488,6 +496,7 @@ def _compile_sine(trajectory: _Sine) -> Any:
     return CompiledTrajectory(_sine_kernel, (np.array([trajectory.amplitude, 2 * np.pi]),))
 
 
+@pytest.mark.slow  # a loop compiled in memory around the plug-in's trajectory kernel (~20 s in CI)
 def test_trajectory_kernel_of_a_plugin_runs_in_the_compiled_loop(tmp_path: Path) -> None:
     """A trajectory plug-in with its own kernel: the compiled loop calls it in place of the
     built-in trajectory kernel, and logs what the Python loop logs from ``evaluate``."""

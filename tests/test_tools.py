@@ -10,6 +10,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 REPO = Path(__file__).resolve().parents[1]
 
 
@@ -72,6 +74,7 @@ def test_bench_pairs_the_plugin_example_with_a_builtin_controller() -> None:
     assert type(controller) is DecentralizedPD and controller.tension.method == "pinv"
 
 
+@pytest.mark.slow  # the tool compiles a loop of its own around each stage (~50 s in CI)
 def test_profile_compiled_times_every_stage(tmp_path: Path) -> None:
     tool = REPO / "tools" / "profile_compiled.py"
     command = [sys.executable, str(tool), "kntu_lspb_qp", "--repeats", "1"]
