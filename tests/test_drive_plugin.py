@@ -23,8 +23,6 @@ from cablesim.drives import get_drive
 from cablesim.drives.elastic_winch import tension_law as cable_tension_law
 from cablesim.plugins import load_plugin
 from cablesim.recording import read_mcap
-from cablesim.runner import run_scenario
-from cablesim.scenario import load_scenario
 
 EXAMPLE = REPO / "examples" / "linear_viscoelastic_winch.py"
 NAME = "linear_viscoelastic_winch"
@@ -212,25 +210,24 @@ def test_plugin_drive_law_compiled_is_the_hand_computed_law(drive_loaded: None) 
 
 
 @pytest.mark.slow  # command-line processes and a loop compiled for the plug-in drive
-def test_plugin_drive_runs_in_the_compiled_loop(drive_loaded: None, tmp_path: Path) -> None:
+def test_plugin_drive_runs_in_the_compiled_loop(tmp_path: Path) -> None:
     """``cablesim run … --plugin examples/linear_viscoelastic_winch.py``: the compiled loop runs the
-    drive's kernel (the summary says so), and its log is the Python loop's (run here, with the
-    drive loaded as ``--plugin`` loads it)."""
+    drive's kernel (the summary says so), and its log is the Python loop's."""
     scenario = _scenario_file(tmp_path)
-    out = tmp_path / "auto"
-    proc = _cli(
-        "run", str(scenario), "--plugin", str(EXAMPLE), "--engine", "auto",
-        "--out", str(out), cwd=tmp_path,
-    )  # fmt: skip
-    assert proc.returncode == 0, proc.stderr
-    # the summary's row says which loop ran
-    loop = re.search(r"control loop\W+(\w+)", proc.stdout)
-    assert loop is not None, proc.stdout
-    assert loop.group(1) == "compiled"
-    compiled = read_mcap(next(out.glob("*.mcap")))
-    run = run_scenario(load_scenario(scenario), tmp_path / "python", quiet=True, engine="python")
-    assert run.summary["engine"].startswith("python")
-    python = read_mcap(run.path)
+    logs = {}
+    for engine in ("auto", "python"):
+        out = tmp_path / engine
+        proc = _cli(
+            "run", str(scenario), "--plugin", str(EXAMPLE), "--engine", engine,
+            "--out", str(out), cwd=tmp_path,
+        )  # fmt: skip
+        assert proc.returncode == 0, proc.stderr
+        # the summary's row says which loop ran
+        loop = re.search(r"control loop\W+(\w+)", proc.stdout)
+        assert loop is not None, proc.stdout
+        logs[engine] = (loop.group(1), read_mcap(next(out.glob("*.mcap"))))
+    assert logs["auto"][0] == "compiled" and logs["python"][0] == "python"
+    compiled, python = logs["auto"][1], logs["python"][1]
     assert compiled.metadata["control_loop"] == "compiled"
     assert_same_logs(compiled, python, {}, LOOPS_TOL)
     # the platform moved: the logged tensions carry the damper's share c·L̇

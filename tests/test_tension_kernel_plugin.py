@@ -21,8 +21,6 @@ from cablesim import plugins
 from cablesim.control import TensionOptions
 from cablesim.plugins import load_plugin, tension_methods
 from cablesim.recording import read_mcap
-from cablesim.runner import run_scenario
-from cablesim.scenario import load_scenario
 from cablesim.tension import make_distribution
 
 EXAMPLE = REPO / "examples" / "closed_form_tension.py"
@@ -92,28 +90,25 @@ def test_the_method_is_the_kernel_and_the_qp_where_it_fails(example: object) -> 
     np.testing.assert_allclose(sol.tensions, [60.0, 0.0], rtol=0, atol=1e-6)  # DAQP: BOUND_TOL
 
 
-@pytest.mark.slow  # a command line that compiles the loop around the method's kernel
-def test_the_method_runs_in_the_compiled_loop(example: object, tmp_path: Path) -> None:
-    """The command line with ``--plugin`` runs the compiled loop around the method's kernel;
-    the Python loop (here, with the method loaded as ``--plugin`` loads it) logs the same."""
+@pytest.mark.slow  # command-line processes and a loop compiled around the method's kernel
+def test_the_method_runs_in_the_compiled_loop(tmp_path: Path) -> None:
     assert (
         "cablesim run examples/closed_form_tension.toml --plugin examples/closed_form_tension.py"
         in (REPO / "docs" / "extending.md").read_text()
     )
-    out = tmp_path / "auto"
-    proc = _cli(
-        "run", str(EXAMPLE_SCENARIO), "--plugin", str(EXAMPLE), "--engine", "auto",
-        "--duration", "0.2", "--out", str(out), cwd=tmp_path,
-    )  # fmt: skip
-    assert proc.returncode == 0, proc.stderr
-    loop = re.search(r"control loop\W+(\w+)", proc.stdout)  # the summary's row
-    assert loop is not None, proc.stdout
-    assert loop.group(1) == "compiled"
-    compiled = read_mcap(next(out.glob("*.mcap")))
-    scenario = load_scenario(EXAMPLE_SCENARIO).with_duration(0.2)
-    run = run_scenario(scenario, tmp_path / "python", quiet=True, engine="python")
-    assert run.summary["engine"].startswith("python")
-    python = read_mcap(run.path)
+    logs = {}
+    for engine in ("auto", "python"):
+        out = tmp_path / engine
+        proc = _cli(
+            "run", str(EXAMPLE_SCENARIO), "--plugin", str(EXAMPLE), "--engine", engine,
+            "--duration", "0.2", "--out", str(out), cwd=tmp_path,
+        )  # fmt: skip
+        assert proc.returncode == 0, proc.stderr
+        loop = re.search(r"control loop\W+(\w+)", proc.stdout)  # the summary's row
+        assert loop is not None, proc.stdout
+        logs[engine] = (loop.group(1), read_mcap(next(out.glob("*.mcap"))))
+    assert logs["auto"][0] == "compiled" and logs["python"][0] == "python"
+    compiled, python = logs["auto"][1], logs["python"][1]
     assert_same_logs(compiled, python, FIELD_TOLERANCES, LOOPS_TOL)
     assert set(python.fields["solver_status"]) == {"optimal"}
     command = python.fields["tension_command"]
