@@ -82,6 +82,9 @@ CONDITIONS: dict[str, tuple[str, str]] = {
     "cable_platform": ("cable through platform", "a cable passed through the platform"),
 }
 
+#: condition key → its row in the evaluation's outputs (the kernel's order)
+_ROW = {key: index for index, key in enumerate(CONDITIONS)}
+
 
 def _kernel() -> Any:
     """The numba kernel (compiled or loaded from numba's cache on first use), None without
@@ -159,16 +162,15 @@ class RunDiagnostics:
         self.tracking = SettlingTracker("cached" if method == "cached" else "auto")
         self._rows: list[tuple[float, Any, Any, Any, Any, Any]] = []
         self._choice = choice
-        if choice.kernel is not None:
-            self._kernel_inputs = self._kernel_arguments()
-            # per condition: the names of the columns of the kernel's ``which``
-            cables = self.cable_names
-            self._names: tuple[tuple[str, ...], ...] = (cables,) * 3
-            self._names += (("platform_center",), cables, tuple(self._pair_names), cables)
-            width = max(len(cables), len(self._pair_names), 1)
-            self._out_rows = np.zeros(len(CONDITIONS), dtype=np.int64)
-            self._out_first = np.zeros(len(CONDITIONS), dtype=np.int64)
-            self._out_which = np.zeros((len(CONDITIONS), width), dtype=np.bool_)
+        self._kernel_inputs = self._kernel_arguments()
+        # per condition: the names of the columns of the evaluation's ``which``
+        cables = self.cable_names
+        self._names: tuple[tuple[str, ...], ...] = (cables,) * 3
+        self._names += (("platform_center",), cables, tuple(self._pair_names), cables)
+        width = max(len(cables), len(self._pair_names), 1)
+        self._out_rows = np.zeros(len(CONDITIONS), dtype=np.int64)
+        self._out_first = np.zeros(len(CONDITIONS), dtype=np.int64)
+        self._out_which = np.zeros((len(CONDITIONS), width), dtype=np.bool_)
 
     def _kernel_arguments(self) -> tuple[Any, ...]:
         """The thresholds and the interference model as :func:`evaluate_block` takes them
@@ -255,17 +257,14 @@ class RunDiagnostics:
 
     def _evaluate(self, t: np.ndarray, *columns: np.ndarray) -> None:
         """Count the conditions of the records at times ``t`` (``columns``: position,
-        orientation, tension, command, as :meth:`add_rows` takes them)."""
-        kernel = self._choice.kernel
-        if kernel is not None:
-            rows, first, which = self._out_rows, self._out_first, self._out_which
-            contiguous = (np.ascontiguousarray(c, dtype=float) for c in columns)
-            arguments = (*contiguous, *self._kernel_inputs, rows, first, which)
-        if kernel is None or not self._choice.use_kernel(*arguments):
-            self._evaluate_numpy(t, *columns)
-            return
+        orientation, tension, command, as :meth:`add_rows` takes them): by the kernel or the
+        numpy reference (:meth:`_evaluate_numpy`), which fill the same outputs."""
+        rows, first, which = self._out_rows, self._out_first, self._out_which
+        contiguous = (np.ascontiguousarray(c, dtype=float) for c in columns)
+        self._choice.call(
+            *contiguous, *self._kernel_inputs, rows, first, which, otherwise=self._evaluate_numpy
+        )
         self.records += t.size
-        kernel(*arguments)
         for index, key in enumerate(CONDITIONS):
             n = int(rows[index])
             if not n:
@@ -279,27 +278,48 @@ class RunDiagnostics:
 
     def _evaluate_numpy(
         self,
-        t: np.ndarray,
         position: np.ndarray,
         orientation: np.ndarray,
         tension: np.ndarray,
         command: np.ndarray,
+        slack_applies: bool,
+        slack_tension: float,
+        rating_above: np.ndarray,
+        frame_low: np.ndarray,
+        frame_high: np.ndarray,
+        command_high_at: np.ndarray,
+        command_low_at: np.ndarray,
+        pair_gap: np.ndarray,
+        interference: tuple[Any, ...],
+        rows: np.ndarray,
+        first: np.ndarray,
+        which: np.ndarray,
     ) -> None:
-        """The reference evaluation, vectorised over the block with numpy."""
-        self.records += t.size
-        tension = np.asarray(tension, dtype=float)
-        command = np.asarray(command, dtype=float)
-        position = np.asarray(position, dtype=float)
+        """The reference evaluation, vectorised over the block with numpy, with the arguments
+        and outputs of :func:`cablesim.diagnostics_kernel.evaluate_block` (the interference test
+        by :meth:`InterferenceModel.check` of this robot's model, whose arrays
+        ``interference`` holds for the kernel)."""
+        rows[:] = 0
+        first[:] = -1
+        which[:, :] = False
+
+        def mark(key: str, mask: np.ndarray) -> None:
+            """Condition ``key`` held where ``mask`` (N, columns)."""
+            index = _ROW[key]
+            held = mask.any(axis=1)
+            rows[index] = int(held.sum())
+            if rows[index]:
+                first[index] = int(np.argmax(held))
+            which[index, : mask.shape[1]] = mask.any(axis=0)
+
         # NaN compares false: a NaN tension is not counted (it is not a slack cable)
-        if self.slack_applies:
-            self._count("slack", t, tension <= SLACK_TENSION, self.cable_names)
-        self._count("pushing", t, tension < -SLACK_TENSION, self.cable_names)
-        self._count("over_rating", t, tension > self.rating * (1.0 + LIMIT_TOL), self.cable_names)
-        p = position[:, : self._dims]
-        outside = (p < self.frame_low - FRAME_TOL) | (p > self.frame_high + FRAME_TOL)
-        self._count("outside_frame", t, outside.any(axis=1)[:, None], ("platform_center",))
-        at_limit = (command >= self._command_high_at) | (command <= self._command_low_at)
-        self._count("command_limit", t, at_limit, self.cable_names)
+        if slack_applies:
+            mark("slack", tension <= slack_tension)
+        mark("pushing", tension < -slack_tension)
+        mark("over_rating", tension > rating_above)
+        p = position[:, : len(frame_low)]
+        mark("outside_frame", ((p < frame_low) | (p > frame_high)).any(axis=1)[:, None])
+        mark("command_limit", (command >= command_high_at) | (command <= command_low_at))
         finite = np.all(np.isfinite(position), axis=1) & np.all(np.isfinite(orientation), axis=1)
         if finite.any():
             q = np.where(finite[:, None], orientation, [1.0, 0.0, 0.0, 0.0])
@@ -307,8 +327,8 @@ class RunDiagnostics:
             rotations = rotations_from_quaternions(q)
             # a "cached" fall-back: the interference test in numpy too (its kernel would compile)
             result = self.interference.check(pos, rotations, self._choice.inner_method)
-            self._count("cable_cable", t, result.pair_hit & finite[:, None], self._pair_names)
-            self._count("cable_platform", t, result.through & finite[:, None], self.cable_names)
+            mark("cable_cable", (result.pair_distance < pair_gap) & finite[:, None])
+            mark("cable_platform", result.through & finite[:, None])
 
     def add_compiled_rows(self, program: Any, block: np.ndarray) -> None:
         """Evaluate a block of the compiled loop's record rows (``CompiledRun.take``)."""
@@ -330,18 +350,6 @@ class RunDiagnostics:
             command,
             column("reference_position"),
         )
-
-    def _count(self, key: str, t: np.ndarray, mask: np.ndarray, names: Any) -> None:
-        rows = mask.any(axis=1) if mask.ndim == 2 else mask
-        n = int(rows.sum())
-        if not n:
-            return
-        c = self.counts[key]
-        c.records += n
-        if math.isnan(c.first_t):
-            c.first_t = float(t[np.argmax(rows)])
-        if mask.ndim == 2:
-            c.which.update(names[k] for k in np.flatnonzero(mask.any(axis=0)))
 
     # ------------------------------------------------------------------------------ reporting
     def summary(self) -> dict[str, Any]:

@@ -1,10 +1,12 @@
 """Which of a numba kernel and its numpy reference evaluates a run's blocks of records or poses.
 
 The run diagnostics (:mod:`cablesim.diagnostics`), the settling metrics
-(:mod:`cablesim.settling`) and the pre-flight check's interference test
-(:mod:`cablesim.checks.preflight`) each have a numba kernel and a numpy evaluation that gives the
-same results. :class:`KernelChoice` is the one place that decides between them, by the
-:data:`EVALUATION_METHODS`:
+(:mod:`cablesim.settling`), the pre-flight check's interference test
+(:mod:`cablesim.checks.preflight`), the cable-space PD's torque law
+(:mod:`cablesim.control.cable_space_pd`) and the log's scene messages
+(:mod:`cablesim.recording.foxglove`) each have a numba kernel and a numpy evaluation that gives
+the same results. :class:`KernelChoice` is the one place that decides between them, by the
+:data:`EVALUATION_METHODS`, and calls the one chosen (:meth:`KernelChoice.call`):
 
 - ``"numba"``: the kernel (``RuntimeError`` without numba);
 - ``"numpy"``: the numpy reference;
@@ -85,6 +87,15 @@ class KernelChoice:
                 self._kernel, self.fell_back = None, True
                 return False
         return True
+
+    def call(self, *arguments: Any, otherwise: Callable[..., Any]) -> Any:
+        """Evaluate one block: the kernel with ``arguments`` where :meth:`use_kernel` takes it
+        for them, else ``otherwise(*arguments)`` (the numpy evaluation, which takes the kernel's
+        arguments and fills its outputs). Returns what the one called returns (the kernels
+        return nothing: their results are in the output arrays among ``arguments``)."""
+        if self.use_kernel(*arguments):
+            return self._kernel(*arguments)
+        return otherwise(*arguments)
 
     def compile_on_use(self) -> None:
         """From here on as ``"auto"``: the kernel, compiled on its next call where numba's cache

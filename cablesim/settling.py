@@ -71,28 +71,23 @@ class SettlingTracker:
             return
         if self._start is None:
             self._start = p[0].copy()
-        kernel = self._choice.kernel
-        if kernel is not None:
-            if self._out is None:
-                self._out = np.zeros(2), np.zeros(2, dtype=np.int64)
-            out, index = self._out
-            previous = r[0] if self._reference is None else self._reference
-            arguments = (
-                np.ascontiguousarray(p),
-                np.ascontiguousarray(r),
-                self._start,
-                np.ascontiguousarray(previous),
-                self._travel,
-                SETTLING_FRACTION,
-                out,
-                index,
-            )
-        if kernel is not None and self._choice.use_kernel(*arguments):
-            kernel(*arguments)
-            self._travel, self._final_error = float(out[0]), float(out[1])
-            start, last = int(index[0]), int(index[1])
-        else:
-            start, last = self._evaluate_numpy(p, r)
+        if self._out is None:
+            self._out = np.zeros(2), np.zeros(2, dtype=np.int64)
+        out, index = self._out
+        previous = r[0] if self._reference is None else self._reference
+        self._choice.call(
+            np.ascontiguousarray(p),
+            np.ascontiguousarray(r),
+            self._start,
+            np.ascontiguousarray(previous),
+            self._travel,
+            SETTLING_FRACTION,
+            out,
+            index,
+            otherwise=_settling_rows_numpy,
+        )
+        self._travel, self._final_error = float(out[0]), float(out[1])
+        start, last = int(index[0]), int(index[1])
         first = max(start, 0)
         if start >= 0:
             self._since = float(times[first])
@@ -107,26 +102,6 @@ class SettlingTracker:
             self._outside = self._records + last
             self._after_outside = float(times[last + 1]) if last + 1 < n else None
         self._records += n
-
-    def _evaluate_numpy(self, p: Any, r: Any) -> tuple[int, int]:
-        """The reference evaluation of one block (updates the travel and the final error):
-        (the last record whose reference differs from the one before, the last record from
-        there on outside the band), −1 for none."""
-        import numpy as np
-
-        distance = np.linalg.norm(r - self._start, axis=1)
-        # NaN propagates, as np.max over the whole run would
-        self._travel = float(np.max(np.append(distance, self._travel)))
-        error = np.linalg.norm(p - r, axis=1)
-        self._final_error = float(error[-1])
-        # where a new run of equal references starts in this block (a row unlike the one before)
-        previous = np.vstack([r[:1] if self._reference is None else self._reference[None], r[:-1]])
-        starts = np.flatnonzero(np.any(r != previous, axis=1))
-        start = int(starts[-1]) if starts.size else -1
-        band = SETTLING_FRACTION * self._travel
-        first = max(start, 0)
-        outside = np.flatnonzero(~(error[first:] <= band))
-        return start, first + int(outside[-1]) if outside.size else -1
 
     def metrics(self) -> dict[str, float | None]:
         """``final_position_error_m`` [m] (None before any record) and ``settling_time_s`` [s]
@@ -146,6 +121,37 @@ class SettlingTracker:
         else:
             out["settling_time_s"] = self._after_outside - self._since
         return out
+
+
+def _settling_rows_numpy(
+    position: Any,
+    reference: Any,
+    start: Any,
+    previous: Any,
+    travel: float,
+    fraction: float,
+    out: Any,
+    index: Any,
+) -> None:
+    """The reference evaluation of one block, vectorised with numpy, with the arguments and
+    outputs of :func:`cablesim.settling_kernel.settling_rows`: ``out`` = [the travel including
+    the block, the last record's error] [m], ``index`` = [the last record whose reference
+    differs from the one before, the last record from there on outside the band] (−1: none)."""
+    import numpy as np
+
+    distance = np.linalg.norm(reference - start, axis=1)
+    # NaN propagates, as np.max over the whole run would
+    travel = float(np.max(np.append(distance, travel)))
+    error = np.linalg.norm(position - reference, axis=1)
+    # where a new run of equal references starts in this block (a row unlike the one before)
+    before = np.vstack([previous[None], reference[:-1]])
+    starts = np.flatnonzero(np.any(reference != before, axis=1))
+    changed = int(starts[-1]) if starts.size else -1
+    first = max(changed, 0)
+    outside = np.flatnonzero(~(error[first:] <= fraction * travel))
+    out[0], out[1] = travel, float(error[-1])
+    index[0] = changed
+    index[1] = first + int(outside[-1]) if outside.size else -1
 
 
 def _kernel() -> Any:

@@ -65,3 +65,47 @@ def test_auto_takes_the_kernel_without_looking() -> None:
     choice = KernelChoice("auto", _kernel)
     assert choice.use_kernel(np.ones(3))  # compiles at its call, not here
     assert len(choice.kernel.overloads) == 0
+
+
+def _double_and_sum() -> object:
+    @njit
+    def double_and_sum(x: np.ndarray) -> float:  # pragma: no cover - compiled
+        x *= 2.0
+        return float(x.sum())
+
+    return double_and_sum
+
+
+def _add_one(x: np.ndarray) -> float:
+    """A fallback unlike the kernel, so the result says which of them ran."""
+    x += 1.0
+    return -1.0
+
+
+def test_call_takes_the_kernel_where_the_choice_does() -> None:
+    for method in ("auto", "numba"):
+        x = np.full(3, 3.0)
+        assert KernelChoice(method, _double_and_sum).call(x, otherwise=_add_one) == 18.0
+        np.testing.assert_array_equal(x, 6.0)
+    # "cached" once the machine code is there: the kernel too
+    kernel = _double_and_sum()
+    kernel(np.ones(3))
+    x = np.full(3, 3.0)
+    assert KernelChoice("cached", lambda: kernel).call(x, otherwise=_add_one) == 18.0
+    np.testing.assert_array_equal(x, 6.0)
+
+
+def test_call_takes_the_fallback_with_the_same_arguments_otherwise() -> None:
+    # "numpy", numba missing, and "cached" before the kernel is compiled: the fallback, given
+    # the block's arrays, for every block of the run
+    choices = [
+        KernelChoice("numpy", _double_and_sum),
+        KernelChoice("auto", lambda: None),
+        KernelChoice("cached", _double_and_sum),
+    ]
+    for choice in choices:
+        for _ in range(2):
+            x = np.full(3, 3.0)
+            assert choice.call(x, otherwise=_add_one) == -1.0
+            np.testing.assert_array_equal(x, 4.0)
+    assert choices[2].fell_back

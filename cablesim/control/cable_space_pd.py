@@ -271,6 +271,13 @@ def _status(solution: TensionSolution) -> str:
     return solution.status
 
 
+def _minimum_norm(W: np.ndarray, wrench: np.ndarray, out: np.ndarray) -> None:
+    """The minimum-norm tensions W⁺ w [N] into ``out`` (m,): the numpy evaluation of the
+    compiled minimum-norm solve (``cablesim.compiled.tension.minimum_norm``), with its
+    arguments."""
+    out[:] = pseudo_inverse_tensions(W, wrench)
+
+
 def _minimum_norm_kernel() -> Any:
     """The compiled distribution's minimum-norm solve (``cablesim.compiled.tension``)."""
     from cablesim.compiled.tension import minimum_norm
@@ -548,10 +555,7 @@ class CableSpacePD(Controller):
         # minimum-norm part of the distribution carries the weight; the rest is internal force
         m = p.n_cables
         gravity_tension = np.empty(m)
-        if self._minimum_norm.use_kernel(W, self._wrench, gravity_tension):
-            self._minimum_norm.kernel(W, self._wrench, gravity_tension)
-        else:
-            gravity_tension[:] = pseudo_inverse_tensions(W, self._wrench)
+        self._minimum_norm.call(W, self._wrench, gravity_tension, otherwise=_minimum_norm)
         u = np.empty(m)
         Q = np.empty(m)
         arguments = (
@@ -569,10 +573,7 @@ class CableSpacePD(Controller):
             u,
             Q,
         )
-        if self._torques.use_kernel(*arguments):
-            self._torques.kernel(*arguments)
-        else:
-            cable_space_pd_torques(*arguments)
+        self._torques.call(*arguments, otherwise=cable_space_pd_torques)
         return ControlOutput(
             command=u,
             tension_command=tensions.copy(),

@@ -234,13 +234,7 @@ class _SceneTemplate:
             p, q, t_cable, self.attachments, self.offset, self.box, self.colours, self.bounds,
             numbers, taut, good,
         )  # fmt: skip
-        if self._numbers_choice.use_kernel(*arguments):
-            self._numbers_choice.kernel(*arguments)
-        else:  # the kernel's own Python function: its operations, uncompiled
-            from cablesim.recording._kernels import scene_numbers
-
-            with np.errstate(all="ignore"):  # x / 0 is ±inf or NaN, as the kernel's
-                scene_numbers.py_func(*arguments)
+        self._numbers_choice.call(*arguments, otherwise=_scene_numbers_uncompiled)
         ok = good
         stamps = np.zeros(k, dtype=np.int64)
         for j, stamp in enumerate(ns.tolist() if isinstance(ns, np.ndarray) else ns):
@@ -260,19 +254,38 @@ class _SceneTemplate:
             np.frombuffer(text, dtype=np.uint8), stamps, taut, self.flags, self.flag_ends,
             tension_bytes, out, ends,
         )  # fmt: skip
-        if self._fill_choice.use_kernel(*fill):
-            self._fill_choice.kernel(*fill)
-            return out[: ends[-1]], ends, ok
-        payloads = self._fill_format(text, tension_text, stamps, taut)
-        np.cumsum([len(b) for b in payloads], out=ends)
-        return np.frombuffer(bytearray(b"".join(payloads)), dtype=np.uint8), ends, ok
+        self._fill_choice.call(*fill, otherwise=self._fill_format)
+        return out[: ends[-1]], ends, ok
 
     def _fill_format(
+        self,
+        pieces: np.ndarray,
+        piece_ends: np.ndarray,
+        slots: np.ndarray,
+        n_numbers: int,
+        numbers: np.ndarray,
+        ns: np.ndarray,
+        taut: np.ndarray,
+        flags: np.ndarray,
+        flag_ends: np.ndarray,
+        tensions: np.ndarray,
+        out: np.ndarray,
+        ends: np.ndarray,
+    ) -> None:
+        """What :func:`~cablesim.recording._kernels.scene_payloads` writes for the same
+        arguments, by a ``%`` format of this template's own pieces (the fixed text, the slots
+        and the flag texts that ``pieces`` … ``flag_ends`` hold for the kernel): the payloads
+        into ``out``, their ends into ``ends``."""
+        payloads = self._format_payloads(numbers.tobytes(), tensions.tobytes(), ns, taut)
+        np.cumsum([len(b) for b in payloads], out=ends)
+        out[: ends[-1]] = np.frombuffer(b"".join(payloads), dtype=np.uint8)
+
+    def _format_payloads(
         self, text: bytes, tension_text: bytes, stamps: np.ndarray, taut: np.ndarray
     ) -> list[bytes]:
-        """The payloads that :func:`~cablesim.recording._kernels.scene_payloads` writes, by a
-        ``%`` format of the pieces: ``text`` orjson's text of the rows' numbers, the tension
-        texts comma-separated, log times ``stamps`` [ns], ``taut`` (k, m)."""
+        """The payloads of :meth:`_fill_format`, one per row: ``text`` orjson's text of the
+        rows' numbers, the tension texts comma-separated, log times ``stamps`` [ns], ``taut``
+        (k, m)."""
         m = self.n_cables
         rows = text[2:-2].split(b"],[")  # "[[...],[...]]": no number's text has "," or "]"
         quoted = [b'"' + t + b'"' for t in tension_text.split(b",")]
@@ -286,6 +299,16 @@ class _SceneTemplate:
             values += quoted[r * m : (r + 1) * m]
             out.append(self._format % self._slot_values(values))
         return out
+
+
+def _scene_numbers_uncompiled(*arguments: Any) -> None:
+    """:func:`~cablesim.recording._kernels.scene_numbers` by its own Python function: the same
+    floating-point operations in the same order, uncompiled (the numpy evaluation of the scene
+    numbers)."""
+    from cablesim.recording._kernels import scene_numbers
+
+    with np.errstate(all="ignore"):  # x / 0 is ±inf or NaN, as the kernel's
+        scene_numbers.py_func(*arguments)
 
 
 def _kernel(name: str) -> Callable[[], Any]:
