@@ -16,7 +16,7 @@ from google.protobuf.descriptor_pb2 import FileDescriptorSet
 
 from cablesim.recording import RecordingError
 from cablesim.recording.json_rows import JsonRowEncoder
-from cablesim.recording.packed import MessageBlock
+from cablesim.recording.packed import MessageBlock, payload_starts, split_payloads
 from cablesim.recording.protobuf import RecordEncoder, file_descriptor_set
 from cablesim.recording.schema import SCHEMA_NAME
 
@@ -68,10 +68,21 @@ def one_at_a_time(rows: np.ndarray, codes: np.ndarray) -> list[bytes]:
     return out
 
 
-def split(data: np.ndarray, ends: np.ndarray) -> list[bytes]:
-    text = data.tobytes()
-    starts = [0, *ends[:-1].tolist()]
-    return [text[a:b] for a, b in zip(starts, ends.tolist(), strict=True)]
+def test_split_payloads_cuts_at_the_ends() -> None:
+    payloads = [b'{"t":0.0}', b"", b"ab", b"", b"\x00\xff"]
+    data = np.frombuffer(b"".join(payloads), dtype=np.uint8)
+    ends = np.cumsum([len(p) for p in payloads])
+    assert payload_starts(ends).tolist() == [0, 9, 9, 11, 11]
+    assert split_payloads(data, ends) == payloads
+    # one payload, one empty payload, none at all
+    assert split_payloads(data[:9], np.array([9])) == [b'{"t":0.0}']
+    assert split_payloads(np.zeros(0, dtype=np.uint8), np.array([0])) == [b""]
+    assert split_payloads(np.zeros(0, dtype=np.uint8), np.zeros(0, dtype=np.int64)) == []
+    assert payload_starts(np.zeros(0, dtype=np.int64)).shape == (0,)
+    # a message block of one channel cuts the same way
+    block = MessageBlock.of_channel(3, np.arange(5), data, ends)
+    assert block.starts.tolist() == payload_starts(ends).tolist()
+    assert block.sizes.tolist() == [len(p) for p in payloads]
 
 
 @pytest.mark.parametrize(("seed", "n"), [(0, 1), (1, 257), (2, 1000)])
@@ -79,7 +90,7 @@ def test_json_rows_are_the_bytes_of_each_record_written_alone(seed: int, n: int)
     rows = random_rows(seed, n)
     codes = np.random.default_rng(seed).integers(0, len(STATUSES), n)
     data, ends = JsonRowEncoder(columns()).encode(rows, codes, STATUSES)
-    assert split(data, ends) == one_at_a_time(rows, codes)
+    assert split_payloads(data, ends) == one_at_a_time(rows, codes)
     assert ends[-1] == data.shape[0]
 
 
@@ -108,7 +119,7 @@ def test_protobuf_rows_parse_back_bit_for_bit() -> None:
     codes = np.random.default_rng(3).integers(0, len(STATUSES), 300)
     encoder = RecordEncoder(columns())
     data, ends = encoder.packed(rows, codes, STATUSES)
-    payloads = split(data, ends)
+    payloads = split_payloads(data, ends)
     record = record_class()
     for row, code, payload in zip(rows, codes, payloads, strict=True):
         message = record.FromString(payload)

@@ -261,13 +261,10 @@ class RecordRows:
         """(t [s], JSON payload) of each record row in ``block``: the bytes
         :meth:`Recorder.record` writes for :meth:`records_of`'s fields (keys sorted), as
         :meth:`packed` builds them."""
+        from cablesim.recording.packed import split_payloads
+
         data, ends = self.packed(block)
-        text = data.tobytes()
-        starts = [0, *ends[:-1].tolist()]
-        return [
-            (t, text[a:b])
-            for t, a, b in zip(block[:, 0].tolist(), starts, ends.tolist(), strict=True)
-        ]
+        return list(zip(block[:, 0].tolist(), split_payloads(data, ends), strict=True))
 
     def packed(self, block: np.ndarray, protobuf: bool = False) -> tuple[np.ndarray, np.ndarray]:
         """(bytes, ends): the payloads of the record rows in ``block`` back to back, payload

@@ -10,7 +10,29 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["MessageBlock"]
+__all__ = ["MessageBlock", "payload_starts", "split_payloads"]
+
+
+def payload_starts(ends: np.ndarray | Sequence[int]) -> np.ndarray:
+    """Where each of the payloads lying back to back in one buffer starts, from where each
+    ends (``ends[i]``: one past payload ``i``'s last byte; the first starts at 0): int64, the
+    shape of ``ends`` (1-D)."""
+    ends = np.asarray(ends, dtype=np.int64)
+    starts = np.empty_like(ends)
+    starts[:1] = 0
+    starts[1:] = ends[:-1]
+    return starts
+
+
+def split_payloads(data: np.ndarray, ends: np.ndarray | Sequence[int]) -> list[bytes]:
+    """The payloads lying back to back in ``data`` (uint8, 1-D), payload ``i`` ending at
+    ``ends[i]`` (what the row encoders give), one ``bytes`` each (an empty payload: ``b""``;
+    no ends: ``[]``)."""
+    text = data.tobytes()
+    return [
+        text[a:b]
+        for a, b in zip(payload_starts(ends).tolist(), np.asarray(ends).tolist(), strict=True)
+    ]
 
 
 @dataclass(frozen=True)
@@ -35,9 +57,7 @@ class MessageBlock:
         """Messages on one channel whose payloads lie back to back in ``data``, message ``i``
         ending at ``ends[i]`` (what the row encoders give)."""
         ends = np.asarray(ends, dtype=np.int64)
-        starts = np.empty_like(ends)
-        starts[:1] = 0
-        starts[1:] = ends[:-1]
+        starts = payload_starts(ends)
         ids = np.full(ends.shape[0], channel_id, dtype=np.int64)
         return cls(ids, np.asarray(log_times, dtype=np.int64), data, starts, ends - starts)
 

@@ -15,6 +15,7 @@ from cablesim.recording.foxglove.constants import _DUMPS_OPTIONS, _NS_PER_S, BLU
 from cablesim.recording.foxglove.geometry import SceneGeometry
 from cablesim.recording.foxglove.messages import SceneStyle, scene_update
 from cablesim.recording.json_rows import string_table
+from cablesim.recording.packed import split_payloads
 
 __all__ = []
 
@@ -327,9 +328,5 @@ def _kernel(name: str) -> Callable[[], Any]:
 
 def _cut(data: np.ndarray, ends: np.ndarray, ok: np.ndarray) -> list[bytes | None]:
     """The payloads of :meth:`_SceneTemplate.packed`'s (data, ends, ok), ``None`` where not ok."""
-    text = data.tobytes()
-    starts = [0, *ends[:-1].tolist()]
-    return [
-        text[a:b] if good else None
-        for a, b, good in zip(starts, ends.tolist(), ok.tolist(), strict=True)
-    ]
+    payloads = split_payloads(data, ends)
+    return [p if good else None for p, good in zip(payloads, ok.tolist(), strict=True)]
