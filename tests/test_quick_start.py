@@ -25,17 +25,23 @@ SCENARIO = ROOT / "scenarios" / "kntu_freefall.toml"
 DURATION_S = 0.05
 #: the present machine's slowdown the tests stand in (present_slowdown reads the load average)
 SLOWDOWN = 2.0
+#: the last bytes of a complete MCAP file (its footer's magic)
+MCAP_MAGIC = b"\x89MCAP0\r\n"
 
 
 class _Spy:
     """What the run asked for: the pre-flight check's method, the estimates made, the loop
     compiles (``cached_only`` or not) and the background compiles started."""
 
-    def __init__(self, monkeypatch: pytest.MonkeyPatch, cached: bool, compute_s: float) -> None:
+    def __init__(
+        self, monkeypatch: pytest.MonkeyPatch, cached: bool, compute_s: float, directory: Path
+    ) -> None:
+        self.directory = directory  # where the run writes its log
         self.methods: list[str] = []
         self.estimates: list[float] = []
         self.compiles: list[bool] = []
         self.background: list[float] = []
+        self.log_closed: list[bool] = []  # at each background start: the run's log complete
         self.numpy_preflight = False
         preflight, estimate = run_module._preflight, warmup.python_loop_estimate
 
@@ -58,8 +64,10 @@ class _Spy:
             # loop runs the scenario, with this reason
             return None, None, "stand-in loop" + (" (cached)" if cached_only else " (compiled)")
 
-        def start_background_compile(scenario: Any, compare: bool, defer: float) -> None:
+        def start_background_compile(scenario: Any, compare: bool, defer: float = 0.0) -> None:
             self.background.append(defer)
+            logs = list(self.directory.glob("*.mcap"))
+            self.log_closed.append(bool(logs) and logs[0].read_bytes().endswith(MCAP_MAGIC))
 
         monkeypatch.setattr(run_module, "_preflight", spied_preflight)
         monkeypatch.setattr(warmup, "python_loop_estimate", spied_estimate)
@@ -85,7 +93,7 @@ def _compute_for(seconds: float) -> float:
 def test_a_warm_quick_start_estimates_nothing(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    spy = _Spy(monkeypatch, cached=True, compute_s=_compute_for(1.0))
+    spy = _Spy(monkeypatch, cached=True, compute_s=_compute_for(1.0), directory=tmp_path)
     assert _run(tmp_path, quick_start=True) == "python (stand-in loop (cached))"
     assert spy.compiles == [True]  # the cache asked, nothing compiled
     assert spy.estimates == [], "a run whose loop is in the cache timed the Python loop"
@@ -97,7 +105,7 @@ def test_a_cold_short_run_takes_the_python_loop(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     seconds = 0.5 * warmup.COMPILE_SECONDS  # the Python loop: half a compile
-    spy = _Spy(monkeypatch, cached=False, compute_s=_compute_for(seconds))
+    spy = _Spy(monkeypatch, cached=False, compute_s=_compute_for(seconds), directory=tmp_path)
     engine = _run(tmp_path, quick_start=True)
     assert spy.estimates == [pytest.approx(seconds)]
     assert spy.compiles == [True], "the run compiled although the Python loop is quicker"
@@ -110,6 +118,7 @@ def test_a_cold_short_run_takes_the_python_loop(
     # the kernels compile for the next run once this one should be over (under pytest the
     # real one starts nothing; the stand-in records it)
     assert spy.background == [pytest.approx(at_present + 2.0)]
+    assert spy.log_closed == [False]  # started before the run, waiting for it
 
 
 @pytest.mark.parametrize("preflight_kernel_cached", [True, False])
@@ -117,22 +126,24 @@ def test_a_cold_long_run_compiles_first(
     preflight_kernel_cached: bool, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     seconds = 2.0 * warmup.COMPILE_SECONDS  # the Python loop: two compiles
-    spy = _Spy(monkeypatch, cached=False, compute_s=_compute_for(seconds))
+    spy = _Spy(monkeypatch, cached=False, compute_s=_compute_for(seconds), directory=tmp_path)
     spy.numpy_preflight = not preflight_kernel_cached
     assert _run(tmp_path, quick_start=True) == "python (stand-in loop (compiled))"
     assert spy.estimates == [pytest.approx(seconds)]
     assert spy.compiles == [True, False]
     assert spy.methods == ["cached"]
-    # the pre-flight kernel that did not compile on the run's way compiles in the background
-    # after the run (the next run finds it); where it is cached, nothing is started
-    expected = [] if preflight_kernel_cached else [pytest.approx(seconds * SLOWDOWN + 2.0)]
-    assert spy.background == expected
+    # the pre-flight kernel that did not compile on the run's way compiles in the background,
+    # started once the run is over, its log closed (the next run finds it), at once: the
+    # Python loop's estimate is no measure of the compiled run; where it is cached, nothing
+    # is started
+    assert spy.background == ([] if preflight_kernel_cached else [0.0])
+    assert spy.log_closed == ([] if preflight_kernel_cached else [True])
 
 
 def test_without_quick_start_a_cold_run_compiles_at_once(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    spy = _Spy(monkeypatch, cached=False, compute_s=_compute_for(1.0))
+    spy = _Spy(monkeypatch, cached=False, compute_s=_compute_for(1.0), directory=tmp_path)
     assert _run(tmp_path) == "python (stand-in loop (compiled))"
     assert spy.compiles == [True, False]
     assert spy.estimates == []

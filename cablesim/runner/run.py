@@ -203,6 +203,7 @@ def run_scenario(
     # the file exists, the simulation is running.
     program, why_python = None, "asked for" if engine == "python" else ""
     background_pid = None  # the process compiling the kernels for the next run
+    compile_after_run = False  # start that process once the run is over
     comparison = None  # the analytic comparison in compiled code
     if engine != "python":
         if live_video:
@@ -260,6 +261,8 @@ def run_scenario(
                             f"in the Python loop (~{at_present:.1f} s estimated) than compiling "
                             "it"
                         )
+                        # it waits for this process to exit, or for the Python loop's
+                        # estimated time (and a margin) where the process outlives the run
                         compiler = start_background_compile(
                             scenario,
                             plant is not None,
@@ -278,13 +281,9 @@ def run_scenario(
                             program, comparison, why_python = compile_loop(
                                 *loop, controller_kernel=controller_kernel
                             )
-                        if quick and preflight.interference_method == "numpy":
-                            # the pre-flight kernel did not compile on the quick start's way:
-                            # compiled in the background once this run is over
-                            compiler = start_background_compile(
-                                scenario, plant is not None, defer=at_present + 2.0
-                            )
-                            background_pid = None if compiler is None else compiler.pid
+                        # the pre-flight kernel did not compile on the quick start's way:
+                        # compiled in the background once this run is over (started then)
+                        compile_after_run = quick and preflight.interference_method == "numpy"
             except Exception as err:
                 # whatever the compiler stumbles on, the Python loop runs the scenario
                 why_python = f"compiling the loop failed: {type(err).__name__}: {err}"
@@ -418,6 +417,14 @@ def run_scenario(
         if bar is not None:
             bar.close()
     wall = time.perf_counter() - wall0
+    if compile_after_run:
+        # started once the run is over, not deferred by an estimate of its length (the Python
+        # loop's estimate says nothing of the compiled loop's): the compile takes no core from
+        # the run, and a process that outlives the run (a notebook) does not hold it back
+        from cablesim.warmup import start_background_compile
+
+        compiler = start_background_compile(scenario, plant is not None)
+        background_pid = None if compiler is None else compiler.pid
 
     periods = stats.periods
     simulated = periods * period
