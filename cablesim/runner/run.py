@@ -175,27 +175,6 @@ def run_scenario(
 
     channels = [STATE_TOPIC] + ([ANALYTIC_TOPIC] if log_analytic else [])
     bounds = _tension_bounds(scenario, robot)
-    scene = None
-    extra_channels = {}
-    if scenario.file.recording.scene:
-        from cablesim.recording.foxglove import (
-            SCENE_SCHEMA_NAME,
-            SCENE_TOPIC,
-            SceneTopic,
-            scene_geometry_from_robot,
-        )
-
-        top = (
-            max(1.0, 2.0 * float(np.max(state.tension)))
-            if np.isfinite(state.tension).all()
-            else 1.0
-        )
-        scene = SceneTopic(
-            scene_geometry_from_robot(robot),
-            tension_range=bounds or (0.0, top),
-            rate_hz=_SCENE_RATE_HZ,
-        )
-        extra_channels[SCENE_TOPIC] = (SCENE_SCHEMA_NAME, scene.schema_bytes)
     render = scenario.file.render
     bad_state = [getattr(mujoco.mjtWarning, w) for w in _BAD_STATE_WARNINGS]
     bad_index = [int(w) for w in bad_state]
@@ -295,8 +274,29 @@ def run_scenario(
     diagnostics = RunDiagnostics(
         robot, scenario.period * scenario.record_every, "auto" if program is not None else "cached"
     )
-    if scene is not None and program is None:  # nor for the scene template's
-        scene.method = "cached"
+    scene = None
+    extra_channels = {}
+    if scenario.file.recording.scene:
+        from cablesim.recording.foxglove import (
+            SCENE_SCHEMA_NAME,
+            SCENE_TOPIC,
+            SceneTopic,
+            scene_geometry_from_robot,
+        )
+
+        top = (
+            max(1.0, 2.0 * float(np.max(state.tension)))
+            if np.isfinite(state.tension).all()
+            else 1.0
+        )
+        scene = SceneTopic(
+            scene_geometry_from_robot(robot),
+            tension_range=bounds or (0.0, top),
+            rate_hz=_SCENE_RATE_HZ,
+            # nor does it wait for the scene template's kernels
+            method="auto" if program is not None else "cached",
+        )
+        extra_channels[SCENE_TOPIC] = (SCENE_SCHEMA_NAME, scene.schema_bytes)
 
     recorder = Recorder(
         path,

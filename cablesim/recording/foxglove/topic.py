@@ -57,7 +57,7 @@ class SceneTopic:
             (``"auto"``: compiled on first use where numba's cache does not hold them), or
             ``"cached"``: by them where they are cached, else uncompiled (the numbers kernel's
             Python function and a ``%`` format: what a run that must not wait for a compile
-            takes; the bytes are the same). :attr:`method` may be set before the first poll.
+            takes; the bytes are the same).
 
     Use :meth:`register` then :meth:`write` with an ``mcap.writer.Writer``, or :meth:`poll` to
     get (log time, payload) pairs for another writer.
