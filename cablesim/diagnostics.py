@@ -282,23 +282,14 @@ class RunDiagnostics:
         orientation: np.ndarray,
         tension: np.ndarray,
         command: np.ndarray,
-        slack_applies: bool,
-        slack_tension: float,
-        rating_above: np.ndarray,
-        frame_low: np.ndarray,
-        frame_high: np.ndarray,
-        command_high_at: np.ndarray,
-        command_low_at: np.ndarray,
-        pair_gap: np.ndarray,
-        interference: tuple[Any, ...],
-        rows: np.ndarray,
-        first: np.ndarray,
-        which: np.ndarray,
+        *inputs_and_outputs: Any,
     ) -> None:
-        """The reference evaluation, vectorised over the block with numpy, with the arguments
-        and outputs of :func:`cablesim.diagnostics_kernel.evaluate_block` (the interference test
-        by :meth:`InterferenceModel.check` of this robot's model, whose arrays
-        ``interference`` holds for the kernel)."""
+        """The reference evaluation, vectorised over the block with numpy, of the thresholds
+        and the interference model this object holds: called with the arguments of
+        :func:`cablesim.diagnostics_kernel.evaluate_block`, it fills the same outputs, its last
+        three (``rows``, ``first``, ``which``; the inputs between are the kernel's copies of
+        the thresholds and the model, not read)."""
+        rows, first, which = inputs_and_outputs[-3:]
         rows[:] = 0
         first[:] = -1
         which[:, :] = False
@@ -313,13 +304,15 @@ class RunDiagnostics:
             which[index, : mask.shape[1]] = mask.any(axis=0)
 
         # NaN compares false: a NaN tension is not counted (it is not a slack cable)
-        if slack_applies:
-            mark("slack", tension <= slack_tension)
-        mark("pushing", tension < -slack_tension)
-        mark("over_rating", tension > rating_above)
-        p = position[:, : len(frame_low)]
-        mark("outside_frame", ((p < frame_low) | (p > frame_high)).any(axis=1)[:, None])
-        mark("command_limit", (command >= command_high_at) | (command <= command_low_at))
+        if self.slack_applies:
+            mark("slack", tension <= SLACK_TENSION)
+        mark("pushing", tension < -SLACK_TENSION)
+        mark("over_rating", tension > self.rating * (1.0 + LIMIT_TOL))
+        p = position[:, : self._dims]
+        outside = (p < self.frame_low - FRAME_TOL) | (p > self.frame_high + FRAME_TOL)
+        mark("outside_frame", outside.any(axis=1)[:, None])
+        at_limit = (command >= self._command_high_at) | (command <= self._command_low_at)
+        mark("command_limit", at_limit)
         finite = np.all(np.isfinite(position), axis=1) & np.all(np.isfinite(orientation), axis=1)
         if finite.any():
             q = np.where(finite[:, None], orientation, [1.0, 0.0, 0.0, 0.0])
@@ -327,7 +320,7 @@ class RunDiagnostics:
             rotations = rotations_from_quaternions(q)
             # a "cached" fall-back: the interference test in numpy too (its kernel would compile)
             result = self.interference.check(pos, rotations, self._choice.inner_method)
-            mark("cable_cable", (result.pair_distance < pair_gap) & finite[:, None])
+            mark("cable_cable", result.pair_hit & finite[:, None])
             mark("cable_platform", result.through & finite[:, None])
 
     def add_compiled_rows(self, program: Any, block: np.ndarray) -> None:

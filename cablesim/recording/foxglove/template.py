@@ -258,25 +258,13 @@ class _SceneTemplate:
         self._fill_choice.call(*fill, otherwise=self._fill_format)
         return out[: ends[-1]], ends, ok
 
-    def _fill_format(
-        self,
-        pieces: np.ndarray,
-        piece_ends: np.ndarray,
-        slots: np.ndarray,
-        n_numbers: int,
-        numbers: np.ndarray,
-        ns: np.ndarray,
-        taut: np.ndarray,
-        flags: np.ndarray,
-        flag_ends: np.ndarray,
-        tensions: np.ndarray,
-        out: np.ndarray,
-        ends: np.ndarray,
-    ) -> None:
+    def _fill_format(self, *fill: Any) -> None:
         """What :func:`~cablesim.recording._kernels.scene_payloads` writes for the same
-        arguments, by a ``%`` format of this template's own pieces (the fixed text, the slots
-        and the flag texts that ``pieces`` … ``flag_ends`` hold for the kernel): the payloads
-        into ``out``, their ends into ``ends``."""
+        arguments ``fill``, by a ``%`` format of this template's own pieces (the fixed text, the
+        slots and the flag texts that the kernel's first arguments hold): the payloads into
+        ``out``, their ends into ``ends``."""
+        # the kernel's arguments in its order; those of the pieces are not read
+        _, _, _, _, numbers, ns, taut, _, _, tensions, out, ends = fill
         payloads = self._format_payloads(numbers.tobytes(), tensions.tobytes(), ns, taut)
         np.cumsum([len(b) for b in payloads], out=ends)
         out[: ends[-1]] = np.frombuffer(b"".join(payloads), dtype=np.uint8)
