@@ -301,8 +301,10 @@ def warmup_scenario(path: str | os.PathLike[str], compare: bool = False) -> Warm
     # what the run evaluates before and beside its loop, on the same inputs: their kernels
     # (cablesim.workspace.interference_kernel; the run diagnostics' and the settling metrics',
     # which a record block compiles: the "auto" method compiles where "cached" would not)
-    # compile here too, not in the first run
-    _preflight(scenario, robot, state, trajectory)
+    # compile here too, not in the first run. The pre-flight check's kernel by "numba": a check
+    # within NUMPY_POSE_CABLES (cablesim.checks.preflight) evaluates with numpy, a longer one
+    # then finds the kernel cached
+    _preflight(scenario, robot, state, trajectory, "numba")
     diagnostics = RunDiagnostics(robot, scenario.period, method="auto")
     command = np.zeros(robot.n_cables)
     diagnostics.add_record(0.0, state.position, state.orientation, state.tension, command)

@@ -200,6 +200,61 @@ def test_the_interference_test_without_its_kernel_finds_the_same(
             assert [i.kind for i in kernel.issues if i.kind == "interference"] == ["interference"]
 
 
+def test_the_interference_test_turns_to_its_kernel_past_its_numpy_budget(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Within NUMPY_POSE_CABLES poses × cables "auto" and "cached" evaluate the interference
+    test with numpy (no kernel loaded), beyond it with the kernel, and a budget that runs out
+    after the first batch of poses: numpy, then the kernel. The same report every way, on the
+    turned platform (every cable through the bar, the test's flags set)."""
+    from cablesim.checks import preflight
+
+    text = (SCENARIOS / "khosravi2011_pose_target.toml").read_text()
+    turned = tmp_path / "turned.toml"
+    turned.write_text(text.replace("orientation = 0.0 ", f"orientation = {math.pi!r} "))
+    scenario = load_scenario(turned)
+    robot, state, trajectory, _ = prepare_run(scenario)
+    kernel = _preflight(scenario, robot, state, trajectory, "numba")
+    assert kernel.interference_method == "numba"
+    # the seed scenarios' checks are far within the budget (168-1448 poses x cables)
+    assert kernel.evaluations * robot.n_cables < preflight.NUMPY_POSE_CABLES
+    reports = []
+    for method in ("auto", "cached"):
+        report = _preflight(scenario, robot, state, trajectory, method)
+        assert report.interference_method == "numpy" and not report.interference_kernel_missing
+        reports.append(report)
+    monkeypatch.setattr(preflight, "NUMPY_POSE_CABLES", 0)
+    for method in ("auto", "cached"):  # the kernel is compiled: "cached" takes it too
+        report = _preflight(scenario, robot, state, trajectory, method)
+        assert report.interference_method == "numba" and not report.interference_kernel_missing
+        reports.append(report)
+    for report in reports:
+        assert report.summary()["issues"] == kernel.summary()["issues"]
+        assert report.evaluations == kernel.evaluations
+    assert [i.kind for i in kernel.issues if i.kind == "interference"] == ["interference"]
+
+    # the first batch (the samples) within the budget, the next ones (the bisection of where
+    # the KNTU platform's tilt leaves the wrench-feasible set) not
+    scenario = load_scenario(SCENARIOS / "kntu_tilt_beyond_workspace.toml")
+    robot, state, trajectory, _ = prepare_run(scenario)
+    kernel = _preflight(scenario, robot, state, trajectory, "numba")
+    assert kernel.evaluations > kernel.samples
+    monkeypatch.setattr(preflight, "NUMPY_POSE_CABLES", kernel.samples * robot.n_cables)
+    spent: list[str] = []
+    check = preflight.InterferenceModel.check
+
+    def counted(model: object, positions: np.ndarray, rotations: np.ndarray, how: str) -> object:
+        spent.append(how)
+        return check(model, positions, rotations, how)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(preflight.InterferenceModel, "check", counted)
+    mixed = _preflight(scenario, robot, state, trajectory, "auto")
+    assert spent[0] == "numpy" and set(spent[1:]) == {"numba"}
+    assert mixed.interference_method == "numba"
+    assert mixed.summary()["issues"] == kernel.summary()["issues"]
+    assert mixed.evaluations == kernel.evaluations
+
+
 def test_passive_dynamics_match_the_workspace_computation() -> None:
     # the check's lean inverse kinematics and mass matrix of the SCARA against
     # cablesim.workspace.task_dynamics_mujoco (the workspace's own, from home every time)

@@ -50,6 +50,7 @@ class _Spy:
             report = preflight(*args)
             if self.numpy_preflight:  # as where the pre-flight kernel is not in the cache
                 report.interference_method = "numpy"
+                report.interference_kernel_missing = True
             return report
 
         def spied_estimate(*args: Any) -> float:

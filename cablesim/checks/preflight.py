@@ -49,6 +49,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "KINDS",
+    "NUMPY_POSE_CABLES",
     "PASSIVE_SAMPLES",
     "PREFLIGHT_SAMPLES",
     "SAMPLE_SPACING",
@@ -71,6 +72,16 @@ PASSIVE_SAMPLES = 50
 #: motion (1 s), half the spacing of the SCARA's 50 samples on its 2.5 s runs (the check's cost
 #: on the short seed runs: docs/performance.md); an excursion shorter than this can be missed
 SAMPLE_SPACING = 0.025
+#: poses × cables the interference test evaluates with numpy before it turns to its kernel
+#: (methods "auto" and "cached"). On a warm run, looking the kernel up in numba's cache and
+#: loading its machine code at the first call cost the check 140–330 ms of CPU more than numpy
+#: (the check 271–467 ms against 129–167 ms, after the imports a run makes either way: the seed
+#: papers' 13 scenarios, 168–1448 poses × cables, fresh processes, medians of 5, 2 cores;
+#: ``tools/bench_preflight.py --interference``), while the numpy test costs 0.3–0.45 µs per pose
+#: and cable beyond 1000 poses (0.07 µs without cable pairs) and the kernel ~0.04 µs. 140 ms
+#: buy ~300 000 poses × cables of numpy: a check within that pays less than the kernel's load,
+#: and one beyond it at most twice the cheaper of the two
+NUMPY_POSE_CABLES = 300_000
 #: the reference starts at the initial pose when its position is within this [m]: the inverse
 #: kinematics tolerance that placed the platform there
 START_TOL = 1e-6
@@ -126,8 +137,12 @@ class PreflightReport:
     """tension bounds of the wrench test [N]"""
     wall_s: float = 0.0
     interference_method: str = ""
-    """how the interference test was evaluated: "numba" (its kernel) or "numpy" (the reference,
-    where the kernel was not to be compiled)"""
+    """how the interference test was evaluated: "numba" (its kernel, for some poses) or "numpy"
+    (the reference: for every pose of a check within :data:`NUMPY_POSE_CABLES`, or where the
+    kernel was not to be compiled)"""
+    interference_kernel_missing: bool = False
+    """the check went beyond :data:`NUMPY_POSE_CABLES` and its kernel was not at hand (for
+    "cached": its machine code not in numba's cache): numpy for the rest"""
 
     @property
     def warnings(self) -> list[str]:
@@ -215,7 +230,13 @@ class _Poses:
         self.task = robot.task
         self.geometry = WorkspaceGeometry.from_robot(robot)  # (resets the robot)
         self.interference = InterferenceModel.from_robot(robot)
-        self.interference_method = _interference_method(self.interference, method)
+        self.method = method
+        # how the batches so far were evaluated; the kernel's method once asked for
+        self.interference_method = "numba" if method == "numba" else "numpy"
+        self.kernel_method: str | None = None
+        # poses × cables still evaluated with numpy before the kernel (NUMPY_POSE_CABLES)
+        self.numpy_left = {"numpy": math.inf, "numba": 0.0}.get(method, NUMPY_POSE_CABLES)
+        self.kernel_missing = False
         self.checker = FeasibilityChecker(robot.n_cables, self.geometry.n_dof, t_min, t_max)
         anchors = self.geometry.anchors
         d = GRID_DIM[self.task]
@@ -402,6 +423,20 @@ class _Poses:
             integrate(model, qpos, step, 1.0)
         return None
 
+    def _interference_for(self, n: int) -> str:
+        """The :meth:`InterferenceModel.check` method for a batch of ``n`` poses: numpy while
+        the check's poses × cables stay within :data:`NUMPY_POSE_CABLES` ("auto", "cached"),
+        then the kernel where the method takes it (:func:`_interference_method`, asked once)."""
+        cost = n * len(self.interference.anchors)
+        if cost <= self.numpy_left:
+            self.numpy_left -= cost
+            return "numpy"
+        if self.kernel_method is None:
+            self.kernel_method = _interference_method(self.interference, self.method)
+            self.kernel_missing = self.kernel_method == "numpy"
+            self.interference_method = self.kernel_method
+        return self.kernel_method
+
     def flags(self, ks: np.ndarray) -> tuple[dict[str, np.ndarray], np.ndarray]:
         """({kind: bool (N,) the condition holds}, task positions (N, n_task)) at instants ks."""
         ks = np.asarray(ks, dtype=int)
@@ -426,7 +461,8 @@ class _Poses:
         margin = self.checker.margins(W, w[:, None, :])
         infeasible = ~(margin >= -BOUND_TOL)
         irot = rot if TASKS[self.task].rotates else np.broadcast_to(np.eye(3), rot.shape)
-        interference = self.interference.check(pos, irot, self.interference_method).any
+        method = self._interference_for(len(pos))
+        interference = self.interference.check(pos, irot, method).any
         flags = {"frame": outside, "wrench": infeasible, "interference": interference}
         if expand is not None:
             flags = {kind: value[expand] for kind, value in flags.items()}
@@ -517,9 +553,11 @@ def preflight_check(
             :data:`SAMPLE_SPACING` of the run, at most :data:`PREFLIGHT_SAMPLES`,
             :data:`PASSIVE_SAMPLES` for a passive mechanism).
         method: how the interference test is evaluated
-            (:data:`cablesim.evaluation.EVALUATION_METHODS`): "cached" takes its numba kernel
-            only where numba's cache holds its machine code, else numpy (the same flags; a run
-            in the Python loop that must not wait for a compile); "auto" compiles it if need be.
+            (:data:`cablesim.evaluation.EVALUATION_METHODS`): "auto" and "cached" by numpy for
+            the first :data:`NUMPY_POSE_CABLES` poses × cables (cheaper than loading the
+            kernel), then "cached" by its numba kernel only where numba's cache holds its
+            machine code, else numpy (the same flags; a run in the Python loop that must not
+            wait for a compile), "auto" by the kernel, compiled if need be.
 
     Returns:
         the issues found, each with the first control instant at which it holds and the first
@@ -557,6 +595,7 @@ def preflight_check(
         robot.forward()
     report.evaluations = poses.evaluations
     report.interference_method = poses.interference_method
+    report.interference_kernel_missing = poses.kernel_missing
     report.wall_s = time.perf_counter() - start
     return report
 

@@ -260,9 +260,10 @@ def run_scenario(
                             program, comparison, why_python = compile_loop(
                                 *loop, controller_kernel=controller_kernel
                             )
-                        # the pre-flight kernel did not compile on the quick start's way:
-                        # compiled in the background once this run is over (started then)
-                        compile_after_run = quick and preflight.interference_method == "numpy"
+                        # the pre-flight kernel, wanted by a check beyond its numpy budget,
+                        # did not compile on the quick start's way: compiled in the background
+                        # once this run is over (started then)
+                        compile_after_run = quick and preflight.interference_kernel_missing
             except Exception as err:
                 # whatever the compiler stumbles on, the Python loop runs the scenario
                 why_python = f"compiling the loop failed: {type(err).__name__}: {err}"
