@@ -175,27 +175,6 @@ def run_scenario(
 
     channels = [STATE_TOPIC] + ([ANALYTIC_TOPIC] if log_analytic else [])
     bounds = _tension_bounds(scenario, robot)
-    scene = None
-    extra_channels = {}
-    if scenario.file.recording.scene:
-        from cablesim.recording.foxglove import (
-            SCENE_SCHEMA_NAME,
-            SCENE_TOPIC,
-            SceneTopic,
-            scene_geometry_from_robot,
-        )
-
-        top = (
-            max(1.0, 2.0 * float(np.max(state.tension)))
-            if np.isfinite(state.tension).all()
-            else 1.0
-        )
-        scene = SceneTopic(
-            scene_geometry_from_robot(robot),
-            tension_range=bounds or (0.0, top),
-            rate_hz=_SCENE_RATE_HZ,
-        )
-        extra_channels[SCENE_TOPIC] = (SCENE_SCHEMA_NAME, scene.schema_bytes)
     render = scenario.file.render
     bad_state = [getattr(mujoco.mjtWarning, w) for w in _BAD_STATE_WARNINGS]
     bad_index = [int(w) for w in bad_state]
@@ -203,6 +182,7 @@ def run_scenario(
     # the file exists, the simulation is running.
     program, why_python = None, "asked for" if engine == "python" else ""
     background_pid = None  # the process compiling the kernels for the next run
+    compile_after_run = False  # start that process once the run is over
     comparison = None  # the analytic comparison in compiled code
     if engine != "python":
         if live_video:
@@ -260,6 +240,8 @@ def run_scenario(
                             f"in the Python loop (~{at_present:.1f} s estimated) than compiling "
                             "it"
                         )
+                        # it waits for this process to exit, or for the Python loop's
+                        # estimated time (and a margin) where the process outlives the run
                         compiler = start_background_compile(
                             scenario,
                             plant is not None,
@@ -278,13 +260,10 @@ def run_scenario(
                             program, comparison, why_python = compile_loop(
                                 *loop, controller_kernel=controller_kernel
                             )
-                        if quick and preflight.interference_method == "numpy":
-                            # the pre-flight kernel did not compile on the quick start's way:
-                            # compiled in the background once this run is over
-                            compiler = start_background_compile(
-                                scenario, plant is not None, defer=at_present + 2.0
-                            )
-                            background_pid = None if compiler is None else compiler.pid
+                        # the pre-flight kernel, wanted by a check beyond its numpy budget,
+                        # did not compile on the quick start's way: compiled in the background
+                        # once this run is over (started then)
+                        compile_after_run = quick and preflight.interference_kernel_missing
             except Exception as err:
                 # whatever the compiler stumbles on, the Python loop runs the scenario
                 why_python = f"compiling the loop failed: {type(err).__name__}: {err}"
@@ -296,8 +275,29 @@ def run_scenario(
     diagnostics = RunDiagnostics(
         robot, scenario.period * scenario.record_every, "auto" if program is not None else "cached"
     )
-    if scene is not None and program is None:  # nor for the scene template's
-        scene.method = "cached"
+    scene = None
+    extra_channels = {}
+    if scenario.file.recording.scene:
+        from cablesim.recording.foxglove import (
+            SCENE_SCHEMA_NAME,
+            SCENE_TOPIC,
+            SceneTopic,
+            scene_geometry_from_robot,
+        )
+
+        top = (
+            max(1.0, 2.0 * float(np.max(state.tension)))
+            if np.isfinite(state.tension).all()
+            else 1.0
+        )
+        scene = SceneTopic(
+            scene_geometry_from_robot(robot),
+            tension_range=bounds or (0.0, top),
+            rate_hz=_SCENE_RATE_HZ,
+            # nor does it wait for the scene template's kernels
+            method="auto" if program is not None else "cached",
+        )
+        extra_channels[SCENE_TOPIC] = (SCENE_SCHEMA_NAME, scene.schema_bytes)
 
     recorder = Recorder(
         path,
@@ -418,6 +418,14 @@ def run_scenario(
         if bar is not None:
             bar.close()
     wall = time.perf_counter() - wall0
+    if compile_after_run:
+        # started once the run is over, not deferred by an estimate of its length (the Python
+        # loop's estimate says nothing of the compiled loop's): the compile takes no core from
+        # the run, and a process that outlives the run (a notebook) does not hold it back
+        from cablesim.warmup import start_background_compile
+
+        compiler = start_background_compile(scenario, plant is not None)
+        background_pid = None if compiler is None else compiler.pid
 
     periods = stats.periods
     simulated = periods * period
