@@ -15,8 +15,6 @@ from typing import Any
 
 import pytest
 
-import pytest
-
 REPO = Path(__file__).resolve().parents[1]
 
 
@@ -91,6 +89,26 @@ def test_profile_compiled_times_every_stage(tmp_path: Path) -> None:
     for stage in ("mj_step", "step_period", "read_state", "controller", "plant advance"):
         line = next(x for x in done.stdout.splitlines() if x.strip().startswith(stage))
         assert math.isfinite(float(line.split()[-1])) and float(line.split()[-1]) > 0.0
+
+
+@pytest.mark.slow
+def test_run_parts_accounts_every_part_of_a_run(tmp_path: Path) -> None:
+    # every part tools/run_parts.py times is a function that still exists (it wraps them by
+    # name) and is reached by a run: the loop kernel and the writer's parts are timed. Only
+    # signs are checked: a difference of two short runs' CPU times is noise on a shared machine
+    tool = REPO / "tools" / "run_parts.py"
+    command = [sys.executable, str(tool), "trevisani2006_circle", "--periods", "200", "2200"]
+    command += ["--repeats", "1", "--json"]
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    done = subprocess.run(
+        command, capture_output=True, text=True, timeout=900, cwd=tmp_path, env=env
+    )
+    assert done.returncode == 0, done.stderr
+    row = json.loads(done.stdout.splitlines()[-1])
+    assert row["scenario"] == "trevisani2006_circle" and row["floor_cpu_us"] > 0.0
+    for part in ("process", "loop kernel", "block thread", "MCAP writer", "payloads"):
+        assert math.isfinite(row[part]), part
+    assert row["loop kernel"] > 0.0 and row["payloads"] > 0.0 and row["MCAP writer"] > 0.0
 
 
 # ---------------------------------------------------------------- the README's tables as Markdown
