@@ -120,10 +120,15 @@ class PulleyPointParams:
             f64(V[:d], dtype=np.float64),
         )
         out = (np.empty((d, d)), np.empty(d), np.empty((n, d)), np.empty(n))
-        if self.terms_choice.use_kernel(*model, *out):
-            self.terms_choice.kernel(*model, *out)
-            return out
-        return point_dynamics_terms(*model)
+
+        def numpy_terms(*arguments: Any) -> None:
+            # the kernel's arguments: the model's, then the outputs to fill
+            terms = point_dynamics_terms(*arguments[: len(model)])
+            for target, value in zip(out, terms, strict=True):
+                target[...] = value
+
+        self.terms_choice.call(*model, *out, otherwise=numpy_terms)
+        return out
 
 
 def _point_terms_kernel() -> Any:
