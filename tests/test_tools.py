@@ -91,6 +91,22 @@ def test_profile_compiled_times_every_stage(tmp_path: Path) -> None:
         assert math.isfinite(float(line.split()[-1])) and float(line.split()[-1]) > 0.0
 
 
+@pytest.mark.slow  # builds kntu_lspb_qp's loop twice (from the kernel cache once compiled)
+def test_profile_compiled_no_compare_builds_the_loop_a_run_without_it_steps() -> None:
+    # kntu_lspb_qp's file enables [compare]: the tool builds the analytic comparison beside
+    # the loop unless told not to, as `cablesim run` builds the loop with the comparison off
+    spec = importlib.util.spec_from_file_location(
+        "cablesim_profile_compiled", REPO / "tools" / "profile_compiled.py"
+    )
+    assert spec is not None and spec.loader is not None
+    tool = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tool)
+    robot, _, comparison = tool._build("kntu_lspb_qp")
+    assert comparison is not None and robot.name == "kntu_cdrpm"
+    _, _, comparison = tool._build("kntu_lspb_qp", compare=False)
+    assert comparison is None
+
+
 @pytest.mark.slow
 def test_run_parts_accounts_every_part_of_a_run(tmp_path: Path) -> None:
     # every part tools/run_parts.py times is a function that still exists (it wraps them by
@@ -98,7 +114,7 @@ def test_run_parts_accounts_every_part_of_a_run(tmp_path: Path) -> None:
     # signs are checked: a difference of two short runs' CPU times is noise on a shared machine
     tool = REPO / "tools" / "run_parts.py"
     command = [sys.executable, str(tool), "trevisani2006_circle", "--periods", "200", "2200"]
-    command += ["--repeats", "1", "--json"]
+    command += ["--repeats", "1", "--every", "1", "--encoding", "protobuf", "--json"]
     env = {**os.environ, "PYTHONPATH": str(REPO)}
     done = subprocess.run(
         command, capture_output=True, text=True, timeout=900, cwd=tmp_path, env=env
@@ -106,6 +122,7 @@ def test_run_parts_accounts_every_part_of_a_run(tmp_path: Path) -> None:
     assert done.returncode == 0, done.stderr
     row = json.loads(done.stdout.splitlines()[-1])
     assert row["scenario"] == "trevisani2006_circle" and row["floor_cpu_us"] > 0.0
+    assert row["record_every"] == 1 and row["encoding"] == "protobuf"  # as asked, not the file's
     for part in ("process", "loop kernel", "block thread", "MCAP writer", "payloads"):
         assert math.isfinite(row[part]), part
     assert row["loop kernel"] > 0.0 and row["payloads"] > 0.0 and row["MCAP writer"] > 0.0

@@ -1,7 +1,7 @@
 """Where a control period of the compiled loop spends its time: each stage's kernel in a numba
 loop, timed by the thread's CPU time (less disturbed than the wall clock on a shared machine).
 
-    python tools/profile_compiled.py [SCENARIO ...] [--repeats R] [--allocations]
+    python tools/profile_compiled.py [SCENARIO ...] [--repeats R] [--allocations] [--no-compare]
 
 For each scenario (default: kntu_lspb_qp; a name from ``scenarios/`` or a path to a ``.toml``
 file) the run is built as ``cablesim run`` builds it (the
@@ -13,7 +13,9 @@ stage runs in a loop of its own and the best of ``R`` repeats is printed in µs 
   tensions, ``mj_RungeKutta``, ``mj_step1``), and ``hook`` the step hook alone;
 * ``read_state``, ``update_tensions``, ``controller`` (with its tension distribution) and
   ``trajectory``;
-* with ``[compare]``: the analytic plant's derivative, one period of its DOP853 and its state;
+* with ``[compare]``: the analytic plant's derivative, one period of its DOP853 and its state
+  (``--no-compare`` builds the loop without it, as a run with the comparison off steps it:
+  with the comparison on, the loop writes a record row every period);
 * ``whole period``: one block of the loop's own kernel, per period (the stages above and the
   record rows, statistics and warning checks between them).
 
@@ -236,13 +238,14 @@ def scenario_path(name: str) -> Path:
     return REPO / "scenarios" / f"{name}.toml"
 
 
-def _build(name: str) -> tuple[Any, Any, Any]:
+def _build(name: str, compare: bool = True) -> tuple[Any, Any, Any]:
     """(robot, compiled loop, compiled comparison or None) of scenario ``name`` (see
-    :func:`scenario_path`), as ``cablesim run`` builds them."""
+    :func:`scenario_path`), as ``cablesim run`` builds them; ``compare=False``: without the
+    file's analytic comparison, as ``cablesim run`` builds it with the comparison off."""
     scenario = load_scenario(scenario_path(name))
     robot, state, trajectory, controller = prepare_run(scenario)
     plant = plant_controller = None
-    if scenario.file.compare.enabled:
+    if compare and scenario.file.compare.enabled:
         plant, plant_controller, _ = _make_plant(build_controller, scenario, robot)
     program, comparison, why = compile_loop(
         scenario, robot, state, trajectory, controller, plant, plant_controller
@@ -267,10 +270,10 @@ def _per_period(run: Callable[[int, int], Any], k: int, block_end: int) -> float
     return (whole - once) / max(block_end - k - 2, 1)
 
 
-def allocations_per_period(name: str) -> tuple[float, float | None]:
+def allocations_per_period(name: str, compare: bool = True) -> tuple[float, float | None]:
     """(loop, plant) heap allocations per period of scenario ``name`` (plant ``None`` without
     an analytic comparison); see the module docstring."""
-    _, program, comparison = _build(name)
+    _, program, comparison = _build(name, compare)
 
     loop = program.run_periods
     k = program.run_block(0)[1]  # warm-up (compiles or loads the kernels)
@@ -282,9 +285,10 @@ def allocations_per_period(name: str) -> tuple[float, float | None]:
     return per_loop, per_plant
 
 
-def profile(name: str, repeats: int) -> list[tuple[str, float]]:
-    """(stage, µs per call) of scenario ``name`` at its state after WARM_PERIODS periods."""
-    robot, program, comparison = _build(name)
+def profile(name: str, repeats: int, compare: bool = True) -> list[tuple[str, float]]:
+    """(stage, µs per call) of scenario ``name`` at its state after WARM_PERIODS periods
+    (``compare=False``: the loop built without the file's analytic comparison)."""
+    robot, program, comparison = _build(name, compare)
     k = 0
     while k < min(WARM_PERIODS, program.n_periods):
         if comparison is not None:
@@ -360,21 +364,28 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--allocations", action="store_true", help="heap allocations per period instead"
     )
+    parser.add_argument(
+        "--no-compare",
+        dest="compare",
+        action="store_false",
+        help="build the loop without the file's analytic comparison (as a run with it off)",
+    )
     args = parser.parse_args(argv)
     if args.allocations:
         if not NRT_STATS:
             print("--allocations: NUMBA_NRT_STATS=1 must be set before numba is imported")
             return 2
         for name in args.scenarios:
-            per_loop, per_plant = allocations_per_period(name)
+            per_loop, per_plant = allocations_per_period(name, args.compare)
             plant = "-" if per_plant is None else f"{per_plant:.2f}"
             print(f"{name} loop {per_loop:.2f} plant {plant}", flush=True)
         return 0
     for name in args.scenarios:
         load = os.getloadavg()[0]
         ALLOCATIONS.clear()
-        rows = profile(name, args.repeats)
-        print(f"{name} (thread CPU µs per call, best of {args.repeats}; load {load:.1f})")
+        rows = profile(name, args.repeats, args.compare)
+        built = "" if args.compare else ", comparison off"
+        print(f"{name} (thread CPU µs per call, best of {args.repeats}{built}; load {load:.1f})")
         for i, (stage, us) in enumerate(rows):
             allocations = f" {ALLOCATIONS[i]:8.2f} allocations" if NRT_STATS else ""
             print(f"  {stage:28s} {us:8.3f}{allocations}")

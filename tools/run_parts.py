@@ -1,7 +1,8 @@
 """Where a whole ``run_scenario`` process spends its CPU time per physics step, by thread and by
 phase: what grows with the simulated duration, the start-up cancelled.
 
-    python tools/run_parts.py [SCENARIO ...] [--off] [--periods N1 N2] [--repeats R] [--json]
+    python tools/run_parts.py [SCENARIO ...] [--off | --every K] [--encoding E] [--periods N1 N2]
+                              [--repeats R] [--json]
 
 Each scenario (a name from ``scenarios/`` or a path to a ``.toml`` file; default: five seed
 scenarios, ``SCENARIOS``) runs as ``tools/bench.py`` runs it (the
@@ -21,7 +22,9 @@ physics step is (best at N2 − best at N1) / ((N2 − N1) · steps per period):
 
 beside the floor: ``mj_step(m, d, nstep=N)`` on the scenario's own model, MuJoCo's stage timers
 off as a run steps (``tools/bench.py``'s CPU floor). ``--off`` records only the first and the
-final period (the loop and the check alone).
+final period (the loop and the check alone); ``--every K`` records every K-th control period
+(``--every 1``: every period, as ``tools/bench.py --writer`` measures the writer); ``--encoding``
+(``json`` or ``protobuf``) replaces the file's message encoding.
 """
 
 from __future__ import annotations
@@ -121,13 +124,25 @@ def _scenario(name: str) -> Any:
     return bench._without_compare(load_scenario(path))
 
 
-def account(name: str, periods: tuple[int, int], repeats: int, off: bool, parts: Parts) -> dict:
+def account(
+    name: str,
+    periods: tuple[int, int],
+    repeats: int,
+    off: bool,
+    parts: Parts,
+    every: int | None = None,
+    encoding: str | None = None,
+) -> dict:
     """µs of CPU per physics step of each part (see the module's docstring)."""
     scenario = _scenario(name)
     n1, n2 = periods
     floor = bench._floor_cpu_us(scenario, bench.FULL)
+    if encoding is not None:
+        scenario = bench._with_recording(scenario, encoding=encoding)
     if off:
         scenario = replace(scenario, record_every=n2 + 1)
+    elif every is not None:
+        scenario = replace(scenario, record_every=every)
     best: dict[tuple[int, str], float] = {}
     with tempfile.TemporaryDirectory() as folder:
         run_scenario(scenario, folder, quiet=True, duration=n1 * scenario.period)  # kernels
@@ -144,6 +159,8 @@ def account(name: str, periods: tuple[int, int], repeats: int, off: bool, parts:
                     best[n, key] = min(best.get((n, key), float("inf")), value)
     steps = (n2 - n1) * scenario.steps_per_period
     row: dict[str, Any] = {"scenario": name, "off": off, "floor_cpu_us": floor}
+    row["record_every"] = scenario.record_every
+    row["encoding"] = scenario.file.recording.encoding
     for (n, key), value in best.items():
         if n == n2:
             row[key.strip()] = 1e6 * (value - best.get((n1, key), 0.0)) / steps
@@ -153,7 +170,12 @@ def account(name: str, periods: tuple[int, int], repeats: int, off: bool, parts:
 
 
 def _print(row: dict[str, Any]) -> None:
-    mode = "recording off" if row["off"] else "recording as the file says"
+    if row["off"]:
+        mode = "recording off"
+    else:
+        every = row["record_every"]
+        mode = "every period" if every == 1 else f"every {every}th period"
+        mode += f", {row['encoding']}"
     print(
         f"{row['scenario']} ({mode}; load {row['load']:.1f}): floor {row['floor_cpu_us']:.2f} "
         f"µs/step, process {row['process']:.2f} ({row['ratio']:.2f}×)"
@@ -168,14 +190,19 @@ def _print(row: dict[str, Any]) -> None:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("scenarios", nargs="*", default=list(SCENARIOS))
-    parser.add_argument("--off", action="store_true", help="record the first and final period")
+    mode = parser.add_mutually_exclusive_group()
+    mode.add_argument("--off", action="store_true", help="record the first and final period")
+    mode.add_argument("--every", type=int, metavar="K", help="record every K-th period")
+    parser.add_argument("--encoding", choices=("json", "protobuf"), help="the message encoding")
     parser.add_argument("--periods", nargs=2, type=int, default=(500, 5500), metavar="N")
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--json", action="store_true", help="one JSON object a line")
     args = parser.parse_args(argv)
     parts = Parts()
     for name in args.scenarios:
-        row = account(name, tuple(args.periods), args.repeats, args.off, parts)
+        row = account(
+            name, tuple(args.periods), args.repeats, args.off, parts, args.every, args.encoding
+        )
         print(json.dumps(row)) if args.json else _print(row)
     return 0
 
