@@ -15,8 +15,10 @@ compressed without a copy, and the chunk's message indexes in one more.
 
 Records reach the file descriptor without a user-space buffer: a chunk with its message indexes
 is one ``writev`` as soon as it is complete, so a killed process leaves every finished chunk on
-disk for :func:`cablesim.recording.recover`. It imports only the standard library and
-``zstandard`` (it runs in the writer process of :mod:`cablesim.recording.sink` too);
+disk for :func:`cablesim.recording.recover`. It imports only the standard library,
+``zstandard`` and ``zlib_ng`` (it runs in the writer process of :mod:`cablesim.recording.sink`
+too); the CRC32s are zlib-ng's (the same CRC as ``zlib.crc32``, with the carry-less multiply
+instructions: ~45 GB/s against zlib's ~5 GB/s here, 0.01 against 0.12 µs per protobuf record);
 :meth:`McapWriter.add_packed`, which the writer process does not call, imports numpy and the
 compiled kernels of :mod:`cablesim.recording._kernels` when first called.
 
@@ -28,11 +30,11 @@ from __future__ import annotations
 import itertools
 import os
 import struct
-import zlib
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
 import zstandard
+from zlib_ng.zlib_ng import crc32 as _crc32
 
 __all__ = ["MAGIC", "ZSTD_LEVEL", "McapWriter", "ZstdSettings", "chunk_compressor"]
 
@@ -183,7 +185,7 @@ class McapWriter:
         body = (
             _U64.pack(log_time) + _U64.pack(create_time) + _text(name) + _text(media_type)
         ) + _U64.pack(len(data))
-        crc = zlib.crc32(data, zlib.crc32(body))
+        crc = _crc32(data, _crc32(body))
         head = _RECORD_HEAD.pack(_ATTACHMENT, len(body) + len(data) + 4)
         offset = self._position
         self._write(head, body, data, _U32.pack(crc))
@@ -425,7 +427,7 @@ class McapWriter:
             start,
             end,
             size,
-            zlib.crc32(records),
+            _crc32(records),
         )
         head += _U32.pack(len(_COMPRESSION)) + _COMPRESSION + _U64.pack(len(compressed))
         chunk_start = self._position
@@ -541,7 +543,7 @@ class McapWriter:
             offsets_start = summary_start + len(summary)
             summary += offsets
             footer = _FOOTER_HEAD.pack(_FOOTER, _FOOTER_LENGTH, summary_start, offsets_start)
-            crc = zlib.crc32(footer, zlib.crc32(summary))
+            crc = _crc32(footer, _crc32(summary))
             self._write(bytes(summary), footer, _U32.pack(crc), MAGIC)
         finally:
             os.close(self._fd)

@@ -8,8 +8,8 @@ system as soon as it is complete, so a killed process leaves every finished chun
 
 Run as a script (``python sink.py FD``), this module is the writer process: it reads frames from
 standard input and writes the log to the inherited descriptor ``FD``. It imports only the standard
-library and :mod:`cablesim.recording.mcap_writer` (standard library and ``zstandard``) so that it
-starts quickly and does not load the simulator.
+library and :mod:`cablesim.recording.mcap_writer` (standard library, ``zstandard`` and
+``zlib_ng``) so that it starts quickly and does not load the simulator.
 """
 
 from __future__ import annotations
