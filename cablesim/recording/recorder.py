@@ -70,9 +70,14 @@ DEFAULT_CHUNK_SIZE = 256 * 1024
 #: for a chunk (just over 256 kB) with the window cut from 2¹⁹ to 2¹⁸ bytes, still a whole
 #: chunk, where zstd's fast strategy checks matches without branches. JSON: level 1's (7-byte
 #: matches) with a hash table of 2¹³ instead of 2¹⁴ entries, the ratio of level 1 within 0.5 %
-#: at 26–30 % less CPU on the seed scenarios' chunks. Protobuf: level −1's (2¹³ entries,
-#: 6-byte matches, every second position tried where nothing matched), its ratio at 15–26 %
-#: less CPU. docs/performance.md gives the numbers. A reader needs nothing but zstd.
+#: at 26–30 % less CPU on the seed scenarios' chunks. Protobuf: level −1's (6-byte matches)
+#: with a hash table of 2¹² entries and every fourth position tried where nothing matched
+#: (``target_length`` 4; level −1 tries every second): a protobuf record's ratio comes from
+#: the fields that kept their value since the record before (its changed doubles do not
+#: compress), which the skipped positions find less often. On the seed scenarios' every-period
+#: chunks (state and scene records) zstd takes 15–37 % less CPU than at level −1's row
+#: (0.46 against 0.73 µs per message, khosravi2011_setpoint) for 4–43 % more bytes (322 against
+#: 309 B per message there, 269 against 215 on kntu_lspb_qp). A reader needs nothing but zstd.
 CHUNK_ZSTD: dict[str, ZstdSettings] = {
     "json": {
         "window_log": 18,
@@ -85,11 +90,11 @@ CHUNK_ZSTD: dict[str, ZstdSettings] = {
     },
     "protobuf": {
         "window_log": 18,
-        "chain_log": 13,
-        "hash_log": 13,
+        "chain_log": 12,
+        "hash_log": 12,
         "search_log": 1,
         "min_match": 6,
-        "target_length": 1,
+        "target_length": 4,
         "strategy": zstandard.STRATEGY_FAST,
     },
 }
