@@ -2,7 +2,8 @@
 
 The reference is ``mcap.writer.Writer`` (the library cablesim wrote its logs with before),
 configured as the log contract says (zstd chunks, every index, statistics, summary offsets,
-CRCs) and given the same records in the same order: the files must be equal byte for byte. Logs
+CRCs) and given the same records in the same order: the files must be equal byte for byte (so
+the writer's CRC32s, zlib-ng's, are checked against the reference's ``zlib.crc32``). Logs
 of the seed scenarios are rewritten record by record through that writer, read back with CRC
 checks by ``mcap``'s readers and, where node is installed, by the TypeScript MCAP library
 (``@mcap/core``, an independent implementation); a run killed mid-way is recovered by
