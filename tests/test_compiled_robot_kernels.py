@@ -3,21 +3,20 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pytest
-from numba import typeof, types
 
-from cablesim.compiled._cache import entry_point
-from cablesim.compiled.buffers import kernel_state
-from cablesim.compiled.robot_kernels import _inverse, read_state_kernel, robot_params
-from cablesim.runner import prepare_run
+from cablesim.compiled.loop import LOOP_RUNNING
+from cablesim.compiled.robot_kernels import _inverse
+from cablesim.runner import compile_program, prepare_run
 from cablesim.scenario import load_scenario
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 #: one scenario per drive: elastic winches, rigid pulleys, slack-capable spools, force-driven
-#: cables with the cable-inertia hook
+#: cables with the cable-inertia hook. Each is a seed scenario, so the loop's machine code these
+#: cases run is the one ``test_compiled_runner`` compiles for the same run (one compile per
+#: robot in the suite, shared through the kernel cache, not one more here)
 CASES = (
     "khosravi2011_setpoint",
     "trevisani2006_line",
@@ -31,52 +30,49 @@ PERIODS = 200
 STATE_RTOL = 1e-11
 
 
-def _read_state(rp: Any, st: Any, with_tension: bool, time: float) -> None:
-    """:func:`read_state` for the drive of ``rp``, by the machine code of
-    :func:`read_state_kernel` (the drive's kind a literal), called as the runner calls the loop:
-    through its entry point.
-    numba's dispatch of a call from Python would redo the literal-argument analysis on every call
-    (~0.1 s each, most of this test's time); the types of every argument still pick the machine
-    code, as the dispatch would."""
-    signature = (typeof(rp), typeof(st), typeof(with_tension), typeof(time))
-    signature += (types.literal(int(rp.drive)),)
-    code = _READ_STATE.get(signature)
-    if code is None:
-        code = entry_point(read_state_kernel, signature, cached_only=False)[0]
-        _READ_STATE[signature] = code
-    code(rp, st, with_tension, time, int(rp.drive))
-
-
-#: :func:`read_state_kernel`'s entry points by argument types
-_READ_STATE: dict[tuple[Any, ...], Any] = {}
-
-
-@pytest.mark.slow  # compiles the state kernel for the drive (30-50 s each in CI)
+@pytest.mark.slow  # loads (or, on a cold cache, compiles: 1-3 min) the loop of each robot
 @pytest.mark.parametrize("name", CASES)
 def test_read_state_is_robot_state(name: str) -> None:
-    robot, state, trajectory, controller = prepare_run(load_scenario(SCENARIOS / f"{name}.toml"))
-    controller.reset(state)
-    params = robot_params(robot)
-    nsub = load_scenario(SCENARIOS / f"{name}.toml").steps_per_period
-    period = robot.timestep * nsub
-    for k in range(PERIODS):
-        out = controller.compute(k * period, state, trajectory.evaluate(k * period))
-        robot.step(out.command, nsub)
-        for with_tension in (False, True):
+    """After every control period of the compiled loop, the state its ``read_state`` left in the
+    loop's state buffer is :meth:`Robot.state` of the same MuJoCo data, field by field: the
+    machine code the run steps with, called as the runner calls it (through its entry point),
+    a period per call. Two copies of the run side by side: one whose states skip the tensions
+    where they need an acceleration stage (``tension=False``, a run's), one whose states carry
+    them (``tension=True``, the analytic comparison's); the same machine code.
+
+    Every field must be written: the loop's controller reads the buffer, so it cannot be filled
+    with a sentinel before the period, but a missed store leaves the last period's value, which
+    differs from the new state wherever the field changes along the run (the initial buffer is
+    the Python state with its tensions: a missed NaN shows at once). A field constant along the
+    run (a translational platform's fixed orientation) holds its value either way."""
+    scenario = load_scenario(SCENARIOS / f"{name}.toml")
+    periods = min(PERIODS, scenario.n_periods - 1)  # (the loop's last period reads tensions)
+    runs = []
+    for with_tension in (False, True):
+        robot, state, trajectory, controller = prepare_run(scenario)
+        controller.reset(state)
+        program, why = compile_program(scenario, robot, state, trajectory, controller)
+        assert program is not None, why
+        if with_tension:
+            program.keep_state_tensions()
+        runs.append((with_tension, robot, program))
+    for k in range(periods):
+        for with_tension, robot, program in runs:
+            got = program.state
+            status, stopped, _, _ = program.run_periods(k, k + 1)
+            assert (status, stopped) == (LOOP_RUNNING, k + 1), (k, status)
+            # the Python robot's view of what the loop did: the command it holds, the
+            # acceleration stage under it not computed yet
+            robot.set_command(program.output.command)
             expected = robot.state(tension=with_tension)
-            got = kernel_state(expected)
-            for field in got._fields:
-                getattr(got, field)[...] = -1.0  # every field must be written
-            _read_state(params, got, with_tension, robot.time)
             for field in got._fields:
                 a = np.asarray(getattr(expected, field), dtype=float)
                 b = getattr(got, field)
                 if np.isnan(a).all() and a.size:
-                    assert np.isnan(b).all(), (k, field)
+                    assert np.isnan(b).all(), (k, with_tension, field)
                     continue
                 err = np.abs(a - b) / (1.0 + np.abs(a))
-                assert err.size == 0 or err.max() <= STATE_RTOL, (k, field, err.max())
-        state = robot.state(tension=False)
+                assert err.size == 0 or err.max() <= STATE_RTOL, (k, with_tension, field, err)
 
 
 def test_small_inverses_are_inverses() -> None:
