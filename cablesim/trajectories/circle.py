@@ -9,7 +9,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 from pydantic import Field, ValidationInfo, field_validator
 
-from cablesim.trajectories.base import Trajectory, as_position
+from cablesim.trajectories.base import Trajectory, as_position, as_times
 from cablesim.trajectories.fields import (
     Duration,
     OrientationField,
@@ -18,7 +18,7 @@ from cablesim.trajectories.fields import (
     TrajectoryConfig,
     check_same_dimension,
 )
-from cablesim.trajectories.point import TrajectoryPoint
+from cablesim.trajectories.point import TrajectoryPoint, TrajectoryPoints
 from cablesim.trajectories.rotation import ZERO3, FixedAxisRotation, Orientation
 from cablesim.trajectories.time_law import QuinticTimeLaw
 
@@ -112,6 +112,28 @@ class QuinticCircle(Trajectory):
         rot = self._rotation
         return TrajectoryPoint(
             t, np.array(p), np.array(v), np.array(a), rot.start, ZERO3, ZERO3, rot.start_yaw
+        )
+
+    def evaluate_many(self, times: ArrayLike) -> TrajectoryPoints:
+        t = as_times(times)
+        s, sd, sdd = self.time_law.evaluate_many(t)
+        th, thd, thdd = self.start_angle + self.sweep * s, self.sweep * sd, self.sweep * sdd
+        c, sn = np.cos(th)[:, None], np.sin(th)[:, None]
+        x0, u, w = (np.array(k) for k in zip(*self._components, strict=True))
+        er = u * c + w * sn
+        et = w * c - u * sn
+        centripetal = (-thd * thd)[:, None]
+        rot = self._rotation
+        n = t.shape[0]
+        return TrajectoryPoints(
+            t,
+            x0 + er,
+            thd[:, None] * et,
+            thdd[:, None] * et + centripetal * er,
+            np.tile(rot.start, (n, 1)),
+            np.zeros((n, 3)),
+            np.zeros((n, 3)),
+            np.full(n, rot.start_yaw),
         )
 
 

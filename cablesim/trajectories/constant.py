@@ -7,7 +7,7 @@ from typing import Any, Literal
 from numpy.typing import ArrayLike
 from pydantic import ValidationInfo, field_validator, model_validator
 
-from cablesim.trajectories.base import Trajectory, as_position
+from cablesim.trajectories.base import Trajectory, as_position, as_times
 from cablesim.trajectories.fields import (
     OrientationField,
     Position,
@@ -16,7 +16,7 @@ from cablesim.trajectories.fields import (
     check_orientation_pair,
     check_same_dimension,
 )
-from cablesim.trajectories.point import TrajectoryPoint
+from cablesim.trajectories.point import TrajectoryPoint, TrajectoryPoints
 from cablesim.trajectories.rotation import ZERO3, FixedAxisRotation, Orientation
 from cablesim.trajectories.time_law import check_time
 
@@ -48,6 +48,9 @@ class Hold(Trajectory):
         return TrajectoryPoint(
             t, p.position, p.velocity, p.acceleration, p.orientation, ZERO3, ZERO3, p.yaw
         )
+
+    def evaluate_many(self, times: ArrayLike) -> TrajectoryPoints:
+        return TrajectoryPoints.constant(as_times(times), self._point)
 
 
 class Step(Trajectory):
@@ -83,6 +86,17 @@ class Step(Trajectory):
         return TrajectoryPoint(
             t, p.position, p.velocity, p.acceleration, p.orientation, ZERO3, ZERO3, p.yaw
         )
+
+    def evaluate_many(self, times: ArrayLike) -> TrajectoryPoints:
+        t = as_times(times)
+        out = TrajectoryPoints.constant(t, self._after)
+        before = t < self.t0
+        if before.any():
+            b = self._before
+            out.position[before] = b.position
+            out.orientation[before] = b.orientation
+            out.yaw[before] = b.yaw
+        return out
 
 
 class HoldConfig(TrajectoryConfig):

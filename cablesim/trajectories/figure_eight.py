@@ -22,9 +22,9 @@ import numpy as np
 from numpy.typing import ArrayLike
 from pydantic import BaseModel, ConfigDict, Field
 
-from cablesim.trajectories.base import Trajectory, as_position
+from cablesim.trajectories.base import Trajectory, as_position, as_times
 from cablesim.trajectories.circle import BASIS_TOL, plane_basis
-from cablesim.trajectories.point import TrajectoryPoint
+from cablesim.trajectories.point import TrajectoryPoint, TrajectoryPoints
 from cablesim.trajectories.rotation import ZERO3, FixedAxisRotation, Orientation
 from cablesim.trajectories.time_law import check_time
 
@@ -137,6 +137,47 @@ class FigureEight(Trajectory):
         rot = self._rotation
         return TrajectoryPoint(
             t, np.array(p), np.array(v), np.array(a), rot.start, ZERO3, ZERO3, rot.start_yaw
+        )
+
+    def phases(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`phase` at each of the times ``t`` [s], shape (n,): (θ, θ̇, θ̈), each (n,)."""
+        x = t - self.t0
+        th, thd, thdd = np.zeros(x.shape), np.zeros(x.shape), np.zeros(x.shape)
+        om, tr = self.rate, self.ramp_time
+        before = x <= 0.0
+        after = ~before & (x >= self.duration)
+        th[after] = self.sweep
+        rest = ~(before | after)  # (NaN: the cruise, as phase)
+        up = rest & (x < tr)
+        down = self.duration - x
+        ramp_down = rest & ~up & (down < tr)
+        cruise = rest & ~(up | ramp_down)
+        th[up], thd[up], thdd[up] = _ramp(om, tr, x[up] / tr)
+        r_th, r_thd, r_thdd = _ramp(om, tr, down[ramp_down] / tr)
+        th[ramp_down], thd[ramp_down], thdd[ramp_down] = self.sweep - r_th, r_thd, -r_thdd
+        th[cruise], thd[cruise] = om * (x[cruise] - 0.5 * tr), om
+        return th, thd, thdd
+
+    def evaluate_many(self, times: ArrayLike) -> TrajectoryPoints:
+        t = as_times(times)
+        th, thd, thdd = self.phases(t)
+        s1, c1 = np.sin(th)[:, None], np.cos(th)[:, None]
+        s2, c2 = np.sin(2.0 * th)[:, None], np.cos(2.0 * th)[:, None]
+        thd2 = (thd * thd)[:, None]
+        x0, bu, cv = (np.array(k) for k in zip(*self.components, strict=True))
+        d1 = bu * c1 + 2.0 * cv * c2
+        d2 = -bu * s1 - 4.0 * cv * s2
+        rot = self._rotation
+        n = t.shape[0]
+        return TrajectoryPoints(
+            t,
+            x0 + bu * s1 + cv * s2,
+            thd[:, None] * d1,
+            thdd[:, None] * d1 + thd2 * d2,
+            np.tile(rot.start, (n, 1)),
+            np.zeros((n, 3)),
+            np.zeros((n, 3)),
+            np.full(n, rot.start_yaw),
         )
 
 

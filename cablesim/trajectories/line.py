@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 from pydantic import Field, ValidationInfo, field_validator, model_validator
 
-from cablesim.trajectories.base import Trajectory, as_position
+from cablesim.trajectories.base import Trajectory, as_position, as_times
 from cablesim.trajectories.fields import (
     Duration,
     OrientationField,
@@ -24,7 +24,7 @@ from cablesim.trajectories.fields import (
     check_orientation_pair,
     check_same_dimension,
 )
-from cablesim.trajectories.point import TrajectoryPoint
+from cablesim.trajectories.point import TrajectoryPoint, TrajectoryPoints
 from cablesim.trajectories.rotation import FixedAxisRotation, Orientation
 from cablesim.trajectories.time_law import LSPBTimeLaw, QuinticTimeLaw, TimeLaw
 
@@ -68,6 +68,16 @@ class StraightLine(Trajectory):
         p += self.start
         q, w, a, yaw = self.rotation.evaluate(s, sd, sdd)
         return TrajectoryPoint(t, p, self.delta * sd, self.delta * sdd, q, w, a, yaw)
+
+    def evaluate_many(self, times: ArrayLike) -> TrajectoryPoints:
+        t = as_times(times)
+        s, sd, sdd = self.time_law.evaluate_many(t)
+        p = s[:, None] * self.delta
+        p += self.start
+        q, w, a, yaw = self.rotation.evaluate_many(s, sd, sdd)
+        return TrajectoryPoints(
+            t, p, sd[:, None] * self.delta, sdd[:, None] * self.delta, q, w, a, yaw
+        )
 
 
 class QuinticLine(StraightLine):

@@ -1,14 +1,16 @@
-"""The reference a trajectory gives at one instant: position, orientation and their derivatives."""
+"""The reference a trajectory gives at one instant (:class:`TrajectoryPoint`) or at many
+(:class:`TrajectoryPoints`): position, orientation and their derivatives."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from cablesim.tasks import TASKS, TaskKind, task_kind
 
-__all__ = ["TASK_KINDS", "TrajectoryPoint"]
+__all__ = ["TASK_KINDS", "TrajectoryPoint", "TrajectoryPoints"]
 
 #: task-space kinds of docs/robot-conventions.md (``cablesim_task``, :mod:`cablesim.tasks`)
 TASK_KINDS = tuple(TASKS)
@@ -78,6 +80,85 @@ class TrajectoryPoint:
         ``spatial_translational`` (ẍ, ÿ, z̈), shape (3,).
         """
         return _check_kind(self, kind).reference_rate(self.acceleration, self.angular_acceleration)
+
+
+@dataclass(slots=True)
+class TrajectoryPoints:
+    """The reference at n instants: the fields of :class:`TrajectoryPoint`, stacked along a
+    first axis of length n (``Trajectory.evaluate_many``). Units as there; ``d`` the dimension
+    of the position. The arrays may be shared or read-only: copy one before changing it."""
+
+    t: np.ndarray
+    """times [s], shape (n,)"""
+    position: np.ndarray
+    """[m], shape (n, d)"""
+    velocity: np.ndarray
+    """[m/s], shape (n, d)"""
+    acceleration: np.ndarray
+    """[m/s²], shape (n, d)"""
+    orientation: np.ndarray
+    """unit quaternions [w, x, y, z], shape (n, 4)"""
+    angular_velocity: np.ndarray
+    """world frame [rad/s], shape (n, 3)"""
+    angular_acceleration: np.ndarray
+    """world frame [rad/s²], shape (n, 3)"""
+    yaw: np.ndarray
+    """[rad], shape (n,); NaN where the orientation is not a rotation about z"""
+
+    def __len__(self) -> int:
+        return int(self.t.shape[0])
+
+    def point(self, i: int) -> TrajectoryPoint:
+        """The reference at the ``i``-th instant (views of these arrays)."""
+        return TrajectoryPoint(
+            float(self.t[i]),
+            self.position[i],
+            self.velocity[i],
+            self.acceleration[i],
+            self.orientation[i],
+            self.angular_velocity[i],
+            self.angular_acceleration[i],
+            float(self.yaw[i]),
+        )
+
+    @classmethod
+    def stack(cls, points: Sequence[TrajectoryPoint], dim: int) -> TrajectoryPoints:
+        """The points, in order, as one batch; ``dim``: d (the shape of an empty batch)."""
+        n = len(points)
+
+        def rows(name: str, width: int) -> np.ndarray:
+            values = [getattr(p, name) for p in points]
+            return np.array(values, dtype=float).reshape(n, width)
+
+        return cls(
+            t=np.array([p.t for p in points], dtype=float).reshape(n),
+            position=rows("position", dim),
+            velocity=rows("velocity", dim),
+            acceleration=rows("acceleration", dim),
+            orientation=rows("orientation", 4),
+            angular_velocity=rows("angular_velocity", 3),
+            angular_acceleration=rows("angular_acceleration", 3),
+            yaw=np.array([p.yaw for p in points], dtype=float).reshape(n),
+        )
+
+    @classmethod
+    def constant(cls, times: np.ndarray, point: TrajectoryPoint) -> TrajectoryPoints:
+        """``point`` at every time of ``times`` (n,) [s] (its pose, rates and yaw)."""
+        n = times.shape[0]
+
+        def rows(value: np.ndarray) -> np.ndarray:
+            return np.tile(np.asarray(value, dtype=float), (n, 1))
+
+        return cls(
+            t=times,
+            position=rows(point.position),
+            velocity=rows(point.velocity),
+            acceleration=rows(point.acceleration),
+            orientation=rows(point.orientation),
+            angular_velocity=rows(point.angular_velocity),
+            angular_acceleration=rows(point.angular_acceleration),
+            yaw=np.full(n, float(point.yaw)),
+        )
 
 
 def _check_kind(point: TrajectoryPoint, kind: str) -> TaskKind:

@@ -186,6 +186,47 @@ class FixedAxisRotation:
         """True when the path does not turn."""
         return self.angle == 0.0
 
+    def evaluate_many(
+        self, s: np.ndarray, sd: np.ndarray, sdd: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`evaluate` at each of the path fractions ``s`` and their rates, each shape (n,):
+        (q (n, 4), ω (n, 3), α (n, 3), yaw (n,)), the same operations on arrays (numpy's cos
+        and sin may differ from Python's by an ulp). A subclass that overrides ``evaluate`` or
+        ``_at`` alone gets ``evaluate`` per instant."""
+        from cablesim.trajectories.base import batch_applies
+
+        cls = type(self)
+        n = s.shape[0]
+        if not (
+            batch_applies(cls, "evaluate_many", "evaluate")
+            and batch_applies(cls, "evaluate_many", "_at")
+        ):
+            each = [
+                self.evaluate(float(a), float(b), float(c))
+                for a, b, c in zip(s, sd, sdd, strict=True)
+            ]
+            q = np.array([e[0] for e in each], dtype=float).reshape(n, 4)
+            w = np.array([e[1] for e in each], dtype=float).reshape(n, 3)
+            al = np.array([e[2] for e in each], dtype=float).reshape(n, 3)
+            return q, w, al, np.array([e[3] for e in each], dtype=float).reshape(n)
+        if self.angle == 0.0:
+            zeros = np.zeros((n, 3))
+            return np.tile(self.start, (n, 1)), zeros, zeros.copy(), np.full(n, self.start_yaw)
+        yaw = self.start_yaw + s * self._yaw_gain
+        half = 0.5 * s * self.angle
+        c, sn = np.cos(half), np.sin(half)
+        ax, ay, az = (float(v) for v in self.axis)
+        w0, x0, y0, z0 = (float(v) for v in self.start)
+        ux, uy, uz = sn * ax, sn * ay, sn * az
+        q = np.empty((n, 4))
+        q[:, 0] = c * w0 - ux * x0 - uy * y0 - uz * z0
+        q[:, 1] = c * x0 + ux * w0 + uy * z0 - uz * y0
+        q[:, 2] = c * y0 - ux * z0 + uy * w0 + uz * x0
+        q[:, 3] = c * z0 + ux * y0 - uy * x0 + uz * w0
+        w = (sd * self.angle)[:, None] * self.axis
+        al = (sdd * self.angle)[:, None] * self.axis
+        return q, w, al, yaw
+
     def evaluate(
         self, s: float, sd: float, sdd: float
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:

@@ -33,8 +33,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator, model_validator
 
-from cablesim.trajectories.base import Trajectory, as_position
-from cablesim.trajectories.point import TrajectoryPoint
+from cablesim.trajectories.base import Trajectory, as_position, as_times
+from cablesim.trajectories.point import TrajectoryPoint, TrajectoryPoints
 from cablesim.trajectories.rotation import (
     PURE_YAW_TOL,
     ZERO3,
@@ -104,6 +104,34 @@ def exp_map_coefficients(theta: float) -> tuple[float, float, float, float]:
     da = (s / theta - 2.0 * a) / t2
     db = (a - 3.0 * b) / t2
     return a, b, da, db
+
+
+def _exp_map_coefficients_many(
+    theta: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`exp_map_coefficients` at each of ``theta`` (n,) [rad]: (A, B, A'/θ, B'/θ), each
+    (n,), the series below :data:`SERIES_BELOW` and the closed forms above, as there."""
+    series = theta < SERIES_BELOW
+    x = theta * theta
+    out = [_horner_many(c, x) for c in (SERIES_A, SERIES_B, SERIES_DA, SERIES_DB)]
+    closed = ~series
+    if closed.any():
+        th = theta[closed]
+        s, c = np.sin(th), np.cos(th)
+        t2 = th * th
+        a = (1.0 - c) / t2
+        b = (th - s) / (t2 * th)
+        out[0][closed], out[1][closed] = a, b
+        out[2][closed] = (s / th - 2.0 * a) / t2
+        out[3][closed] = (a - 3.0 * b) / t2
+    return out[0], out[1], out[2], out[3]
+
+
+def _horner_many(coefficients: tuple[float, ...], x: np.ndarray) -> np.ndarray:
+    acc = np.zeros(x.shape)
+    for c in reversed(coefficients):
+        acc = acc * x + c
+    return acc
 
 
 # ------------------------------------------------------------------------------------ the spline
@@ -240,6 +268,19 @@ def _evaluate_piece(c: np.ndarray, tau: float, h: float) -> tuple[list[float], .
     return p, v, a
 
 
+def _evaluate_pieces(
+    c: np.ndarray, tau: np.ndarray, h: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`_evaluate_piece` at n instants: coefficients ``c`` (n, 6, d) of each instant's
+    piece, τ and the piece's duration h [s], each (n,): (x, ẋ, ẍ), each (n, d)."""
+    c0, c1, c2, c3, c4, c5 = (c[:, m] for m in range(6))
+    tau, h = tau[:, None], h[:, None]
+    p = c0 + tau * (c1 + tau * (c2 + tau * (c3 + tau * (c4 + tau * c5))))
+    v = (c1 + tau * (2.0 * c2 + tau * (3.0 * c3 + tau * (4.0 * c4 + tau * 5.0 * c5)))) / h
+    a = (2.0 * c2 + tau * (6.0 * c3 + tau * (12.0 * c4 + tau * 20.0 * c5))) / (h * h)
+    return p, v, a
+
+
 #: a 3-vector as a list or an array
 _Vector3 = Sequence[float] | np.ndarray
 
@@ -277,6 +318,61 @@ def rotation_from_log(
         for j in range(3)
     ]
     return q, _rotate(q_ref, w_local), _rotate(q_ref, al_local)
+
+
+def _cross_many(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """:func:`_cross` of rows: a × b, each (n, 3)."""
+    out = np.empty(a.shape)
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out
+
+
+def rotations_from_log(
+    q_ref: np.ndarray, r: np.ndarray, rd: np.ndarray, rdd: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`rotation_from_log` at n instants: rotation vectors ``r`` [rad] and their rates,
+    each (n, 3): (q (n, 4), ω (n, 3), α (n, 3)), the same operations on arrays."""
+    r0, r1, r2 = r[:, 0], r[:, 1], r[:, 2]
+    theta = np.sqrt(r0 * r0 + r1 * r1 + r2 * r2)
+    a, b, da, db = _exp_map_coefficients_many(theta)
+    half = 0.5 * theta
+    with np.errstate(invalid="ignore", divide="ignore"):
+        k = np.where(theta > 0.0, np.sin(half) / theta, 0.5)
+    # q_ref ⊗ (cos(θ/2), k·r), as quat_multiply
+    pw, px, py, pz = (float(v) for v in q_ref)
+    qw, qx, qy, qz = np.cos(half), k * r0, k * r1, k * r2
+    q = np.empty((r.shape[0], 4))
+    q[:, 0] = pw * qw - px * qx - py * qy - pz * qz
+    q[:, 1] = pw * qx + px * qw + py * qz - pz * qy
+    q[:, 2] = pw * qy - px * qz + py * qw + pz * qx
+    q[:, 3] = pw * qz + px * qy - py * qx + pz * qw
+    rxv = _cross_many(r, rd)
+    rxrxv = _cross_many(r, rxv)
+    rxa = _cross_many(r, rdd)
+    rxrxa = _cross_many(r, rxa)
+    vxrxv = _cross_many(rd, rxv)
+    rv = r0 * rd[:, 0] + r1 * rd[:, 1] + r2 * rd[:, 2]
+    ad, bd = (da * rv)[:, None], (db * rv)[:, None]
+    a, b = a[:, None], b[:, None]
+    w_local = rd + a * rxv + b * rxrxv
+    al_local = rdd + ad * rxv + a * rxa + bd * rxrxv + b * (vxrxv + rxrxa)
+    return q, _rotate_many(q_ref, w_local), _rotate_many(q_ref, al_local)
+
+
+def _rotate_many(q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """:func:`_rotate` of rows: R(q)·v for v (n, 3)."""
+    w, x, y, z = (float(c) for c in q)
+    v0, v1, v2 = v[:, 0], v[:, 1], v[:, 2]
+    tx = 2.0 * (y * v2 - z * v1)
+    ty = 2.0 * (z * v0 - x * v2)
+    tz = 2.0 * (x * v1 - y * v0)
+    out = np.empty(v.shape)
+    out[:, 0] = v0 + w * tx + (y * tz - z * ty)
+    out[:, 1] = v1 + w * ty + (z * tx - x * tz)
+    out[:, 2] = v2 + w * tz + (x * ty - y * tx)
+    return out
 
 
 def _rotate(q: np.ndarray, v: _Vector3) -> np.ndarray:
@@ -473,6 +569,47 @@ class Spline(Trajectory):
             q, w, al = rotation_from_log(self.reference_orientation, r, rd, rdd)
             yaw = self.reference_yaw + r[2] if self.yaw_tracks else math.nan
         return TrajectoryPoint(t, np.array(p), np.array(v), np.array(a), q, w, al, yaw)
+
+    def evaluate_many(self, times: ArrayLike) -> TrajectoryPoints:
+        t = as_times(times)
+        out = TrajectoryPoints.constant(
+            t,
+            TrajectoryPoint(
+                0.0,
+                self.waypoints[-1],
+                ZERO3[: self.dim],
+                ZERO3[: self.dim],
+                self.end_orientation,
+                ZERO3,
+                ZERO3,
+                self.end_yaw,
+            ),
+        )
+        before = t <= self.t0
+        out.position[before] = self.waypoints[0]
+        out.orientation[before] = self.reference_orientation
+        out.yaw[before] = self.reference_yaw
+        inside = ~(before | (t >= self.t_end))  # (NaN: inside, as evaluate)
+        if not inside.any():
+            return out
+        ti = t[inside]
+        i = np.searchsorted(np.asarray(self._joins), ti, side="right")  # (NaN: the last piece)
+        h = np.asarray(self._h)[i]
+        tau = (ti - self.times[i]) / h
+        out.position[inside], out.velocity[inside], out.acceleration[inside] = _evaluate_pieces(
+            self.coefficients[i], tau, h
+        )
+        rc = self.rotation_coefficients
+        if rc is not None:
+            r, rd, rdd = _evaluate_pieces(rc[i], tau, h)
+            q, w, al = rotations_from_log(self.reference_orientation, r, rd, rdd)
+            out.orientation[inside], out.angular_velocity[inside] = q, w
+            out.angular_acceleration[inside] = al
+            out.yaw[inside] = self.reference_yaw + r[:, 2] if self.yaw_tracks else math.nan
+        else:
+            out.orientation[inside] = self.reference_orientation
+            out.yaw[inside] = self.reference_yaw
+        return out
 
 
 def _bisect_right(joins: list[float], t: float) -> int:

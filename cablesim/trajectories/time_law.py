@@ -10,6 +10,8 @@ from __future__ import annotations
 import math
 from abc import ABC, abstractmethod
 
+import numpy as np
+
 __all__ = ["LSPBTimeLaw", "QuinticTimeLaw", "TimeLaw", "check_time"]
 
 
@@ -47,9 +49,41 @@ class TimeLaw(ABC):
             return 1.0, 0.0, 0.0
         return self._inside(tau)
 
+    def evaluate_many(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`evaluate` at each of the times ``t`` [s], shape (n,): (s, ṡ, s̈), each (n,).
+        Vectorised where the law's ``_inside_many`` computes what its ``_inside`` does (the
+        shipped laws), else ``_inside`` per instant; a law that overrides ``evaluate`` itself
+        gets ``evaluate`` per instant."""
+        from cablesim.trajectories.base import batch_applies
+
+        t = np.asarray(t, dtype=float)
+        cls = type(self)
+        if not batch_applies(cls, "evaluate_many", "evaluate"):
+            each = np.array([self.evaluate(float(x)) for x in t], dtype=float)
+            each = each.reshape(t.shape[0], 3)
+            return each[:, 0].copy(), each[:, 1].copy(), each[:, 2].copy()
+        tau = (t - self.t0) / self.duration
+        s = np.where(tau >= 1.0, 1.0, 0.0)
+        sd = np.zeros(t.shape)
+        sdd = np.zeros(t.shape)
+        inside = ~((tau <= 0.0) | (tau >= 1.0))  # (NaN: inside, as evaluate)
+        if inside.any():
+            if batch_applies(cls, "_inside_many", "_inside"):
+                s[inside], sd[inside], sdd[inside] = self._inside_many(tau[inside])
+            else:
+                laws = [self._inside(float(x)) for x in tau[inside]]
+                s[inside], sd[inside], sdd[inside] = np.array(laws, dtype=float).T
+        return s, sd, sdd
+
     @abstractmethod
     def _inside(self, tau: float) -> tuple[float, float, float]:
         """(s, ṡ, s̈) for normalised time 0 < τ < 1."""
+
+    def _inside_many(self, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`_inside` at each of ``tau``, shape (n,), 0 < τ < 1: (s, ṡ, s̈), each (n,)."""
+        laws = [self._inside(float(x)) for x in tau]
+        s, sd, sdd = np.array(laws, dtype=float).reshape(len(laws), 3).T
+        return s, sd, sdd
 
 
 class QuinticTimeLaw(TimeLaw):
@@ -59,6 +93,15 @@ class QuinticTimeLaw(TimeLaw):
     """
 
     def _inside(self, tau: float) -> tuple[float, float, float]:
+        T = self.duration
+        t2 = tau * tau
+        s = t2 * tau * (10.0 + tau * (-15.0 + 6.0 * tau))
+        sd = t2 * (30.0 + tau * (-60.0 + 30.0 * tau)) / T
+        sdd = tau * (60.0 + tau * (-180.0 + 120.0 * tau)) / (T * T)
+        return s, sd, sdd
+
+    def _inside_many(self, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        # _inside's operations in its order, on arrays
         T = self.duration
         t2 = tau * tau
         s = t2 * tau * (10.0 + tau * (-15.0 + 6.0 * tau))
@@ -126,3 +169,18 @@ class LSPBTimeLaw(TimeLaw):
             return v * (t - 0.5 * tb), v, 0.0
         r = T - t
         return 1.0 - 0.5 * a * r * r, a * r, -a
+
+    def _inside_many(self, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        # _inside's three pieces, each on the instants it holds
+        t = tau * self.duration
+        T, tb, a, v = self.duration, self.blend_time, self.blend_acceleration, self.rate
+        up = t < tb
+        cruise = ~up & (t <= T - tb)
+        down = ~(up | cruise)
+        s, sd, sdd = np.empty(t.shape), np.empty(t.shape), np.empty(t.shape)
+        tu = t[up]
+        s[up], sd[up], sdd[up] = 0.5 * a * tu * tu, a * tu, a
+        s[cruise], sd[cruise], sdd[cruise] = v * (t[cruise] - 0.5 * tb), v, 0.0
+        r = T - t[down]
+        s[down], sd[down], sdd[down] = 1.0 - 0.5 * a * r * r, a * r, -a
+        return s, sd, sdd

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import bisect
+import dataclasses
 import itertools
 import math
 from collections.abc import Sequence
@@ -12,7 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 from pydantic import Field, ValidationInfo, field_validator
 
-from cablesim.trajectories.base import Trajectory, as_position
+from cablesim.trajectories.base import Trajectory, as_position, as_times, points_at
 from cablesim.trajectories.fields import (
     OrientationField,
     Position,
@@ -20,7 +21,7 @@ from cablesim.trajectories.fields import (
     check_same_dimension,
 )
 from cablesim.trajectories.line import StraightLine
-from cablesim.trajectories.point import TrajectoryPoint
+from cablesim.trajectories.point import TrajectoryPoint, TrajectoryPoints
 from cablesim.trajectories.rotation import FixedAxisRotation, Orientation, as_quaternion, is_yaw
 from cablesim.trajectories.time_law import LSPBTimeLaw, QuinticTimeLaw, TimeLaw, check_time
 
@@ -28,6 +29,7 @@ __all__ = ["SEGMENT_KINDS", "MultiWaypoint", "MultiWaypointConfig"]
 
 #: time laws a segment can use
 SEGMENT_KINDS = ("quintic", "lspb")
+_FIELDS = tuple(f.name for f in dataclasses.fields(TrajectoryPoints))
 
 
 class MultiWaypoint(Trajectory):
@@ -106,6 +108,22 @@ class MultiWaypoint(Trajectory):
 
     def evaluate(self, t: float) -> TrajectoryPoint:
         return self.segments[bisect.bisect_right(self._joins, t)].evaluate(t)
+
+    def evaluate_many(self, times: ArrayLike) -> TrajectoryPoints:
+        t = as_times(times)
+        # bisect_right's segment of each instant (NaN: the last, as bisect_right)
+        segment = np.searchsorted(np.asarray(self._joins), t, side="right")
+        first = int(segment[0]) if t.shape[0] else 0
+        # (a segment is evaluated as points_at evaluates a trajectory: one a caller replaced
+        # by a subclass with its own evaluate instant by instant)
+        out = points_at(self.segments[first], t)
+        for i in np.unique(segment):
+            if i != first:
+                rows = segment == i
+                part = points_at(self.segments[int(i)], t[rows])
+                for name in _FIELDS:
+                    getattr(out, name)[rows] = getattr(part, name)
+        return out
 
 
 def _rotations(orientations: Sequence[Orientation] | None, k: int) -> list[FixedAxisRotation]:
