@@ -31,6 +31,7 @@ import numpy as np
 from cablesim.control.tension_solution import BOUND_TOL
 from cablesim.exceptions import CablesimError
 from cablesim.tasks import TASKS
+from cablesim.trajectories.base import points_at
 from cablesim.workspace.compute import default_tension_max, frame_bounds
 from cablesim.workspace.feasibility import FeasibilityChecker
 from cablesim.workspace.geometry import (
@@ -62,8 +63,10 @@ __all__ = [
     "tension_limits",
 ]
 
-#: most control instants sampled along the reference: ~12 µs each (half of it the reference's
-#: own ``evaluate``) plus ~1.5 ms of set-up; a run longer than 250 × SAMPLE_SPACING gets these
+#: most control instants sampled along the reference: 3–5 µs each (the reference at all of them
+#: by its ``evaluate_many``, ~0.6 µs each of that; instant by instant its ``evaluate`` cost ~8 µs
+#: each: kntu_lspb_qp, 2 loaded cores) plus ~1.5 ms of set-up; a run longer than
+#: 250 × SAMPLE_SPACING gets these
 PREFLIGHT_SAMPLES = 250
 #: the same for a platform carried by a passive mechanism (``cddr_scara``), where every sample
 #: needs the mechanism's inverse kinematics and mass matrix from MuJoCo (~20 µs each)
@@ -246,20 +249,17 @@ class _Poses:
     def points(self, ks: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(positions (N, 3), quaternions (N, 4), task accelerations (N, n), task positions
         (N, n_task)) of the reference at the control instants ks."""
-        evaluate, period = self.trajectory.evaluate, self.period
-        points = [evaluate(float(k) * period) for k in ks]
-        p = np.array([pt.position for pt in points], dtype=float).reshape(len(ks), -1)
-        quat = np.array([pt.orientation for pt in points], dtype=float).reshape(len(ks), 4)
-        a = np.array([pt.acceleration for pt in points], dtype=float).reshape(len(ks), -1)
-        alpha = np.array([pt.angular_acceleration for pt in points], dtype=float)
-        alpha = alpha.reshape(len(ks), 3)
+        # all the instants at once (the trajectory's evaluate_many, or evaluate at each)
+        points = points_at(self.trajectory, np.asarray(ks, dtype=float) * self.period)
+        p, quat, a = points.position, points.orientation, points.acceleration
+        alpha = points.angular_acceleration
         pos = np.empty((len(ks), 3))
         pos[:, : p.shape[1]] = p
         if p.shape[1] == 2:
             pos[:, 2] = self.z0
         if self.task == "planar":
             acc = np.column_stack([a[:, 0], a[:, 1], alpha[:, 2]])
-            task = np.column_stack([p[:, 0], p[:, 1], [pt.yaw for pt in points]])
+            task = np.column_stack([p[:, 0], p[:, 1], points.yaw])
         elif not TASKS[self.task].rotates:
             d = TASKS[self.task].dim
             acc, task = a[:, :d], p[:, :d]
@@ -545,7 +545,8 @@ def preflight_check(
 
     Args:
         robot: the robot in its initial state (left in it).
-        trajectory: the reference (``evaluate(t)`` → TrajectoryPoint).
+        trajectory: the reference (``evaluate(t)`` → TrajectoryPoint; its ``evaluate_many``
+            samples all the instants at once, :func:`~cablesim.trajectories.base.points_at`).
         state: the initial state.
         period: control period [s]. n_periods: control periods of the run.
         t_min, t_max: tension bounds of the wrench test [N] (see :func:`tension_limits`).
