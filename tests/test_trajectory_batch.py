@@ -3,9 +3,10 @@
 Every shipped trajectory (the scenario files' and those of ``test_compiled_trajectories``, 2-D
 and 3-D, every type) is sampled at once at the times that test samples one by one: ≥ 2000
 spread over the motion, before it and after it, every time a piece or a blend starts or ends and
-the floats on either side of it, ±∞ and NaN, in a shuffled order; each field of the batch must
-equal the point's to ``BATCH_TOL`` relative to the field's size. A trajectory with ``evaluate``
-alone (a plug-in) gets the same batch by :func:`points_at`, and so does the pre-flight check.
+the floats on either side of it, ±∞ and NaN, and 500 random times from before the start to
+after the end, in a shuffled order; each field of the batch must equal the point's to
+``BATCH_TOL`` relative to the field's size. A trajectory with ``evaluate`` alone (a plug-in)
+gets the same batch by :func:`points_at`, and so does the pre-flight check.
 """
 
 from __future__ import annotations
@@ -39,7 +40,8 @@ REPO = Path(__file__).resolve().parents[1]
 #: the batch repeats ``evaluate``'s operations in the same order on arrays, so the numbers agree
 #: to the bit except where numpy's sin and cos differ from Python's ``math`` ones, by ≤ 1 ulp
 #: (2.2e-16 relative); through the few products after them (a radius, a rate squared, a
-#: quaternion product) that moves a field by ≲ 1e-15 relative to its size. 1e-14 leaves 10×.
+#: quaternion product) that moves a field by ≲ 1e-15 relative to its size. 1e-14 leaves 10×
+#: (seen: 0, every field bit for bit, where numpy's and ``math``'s sin and cos agree)
 BATCH_TOL = 1e-14
 
 FIELDS = ("position", "velocity", "acceleration", "orientation", "angular_velocity")
@@ -76,9 +78,12 @@ def assert_same_points(batch: TrajectoryPoints, points: list[TrajectoryPoint]) -
 @pytest.mark.parametrize("name", all_trajectories())
 def test_batch_matches_evaluate(name: str) -> None:
     traj = build(name)
-    times = sample_times(traj)
-    np.random.default_rng(7).shuffle(times)  # no order assumed
-    assert len(times) >= 2000
+    rng = np.random.default_rng(7)
+    span = max(traj.duration, 1.0)
+    random = rng.uniform(traj.t0 - span, traj.t_end + span, 500)
+    times = np.concatenate((sample_times(traj), random))
+    rng.shuffle(times)  # no order assumed
+    assert len(times) >= 2500
     batch = points_at(traj, times)
     assert type(traj).evaluate_many is not Trajectory.evaluate_many  # the vectorised one
     assert_same_points(batch, [traj.evaluate(float(t)) for t in times])
