@@ -3,7 +3,9 @@ of records: the same comparisons, row by row, without numpy's temporaries (a blo
 records cost ~30 numpy calls, ~0.5 µs per record on the thread that writes the log). The numpy
 evaluation in :meth:`cablesim.diagnostics.RunDiagnostics._evaluate_numpy` stays the reference
 (tests/test_diagnostics.py compares them on rows that trigger each condition). The interference
-test is :func:`cablesim.workspace.interference_kernel.check_block` itself, compiled in.
+test is :func:`cablesim.workspace.interference_kernel.contacts_block` (the closed forms of
+``check_block``, the booleans the counts take, the work that cannot change them skipped),
+compiled in.
 """
 
 from __future__ import annotations
@@ -29,7 +31,7 @@ stamp_with(
     compiled_swivel.__file__,
     spatial_platform.__file__,
 )
-check_block: Any = interference_kernel.check_block
+contacts_block: Any = interference_kernel.contacts_block
 _rotation_matrix = njit(inline="always")(spatial_platform.rotation_matrix)
 
 __all__ = [
@@ -83,7 +85,7 @@ def evaluate_block(
     :class:`~cablesim.diagnostics.RunDiagnostics` holds them (``rating_above`` (m,): the
     tension above which a cable is over its rating; ``frame_low``/``frame_high`` (d,): the
     frame's box widened by ``FRAME_TOL``, over the task's first d coordinates), ``pair_gap``
-    (P,) [m] the distance below which a pair touches; ``interference``: :func:`check_block`'s
+    (P,) [m] the distance below which a pair touches; ``interference``: ``check_block``'s
     arguments before the poses (the interference model's arrays and the through tolerance).
     Out, per condition (:data:`N_CONDITIONS` rows): ``rows`` the records in which it held,
     ``first`` the first such record's index (−1: none), ``which`` (C, W) bool the cables
@@ -145,20 +147,20 @@ def evaluate_block(
             w0, x0, y0, z0 = 1.0, 0.0, 0.0, 0.0
         norm = math.sqrt(w0 * w0 + x0 * x0 + y0 * y0 + z0 * z0)
         _rotation_matrix(w0 / norm, x0 / norm, y0 / norm, z0 / norm, rotations[p])
-    distance = np.empty((n, pair_gap.shape[0]))
+    touching = np.empty((n, pair_gap.shape[0]), dtype=np.bool_)
     through = np.empty((n, m), dtype=np.bool_)
-    check_block(*interference, positions, rotations, distance, through)
+    contacts_block(*interference, positions, rotations, pair_gap, touching, through)
     for p in range(n):
         if not finite[p]:
             continue
-        touching = passing = False
+        hit_pair = passing = False
         for q in range(pair_gap.shape[0]):
-            if distance[p, q] < pair_gap[q]:
-                touching = True
+            if touching[p, q]:
+                hit_pair = True
                 _hit(CABLE_CABLE, p, q, first, which)
         for i in range(m):
             if through[p, i]:
                 passing = True
                 _hit(CABLE_PLATFORM, p, i, first, which)
-        rows[CABLE_CABLE] += touching
+        rows[CABLE_CABLE] += hit_pair
         rows[CABLE_PLATFORM] += passing

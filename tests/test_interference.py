@@ -199,6 +199,44 @@ def test_numba_kernel_matches_the_numpy_reference() -> None:
         assert fast.through.any() and not fast.through.all()  # both outcomes occur
 
 
+@pytest.mark.parametrize("name", ["kntu_cdrpm", "planar_elastic", "caspr_caroca_pulleys"])
+def test_contacts_kernel_finds_what_the_distances_say(name: str) -> None:
+    """``contacts_block`` (the run diagnostics' test, pairs and hull clipping skipped where
+    they cannot decide) gives ``check_block``'s booleans: a pair touches where its distance is
+    below the contact distance, a cable passes through where ``check_block`` says so — with
+    contact distances set to the distances themselves (a pair exactly at its contact distance
+    does not touch), to their median (half the pairs touch) and far below, on turned poses and
+    a non-finite one."""
+    pytest.importorskip("numba")
+    from cablesim.workspace.interference_kernel import check_block, contacts_block
+
+    robot = Robot.load(name, {"cable_inertia": False} if name == "kntu_cdrpm" else None)
+    model = InterferenceModel.from_robot(robot)
+    rng = np.random.default_rng(11)
+    scale = np.ptp(model.attachments, axis=0).max()
+    home = robot.data.site("platform_center").xpos
+    n = 400
+    positions = home + rng.normal(0.0, 0.3 * scale, (n, 3))
+    rotations = rotations_from_quaternions(rng.normal(size=(n, 4)))
+    positions[7, 1] = np.nan  # a non-finite pose takes every test
+    m, n_pairs = len(model.anchors), len(model.pairs)
+    distance, through = np.empty((n, n_pairs)), np.empty((n, m), dtype=np.bool_)
+    check_block(*model.kernel_arguments(), positions, rotations, distance, through)
+    assert through.any() and not through.all()  # both outcomes occur
+    gaps = [
+        distance[rng.integers(n)],  # exactly the distances of one pose
+        np.nanmedian(distance, axis=0),
+        model.contact_distances(),  # the cables' own: touching is rare
+    ]
+    for gap in gaps:
+        touching = np.empty((n, n_pairs), dtype=np.bool_)
+        passing = np.empty((n, m), dtype=np.bool_)
+        contacts_block(*model.kernel_arguments(), positions, rotations, gap, touching, passing)
+        assert (touching == (distance < gap)).all()
+        assert (passing == through).all()
+    assert (distance < gaps[1]).any() and not (distance < gaps[1]).all()
+
+
 def test_the_kernel_arguments_of_n_poses_have_one_type_for_every_n() -> None:
     """What the kernel-or-numpy probe relies on: the arguments :meth:`block_arguments` builds
     for one pose have the numba types of those for many (one machine code serves all), and

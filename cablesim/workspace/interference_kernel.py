@@ -23,9 +23,13 @@ from cablesim.robots import swivel
 stamp_with(__file__, swivel.__file__, compiled_swivel.__file__)
 swivel_exit = compiled_swivel.swivel_exit
 
-__all__ = ["check_block"]
+__all__ = ["check_block", "contacts_block"]
 
 _EPS = 1e-18  # [m²]: as interference._EPS
+#: [m per m of the largest coordinate, at least 1 m]: what :func:`contacts_block` adds to a
+#: pair's contact distance before it skips the pair for its segments' bounding boxes' gap —
+#: far above the rounding of the closed form's distance (a few ulp, ~1e-15 of the coordinates)
+_GAP_MARGIN = 1e-9
 
 
 @njit(cache=True, inline="always")
@@ -55,6 +59,141 @@ def _segment_distance(
     y = r1 + s * u1 - u * v1
     z = r2 + s * u2 - u * v2
     return math.sqrt(x * x + y * y + z * z)
+
+
+@njit(cache=True, inline="always")
+def _pose_cables(
+    anchors: np.ndarray,
+    radii: np.ndarray,
+    frames: np.ndarray,
+    attachments: np.ndarray,
+    position: np.ndarray,
+    rot: np.ndarray,
+    b: np.ndarray,
+    start: np.ndarray,
+    cable: np.ndarray,
+) -> None:  # pragma: no cover - compiled
+    """The cables of one pose (``position`` (3,) [m], ``rot`` (3, 3)): ``b`` the attachments
+    in the world, ``start`` where each cable starts (A_i, or a swivel pulley's exit point C_i),
+    ``cable`` b − start (m, 3) [m]."""
+    for i in range(anchors.shape[0]):
+        for k in range(3):
+            b[i, k] = position[k] + (
+                rot[k, 0] * attachments[i, 0]
+                + rot[k, 1] * attachments[i, 1]
+                + rot[k, 2] * attachments[i, 2]
+            )
+        if radii[i] > 0.0:  # from the swivel's exit point C
+            swivel_exit(anchors, frames, radii, i, b[i], start[i])
+        for k in range(3):
+            cable[i, k] = b[i, k] - start[i, k]
+
+
+@njit(cache=True, inline="always")
+def _hull_range(
+    hull_normals: np.ndarray,
+    hull_offsets: np.ndarray,
+    through_tol: float,
+    attachments: np.ndarray,
+    position: np.ndarray,
+    rot: np.ndarray,
+    start: np.ndarray,
+    i: int,
+    ap: np.ndarray,
+) -> tuple[float, float]:  # pragma: no cover - compiled
+    """(s0, s1): the part of cable ``i`` within the attachments' hull (platform frame; shrunk
+    by ``through_tol`` as the boxes are), as parameters along it from its start (``ap``:
+    scratch (3,))."""
+    for k in range(3):
+        ap[k] = (
+            rot[0, k] * (start[i, 0] - position[0])
+            + rot[1, k] * (start[i, 1] - position[1])
+            + rot[2, k] * (start[i, 2] - position[2])
+        )
+    h0, h1 = 0.0, 1.0
+    for f in range(hull_normals.shape[0]):
+        na = 0.0
+        nd = 0.0
+        for k in range(3):
+            na += hull_normals[f, k] * ap[k]
+            nd += hull_normals[f, k] * (attachments[i, k] - ap[k])
+        room = (hull_offsets[f] - through_tol) - na
+        if abs(nd) <= 1e-300:
+            if room < 0.0:
+                h1 = -math.inf
+        elif nd > 0.0:
+            h1 = min(h1, room / nd)
+        else:
+            h0 = max(h0, room / nd)
+    return h0, h1
+
+
+@njit(cache=True, inline="always")
+def _box_frame(
+    position: np.ndarray,
+    rot: np.ndarray,
+    box_centers: np.ndarray,
+    box_rotations: np.ndarray,
+    g: int,
+    center: np.ndarray,
+    axes: np.ndarray,
+) -> None:  # pragma: no cover - compiled
+    """Box ``g`` in the world: its axes R·R_g into ``axes`` (3, 3), its centre x + R·c_g [m]
+    into ``center`` (3,)."""
+    for k in range(3):
+        center[k] = position[k] + (
+            rot[k, 0] * box_centers[g, 0]
+            + rot[k, 1] * box_centers[g, 1]
+            + rot[k, 2] * box_centers[g, 2]
+        )
+        for c in range(3):
+            axes[k, c] = (
+                rot[k, 0] * box_rotations[g, 0, c]
+                + rot[k, 1] * box_rotations[g, 1, c]
+                + rot[k, 2] * box_rotations[g, 2, c]
+            )
+
+
+@njit(cache=True, inline="always")
+def _box_chord(
+    center: np.ndarray,
+    axes: np.ndarray,
+    box_half: np.ndarray,
+    g: int,
+    through_tol: float,
+    start: np.ndarray,
+    b: np.ndarray,
+    cable: np.ndarray,
+    i: int,
+    s0: float,
+    s1: float,
+    la: np.ndarray,
+    lb: np.ndarray,
+) -> float:  # pragma: no cover - compiled
+    """The length [m] of the part of cable ``i`` within box ``g`` (in the world: ``center``,
+    ``axes``; its half sizes shrunk by ``through_tol``) and within parameters [s0, s1] along
+    it (0 where none; ``la``, ``lb``: scratch (3,)). Narrower [s0, s1] (s0 larger, s1
+    smaller) never give a longer chord: the slab clipping only raises s0 and lowers s1."""
+    for k in range(3):
+        la[k] = 0.0
+        lb[k] = 0.0
+        for jj in range(3):
+            la[k] += axes[jj, k] * (start[i, jj] - center[jj])
+            lb[k] += axes[jj, k] * (b[i, jj] - center[jj])
+    for k in range(3):
+        h = max(box_half[g, k] - through_tol, 0.0)
+        dk = lb[k] - la[k]
+        if abs(dk) <= 1e-300:
+            if abs(la[k]) > h:
+                s1 = -math.inf
+            continue
+        t_lo = (-h - la[k]) / dk
+        t_hi = (h - la[k]) / dk
+        s0 = max(s0, min(t_lo, t_hi))
+        s1 = min(s1, max(t_lo, t_hi))
+    ci = cable[i]
+    length = math.sqrt(ci[0] * ci[0] + ci[1] * ci[1] + ci[2] * ci[2])
+    return max(s1 - s0, 0.0) * length
 
 
 @njit(cache=True)
@@ -90,82 +229,113 @@ def check_block(
     hull_s0 = np.empty(m)
     hull_s1 = np.empty(m)
     for p in range(n):
-        rot = rotations[p]
-        for i in range(m):
-            for k in range(3):
-                b[i, k] = positions[p, k] + (
-                    rot[k, 0] * attachments[i, 0]
-                    + rot[k, 1] * attachments[i, 1]
-                    + rot[k, 2] * attachments[i, 2]
-                )
-            if radii[i] > 0.0:  # from the swivel's exit point C
-                swivel_exit(anchors, frames, radii, i, b[i], start[i])
-            for k in range(3):
-                cable[i, k] = b[i, k] - start[i, k]
+        rot, position = rotations[p], positions[p]
+        _pose_cables(anchors, radii, frames, attachments, position, rot, b, start, cable)
         for q in range(pairs.shape[0]):
             i, j = pairs[q, 0], pairs[q, 1]
             pair_distance[p, q] = _segment_distance(start, cable, i, j)
         for i in range(m):
             through[p, i] = False
-            # the part of the cable within the attachments' hull (platform frame; shrunk by
-            # through_tol as the boxes are)
-            for k in range(3):
-                ap[k] = (
-                    rot[0, k] * (start[i, 0] - positions[p, 0])
-                    + rot[1, k] * (start[i, 1] - positions[p, 1])
-                    + rot[2, k] * (start[i, 2] - positions[p, 2])
-                )
-            h0, h1 = 0.0, 1.0
-            for f in range(hull_normals.shape[0]):
-                na = 0.0
-                nd = 0.0
-                for k in range(3):
-                    na += hull_normals[f, k] * ap[k]
-                    nd += hull_normals[f, k] * (attachments[i, k] - ap[k])
-                room = (hull_offsets[f] - through_tol) - na
-                if abs(nd) <= 1e-300:
-                    if room < 0.0:
-                        h1 = -math.inf
-                elif nd > 0.0:
-                    h1 = min(h1, room / nd)
-                else:
-                    h0 = max(h0, room / nd)
-            hull_s0[i] = h0
-            hull_s1[i] = h1
+            hull_s0[i], hull_s1[i] = _hull_range(
+                hull_normals, hull_offsets, through_tol, attachments, position, rot, start, i, ap
+            )
         for g in range(box_centers.shape[0]):
-            # the box in the world: axes R·R_g, centre x + R·c_g
-            for k in range(3):
-                center[k] = positions[p, k] + (
-                    rot[k, 0] * box_centers[g, 0]
-                    + rot[k, 1] * box_centers[g, 1]
-                    + rot[k, 2] * box_centers[g, 2]
-                )
-                for c in range(3):
-                    axes[k, c] = (
-                        rot[k, 0] * box_rotations[g, 0, c]
-                        + rot[k, 1] * box_rotations[g, 1, c]
-                        + rot[k, 2] * box_rotations[g, 2, c]
-                    )
+            _box_frame(position, rot, box_centers, box_rotations, g, center, axes)
             for i in range(m):
+                chord = _box_chord(
+                    center, axes, box_half, g, through_tol, start, b, cable, i,
+                    hull_s0[i], hull_s1[i], la, lb,
+                )  # fmt: skip
+                if chord > through_tol:
+                    through[p, i] = True
+
+
+@njit(cache=True)
+def contacts_block(
+    anchors: np.ndarray,
+    radii: np.ndarray,
+    frames: np.ndarray,
+    attachments: np.ndarray,
+    pairs: np.ndarray,
+    box_centers: np.ndarray,
+    box_rotations: np.ndarray,
+    box_half: np.ndarray,
+    hull_normals: np.ndarray,
+    hull_offsets: np.ndarray,
+    through_tol: float,
+    positions: np.ndarray,
+    rotations: np.ndarray,
+    pair_gap: np.ndarray,
+    touching: np.ndarray,
+    through: np.ndarray,
+) -> None:  # pragma: no cover - compiled
+    """What :func:`check_block` finds, as the run diagnostics count it: ``touching`` (N, P)
+    bool where a pair's distance is below ``pair_gap`` (P,) [m], ``through`` (N, m) bool as
+    :func:`check_block`'s — the same booleans, by the same closed forms, with the work that
+    cannot change them skipped: a pair whose segments' bounding boxes lie more than
+    ``pair_gap`` + :data:`_GAP_MARGIN` apart (the closed form's distance, of two points on
+    the segments, is never below that less its rounding) is not measured, and the hull of a
+    cable is clipped only where a box alone leaves a chord longer than ``through_tol`` (the
+    hull only narrows the parameters, :func:`_box_chord`). Poses with a non-finite cable end
+    take every test (comparisons with NaN decide nothing)."""
+    n, m = positions.shape[0], anchors.shape[0]
+    n_boxes = box_centers.shape[0]
+    b = np.empty((m, 3))
+    start = anchors.copy()
+    cable = np.empty((m, 3))
+    low = np.empty((m, 3))
+    high = np.empty((m, 3))
+    la = np.empty(3)
+    lb = np.empty(3)
+    centers = np.empty((n_boxes, 3))
+    axes = np.empty((n_boxes, 3, 3))
+    ap = np.empty(3)
+    for p in range(n):
+        rot, position = rotations[p], positions[p]
+        _pose_cables(anchors, radii, frames, attachments, position, rot, b, start, cable)
+        scale = 1.0
+        finite = True
+        for i in range(m):
+            for k in range(3):
+                u, v = start[i, k], b[i, k]
+                finite = finite and math.isfinite(u) and math.isfinite(v)
+                low[i, k] = min(u, v)
+                high[i, k] = max(u, v)
+                scale = max(scale, abs(u), abs(v))
+        margin = _GAP_MARGIN * scale
+        for q in range(pairs.shape[0]):
+            i, j = pairs[q, 0], pairs[q, 1]
+            touching[p, q] = False
+            if finite:
+                gap2 = 0.0
                 for k in range(3):
-                    la[k] = 0.0
-                    lb[k] = 0.0
-                    for jj in range(3):
-                        la[k] += axes[jj, k] * (start[i, jj] - center[jj])
-                        lb[k] += axes[jj, k] * (b[i, jj] - center[jj])
-                s0, s1 = hull_s0[i], hull_s1[i]
-                for k in range(3):
-                    h = max(box_half[g, k] - through_tol, 0.0)
-                    dk = lb[k] - la[k]
-                    if abs(dk) <= 1e-300:
-                        if abs(la[k]) > h:
-                            s1 = -math.inf
-                        continue
-                    t_lo = (-h - la[k]) / dk
-                    t_hi = (h - la[k]) / dk
-                    s0 = max(s0, min(t_lo, t_hi))
-                    s1 = min(s1, max(t_lo, t_hi))
-                ci = cable[i]
-                length = math.sqrt(ci[0] * ci[0] + ci[1] * ci[1] + ci[2] * ci[2])
-                if max(s1 - s0, 0.0) * length > through_tol:
+                    g = max(low[j, k] - high[i, k], low[i, k] - high[j, k], 0.0)
+                    gap2 += g * g
+                reach = pair_gap[q] + margin
+                if gap2 > reach * reach:
+                    continue
+            touching[p, q] = _segment_distance(start, cable, i, j) < pair_gap[q]
+        for g in range(n_boxes):
+            _box_frame(position, rot, box_centers, box_rotations, g, centers[g], axes[g])
+        for i in range(m):
+            through[p, i] = False
+            if finite:
+                maybe = False
+                for g in range(n_boxes):
+                    chord = _box_chord(
+                        centers[g], axes[g], box_half, g, through_tol, start, b, cable, i,
+                        0.0, 1.0, la, lb,
+                    )  # fmt: skip
+                    maybe = maybe or chord > through_tol
+                if not maybe:
+                    continue
+            h0, h1 = _hull_range(
+                hull_normals, hull_offsets, through_tol, attachments, position, rot, start, i, ap
+            )
+            for g in range(n_boxes):
+                chord = _box_chord(
+                    centers[g], axes[g], box_half, g, through_tol, start, b, cable, i,
+                    h0, h1, la, lb,
+                )  # fmt: skip
+                if chord > through_tol:
                     through[p, i] = True
