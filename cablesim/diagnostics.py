@@ -246,24 +246,43 @@ class RunDiagnostics:
         t = np.asarray(t, dtype=float)
         if t.size == 0:
             return
+        records = np.column_stack(
+            [np.asarray(c, dtype=float) for c in (position, orientation, tension, command)]
+        )
+        m = len(self.cable_names)
+        columns = np.array([0, 3, 7, 7 + m], dtype=np.int64)
+        self._add_records(t, records, columns, position, reference)
+
+    def _add_records(
+        self,
+        t: np.ndarray,
+        records: np.ndarray,
+        columns: np.ndarray,
+        position: np.ndarray,
+        reference: np.ndarray | None,
+    ) -> None:
+        """Evaluate N records, the rows of ``records`` (N, W) float64 whose position,
+        orientation, tension and command (as :meth:`add_rows` takes them) start at the columns
+        ``columns`` (4,) int64 (:func:`~cablesim.diagnostics_kernel.evaluate_block` reads them
+        in place); ``position`` and ``reference`` (N, 3) as :meth:`add_rows` takes them."""
         start = time.thread_time()
         try:
-            self._evaluate(t, position, orientation, tension, command)
+            self._evaluate(t, records, columns)
             self.tracking.add(
                 t, position, np.full((t.size, 3), np.nan) if reference is None else reference
             )
         finally:
             self.cpu_s += time.thread_time() - start
 
-    def _evaluate(self, t: np.ndarray, *columns: np.ndarray) -> None:
-        """Count the conditions of the records at times ``t`` (``columns``: position,
-        orientation, tension, command, as :meth:`add_rows` takes them): by the kernel or the
-        numpy reference (:meth:`_evaluate_numpy`), which fill the same outputs."""
+    def _evaluate(self, t: np.ndarray, records: np.ndarray, columns: np.ndarray) -> None:
+        """Count the conditions of the records at times ``t`` (``records``, ``columns``: as
+        :meth:`_add_records` takes them): by the kernel or the numpy reference
+        (:meth:`_evaluate_numpy`), which fill the same outputs."""
         rows, first, which = self._out_rows, self._out_first, self._out_which
-        contiguous = (np.ascontiguousarray(c, dtype=float) for c in columns)
         self._choice.call(
-            *contiguous, *self._kernel_inputs, rows, first, which, otherwise=self._evaluate_numpy
-        )
+            records, columns, *self._kernel_inputs, rows, first, which,
+            otherwise=self._evaluate_numpy,
+        )  # fmt: skip
         self.records += t.size
         for index, key in enumerate(CONDITIONS):
             n = int(rows[index])
@@ -277,12 +296,7 @@ class RunDiagnostics:
             count.which.update(names[k] for k in np.flatnonzero(which[index, : len(names)]))
 
     def _evaluate_numpy(
-        self,
-        position: np.ndarray,
-        orientation: np.ndarray,
-        tension: np.ndarray,
-        command: np.ndarray,
-        *inputs_and_outputs: Any,
+        self, records: np.ndarray, columns: np.ndarray, *inputs_and_outputs: Any
     ) -> None:
         """The reference evaluation, vectorised over the block with numpy, of the thresholds
         and the interference model this object holds: called with the arguments of
@@ -290,6 +304,10 @@ class RunDiagnostics:
         three (``rows``, ``first``, ``which``; the inputs between are the kernel's copies of
         the thresholds and the model, not read)."""
         rows, first, which = inputs_and_outputs[-3:]
+        a, b, c, e = (int(k) for k in columns)
+        m = len(self.cable_names)
+        position, orientation = records[:, a : a + 3], records[:, b : b + 4]
+        tension, command = records[:, c : c + m], records[:, e : e + m]
         rows[:] = 0
         first[:] = -1
         which[:, :] = False
@@ -334,13 +352,15 @@ class RunDiagnostics:
             a = int(layout.start[i])
             return block[:, a : a + int(layout.width[i])]
 
-        command = column("motor_torque" if program.winch else "tension_command")
-        self.add_rows(
+        command = "motor_torque" if program.winch else "tension_command"
+        names = ("position", "orientation", "tension", command)
+        columns = np.array([int(layout.start[FIELDS.index(name)]) for name in names], np.int64)
+        records = np.ascontiguousarray(block, dtype=float)
+        self._add_records(
             column("t")[:, 0],
+            records,
+            columns,
             column("position"),
-            column("orientation"),
-            column("tension"),
-            command,
             column("reference_position"),
         )
 

@@ -63,10 +63,8 @@ def _hit(
 
 @njit(cache=True)
 def evaluate_block(
-    position: np.ndarray,
-    orientation: np.ndarray,
-    tension: np.ndarray,
-    command: np.ndarray,
+    records: np.ndarray,
+    columns: np.ndarray,
     slack_applies: bool,
     slack_tension: float,
     rating_above: np.ndarray,
@@ -80,8 +78,9 @@ def evaluate_block(
     first: np.ndarray,
     which: np.ndarray,
 ) -> None:  # pragma: no cover - compiled
-    """The conditions of N records: ``position`` [m] (N, 3), ``orientation`` [w, x, y, z]
-    (N, 4), ``tension`` [N] and ``command`` (N, m); the thresholds as
+    """The conditions of N records, the rows of ``records`` (N, W), read in place from the
+    columns that ``columns`` (4,) int64 say they start at: ``position`` [m] (3 columns),
+    ``orientation`` [w, x, y, z] (4), ``tension`` [N] (m) and ``command`` (m); the thresholds as
     :class:`~cablesim.diagnostics.RunDiagnostics` holds them (``rating_above`` (m,): the
     tension above which a cable is over its rating; ``frame_low``/``frame_high`` (d,): the
     frame's box widened by ``FRAME_TOL``, over the task's first d coordinates), ``pair_gap``
@@ -91,7 +90,11 @@ def evaluate_block(
     ``first`` the first such record's index (−1: none), ``which`` (C, W) bool the cables
     (pairs; column 0: the platform) involved. NaN compares false: a NaN tension or command
     counts for nothing."""
-    n, m = tension.shape
+    n, m = records.shape[0], rating_above.shape[0]
+    position = records[:, columns[0] : columns[0] + 3]
+    orientation = records[:, columns[1] : columns[1] + 4]
+    tension = records[:, columns[2] : columns[2] + m]
+    command = records[:, columns[3] : columns[3] + m]
     d = frame_low.shape[0]
     rows[:] = 0
     first[:] = -1
