@@ -115,11 +115,14 @@ class _BlockWriter:
     writing stops the thread and is raised by the next :meth:`put` or by :meth:`close`.
     """
 
+    #: record rows the queue holds at most, in blocks of the loop's size
     _QUEUED_BLOCKS = 16
     #: consecutive blocks of rows a packed recorder's thread takes as one (:meth:`_joined`):
     #: what a block costs the thread once (~0.4 ms at load: the kernels' calls from Python and
     #: numpy's small calls for the payloads, scene, diagnostics and message block) spread over
-    #: 4 blocks' rows, ~1.5 µs less CPU per record; the same messages in the same order
+    #: 4 blocks' rows, ~1.5 µs less CPU per record; the same messages in the same order. They
+    #: are queued together (:meth:`put` holds them until then): the thread wakes once per group
+    #: (~60 µs of its CPU per wake-up on a loaded machine), not once per block
     _JOINED_BLOCKS = 4
 
     def __init__(
@@ -140,20 +143,41 @@ class _BlockWriter:
         from cablesim.recording.recorder import Recorder
 
         self._packed = isinstance(recorder, Recorder)
-        self._queue: queue.Queue[Any] = queue.Queue(self._QUEUED_BLOCKS)
+        # the queue's items: a list of consecutive blocks of rows (one block unless packed), an
+        # (rows, analytic rows) pair, or None (the end)
+        self._queue: queue.Queue[Any] = queue.Queue(
+            max(1, self._QUEUED_BLOCKS // self._JOINED_BLOCKS)
+            if self._packed
+            else self._QUEUED_BLOCKS
+        )
+        self._held: list[Any] = []  # blocks of rows not queued yet (the loop's thread)
         self._error: BaseException | None = None
         self._thread = threading.Thread(target=self._run, name="cablesim-blocks", daemon=True)
         self._thread.start()
 
     def put(self, block: Any, analytic: Any = None) -> None:
         """Queue the record rows ``block``; ``analytic``: the analytic plant's rows of the same
-        periods (logged after each MuJoCo record, as the Python loop logs them)."""
+        periods (logged after each MuJoCo record, as the Python loop logs them). For a packed
+        recorder, blocks without analytic rows are queued :data:`_JOINED_BLOCKS` at a time."""
         self._raise()
-        if block.shape[0]:
-            self._queue.put(block if analytic is None else (block, analytic))
+        if not block.shape[0]:
+            return
+        if analytic is None and self._packed:
+            self._held.append(block)
+            if len(self._held) >= self._JOINED_BLOCKS:
+                self._queue_held()
+            return
+        self._queue_held()
+        self._queue.put([block] if analytic is None else (block, analytic))
+
+    def _queue_held(self) -> None:
+        if self._held:
+            self._queue.put(self._held)
+            self._held = []
 
     def close(self) -> None:
         """Write every block queued, then stop the thread."""
+        self._queue_held()
         self._queue.put(None)
         self._thread.join()
         self._raise()
@@ -164,25 +188,19 @@ class _BlockWriter:
             raise error
 
     def _joined(self) -> Iterator[Any]:
-        """The queued items up to the end mark, in order: for a packed recorder, up to
-        :data:`_JOINED_BLOCKS` consecutive blocks of rows alone (not an analytic pair) joined
-        into one block; the rest as queued."""
+        """The queued items up to the end mark, in order: each group of blocks of rows (up to
+        :data:`_JOINED_BLOCKS` consecutive blocks alone, not an analytic pair) joined into one
+        block; an analytic pair as queued."""
         import numpy as np
 
-        held: list[np.ndarray] = []
         while True:
             item = self._queue.get()
-            if item is not None and self._packed and not isinstance(item, tuple):
-                held.append(item)
-                if len(held) < self._JOINED_BLOCKS:
-                    continue
-            if held:
-                yield held[0] if len(held) == 1 else np.concatenate(held)
-                held = []
             if item is None:
                 return
-            if isinstance(item, tuple) or not self._packed:
+            if isinstance(item, tuple):
                 yield item
+            else:
+                yield item[0] if len(item) == 1 else np.concatenate(item)
 
     def _run(self) -> None:
         for block in self._joined():
