@@ -15,6 +15,8 @@ from cablesim.scenario import load_scenario
 REPO = Path(__file__).resolve().parents[1]
 #: 1.3 s at 1 kHz: 1301 record rows, five blocks and a part, not a whole number of joined groups
 DURATION = 1.3
+#: groups of blocks besides the writer's own: one full group of 4 and a part
+GROUPS = (4,)
 
 
 def _log(path: Path) -> tuple[list[tuple[str, int, int, int, bytes]], list[tuple[int, ...]]]:
@@ -43,20 +45,21 @@ def test_joined_blocks_log_what_single_blocks_log(
     recording = scenario.file.recording.model_copy(update={"scene": True, "encoding": encoding})
     scenario = replace(scenario, file=scenario.file.model_copy(update={"recording": recording}))
     logs = {}
-    for joined in (1, compiled_loop._BlockWriter._JOINED_BLOCKS):
+    for joined in (1, *GROUPS, compiled_loop._BlockWriter._JOINED_BLOCKS):
         monkeypatch.setattr(compiled_loop._BlockWriter, "_JOINED_BLOCKS", joined)
         result = run_scenario(
             scenario, tmp_path / str(joined), quiet=True, duration=DURATION, engine="compiled"
         )
         assert result.status == "completed"
         logs[joined] = (_log(result.path), result.summary["diagnostics"])
-    (single, single_diagnostics), (joined, joined_diagnostics) = logs.values()
+    (single, single_diagnostics), *others = logs.values()
     assert compiled_loop._BlockWriter._JOINED_BLOCKS > 1  # else the test compares nothing
     messages, chunks = single
     assert len(messages) > 1300 and len(chunks) > 1  # every record, the scene, several chunks
     assert {topic for topic, *_ in messages} >= {"/cablesim/state", "/cablesim/scene"}
-    assert joined == single
-    # the run's diagnostics see every row, in the same order (their own CPU time aside)
-    for diagnostics in (joined_diagnostics, single_diagnostics):
-        diagnostics.pop("cpu_time_s")
-    assert joined_diagnostics == single_diagnostics
+    single_diagnostics.pop("cpu_time_s")
+    for joined, joined_diagnostics in others:
+        assert joined == single
+        # the run's diagnostics see every row, in the same order (their own CPU time aside)
+        joined_diagnostics.pop("cpu_time_s")
+        assert joined_diagnostics == single_diagnostics

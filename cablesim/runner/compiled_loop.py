@@ -115,15 +115,17 @@ class _BlockWriter:
     writing stops the thread and is raised by the next :meth:`put` or by :meth:`close`.
     """
 
-    #: record rows the queue holds at most, in blocks of the loop's size
-    _QUEUED_BLOCKS = 16
+    #: record rows the queue holds at most, in blocks of the loop's size (two groups of
+    #: :data:`_JOINED_BLOCKS` for a packed recorder)
+    _QUEUED_BLOCKS = 32
     #: consecutive blocks of rows a packed recorder's thread takes as one (:meth:`_joined`):
-    #: what a block costs the thread once (~0.4 ms at load: the kernels' calls from Python and
-    #: numpy's small calls for the payloads, scene, diagnostics and message block) spread over
-    #: 4 blocks' rows, ~1.5 µs less CPU per record; the same messages in the same order. They
-    #: are queued together (:meth:`put` holds them until then): the thread wakes once per group
-    #: (~60 µs of its CPU per wake-up on a loaded machine), not once per block
-    _JOINED_BLOCKS = 4
+    #: what a group costs the thread once (the wake-up, the kernels' calls from Python and
+    #: numpy's small calls for the payloads, scene, diagnostics and message block, ~0.4 ms at
+    #: load, more on a loaded machine) spread over its rows; the same messages in the same
+    #: order. 16 blocks (4096 rows at 256): ~0.5 µs less of the thread's CPU per record than 4
+    #: on the 8-cable KNTU robot at load ~6 (``tools/run_parts.py``). A group is queued whole
+    #: (:meth:`put` holds its blocks until then), so the thread wakes once per group
+    _JOINED_BLOCKS = 16
 
     def __init__(
         self,
