@@ -220,20 +220,26 @@ def test_contacts_kernel_finds_what_the_distances_say(name: str) -> None:
     rotations = rotations_from_quaternions(rng.normal(size=(n, 4)))
     positions[7, 1] = np.nan  # a non-finite pose takes every test
     m, n_pairs = len(model.anchors), len(model.pairs)
-    distance, through = np.empty((n, n_pairs)), np.empty((n, m), dtype=np.bool_)
-    check_block(*model.kernel_arguments(), positions, rotations, distance, through)
-    assert through.any() and not through.all()  # both outcomes occur
-    gaps = [
-        distance[rng.integers(n)],  # exactly the distances of one pose
-        np.nanmedian(distance, axis=0),
-        model.contact_distances(),  # the cables' own: touching is rare
-    ]
-    for gap in gaps:
-        touching = np.empty((n, n_pairs), dtype=np.bool_)
-        passing = np.empty((n, m), dtype=np.bool_)
-        contacts_block(*model.kernel_arguments(), positions, rotations, gap, touching, passing)
-        assert (touching == (distance < gap)).all()
-        assert (passing == through).all()
+    arguments = model.kernel_arguments()
+    # the model's own through tolerance, and ones the size of the chords found (then some
+    # chords are just above it and some just below: what the box-first skip must not change)
+    for tol in (arguments[-1], 0.05 * scale, 0.2 * scale):
+        inputs = (*arguments[:-1], tol)
+        distance, through = np.empty((n, n_pairs)), np.empty((n, m), dtype=np.bool_)
+        check_block(*inputs, positions, rotations, distance, through)
+        if tol == arguments[-1]:
+            assert through.any() and not through.all()  # both outcomes occur
+        gaps = [
+            distance[rng.integers(n)],  # exactly the distances of one pose
+            np.nanmedian(distance, axis=0),
+            model.contact_distances(),  # the cables' own: touching is rare
+        ]
+        for gap in gaps:
+            touching = np.empty((n, n_pairs), dtype=np.bool_)
+            passing = np.empty((n, m), dtype=np.bool_)
+            contacts_block(*inputs, positions, rotations, gap, touching, passing)
+            assert (touching == (distance < gap)).all()
+            assert (passing == through).all()
     assert (distance < gaps[1]).any() and not (distance < gaps[1]).all()
 
 
