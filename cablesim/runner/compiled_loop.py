@@ -115,9 +115,10 @@ class _BlockWriter:
     writing stops the thread and is raised by the next :meth:`put` or by :meth:`close`.
     """
 
-    #: record rows the queue holds at most, in blocks of the loop's size (two groups of
-    #: :data:`_JOINED_BLOCKS` for a packed recorder)
-    _QUEUED_BLOCKS = 32
+    #: blocks of rows the queue holds at most (a recorder that publishes each message)
+    _QUEUED_BLOCKS = 16
+    #: groups of :data:`_JOINED_BLOCKS` blocks the queue holds at most (a packed recorder)
+    _QUEUED_GROUPS = 2
     #: consecutive blocks of rows a packed recorder's thread takes as one (:meth:`_joined`):
     #: what a group costs the thread once (the wake-up, the kernels' calls from Python and
     #: numpy's small calls for the payloads, scene, diagnostics and message block, ~0.4 ms at
@@ -148,9 +149,7 @@ class _BlockWriter:
         # the queue's items: a list of consecutive blocks of rows (one block unless packed), an
         # (rows, analytic rows) pair, or None (the end)
         self._queue: queue.Queue[Any] = queue.Queue(
-            max(1, self._QUEUED_BLOCKS // self._JOINED_BLOCKS)
-            if self._packed
-            else self._QUEUED_BLOCKS
+            self._QUEUED_GROUPS if self._packed else self._QUEUED_BLOCKS
         )
         self._held: list[Any] = []  # blocks of rows not queued yet (the loop's thread)
         self._error: BaseException | None = None
