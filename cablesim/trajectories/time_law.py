@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
+from typing import Any
 
 import numpy as np
 
@@ -93,21 +94,21 @@ class QuinticTimeLaw(TimeLaw):
     """
 
     def _inside(self, tau: float) -> tuple[float, float, float]:
-        T = self.duration
-        t2 = tau * tau
-        s = t2 * tau * (10.0 + tau * (-15.0 + 6.0 * tau))
-        sd = t2 * (30.0 + tau * (-60.0 + 30.0 * tau)) / T
-        sdd = tau * (60.0 + tau * (-180.0 + 120.0 * tau)) / (T * T)
-        return s, sd, sdd
+        return _quintic(tau, self.duration)
 
     def _inside_many(self, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        # _inside's operations in its order, on arrays
-        T = self.duration
-        t2 = tau * tau
-        s = t2 * tau * (10.0 + tau * (-15.0 + 6.0 * tau))
-        sd = t2 * (30.0 + tau * (-60.0 + 30.0 * tau)) / T
-        sdd = tau * (60.0 + tau * (-180.0 + 120.0 * tau)) / (T * T)
-        return s, sd, sdd
+        return _quintic(tau, self.duration)
+
+
+def _quintic(tau: Any, T: float) -> tuple[Any, Any, Any]:
+    """(s, ṡ, s̈) of the quintic law of duration ``T`` [s] at normalised time ``tau``: a float
+    or an array of them (the same operations in the same order, so a batch equals the instants
+    bit for bit)."""
+    t2 = tau * tau
+    s = t2 * tau * (10.0 + tau * (-15.0 + 6.0 * tau))
+    sd = t2 * (30.0 + tau * (-60.0 + 30.0 * tau)) / T
+    sdd = tau * (60.0 + tau * (-180.0 + 120.0 * tau)) / (T * T)
+    return s, sd, sdd
 
 
 class LSPBTimeLaw(TimeLaw):
