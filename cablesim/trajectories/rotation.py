@@ -9,6 +9,7 @@ about world z (planar robots), or a quaternion, shape (4,), normalised on input.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -18,6 +19,7 @@ __all__ = [
     "FixedAxisRotation",
     "Orientation",
     "as_quaternion",
+    "hamilton",
     "is_yaw",
     "quat_conjugate",
     "quat_multiply",
@@ -45,13 +47,20 @@ def quat_multiply(p: ArrayLike, q: ArrayLike) -> np.ndarray:
     """Hamilton product p ⊗ q of quaternions [w, x, y, z], shape (4,)."""
     pw, px, py, pz = (float(v) for v in np.asarray(p))
     qw, qx, qy, qz = (float(v) for v in np.asarray(q))
-    return np.array(
-        (
-            pw * qw - px * qx - py * qy - pz * qz,
-            pw * qx + px * qw + py * qz - pz * qy,
-            pw * qy - px * qz + py * qw + pz * qx,
-            pw * qz + px * qy - py * qx + pz * qw,
-        )
+    return np.array(hamilton((pw, px, py, pz), (qw, qx, qy, qz)))
+
+
+def hamilton(p: tuple[Any, Any, Any, Any], q: tuple[Any, Any, Any, Any]) -> tuple[Any, ...]:
+    """The components (w, x, y, z) of the Hamilton product p ⊗ q, from the components of p and
+    q: floats, or arrays of one shape (n quaternions at once, the same operations in the same
+    order, so a batch equals its instants bit for bit)."""
+    pw, px, py, pz = p
+    qw, qx, qy, qz = q
+    return (
+        pw * qw - px * qx - py * qy - pz * qz,
+        pw * qx + px * qw + py * qz - pz * qy,
+        pw * qy - px * qz + py * qw + pz * qx,
+        pw * qz + px * qy - py * qx + pz * qw,
     )
 
 
@@ -170,15 +179,7 @@ class FixedAxisRotation:
         c, sn = math.cos(half), math.sin(half)
         ax, ay, az = self.axis
         w0, x0, y0, z0 = self.start
-        ux, uy, uz = sn * ax, sn * ay, sn * az
-        q = np.array(
-            (
-                c * w0 - ux * x0 - uy * y0 - uz * z0,
-                c * x0 + ux * w0 + uy * z0 - uz * y0,
-                c * y0 - ux * z0 + uy * w0 + uz * x0,
-                c * z0 + ux * y0 - uy * x0 + uz * w0,
-            )
-        )
+        q = np.array(hamilton((c, sn * ax, sn * ay, sn * az), (w0, x0, y0, z0)))
         return q, yaw
 
     @property
@@ -217,12 +218,7 @@ class FixedAxisRotation:
         c, sn = np.cos(half), np.sin(half)
         ax, ay, az = (float(v) for v in self.axis)
         w0, x0, y0, z0 = (float(v) for v in self.start)
-        ux, uy, uz = sn * ax, sn * ay, sn * az
-        q = np.empty((n, 4))
-        q[:, 0] = c * w0 - ux * x0 - uy * y0 - uz * z0
-        q[:, 1] = c * x0 + ux * w0 + uy * z0 - uz * y0
-        q[:, 2] = c * y0 - ux * z0 + uy * w0 + uz * x0
-        q[:, 3] = c * z0 + ux * y0 - uy * x0 + uz * w0
+        q = np.column_stack(hamilton((c, sn * ax, sn * ay, sn * az), (w0, x0, y0, z0)))
         w = (sd * self.angle)[:, None] * self.axis
         al = (sdd * self.angle)[:, None] * self.axis
         return q, w, al, yaw

@@ -40,6 +40,7 @@ from cablesim.trajectories.rotation import (
     ZERO3,
     Orientation,
     as_quaternion,
+    hamilton,
     is_yaw,
     quat_conjugate,
     quat_multiply,
@@ -321,12 +322,8 @@ def rotation_from_log(
 
 
 def _cross_many(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """:func:`_cross` of rows: a × b, each (n, 3)."""
-    out = np.empty(a.shape)
-    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
-    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
-    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
-    return out
+    """:func:`_cross` of rows: a × b, each (n, 3) (its formula on the columns)."""
+    return np.array(_cross(a.T, b.T)).T
 
 
 def rotations_from_log(
@@ -342,12 +339,7 @@ def rotations_from_log(
         k = np.where(theta > 0.0, np.sin(half) / theta, 0.5)
     # q_ref ⊗ (cos(θ/2), k·r), as quat_multiply
     pw, px, py, pz = (float(v) for v in q_ref)
-    qw, qx, qy, qz = np.cos(half), k * r0, k * r1, k * r2
-    q = np.empty((r.shape[0], 4))
-    q[:, 0] = pw * qw - px * qx - py * qy - pz * qz
-    q[:, 1] = pw * qx + px * qw + py * qz - pz * qy
-    q[:, 2] = pw * qy - px * qz + py * qw + pz * qx
-    q[:, 3] = pw * qz + px * qy - py * qx + pz * qw
+    q = np.column_stack(hamilton((pw, px, py, pz), (np.cos(half), k * r0, k * r1, k * r2)))
     rxv = _cross_many(r, rd)
     rxrxv = _cross_many(r, rxv)
     rxa = _cross_many(r, rdd)
@@ -362,17 +354,8 @@ def rotations_from_log(
 
 
 def _rotate_many(q: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """:func:`_rotate` of rows: R(q)·v for v (n, 3)."""
-    w, x, y, z = (float(c) for c in q)
-    v0, v1, v2 = v[:, 0], v[:, 1], v[:, 2]
-    tx = 2.0 * (y * v2 - z * v1)
-    ty = 2.0 * (z * v0 - x * v2)
-    tz = 2.0 * (x * v1 - y * v0)
-    out = np.empty(v.shape)
-    out[:, 0] = v0 + w * tx + (y * tz - z * ty)
-    out[:, 1] = v1 + w * ty + (z * tx - x * tz)
-    out[:, 2] = v2 + w * tz + (x * ty - y * tx)
-    return out
+    """:func:`_rotate` of rows: R(q)·v for v (n, 3) (its formula on the columns)."""
+    return _rotate(q, v.T).T
 
 
 def _rotate(q: np.ndarray, v: _Vector3) -> np.ndarray:
