@@ -8,6 +8,7 @@ them at collection time, and take the fixtures otherwise.
 
 from __future__ import annotations
 
+import os
 import sys
 from collections.abc import Mapping
 from pathlib import Path
@@ -93,16 +94,39 @@ def spool_cable_force(robot: Any) -> np.ndarray:
     return want
 
 
+def _first_chunks(slow: list[pytest.Item], fast: list[pytest.Item], workers: int) -> list[Any]:
+    """The order for xdist's load scheduling on ``workers`` workers: it hands each worker one
+    run of consecutive tests first (``len(items) // workers // 4`` of them, xdist 3's
+    ``LoadScheduling.schedule``) and the rest as they finish. The slow tests are dealt to those
+    runs in turn, in their order (so the long compiles of both halves start at once), fast
+    tests fill each run, in order; slow tests that do not fit come next, then the other fast
+    ones."""
+    size = max((len(slow) + len(fast)) // workers // 4, 2)
+    runs: list[list[pytest.Item]] = [slow[w::workers][:size] for w in range(workers)]
+    rest = [item for w in range(workers) for item in slow[w::workers][size:]]
+    queue = iter(fast)
+    for run in runs:
+        run.extend(item for _, item in zip(range(size - len(run)), queue, strict=False))
+    return [item for run in runs for item in run] + rest + list(queue)
+
+
 @pytest.hookimpl(trylast=True)
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
-    """The tests marked ``slow`` first, in their collection order, then the others: under ``-n``
-    (xdist's load scheduling hands each worker the next tests as it finishes) the long ones start
-    early and the short ones fill in at the end, instead of one worker running a long test alone
-    after the other has run out of work. The other tests keep their order, so that those which
-    run the compiled loop on a cold kernel cache still come after the kernel tests that compile
-    it. Last of the hooks, so that pytest's grouping of the tests that share a module-scoped
-    fixture holds within each part (the sort is stable)."""
+    """The tests marked ``slow`` first, in their collection order, then the others: the long
+    ones start early and the short ones fill in at the end, instead of one worker running a long
+    test alone after the other has run out of work. Under ``-n`` (xdist's load scheduling,
+    which gives each worker a run of consecutive tests first) the slow tests are shared among
+    the workers' first runs (:func:`_first_chunks`): in one run, one worker would take them all
+    (a module-scoped fixture of slow tests is then set up on each worker).
+    The other tests keep their order, so that those which run the compiled loop on a cold
+    kernel cache still come after the kernel tests that compile it. Last of the hooks, so that
+    pytest's grouping of the tests that share a module-scoped fixture holds within each part
+    (the sort is stable)."""
     items.sort(key=lambda item: item.get_closest_marker("slow") is None)
+    workers = int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1"))
+    if workers > 1:
+        slow = [item for item in items if item.get_closest_marker("slow") is not None]
+        items[:] = _first_chunks(slow, items[len(slow) :], workers)
 
 
 @pytest.fixture(scope="session")

@@ -467,6 +467,7 @@ def test_compare_logs_the_analytic_plant(tmp_path: Path) -> None:
         assert np.max(np.abs(np.subtract(a["position"], b["position"]))) < STATIC_TOL
 
 
+@pytest.mark.slow  # compiles the loop of kntu_static100 on a cold kernel cache (~70 s in CI)
 def test_python_api_summary(tmp_path: Path) -> None:
     from cablesim.runner import run_scenario
 

@@ -42,15 +42,19 @@ def _tolerance(robot: str) -> float:
 
 
 #: scenarios whose comparison took over 8 s in the full suite (2 workers on 2 shared cores, cold
-#: kernel cache: 20-104 s, most of it compiling the loop with its plant): marked slow, so that
+#: kernel cache: 20-156 s, most of it compiling the loop with its plant): marked slow, so that
 #: the quick loop (``-m "not slow"``) keeps the others and the full suite starts them first
 SLOW_SCENARIOS = {
     "kntu_lspb_pinv",
+    "kntu_lspb_qp",
+    "kntu_freefall",
     "caroca_pulleys_pick_and_place",
     "cddr_scara_figure_eight",
+    "cogiro_suspended_move",
     "trevisani2006_circle_slack",
     "skycam4_circle",
     "khosravi2011_pose_target",
+    "khosravi2011_setpoint",
 }
 
 

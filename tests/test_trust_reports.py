@@ -257,6 +257,7 @@ def test_settling_metrics_of_a_first_order_decay() -> None:
     assert held == {"final_position_error_m": 0.0, "settling_time_s": None}
 
 
+@pytest.mark.slow  # a sweep process that compiles its case's loop (~110 s in CI, cold cache)
 def test_sweep_of_a_step_reports_errors_after_the_reference_settles(tmp_path: Path) -> None:
     """Every case's ``max_position_error_m`` of a step is the step itself (0.1414 m): the table
     now also has the final error and the settling time, against the closed loop's own."""
