@@ -68,18 +68,18 @@ def plant_block(controller: int, plant: int, args: tuple[Any, ...]) -> Any:
     time [s]. Returns (status, the period it stopped at, rows written, the controller's error
     code or 0)."""
     (
-        plant_params,
-        controller_params,
-        trajectory_params,
-        st,
-        ref,
-        out,
-        u,
-        y,
-        clock,
-        records,
-        start,
-        width,
+        plant_params_,
+        controller_params_,
+        trajectory_params_,
+        st_,
+        ref_,
+        out_,
+        u_,
+        y_,
+        clock_,
+        records_,
+        start_,
+        width_,
         k0,
         k1,
         n,
@@ -87,7 +87,21 @@ def plant_block(controller: int, plant: int, args: tuple[Any, ...]) -> Any:
         z0,
         rtol,
         atol,
-    ) = borrowed(args)  # no reference counting inside the block: the caller holds the arrays
+    ) = args
+    # no reference counting inside the block: the caller holds the arrays (each part borrowed
+    # on its own, as the loop's)
+    plant_params = borrowed(plant_params_)
+    controller_params = borrowed(controller_params_)
+    trajectory_params = borrowed(trajectory_params_)
+    st = borrowed(st_)
+    ref = borrowed(ref_)
+    out = borrowed(out_)
+    u = borrowed(u_)
+    y = borrowed(y_)
+    clock = borrowed(clock_)
+    records = borrowed(records_)
+    start = borrowed(start_)
+    width = borrowed(width_)
     literally(controller)
     literally(plant)
     row = 0

@@ -126,9 +126,10 @@ class RecordLayout(NamedTuple):
 
 
 @njit(cache=True)
-def _put(row: np.ndarray, start: np.ndarray, width: np.ndarray, i: int, values: np.ndarray) -> None:
-    s = start[i]
-    for j in range(width[i]):
+def _put(row: np.ndarray, s: int, w: int, values: np.ndarray) -> None:
+    # columns s … s + w − 1 of ``row``; the caller reads s and w from the layout (a literal
+    # field index here would compile one copy of this per field)
+    for j in range(w):
         row[s + j] = values[j]
 
 
@@ -146,24 +147,24 @@ def _write_row(
     out: Any,
 ) -> None:
     row[start[0]] = t
-    _put(row, start, width, 1, st.position)
-    _put(row, start, width, 2, st.orientation)
-    _put(row, start, width, 3, st.linear_velocity)
-    _put(row, start, width, 4, st.angular_velocity)
-    _put(row, start, width, 5, ref_pos)
-    _put(row, start, width, 6, ref.orientation)
-    _put(row, start, width, 7, st.cable_length)
-    _put(row, start, width, 8, st.cable_rest_length)
-    _put(row, start, width, 9, tension)
-    _put(row, start, width, 10, out.tension_command)
+    _put(row, start[1], width[1], st.position)
+    _put(row, start[2], width[2], st.orientation)
+    _put(row, start[3], width[3], st.linear_velocity)
+    _put(row, start[4], width[4], st.angular_velocity)
+    _put(row, start[5], width[5], ref_pos)
+    _put(row, start[6], width[6], ref.orientation)
+    _put(row, start[7], width[7], st.cable_length)
+    _put(row, start[8], width[8], st.cable_rest_length)
+    _put(row, start[9], width[9], tension)
+    _put(row, start[10], width[10], out.tension_command)
     row[start[11]] = float(out.status[0])
-    _put(row, start, width, 12, st.task_position)
-    _put(row, start, width, 13, task_ref)
-    _put(row, start, width, 14, st.motor_angle)
-    _put(row, start, width, 15, st.motor_velocity)
-    _put(row, start, width, 16, out.command)
-    _put(row, start, width, 17, st.passive_joint_angle)
-    _put(row, start, width, 18, st.passive_joint_velocity)
+    _put(row, start[12], width[12], st.task_position)
+    _put(row, start[13], width[13], task_ref)
+    _put(row, start[14], width[14], st.motor_angle)
+    _put(row, start[15], width[15], st.motor_velocity)
+    _put(row, start[16], width[16], out.command)
+    _put(row, start[17], width[17], st.passive_joint_angle)
+    _put(row, start[18], width[18], st.passive_joint_velocity)
 
 
 @njit(cache=True)
@@ -253,21 +254,21 @@ def run_block(controller: int, hook: int, drive: int, args: tuple[Any, ...]) -> 
         0).
     """
     (
-        rp,
-        hook_params,
-        controller_params,
-        trajectory_params,
-        st,
-        ref,
-        out,
-        applied,
-        records,
-        start,
-        width,
-        stats,
-        warnings0,
-        bad_warnings,
-        clock,
+        rp_,
+        hook_params_,
+        controller_params_,
+        trajectory_params_,
+        st_,
+        ref_,
+        out_,
+        applied_,
+        records_,
+        start_,
+        width_,
+        stats_,
+        warnings0_,
+        bad_warnings_,
+        clock_,
         k0,
         k1,
         n,
@@ -277,8 +278,26 @@ def run_block(controller: int, hook: int, drive: int, args: tuple[Any, ...]) -> 
         timestep,
         z0,
         winch,
-        state_tension,
-    ) = borrowed(args)  # no reference counting inside the block: the caller holds the arrays
+        state_tension_,
+    ) = args
+    # no reference counting inside the block: the caller holds the arrays (each part borrowed
+    # on its own: borrowing the whole tuple at once compiles ~10 s longer, for the same code)
+    rp = borrowed(rp_)
+    hook_params = borrowed(hook_params_)
+    controller_params = borrowed(controller_params_)
+    trajectory_params = borrowed(trajectory_params_)
+    st = borrowed(st_)
+    ref = borrowed(ref_)
+    out = borrowed(out_)
+    applied = borrowed(applied_)
+    records = borrowed(records_)
+    start = borrowed(start_)
+    width = borrowed(width_)
+    stats = borrowed(stats_)
+    warnings0 = borrowed(warnings0_)
+    bad_warnings = borrowed(bad_warnings_)
+    clock = borrowed(clock_)
+    state_tension = borrowed(state_tension_)
     literally(controller)
     literally(hook)
     literally(drive)
