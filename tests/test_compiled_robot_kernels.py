@@ -7,11 +7,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from cablesim.compiled.linalg import solve_in_place
 from cablesim.compiled.loop import LOOP_RUNNING
-from cablesim.compiled.robot_kernels import _inverse
+from cablesim.compiled.robot_kernels import _free_platform_solve, _inverse, _solve_right
 from cablesim.runner import compile_program, prepare_run
 from cablesim.scenario import load_scenario
 
+#: x a = b solved by partial pivoting against LAPACK (numpy) on a rotation block: condition 1,
+#: ~1e-16 per operation over ~20 operations an entry (as tests/test_compiled_linalg.py)
+SOLVE_RTOL = 1e-12
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 #: one scenario per drive: elastic winches, rigid pulleys, slack-capable spools, force-driven
 #: cables with the cable-inertia hook. Each is a seed scenario, so the loop's machine code these
@@ -85,3 +89,74 @@ def test_small_inverses_are_inverses() -> None:
             inverse = np.full((6, 6), np.nan)
             _inverse(a, n, inverse)
             np.testing.assert_allclose(inverse[:n, :n] @ a, np.eye(n), atol=1e-12)
+
+
+def _bits(a: np.ndarray) -> np.ndarray:
+    return np.ascontiguousarray(a).view(np.int64)
+
+
+def _whole_elimination(b: np.ndarray, a: np.ndarray) -> np.ndarray:
+    # x a = b by the elimination of every column of aᵀ (what _solve_right does without the split)
+    x = b.copy()
+    solve_in_place(a.T.copy(), a.shape[0], x.T)
+    return x
+
+
+def _free_platform_jacobian(rng: np.random.Generator) -> np.ndarray:
+    # [[I₃, 0], [0, R]]: a free joint's task Jacobian at its body's origin (R a rotation)
+    q = rng.normal(size=4)
+    w, x, y, z = q / np.linalg.norm(q)
+    rot = np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+    jt = np.zeros((6, 6))
+    jt[:3, :3] = np.eye(3)
+    jt[3:, 3:] = rot
+    return jt
+
+
+def test_the_free_platform_split_changes_no_bit() -> None:
+    """The cable Jacobian of a free platform solved by eliminating its rotation block alone is
+    the whole elimination's bit for bit, zeros' signs included, and LAPACK's to round-off; right-
+    hand sides with a zero where the split would change a sign bit (−0.0 in the rotation columns,
+    a zero in the translation columns), or a non-finite value, take the whole elimination."""
+    rng = np.random.default_rng(5)
+    split = 0
+    for case in range(400):
+        jt = _free_platform_jacobian(rng)
+        b = rng.normal(size=(8, 6))
+        if case % 4 == 1:
+            b[rng.integers(8), 3 + rng.integers(3)] = -0.0  # would become +0.0 under the split
+            b[:, :3] = -np.abs(b[:, :3])  # negative products: 0.0 · b = −0.0
+        elif case % 4 == 2:
+            b[rng.integers(8), rng.integers(3)] = rng.choice([0.0, -0.0])
+        elif case % 4 == 3:
+            b[rng.integers(8), rng.integers(6)] = rng.choice([np.inf, -np.inf, np.nan])
+        split += bool(_free_platform_solve(b, jt, 6, 8, np.zeros((8, 6))))
+        x = np.zeros((8, 6))
+        _solve_right(b, jt, 6, 8, x, np.zeros((6, 6)))
+        expected = _whole_elimination(b, jt)
+        assert np.array_equal(_bits(x), _bits(expected)), case
+        if np.isfinite(b).all():
+            lapack = np.linalg.solve(jt.T, b.T).T
+            np.testing.assert_allclose(x, lapack, rtol=0, atol=SOLVE_RTOL)
+    assert split == 100  # the plain cases: the split is taken there and only there
+
+
+def test_the_split_needs_the_exact_structure() -> None:
+    # a −0.0 or a tiny coupling off the blocks, or a diagonal not exactly 1: the whole elimination
+    rng = np.random.default_rng(9)
+    b = rng.normal(size=(8, 6))
+    jt = _free_platform_jacobian(rng)
+    assert _free_platform_solve(b, jt, 6, 8, np.zeros((8, 6)))
+    for i, j, v in ((0, 4, -0.0), (4, 1, 1e-300), (1, 1, 1.0 + 2e-16), (2, 0, -0.0)):
+        bent = jt.copy()
+        bent[i, j] = v
+        assert not _free_platform_solve(b, bent, 6, 8, np.zeros((8, 6))), (i, j, v)
+        x = np.zeros((8, 6))
+        _solve_right(b, bent, 6, 8, x, np.zeros((6, 6)))
+        assert np.array_equal(_bits(x), _bits(_whole_elimination(b, bent))), (i, j, v)

@@ -283,6 +283,105 @@ def _inverse(a: np.ndarray, n: int, out: np.ndarray) -> None:
     out[:n, :n] = np.linalg.inv(np.ascontiguousarray(a[:n, :n]))
 
 
+@njit(cache=True, inline="always")
+def _positive_zero(v: float) -> bool:
+    """Whether ``v`` is +0.0 (not −0.0)."""
+    return v == 0.0 and math.copysign(1.0, v) > 0.0
+
+
+@njit(cache=True)
+def _free_platform_solve(b: np.ndarray, a: np.ndarray, n: int, rows: int, x: np.ndarray) -> bool:
+    """x[:rows] = b[:rows] a[:n, :n]⁻¹ as :func:`_solve_right`'s elimination of every column of
+    aᵀ gives it, bit for bit, by the elimination of a's last three columns alone, where that
+    is exact; returns False (x partly written) where it is not.
+
+    It is exact when n = 6, a = [[I₃, 0], [0, B]] exactly (ones on the diagonal, every zero
+    +0.0: the task Jacobian of a free platform whose centre is its body's origin), b is finite,
+    its first three columns hold no zero and its last three no −0.0, and the solution is
+    finite. The whole elimination's steps k < 3 then take no pivot (every |a[i, k]| is 0 < 1),
+    their multipliers are +0.0 and each of their updates subtracts a ±0.0 product from a
+    nonzero or +0.0 value (no change); its back substitution of rows i < 3 subtracts ±0.0
+    products from b[:, i] (nonzero) and divides by 1.0 (no change either). What is left is
+    x[:, :3] = b[:, :3] and the elimination of Bᵀ on b[:, 3:]: the operations of
+    :func:`cablesim.compiled.linalg.solve_in_place` (partial pivoting, rows swapped whole) in
+    their order, Bᵀ's factors and each right-hand side held in scalars."""
+    if n != 6:
+        return False
+    for i in range(3):
+        if a[i, i] != 1.0:
+            return False
+        for j in range(6):
+            if j != i and not (_positive_zero(a[i, j]) and _positive_zero(a[j, i])):
+                return False
+    # Bᵀ, row by row
+    u00, u01, u02 = a[3, 3], a[4, 3], a[5, 3]
+    u10, u11, u12 = a[3, 4], a[4, 4], a[5, 4]
+    u20, u21, u22 = a[3, 5], a[4, 5], a[5, 5]
+    # step 0: the pivot row of column 0 (the first largest), swapped to row 0
+    p0 = 0
+    big = abs(u00)
+    if abs(u10) > big:
+        big = abs(u10)
+        p0 = 1
+    if abs(u20) > big:
+        p0 = 2
+    if p0 == 1:
+        u00, u01, u02, u10, u11, u12 = u10, u11, u12, u00, u01, u02
+    elif p0 == 2:
+        u00, u01, u02, u20, u21, u22 = u20, u21, u22, u00, u01, u02
+    f10 = u10 / u00
+    u11 -= f10 * u01
+    u12 -= f10 * u02
+    f20 = u20 / u00
+    u21 -= f20 * u01
+    u22 -= f20 * u02
+    # step 1: column 1's pivot among rows 1 and 2
+    p1 = 2 if abs(u21) > abs(u11) else 1
+    if p1 == 2:
+        u11, u12, u21, u22 = u21, u22, u11, u12
+    f21 = u21 / u11
+    u22 -= f21 * u12
+    for r in range(rows):
+        t0, t1, t2 = b[r, 0], b[r, 1], b[r, 2]
+        c0, c1, c2 = b[r, 3], b[r, 4], b[r, 5]
+        if t0 == 0.0 or t1 == 0.0 or t2 == 0.0:
+            return False
+        if (
+            (c0 == 0.0 and not _positive_zero(c0))
+            or (c1 == 0.0 and not _positive_zero(c1))
+            or (c2 == 0.0 and not _positive_zero(c2))
+        ):
+            return False
+        if not (
+            math.isfinite(t0 + t1 + t2)
+            and math.isfinite(c0)
+            and math.isfinite(c1)
+            and math.isfinite(c2)
+        ):
+            return False
+        if p0 == 1:
+            c0, c1 = c1, c0
+        elif p0 == 2:
+            c0, c2 = c2, c0
+        c1 -= f10 * c0
+        c2 -= f20 * c0
+        if p1 == 2:
+            c1, c2 = c2, c1
+        c2 -= f21 * c1
+        c2 = c2 / u22
+        c1 = (c1 - u12 * c2) / u11
+        c0 = ((c0 - u01 * c1) - u02 * c2) / u00
+        if not (math.isfinite(c0) and math.isfinite(c1) and math.isfinite(c2)):
+            return False
+        x[r, 0] = t0
+        x[r, 1] = t1
+        x[r, 2] = t2
+        x[r, 3] = c0
+        x[r, 4] = c1
+        x[r, 5] = c2
+    return True
+
+
 @njit(cache=True)
 def _solve_right(
     b: np.ndarray, a: np.ndarray, n: int, rows: int, x: np.ndarray, lu: np.ndarray
@@ -290,7 +389,10 @@ def _solve_right(
     """x[:rows] = b[:rows] a[:n, :n]⁻¹ (x a = b, row by row), as ``np.linalg.solve(a.T, b.T).T``
     computes it: aᵀ xᵀ = bᵀ by :func:`cablesim.compiled.linalg.solve_in_place` on a copy of aᵀ
     in ``lu`` (≥ n×n, overwritten) and the transposed view of ``x``; no LAPACK call, no
-    allocation."""
+    allocation. A free platform's task Jacobian takes the same operations' shortcut of
+    :func:`_free_platform_solve` where it is exact."""
+    if _free_platform_solve(b, a, n, rows, x):
+        return
     for i in range(n):
         for j in range(n):
             lu[i, j] = a[j, i]  # aᵀ
