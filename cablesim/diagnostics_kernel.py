@@ -135,8 +135,8 @@ def evaluate_block(
             ok = ok and math.isfinite(orientation[p, k])
         finite[p] = ok
         n_finite += ok
-    if n_finite == 0:
-        return
+    if n_finite == 0 or (interference[4].shape[0] == 0 and interference[5].shape[0] == 0):
+        return  # no pose to test, or no pair and no platform box to test for
     # the interference test of the finite poses (the others: identity at the origin, not
     # counted), the rotations as cablesim.workspace.interference.rotations_from_quaternions
     positions = np.zeros((n, 3))

@@ -243,6 +243,116 @@ def test_contacts_kernel_finds_what_the_distances_say(name: str) -> None:
     assert (distance < gaps[1]).any() and not (distance < gaps[1]).all()
 
 
+def _walk(rng: np.random.Generator, home: np.ndarray, scale: float, n: int) -> tuple:
+    """``n`` poses a run could log: a random walk of the position (steps of 0.3 % of
+    ``scale``) and of the orientation (~0.1° per pose), with jumps (a far pose for one record,
+    then back), slow sweeps to a far pose and back, and standing still."""
+    steps = rng.normal(0.0, 0.003 * scale, (n, 3))
+    steps[rng.random(n) < 0.2] = 0.0  # standing still
+    positions = home + np.cumsum(steps, axis=0)
+    quaternions = np.empty((n, 4))
+    q = np.array([1.0, 0.0, 0.0, 0.0])
+    for p in range(n):
+        q = q + np.concatenate([[0.0], rng.normal(0.0, 1e-3, 3)])
+        quaternions[p] = q = q / np.linalg.norm(q)
+    for p in rng.choice(n, n // 50, replace=False):  # one record far away
+        positions[p] = home + rng.normal(0.0, 0.3 * scale, 3)
+        quaternions[p] = rng.normal(size=4)
+    for a in rng.choice(n - 200, 4, replace=False):  # a slow sweep there and back
+        far = home + rng.normal(0.0, 0.4 * scale, 3)
+        ramp = np.concatenate([np.linspace(0.0, 1.0, 100), np.linspace(1.0, 0.0, 100)])
+        positions[a : a + 200] = positions[a] + ramp[:, None] * (far - positions[a])
+    return positions, rotations_from_quaternions(quaternions)
+
+
+@pytest.mark.parametrize("name", ["kntu_cdrpm", "planar_elastic", "caspr_caroca_pulleys"])
+def test_contacts_kernel_skips_hide_no_contact_along_a_run(name: str) -> None:
+    """``contacts_block``'s skips from pose to pose (a pair not measured while its cables have
+    moved less than its distance exceeded the contact distance by; a cable not tested
+    against a box while its start has moved less than a face gave room) hide nothing: along
+    random walks with jumps, sweeps and stops, in blocks cut anywhere, with a non-finite pose
+    inside, it gives exactly the booleans of ``check_block``'s closed forms at every pose —
+    with contact distances at which pairs come into contact and leave it along the walk
+    (each pair's median distance, and a pose's exact distances) and through tolerances at
+    which cables start and stop passing through a box."""
+    pytest.importorskip("numba")
+    from cablesim.workspace.interference_kernel import check_block, contacts_block
+
+    robot = Robot.load(name, {"cable_inertia": False} if name == "kntu_cdrpm" else None)
+    model = InterferenceModel.from_robot(robot)
+    rng = np.random.default_rng(5)
+    scale = np.ptp(model.attachments, axis=0).max()
+    home = robot.data.site("platform_center").xpos
+    n = 4000
+    positions, rotations = _walk(rng, home, scale, n)
+    positions[1234, 2] = np.inf  # a non-finite pose
+    m, n_pairs = len(model.anchors), len(model.pairs)
+    arguments = model.kernel_arguments()
+    cuts = np.sort(rng.choice(np.arange(1, n), 6, replace=False))
+    blocks = [slice(a, b) for a, b in zip([0, *cuts], [*cuts, n], strict=True)]
+    blocks.append(slice(0, n))  # and the whole walk as one block
+    switches = {"touching": 0, "through": 0}
+    for tol in (arguments[-1], 0.05 * scale, 0.3 * scale):
+        inputs = (*arguments[:-1], tol)
+        distance, through = np.empty((n, n_pairs)), np.empty((n, m), dtype=np.bool_)
+        check_block(*inputs, positions, rotations, distance, through)
+        switches["through"] += int(np.count_nonzero(through[1:] != through[:-1]))
+        for gap in (np.nanmedian(distance, axis=0), distance[rng.integers(n)]):
+            switches["touching"] += int(np.count_nonzero(np.diff(distance < gap, axis=0)))
+            for block in blocks:
+                k = block.stop - block.start
+                touching = np.empty((k, n_pairs), dtype=np.bool_)
+                passing = np.empty((k, m), dtype=np.bool_)
+                contacts_block(*inputs, positions[block], rotations[block], gap, touching, passing)
+                assert (touching == (distance[block] < gap)).all()
+                assert (passing == through[block]).all()
+    # the walk takes pairs into contact and out, and cables through a box and out, many times
+    assert switches["touching"] > 100
+    assert switches["through"] > 20
+
+
+def test_contacts_kernel_skips_hide_no_contact_of_nearly_parallel_cables() -> None:
+    """Two cables nearly parallel (where the closed form's parameters are least certain: a
+    platform attachment offset as the anchors are, give or take 0 to 1e-3 of the length), 2 cm
+    apart, on a platform that walks and turns by steps of 1e-9 to 1e-3 rad: ``contacts_block``
+    finds each pose's contact as ``check_block``'s distances say, with the contact distance at
+    their median and at one pose's distance exactly."""
+    pytest.importorskip("numba")
+    from cablesim.workspace.interference_kernel import check_block, contacts_block
+
+    rng = np.random.default_rng(8)
+    n = 1500
+    empty, none3, none33 = np.zeros(0), np.zeros((0, 3)), np.zeros((0, 3, 3))
+    checked = 0
+    for length in (0.05, 1.0, 20.0):
+        for skew in (0.0, 1e-9, 1e-6, 1e-3):
+            for turn in (1e-9, 1e-6, 1e-3):
+                offset = np.array([0.0, 0.02, 0.0])
+                anchors = np.array([[0.0, 0.0, 0.0], offset])
+                attachments = np.array([np.zeros(3), offset + skew * length * rng.normal(size=3)])
+                arguments = (
+                    anchors, np.zeros(2), np.repeat(np.eye(3)[None], 2, axis=0),
+                    attachments, np.array([[0, 1]], dtype=np.int64),
+                    none3, none33, none3, none3, empty, 1e-9,
+                )  # fmt: skip
+                positions = np.array([length, 0.0, 0.0]) + np.cumsum(
+                    rng.normal(0.0, turn * length, (n, 3)), axis=0
+                )
+                steps = np.concatenate([np.zeros((n, 1)), rng.normal(0.0, turn, (n, 3))], axis=1)
+                steps[:, 0] = 1.0
+                quaternions = np.cumsum(steps, axis=0)
+                rotations = rotations_from_quaternions(quaternions)
+                distance, through = np.empty((n, 1)), np.empty((n, 2), dtype=np.bool_)
+                check_block(*arguments, positions, rotations, distance, through)
+                for gap in (np.median(distance, axis=0), distance[rng.integers(n)]):
+                    touching = np.empty((n, 1), dtype=np.bool_)
+                    passing = np.empty((n, 2), dtype=np.bool_)
+                    contacts_block(*arguments, positions, rotations, gap, touching, passing)
+                    assert (touching == (distance < gap)).all()
+                    checked += int(touching.any() and not touching.all())
+    assert checked >= 30  # in most cases the pair comes into contact and leaves it
+
+
 def test_the_kernel_arguments_of_n_poses_have_one_type_for_every_n() -> None:
     """What the kernel-or-numpy probe relies on: the arguments :meth:`block_arguments` builds
     for one pose have the numba types of those for many (one machine code serves all), and

@@ -30,6 +30,12 @@ _EPS = 1e-18  # [m²]: as interference._EPS
 #: pair's contact distance before it skips the pair for its segments' bounding boxes' gap —
 #: far above the rounding of the closed form's distance (a few ulp, ~1e-15 of the coordinates)
 _GAP_MARGIN = 1e-9
+#: [1]: sin² of the angle between two segments above which :func:`contacts_block` takes their
+#: closed-form distance as a lower bound (less :data:`_GAP_MARGIN`) for later poses: the
+#: parameters' rounding, ~2⁻⁵² / sin², then moves the distance by ~1e-12 of the coordinates;
+#: closer to parallel, the closed form's first parameter is its fall-back (or rounding) and
+#: only the bounding boxes' gap bounds the pair
+_CONDITIONED = 1e-4
 
 
 @njit(cache=True, inline="always")
@@ -37,6 +43,16 @@ def _segment_distance(
     start: np.ndarray, vector: np.ndarray, i: int, j: int
 ) -> float:  # pragma: no cover - compiled
     """Distance between segment i (start[i], start[i] + vector[i]) and segment j."""
+    return _segment_distance_conditioned(start, vector, i, j)[0]
+
+
+@njit(cache=True, inline="always")
+def _segment_distance_conditioned(
+    start: np.ndarray, vector: np.ndarray, i: int, j: int
+) -> tuple[float, bool]:  # pragma: no cover - compiled
+    """(distance between segment i (start[i], start[i] + vector[i]) and segment j, whether
+    the segments are far from parallel: sin² of their angle above :data:`_CONDITIONED`, where
+    the closed form's parameters, and so its distance, are the exact ones within rounding)."""
     r0 = start[i, 0] - start[j, 0]
     r1 = start[i, 1] - start[j, 1]
     r2 = start[i, 2] - start[j, 2]
@@ -58,7 +74,7 @@ def _segment_distance(
     x = r0 + s * u0 - u * v0
     y = r1 + s * u1 - u * v1
     z = r2 + s * u2 - u * v2
-    return math.sqrt(x * x + y * y + z * z)
+    return math.sqrt(x * x + y * y + z * z), a > _EPS and e > _EPS and denom > _CONDITIONED * a * e
 
 
 @njit(cache=True, inline="always")
@@ -250,6 +266,49 @@ def check_block(
                     through[p, i] = True
 
 
+#: [1 per pose]: what :func:`contacts_block` multiplies a cable's summed movement by before it
+#: compares it with a budget: the rounding of a sum of N movements stays below N·2⁻⁵² of it
+#: (four times that is taken)
+_SUM_ROUNDING = 4 * 2.0**-52
+#: [m per m of the largest coordinate, at least 1 m]: the rounding allowed for a cable end's
+#: coordinates in a platform box's frame (a few ulp of the world coordinates it comes from;
+#: far below :data:`~cablesim.workspace.interference.THROUGH_TOL`, which an attachment on
+#: the box's face stands outside the shrunk box by)
+_BOX_MARGIN = 1e-12
+
+
+@njit(cache=True, inline="always")
+def _separation(
+    center: np.ndarray,
+    axes: np.ndarray,
+    box_half: np.ndarray,
+    g: int,
+    through_tol: float,
+    start: np.ndarray,
+    b: np.ndarray,
+    i: int,
+    margin: float,
+) -> float:  # pragma: no cover - compiled
+    """How far [m] the start of cable ``i`` may move in the platform frame, its attachment
+    staying, before a face plane of box ``g`` (``center``, ``axes`` in the world; half sizes
+    shrunk by ``through_tol``) no longer has both its ends outside by more than ``margin``
+    (≤ 0: no face has): while it has, the cable leaves no chord in the box
+    (:func:`_box_chord` gives 0: each slab parameter lies beyond [0, 1])."""
+    best = -math.inf
+    for k in range(3):
+        la = 0.0
+        lb = 0.0
+        for jj in range(3):
+            la += axes[jj, k] * (start[i, jj] - center[jj])
+            lb += axes[jj, k] * (b[i, jj] - center[jj])
+        h = max(box_half[g, k] - through_tol, 0.0)
+        if lb - h > margin:
+            best = max(best, la - h - margin)
+        elif -h - lb > margin:
+            best = max(best, -h - la - margin)
+    return best
+
+
 @njit(cache=True)
 def contacts_block(
     anchors: np.ndarray,
@@ -272,14 +331,31 @@ def contacts_block(
     """What :func:`check_block` finds, as the run diagnostics count it: ``touching`` (N, P)
     bool where a pair's distance is below ``pair_gap`` (P,) [m], ``through`` (N, m) bool as
     :func:`check_block`'s — the same booleans, by the same closed forms, with the work that
-    cannot change them skipped: a pair whose segments' bounding boxes lie more than
-    ``pair_gap`` + :data:`_GAP_MARGIN` apart (the closed form's distance, of two points on
-    the segments, is never below that less its rounding) is not measured, and the hull of a
-    cable is clipped only where a box alone leaves a chord longer than ``through_tol`` (the
-    hull only narrows the parameters, :func:`_box_chord`). Poses with a non-finite cable end
-    take every test (comparisons with NaN decide nothing)."""
+    cannot change them skipped (the poses in order, as a run's records come):
+
+    * a pair whose segments' bounding boxes lie more than ``pair_gap`` + :data:`_GAP_MARGIN`
+      apart is not measured (the closed form's distance, of two points on the segments, is
+      never below that less its rounding);
+    * nor, at the poses after, while its cables' ends have moved less in all than that lower
+      bound (or, for a well-conditioned closed form, the distance itself) exceeded the contact
+      distance by: a segment whose ends each move by at most δ stays within δ of where it
+      was, so the distance of two segments is 1-Lipschitz in their ends' movements;
+    * a cable is tested against a box only where a box alone leaves a chord longer than
+      ``through_tol`` (the hull only narrows the parameters, :func:`_box_chord`), and not at
+      all while its start has moved less, in the platform's frame, than the room a face plane
+      of the box with both the cable's ends outside it gave (its attachment is fixed there:
+      :func:`_separation`).
+
+    The movements are summed from pose to pose over the block (each end's step, the larger
+    of a cable's two ends; the sums' rounding allowed for by :data:`_SUM_ROUNDING`). Poses
+    with a non-finite cable end take every test, and no test is skipped after one in the
+    block (comparisons with NaN decide nothing)."""
     n, m = positions.shape[0], anchors.shape[0]
-    n_boxes = box_centers.shape[0]
+    n_pairs, n_boxes = pairs.shape[0], box_centers.shape[0]
+    touching[:, :] = False
+    through[:, :] = False
+    if n_pairs == 0 and n_boxes == 0:
+        return  # nothing to touch or pass through
     b = np.empty((m, 3))
     start = anchors.copy()
     cable = np.empty((m, 3))
@@ -290,22 +366,65 @@ def contacts_block(
     centers = np.empty((n_boxes, 3))
     axes = np.empty((n_boxes, 3, 3))
     ap = np.empty(3)
+    # the summed movements: of each cable's ends in the world, of its start in the platform
+    # frame [m]; the ends and platform-frame start of the pose before
+    moved = np.zeros(m)
+    moved_local = np.zeros(m)
+    last_start = np.empty((m, 3))
+    last_b = np.empty((m, 3))
+    last_local = np.empty((m, 3))
+    # skip pair q while (moved[i] + moved[j]) · grow < pair_budget[q]; cable i's test against
+    # box g while moved_local[i] · grow < box_budget[i, g]
+    pair_budget = np.full(n_pairs, -math.inf)
+    box_budget = np.full((m, n_boxes), -math.inf)
+    grow = 1.0 + _SUM_ROUNDING * (n + 1)
     for p in range(n):
         rot, position = rotations[p], positions[p]
         _pose_cables(anchors, radii, frames, attachments, position, rot, b, start, cable)
         scale = 1.0
         finite = True
         for i in range(m):
+            step = 0.0
+            step_local = 0.0
             for k in range(3):
                 u, v = start[i, k], b[i, k]
                 finite = finite and math.isfinite(u) and math.isfinite(v)
                 low[i, k] = min(u, v)
                 high[i, k] = max(u, v)
                 scale = max(scale, abs(u), abs(v))
+            # the start in the platform frame
+            for k in range(3):
+                ap[k] = (
+                    rot[0, k] * (start[i, 0] - position[0])
+                    + rot[1, k] * (start[i, 1] - position[1])
+                    + rot[2, k] * (start[i, 2] - position[2])
+                )
+            if p > 0:
+                ds = 0.0
+                db = 0.0
+                dl = 0.0
+                for k in range(3):
+                    ds += (start[i, k] - last_start[i, k]) ** 2
+                    db += (b[i, k] - last_b[i, k]) ** 2
+                    dl += (ap[k] - last_local[i, k]) ** 2
+                step = math.sqrt(max(ds, db))
+                step_local = math.sqrt(dl)
+            for k in range(3):
+                last_start[i, k] = start[i, k]
+                last_b[i, k] = b[i, k]
+                last_local[i, k] = ap[k]
+            # NaN stays: no later skip in this block
+            moved[i] += step
+            moved_local[i] += step_local
+        if not finite:
+            for i in range(m):
+                moved[i] = math.nan
+                moved_local[i] = math.nan
         margin = _GAP_MARGIN * scale
-        for q in range(pairs.shape[0]):
+        for q in range(n_pairs):
             i, j = pairs[q, 0], pairs[q, 1]
-            touching[p, q] = False
+            if (moved[i] + moved[j]) * grow < pair_budget[q]:
+                continue
             if finite:
                 gap2 = 0.0
                 for k in range(3):
@@ -313,20 +432,33 @@ def contacts_block(
                     gap2 += g * g
                 reach = pair_gap[q] + margin
                 if gap2 > reach * reach:
+                    pair_budget[q] = math.sqrt(gap2) - reach + (moved[i] + moved[j])
                     continue
-            touching[p, q] = _segment_distance(start, cable, i, j) < pair_gap[q]
+            distance, conditioned = _segment_distance_conditioned(start, cable, i, j)
+            touching[p, q] = distance < pair_gap[q]
+            if finite and conditioned:
+                pair_budget[q] = distance - (pair_gap[q] + margin) + (moved[i] + moved[j])
         for g in range(n_boxes):
             _box_frame(position, rot, box_centers, box_rotations, g, centers[g], axes[g])
+        box_margin = _BOX_MARGIN * scale
         for i in range(m):
-            through[p, i] = False
             if finite:
                 maybe = False
                 for g in range(n_boxes):
+                    if moved_local[i] * grow < box_budget[i, g]:
+                        continue
                     chord = _box_chord(
                         centers[g], axes[g], box_half, g, through_tol, start, b, cable, i,
                         0.0, 1.0, la, lb,
                     )  # fmt: skip
-                    maybe = maybe or chord > through_tol
+                    if chord > through_tol:
+                        maybe = True
+                    else:
+                        room = _separation(
+                            centers[g], axes[g], box_half, g, through_tol, start, b, i,
+                            box_margin,
+                        )  # fmt: skip
+                        box_budget[i, g] = room + moved_local[i]
                 if not maybe:
                     continue
             h0, h1 = _hull_range(
