@@ -285,7 +285,8 @@ def test_contacts_kernel_skips_hide_no_contact_along_a_run(name: str) -> None:
     home = robot.data.site("platform_center").xpos
     n = 4000
     positions, rotations = _walk(rng, home, scale, n)
-    positions[1234, 2] = np.inf  # a non-finite pose
+    positions[1234, 2] = np.inf  # non-finite poses
+    positions[2345, 0] = np.nan
     m, n_pairs = len(model.anchors), len(model.pairs)
     arguments = model.kernel_arguments()
     cuts = np.sort(rng.choice(np.arange(1, n), 6, replace=False))

@@ -309,6 +309,25 @@ def _separation(
     return best
 
 
+@njit(cache=True, inline="always")
+def _pose_bounds(
+    start: np.ndarray, b: np.ndarray, low: np.ndarray, high: np.ndarray
+) -> tuple[bool, float, float]:  # pragma: no cover - compiled
+    """The cables' bounding boxes (``low``, ``high`` (m, 3) [m]) of one pose's ends, and
+    (whether every end is finite, :data:`_GAP_MARGIN` and :data:`_BOX_MARGIN` of its largest
+    coordinate, at least 1 m [m])."""
+    scale = 1.0
+    finite = True
+    for i in range(start.shape[0]):
+        for k in range(3):
+            u, v = start[i, k], b[i, k]
+            finite = finite and math.isfinite(u) and math.isfinite(v)
+            low[i, k] = min(u, v)
+            high[i, k] = max(u, v)
+            scale = max(scale, abs(u), abs(v))
+    return finite, _GAP_MARGIN * scale, _BOX_MARGIN * scale
+
+
 @njit(cache=True)
 def contacts_block(
     anchors: np.ndarray,
@@ -381,17 +400,7 @@ def contacts_block(
     for p in range(n):
         rot, position = rotations[p], positions[p]
         _pose_cables(anchors, radii, frames, attachments, position, rot, b, start, cable)
-        scale = 1.0
-        finite = True
         for i in range(m):
-            step = 0.0
-            step_local = 0.0
-            for k in range(3):
-                u, v = start[i, k], b[i, k]
-                finite = finite and math.isfinite(u) and math.isfinite(v)
-                low[i, k] = min(u, v)
-                high[i, k] = max(u, v)
-                scale = max(scale, abs(u), abs(v))
             # the start in the platform frame
             for k in range(3):
                 ap[k] = (
@@ -404,27 +413,29 @@ def contacts_block(
                 db = 0.0
                 dl = 0.0
                 for k in range(3):
-                    ds += (start[i, k] - last_start[i, k]) ** 2
+                    if radii[i] > 0.0:  # else the start is the fixed anchor
+                        ds += (start[i, k] - last_start[i, k]) ** 2
                     db += (b[i, k] - last_b[i, k]) ** 2
                     dl += (ap[k] - last_local[i, k]) ** 2
-                step = math.sqrt(max(ds, db))
-                step_local = math.sqrt(dl)
+                moved[i] += math.sqrt(ds if ds > db else db)
+                moved_local[i] += math.sqrt(dl)
+                if not (ds <= math.inf and db <= math.inf):
+                    moved[i] = math.nan  # a NaN end: this cable's tests are skipped no more
             for k in range(3):
                 last_start[i, k] = start[i, k]
                 last_b[i, k] = b[i, k]
                 last_local[i, k] = ap[k]
-            # NaN stays: no later skip in this block
-            moved[i] += step
-            moved_local[i] += step_local
-        if not finite:
-            for i in range(m):
-                moved[i] = math.nan
-                moved_local[i] = math.nan
-        margin = _GAP_MARGIN * scale
+        # the bounding boxes, the margins and the boxes' frames once a test is not skipped
+        measured = False
+        finite = True
+        margin = box_margin = 0.0
         for q in range(n_pairs):
             i, j = pairs[q, 0], pairs[q, 1]
             if (moved[i] + moved[j]) * grow < pair_budget[q]:
                 continue
+            if not measured:
+                measured = True
+                finite, margin, box_margin = _pose_bounds(start, b, low, high)
             if finite:
                 gap2 = 0.0
                 for k in range(3):
@@ -438,10 +449,20 @@ def contacts_block(
             touching[p, q] = distance < pair_gap[q]
             if finite and conditioned:
                 pair_budget[q] = distance - (pair_gap[q] + margin) + (moved[i] + moved[j])
-        for g in range(n_boxes):
-            _box_frame(position, rot, box_centers, box_rotations, g, centers[g], axes[g])
-        box_margin = _BOX_MARGIN * scale
+        framed = False
         for i in range(m):
+            skipped = True
+            for g in range(n_boxes):
+                skipped = skipped and moved_local[i] * grow < box_budget[i, g]
+            if skipped:
+                continue
+            if not measured:
+                measured = True
+                finite, margin, box_margin = _pose_bounds(start, b, low, high)
+            if not framed:
+                framed = True
+                for g in range(n_boxes):
+                    _box_frame(position, rot, box_centers, box_rotations, g, centers[g], axes[g])
             if finite:
                 maybe = False
                 for g in range(n_boxes):
