@@ -71,13 +71,15 @@ DEFAULT_CHUNK_SIZE = 256 * 1024
 #: chunk, where zstd's fast strategy checks matches without branches. JSON: level 1's (7-byte
 #: matches) with a hash table of 2¹³ instead of 2¹⁴ entries, the ratio of level 1 within 0.5 %
 #: at 26–30 % less CPU on the seed scenarios' chunks. Protobuf: level −1's (6-byte matches)
-#: with a hash table of 2¹² entries and every fourth position tried where nothing matched
-#: (``target_length`` 4; level −1 tries every second): a protobuf record's ratio comes from
-#: the fields that kept their value since the record before (its changed doubles do not
-#: compress), which the skipped positions find less often. On the seed scenarios' every-period
-#: chunks (state and scene records) zstd takes 15–37 % less CPU than at level −1's row
-#: (0.46 against 0.73 µs per message, khosravi2011_setpoint) for 4–43 % more bytes (322 against
-#: 309 B per message there, 269 against 215 on kntu_lspb_qp). A reader needs nothing but zstd.
+#: with a hash table of 2¹² entries and ``target_length`` 8 (level −1 has 1): where nothing
+#: matched, zstd's fast strategy steps on by 9 positions, not 2, before it looks again. A
+#: protobuf record's ratio comes from the fields that kept their value since the record
+#: before (its changed doubles do not compress), which the skipped positions find less often.
+#: On the seed scenarios' every-period chunks (state and scene records, 20 000 periods) zstd
+#: takes 17–25 % less CPU than at ``target_length`` 4 (0.40 against 0.53 µs per period on
+#: khosravi2011_setpoint, 0.93 against 1.12 on kntu_lspb_qp) for 15–16 % more bytes (381
+#: against 332 B per period there, 552 against 476), whose write gives ~0.02 µs per period of
+#: that back. A reader needs nothing but zstd.
 CHUNK_ZSTD: dict[str, ZstdSettings] = {
     "json": {
         "window_log": 18,
@@ -94,7 +96,7 @@ CHUNK_ZSTD: dict[str, ZstdSettings] = {
         "hash_log": 12,
         "search_log": 1,
         "min_match": 6,
-        "target_length": 4,
+        "target_length": 8,
         "strategy": zstandard.STRATEGY_FAST,
     },
 }
