@@ -88,21 +88,46 @@ def _pose_cables(
     b: np.ndarray,
     start: np.ndarray,
     cable: np.ndarray,
+    swivels: bool,
 ) -> None:  # pragma: no cover - compiled
     """The cables of one pose (``position`` (3,) [m], ``rot`` (3, 3)): ``b`` the attachments
-    in the world, ``start`` where each cable starts (A_i, or a swivel pulley's exit point C_i),
-    ``cable`` b − start (m, 3) [m]."""
-    for i in range(anchors.shape[0]):
+    in the world, ``start`` where each cable starts (A_i, or a swivel pulley's exit point C_i,
+    found where ``swivels``: some radius > 0), ``cable`` b − start (m, 3) [m]. (The swivels'
+    closed form is a call of its own behind one flag: inlined, or behind a test per cable,
+    numba's machine code took ~4 times as long for robots without a pulley.)"""
+    m = anchors.shape[0]
+    for i in range(m):
         for k in range(3):
             b[i, k] = position[k] + (
                 rot[k, 0] * attachments[i, 0]
                 + rot[k, 1] * attachments[i, 1]
                 + rot[k, 2] * attachments[i, 2]
             )
-        if radii[i] > 0.0:  # from the swivel's exit point C
-            swivel_exit(anchors, frames, radii, i, b[i], start[i])
+    if swivels:
+        _swivel_starts(anchors, radii, frames, b, start)
+    for i in range(m):
         for k in range(3):
             cable[i, k] = b[i, k] - start[i, k]
+
+
+@njit(cache=True, inline="always")
+def _any_positive(values: np.ndarray) -> bool:  # pragma: no cover - compiled
+    """Whether some value is > 0."""
+    for v in values:
+        if v > 0.0:
+            return True
+    return False
+
+
+@njit(cache=True)
+def _swivel_starts(
+    anchors: np.ndarray, radii: np.ndarray, frames: np.ndarray, b: np.ndarray, start: np.ndarray
+) -> None:  # pragma: no cover - compiled
+    """Where each cable over a swivel pulley starts: its exit point C_i [m] into ``start``
+    (m, 3), from its attachment ``b`` (m, 3) [m]."""
+    for i in range(anchors.shape[0]):
+        if radii[i] > 0.0:
+            swivel_exit(anchors, frames, radii, i, b[i], start[i])
 
 
 @njit(cache=True, inline="always")
@@ -236,6 +261,7 @@ def check_block(
     n, m = positions.shape[0], anchors.shape[0]
     b = np.empty((m, 3))
     start = anchors.copy()
+    swivels = _any_positive(radii)
     cable = np.empty((m, 3))
     la = np.empty(3)
     lb = np.empty(3)
@@ -246,7 +272,7 @@ def check_block(
     hull_s1 = np.empty(m)
     for p in range(n):
         rot, position = rotations[p], positions[p]
-        _pose_cables(anchors, radii, frames, attachments, position, rot, b, start, cable)
+        _pose_cables(anchors, radii, frames, attachments, position, rot, b, start, cable, swivels)
         for q in range(pairs.shape[0]):
             i, j = pairs[q, 0], pairs[q, 1]
             pair_distance[p, q] = _segment_distance(start, cable, i, j)
@@ -377,6 +403,7 @@ def contacts_block(
         return  # nothing to touch or pass through
     b = np.empty((m, 3))
     start = anchors.copy()
+    swivels = _any_positive(radii)
     cable = np.empty((m, 3))
     low = np.empty((m, 3))
     high = np.empty((m, 3))
@@ -399,7 +426,7 @@ def contacts_block(
     grow = 1.0 + _SUM_ROUNDING * (n + 1)
     for p in range(n):
         rot, position = rotations[p], positions[p]
-        _pose_cables(anchors, radii, frames, attachments, position, rot, b, start, cable)
+        _pose_cables(anchors, radii, frames, attachments, position, rot, b, start, cable, swivels)
         for i in range(m):
             # the start in the platform frame
             for k in range(3):
@@ -414,9 +441,12 @@ def contacts_block(
                 dl = 0.0
                 for k in range(3):
                     if radii[i] > 0.0:  # else the start is the fixed anchor
-                        ds += (start[i, k] - last_start[i, k]) ** 2
-                    db += (b[i, k] - last_b[i, k]) ** 2
-                    dl += (ap[k] - last_local[i, k]) ** 2
+                        d = start[i, k] - last_start[i, k]
+                        ds += d * d
+                    d = b[i, k] - last_b[i, k]
+                    db += d * d
+                    d = ap[k] - last_local[i, k]
+                    dl += d * d
                 moved[i] += math.sqrt(ds if ds > db else db)
                 moved_local[i] += math.sqrt(dl)
                 if not (ds <= math.inf and db <= math.inf):
