@@ -393,8 +393,9 @@ def contacts_block(
 
     The movements are summed from pose to pose over the block (each end's step, the larger
     of a cable's two ends; the sums' rounding allowed for by :data:`_SUM_ROUNDING`). Poses
-    with a non-finite cable end take every test, and no test is skipped after one in the
-    block (comparisons with NaN decide nothing)."""
+    with a non-finite cable end take every test that is not skipped, and set no budget; a
+    cable with a NaN or infinite end has its tests skipped no more in the block (its summed
+    movement is NaN or ∞ from there on, and comparisons with NaN decide nothing)."""
     n, m = positions.shape[0], anchors.shape[0]
     n_pairs, n_boxes = pairs.shape[0], box_centers.shape[0]
     touching[:, :] = False
