@@ -2,8 +2,8 @@
 pivoting, rows swapped whole (as LAPACK's ``gesv`` that ``np.linalg.solve`` calls), on the ≤ 6×6
 systems of the loop and the analytic plants: the cable Jacobian J = J_q J_t⁻¹ of a spatial
 platform (:mod:`cablesim.compiled.robot_kernels`, one right-hand side per cable) and the twist
-rate M ν̇ = f of the KNTU and generic plants (:mod:`~cablesim.compiled.plant_kntu`,
-:mod:`~cablesim.compiled.plant_generic`, one right-hand side).
+rate M ν̇ = f of the generic plant (:mod:`~cablesim.compiled.plant_generic`, one right-hand
+side; the KNTU plant solves its M by its block structure instead).
 
 No LAPACK call and no allocation: the factors overwrite the matrix and the solution the
 right-hand sides, which are eliminated with it (no pivot array: the kernels' parameter tuples stay

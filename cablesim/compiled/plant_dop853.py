@@ -99,12 +99,26 @@ def _rms(x: np.ndarray, scale: np.ndarray) -> float:
 
 
 @njit(cache=True)
+def _combine(K: np.ndarray, weights: np.ndarray, stages: int, out: np.ndarray) -> None:
+    # out ← Σ_{j < stages} weights[j] K[j], summed in the order of j for each entry
+    for i in range(out.shape[0]):
+        out[i] = 0.0
+    for j in range(stages):
+        w = weights[j]
+        if w != 0.0:
+            for i in range(out.shape[0]):
+                out[i] += K[j, i] * w
+
+
+@njit(cache=True)
 def work_arrays(n: int) -> Any:
     """The integrator's work arrays for a state of ``n`` values: (K (13, n), f, y_new, stage,
-    scale (n,) each); made once and passed to every :func:`advance` (the plant's block of periods
-    allocates nothing per period)."""
+    scale, the 5th- and 3rd-order error estimates (n,) each); made once and passed to every
+    :func:`advance` (the plant's block of periods allocates nothing per period)."""
     return (
         np.empty((N_STAGES + 1, n)),
+        np.empty(n),
+        np.empty(n),
         np.empty(n),
         np.empty(n),
         np.empty(n),
@@ -133,7 +147,7 @@ def advance(
     t_bound = t0 + duration
     if duration <= 0.0:
         return ADVANCE_OK
-    K, f, y_new, stage, scale = work
+    K, f, y_new, stage, scale, err5, err3 = work
     call_derivative(kind, t0, y, u, params, f)
     # initial step (Hairer, Nørsett & Wanner, Sec. II.4), as scipy's select_initial_step
     for i in range(n):
@@ -172,34 +186,29 @@ def advance(
                 t_new = t_bound
             h = t_new - t
             h_abs = abs(h)
-            # one DOP853 step: stages 1 … 11 from K[0] = f
+            # one DOP853 step: stages 1 … 11 from K[0] = f; the sums over the stages run in
+            # their order for each entry (the tableau's zeros skipped: adding 0 · K changes no
+            # finite sum), entry by entry inside, so that they vectorise
             for i in range(n):
                 K[0, i] = f[i]
             for s in range(1, N_STAGES):
+                _combine(K, _A[s], s, stage)
                 for i in range(n):
-                    acc = 0.0
-                    for j in range(s):
-                        acc += K[j, i] * _A[s, j]
-                    stage[i] = y[i] + acc * h
+                    stage[i] = y[i] + stage[i] * h
                 call_derivative(kind, t + _C[s] * h, stage, u, params, K[s])
+            _combine(K, _B, N_STAGES, y_new)
             for i in range(n):
-                acc = 0.0
-                for j in range(N_STAGES):
-                    acc += K[j, i] * _B[j]
-                y_new[i] = y[i] + h * acc
+                y_new[i] = y[i] + h * y_new[i]
             call_derivative(kind, t + h, y_new, u, params, K[N_STAGES])
             # error norm of the 5th- and 3rd-order estimators
+            _combine(K, _E5, N_STAGES + 1, err5)
+            _combine(K, _E3, N_STAGES + 1, err3)
             e5 = 0.0
             e3 = 0.0
             for i in range(n):
                 sc = atol + max(abs(y[i]), abs(y_new[i])) * rtol
-                a5 = 0.0
-                a3 = 0.0
-                for j in range(N_STAGES + 1):
-                    a5 += K[j, i] * _E5[j]
-                    a3 += K[j, i] * _E3[j]
-                a5 /= sc
-                a3 /= sc
+                a5 = err5[i] / sc
+                a3 = err3[i] / sc
                 e5 += a5 * a5
                 e3 += a3 * a3
             if e5 == 0.0 and e3 == 0.0:

@@ -5,10 +5,14 @@ right-hand side as a numba kernel, integrated by the compiled DOP853
 No MuJoCo here either: the cable geometry, the mass matrix M(x) and the right-hand side W τ − h of
 eq. (1) are summed cable by cable in one pass (the equations of :mod:`cablesim.analytic.kntu`,
 written out without temporaries: 14 evaluations per control period make this the plant's cost),
-and the twist rate solves M ν̇ = W τ − h by Gaussian elimination with partial pivoting
-(:func:`cablesim.compiled.linalg.solve_in_place`, as LAPACK's ``gesv`` that ``np.linalg.solve``
-calls). It is tested against the scipy plant, not
-against the feed-forward's model kernels (:mod:`cablesim.compiled.decentralized_pd`).
+and the twist rate solves M ν̇ = W τ − h by its block structure: M = [[D I, −[s]×], [[s]×, J]]
+(D the platform's and the rods' masses, s their first moment about G, J their inertia) leaves
+a 3×3 symmetric positive definite Schur complement for ω̇, solved by its adjugate, and v̇ from
+ω̇ (where ``np.linalg.solve`` in the Python model runs LAPACK's ``gesv`` on the whole 6×6:
+the two agree to round-off, ~3e-14 of the largest derivative on the seed scenarios' states, as
+the 6×6 elimination did). It is
+tested against the scipy plant, not against the feed-forward's model kernels
+(:mod:`cablesim.compiled.decentralized_pd`).
 
 :class:`cablesim.compiled.plants.CompiledKntuModel` integrates it.
 """
@@ -23,7 +27,6 @@ from numba import njit
 
 from cablesim.analytic.kntu import KntuModel
 from cablesim.compiled.decentralized_pd import rotation_matrix
-from cablesim.compiled.linalg import solve_in_place
 
 __all__ = ["kntu_derivative", "kntu_plant_params"]
 
@@ -36,7 +39,7 @@ def kntu_derivative(t: float, y: np.ndarray, u: np.ndarray, params: Any, dy: np.
     weight, solved for ν̇. ``params`` from :func:`kntu_plant_params` (its work buffers are
     overwritten)."""
     (mass, inertia, rho, gravity, anchors, attachments, cable_inertia, cable_weight, work) = params
-    R, Mm, rhs = work[0], work[1], work[2]
+    R = work[0]
     m = anchors.shape[0]
     qw, qx, qy, qz = y[3], y[4], y[5], y[6]
     v0, v1, v2 = y[7], y[8], y[9]
@@ -63,7 +66,8 @@ def kntu_derivative(t: float, y: np.ndarray, u: np.ndarray, params: Any, dy: np.
         d1 = a1 - anchors[c, 1]
         d2 = a2 - anchors[c, 2]
         L = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
-        u0, u1, u2 = d0 / L, d1 / L, d2 / L
+        inv_l = 1.0 / L
+        u0, u1, u2 = d0 * inv_l, d1 * inv_l, d2 * inv_l
         # the tension: −τ ŝ at B_i
         fc0 = -u[c] * u0
         fc1 = -u[c] * u1
@@ -106,49 +110,72 @@ def kntu_derivative(t: float, y: np.ndarray, u: np.ndarray, params: Any, dy: np.
         n0 += e1 * fc2 - e2 * fc1
         n1 += e2 * fc0 - e0 * fc2
         n2 += e0 * fc1 - e1 * fc0
-    # I_w = R I_G Rᵀ and the gyroscopic term −ω × I_w ω
-    for i in range(3):
-        for j in range(3):
-            acc_ij = 0.0
-            for a in range(3):
-                ri = R[i, a]
-                for b in range(3):
-                    acc_ij += ri * inertia[a, b] * R[j, b]
-            Mm[3 + i, 3 + j] = acc_ij
-    iw0 = Mm[3, 3] * w0 + Mm[3, 4] * w1 + Mm[3, 5] * w2
-    iw1 = Mm[4, 3] * w0 + Mm[4, 4] * w1 + Mm[4, 5] * w2
-    iw2 = Mm[5, 3] * w0 + Mm[5, 4] * w1 + Mm[5, 5] * w2
-    rhs[0, 0] = mass * g0 + f0
-    rhs[1, 0] = mass * g1 + f1
-    rhs[2, 0] = mass * g2 + f2
-    rhs[3, 0] = (w2 * iw1 - w1 * iw2) + n0
-    rhs[4, 0] = (w0 * iw2 - w2 * iw0) + n1
-    rhs[5, 0] = (w1 * iw0 - w0 * iw1) + n2
-    # M(x) = [[(M + Σm) I, −[s]×], [[s]×, I_w + Σ m (|E|² I − E Eᵀ)]], s = Σ m E
-    for i in range(3):
-        for j in range(3):
-            Mm[i, j] = 0.0
+    # I_w = R I_G Rᵀ (symmetric: its upper triangle from T = R I_G) and the gyroscopic term
+    # −ω × I_w ω
+    r00, r01, r02 = R[0, 0], R[0, 1], R[0, 2]
+    r10, r11, r12 = R[1, 0], R[1, 1], R[1, 2]
+    r20, r21, r22 = R[2, 0], R[2, 1], R[2, 2]
+    i00, i01, i02 = inertia[0, 0], inertia[0, 1], inertia[0, 2]
+    i10, i11, i12 = inertia[1, 0], inertia[1, 1], inertia[1, 2]
+    i20, i21, i22 = inertia[2, 0], inertia[2, 1], inertia[2, 2]
+    t00 = r00 * i00 + r01 * i10 + r02 * i20
+    t01 = r00 * i01 + r01 * i11 + r02 * i21
+    t02 = r00 * i02 + r01 * i12 + r02 * i22
+    t10 = r10 * i00 + r11 * i10 + r12 * i20
+    t11 = r10 * i01 + r11 * i11 + r12 * i21
+    t12 = r10 * i02 + r11 * i12 + r12 * i22
+    t20 = r20 * i00 + r21 * i10 + r22 * i20
+    t21 = r20 * i01 + r21 * i11 + r22 * i21
+    t22 = r20 * i02 + r21 * i12 + r22 * i22
+    j00 = t00 * r00 + t01 * r01 + t02 * r02
+    j01 = t00 * r10 + t01 * r11 + t02 * r12
+    j02 = t00 * r20 + t01 * r21 + t02 * r22
+    j11 = t10 * r10 + t11 * r11 + t12 * r12
+    j12 = t10 * r20 + t11 * r21 + t12 * r22
+    j22 = t20 * r20 + t21 * r21 + t22 * r22
+    iw0 = j00 * w0 + j01 * w1 + j02 * w2
+    iw1 = j01 * w0 + j11 * w1 + j12 * w2
+    iw2 = j02 * w0 + j12 * w1 + j22 * w2
+    # W τ − h: the force, then the moment about G
+    r0 = mass * g0 + f0
+    r1 = mass * g1 + f1
+    r2 = mass * g2 + f2
+    r3 = (w2 * iw1 - w1 * iw2) + n0
+    r4 = (w0 * iw2 - w2 * iw0) + n1
+    r5 = (w1 * iw0 - w0 * iw1) + n2
+    # M(x) = [[D I, −[s]×], [[s]×, J]], D = M + Σ m, s = Σ m E, J = I_w + Σ m (|E|² I − E Eᵀ):
+    # by block elimination, (J − (|s|² I − s sᵀ) / D) ω̇ = r_ω − s × r_v / D (the Schur
+    # complement, symmetric positive definite as M is) and v̇ = (r_v + s × ω̇) / D
     dm = mass + msum
-    Mm[0, 0] = dm
-    Mm[1, 1] = dm
-    Mm[2, 2] = dm
-    Mm[3, 0], Mm[3, 1], Mm[3, 2] = 0.0, -s2, s1
-    Mm[4, 0], Mm[4, 1], Mm[4, 2] = s2, 0.0, -s0
-    Mm[5, 0], Mm[5, 1], Mm[5, 2] = -s1, s0, 0.0
-    for i in range(3):
-        for j in range(3):
-            Mm[j, 3 + i] = Mm[3 + i, j]  # −[s]× = [s]×ᵀ
+    inv_dm = 1.0 / dm
     trace = p00 + p11 + p22
-    Mm[3, 3] += trace - p00
-    Mm[4, 4] += trace - p11
-    Mm[5, 5] += trace - p22
-    Mm[3, 4] -= p01
-    Mm[4, 3] -= p01
-    Mm[3, 5] -= p02
-    Mm[5, 3] -= p02
-    Mm[4, 5] -= p12
-    Mm[5, 4] -= p12
-    solve_in_place(Mm, 6, rhs)  # rhs ← ν̇
+    ss = s0 * s0 + s1 * s1 + s2 * s2
+    c00 = j00 + (trace - p00) - (ss - s0 * s0) * inv_dm
+    c11 = j11 + (trace - p11) - (ss - s1 * s1) * inv_dm
+    c22 = j22 + (trace - p22) - (ss - s2 * s2) * inv_dm
+    c01 = j01 - p01 + s0 * s1 * inv_dm
+    c02 = j02 - p02 + s0 * s2 * inv_dm
+    c12 = j12 - p12 + s1 * s2 * inv_dm
+    b0 = r3 - (s1 * r2 - s2 * r1) * inv_dm
+    b1 = r4 - (s2 * r0 - s0 * r2) * inv_dm
+    b2 = r5 - (s0 * r1 - s1 * r0) * inv_dm
+    # the 3×3 solve by the adjugate of the symmetric Schur complement
+    a00 = c11 * c22 - c12 * c12
+    a01 = c02 * c12 - c01 * c22
+    a02 = c01 * c12 - c02 * c11
+    a11 = c00 * c22 - c02 * c02
+    a12 = c01 * c02 - c00 * c12
+    a22 = c00 * c11 - c01 * c01
+    inv_det = 1.0 / (c00 * a00 + c01 * a01 + c02 * a02)
+    al0 = (a00 * b0 + a01 * b1 + a02 * b2) * inv_det
+    al1 = (a01 * b0 + a11 * b1 + a12 * b2) * inv_det
+    al2 = (a02 * b0 + a12 * b1 + a22 * b2) * inv_det
+    dy[7] = (r0 + (s1 * al2 - s2 * al1)) * inv_dm
+    dy[8] = (r1 + (s2 * al0 - s0 * al2)) * inv_dm
+    dy[9] = (r2 + (s0 * al1 - s1 * al0)) * inv_dm
+    dy[10] = al0
+    dy[11] = al1
+    dy[12] = al2
     dy[0] = v0
     dy[1] = v1
     dy[2] = v2
@@ -157,8 +184,6 @@ def kntu_derivative(t: float, y: np.ndarray, u: np.ndarray, params: Any, dy: np.
     dy[4] = 0.5 * (qw * w0 + w1 * qz - w2 * qy)
     dy[5] = 0.5 * (qw * w1 + w2 * qx - w0 * qz)
     dy[6] = 0.5 * (qw * w2 + w0 * qy - w1 * qx)
-    for j in range(6):
-        dy[7 + j] = rhs[j, 0]
 
 
 def kntu_plant_params(model: KntuModel) -> tuple[Any, ...]:
@@ -169,8 +194,6 @@ def kntu_plant_params(model: KntuModel) -> tuple[Any, ...]:
     m = int(np.shape(p.anchors)[0])
     work = (
         np.empty((3, 3)),  # R
-        np.empty((6, 6)),  # M(x), then its LU factors
-        np.empty((6, 1)),  # W τ − h, then ν̇
         np.empty((3, m, 3)),  # the state's arms E_i, attachments B_i, unit vectors ŝ_i
     )
     return (

@@ -227,7 +227,7 @@ def kntu_state(params: Any, y: np.ndarray, u: np.ndarray, t: float, st: Any) -> 
     """Fill the kernel state ``st`` (:class:`~cablesim.compiled.buffers.KState`) from the KNTU
     state ``y`` (13,) and the last tensions ``u`` [N], as :meth:`KntuModel.state` does."""
     anchors, attachments, work = params[4], params[5], params[8]
-    R, geometry = work[0], work[3]  # (the derivative's R: free between derivatives)
+    R, geometry = work[0], work[1]  # (the derivative's R: free between derivatives)
     arm, attach, unit = geometry[0], geometry[1], geometry[2]
     m = anchors.shape[0]
     platform_geometry(
