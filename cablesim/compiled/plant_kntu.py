@@ -14,7 +14,10 @@ the 6×6 elimination did). It is
 tested against the scipy plant, not against the feed-forward's model kernels
 (:mod:`cablesim.compiled.decentralized_pd`).
 
-:class:`cablesim.compiled.plants.CompiledKntuModel` integrates it.
+:class:`cablesim.compiled.plants.CompiledKntuModel` integrates it. The kernel is inlined into the
+integrator's machine code (``inline="always"``): a call would pass its ~90 words of arguments
+(the parameter tuple's arrays) 14 times a period, ~13 % of the period's time on the AMD EPYC
+machine of docs/performance.md.
 """
 
 from __future__ import annotations
@@ -31,7 +34,7 @@ from cablesim.compiled.decentralized_pd import rotation_matrix
 __all__ = ["kntu_derivative", "kntu_plant_params"]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def kntu_derivative(t: float, y: np.ndarray, u: np.ndarray, params: Any, dy: np.ndarray) -> None:
     """dy/dt (13,) of the KNTU state y = [g, q, v, ω] (13,) under the tensions u [N] (m,), as
     :meth:`cablesim.analytic.kntu.KntuModel.derivative`: M(x) ν̇ = W τ − h(x, ν) of eq. (1) with
@@ -84,7 +87,8 @@ def kntu_derivative(t: float, y: np.ndarray, u: np.ndarray, params: Any, dy: np.
             p11 += mc * e1 * e1
             p12 += mc * e1 * e2
             p22 += mc * e2 * e2
-            # v_B = v + ω × E; F_v = −(ρ/3)(L̇ v_B − ½ |v_B|² ŝ); −m ω × (ω × E)
+            # v_B = v + ω × E; F_v = −(ρ/3)(L̇ v_B − ½ |v_B|² ŝ) (the rods' centripetal
+            # forces −m ω × (ω × E) are summed after the loop)
             vb0 = v0 + (w1 * e2 - w2 * e1)
             vb1 = v1 + (w2 * e0 - w0 * e2)
             vb2 = v2 + (w0 * e1 - w1 * e0)
@@ -93,10 +97,6 @@ def kntu_derivative(t: float, y: np.ndarray, u: np.ndarray, params: Any, dy: np.
             fc0 -= k * (ldot * vb0 - half_vb * u0)
             fc1 -= k * (ldot * vb1 - half_vb * u1)
             fc2 -= k * (ldot * vb2 - half_vb * u2)
-            we = e0 * w0 + e1 * w1 + e2 * w2
-            fc0 -= mc * (we * w0 - ww * e0)
-            fc1 -= mc * (we * w1 - ww * e1)
-            fc2 -= mc * (we * w2 - ww * e2)
         if cable_weight:
             # F_w = ρ [(g⃗ · (A + B)/2) ŝ + (L/2) g⃗]
             mid = 0.5 * ((anchors[c, 0] + a0) * g0 + (anchors[c, 1] + a1) * g1)
@@ -110,6 +110,19 @@ def kntu_derivative(t: float, y: np.ndarray, u: np.ndarray, params: Any, dy: np.
         n0 += e1 * fc2 - e2 * fc1
         n1 += e2 * fc0 - e0 * fc2
         n2 += e0 * fc1 - e1 * fc0
+    if cable_inertia:
+        # Σ −m ω × (ω × E) = ω × (s × ω) = |ω|² s − (ω · s) ω, with s = Σ m E, and their
+        # moments Σ E × (−m ω × (ω × E)) = ω × (P ω), P = Σ m E Eᵀ
+        sw = s0 * w0 + s1 * w1 + s2 * w2
+        f0 -= sw * w0 - ww * s0
+        f1 -= sw * w1 - ww * s1
+        f2 -= sw * w2 - ww * s2
+        pw0 = p00 * w0 + p01 * w1 + p02 * w2
+        pw1 = p01 * w0 + p11 * w1 + p12 * w2
+        pw2 = p02 * w0 + p12 * w1 + p22 * w2
+        n0 += w1 * pw2 - w2 * pw1
+        n1 += w2 * pw0 - w0 * pw2
+        n2 += w0 * pw1 - w1 * pw0
     # I_w = R I_G Rᵀ (symmetric: its upper triangle from T = R I_G) and the gyroscopic term
     # −ω × I_w ω
     r00, r01, r02 = R[0, 0], R[0, 1], R[0, 2]
