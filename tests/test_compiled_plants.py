@@ -232,6 +232,40 @@ def test_the_state_kernel_gives_the_models_state(name: str) -> None:
         )
 
 
+#: seed scenarios whose analytic plants take one step per period, for the carried-step check:
+#: the KNTU plant (a quaternion), the pulley SCARA (clipped torques) and the elastic winches
+#: (whose first period takes several steps from Hairer's rule)
+CARRY_SEEDS = ["kntu_lspb_pinv", "trevisani2006_circle", "khosravi2011_setpoint"]
+#: periods of the carried-step check [s]
+CARRY_HORIZON = 0.3
+
+
+@pytest.mark.parametrize("name", CARRY_SEEDS)
+def test_the_carried_step_is_the_step_of_the_initial_step_rule(name: str) -> None:
+    """A period started from the step the period before proposed (the integrator's work arrays
+    keep it) against one started from Hairer's rule, as scipy starts every period (a twin given
+    fresh work arrays before each period): the same states, bit for bit, wherever the rule's
+    step covers the period (every period here)."""
+    inputs, _, start, period = _inputs_and_states(name, horizon=CARRY_HORIZON)
+    carried, fresh = compiled_plant(start), compiled_plant(copy.deepcopy(start))
+    for k, u in enumerate(inputs):
+        carried.advance(u, period)
+        fresh.__dict__.pop("_kernel_work", None)  # no step carried into this period
+        fresh.advance(u, period)
+        assert np.array_equal(carried.y, fresh.y), k
+    # the carried step covered the periods (the check above compared the two ways of starting)
+    assert carried._kernel_work[-1][0] >= period
+
+
+def test_a_non_finite_input_stops_the_compiled_plant_after_a_carried_step() -> None:
+    scenario = load_scenario(SCENARIOS / "kntu_freefall.toml")
+    robot, *_ = prepare_run(scenario)
+    twin = compiled_plant(analytic_plant(robot))
+    twin.advance(np.zeros(8), 1e-3)  # a period that proposes a step covering the next
+    with pytest.raises(SimulationDiverged, match="integration failed"):
+        twin.advance(np.full(8, np.nan), 1e-3)
+
+
 def test_a_non_finite_input_stops_the_compiled_plant() -> None:
     scenario = load_scenario(SCENARIOS / "kntu_freefall.toml")
     robot, *_ = prepare_run(scenario)

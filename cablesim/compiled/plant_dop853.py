@@ -2,10 +2,17 @@
 Hairer, Nørsett and Wanner (*Solving Ordinary Differential Equations I*, 2nd ed., Sec. II.5 and
 II.10: order 8 with the 5th- and 3rd-order error estimators, 12 stages per step, the last stage
 reused as the next step's first), with the step-size control scipy's ``solve_ivp(method="DOP853")``
-uses, so that :func:`advance` takes the same steps as :meth:`cablesim.analytic.base.AnalyticModel.
-advance` (a fresh integration per control period: initial step by Hairer's rule, error norm
-``|h| ‖e5‖² / sqrt(n (‖e5‖² + 0.01 ‖e3‖²))`` over the mixed scale ``atol + rtol max(|y|, |y_new|)``,
-safety 0.9, step factors 0.2 … 10 and the exponent −1/8, the last step cut to end at ``t0 + T``).
+uses (error norm ``|h| ‖e5‖² / sqrt(n (‖e5‖² + 0.01 ‖e3‖²))`` over the mixed scale
+``atol + rtol max(|y|, |y_new|)``, safety 0.9, step factors 0.2 … 10 and the exponent −1/8, the
+last step cut to end at ``t0 + T``), so that :func:`advance` takes the steps of
+:meth:`cablesim.analytic.base.AnalyticModel.advance`, a fresh integration per control period.
+One difference: scipy picks each period's first step by Hairer's rule (one more derivative
+evaluation); :func:`advance` does so only where the step size its controller proposed at the
+end of the period before (kept in its work arrays) is shorter than the period, and otherwise
+tries the whole period at once. Wherever Hairer's rule gives a step that covers the period too
+(every period of the seed scenarios but the first of Khosravi's, which starts from the rule) the
+two take the same single step, bit for bit; elsewhere both steps are accepted by the same error
+control, within the tolerances. A period of one step costs 13 evaluations instead of 14.
 
 The method's coefficients are the published tableau; the numbers are taken from scipy's copy of it
 (``scipy.integrate._ivp.dop853_coefficients``) and checked against the order conditions by the
@@ -113,8 +120,10 @@ def _combine(K: np.ndarray, weights: np.ndarray, stages: int, out: np.ndarray) -
 @njit(cache=True)
 def work_arrays(n: int) -> Any:
     """The integrator's work arrays for a state of ``n`` values: (K (13, n), f, y_new, stage,
-    scale, the 5th- and 3rd-order error estimates (n,) each); made once and passed to every
-    :func:`advance` (the plant's block of periods allocates nothing per period)."""
+    scale, the 5th- and 3rd-order error estimates (n,) each, the step size proposed after the
+    last accepted step [s] (1,), 0 before the first); made once and passed to every
+    :func:`advance` (the plant's block of periods allocates nothing per period, and each
+    period starts from the step the one before it proposed)."""
     return (
         np.empty((N_STAGES + 1, n)),
         np.empty(n),
@@ -123,6 +132,7 @@ def work_arrays(n: int) -> Any:
         np.empty(n),
         np.empty(n),
         np.empty(n),
+        np.zeros(1),
     )
 
 
@@ -147,26 +157,31 @@ def advance(
     t_bound = t0 + duration
     if duration <= 0.0:
         return ADVANCE_OK
-    K, f, y_new, stage, scale, err5, err3 = work
+    K, f, y_new, stage, scale, err5, err3, carry = work
     call_derivative(kind, t0, y, u, params, f)
-    # initial step (Hairer, Nørsett & Wanner, Sec. II.4), as scipy's select_initial_step
-    for i in range(n):
-        scale[i] = atol + abs(y[i]) * rtol
-    d0 = _rms(y, scale)
-    d1 = _rms(f, scale)
-    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
-    h0 = min(h0, duration)
-    for i in range(n):
-        stage[i] = y[i] + h0 * f[i]
-    call_derivative(kind, t0 + h0, stage, u, params, K[1])
-    for i in range(n):
-        K[1, i] = K[1, i] - f[i]
-    d2 = _rms(K[1], scale) / h0
-    if d1 <= 1e-15 and d2 <= 1e-15:
-        h1 = max(1e-6, h0 * 1e-3)
+    if carry[0] >= duration:
+        # the step the last period's controller proposed covers this period: its one step, as
+        # the initial step's rule gives it wherever that covers the period too
+        h_abs = duration
     else:
-        h1 = (0.01 / max(d1, d2)) ** (1.0 / 8.0)
-    h_abs = min(100.0 * h0, h1, duration)
+        # initial step (Hairer, Nørsett & Wanner, Sec. II.4), as scipy's select_initial_step
+        for i in range(n):
+            scale[i] = atol + abs(y[i]) * rtol
+        d0 = _rms(y, scale)
+        d1 = _rms(f, scale)
+        h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+        h0 = min(h0, duration)
+        for i in range(n):
+            stage[i] = y[i] + h0 * f[i]
+        call_derivative(kind, t0 + h0, stage, u, params, K[1])
+        for i in range(n):
+            K[1, i] = K[1, i] - f[i]
+        d2 = _rms(K[1], scale) / h0
+        if d1 <= 1e-15 and d2 <= 1e-15:
+            h1 = max(1e-6, h0 * 1e-3)
+        else:
+            h1 = (0.01 / max(d1, d2)) ** (1.0 / 8.0)
+        h_abs = min(100.0 * h0, h1, duration)
     if not math.isfinite(h_abs):  # a non-finite state or derivative: no step to take
         return ADVANCE_FAILED
 
@@ -235,4 +250,5 @@ def advance(
             f[i] = K[N_STAGES, i]
         if t - t_bound >= 0.0:
             break
+    carry[0] = h_abs  # the step size the controller proposes after the last accepted step
     return ADVANCE_OK
