@@ -4,19 +4,18 @@ right-hand side as a numba kernel, integrated by the compiled DOP853
 
 No MuJoCo here either: the cable geometry, the mass matrix M(x) and the right-hand side W τ − h of
 eq. (1) are summed cable by cable in one pass (the equations of :mod:`cablesim.analytic.kntu`,
-written out without temporaries: 14 evaluations per control period make this the plant's cost),
+written out without temporaries: 13 evaluations per control period make this the plant's cost),
 and the twist rate solves M ν̇ = W τ − h by its block structure: M = [[D I, −[s]×], [[s]×, J]]
 (D the platform's and the rods' masses, s their first moment about G, J their inertia) leaves
 a 3×3 symmetric positive definite Schur complement for ω̇, solved by its adjugate, and v̇ from
 ω̇ (where ``np.linalg.solve`` in the Python model runs LAPACK's ``gesv`` on the whole 6×6:
 the two agree to round-off, ~3e-14 of the largest derivative on the seed scenarios' states, as
-the 6×6 elimination did). It is
-tested against the scipy plant, not against the feed-forward's model kernels
-(:mod:`cablesim.compiled.decentralized_pd`).
+the 6×6 elimination did). It is tested against the scipy plant, not against the feed-forward's
+model kernels (:mod:`cablesim.compiled.decentralized_pd`).
 
 :class:`cablesim.compiled.plants.CompiledKntuModel` integrates it. The kernel is inlined into the
-integrator's machine code (``inline="always"``): a call would pass its ~90 words of arguments
-(the parameter tuple's arrays) 14 times a period, ~13 % of the period's time on the AMD EPYC
+integrator's machine code (``inline="always"``): a call passes the parameter tuple's arrays
+field by field, 13 times a period; inlined, a period cost ~13 % less on the 2-core AMD EPYC
 machine of docs/performance.md.
 """
 
