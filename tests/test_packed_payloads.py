@@ -146,6 +146,52 @@ def test_message_blocks_merge_in_the_given_order() -> None:
     assert [merged.payload(i) for i in range(len(merged))] == merged.lists()[2]
 
 
+@pytest.mark.parametrize("seed", range(30))
+def test_interleaved_blocks_are_the_merged_blocks(seed: int) -> None:
+    """Two channels' messages interleaved in one pass: the messages and bytes of
+    :meth:`MessageBlock.merge` in the order the block writer sorts them (each message of the
+    second after its row's message of the first: several after one row, none, after the first
+    or the last row; empty payloads and blocks)."""
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(0, 40))
+    k = int(rng.integers(0, 12)) if n else 0
+    sizes = rng.integers(0, 9, n + k)
+    text = rng.integers(0, 256, int(sizes.sum()), dtype=np.uint8)
+    ends = np.cumsum(sizes)
+    split = int(ends[n - 1]) if n else 0
+    # the first's data may run past its last payload, as the encoders' buffers do
+    first_data = np.concatenate([text[:split], np.full(3, 7, np.uint8)])
+    second_data = text[split:].copy()
+    first_ends, second_ends = ends[:n], ends[n:] - split
+    rows = np.sort(rng.integers(0, max(n, 1), k))
+    times = np.cumsum(rng.integers(0, 3, n))
+    second_times = times[rows] if n else rows
+    merged = MessageBlock.merge(
+        [
+            MessageBlock.of_channel(1, times, first_data, first_ends),
+            MessageBlock.of_channel(3, second_times, second_data, second_ends),
+        ],
+        np.argsort(np.concatenate([2 * np.arange(n), 2 * rows + 1]), kind="stable"),
+    )
+    block = MessageBlock.interleaved(
+        1, times, first_data, first_ends, 3, rows, second_times, second_data, second_ends
+    )
+    assert block.lists() == merged.lists()
+    for name in ("channel_ids", "log_times", "data", "starts", "sizes"):
+        assert np.array_equal(getattr(block, name), getattr(merged, name)), name
+
+
+def test_interleaved_blocks_refuse_rows_out_of_order() -> None:
+    data = np.frombuffer(bytearray(b"abc"), dtype=np.uint8)
+    ends = np.array([1, 2, 3])
+    for rows in ([2, 1], [3], [-1]):
+        k = len(rows)
+        with pytest.raises(ValueError, match="rows"):
+            MessageBlock.interleaved(1, np.arange(3), data, ends, 2, rows, [0] * k, data, ends[:k])
+    with pytest.raises(ValueError, match="differ in length"):
+        MessageBlock.interleaved(1, np.arange(2), data, ends, 2, [0], [0], data, ends[:1])
+
+
 @pytest.mark.parametrize("seed", range(40))
 def test_block_channels_are_those_counted_one_message_at_a_time(seed: int) -> None:
     # first message, count and last time per channel, against a plain loop over the messages;
@@ -203,6 +249,7 @@ kernels = (
     _kernels.json_rows,
     _kernels.protobuf_rows,
     _kernels.chunk_messages,
+    _kernels.interleave_messages,
     _kernels.message_indexes,
     _kernels.scene_numbers,
     _kernels.scene_payloads,
@@ -229,7 +276,10 @@ with tempfile.TemporaryDirectory() as folder:
 geometry = SceneGeometry.from_anchors(rows[:4, 1:4], rows[4:8, 1:4], [0.1, 0.05, 0.02])
 topic = SceneTopic(geometry, (0.0, 2.0))
 poses = rows[:, 1:4], rows[:, 4:8] + 1.0, rows[:, 4:8]
-assert len(topic.poll_block(times, rows[:, 0], *poses)[0]) > 1
+due = topic.poll_block(times, rows[:, 0], *poses)
+assert len(due[0]) > 1
+state = JsonRowEncoder(columns).encode(rows, codes, ("optimal",))
+MessageBlock.interleaved(2, times, *state, 3, *due)
 for kernel, before in zip(kernels, warm):
     extra = set(kernel.signatures) - before
     assert not extra, (kernel.__name__, extra)

@@ -18,6 +18,7 @@ __all__ = [
     "block_channels",
     "chunk_messages",
     "compile_writer_kernels",
+    "interleave_messages",
     "json_rows",
     "message_indexes",
     "protobuf_rows",
@@ -202,6 +203,57 @@ def block_channels(
             first[channel] = i
         counts[channel] += 1
         final[channel] = time
+    return True
+
+
+@njit(cache=True, nogil=True)
+def interleave_messages(
+    first_channel: int,
+    first_times: np.ndarray,
+    first_data: np.ndarray,
+    first_ends: np.ndarray,
+    second_channel: int,
+    second_rows: np.ndarray,
+    second_times: np.ndarray,
+    second_data: np.ndarray,
+    second_ends: np.ndarray,
+    channel_ids: np.ndarray,
+    log_times: np.ndarray,
+    data: np.ndarray,
+    starts: np.ndarray,
+    sizes: np.ndarray,
+) -> bool:
+    """Two channels' messages in one block, in file order: the N messages of the first
+    (``first_channel``, log times ``first_times``, payloads back to back in ``first_data``,
+    payload ``i`` ending at ``first_ends[i]``), each followed by the messages of the second
+    whose row ``second_rows[j]`` (non-decreasing) is its index (``second_times``,
+    ``second_data``, ``second_ends`` as the first's). Writes the N + K messages' channel ids,
+    log times, starts and sizes (int64) and ``data`` (uint8): ``first_data`` then
+    ``second_data``, whole (the second's starts shifted by ``first_data``'s length). False,
+    nothing written, where a row lies outside 0 … N − 1 or the rows go back."""
+    n, k = first_times.shape[0], second_rows.shape[0]
+    for j in range(k):
+        if second_rows[j] < 0 or second_rows[j] >= n or (j and second_rows[j] < second_rows[j - 1]):
+            return False
+    shift = first_data.shape[0]
+    _copy(data, 0, first_data, 0, shift)
+    _copy(data, shift, second_data, 0, second_data.shape[0])
+    at = 0
+    j = 0
+    for i in range(n):
+        channel_ids[at] = first_channel
+        log_times[at] = first_times[i]
+        starts[at] = first_ends[i - 1] if i else 0
+        sizes[at] = first_ends[i] - starts[at]
+        at += 1
+        while j < k and second_rows[j] == i:
+            channel_ids[at] = second_channel
+            log_times[at] = second_times[j]
+            start = second_ends[j - 1] if j else 0
+            starts[at] = shift + start
+            sizes[at] = second_ends[j] - start
+            at += 1
+            j += 1
     return True
 
 
@@ -490,6 +542,9 @@ def compile_writer_kernels() -> None:
     writer.add_channel("/warmup", "json", 0)
     for data, ends in blocks:
         block = MessageBlock.of_channel(1, np.arange(2), data, ends)
+        MessageBlock.interleaved(
+            1, np.arange(2), data, ends, 1, np.arange(1), np.arange(1), data, ends[:1]
+        )
         block.channels(np.full(2, -1, dtype=np.int64))
         writer.add_packed(block.channel_ids, block.log_times, block.data, block.starts, block.sizes)
     writer.finish()

@@ -93,6 +93,50 @@ class MessageBlock:
             np.concatenate([p.sizes for p in parts])[order],
         )
 
+    @classmethod
+    def interleaved(
+        cls,
+        channel_id: int,
+        log_times: np.ndarray,
+        data: np.ndarray,
+        ends: np.ndarray,
+        other_id: int,
+        rows: np.ndarray,
+        other_times: np.ndarray,
+        other_data: np.ndarray,
+        other_ends: np.ndarray,
+    ) -> MessageBlock:
+        """:meth:`merge` of two channels' blocks (:meth:`of_channel`'s arguments each) where
+        the second's message ``j`` follows the first's message ``rows[j]`` (non-decreasing):
+        the same messages in the same order, in one compiled pass
+        (:func:`cablesim.recording._kernels.interleave_messages`)."""
+        from cablesim.recording._kernels import interleave_messages
+
+        n, k = int(np.shape(log_times)[0]), int(np.shape(rows)[0])
+        if not (np.shape(ends) == (n,) and np.shape(other_times) == np.shape(other_ends) == (k,)):
+            raise ValueError("a channel's log times and payload ends differ in length")
+        out = np.empty((4, n + k), dtype=np.int64)
+        joined = np.empty(data.shape[0] + other_data.shape[0], dtype=np.uint8)
+        ok = interleave_messages(
+            channel_id,
+            np.asarray(log_times, dtype=np.int64),
+            data,
+            np.asarray(ends, dtype=np.int64),
+            other_id,
+            np.asarray(rows, dtype=np.int64),
+            np.asarray(other_times, dtype=np.int64),
+            other_data,
+            np.asarray(other_ends, dtype=np.int64),
+            out[0],
+            out[1],
+            joined,
+            out[2],
+            out[3],
+        )
+        if not ok:
+            raise ValueError("the second channel's rows are not rows of the first, in order")
+        return cls(out[0], out[1], joined, out[2], out[3])
+
     def channels(self, last: np.ndarray) -> np.ndarray | None:
         """Per channel ``c`` (1 … ``last.shape[0]`` − 1; rows of the (3, channels) result) the
         index of its first message, its message count and its last log time [ns], in one

@@ -233,33 +233,43 @@ class _BlockWriter:
         program, recorder, scene = self._program, self._recorder, self._scene
         ns = _log_times(block)
         n = ns.shape[0]
+        state_id = recorder.channel_id(STATE_TOPIC)
         state = program.rows.packed(block, self._protobuf)
-        parts = [MessageBlock.of_channel(recorder.channel_id(STATE_TOPIC), ns, *state)]
-        # each message's period (its row) and its place in the period
-        periods, places = [np.arange(n)], [np.zeros(n, dtype=np.int64)]
-        if analytic is not None and analytic.shape[0] and n:
-            rows = analytic[: min(analytic.shape[0], n)]
-            payloads = self._comparison.rows.packed(rows, self._protobuf)
-            channel_id = recorder.channel_id(ANALYTIC_TOPIC)
-            parts.append(MessageBlock.of_channel(channel_id, _log_times(rows), *payloads))
-            periods.append(np.arange(rows.shape[0]))
-            places.append(np.full(rows.shape[0], 2))
+        due = None  # the scene messages of the block: (rows, log times, data, ends)
         if scene is not None:
             columns = program.row_arrays(block.T)  # each field's columns, transposed
-            at, times, data, ends = scene.poll_block(
+            due = scene.poll_block(
                 ns,
                 block[:, 0],
                 columns["position"].T,
                 columns["orientation"].T,
                 columns["tension"].T,
             )
-            if at.shape[0]:
-                channel_id = recorder.channel_id(scene.topic)
-                parts.append(MessageBlock.of_channel(channel_id, times, data, ends))
-                periods.append(at)
-                places.append(np.ones(at.shape[0], dtype=np.int64))
-        if len(parts) == 1:
-            return parts[0]
+            if not due[0].shape[0]:
+                due = None
+        if analytic is None or not analytic.shape[0] or not n:
+            if due is None:
+                return MessageBlock.of_channel(state_id, ns, *state)
+            # each scene message after its period's record, in one pass
+            return MessageBlock.interleaved(
+                state_id, ns, *state, recorder.channel_id(scene.topic), *due
+            )
+        parts = [MessageBlock.of_channel(state_id, ns, *state)]
+        # each message's period (its row) and its place in the period
+        periods, places = [np.arange(n)], [np.zeros(n, dtype=np.int64)]
+        rows = analytic[: min(analytic.shape[0], n)]
+        payloads = self._comparison.rows.packed(rows, self._protobuf)
+        channel_id = recorder.channel_id(ANALYTIC_TOPIC)
+        parts.append(MessageBlock.of_channel(channel_id, _log_times(rows), *payloads))
+        periods.append(np.arange(rows.shape[0]))
+        places.append(np.full(rows.shape[0], 2))
+        if due is not None:
+            at, times, data, ends = due
+            parts.append(
+                MessageBlock.of_channel(recorder.channel_id(scene.topic), times, data, ends)
+            )
+            periods.append(at)
+            places.append(np.ones(at.shape[0], dtype=np.int64))
         order = np.argsort(3 * np.concatenate(periods) + np.concatenate(places), kind="stable")
         return MessageBlock.merge(parts, order)
 
