@@ -251,9 +251,12 @@ class _BlockWriter:
             if due is None:
                 return MessageBlock.of_channel(state_id, ns, *state)
             # each scene message after its period's record, in one pass
+            data, ends = state
+            at, times, scene_data, scene_ends = due
             return MessageBlock.interleaved(
-                state_id, ns, *state, recorder.channel_id(scene.topic), *due
-            )
+                state_id, ns, data, ends, recorder.channel_id(scene.topic),
+                at, times, scene_data, scene_ends,
+            )  # fmt: skip
         parts = [MessageBlock.of_channel(state_id, ns, *state)]
         # each message's period (its row) and its place in the period
         periods, places = [np.arange(n)], [np.zeros(n, dtype=np.int64)]
