@@ -66,6 +66,7 @@ PARTS = (
     ("  payloads", "cablesim.compiled.program:RecordRows.packed"),
     ("  scene", "cablesim.recording.foxglove.topic:SceneTopic.poll_block"),
     ("  merge", "cablesim.recording.packed:MessageBlock.merge"),
+    ("  merge", "cablesim.recording.packed:MessageBlock.interleaved"),
     ("  recorder", "cablesim.recording.recorder:Recorder.record_packed"),
     ("  diagnostics", "cablesim.diagnostics:RunDiagnostics.add_compiled_rows"),
 )
