@@ -767,6 +767,7 @@ assert len(got) == 6
 for i, _, payload in got:
     assert payload == reference(times[i], p[i], q[i], tensions[i])
 assert not _kernels.scene_numbers.signatures and not _kernels.scene_payloads.signatures
+assert not _kernels.g6_texts.signatures
 print("no kernel compiled")
 """
 
@@ -782,3 +783,50 @@ def test_a_scene_on_an_empty_kernel_cache_compiles_nothing(tmp_path: Path) -> No
     )
     assert done.returncode == 0, done.stderr
     assert "no kernel compiled" in done.stdout
+
+
+def _g6(values: np.ndarray) -> bytes | None:
+    """:func:`~cablesim.recording._kernels.g6_texts` of ``values``, or ``None`` where it
+    leaves them to Python's '%'."""
+    from cablesim.recording._kernels import g6_texts
+
+    values = np.ascontiguousarray(values, dtype=float)
+    out = np.empty(13 * values.shape[0] + 1, dtype=np.uint8)
+    n = g6_texts(values, out)
+    return None if n < 0 else out[:n].tobytes()
+
+
+#: doubles at the edges of '%.6g''s cases: zeros, powers of ten, the digit counts' bounds,
+#: the rounding to 10⁶ and to 10⁻⁴ (exponent form), decimal ties and near-ties
+G6_EDGES = (
+    0.0, 1.0, 10.0, 1e5, 999999.0, 999999.4, 999999.5, 999999.6, 0.1, 0.01, 0.001, 1e-4,
+    1.2345678e-4, 9.999995e-5, 9.9999949e-5, 123.456, 1.5, 2.5, 0.5, 123456.5, 12345.65,
+    99999.95, 9.999995, 9.9999951, 1e-5, 5e-5, 0.3, 2.0 / 3.0, 1234.5, 100.00005,
+)  # fmt: skip
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_tension_texts_are_pythons_g6(seed: int) -> None:
+    """The scene's tension texts in compiled code: Python's ``%.6g`` byte for byte wherever
+    the kernel writes them (it leaves every value it cannot round as that does to Python)."""
+    rng = np.random.default_rng(seed)
+    edges = np.array(G6_EDGES)
+    edges = np.concatenate([edges, np.nextafter(edges, 0.0), np.nextafter(edges, np.inf)])
+    values = [np.concatenate([edges, -edges])]
+    values += [rng.uniform(0.0, 1.0, 4000) * 10.0 ** rng.integers(-7, 8, 4000)]  # all scales
+    # decimals of 7 digits: the ties and near-ties of the sixth digit
+    values += [rng.integers(1, 10**7, 4000) * 10.0 ** rng.integers(-12, 2, 4000)]
+    values += [rng.integers(0, 2**64, 4000, dtype=np.uint64).view(np.float64)]  # any double
+    values += [np.array([np.nan, np.inf, -np.inf, 1.0])]
+    tensions = rng.uniform(-10.0, 2000.0, 4000)  # a run's: every block in compiled code
+    written = 0
+    for block in [*values, tensions]:
+        for chunk in np.array_split(block, max(1, block.shape[0] // 4)):
+            got = _g6(chunk)
+            if got is not None:
+                written += block is tensions
+                assert got == b",".join(b"%.6g" % v for v in chunk.tolist()), chunk
+    assert written == 1000
+    assert _g6(np.zeros(0)) == b""
+    assert _g6(np.array([np.nan])) is None
+    assert _g6(np.array([-0.0, 0.0, 150.0])) == b"-0,0,150"

@@ -249,6 +249,7 @@ kernels = (
     _kernels.json_rows,
     _kernels.protobuf_rows,
     _kernels.chunk_messages,
+    _kernels.g6_texts,
     _kernels.interleave_messages,
     _kernels.message_indexes,
     _kernels.scene_numbers,

@@ -18,6 +18,7 @@ __all__ = [
     "block_channels",
     "chunk_messages",
     "compile_writer_kernels",
+    "g6_texts",
     "interleave_messages",
     "json_rows",
     "message_indexes",
@@ -433,6 +434,98 @@ def _decimal(out: np.ndarray, at: int, value: int) -> int:
         out[at + j] = 48 + value % 10
         value //= 10
     return at + digits
+
+
+#: 10**k, k = 0 … 9: exact doubles
+_POW10 = np.array([10.0**k for k in range(10)])
+#: how far [in units of the last digit] the scaled value must lie from a rounding tie or a
+#: digit count's bound for :func:`g6_texts` to round it as the exact value rounds: the scaled
+#: value (below 10⁶ < 2²⁰) is one product of doubles, within half an ulp (≤ 2⁻³⁴ < 6e-11) of
+#: the exact one; 1e-9 leaves room for that sixteen times over
+_G6_MARGIN = 1e-9
+#: the longest '%.6g' text of fixed notation: sign, "0.000" and six digits
+_G6_WIDTH = 12
+
+
+@njit(cache=True, nogil=True)
+def g6_texts(values: np.ndarray, out: np.ndarray) -> int:
+    """``b",".join(b"%.6g" % v for v in values)`` into ``out`` (at least
+    (:data:`_G6_WIDTH` + 1) bytes per value); returns its length, or −1 (``out`` then holds
+    nothing of use) where a value is not finite, takes the exponent form (a decimal exponent
+    below −4, or above 5 after the rounding to six digits) or lies within :data:`_G6_MARGIN`
+    of a rounding tie or of a digit count's bound below 1: the caller formats those with
+    Python's '%' (correctly rounded, half to even). Elsewhere the six digits are the exact
+    value's, rounded: d = |v|·10^(5−e), for the e with 10⁵ ≤ d < 10⁶, is one product by an
+    exact power of ten (e by exact comparisons with 10^e from 1 on, by d below), then '%g''s
+    fixed notation without trailing zeros."""
+    at = 0
+    for i in range(values.shape[0]):
+        if i:
+            out[at] = _COMMA
+            at += 1
+        x = values[i]
+        if not math.isfinite(x):
+            return -1
+        if x < 0.0 or (x == 0.0 and math.copysign(1.0, x) < 0.0):
+            out[at] = 45  # "-"
+            at += 1
+            x = -x
+        if x == 0.0:
+            out[at] = 48
+            at += 1
+            continue
+        if x >= 1e6:
+            return -1
+        if x >= 1.0:
+            e = 5
+            while x < _POW10[e]:  # stops at 10**0 = 1
+                e -= 1
+            d = x * _POW10[5 - e]
+        else:
+            e = -1
+            d = x * _POW10[6]
+            while True:
+                if abs(d - 1e5) < _G6_MARGIN:
+                    return -1
+                if d > 1e5:
+                    break
+                e -= 1
+                if e < -4:
+                    return -1
+                d = x * _POW10[5 - e]
+        whole = math.floor(d)
+        fraction = d - whole  # exact: d and its floor are within a factor of 2
+        if abs(fraction - 0.5) < _G6_MARGIN:
+            return -1
+        digits = int(whole) + (1 if fraction > 0.5 else 0)
+        if digits >= 1_000_000:  # rounded up to the next power of ten
+            digits //= 10
+            e += 1
+            if e > 5:
+                return -1
+        # '%g': e + 1 digits before the point (e ≥ 0), or "0." and −e − 1 zeros; the digits
+        # after the point without trailing zeros, and no point without digits after it
+        kept = 6
+        while kept > max(e + 1, 1) and digits % 10 == 0:
+            digits //= 10
+            kept -= 1
+        if e < 0:
+            out[at] = 48
+            out[at + 1] = 46  # "."
+            at += 2
+            for _ in range(-e - 1):
+                out[at] = 48
+                at += 1
+            at = _decimal(out, at, digits)
+        elif kept == e + 1:
+            at = _decimal(out, at, digits)
+        else:
+            end = _decimal(out, at + 1, digits)  # then the integer digits one place back
+            for j in range(e + 1):
+                out[at + j] = out[at + 1 + j]
+            out[at + e + 1] = 46  # "."
+            at = end
+    return at
 
 
 _STAMP_NSEC = np.frombuffer(b'{"nsec":', dtype=np.uint8)

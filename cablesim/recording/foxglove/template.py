@@ -82,6 +82,7 @@ class _SceneTemplate:
         self.method = method
         self._numbers_choice = KernelChoice(method, _kernel("scene_numbers"), "the scene kernel")
         self._fill_choice = KernelChoice(method, _kernel("scene_payloads"), "the scene kernel")
+        self._text_choice = KernelChoice(method, _kernel("g6_texts"), "the scene kernel")
         self.n_cables = geometry.n_cables
         self.low, self.high = (float(v) for v in tension_range)
         self.slack = float(slack_tension)
@@ -246,9 +247,8 @@ class _SceneTemplate:
         if k == 0:
             return np.zeros(0, dtype=np.uint8), np.zeros(0, dtype=np.int64), ok
         text = orjson.dumps(numbers, option=orjson.OPT_SERIALIZE_NUMPY)
-        tension_text = b",".join([b"%.6g"] * (k * m)) % tuple(t_cable.ravel().tolist())
-        tension_bytes = np.frombuffer(tension_text or b"\0", dtype=np.uint8)
-        out = np.empty(k * self.fixed + len(text) + len(tension_text), dtype=np.uint8)
+        tension_bytes = self._tension_texts(t_cable.ravel())
+        out = np.empty(k * self.fixed + len(text) + tension_bytes.shape[0], dtype=np.uint8)
         ends = np.zeros(k, dtype=np.int64)
         fill = (
             self.pieces, self.piece_ends, self.slots, 7 + 7 * m,
@@ -257,6 +257,18 @@ class _SceneTemplate:
         )  # fmt: skip
         self._fill_choice.call(*fill, otherwise=self._fill_format)
         return out[: ends[-1]], ends, ok
+
+    def _tension_texts(self, values: np.ndarray) -> np.ndarray:
+        """``b",".join(b"%.6g" % v for v in values)`` as uint8 (one zero byte for none): by
+        the compiled :func:`~cablesim.recording._kernels.g6_texts` where :attr:`method` takes
+        it and it takes every value, else by Python's ``%`` (the same bytes: the kernel leaves
+        it every value it cannot round as that does)."""
+        text = np.empty(13 * values.shape[0] + 1, dtype=np.uint8)  # 12 bytes and a comma each
+        n = self._text_choice.call(values, text, otherwise=_no_texts)
+        if n > 0:
+            return text[:n]
+        joined = b",".join([b"%.6g"] * values.shape[0]) % tuple(values.tolist())
+        return np.frombuffer(joined or b"\0", dtype=np.uint8)
 
     def _fill_format(self, *fill: Any) -> None:
         """What :func:`~cablesim.recording._kernels.scene_payloads` writes for the same
@@ -288,6 +300,12 @@ class _SceneTemplate:
             values += quoted[r * m : (r + 1) * m]
             out.append(self._format % self._slot_values(values))
         return out
+
+
+def _no_texts(values: np.ndarray, text: np.ndarray) -> int:
+    """In place of :func:`~cablesim.recording._kernels.g6_texts` where the kernel is not taken:
+    −1, every value left to Python's ``%``."""
+    return -1
 
 
 def _scene_numbers_uncompiled(*arguments: Any) -> None:
