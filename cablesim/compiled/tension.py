@@ -128,30 +128,31 @@ def fallback_code(name: str) -> int:
 @njit(cache=True)
 def _cholesky_solve(K, k, b):
     """Solve K[:k, :k] x = b[:k] in place in b (K symmetric positive definite; K overwritten by
-    its Cholesky factor). Returns False if a pivot is not positive."""
+    its Cholesky factor L below the diagonal and 1/L_jj on it: one division per column, the
+    substitutions multiply). Returns False if a pivot is not positive."""
     for j in range(k):
         s = K[j, j]
         for p in range(j):
             s -= K[j, p] * K[j, p]
         if not s > 0.0:
             return False
-        d = math.sqrt(s)
-        K[j, j] = d
+        inv = 1.0 / math.sqrt(s)
+        K[j, j] = inv
         for i in range(j + 1, k):
             s = K[i, j]
             for p in range(j):
                 s -= K[i, p] * K[j, p]
-            K[i, j] = s / d
+            K[i, j] = s * inv
     for i in range(k):
         s = b[i]
         for p in range(i):
             s -= K[i, p] * b[p]
-        b[i] = s / K[i, i]
+        b[i] = s * K[i, i]
     for i in range(k - 1, -1, -1):
         s = b[i]
         for p in range(i + 1, k):
             s -= K[p, i] * b[p]
-        b[i] = s / K[i, i]
+        b[i] = s * K[i, i]
     return True
 
 
@@ -586,70 +587,14 @@ _UNIQUE_REL = 1e-9
 
 
 @njit(cache=True)
-def _verified_guess(method, W, w, lo, hi, t_ref, rho, cost, t_out, work):
-    """The optimum for the active set ``work.last`` (the last verified solve's), into ``t_out``,
-    when it satisfies the QP's or LP's optimality conditions: the free cables meet W t = w within
-    their bounds, and the multiplier of every held cable has the sign of its bound (LP: by the
-    margin ``_UNIQUE_REL``, with exactly n free cables: a vertex). Returns whether it does.
+def _lp_vertex(W, lo, hi, cost, t_out, work):
+    """The LP part of :func:`_verified_guess`: the vertex of the n free cables ``work.F[:n]``
+    for the free share ``work.res`` of the wrench, into ``t_out``, and its optimality test.
 
-    Where it does, ``t_out`` is the solution the active-set phases give, to round-off: the QP's
-    optimum is unique (ρ > 0: strictly convex), and so is the LP's at a vertex with these margins.
-    With every cable free this is the QP's closed form t_ref + D⁻¹Wᵀ(W D⁻¹ Wᵀ)⁻¹(w − W t_ref)
-    (D = diag ρ). Writes ``work``'s F, res, g (1/ρ), G, A, V, beta, p and lam."""
+    A function of its own so that the QP's closed form, the common warm path, compiles as a
+    smaller function (measured: the 8×6 QP's verified guess 0.44 → 0.37 µs a call)."""
     n, m = W.shape
     last, F, res = work.last, work.F, work.res
-    qp = method == METHOD_QP
-    nf = 0
-    for k in range(m):
-        held = last[k]
-        if held == _FREE:
-            F[nf] = k
-            nf += 1
-            t_out[k] = t_ref[k] if qp else 0.0
-        elif held == _AT_LOWER:
-            t_out[k] = lo[k]
-        else:
-            t_out[k] = hi[k]
-        if not np.isfinite(t_out[k]):
-            return False
-    if nf < n or (not qp and nf != n):
-        return False
-    # the free cables' share of the wrench: res = w − W t₀ (t₀ the held bounds, the free t_ref)
-    for i in range(n):
-        s = w[i]
-        for k in range(m):
-            s -= W[i, k] * t_out[k]
-        res[i] = s
-    if qp:
-        # t_F = t_ref,F + D_F⁻¹ W_Fᵀ y with (W_F D_F⁻¹ W_Fᵀ) y = res; multipliers of the held
-        # cables ρ (t − t_ref) − Wᵀ y (≥ 0 at a lower bound, ≤ 0 at an upper one)
-        G, inv = work.G, work.g
-        for k in range(m):
-            inv[k] = 1.0 / rho[k]
-        for i in range(n):
-            for j in range(i + 1):
-                s = 0.0
-                for a in range(nf):
-                    k = F[a]
-                    s += W[i, k] * W[j, k] * inv[k]
-                G[i, j] = s
-                G[j, i] = s
-        if not _cholesky_solve(G, n, res):
-            return False
-        for k in range(m):
-            s = 0.0
-            for i in range(n):
-                s += W[i, k] * res[i]
-            if last[k] == _FREE:
-                tk = t_ref[k] + s * inv[k]
-                t_out[k] = tk
-                if not (lo[k] <= tk <= hi[k]):
-                    return False
-            elif lo[k] != hi[k]:
-                mu = rho[k] * (t_out[k] - t_ref[k]) - s
-                if not (mu >= 0.0 if last[k] == _AT_LOWER else mu <= 0.0):
-                    return False
-        return True
     # LP at a vertex: W_Fᵀ = Q R (n × n); W_F t_F = res by Rᵀ z = res, t_F = Q z; multipliers
     # W_Fᵀ λ = c_F by R λ = Qᵀ c_F; reduced costs c − Wᵀ λ of the held cables
     A, V, beta, p, lam = work.A, work.V, work.beta, work.p, work.lam
@@ -690,6 +635,84 @@ def _verified_guess(method, W, w, lo, hi, t_ref, rho, cost, t_out, work):
 
 
 @njit(cache=True)
+def _verified_guess(method, W, w, lo, hi, t_ref, rho, cost, t_out, work):
+    """The optimum for the active set ``work.last`` (the last verified solve's), into ``t_out``,
+    when it satisfies the QP's or LP's optimality conditions: the free cables meet W t = w within
+    their bounds, and the multiplier of every held cable has the sign of its bound (LP: by the
+    margin ``_UNIQUE_REL``, with exactly n free cables: a vertex). Returns whether it does.
+
+    Where it does, ``t_out`` is the solution the active-set phases give, to round-off: the QP's
+    optimum is unique (ρ > 0: strictly convex), and so is the LP's at a vertex with these margins.
+    With every cable free this is the QP's closed form t_ref + D⁻¹Wᵀ(W D⁻¹ Wᵀ)⁻¹(w − W t_ref)
+    (D = diag ρ). Writes ``work``'s F, res, g (1/ρ), G, A, V, beta, p and lam."""
+    n, m = W.shape
+    last, F, res = work.last, work.F, work.res
+    qp = method == METHOD_QP
+    nf = 0
+    for k in range(m):
+        held = last[k]
+        if held == _FREE:
+            F[nf] = k
+            nf += 1
+            t_out[k] = t_ref[k] if qp else 0.0
+        elif held == _AT_LOWER:
+            t_out[k] = lo[k]
+        else:
+            t_out[k] = hi[k]
+        if not np.isfinite(t_out[k]):
+            return False
+    if nf < n or (not qp and nf != n):
+        return False
+    # the free cables' share of the wrench: res = w − W t₀ (t₀ the held bounds, the free t_ref)
+    for i in range(n):
+        s = w[i]
+        for k in range(m):
+            s -= W[i, k] * t_out[k]
+        res[i] = s
+    if qp:
+        # t_F = t_ref,F + D_F⁻¹ W_Fᵀ y with (W_F D_F⁻¹ W_Fᵀ) y = res; multipliers of the held
+        # cables ρ (t − t_ref) − Wᵀ y (≥ 0 at a lower bound, ≤ 0 at an upper one)
+        G, inv = work.G, work.g
+        for k in range(m):
+            inv[k] = 1.0 / rho[k]
+        if nf == m:
+            # every cable free (the common case): contiguous rows, no index list
+            for i in range(n):
+                for j in range(i + 1):
+                    s = 0.0
+                    for k in range(m):
+                        s += W[i, k] * W[j, k] * inv[k]
+                    G[i, j] = s
+                    G[j, i] = s
+        else:
+            for i in range(n):
+                for j in range(i + 1):
+                    s = 0.0
+                    for a in range(nf):
+                        k = F[a]
+                        s += W[i, k] * W[j, k] * inv[k]
+                    G[i, j] = s
+                    G[j, i] = s
+        if not _cholesky_solve(G, n, res):
+            return False
+        for k in range(m):
+            s = 0.0
+            for i in range(n):
+                s += W[i, k] * res[i]
+            if last[k] == _FREE:
+                tk = t_ref[k] + s * inv[k]
+                t_out[k] = tk
+                if not (lo[k] <= tk <= hi[k]):
+                    return False
+            elif lo[k] != hi[k]:
+                mu = rho[k] * (t_out[k] - t_ref[k]) - s
+                if not (mu >= 0.0 if last[k] == _AT_LOWER else mu <= 0.0):
+                    return False
+        return True
+    return _lp_vertex(W, lo, hi, cost, t_out, work)
+
+
+@njit(cache=True, inline="always")  # small: inlined where solve_distribution calls it
 def _checks(W, w, t, lo, hi, res):
     """(‖W t − w‖, worst bound violation) of t, as TensionSolver.solve checks them."""
     r = _residual(W, w, t, res)
