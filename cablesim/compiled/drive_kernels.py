@@ -48,10 +48,14 @@ _spool_angle = njit(spool.spool_angle)
 _spool_rest_length = njit(spool.spool_rest_length)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def cable_rates(rp: Any, ldot: np.ndarray, lddot: np.ndarray) -> None:
     """L̇, L̈ [m/s, m/s²] of straight cables into ``ldot``, ``lddot``, shape (m,) each, at the
-    current state and accelerations (Robot._cable_rates_accel)."""
+    current state and accelerations (Robot._cable_rates_accel).
+
+    Inlined into the tension kernel (and so into the loop's step): a call would pass ``rp`` by
+    value, its arrays flattened into hundreds of arguments, as for
+    :func:`cablesim.compiled.robot_kernels.step_period`."""
     mp, dp = rp.model, rp.data
     anchors, group_of = rp.anchors, rp.group_of
     group_site, group_body = rp.group_site, rp.group_body

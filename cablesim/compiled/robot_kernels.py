@@ -41,6 +41,7 @@ __all__ = [
 
 #: ``cablesim_task`` → the code the kernels branch on (1 and 3: the platform does not turn)
 TASK_CODES = {"planar": 0, "planar_translational": 1, "spatial": 2, "spatial_translational": 3}
+_TWO_PI = 2 * math.pi
 _INTEGRATOR_CODES = {
     int(mujoco.mjtIntegrator.mjINT_RK4): 0,
     int(mujoco.mjtIntegrator.mjINT_EULER): 1,
@@ -89,6 +90,11 @@ class RobotParams(NamedTuple):
     ten_J_rownnz: Any
     ten_J_rowadr: Any
     ten_J_colind: Any
+    jq_source: Any
+    jq_row: Any
+    jq_column: Any
+    chain_dofs: Any
+    task_velocity_rows: Any
     ctrl: Any
     sensordata: Any
     tendon_stiffness: Any
@@ -108,6 +114,8 @@ class RobotParams(NamedTuple):
     swivel_first_sites: Any
     swivel_anchors: Any
     point_motion: Any
+    velocity6: Any
+    jq_row_jt: Any
     cable_rates: Any
     lu: Any
     inverse: Any
@@ -151,6 +159,46 @@ def drive_kernels(drive: Any) -> tuple[Any, Any]:
     return tension, motor
 
 
+def _jq_pattern(
+    model: Any, tendons: np.ndarray, dof_column: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(source, row, column), int64 arrays: the entries of the sparse ``data.ten_J`` (indices into
+    it) that land in the cable Jacobian's platform columns ``jq[row, column]``, in the order the
+    rows and their nonzeros come. The pattern is the model's (``ten_J_rownnz``, ``ten_J_rowadr``,
+    ``ten_J_colind``): fixed for the model's life, so the entries of ``jq`` outside it stay at
+    the zero they start at."""
+    source, row, column = [], [], []
+    for i, tendon in enumerate(np.asarray(tendons, dtype=np.int64)):
+        adr = int(model.ten_J_rowadr[tendon])
+        for k in range(int(model.ten_J_rownnz[tendon])):
+            col = int(dof_column[int(model.ten_J_colind[adr + k])])
+            if col >= 0:
+                source.append(adr + k)
+                row.append(i)
+                column.append(col)
+    return (
+        np.asarray(source, dtype=np.int64),
+        np.asarray(row, dtype=np.int64),
+        np.asarray(column, dtype=np.int64),
+    )
+
+
+def _chain_dofs(model: Any, site: int) -> np.ndarray:
+    """The dofs, ascending, whose columns of ``mj_jacSite`` at ``site`` can be nonzero: those of
+    the site's body and its ancestors (``mj_jac`` zeroes every other column and walks this
+    chain, from the first body with dofs up ``dof_parentid``)."""
+    body = int(model.site_bodyid[site])
+    while body and not model.body_dofnum[body]:
+        body = int(model.body_parentid[body])
+    dofs = []
+    if body:
+        i = int(model.body_dofadr[body] + model.body_dofnum[body] - 1)
+        while i >= 0:
+            dofs.append(i)
+            i = int(model.dof_parentid[i])
+    return np.asarray(sorted(dofs), dtype=np.int64)
+
+
 def robot_params(robot: Robot) -> RobotParams:
     """The constants and array views the kernels read. The views alias MuJoCo's memory: the
     kernels see every change the physics makes.
@@ -181,6 +229,13 @@ def robot_params(robot: Robot) -> RobotParams:
     ids = k["tendons"]
     swivel_rows, swivel_tendons, swivel_first, swivel_anchors = swivel_length_ids(robot)
     integrator = _INTEGRATOR_CODES.get(int(model.opt.integrator), 2)
+    jq_source, jq_row, jq_column = _jq_pattern(model, ids, dof_col)
+    chain = _chain_dofs(model, int(k["center_site"]))
+    pdofs = np.asarray(k["platform_dofs"], dtype=np.int64)
+    # the task velocity's rows of the centre's velocity [v; ω] where the platform's dofs are the
+    # chain's, in its order (the same sums), else empty (summed on their own)
+    same = pdofs.shape == chain.shape and bool(np.all(pdofs == chain))
+    task_velocity_rows = np.asarray(rows if same else [], dtype=np.int64)
     return RobotParams(
         model=np.uint64(model._address),
         data=np.uint64(data._address),
@@ -224,6 +279,11 @@ def robot_params(robot: Robot) -> RobotParams:
         ten_J_rownnz=model.ten_J_rownnz,
         ten_J_rowadr=model.ten_J_rowadr,
         ten_J_colind=model.ten_J_colind,
+        jq_source=jq_source,  # ten_J entries → jq[jq_row, jq_column] (_jq_pattern)
+        jq_row=jq_row,
+        jq_column=jq_column,
+        chain_dofs=chain,  # the dofs that move the centre site (_chain_dofs)
+        task_velocity_rows=task_velocity_rows,
         ctrl=data.ctrl,
         sensordata=data.sensordata,
         tendon_stiffness=model.tendon_stiffness,
@@ -235,7 +295,8 @@ def robot_params(robot: Robot) -> RobotParams:
         jacp=np.zeros((3, model.nv)),  # jacp of a rate group
         jacp_dot=np.zeros((3, model.nv)),  # jacp_dot of a rate group
         tension_now=np.zeros(m),  # tensions under the current command
-        jq=np.zeros((m, len(k["platform_dofs"]))),  # the cables' rows of ten_J, platform columns
+        # the cables' rows of ten_J, platform columns (only jq_pattern's entries are written)
+        jq=np.zeros((m, len(k["platform_dofs"]))),
         jt=np.zeros((6, len(k["platform_dofs"]))),  # the task Jacobian
         warnings=data.warning.number,  # warning counters (int32, strided view)
         point=np.zeros(3),  # an attachment point
@@ -245,6 +306,8 @@ def robot_params(robot: Robot) -> RobotParams:
         swivel_first_sites=swivel_first,
         swivel_anchors=swivel_anchors,
         point_motion=np.zeros((2, 3)),  # velocity [m/s], acceleration [m/s²] of a point
+        velocity6=np.zeros(6),  # [v; ω] of the centre site [m/s, rad/s]
+        jq_row_jt=np.zeros(6),  # a row of jq jtᵀ
         cable_rates=np.zeros((2, m)),  # L̇ [m/s], L̈ [m/s²] of each cable (rigid pulleys)
         # ≤ 6×6 matrices of the cable Jacobian: LU factors, an inverse, a Gram matrix
         lu=np.zeros((6, 6)),
@@ -405,19 +468,14 @@ def _solve_right(
 @njit(cache=True, inline="always")
 def _jacobian(rp: Any, nt: int, jac_out: np.ndarray) -> None:
     """J (m, nt) from ten_J and the task Jacobian held in rp.jt[:nt]: J jt = jq."""
-    ids, dof_col = rp.tendons, rp.dof_column
-    ten_J, rownnz, rowadr, colind = rp.ten_J, rp.ten_J_rownnz, rp.ten_J_rowadr, rp.ten_J_colind
+    ten_J, source, jq_row, jq_column = rp.ten_J, rp.jq_source, rp.jq_row, rp.jq_column
     jq, jt = rp.jq, rp.jt
-    m = ids.shape[0]
+    m = jq.shape[0]
     npd = jq.shape[1]
-    jq[:, :] = 0.0
-    for i in range(m):
-        row = ids[i]
-        adr = rowadr[row]
-        for k in range(rownnz[row]):
-            col = dof_col[colind[adr + k]]
-            if col >= 0:
-                jq[i, col] = ten_J[adr + k]
+    # the model's sparsity pattern of ten_J, resolved once (robot_params): jq's other entries
+    # hold the zeros they were made with
+    for k in range(source.shape[0]):
+        jq[jq_row[k], jq_column[k]] = ten_J[source[k]]
     if nt == npd and nt > 3:
         # J = jq jt⁻¹ by an LU solve in place (a spatial platform: 6×6, every period)
         _solve_right(jq, jt, nt, m, jac_out, rp.lu)
@@ -442,14 +500,17 @@ def _jacobian(rp: Any, nt: int, jac_out: np.ndarray) -> None:
                 s += jt[a, c] * jt[b, c]
             gram[a, b] = s
     _inverse(gram, nt, inv)
+    jqjt = rp.jq_row_jt  # (jq jtᵀ)[i, :nt], once per cable
     for i in range(m):
+        for b in range(nt):
+            s = 0.0
+            for c in range(npd):
+                s += jq[i, c] * jt[b, c]
+            jqjt[b] = s
         for a in range(nt):
             s = 0.0
             for b in range(nt):
-                jqjt = 0.0
-                for c in range(npd):
-                    jqjt += jq[i, c] * jt[b, c]
-                s += jqjt * inv[b, a]
+                s += jqjt[b] * inv[b, a]
             jac_out[i, a] = s
 
 
@@ -498,6 +559,18 @@ def _swivel_lengths(rp: Any, lengths: np.ndarray) -> None:
         lengths[rp.swivel_rows[j]] = ten_length[rp.swivel_tendons[j]] - upstream
 
 
+@njit(cache=True, inline="always")
+def _wrapped_angle(angle: float) -> float:
+    """(angle + π) mod 2π − π [rad], with Python's sign convention for the modulo, bit for bit.
+    On (0, 2π) the modulo is its argument itself (``fmod`` is exact, and the result keeps its
+    sign), so its call is skipped there: for every angle in (−π, π), a planar platform's yaw
+    but where it turns past ±π."""
+    shifted = angle + math.pi
+    if not (0.0 < shifted < _TWO_PI):
+        shifted = shifted % _TWO_PI
+    return shifted - math.pi
+
+
 @njit(inline="always")
 def read_state(rp: Any, st: Any, with_tension: bool, time: float, drive: int) -> None:
     """Fill ``st`` (a KState) as ``Robot.state(tension=with_tension)`` does at simulation time
@@ -517,18 +590,32 @@ def read_state(rp: Any, st: Any, with_tension: bool, time: float, drive: int) ->
     qpos, qvel, xpos, xquat = rp.qpos, rp.qvel, rp.site_xpos, rp.xquat
     jac6, jt = rp.jac6, rp.jt
     m = anchors.shape[0]
-    nv = qvel.shape[0]
     npd = pdofs.shape[0]
     mjapi.mj_jacSite(mp, dp, jac6[:3].ctypes.data, jac6[3:].ctypes.data, center)
     nt = rows.shape[0]
     for a in range(nt):
         for c in range(npd):
             jt[a, c] = jac6[rows[a], pdofs[c]]
-    for a in range(nt):
+    # [v; ω] = jac6 qvel over the dofs that move the centre: the other columns are +0.0, and a
+    # sum from +0.0 is never −0.0, so leaving their ±0.0 terms out changes no bit
+    chain, v6 = rp.chain_dofs, rp.velocity6
+    for a in range(6):
         s = 0.0
-        for c in range(npd):
-            s += jt[a, c] * qvel[pdofs[c]]
-        st.task_velocity[a] = s
+        for c in range(chain.shape[0]):
+            j = chain[c]
+            s += jac6[a, j] * qvel[j]
+        v6[a] = s
+    tv_rows = rp.task_velocity_rows
+    if tv_rows.shape[0] == nt:
+        # the platform's dofs are the chain's, in its order: the task velocity's sums are these
+        for a in range(nt):
+            st.task_velocity[a] = v6[tv_rows[a]]
+    else:
+        for a in range(nt):
+            s = 0.0
+            for c in range(npd):
+                s += jt[a, c] * qvel[pdofs[c]]
+            st.task_velocity[a] = s
     _jacobian(rp, nt, st.jacobian)
     for i in range(m):
         s = 0.0
@@ -547,8 +634,7 @@ def read_state(rp: Any, st: Any, with_tension: bool, time: float, drive: int) ->
         yaw = 2.0 * math.atan2(xquat[body, 3], xquat[body, 0])
         st.task_position[0] = st.position[0]
         st.task_position[1] = st.position[1]
-        # (yaw + π) mod 2π − π, with Python's sign convention for the modulo
-        st.task_position[2] = (yaw + math.pi) % (2 * math.pi) - math.pi
+        st.task_position[2] = _wrapped_angle(yaw)
     elif task == 1:
         st.task_position[0] = st.position[0]
         st.task_position[1] = st.position[1]
@@ -556,13 +642,8 @@ def read_state(rp: Any, st: Any, with_tension: bool, time: float, drive: int) ->
         for a in range(3):
             st.task_position[a] = st.position[a]
     for a in range(3):
-        lin = 0.0
-        ang = 0.0
-        for j in range(nv):
-            lin += jac6[a, j] * qvel[j]
-            ang += jac6[3 + a, j] * qvel[j]
-        st.linear_velocity[a] = lin
-        st.angular_velocity[a] = ang if task != 1 and task != 3 else 0.0
+        st.linear_velocity[a] = v6[a]
+        st.angular_velocity[a] = v6[3 + a] if task != 1 and task != 3 else 0.0
     if task == 1 or task == 3:
         st.orientation[0] = 1.0
         st.orientation[1] = 0.0
