@@ -49,6 +49,19 @@ _spool_rest_length = njit(spool.spool_rest_length)
 
 
 @njit(cache=True, inline="always")
+def _point_motion(
+    jacp: np.ndarray, jacp_dot: np.ndarray, qvel: np.ndarray, qacc: np.ndarray, a: int
+) -> tuple[float, float]:
+    """Coordinate ``a`` of a point's velocity J q̇ and acceleration J q̈ + J̇ q̇."""
+    sv = 0.0
+    sa = 0.0
+    for j in range(qvel.shape[0]):
+        sv += jacp[a, j] * qvel[j]
+        sa += jacp[a, j] * qacc[j] + jacp_dot[a, j] * qvel[j]
+    return sv, sa
+
+
+@njit(cache=True, inline="always")
 def cable_rates(rp: Any, ldot: np.ndarray, lddot: np.ndarray) -> None:
     """L̇, L̈ [m/s, m/s²] of straight cables into ``ldot``, ``lddot``, shape (m,) each, at the
     current state and accelerations (Robot._cable_rates_accel).
@@ -61,35 +74,30 @@ def cable_rates(rp: Any, ldot: np.ndarray, lddot: np.ndarray) -> None:
     group_site, group_body = rp.group_site, rp.group_body
     qvel, qacc, xpos = rp.qvel, rp.qacc, rp.site_xpos
     jacp, jacp_dot, point = rp.jacp, rp.jacp_dot, rp.point
-    v, acc = rp.point_motion[0], rp.point_motion[1]
-    nv = qvel.shape[0]
     for g in range(group_site.shape[0]):
         site = group_site[g]
         for a in range(3):
             point[a] = xpos[site, a]
         mjapi.mj_jac(mp, dp, jacp.ctypes.data, 0, point.ctypes.data, group_body[g])
         mjapi.mj_jacDot(mp, dp, jacp_dot.ctypes.data, 0, point.ctypes.data, group_body[g])
-        for a in range(3):
-            sv = 0.0
-            sa = 0.0
-            for j in range(nv):
-                sv += jacp[a, j] * qvel[j]
-                sa += jacp[a, j] * qacc[j] + jacp_dot[a, j] * qvel[j]
-            v[a] = sv
-            acc[a] = sa
-        vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
+        # the point's velocity v and acceleration J q̈ + J̇ q̇, in scalars
+        v0, a0 = _point_motion(jacp, jacp_dot, qvel, qacc, 0)
+        v1, a1 = _point_motion(jacp, jacp_dot, qvel, qacc, 1)
+        v2, a2 = _point_motion(jacp, jacp_dot, qvel, qacc, 2)
+        p0, p1, p2 = point[0], point[1], point[2]
+        vv = v0 * v0 + v1 * v1 + v2 * v2
         for i in range(group_of.shape[0]):
             if group_of[i] != g:
                 continue
             anchor = anchors[i]
-            d0 = point[0] - xpos[anchor, 0]
-            d1 = point[1] - xpos[anchor, 1]
-            d2 = point[2] - xpos[anchor, 2]
+            d0 = p0 - xpos[anchor, 0]
+            d1 = p1 - xpos[anchor, 1]
+            d2 = p2 - xpos[anchor, 2]
             length = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
             s0, s1, s2 = d0 / length, d1 / length, d2 / length
-            sv = s0 * v[0] + s1 * v[1] + s2 * v[2]
+            sv = s0 * v0 + s1 * v1 + s2 * v2
             ldot[i] = sv
-            lddot[i] = s0 * acc[0] + s1 * acc[1] + s2 * acc[2] + (vv - sv * sv) / length
+            lddot[i] = s0 * a0 + s1 * a1 + s2 * a2 + (vv - sv * sv) / length
 
 
 # ---------------------------------------------------------------------- tension laws

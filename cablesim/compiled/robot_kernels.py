@@ -113,7 +113,6 @@ class RobotParams(NamedTuple):
     swivel_tendons: Any
     swivel_first_sites: Any
     swivel_anchors: Any
-    point_motion: Any
     velocity6: Any
     jq_row_jt: Any
     cable_rates: Any
@@ -305,7 +304,6 @@ def robot_params(robot: Robot) -> RobotParams:
         swivel_tendons=swivel_tendons,
         swivel_first_sites=swivel_first,
         swivel_anchors=swivel_anchors,
-        point_motion=np.zeros((2, 3)),  # velocity [m/s], acceleration [m/s²] of a point
         velocity6=np.zeros(6),  # [v; ω] of the centre site [m/s, rad/s]
         jq_row_jt=np.zeros(6),  # a row of jq jtᵀ
         cable_rates=np.zeros((2, m)),  # L̇ [m/s], L̈ [m/s²] of each cable (rigid pulleys)
