@@ -47,6 +47,7 @@ __all__ = [
     "HOOK_KINDS",
     "PLUGIN_KINDS",
     "call_controller",
+    "call_controller_inline",
     "call_drive_state",
     "call_drive_tension",
     "call_hook",
@@ -222,6 +223,15 @@ def call_controller(kind: int, t: float, st: Any, ref: Any, params: Any, out: An
     raise NotImplementedError("call_controller runs in compiled code only")
 
 
+def call_controller_inline(kind: int, t: float, st: Any, ref: Any, params: Any, out: Any) -> int:
+    """:func:`call_controller` with the kernel's body inlined into the caller (numba's
+    ``inline="always"``; compiled code only). A call of the kernel passes its arguments by value,
+    every array of the state, the reference, the output and the controller's parameter tuple
+    flattened into words on the stack: ~670 for the cable-space PD, ~0.5 µs a period in the
+    compiled loop (5-7 % of an ``mj_step``), where the kernel's own work is ~0.8 µs."""
+    raise NotImplementedError("call_controller_inline runs in compiled code only")
+
+
 def call_hook(kind: int, params: Any) -> None:
     """The step-hook kernel of ``kind`` (compiled code only)."""
     raise NotImplementedError("call_hook runs in compiled code only")
@@ -242,6 +252,35 @@ def _call_controller(kind: Any, t: Any, st: Any, ref: Any, params: Any, out: Any
     if not isinstance(kind, types.IntegerLiteral):
         return None
     kernel = _CONTROLLERS[kind.literal_value]
+
+    def call(kind: Any, t: Any, st: Any, ref: Any, params: Any, out: Any) -> Any:
+        return kernel(t, st, ref, params, out)
+
+    return call
+
+
+#: controller kernel → its copy inlined where it is called (``inline="always"``)
+_INLINE_CONTROLLERS: dict[Any, Any] = {}
+
+
+def _inline_copy(kernel: Any) -> Any:
+    found = _INLINE_CONTROLLERS.get(kernel)
+    if found is None:
+        options = {
+            k: v
+            for k, v in kernel.targetoptions.items()
+            if k not in ("cache", "nopython", "inline")
+        }
+        found = njit(inline="always", **options)(kernel.py_func)
+        _INLINE_CONTROLLERS[kernel] = found
+    return found
+
+
+@overload(call_controller_inline, prefer_literal=True, inline="always")
+def _call_controller_inline(kind: Any, t: Any, st: Any, ref: Any, params: Any, out: Any) -> Any:
+    if not isinstance(kind, types.IntegerLiteral):
+        return None
+    kernel = _inline_copy(_CONTROLLERS[kind.literal_value])
 
     def call(kind: Any, t: Any, st: Any, ref: Any, params: Any, out: Any) -> Any:
         return kernel(t, st, ref, params, out)

@@ -16,7 +16,7 @@ import numpy as np
 from numba import literally, njit
 
 from cablesim.compiled.borrow import borrowed
-from cablesim.compiled.dispatch import call_controller
+from cablesim.compiled.dispatch import call_controller_inline
 from cablesim.compiled.robot_kernels import read_state, step_period
 from cablesim.compiled.trajectories import trajectory_kernel
 
@@ -125,7 +125,7 @@ class RecordLayout(NamedTuple):
         )
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _put(row: np.ndarray, s: int, w: int, values: np.ndarray) -> None:
     # columns s … s + w − 1 of ``row``; the caller reads s and w from the layout (a literal
     # field index here would compile one copy of this per field)
@@ -133,7 +133,9 @@ def _put(row: np.ndarray, s: int, w: int, values: np.ndarray) -> None:
         row[s + j] = values[j]
 
 
-@njit(cache=True)
+# inlined into the loop (as _put): a call passed the state's, reference's and output's arrays by
+# value, ~240 words on the stack per recorded period
+@njit(cache=True, inline="always")
 def _write_row(
     row: np.ndarray,
     start: np.ndarray,
@@ -318,7 +320,9 @@ def run_block(controller: int, hook: int, drive: int, args: tuple[Any, ...]) -> 
                 _keep_tension(state_tension, row, st.tension)
                 row += 1
             return 1, k, row, 0
-        code = call_controller(controller, t, st, ref, controller_params, out)
+        # the kernel's body inlined: a call would pass its arguments by value, every array of
+        # them flattened onto the stack (~670 words for the cable-space PD, ~0.5 µs a period)
+        code = call_controller_inline(controller, t, st, ref, controller_params, out)
         if code != 0:
             return 2, k, row, code
         for i in range(out.command.shape[0]):
