@@ -48,27 +48,14 @@ _spool_angle = njit(spool.spool_angle)
 _spool_rest_length = njit(spool.spool_rest_length)
 
 
-@njit(cache=True, inline="always")
-def _point_motion(
-    jacp: np.ndarray, jacp_dot: np.ndarray, qvel: np.ndarray, qacc: np.ndarray, a: int
-) -> tuple[float, float]:
-    """Coordinate ``a`` of a point's velocity J q̇ and acceleration J q̈ + J̇ q̇."""
-    sv = 0.0
-    sa = 0.0
-    for j in range(qvel.shape[0]):
-        sv += jacp[a, j] * qvel[j]
-        sa += jacp[a, j] * qacc[j] + jacp_dot[a, j] * qvel[j]
-    return sv, sa
-
-
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def cable_rates(rp: Any, ldot: np.ndarray, lddot: np.ndarray) -> None:
     """L̇, L̈ [m/s, m/s²] of straight cables into ``ldot``, ``lddot``, shape (m,) each, at the
     current state and accelerations (Robot._cable_rates_accel).
 
-    Inlined into the tension kernel (and so into the loop's step): a call would pass ``rp`` by
-    value, its arrays flattened into hundreds of arguments, as for
-    :func:`cablesim.compiled.robot_kernels.step_period`."""
+    A call of its own: inlined into the loop's step (``inline="always"``) its loops' sums make
+    numba's SSA pass print ``NumbaIRAssumptionWarning`` on every first compile, for no
+    measurable gain."""
     mp, dp = rp.model, rp.data
     anchors, group_of = rp.anchors, rp.group_of
     group_site, group_body = rp.group_site, rp.group_body
@@ -80,10 +67,17 @@ def cable_rates(rp: Any, ldot: np.ndarray, lddot: np.ndarray) -> None:
             point[a] = xpos[site, a]
         mjapi.mj_jac(mp, dp, jacp.ctypes.data, 0, point.ctypes.data, group_body[g])
         mjapi.mj_jacDot(mp, dp, jacp_dot.ctypes.data, 0, point.ctypes.data, group_body[g])
-        # the point's velocity v and acceleration J q̈ + J̇ q̇, in scalars
-        v0, a0 = _point_motion(jacp, jacp_dot, qvel, qacc, 0)
-        v1, a1 = _point_motion(jacp, jacp_dot, qvel, qacc, 1)
-        v2, a2 = _point_motion(jacp, jacp_dot, qvel, qacc, 2)
+        # the point's velocity v = J q̇ and acceleration J q̈ + J̇ q̇, in scalars (each sum over
+        # the dofs in order, as a loop per coordinate sums it)
+        v0 = v1 = v2 = a0 = a1 = a2 = 0.0
+        for j in range(qvel.shape[0]):
+            qv, qa = qvel[j], qacc[j]
+            v0 += jacp[0, j] * qv
+            v1 += jacp[1, j] * qv
+            v2 += jacp[2, j] * qv
+            a0 += jacp[0, j] * qa + jacp_dot[0, j] * qv
+            a1 += jacp[1, j] * qa + jacp_dot[1, j] * qv
+            a2 += jacp[2, j] * qa + jacp_dot[2, j] * qv
         p0, p1, p2 = point[0], point[1], point[2]
         vv = v0 * v0 + v1 * v1 + v2 * v2
         for i in range(group_of.shape[0]):
