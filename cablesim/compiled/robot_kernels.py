@@ -65,7 +65,6 @@ class RobotParams(NamedTuple):
     center_site: Any
     platform_body: Any
     platform_dofs: Any
-    dof_column: Any
     task_rows: Any
     winch_qpos: Any
     winch_dof: Any
@@ -87,9 +86,6 @@ class RobotParams(NamedTuple):
     ten_length: Any
     ten_velocity: Any
     ten_J: Any
-    ten_J_rownnz: Any
-    ten_J_rowadr: Any
-    ten_J_colind: Any
     jq_source: Any
     jq_row: Any
     jq_column: Any
@@ -249,7 +245,6 @@ def robot_params(robot: Robot) -> RobotParams:
         center_site=np.int64(k["center_site"]),
         platform_body=np.int64(k["platform_body"]),
         platform_dofs=k["platform_dofs"],
-        dof_column=dof_col,  # dof -> platform column or -1
         task_rows=np.asarray(rows, dtype=np.int64),  # task rows of [jacp; jacr]
         winch_qpos=winch_qpos,
         winch_dof=winch_dof,
@@ -275,9 +270,6 @@ def robot_params(robot: Robot) -> RobotParams:
         ten_length=data.ten_length,
         ten_velocity=data.ten_velocity,
         ten_J=data.ten_J,
-        ten_J_rownnz=model.ten_J_rownnz,
-        ten_J_rowadr=model.ten_J_rowadr,
-        ten_J_colind=model.ten_J_colind,
         jq_source=jq_source,  # ten_J entries → jq[jq_row, jq_column] (_jq_pattern)
         jq_row=jq_row,
         jq_column=jq_column,
